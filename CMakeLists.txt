@@ -1,0 +1,77 @@
+cmake_minimum_required(VERSION 3.25)
+project(visionpipe VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Vision pipelines as YAML graphs of plugin stages")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VISIONPIPE_BUILD_TESTS "Build the tests" ON)
+option(VISIONPIPE_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+include(GNUInstallDirs)
+# The build tree mirrors the install layout, so the CLI finds plugins at <exe>/../lib/visionpipe/plugins
+# in both.
+set(VISIONPIPE_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/visionpipe/plugins")
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+set(VISIONPIPE_PLUGIN_OUTPUT_DIR "${PROJECT_BINARY_DIR}/${VISIONPIPE_PLUGIN_INSTALL_DIR}")
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+set(VISIONPIPE_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+
+# --- SDK: header-only; the only thing a plugin links ------------------------------------------
+add_library(visionpipe_sdk INTERFACE)
+add_library(visionpipe::sdk ALIAS visionpipe_sdk)
+set_target_properties(visionpipe_sdk PROPERTIES EXPORT_NAME sdk)
+target_include_directories(visionpipe_sdk INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(visionpipe_sdk INTERFACE opencv_core Boost::headers)
+# Boost.DLL on std::filesystem: no boost_filesystem library needed.
+target_compile_definitions(visionpipe_sdk INTERFACE BOOST_DLL_USE_STD_FS)
+target_compile_features(visionpipe_sdk INTERFACE cxx_std_20)
+
+include(share/cmake/visionpipe-plugin.cmake)
+
+add_subdirectory(core)
+add_subdirectory(plugins)
+
+if(VISIONPIPE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# --- install + package config -----------------------------------------------------------------
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/visionpipe DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY core/include/visionpipe DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS visionpipe_sdk EXPORT visionpipeTargets)
+install(EXPORT visionpipeTargets NAMESPACE visionpipe::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/visionpipe)
+configure_package_config_file(share/cmake/visionpipeConfig.cmake.in
+  "${PROJECT_BINARY_DIR}/visionpipeConfig.cmake"
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/visionpipe
+  PATH_VARS VISIONPIPE_PLUGIN_INSTALL_DIR)
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/visionpipeConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/visionpipeConfig.cmake"
+              "${PROJECT_BINARY_DIR}/visionpipeConfigVersion.cmake"
+              share/cmake/visionpipe-plugin.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/visionpipe)
+install(DIRECTORY pipelines DESTINATION ${CMAKE_INSTALL_DATADIR}/visionpipe)

@@ -1,0 +1,63 @@
+// visionpipe core: diagnostics, the errors and warnings found in a pipeline before it runs.
+//
+// Every diagnostic names where it was found (file, line, column from yaml-cpp marks; 1-based, 0 when
+// unknown), the node id and the key it is about, and a kind from a fixed list so that tools can
+// match on it (`visionpipe validate --format json`).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+namespace visionpipe::core {
+
+struct SourceLoc {
+  std::string file;  // pipeline file, or "<command line>" for --set overrides
+  int line = 0;      // 1-based; 0 = unknown
+  int column = 0;    // 1-based; 0 = unknown
+  std::string str() const;  // "file:line:column" (omits unknown parts)
+};
+
+enum class Severity { kError, kWarning };
+
+// The fixed list of diagnostic kinds.
+namespace kind {
+inline constexpr const char* kYamlSyntax = "yaml_syntax";            // not parseable YAML
+inline constexpr const char* kBadStructure = "bad_structure";        // e.g. nodes is not a list
+inline constexpr const char* kExtends = "extends";                   // base file missing, loop
+inline constexpr const char* kBadOverride = "bad_override";          // --set not node.key=value
+inline constexpr const char* kUnknownStage = "unknown_stage";
+inline constexpr const char* kUnknownKey = "unknown_key";            // unknown node field or param
+inline constexpr const char* kWrongType = "wrong_type";
+inline constexpr const char* kOutOfRange = "out_of_range";           // range, enum, checks
+inline constexpr const char* kMissingParam = "missing_param";        // required param not set
+inline constexpr const char* kMissingInput = "missing_input";        // required input not connected
+inline constexpr const char* kUnknownPort = "unknown_port";          // input or referenced output port
+inline constexpr const char* kTypeMismatch = "type_mismatch";        // port types differ
+inline constexpr const char* kDanglingReference = "dangling_reference";  // input names no node
+inline constexpr const char* kDuplicateId = "duplicate_id";
+inline constexpr const char* kCycle = "cycle";
+inline constexpr const char* kPluginLoad = "plugin_load";
+inline constexpr const char* kNoSource = "no_source";                // graph has no source node
+}  // namespace kind
+
+struct Diagnostic {
+  Severity severity = Severity::kError;
+  std::string kind;
+  SourceLoc loc;
+  std::string node_id;  // empty when not about one node
+  std::string key;      // parameter, port or field name; empty when not about one key
+  std::string message;  // what is wrong, expected vs actual, and a suggestion when there is one
+};
+
+// "file:3:7: error: node 'match', key 'num_disparities': message [kind]"
+std::string format_diagnostic(const Diagnostic& d);
+std::string format_diagnostics(const std::vector<Diagnostic>& ds);
+nlohmann::json diagnostics_to_json(const std::vector<Diagnostic>& ds);
+bool has_errors(const std::vector<Diagnostic>& ds);
+
+// The candidate closest to `name` by edit distance, or "" when none is plausibly meant.
+std::string nearest_name(const std::string& name, const std::vector<std::string>& candidates);
+
+}  // namespace visionpipe::core

@@ -1,0 +1,72 @@
+// visionpipe core: running a validated pipeline over a stream of frames on oneTBB's flow graph.
+//
+// Semantics: every stage is a serial node, so it sees frames in increasing order and never runs
+// twice at once; different stages (independent branches, and consecutive stages on different
+// frames) run in parallel. At most `max_frames_in_flight` frames are in the graph at once, so memory
+// stays flat on an endless stream. A node with several inputs receives the packets of one frame.
+// Results do not depend on the thread count. A stage that throws (or SIGINT / external stop) stops
+// the run: no new frames start, frames in flight drain without further processing, every opened
+// stage is closed, and the failure names the node, stage, plugin and frame.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "visionpipe/core/registry.hpp"
+#include "visionpipe/core/validate.hpp"
+
+namespace visionpipe::core {
+
+struct RunOptions {
+  std::optional<std::uint64_t> max_frames;           // stop after this many frames
+  int threads = 0;                                   // 0 = all cores
+  size_t max_frames_in_flight = 0;                   // 0 = 2 x threads (at least 2)
+  std::filesystem::path output_dir = ".";
+  std::optional<std::filesystem::path> trace_file;   // Chrome Trace Event JSON
+  std::function<void(std::uint64_t frames_done)> on_frame_done;  // progress (any thread)
+  const std::atomic<bool>* stop = nullptr;           // set to stop the run (e.g. from SIGINT)
+};
+
+struct StageTiming {
+  std::string node_id;
+  std::string stage;
+  std::uint64_t frames = 0;  // frames processed
+  double mean_ms = 0, p50_ms = 0, p95_ms = 0, max_ms = 0, total_ms = 0;
+};
+
+struct RunFailure {
+  std::string node_id;
+  std::string stage;
+  std::string plugin;
+  std::optional<std::uint64_t> frame_index;  // none when it failed in open/close
+  std::string phase;                         // "construct", "open", "process", "close"
+  std::string message;
+  std::string detail;
+  std::string str() const;  // one line for the user
+};
+
+struct RunResult {
+  bool ok = false;
+  bool interrupted = false;            // stopped by RunOptions::stop
+  std::optional<RunFailure> failure;
+  std::uint64_t frames = 0;            // frames that entered the graph and produced something
+  double wall_ms = 0;
+  std::vector<StageTiming> timing;     // in node order
+  std::map<std::string, std::map<std::string, double>> metrics;  // node id -> name -> value
+};
+
+RunResult run_pipeline(const ValidatedPipeline& pipeline, const Registry& registry,
+                       const RunOptions& options);
+
+// DIR/metrics.json and DIR/timing.json, each written atomically.
+void write_run_reports(const RunResult& result, const std::filesystem::path& dir);
+// The per-stage table printed at the end of a run.
+std::string format_timing_table(const RunResult& result);
+
+}  // namespace visionpipe::core

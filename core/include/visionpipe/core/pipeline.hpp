@@ -1,0 +1,70 @@
+// visionpipe core: the pipeline document, as written in YAML, before validation.
+//
+// Format (see README "Pipeline YAML reference"):
+//   name: static-target-traditional
+//   description: one paragraph
+//   extends: base.yaml            # optional; relative to this file
+//   remove: [node_a]              # optional; drop nodes inherited from the base
+//   nodes:
+//     - id: match
+//       stage: stereo.sgbm
+//       params: {num_disparities: 64}
+//       inputs: {left: rectify.left, right: rectify.right}
+//
+// extends: the base is loaded first (recursively). A node of the derived file whose id exists in
+// the base overrides it: a different `stage` replaces stage and params; the same or no `stage`
+// merges params key by key; inputs merge port by port. New ids are appended. `--set
+// node.key=value` overrides are applied last (value parsed as YAML).
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "visionpipe/core/diagnostic.hpp"
+
+namespace visionpipe::core {
+
+struct ParamSetting {
+  YAML::Node value;
+  SourceLoc loc;                   // where the value was written
+  std::filesystem::path base_dir;  // folder of the file that wrote it (for relative paths)
+};
+
+struct InputBinding {
+  std::string from_node;
+  std::string from_port;
+  SourceLoc loc;
+};
+
+struct NodeDecl {
+  std::string id;
+  std::string stage;
+  SourceLoc loc;        // the node's mapping
+  SourceLoc stage_loc;  // the stage value
+  std::map<std::string, ParamSetting> params;
+  std::map<std::string, InputBinding> inputs;  // input port -> producer
+};
+
+struct PipelineDoc {
+  std::filesystem::path file;  // absolute
+  std::string name;
+  std::string description;
+  std::vector<NodeDecl> nodes;  // in file order (base first)
+};
+
+struct ParseResult {
+  PipelineDoc doc;
+  std::vector<Diagnostic> diagnostics;  // structural problems only; contracts are checked later
+};
+
+// `overrides` are "node.key=value" strings from --set.
+ParseResult load_pipeline(const std::filesystem::path& file,
+                          const std::vector<std::string>& overrides = {});
+ParseResult load_pipeline_string(const std::string& yaml, const std::filesystem::path& file,
+                                 const std::vector<std::string>& overrides = {});
+
+}  // namespace visionpipe::core

@@ -1,0 +1,64 @@
+// visionpipe core: checking a pipeline document against the stages' contracts.
+//
+// Everything is checked before any stage is constructed or any file opened: unknown stage, unknown
+// key (with the nearest valid name), wrong type, value out of range or not among the choices,
+// failed value checks and cross-parameter checks, missing required parameter or input, an input
+// that names no node (dangling) or no port, an input connected to a port of another type,
+// duplicate ids, cycles, no source. All problems are reported, not just the first.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "visionpipe/core/diagnostic.hpp"
+#include "visionpipe/core/pipeline.hpp"
+#include "visionpipe/core/registry.hpp"
+
+namespace visionpipe::core {
+
+struct ResolvedInput {
+  std::string port;       // input port of this node
+  size_t from_node = 0;   // index into ValidatedPipeline::nodes
+  std::string from_port;  // output port of that node
+};
+
+struct ResolvedNode {
+  std::string id;
+  const StageEntry* stage = nullptr;
+  ParamValues params;  // complete: defaults filled, paths absolute
+  std::vector<ResolvedInput> inputs;
+  SourceLoc loc;
+};
+
+struct ValidatedPipeline {
+  std::string name;
+  std::string description;
+  std::filesystem::path file;
+  std::vector<ResolvedNode> nodes;  // topological order: producers before consumers
+};
+
+struct ValidateOptions {
+  std::filesystem::path output_dir = ".";  // base of relative output_path parameters
+};
+
+struct ValidationResult {
+  ValidatedPipeline pipeline;            // meaningful only when ok()
+  std::vector<Diagnostic> diagnostics;   // parse diagnostics are included
+  bool ok() const { return !has_errors(diagnostics); }
+};
+
+ValidationResult validate_pipeline(const ParseResult& parsed, const Registry& registry,
+                                   const ValidateOptions& options = {});
+
+// Decode one YAML value against a parameter spec (type, range, choices, checks; paths resolved
+// against base_dir or output_dir). On failure returns nullopt and sets kind and message.
+std::optional<ParamValue> decode_param(const ParamSpec& spec, const YAML::Node& value,
+                                       const std::filesystem::path& base_dir,
+                                       const std::filesystem::path& output_dir,
+                                       std::string& error_kind, std::string& error_message);
+
+}  // namespace visionpipe::core

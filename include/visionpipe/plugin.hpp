@@ -1,0 +1,100 @@
+// visionpipe SDK: plugin entry point and stage registration.
+//
+// A plugin is a shared library with exactly one exported entry symbol, `visionpipe_plugin`
+// (a Boost.DLL alias), returning a PluginDescriptor: plugin name, version, the SDK API version it
+// was built against, and a function that registers its stages. The core reads api_version before
+// calling anything else and refuses a mismatch. Nothing relies on static initialisers.
+//
+//   VISIONPIPE_PLUGIN("io", "0.1.0", "image and video sources and sinks") {
+//     registrar.add<ImageSequence>();
+//   }
+//
+// A stage class registered with add<S>() provides:
+//   static constexpr std::string_view kName = "family.stage_name";
+//   static constexpr std::string_view kSummary = "one line";
+//   struct Params { ...fields...; static void declare(visionpipe::ParamBinder<Params>&); };
+//   static visionpipe::Contract contract();        // ports (params are filled in from Params)
+//   explicit S(const Params&);
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include <boost/dll/alias.hpp>
+
+#include "visionpipe/stage.hpp"
+#include "visionpipe/version.hpp"
+
+namespace visionpipe {
+
+using StageFactory = std::function<std::unique_ptr<Stage>(const ParamValues&)>;
+
+struct StageInfo {
+  std::string name;     // registry name, "family.stage_name"
+  std::string summary;  // one line
+  Contract contract;
+  StageFactory create;
+};
+
+struct PacketTypeInfo {
+  std::string name;
+  std::string doc;
+};
+
+class Registrar {
+ public:
+  virtual ~Registrar() = default;
+  virtual void add_stage(StageInfo info) = 0;
+  virtual void add_packet_type(PacketTypeInfo info) = 0;
+
+  template <class S>
+  void add() {
+    using P = typename S::Params;
+    auto binder = std::make_shared<ParamBinder<P>>();
+    P::declare(*binder);
+    StageInfo info;
+    info.name = std::string(S::kName);
+    info.summary = std::string(S::kSummary);
+    info.contract = S::contract();
+    info.contract.params = binder->specs();
+    info.contract.check_params = [binder](const ParamValues& v) { return binder->check_all(v); };
+    info.create = [binder](const ParamValues& v) -> std::unique_ptr<Stage> {
+      return std::make_unique<S>(binder->decode(v));
+    };
+    add_stage(std::move(info));
+  }
+
+  template <class T>
+  void add_packet_type() {
+    add_packet_type({std::string(PacketTraits<T>::kName), std::string(PacketTraits<T>::kDoc)});
+  }
+};
+
+// Plain data, readable before anything else of the plugin is trusted.
+struct PluginDescriptor {
+  int api_version;
+  const char* name;
+  const char* version;
+  const char* description;
+  void (*register_stages)(Registrar&);
+};
+
+using PluginEntryFn = const PluginDescriptor*();
+inline constexpr const char* kPluginEntrySymbol = "visionpipe_plugin";
+
+}  // namespace visionpipe
+
+#define VISIONPIPE_PLUGIN(NAME, VERSION, DESCRIPTION)                                       \
+  static void visionpipe_register_stages_(::visionpipe::Registrar& registrar);              \
+  namespace {                                                                               \
+  const ::visionpipe::PluginDescriptor visionpipe_descriptor_{                              \
+      ::visionpipe::kApiVersion, NAME, VERSION, DESCRIPTION, &visionpipe_register_stages_}; \
+  const ::visionpipe::PluginDescriptor* visionpipe_plugin_entry_() {                        \
+    return &visionpipe_descriptor_;                                                         \
+  }                                                                                         \
+  }                                                                                         \
+  BOOST_DLL_ALIAS(visionpipe_plugin_entry_, visionpipe_plugin)                              \
+  static void visionpipe_register_stages_(::visionpipe::Registrar& registrar)

@@ -1,0 +1,71 @@
+// visionpipe SDK: a one-stage test harness for plugin authors (link visionpipe::testing).
+//
+// Build one stage from a YAML snippet, push packets into named inputs, run frames, read what each
+// output produced:
+//
+//   auto h = visionpipe::testing::StageHarness::from_yaml(R"(
+//     stage: util.passthrough
+//     params: {}
+//   )");
+//   h.push("image", visionpipe::Image{mat, "left"});
+//   h.run_frame();
+//   auto out = h.outputs_as<visionpipe::Image>("image");
+//
+// Parameters are validated exactly as in a pipeline; bad ones make from_yaml throw a
+// visionpipe::Error listing every problem. The stage is opened at the first run_frame() and closed
+// by close() or the destructor. Errors thrown by the stage propagate as visionpipe::Error.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "visionpipe/packet.hpp"
+#include "visionpipe/types.hpp"
+
+namespace visionpipe::testing {
+
+struct HarnessOptions {
+  // Plugin folders; empty = the default search path (build folder, install folder,
+  // VISIONPIPE_PLUGIN_PATH).
+  std::vector<std::filesystem::path> plugin_dirs;
+  std::filesystem::path base_dir = ".";    // relative input paths in params resolve here
+  std::filesystem::path output_dir = ".";  // relative output paths resolve here
+};
+
+class StageHarness {
+ public:
+  static StageHarness from_yaml(const std::string& yaml, const HarnessOptions& options = {});
+  StageHarness(StageHarness&&) noexcept;
+  StageHarness& operator=(StageHarness&&) noexcept;
+  ~StageHarness();
+
+  // Queue a packet for the next frame's input port.
+  void push(std::string_view port, Packet packet);
+  template <class T>
+  void push(std::string_view port, T value) {
+    push(port, Packet::make(std::move(value)));
+  }
+  // Run one frame with the queued inputs. Returns false when a source signalled end of stream.
+  bool run_frame();
+  // Everything an output port produced so far, one entry per frame that emitted on it.
+  const std::vector<Packet>& outputs(std::string_view port) const;
+  template <class T>
+  std::vector<std::shared_ptr<const T>> outputs_as(std::string_view port) const {
+    std::vector<std::shared_ptr<const T>> out;
+    for (const auto& p : outputs(port)) out.push_back(p.as<T>());
+    return out;
+  }
+  void close();
+  Metrics metrics() const;  // after close()
+  std::uint64_t frames_run() const;
+
+ private:
+  struct Impl;
+  explicit StageHarness(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace visionpipe::testing

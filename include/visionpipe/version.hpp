@@ -1,0 +1,13 @@
+// visionpipe SDK: versions.
+//
+// kApiVersion is the plugin ABI/API version. A plugin built against a different kApiVersion is
+// refused at load time with a message naming the file and both versions. Bump it on any change to
+// an SDK class layout, virtual table or packet type layout.
+#pragma once
+
+namespace visionpipe {
+
+inline constexpr int kApiVersion = 1;
+inline constexpr const char* kVersion = "0.1.0";
+
+}  // namespace visionpipe

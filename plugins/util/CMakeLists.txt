@@ -1,0 +1,1 @@
+visionpipe_add_plugin(util SOURCES passthrough.cpp plugin.cpp)

@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# visionpipe_add_test(<name> SOURCES <files...> [LIBRARIES <targets...>])
+# A GoogleTest executable registered with CTest; the tests run from the source tree's root so that
+# pipelines/ and share/ resolve, and see the build's plugin folder.
+function(visionpipe_add_test name)
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "SOURCES;LIBRARIES")
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE visionpipe::testing GTest::gtest_main GTest::gmock ${ARG_LIBRARIES})
+  target_compile_options(${name} PRIVATE ${VISIONPIPE_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    VISIONPIPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    VISIONPIPE_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    VISIONPIPE_CLI="$<TARGET_FILE:visionpipe>"
+    VISIONPIPE_PLUGIN_DIR="${VISIONPIPE_PLUGIN_OUTPUT_DIR}")
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+file(GLOB test_subdirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT test_subdirs)
+foreach(dir IN LISTS test_subdirs)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
