@@ -1,0 +1,2 @@
+// Scaffolding: replaced by the CLI implementation.
+int main() { return 1; }

@@ -1,0 +1,1 @@
+// Scaffolding: replaced by the harness implementation (executor work).
