@@ -1,0 +1,424 @@
+// Plugin loading with Boost.DLL and the stage registry (see registry.hpp).
+//
+// A plugin is accepted or refused as a whole: register_stages() fills a staging Registrar, every
+// stage and packet type it produced is checked (duplicates, unknown port types), and only then is
+// anything committed. A half-registered plugin would leave the registry in a state no plugin author
+// wrote, and the user could not tell which of its stages are missing.
+#include "visionpipe/core/registry.hpp"
+
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <exception>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <utility>
+
+#include <boost/dll/runtime_symbol_info.hpp>
+#include <boost/dll/shared_library.hpp>
+
+#include "visionpipe/types.hpp"
+
+namespace visionpipe::core {
+
+namespace fs = std::filesystem;
+namespace dll = boost::dll;
+
+namespace {
+
+// rtld_now: every undefined symbol is resolved inside load_file(), so a plugin built against
+//   another libvisionpipe/OpenCV fails here with the loader's message and the file, instead of
+//   crashing at the first call of a missing function in the middle of a run.
+// rtld_local: a plugin's symbols never satisfy another plugin's undefined ones, so two plugins
+//   bundling different versions of one helper cannot interpose each other. Plugins only talk to
+//   the core through the SDK's abstract classes and the entry symbol, which we look up on this
+//   library's own handle, so nothing needs to be global.
+constexpr dll::load_mode::type kPluginLoadMode = dll::load_mode::rtld_now | dll::load_mode::rtld_local;
+
+std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+
+std::string describe_owner(const std::string& plugin_name, const fs::path& file) {
+  if (file.empty()) return "'" + plugin_name + "'";
+  return "plugin '" + plugin_name + "' (" + file.string() + ")";
+}
+
+// The loader's own reason, without the file name it repeats in front ("<file>: reason").
+std::string loader_reason(const fs::path& file, const std::error_code& ec) {
+  const char* text = ::dlerror();
+  if (text == nullptr) return ec.message();
+  std::string reason = text;
+  const std::string prefix = file.string() + ": ";
+  if (reason.rfind(prefix, 0) == 0) reason.erase(0, prefix.size());
+  return reason;
+}
+
+std::string current_exception_message() {
+  try {
+    throw;
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return "an exception that is not a std::exception";
+  }
+}
+
+// Collects what register_stages() adds, so that it can be checked before it is committed.
+class StagingRegistrar final : public Registrar {
+ public:
+  void add_stage(StageInfo info) override { stages.push_back(std::move(info)); }
+  void add_packet_type(PacketTypeInfo info) override { packet_types.push_back(std::move(info)); }
+
+  std::vector<StageInfo> stages;
+  std::vector<PacketTypeInfo> packet_types;
+};
+
+fs::path canonical_or_absolute(const fs::path& p) {
+  std::error_code ec;
+  fs::path c = fs::weakly_canonical(fs::absolute(p), ec);
+  return ec ? fs::absolute(p) : c;
+}
+
+}  // namespace
+
+struct Registry::Impl {
+  // Declared before `stages` so that it is destroyed after them: a StageEntry's std::function
+  // members are code of its plugin, and StageEntry itself releases its library before its info.
+  std::vector<std::shared_ptr<dll::shared_library>> libraries;
+  std::map<std::string, std::unique_ptr<StageEntry>, std::less<>> stages;
+  std::vector<PluginRecord> plugins;
+  std::vector<PluginLoadError> errors;
+  std::vector<PacketTypeInfo> packet_types;
+  std::set<fs::path> loaded_files;  // canonical paths
+
+  ~Impl() {
+    stages.clear();
+    libraries.clear();
+  }
+
+  void error(const fs::path& file, std::string message) {
+    errors.push_back({file, std::move(message)});
+  }
+
+  const PacketTypeInfo* find_packet_type(std::string_view name) const {
+    for (const auto& t : packet_types)
+      if (t.name == name) return &t;
+    return nullptr;
+  }
+
+  // Everything wrong with one batch of registrations (a plugin's, or one host stage), as messages
+  // that still need the owner in front. `new_types` are the batch's own packet types, already
+  // checked, which its ports may use.
+  std::vector<std::string> check_stages(const std::vector<StageInfo>& batch,
+                                        const std::vector<PacketTypeInfo>& new_types) const {
+    std::vector<std::string> problems;
+    auto known = [&](const std::string& type) {
+      if (find_packet_type(type)) return true;
+      return std::any_of(new_types.begin(), new_types.end(),
+                         [&](const PacketTypeInfo& t) { return t.name == type; });
+    };
+    std::set<std::string> names_in_batch;
+    for (const StageInfo& s : batch) {
+      if (s.name.empty()) {
+        problems.push_back("registers a stage with an empty name");
+        continue;
+      }
+      if (!names_in_batch.insert(s.name).second)
+        problems.push_back("registers stage '" + s.name + "' twice");
+      if (auto it = stages.find(s.name); it != stages.end()) {
+        const StageEntry& other = *it->second;
+        problems.push_back("registers stage '" + s.name + "', which " +
+                           describe_owner(other.plugin_name, other.plugin_file) +
+                           " already registered");
+      }
+      if (!s.create) problems.push_back("registers stage '" + s.name + "' without a factory");
+      auto check_ports = [&](const std::vector<PortSpec>& ports, const char* direction) {
+        std::set<std::string> port_names;
+        for (const PortSpec& port : ports) {
+          if (!port_names.insert(port.name).second)
+            problems.push_back("stage '" + s.name + "' declares " + direction + " port '" +
+                               port.name + "' twice");
+          if (!known(port.type))
+            problems.push_back("stage '" + s.name + "' " + direction + " port '" + port.name +
+                               "' has unknown packet type '" + port.type + "'");
+        }
+      };
+      check_ports(s.contract.inputs, "input");
+      check_ports(s.contract.outputs, "output");
+    }
+    return problems;
+  }
+
+  std::vector<std::string> check_packet_types(const std::vector<PacketTypeInfo>& batch) const {
+    std::vector<std::string> problems;
+    std::map<std::string, std::string> in_batch;
+    for (const PacketTypeInfo& t : batch) {
+      if (t.name.empty()) {
+        problems.push_back("adds a packet type with an empty name");
+        continue;
+      }
+      const PacketTypeInfo* existing = find_packet_type(t.name);
+      auto [it, inserted] = in_batch.emplace(t.name, t.doc);
+      const std::string* other_doc = existing ? &existing->doc : (inserted ? nullptr : &it->second);
+      // The same type declared by two plugins (a shared header) is fine; two meanings are not.
+      if (other_doc && *other_doc != t.doc)
+        problems.push_back("adds packet type '" + t.name + "' (\"" + t.doc +
+                           "\"), but a packet type of that name is already known (\"" + *other_doc +
+                           "\")");
+    }
+    return problems;
+  }
+
+  void commit_packet_types(const std::vector<PacketTypeInfo>& batch) {
+    for (const PacketTypeInfo& t : batch)
+      if (!find_packet_type(t.name)) packet_types.push_back(t);
+  }
+};
+
+Registry::Registry() : impl_(std::make_unique<Impl>()) {
+  impl_->packet_types = {
+      {std::string(PacketTraits<Image>::kName), std::string(PacketTraits<Image>::kDoc)},
+      {std::string(PacketTraits<Disparity>::kName), std::string(PacketTraits<Disparity>::kDoc)},
+      {std::string(PacketTraits<Detections>::kName), std::string(PacketTraits<Detections>::kDoc)},
+      {std::string(PacketTraits<Points3D>::kName), std::string(PacketTraits<Points3D>::kDoc)},
+      {std::string(PacketTraits<RigidTransform>::kName),
+       std::string(PacketTraits<RigidTransform>::kDoc)},
+      {std::string(PacketTraits<ImuSample>::kName), std::string(PacketTraits<ImuSample>::kDoc)},
+      {std::string(PacketTraits<Metrics>::kName), std::string(PacketTraits<Metrics>::kDoc)},
+      {std::string(kAnyPacketType), "accepts a packet of any type (generic sinks)"},
+  };
+}
+
+Registry::~Registry() = default;
+
+void Registry::load_directory(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) {
+    impl_->error(dir, "plugin folder " + quoted(dir) + " does not exist");
+    return;
+  }
+  if (!fs::is_directory(dir, ec)) {
+    impl_->error(dir, "plugin folder " + quoted(dir) + " is not a folder");
+    return;
+  }
+  std::vector<fs::path> files;
+  fs::directory_iterator it(dir, ec);
+  if (ec) {
+    impl_->error(dir, "cannot list plugin folder " + quoted(dir) + ": " + ec.message());
+    return;
+  }
+  for (const fs::directory_entry& entry : it) {
+    std::error_code entry_ec;
+    if (entry.path().extension() == ".so" && entry.is_regular_file(entry_ec))
+      files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  for (const fs::path& file : files) load_file(file);
+}
+
+void Registry::load_file(const fs::path& given) {
+  std::error_code ec;
+  if (!fs::exists(given, ec)) {
+    impl_->error(given, "plugin file " + quoted(given) + " does not exist");
+    return;
+  }
+  if (!fs::is_regular_file(given, ec)) {
+    impl_->error(given, "plugin file " + quoted(given) + " is not a regular file");
+    return;
+  }
+  const fs::path file = canonical_or_absolute(given);
+  // The same file reached twice (two folders on the path, a symlink) is one plugin, loaded once.
+  if (impl_->loaded_files.count(file)) return;
+
+  auto fail = [&](const std::string& reason) {
+    impl_->error(file, "cannot load plugin " + quoted(file) + ": " + reason);
+  };
+
+  // Order matters: `library` must outlive `staging` and any exception object of the plugin.
+  auto library = std::make_shared<dll::shared_library>();
+  library->load(file, ec, kPluginLoadMode);
+  if (ec) {
+    fail(loader_reason(file, ec));
+    return;
+  }
+  if (!library->has(kPluginEntrySymbol)) {
+    fail(std::string("not a visionpipe plugin: it does not export the entry symbol '") +
+         kPluginEntrySymbol + "' (define it with VISIONPIPE_PLUGIN)");
+    return;
+  }
+  const PluginDescriptor* descriptor = nullptr;
+  try {
+    descriptor = library->get_alias<PluginEntryFn>(kPluginEntrySymbol)();
+  } catch (...) {
+    fail("its entry function threw: " + current_exception_message());
+    return;
+  }
+  if (descriptor == nullptr) {
+    fail("its entry function returned no descriptor");
+    return;
+  }
+  // Read before anything else: the rest of the descriptor's layout is only trusted when it matches.
+  if (descriptor->api_version != kApiVersion) {
+    std::ostringstream os;
+    os << "built for SDK API " << descriptor->api_version << ", this visionpipe has API "
+       << kApiVersion << "; rebuild the plugin against this visionpipe";
+    fail(os.str());
+    return;
+  }
+  if (descriptor->name == nullptr || *descriptor->name == '\0' || descriptor->register_stages == nullptr) {
+    fail("its descriptor has no name or no register_stages function");
+    return;
+  }
+
+  PluginRecord record;
+  record.file = file;
+  record.name = descriptor->name;
+  record.version = descriptor->version ? descriptor->version : "";
+  record.description = descriptor->description ? descriptor->description : "";
+  record.api_version = descriptor->api_version;
+
+  StagingRegistrar staging;
+  try {
+    descriptor->register_stages(staging);
+  } catch (...) {
+    // Caught here, while the library that threw is still loaded.
+    impl_->error(file, "plugin '" + record.name + "' (" + file.string() +
+                           ") failed while registering its stages: " + current_exception_message() +
+                           "; the plugin is refused");
+    return;
+  }
+
+  std::vector<std::string> problems = impl_->check_packet_types(staging.packet_types);
+  for (std::string& p : impl_->check_stages(staging.stages, staging.packet_types))
+    problems.push_back(std::move(p));
+  if (!problems.empty()) {
+    for (const std::string& p : problems)
+      impl_->error(file, "plugin '" + record.name + "' (" + file.string() + ") " + p +
+                             "; the whole plugin is refused");
+    return;
+  }
+
+  impl_->commit_packet_types(staging.packet_types);
+  for (const PacketTypeInfo& t : staging.packet_types) record.packet_types.push_back(t.name);
+  for (StageInfo& info : staging.stages) {
+    record.stages.push_back(info.name);
+    auto entry = std::make_unique<StageEntry>();
+    entry->plugin_name = record.name;
+    entry->plugin_file = file;
+    entry->library = library;
+    entry->info = std::move(info);
+    impl_->stages.emplace(entry->info.name, std::move(entry));
+  }
+  std::sort(record.stages.begin(), record.stages.end());
+  impl_->libraries.push_back(std::move(library));
+  impl_->loaded_files.insert(file);
+  impl_->plugins.push_back(std::move(record));
+}
+
+void Registry::load_directories(const std::vector<fs::path>& dirs, bool missing_ok) {
+  std::set<fs::path> seen;
+  for (const fs::path& dir : dirs) {
+    if (!seen.insert(canonical_or_absolute(dir)).second) continue;
+    std::error_code ec;
+    if (missing_ok && !fs::exists(dir, ec)) continue;
+    load_directory(dir);
+  }
+}
+
+void Registry::add_stage(StageInfo info, const std::string& plugin_name) {
+  std::vector<StageInfo> batch;
+  batch.push_back(std::move(info));
+  const std::vector<std::string> problems = impl_->check_stages(batch, {});
+  if (!problems.empty()) {
+    for (const std::string& p : problems)
+      impl_->error({}, "'" + plugin_name + "' " + p + "; the stage is refused");
+    return;
+  }
+  auto entry = std::make_unique<StageEntry>();
+  entry->plugin_name = plugin_name;
+  entry->info = std::move(batch.front());
+  const std::string name = entry->info.name;
+  impl_->stages.emplace(name, std::move(entry));
+}
+
+const StageEntry* Registry::find_stage(std::string_view name) const {
+  auto it = impl_->stages.find(name);
+  return it == impl_->stages.end() ? nullptr : it->second.get();
+}
+
+std::vector<std::string> Registry::stage_names() const {
+  std::vector<std::string> names;
+  names.reserve(impl_->stages.size());
+  for (const auto& [name, entry] : impl_->stages) names.push_back(name);
+  return names;  // std::map keeps them sorted
+}
+
+const std::vector<PluginRecord>& Registry::plugins() const { return impl_->plugins; }
+
+const std::vector<PluginLoadError>& Registry::errors() const { return impl_->errors; }
+
+bool Registry::knows_packet_type(std::string_view name) const {
+  return impl_->find_packet_type(name) != nullptr;
+}
+
+const std::vector<PacketTypeInfo>& Registry::packet_types() const { return impl_->packet_types; }
+
+std::shared_ptr<Stage> Registry::create_stage(const StageEntry& entry, const ParamValues& params) const {
+  const std::string& name = entry.info.name;
+  if (!entry.info.create) VP_THROW("stage '" << name << "' has no factory");
+  std::unique_ptr<Stage> stage;
+  try {
+    stage = entry.info.create(params);
+  } catch (const Error& e) {
+    // A fresh Error made here: the plugin's exception object (and its vtable) stays behind.
+    throw Error(e.what(), e.detail());
+  } catch (...) {
+    VP_THROW("stage '" << name << "' (" << describe_owner(entry.plugin_name, entry.plugin_file)
+                       << ") failed to construct: " << current_exception_message());
+  }
+  if (!stage) VP_THROW("stage '" << name << "' factory returned no stage");
+  if (!entry.library) return std::shared_ptr<Stage>(std::move(stage));
+  // The deleter owns a reference to the library: the stage's destructor is plugin code, so the
+  // library must outlive it even when the registry is gone ("the library outlives what it made").
+  return std::shared_ptr<Stage>(stage.release(), [library = entry.library](Stage* s) { delete s; });
+}
+
+std::vector<fs::path> default_plugin_dirs(const fs::path& executable) {
+  std::vector<fs::path> dirs;
+  std::set<fs::path> seen;
+  auto add = [&](const fs::path& dir, bool only_if_present) {
+    std::error_code ec;
+    if (dir.empty()) return;
+    if (only_if_present && !fs::is_directory(dir, ec)) return;
+    const fs::path resolved = canonical_or_absolute(dir);
+    if (seen.insert(resolved).second) dirs.push_back(resolved);
+  };
+
+  // A bare program name (argv[0] found through PATH) says nothing about where it lives.
+  fs::path exe = executable;
+  if (exe.empty() || !exe.has_parent_path()) {
+    std::error_code ec;
+    exe = dll::program_location(ec);
+  }
+  if (!exe.empty())
+    add(canonical_or_absolute(exe).parent_path() / ".." / "lib" / "visionpipe" / "plugins", true);
+#ifdef VISIONPIPE_INSTALL_PLUGIN_DIR
+  add(VISIONPIPE_INSTALL_PLUGIN_DIR, true);
+#endif
+  // Folders the user named are kept even when absent, so that loading them reports the mistake.
+  if (const char* env = std::getenv("VISIONPIPE_PLUGIN_PATH")) {
+    std::string list = env;
+    size_t start = 0;
+    while (start <= list.size()) {
+      const size_t end = std::min(list.find(':', start), list.size());
+      add(list.substr(start, end - start), false);
+      start = end + 1;
+    }
+  }
+  return dirs;
+}
+
+}  // namespace visionpipe::core
