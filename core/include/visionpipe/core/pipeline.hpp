@@ -31,13 +31,15 @@ namespace visionpipe::core {
 struct ParamSetting {
   YAML::Node value;
   SourceLoc loc;                   // where the value was written
+  SourceLoc key_loc;               // where the parameter's name was written
   std::filesystem::path base_dir;  // folder of the file that wrote it (for relative paths)
 };
 
 struct InputBinding {
   std::string from_node;
   std::string from_port;
-  SourceLoc loc;
+  SourceLoc loc;      // the "node.port" value
+  SourceLoc key_loc;  // the input port's name
 };
 
 struct NodeDecl {
@@ -61,7 +63,9 @@ struct ParseResult {
   std::vector<Diagnostic> diagnostics;  // structural problems only; contracts are checked later
 };
 
-// `overrides` are "node.key=value" strings from --set.
+// `overrides` are "node.key=value" strings from --set. What they write carries the SourceLoc
+// {"<command line>", line = 1-based index of the override, column = 1-based character in it}, and
+// relative paths in them resolve against the current directory (where the shell user typed them).
 ParseResult load_pipeline(const std::filesystem::path& file,
                           const std::vector<std::string>& overrides = {});
 ParseResult load_pipeline_string(const std::string& yaml, const std::filesystem::path& file,

@@ -61,4 +61,9 @@ std::optional<ParamValue> decode_param(const ParamSpec& spec, const YAML::Node& 
                                        const std::filesystem::path& output_dir,
                                        std::string& error_kind, std::string& error_message);
 
+// A spec's default value, with relative kPath / kPathList defaults resolved against base_dir and
+// kOutputPath defaults against output_dir (as decode_param resolves written values).
+ParamValue resolve_default_path(const ParamSpec& spec, const std::filesystem::path& base_dir,
+                                const std::filesystem::path& output_dir);
+
 }  // namespace visionpipe::core

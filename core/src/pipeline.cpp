@@ -1,0 +1,546 @@
+// Loading pipeline documents: YAML -> PipelineDoc, with `extends`, `remove` and --set overrides.
+//
+// Only the document's structure is checked here (fields, ids, "node.port" spelling, extends
+// chains); stages, parameters and connections are checked against contracts in validate.cpp.
+#include "visionpipe/core/pipeline.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <system_error>
+#include <utility>
+
+namespace visionpipe::core {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kCommandLine = "<command line>";
+
+SourceLoc loc_of(const std::string& file, const YAML::Mark& mark) {
+  if (mark.is_null()) return {file, 0, 0};
+  return {file, mark.line + 1, mark.column + 1};
+}
+
+std::string with_suggestion(std::string message, const std::string& suggestion) {
+  if (!suggestion.empty()) message += "; did you mean " + suggestion + "?";
+  return message;
+}
+
+// The words for what a YAML node is, for "expected X, got Y" messages.
+std::string node_kind(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Scalar: return "'" + node.Scalar() + "'";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a mapping";
+    default: return "nothing";
+  }
+}
+
+// One node as written in one file, before it is merged with what the file extends.
+struct WrittenNode {
+  NodeDecl decl;
+  bool has_stage = false;
+};
+
+class Loader {
+ public:
+  explicit Loader(std::vector<Diagnostic>& diagnostics) : diagnostics_(diagnostics) {}
+
+  // `display` names the file in diagnostics (as the user spelled it, or joined from an extends);
+  // `absolute` is where it really is.
+  PipelineDoc load_file(const fs::path& display, const fs::path& absolute) {
+    std::string text;
+    std::string error;
+    if (!read_text(absolute, text, error)) {
+      add(kind::kBadStructure, {display.string(), 0, 0}, "", "",
+          "cannot read pipeline file '" + display.string() + "': " + error);
+      PipelineDoc doc;
+      doc.file = absolute;
+      return doc;
+    }
+    return load_text(text, display, absolute);
+  }
+
+  PipelineDoc load_text(const std::string& text, const fs::path& display, const fs::path& absolute) {
+    chain_.push_back(identity_of(absolute));
+    chain_display_.push_back(display.string());
+    PipelineDoc doc = parse_document(text, display.string(), absolute);
+    chain_.pop_back();
+    chain_display_.pop_back();
+    return doc;
+  }
+
+  void apply_overrides(PipelineDoc& doc, const std::vector<std::string>& overrides);
+
+  static bool read_text(const fs::path& file, std::string& text, std::string& error) {
+    std::error_code ec;
+    if (!fs::exists(file, ec)) {
+      error = "no such file";
+      return false;
+    }
+    if (!fs::is_regular_file(file, ec)) {
+      error = "not a regular file";
+      return false;
+    }
+    std::ifstream in(file, std::ios::binary);
+    if (!in) {
+      error = "cannot open it for reading";
+      return false;
+    }
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    text = buffer.str();
+    return true;
+  }
+
+ private:
+  // Two spellings of one file compare equal (for extends loops).
+  static fs::path identity_of(const fs::path& file) {
+    std::error_code ec;
+    fs::path canonical = fs::weakly_canonical(file, ec);
+    return ec ? file.lexically_normal() : canonical;
+  }
+
+  void add(const char* kind, SourceLoc loc, std::string node_id, std::string key, std::string message) {
+    Diagnostic d;
+    d.kind = kind;
+    d.loc = std::move(loc);
+    d.node_id = std::move(node_id);
+    d.key = std::move(key);
+    d.message = std::move(message);
+    diagnostics_.push_back(std::move(d));
+  }
+
+  PipelineDoc parse_document(const std::string& text, const std::string& file, const fs::path& absolute);
+  PipelineDoc load_base(const YAML::Node& extends_key, const YAML::Node& extends_value,
+                        const std::string& file, const fs::path& absolute);
+  std::vector<WrittenNode> parse_nodes(const YAML::Node& nodes, const std::string& file,
+                                       const fs::path& base_dir);
+  std::optional<WrittenNode> parse_node(const YAML::Node& node, const std::string& file,
+                                        const fs::path& base_dir);
+  void parse_params(const YAML::Node& params, const std::string& file, const fs::path& base_dir,
+                    NodeDecl& decl);
+  void parse_inputs(const YAML::Node& inputs, const std::string& file, NodeDecl& decl);
+  void apply_removals(const YAML::Node& remove, const std::string& file, PipelineDoc& doc);
+  void merge_node(WrittenNode written, PipelineDoc& doc);
+  bool scalar_string(const YAML::Node& value, const std::string& file, const std::string& node_id,
+                     const std::string& key, std::string& out);
+
+  std::vector<Diagnostic>& diagnostics_;
+  std::vector<fs::path> chain_;             // files being loaded, outermost first
+  std::vector<std::string> chain_display_;  // the same, as named in diagnostics
+};
+
+bool Loader::scalar_string(const YAML::Node& value, const std::string& file,
+                           const std::string& node_id, const std::string& key, std::string& out) {
+  if (!value.IsScalar()) {
+    add(kind::kBadStructure, loc_of(file, value.Mark()), node_id, key,
+        "expected a text value, got " + node_kind(value));
+    return false;
+  }
+  out = value.Scalar();
+  return true;
+}
+
+PipelineDoc Loader::parse_document(const std::string& text, const std::string& file,
+                                   const fs::path& absolute) {
+  PipelineDoc doc;
+  doc.file = absolute;
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    add(kind::kYamlSyntax, loc_of(file, e.mark), "", "", "invalid YAML: " + e.msg);
+    return doc;
+  }
+  if (!root.IsDefined() || root.IsNull()) {
+    add(kind::kBadStructure, {file, 1, 1}, "", "",
+        "the pipeline file is empty; expected a mapping with 'nodes'");
+    return doc;
+  }
+  if (!root.IsMap()) {
+    add(kind::kBadStructure, loc_of(file, root.Mark()), "", "",
+        "the top level must be a mapping (name, description, extends, remove, nodes), got " +
+            node_kind(root));
+    return doc;
+  }
+
+  static const std::vector<std::string> kTopKeys = {"name", "description", "extends", "remove", "nodes"};
+  std::map<std::string, std::pair<YAML::Node, YAML::Node>> fields;  // key -> (key node, value)
+  for (const auto& entry : root) {
+    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
+    const SourceLoc key_loc = loc_of(file, entry.first.Mark());
+    if (std::find(kTopKeys.begin(), kTopKeys.end(), key) == kTopKeys.end()) {
+      add(kind::kUnknownKey, key_loc, "", key,
+          with_suggestion("unknown top-level key '" + key +
+                              "' (expected name, description, extends, remove, nodes)",
+                          nearest_name(key, kTopKeys)));
+      continue;
+    }
+    if (auto it = fields.find(key); it != fields.end()) {
+      add(kind::kBadStructure, key_loc, "", key,
+          "'" + key + "' is given twice (first at " + loc_of(file, it->second.first.Mark()).str() + ")");
+      continue;
+    }
+    fields.emplace(key, std::make_pair(entry.first, entry.second));
+  }
+
+  bool extends_something = false;
+  if (auto it = fields.find("extends"); it != fields.end()) {
+    extends_something = true;
+    doc = load_base(it->second.first, it->second.second, file, absolute);
+    doc.file = absolute;
+  }
+  if (auto it = fields.find("name"); it != fields.end()) scalar_string(it->second.second, file, "", "name", doc.name);
+  if (auto it = fields.find("description"); it != fields.end())
+    scalar_string(it->second.second, file, "", "description", doc.description);
+
+  if (auto it = fields.find("remove"); it != fields.end()) apply_removals(it->second.second, file, doc);
+
+  const fs::path base_dir = absolute.parent_path();
+  if (auto it = fields.find("nodes"); it != fields.end()) {
+    for (auto& written : parse_nodes(it->second.second, file, base_dir)) merge_node(std::move(written), doc);
+  } else if (!extends_something) {
+    add(kind::kBadStructure, loc_of(file, root.Mark()), "", "nodes",
+        "the pipeline has no 'nodes' list (and extends no other file)");
+  }
+  return doc;
+}
+
+PipelineDoc Loader::load_base(const YAML::Node& extends_key, const YAML::Node& extends_value,
+                              const std::string& file, const fs::path& absolute) {
+  PipelineDoc empty;
+  const SourceLoc key_loc = loc_of(file, extends_key.Mark());
+  if (!extends_value.IsScalar() || extends_value.Scalar().empty()) {
+    add(kind::kExtends, key_loc, "", "extends",
+        "'extends' must name one pipeline file, got " + node_kind(extends_value));
+    return empty;
+  }
+  const fs::path written = extends_value.Scalar();
+  const fs::path base_absolute = (absolute.parent_path() / written).lexically_normal();
+  const fs::path base_display =
+      written.is_absolute() ? written : (fs::path(file).parent_path() / written).lexically_normal();
+
+  const fs::path identity = identity_of(base_absolute);
+  if (auto it = std::find(chain_.begin(), chain_.end(), identity); it != chain_.end()) {
+    std::string loop;
+    for (auto i = static_cast<size_t>(it - chain_.begin()); i < chain_display_.size(); ++i)
+      loop += chain_display_[i] + " -> ";
+    loop += base_display.string();
+    add(kind::kExtends, key_loc, "", "extends", "extends loop: " + loop);
+    return empty;
+  }
+  std::string text;
+  std::string error;
+  if (!read_text(base_absolute, text, error)) {
+    add(kind::kExtends, key_loc, "", "extends",
+        "cannot read the base pipeline '" + base_display.string() + "': " + error +
+            " (extends is relative to the folder of '" + file + "')");
+    return empty;
+  }
+  return load_text(text, base_display, base_absolute);
+}
+
+void Loader::apply_removals(const YAML::Node& remove, const std::string& file, PipelineDoc& doc) {
+  if (remove.IsNull()) return;
+  if (!remove.IsSequence()) {
+    add(kind::kBadStructure, loc_of(file, remove.Mark()), "", "remove",
+        "'remove' must be a list of node ids, got " + node_kind(remove));
+    return;
+  }
+  // Ids known before this file's own removals: suggestions come from these.
+  std::vector<std::string> inherited;
+  for (const auto& n : doc.nodes) inherited.push_back(n.id);
+  for (const auto& item : remove) {
+    std::string id;
+    if (!scalar_string(item, file, "", "remove", id)) continue;
+    auto it = std::find_if(doc.nodes.begin(), doc.nodes.end(), [&](const NodeDecl& n) { return n.id == id; });
+    if (it == doc.nodes.end()) {
+      add(kind::kDanglingReference, loc_of(file, item.Mark()), id, "remove",
+          with_suggestion("'remove' names node '" + id + "', which is not inherited from a base file",
+                          nearest_name(id, inherited)));
+      continue;
+    }
+    doc.nodes.erase(it);
+  }
+}
+
+std::vector<WrittenNode> Loader::parse_nodes(const YAML::Node& nodes, const std::string& file,
+                                             const fs::path& base_dir) {
+  std::vector<WrittenNode> out;
+  if (nodes.IsNull()) return out;
+  if (!nodes.IsSequence()) {
+    add(kind::kBadStructure, loc_of(file, nodes.Mark()), "", "nodes",
+        "'nodes' must be a list of nodes (each '- id: ...'), got " + node_kind(nodes));
+    return out;
+  }
+  std::map<std::string, SourceLoc> first_seen;
+  for (const auto& node : nodes) {
+    auto written = parse_node(node, file, base_dir);
+    if (!written) continue;
+    const auto& id = written->decl.id;
+    if (auto it = first_seen.find(id); it != first_seen.end()) {
+      add(kind::kDuplicateId, written->decl.loc, id, "id",
+          "node id '" + id + "' is used twice: at " + it->second.str() + " and at " +
+              written->decl.loc.str() + " (ids must be unique within a file)");
+      continue;
+    }
+    first_seen.emplace(id, written->decl.loc);
+    out.push_back(std::move(*written));
+  }
+  return out;
+}
+
+std::optional<WrittenNode> Loader::parse_node(const YAML::Node& node, const std::string& file,
+                                              const fs::path& base_dir) {
+  const SourceLoc node_loc = loc_of(file, node.Mark());
+  if (!node.IsMap()) {
+    add(kind::kBadStructure, node_loc, "", "",
+        "a node must be a mapping with id, stage, params, inputs; got " + node_kind(node));
+    return std::nullopt;
+  }
+  static const std::vector<std::string> kNodeFields = {"id", "stage", "params", "inputs"};
+  std::map<std::string, std::pair<YAML::Node, YAML::Node>> fields;
+  std::vector<std::pair<std::string, SourceLoc>> unknown;  // reported once the id is known
+  for (const auto& entry : node) {
+    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
+    const SourceLoc key_loc = loc_of(file, entry.first.Mark());
+    if (std::find(kNodeFields.begin(), kNodeFields.end(), key) == kNodeFields.end()) {
+      unknown.emplace_back(key, key_loc);
+      continue;
+    }
+    if (auto it = fields.find(key); it != fields.end()) {
+      add(kind::kBadStructure, key_loc, "", key,
+          "'" + key + "' is given twice in one node (first at " +
+              loc_of(file, it->second.first.Mark()).str() + ")");
+      continue;
+    }
+    fields.emplace(key, std::make_pair(entry.first, entry.second));
+  }
+
+  WrittenNode written;
+  NodeDecl& decl = written.decl;
+  decl.loc = node_loc;
+  auto id_field = fields.find("id");
+  bool id_ok = false;
+  if (id_field == fields.end()) {
+    add(kind::kBadStructure, node_loc, "", "id", "this node has no 'id'");
+  } else if (scalar_string(id_field->second.second, file, "", "id", decl.id)) {
+    const SourceLoc id_loc = loc_of(file, id_field->second.second.Mark());
+    if (decl.id.empty()) {
+      add(kind::kBadStructure, id_loc, "", "id", "a node id must not be empty");
+    } else if (decl.id.find('.') != std::string::npos) {
+      // "node.port" and --set "node.key" split at the dot.
+      add(kind::kBadStructure, id_loc, decl.id, "id",
+          "node id '" + decl.id + "' must not contain '.' (inputs are written 'node.port')");
+    } else {
+      id_ok = true;
+    }
+  }
+  for (const auto& [key, loc] : unknown) {
+    add(kind::kUnknownKey, loc, decl.id, key,
+        with_suggestion("unknown node field '" + key + "' (expected id, stage, params, inputs)",
+                        nearest_name(key, kNodeFields)));
+  }
+  if (!id_ok) return std::nullopt;
+
+  if (auto it = fields.find("stage"); it != fields.end()) {
+    const YAML::Node& value = it->second.second;
+    decl.stage_loc = loc_of(file, value.Mark());
+    if (scalar_string(value, file, decl.id, "stage", decl.stage)) {
+      if (decl.stage.empty())
+        add(kind::kBadStructure, decl.stage_loc, decl.id, "stage", "'stage' must not be empty");
+      else
+        written.has_stage = true;
+    }
+  }
+  if (auto it = fields.find("params"); it != fields.end()) parse_params(it->second.second, file, base_dir, decl);
+  if (auto it = fields.find("inputs"); it != fields.end()) parse_inputs(it->second.second, file, decl);
+  return written;
+}
+
+void Loader::parse_params(const YAML::Node& params, const std::string& file, const fs::path& base_dir,
+                          NodeDecl& decl) {
+  if (params.IsNull()) return;
+  if (!params.IsMap()) {
+    add(kind::kBadStructure, loc_of(file, params.Mark()), decl.id, "params",
+        "'params' must be a mapping of name: value, got " + node_kind(params));
+    return;
+  }
+  for (const auto& entry : params) {
+    const SourceLoc key_loc = loc_of(file, entry.first.Mark());
+    if (!entry.first.IsScalar()) {
+      add(kind::kBadStructure, key_loc, decl.id, "params", "a parameter name must be text");
+      continue;
+    }
+    const std::string key = entry.first.Scalar();
+    if (auto it = decl.params.find(key); it != decl.params.end()) {
+      add(kind::kBadStructure, key_loc, decl.id, key,
+          "parameter '" + key + "' is given twice (first at " + it->second.key_loc.str() + ")");
+      continue;
+    }
+    ParamSetting setting;
+    setting.value = entry.second;
+    setting.loc = loc_of(file, entry.second.Mark());
+    // An empty value (`key:`) has no mark of its own: point at the key.
+    if (setting.loc.line == 0) setting.loc = key_loc;
+    setting.key_loc = key_loc;
+    setting.base_dir = base_dir;
+    decl.params.emplace(key, std::move(setting));
+  }
+}
+
+void Loader::parse_inputs(const YAML::Node& inputs, const std::string& file, NodeDecl& decl) {
+  if (inputs.IsNull()) return;
+  if (!inputs.IsMap()) {
+    add(kind::kBadStructure, loc_of(file, inputs.Mark()), decl.id, "inputs",
+        "'inputs' must be a mapping of input port: node.port, got " + node_kind(inputs));
+    return;
+  }
+  for (const auto& entry : inputs) {
+    const SourceLoc key_loc = loc_of(file, entry.first.Mark());
+    if (!entry.first.IsScalar()) {
+      add(kind::kBadStructure, key_loc, decl.id, "inputs", "an input port name must be text");
+      continue;
+    }
+    const std::string port = entry.first.Scalar();
+    if (auto it = decl.inputs.find(port); it != decl.inputs.end()) {
+      add(kind::kBadStructure, key_loc, decl.id, port,
+          "input '" + port + "' is connected twice (first at " + it->second.key_loc.str() + ")");
+      continue;
+    }
+    SourceLoc value_loc = loc_of(file, entry.second.Mark());
+    if (value_loc.line == 0) value_loc = key_loc;
+    const std::string text = entry.second.IsScalar() ? entry.second.Scalar() : std::string();
+    const size_t dot = text.find('.');
+    if (!entry.second.IsScalar() || dot == std::string::npos || dot == 0 || dot + 1 == text.size() ||
+        text.find('.', dot + 1) != std::string::npos) {
+      add(kind::kBadStructure, value_loc, decl.id, port,
+          "input '" + port + "' must be written 'node.port' (e.g. 'camera.image'), got " +
+              node_kind(entry.second));
+      continue;
+    }
+    InputBinding binding;
+    binding.from_node = text.substr(0, dot);
+    binding.from_port = text.substr(dot + 1);
+    binding.loc = value_loc;
+    binding.key_loc = key_loc;
+    decl.inputs.emplace(port, std::move(binding));
+  }
+}
+
+void Loader::merge_node(WrittenNode written, PipelineDoc& doc) {
+  NodeDecl& own = written.decl;
+  auto it = std::find_if(doc.nodes.begin(), doc.nodes.end(), [&](const NodeDecl& n) { return n.id == own.id; });
+  if (it == doc.nodes.end()) {
+    if (!written.has_stage) {
+      std::vector<std::string> ids;
+      for (const auto& n : doc.nodes) ids.push_back(n.id);
+      std::string message = "node '" + own.id + "' has no 'stage'";
+      if (!ids.empty()) message += " and overrides no inherited node";
+      add(kind::kBadStructure, own.loc, own.id, "stage", with_suggestion(message, nearest_name(own.id, ids)));
+    }
+    // Kept even without a stage, so that its consumers are not also reported as dangling.
+    doc.nodes.push_back(std::move(own));
+    return;
+  }
+  NodeDecl& inherited = *it;
+  if (written.has_stage && own.stage != inherited.stage) {
+    // Another stage has other parameters: nothing of the old ones carries over.
+    inherited.stage = own.stage;
+    inherited.stage_loc = own.stage_loc;
+    inherited.loc = own.loc;
+    inherited.params = std::move(own.params);
+  } else {
+    if (written.has_stage) inherited.stage_loc = own.stage_loc;
+    for (auto& [key, setting] : own.params) inherited.params[key] = std::move(setting);
+  }
+  for (auto& [port, binding] : own.inputs) inherited.inputs[port] = std::move(binding);
+}
+
+void Loader::apply_overrides(PipelineDoc& doc, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  fs::path cwd = fs::current_path(ec);
+  for (size_t index = 0; index < overrides.size(); ++index) {
+    const std::string& text = overrides[index];
+    const int line = static_cast<int>(index) + 1;
+    auto at = [&](size_t offset) { return SourceLoc{kCommandLine, line, static_cast<int>(offset) + 1}; };
+    const std::string usage = "--set expects node.key=value (e.g. match.num_disparities=64), got '" + text + "'";
+
+    const size_t eq = text.find('=');
+    if (eq == std::string::npos) {
+      add(kind::kBadOverride, at(0), "", "", usage);
+      continue;
+    }
+    const std::string target = text.substr(0, eq);
+    const size_t dot = target.find('.');
+    if (dot == std::string::npos || dot == 0 || dot + 1 == target.size() ||
+        target.find('.', dot + 1) != std::string::npos ||
+        target.find_first_of(" \t") != std::string::npos) {
+      add(kind::kBadOverride, at(0), "", "", usage);
+      continue;
+    }
+    const std::string node_id = target.substr(0, dot);
+    const std::string key = target.substr(dot + 1);
+    const std::string value_text = text.substr(eq + 1);
+    if (value_text.find_first_not_of(" \t") == std::string::npos) {
+      add(kind::kBadOverride, at(eq), node_id, key,
+          "--set '" + text + "' has no value after '=' (write '' for an empty text)");
+      continue;
+    }
+    YAML::Node value;
+    try {
+      value = YAML::Load(value_text);
+    } catch (const YAML::Exception& e) {
+      const size_t column = eq + 1 + (e.mark.is_null() || e.mark.line > 0 ? 0 : e.mark.column);
+      add(kind::kBadOverride, at(column), node_id, key,
+          "--set '" + text + "': the value is not valid YAML: " + e.msg);
+      continue;
+    }
+    auto node = std::find_if(doc.nodes.begin(), doc.nodes.end(), [&](const NodeDecl& n) { return n.id == node_id; });
+    if (node == doc.nodes.end()) {
+      std::vector<std::string> ids;
+      for (const auto& n : doc.nodes) ids.push_back(n.id);
+      add(kind::kDanglingReference, at(0), node_id, key,
+          with_suggestion("--set '" + text + "' names node '" + node_id + "', which the pipeline does not have",
+                          nearest_name(node_id, ids)));
+      continue;
+    }
+    ParamSetting setting;
+    setting.value = value;
+    setting.loc = at(eq + 1);
+    setting.key_loc = at(dot + 1);
+    setting.base_dir = cwd;
+    node->params[key] = std::move(setting);
+  }
+}
+
+fs::path absolute_normal(const fs::path& file) {
+  std::error_code ec;
+  fs::path abs = fs::absolute(file, ec);
+  return (ec ? file : abs).lexically_normal();
+}
+
+}  // namespace
+
+ParseResult load_pipeline(const fs::path& file, const std::vector<std::string>& overrides) {
+  ParseResult result;
+  Loader loader(result.diagnostics);
+  result.doc = loader.load_file(file, absolute_normal(file));
+  loader.apply_overrides(result.doc, overrides);
+  return result;
+}
+
+ParseResult load_pipeline_string(const std::string& yaml, const fs::path& file,
+                                 const std::vector<std::string>& overrides) {
+  ParseResult result;
+  Loader loader(result.diagnostics);
+  result.doc = loader.load_text(yaml, file, absolute_normal(file));
+  loader.apply_overrides(result.doc, overrides);
+  return result;
+}
+
+}  // namespace visionpipe::core

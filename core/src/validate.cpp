@@ -1,0 +1,375 @@
+// Checking a parsed pipeline against the registered stages' contracts, and ordering it.
+//
+// Every node is checked completely (stage, each parameter, each input) and every problem is
+// reported, so that one `visionpipe validate` lists all that must be fixed.
+#include "visionpipe/core/validate.hpp"
+
+#include <algorithm>
+#include <deque>
+#include <exception>
+#include <map>
+#include <set>
+#include <system_error>
+#include <utility>
+
+namespace visionpipe::core {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string with_suggestion(std::string message, const std::string& suggestion) {
+  if (!suggestion.empty()) message += "; did you mean " + suggestion + "?";
+  return message;
+}
+
+std::string join(const std::vector<std::string>& names) {
+  if (names.empty()) return "none";
+  std::string out;
+  for (size_t i = 0; i < names.size(); ++i) out += (i ? ", " : "") + names[i];
+  return out;
+}
+
+std::vector<std::string> port_names(const std::vector<PortSpec>& ports) {
+  std::vector<std::string> names;
+  for (const auto& p : ports) names.push_back(p.name);
+  return names;
+}
+
+const PortSpec* find_port(const std::vector<PortSpec>& ports, const std::string& name) {
+  for (const auto& p : ports)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+const ParamSpec* find_param(const std::vector<ParamSpec>& params, const std::string& name) {
+  for (const auto& p : params)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+class Validator {
+ public:
+  Validator(const ParseResult& parsed, const Registry& registry, const ValidateOptions& options)
+      : doc_(parsed.doc), registry_(registry) {
+    std::error_code ec;
+    fs::path output_dir = fs::absolute(options.output_dir, ec);
+    output_dir_ = (ec ? options.output_dir : output_dir).lexically_normal();
+    pipeline_dir_ = doc_.file.parent_path();
+    diagnostics_ = parsed.diagnostics;
+    parse_failed_ = has_errors(parsed.diagnostics);
+  }
+
+  ValidationResult run() {
+    for (const auto& error : registry_.errors())
+      add(kind::kPluginLoad, {error.file.string(), 0, 0}, "", "", error.message);
+
+    index_nodes();
+    stages_.assign(nodes_.size(), nullptr);
+    params_.assign(nodes_.size(), ParamValues{});
+    edges_.assign(nodes_.size(), {});
+    for (size_t i = 0; i < nodes_.size(); ++i) check_node(i);
+    check_has_source();
+    const std::vector<size_t> order = topological_order();
+
+    ValidationResult result;
+    result.diagnostics = std::move(diagnostics_);
+    if (!has_errors(result.diagnostics)) result.pipeline = build(order);
+    return result;
+  }
+
+ private:
+  void add(const char* kind, SourceLoc loc, std::string node_id, std::string key, std::string message) {
+    Diagnostic d;
+    d.kind = kind;
+    d.loc = std::move(loc);
+    d.node_id = std::move(node_id);
+    d.key = std::move(key);
+    d.message = std::move(message);
+    diagnostics_.push_back(std::move(d));
+  }
+
+  // The parser keeps ids unique; a document built by other means is checked all the same.
+  void index_nodes() {
+    for (const auto& node : doc_.nodes) {
+      if (auto it = index_.find(node.id); it != index_.end()) {
+        add(kind::kDuplicateId, node.loc, node.id, "id",
+            "node id '" + node.id + "' is used twice: at " + nodes_[it->second]->loc.str() + " and at " +
+                node.loc.str());
+        continue;
+      }
+      index_.emplace(node.id, nodes_.size());
+      nodes_.push_back(&node);
+      ids_.push_back(node.id);
+    }
+  }
+
+  void check_node(size_t i) {
+    const NodeDecl& node = *nodes_[i];
+    const StageEntry* entry = node.stage.empty() ? nullptr : registry_.find_stage(node.stage);
+    // An empty stage was already reported by the parser.
+    if (!entry && !node.stage.empty()) {
+      add(kind::kUnknownStage, node.stage_loc.line ? node.stage_loc : node.loc, node.id, "stage",
+          with_suggestion("unknown stage '" + node.stage + "'", nearest_name(node.stage, registry_.stage_names())));
+    }
+    stages_[i] = entry;
+    if (entry) check_params(i, *entry);
+    check_inputs(i, entry);
+  }
+
+  void check_params(size_t i, const StageEntry& entry) {
+    const NodeDecl& node = *nodes_[i];
+    const Contract& contract = entry.info.contract;
+    ParamValues values;
+    bool all_decoded = true;
+    for (const auto& [key, setting] : node.params) {
+      const ParamSpec* spec = find_param(contract.params, key);
+      if (!spec) {
+        std::vector<std::string> names;
+        for (const auto& p : contract.params) names.push_back(p.name);
+        add(kind::kUnknownKey, setting.key_loc.line ? setting.key_loc : setting.loc, node.id, key,
+            with_suggestion("stage " + node.stage + " has no parameter '" + key + "' (parameters: " +
+                                join(names) + ")",
+                            nearest_name(key, names)));
+        continue;
+      }
+      std::string error_kind, error_message;
+      auto value = decode_param(*spec, setting.value, setting.base_dir, output_dir_, error_kind, error_message);
+      if (!value) {
+        all_decoded = false;
+        add(error_kind.empty() ? kind::kWrongType : error_kind.c_str(), setting.loc, node.id, key, error_message);
+        continue;
+      }
+      values.set(key, std::move(*value));
+    }
+    for (const auto& spec : contract.params) {
+      if (node.params.count(spec.name)) continue;
+      if (spec.required) {
+        all_decoded = false;
+        add(kind::kMissingParam, node.loc, node.id, spec.name,
+            "required parameter '" + spec.name + "' (" + to_string(spec.type) + ") is not set" +
+                (spec.doc.empty() ? std::string() : ": " + spec.doc));
+        continue;
+      }
+      values.set(spec.name, resolve_default_path(spec, pipeline_dir_, output_dir_));
+    }
+    // Cross checks assume every field holds a valid value.
+    if (all_decoded && contract.check_params) {
+      std::vector<ParamIssue> issues;
+      try {
+        issues = contract.check_params(values);
+      } catch (const std::exception& e) {
+        issues.push_back({"", std::string("the stage's parameter check failed: ") + e.what()});
+      }
+      for (const auto& issue : issues) {
+        auto setting = node.params.find(issue.key);
+        add(kind::kOutOfRange, setting != node.params.end() ? setting->second.loc : node.loc, node.id, issue.key,
+            issue.message);
+      }
+    }
+    params_[i] = std::move(values);
+  }
+
+  void check_inputs(size_t i, const StageEntry* entry) {
+    const NodeDecl& node = *nodes_[i];
+    for (const auto& [port, binding] : node.inputs) {
+      const PortSpec* input = nullptr;
+      if (entry) {
+        const auto& inputs = entry->info.contract.inputs;
+        input = find_port(inputs, port);
+        if (!input) {
+          add(kind::kUnknownPort, binding.key_loc.line ? binding.key_loc : binding.loc, node.id, port,
+              with_suggestion("stage " + node.stage + " has no input '" + port + "' (inputs: " +
+                                  join(port_names(inputs)) + ")",
+                              nearest_name(port, port_names(inputs))));
+        }
+      }
+      auto producer = index_.find(binding.from_node);
+      if (producer == index_.end()) {
+        add(kind::kDanglingReference, binding.loc, node.id, port,
+            with_suggestion("input '" + port + "' names node '" + binding.from_node + "', which does not exist",
+                            nearest_name(binding.from_node, ids_)));
+        continue;
+      }
+      edges_[producer->second].push_back(i);
+      const NodeDecl& from = *nodes_[producer->second];
+      // Stages are checked in file order; a later producer's entry is looked up here.
+      const StageEntry* from_entry = from.stage.empty() ? nullptr : registry_.find_stage(from.stage);
+      if (!from_entry) continue;  // its unknown stage is reported at the producer
+      const auto& outputs = from_entry->info.contract.outputs;
+      const PortSpec* output = find_port(outputs, binding.from_port);
+      if (!output) {
+        add(kind::kUnknownPort, binding.loc, node.id, port,
+            with_suggestion("node '" + from.id + "' (" + from.stage + ") has no output '" + binding.from_port +
+                                "' (outputs: " + join(port_names(outputs)) + ")",
+                            nearest_name(binding.from_port, port_names(outputs))));
+        continue;
+      }
+      // "any" on either side cannot be checked before the run.
+      if (input && input->type != output->type && input->type != kAnyPacketType &&
+          output->type != kAnyPacketType) {
+        add(kind::kTypeMismatch, binding.loc, node.id, port,
+            "input '" + port + "' takes '" + input->type + "', but " + from.id + "." + binding.from_port +
+                " produces '" + output->type + "'");
+      }
+    }
+    if (!entry) return;
+    for (const auto& input : entry->info.contract.inputs) {
+      if (!input.required || node.inputs.count(input.name)) continue;
+      add(kind::kMissingInput, node.loc, node.id, input.name,
+          "required input '" + input.name + "' (" + input.type + ") of stage " + node.stage +
+              " is not connected; write inputs: {" + input.name + ": <node>.<port>}");
+    }
+  }
+
+  void check_has_source() {
+    for (const auto* node : nodes_)
+      if (node->inputs.empty()) return;
+    // A file that did not parse has no nodes; that was reported already.
+    if (nodes_.empty() && parse_failed_) return;
+    SourceLoc loc{doc_.file.string(), 0, 0};
+    if (!nodes_.empty()) loc = {nodes_.front()->loc.file, 0, 0};
+    add(kind::kNoSource, loc, "", "",
+        nodes_.empty() ? "the pipeline has no nodes"
+                       : "no node is a source (every node has inputs), so no frame could ever start");
+  }
+
+  // Kahn's algorithm; among ready nodes the earliest in the file goes first, so the order is
+  // stable. Nodes left over sit on or behind a cycle; each cycle is reported once.
+  std::vector<size_t> topological_order() {
+    const size_t n = nodes_.size();
+    std::vector<size_t> in_degree(n, 0);
+    for (size_t u = 0; u < n; ++u)
+      for (size_t v : edges_[u]) ++in_degree[v];
+    std::set<size_t> ready;
+    for (size_t u = 0; u < n; ++u)
+      if (in_degree[u] == 0) ready.insert(u);
+    std::vector<size_t> order;
+    while (!ready.empty()) {
+      const size_t u = *ready.begin();
+      ready.erase(ready.begin());
+      order.push_back(u);
+      for (size_t v : edges_[u])
+        if (--in_degree[v] == 0) ready.insert(v);
+    }
+    if (order.size() < n) report_cycles(in_degree);
+    return order;
+  }
+
+  void report_cycles(const std::vector<size_t>& in_degree) {
+    const size_t n = nodes_.size();
+    std::vector<std::vector<size_t>> reverse(n);
+    for (size_t u = 0; u < n; ++u)
+      for (size_t v : edges_[u]) reverse[v].push_back(u);
+    auto reach = [&](size_t start, const std::vector<std::vector<size_t>>& graph) {
+      std::vector<bool> seen(n, false);
+      std::deque<size_t> queue{start};
+      while (!queue.empty()) {
+        const size_t u = queue.front();
+        queue.pop_front();
+        for (size_t v : graph[u])
+          if (!seen[v]) {
+            seen[v] = true;
+            queue.push_back(v);
+          }
+      }
+      return seen;  // start is marked only if it lies on a cycle
+    };
+    std::vector<bool> reported(n, false);
+    for (size_t s = 0; s < n; ++s) {
+      if (in_degree[s] == 0 || reported[s]) continue;
+      const auto forward = reach(s, edges_);
+      if (!forward[s]) continue;  // downstream of a cycle, not on one
+      const auto backward = reach(s, reverse);
+      for (size_t u = 0; u < n; ++u)
+        if (forward[u] && backward[u]) reported[u] = true;
+      report_cycle_through(s, forward, backward);
+    }
+  }
+
+  // Shortest cycle through `start` inside its strongly connected component.
+  void report_cycle_through(size_t start, const std::vector<bool>& forward, const std::vector<bool>& backward) {
+    const size_t n = nodes_.size();
+    std::vector<size_t> parent(n, n);
+    std::deque<size_t> queue{start};
+    size_t last = n;  // the node whose edge closes the cycle back to start
+    while (!queue.empty() && last == n) {
+      const size_t u = queue.front();
+      queue.pop_front();
+      for (size_t v : edges_[u]) {
+        if (v == start) {
+          last = u;
+          break;
+        }
+        if (forward[v] && backward[v] && parent[v] == n) {
+          parent[v] = u;
+          queue.push_back(v);
+        }
+      }
+    }
+    std::vector<size_t> path;
+    for (size_t u = last; u != start && u != n; u = parent[u]) path.push_back(u);
+    path.push_back(start);
+    std::reverse(path.begin(), path.end());
+    std::string text;
+    for (size_t u : path) text += nodes_[u]->id + " -> ";
+    text += nodes_[start]->id;
+
+    const NodeDecl& node = *nodes_[start];
+    std::string port;
+    SourceLoc loc = node.loc;
+    for (const auto& [name, binding] : node.inputs) {
+      if (binding.from_node == nodes_[last]->id) {
+        port = name;
+        loc = binding.loc;
+        break;
+      }
+    }
+    add(kind::kCycle, loc, node.id, port,
+        "the inputs form a cycle: " + text + " (each feeds the next); a node cannot depend on its own output");
+  }
+
+  ValidatedPipeline build(const std::vector<size_t>& order) const {
+    ValidatedPipeline out;
+    out.name = doc_.name;
+    out.description = doc_.description;
+    out.file = doc_.file;
+    std::vector<size_t> position(nodes_.size(), 0);
+    for (size_t k = 0; k < order.size(); ++k) position[order[k]] = k;
+    for (size_t i : order) {
+      const NodeDecl& node = *nodes_[i];
+      ResolvedNode resolved;
+      resolved.id = node.id;
+      resolved.stage = stages_[i];
+      resolved.params = params_[i];
+      resolved.loc = node.loc;
+      for (const auto& [port, binding] : node.inputs)
+        resolved.inputs.push_back({port, position[index_.at(binding.from_node)], binding.from_port});
+      out.nodes.push_back(std::move(resolved));
+    }
+    return out;
+  }
+
+  const PipelineDoc& doc_;
+  const Registry& registry_;
+  fs::path output_dir_;
+  fs::path pipeline_dir_;
+  std::vector<Diagnostic> diagnostics_;
+  bool parse_failed_ = false;
+
+  std::vector<const NodeDecl*> nodes_;  // unique ids, file order
+  std::vector<std::string> ids_;
+  std::map<std::string, size_t> index_;
+  std::vector<const StageEntry*> stages_;
+  std::vector<ParamValues> params_;
+  std::vector<std::vector<size_t>> edges_;  // producer -> consumers
+};
+
+}  // namespace
+
+ValidationResult validate_pipeline(const ParseResult& parsed, const Registry& registry,
+                                   const ValidateOptions& options) {
+  return Validator(parsed, registry, options).run();
+}
+
+}  // namespace visionpipe::core
