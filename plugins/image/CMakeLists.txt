@@ -1,0 +1,3 @@
+visionpipe_add_plugin(image
+  SOURCES convert.cpp resize.cpp canny.cpp statistics.cpp plugin.cpp
+  LIBRARIES opencv_imgproc)

@@ -1,0 +1,11 @@
+#include "canny.hpp"
+#include "convert.hpp"
+#include "resize.hpp"
+#include "statistics.hpp"
+
+VISIONPIPE_PLUGIN("image", "0.1.0", "basic image stages: convert, resize, Canny edges, statistics") {
+  registrar.add<visionpipe::image::Convert>();
+  registrar.add<visionpipe::image::Resize>();
+  registrar.add<visionpipe::image::Canny>();
+  registrar.add<visionpipe::image::Statistics>();
+}

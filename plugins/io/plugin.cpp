@@ -1,0 +1,11 @@
+#include "image_sequence.hpp"
+#include "image_writer.hpp"
+#include "metrics_writer.hpp"
+#include "video.hpp"
+
+VISIONPIPE_PLUGIN("io", "0.1.0", "image and video sources, image and metrics sinks") {
+  registrar.add<visionpipe::io::ImageSequence>();
+  registrar.add<visionpipe::io::Video>();
+  registrar.add<visionpipe::io::ImageWriter>();
+  registrar.add<visionpipe::io::MetricsWriter>();
+}

@@ -1,0 +1,94 @@
+#include "video.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+#include <opencv2/imgproc.hpp>
+
+namespace visionpipe::io {
+
+void Video::Params::declare(ParamBinder<Params>& b) {
+  b.field("file", &Params::file, "video file to read (set this or `device`)").path();
+  b.field("device", &Params::device, "camera index to open, -1 = none (set this or `file`)").range(-1, 1000);
+  b.field("color", &Params::color, "8-bit BGR frames, or 8-bit gray").choices({"color", "gray"});
+  b.field("camera", &Params::camera, "camera name stored in every image");
+  b.field("max_frames", &Params::max_frames, "stop after this many frames, 0 = until the video ends").min(0);
+  b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
+    if (!p.file.empty() && p.device >= 0)
+      issues.push_back({"device", "set either `file` or `device`, not both"});
+    else if (p.file.empty() && p.device < 0)
+      issues.push_back({"file", "set `file` (a video file) or `device` (a camera index)"});
+  });
+}
+
+std::string Video::source_name() const {
+  return params_.file.empty() ? "camera " + std::to_string(params_.device) : "'" + params_.file + "'";
+}
+
+void Video::open(const OpenContext&) {
+  if (!params_.file.empty()) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(params_.file, ec))
+      VP_THROW("video file '" << params_.file << "' does not exist or is not a file");
+  }
+  bool opened = false;
+  try {
+    opened = params_.file.empty() ? capture_.open(params_.device) : capture_.open(params_.file);
+  } catch (const cv::Exception& e) {
+    VP_THROW("cannot open " << source_name() << ": " << e.err);
+  }
+  if (!opened || !capture_.isOpened())
+    VP_THROW("cannot open " << source_name()
+                            << (params_.file.empty() ? ": no such camera, or it is busy"
+                                                     : ": no video backend can decode it"));
+  opened_at_ = std::chrono::steady_clock::now();
+  frames_emitted_ = 0;
+}
+
+void Video::process(ProcessContext& ctx) {
+  if (params_.max_frames > 0 && frames_emitted_ >= static_cast<std::uint64_t>(params_.max_frames)) {
+    ctx.end_of_stream();
+    return;
+  }
+  bool got = false;
+  try {
+    got = capture_.read(decoded_);
+  } catch (const cv::Exception& e) {
+    VP_THROW("frame " << ctx.frame_index() << ": cannot decode " << source_name() << ": " << e.err);
+  }
+  // A file's end and a camera that stops delivering both end the stream.
+  if (!got || decoded_.empty()) {
+    ctx.end_of_stream();
+    return;
+  }
+  std::int64_t timestamp_ns = 0;
+  if (params_.file.empty()) {
+    timestamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - opened_at_).count();
+  } else {
+    timestamp_ns = std::llround(capture_.get(cv::CAP_PROP_POS_MSEC) * 1e6);
+  }
+  ctx.set_timestamp_ns(timestamp_ns);
+
+  // Downstream stages share the emitted Mat, so the capture must never decode into it again:
+  // either convert into a new Mat (decoded_ stays a reused scratch buffer) or hand decoded_ over
+  // and let the next read() allocate a fresh one.
+  cv::Mat frame;
+  if (params_.color == "gray" && decoded_.channels() != 1) {
+    cv::cvtColor(decoded_, frame, decoded_.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+  } else if (params_.color == "color" && decoded_.channels() == 1) {
+    cv::cvtColor(decoded_, frame, cv::COLOR_GRAY2BGR);
+  } else {
+    frame = decoded_;
+    decoded_ = cv::Mat();
+  }
+  ctx.put(kImage, Image{std::move(frame), params_.camera});
+  ++frames_emitted_;
+}
+
+void Video::close() { capture_.release(); }
+
+Metrics Video::metrics() const {
+  return {{{"frames_count", static_cast<double>(frames_emitted_)}}};
+}
+
+}  // namespace visionpipe::io

@@ -1,0 +1,66 @@
+// io.video — reads frames from a video file or a camera with cv::VideoCapture.
+//
+// Purpose: the source for recorded videos and live cameras. Set exactly one of `file` (a video
+//          file, a path resolved like every path parameter, relative to the pipeline file) or
+//          `device` (a camera index, as in cv::VideoCapture(0)); two parameters instead of one
+//          string so that a file named "0" and camera 0 cannot be confused.
+//          Timestamps: for a file, the position of the frame in the video (CAP_PROP_POS_MSEC);
+//          for a camera, the time since open() on the steady clock (cameras rarely report one).
+// Ports:   out image (image)   the frame; Image::camera = `camera`
+// Params:  file        path       video file                                    default ""
+//          device      int >= -1  camera index; -1 = no camera                  default -1
+//          color       enum       color (8-bit BGR) | gray (8-bit)              default color
+//          camera      string     camera name put into every image              default ""
+//          max_frames  int >= 0   stop after this many frames; 0 = until the end default 0
+// Errors:  open: the file is missing or no backend can open it, the camera cannot be opened
+//          (both name the source).
+// Metrics: frames_count (frames emitted).
+//
+//   - id: video
+//     stage: io.video
+//     params: {file: clips/street.avi, color: gray}
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+#include <opencv2/videoio.hpp>
+#include <visionpipe/visionpipe.hpp>
+
+namespace visionpipe::io {
+
+class Video final : public Stage {
+ public:
+  static constexpr std::string_view kName = "io.video";
+  static constexpr std::string_view kSummary = "reads frames from a video file or a camera (cv::VideoCapture)";
+  static constexpr OutputPort<Image> kImage{"image", "the decoded frame"};
+
+  struct Params {
+    std::string file;
+    int device = -1;
+    std::string color = "color";
+    std::string camera;
+    int max_frames = 0;
+    static void declare(ParamBinder<Params>& b);
+  };
+
+  static Contract contract() { return Contract{}.output(kImage); }
+  explicit Video(const Params& params) : params_(params) {}
+
+  void open(const OpenContext& ctx) override;
+  void process(ProcessContext& ctx) override;
+  void close() override;
+  Metrics metrics() const override;
+
+ private:
+  std::string source_name() const;
+
+  Params params_;
+  cv::VideoCapture capture_;
+  cv::Mat decoded_;  // what read() decodes into; scratch when converting, else handed on
+  std::chrono::steady_clock::time_point opened_at_;
+  std::uint64_t frames_emitted_ = 0;
+};
+
+}  // namespace visionpipe::io
