@@ -53,6 +53,9 @@ std::string loader_reason(const fs::path& file, const std::error_code& ec) {
   std::string reason = text;
   const std::string prefix = file.string() + ": ";
   if (reason.rfind(prefix, 0) == 0) reason.erase(0, prefix.size());
+  // The plugin itself exists (checked before), so this is one of the libraries it links.
+  if (reason.find("cannot open shared object file") != std::string::npos)
+    reason += " (a library the plugin depends on: is it installed, and on the loader's path?)";
   return reason;
 }
 
@@ -123,18 +126,17 @@ struct Registry::Impl {
     std::set<std::string> names_in_batch;
     for (const StageInfo& s : batch) {
       if (s.name.empty()) {
-        problems.push_back("registers a stage with an empty name");
+        problems.push_back("a stage has an empty name");
         continue;
       }
       if (!names_in_batch.insert(s.name).second)
-        problems.push_back("registers stage '" + s.name + "' twice");
+        problems.push_back("stage '" + s.name + "' is registered twice");
       if (auto it = stages.find(s.name); it != stages.end()) {
         const StageEntry& other = *it->second;
-        problems.push_back("registers stage '" + s.name + "', which " +
-                           describe_owner(other.plugin_name, other.plugin_file) +
-                           " already registered");
+        problems.push_back("stage '" + s.name + "' is already registered by " +
+                           describe_owner(other.plugin_name, other.plugin_file));
       }
-      if (!s.create) problems.push_back("registers stage '" + s.name + "' without a factory");
+      if (!s.create) problems.push_back("stage '" + s.name + "' has no factory");
       auto check_ports = [&](const std::vector<PortSpec>& ports, const char* direction) {
         std::set<std::string> port_names;
         for (const PortSpec& port : ports) {
@@ -157,7 +159,7 @@ struct Registry::Impl {
     std::map<std::string, std::string> in_batch;
     for (const PacketTypeInfo& t : batch) {
       if (t.name.empty()) {
-        problems.push_back("adds a packet type with an empty name");
+        problems.push_back("a packet type has an empty name");
         continue;
       }
       const PacketTypeInfo* existing = find_packet_type(t.name);
@@ -165,9 +167,8 @@ struct Registry::Impl {
       const std::string* other_doc = existing ? &existing->doc : (inserted ? nullptr : &it->second);
       // The same type declared by two plugins (a shared header) is fine; two meanings are not.
       if (other_doc && *other_doc != t.doc)
-        problems.push_back("adds packet type '" + t.name + "' (\"" + t.doc +
-                           "\"), but a packet type of that name is already known (\"" + *other_doc +
-                           "\")");
+        problems.push_back("packet type '" + t.name + "' (\"" + t.doc +
+                           "\") is already known with another meaning (\"" + *other_doc + "\")");
     }
     return problems;
   }
@@ -296,7 +297,7 @@ void Registry::load_file(const fs::path& given) {
     problems.push_back(std::move(p));
   if (!problems.empty()) {
     for (const std::string& p : problems)
-      impl_->error(file, "plugin '" + record.name + "' (" + file.string() + ") " + p +
+      impl_->error(file, "plugin '" + record.name + "' (" + file.string() + "): " + p +
                              "; the whole plugin is refused");
     return;
   }
@@ -334,7 +335,7 @@ void Registry::add_stage(StageInfo info, const std::string& plugin_name) {
   const std::vector<std::string> problems = impl_->check_stages(batch, {});
   if (!problems.empty()) {
     for (const std::string& p : problems)
-      impl_->error({}, "'" + plugin_name + "' " + p + "; the stage is refused");
+      impl_->error({}, "'" + plugin_name + "': " + p + "; the stage is refused");
     return;
   }
   auto entry = std::make_unique<StageEntry>();

@@ -1,11 +1,12 @@
-# visionpipe_add_plugin(<name> SOURCES <files...> [LIBRARIES <targets...>])
+# visionpipe_add_plugin(<name> SOURCES <files...> [LIBRARIES <targets...>]
+#                       [OUTPUT_DIRECTORY <dir>] [NO_INSTALL])
 #
 # Builds a visionpipe plugin: a MODULE library named visionpipe-<name>.so with hidden visibility,
-# linked to the SDK and to LIBRARIES (privately), written to the plugin folder and installed to
-# lib/visionpipe/plugins. Works in the visionpipe tree and in projects that did
-# find_package(visionpipe).
+# linked to the SDK and to LIBRARIES (privately), written to the plugin folder (or OUTPUT_DIRECTORY)
+# and installed to lib/visionpipe/plugins unless NO_INSTALL (test fixtures). Works in the visionpipe
+# tree and in projects that did find_package(visionpipe).
 function(visionpipe_add_plugin name)
-  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "OUTPUT_DIRECTORY" "SOURCES;LIBRARIES")
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "NO_INSTALL" "OUTPUT_DIRECTORY" "SOURCES;LIBRARIES")
   if(NOT ARG_SOURCES)
     message(FATAL_ERROR "visionpipe_add_plugin(${name}): SOURCES is required")
   endif()
@@ -31,5 +32,7 @@ function(visionpipe_add_plugin name)
   if(NOT DEFINED VISIONPIPE_PLUGIN_INSTALL_DIR)
     set(VISIONPIPE_PLUGIN_INSTALL_DIR lib/visionpipe/plugins)
   endif()
-  install(TARGETS ${target} LIBRARY DESTINATION "${VISIONPIPE_PLUGIN_INSTALL_DIR}")
+  if(NOT ARG_NO_INSTALL)
+    install(TARGETS ${target} LIBRARY DESTINATION "${VISIONPIPE_PLUGIN_INSTALL_DIR}")
+  endif()
 endfunction()
