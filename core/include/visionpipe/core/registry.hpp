@@ -78,6 +78,9 @@ class Registry {
 // The folders searched by default, in order: the plugin folder beside the executable
 // (<exe>/../lib/visionpipe/plugins, which is both the build and the install layout), the install
 // prefix's lib/visionpipe/plugins, then each entry of VISIONPIPE_PLUGIN_PATH (':'-separated).
+// Canonical and deduplicated. The first two are left out when absent; VISIONPIPE_PLUGIN_PATH
+// entries are kept even when absent, so load_directories(dirs, /*missing_ok=*/false) reports a
+// mistyped entry. An empty `executable` (or a bare name from argv[0]) means this process.
 std::vector<std::filesystem::path> default_plugin_dirs(const std::filesystem::path& executable);
 
 }  // namespace visionpipe::core
