@@ -1,5 +1,6 @@
 #include "video.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -41,8 +42,11 @@ void Video::open(const OpenContext&) {
     VP_THROW("cannot open " << source_name()
                             << (params_.file.empty() ? ": no such camera, or it is busy"
                                                      : ": no video backend can decode it"));
+  const double fps = capture_.get(cv::CAP_PROP_FPS);
+  frame_period_ns_ = fps > 0 ? std::max<std::int64_t>(1, std::llround(1e9 / fps)) : 1;
   opened_at_ = std::chrono::steady_clock::now();
   frames_emitted_ = 0;
+  last_timestamp_ns_ = 0;
 }
 
 void Video::process(ProcessContext& ctx) {
@@ -50,6 +54,9 @@ void Video::process(ProcessContext& ctx) {
     ctx.end_of_stream();
     return;
   }
+  // The position before decoding is the frame's own time: after read() OpenCV's FFmpeg backend
+  // reports the next frame's position, and 0 after the last frame.
+  const double position_ms = params_.file.empty() ? 0.0 : capture_.get(cv::CAP_PROP_POS_MSEC);
   bool got = false;
   try {
     got = capture_.read(decoded_);
@@ -65,8 +72,11 @@ void Video::process(ProcessContext& ctx) {
   if (params_.file.empty()) {
     timestamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - opened_at_).count();
   } else {
-    timestamp_ns = std::llround(capture_.get(cv::CAP_PROP_POS_MSEC) * 1e6);
+    timestamp_ns = std::llround(position_ms * 1e6);
   }
+  // Keep timestamps strictly increasing even when a backend reports no or a stale position.
+  if (frames_emitted_ > 0 && timestamp_ns <= last_timestamp_ns_) timestamp_ns = last_timestamp_ns_ + frame_period_ns_;
+  last_timestamp_ns_ = timestamp_ns;
   ctx.set_timestamp_ns(timestamp_ns);
 
   // Downstream stages share the emitted Mat, so the capture must never decode into it again:

@@ -4,8 +4,10 @@
 //          file, a path resolved like every path parameter, relative to the pipeline file) or
 //          `device` (a camera index, as in cv::VideoCapture(0)); two parameters instead of one
 //          string so that a file named "0" and camera 0 cannot be confused.
-//          Timestamps: for a file, the position of the frame in the video (CAP_PROP_POS_MSEC);
-//          for a camera, the time since open() on the steady clock (cameras rarely report one).
+//          Timestamps: for a file, the position of the frame in the video (CAP_PROP_POS_MSEC read
+//          before decoding it: 0 for the first frame); for a camera, the time since open() on
+//          the steady clock (cameras rarely report one). Always strictly increasing: a position
+//          that does not advance is replaced by the previous one plus one frame period.
 // Ports:   out image (image)   the frame; Image::camera = `camera`
 // Params:  file        path       video file                                    default ""
 //          device      int >= -1  camera index; -1 = no camera                  default -1
@@ -61,6 +63,8 @@ class Video final : public Stage {
   cv::Mat decoded_;  // what read() decodes into; scratch when converting, else handed on
   std::chrono::steady_clock::time_point opened_at_;
   std::uint64_t frames_emitted_ = 0;
+  std::int64_t last_timestamp_ns_ = 0;
+  std::int64_t frame_period_ns_ = 1;  // from the container's frame rate; for the fallback only
 };
 
 }  // namespace visionpipe::io
