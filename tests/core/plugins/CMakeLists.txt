@@ -39,3 +39,15 @@ target_include_directories(registry_test PRIVATE fixtures)
 target_link_libraries(registry_test PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(registry_test PRIVATE VP_TEST_FIXTURE_DIR="${fixture_root}")
 add_dependencies(registry_test ${fixture_targets})
+
+# The installed package: install this build to a scratch prefix, build share/examples/hello-plugin
+# and a small test program against it, and load the example with the installed libvisionpipe.
+add_test(NAME installed_package_builds_and_loads_example_plugin
+         COMMAND ${CMAKE_COMMAND}
+                 -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-test
+                 -DEXAMPLE_DIR=${PROJECT_SOURCE_DIR}/share/examples/hello-plugin
+                 -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/installed_consumer
+                 -DGENERATOR=${CMAKE_GENERATOR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+set_tests_properties(installed_package_builds_and_loads_example_plugin PROPERTIES TIMEOUT 180)

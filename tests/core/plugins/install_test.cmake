@@ -1,0 +1,72 @@
+# cmake -DBUILD_DIR=<visionpipe build> -DWORK_DIR=<scratch> -DEXAMPLE_DIR=<share/examples/hello-plugin>
+#       -DCONSUMER_DIR=<installed_consumer> -DGENERATOR=<cmake generator> -P install_test.cmake
+#
+# Installs the build to a scratch prefix, builds the example plugin project and a test program
+# against that prefix only, then loads the plugin with the installed libvisionpipe (and with the
+# installed CLI's `visionpipe plugins`, once the CLI has that command).
+foreach(var BUILD_DIR WORK_DIR EXAMPLE_DIR CONSUMER_DIR GENERATOR)
+  if(NOT DEFINED ${var})
+    message(FATAL_ERROR "install_test.cmake: -D${var}=... is required")
+  endif()
+endforeach()
+
+function(run step)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${step} failed (${rc}):\n  ${ARGN}\n${out}")
+  endif()
+  message(STATUS "${step}: ok")
+  set(last_output "${out}" PARENT_SCOPE)
+endfunction()
+
+set(prefix "${WORK_DIR}/prefix")
+file(REMOVE_RECURSE "${WORK_DIR}")
+run("install" "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${prefix}")
+foreach(installed
+    "${prefix}/lib/cmake/visionpipe/visionpipeConfig.cmake"
+    "${prefix}/lib/cmake/visionpipe/visionpipe-plugin.cmake"
+    "${prefix}/include/visionpipe/plugin.hpp"
+    "${prefix}/include/visionpipe/core/registry.hpp"
+    "${prefix}/bin/visionpipe")
+  if(NOT EXISTS "${installed}")
+    message(FATAL_ERROR "the install did not produce ${installed}")
+  endif()
+endforeach()
+file(GLOB test_plugins "${prefix}/lib/visionpipe/plugins/visionpipe-test_*")
+if(test_plugins)
+  message(FATAL_ERROR "test fixture plugins were installed: ${test_plugins}")
+endif()
+
+# Only the scratch prefix: the projects must not see the build tree.
+set(configure_args -G "${GENERATOR}" -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}"
+    -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
+run("configure example" "${CMAKE_COMMAND}" -S "${EXAMPLE_DIR}" -B "${WORK_DIR}/hello-build" ${configure_args})
+run("build example" "${CMAKE_COMMAND}" --build "${WORK_DIR}/hello-build" --parallel 2)
+set(plugin_dir "${WORK_DIR}/hello-build/plugins")
+if(NOT EXISTS "${plugin_dir}/visionpipe-hello.so")
+  message(FATAL_ERROR "the example did not produce ${plugin_dir}/visionpipe-hello.so")
+endif()
+run("install example" "${CMAKE_COMMAND}" --install "${WORK_DIR}/hello-build" --prefix "${WORK_DIR}/hello-prefix")
+if(NOT EXISTS "${WORK_DIR}/hello-prefix/lib/visionpipe/plugins/visionpipe-hello.so")
+  message(FATAL_ERROR "installing the example did not put visionpipe-hello.so in lib/visionpipe/plugins")
+endif()
+
+run("configure consumer" "${CMAKE_COMMAND}" -S "${CONSUMER_DIR}" -B "${WORK_DIR}/consumer-build" ${configure_args})
+run("build consumer" "${CMAKE_COMMAND}" --build "${WORK_DIR}/consumer-build" --parallel 2)
+run("load example with the installed libvisionpipe"
+    "${CMAKE_COMMAND}" -E env "VP_EXAMPLE_PLUGIN_DIR=${plugin_dir}"
+    "${WORK_DIR}/consumer-build/load_example_test")
+
+# The installed CLI, as a user would check the plugin. Until the CLI has a `plugins` command
+# (`visionpipe plugins --help` fails), this step is reported as skipped, not passed.
+execute_process(COMMAND "${prefix}/bin/visionpipe" plugins --help
+                RESULT_VARIABLE help_rc OUTPUT_QUIET ERROR_QUIET)
+if(help_rc EQUAL 0)
+  run("installed visionpipe plugins" "${prefix}/bin/visionpipe" plugins --plugin-path "${plugin_dir}")
+  if(NOT last_output MATCHES "hello\\.invert")
+    message(FATAL_ERROR "`visionpipe plugins --plugin-path ${plugin_dir}` does not list hello.invert:\n${last_output}")
+  endif()
+else()
+  message(STATUS "installed visionpipe plugins: SKIPPED (the CLI has no `plugins` command yet)")
+endif()
+file(REMOVE_RECURSE "${WORK_DIR}")
