@@ -9,6 +9,23 @@
 
 namespace visionpipe::io {
 
+namespace {
+
+// Depths a format stores as they are. cv::imencode would silently saturate anything else to 8 bits
+// (a float image in 0..1 would come out black), so those are refused instead. Formats not listed
+// (.tif, .exr, ...) are left to OpenCV.
+std::vector<int> lossless_depths(const std::string& lower_extension) {
+  if (lower_extension == ".png" || lower_extension == ".ppm" || lower_extension == ".pgm" ||
+      lower_extension == ".pnm")
+    return {CV_8U, CV_16U};
+  if (lower_extension == ".jpg" || lower_extension == ".jpeg" || lower_extension == ".bmp" ||
+      lower_extension == ".webp")
+    return {CV_8U};
+  return {};
+}
+
+}  // namespace
+
 void ImageWriter::Params::declare(ParamBinder<Params>& b) {
   b.field("directory", &Params::directory, "folder the images go to").output_path();
   b.field("filename", &Params::filename,
@@ -32,6 +49,7 @@ ImageWriter::ImageWriter(const Params& params) : params_(params) {
   std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
   if (lower == ".jpg" || lower == ".jpeg") encode_params_ = {cv::IMWRITE_JPEG_QUALITY, params_.jpeg_quality};
   if (lower == ".png") encode_params_ = {cv::IMWRITE_PNG_COMPRESSION, params_.png_compression};
+  depths_ = lossless_depths(lower);
 }
 
 void ImageWriter::open(const OpenContext&) {
@@ -48,6 +66,13 @@ void ImageWriter::process(ProcessContext& ctx) {
   const std::filesystem::path file =
       std::filesystem::path(params_.directory) / FilenamePattern::expand(params_.filename, index, image.camera);
   if (image.mat.empty()) VP_THROW("frame " << index << ": cannot write '" << file.string() << "': the image is empty");
+  if (!depths_.empty() && std::find(depths_.begin(), depths_.end(), image.mat.depth()) == depths_.end()) {
+    std::string names;
+    for (int d : depths_) names += (names.empty() ? "" : " or ") + std::string(cv::depthToString(d));
+    VP_THROW("frame " << index << ": cannot write '" << file.string() << "': " << extension_ << " files hold "
+                      << names << " pixels, the image has " << cv::depthToString(image.mat.depth())
+                      << " (convert it first, or use .tif)");
+  }
   bool encoded = false;
   std::string reason = "OpenCV cannot encode this image in " + extension_;
   try {

@@ -14,8 +14,9 @@
 //          every            int >= 1      write frames whose index is a multiple of this default 1
 //          jpeg_quality     int 0..100    JPEG quality (.jpg/.jpeg only)                default 95
 //          png_compression  int 0..9      PNG zlib level (.png only); 0 = fastest        default 3
-// Errors:  process: the image cannot be encoded in that format (e.g. float pixels to .jpg), or
-//          the file cannot be written (both name the file and the frame index).
+// Errors:  process: the format cannot hold the image as it is (float pixels in .png/.jpg/.bmp,
+//          16-bit in .jpg, 2 channels in anything; refused rather than silently saturated to
+//          8 bits), or the file cannot be written (both name the file and the frame index).
 // Metrics: images_written_count.
 //
 //   - id: save
@@ -59,6 +60,7 @@ class ImageWriter final : public Stage {
   Params params_;
   std::string extension_;           // ".png", for cv::imencode
   std::vector<int> encode_params_;  // quality / compression for cv::imencode
+  std::vector<int> depths_;         // depths the format holds losslessly; empty = let OpenCV decide
   std::vector<std::uint8_t> encoded_;  // scratch, reused across frames
   std::uint64_t images_written_ = 0;
 };
