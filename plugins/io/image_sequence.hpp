@@ -10,7 +10,7 @@
 //          files    path_list    explicit files, relative to the pipeline file           default []
 //          color    enum         color (8-bit BGR) | gray (8-bit) | unchanged (as stored) default color
 //          camera   string       camera name put into every image                        default ""
-//          fps      double > 0   frames per second, for timestamps (Hz)                  default 25
+//          fps      double       frames per second, for timestamps (Hz), in (0, 1e6]     default 25
 //          loop     bool         start again after the last file (an endless source)     default false
 //          start    int >= 0     index of the first selected file                        default 0
 //          step     int >= 1     take every step-th file from start                      default 1

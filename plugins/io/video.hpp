@@ -10,7 +10,7 @@
 //          that does not advance is replaced by the previous one plus one frame period.
 // Ports:   out image (image)   the frame; Image::camera = `camera`
 // Params:  file        path       video file                                    default ""
-//          device      int >= -1  camera index; -1 = no camera                  default -1
+//          device      int        camera index 0..1000; -1 = no camera          default -1
 //          color       enum       color (8-bit BGR) | gray (8-bit)              default color
 //          camera      string     camera name put into every image              default ""
 //          max_frames  int >= 0   stop after this many frames; 0 = until the end default 0
