@@ -62,6 +62,8 @@ include(CMakePackageConfigHelpers)
 install(DIRECTORY include/visionpipe DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY core/include/visionpipe DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS visionpipe_sdk EXPORT visionpipeTargets)
+# Created even when every plugin family is switched off: visionpipeConfig.cmake checks it exists.
+install(DIRECTORY DESTINATION ${VISIONPIPE_PLUGIN_INSTALL_DIR})
 install(EXPORT visionpipeTargets NAMESPACE visionpipe::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/visionpipe)
 configure_package_config_file(share/cmake/visionpipeConfig.cmake.in
