@@ -1,0 +1,14 @@
+# sim: synthetic scenes with exact ground truth (sim.scene, sim.dataset_writer).
+# The renderer and scene code form a static library so that tests and the benchmark can use the
+# classes directly; the plugin is that library plus the stages.
+add_library(visionpipe_sim_lib STATIC
+  camera_model.cpp scene_loader.cpp trajectory.cpp renderer.cpp simulator.cpp pfm.cpp dataset_format.cpp)
+target_include_directories(visionpipe_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(visionpipe_sim_lib PUBLIC visionpipe::sdk opencv_core yaml-cpp
+                      PRIVATE opencv_imgcodecs nlohmann_json::nlohmann_json)
+target_compile_options(visionpipe_sim_lib PRIVATE ${VISIONPIPE_WARNINGS})
+set_target_properties(visionpipe_sim_lib PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)
+
+visionpipe_add_plugin(sim SOURCES scene_stage.cpp dataset_writer.cpp plugin.cpp
+                      LIBRARIES visionpipe_sim_lib opencv_imgcodecs nlohmann_json::nlohmann_json)

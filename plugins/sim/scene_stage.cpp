@@ -1,0 +1,122 @@
+#include "scene_stage.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace visionpipe::sim {
+
+void SceneStage::Params::declare(ParamBinder<Params>& b) {
+  b.field("scene", &Params::scene, "scene file (YAML); format in the sim.scene header").path().required();
+  b.field("frames", &Params::frames, "number of frames; 0 = the scene's `frames`").min(0);
+  b.field("seed", &Params::seed, "replaces the scene's seed (noise, random trajectories); -1 = keep").min(-1);
+  b.field("antialias", &Params::antialias, "supersample edge pixels, every pixel, or none")
+      .choices({"edges", "all", "off"});
+  b.field("samples", &Params::samples, "supersampling grid per axis").range(2, 8);
+}
+
+Contract SceneStage::contract() {
+  Contract c;
+  for (const auto& p : kImage) c.output(p);
+  for (const auto& p : kDepth) c.output(p);
+  for (const auto& p : kDisparity) c.output(p);
+  for (const auto& p : kBoxes) c.output(p);
+  for (const auto& p : kPositions) c.output(p);
+  c.output(kPositionsWorld).output(kPositionsBody).output(kRigPose).output(kImu).output(kEnvironment).output(kTruth);
+  return c;
+}
+
+void SceneStage::open(const OpenContext& ctx) {
+  RenderSettings settings;
+  settings.samples = params_.samples;
+  settings.antialias = params_.antialias == "all"   ? RenderSettings::Antialias::kAll
+                       : params_.antialias == "off" ? RenderSettings::Antialias::kOff
+                                                    : RenderSettings::Antialias::kEdges;
+  Scene scene = load_scene(params_.scene);
+  frames_ = params_.frames > 0 ? params_.frames : scene.frames;
+  simulator_ = std::make_unique<Simulator>(std::move(scene), settings, params_.seed);
+  const Scene& s = simulator_->scene();
+  std::ostringstream os;
+  os << "scene '" << (s.name.empty() ? params_.scene : s.name) << "': " << s.cameras.size() << " camera(s), "
+     << s.pairs.size() << " stereo pair(s), " << s.objects.size() << " object(s), " << frames_ << " frame(s)";
+  ctx.log(LogLevel::kInfo, os.str());
+}
+
+void SceneStage::process(ProcessContext& ctx) {
+  if (next_frame_ >= frames_) {
+    ctx.end_of_stream();
+    return;
+  }
+  const int frame = next_frame_++;
+  const Scene& scene = simulator_->scene();
+  ctx.set_timestamp_ns(static_cast<std::int64_t>(std::llround(frame / scene.fps * 1e9)));
+  SimFrame f = simulator_->render(frame);
+  const FrameTruth& truth = f.truth;
+
+  size_t pixels = 0, antialiased = 0;
+  for (size_t c = 0; c < f.views.size(); ++c) {
+    const std::string& camera = scene.cameras[c].name;
+    RenderedView& view = f.views[c];
+    pixels += view.image.total();
+    antialiased += static_cast<size_t>(view.antialiased_pixels);
+    ctx.put(kImage[c], Image{view.image, camera});
+    ctx.put(kDepth[c], Image{view.depth, camera});
+
+    Detections boxes;
+    boxes.camera = camera;
+    boxes.image_size = view.image.size();
+    Points3D positions;
+    positions.frame = camera;
+    for (const ObjectTruth& o : truth.objects) {
+      positions.points.push_back(o.position_camera[c]);
+      positions.ids.push_back(o.id);
+      if (o.box[c]) boxes.items.push_back({*o.box[c], 1.0, o.id, o.name});
+    }
+    ctx.put(kBoxes[c], std::move(boxes));
+    ctx.put(kPositions[c], std::move(positions));
+  }
+  for (size_t p = 0; p < f.disparities.size(); ++p) {
+    Disparity d;
+    d.values = f.disparities[p];
+    d.camera = scene.cameras[scene.pairs[p].left].name;
+    double largest = 0;
+    for (int v = 0; v < d.values.rows; ++v) {
+      const float* row = d.values.ptr<float>(v);
+      for (int u = 0; u < d.values.cols; ++u)
+        if (Disparity::is_valid(row[u]) && row[u] > largest) largest = row[u];
+    }
+    d.min_disparity = 0;
+    d.num_disparities = static_cast<int>(std::ceil(largest)) + 1;
+    ctx.put(kDisparity[p], std::move(d));
+  }
+
+  Points3D world, body;
+  world.frame = "world";
+  body.frame = "body";
+  for (const ObjectTruth& o : truth.objects) {
+    world.points.push_back(o.position_world);
+    world.ids.push_back(o.id);
+    body.points.push_back(o.position_body);
+    body.ids.push_back(o.id);
+  }
+  ctx.put(kPositionsWorld, std::move(world));
+  ctx.put(kPositionsBody, std::move(body));
+  ctx.put(kRigPose, truth.body_to_world);
+  ctx.put(kImu, truth.imu);
+  Metrics environment;
+  environment.values = {{"pressure_pa", truth.pressure_pa},
+                        {"water_depth_m", truth.water_depth_m},
+                        {"underwater", truth.underwater ? 1.0 : 0.0}};
+  ctx.put(kEnvironment, std::move(environment));
+  ctx.put(kTruth, std::move(f.truth));
+  if (pixels > 0) antialiased_fraction_sum_ += static_cast<double>(antialiased) / static_cast<double>(pixels);
+}
+
+Metrics SceneStage::metrics() const {
+  Metrics m;
+  m.values["frames_count"] = next_frame_;
+  m.values["cameras_count"] = simulator_ ? static_cast<double>(simulator_->scene().cameras.size()) : 0.0;
+  m.values["antialiased_pixels_pct"] = next_frame_ > 0 ? 100.0 * antialiased_fraction_sum_ / next_frame_ : 0.0;
+  return m;
+}
+
+}  // namespace visionpipe::sim

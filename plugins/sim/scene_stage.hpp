@@ -1,0 +1,174 @@
+// sim.scene — renders a synthetic scene for a camera rig, frame by frame, with exact ground truth.
+//
+// Purpose: frames whose true depth, disparity and target positions are known exactly, for accuracy
+// tests of every other stage. A source: no inputs; ends after the scene's `frames` (or the `frames`
+// parameter). Deterministic: the same scene file and seed give bit-identical outputs on any thread
+// count (and any IEEE-754 machine: pixel maths uses only basic operations, see detmath.hpp).
+//
+// Ports (all outputs). A stage has a fixed set of ports but a rig has N cameras, so ports are
+// numbered by the camera's position in `rig.cameras` (at most 8 cameras, 4 stereo pairs); ports of
+// cameras or pairs the scene does not have never emit, so do not connect them.
+//   image0..image7         image      8-bit BGR (CV_8UC3), or grey (CV_8UC1) for `mono` cameras
+//   depth0..depth7         image      CV_32FC1 z-depth (optical-axis distance) in metres, 0 = no surface
+//   disparity0..disparity3 disparity  per `rig.stereo_pairs` entry: exact f*B/Z of the left view,
+//                                     Disparity::kInvalid where no surface; min_disparity 0,
+//                                     num_disparities = ceil(largest disparity) + 1
+//   boxes0..boxes7         detections visible-pixel bounding box of each target (label = object
+//                                     index, label_name = object name, score 1)
+//   positions0..positions7 points3d   target origins in camera k's optical frame (ids = object index)
+//   positions_world        points3d   target origins in the world frame
+//   positions_body         points3d   target origins in the rig's body frame
+//   rig_pose               transform  body -> world
+//   imu                    imu        body roll/pitch/yaw, body rates, specific force (+ noise)
+//   environment            metrics    pressure_pa, water_depth_m, underwater (0/1)
+//   truth                  sim.truth  all of the above in one packet (truth.hpp)
+// Targets are all objects except planes, unless `target:` says otherwise. Depth and disparity come
+// from the pixel centre's ray (never averaged across an edge); a box covers whole pixels whose
+// centre ray hits the object (pixel k spans [k - 0.5, k + 0.5]).
+//
+// Params:
+//   scene      path    scene file (YAML, format below), required
+//   frames     int     number of frames; 0 = the scene's `frames`
+//   seed       int     replaces the scene's `seed` (noise, random trajectories); -1 = keep
+//   antialias  enum    edges (supersample pixels on object/face/texture-region edges) | all | off
+//   samples    int     supersampling grid per axis (2..8)
+//
+//   - id: scene
+//     stage: sim.scene
+//     params: {scene: ../../share/scenes/static_target.yaml}
+//
+// Scene file. Lengths in metres, angles in degrees, colours [r, g, b] in 0..255 (or a name: black,
+// white, grey, red, green, blue, yellow, orange, cyan, magenta). Unknown keys are errors. World and
+// body frames: x forward, y left, z up. A camera's pose is the pose of its view frame, which looks
+// along +x with z up; its optical frame is OpenCV's (x right, y down, z forward).
+//   name, description: text
+//   fps: 10            frame k is at time k / fps
+//   frames: 1
+//   seed: 1
+//   background: [r, g, b]                 colour of rays that hit nothing
+//   light: {direction: [x, y, z] (towards the light, world), ambient: 0.35, diffuse: 0.65}
+//   photometric:                          all off by default
+//     noise_sigma: 0                      Gaussian noise, grey levels
+//     blur_sigma: 0                       Gaussian blur, pixels
+//     underwater: false | {attenuation: [r, g, b] (1/m), water_color: [r, g, b]}
+//                                         I = J exp(-a d) + W (1 - exp(-a d)), d = ray length
+//     through_glass: false | {transmittance: 0.92, tint: [r, g, b], reflection: 0.03,
+//                             reflection_color: [r, g, b]}   a flat port; rays are not bent
+//   water: {surface_z: 0, density: 1000, air_pressure: 101325}   for the pressure output
+//   imu: {angle_noise_deg: 0, gyro_noise: 0 (rad/s), accel_noise: 0 (m/s^2)}
+//   rig:
+//     pose | trajectory                   body in world (default: identity)
+//     cameras:                            1..8
+//       - name: left
+//         intrinsics: {fx, fy, cx, cy, width, height}        required, pixels
+//         distortion: {k1, k2, p1, p2, k3}                   optional, OpenCV's model
+//         mount: body | world | <object>                     default body
+//         pose: {position: [x, y, z], roll_deg, pitch_deg, yaw_deg}
+//               or {position, look_at: [x, y, z], up: [0, 0, 1]}    in the mount's frame
+//         mono: false, gain: 1, bias: 0 (grey levels)        per-camera brightness
+//     stereo_pairs: [{left: name, right: name}]              must be rectified: equal intrinsics,
+//                                         no distortion, parallel, right camera at +x of the left
+//   objects:
+//     - name: ball
+//       type: sphere (radius) | box (size: [x, y, z]) | cylinder (radius, height; axis = local z)
+//             | plane (local z = 0, normal +z; extent: [w, h] for a rectangle, else infinite)
+//       mount: world | body | <object declared earlier>      default world
+//       pose | trajectory                                    in the mount's frame
+//       target: true (false for planes)
+//       material:
+//         color: [r, g, b]
+//         lit: true                       false = flat colour, no shading
+//         texture: {type: solid | checker | noise | checker_noise, size: 0.1 (checker cell),
+//                   color2: [r, g, b], scale: 0.02 (noise feature size), octaves: 3,
+//                   amount: 0.5 (noise on checker)}       3-D value noise, object frame
+//         marks: [{direction: [x, y, z] (object frame), angle_deg: 15, color: [r, g, b]}]
+//                                         coloured caps: surface points within the cone
+// Trajectories (the pose over time):
+//   {type: waypoints, points: [[x, y, z], ... | {position, roll_deg, pitch_deg, yaw_deg, t}]}
+//       without t: waypoint k at frame k; with t (seconds, increasing): linear interpolation in
+//       position and roll/pitch/yaw; holds the first/last pose outside the range
+//   {type: circle, center, radius, turns (over the scene's or segment's frames) | period_s,
+//    start_deg, facing: fixed | center | outward | tangent, roll_deg, pitch_deg, yaw_deg}
+//       in the mount's x-y plane at the centre's height; negative turns go clockwise
+//   {type: random, min: [x, y, z], max: [x, y, z], seed, hold_frames: 1, yaw_deg: a | [lo, hi],
+//    roll_deg, pitch_deg}    uniform in the box, a new draw every hold_frames frames
+//   {type: sequence, segments: [{frames: N, pose | trajectory}, ...]}   one after another, each
+//       with its own local frame count and time; after the last, the last one continues
+//   any trajectory may add wobble: {roll_deg, pitch_deg, yaw_deg, period_s}   sinusoidal, on top
+// IMU rates come from central differences over 1 ms; trajectories that jump (random, sequence
+// boundaries) give meaningless rates at the jump.
+//
+// Limitations: at most 8 cameras and 4 stereo pairs (the ports); no shadows, reflections or
+// refraction; one directional light; depth is z-depth, not ray length.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+
+#include <visionpipe/visionpipe.hpp>
+
+#include "scene.hpp"
+#include "simulator.hpp"
+#include "truth.hpp"
+
+namespace visionpipe::sim {
+
+class SceneStage final : public Stage {
+ public:
+  static constexpr std::string_view kName = "sim.scene";
+  static constexpr std::string_view kSummary =
+      "renders a synthetic scene for a camera rig with exact depth, disparity and target ground truth";
+
+  static constexpr std::array<OutputPort<Image>, kMaxCameras> kImage{{
+      {"image0", "image of camera 0"}, {"image1", "image of camera 1"}, {"image2", "image of camera 2"},
+      {"image3", "image of camera 3"}, {"image4", "image of camera 4"}, {"image5", "image of camera 5"},
+      {"image6", "image of camera 6"}, {"image7", "image of camera 7"}}};
+  static constexpr std::array<OutputPort<Image>, kMaxCameras> kDepth{{
+      {"depth0", "z-depth of camera 0 (CV_32F, m, 0 = none)"}, {"depth1", "z-depth of camera 1"},
+      {"depth2", "z-depth of camera 2"}, {"depth3", "z-depth of camera 3"}, {"depth4", "z-depth of camera 4"},
+      {"depth5", "z-depth of camera 5"}, {"depth6", "z-depth of camera 6"}, {"depth7", "z-depth of camera 7"}}};
+  static constexpr std::array<OutputPort<Disparity>, kMaxPairs> kDisparity{{
+      {"disparity0", "exact disparity of stereo pair 0 (left view)"}, {"disparity1", "exact disparity of stereo pair 1"},
+      {"disparity2", "exact disparity of stereo pair 2"}, {"disparity3", "exact disparity of stereo pair 3"}}};
+  static constexpr std::array<OutputPort<Detections>, kMaxCameras> kBoxes{{
+      {"boxes0", "visible target boxes in camera 0"}, {"boxes1", "visible target boxes in camera 1"},
+      {"boxes2", "visible target boxes in camera 2"}, {"boxes3", "visible target boxes in camera 3"},
+      {"boxes4", "visible target boxes in camera 4"}, {"boxes5", "visible target boxes in camera 5"},
+      {"boxes6", "visible target boxes in camera 6"}, {"boxes7", "visible target boxes in camera 7"}}};
+  static constexpr std::array<OutputPort<Points3D>, kMaxCameras> kPositions{{
+      {"positions0", "target positions in camera 0's optical frame"}, {"positions1", "target positions, camera 1"},
+      {"positions2", "target positions, camera 2"}, {"positions3", "target positions, camera 3"},
+      {"positions4", "target positions, camera 4"}, {"positions5", "target positions, camera 5"},
+      {"positions6", "target positions, camera 6"}, {"positions7", "target positions, camera 7"}}};
+  static constexpr OutputPort<Points3D> kPositionsWorld{"positions_world", "target positions in the world frame"};
+  static constexpr OutputPort<Points3D> kPositionsBody{"positions_body", "target positions in the body frame"};
+  static constexpr OutputPort<RigidTransform> kRigPose{"rig_pose", "rig pose, body -> world"};
+  static constexpr OutputPort<ImuSample> kImu{"imu", "IMU sample of the body"};
+  static constexpr OutputPort<Metrics> kEnvironment{"environment", "pressure_pa, water_depth_m, underwater"};
+  static constexpr OutputPort<FrameTruth> kTruth{"truth", "all ground truth of the frame"};
+
+  struct Params {
+    std::string scene;
+    int frames = 0;
+    int seed = -1;
+    std::string antialias = "edges";
+    int samples = 3;
+    static void declare(ParamBinder<Params>& b);
+  };
+
+  static Contract contract();
+  explicit SceneStage(const Params& params) : params_(params) {}
+  void open(const OpenContext& ctx) override;
+  void process(ProcessContext& ctx) override;
+  Metrics metrics() const override;
+
+ private:
+  Params params_;
+  std::unique_ptr<Simulator> simulator_;
+  int frames_ = 0;
+  int next_frame_ = 0;
+  double antialiased_fraction_sum_ = 0;
+};
+
+}  // namespace visionpipe::sim
