@@ -206,15 +206,13 @@ void Registry::load_directory(const fs::path& dir) {
     return;
   }
   std::vector<fs::path> files;
-  fs::directory_iterator it(dir, ec);
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code entry_ec;
+    if (it->path().extension() == ".so" && it->is_regular_file(entry_ec)) files.push_back(it->path());
+  }
   if (ec) {
     impl_->error(dir, "cannot list plugin folder " + quoted(dir) + ": " + ec.message());
     return;
-  }
-  for (const fs::directory_entry& entry : it) {
-    std::error_code entry_ec;
-    if (entry.path().extension() == ".so" && entry.is_regular_file(entry_ec))
-      files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
   for (const fs::path& file : files) load_file(file);
@@ -311,7 +309,8 @@ void Registry::load_file(const fs::path& given) {
     entry->plugin_file = file;
     entry->library = library;
     entry->info = std::move(info);
-    impl_->stages.emplace(entry->info.name, std::move(entry));
+    const std::string name = entry->info.name;
+    impl_->stages.emplace(name, std::move(entry));
   }
   std::sort(record.stages.begin(), record.stages.end());
   impl_->libraries.push_back(std::move(library));
