@@ -37,10 +37,11 @@ struct PluginLoadError {
 };
 
 struct StageEntry {
+  // First member, so destroyed last: `info` holds code (factory, checks) that lives in the library.
+  std::shared_ptr<boost::dll::shared_library> library;
   StageInfo info;
   std::string plugin_name;       // "" for built-ins
   std::filesystem::path plugin_file;
-  std::shared_ptr<boost::dll::shared_library> library;
 };
 
 class Registry {
