@@ -42,7 +42,8 @@ std::string node_kind(const YAML::Node& node) {
 // One node as written in one file, before it is merged with what the file extends.
 struct WrittenNode {
   NodeDecl decl;
-  bool has_stage = false;
+  bool has_stage = false;      // a valid `stage` was written
+  bool stage_written = false;  // a `stage` field was written, valid or not (then it was reported)
 };
 
 class Loader {
@@ -304,18 +305,26 @@ std::optional<WrittenNode> Loader::parse_node(const YAML::Node& node, const std:
   }
   static const std::vector<std::string> kNodeFields = {"id", "stage", "params", "inputs"};
   std::map<std::string, std::pair<YAML::Node, YAML::Node>> fields;
-  std::vector<std::pair<std::string, SourceLoc>> unknown;  // reported once the id is known
+  struct Pending {
+    const char* kind;
+    std::string key;
+    SourceLoc loc;
+    std::string message;
+  };
+  std::vector<Pending> pending;  // reported once the id is known
   for (const auto& entry : node) {
     const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
     const SourceLoc key_loc = loc_of(file, entry.first.Mark());
     if (std::find(kNodeFields.begin(), kNodeFields.end(), key) == kNodeFields.end()) {
-      unknown.emplace_back(key, key_loc);
+      pending.push_back({kind::kUnknownKey, key, key_loc,
+                         with_suggestion("unknown node field '" + key + "' (expected id, stage, params, inputs)",
+                                         nearest_name(key, kNodeFields))});
       continue;
     }
     if (auto it = fields.find(key); it != fields.end()) {
-      add(kind::kBadStructure, key_loc, "", key,
-          "'" + key + "' is given twice in one node (first at " +
-              loc_of(file, it->second.first.Mark()).str() + ")");
+      pending.push_back({kind::kBadStructure, key, key_loc,
+                         "'" + key + "' is given twice in one node (first at " +
+                             loc_of(file, it->second.first.Mark()).str() + ")"});
       continue;
     }
     fields.emplace(key, std::make_pair(entry.first, entry.second));
@@ -340,14 +349,11 @@ std::optional<WrittenNode> Loader::parse_node(const YAML::Node& node, const std:
       id_ok = true;
     }
   }
-  for (const auto& [key, loc] : unknown) {
-    add(kind::kUnknownKey, loc, decl.id, key,
-        with_suggestion("unknown node field '" + key + "' (expected id, stage, params, inputs)",
-                        nearest_name(key, kNodeFields)));
-  }
+  for (auto& p : pending) add(p.kind, std::move(p.loc), decl.id, std::move(p.key), std::move(p.message));
   if (!id_ok) return std::nullopt;
 
   if (auto it = fields.find("stage"); it != fields.end()) {
+    written.stage_written = true;
     const YAML::Node& value = it->second.second;
     decl.stage_loc = loc_of(file, value.Mark());
     if (scalar_string(value, file, decl.id, "stage", decl.stage)) {
@@ -436,7 +442,7 @@ void Loader::merge_node(WrittenNode written, PipelineDoc& doc) {
   NodeDecl& own = written.decl;
   auto it = std::find_if(doc.nodes.begin(), doc.nodes.end(), [&](const NodeDecl& n) { return n.id == own.id; });
   if (it == doc.nodes.end()) {
-    if (!written.has_stage) {
+    if (!written.stage_written) {
       std::vector<std::string> ids;
       for (const auto& n : doc.nodes) ids.push_back(n.id);
       std::string message = "node '" + own.id + "' has no 'stage'";
@@ -529,7 +535,7 @@ fs::path absolute_normal(const fs::path& file) {
 ParseResult load_pipeline(const fs::path& file, const std::vector<std::string>& overrides) {
   ParseResult result;
   Loader loader(result.diagnostics);
-  result.doc = loader.load_file(file, absolute_normal(file));
+  result.doc = loader.load_file(file.lexically_normal(), absolute_normal(file));
   loader.apply_overrides(result.doc, overrides);
   return result;
 }
@@ -538,7 +544,7 @@ ParseResult load_pipeline_string(const std::string& yaml, const fs::path& file,
                                  const std::vector<std::string>& overrides) {
   ParseResult result;
   Loader loader(result.diagnostics);
-  result.doc = loader.load_text(yaml, file, absolute_normal(file));
+  result.doc = loader.load_text(yaml, file.lexically_normal(), absolute_normal(file));
   loader.apply_overrides(result.doc, overrides);
   return result;
 }

@@ -1,0 +1,1 @@
+extends: loop_b.yaml

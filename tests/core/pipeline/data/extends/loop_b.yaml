@@ -1,0 +1,2 @@
+name: b
+extends: loop_a.yaml

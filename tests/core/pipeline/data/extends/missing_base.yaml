@@ -1,0 +1,3 @@
+name: orphan
+extends: nowhere.yaml
+nodes: []

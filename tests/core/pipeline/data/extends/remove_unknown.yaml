@@ -1,0 +1,2 @@
+extends: ../stereo/base.yaml
+remove: [view, veiw]

@@ -1,0 +1,6 @@
+nodes:
+  - id: cam
+    stage: test.camera
+  - id: view
+    stage: test.recorder
+    inputs: {in: cam}

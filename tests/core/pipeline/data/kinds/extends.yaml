@@ -1,0 +1,2 @@
+# The base is missing.
+extends: missing.yaml

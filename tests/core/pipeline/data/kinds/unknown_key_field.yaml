@@ -1,0 +1,4 @@
+nodes:
+  - id: cam
+    stage: test.camera
+    param: {fps: 30}

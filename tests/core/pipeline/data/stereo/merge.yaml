@@ -1,0 +1,4 @@
+extends: base.yaml
+nodes:
+  - id: match
+    params: {block_size: 21}
