@@ -1,0 +1,156 @@
+#include "calibration_file.hpp"
+
+#include <system_error>
+
+#include <opencv2/core/persistence.hpp>
+
+#include <visionpipe/error.hpp>
+
+namespace visionpipe::calib {
+namespace {
+
+namespace fs = std::filesystem;
+
+void write_matrix(cv::FileStorage& fs, const char* key, const cv::Mat& m) {
+  if (!m.empty()) fs << key << m;
+}
+
+// One matrix by any of its names; empty when absent. Checks shape when present.
+cv::Mat read_matrix(const cv::FileStorage& fs, const fs::path& file, std::initializer_list<const char*> keys,
+                    int rows, int cols_min, int cols_max, bool required, const char* what) {
+  for (const char* key : keys) {
+    const cv::FileNode node = fs[key];
+    if (node.empty()) continue;
+    cv::Mat m;
+    try {
+      node >> m;
+    } catch (const cv::Exception& e) {
+      VP_THROW("calibration file '" << file.string() << "': key '" << key << "' is not a matrix ("
+                                    << e.err << ")");
+    }
+    if (m.empty() || m.channels() != 1)
+      VP_THROW("calibration file '" << file.string() << "': key '" << key << "' is not a matrix");
+    // Distortion vectors come as 1xN or Nx1: normalise to a row.
+    if (rows == 1 && m.cols == 1 && m.rows > 1) m = m.t();
+    if (rows == 3 && cols_min == 1 && m.rows == 1 && m.cols == 3) m = m.t();  // T written as a row
+    if (m.rows != rows || m.cols < cols_min || m.cols > cols_max) {
+      std::string expected = std::to_string(rows) + "x" + std::to_string(cols_min);
+      if (cols_max != cols_min) expected += ".." + std::to_string(cols_max);
+      VP_THROW("calibration file '" << file.string() << "': key '" << key << "' (" << what << ") is "
+                                    << m.rows << "x" << m.cols << ", expected " << expected);
+    }
+    cv::Mat out;
+    m.convertTo(out, CV_64F);
+    return out;
+  }
+  if (required) {
+    std::string names;
+    for (const char* key : keys) names += std::string(names.empty() ? "'" : " or '") + key + "'";
+    VP_THROW("calibration file '" << file.string() << "' has no " << names << " (" << what << ")");
+  }
+  return {};
+}
+
+cv::FileStorage open_storage(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec))
+    VP_THROW("calibration file '" << file.string() << "' does not exist or is not a file");
+  cv::FileStorage fs;
+  try {
+    fs.open(file.string(), cv::FileStorage::READ);
+  } catch (const cv::Exception& e) {
+    VP_THROW("calibration file '" << file.string() << "' cannot be parsed as OpenCV FileStorage (YAML/XML/JSON): "
+                                  << e.err);
+  }
+  if (!fs.isOpened())
+    VP_THROW("calibration file '" << file.string() << "' cannot be opened as OpenCV FileStorage (YAML/XML/JSON)");
+  return fs;
+}
+
+void read_optional_rectification(const cv::FileStorage& fs, const fs::path& file, StereoCalibration& c) {
+  c.R1 = read_matrix(fs, file, {"R1"}, 3, 3, 3, false, "left rectification rotation");
+  c.R2 = read_matrix(fs, file, {"R2"}, 3, 3, 3, false, "right rectification rotation");
+  c.P1 = read_matrix(fs, file, {"P1"}, 3, 4, 4, false, "left rectified projection");
+  c.P2 = read_matrix(fs, file, {"P2"}, 3, 4, 4, false, "right rectified projection");
+  c.Q = read_matrix(fs, file, {"Q"}, 4, 4, 4, false, "disparity-to-depth matrix");
+}
+
+}  // namespace
+
+std::string calibration_to_yaml(const StereoCalibration& c) {
+  cv::FileStorage fs(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
+  fs << "image_width" << c.image_size.width << "image_height" << c.image_size.height;
+  fs << "length_unit" << "m";
+  write_matrix(fs, "K1", c.K1);
+  write_matrix(fs, "D1", c.D1);
+  write_matrix(fs, "K2", c.K2);
+  write_matrix(fs, "D2", c.D2);
+  write_matrix(fs, "R", c.R);
+  write_matrix(fs, "T", c.T);
+  write_matrix(fs, "E", c.E);
+  write_matrix(fs, "F", c.F);
+  write_matrix(fs, "R1", c.R1);
+  write_matrix(fs, "R2", c.R2);
+  write_matrix(fs, "P1", c.P1);
+  write_matrix(fs, "P2", c.P2);
+  write_matrix(fs, "Q", c.Q);
+  if (c.rms_px >= 0) fs << "rms_px" << c.rms_px;
+  write_matrix(fs, "per_view_rms_px", c.per_view_rms_px);
+  if (!c.views.empty()) {
+    fs << "views" << "[";
+    for (const auto& v : c.views) fs << v;
+    fs << "]";
+  }
+  if (c.board_columns > 0) fs << "board_columns" << c.board_columns << "board_rows" << c.board_rows;
+  if (c.square_size_m > 0) fs << "square_size_m" << c.square_size_m;
+  return fs.releaseAndGetString();
+}
+
+StereoCalibration load_stereo_calibration(const fs::path& file, const fs::path& extrinsics) {
+  StereoCalibration c;
+  cv::FileStorage fs = open_storage(file);
+  c.source = file.string();
+  c.K1 = read_matrix(fs, file, {"K1", "M1"}, 3, 3, 3, true, "left camera matrix");
+  c.D1 = read_matrix(fs, file, {"D1"}, 1, 4, 14, true, "left distortion");
+  c.K2 = read_matrix(fs, file, {"K2", "M2"}, 3, 3, 3, true, "right camera matrix");
+  c.D2 = read_matrix(fs, file, {"D2"}, 1, 4, 14, true, "right distortion");
+
+  const bool has_extrinsics_here = !fs["R"].empty() || !fs["T"].empty();
+  if (has_extrinsics_here) {
+    c.R = read_matrix(fs, file, {"R"}, 3, 3, 3, true, "rotation left -> right");
+    c.T = read_matrix(fs, file, {"T"}, 3, 1, 1, true, "translation left -> right");
+    read_optional_rectification(fs, file, c);
+  } else {
+    // OpenCV's stereo_calib layout: the extrinsics live in a second file.
+    const fs::path ext = extrinsics.empty() ? file.parent_path() / "extrinsics.yml" : extrinsics;
+    std::error_code ec;
+    if (!fs::is_regular_file(ext, ec))
+      VP_THROW("calibration file '" << file.string() << "' has no 'R' and 'T' (rotation and translation left -> right), "
+                                    << "and the extrinsics file '" << ext.string() << "' does not exist");
+    cv::FileStorage efs = open_storage(ext);
+    c.source += " + " + ext.string();
+    c.R = read_matrix(efs, ext, {"R"}, 3, 3, 3, true, "rotation left -> right");
+    c.T = read_matrix(efs, ext, {"T"}, 3, 1, 1, true, "translation left -> right");
+    read_optional_rectification(efs, ext, c);
+  }
+  c.E = read_matrix(fs, file, {"E"}, 3, 3, 3, false, "essential matrix");
+  c.F = read_matrix(fs, file, {"F"}, 3, 3, 3, false, "fundamental matrix");
+
+  int width = 0, height = 0;
+  if (!fs["image_width"].empty()) fs["image_width"] >> width;
+  if (!fs["image_height"].empty()) fs["image_height"] >> height;
+  if ((width > 0) != (height > 0) || width < 0 || height < 0)
+    VP_THROW("calibration file '" << file.string() << "': 'image_width' and 'image_height' must both be positive, got "
+                                  << width << " and " << height);
+  c.image_size = cv::Size(width, height);
+  if (!fs["rms_px"].empty()) fs["rms_px"] >> c.rms_px;
+  if (!fs["per_view_rms_px"].empty()) fs["per_view_rms_px"] >> c.per_view_rms_px;
+  if (!fs["board_columns"].empty()) fs["board_columns"] >> c.board_columns;
+  if (!fs["board_rows"].empty()) fs["board_rows"] >> c.board_rows;
+  if (!fs["square_size_m"].empty()) fs["square_size_m"] >> c.square_size_m;
+  if (const cv::FileNode views = fs["views"]; views.isSeq())
+    for (const auto& v : views) c.views.push_back(static_cast<std::string>(v));
+  return c;
+}
+
+}  // namespace visionpipe::calib

@@ -1,0 +1,48 @@
+// Stereo calibration files: writing ours, reading ours and OpenCV's.
+//
+// Our file (written by calib.stereo_calibrate) is one cv::FileStorage YAML document:
+//   image_width, image_height          pixels
+//   K1 D1 K2 D2                        intrinsics (3x3) and distortion (1x5: k1 k2 p1 p2 k3)
+//   R T                                p_right = R * p_left + T; T in metres
+//   E F                                essential and fundamental matrices
+//   R1 R2 P1 P2 Q                      Bouguet rectification (cv::stereoRectify) for `rectify_alpha`
+//   rms_px, per_view_rms_px (Nx2: left, right), views (names or frame indices), board_columns,
+//   board_rows, square_size_m, length_unit ("m")
+// OpenCV's stereo_calib sample writes two files instead: intrinsics.yml (M1 D1 M2 D2) and
+// extrinsics.yml (R T R1 R2 P1 P2 Q), without an image size and with T in units of its square size.
+// load_stereo_calibration reads both layouts: K1/M1, K2/M2 are accepted as synonyms; when the first
+// file has no R/T, they are read from the `extrinsics` file (default: extrinsics.yml beside it).
+// Shared source: compiled into the calib and the stereo plugins.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace visionpipe::calib {
+
+struct StereoCalibration {
+  cv::Mat K1, D1, K2, D2;  // CV_64F, 3x3 and 1xN
+  cv::Mat R, T;            // CV_64F 3x3 and 3x1
+  cv::Mat E, F;            // optional (empty when the file has none)
+  cv::Mat R1, R2, P1, P2, Q;  // optional rectification stored in the file
+  cv::Size image_size;     // 0x0 when the file does not say (OpenCV's files)
+  double rms_px = -1.0;    // < 0 when unknown
+  cv::Mat per_view_rms_px; // Nx2 CV_64F (left, right), optional
+  std::vector<std::string> views;
+  int board_columns = 0, board_rows = 0;
+  double square_size_m = 0.0;
+  std::string source;      // file(s) it was read from, for messages
+};
+
+// Serialise to our YAML layout (see the top of this file); returns the document text.
+std::string calibration_to_yaml(const StereoCalibration& calibration);
+
+// Read ours or OpenCV's (see the top). Throws visionpipe::Error naming the file and the key when a
+// required matrix is missing or has the wrong shape, or when a file cannot be parsed.
+StereoCalibration load_stereo_calibration(const std::filesystem::path& file,
+                                          const std::filesystem::path& extrinsics = {});
+
+}  // namespace visionpipe::calib
