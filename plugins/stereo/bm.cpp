@@ -1,0 +1,106 @@
+#include "bm.hpp"
+
+#include <opencv2/ximgproc/disparity_filter.hpp>
+
+namespace visionpipe::stereo {
+
+void BlockMatcher::Params::declare(ParamBinder<Params>& b) {
+  b.field("num_disparities", &Params::num_disparities, "size of the disparity search range")
+      .unit("px").range(16, 2048).check(checks::multiple_of(16));
+  b.field("min_disparity", &Params::min_disparity, "smallest disparity searched").unit("px").range(-2048, 2048);
+  b.field("block_size", &Params::block_size, "side of the SAD matching window")
+      .unit("px").range(5, 255).check(checks::odd());
+  b.field("pre_filter_type", &Params::pre_filter_type,
+          "pre-filter: x-derivative (Sobel) or normalized response over pre_filter_size")
+      .choices({"xsobel", "normalized_response"});
+  b.field("pre_filter_size", &Params::pre_filter_size, "window of the normalized_response pre-filter")
+      .unit("px").range(5, 255).check(checks::odd());
+  b.field("pre_filter_cap", &Params::pre_filter_cap, "pre-filtered values are clipped to [-cap, cap]").range(1, 63);
+  b.field("texture_threshold", &Params::texture_threshold,
+          "pixels whose window has less texture than this are invalid").range(0, 1 << 30);
+  b.field("uniqueness_ratio", &Params::uniqueness_ratio,
+          "the best cost must beat the second best by this percentage, else invalid")
+      .unit("%").range(0, 1000);
+  b.field("speckle_window_size", &Params::speckle_window_size,
+          "regions of at most this many pixels with one disparity are removed; 0 = off")
+      .unit("px").range(0, 1 << 20);
+  b.field("speckle_range", &Params::speckle_range, "largest disparity step inside one speckle region")
+      .unit("px").range(0, 2048);
+  b.field("disp12_max_diff", &Params::disp12_max_diff,
+          "largest left-right disparity difference allowed; -1 = no left-right check")
+      .unit("px").range(-1, 1 << 20);
+  b.field("roi_context", &Params::roi_context,
+          "image context kept around a ROI, beyond the block half-size and the disparity range")
+      .unit("px").range(0, 1024);
+  b.field("view", &Params::view,
+          "left: the left view's map; right: the right view's, as cv::ximgproc::createRightMatcher computes it")
+      .choices({"left", "right"});
+  b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
+    if (p.speckle_window_size > 0 && p.speckle_range == 0)
+      issues.push_back({"speckle_range", "is 0 while speckle_window_size is " + std::to_string(p.speckle_window_size) +
+                                             ": speckle filtering would only join equal disparities; set a range "
+                                             "(e.g. 1-2 px) or speckle_window_size: 0"});
+  });
+}
+
+cv::Ptr<cv::StereoBM> BlockMatcher::make_matcher(const Params& p) {
+  cv::Ptr<cv::StereoBM> bm = cv::StereoBM::create(p.num_disparities, p.block_size);
+  bm->setMinDisparity(p.min_disparity);
+  bm->setPreFilterType(p.pre_filter_type == "xsobel" ? cv::StereoBM::PREFILTER_XSOBEL
+                                                     : cv::StereoBM::PREFILTER_NORMALIZED_RESPONSE);
+  bm->setPreFilterSize(p.pre_filter_size);
+  bm->setPreFilterCap(p.pre_filter_cap);
+  bm->setTextureThreshold(p.texture_threshold);
+  bm->setUniquenessRatio(p.uniqueness_ratio);
+  bm->setSpeckleWindowSize(p.speckle_window_size);
+  bm->setSpeckleRange(p.speckle_range);
+  bm->setDisp12MaxDiff(p.disp12_max_diff);
+  return bm;
+}
+
+BlockMatcher::BlockMatcher(const Params& params) : params_(params) {
+  cv::Ptr<cv::StereoBM> left = make_matcher(params_);
+  if (params_.view == "right")
+    matcher_ = cv::ximgproc::createRightMatcher(left);
+  else
+    matcher_ = left;
+}
+
+void BlockMatcher::process(ProcessContext& ctx) {
+  const Image& left = ctx.require(kLeft);
+  const Image& right = ctx.require(kRight);
+  const auto roi = ctx.get(kRoiPort);
+  const std::uint64_t frame = ctx.frame_index();
+  if (roi && params_.view == "right")
+    VP_THROW("frame " << frame << ": ROI matching is for the left view; disconnect 'roi' or use view: left");
+  if (roi && !roi->camera.empty() && !left.camera.empty() && roi->camera != left.camera)
+    VP_THROW("frame " << frame << ": the ROI is in camera '" << roi->camera << "' but the left image is camera '"
+                      << left.camera << "'; the matcher's ROI is in left-image pixels");
+  const MatcherInputs in = prepare_inputs(left, right, /*need_gray=*/true, frame, gray_left_, gray_right_);
+  if (in.left.cols <= params_.block_size || in.left.rows <= params_.block_size)
+    VP_THROW("frame " << frame << ": images are " << in.left.cols << "x" << in.left.rows
+                      << "; StereoBM needs both sides larger than block_size = " << params_.block_size);
+  Disparity out;
+  if (params_.view == "right") {
+    // createRightMatcher's matcher runs on (right, left): its map belongs to the right view.
+    const MatcherInputs swapped{in.right, in.left};
+    out = run_matcher(*matcher_, swapped, nullptr, 0, 0, frame, scratch_);
+    out.camera = right.camera;
+  } else {
+    const int context = params_.block_size / 2 + params_.roi_context;
+    out = run_matcher(*matcher_, in, roi.get(), context, params_.block_size + 1, frame, scratch_);
+    out.camera = left.camera;
+  }
+  ++frames_;
+  if (roi) ++roi_frames_;
+  ctx.put(kDisparity, std::move(out));
+}
+
+Metrics BlockMatcher::metrics() const {
+  Metrics m;
+  m.values["frames_count"] = static_cast<double>(frames_);
+  m.values["roi_frames_count"] = static_cast<double>(roi_frames_);
+  return m;
+}
+
+}  // namespace visionpipe::stereo

@@ -1,0 +1,125 @@
+#include "matcher_common.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include <opencv2/imgproc.hpp>
+
+namespace visionpipe::stereo {
+
+MatcherInputs prepare_inputs(const Image& left, const Image& right, bool need_gray, std::uint64_t frame,
+                             cv::Mat& scratch_left, cv::Mat& scratch_right) {
+  for (const Image* img : {&left, &right}) {
+    const char* side = img == &left ? "left" : "right";
+    if (img->mat.empty()) VP_THROW("frame " << frame << ": the " << side << " image is empty");
+    if (img->mat.depth() != CV_8U || (img->mat.channels() != 1 && img->mat.channels() != 3))
+      VP_THROW("frame " << frame << ": the " << side << " image must be 8-bit gray or BGR (OpenCV's matchers "
+                        << "take 8-bit input), got " << img->mat.channels() << " channel(s) of depth "
+                        << cv::depthToString(img->mat.depth()) << "; convert it upstream (image.convert)");
+  }
+  if (left.mat.size() != right.mat.size())
+    VP_THROW("frame " << frame << ": left image is " << left.mat.cols << "x" << left.mat.rows << " but right is "
+                      << right.mat.cols << "x" << right.mat.rows << "; a rectified pair has one size");
+  if (left.mat.channels() != right.mat.channels())
+    VP_THROW("frame " << frame << ": left image has " << left.mat.channels() << " channel(s), right has "
+                      << right.mat.channels() << "; decode both as gray or both as colour");
+  MatcherInputs in{left.mat, right.mat};
+  if (need_gray && left.mat.channels() == 3) {
+    cv::cvtColor(left.mat, scratch_left, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(right.mat, scratch_right, cv::COLOR_BGR2GRAY);
+    in.left = scratch_left;
+    in.right = scratch_right;
+  }
+  return in;
+}
+
+void fixed_to_float(const cv::Mat& fixed, int min_disparity, cv::Mat& out) {
+  CV_Assert(fixed.type() == CV_16SC1);
+  out.create(fixed.size(), CV_32FC1);
+  const int threshold = min_disparity * kDisparityScale;
+  constexpr float kInverseScale = 1.0f / kDisparityScale;  // exact: a power of two
+  for (int y = 0; y < fixed.rows; ++y) {
+    const short* src = fixed.ptr<short>(y);
+    float* dst = out.ptr<float>(y);
+    for (int x = 0; x < fixed.cols; ++x)
+      dst[x] = src[x] < threshold ? Disparity::kInvalid : static_cast<float>(src[x]) * kInverseScale;
+  }
+}
+
+void float_to_fixed(const cv::Mat& values, int min_disparity, cv::Mat& out) {
+  CV_Assert(values.type() == CV_32FC1);
+  out.create(values.size(), CV_16SC1);
+  const short invalid = static_cast<short>((min_disparity - 1) * kDisparityScale);
+  for (int y = 0; y < values.rows; ++y) {
+    const float* src = values.ptr<float>(y);
+    short* dst = out.ptr<short>(y);
+    for (int x = 0; x < values.cols; ++x)
+      dst[x] = Disparity::is_valid(src[x]) ? cv::saturate_cast<short>(src[x] * kDisparityScale) : invalid;
+  }
+}
+
+RoiPlan plan_roi(const cv::Rect& roi, cv::Size image_size, int min_disparity, int num_disparities, int context,
+                 int min_size) {
+  RoiPlan plan;
+  plan.roi = roi & cv::Rect(0, 0, image_size.width, image_size.height);
+  if (plan.roi.empty()) {
+    plan.roi = {};
+    return plan;
+  }
+  // x_right = x_left - d with d in [min, min + num - 1]: the right pixels a ROI column can match
+  // lie up to max_d to its left (or -min_d to its right when min_d < 0). Both images are cropped
+  // to the same window because OpenCV matches images of one size; the extra left columns of the
+  // left crop are exactly the ones OpenCV cannot match anyway (x < max_d).
+  const int max_d = min_disparity + num_disparities - 1;
+  int x0 = plan.roi.x - std::max(max_d, 0) - context;
+  int x1 = plan.roi.x + plan.roi.width + std::max(-min_disparity, 0) + context;
+  int y0 = plan.roi.y - context;
+  int y1 = plan.roi.y + plan.roi.height + context;
+  auto grow = [](int& lo, int& hi, int limit, int want) {
+    if (hi - lo >= want) return;
+    const int missing = want - (hi - lo);
+    lo -= missing / 2;
+    hi += missing - missing / 2;
+    if (lo < 0) { hi -= lo; lo = 0; }
+    if (hi > limit) { lo -= hi - limit; hi = limit; }
+  };
+  x0 = std::max(x0, 0);
+  y0 = std::max(y0, 0);
+  x1 = std::min(x1, image_size.width);
+  y1 = std::min(y1, image_size.height);
+  grow(x0, x1, image_size.width, min_size);
+  grow(y0, y1, image_size.height, min_size);
+  plan.crop = cv::Rect(cv::Point(std::max(x0, 0), std::max(y0, 0)),
+                       cv::Point(std::min(x1, image_size.width), std::min(y1, image_size.height)));
+  return plan;
+}
+
+Disparity run_matcher(cv::StereoMatcher& matcher, const MatcherInputs& in, const Roi* roi, int context,
+                      int min_size, std::uint64_t frame, MatchScratch& scratch) {
+  Disparity out;
+  out.min_disparity = matcher.getMinDisparity();
+  out.num_disparities = matcher.getNumDisparities();
+  try {
+    if (!roi) {
+      matcher.compute(in.left, in.right, scratch.fixed);
+      fixed_to_float(scratch.fixed, out.min_disparity, out.values);
+      return out;
+    }
+    out.values.create(in.left.size(), CV_32FC1);
+    out.values.setTo(Disparity::kInvalid);
+    const RoiPlan plan = plan_roi(roi->rect, in.left.size(), out.min_disparity, out.num_disparities, context,
+                                  min_size);
+    if (plan.roi.empty()) return out;
+    // Crops are views (no copy); OpenCV's matchers accept submatrices.
+    matcher.compute(in.left(plan.crop), in.right(plan.crop), scratch.fixed);
+    const cv::Rect inside(plan.roi.tl() - plan.crop.tl(), plan.roi.size());
+    cv::Mat target = out.values(plan.roi);
+    fixed_to_float(scratch.fixed(inside), out.min_disparity, target);
+  } catch (const cv::Exception& e) {
+    VP_THROW("frame " << frame << ": OpenCV refused to match " << in.left.cols << "x" << in.left.rows
+                      << " images: " << e.err);
+  }
+  return out;
+}
+
+}  // namespace visionpipe::stereo

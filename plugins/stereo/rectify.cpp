@@ -1,0 +1,136 @@
+#include "rectify.hpp"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace visionpipe::stereo {
+namespace {
+
+int interpolation_flag(const std::string& name) {
+  if (name == "nearest") return cv::INTER_NEAREST;
+  if (name == "cubic") return cv::INTER_CUBIC;
+  if (name == "lanczos4") return cv::INTER_LANCZOS4;
+  return cv::INTER_LINEAR;
+}
+
+std::vector<double> to_vector(const cv::Mat& m) {
+  std::vector<double> v;
+  for (int i = 0; i < static_cast<int>(m.total()); ++i) v.push_back(m.at<double>(i));
+  return v;
+}
+
+}  // namespace
+
+void Rectify::Params::declare(ParamBinder<Params>& b) {
+  b.field("calibration", &Params::calibration,
+          "stereo calibration file: ours (calib.stereo_calibrate) or OpenCV's intrinsics.yml")
+      .path().required();
+  b.field("extrinsics", &Params::extrinsics,
+          "OpenCV's extrinsics.yml (R, T) when `calibration` has none; empty = extrinsics.yml beside it")
+      .path();
+  b.field("alpha", &Params::alpha,
+          "free scaling: 0 = only valid pixels, 1 = every source pixel kept, -1 = OpenCV's default")
+      .range(-1, 1);
+  b.field("output_width", &Params::output_width, "rectified image width; 0 = the input width")
+      .unit("px").range(0, 32768);
+  b.field("output_height", &Params::output_height, "rectified image height; 0 = the input height")
+      .unit("px").range(0, 32768);
+  b.field("zero_disparity", &Params::zero_disparity,
+          "CALIB_ZERO_DISPARITY: both views share the principal point (points at infinity have d = 0)");
+  b.field("interpolation", &Params::interpolation, "remap interpolation")
+      .choices({"nearest", "linear", "cubic", "lanczos4"});
+  b.field("translation_scale", &Params::translation_scale,
+          "metres per unit of T in the file: 1 for calib.stereo_calibrate's files; the square size in "
+          "metres for OpenCV's stereo_calib sample files")
+      .range(1e-9, 1e9);
+  b.field("frame", &Params::frame, "coordinate frame name of the rectified left camera").check(checks::non_empty());
+  b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
+    if ((p.output_width == 0) != (p.output_height == 0))
+      issues.push_back({p.output_width == 0 ? "output_width" : "output_height",
+                        "set both output_width and output_height, or neither (0 = the input size)"});
+  });
+}
+
+void Rectify::open(const OpenContext&) {
+  calibration_ = calib::load_stereo_calibration(params_.calibration, params_.extrinsics);
+  image_size_ = {};
+  geometry_.reset();
+  frames_ = 0;
+  if (!calibration_.image_size.empty()) build(calibration_.image_size);
+}
+
+void Rectify::build(cv::Size image_size) {
+  const cv::Size out_size = params_.output_width > 0 ? cv::Size(params_.output_width, params_.output_height) : image_size;
+  const cv::Mat T = calibration_.T * params_.translation_scale;
+  cv::Mat R1, R2, P1, P2, Q;
+  cv::Rect valid_left, valid_right;
+  try {
+    cv::stereoRectify(calibration_.K1, calibration_.D1, calibration_.K2, calibration_.D2, image_size, calibration_.R, T,
+                      R1, R2, P1, P2, Q, params_.zero_disparity ? cv::CALIB_ZERO_DISPARITY : 0, params_.alpha,
+                      out_size, &valid_left, &valid_right);
+    cv::initUndistortRectifyMap(calibration_.K1, calibration_.D1, R1, P1, out_size, CV_16SC2, map_left_x_, map_left_y_);
+    cv::initUndistortRectifyMap(calibration_.K2, calibration_.D2, R2, P2, out_size, CV_16SC2, map_right_x_, map_right_y_);
+  } catch (const cv::Exception& e) {
+    VP_THROW("cannot rectify with calibration '" << calibration_.source << "': " << e.err);
+  }
+  auto g = std::make_shared<StereoGeometry>();
+  g->P1 = cv::Matx34d(P1);
+  g->P2 = cv::Matx34d(P2);
+  g->Q = cv::Matx44d(Q);
+  g->R1 = cv::Matx33d(R1);
+  g->R2 = cv::Matx33d(R2);
+  g->focal_px = P1.at<double>(0, 0);
+  // P2(0,3) = -f * baseline along the rectified x axis (Bouguet puts the whole baseline there).
+  g->baseline_m = g->focal_px > 0 ? std::abs(P2.at<double>(0, 3)) / g->focal_px : cv::norm(T);
+  g->principal_left = {P1.at<double>(0, 2), P1.at<double>(1, 2)};
+  g->principal_right = {P2.at<double>(0, 2), P2.at<double>(1, 2)};
+  g->image_size = out_size;
+  g->valid_roi_left = valid_left;
+  g->valid_roi_right = valid_right;
+  g->K1 = cv::Matx33d(calibration_.K1);
+  g->K2 = cv::Matx33d(calibration_.K2);
+  g->D1 = to_vector(calibration_.D1);
+  g->D2 = to_vector(calibration_.D2);
+  g->R = cv::Matx33d(calibration_.R);
+  g->T = cv::Vec3d(T.at<double>(0), T.at<double>(1), T.at<double>(2));
+  g->calibration_image_size = image_size;
+  g->frame = params_.frame;
+  geometry_ = std::move(g);
+  image_size_ = image_size;
+}
+
+void Rectify::process(ProcessContext& ctx) {
+  const Image& left = ctx.require(kLeftIn);
+  const Image& right = ctx.require(kRightIn);
+  const std::uint64_t frame = ctx.frame_index();
+  if (left.mat.empty() || right.mat.empty())
+    VP_THROW("frame " << frame << ": the " << (left.mat.empty() ? "left" : "right") << " image is empty");
+  if (left.mat.size() != right.mat.size())
+    VP_THROW("frame " << frame << ": left image is " << left.mat.cols << "x" << left.mat.rows << " but right is "
+                      << right.mat.cols << "x" << right.mat.rows << "; both cameras must have the calibrated size");
+  if (image_size_.empty()) build(left.mat.size());
+  if (left.mat.size() != image_size_)
+    VP_THROW("frame " << frame << ": images are " << left.mat.cols << "x" << left.mat.rows << " but the calibration '"
+                      << calibration_.source << "' is for " << image_size_.width << "x" << image_size_.height
+                      << (calibration_.image_size.empty() ? " (the size of the first frame; the file gives none)" : ""));
+  const int interpolation = interpolation_flag(params_.interpolation);
+  Image left_out{cv::Mat(), left.camera}, right_out{cv::Mat(), right.camera};
+  cv::remap(left.mat, left_out.mat, map_left_x_, map_left_y_, interpolation, cv::BORDER_CONSTANT);
+  cv::remap(right.mat, right_out.mat, map_right_x_, map_right_y_, interpolation, cv::BORDER_CONSTANT);
+  ctx.put(kLeftOut, std::move(left_out));
+  ctx.put(kRightOut, std::move(right_out));
+  ctx.put_shared(kGeometry, geometry_);
+  ++frames_;
+}
+
+Metrics Rectify::metrics() const {
+  Metrics m;
+  m.values["frames_count"] = static_cast<double>(frames_);
+  if (geometry_) {
+    m.values["baseline_m"] = geometry_->baseline_m;
+    m.values["focal_px"] = geometry_->focal_px;
+  }
+  return m;
+}
+
+}  // namespace visionpipe::stereo

@@ -1,0 +1,104 @@
+#include "sgbm.hpp"
+
+#include <opencv2/ximgproc/disparity_filter.hpp>
+
+namespace visionpipe::stereo {
+
+void SemiGlobalMatcher::Params::declare(ParamBinder<Params>& b) {
+  b.field("num_disparities", &Params::num_disparities, "size of the disparity search range")
+      .unit("px").range(16, 2048).check(checks::multiple_of(16));
+  b.field("min_disparity", &Params::min_disparity, "smallest disparity searched").unit("px").range(-2048, 2048);
+  b.field("block_size", &Params::block_size, "side of the matching window (1 = pixel-wise)")
+      .unit("px").range(1, 255).check(checks::odd());
+  b.field("p1", &Params::p1, "smoothness penalty for a disparity change of 1 px (8*channels*block_size^2 is usual)")
+      .range(1, 1 << 24);
+  b.field("p2", &Params::p2, "smoothness penalty for larger changes; must exceed p1 (32*channels*block_size^2 is usual)")
+      .range(2, 1 << 24);
+  b.field("disp12_max_diff", &Params::disp12_max_diff,
+          "left-right check tolerance; OpenCV's SGBM always checks (values <= 0 would silently mean 1)")
+      .unit("px").range(1, 1 << 20);
+  b.field("pre_filter_cap", &Params::pre_filter_cap,
+          "x-derivative clip value; OpenCV uses max(cap, 15) | 1, so only odd values from 15 are distinct")
+      .range(15, 127).check(checks::odd());
+  b.field("uniqueness_ratio", &Params::uniqueness_ratio,
+          "the best cost must beat the second best by this percentage, else invalid").unit("%").range(0, 100);
+  b.field("speckle_window_size", &Params::speckle_window_size,
+          "regions of at most this many pixels with one disparity are removed; 0 = off")
+      .unit("px").range(0, 1 << 20);
+  b.field("speckle_range", &Params::speckle_range, "largest disparity step inside one speckle region")
+      .unit("px").range(0, 2048);
+  b.field("mode", &Params::mode,
+          "sgbm: 5 directions; hh: full 8-path (much memory); sgbm_3way: 3 directions, fastest; hh4: 4 paths")
+      .choices({"sgbm", "hh", "sgbm_3way", "hh4"});
+  b.field("roi_context", &Params::roi_context,
+          "image context kept around a ROI, beyond the block half-size and the disparity range")
+      .unit("px").range(0, 1024);
+  b.field("view", &Params::view,
+          "left: the left view's map; right: the right view's, as cv::ximgproc::createRightMatcher computes it")
+      .choices({"left", "right"});
+  b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
+    if (p.p2 <= p.p1)
+      issues.push_back({"p2", "must be greater than p1 = " + std::to_string(p.p1) + ", got " + std::to_string(p.p2) +
+                                  " (OpenCV would silently use p1 + 1)"});
+    if (p.speckle_window_size > 0 && p.speckle_range == 0)
+      issues.push_back({"speckle_range", "is 0 while speckle_window_size is " + std::to_string(p.speckle_window_size) +
+                                             ": speckle filtering would only join equal disparities; set a range "
+                                             "(e.g. 1-2 px) or speckle_window_size: 0"});
+  });
+}
+
+int SemiGlobalMatcher::mode_flag(const std::string& mode) {
+  if (mode == "hh") return cv::StereoSGBM::MODE_HH;
+  if (mode == "sgbm_3way") return cv::StereoSGBM::MODE_SGBM_3WAY;
+  if (mode == "hh4") return cv::StereoSGBM::MODE_HH4;
+  return cv::StereoSGBM::MODE_SGBM;
+}
+
+cv::Ptr<cv::StereoSGBM> SemiGlobalMatcher::make_matcher(const Params& p) {
+  return cv::StereoSGBM::create(p.min_disparity, p.num_disparities, p.block_size, p.p1, p.p2, p.disp12_max_diff,
+                                p.pre_filter_cap, p.uniqueness_ratio, p.speckle_window_size, p.speckle_range,
+                                mode_flag(p.mode));
+}
+
+SemiGlobalMatcher::SemiGlobalMatcher(const Params& params) : params_(params) {
+  cv::Ptr<cv::StereoSGBM> left = make_matcher(params_);
+  if (params_.view == "right")
+    matcher_ = cv::ximgproc::createRightMatcher(left);
+  else
+    matcher_ = left;
+}
+
+void SemiGlobalMatcher::process(ProcessContext& ctx) {
+  const Image& left = ctx.require(kLeft);
+  const Image& right = ctx.require(kRight);
+  const auto roi = ctx.get(kRoiPort);
+  const std::uint64_t frame = ctx.frame_index();
+  if (roi && params_.view == "right")
+    VP_THROW("frame " << frame << ": ROI matching is for the left view; disconnect 'roi' or use view: left");
+  if (roi && !roi->camera.empty() && !left.camera.empty() && roi->camera != left.camera)
+    VP_THROW("frame " << frame << ": the ROI is in camera '" << roi->camera << "' but the left image is camera '"
+                      << left.camera << "'; the matcher's ROI is in left-image pixels");
+  const MatcherInputs in = prepare_inputs(left, right, /*need_gray=*/false, frame, unused_left_, unused_right_);
+  Disparity out;
+  if (params_.view == "right") {
+    const MatcherInputs swapped{in.right, in.left};
+    out = run_matcher(*matcher_, swapped, nullptr, 0, 0, frame, scratch_);
+    out.camera = right.camera;
+  } else {
+    const int context = params_.block_size / 2 + params_.roi_context;
+    out = run_matcher(*matcher_, in, roi.get(), context, params_.block_size + 1, frame, scratch_);
+    out.camera = left.camera;
+  }
+  ++frames_;
+  if (roi) ++roi_frames_;
+  ctx.put(kDisparity, std::move(out));
+}
+
+Metrics SemiGlobalMatcher::metrics() const {
+  Metrics m;
+  m.values["frames_count"] = static_cast<double>(frames_);
+  m.values["roi_frames_count"] = static_cast<double>(roi_frames_);
+  return m;
+}
+
+}  // namespace visionpipe::stereo
