@@ -45,7 +45,9 @@ struct RunFailure {
   std::string stage;
   std::string plugin;
   std::optional<std::uint64_t> frame_index;  // none when it failed in open/close
-  std::string phase;                         // "construct", "open", "process", "close"
+  // "construct", "open", "process", "close", "metrics"; "run" for the run itself (trace file,
+  // progress callback); "interrupt" for a stop request.
+  std::string phase;
   std::string message;
   std::string detail;
   std::string str() const;  // one line for the user
@@ -54,8 +56,9 @@ struct RunFailure {
 struct RunResult {
   bool ok = false;
   bool interrupted = false;            // stopped by RunOptions::stop
-  std::optional<RunFailure> failure;
-  std::uint64_t frames = 0;            // frames that entered the graph and produced something
+  std::optional<RunFailure> failure;   // the first failure (it stopped the run)
+  std::vector<RunFailure> later_failures;  // failures after the first, e.g. close() errors
+  std::uint64_t frames = 0;            // frames a source produced and every stage handled to the end
   double wall_ms = 0;
   std::vector<StageTiming> timing;     // in node order
   std::map<std::string, std::map<std::string, double>> metrics;  // node id -> name -> value

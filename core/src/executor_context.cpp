@@ -1,0 +1,137 @@
+#include "executor_context.hpp"
+
+#include <sstream>
+#include <utility>
+
+#include <spdlog/spdlog.h>
+
+namespace visionpipe::core::internal {
+
+void log_for_node(const std::string& node_id, const std::uint64_t* frame_index, LogLevel level,
+                  std::string_view message) {
+  const auto spd_level = level == LogLevel::kDebug     ? spdlog::level::debug
+                         : level == LogLevel::kWarning ? spdlog::level::warn
+                                                       : spdlog::level::info;
+  if (frame_index)
+    spdlog::log(spd_level, "[{}] frame {}: {}", node_id, *frame_index, message);
+  else
+    spdlog::log(spd_level, "[{}] {}", node_id, message);
+}
+
+void StageOpenContext::log(LogLevel level, std::string_view message) const {
+  log_for_node(node_id_, nullptr, level, message);
+}
+
+StageProcessContext::StageProcessContext(std::string node_id, const Contract& contract,
+                                         std::vector<const std::atomic<bool>*> stop_flags)
+    : node_id_(std::move(node_id)), contract_(&contract), stop_flags_(std::move(stop_flags)) {}
+
+int StageProcessContext::input_index(std::string_view port) const {
+  for (size_t i = 0; i < contract_->inputs.size(); ++i)
+    if (contract_->inputs[i].name == port) return static_cast<int>(i);
+  return -1;
+}
+
+int StageProcessContext::output_index(std::string_view port) const {
+  for (size_t i = 0; i < contract_->outputs.size(); ++i)
+    if (contract_->outputs[i].name == port) return static_cast<int>(i);
+  return -1;
+}
+
+void StageProcessContext::begin_frame(std::uint64_t frame_index, std::int64_t timestamp_ns,
+                                      const Packet* const* inputs, Packet* outputs) {
+  frame_index_ = frame_index;
+  timestamp_ns_ = timestamp_ns;
+  inputs_ = inputs;
+  outputs_ = outputs;
+  ended_stream_ = false;
+}
+
+bool StageProcessContext::finish_frame() {
+  bool any = false;
+  for (size_t i = 0; i < contract_->outputs.size(); ++i) {
+    Packet& slot = outputs_[i];
+    if (slot.empty()) continue;
+    if (ended_stream_) {
+      slot = Packet{};
+      continue;
+    }
+    slot = slot.with_frame(frame_index_, timestamp_ns_);
+    any = true;
+  }
+  return any;
+}
+
+void StageProcessContext::abandon_frame() {
+  for (size_t i = 0; i < contract_->outputs.size(); ++i) outputs_[i] = Packet{};
+}
+
+const Packet* StageProcessContext::input(std::string_view port) const {
+  const int i = input_index(port);
+  if (i < 0) {
+    std::ostringstream names;
+    for (size_t k = 0; k < contract_->inputs.size(); ++k)
+      names << (k ? ", " : "") << contract_->inputs[k].name;
+    VP_THROW("node '" << node_id_ << "' asked for input port '" << port
+                      << "', which its contract does not declare (inputs: "
+                      << (contract_->inputs.empty() ? "none" : names.str()) << ")");
+  }
+  return inputs_ ? inputs_[i] : nullptr;
+}
+
+std::string StageProcessContext::declared_outputs() const {
+  if (contract_->outputs.empty()) return "none";
+  std::ostringstream names;
+  for (size_t k = 0; k < contract_->outputs.size(); ++k)
+    names << (k ? ", " : "") << contract_->outputs[k].name << " (" << contract_->outputs[k].type << ")";
+  return names.str();
+}
+
+void StageProcessContext::emit(std::string_view port, Packet packet) {
+  const int i = output_index(port);
+  if (i < 0)
+    VP_THROW("node '" << node_id_ << "' emitted on output port '" << port
+                      << "', which its contract does not declare (outputs: " << declared_outputs()
+                      << ")");
+  const PortSpec& spec = contract_->outputs[static_cast<size_t>(i)];
+  if (packet.empty())
+    VP_THROW("node '" << node_id_ << "' emitted an empty packet on output port '" << port << "'");
+  // Connections were type-checked against the contract; a packet of another type would reach a
+  // consumer that cannot read it.
+  if (spec.type != kAnyPacketType && packet.type() != spec.type)
+    VP_THROW("node '" << node_id_ << "' emitted a '" << packet.type() << "' packet on output port '"
+                      << port << "', which is declared as '" << spec.type << "'");
+  Packet& slot = outputs_[i];
+  if (!slot.empty())
+    VP_THROW("node '" << node_id_ << "' emitted twice on output port '" << port << "' in frame "
+                      << frame_index_ << "; a port carries one packet per frame");
+  slot = std::move(packet);
+}
+
+void StageProcessContext::set_timestamp_ns(std::int64_t timestamp_ns) {
+  if (!contract_->is_source())
+    VP_THROW("node '" << node_id_
+                      << "' called set_timestamp_ns(), which only sources may call: a frame's "
+                         "timestamp comes from its source");
+  timestamp_ns_ = timestamp_ns;
+}
+
+void StageProcessContext::end_of_stream() {
+  if (!contract_->is_source())
+    VP_THROW("node '" << node_id_
+                      << "' called end_of_stream(), which only sources (stages without inputs) may "
+                         "call");
+  ended_stream_ = true;
+}
+
+bool StageProcessContext::stop_requested() const {
+  for (const auto* flag : stop_flags_)
+    if (flag && flag->load(std::memory_order_relaxed)) return true;
+  return false;
+}
+
+void StageProcessContext::log(LogLevel level, std::string_view message) const {
+  log_for_node(node_id_, &frame_index_, level, message);
+}
+
+}  // namespace visionpipe::core::internal

@@ -1,0 +1,6 @@
+# Executor semantics (the test plugin from tests/support, the util plugin) and its timing helper.
+visionpipe_add_test(executor_test SOURCES executor_test.cpp
+                    LIBRARIES visionpipe_test_support nlohmann_json::nlohmann_json)
+visionpipe_add_test(executor_timing_test SOURCES timing_test.cpp)
+# White-box: the histogram is internal to the core.
+target_include_directories(executor_timing_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
