@@ -1,1 +1,368 @@
-// Scaffolding: replaced by the harness implementation (executor work).
+// The one-stage test harness (see include/visionpipe/testing/harness.hpp).
+//
+// Parameters go through the validator's decode_param(), and the stage gets the executor's own
+// ProcessContext, so a stage behaves here exactly as in a pipeline: same parameter errors, same
+// checks on what it emits (declared port, declared type, one packet per port and frame).
+#include "visionpipe/testing/harness.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <system_error>
+#include <utility>
+
+#include <yaml-cpp/yaml.h>
+
+#include "../src/executor_context.hpp"
+#include "visionpipe/core/diagnostic.hpp"
+#include "visionpipe/core/registry.hpp"
+#include "visionpipe/core/validate.hpp"
+#include "visionpipe/error.hpp"
+
+namespace visionpipe::testing {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string join(const std::vector<std::string>& names) {
+  if (names.empty()) return "none";
+  std::string out;
+  for (size_t i = 0; i < names.size(); ++i) out += (i ? ", " : "") + names[i];
+  return out;
+}
+
+std::vector<std::string> port_names(const std::vector<PortSpec>& ports) {
+  std::vector<std::string> names;
+  for (const auto& p : ports) names.push_back(p.name);
+  return names;
+}
+
+std::string suggestion_for(const std::string& name, const std::vector<std::string>& candidates) {
+  const std::string nearest = core::nearest_name(name, candidates);
+  return nearest.empty() ? std::string() : "; did you mean " + nearest + "?";
+}
+
+// "line 3: " from a YAML mark (1-based), empty when unknown.
+std::string where(const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  if (mark.line < 0) return {};
+  return "line " + std::to_string(mark.line + 1) + ", column " + std::to_string(mark.column + 1) + ": ";
+}
+
+std::string current_exception_message() {
+  try {
+    throw;
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return "unknown exception (not derived from std::exception)";
+  }
+}
+
+std::vector<fs::path> plugin_dirs_for(const HarnessOptions& options, bool& missing_ok) {
+  if (!options.plugin_dirs.empty()) {
+    missing_ok = false;  // folders the test named must exist
+    return options.plugin_dirs;
+  }
+  missing_ok = true;
+  std::vector<fs::path> dirs;
+#ifdef VISIONPIPE_BUILD_PLUGIN_DIR
+  dirs.emplace_back(VISIONPIPE_BUILD_PLUGIN_DIR);
+#endif
+  for (auto& d : core::default_plugin_dirs({})) dirs.push_back(std::move(d));
+  return dirs;
+}
+
+}  // namespace
+
+struct StageHarness::Impl {
+  // Declared first so that it is destroyed last: the stage and the packets it made run code of a
+  // plugin library that the registry keeps loaded.
+  std::unique_ptr<core::Registry> registry;
+  const core::StageEntry* entry = nullptr;
+  std::string node_id;
+  HarnessOptions options;
+  std::atomic<bool> never_stopping{false};
+  std::vector<Packet> queued;                 // per contract input, for the next frame
+  std::vector<std::vector<Packet>> produced;  // per contract output, every frame's packet
+  std::vector<Packet> frame_outputs;          // per contract output, scratch for one frame
+  std::unique_ptr<core::internal::StageProcessContext> context;
+  std::shared_ptr<Stage> stage;
+  bool opened = false;
+  bool closed = false;
+  bool ended = false;
+  std::uint64_t next_frame = 0;
+  std::uint64_t frames_run = 0;
+
+  ~Impl() {
+    // A destructor must not throw: a close() failure here has nobody to report to but the log.
+    if (opened && !closed) {
+      try {
+        closed = true;
+        stage->close();
+      } catch (...) {
+        core::internal::log_for_node(node_id, nullptr, LogLevel::kWarning,
+                                     "close() failed in the harness destructor: " + current_exception_message());
+      }
+    }
+    stage.reset();
+    produced.clear();
+    queued.clear();
+    frame_outputs.clear();
+  }
+
+  const Contract& contract() const { return entry->info.contract; }
+
+  int input_index(std::string_view port) const {
+    const auto& inputs = contract().inputs;
+    for (size_t i = 0; i < inputs.size(); ++i)
+      if (inputs[i].name == port) return static_cast<int>(i);
+    return -1;
+  }
+
+  int output_index(std::string_view port) const {
+    const auto& outputs = contract().outputs;
+    for (size_t i = 0; i < outputs.size(); ++i)
+      if (outputs[i].name == port) return static_cast<int>(i);
+    return -1;
+  }
+
+  // Errors from the stage reach the test as visionpipe::Error, with the frame it failed on.
+  template <class F>
+  void call_stage(const char* phase, const std::optional<std::uint64_t>& frame, F&& f) {
+    try {
+      f();
+    } catch (const Error& e) {
+      // A fresh Error made here: the plugin's exception object (and its vtable) stays behind.
+      throw Error(e.what(), e.detail());
+    } catch (...) {
+      std::ostringstream os;
+      os << "stage " << entry->info.name << " failed in " << phase;
+      if (frame) os << " at frame " << *frame;
+      os << ": " << current_exception_message();
+      throw Error(os.str());
+    }
+  }
+};
+
+StageHarness StageHarness::from_yaml(const std::string& yaml, const HarnessOptions& options) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    VP_THROW("harness YAML: line " << e.mark.line + 1 << ", column " << e.mark.column + 1 << ": " << e.msg);
+  }
+  if (!root.IsMap()) VP_THROW("harness YAML: expected a mapping with 'stage' and 'params'");
+
+  std::vector<std::string> problems;
+  const std::vector<std::string> top_keys = {"stage", "params", "id"};
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    if (std::find(top_keys.begin(), top_keys.end(), key) == top_keys.end())
+      problems.push_back(where(kv.first) + "unknown key '" + key + "' (keys: stage, params, id)" +
+                         suggestion_for(key, top_keys));
+  }
+  const YAML::Node stage_node = root["stage"];
+  if (!stage_node || !stage_node.IsScalar() || stage_node.Scalar().empty()) {
+    problems.push_back("'stage' must name a stage, e.g. stage: util.passthrough");
+    VP_THROW("harness YAML: " << join(problems));
+  }
+  const std::string stage_name = stage_node.Scalar();
+
+  auto impl = std::make_unique<Impl>();
+  impl->options = options;
+  impl->registry = std::make_unique<core::Registry>();
+  bool missing_ok = true;
+  const auto dirs = plugin_dirs_for(options, missing_ok);
+  impl->registry->load_directories(dirs, missing_ok);
+
+  impl->entry = impl->registry->find_stage(stage_name);
+  if (!impl->entry) {
+    std::ostringstream os;
+    os << where(stage_node) << "unknown stage '" << stage_name << "'"
+       << suggestion_for(stage_name, impl->registry->stage_names()) << " (plugin folders searched: ";
+    for (size_t i = 0; i < dirs.size(); ++i) os << (i ? ", " : "") << dirs[i].string();
+    os << ")";
+    for (const auto& e : impl->registry->errors()) os << "\n  plugin load error: " << e.message;
+    problems.push_back(os.str());
+  }
+  const YAML::Node id_node = root["id"];
+  impl->node_id = id_node && id_node.IsScalar() ? id_node.Scalar() : stage_name;
+
+  ParamValues values;
+  if (impl->entry) {
+    const Contract& contract = impl->entry->info.contract;
+    std::vector<std::string> names;
+    for (const auto& spec : contract.params) names.push_back(spec.name);
+    const YAML::Node params = root["params"];
+    std::map<std::string, bool> given;
+    bool all_decoded = true;
+    if (params && !params.IsNull() && !params.IsMap()) {
+      problems.push_back(where(params) + "'params' must be a mapping of parameter names to values");
+      all_decoded = false;
+    } else if (params && params.IsMap()) {
+      for (const auto& kv : params) {
+        const std::string key = kv.first.as<std::string>();
+        given[key] = true;
+        const auto spec = std::find_if(contract.params.begin(), contract.params.end(),
+                                       [&](const ParamSpec& s) { return s.name == key; });
+        if (spec == contract.params.end()) {
+          problems.push_back(where(kv.first) + "key '" + key + "': stage " + stage_name +
+                             " has no parameter '" + key + "' (parameters: " + join(names) + ")" +
+                             suggestion_for(key, names));
+          continue;
+        }
+        std::string kind, message;
+        auto value = core::decode_param(*spec, kv.second, options.base_dir, options.output_dir, kind, message);
+        if (!value) {
+          all_decoded = false;
+          problems.push_back(where(kv.second) + "key '" + key + "': " + message);
+          continue;
+        }
+        values.set(key, std::move(*value));
+      }
+    }
+    for (const auto& spec : contract.params) {
+      if (given.count(spec.name)) continue;
+      if (spec.required) {
+        all_decoded = false;
+        problems.push_back("key '" + spec.name + "': required parameter (" + to_string(spec.type) +
+                           ") is not set" + (spec.doc.empty() ? std::string() : ": " + spec.doc));
+        continue;
+      }
+      values.set(spec.name, core::resolve_default_path(spec, options.base_dir, options.output_dir));
+    }
+    // Cross checks assume every field holds a valid value, as in the validator.
+    if (all_decoded && problems.empty() && contract.check_params) {
+      try {
+        for (const auto& issue : contract.check_params(values))
+          problems.push_back("key '" + issue.key + "': " + issue.message);
+      } catch (...) {
+        problems.push_back("the stage's parameter check failed: " + current_exception_message());
+      }
+    }
+  }
+  if (!problems.empty()) {
+    std::ostringstream os;
+    os << "harness: stage '" << stage_name << "': " << problems.size()
+       << (problems.size() == 1 ? " problem" : " problems");
+    for (const auto& p : problems) os << "\n  " << p;
+    throw Error(os.str());
+  }
+
+  impl->stage = impl->registry->create_stage(*impl->entry, values);
+  const Contract& contract = impl->entry->info.contract;
+  impl->queued.resize(contract.inputs.size());
+  impl->produced.resize(contract.outputs.size());
+  impl->frame_outputs.resize(contract.outputs.size());
+  impl->context = std::make_unique<core::internal::StageProcessContext>(
+      impl->node_id, contract, std::vector<const std::atomic<bool>*>{&impl->never_stopping});
+  return StageHarness(std::move(impl));
+}
+
+StageHarness::StageHarness(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+StageHarness::StageHarness(StageHarness&&) noexcept = default;
+StageHarness& StageHarness::operator=(StageHarness&&) noexcept = default;
+StageHarness::~StageHarness() = default;
+
+void StageHarness::push(std::string_view port, Packet packet) {
+  Impl& h = *impl_;
+  const auto& inputs = h.contract().inputs;
+  const int i = h.input_index(port);
+  if (i < 0)
+    VP_THROW("harness: stage " << h.entry->info.name << " has no input '" << port << "' (inputs: "
+                               << join(port_names(inputs)) << ")"
+                               << suggestion_for(std::string(port), port_names(inputs)));
+  const PortSpec& spec = inputs[static_cast<size_t>(i)];
+  if (packet.empty()) VP_THROW("harness: pushed an empty packet to input '" << port << "'");
+  if (spec.type != kAnyPacketType && packet.type() != spec.type)
+    VP_THROW("harness: input '" << port << "' of stage " << h.entry->info.name << " takes '"
+                                << spec.type << "' packets, got '" << packet.type() << "'");
+  h.queued[static_cast<size_t>(i)] = std::move(packet);
+}
+
+bool StageHarness::run_frame() {
+  Impl& h = *impl_;
+  if (h.closed) VP_THROW("harness: run_frame() after close()");
+  if (h.ended) return false;
+  const Contract& contract = h.contract();
+  const std::uint64_t frame = h.next_frame;
+  // Missing required inputs are a mistake in the test; the executor would silently skip the frame.
+  for (size_t i = 0; i < contract.inputs.size(); ++i) {
+    if (contract.inputs[i].required && h.queued[i].empty())
+      VP_THROW("harness: input '" << contract.inputs[i].name << "' is required; push() a packet before run_frame() (frame "
+                                  << frame << ")");
+  }
+  if (!h.opened) {
+    const core::internal::StageOpenContext open_ctx(h.node_id, h.options.output_dir);
+    h.call_stage("open", std::nullopt, [&] { h.stage->open(open_ctx); });
+    h.opened = true;
+  }
+
+  std::vector<Packet> inputs(contract.inputs.size());
+  std::vector<const Packet*> input_ptrs(contract.inputs.size(), nullptr);
+  std::int64_t timestamp_ns = 0;
+  bool have_timestamp = false;
+  for (size_t i = 0; i < contract.inputs.size(); ++i) {
+    if (h.queued[i].empty()) continue;
+    // Stamped like the executor does: the packet belongs to this frame; its timestamp is kept.
+    inputs[i] = h.queued[i].with_frame(frame, h.queued[i].timestamp_ns());
+    input_ptrs[i] = &inputs[i];
+    if (!have_timestamp) timestamp_ns = inputs[i].timestamp_ns();
+    have_timestamp = true;
+    h.queued[i] = Packet{};
+  }
+  for (Packet& p : h.frame_outputs) p = Packet{};
+  h.context->begin_frame(frame, timestamp_ns, input_ptrs.data(), h.frame_outputs.data());
+  ++h.next_frame;
+  try {
+    h.call_stage("process", frame, [&] { h.stage->process(*h.context); });
+  } catch (...) {
+    h.context->abandon_frame();
+    throw;
+  }
+  h.context->finish_frame();
+  if (h.context->ended_stream()) {
+    h.ended = true;
+    return false;
+  }
+  ++h.frames_run;
+  for (size_t i = 0; i < h.frame_outputs.size(); ++i)
+    if (!h.frame_outputs[i].empty()) h.produced[i].push_back(std::move(h.frame_outputs[i]));
+  return true;
+}
+
+const std::vector<Packet>& StageHarness::outputs(std::string_view port) const {
+  const Impl& h = *impl_;
+  const int i = h.output_index(port);
+  if (i < 0) {
+    const auto names = port_names(h.contract().outputs);
+    VP_THROW("harness: stage " << h.entry->info.name << " has no output '" << port << "' (outputs: "
+                               << join(names) << ")" << suggestion_for(std::string(port), names));
+  }
+  return h.produced[static_cast<size_t>(i)];
+}
+
+void StageHarness::close() {
+  Impl& h = *impl_;
+  if (h.closed) return;
+  h.closed = true;
+  if (h.opened) h.call_stage("close", std::nullopt, [&] { h.stage->close(); });
+}
+
+Metrics StageHarness::metrics() const {
+  const Impl& h = *impl_;
+  if (!h.closed) VP_THROW("harness: metrics() is for after close(), as in a pipeline run");
+  try {
+    return h.stage->metrics();
+  } catch (...) {
+    throw Error("stage " + h.entry->info.name + " failed in metrics(): " + current_exception_message());
+  }
+}
+
+std::uint64_t StageHarness::frames_run() const { return impl_->frames_run; }
+
+}  // namespace visionpipe::testing
