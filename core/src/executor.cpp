@@ -279,11 +279,11 @@ class PipelineRun {
         if (std::find(producers.begin(), producers.end(), in.from_node) == producers.end())
           producers.push_back(in.from_node);
       }
-      if (!n.is_source && producers.empty()) {
-        record_failure(node_failure(i, "construct", std::nullopt,
-                                    {"the stage has inputs but none is connected", ""}));
-        return false;
-      }
+      // Only optional inputs, none connected: the node never has anything to process. The frames
+      // still pass through it (fed by the ticker), so that the graph's bookkeeping stays uniform.
+      if (!n.is_source && producers.empty())
+        spdlog::warn("[{}] none of its (optional) inputs is connected: {} will never be called",
+                     n.decl->id, n.entry->info.name);
       n.producer_count = static_cast<int>(producers.size());
       for (size_t p : producers) nodes_[p].consumers.push_back(i);
       if (n.is_source) ++sources_remaining_;
@@ -392,7 +392,7 @@ class PipelineRun {
         else
           flow::make_edge(flow::output_port<0>(*stage_nodes[i]), *sequencers[c]);
       }
-      if (nodes_[i].is_source) flow::make_edge(limiter, *sequencers[i]);
+      if (nodes_[i].producer_count == 0) flow::make_edge(limiter, *sequencers[i]);
     }
     flow::make_edge(ticker, limiter);
     ticker.activate();

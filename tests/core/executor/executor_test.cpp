@@ -54,11 +54,14 @@ struct HostLog {
   std::vector<const void*> image_data;      // cv::Mat data pointer per frame, at the sink
   std::vector<const void*> image_payloads;  // Packet::payload_address per frame, at the sink
   std::vector<std::uint64_t> even_frames;   // frames the "every other frame" stage forwarded
+  int optional_calls = 0;                   // process() calls of host.optional_pair
+  int optional_present = 0;                 // ... in which its optional input was present
   void clear() {
     std::lock_guard lock(mutex);
     image_data.clear();
     image_payloads.clear();
     even_frames.clear();
+    optional_calls = optional_present = 0;
   }
 };
 HostLog g_host_log;
@@ -113,6 +116,18 @@ class EvenFramesOnly final : public visionpipe::Stage {
   }
 };
 
+// A required input `a` and an optional input `b`.
+class OptionalPair final : public visionpipe::Stage {
+ public:
+  static constexpr visionpipe::InputPort<TestNumber> kA{"a", "required", true};
+  static constexpr visionpipe::InputPort<TestNumber> kB{"b", "optional", false};
+  void process(ProcessContext& ctx) override {
+    std::lock_guard lock(g_host_log.mutex);
+    ++g_host_log.optional_calls;
+    if (ctx.input(kB.name)) ++g_host_log.optional_present;
+  }
+};
+
 // Breaks the emit rules in the way chosen by its name.
 class BadEmitter final : public visionpipe::Stage {
  public:
@@ -147,6 +162,11 @@ class ExecutorTest : public ::testing::Test {
     registry_->add_stage(host_stage("host.even_only",
                                     Contract{}.input(EvenFramesOnly::kIn).output(EvenFramesOnly::kOut),
                                     [] { return std::make_unique<EvenFramesOnly>(); }));
+    registry_->add_stage(host_stage("host.optional_pair",
+                                    Contract{}.input(OptionalPair::kA).input(OptionalPair::kB),
+                                    [] { return std::make_unique<OptionalPair>(); }));
+    registry_->add_stage(host_stage("host.optional_only", Contract{}.input(OptionalPair::kB),
+                                    [] { return std::make_unique<OptionalPair>(); }));
     for (const char* how : {"undeclared_port", "wrong_type", "twice"}) {
       registry_->add_stage(host_stage(std::string("host.bad_emit_") + how,
                                       Contract{}.input(BadEmitter::kIn).output(BadEmitter::kOut),
@@ -399,6 +419,29 @@ TEST_F(ExecutorTest, AbsentRequiredInputSkipsTheStageForThatFrame) {
   EXPECT_EQ(metric(r, "sink", "frames_count"), 5);
   EXPECT_EQ(metric(r, "all", "frames_count"), 10);
   EXPECT_EQ(metric(r, "sink", "value_sum"), 2 * (0 + 2 + 4 + 6 + 8));
+}
+
+TEST_F(ExecutorTest, AbsentOptionalInputStillCallsTheStage) {
+  auto b = builder();
+  b.node("src", "test.counter", {{"count", i64(10)}})
+      .node("even", "host.even_only", {}, {{"in", "src.value"}})
+      .node("pair", "host.optional_pair", {}, {{"a", "src.value"}, {"b", "even.out"}});
+  const RunResult r = run(b, threads(2));
+  ASSERT_TRUE(r.ok) << failure_text(r);
+  EXPECT_EQ(g_host_log.optional_calls, 10);
+  EXPECT_EQ(g_host_log.optional_present, 5);
+}
+
+TEST_F(ExecutorTest, NodeWithNoConnectedInputIsNeverCalled) {
+  auto b = builder();
+  b.node("src", "test.counter", {{"count", i64(6)}})
+      .node("lonely", "host.optional_only")
+      .node("sink", "test.record", {}, {{"in", "src.value"}});
+  const RunResult r = run(b, threads(2));
+  ASSERT_TRUE(r.ok) << failure_text(r);
+  EXPECT_EQ(r.frames, 6u);
+  EXPECT_EQ(g_host_log.optional_calls, 0);
+  EXPECT_EQ(metric(r, "sink", "frames_count"), 6);
 }
 
 TEST_F(ExecutorTest, ProgressCallbackCountsFinishedFrames) {

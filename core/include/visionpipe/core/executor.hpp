@@ -7,6 +7,12 @@
 // Results do not depend on the thread count. A stage that throws (or SIGINT / external stop) stops
 // the run: no new frames start, frames in flight drain without further processing, every opened
 // stage is closed, and the failure names the node, stage, plugin and frame.
+//
+// Frames: a ticker starts frame 0, 1, 2, ... and every source is called once per frame until it
+// calls end_of_stream(); the run ends when every source has ended (or after max_frames). A stage
+// is skipped for a frame when a required input is absent, or when no input at all is present;
+// its outputs are then absent too. RunResult::frames counts frames some source produced and that
+// every stage handled to the end (frames after the sources ended, or dropped by a stop, are not).
 #pragma once
 
 #include <atomic>
