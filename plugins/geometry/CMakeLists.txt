@@ -1,0 +1,17 @@
+# geometry: triangulators (geometry.triangulate_*) and io.positions_writer.
+# The maths is a static library so that tests and the benchmark can call it directly.
+find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d)
+add_library(visionpipe_geometry_lib STATIC triangulation.cpp)
+target_include_directories(visionpipe_geometry_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(visionpipe_geometry_lib PUBLIC visionpipe::sdk opencv_core PRIVATE opencv_calib3d)
+target_compile_options(visionpipe_geometry_lib PRIVATE ${VISIONPIPE_WARNINGS})
+set_target_properties(visionpipe_geometry_lib PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)
+
+visionpipe_add_plugin(geometry
+  SOURCES triangulate_disparity.cpp triangulate_pixel_offset.cpp triangulate_general.cpp
+          positions_writer.cpp plugin.cpp
+  LIBRARIES visionpipe_geometry_lib opencv_calib3d nlohmann_json::nlohmann_json)
+# stereo/stereo_geometry.hpp: the packet types shared with the stereo plugin.
+target_include_directories(visionpipe_plugin_geometry PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
+target_include_directories(visionpipe_geometry_lib PUBLIC ${PROJECT_SOURCE_DIR}/plugins)

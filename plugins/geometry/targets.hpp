@@ -1,0 +1,36 @@
+// geometry: small helpers the triangulation stages share (target selection, geometry checks).
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <numeric>
+#include <vector>
+
+#include <visionpipe/visionpipe.hpp>
+
+#include "stereo/stereo_geometry.hpp"
+
+namespace visionpipe::geometry {
+
+// Centre of a box: pixel k covers [k - 0.5, k + 0.5], so a box's centre is x + w/2 exactly.
+inline cv::Point2d box_center(const cv::Rect2d& box) { return {box.x + box.width / 2.0, box.y + box.height / 2.0}; }
+
+// Indices of at most `limit` detections, highest score first (ties keep their order).
+inline std::vector<size_t> best_first(const Detections& detections, size_t limit) {
+  std::vector<size_t> order(detections.items.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return detections.items[a].score > detections.items[b].score;
+  });
+  if (order.size() > limit) order.resize(limit);
+  return order;
+}
+
+// The rectified part of a stereo.geometry packet must be usable before anything is triangulated.
+inline void check_rectified_geometry(const stereo::StereoGeometry& g, std::uint64_t frame) {
+  if (!(g.focal_px > 0) || !(g.baseline_m > 0))
+    VP_THROW("frame " << frame << ": stereo geometry has focal " << g.focal_px << " px and baseline "
+                      << g.baseline_m << " m; both must be positive (is the geometry from stereo.rectify?)");
+}
+
+}  // namespace visionpipe::geometry

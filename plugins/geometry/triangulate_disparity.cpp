@@ -1,0 +1,119 @@
+#include "triangulate_disparity.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "targets.hpp"
+
+namespace visionpipe::geometry {
+
+void TriangulateDisparity::Params::declare(ParamBinder<Params>& b) {
+  b.field("statistic", &Params::statistic, "robust statistic of the valid disparities in a region")
+      .choices({"median", "mean", "trimmed_mean"});
+  b.field("trim_fraction", &Params::trim_fraction, "trimmed_mean: share of the values cut at each end")
+      .range(0.0, 0.49);
+  b.field("region", &Params::region, "shape of the region inside a detection box: the inscribed ellipse or the box")
+      .choices({"ellipse", "box"});
+  b.field("region_scale", &Params::region_scale, "region size as a share of the box, about the box centre")
+      .range(0.01, 1.0);
+  b.field("min_valid_fraction", &Params::min_valid_fraction,
+          "fewer valid disparities than this share of the region's pixels: no point for the target")
+      .range(0.0, 1.0);
+  b.field("method", &Params::method, "direct: X = B·x/d, Y = B·y/d, Z = B·f/d; q: through the matrix Q")
+      .choices({"direct", "q"});
+  b.field("max_targets", &Params::max_targets, "number of detections triangulated, best score first")
+      .range(1, 1000);
+  b.field("first_id", &Params::first_id, "id of the best target; the k-th best gets first_id + k").range(0, 1e6);
+}
+
+TriangulateDisparity::TriangulateDisparity(const Params& params)
+    : params_(params), statistic_(parse_statistic(params.statistic)) {}
+
+TriangulateDisparity::RegionResult TriangulateDisparity::measure_region(const cv::Mat& disparity,
+                                                                        const cv::Rect2d& box) {
+  RegionResult result;
+  result.center = box_center(box);
+  const double half_w = params_.region_scale * box.width / 2.0;
+  const double half_h = params_.region_scale * box.height / 2.0;
+  if (!(half_w > 0) || !(half_h > 0)) return result;
+  // Pixel k covers [k - 0.5, k + 0.5]; a pixel belongs to the region when its centre does.
+  const int x0 = std::max(0, static_cast<int>(std::ceil(result.center.x - half_w)));
+  const int x1 = std::min(disparity.cols - 1, static_cast<int>(std::floor(result.center.x + half_w)));
+  const int y0 = std::max(0, static_cast<int>(std::ceil(result.center.y - half_h)));
+  const int y1 = std::min(disparity.rows - 1, static_cast<int>(std::floor(result.center.y + half_h)));
+  const bool ellipse = params_.region == "ellipse";
+  scratch_.clear();
+  size_t region_pixels = 0;
+  for (int y = y0; y <= y1; ++y) {
+    const float* row = disparity.ptr<float>(y);
+    const double dy = (y - result.center.y) / half_h;
+    for (int x = x0; x <= x1; ++x) {
+      if (ellipse) {
+        const double dx = (x - result.center.x) / half_w;
+        if (dx * dx + dy * dy > 1.0) continue;
+      }
+      ++region_pixels;
+      if (Disparity::is_valid(row[x]) && row[x] > 0.0f) scratch_.push_back(row[x]);
+    }
+  }
+  if (region_pixels == 0 || scratch_.empty()) return result;
+  result.valid_fraction = static_cast<double>(scratch_.size()) / static_cast<double>(region_pixels);
+  if (result.valid_fraction < params_.min_valid_fraction) return result;
+  result.disparity = robust_statistic(scratch_, statistic_, params_.trim_fraction);
+  result.ok = true;
+  return result;
+}
+
+void TriangulateDisparity::process(ProcessContext& ctx) {
+  const Disparity& disparity = ctx.require(kDisparity);
+  const Detections& detections = ctx.require(kDetections);
+  const stereo::StereoGeometry& geometry = ctx.require(kGeometry);
+  if (disparity.values.type() != CV_32FC1)
+    VP_THROW("frame " << ctx.frame_index() << ": disparity must be CV_32FC1 (float pixels), got type "
+                      << cv::typeToString(disparity.values.type()));
+  if (geometry.image_size.area() > 0 && disparity.values.size() != geometry.image_size)
+    VP_THROW("frame " << ctx.frame_index() << ": disparity map is " << disparity.values.cols << "x"
+                      << disparity.values.rows << " but the rectified geometry is for "
+                      << geometry.image_size.width << "x" << geometry.image_size.height << " images");
+  check_rectified_geometry(geometry, ctx.frame_index());
+
+  RectifiedPair pair;
+  pair.focal_px = geometry.focal_px;
+  pair.baseline = geometry.baseline_m;
+  pair.principal_left = geometry.principal_left;
+  pair.principal_right_x = geometry.principal_right.x;
+
+  Points3D points;
+  points.frame = geometry.frame;
+  Metrics frame_metrics;
+  const std::vector<size_t> order = best_first(detections, static_cast<size_t>(params_.max_targets));
+  size_t triangulated = 0;
+  for (size_t k = 0; k < order.size(); ++k) {
+    const RegionResult r = measure_region(disparity.values, detections.items[order[k]].box);
+    if (k == 0) {
+      frame_metrics.values["valid_fraction"] = r.valid_fraction;
+      if (r.ok) frame_metrics.values["disparity_px"] = r.disparity;
+    }
+    if (!r.ok) continue;
+    // A statistic at or below the principal-point offset is no point in front of the cameras:
+    // the target is not triangulated this frame rather than the run stopping.
+    if (!(r.disparity - (pair.principal_left.x - pair.principal_right_x) > 0)) continue;
+    points.points.push_back(params_.method == "q" ? triangulate_with_q(geometry.Q, r.center, r.disparity)
+                                                  : triangulate_rectified(pair, r.center, r.disparity));
+    points.ids.push_back(params_.first_id + static_cast<int>(k));
+    ++triangulated;
+  }
+  targets_total_ += order.size();
+  triangulated_total_ += triangulated;
+  frame_metrics.values["targets_count"] = static_cast<double>(order.size());
+  frame_metrics.values["triangulated_count"] = static_cast<double>(triangulated);
+  ctx.put(kPoints, std::move(points));
+  ctx.put(kMetrics, std::move(frame_metrics));
+}
+
+Metrics TriangulateDisparity::metrics() const {
+  return {{{"targets_count", static_cast<double>(targets_total_)},
+           {"triangulated_count", static_cast<double>(triangulated_total_)}}};
+}
+
+}  // namespace visionpipe::geometry

@@ -1,0 +1,93 @@
+// geometry.triangulate_disparity — target positions from a rectified disparity map (the
+// traditional and ROI-matching localisation methods of the static-target paper, eq. 14).
+//
+// Purpose: for each target region (a detection box on the LEFT rectified image), take a robust
+//          statistic of the valid disparities inside the region and triangulate the region's
+//          centre: X = B·x/d, Y = B·y/d, Z = B·f/d (x, y relative to the left principal point), or
+//          the same through Q. The point is in the left rectified camera frame (geometry.frame),
+//          metres. Note that a disparity map sees the target's SURFACE: for a ball of radius r the
+//          median visible surface lies about 0.7·r in front of its centre, which this method, like
+//          the paper's, does not correct.
+// Ports:   in  disparity   (disparity)        left-view disparity of the rectified pair, float px
+//          in  detections  (detections)       target regions in left rectified pixels
+//          in  geometry    (stereo.geometry)  P1/P2/Q/baseline of the rectified pair
+//          out points      (points3d)         one point per triangulated target, ids first_id + k
+//                                             for the k-th detection by decreasing score
+//          out metrics     (metrics)          per frame: targets_count, triangulated_count and, for
+//                                             the best target, disparity_px and valid_fraction
+// Params:  statistic        enum    median | mean | trimmed_mean                default median
+//          trim_fraction    double  [0, 0.49] share cut at EACH end (trimmed_mean)   default 0.1
+//          region           enum    ellipse (inscribed in the box) | box         default ellipse
+//          region_scale     double  (0, 1], region size as a share of the box    default 0.8
+//          min_valid_fraction double [0, 1] fewer valid pixels than this share of the region:
+//                                   no point for that target this frame          default 0.2
+//          method           enum    direct (eq. 14) | q (reprojection matrix)    default direct
+//          max_targets      int     [1, 1000] detections used, best score first  default 1
+//          first_id         int     [0, 1e6] id of the best target               default 0
+// Errors:  process: disparity map and geometry image sizes differ; a detection box outside the
+//          map is clipped (entirely outside: no point, counted as not triangulated).
+//
+//   - id: triangulate
+//     stage: geometry.triangulate_disparity
+//     params: {statistic: median, region_scale: 0.8}
+//     inputs: {disparity: match.disparity, detections: locate.detections, geometry: rectify.geometry}
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <visionpipe/visionpipe.hpp>
+
+#include "stereo/stereo_geometry.hpp"
+#include "triangulation.hpp"
+
+namespace visionpipe::geometry {
+
+class TriangulateDisparity final : public Stage {
+ public:
+  static constexpr std::string_view kName = "geometry.triangulate_disparity";
+  static constexpr std::string_view kSummary =
+      "3-D target positions from a robust statistic of the disparities inside each target region";
+  static constexpr InputPort<Disparity> kDisparity{"disparity", "left-view disparity of the rectified pair"};
+  static constexpr InputPort<Detections> kDetections{"detections", "target regions in left rectified pixels"};
+  static constexpr InputPort<stereo::StereoGeometry> kGeometry{"geometry", "geometry of the rectified pair"};
+  static constexpr OutputPort<Points3D> kPoints{"points", "target positions, left rectified frame, metres"};
+  static constexpr OutputPort<Metrics> kMetrics{"metrics", "per-frame counts and the best target's disparity"};
+
+  struct Params {
+    std::string statistic = "median";
+    double trim_fraction = 0.1;
+    std::string region = "ellipse";
+    double region_scale = 0.8;
+    double min_valid_fraction = 0.2;
+    std::string method = "direct";
+    int max_targets = 1;
+    int first_id = 0;
+    static void declare(ParamBinder<Params>& b);
+  };
+
+  static Contract contract() {
+    return Contract{}.input(kDisparity).input(kDetections).input(kGeometry).output(kPoints).output(kMetrics);
+  }
+  explicit TriangulateDisparity(const Params& params);
+  void process(ProcessContext& ctx) override;
+  Metrics metrics() const override;
+
+  // What one target region yields; exposed for tests.
+  struct RegionResult {
+    bool ok = false;
+    double disparity = 0;       // the statistic, px
+    double valid_fraction = 0;  // valid pixels / pixels of the region
+    cv::Point2d center;         // region centre, left rectified pixels
+  };
+  RegionResult measure_region(const cv::Mat& disparity, const cv::Rect2d& box);
+
+ private:
+  Params params_;
+  Statistic statistic_;
+  std::vector<float> scratch_;  // the region's valid disparities, reused across frames
+  std::uint64_t targets_total_ = 0, triangulated_total_ = 0;
+};
+
+}  // namespace visionpipe::geometry

@@ -1,0 +1,144 @@
+// eval.position on hand-made cases whose errors are worked out below.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "../stage_test_support.hpp"
+
+using visionpipe::Metrics;
+using visionpipe::Points3D;
+using vp_test::error_of;
+using vp_test::make_stage;
+using vp_test::ScratchDir;
+
+// Frame 0: truth (0, 0, 1) m, estimate 3 mm off in x and 4 mm in y -> 5 mm.
+// Frame 1: truth (1, 1, 1) m, estimate 12 mm further in z            -> 12 mm.
+// Frame 2: truth (0, 0, 2) m, estimate 3 mm short in x and 4 mm in z -> 5 mm.
+// Euclidean errors 5, 12, 5: mean 22/3, RMSE sqrt((25 + 144 + 25) / 3), max 12, min 5,
+// population std sqrt(mean of squares - mean²) = sqrt(194/3 - (22/3)²).
+// Per axis (x: 3, 0, -3; y: 4, 0, 0; z: 0, 12, -4): mean x 0, |x| 2, max |x| 3, std x sqrt(6);
+// mean z 8/3, |z| 16/3, std z sqrt(160/3 - 64/9), RMSE z sqrt(160/3).
+TEST(EvalPosition, HandMadeErrors) {
+  ScratchDir dir;
+  auto h = make_stage("stage: eval.position\n", dir.path());
+  const auto frame = [&](cv::Point3d estimate, cv::Point3d truth) {
+    h.push("estimate", Points3D{{estimate}, {0}, "left"});
+    h.push("truth", Points3D{{truth}, {0}, "left"});
+    h.run_frame();
+  };
+  frame({0.003, 0.004, 1.0}, {0, 0, 1});
+  frame({1, 1, 1.012}, {1, 1, 1});
+  frame({-0.003, 0, 1.996}, {0, 0, 2});
+  const auto per_frame = h.outputs_as<Metrics>("metrics");
+  ASSERT_EQ(per_frame.size(), 3u);
+  EXPECT_NEAR(per_frame[0]->values.at("error_mm"), 5.0, 1e-9);
+  EXPECT_NEAR(per_frame[0]->values.at("error_x_mm"), 3.0, 1e-9);
+  EXPECT_NEAR(per_frame[1]->values.at("error_z_mm"), 12.0, 1e-9);
+  EXPECT_DOUBLE_EQ(per_frame[2]->values.at("matched_count"), 1.0);
+  h.close();
+  const auto m = h.metrics().values;
+  const double tolerance = 1e-9;
+  EXPECT_NEAR(m.at("mean_error_mm"), 22.0 / 3, tolerance);
+  EXPECT_NEAR(m.at("rmse_mm"), std::sqrt(194.0 / 3), tolerance);
+  EXPECT_NEAR(m.at("max_error_mm"), 12.0, tolerance);
+  EXPECT_NEAR(m.at("min_error_mm"), 5.0, tolerance);
+  EXPECT_NEAR(m.at("std_error_mm"), std::sqrt(194.0 / 3 - (22.0 / 3) * (22.0 / 3)), tolerance);
+  EXPECT_NEAR(m.at("mean_error_x_mm"), 0.0, tolerance);
+  EXPECT_NEAR(m.at("mean_abs_error_x_mm"), 2.0, tolerance);
+  EXPECT_NEAR(m.at("max_abs_error_x_mm"), 3.0, tolerance);
+  EXPECT_NEAR(m.at("std_error_x_mm"), std::sqrt(6.0), tolerance);
+  EXPECT_NEAR(m.at("mean_error_y_mm"), 4.0 / 3, tolerance);
+  EXPECT_NEAR(m.at("mean_error_z_mm"), 8.0 / 3, tolerance);
+  EXPECT_NEAR(m.at("mean_abs_error_z_mm"), 16.0 / 3, tolerance);
+  EXPECT_NEAR(m.at("std_error_z_mm"), std::sqrt(160.0 / 3 - 64.0 / 9), tolerance);
+  EXPECT_NEAR(m.at("rmse_z_mm"), std::sqrt(160.0 / 3), tolerance);
+  EXPECT_NEAR(m.at("frame0_error_mm"), 5.0, tolerance);
+  EXPECT_NEAR(m.at("frame1_error_mm"), 12.0, tolerance);
+  EXPECT_NEAR(m.at("frame2_error_mm"), 5.0, tolerance);
+  EXPECT_DOUBLE_EQ(m.at("matched_count"), 3.0);
+  EXPECT_DOUBLE_EQ(m.at("missed_count"), 0.0);
+}
+
+TEST(EvalPosition, MatchesByIdCountsMissedAndExtra) {
+  ScratchDir dir;
+  auto h = make_stage("stage: eval.position\nparams: {per_frame_limit: 1}\n", dir.path());
+  // Truth ids 0 and 1; the estimate has 1 (2 mm off) and 7 (no truth): one match, one miss, one extra.
+  h.push("estimate", Points3D{{{0, 0, 3}, {5, 5, 5.002}}, {7, 1}, "a"});
+  h.push("truth", Points3D{{{0, 0, 1}, {5, 5, 5}}, {0, 1}, "b"});
+  h.run_frame();
+  h.push("estimate", Points3D{{}, {}, "a"});  // nothing found this frame
+  h.push("truth", Points3D{{{0, 0, 1}, {5, 5, 5}}, {0, 1}, "b"});
+  h.run_frame();
+  const auto per_frame = h.outputs_as<Metrics>("metrics");
+  EXPECT_NEAR(per_frame[0]->values.at("error_mm"), 2.0, 1e-9);
+  EXPECT_EQ(per_frame[1]->values.count("error_mm"), 0u);
+  h.close();
+  const auto m = h.metrics().values;
+  EXPECT_DOUBLE_EQ(m.at("matched_count"), 1.0);
+  EXPECT_DOUBLE_EQ(m.at("missed_count"), 3.0);
+  EXPECT_DOUBLE_EQ(m.at("extra_count"), 1.0);
+  EXPECT_NEAR(m.at("mean_error_mm"), 2.0, 1e-9);
+  EXPECT_NEAR(m.at("frame0_error_mm"), 2.0, 1e-9);
+}
+
+TEST(EvalPosition, TruthIdsRestrictWhatIsEvaluated) {
+  ScratchDir dir;
+  auto h = make_stage("stage: eval.position\nparams: {truth_ids: [0]}\n", dir.path());
+  // The scene's other target (id 1, e.g. clutter) is not what the pipeline localises.
+  h.push("estimate", Points3D{{{0, 0, 1.001}}, {0}, "left"});
+  h.push("truth", Points3D{{{0, 0, 1}, {1, 1, 1}}, {0, 1}, "left"});
+  h.run_frame();
+  h.close();
+  EXPECT_DOUBLE_EQ(h.metrics().values.at("missed_count"), 0.0);
+  EXPECT_NEAR(h.metrics().values.at("mean_error_mm"), 1.0, 1e-9);
+}
+
+TEST(EvalPosition, ByIndexAndSeveralTargetsPerFrame) {
+  ScratchDir dir;
+  auto h = make_stage("stage: eval.position\nparams: {match: index}\n", dir.path());
+  h.push("estimate", Points3D{{{0, 0, 1.001}, {0, 0, 2.003}}, {}, "left"});
+  h.push("truth", Points3D{{{0, 0, 1}, {0, 0, 2}}, {}, "left"});
+  h.run_frame();
+  h.close();
+  const auto m = h.metrics().values;
+  EXPECT_NEAR(m.at("frame0_id0_error_mm"), 1.0, 1e-9);
+  EXPECT_NEAR(m.at("frame0_id1_error_mm"), 3.0, 1e-9);
+  EXPECT_NEAR(m.at("mean_error_mm"), 2.0, 1e-9);
+}
+
+TEST(EvalPosition, NothingMatchedGivesCountsOnly) {
+  ScratchDir dir;
+  auto h = make_stage("stage: eval.position\n", dir.path());
+  h.push("estimate", Points3D{{}, {}, "left"});
+  h.push("truth", Points3D{{{0, 0, 1}}, {0}, "left"});
+  h.run_frame();
+  h.close();
+  const auto m = h.metrics().values;
+  EXPECT_DOUBLE_EQ(m.at("missed_count"), 1.0);
+  EXPECT_EQ(m.count("mean_error_mm"), 0u);
+}
+
+TEST(EvalPosition, BadInputsAreClearErrors) {
+  ScratchDir dir;
+  {
+    auto h = make_stage("stage: eval.position\n", dir.path());
+    h.push("estimate", Points3D{{{0, 0, 1}, {0, 0, 2}}, {0}, "left"});
+    h.push("truth", Points3D{{{0, 0, 1}}, {0}, "left"});
+    EXPECT_NE(error_of([&] { h.run_frame(); }).find("2 points but 1 ids"), std::string::npos);
+  }
+  {
+    auto h = make_stage("stage: eval.position\n", dir.path());
+    h.push("estimate", Points3D{{{0, 0, 1}}, {0}, "left"});
+    h.push("truth", Points3D{{{0, 0, 1}, {0, 0, 2}}, {4, 4}, "left"});
+    EXPECT_NE(error_of([&] { h.run_frame(); }).find("id 4 twice"), std::string::npos);
+  }
+  {
+    auto h = make_stage("stage: eval.position\nparams: {require_same_frame: true}\n", dir.path());
+    h.push("estimate", Points3D{{{0, 0, 1}}, {0}, "left_rectified"});
+    h.push("truth", Points3D{{{0, 0, 1}}, {0}, "left"});
+    const std::string message = error_of([&] { h.run_frame(); });
+    EXPECT_NE(message.find("'left_rectified'"), std::string::npos) << message;
+  }
+  EXPECT_NE(error_of([&] { make_stage("stage: eval.position\nparams: {match: name}\n", dir.path()); }).find("match"),
+            std::string::npos);
+}

@@ -1,0 +1,390 @@
+// The geometry.* stages and io.positions_writer through the one-stage harness.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "../stage_test_support.hpp"
+#include "stereo/stereo_geometry.hpp"
+#include "triangulation.hpp"
+
+namespace vg = visionpipe::geometry;
+using visionpipe::Detection;
+using visionpipe::Detections;
+using visionpipe::Disparity;
+using visionpipe::Metrics;
+using visionpipe::Points3D;
+using visionpipe::stereo::Roi;
+using visionpipe::stereo::StereoGeometry;
+using vp_test::error_of;
+using vp_test::make_stage;
+using vp_test::ScratchDir;
+
+namespace {
+
+constexpr double kFocal = 3478.26, kBaseline = 0.1, kCx = 1223.5, kCy = 1023.5;
+const cv::Size kSize(2448, 2048);
+
+StereoGeometry rectified_geometry(double cx2 = kCx) {
+  StereoGeometry g;
+  g.P1 = cv::Matx34d(kFocal, 0, kCx, 0, 0, kFocal, kCy, 0, 0, 0, 1, 0);
+  g.P2 = cv::Matx34d(kFocal, 0, cx2, -kFocal * kBaseline, 0, kFocal, kCy, 0, 0, 0, 1, 0);
+  // OpenCV's Q for these P1, P2 (Tx = -B): W = (d - (cx1 - cx2)) / B.
+  g.Q = cv::Matx44d(1, 0, 0, -kCx, 0, 1, 0, -kCy, 0, 0, 0, kFocal, 0, 0, 1 / kBaseline, -(kCx - cx2) / kBaseline);
+  g.baseline_m = kBaseline;
+  g.focal_px = kFocal;
+  g.principal_left = {kCx, kCy};
+  g.principal_right = {cx2, kCy};
+  g.image_size = kSize;
+  g.K1 = g.K2 = cv::Matx33d(kFocal, 0, kCx, 0, kFocal, kCy, 0, 0, 1);
+  g.T = cv::Vec3d(-kBaseline, 0, 0);
+  g.calibration_image_size = kSize;
+  return g;
+}
+
+Detections one_box(cv::Point2d center, double radius, cv::Size image_size, double score = 50) {
+  Detections d;
+  d.image_size = image_size;
+  Detection item;
+  item.box = cv::Rect2d(center.x - radius, center.y - radius, 2 * radius, 2 * radius);
+  item.score = score;
+  d.items.push_back(item);
+  return d;
+}
+
+}  // namespace
+
+// ---- geometry.triangulate_disparity ------------------------------------------------------------
+
+TEST(TriangulateDisparity, MedianOfADiscWithOutliersGivesEq14) {
+  ScratchDir dir;
+  auto h = make_stage("stage: geometry.triangulate_disparity\nparams: {statistic: median}\n", dir.path());
+  const cv::Point3d X(0.05, -0.02, 0.7);
+  const double d = kFocal * kBaseline / X.z;
+  const cv::Point2d c(kCx + kFocal * X.x / X.z, kCy + kFocal * X.y / X.z);
+  Disparity disparity;
+  disparity.values = cv::Mat(kSize, CV_32F, cv::Scalar(Disparity::kInvalid));
+  cv::circle(disparity.values, cv::Point(cvRound(c.x), cvRound(c.y)), 100, cv::Scalar(d), cv::FILLED);
+  // A fifth of the disc wrong (a mismatched stripe): the median does not move.
+  disparity.values(cv::Rect(cvRound(c.x) - 100, cvRound(c.y) - 10, 200, 30)) = cv::Scalar(d + 40);
+  h.push("disparity", disparity);
+  h.push("detections", one_box(c, 100, kSize));
+  h.push("geometry", rectified_geometry());
+  h.run_frame();
+  const auto points = h.outputs_as<Points3D>("points");
+  ASSERT_EQ(points.size(), 1u);
+  ASSERT_EQ(points[0]->points.size(), 1u);
+  EXPECT_EQ(points[0]->ids, std::vector<int>{0});
+  EXPECT_EQ(points[0]->frame, "left_rectified");
+  // Exact up to float rounding of the stored disparity (~3e-5 px at 497 px: ~0.1 um in Z).
+  EXPECT_LT(cv::norm(points[0]->points[0] - X), 1e-6);
+  const auto metrics = h.outputs_as<Metrics>("metrics");
+  EXPECT_NEAR(metrics[0]->values.at("disparity_px"), d, 1e-4);
+  EXPECT_DOUBLE_EQ(metrics[0]->values.at("triangulated_count"), 1.0);
+}
+
+TEST(TriangulateDisparity, MeanIsPulledByOutliersTrimmedMeanLess) {
+  ScratchDir dir;
+  const auto run = [&](const std::string& params) {
+    auto h = make_stage("stage: geometry.triangulate_disparity\nparams: " + params + "\n", dir.path());
+    Disparity disparity;
+    disparity.values = cv::Mat(cv::Size(200, 100), CV_32F, cv::Scalar(100.0f));
+    disparity.values(cv::Rect(0, 0, 10, 100)) = cv::Scalar(200.0f);  // 5 % of the box at 200
+    StereoGeometry g = rectified_geometry();
+    g.image_size = disparity.values.size();
+    h.push("disparity", disparity);
+    Detections det;
+    det.items.push_back({cv::Rect2d(-0.5, -0.5, 200, 100), 1.0, 0, ""});
+    h.push("detections", det);
+    h.push("geometry", g);
+    h.run_frame();
+    return h.outputs_as<Metrics>("metrics")[0]->values.at("disparity_px");
+  };
+  EXPECT_NEAR(run("{statistic: mean, region: box, region_scale: 1.0}"), 105.0, 1e-9);
+  EXPECT_NEAR(run("{statistic: trimmed_mean, trim_fraction: 0.15, region: box, region_scale: 1.0}"), 100.0, 1e-9);
+  EXPECT_NEAR(run("{statistic: median, region: box, region_scale: 1.0}"), 100.0, 1e-9);
+}
+
+TEST(TriangulateDisparity, QMethodAgreesWithDirectWhenPrincipalPointsDiffer) {
+  ScratchDir dir;
+  const double cx2 = kCx - 60;  // no zero-disparity rectification
+  const cv::Point3d X(-0.03, 0.01, 0.9);
+  const cv::Point2d c(kCx + kFocal * X.x / X.z, kCy + kFocal * X.y / X.z);
+  const double d = kFocal * kBaseline / X.z + (kCx - cx2);
+  std::vector<cv::Point3d> got;
+  for (const char* method : {"direct", "q"}) {
+    auto h = make_stage(std::string("stage: geometry.triangulate_disparity\nparams: {method: ") + method + "}\n",
+                        dir.path());
+    Disparity disparity;
+    disparity.values = cv::Mat(kSize, CV_32F, cv::Scalar(d));
+    h.push("disparity", disparity);
+    h.push("detections", one_box(c, 50, kSize));
+    h.push("geometry", rectified_geometry(cx2));
+    h.run_frame();
+    got.push_back(h.outputs_as<Points3D>("points")[0]->points.at(0));
+  }
+  EXPECT_LT(cv::norm(got[0] - X), 1e-6);
+  EXPECT_LT(cv::norm(got[1] - X), 1e-6);
+}
+
+TEST(TriangulateDisparity, TooFewValidPixelsGiveNoPoint) {
+  ScratchDir dir;
+  auto h = make_stage("stage: geometry.triangulate_disparity\nparams: {min_valid_fraction: 0.5}\n", dir.path());
+  Disparity disparity;
+  disparity.values = cv::Mat(kSize, CV_32F, cv::Scalar(Disparity::kInvalid));
+  disparity.values(cv::Rect(1090, 1000, 20, 200)) = cv::Scalar(400.0f);  // a sliver of the region
+  h.push("disparity", disparity);
+  h.push("detections", one_box({1100, 1100}, 100, kSize));
+  h.push("geometry", rectified_geometry());
+  h.run_frame();
+  EXPECT_TRUE(h.outputs_as<Points3D>("points")[0]->points.empty());
+  const auto& m = h.outputs_as<Metrics>("metrics")[0]->values;
+  EXPECT_DOUBLE_EQ(m.at("triangulated_count"), 0.0);
+  EXPECT_GT(m.at("valid_fraction"), 0.0);
+  EXPECT_LT(m.at("valid_fraction"), 0.5);
+  EXPECT_EQ(m.count("disparity_px"), 0u);
+}
+
+TEST(TriangulateDisparity, SeveralTargetsBestScoreFirstWithIds) {
+  ScratchDir dir;
+  auto h = make_stage("stage: geometry.triangulate_disparity\nparams: {max_targets: 2, first_id: 5}\n", dir.path());
+  Disparity disparity;
+  disparity.values = cv::Mat(kSize, CV_32F, cv::Scalar(400.0f));
+  disparity.values(cv::Rect(0, 0, 1224, 2048)) = cv::Scalar(300.0f);
+  Detections det = one_box({600, 1000}, 40, kSize, 10);         // weaker, on the 300 px half
+  det.items.push_back(one_box({1800, 1000}, 40, kSize, 90).items[0]);  // stronger, on the 400 px half
+  det.items.push_back(one_box({1800, 500}, 40, kSize, 1).items[0]);    // third: beyond max_targets
+  h.push("disparity", disparity);
+  h.push("detections", det);
+  h.push("geometry", rectified_geometry());
+  h.run_frame();
+  const auto p = h.outputs_as<Points3D>("points")[0];
+  ASSERT_EQ(p->points.size(), 2u);
+  EXPECT_EQ(p->ids, (std::vector<int>{5, 6}));
+  EXPECT_NEAR(p->points[0].z, kFocal * kBaseline / 400.0, 1e-9);
+  EXPECT_NEAR(p->points[1].z, kFocal * kBaseline / 300.0, 1e-9);
+}
+
+TEST(TriangulateDisparity, SizeMismatchAndBadParamsAreClearErrors) {
+  ScratchDir dir;
+  auto h = make_stage("stage: geometry.triangulate_disparity\n", dir.path());
+  Disparity disparity;
+  disparity.values = cv::Mat(cv::Size(640, 480), CV_32F, cv::Scalar(10.0f));
+  h.push("disparity", disparity);
+  h.push("detections", one_box({100, 100}, 10, cv::Size(640, 480)));
+  h.push("geometry", rectified_geometry());
+  const std::string message = error_of([&] { h.run_frame(); });
+  EXPECT_NE(message.find("640x480"), std::string::npos) << message;
+  EXPECT_NE(message.find("2448x2048"), std::string::npos) << message;
+
+  const std::string params = error_of([&] {
+    make_stage("stage: geometry.triangulate_disparity\nparams: {statistic: mode, region_scale: 0, trim_fraction: 0.7}\n",
+               dir.path());
+  });
+  for (const char* key : {"statistic", "region_scale", "trim_fraction"})
+    EXPECT_NE(params.find(key), std::string::npos) << key << " in: " << params;
+}
+
+// ---- geometry.triangulate_pixel_offset ---------------------------------------------------------
+
+namespace {
+
+struct OffsetCase {
+  StereoGeometry g = rectified_geometry();
+  cv::Point3d X{0.1, 0.0, 0.7};
+  cv::Point2d left() const { return vg::project(g.P1, X); }
+  cv::Point2d right() const { return vg::project(g.P2, X); }
+};
+
+}  // namespace
+
+TEST(TriangulatePixelOffset, RoiLocalCentresPlusOffsetsGiveTheExactPoint) {
+  ScratchDir dir;
+  auto h = make_stage("stage: geometry.triangulate_pixel_offset\n", dir.path());
+  OffsetCase c;
+  const Roi left_roi{cv::Rect(1600, 900, 300, 250), "left"}, right_roi{cv::Rect(1100, 880, 320, 260), "right"};
+  // What the detector saw inside each ROI: the full-image centre minus the ROI's corner (Δu, Δv).
+  h.push("left", one_box(c.left() - cv::Point2d(left_roi.rect.tl()), 100, left_roi.rect.size()));
+  h.push("right", one_box(c.right() - cv::Point2d(right_roi.rect.tl()), 100, right_roi.rect.size()));
+  h.push("left_roi", left_roi);
+  h.push("right_roi", right_roi);
+  h.push("geometry", c.g);
+  h.run_frame();
+  const auto p = h.outputs_as<Points3D>("points")[0];
+  ASSERT_EQ(p->points.size(), 1u);
+  EXPECT_LT(cv::norm(p->points[0] - c.X), 1e-9);
+  const auto& m = h.outputs_as<Metrics>("metrics")[0]->values;
+  EXPECT_NEAR(m.at("disparity_px"), kFocal * kBaseline / 0.7, 1e-6);
+  EXPECT_LT(m.at("residual_px"), 1e-6);
+}
+
+TEST(TriangulatePixelOffset, FullImageDetectionsWithoutRois) {
+  ScratchDir dir;
+  auto h = make_stage("stage: geometry.triangulate_pixel_offset\n", dir.path());
+  OffsetCase c;
+  h.push("left", one_box(c.left(), 100, kSize));
+  h.push("right", one_box(c.right(), 100, kSize));
+  h.push("geometry", c.g);
+  h.run_frame();
+  EXPECT_LT(cv::norm(h.outputs_as<Points3D>("points")[0]->points.at(0) - c.X), 1e-9);
+}
+
+TEST(TriangulatePixelOffset, OriginalProjectionUsesKRT) {
+  ScratchDir dir;
+  auto h = make_stage("stage: geometry.triangulate_pixel_offset\nparams: {projection: original}\n", dir.path());
+  OffsetCase c;
+  c.g.left_camera = "cam_l";
+  h.push("left", one_box(c.left(), 100, kSize));
+  h.push("right", one_box(c.right(), 100, kSize));
+  h.push("geometry", c.g);
+  h.run_frame();
+  const auto p = h.outputs_as<Points3D>("points")[0];
+  EXPECT_EQ(p->frame, "cam_l");
+  EXPECT_LT(cv::norm(p->points.at(0) - c.X), 1e-9);
+}
+
+TEST(TriangulatePixelOffset, RowMismatchEmptyRoiAndMissingDetectionGiveNoPoint) {
+  ScratchDir dir;
+  auto h = make_stage("stage: geometry.triangulate_pixel_offset\nparams: {max_row_difference_px: 2}\n", dir.path());
+  OffsetCase c;
+  // Frame 0: the right centre 10 rows off: two different things, not triangulated.
+  h.push("left", one_box(c.left(), 100, kSize));
+  h.push("right", one_box(c.right() + cv::Point2d(0, 10), 100, kSize));
+  h.push("geometry", c.g);
+  h.run_frame();
+  // Frame 1: an empty left ROI (no target found upstream).
+  h.push("left", Detections{});
+  h.push("right", one_box(c.right(), 100, kSize));
+  h.push("left_roi", Roi{cv::Rect(), "left"});
+  h.push("geometry", c.g);
+  h.run_frame();
+  // Frame 2: no right detection.
+  h.push("left", one_box(c.left(), 100, kSize));
+  h.push("right", Detections{{}, "right", kSize});
+  h.push("geometry", c.g);
+  h.run_frame();
+  for (const auto& p : h.outputs_as<Points3D>("points")) EXPECT_TRUE(p->points.empty());
+  const auto m = h.outputs_as<Metrics>("metrics");
+  EXPECT_NEAR(m[0]->values.at("row_difference_px"), -10.0, 1e-9);
+  for (const auto& frame : m) EXPECT_DOUBLE_EQ(frame->values.at("triangulated"), 0.0);
+  h.close();
+  EXPECT_DOUBLE_EQ(h.metrics().values.at("rejected_row_difference_count"), 1.0);
+}
+
+TEST(TriangulatePixelOffset, FullImageDetectionWithAnRoiIsRefused) {
+  ScratchDir dir;
+  auto h = make_stage("stage: geometry.triangulate_pixel_offset\n", dir.path());
+  OffsetCase c;
+  h.push("left", one_box(c.left(), 100, kSize));  // full-image coordinates...
+  h.push("right", one_box(c.right(), 100, kSize));
+  h.push("left_roi", Roi{cv::Rect(1600, 900, 300, 250), "left"});  // ...but an ROI connected
+  h.push("geometry", c.g);
+  const std::string message = error_of([&] { h.run_frame(); });
+  EXPECT_NE(message.find("ROI-local"), std::string::npos) << message;
+  EXPECT_NE(message.find("300x250"), std::string::npos) << message;
+}
+
+TEST(TriangulatePixelOffset, GeometryWithoutFocalIsAnError) {
+  ScratchDir dir;
+  auto h = make_stage("stage: geometry.triangulate_pixel_offset\n", dir.path());
+  h.push("left", one_box({100, 100}, 10, kSize));
+  h.push("right", one_box({90, 100}, 10, kSize));
+  h.push("geometry", StereoGeometry{});
+  EXPECT_NE(error_of([&] { h.run_frame(); }).find("stereo.rectify"), std::string::npos);
+  EXPECT_NE(error_of([&] {
+              make_stage("stage: geometry.triangulate_pixel_offset\nparams: {projection: affine}\n", dir.path());
+            }).find("projection"),
+            std::string::npos);
+}
+
+// ---- geometry.triangulate_general --------------------------------------------------------------
+
+TEST(TriangulateGeneral, RotatedPairWithDistortion) {
+  ScratchDir dir;
+  auto h = make_stage("stage: geometry.triangulate_general\n", dir.path());
+  StereoGeometry g;
+  g.K1 = cv::Matx33d(3400, 0, 1200, 0, 3440, 1010, 0, 0, 1);
+  g.K2 = cv::Matx33d(3510, 0, 1250, 0, 3480, 1030, 0, 0, 1);
+  g.D1 = {-0.05, 0.02, 0, 0, 0};
+  g.D2 = {-0.04, 0.01, 0, 0, 0};
+  cv::Rodrigues(cv::Vec3d(0.01, -0.06, 0.0), g.R);
+  g.T = cv::Vec3d(-0.1, 0.002, 0.004);
+  g.left_camera = "left";
+  const cv::Point3d X(0.04, -0.02, 0.75);
+  std::vector<cv::Point2d> l, r;
+  cv::Vec3d rvec;
+  cv::Rodrigues(g.R, rvec);
+  cv::projectPoints(std::vector<cv::Point3d>{X}, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), g.K1, g.D1, l);
+  cv::projectPoints(std::vector<cv::Point3d>{X}, rvec, g.T, g.K2, g.D2, r);
+  h.push("left", one_box(l[0], 80, kSize));
+  h.push("right", one_box(r[0], 80, kSize));
+  h.push("geometry", g);
+  h.run_frame();
+  const auto p = h.outputs_as<Points3D>("points")[0];
+  EXPECT_EQ(p->frame, "left");
+  EXPECT_LT(cv::norm(p->points.at(0) - X), 1e-5);
+}
+
+TEST(TriangulateGeneral, MissingCalibrationIsAnError) {
+  ScratchDir dir;
+  auto h = make_stage("stage: geometry.triangulate_general\n", dir.path());
+  StereoGeometry g;
+  g.K1 = g.K2 = cv::Matx33d::zeros();
+  h.push("left", one_box({100, 100}, 10, kSize));
+  h.push("right", one_box({90, 100}, 10, kSize));
+  h.push("geometry", g);
+  EXPECT_NE(error_of([&] { h.run_frame(); }).find("no usable calibration"), std::string::npos);
+}
+
+// ---- io.positions_writer -------------------------------------------------------------------------
+
+TEST(PositionsWriter, CsvInMillimetresWrittenAtClose) {
+  ScratchDir dir;
+  auto h = make_stage("stage: io.positions_writer\nparams: {path: out/positions.csv}\n", dir.path());
+  h.push("points", Points3D{{{0.001, -0.0025, 0.7}}, {0}, "left_rectified"});
+  h.run_frame();
+  h.push("points", Points3D{{}, {}, "left_rectified"});  // a frame without a point: no row
+  h.run_frame();
+  h.push("points", Points3D{{{0.5, 0.25, 1.0}, {0, 0, 2}}, {}, "a,b"});  // no ids; a name needing quotes
+  h.run_frame();
+  EXPECT_FALSE(std::filesystem::exists(dir / "out/positions.csv")) << "written only at close";
+  h.close();
+  EXPECT_EQ(vp_test::read_text(dir / "out/positions.csv"),
+            "frame_index,timestamp_ns,id,x_mm,y_mm,z_mm,frame\n"
+            "0,0,0,1,-2.5,700,left_rectified\n"
+            "2,0,,500,250,1000,\"a,b\"\n"
+            "2,0,,0,0,2000,\"a,b\"\n");
+  EXPECT_EQ(vp_test::entries(dir / "out"), std::vector<std::string>{"positions.csv"});
+  EXPECT_DOUBLE_EQ(h.metrics().values.at("rows_count"), 3.0);
+}
+
+TEST(PositionsWriter, JsonInMetres) {
+  ScratchDir dir;
+  auto h = make_stage("stage: io.positions_writer\nparams: {path: p.json, format: json, unit: m}\n", dir.path());
+  h.push("points", Points3D{{{0.1, 0.2, std::nan("")}}, {3}, "left"});
+  h.run_frame();
+  h.close();
+  const auto j = nlohmann::json::parse(vp_test::read_text(dir / "p.json"));
+  EXPECT_EQ(j["unit"], "m");
+  ASSERT_EQ(j["frames"].size(), 1u);
+  EXPECT_EQ(j["frames"][0]["frame"], "left");
+  EXPECT_EQ(j["frames"][0]["points"][0]["id"], 3);
+  EXPECT_DOUBLE_EQ(j["frames"][0]["points"][0]["x"].get<double>(), 0.1);
+  EXPECT_TRUE(j["frames"][0]["points"][0]["z"].is_null());
+}
+
+TEST(PositionsWriter, IdsOfTheWrongLengthAndReservedNamesAreRefused) {
+  ScratchDir dir;
+  auto h = make_stage("stage: io.positions_writer\nparams: {path: p.csv}\n", dir.path());
+  h.push("points", Points3D{{{0, 0, 1}, {0, 0, 2}}, {1}, "left"});
+  EXPECT_NE(error_of([&] { h.run_frame(); }).find("2 points but 1 ids"), std::string::npos);
+  auto reserved = make_stage("stage: io.positions_writer\nparams: {path: metrics.json}\n", dir.path());
+  reserved.push("points", Points3D{});
+  EXPECT_NE(error_of([&] { reserved.run_frame(); }).find("metrics.json"), std::string::npos);
+  EXPECT_NE(error_of([&] { make_stage("stage: io.positions_writer\nparams: {format: xml}\n", dir.path()); })
+                .find("path"),
+            std::string::npos);
+}
