@@ -1,2 +1,162 @@
-// Scaffolding: replaced by the CLI implementation.
-int main() { return 1; }
+// visionpipe: the command-line front end. Parses the command line (CLI11) and runs one command.
+//
+// Exit status: 0 success; 1 invalid pipeline, failed run or plugin load errors; 2 bad command line;
+// 130 a run stopped by Ctrl-C (SIGINT) or SIGTERM.
+#include <unistd.h>
+
+#include <iostream>
+#include <map>
+#include <system_error>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include "cli.hpp"
+#include "visionpipe/version.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using visionpipe::cli::Format;
+
+// The running binary, so default plugin folders are found wherever it is called from.
+fs::path executable_path(const char* argv0) {
+  std::error_code ec;
+  fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) return self;
+  return fs::absolute(argv0, ec);
+}
+
+void add_format_option(CLI::App* command, Format& format) {
+  static const std::map<std::string, Format> kFormats = {{"text", Format::kText}, {"json", Format::kJson}};
+  command->add_option("--format", format, "output format: text or json")
+      ->transform(CLI::CheckedTransformer(kFormats, CLI::ignore_case))
+      ->default_str("text");
+}
+
+void add_overrides_option(CLI::App* command, std::vector<std::string>& overrides) {
+  command
+      ->add_option("--set", overrides,
+                   "override a parameter, node.key=value (value as YAML); repeatable, applied last")
+      ->type_name("NODE.KEY=VALUE")
+      ->allow_extra_args(false);  // one value per --set, so a positional after it stays positional
+}
+
+std::string version_text() {
+  return std::string("visionpipe ") + visionpipe::kVersion + " (plugin API " +
+         std::to_string(visionpipe::kApiVersion) + ")";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace cli = visionpipe::cli;
+
+  CLI::App app{"visionpipe: vision pipelines as YAML graphs of plugin stages", "visionpipe"};
+  app.fallthrough();  // global options are accepted after the command name too
+  app.require_subcommand(1);
+  app.set_version_flag("--version", version_text());
+
+  cli::GlobalOptions global;
+  global.executable = executable_path(argv[0]);
+  app.add_option("--plugin-path", global.plugin_paths,
+                 "also load plugins from DIR (repeatable; searched after the default folders and "
+                 "VISIONPIPE_PLUGIN_PATH)")
+      ->type_name("DIR")
+      ->allow_extra_args(false);
+  app.add_flag("-v,--verbose", global.verbose, "log what the core and the stages do");
+
+  cli::ValidateCommand validate;
+  CLI::App* validate_app = app.add_subcommand("validate", "check a pipeline completely, without running it");
+  validate_app->add_option("pipeline", validate.pipeline, "pipeline YAML file")->required();
+  add_overrides_option(validate_app, validate.overrides);
+  add_format_option(validate_app, validate.format);
+
+  cli::RunCommand run;
+  CLI::App* run_app = app.add_subcommand("run", "validate and run a pipeline");
+  run_app->add_option("pipeline", run.pipeline, "pipeline YAML file")->required();
+  add_overrides_option(run_app, run.overrides);
+  run_app->add_option("--frames", run.frames, "stop after N frames (default: until every source ends)")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber);
+  run_app->add_option("--threads", run.threads, "worker threads (default 0: all cores)")
+      ->type_name("N")
+      ->check(CLI::NonNegativeNumber);
+  run_app->add_option("--max-in-flight", run.max_in_flight,
+                      "frames in the graph at once (default 0: twice the threads)")
+      ->type_name("N")
+      ->check(CLI::NonNegativeNumber);
+  run_app->add_option("--output", run.output_dir,
+                      "folder for metrics.json, timing.json and relative output paths (default: .)")
+      ->type_name("DIR");
+  run_app->add_option("--trace", run.trace_file, "write a Chrome trace (Perfetto, chrome://tracing)")
+      ->type_name("FILE");
+
+  cli::PluginsCommand plugins;
+  CLI::App* plugins_app = app.add_subcommand("plugins", "list plugin files, their stages and load errors");
+  add_format_option(plugins_app, plugins.format);
+
+  cli::DescribeCommand describe;
+  CLI::App* describe_app = app.add_subcommand("describe", "show a stage's ports and parameters");
+  describe_app->add_option("stage", describe.stage, "registry name, e.g. io.video")->required();
+  add_format_option(describe_app, describe.format);
+
+  cli::GraphCommand graph;
+  CLI::App* graph_app = app.add_subcommand("graph", "draw a pipeline as a Graphviz graph");
+  graph_app->add_option("pipeline", graph.pipeline, "pipeline YAML file")->required();
+  add_overrides_option(graph_app, graph.overrides);
+  graph_app
+      ->add_option("-o,--output", graph.output,
+                   "FILE.dot or FILE.gv: DOT; FILE.svg, FILE.png, FILE.pdf: rendered by Graphviz "
+                   "`dot` (default: DOT on stdout)")
+      ->type_name("FILE")
+      ->check(CLI::Validator(
+          [](std::string& value) -> std::string {
+            const std::string ext = fs::path(value).extension().string();
+            if (ext == ".dot" || ext == ".gv" || ext == ".svg" || ext == ".png" || ext == ".pdf") return {};
+            return "unknown graph format '" + ext + "' (use .dot, .gv, .svg, .png or .pdf)";
+          },
+          "FILE.{dot,gv,svg,png,pdf}"));
+
+  cli::SchemaCommand schema;
+  CLI::App* schema_app =
+      app.add_subcommand("schema", "print a JSON Schema of the pipeline format with every installed stage");
+  schema_app->add_option("-o,--output", schema.output, "write to FILE instead of stdout")->type_name("FILE");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11 reports `visionpipe frobnicate` as "a subcommand is required"; name the word instead.
+    const std::vector<std::string> unparsed = app.remaining();
+    if (dynamic_cast<const CLI::RequiredError*>(&e) && !unparsed.empty() && !unparsed.front().empty() &&
+        unparsed.front()[0] != '-') {
+      std::cerr << "unknown command '" << unparsed.front()
+                << "' (commands: validate, run, plugins, describe, graph, schema)\n"
+                   "Run with --help for more information.\n";
+      return cli::kExitUsage;
+    }
+    const int status = app.exit(e);  // prints help, the version, or the error
+    return status == 0 ? cli::kExitOk : cli::kExitUsage;
+  }
+
+  // Log lines go to stderr: stdout carries the command's output (DOT, JSON, tables).
+  auto logger = spdlog::stderr_color_mt("visionpipe");
+  spdlog::set_default_logger(logger);
+  spdlog::set_level(global.verbose ? spdlog::level::debug : spdlog::level::info);
+
+  try {
+    if (validate_app->parsed()) return cli::cmd_validate(global, validate);
+    if (run_app->parsed()) return cli::cmd_run(global, run);
+    if (plugins_app->parsed()) return cli::cmd_plugins(global, plugins);
+    if (describe_app->parsed()) return cli::cmd_describe(global, describe);
+    if (graph_app->parsed()) return cli::cmd_graph(global, graph);
+    if (schema_app->parsed()) return cli::cmd_schema(global, schema);
+  } catch (const std::exception& e) {
+    // Commands report expected failures themselves; this is the last line of defence.
+    std::cerr << "visionpipe: error: " << e.what() << "\n";
+    return cli::kExitFailure;
+  }
+  std::cerr << "visionpipe: no command given\n";
+  return cli::kExitUsage;
+}

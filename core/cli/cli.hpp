@@ -1,0 +1,116 @@
+// visionpipe CLI: one function per command (`visionpipe <command>`), and what the commands share.
+//
+// main.cpp parses the command line with CLI11 and calls one cmd_*() function, whose return value
+// is the process exit status (see the kExit* constants).
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "visionpipe/core/diagnostic.hpp"
+#include "visionpipe/core/registry.hpp"
+#include "visionpipe/core/validate.hpp"
+#include "visionpipe/params.hpp"
+
+namespace visionpipe::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;        // invalid pipeline, failed run, plugin load errors
+inline constexpr int kExitUsage = 2;          // bad command line
+inline constexpr int kExitInterrupted = 130;  // 128 + SIGINT: what shells report for Ctrl-C
+
+enum class Format { kText, kJson };
+
+struct GlobalOptions {
+  std::filesystem::path executable;                 // this program, for the default plugin folders
+  std::vector<std::filesystem::path> plugin_paths;  // --plugin-path, searched after the defaults
+  bool verbose = false;
+};
+
+struct ValidateCommand {
+  std::filesystem::path pipeline;
+  std::vector<std::string> overrides;  // --set node.key=value
+  Format format = Format::kText;
+};
+
+struct RunCommand {
+  std::filesystem::path pipeline;
+  std::vector<std::string> overrides;
+  std::optional<std::uint64_t> frames;
+  int threads = 0;                  // 0 = all cores
+  std::size_t max_in_flight = 0;    // 0 = the executor's default
+  std::filesystem::path output_dir = ".";
+  std::optional<std::filesystem::path> trace_file;
+};
+
+struct PluginsCommand {
+  Format format = Format::kText;
+};
+
+struct DescribeCommand {
+  std::string stage;
+  Format format = Format::kText;
+};
+
+struct GraphCommand {
+  std::filesystem::path pipeline;
+  std::vector<std::string> overrides;
+  std::optional<std::filesystem::path> output;  // .dot/.gv: DOT; .svg/.png/.pdf: rendered by `dot`
+};
+
+struct SchemaCommand {
+  std::optional<std::filesystem::path> output;  // default: stdout
+};
+
+int cmd_validate(const GlobalOptions& global, const ValidateCommand& cmd);
+int cmd_run(const GlobalOptions& global, const RunCommand& cmd);
+int cmd_plugins(const GlobalOptions& global, const PluginsCommand& cmd);
+int cmd_describe(const GlobalOptions& global, const DescribeCommand& cmd);
+int cmd_graph(const GlobalOptions& global, const GraphCommand& cmd);
+int cmd_schema(const GlobalOptions& global, const SchemaCommand& cmd);
+
+// --- shared helpers (common.cpp) -------------------------------------------------------------
+
+// The folders plugins are loaded from, in order: default_plugin_dirs(executable), then --plugin-path.
+std::vector<std::filesystem::path> default_search_path(const GlobalOptions& global);
+
+// A registry with every plugin of the search path loaded. A missing folder named by the user
+// (--plugin-path, VISIONPIPE_PLUGIN_PATH) is a load error. Load errors are recorded, never thrown.
+std::unique_ptr<core::Registry> load_registry(const GlobalOptions& global);
+
+// Load errors as warnings ("visionpipe: warning: ..."), for commands other than `plugins`.
+void print_load_errors(const core::Registry& registry, std::ostream& out);
+
+// Parse the pipeline file with its --set overrides and check it against the registry's contracts
+// (plugin load errors are among the diagnostics: validate_pipeline reports them).
+core::ValidationResult validate_file(const core::Registry& registry,
+                                     const std::filesystem::path& pipeline,
+                                     const std::vector<std::string>& overrides,
+                                     const std::filesystem::path& output_dir);
+
+nlohmann::json param_value_to_json(const ParamValue& value);
+// "[16, 1024]", ">= 0", "<= 1", or "" when unbounded.
+std::string format_range(const ParamSpec& spec);
+// The record of the plugin loaded from `file`, or nullptr (host stages have no file).
+const core::PluginRecord* find_plugin_record(const core::Registry& registry,
+                                             const std::filesystem::path& file);
+
+// A plain text table: columns padded to their widest cell, two spaces apart.
+class TextTable {
+ public:
+  explicit TextTable(std::vector<std::string> header);
+  void add_row(std::vector<std::string> row);
+  void print(std::ostream& out, const std::string& indent = "") const;
+  bool empty() const { return rows_.empty(); }
+
+ private:
+  std::vector<std::vector<std::string>> rows_;  // rows_[0] is the header
+};
+
+}  // namespace visionpipe::cli

@@ -1,0 +1,90 @@
+// Shared helpers of the CLI commands: plugin search path and registry, value formatting, tables.
+#include <algorithm>
+#include <iomanip>
+#include <sstream>
+
+#include "cli.hpp"
+#include "visionpipe/core/pipeline.hpp"
+
+namespace visionpipe::cli {
+
+namespace fs = std::filesystem;
+
+std::vector<fs::path> default_search_path(const GlobalOptions& global) {
+  return core::default_plugin_dirs(global.executable);
+}
+
+std::unique_ptr<core::Registry> load_registry(const GlobalOptions& global) {
+  auto registry = std::make_unique<core::Registry>();
+  // default_plugin_dirs() lists the build/install folders only when they exist, so every folder
+  // left that is missing was named by the user (VISIONPIPE_PLUGIN_PATH, --plugin-path): an error.
+  // load_directories() skips a folder named twice.
+  std::vector<fs::path> dirs = default_search_path(global);
+  dirs.insert(dirs.end(), global.plugin_paths.begin(), global.plugin_paths.end());
+  registry->load_directories(dirs, /*missing_ok=*/false);
+  return registry;
+}
+
+void print_load_errors(const core::Registry& registry, std::ostream& out) {
+  for (const auto& e : registry.errors()) out << "visionpipe: warning: " << e.message << "\n";
+}
+
+core::ValidationResult validate_file(const core::Registry& registry, const fs::path& pipeline,
+                                     const std::vector<std::string>& overrides,
+                                     const fs::path& output_dir) {
+  const core::ParseResult parsed = core::load_pipeline(pipeline, overrides);
+  core::ValidateOptions options;
+  options.output_dir = fs::absolute(output_dir);
+  return core::validate_pipeline(parsed, registry, options);
+}
+
+nlohmann::json param_value_to_json(const ParamValue& value) {
+  return std::visit(
+      [](const auto& v) -> nlohmann::json {
+        using V = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<V, std::monostate>) return nullptr;
+        else return v;
+      },
+      value);
+}
+
+std::string format_range(const ParamSpec& spec) {
+  // A stream rather than "literal" + std::string, which trips GCC 12's -Wrestrict false positive.
+  std::ostringstream os;
+  os << std::setprecision(10);
+  if (spec.min && spec.max) os << '[' << *spec.min << ", " << *spec.max << ']';
+  else if (spec.min) os << ">= " << *spec.min;
+  else if (spec.max) os << "<= " << *spec.max;
+  return os.str();
+}
+
+const core::PluginRecord* find_plugin_record(const core::Registry& registry, const fs::path& file) {
+  if (file.empty()) return nullptr;
+  for (const auto& p : registry.plugins())
+    if (p.file == file) return &p;
+  return nullptr;
+}
+
+TextTable::TextTable(std::vector<std::string> header) { rows_.push_back(std::move(header)); }
+
+void TextTable::add_row(std::vector<std::string> row) {
+  row.resize(rows_[0].size());
+  rows_.push_back(std::move(row));
+}
+
+void TextTable::print(std::ostream& out, const std::string& indent) const {
+  std::vector<size_t> width(rows_[0].size(), 0);
+  for (const auto& row : rows_)
+    for (size_t i = 0; i < row.size(); ++i) width[i] = std::max(width[i], row[i].size());
+  for (const auto& row : rows_) {
+    std::string line = indent;
+    for (size_t i = 0; i < row.size(); ++i) {
+      line += row[i];
+      if (i + 1 < row.size()) line += std::string(width[i] - row[i].size() + 2, ' ');
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    out << line << "\n";
+  }
+}
+
+}  // namespace visionpipe::cli

@@ -1,0 +1,194 @@
+// `visionpipe run P.yaml`: validate, run over the stream of frames, report per-stage timing and
+// write DIR/metrics.json and DIR/timing.json (also when the run failed or was interrupted).
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "cli.hpp"
+#include "visionpipe/core/executor.hpp"
+
+namespace visionpipe::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Set from the signal handler; lock-free, so writing it there is async-signal-safe.
+std::atomic<bool> g_stop_requested{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+extern "C" void on_stop_signal(int signal_number) {
+  g_stop_requested.store(true);
+  // A second Ctrl-C kills the process the usual way, should a stage not return.
+  struct sigaction default_action {};
+  default_action.sa_handler = SIG_DFL;
+  sigemptyset(&default_action.sa_mask);
+  sigaction(signal_number, &default_action, nullptr);
+  static const char kMessage[] = "\nvisionpipe: stopping after the frames in flight (again to force)\n";
+  [[maybe_unused]] ssize_t n = ::write(STDERR_FILENO, kMessage, sizeof(kMessage) - 1);
+}
+
+// Routes SIGINT and SIGTERM to the stop flag while it lives; restores the previous handlers after.
+class StopOnSignal {
+ public:
+  StopOnSignal() {
+    g_stop_requested.store(false);
+    struct sigaction action {};
+    action.sa_handler = on_stop_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &previous_int_);
+    sigaction(SIGTERM, &action, &previous_term_);
+  }
+  ~StopOnSignal() {
+    sigaction(SIGINT, &previous_int_, nullptr);
+    sigaction(SIGTERM, &previous_term_, nullptr);
+  }
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+  const std::atomic<bool>* flag() const { return &g_stop_requested; }
+
+ private:
+  struct sigaction previous_int_ {};
+  struct sigaction previous_term_ {};
+};
+
+// A progress line on stderr ("frames 120  24.1 fps"), redrawn at most 5 times a second by its own
+// thread so that the executor's threads never wait on the terminal. Only used on a terminal.
+class ProgressLine {
+ public:
+  ProgressLine() : start_(Clock::now()), thread_([this] { loop(); }) {}
+  ~ProgressLine() { finish(); }
+  ProgressLine(const ProgressLine&) = delete;
+  ProgressLine& operator=(const ProgressLine&) = delete;
+
+  // Called by the executor from any thread.
+  void frame_done(std::uint64_t frames_done) {
+    std::uint64_t seen = frames_.load(std::memory_order_relaxed);
+    while (frames_done > seen && !frames_.compare_exchange_weak(seen, frames_done)) {
+    }
+  }
+
+  void finish() {
+    {
+      std::lock_guard lock(mutex_);
+      if (done_) return;
+      done_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+    if (drawn_) std::fputs("\r\033[K", stderr);  // erase the line; the summary follows on stdout
+    std::fflush(stderr);
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+
+  void loop() {
+    std::uint64_t drawn_frames = 0;
+    std::unique_lock lock(mutex_);
+    while (!wake_.wait_for(lock, std::chrono::milliseconds(200), [this] { return done_; })) {
+      const std::uint64_t frames = frames_.load();
+      if (frames == drawn_frames) continue;
+      drawn_frames = frames;
+      const double seconds = std::chrono::duration<double>(Clock::now() - start_).count();
+      std::fprintf(stderr, "\r\033[Kframes %llu  %.1f fps", static_cast<unsigned long long>(frames),
+                   seconds > 0 ? static_cast<double>(frames) / seconds : 0.0);
+      std::fflush(stderr);
+      drawn_ = true;
+    }
+  }
+
+  const Clock::time_point start_;
+  std::atomic<std::uint64_t> frames_{0};
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool done_ = false;
+  bool drawn_ = false;  // written by the thread, read after join
+  std::thread thread_;  // last: starts once everything above is initialised
+};
+
+}  // namespace
+
+int cmd_run(const GlobalOptions& global, const RunCommand& cmd) {
+  const auto registry = load_registry(global);
+  const core::ValidationResult validation =
+      validate_file(*registry, cmd.pipeline, cmd.overrides, cmd.output_dir);
+  std::cerr << core::format_diagnostics(validation.diagnostics);
+  if (!validation.ok()) {
+    std::cerr << cmd.pipeline.string() << ": invalid pipeline, nothing was run\n";
+    return kExitFailure;
+  }
+
+  std::error_code ec;
+  fs::create_directories(cmd.output_dir, ec);
+  if (ec) {
+    std::cerr << "visionpipe: error: cannot create output folder '" << cmd.output_dir.string()
+              << "': " << ec.message() << "\n";
+    return kExitFailure;
+  }
+
+  core::RunOptions options;
+  options.max_frames = cmd.frames;
+  options.threads = cmd.threads;
+  options.max_frames_in_flight = cmd.max_in_flight;
+  options.output_dir = fs::absolute(cmd.output_dir);
+  options.trace_file = cmd.trace_file;
+
+  core::RunResult result;
+  {
+    StopOnSignal stop_on_signal;
+    options.stop = stop_on_signal.flag();
+    std::unique_ptr<ProgressLine> progress;
+    if (::isatty(STDERR_FILENO)) {
+      progress = std::make_unique<ProgressLine>();
+      options.on_frame_done = [p = progress.get()](std::uint64_t frames) { p->frame_done(frames); };
+    }
+    result = core::run_pipeline(validation.pipeline, *registry, options);
+    if (progress) progress->finish();
+  }
+
+  // Reports are written whatever happened, so that what ran before a failure is on record.
+  std::cout << core::format_timing_table(result);  // ends with "N frames in T ms (F frames/s)"
+  std::cout.flush();
+  int status = kExitOk;
+  try {
+    core::write_run_reports(result, cmd.output_dir);
+    if (global.verbose)
+      std::cerr << "wrote " << (cmd.output_dir / "metrics.json").string() << " and "
+                << (cmd.output_dir / "timing.json").string() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "visionpipe: error: " << e.what() << "\n";
+    status = kExitFailure;
+  }
+
+  // An interrupt is recorded as a failure of phase "interrupt" (with interrupted set); anything
+  // else in `failure` is a real one.
+  for (const core::RunFailure& later : result.later_failures)
+    std::cerr << "visionpipe: error (after the first failure): " << later.str() << "\n";
+  if (result.interrupted) {
+    std::cerr << "visionpipe: "
+              << (result.failure ? result.failure->str() : "interrupted after " + std::to_string(result.frames) + " frames")
+              << "\n";
+    return kExitInterrupted;
+  }
+  if (result.failure) {
+    std::cerr << "visionpipe: error: " << result.failure->str() << "\n";
+    if (global.verbose && !result.failure->detail.empty())
+      std::cerr << "  detail: " << result.failure->detail << "\n";
+    return kExitFailure;
+  }
+  if (!result.ok) {
+    std::cerr << "visionpipe: error: the run did not complete\n";
+    return kExitFailure;
+  }
+  return status;
+}
+
+}  // namespace visionpipe::cli
