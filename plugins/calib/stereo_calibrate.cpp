@@ -110,7 +110,7 @@ void StereoCalibrate::process(ProcessContext& ctx) {
   if (!left_found || !right_found) {
     ++views_skipped_;
     std::ostringstream os;
-    os << "frame " << frame << ": chessboard (" << params_.board_columns << "x" << params_.board_rows
+    os << "chessboard (" << params_.board_columns << "x" << params_.board_rows
        << " inner corners) not found in the " << (left_found ? "right" : "left") << " image; view skipped";
     ctx.log(LogLevel::kWarning, os.str());
     return;

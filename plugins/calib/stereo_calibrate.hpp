@@ -2,7 +2,7 @@
 //
 // Purpose: one frame = one view of a chessboard seen by both cameras. Each frame the inner corners
 //          are found in both images (cv::findChessboardCorners + cornerSubPix); a frame where
-//          either image does not show the whole board is logged (warning, with the frame index)
+//          either image does not show the whole board is logged (a warning; the log names the frame)
 //          and skipped. At close() both cameras and their relative pose are estimated
 //          (cv::stereoCalibrate; with `intrinsics: refine` or `fixed`, each camera is calibrated
 //          alone first with cv::calibrateCamera), the Bouguet rectification is computed

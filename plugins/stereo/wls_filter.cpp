@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <opencv2/ximgproc/edge_filter.hpp>
+
 #include "matcher_common.hpp"
 
 namespace visionpipe::stereo {
@@ -19,17 +21,16 @@ void WlsFilter::Params::declare(ParamBinder<Params>& b) {
       .unit("px").range(0, 255);
 }
 
-cv::ximgproc::DisparityWLSFilter& WlsFilter::filter(bool with_confidence) {
-  cv::Ptr<cv::ximgproc::DisparityWLSFilter>& f = with_confidence ? confident_ : plain_;
-  if (!f) {
-    f = cv::ximgproc::createDisparityWLSFilterGeneric(with_confidence);
-    f->setLambda(params_.lambda);
-    f->setSigmaColor(params_.sigma_color);
+cv::ximgproc::DisparityWLSFilter& WlsFilter::confidence_filter() {
+  if (!filter_) {
+    filter_ = cv::ximgproc::createDisparityWLSFilterGeneric(/*use_confidence=*/true);
+    filter_->setLambda(params_.lambda);
+    filter_->setSigmaColor(params_.sigma_color);
     // OpenCV compares x16 fixed-point disparities against this threshold.
-    f->setLRCthresh(static_cast<int>(std::lround(params_.lrc_threshold * kDisparityScale)));
-    f->setDepthDiscontinuityRadius(params_.depth_discontinuity_radius);
+    filter_->setLRCthresh(static_cast<int>(std::lround(params_.lrc_threshold * kDisparityScale)));
+    filter_->setDepthDiscontinuityRadius(params_.depth_discontinuity_radius);
   }
-  return *f;
+  return *filter_;
 }
 
 void WlsFilter::process(ProcessContext& ctx) {
@@ -56,10 +57,9 @@ void WlsFilter::process(ProcessContext& ctx) {
                         << "] needs the mirrored range [" << expected_min << ", " << expected_min + num_d - 1
                         << "]: run the right matcher with the same parameters and view: right");
   }
-
   ++frames_;
-  float_to_fixed(left_disparity.values, min_d, left_fixed_);
-  // The columns OpenCV's matchers can fill (x >= min + num - 1 + 1), as createDisparityWLSFilter sets.
+
+  // The columns OpenCV's matchers can fill (x >= min + num), as createDisparityWLSFilter sets.
   const int left_offset = std::clamp(min_d + num_d, 0, guide.mat.cols);
   const cv::Rect roi(left_offset, 0, guide.mat.cols - left_offset, guide.mat.rows);
   Disparity out;
@@ -74,18 +74,53 @@ void WlsFilter::process(ProcessContext& ctx) {
   }
   try {
     if (right_disparity) {
+      float_to_fixed(left_disparity.values, min_d, left_fixed_);
       float_to_fixed(right_disparity->values, right_disparity->min_disparity, right_fixed_);
-      auto& f = filter(true);
+      auto& f = confidence_filter();
       f.filter(left_fixed_, guide.mat, filtered_fixed_, right_fixed_, roi);
+      fixed_to_float(filtered_fixed_, min_d, out.values);
       ctx.put(kConfidence, Image{f.getConfidenceMap().clone(), left_disparity.camera});
     } else {
-      filter(false).filter(left_fixed_, guide.mat, filtered_fixed_, cv::noArray(), roi);
+      smooth_with_validity(left_disparity.values, guide.mat, roi, out.values);
     }
   } catch (const cv::Exception& e) {
     VP_THROW("frame " << frame << ": OpenCV's WLS filter failed: " << e.err);
   }
-  fixed_to_float(filtered_fixed_, min_d, out.values);
   ctx.put(kFiltered, std::move(out));
+}
+
+void WlsFilter::smooth_with_validity(const cv::Mat& disparity, const cv::Mat& guide, const cv::Rect& roi,
+                                     cv::Mat& out) {
+  // The confidence branch of DisparityWLSFilter, with confidence = 255 where the matcher found a
+  // disparity and 0 elsewhere: filtered = FGS(d * c) / FGS(c). OpenCV's own no-confidence branch
+  // would smooth the invalid marker value ((min - 1) * 16) into the neighbouring disparities.
+  const cv::Mat d = disparity(roi);
+  confidence_.create(d.size(), CV_32FC1);
+  weighted_.create(d.size(), CV_32FC1);
+  for (int y = 0; y < d.rows; ++y) {
+    const float* src = d.ptr<float>(y);
+    float* c = confidence_.ptr<float>(y);
+    float* w = weighted_.ptr<float>(y);
+    for (int x = 0; x < d.cols; ++x) {
+      const bool valid = Disparity::is_valid(src[x]);
+      c[x] = valid ? 255.f : 0.f;
+      w[x] = valid ? src[x] * 255.f : 0.f;
+    }
+  }
+  const cv::Ptr<cv::ximgproc::FastGlobalSmootherFilter> fgs =
+      cv::ximgproc::createFastGlobalSmootherFilter(guide(roi), params_.lambda, params_.sigma_color);
+  fgs->filter(weighted_, weighted_);
+  fgs->filter(confidence_, confidence_);
+  out.create(disparity.size(), CV_32FC1);
+  out.setTo(Disparity::kInvalid);
+  // Where no valid disparity contributes at all the result stays invalid rather than 0 / 0.
+  constexpr float kMinConfidence = 1e-3f;
+  for (int y = 0; y < d.rows; ++y) {
+    const float* w = weighted_.ptr<float>(y);
+    const float* c = confidence_.ptr<float>(y);
+    float* dst = out.ptr<float>(y + roi.y) + roi.x;
+    for (int x = 0; x < d.cols; ++x) dst[x] = c[x] > kMinConfidence ? w[x] / c[x] : Disparity::kInvalid;
+  }
 }
 
 Metrics WlsFilter::metrics() const {

@@ -7,8 +7,12 @@
 //          node of the same stage with the same parameters plus `view: right` (which builds the
 //          right matcher with cv::ximgproc::createRightMatcher, exactly as OpenCV's sample does).
 //          The two matchers then run in parallel, and their parameters live in one place each.
-//          With right_disparity, the filter uses the left-right confidence (lrc_threshold,
-//          depth_discontinuity_radius) and emits the confidence map; without it, plain WLS.
+//          With right_disparity, this is OpenCV's DisparityWLSFilter with its left-right
+//          confidence (lrc_threshold, depth_discontinuity_radius), and the confidence map is
+//          emitted. Without it, the same weighted smoothing (cv::ximgproc fast global smoother)
+//          with confidence 255 where the matcher found a disparity and 0 elsewhere, which fills
+//          holes; OpenCV's no-confidence mode would instead smooth the invalid marker value
+//          into the neighbouring disparities.
 //          Only the columns where a matcher can produce a disparity (x >= min + num disparities)
 //          are filtered, as createDisparityWLSFilter(matcher) does; other pixels stay invalid.
 // Ports:   in  disparity (disparity)              left view's disparity (stereo.bm / stereo.sgbm)
@@ -69,11 +73,13 @@ class WlsFilter final : public Stage {
   Metrics metrics() const override;
 
  private:
-  cv::ximgproc::DisparityWLSFilter& filter(bool with_confidence);
+  cv::ximgproc::DisparityWLSFilter& confidence_filter();
+  void smooth_with_validity(const cv::Mat& disparity, const cv::Mat& guide, const cv::Rect& roi, cv::Mat& out);
 
   Params params_;
-  cv::Ptr<cv::ximgproc::DisparityWLSFilter> plain_, confident_;
+  cv::Ptr<cv::ximgproc::DisparityWLSFilter> filter_;  // with left-right confidence
   cv::Mat left_fixed_, right_fixed_, filtered_fixed_;
+  cv::Mat confidence_, weighted_;  // scratch of the validity-weighted smoothing
   std::uint64_t frames_ = 0;
 };
 

@@ -1,0 +1,263 @@
+// calib.stereo_calibrate on OpenCV's sample chessboards, the calibration file reader on our and
+// OpenCV's layouts, and stereo.rectify with the result (rows of the two views must line up).
+#include <gtest/gtest.h>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "../stage_test_support.hpp"
+#include "../stereo/stereo_test_data.hpp"
+#include "calib/calibration_file.hpp"
+#include "stereo/stereo_geometry.hpp"
+
+namespace {
+
+using namespace vp_test;
+using namespace vp_stereo_test;
+using visionpipe::Image;
+
+std::string calibrate_yaml(const std::string& params) {
+  return "stage: calib.stereo_calibrate\nparams: " + params + "\n";
+}
+
+cv::Mat gray(const fs::path& file) {
+  cv::Mat m = cv::imread(file.string(), cv::IMREAD_GRAYSCALE);
+  EXPECT_FALSE(m.empty()) << file;
+  return m;
+}
+
+// Runs the calibration stage over the opencv-doc pairs plus one blank pair (no board: skipped).
+visionpipe::Metrics calibrate_samples(const ScratchDir& dir, const std::string& output) {
+  auto h = make_stage(calibrate_yaml("{board_columns: 9, board_rows: 6, square_size: 0.025, output: " + output + "}"),
+                      dir.path());
+  const auto pairs = opencv_chessboard_pairs();
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    if (i == 3) {  // a view without a board, in the middle of the sequence
+      const cv::Mat blank(480, 640, CV_8UC1, cv::Scalar(128));
+      h.push("left", Image{blank, "left"});
+      h.push("right", Image{blank, "right"});
+      h.run_frame();
+    }
+    h.push("left", Image{gray(pairs[i].first), "left"});
+    h.push("right", Image{gray(pairs[i].second), "right"});
+    h.run_frame();
+  }
+  h.close();
+  return h.metrics();
+}
+
+TEST(StereoCalibrate, OpenCvSampleBoardsGivePlausibleRmsAndBaseline) {
+  VP_REQUIRE_OPENCV_SAMPLES();
+  ScratchDir dir;
+  const auto m = calibrate_samples(dir, "stereo.yaml").values;
+  const double views = static_cast<double>(opencv_chessboard_pairs().size());
+  EXPECT_EQ(m.at("views_seen_count"), views + 1);
+  EXPECT_EQ(m.at("views_skipped_count"), 1) << "the blank view is reported and skipped";
+  EXPECT_EQ(m.at("views_used_count"), views);
+  // Bounds: corner detection with cornerSubPix on these 640x480 images is good to a few tenths of
+  // a pixel, so a correct calibration has an RMS reprojection error well below 1 px (OpenCV's
+  // stereo_calib sample reports about 0.5 px on them with its own flags); a wrong board size or a
+  // left/right mix-up gives several px.
+  EXPECT_GT(m.at("rms_px"), 0.05);
+  EXPECT_LT(m.at("rms_px"), 1.0);
+  // The sample's cameras are about 3.3 squares apart (OpenCV's stereo_calib prints T of about
+  // (-3.3, 0.04, -0.01) squares); with 25 mm squares that is 8.3 cm. 7-10 cm rejects a wrong
+  // square size or units (mm vs m) while allowing for calibration noise.
+  EXPECT_GT(m.at("baseline_m"), 0.07);
+  EXPECT_LT(m.at("baseline_m"), 0.10);
+  std::cout << "[ figures  ] rms_px " << m.at("rms_px") << ", left_rms_px " << m.at("left_rms_px")
+            << ", right_rms_px " << m.at("right_rms_px") << ", baseline_m " << m.at("baseline_m") << "\n";
+
+  // The file holds everything the issue lists, readable by plain cv::FileStorage.
+  cv::FileStorage fs((dir / "stereo.yaml").string(), cv::FileStorage::READ);
+  ASSERT_TRUE(fs.isOpened());
+  for (const char* key : {"K1", "D1", "K2", "D2", "R", "T", "E", "F", "R1", "R2", "P1", "P2", "Q", "per_view_rms_px"})
+    EXPECT_FALSE(fs[key].empty()) << key;
+  EXPECT_EQ(static_cast<int>(fs["image_width"]), 640);
+  EXPECT_EQ(static_cast<int>(fs["image_height"]), 480);
+  cv::Mat D1, per_view;
+  fs["D1"] >> D1;
+  fs["per_view_rms_px"] >> per_view;
+  EXPECT_EQ(D1.total(), 5u) << "k1 k2 p1 p2 k3";
+  EXPECT_EQ(per_view.rows, static_cast<int>(views));
+  EXPECT_EQ(per_view.cols, 2) << "left and right per view";
+  EXPECT_NEAR(static_cast<double>(fs["rms_px"]), m.at("rms_px"), 1e-12);
+  EXPECT_EQ(entries(dir.path()), std::vector<std::string>{"stereo.yaml"}) << "no temporary file left";
+}
+
+TEST(StereoCalibrate, RectifiedSampleViewsHaveAlignedRows) {
+  VP_REQUIRE_OPENCV_SAMPLES();
+  ScratchDir dir;
+  calibrate_samples(dir, "stereo.yaml");
+  auto rectify = make_stage("stage: stereo.rectify\nparams: {calibration: stereo.yaml, alpha: 0}\n", dir.path());
+  const auto pairs = opencv_chessboard_pairs();
+  double worst_mean_dy = 0, best_raw_mean_dy = 1e9;
+  auto mean_row_difference = [](const cv::Mat& left, const cv::Mat& right) {
+    std::vector<cv::Point2f> cl, cr;
+    EXPECT_TRUE(cv::findChessboardCorners(left, {9, 6}, cl));
+    EXPECT_TRUE(cv::findChessboardCorners(right, {9, 6}, cr));
+    if (cl.size() != cr.size() || cl.empty()) return 1e9;
+    const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 30, 0.01);
+    cv::cornerSubPix(left, cl, {11, 11}, {-1, -1}, criteria);
+    cv::cornerSubPix(right, cr, {11, 11}, {-1, -1}, criteria);
+    double dy = 0;
+    for (size_t k = 0; k < cl.size(); ++k) dy += std::abs(cl[k].y - cr[k].y);
+    // Corners must have positive disparity (the right camera is to the right).
+    EXPECT_GT(cl[0].x - cr[0].x, 0);
+    return dy / static_cast<double>(cl.size());
+  };
+  for (size_t i = 0; i < 3; ++i) {
+    rectify.push("left", Image{gray(pairs[i].first), "left"});
+    rectify.push("right", Image{gray(pairs[i].second), "right"});
+    rectify.run_frame();
+  }
+  const auto lefts = rectify.outputs_as<Image>("left");
+  const auto rights = rectify.outputs_as<Image>("right");
+  ASSERT_EQ(lefts.size(), 3u);
+  for (size_t i = 0; i < lefts.size(); ++i) {
+    worst_mean_dy = std::max(worst_mean_dy, mean_row_difference(lefts[i]->mat, rights[i]->mat));
+    best_raw_mean_dy = std::min(best_raw_mean_dy, mean_row_difference(gray(pairs[i].first), gray(pairs[i].second)));
+  }
+  // Rectification makes epipolar lines rows: the same corner sits on the same row in both views,
+  // to within corner-detection noise, and clearly closer than in the raw views.
+  std::cout << "[ figures  ] mean |y_left - y_right| of corners: raw >= " << best_raw_mean_dy
+            << " px, rectified <= " << worst_mean_dy << " px\n";
+  EXPECT_LT(worst_mean_dy, 0.5);
+  EXPECT_LT(worst_mean_dy * 2, best_raw_mean_dy);
+  const auto geometry = rectify.outputs_as<visionpipe::stereo::StereoGeometry>("geometry");
+  ASSERT_EQ(geometry.size(), 3u);
+  EXPECT_EQ(geometry[0].get(), geometry[2].get()) << "one shared geometry value for every frame";
+  EXPECT_NEAR(geometry[0]->baseline_m, cv::norm(geometry[0]->T), 1e-9);
+  EXPECT_EQ(geometry[0]->image_size, cv::Size(640, 480));
+}
+
+TEST(StereoCalibrate, TooFewViewsIsAClearErrorAndWritesNothing) {
+  VP_REQUIRE_OPENCV_SAMPLES();
+  ScratchDir dir;
+  auto h = make_stage(calibrate_yaml("{min_views: 5, output: stereo.yaml}"), dir.path());
+  const auto pairs = opencv_chessboard_pairs();
+  for (size_t i = 0; i < 2; ++i) {
+    h.push("left", Image{gray(pairs[i].first), "left"});
+    h.push("right", Image{gray(pairs[i].second), "right"});
+    h.run_frame();
+  }
+  const std::string message = error_of([&] { h.close(); });
+  EXPECT_NE(message.find("only 2 of 2 view(s)"), std::string::npos) << message;
+  EXPECT_NE(message.find("min_views = 5"), std::string::npos) << message;
+  EXPECT_TRUE(entries(dir.path()).empty());
+}
+
+TEST(StereoCalibrate, ViewsOfDifferentSizesNameTheFrame) {
+  ScratchDir dir;
+  auto h = make_stage(calibrate_yaml("{}"), dir.path());
+  h.push("left", Image{cv::Mat(48, 64, CV_8UC1, cv::Scalar(0)), "left"});
+  h.push("right", Image{cv::Mat(48, 64, CV_8UC1, cv::Scalar(0)), "right"});
+  h.run_frame();
+  h.push("left", Image{cv::Mat(40, 64, CV_8UC1, cv::Scalar(0)), "left"});
+  h.push("right", Image{cv::Mat(48, 64, CV_8UC1, cv::Scalar(0)), "right"});
+  const std::string message = error_of([&] { h.run_frame(); });
+  EXPECT_NE(message.find("frame 1"), std::string::npos) << message;
+  EXPECT_NE(message.find("64x40"), std::string::npos) << message;
+}
+
+TEST(StereoCalibrate, BadParametersAreRefusedAtValidation) {
+  ScratchDir dir;
+  struct Case {
+    std::string params, key;
+  } cases[] = {
+      {"{square_size: 0}", "square_size"},
+      {"{board_columns: 1}", "board_columns"},
+      {"{board_columns: 7, board_rows: 7}", "board_rows"},
+      {"{intrinsics: guess}", "intrinsics"},
+      {"{rectify_alpha: 2}", "rectify_alpha"},
+      {"{min_views: 0}", "min_views"},
+  };
+  for (const auto& c : cases) {
+    const std::string message = error_of([&] { make_stage(calibrate_yaml(c.params), dir.path()); });
+    EXPECT_NE(message.find(c.key), std::string::npos) << c.params << ": " << message;
+  }
+}
+
+// --- the calibration file reader -------------------------------------------------------------
+
+void write_opencv_extrinsics(const fs::path& file) {
+  cv::FileStorage fs(file.string(), cv::FileStorage::WRITE);
+  fs << "R" << cv::Mat::eye(3, 3, CV_64F);
+  cv::Mat T = (cv::Mat_<double>(3, 1) << -3.3, 0.0, 0.0);
+  fs << "T" << T;
+}
+
+TEST(CalibrationFile, ReadsOpenCvsIntrinsicsAndExtrinsicsPair) {
+  const fs::path intrinsics = kOpenCvSamples / "intrinsics.yml";
+  if (!fs::is_regular_file(intrinsics)) GTEST_SKIP() << intrinsics << " (opencv-doc) not installed";
+  ScratchDir dir;
+  fs::copy_file(intrinsics, dir / "intrinsics.yml");
+  write_opencv_extrinsics(dir / "extrinsics.yml");
+  const auto c = visionpipe::calib::load_stereo_calibration(dir / "intrinsics.yml");
+  EXPECT_NEAR(c.K1.at<double>(0, 0), 534.80326845051309, 1e-9) << "M1 is read as K1";
+  EXPECT_NEAR(c.K2.at<double>(0, 2), 334.55744527912015, 1e-9) << "M2 is read as K2";
+  EXPECT_EQ(c.D1.cols, 5);
+  EXPECT_NEAR(c.T.at<double>(0), -3.3, 1e-12);
+  EXPECT_TRUE(c.image_size.empty()) << "OpenCV's files carry no image size";
+}
+
+TEST(CalibrationFile, MissingExtrinsicsFileIsNamed) {
+  const fs::path intrinsics = kOpenCvSamples / "intrinsics.yml";
+  if (!fs::is_regular_file(intrinsics)) GTEST_SKIP() << intrinsics << " (opencv-doc) not installed";
+  ScratchDir dir;
+  fs::copy_file(intrinsics, dir / "intrinsics.yml");
+  const std::string message = error_of([&] { visionpipe::calib::load_stereo_calibration(dir / "intrinsics.yml"); });
+  EXPECT_NE(message.find("extrinsics.yml"), std::string::npos) << message;
+  EXPECT_NE(message.find("'R'"), std::string::npos) << message;
+}
+
+TEST(CalibrationFile, MissingOrMisshapenMatrixNamesFileAndKey) {
+  ScratchDir dir;
+  const fs::path file = dir / "broken.yaml";
+  {
+    cv::FileStorage fs(file.string(), cv::FileStorage::WRITE);
+    fs << "K1" << cv::Mat::eye(3, 3, CV_64F) << "D1" << cv::Mat::zeros(1, 5, CV_64F);
+    fs << "D2" << cv::Mat::zeros(1, 5, CV_64F) << "R" << cv::Mat::eye(3, 3, CV_64F) << "T" << cv::Mat::zeros(3, 1, CV_64F);
+  }
+  std::string message = error_of([&] { visionpipe::calib::load_stereo_calibration(file); });
+  EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+  EXPECT_NE(message.find("'K2'"), std::string::npos) << message;
+  {
+    cv::FileStorage fs(file.string(), cv::FileStorage::WRITE);
+    fs << "K1" << cv::Mat::eye(3, 3, CV_64F) << "D1" << cv::Mat::zeros(1, 5, CV_64F);
+    fs << "K2" << cv::Mat::eye(2, 2, CV_64F) << "D2" << cv::Mat::zeros(1, 5, CV_64F);
+    fs << "R" << cv::Mat::eye(3, 3, CV_64F) << "T" << cv::Mat::zeros(3, 1, CV_64F);
+  }
+  message = error_of([&] { visionpipe::calib::load_stereo_calibration(file); });
+  EXPECT_NE(message.find("'K2'"), std::string::npos) << message;
+  EXPECT_NE(message.find("2x2, expected 3x3"), std::string::npos) << message;
+  message = error_of([&] { visionpipe::calib::load_stereo_calibration(dir / "absent.yaml"); });
+  EXPECT_NE(message.find("absent.yaml"), std::string::npos) << message;
+  visionpipe::calib::StereoCalibration c;
+  write_text(file, "this: [is not: a calibration");
+  message = error_of([&] { visionpipe::calib::load_stereo_calibration(file); });
+  EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+}
+
+TEST(CalibrationFile, OursRoundTrips) {
+  ScratchDir dir;
+  visionpipe::calib::StereoCalibration c;
+  c.K1 = (cv::Mat_<double>(3, 3) << 500, 0, 320, 0, 501, 240, 0, 0, 1);
+  c.K2 = (cv::Mat_<double>(3, 3) << 502, 0, 321, 0, 503, 241, 0, 0, 1);
+  c.D1 = (cv::Mat_<double>(1, 5) << 0.1, -0.2, 0.001, 0.002, 0.03);
+  c.D2 = (cv::Mat_<double>(1, 5) << -0.1, 0.2, 0.0, 0.0, 0.0);
+  c.R = cv::Mat::eye(3, 3, CV_64F);
+  c.T = (cv::Mat_<double>(3, 1) << -0.12, 0.001, 0.002);
+  c.image_size = {640, 480};
+  c.rms_px = 0.25;
+  visionpipe::write_file_atomically(dir / "c.yaml", visionpipe::calib::calibration_to_yaml(c));
+  const auto back = visionpipe::calib::load_stereo_calibration(dir / "c.yaml");
+  EXPECT_EQ(cv::norm(back.K1, c.K1, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(back.D1, c.D1, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(back.T, c.T, cv::NORM_INF), 0);
+  EXPECT_EQ(back.image_size, c.image_size);
+  EXPECT_EQ(back.rms_px, 0.25);
+}
+
+}  // namespace
