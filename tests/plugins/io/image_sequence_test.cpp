@@ -32,7 +32,7 @@ std::vector<int> markers(visionpipe::testing::StageHarness& h, int limit = 100) 
 
 TEST(ImageSequence, GlobIsSortedInNaturalOrder) {
   ScratchDir dir;
-  for (int v : {10, 2, 1, 33}) write_marker_png(dir / ("f" + std::to_string(v) + ".png"), v);
+  for (int v : {10, 2, 1, 33}) write_marker_png(dir / cv::format("f%d.png", v), v);
   write_text(dir / "notes.txt", "not matched by the glob");
   auto h = make_stage(sequence_yaml("{pattern: \"" + dir.str() + "/f*.png\"}"), dir.path());
   EXPECT_EQ(markers(h), (std::vector<int>{1, 2, 10, 33}));
