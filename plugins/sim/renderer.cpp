@@ -156,42 +156,80 @@ inline double hit(const Prepared& o, const Ray& r, int& face) {
 
 // --- texture ----------------------------------------------------------------------------------
 
-inline float lattice(std::int64_t x, std::int64_t y, std::int64_t z, std::uint32_t seed) {
-  std::uint32_t h = static_cast<std::uint32_t>(x) * 0x8da6b343u ^ static_cast<std::uint32_t>(y) * 0xd8163841u ^
-                    static_cast<std::uint32_t>(z) * 0xcb1ab31fu ^ seed;
-  h ^= h >> 16;
-  h *= 0x7feb352du;
-  h ^= h >> 15;
-  h *= 0x846ca68bu;
-  h ^= h >> 16;
-  return static_cast<float>(h >> 8) * (1.0f / 16777216.0f);
+// Value-noise lattice: Perlin's permutation-table hashing (a few L1-resident lookups per corner
+// instead of integer hashing). Built once from a fixed key, so identical everywhere.
+struct NoiseTables {
+  std::uint8_t perm[512];
+  float value[256];
+  NoiseTables() {
+    std::uint8_t p[256];
+    for (int i = 0; i < 256; ++i) p[i] = static_cast<std::uint8_t>(i);
+    for (int i = 255; i > 0; --i) {  // Fisher-Yates with a counter-based hash
+      const int j = static_cast<int>(det::hash(0x5eed5eedULL, static_cast<std::uint64_t>(i)) % (i + 1));
+      std::swap(p[i], p[j]);
+    }
+    for (int i = 0; i < 512; ++i) perm[i] = p[i & 255];
+    for (int i = 0; i < 256; ++i) value[i] = static_cast<float>(det::uniform(det::hash(0x7a1e5ULL, static_cast<std::uint64_t>(i))));
+  }
+};
+
+const NoiseTables& noise_tables() {
+  static const NoiseTables tables;
+  return tables;
+}
+
+// floor() without a libm call (baseline x86-64 has no rounding instruction); exact for |x| < 2^62.
+inline std::int64_t floor_int(double x) {
+  const auto i = static_cast<std::int64_t>(x);  // truncates toward zero
+  return i - (static_cast<double>(i) > x ? 1 : 0);
 }
 
 inline float smooth(float u) { return u * u * (3.0f - 2.0f * u); }
 inline float mixf(float a, float b, float s) { return a + (b - a) * s; }
 
-// Trilinear value noise in [0, 1).
-inline float value_noise(double x, double y, double z, std::uint32_t seed) {
-  const double fx = std::floor(x), fy = std::floor(y), fz = std::floor(z);
-  const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy),
-             iz = static_cast<std::int64_t>(fz);
-  const float ux = smooth(static_cast<float>(x - fx)), uy = smooth(static_cast<float>(y - fy)),
-              uz = smooth(static_cast<float>(z - fz));
-  const float c000 = lattice(ix, iy, iz, seed), c100 = lattice(ix + 1, iy, iz, seed);
-  const float c010 = lattice(ix, iy + 1, iz, seed), c110 = lattice(ix + 1, iy + 1, iz, seed);
-  const float c001 = lattice(ix, iy, iz + 1, seed), c101 = lattice(ix + 1, iy, iz + 1, seed);
-  const float c011 = lattice(ix, iy + 1, iz + 1, seed), c111 = lattice(ix + 1, iy + 1, iz + 1, seed);
-  const float x00 = mixf(c000, c100, ux), x10 = mixf(c010, c110, ux);
-  const float x01 = mixf(c001, c101, ux), x11 = mixf(c011, c111, ux);
+// Trilinear value noise in [0, 1); period 256 cells (the seed shifts the lattice).
+inline float value_noise(const NoiseTables& t, double x, double y, double z, std::uint32_t seed) {
+  const std::int64_t ix = floor_int(x), iy = floor_int(y), iz = floor_int(z);
+  const int X = static_cast<int>((ix + (seed & 255u)) & 255);
+  const int Y = static_cast<int>((iy + ((seed >> 8) & 255u)) & 255);
+  const int Z = static_cast<int>((iz + ((seed >> 16) & 255u)) & 255);
+  const float ux = smooth(static_cast<float>(x - static_cast<double>(ix)));
+  const float uy = smooth(static_cast<float>(y - static_cast<double>(iy)));
+  const float uz = smooth(static_cast<float>(z - static_cast<double>(iz)));
+  const std::uint8_t* p = t.perm;
+  const float* v = t.value;
+  const int A = p[X] + Y, AA = p[A] + Z, AB = p[A + 1] + Z;
+  const int B = p[X + 1] + Y, BA = p[B] + Z, BB = p[B + 1] + Z;
+  const float x00 = mixf(v[p[AA]], v[p[BA]], ux), x10 = mixf(v[p[AB]], v[p[BB]], ux);
+  const float x01 = mixf(v[p[AA + 1]], v[p[BA + 1]], ux), x11 = mixf(v[p[AB + 1]], v[p[BB + 1]], ux);
   return mixf(mixf(x00, x10, uy), mixf(x01, x11, uy), uz);
 }
 
-// Octave sum; octave 0 has feature size `scale`, each further octave half of it.
-inline float fractal_noise(const Vec3& p, const Material& m) {
+// Bilinear value noise for flat faces: half the lattice work of the 3-D one.
+inline float value_noise_2d(const NoiseTables& t, double x, double y, std::uint32_t seed) {
+  const std::int64_t ix = floor_int(x), iy = floor_int(y);
+  const int X = static_cast<int>((ix + (seed & 255u)) & 255);
+  const int Y = static_cast<int>((iy + ((seed >> 8) & 255u)) & 255);
+  const float ux = smooth(static_cast<float>(x - static_cast<double>(ix)));
+  const float uy = smooth(static_cast<float>(y - static_cast<double>(iy)));
+  const std::uint8_t* p = t.perm;
+  const float* v = t.value;
+  const int A = p[X] + Y, B = p[X + 1] + Y;
+  return mixf(mixf(v[p[A]], v[p[B]], ux), mixf(v[p[A + 1]], v[p[B + 1]], ux), uy);
+}
+
+// Octave sum; octave 0 has feature size `scale`, each further octave half of it. Flat faces
+// (drop_axis >= 0) use 2-D noise in their own plane, curved ones 3-D noise.
+inline float fractal_noise(const Vec3& p, int drop_axis, const Material& m) {
+  const NoiseTables& tables = noise_tables();
   double frequency = 1.0 / m.noise_scale;
   float amplitude = 1.0f, sum = 0.0f, total = 0.0f;
+  const double a = drop_axis == 0 ? p.y : p.x;
+  const double b = drop_axis == 2 ? p.y : p.z;
   for (int o = 0; o < m.octaves; ++o) {
-    sum += amplitude * value_noise(p.x * frequency, p.y * frequency, p.z * frequency, m.seed + 977u * o);
+    const std::uint32_t seed = m.seed + 0x9e3779b9u * static_cast<std::uint32_t>(o);
+    sum += amplitude * (drop_axis >= 0 ? value_noise_2d(tables, a * frequency, b * frequency, seed)
+                                       : value_noise(tables, p.x * frequency, p.y * frequency, p.z * frequency, seed));
     total += amplitude;
     amplitude *= 0.5f;
     frequency *= 2.0;
@@ -206,10 +244,10 @@ inline Rgb lerp(const Rgb& a, const Rgb& b, float s) {
 // Parity of the checker cell; planar faces use the two in-plane coordinates so that a face lying
 // exactly on a cell boundary does not flicker.
 inline int checker_parity(const Vec3& p, int drop_axis, double size) {
-  const double c[3] = {std::floor(p.x / size), std::floor(p.y / size), std::floor(p.z / size)};
-  long long sum = 0;
+  const std::int64_t c[3] = {floor_int(p.x / size), floor_int(p.y / size), floor_int(p.z / size)};
+  std::int64_t sum = 0;
   for (int k = 0; k < 3; ++k)
-    if (k != drop_axis) sum += static_cast<long long>(c[k]);
+    if (k != drop_axis) sum += c[k];
   return static_cast<int>(sum & 1);
 }
 
@@ -252,11 +290,11 @@ inline Shaded shade(const Prepared& o, const Ray& r, double t, int face, const V
       out.region |= parity << 7;
       break;
     }
-    case Material::Texture::kNoise: albedo = lerp(m.color2, m.color, fractal_noise(p, m)); break;
+    case Material::Texture::kNoise: albedo = lerp(m.color2, m.color, fractal_noise(p, drop_axis, m)); break;
     case Material::Texture::kCheckerNoise: {
       const int parity = checker_parity(p, drop_axis, m.checker_size);
       const Rgb base = parity ? m.color2 : m.color;
-      const float f = 1.0f + m.noise_amount * (2.0f * fractal_noise(p, m) - 1.0f);
+      const float f = 1.0f + m.noise_amount * (2.0f * fractal_noise(p, drop_axis, m) - 1.0f);
       albedo = {base.r * f, base.g * f, base.b * f};
       out.region |= parity << 7;
       break;
@@ -372,6 +410,7 @@ Prepared prepare(const Object& object, int index, const Pose& object_to_world, c
 
 Renderer::Renderer(const Scene& scene, RenderSettings settings) : scene_(scene), settings_(settings) {
   rays_.resize(scene.cameras.size());
+  scratch_.resize(scene.cameras.size());
   for (size_t c = 0; c < scene.cameras.size(); ++c) {
     const CameraModel& m = scene.cameras[c].model;
     if (!m.distortion.any()) continue;
@@ -427,25 +466,31 @@ RenderedView Renderer::render(int camera, const std::vector<Pose>& object_to_wor
   };
 
   RenderedView view;
-  cv::Mat radiance_map(height, width, CV_32FC3);
+  Scratch& scratch = scratch_[camera];
+  scratch.radiance.create(height, width, CV_32FC3);
+  const cv::Mat& radiance_map = scratch.radiance;
   view.depth.create(height, width, CV_32FC1);
   view.keys.create(height, width, CV_32SC1);
+  view.image.create(height, width, cam.mono ? CV_8UC1 : CV_8UC3);
 
-  // Pass 1: one ray per pixel centre, objects culled per tile by their bounding spheres.
+  // Pass 1: one ray per pixel centre, objects culled per tile by their bounding spheres. The
+  // candidate lists are kept for pass 2 (their cones have a pixel and a half of margin).
   const int tile_rows = (height + kTile - 1) / kTile;
-  const double pixel_angle = 1.5 / std::min(model.fx, model.fy);  // margin: a pixel and a half
+  const int tile_cols = (width + kTile - 1) / kTile;
+  const int n_objects = static_cast<int>(f.objects.size());
+  std::vector<int> tile_candidates(static_cast<size_t>(tile_rows) * tile_cols * std::max(1, n_objects));
+  std::vector<int> tile_count(static_cast<size_t>(tile_rows) * tile_cols, 0);
+  const double pixel_angle = 1.5 / std::min(model.fx, model.fy);
   cv::parallel_for_(cv::Range(0, tile_rows), [&](const cv::Range& range) {
-    std::vector<int> candidates(f.objects.size());
     for (int ty = range.start; ty < range.end; ++ty) {
       const int v0 = ty * kTile, v1 = std::min(height, v0 + kTile);
-      for (int u0 = 0; u0 < width; u0 += kTile) {
-        const int u1 = std::min(width, u0 + kTile);
+      for (int tx = 0; tx < tile_cols; ++tx) {
+        const int u0 = tx * kTile, u1 = std::min(width, u0 + kTile);
         // The tile's cone of rays: axis through its centre, half-angle to its farthest ray.
-        Ray centre_ray;
         Vec3 axis;
         double cos_half = 1.0;
         if (!distorted) {
-          centre_ray = {((u0 + u1 - 1) * 0.5 - model.cx) / model.fx, ((v0 + v1 - 1) * 0.5 - model.cy) / model.fy};
+          const Ray centre_ray{((u0 + u1 - 1) * 0.5 - model.cx) / model.fx, ((v0 + v1 - 1) * 0.5 - model.cy) / model.fy};
           axis = normalized({centre_ray.x, centre_ray.y, 1});
           for (double cu : {u0 - 0.5, u1 - 0.5})
             for (double cv_ : {v0 - 0.5, v1 - 0.5})
@@ -465,6 +510,8 @@ RenderedView Renderer::render(int camera, const std::vector<Pose>& object_to_wor
             }
         }
         const double half_angle = std::acos(std::clamp(cos_half, -1.0, 1.0)) + pixel_angle;
+        const size_t tile = static_cast<size_t>(ty) * tile_cols + tx;
+        int* candidates = tile_candidates.data() + tile * std::max(1, n_objects);
         int count = 0;
         for (const Prepared& o : f.objects) {
           bool keep = true;
@@ -477,8 +524,9 @@ RenderedView Renderer::render(int camera, const std::vector<Pose>& object_to_wor
           }
           if (keep) candidates[count++] = o.index;
         }
+        tile_count[tile] = count;
         for (int v = v0; v < v1; ++v) {
-          float* rad = radiance_map.ptr<float>(v);
+          float* rad = scratch.radiance.ptr<float>(v);
           float* dep = view.depth.ptr<float>(v);
           std::int32_t* key = view.keys.ptr<std::int32_t>(v);
           for (int u = u0; u < u1; ++u) {
@@ -490,7 +538,7 @@ RenderedView Renderer::render(int camera, const std::vector<Pose>& object_to_wor
               continue;
             }
             int object = -1;
-            const Shaded s = radiance(f, candidates.data(), count, r, dep[u], object);
+            const Shaded s = radiance(f, candidates, count, r, dep[u], object);
             rad[3 * u] = s.color.r;
             rad[3 * u + 1] = s.color.g;
             rad[3 * u + 2] = s.color.b;
@@ -501,11 +549,39 @@ RenderedView Renderer::render(int camera, const std::vector<Pose>& object_to_wor
     }
   });
 
-  // Pass 2: supersample edge pixels, then the port, gain and bias.
+  // Noise and rounding to 8 bits (BGR, or grey for mono cameras).
+  const double sigma = ph.noise_sigma / 255.0;
+  const std::uint64_t noise_key = det::hash(seed, 0x6e6f697365ULL, static_cast<std::uint64_t>(frame),
+                                            static_cast<std::uint64_t>(camera));
+  const auto quantize = [](double value) -> std::uint8_t {
+    const double scaled = value * 255.0 + 0.5;
+    if (!(scaled > 0)) return 0;  // also NaN
+    if (scaled >= 255) return 255;
+    return static_cast<std::uint8_t>(scaled);  // truncation = floor for positive values
+  };
+  const auto output_pixel = [&](int u, int v, const float* c, std::uint8_t* out) {
+    double g[4] = {0, 0, 0, 0};
+    if (sigma > 0) {
+      const std::uint64_t pixel_key = det::hash(noise_key, static_cast<std::uint64_t>(v) * width + u);
+      det::gaussian_pair(pixel_key, g[0], g[1]);
+      if (!cam.mono) det::gaussian_pair(pixel_key + 1, g[2], g[3]);
+    }
+    if (cam.mono) {
+      const double grey = 0.299 * c[0] + 0.587 * c[1] + 0.114 * c[2];
+      out[u] = quantize(grey + sigma * g[0]);
+    } else {
+      out[3 * u] = quantize(c[2] + sigma * g[2]);
+      out[3 * u + 1] = quantize(c[1] + sigma * g[1]);
+      out[3 * u + 2] = quantize(c[0] + sigma * g[0]);
+    }
+  };
+
+  // Pass 2: supersample edge pixels, then the port, gain and bias; without blur, straight to 8 bits.
   const int n = settings_.samples;
   const bool aa_all = settings_.antialias == RenderSettings::Antialias::kAll;
   const bool aa_edges = settings_.antialias == RenderSettings::Antialias::kEdges;
-  cv::Mat post(height, width, CV_32FC3);
+  const bool blur = ph.blur_sigma > 0;
+  if (blur) scratch.post.create(height, width, CV_32FC3);
   std::vector<int> aa_rows(height, 0);
   const float gain = cam.gain, bias = cam.bias / 255.0f;
   cv::parallel_for_(cv::Range(0, height), [&](const cv::Range& range) {
@@ -514,7 +590,8 @@ RenderedView Renderer::render(int camera, const std::vector<Pose>& object_to_wor
       const std::int32_t* key = view.keys.ptr<std::int32_t>(v);
       const std::int32_t* up = view.keys.ptr<std::int32_t>(std::max(0, v - 1));
       const std::int32_t* down = view.keys.ptr<std::int32_t>(std::min(height - 1, v + 1));
-      float* out = post.ptr<float>(v);
+      float* post = blur ? scratch.post.ptr<float>(v) : nullptr;
+      std::uint8_t* out = view.image.ptr<std::uint8_t>(v);
       for (int u = 0; u < width; ++u) {
         float c[3] = {rad[3 * u], rad[3 * u + 1], rad[3 * u + 2]};
         const std::int32_t k = key[u];
@@ -524,6 +601,9 @@ RenderedView Renderer::render(int camera, const std::vector<Pose>& object_to_wor
         }
         if (supersample && n > 1) {
           ++aa_rows[v];
+          const size_t tile = static_cast<size_t>(v / kTile) * tile_cols + u / kTile;
+          const int* candidates = tile_candidates.data() + tile * std::max(1, n_objects);
+          const int count = tile_count[tile];
           float sum[3] = {0, 0, 0};
           for (int j = 0; j < n; ++j) {
             for (int i = 0; i < n; ++i) {
@@ -542,7 +622,7 @@ RenderedView Renderer::render(int camera, const std::vector<Pose>& object_to_wor
               }
               float depth = 0;
               int object = -1;
-              const Shaded s = radiance(f, f.all.data(), static_cast<int>(f.all.size()), r, depth, object);
+              const Shaded s = radiance(f, candidates, count, r, depth, object);
               sum[0] += s.color.r;
               sum[1] += s.color.g;
               sum[2] += s.color.b;
@@ -559,94 +639,65 @@ RenderedView Renderer::render(int camera, const std::vector<Pose>& object_to_wor
           c[1] = c[1] * tr * ph.glass_tint.g + rf * ph.glass_reflection_color.g;
           c[2] = c[2] * tr * ph.glass_tint.b + rf * ph.glass_reflection_color.b;
         }
-        out[3 * u] = c[0] * gain + bias;
-        out[3 * u + 1] = c[1] * gain + bias;
-        out[3 * u + 2] = c[2] * gain + bias;
+        c[0] = c[0] * gain + bias;
+        c[1] = c[1] * gain + bias;
+        c[2] = c[2] * gain + bias;
+        if (blur) {
+          post[3 * u] = c[0];
+          post[3 * u + 1] = c[1];
+          post[3 * u + 2] = c[2];
+        } else {
+          output_pixel(u, v, c, out);
+        }
       }
     }
   });
   for (int count : aa_rows) view.antialiased_pixels += count;
+  if (!blur) return view;
 
   // Blur: separable Gaussian, own implementation so its summation order is fixed.
-  if (ph.blur_sigma > 0) {
-    const int radius = std::max(1, static_cast<int>(std::ceil(3.0 * ph.blur_sigma)));
-    std::vector<float> weights(2 * radius + 1);
-    double total = 0;
-    for (int i = -radius; i <= radius; ++i) {
-      const double w = det::exp(-0.5 * i * i / (ph.blur_sigma * ph.blur_sigma));
-      weights[i + radius] = static_cast<float>(w);
-      total += w;
-    }
-    for (float& w : weights) w = static_cast<float>(w / total);
-    cv::Mat horizontal(height, width, CV_32FC3);
-    cv::parallel_for_(cv::Range(0, height), [&](const cv::Range& range) {
-      for (int v = range.start; v < range.end; ++v) {
-        const float* in = post.ptr<float>(v);
-        float* out = horizontal.ptr<float>(v);
-        for (int u = 0; u < width; ++u) {
-          float s[3] = {0, 0, 0};
-          for (int i = -radius; i <= radius; ++i) {
-            const int x = std::clamp(u + i, 0, width - 1);
-            const float w = weights[i + radius];
-            s[0] += w * in[3 * x];
-            s[1] += w * in[3 * x + 1];
-            s[2] += w * in[3 * x + 2];
-          }
-          out[3 * u] = s[0];
-          out[3 * u + 1] = s[1];
-          out[3 * u + 2] = s[2];
-        }
-      }
-    });
-    cv::parallel_for_(cv::Range(0, height), [&](const cv::Range& range) {
-      for (int v = range.start; v < range.end; ++v) {
-        float* out = post.ptr<float>(v);
-        for (int u = 0; u < width; ++u) {
-          float s[3] = {0, 0, 0};
-          for (int i = -radius; i <= radius; ++i) {
-            const float* in = horizontal.ptr<float>(std::clamp(v + i, 0, height - 1));
-            const float w = weights[i + radius];
-            s[0] += w * in[3 * u];
-            s[1] += w * in[3 * u + 1];
-            s[2] += w * in[3 * u + 2];
-          }
-          out[3 * u] = s[0];
-          out[3 * u + 1] = s[1];
-          out[3 * u + 2] = s[2];
-        }
-      }
-    });
+  const int radius = std::max(1, static_cast<int>(std::ceil(3.0 * ph.blur_sigma)));
+  std::vector<float> weights(2 * radius + 1);
+  double total = 0;
+  for (int i = -radius; i <= radius; ++i) {
+    const double w = det::exp(-0.5 * i * i / (ph.blur_sigma * ph.blur_sigma));
+    weights[i + radius] = static_cast<float>(w);
+    total += w;
   }
-
-  // Pass 3: noise and rounding to 8 bits (BGR, or grey for mono cameras).
-  view.image.create(height, width, cam.mono ? CV_8UC1 : CV_8UC3);
-  const double sigma = ph.noise_sigma / 255.0;
-  const std::uint64_t noise_key = det::hash(seed, 0x6e6f697365ULL, static_cast<std::uint64_t>(frame),
-                                            static_cast<std::uint64_t>(camera));
-  const auto quantize = [](double value) -> std::uint8_t {
-    const double q = std::floor(value * 255.0 + 0.5);
-    return static_cast<std::uint8_t>(q < 0 ? 0 : (q > 255 ? 255 : q));
-  };
+  for (float& w : weights) w = static_cast<float>(w / total);
+  scratch.horizontal.create(height, width, CV_32FC3);
   cv::parallel_for_(cv::Range(0, height), [&](const cv::Range& range) {
     for (int v = range.start; v < range.end; ++v) {
-      const float* in = post.ptr<float>(v);
+      const float* in = scratch.post.ptr<float>(v);
+      float* out = scratch.horizontal.ptr<float>(v);
+      for (int u = 0; u < width; ++u) {
+        float s[3] = {0, 0, 0};
+        for (int i = -radius; i <= radius; ++i) {
+          const int x = std::clamp(u + i, 0, width - 1);
+          const float w = weights[i + radius];
+          s[0] += w * in[3 * x];
+          s[1] += w * in[3 * x + 1];
+          s[2] += w * in[3 * x + 2];
+        }
+        out[3 * u] = s[0];
+        out[3 * u + 1] = s[1];
+        out[3 * u + 2] = s[2];
+      }
+    }
+  });
+  cv::parallel_for_(cv::Range(0, height), [&](const cv::Range& range) {
+    for (int v = range.start; v < range.end; ++v) {
       std::uint8_t* out = view.image.ptr<std::uint8_t>(v);
       for (int u = 0; u < width; ++u) {
-        double rgb[3] = {in[3 * u], in[3 * u + 1], in[3 * u + 2]};
-        double g[4] = {0, 0, 0, 0};
-        if (sigma > 0) {
-          const std::uint64_t pixel_key = det::hash(noise_key, static_cast<std::uint64_t>(v) * width + u);
-          det::gaussian_pair(pixel_key, g[0], g[1]);
-          if (!cam.mono) det::gaussian_pair(pixel_key + 1, g[2], g[3]);
+        float s[3] = {0, 0, 0};
+        for (int i = -radius; i <= radius; ++i) {
+          const float* in = scratch.horizontal.ptr<float>(std::clamp(v + i, 0, height - 1));
+          const float w = weights[i + radius];
+          s[0] += w * in[3 * u];
+          s[1] += w * in[3 * u + 1];
+          s[2] += w * in[3 * u + 2];
         }
-        if (cam.mono) {
-          const double grey = 0.299 * rgb[0] + 0.587 * rgb[1] + 0.114 * rgb[2];
-          out[u] = quantize(grey + sigma * g[0]);
-        } else {
-          out[3 * u] = quantize(rgb[2] + sigma * g[2]);
-          out[3 * u + 1] = quantize(rgb[1] + sigma * g[1]);
-          out[3 * u + 2] = quantize(rgb[0] + sigma * g[0]);
-        }
+        output_pixel(u, v, s, out);
       }
     }
   });

@@ -30,7 +30,7 @@ namespace visionpipe::sim {
 struct RenderSettings {
   enum class Antialias { kOff, kEdges, kAll };
   Antialias antialias = Antialias::kEdges;
-  int samples = 3;  // per axis when supersampling
+  int samples = 2;  // per axis when supersampling (2x2: the cost goal of 30 pairs/s holds)
 };
 
 struct RenderedView {
@@ -47,7 +47,8 @@ class Renderer {
   Renderer(const Scene& scene, RenderSettings settings);
 
   // Render camera `camera` given this frame's world poses of every object and the camera's optical
-  // frame. `seed` drives the noise.
+  // frame. `seed` drives the noise. Not reentrant: scratch buffers are reused across calls, so
+  // render one view at a time (each call is itself parallel).
   RenderedView render(int camera, const std::vector<Pose>& object_to_world,
                       const Pose& optical_to_world, int frame, std::uint64_t seed) const;
 
@@ -57,9 +58,13 @@ class Renderer {
   struct CameraRays {
     std::vector<double> table;  // distorted cameras: (x, y) per pixel; NaN = no ray
   };
+  struct Scratch {  // per camera, reused across frames
+    cv::Mat radiance, post, horizontal;
+  };
   const Scene& scene_;
   RenderSettings settings_;
   std::vector<CameraRays> rays_;
+  mutable std::vector<Scratch> scratch_;
 };
 
 }  // namespace visionpipe::sim

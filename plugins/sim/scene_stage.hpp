@@ -153,7 +153,7 @@ class SceneStage final : public Stage {
     int frames = 0;
     int seed = -1;
     std::string antialias = "edges";
-    int samples = 3;
+    int samples = 2;
     static void declare(ParamBinder<Params>& b);
   };
 

@@ -109,9 +109,12 @@ FramePoses Simulator::poses_at(double frame) const {
 
 ImuSample Simulator::imu(int frame) const {
   const double h = kImuStepS * scene_.fps;  // the step in frames
-  const Pose before = poses_at(frame - h).body_to_world;
+  // Central differences; at frame 0 the stencil moves forward, as there is no motion before it.
+  const double centre = frame > 0 ? frame : h;
+  const Pose before = poses_at(centre - h).body_to_world;
+  const Pose after = poses_at(centre + h).body_to_world;
+  const Pose at_centre = poses_at(centre).body_to_world;
   const Pose now = poses_at(frame).body_to_world;
-  const Pose after = poses_at(frame + h).body_to_world;
   ImuSample s;
   s.frame = "body";
   const Vec3 rpy = rpy_from_rotation(now.rotation);
@@ -122,7 +125,7 @@ ImuSample Simulator::imu(int frame) const {
   const Vec3 rotation_vector = rotation_log(before.rotation.transposed() * after.rotation);
   s.angular_velocity = cv::Vec3d(rotation_vector.x, rotation_vector.y, rotation_vector.z) * (1.0 / (2.0 * kImuStepS));
   // Specific force: what an accelerometer reads, R^T (a - g) with g pointing down.
-  const Vec3 accel_world = (after.translation - now.translation * 2.0 + before.translation) *
+  const Vec3 accel_world = (after.translation - at_centre.translation * 2.0 + before.translation) *
                            (1.0 / (kImuStepS * kImuStepS));
   const Vec3 specific = now.rotation.transposed() * (accel_world + Vec3{0, 0, kGravity});
   s.linear_acceleration = {specific.x, specific.y, specific.z};

@@ -1,0 +1,180 @@
+// Scene files: what parses, and every user mistake gets "<file>:<line>:<column>: <what>".
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include <visionpipe/error.hpp>
+
+#include "scene.hpp"
+#include "sim_test_util.hpp"
+
+namespace {
+
+using visionpipe::sim::parse_scene;
+using visionpipe::sim::Scene;
+
+std::string error_of(const std::string& yaml) {
+  try {
+    parse_scene(yaml, "bad.yaml");
+  } catch (const visionpipe::Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no error for:\n" << yaml;
+  return {};
+}
+
+const std::string kCamera =
+    "rig:\n"
+    "  cameras:\n"
+    "    - {name: c, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}}\n";
+
+struct BadScene {
+  const char* what;
+  std::string yaml;
+  const char* location;  // file:line:column expected at the start
+  const char* message;   // a part of the message
+};
+
+class BadScenes : public ::testing::TestWithParam<BadScene> {};
+
+TEST_P(BadScenes, NameFileLineAndProblem) {
+  const BadScene& c = GetParam();
+  const std::string message = error_of(c.yaml);
+  EXPECT_EQ(message.rfind(c.location, 0), 0u) << message;
+  EXPECT_NE(message.find(c.message), std::string::npos) << message;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SceneFile, BadScenes,
+    ::testing::Values(
+        BadScene{"unknown object type",
+                 kCamera + "objects:\n  - name: hat\n    type: cone\n    radius: 1\n",
+                 "bad.yaml:6:11:", "unknown object type 'cone' for object 'hat' (expected plane, box, sphere or cylinder)"},
+        BadScene{"camera without intrinsics",
+                 "rig:\n  cameras:\n    - name: left\n      pose: {position: [0, 0, 0]}\n",
+                 "bad.yaml:3:7:", "camera 'left' has no intrinsics"},
+        BadScene{"incomplete intrinsics",
+                 "rig:\n  cameras:\n    - name: left\n      intrinsics: {fx: 100, fy: 100, cx: 1, width: 4, height: 4}\n",
+                 "bad.yaml:4:19:", "needs 'cy'"},
+        BadScene{"negative radius",
+                 kCamera + "objects:\n  - name: ball\n    type: sphere\n    radius: -0.02\n",
+                 "bad.yaml:7:13:", "object 'ball'.radius must be positive, got -0.02"},
+        BadScene{"unknown key with a suggestion",
+                 kCamera + "objects:\n  - {name: ball, type: sphere, radius: 1, materail: {color: red}}\n",
+                 "bad.yaml:5:43:", "unknown key 'materail' in object 'ball' (did you mean 'material'?)"},
+        BadScene{"YAML syntax",
+                 kCamera + "objects: [\n", "bad.yaml:5:", "YAML syntax error"},
+        BadScene{"no rig", "objects: []\n", "bad.yaml:1:1:", "needs a 'rig'"},
+        BadScene{"mount on a later object",
+                 kCamera + "objects:\n  - {name: a, type: sphere, radius: 1, mount: b}\n  - {name: b, type: sphere, radius: 1}\n",
+                 "bad.yaml:5:47:", "'b' is not world, body or an object declared earlier"},
+        BadScene{"unknown trajectory",
+                 kCamera + "objects:\n  - {name: a, type: sphere, radius: 1, trajectory: {type: spiral}}\n",
+                 "bad.yaml:5:59:", "unknown trajectory type 'spiral'"},
+        BadScene{"colour out of range",
+                 kCamera + "objects:\n  - {name: a, type: sphere, radius: 1, material: {color: [300, 0, 0]}}\n",
+                 "bad.yaml:5:59:", "components must be in 0..255"},
+        BadScene{"not rectified",
+                 "rig:\n  cameras:\n"
+                 "    - {name: l, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}}\n"
+                 "    - {name: r, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}, pose: {position: [0, -0.1, 0], yaw_deg: 5}}\n"
+                 "  stereo_pairs: [{left: l, right: r}]\n",
+                 "bad.yaml:5:18:", "is not a rectified pair: the cameras are not parallel"},
+        BadScene{"pair swapped",
+                 "rig:\n  cameras:\n"
+                 "    - {name: l, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}}\n"
+                 "    - {name: r, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}, pose: {position: [0, -0.1, 0]}}\n"
+                 "  stereo_pairs: [{left: r, right: l}]\n",
+                 "bad.yaml:5:18:", "the right camera is not to the right of the left one"},
+        BadScene{"too many cameras",
+                 "rig:\n  cameras: [{name: a}, {name: b}, {name: c}, {name: d}, {name: e}, {name: f}, {name: g}, {name: h}, {name: i}]\n",
+                 "bad.yaml:2:12:", "at most 8"}),
+    [](const ::testing::TestParamInfo<BadScene>& info) {
+      std::string name = info.param.what;
+      for (char& ch : name)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      return name;
+    });
+
+TEST(SceneFile, MissingFileIsNamed) {
+  try {
+    visionpipe::sim::load_scene("/nonexistent/scene.yaml");
+    FAIL();
+  } catch (const visionpipe::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot open scene file '/nonexistent/scene.yaml'"), std::string::npos);
+  }
+}
+
+TEST(SceneFile, ParsesPosesTrajectoriesAndDefaults) {
+  const Scene s = parse_scene(sim_test::stereo_rig() +
+                                  "fps: 20\nframes: 7\n"
+                                  "objects:\n"
+                                  "  - {name: floor, type: plane}\n"
+                                  "  - name: ball\n"
+                                  "    type: sphere\n"
+                                  "    radius: 0.5\n"
+                                  "    trajectory: {type: circle, center: [1, 2, 3], radius: 2, turns: 1, start_deg: 90}\n",
+                              "ok.yaml");
+  ASSERT_EQ(s.cameras.size(), 2u);
+  ASSERT_EQ(s.pairs.size(), 1u);
+  EXPECT_NEAR(s.pairs[0].baseline, 0.1, 1e-15);
+  EXPECT_FALSE(s.objects[0].target) << "planes are not targets by default";
+  EXPECT_TRUE(s.objects[1].target);
+  // Circle: a full turn over the scene's 7 frames at 20 fps, starting at 90 deg.
+  const auto p0 = visionpipe::sim::evaluate(s.objects[1].trajectory, 0, s.fps, s.seed);
+  EXPECT_NEAR(p0.translation.x, 1.0, 1e-12);
+  EXPECT_NEAR(p0.translation.y, 4.0, 1e-12);
+  EXPECT_NEAR(p0.translation.z, 3.0, 1e-12);
+  const auto p7 = visionpipe::sim::evaluate(s.objects[1].trajectory, 7, s.fps, s.seed);
+  EXPECT_NEAR(p7.translation.y, 4.0, 1e-12) << "back at the start after `frames` frames";
+  const auto p1 = visionpipe::sim::evaluate(s.objects[1].trajectory, 1.75, s.fps, s.seed);
+  EXPECT_NEAR(p1.translation.x, -1.0, 1e-12) << "a quarter turn later: at 180 deg";
+}
+
+TEST(SceneFile, WaypointsRandomSequenceAndWobble) {
+  const Scene s = parse_scene(sim_test::stereo_rig() +
+                                  "fps: 10\n"
+                                  "objects:\n"
+                                  "  - name: w\n"
+                                  "    type: sphere\n"
+                                  "    radius: 0.1\n"
+                                  "    trajectory:\n"
+                                  "      type: waypoints\n"
+                                  "      points: [{t: 0, position: [0, 0, 0], yaw_deg: 0}, {t: 2, position: [2, 0, 0], yaw_deg: 90}]\n"
+                                  "  - name: s\n"
+                                  "    type: sphere\n"
+                                  "    radius: 0.1\n"
+                                  "    trajectory:\n"
+                                  "      type: sequence\n"
+                                  "      segments:\n"
+                                  "        - {frames: 3, pose: {position: [5, 5, 5]}}\n"
+                                  "        - {frames: 4, trajectory: {type: random, min: [0, 0, 1], max: [1, 1, 1], seed: 3}}\n"
+                                  "      wobble: {roll_deg: 2, period_s: 4}\n",
+                              "ok.yaml");
+  using visionpipe::sim::evaluate;
+  const auto mid = evaluate(s.objects[0].trajectory, 10, s.fps, 1);  // t = 1 s, halfway
+  EXPECT_NEAR(mid.translation.x, 1.0, 1e-12);
+  EXPECT_NEAR(mid.rotation.m[3], std::sin(M_PI / 4), 1e-12) << "yaw 45 deg halfway";
+  const auto late = evaluate(s.objects[0].trajectory, 50, s.fps, 1);
+  EXPECT_NEAR(late.translation.x, 2.0, 1e-12) << "holds the last waypoint";
+  const auto seg0 = evaluate(s.objects[1].trajectory, 2, s.fps, 1);
+  EXPECT_EQ(seg0.translation, (visionpipe::sim::Vec3{5, 5, 5}));
+  for (int f = 3; f < 12; ++f) {
+    const auto p = evaluate(s.objects[1].trajectory, f, s.fps, 1);
+    EXPECT_GE(p.translation.x, 0.0);
+    EXPECT_LE(p.translation.x, 1.0);
+    EXPECT_EQ(p.translation.z, 1.0);
+  }
+  const auto a = evaluate(s.objects[1].trajectory, 4, s.fps, 1);
+  const auto b = evaluate(s.objects[1].trajectory, 5, s.fps, 1);
+  const auto a_again = evaluate(s.objects[1].trajectory, 4, s.fps, 1);
+  const auto other_seed = evaluate(s.objects[1].trajectory, 4, s.fps, 2);
+  EXPECT_NE(a.translation, b.translation) << "a new draw every frame";
+  EXPECT_EQ(a.translation, a_again.translation) << "draws depend on (seed, frame) only";
+  EXPECT_NE(a.translation, other_seed.translation);
+  // Wobble: roll 2 deg * sin(2 pi t / 4): at t = 1 s the roll is 2 deg.
+  const auto w = evaluate(s.objects[1].trajectory, 10, s.fps, 1);
+  EXPECT_NEAR(std::atan2(w.rotation.m[7], w.rotation.m[8]), 2.0 * M_PI / 180.0, 1e-9);
+}
+
+}  // namespace

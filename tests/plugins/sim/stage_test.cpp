@@ -1,0 +1,171 @@
+// sim.scene and sim.dataset_writer as stages: through the one-stage harness, as a pipeline would.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "../stage_test_support.hpp"
+#include "pfm.hpp"
+#include "sim_test_util.hpp"
+#include "truth.hpp"
+
+namespace {
+
+using namespace visionpipe;
+using vp_test::ScratchDir;
+
+const std::string kScene = sim_test::stereo_rig(200, 96, 72, 0.1) +
+                           "fps: 25\n"
+                           "frames: 3\n"
+                           "water: {surface_z: 1}\n"
+                           "objects:\n"
+                           "  - {name: ball, type: sphere, radius: 0.1, trajectory: {type: waypoints, points: [[1, 0, 0], [1.1, 0, 0], [1.2, 0, 0]]}}\n"
+                           "  - {name: wall, type: plane, pose: {position: [3, 0, 0], pitch_deg: -90}, material: {texture: {type: noise}}}\n";
+
+visionpipe::testing::StageHarness scene_stage(const ScratchDir& dir, const std::string& params = "") {
+  vp_test::write_text(dir / "scene.yaml", kScene);
+  return vp_test::make_stage("stage: sim.scene\nparams: {scene: scene.yaml" + params + "}\n", dir.path());
+}
+
+TEST(SceneStage, EmitsEveryOutputPerFrameAndEnds) {
+  ScratchDir dir;
+  auto h = scene_stage(dir);
+  int frames = 0;
+  while (h.run_frame()) ++frames;
+  EXPECT_EQ(frames, 3) << "the scene's frames";
+  const auto images = h.outputs_as<Image>("image1");
+  ASSERT_EQ(images.size(), 3u);
+  EXPECT_EQ(images[0]->camera, "right");
+  EXPECT_EQ(images[0]->mat.type(), CV_8UC3);
+  EXPECT_EQ(images[0]->mat.size(), cv::Size(96, 72));
+  const auto depth = h.outputs_as<Image>("depth0");
+  ASSERT_EQ(depth.size(), 3u);
+  EXPECT_EQ(depth[0]->mat.type(), CV_32FC1);
+  // Frame 2: the ball (centre 1.2 m ahead, 0.05 m right of the left camera) seen at its centre pixel.
+  const int centre_u = static_cast<int>(std::lround(47.5 + 200 * 0.05 / 1.2));
+  EXPECT_NEAR(depth[2]->mat.at<float>(35, centre_u), 1.1, 0.002) << "front of the ball at 1.2 - 0.1 m";
+  const auto disparity = h.outputs_as<Disparity>("disparity0");
+  ASSERT_EQ(disparity.size(), 3u);
+  EXPECT_EQ(disparity[0]->camera, "left");
+  EXPECT_NEAR(disparity[0]->values.at<float>(35, 47), 200 * 0.1 / depth[0]->mat.at<float>(35, 47), 1e-4);
+  EXPECT_GE(disparity[0]->num_disparities, 200 * 0.1 / 0.9);
+  const auto boxes = h.outputs_as<Detections>("boxes0");
+  ASSERT_EQ(boxes[0]->items.size(), 1u) << "the wall is not a target";
+  EXPECT_EQ(boxes[0]->items[0].label_name, "ball");
+  const auto positions = h.outputs_as<Points3D>("positions0");
+  EXPECT_EQ(positions[1]->frame, "left");
+  EXPECT_NEAR(positions[1]->points[0].z, 1.1, 1e-12);
+  EXPECT_NEAR(positions[1]->points[0].x, 0.05, 1e-12) << "the left camera sits at body y = +0.05";
+  EXPECT_EQ(h.outputs_as<Points3D>("positions_world")[1]->points[0], cv::Point3d(1.1, 0, 0));
+  EXPECT_EQ(h.outputs_as<RigidTransform>("rig_pose")[0]->to_frame, "world");
+  EXPECT_NEAR(h.outputs_as<ImuSample>("imu")[0]->linear_acceleration[2], 9.80665, 1e-9);
+  EXPECT_NEAR(h.outputs_as<Metrics>("environment")[0]->values.at("pressure_pa"), 101325 + 9806.65, 1e-6);
+  EXPECT_EQ(h.outputs_as<sim::FrameTruth>("truth")[2]->frame, 2u);
+  EXPECT_TRUE(h.outputs("image2").empty()) << "ports beyond the rig's cameras never emit";
+  EXPECT_EQ(h.outputs("image1")[1].timestamp_ns(), 40'000'000) << "frame 1 at 25 fps";
+  h.close();
+  const Metrics m = h.metrics();
+  EXPECT_EQ(m.values.at("frames_count"), 3);
+  EXPECT_GT(m.values.at("antialiased_pixels_pct"), 0);
+}
+
+TEST(SceneStage, FramesAndSeedParams) {
+  ScratchDir dir;
+  auto h = scene_stage(dir, ", frames: 5, seed: 4, antialias: off");
+  int frames = 0;
+  while (h.run_frame()) ++frames;
+  EXPECT_EQ(frames, 5);
+}
+
+TEST(SceneStage, BadParamsAreRejectedBeforeOpen) {
+  ScratchDir dir;
+  const std::string message = vp_test::error_of([&] { scene_stage(dir, ", samples: 1"); });
+  EXPECT_NE(message.find("samples"), std::string::npos) << message;
+  const std::string missing = vp_test::error_of([&] { vp_test::make_stage("stage: sim.scene\nparams: {}\n", dir.path()); });
+  EXPECT_NE(missing.find("scene"), std::string::npos) << missing;
+}
+
+TEST(SceneStage, BadScenarioFailsInOpenWithFileAndLine) {
+  ScratchDir dir;
+  vp_test::write_text(dir / "bad.yaml", "rig:\n  cameras:\n    - {name: c, intrinsics: {fx: 1, fy: 1, cx: 0, cy: 0, width: 4, height: 4}}\n"
+                                        "objects:\n  - {name: cone, type: cone}\n");
+  auto h = vp_test::make_stage("stage: sim.scene\nparams: {scene: bad.yaml}\n", dir.path());
+  const std::string message = vp_test::error_of([&] { h.run_frame(); });
+  EXPECT_NE(message.find((dir / "bad.yaml").string() + ":5:"), std::string::npos) << message;
+  EXPECT_NE(message.find("unknown object type 'cone'"), std::string::npos) << message;
+}
+
+TEST(SceneStage, FullSizeStaticTargetFrame) {
+  // Size is the point here: one 2448 x 2048 pair of the shipped scenario 1.
+  ScratchDir dir;
+  auto h = vp_test::make_stage(std::string("stage: sim.scene\nparams: {scene: ") + VISIONPIPE_SOURCE_DIR +
+                                   "/share/scenes/static_target.yaml, frames: 1}\n",
+                               dir.path());
+  ASSERT_TRUE(h.run_frame());
+  const auto left = h.outputs_as<Image>("image0");
+  ASSERT_EQ(left.size(), 1u);
+  EXPECT_EQ(left[0]->mat.size(), cv::Size(2448, 2048));
+  const auto boxes = h.outputs_as<Detections>("boxes1");
+  ASSERT_FALSE(boxes[0]->items.empty());
+  EXPECT_EQ(boxes[0]->items[0].label_name, "ball");
+  // The 40 mm ball 0.7 m ahead and 151.25 mm to the left of the right camera: its horizontal extent
+  // is f (tan(theta + alpha) - tan(theta - alpha)), about 204 px.
+  const double theta = std::atan(0.15125 / 0.7), alpha = std::asin(0.02 / std::hypot(0.7, 0.15125));
+  EXPECT_NEAR(boxes[0]->items[0].box.width, 3478.26 * (std::tan(theta + alpha) - std::tan(theta - alpha)), 1.01);
+}
+
+TEST(DatasetWriter, WritesImagesPfmAndJson) {
+  ScratchDir dir;
+  auto scene = scene_stage(dir);
+  auto writer = vp_test::make_stage("stage: sim.dataset_writer\nparams: {folder: data, png_compression: 1}\n", dir.path());
+  while (scene.run_frame()) {
+    const size_t f = scene.frames_run() - 1;
+    writer.push("truth", scene.outputs("truth")[f]);
+    writer.push("image0", scene.outputs("image0")[f]);
+    writer.push("image1", scene.outputs("image1")[f]);
+    writer.push("depth0", scene.outputs("depth0")[f]);
+    writer.push("disparity0", scene.outputs("disparity0")[f]);
+    ASSERT_TRUE(writer.run_frame());
+  }
+  writer.close();
+  const auto root = dir / "data";
+  EXPECT_EQ(vp_test::entries(root), (std::vector<std::string>{"dataset.json", "depth", "disparity", "images", "truth"}));
+  EXPECT_EQ(vp_test::entries(root / "images" / "left"), (std::vector<std::string>{"000000.png", "000001.png", "000002.png"}));
+  const cv::Mat png = cv::imread((root / "images" / "right" / "000001.png").string(), cv::IMREAD_UNCHANGED);
+  const auto& image = scene.outputs_as<Image>("image1")[1]->mat;
+  ASSERT_EQ(png.size(), image.size());
+  EXPECT_EQ(cv::norm(png, image, cv::NORM_INF), 0.0) << "PNG is lossless";
+  const cv::Mat disparity = sim::read_pfm(root / "disparity" / "left_right" / "000002.pfm");
+  const auto& expected = scene.outputs_as<Disparity>("disparity0")[2]->values;
+  ASSERT_EQ(disparity.size(), expected.size());
+  EXPECT_EQ(std::memcmp(disparity.data, expected.data, expected.total() * sizeof(float)), 0) << "PFM keeps every bit";
+  const cv::Mat depth_cv = cv::imread((root / "depth" / "left" / "000000.pfm").string(), cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(depth_cv.empty()) << "OpenCV reads our PFM";
+  EXPECT_EQ(cv::norm(depth_cv, scene.outputs_as<Image>("depth0")[0]->mat, cv::NORM_INF), 0.0) << "same orientation";
+
+  const auto calibration = nlohmann::json::parse(vp_test::read_text(root / "dataset.json"));
+  EXPECT_EQ(calibration["frames"], 3);
+  EXPECT_EQ(calibration["cameras"][1]["name"], "right");
+  EXPECT_DOUBLE_EQ(calibration["pairs"][0]["baseline_m"].get<double>(), 0.1);
+  const auto truth = nlohmann::json::parse(vp_test::read_text(root / "truth" / "000001.json"));
+  EXPECT_EQ(truth["frame"], 1);
+  EXPECT_DOUBLE_EQ(truth["objects"][0]["position_world"][0].get<double>(), 1.1);
+  EXPECT_EQ(truth["objects"][0]["cameras"]["left"]["box"].size(), 4u);
+  EXPECT_NEAR(truth["pressure_pa"].get<double>(), 101325 + 9806.65, 1e-6);
+  EXPECT_EQ(writer.metrics().values.at("frames_count"), 3);
+}
+
+TEST(DatasetWriter, RefusesInputsTheRigDoesNotHave) {
+  ScratchDir dir;
+  auto scene = scene_stage(dir);
+  ASSERT_TRUE(scene.run_frame());
+  auto writer = vp_test::make_stage("stage: sim.dataset_writer\nparams: {folder: data}\n", dir.path());
+  writer.push("truth", scene.outputs("truth")[0]);
+  writer.push("image5", scene.outputs("image0")[0]);
+  const std::string message = vp_test::error_of([&] { writer.run_frame(); });
+  EXPECT_NE(message.find("image5 has a packet but the scene has only 2 camera(s)"), std::string::npos) << message;
+}
+
+}  // namespace
