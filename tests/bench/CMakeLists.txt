@@ -9,3 +9,12 @@ target_link_libraries(visionpipe_executor_bench PRIVATE visionpipe::core benchma
 target_compile_options(visionpipe_executor_bench PRIVATE ${VISIONPIPE_WARNINGS})
 target_compile_definitions(visionpipe_executor_bench PRIVATE
   VISIONPIPE_PLUGIN_DIR="${VISIONPIPE_PLUGIN_OUTPUT_DIR}")
+
+# BM / SGBM through the framework vs OpenCV directly, on Middlebury tsukuba from the shared data.
+add_executable(visionpipe_stereo_bench stereo_bench.cpp)
+target_link_libraries(visionpipe_stereo_bench PRIVATE visionpipe::core benchmark::benchmark visionpipe_test_support
+                      opencv_calib3d opencv_imgcodecs)
+target_compile_options(visionpipe_stereo_bench PRIVATE ${VISIONPIPE_WARNINGS})
+target_compile_definitions(visionpipe_stereo_bench PRIVATE
+  VISIONPIPE_PLUGIN_DIR="${VISIONPIPE_PLUGIN_OUTPUT_DIR}" VISIONPIPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(visionpipe_stereo_bench visionpipe_plugin_stereo)
