@@ -18,3 +18,11 @@ target_compile_options(visionpipe_stereo_bench PRIVATE ${VISIONPIPE_WARNINGS})
 target_compile_definitions(visionpipe_stereo_bench PRIVATE
   VISIONPIPE_PLUGIN_DIR="${VISIONPIPE_PLUGIN_OUTPUT_DIR}" VISIONPIPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(visionpipe_stereo_bench visionpipe_plugin_stereo)
+
+# The sim.scene renderer: 640x480 stereo pairs (goal >= 30 pairs/s on 2 cores) and a 2448x2048 pair.
+if(TARGET visionpipe_sim_lib)
+  add_executable(visionpipe_sim_bench sim_bench.cpp)
+  target_link_libraries(visionpipe_sim_bench PRIVATE visionpipe_sim_lib benchmark::benchmark)
+  target_compile_options(visionpipe_sim_bench PRIVATE ${VISIONPIPE_WARNINGS})
+  target_compile_definitions(visionpipe_sim_bench PRIVATE VISIONPIPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
