@@ -47,6 +47,7 @@ std::vector<std::string> lines_of(const std::string& text) {
 // Describes a result for failure messages.
 std::string show(const ProcessResult& r) {
   return "exit " + std::to_string(r.exit_code) + (r.timed_out ? " (timed out)" : "") +
+         (r.killed_by ? " (killed by signal " + std::to_string(r.killed_by) + ")" : "") +
          "\n--- stdout ---\n" + r.out + "\n--- stderr ---\n" + r.err;
 }
 
@@ -289,7 +290,8 @@ TEST_F(CliTest, SigintStopsARunningPipelineWithCompleteFiles) {
   ASSERT_TRUE(signalled) << show(r);
   ASSERT_FALSE(r.timed_out) << show(r);
   EXPECT_NE(r.exit_code, 0) << show(r);
-  EXPECT_EQ(r.exit_code, 130) << show(r);  // 128 + SIGINT, and not killed by it: handled
+  EXPECT_EQ(r.killed_by, 0) << "the signal was not handled: " << show(r);
+  EXPECT_EQ(r.exit_code, 130) << show(r);  // exited with 128 + SIGINT, as shells report Ctrl-C
   EXPECT_THAT(r.err, HasSubstr("frames "));
   EXPECT_THAT(r.err, HasSubstr("interrupted"));
 
@@ -358,17 +360,25 @@ TEST_F(CliTest, PluginsReportsLoadErrorsAndFails) {
 TEST_F(CliTest, DescribeShowsEveryPortAndParameterOfEveryStage) {
   ASSERT_FALSE(registry().stage_names().empty());
   for (const auto& name : registry().stage_names()) {
-    const auto& contract = registry().find_stage(name)->info.contract;
+    const auto& info = registry().find_stage(name)->info;
     const auto text = vp({"describe", name});
     ASSERT_EQ(text.exit_code, 0) << name << ": " << show(text);
-    EXPECT_THAT(text.out, HasSubstr(registry().find_stage(name)->info.summary));
-    for (const auto& p : contract.inputs) EXPECT_THAT(text.out, HasSubstr(p.name)) << name;
-    for (const auto& p : contract.outputs) EXPECT_THAT(text.out, HasSubstr(p.name)) << name;
-    for (const auto& p : contract.params) {
+    EXPECT_THAT(text.out, HasSubstr(info.summary));
+    for (const auto& p : info.contract.inputs) EXPECT_THAT(text.out, HasSubstr(p.name)) << name;
+    for (const auto& p : info.contract.outputs) EXPECT_THAT(text.out, HasSubstr(p.name)) << name;
+    for (const auto& p : info.contract.params) {
       EXPECT_THAT(text.out, HasSubstr(p.name)) << name;
       EXPECT_THAT(text.out, HasSubstr(p.doc)) << name;
     }
+  }
+}
 
+// JSON for a source, a filter and a sink (each run loads every plugin: not all stages, for time).
+TEST_F(CliTest, DescribeJsonListsThePortsAndParametersInOrder) {
+  for (const std::string name : {"io.image_sequence", "image.canny", "io.metrics_writer"}) {
+    const auto* entry = registry().find_stage(name);
+    ASSERT_NE(entry, nullptr) << name;
+    const auto& contract = entry->info.contract;
     const auto j = vp({"describe", name, "--format", "json"});
     ASSERT_EQ(j.exit_code, 0) << name << ": " << show(j);
     const json out = json::parse(j.out);
@@ -377,9 +387,18 @@ TEST_F(CliTest, DescribeShowsEveryPortAndParameterOfEveryStage) {
     for (size_t i = 0; i < contract.params.size(); ++i) {
       EXPECT_EQ(out["params"][i].at("name"), contract.params[i].name);
       EXPECT_EQ(out["params"][i].at("type"), visionpipe::to_string(contract.params[i].type));
+      EXPECT_EQ(out["params"][i].at("doc"), contract.params[i].doc);
+      EXPECT_EQ(out["params"][i].at("required"), contract.params[i].required);
     }
     ASSERT_EQ(out.at("inputs").size(), contract.inputs.size()) << name;
+    for (size_t i = 0; i < contract.inputs.size(); ++i) {
+      EXPECT_EQ(out["inputs"][i].at("name"), contract.inputs[i].name);
+      EXPECT_EQ(out["inputs"][i].at("type"), contract.inputs[i].type);
+      EXPECT_EQ(out["inputs"][i].at("required"), contract.inputs[i].required);
+    }
     ASSERT_EQ(out.at("outputs").size(), contract.outputs.size()) << name;
+    for (size_t i = 0; i < contract.outputs.size(); ++i)
+      EXPECT_EQ(out["outputs"][i].at("type"), contract.outputs[i].type);
   }
 }
 

@@ -97,7 +97,8 @@ ProcessResult collect(pid_t pid, int out_fd, int err_fd, std::chrono::millisecon
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  result.killed_by = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + result.killed_by;
   return result;
 }
 

@@ -12,6 +12,7 @@ namespace visionpipe::cli_test {
 
 struct ProcessResult {
   int exit_code = -1;      // the exit status, or 128 + signal number when killed by a signal
+  int killed_by = 0;       // the signal that killed the process; 0 when it exited
   std::string out;         // stdout
   std::string err;         // stderr (on a terminal when run_with_terminal_stderr)
   bool timed_out = false;  // killed after the time limit
