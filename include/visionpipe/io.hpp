@@ -20,9 +20,14 @@ namespace visionpipe {
 // Temporary name beside `target`, unique per process.
 inline std::filesystem::path temporary_path_for(const std::filesystem::path& target) {
   static std::atomic<unsigned> counter{0};
-  return target.parent_path() /
-         ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()) + "-" +
-          std::to_string(counter++));
+  // Built with += : the one-expression concatenation trips GCC 12's false -Wrestrict warning.
+  std::string name = ".";
+  name += target.filename().string();
+  name += ".tmp";
+  name += std::to_string(::getpid());
+  name += '-';
+  name += std::to_string(counter++);
+  return target.parent_path() / name;
 }
 
 // Move a finished temporary file into place; removes the temporary on failure.
