@@ -1,7 +1,26 @@
 # The visionpipe binary, run as a separate process. Its fixtures use the io and image plugins.
-if(TARGET visionpipe_plugin_io AND TARGET visionpipe_plugin_image)
-  visionpipe_add_test(cli_test SOURCES cli_test.cpp process.cpp)
-  add_dependencies(cli_test visionpipe visionpipe_plugin_io visionpipe_plugin_image)
-else()
+if(NOT (TARGET visionpipe_plugin_io AND TARGET visionpipe_plugin_image))
   message(STATUS "tests/cli: the io or image plugin is switched off; CLI tests not built")
+  return()
+endif()
+
+visionpipe_add_test(cli_test SOURCES cli_test.cpp process.cpp)
+add_dependencies(cli_test visionpipe visionpipe_plugin_io visionpipe_plugin_image)
+
+# `visionpipe schema` against a real draft-07 validator, as an editor would use it. Debian's
+# python3 with python3-jsonschema and python3-yaml (installed by .ci/setup).
+find_program(VISIONPIPE_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(VISIONPIPE_PYTHON3)
+  execute_process(COMMAND ${VISIONPIPE_PYTHON3} -c "import jsonschema, yaml"
+                  RESULT_VARIABLE python_modules_missing OUTPUT_QUIET ERROR_QUIET)
+endif()
+if(VISIONPIPE_PYTHON3 AND NOT python_modules_missing)
+  add_test(NAME cli_schema_validates_pipelines
+           COMMAND ${VISIONPIPE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_schema.py
+                   $<TARGET_FILE:visionpipe> ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR}/tests/cli-scratch/schema-check
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+else()
+  message(WARNING "tests/cli: /usr/bin/python3 with jsonschema and yaml not found "
+                  "(apt-get install python3-jsonschema python3-yaml); the schema check is not run")
 endif()
