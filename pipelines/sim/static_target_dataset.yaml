@@ -1,0 +1,21 @@
+# Writes scenario 1 (share/scenes/static_target.yaml: a 40 mm ball at 10 positions 0.7 m in front
+# of a 100 mm-baseline 2448 x 2048 pair) to disk as a dataset: PNG images, PFM depth and exact
+# disparity, JSON ground truth per frame (layout in plugins/sim/dataset_writer.hpp).
+#
+# Run: visionpipe run pipelines/sim/static_target_dataset.yaml --output out/static_target
+name: sim-static-target-dataset
+description: scenario 1 (static target) rendered to PNG/PFM/JSON files
+nodes:
+  - id: scene
+    stage: sim.scene
+    params: {scene: ../../share/scenes/static_target.yaml}
+  - id: save
+    stage: sim.dataset_writer
+    params: {folder: static_target, png_compression: 1}
+    inputs:
+      truth: scene.truth
+      image0: scene.image0
+      image1: scene.image1
+      depth0: scene.depth0
+      depth1: scene.depth1
+      disparity0: scene.disparity0
