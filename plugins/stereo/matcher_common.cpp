@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace visionpipe::stereo {
@@ -41,7 +42,23 @@ void fixed_to_float(const cv::Mat& fixed, int min_disparity, cv::Mat& out) {
   for (int y = 0; y < fixed.rows; ++y) {
     const short* src = fixed.ptr<short>(y);
     float* dst = out.ptr<float>(y);
-    for (int x = 0; x < fixed.cols; ++x)
+    int x = 0;
+#if CV_SIMD128
+    // One pass, 8 pixels at a time: this runs on every matched frame, and a scalar loop costs a
+    // few per cent of a BM match on small images.
+    const cv::v_int32x4 v_threshold = cv::v_setall_s32(threshold);
+    const cv::v_float32x4 v_scale = cv::v_setall_f32(kInverseScale);
+    const cv::v_float32x4 v_invalid = cv::v_setall_f32(Disparity::kInvalid);
+    for (; x + 8 <= fixed.cols; x += 8) {
+      cv::v_int32x4 low, high;
+      cv::v_expand(cv::v_load(src + x), low, high);
+      cv::v_store(dst + x, cv::v_select(cv::v_reinterpret_as_f32(low < v_threshold), v_invalid,
+                                        cv::v_cvt_f32(low) * v_scale));
+      cv::v_store(dst + x + 4, cv::v_select(cv::v_reinterpret_as_f32(high < v_threshold), v_invalid,
+                                            cv::v_cvt_f32(high) * v_scale));
+    }
+#endif
+    for (; x < fixed.cols; ++x)
       dst[x] = src[x] < threshold ? Disparity::kInvalid : static_cast<float>(src[x]) * kInverseScale;
   }
 }

@@ -15,6 +15,9 @@
 //                    rectangle and "which box of several?" must not be a frame-time question.
 //                    An empty rectangle means "no target this frame": the matcher then emits a
 //                    full-size disparity map with every pixel invalid, without matching anything.
+//                    No packet at all (input not connected, or the producer emitted nothing this
+//                    frame) means "match the whole image", so a ROI producer should emit an empty
+//                    Roi when it finds nothing rather than skip the frame.
 //                    The rectangle is clipped to the image; a rectangle entirely outside is empty.
 //
 // Registration: the registry knows a packet type only if some loaded plugin registered it, and

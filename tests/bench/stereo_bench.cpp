@@ -7,11 +7,14 @@
 //              executor (core::run_pipeline, <n> threads); the source re-emits the same shared
 //              gray pair every frame, so no decoding is timed; the stage converts OpenCV's
 //              CV_16S output to float pixels, which is part of what it does.
-//   direct     matcher->compute(left, right, disparity16) with the same parameters.
-// Counters: framework_ms (wall time per frame of the whole run, setup and close included),
-// stage_ms (the executor's own timing of the matcher's process()), direct_ms (per frame) and
-// ratio = framework_ms / direct_ms (goal <= 1.05). OpenCV's matchers parallelise with TBB, inside
-// the executor's arena, so threads:1 also limits the matcher to one core.
+//   direct     matcher->compute(left, right, disparity16) with the same parameters;
+//   direct_float  the same plus disparity16.convertTo(CV_32F, 1/16), what a user needs for pixels
+//              (without marking invalid pixels, which the stage also does).
+// Counters (per frame): framework_ms (wall time of the whole run, setup and close included),
+// stage_ms (the executor's own timing of the matcher's process()), direct_ms, direct_float_ms;
+// ratio = framework_ms / direct_ms (goal <= 1.05), ratio_float = framework_ms / direct_float_ms.
+// OpenCV's matchers parallelise with TBB, inside the executor's arena when run by the framework,
+// so threads:1 also limits the matcher to one core there.
 // The first frame of the framework's output is checked bit-identical to the direct result.
 //
 // Run: build/bin/visionpipe_stereo_bench [--benchmark_repetitions=3]
@@ -167,7 +170,8 @@ void BM_Framework_vs_Direct(benchmark::State& state) {
 
   cv::Mat fixed;
   c.direct->compute(g_in.left->mat, g_in.right->mat, fixed);  // warm-up, and the reference map
-  double framework_s = 0, direct_s = 0, stage_ms_sum = 0;
+  double framework_s = 0, direct_s = 0, direct_float_s = 0, stage_ms_sum = 0;
+  cv::Mat as_float;
   std::uint64_t frames = 0;
   for (auto _ : state) {
     g_sink = {};
@@ -190,13 +194,22 @@ void BM_Framework_vs_Direct(benchmark::State& state) {
       benchmark::DoNotOptimize(fixed.data);
     }
     direct_s += std::chrono::duration<double>(Clock::now() - t0).count();
+    t0 = Clock::now();
+    for (std::uint64_t f = 0; f < c.frames_per_run; ++f) {
+      c.direct->compute(g_in.left->mat, g_in.right->mat, fixed);
+      fixed.convertTo(as_float, CV_32F, 1.0 / 16);
+      benchmark::DoNotOptimize(as_float.data);
+    }
+    direct_float_s += std::chrono::duration<double>(Clock::now() - t0).count();
     frames += c.frames_per_run;
   }
   const double n = static_cast<double>(frames);
   state.counters["framework_ms"] = 1e3 * framework_s / n;
   state.counters["direct_ms"] = 1e3 * direct_s / n;
   state.counters["stage_ms"] = stage_ms_sum / n;
+  state.counters["direct_float_ms"] = 1e3 * direct_float_s / n;
   state.counters["ratio"] = framework_s / direct_s;
+  state.counters["ratio_float"] = framework_s / direct_float_s;
 }
 BENCHMARK(BM_Framework_vs_Direct)
     ->ArgNames({"sgbm", "threads"})
