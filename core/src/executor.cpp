@@ -466,7 +466,9 @@ class PipelineRun {
         error = describe_current_exception();
       }
       const auto t1 = Clock::now();
-      n.timing.record(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
+      // The call in which a source ends its stream produced no frame: not a frame in the table.
+      if (!ctx.ended_stream())
+        n.timing.record(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
       trace_event(i, t0, t1, f.index, nullptr);
       if (threw) {
         ctx.abandon_frame();

@@ -33,7 +33,8 @@ TraceWriter::TraceWriter(std::filesystem::path target, Clock::time_point origin,
   if (!out_) VP_THROW("cannot open trace file '" << temporary_.string() << "' for writing");
   const nlohmann::json name_event = {{"name", "process_name"}, {"ph", "M"}, {"pid", 1}, {"tid", 0},
                                      {"args", {{"name", process_name}}}};
-  out_ << "{\"displayTimeUnit\":\"ms\",\"traceEvents\":[\n" << name_event.dump();
+  out_ << "{\"displayTimeUnit\":\"ms\",\"traceEvents\":[\n"
+       << name_event.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   first_event_ = false;
 }
 
@@ -64,7 +65,8 @@ void TraceWriter::complete_event(const std::string& node_id, const std::string& 
   if (frame) args["frame"] = *frame;
   if (phase) args["phase"] = phase;
   event["args"] = std::move(args);
-  const std::string text = event.dump();
+  // Node ids come from the user's YAML: bad UTF-8 is replaced rather than failing the run.
+  const std::string text = event.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   std::lock_guard lock(mutex_);
   out_ << (first_event_ ? "" : ",\n") << text;
   first_event_ = false;

@@ -352,7 +352,7 @@ TEST_P(ExecutorThreadsTest, StagesSeeFramesInIncreasingOrder) {
   EXPECT_EQ(metric(r, "sink", "frames_count"), 40);
   EXPECT_EQ(metric(r, "sink", "order_violations"), 0);
   EXPECT_EQ(metric(r, "check", "process_calls"), 40);
-  for (const auto& t : r.timing) EXPECT_EQ(t.frames, t.node_id == "src" ? 41u : 40u) << t.node_id;
+  for (const auto& t : r.timing) EXPECT_EQ(t.frames, 40u) << t.node_id;  // not the end-of-stream call
 }
 
 INSTANTIATE_TEST_SUITE_P(Threads, ExecutorThreadsTest, ::testing::Values(1, 2, 4),
