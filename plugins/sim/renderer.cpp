@@ -26,6 +26,7 @@ struct Prepared {
   bool bounded = true;
   double bound_radius = 0;
   const Material* material = nullptr;
+  double inv_checker_size = 1, inv_noise_scale = 1;  // multiplications instead of divisions per pixel
 };
 
 struct Ray {
@@ -220,9 +221,9 @@ inline float value_noise_2d(const NoiseTables& t, double x, double y, std::uint3
 
 // Octave sum; octave 0 has feature size `scale`, each further octave half of it. Flat faces
 // (drop_axis >= 0) use 2-D noise in their own plane, curved ones 3-D noise.
-inline float fractal_noise(const Vec3& p, int drop_axis, const Material& m) {
+inline float fractal_noise(const Vec3& p, int drop_axis, const Material& m, double inv_scale) {
   const NoiseTables& tables = noise_tables();
-  double frequency = 1.0 / m.noise_scale;
+  double frequency = inv_scale;
   float amplitude = 1.0f, sum = 0.0f, total = 0.0f;
   const double a = drop_axis == 0 ? p.y : p.x;
   const double b = drop_axis == 2 ? p.y : p.z;
@@ -243,8 +244,8 @@ inline Rgb lerp(const Rgb& a, const Rgb& b, float s) {
 
 // Parity of the checker cell; planar faces use the two in-plane coordinates so that a face lying
 // exactly on a cell boundary does not flicker.
-inline int checker_parity(const Vec3& p, int drop_axis, double size) {
-  const std::int64_t c[3] = {floor_int(p.x / size), floor_int(p.y / size), floor_int(p.z / size)};
+inline int checker_parity(const Vec3& p, int drop_axis, double inv_size) {
+  const std::int64_t c[3] = {floor_int(p.x * inv_size), floor_int(p.y * inv_size), floor_int(p.z * inv_size)};
   std::int64_t sum = 0;
   for (int k = 0; k < 3; ++k)
     if (k != drop_axis) sum += c[k];
@@ -285,16 +286,16 @@ inline Shaded shade(const Prepared& o, const Ray& r, double t, int face, const V
   switch (m.texture) {
     case Material::Texture::kSolid: break;
     case Material::Texture::kChecker: {
-      const int parity = checker_parity(p, drop_axis, m.checker_size);
+      const int parity = checker_parity(p, drop_axis, o.inv_checker_size);
       if (parity) albedo = m.color2;
       out.region |= parity << 7;
       break;
     }
-    case Material::Texture::kNoise: albedo = lerp(m.color2, m.color, fractal_noise(p, drop_axis, m)); break;
+    case Material::Texture::kNoise: albedo = lerp(m.color2, m.color, fractal_noise(p, drop_axis, m, o.inv_noise_scale)); break;
     case Material::Texture::kCheckerNoise: {
-      const int parity = checker_parity(p, drop_axis, m.checker_size);
+      const int parity = checker_parity(p, drop_axis, o.inv_checker_size);
       const Rgb base = parity ? m.color2 : m.color;
-      const float f = 1.0f + m.noise_amount * (2.0f * fractal_noise(p, drop_axis, m) - 1.0f);
+      const float f = 1.0f + m.noise_amount * (2.0f * fractal_noise(p, drop_axis, m, o.inv_noise_scale) - 1.0f);
       albedo = {base.r * f, base.g * f, base.b * f};
       out.region |= parity << 7;
       break;
@@ -382,6 +383,8 @@ Prepared prepare(const Object& object, int index, const Pose& object_to_world, c
   p.shape = object.shape;
   p.index = index;
   p.material = &object.material;
+  p.inv_checker_size = 1.0 / object.material.checker_size;
+  p.inv_noise_scale = 1.0 / object.material.noise_scale;
   const Pose object_to_optical = world_to_optical.compose(object_to_world);
   p.rotation = object_to_optical.rotation.transposed();
   p.center = object_to_optical.translation;

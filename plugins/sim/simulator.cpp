@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <opencv2/core/utility.hpp>
+
 
 namespace visionpipe::sim {
 namespace {
@@ -155,12 +157,13 @@ SimFrame Simulator::render(int frame) const {
     const cv::Mat& depth = out.views[pair.left].depth;
     const double fb = scene_.cameras[pair.left].model.fx * pair.baseline;
     cv::Mat disparity(depth.size(), CV_32FC1);
-    for (int v = 0; v < depth.rows; ++v) {
-      const float* z = depth.ptr<float>(v);
-      float* d = disparity.ptr<float>(v);
-      for (int u = 0; u < depth.cols; ++u)
-        d[u] = z[u] > 0 ? static_cast<float>(fb / z[u]) : Disparity::kInvalid;
-    }
+    cv::parallel_for_(cv::Range(0, depth.rows), [&](const cv::Range& rows) {
+      for (int v = rows.start; v < rows.end; ++v) {
+        const float* z = depth.ptr<float>(v);
+        float* d = disparity.ptr<float>(v);
+        for (int u = 0; u < depth.cols; ++u) d[u] = z[u] > 0 ? static_cast<float>(fb / z[u]) : Disparity::kInvalid;
+      }
+    });
     out.disparities.push_back(disparity);
   }
 
