@@ -6,7 +6,9 @@ add_library(visionpipe_sim_lib STATIC
 target_include_directories(visionpipe_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(visionpipe_sim_lib PUBLIC visionpipe::sdk opencv_core yaml-cpp
                       PRIVATE opencv_imgcodecs nlohmann_json::nlohmann_json)
-target_compile_options(visionpipe_sim_lib PRIVATE ${VISIONPIPE_WARNINGS})
+# Bit-identical frames on every machine: never fuse a*b+c into one FMA (results would depend on
+# the target CPU's instruction set).
+target_compile_options(visionpipe_sim_lib PRIVATE ${VISIONPIPE_WARNINGS} -ffp-contract=off)
 set_target_properties(visionpipe_sim_lib PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)
 

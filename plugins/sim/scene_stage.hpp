@@ -29,7 +29,8 @@
 // Params:
 //   scene      path    scene file (YAML, format below), required
 //   frames     int     number of frames; 0 = the scene's `frames`
-//   seed       int     replaces the scene's `seed` (noise, random trajectories); -1 = keep
+//   seed       int     replaces the scene's `seed` for image noise, IMU noise and random
+//                      trajectories; -1 = keep. Textures always follow the scene file's seed.
 //   antialias  enum    edges (supersample pixels on object/face/texture-region edges) | all | off
 //   samples    int     supersampling grid per axis (2..8)
 //
