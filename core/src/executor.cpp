@@ -239,11 +239,13 @@ class PipelineRun {
       return false;
     }
     nodes_.resize(pipeline_.nodes.size());
+    for (size_t i = 0; i < nodes_.size(); ++i) {
+      nodes_[i].decl = &pipeline_.nodes[i];
+      nodes_[i].entry = nodes_[i].decl->stage;
+    }
     size_t slots = 0;
     for (size_t i = 0; i < nodes_.size(); ++i) {
       NodeRuntime& n = nodes_[i];
-      n.decl = &pipeline_.nodes[i];
-      n.entry = n.decl->stage;
       if (!n.entry) {
         record_failure(node_failure(i, "construct", std::nullopt, {"the node has no resolved stage", ""}));
         return false;

@@ -633,6 +633,37 @@ TEST_F(ExecutorTest, EmitRulesAreEnforced) {
   }
 }
 
+TEST_F(ExecutorTest, MalformedHandBuiltPipelinesAreRefusedNotCrashed) {
+  {
+    auto b = builder();
+    b.node("src", "test.counter").node("sink", "test.record", {}, {{"in", "src.value"}});
+    auto pipeline = b.pipeline();
+    pipeline.nodes[0].stage = nullptr;
+    const RunResult r = visionpipe::core::run_pipeline(pipeline, *registry_, threads(1));
+    ASSERT_TRUE(r.failure);
+    EXPECT_EQ(r.failure->node_id, "src");
+    EXPECT_EQ(r.timing.size(), 2u);
+  }
+  {
+    auto b = builder();
+    b.node("src", "test.counter").node("sink", "test.record", {}, {{"in", "src.nope"}});
+    const RunResult r = run(b, threads(1));
+    ASSERT_TRUE(r.failure);
+    EXPECT_EQ(r.failure->node_id, "sink");
+    EXPECT_NE(r.failure->message.find("no output port 'nope'"), std::string::npos) << r.failure->message;
+  }
+  {
+    auto b = builder();
+    b.node("src", "test.counter").node("sink", "test.record", {}, {{"in", "src.value"}});
+    auto pipeline = b.pipeline();
+    std::swap(pipeline.nodes[0], pipeline.nodes[1]);  // consumer before producer
+    pipeline.nodes[0].inputs[0].from_node = 1;
+    const RunResult r = visionpipe::core::run_pipeline(pipeline, *registry_, threads(1));
+    ASSERT_TRUE(r.failure);
+    EXPECT_NE(r.failure->message.find("topological order"), std::string::npos) << r.failure->message;
+  }
+}
+
 TEST_F(ExecutorTest, NegativeThreadCountIsRefused) {
   auto b = builder();
   b.node("src", "test.counter", {{"count", i64(3)}});
