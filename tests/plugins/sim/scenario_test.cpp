@@ -90,7 +90,7 @@ TEST(Scenario, PanoramicRobot) {
   for (int k = 0; k < 4; ++k) {
     const Pose left = sim.poses(0).optical_to_world[2 * k];
     const Vec3 axis = left.rotation.column(2);
-    EXPECT_NEAR(std::atan2(axis.y, axis.x), std::remainder(90.0 * k * kDeg, 2 * M_PI), 1e-9) << "pair " << k;
+    EXPECT_NEAR(std::remainder(std::atan2(axis.y, axis.x) - 90.0 * k * kDeg, 2 * M_PI), 0.0, 1e-9) << "pair " << k;
     std::set<std::pair<double, double>> positions;
     for (int frame = 20 * k; frame < 20 * k + 20; ++frame) {
       const Vec3 p = sim.poses(frame).object_to_world[target].translation;
