@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
@@ -22,6 +23,9 @@ void HoughCircle::Params::declare(ParamBinder<Params>& b) {
       .range(0, 1e5).unit("px");
   b.field("max_radius_px", &Params::max_radius_px, "largest radius searched, full-resolution pixels; 0 = no limit")
       .range(0, 1e5).unit("px");
+  b.field("channel", &Params::channel,
+          "what the transform sees: gray, or one channel of a BGR image (saturation: HSV S, for a coloured target)")
+      .choices({"gray", "saturation", "red", "green", "blue"});
   b.field("blur", &Params::blur, "smoothing before the transform").choices({"none", "gaussian", "median"});
   b.field("blur_kernel_px", &Params::blur_kernel_px, "smoothing kernel size").range(3, 31).check(checks::odd()).unit("px");
   b.field("downscale", &Params::downscale, "search on the image shrunk by this factor (coarse, fast); 1 = full size")
@@ -53,19 +57,49 @@ void HoughCircle::Params::declare(ParamBinder<Params>& b) {
   });
 }
 
-Detections HoughCircle::detect(const cv::Mat& gray) {
-  Detections out;
-  out.image_size = gray.size();
-  // Shrink first, then smooth: the coarse search then costs a fraction of a full-size filter.
-  const cv::Mat* search = &gray;
-  double scale = 1.0;
-  if (params_.downscale > 1.0) {
-    const cv::Size small_size(std::max(1, static_cast<int>(std::lround(gray.cols / params_.downscale))),
-                              std::max(1, static_cast<int>(std::lround(gray.rows / params_.downscale))));
-    cv::resize(gray, small_, small_size, 0, 0, cv::INTER_AREA);
-    search = &small_;
-    scale = static_cast<double>(gray.cols) / small_size.width;
+namespace {
+
+// The single channel the transform runs on (see the `channel` parameter).
+void to_channel(const cv::Mat& image, const std::string& channel, cv::Mat& out) {
+  if (image.channels() == 1) {
+    out = image;
+    return;
   }
+  if (channel == "gray") {
+    cv::cvtColor(image, out, image.channels() == 3 ? cv::COLOR_BGR2GRAY : cv::COLOR_BGRA2GRAY);
+  } else if (channel == "saturation") {
+    cv::Mat bgr = image, hsv;
+    if (image.channels() == 4) cv::cvtColor(image, bgr, cv::COLOR_BGRA2BGR);
+    cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);  // 8-bit: S in 0..255
+    cv::extractChannel(hsv, out, 1);
+  } else {
+    cv::extractChannel(image, out, channel == "blue" ? 0 : channel == "green" ? 1 : 2);
+  }
+}
+
+}  // namespace
+
+Detections HoughCircle::detect(const cv::Mat& image) {
+  VP_CHECK(!image.empty() && image.depth() == CV_8U, "Hough circle detection needs a non-empty 8-bit image");
+  VP_CHECK(image.channels() != 1 || params_.channel == "gray",
+           "channel '" << params_.channel << "' needs a colour (BGR) image, got a single-channel one");
+  Detections out;
+  out.image_size = image.size();
+  // Shrink first, then convert and smooth: the coarse search then costs a fraction of the full size.
+  double scale = 1.0;
+  bool have_full_channel = false;
+  if (params_.downscale > 1.0) {
+    const cv::Size small_size(std::max(1, static_cast<int>(std::lround(image.cols / params_.downscale))),
+                              std::max(1, static_cast<int>(std::lround(image.rows / params_.downscale))));
+    cv::resize(image, small_, small_size, 0, 0, cv::INTER_AREA);
+    to_channel(small_, params_.channel, search_);
+    scale = static_cast<double>(image.cols) / small_size.width;
+  } else {
+    to_channel(image, params_.channel, full_channel_);
+    search_ = full_channel_;
+    have_full_channel = true;
+  }
+  const cv::Mat* search = &search_;
   if (params_.blur == "gaussian") {
     cv::GaussianBlur(*search, smoothed_, cv::Size(params_.blur_kernel_px, params_.blur_kernel_px), 0);
     search = &smoothed_;
@@ -95,15 +129,32 @@ Detections HoughCircle::detect(const cv::Mat& gray) {
   refine.rays = params_.refine_rays;
   refine.min_edge_strength = params_.refine_min_edge;
   refine.smoothing_sigma_px = params_.refine_sigma_px;
+  const cv::Rect whole(0, 0, image.cols, image.rows);
   for (const cv::Vec4f& c : circles) {
-    // Pixel k of the small image covers full-resolution [(k - 0.5)·s, (k + 0.5)·s] - 0.5.
+    // OpenCV reports the centre of the winning accumulator cell; pixel k of the small image
+    // covers full-resolution [(k - 0.5)·s, (k + 0.5)·s] - 0.5.
     Circle circle{{(c[0] + 0.5) * scale - 0.5, (c[1] + 0.5) * scale - 0.5}, c[2] * scale};
     if (params_.refine == "edge_fit") {
+      // At full resolution: the whole converted image, or just a patch around the circle of a
+      // shrunk search (converting all of a large image would cost more than the search).
+      cv::Rect patch = whole;
+      const cv::Mat* source = &full_channel_;
+      if (!have_full_channel) {
+        const double reach = circle.radius + params_.refine_band_px + 4.0;
+        patch = cv::Rect(static_cast<int>(std::floor(circle.center.x - reach)),
+                         static_cast<int>(std::floor(circle.center.y - reach)),
+                         static_cast<int>(std::ceil(2 * reach)) + 1, static_cast<int>(std::ceil(2 * reach)) + 1) &
+                whole;
+        to_channel(image(patch), params_.channel, patch_channel_);
+        source = &patch_channel_;
+      }
+      const cv::Point2d offset(patch.x, patch.y);
+      const Circle local{circle.center - offset, circle.radius};
       // A refined circle far from the Hough one locked onto another edge: keep the Hough circle.
-      if (auto r = refine_circle(gray, circle, refine);
-          r && cv::norm(r->circle.center - circle.center) <= params_.refine_band_px &&
-          std::abs(r->circle.radius - circle.radius) <= params_.refine_band_px) {
-        circle = r->circle;
+      if (auto r = patch.empty() ? std::nullopt : refine_circle(*source, local, refine);
+          r && cv::norm(r->circle.center - local.center) <= params_.refine_band_px &&
+          std::abs(r->circle.radius - local.radius) <= params_.refine_band_px) {
+        circle = {r->circle.center + offset, r->circle.radius};
         ++refined_;
       }
     }
@@ -127,6 +178,9 @@ void HoughCircle::process(ProcessContext& ctx) {
     VP_THROW("frame " << ctx.frame_index() << ": Hough circle detection needs a non-empty 8-bit grey, BGR or BGRA "
                       << "image, got " << image.mat.cols << "x" << image.mat.rows << " "
                       << cv::typeToString(image.mat.type()));
+  if (image.mat.channels() == 1 && params_.channel != "gray")
+    VP_THROW("frame " << ctx.frame_index() << ": channel '" << params_.channel
+                      << "' needs a colour (BGR) image, but camera '" << image.camera << "' gives a grey one");
   if (roi && !roi->camera.empty() && !image.camera.empty() && roi->camera != image.camera)
     VP_THROW("frame " << ctx.frame_index() << ": the ROI is for camera '" << roi->camera
                       << "' but the image is from camera '" << image.camera << "'");
@@ -136,10 +190,7 @@ void HoughCircle::process(ProcessContext& ctx) {
 
   Detections detections;
   if (!region.empty()) {
-    const cv::Mat view = image.mat(region);  // no copy
-    if (view.channels() == 1) gray_ = view;
-    else cv::cvtColor(view, gray_, view.channels() == 3 ? cv::COLOR_BGR2GRAY : cv::COLOR_BGRA2GRAY);
-    detections = detect(gray_);
+    detections = detect(image.mat(region));  // a view: no copy
     if (!roi_coordinates) {
       for (Detection& d : detections.items) {
         d.box.x += region.x;

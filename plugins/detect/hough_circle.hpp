@@ -2,10 +2,10 @@
 // ROI, with an optional sub-pixel refinement of each centre.
 //
 // Purpose: find circular targets (the static-target paper's ball) on a whole image or inside an
-//          ROI. The searched region is converted to grey (BGR input), optionally shrunk
-//          (`downscale`, for a fast coarse search on large images), optionally smoothed, and given
-//          to cv::HoughCircles; circles are kept strongest first. With refine: edge_fit, each circle
-//          is moved onto the image's edge at full resolution, on the unsmoothed grey image
+//          ROI. The searched region is optionally shrunk (`downscale`, for a fast coarse search on
+//          large images), reduced to one channel (`channel`), optionally smoothed, and given to
+//          cv::HoughCircles; circles are kept strongest first. With refine: edge_fit, each circle
+//          is moved onto the image's edge at full resolution, on the unsmoothed channel image
 //          (radial edge profiles + robust circle fit, circle_fit.hpp) — the Hough centre is
 //          quantised to dp-wide accumulator cells, the refined one is not. A refined circle more
 //          than refine_band_px from the Hough one is discarded (it locked onto another edge).
@@ -26,6 +26,9 @@
 //                                         circle "perfectness" in (0, 1]                 default 30
 //          min_radius_px          int     [0, 1e5] smallest radius, full-resolution px   default 0
 //          max_radius_px          int     [0, 1e5] largest radius; 0 = no limit           default 0
+//          channel                enum    gray | saturation (HSV S) | red | green | blue: what
+//                                         the transform sees; a coloured target whose grey level
+//                                         equals its background's stands out in saturation  default gray
 //          blur                   enum    none | gaussian | median, before the transform  default median
 //          blur_kernel_px         int     [3, 31] odd smoothing kernel size               default 5
 //          downscale              double  [1, 16] search on the image shrunk by this factor
@@ -41,7 +44,8 @@
 //                                         measures them (geometry.triangulate_pixel_offset adds
 //                                         the offset)                                    default image
 // Errors:  validate: max_radius_px < min_radius_px, an accumulator threshold outside the method's
-//          range; process: a non-8-bit or empty image, an ROI for another camera.
+//          range; process: a non-8-bit or empty image, a colour channel asked of a grey image, an
+//          ROI for another camera.
 // Metrics: frames_count, frames_with_circle_count, circles_count, refined_count.
 //
 //   - id: circle_left
@@ -79,6 +83,7 @@ class HoughCircle final : public Stage {
     double accumulator_threshold = 30.0;
     int min_radius_px = 0;
     int max_radius_px = 0;
+    std::string channel = "gray";
     std::string blur = "median";
     int blur_kernel_px = 5;
     double downscale = 1.0;
@@ -97,13 +102,14 @@ class HoughCircle final : public Stage {
   void process(ProcessContext& ctx) override;
   Metrics metrics() const override;
 
-  // The detection itself, on a grey 8-bit image (exposed for tests and the benchmark). Circles in
-  // the image's pixels, strongest first.
-  Detections detect(const cv::Mat& gray);
+  // The detection itself, on an 8-bit grey or BGR(A) image (exposed for tests and the benchmark).
+  // Circles in the image's pixels, strongest first.
+  Detections detect(const cv::Mat& image);
 
  private:
   Params params_;
-  cv::Mat gray_, smoothed_, small_;  // scratch buffers reused across frames
+  // Scratch buffers reused across frames.
+  cv::Mat small_, search_, smoothed_, full_channel_, patch_channel_;
   std::uint64_t frames_ = 0, frames_with_circle_ = 0, circles_ = 0, refined_ = 0;
 };
 

@@ -16,6 +16,9 @@ void TriangulatePixelOffset::Params::declare(ParamBinder<Params>& b) {
   b.field("max_row_difference_px", &Params::max_row_difference_px,
           "rectified only: larger |v1 - v2| means two different targets, no point (0 = no check)")
       .range(0.0, 1e4).unit("px");
+  b.field("sphere_radius_m", &Params::sphere_radius_m,
+          "radius of a spherical target: correct the perspective shift of its image centre; 0 = off")
+      .range(0.0, 10.0).unit("m");
   b.field("first_id", &Params::first_id, "id of the output point").range(0, 1e6);
 }
 
@@ -104,7 +107,9 @@ void TriangulatePixelOffset::process(ProcessContext& ctx) {
   }
   if (ok) {
     double residual = 0;
-    points.points.push_back(triangulate_pixel_offset(P1, P2, *u1, *u2, &residual));
+    points.points.push_back(params_.sphere_radius_m > 0
+                                ? triangulate_sphere_center(P1, P2, *u1, *u2, params_.sphere_radius_m, &residual)
+                                : triangulate_pixel_offset(P1, P2, *u1, *u2, &residual));
     points.ids.push_back(params_.first_id);
     ++triangulated_;
     m.values["residual_px"] = residual;

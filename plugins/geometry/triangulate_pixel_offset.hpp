@@ -27,6 +27,10 @@
 //          max_row_difference_px double [0, 1e4] rectified only: |v1 - v2| larger than this means
 //                                      the two detections are not the same target: no point
 //                                      (0 = no check)                          default 4
+//          sphere_radius_m     double  [0, 10] the target is a sphere of this radius (metres):
+//                                      the centres are corrected for perspective, which moves the
+//                                      centre of a sphere's image outwards and would put it r²/Z
+//                                      too close (triangulation.hpp); 0 = no correction  default 0
 //          first_id            int     [0, 1e6] id of the output point          default 0
 // Errors:  process: detections whose image size differs from their ROI's size (a full-image
 //          detection given with an ROI, which would add the offset twice); unusable geometry.
@@ -64,6 +68,7 @@ class TriangulatePixelOffset final : public Stage {
   struct Params {
     std::string projection = "rectified";
     double max_row_difference_px = 4.0;
+    double sphere_radius_m = 0.0;
     int first_id = 0;
     static void declare(ParamBinder<Params>& b);
   };

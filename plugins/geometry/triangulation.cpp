@@ -81,6 +81,42 @@ cv::Point3d triangulate_pixel_offset(const cv::Matx34d& P1, const cv::Matx34d& P
   return X;
 }
 
+cv::Point2d sphere_image_center(const cv::Matx34d& P, const cv::Point3d& center, double radius) {
+  const cv::Vec3d c(center.x, center.y, center.z);
+  cv::Matx44d dual;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) dual(i, j) = c[i] * c[j] - (i == j ? radius * radius : 0.0);
+    dual(i, 3) = dual(3, i) = c[i];
+  }
+  dual(3, 3) = 1.0;
+  const cv::Matx33d conic = P * dual * P.t();
+  if (!(std::abs(conic(2, 2)) > 0))
+    VP_THROW("the image of a sphere of radius " << radius << " at (" << center.x << ", " << center.y << ", "
+                                                << center.z << ") is not an ellipse (it touches the camera plane)");
+  return {conic(0, 2) / conic(2, 2), conic(1, 2) / conic(2, 2)};
+}
+
+cv::Point3d triangulate_sphere_center(const cv::Matx34d& P1, const cv::Matx34d& P2, cv::Point2d left_px,
+                                      cv::Point2d right_px, double radius, double* residual_px) {
+  cv::Point3d X = solve_least_squares(pixel_offset_system(P1, P2, left_px, right_px));
+  cv::Point2d shift_left(0, 0), shift_right(0, 0);
+  for (int round = 0; round < 10; ++round) {
+    shift_left = project(P1, X) - sphere_image_center(P1, X, radius);
+    shift_right = project(P2, X) - sphere_image_center(P2, X, radius);
+    const cv::Point3d next =
+        solve_least_squares(pixel_offset_system(P1, P2, left_px + shift_left, right_px + shift_right));
+    const double step = cv::norm(next - X);
+    X = next;
+    if (step < 1e-12) break;
+  }
+  if (residual_px) {
+    const cv::Point2d e1 = project(P1, X) - (left_px + shift_left);
+    const cv::Point2d e2 = project(P2, X) - (right_px + shift_right);
+    *residual_px = std::sqrt((e1.dot(e1) + e2.dot(e2)) / 2.0);
+  }
+  return X;
+}
+
 cv::Point3d triangulate_general(double fa, cv::Point2d left, double fb, cv::Point2d right,
                                 const cv::Matx33d& R, const cv::Vec3d& T, GeneralEquation equation) {
   if (!(fa > 0) || !(fb > 0)) VP_THROW("focal lengths must be positive, got " << fa << " and " << fb);

@@ -64,6 +64,22 @@ cv::Point3d triangulate_pixel_offset(const cv::Matx34d& P1, const cv::Matx34d& P
 // Pixel coordinates of a 3-D point under projection P (throws for a point on the camera plane).
 cv::Point2d project(const cv::Matx34d& P, const cv::Point3d& X);
 
+// A sphere's image is an ellipse whose centre is NOT the image of the sphere's centre: perspective
+// pushes it outwards. Its exact centre under P: the sphere's dual quadric
+// Q* ∝ [c·cᵀ - r²·I, c; cᵀ, 1] projects to the dual conic C* = P·Q*·Pᵀ, whose centre is the pole
+// of the line at infinity, C*·(0, 0, 1)ᵀ. For P = [I|0] this is (X, Y)·Z / (Z² - r²) against the
+// projected centre (X, Y)/Z: a factor 1 / (1 - r²/Z²), the same in both images of a rectified
+// pair, so triangulating the ellipse centres puts the sphere r²/Z too close (0.57 mm for the
+// paper's 40 mm ball at 0.7 m).
+cv::Point2d sphere_image_center(const cv::Matx34d& P, const cv::Point3d& center, double radius);
+
+// triangulate_pixel_offset for the centre of a sphere of known radius seen as two ellipse (circle)
+// centres: each measured centre is moved by (projected centre - ellipse centre) at the current
+// estimate and the system solved again, until the estimate moves by less than 1e-12 (the shift
+// changes by ~r²/Z² of itself per step: two or three rounds).
+cv::Point3d triangulate_sphere_center(const cv::Matx34d& P1, const cv::Matx34d& P2, cv::Point2d left_px,
+                                      cv::Point2d right_px, double radius, double* residual_px = nullptr);
+
 // ---- 3. general two-view closed form (binocular measurement paper, eq. 11) --------------------
 
 // Pinhole camera in the paper's form: image coordinates relative to the principal point, one focal

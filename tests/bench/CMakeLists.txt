@@ -26,3 +26,16 @@ if(TARGET visionpipe_sim_lib)
   target_compile_options(visionpipe_sim_bench PRIVATE ${VISIONPIPE_WARNINGS})
   target_compile_definitions(visionpipe_sim_bench PRIVATE VISIONPIPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# The static-target paper's three localisation methods (pipelines/static-target/*.yaml): time per
+# frame and accuracy on pre-rendered frames of share/scenes/static_target.yaml.
+if(TARGET visionpipe_sim_lib)
+  add_executable(visionpipe_static_target_bench static_target_bench.cpp)
+  target_link_libraries(visionpipe_static_target_bench PRIVATE visionpipe::core visionpipe_sim_lib benchmark::benchmark)
+  target_compile_options(visionpipe_static_target_bench PRIVATE ${VISIONPIPE_WARNINGS})
+  target_compile_definitions(visionpipe_static_target_bench PRIVATE
+    VISIONPIPE_PLUGIN_DIR="${VISIONPIPE_PLUGIN_OUTPUT_DIR}" VISIONPIPE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(visionpipe_static_target_bench visionpipe_plugin_sim visionpipe_plugin_stereo
+                   visionpipe_plugin_detect visionpipe_plugin_geometry visionpipe_plugin_eval
+                   visionpipe_plugin_image visionpipe_plugin_io)
+endif()

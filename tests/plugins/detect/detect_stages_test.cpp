@@ -191,6 +191,42 @@ TEST(HoughCircle, BadInputsAndParams) {
   for (const char* key : {"blur_kernel_px", "dp", "method"}) EXPECT_NE(kernel.find(key), std::string::npos) << kernel;
 }
 
+TEST(HoughCircle, SaturationChannelSeesAColouredTargetThatGreyCannot) {
+  // An orange disc on a grey background of the same grey level (0.299 R + 0.587 G + 0.114 B):
+  // invisible in grey, obvious in the HSV saturation.
+  ScratchDir dir;
+  const cv::Point2d truth(161.2, 118.7);
+  const cv::Mat mask = vp_test::drawn_disc({320, 240}, truth, 45, 255, 0);
+  const cv::Vec3d orange(30, 130, 250), grey(154, 154, 154);  // BGR, both grey level ~154
+  cv::Mat bgr(mask.size(), CV_8UC3);
+  for (int y = 0; y < mask.rows; ++y)
+    for (int x = 0; x < mask.cols; ++x) {
+      const double a = mask.at<unsigned char>(y, x) / 255.0;
+      const cv::Vec3d v = a * orange + (1 - a) * grey;
+      bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<uchar>(v[0]), cv::saturate_cast<uchar>(v[1]),
+                                          cv::saturate_cast<uchar>(v[2]));
+    }
+  const auto found = [&](const char* channel) {
+    auto h = make_stage(std::string("stage: detect.hough_circle\nparams: {min_radius_px: 30, max_radius_px: 60, "
+                                    "accumulator_threshold: 20, channel: ") + channel + "}\n",
+                        dir.path());
+    h.push("image", Image{bgr, "left"});
+    h.run_frame();
+    // A copy: the packet itself must not outlive the harness that loaded the plugin.
+    return Detections(*h.outputs_as<Detections>("detections")[0]);
+  };
+  EXPECT_TRUE(found("gray").items.empty());
+  const Detections saturation = found("saturation");
+  ASSERT_EQ(saturation.items.size(), 1u);
+  // Saturation is not linear in the antialiased blend of the two colours, and the blend is rounded
+  // to 8 bits per channel first: a little less exact than a grey edge.
+  EXPECT_LT(cv::norm(center_of(saturation.items[0]) - truth), 0.1);
+  // A colour channel of a grey image is a configuration mistake, named as such.
+  auto grey_image = make_stage("stage: detect.hough_circle\nparams: {channel: red}\n", dir.path());
+  grey_image.push("image", Image{mask, "left"});
+  EXPECT_NE(error_of([&] { grey_image.run_frame(); }).find("colour"), std::string::npos);
+}
+
 TEST(HoughCircle, GradientAltFindsTheCircle) {
   ScratchDir dir;
   const cv::Point2d truth(160.6, 121.2);

@@ -3,3 +3,11 @@ visionpipe_add_test(plugin_geometry_test SOURCES triangulation_test.cpp geometry
                     LIBRARIES visionpipe_geometry_lib opencv_calib3d opencv_imgproc nlohmann_json::nlohmann_json)
 # The stage tests load the built plugins through the harness.
 add_dependencies(plugin_geometry_test visionpipe_plugin_geometry)
+
+# The pixel-offset method end to end on frames rendered by sim.scene (when the sim plugin is built).
+if(TARGET visionpipe_plugin_sim)
+  visionpipe_add_test(plugin_geometry_render_test SOURCES pixel_offset_render_test.cpp)
+  target_include_directories(plugin_geometry_render_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
+  add_dependencies(plugin_geometry_render_test visionpipe_plugin_sim visionpipe_plugin_detect
+                   visionpipe_plugin_geometry)
+endif()

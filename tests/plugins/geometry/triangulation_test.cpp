@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <visionpipe/error.hpp>
 
@@ -105,6 +106,74 @@ TEST(PixelOffset, SameCameraTwiceIsSingular) {
   const cv::Matx34d P = rectified_left(1223.5, 1023.5);
   const cv::Point2d x(1300, 1000);
   EXPECT_THROW(vg::triangulate_pixel_offset(P, P, x, x), visionpipe::Error);
+}
+
+namespace {
+
+// Centre of the image of a sphere, independently of sphere_image_center: the silhouette is the
+// circle of tangency on the sphere (centre c + (o - c)·r²/|o - c|², radius r·sqrt(1 - r²/|o - c|²),
+// in the plane normal to o - c, o the camera centre); project 720 of its points and fit an ellipse.
+cv::Point2d silhouette_center(const cv::Matx34d& P, const cv::Point3d& c, double r) {
+  cv::Mat camera_center;
+  cv::SVD::solveZ(cv::Mat(P), camera_center);  // P·o = 0
+  const cv::Point3d o(camera_center.at<double>(0) / camera_center.at<double>(3),
+                      camera_center.at<double>(1) / camera_center.at<double>(3),
+                      camera_center.at<double>(2) / camera_center.at<double>(3));
+  const cv::Vec3d axis = cv::normalize(cv::Vec3d(o.x - c.x, o.y - c.y, o.z - c.z));
+  const double distance2 = cv::norm(o - c) * cv::norm(o - c);
+  const cv::Point3d ring_center = c + (o - c) * (r * r / distance2);
+  const double ring_radius = r * std::sqrt(1 - r * r / distance2);
+  const cv::Vec3d u = cv::normalize(axis.cross(cv::Vec3d(0, 1, 0))), v = axis.cross(u);
+  std::vector<cv::Point2f> image;
+  for (int k = 0; k < 720; ++k) {
+    const double t = 2 * CV_PI * k / 720;
+    const cv::Vec3d p = cv::Vec3d(ring_center.x, ring_center.y, ring_center.z) +
+                        ring_radius * (std::cos(t) * u + std::sin(t) * v);
+    const cv::Point2d x = vg::project(P, {p[0], p[1], p[2]});
+    image.emplace_back(static_cast<float>(x.x), static_cast<float>(x.y));
+  }
+  return cv::fitEllipseDirect(image).center;
+}
+
+}  // namespace
+
+TEST(SphereImage, CentreOfTheEllipseMatchesTheSilhouette) {
+  const cv::Matx34d P1 = rectified_left(1223.5, 1023.5);
+  // On the axis of P = K[I|0] with x = X·Z / (Z² - r²): the closed form of the header.
+  const cv::Point3d c(0.15125, -0.03, 0.7);
+  const cv::Point2d e = vg::sphere_image_center(P1, c, 0.02);
+  EXPECT_NEAR(e.x, 1223.5 + kFocal * c.x * c.z / (c.z * c.z - 0.0004), 1e-9);
+  EXPECT_NEAR(e.y, 1023.5 + kFocal * c.y * c.z / (c.z * c.z - 0.0004), 1e-9);
+  // A rotated camera: the dual-conic centre against a fitted silhouette (float fit: 1e-3 px).
+  const cv::Matx33d K(3400, 0, 1200, 0, 3420, 1010, 0, 0, 1);
+  cv::Matx33d R;
+  cv::Rodrigues(cv::Vec3d(0.1, -0.2, 0.05), R);
+  cv::Matx34d Rt;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) Rt(i, j) = R(i, j);
+    Rt(i, 3) = cv::Vec3d(-0.1, 0.02, 0.05)[i];
+  }
+  const cv::Matx34d P = K * Rt;
+  for (const cv::Point3d& center : {cv::Point3d(0.2, 0.1, 0.8), cv::Point3d(-0.1, 0.05, 0.6)}) {
+    const cv::Point2d dual = vg::sphere_image_center(P, center, 0.03);
+    const cv::Point2d fitted = silhouette_center(P, center, 0.03);
+    EXPECT_LT(cv::norm(dual - fitted), 2e-3) << center;
+    EXPECT_GT(cv::norm(dual - vg::project(P, center)), 0.2) << "perspective must shift it for the test to mean anything";
+  }
+}
+
+TEST(SphereImage, CorrectedTriangulationRemovesTheRSquaredOverZBias) {
+  const cv::Matx34d P1 = rectified_left(1223.5, 1023.5), P2 = rectified_right(1223.5, 1023.5);
+  const double r = 0.02;
+  for (const cv::Point3d& c : {cv::Point3d(-0.05125, 0, 0.7), cv::Point3d(0.15125, 0.01, 0.7), cv::Point3d(0, 0, 1.2)}) {
+    const cv::Point2d l = silhouette_center(P1, c, r), rr = silhouette_center(P2, c, r);
+    const cv::Point3d plain = vg::triangulate_pixel_offset(P1, P2, l, rr);
+    EXPECT_NEAR(plain.z - c.z, -r * r / c.z, 2e-6) << c;  // the bias the header predicts
+    double residual = -1;
+    const cv::Point3d corrected = vg::triangulate_sphere_center(P1, P2, l, rr, r, &residual);
+    EXPECT_LT(cv::norm(corrected - c), 2e-6) << c;  // limited by the float ellipse fit
+    EXPECT_LT(residual, 2e-3);
+  }
 }
 
 TEST(Rectified, Eq14MatchesProjection) {

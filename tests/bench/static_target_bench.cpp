@@ -1,0 +1,248 @@
+// The static-target paper's three localisation methods, timed per frame on the synthetic scenario
+// (Google Benchmark, target visionpipe_static_target_bench).
+//
+// Each benchmark runs one of pipelines/static-target/{traditional,roi,pixel-offset}.yaml exactly as
+// written — parsed, validated and run by the executor — except its `scene` node: the frames of
+// share/scenes/static_target.yaml are rendered ONCE (with the scene node's own antialias and
+// samples) and a host stage replays them (image0, image1, positions0, the ports sim.scene has), so
+// the ~3 s of ray casting per frame is not timed. One frame in flight at a time, so the wall time
+// per frame is the latency of one localisation.
+// Counters (per frame):
+//   frame_ms     wall time of the run / frames (setup and close included)
+//   stages_ms    sum of the executor's mean process() times of every node but the source: the work
+//                of one localisation, as if its stages ran one after another
+//   cpu_ms       process CPU time (all threads) / frames: less sensitive to other load on the machine
+//   mean_error_mm, max_error_mm   eval.position's final metrics against the scene's ground truth
+// After the runs a table lists the per-position errors and the ratios the issue sets goals for
+// (traditional / roi >= 5, pixel-offset mean error <= 2 mm, pixel-offset <= 100 ms per frame).
+//
+// Run: <build>/bin/visionpipe_static_target_bench [--benchmark_filter=pixel]
+//      VISIONPIPE_STATIC_TARGET_FRAMES=n limits the frames (default: all 10 positions).
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <visionpipe/core/executor.hpp>
+#include <visionpipe/core/pipeline.hpp>
+#include <visionpipe/core/registry.hpp>
+#include <visionpipe/core/validate.hpp>
+#include <visionpipe/visionpipe.hpp>
+
+#include "scene.hpp"
+#include "simulator.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace core = visionpipe::core;
+using visionpipe::Image;
+using visionpipe::Points3D;
+using visionpipe::ProcessContext;
+using Clock = std::chrono::steady_clock;
+
+const char* const kMethods[] = {"traditional", "roi", "pixel-offset"};
+
+// ---- the rendered frames and the stage that replays them -----------------------------------------
+
+struct Rendered {
+  std::vector<std::shared_ptr<const Image>> left, right;
+  std::vector<std::shared_ptr<const Points3D>> truth;
+  double fps = 10;
+};
+Rendered g_frames;
+
+class Replay final : public visionpipe::Stage {
+ public:
+  static constexpr visionpipe::OutputPort<Image> kLeft{"image0", "left image"};
+  static constexpr visionpipe::OutputPort<Image> kRight{"image1", "right image"};
+  static constexpr visionpipe::OutputPort<Points3D> kTruth{"positions0", "target positions, left camera"};
+  void process(ProcessContext& ctx) override {
+    const std::uint64_t k = ctx.frame_index();
+    if (k >= g_frames.left.size()) return ctx.end_of_stream();
+    ctx.set_timestamp_ns(static_cast<std::int64_t>(k * 1e9 / g_frames.fps));
+    ctx.put_shared(kLeft, g_frames.left[k]);
+    ctx.put_shared(kRight, g_frames.right[k]);
+    ctx.put_shared(kTruth, g_frames.truth[k]);
+  }
+};
+
+core::Registry& registry() {
+  static core::Registry* r = [] {
+    auto* reg = new core::Registry();
+    reg->load_directory(VISIONPIPE_PLUGIN_DIR);
+    visionpipe::StageInfo info;
+    info.name = "bench.replay";
+    info.summary = "replays pre-rendered static-target frames";
+    info.contract = visionpipe::Contract{}.output(Replay::kLeft).output(Replay::kRight).output(Replay::kTruth);
+    info.create = [](const visionpipe::ParamValues&) { return std::make_unique<Replay>(); };
+    reg->add_stage(std::move(info));
+    for (const auto& e : reg->errors()) std::cerr << "plugin load error: " << e.message << "\n";
+    return reg;
+  }();
+  return *r;
+}
+
+// Render the scene node's scenario once (the same for all three pipelines).
+void render_once(const core::ResolvedNode& scene_node) {
+  if (!g_frames.left.empty()) return;
+  using namespace visionpipe::sim;
+  const auto& params = scene_node.params;
+  const std::string antialias = std::get<std::string>(params.at("antialias"));
+  RenderSettings settings;
+  settings.antialias = antialias == "off"   ? RenderSettings::Antialias::kOff
+                       : antialias == "all" ? RenderSettings::Antialias::kAll
+                                            : RenderSettings::Antialias::kEdges;
+  settings.samples = static_cast<int>(std::get<std::int64_t>(params.at("samples")));
+  Simulator sim(load_scene(std::get<std::string>(params.at("scene"))), settings);
+  int frames = sim.scene().frames;
+  if (const char* env = std::getenv("VISIONPIPE_STATIC_TARGET_FRAMES"); env && std::atoi(env) > 0)
+    frames = std::min(frames, std::atoi(env));
+  g_frames.fps = sim.scene().fps;
+  std::cerr << "rendering " << frames << " static-target frames (not timed)...\n";
+  for (int k = 0; k < frames; ++k) {
+    SimFrame f = sim.render(k);
+    g_frames.left.push_back(std::make_shared<const Image>(Image{f.views[0].image, sim.scene().cameras[0].name}));
+    g_frames.right.push_back(std::make_shared<const Image>(Image{f.views[1].image, sim.scene().cameras[1].name}));
+    auto truth = std::make_shared<Points3D>();
+    truth->frame = sim.scene().cameras[0].name;
+    for (const ObjectTruth& o : f.truth.objects) {
+      truth->points.push_back(o.position_camera[0]);
+      truth->ids.push_back(o.id);
+    }
+    g_frames.truth.push_back(std::move(truth));
+  }
+}
+
+double cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec + 1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+struct MethodResult {
+  double frame_ms = 0, stages_ms = 0, cpu_ms = 0;
+  std::map<std::string, double> evaluation;  // eval.position's final metrics
+  bool ok = false;
+};
+std::map<std::string, MethodResult> g_results;
+
+void BM_StaticTarget(benchmark::State& state) {
+  const std::string method = kMethods[state.range(0)];
+  state.SetLabel(method);
+  const fs::path file = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "static-target" / (method + ".yaml");
+  const fs::path out = fs::temp_directory_path() / ("vp-static-target-bench-" + std::to_string(::getpid()));
+  core::ValidateOptions validate_options;
+  validate_options.output_dir = out;
+  core::ValidationResult validated = core::validate_pipeline(core::load_pipeline(file), registry(), validate_options);
+  if (!validated.ok()) {
+    std::string message = file.string() + " does not validate:";
+    for (const auto& d : validated.diagnostics) message += " " + d.message + ";";
+    state.SkipWithError(message.c_str());
+    return;
+  }
+  core::ValidatedPipeline pipeline = validated.pipeline;
+  bool replaced = false;
+  for (auto& node : pipeline.nodes) {
+    if (node.id != "scene") continue;
+    render_once(node);
+    node.stage = registry().find_stage("bench.replay");
+    node.params = {};
+    replaced = true;
+  }
+  if (!replaced) {
+    state.SkipWithError("the pipeline has no node 'scene' to replace");
+    return;
+  }
+  core::RunOptions options;
+  options.output_dir = out;
+  options.max_frames_in_flight = 1;  // latency of one localisation, not throughput
+  MethodResult result;
+  double frames = 0, wall_s = 0, cpu_s = 0, stages = 0;
+  for (auto _ : state) {
+    const double cpu0 = cpu_seconds();
+    const auto t0 = Clock::now();
+    const core::RunResult run = core::run_pipeline(pipeline, registry(), options);
+    wall_s += std::chrono::duration<double>(Clock::now() - t0).count();
+    cpu_s += cpu_seconds() - cpu0;
+    if (!run.ok) {
+      state.SkipWithError(run.failure->str().c_str());
+      return;
+    }
+    frames += static_cast<double>(run.frames);
+    for (const auto& t : run.timing)
+      if (t.node_id != "scene") stages += t.total_ms;
+    if (auto it = run.metrics.find("evaluate"); it != run.metrics.end()) result.evaluation = it->second;
+  }
+  std::error_code ec;
+  fs::remove_all(out, ec);
+  result.frame_ms = 1e3 * wall_s / frames;
+  result.stages_ms = stages / frames;
+  result.cpu_ms = 1e3 * cpu_s / frames;
+  result.ok = true;
+  state.counters["frame_ms"] = result.frame_ms;
+  state.counters["stages_ms"] = result.stages_ms;
+  state.counters["cpu_ms"] = result.cpu_ms;
+  for (const char* name : {"mean_error_mm", "max_error_mm"})
+    if (result.evaluation.count(name)) state.counters[name] = result.evaluation.at(name);
+  g_results[method] = result;
+}
+
+BENCHMARK(BM_StaticTarget)->DenseRange(0, 2)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void print_summary() {
+  if (g_results.empty()) return;
+  std::printf("\nstatic-target, %zu frames; errors in mm, times in ms per frame\n", g_frames.left.size());
+  std::printf("%-13s %9s %9s %9s %9s %9s %9s\n", "method", "mean_err", "rmse", "max_err", "frame_ms", "stages_ms",
+              "cpu_ms");
+  for (const char* method : kMethods) {
+    auto it = g_results.find(method);
+    if (it == g_results.end() || !it->second.ok) continue;
+    const auto& r = it->second;
+    const auto value = [&](const char* name) { return r.evaluation.count(name) ? r.evaluation.at(name) : -1.0; };
+    std::printf("%-13s %9.3f %9.3f %9.3f %9.1f %9.1f %9.1f\n", method, value("mean_error_mm"), value("rmse_mm"),
+                value("max_error_mm"), r.frame_ms, r.stages_ms, r.cpu_ms);
+  }
+  std::printf("\nerror per position (mm):\n%-13s", "method");
+  for (size_t k = 0; k < g_frames.left.size(); ++k) std::printf(" %7zu", k + 1);
+  std::printf("\n");
+  for (const char* method : kMethods) {
+    auto it = g_results.find(method);
+    if (it == g_results.end() || !it->second.ok) continue;
+    std::printf("%-13s", method);
+    for (size_t k = 0; k < g_frames.left.size(); ++k) {
+      const auto e = it->second.evaluation.find("frame" + std::to_string(k) + "_error_mm");
+      if (e == it->second.evaluation.end()) std::printf(" %7s", "miss");
+      else std::printf(" %7.3f", e->second);
+    }
+    std::printf("\n");
+  }
+  if (g_results.count("traditional") && g_results.count("roi"))
+    std::printf("\ntraditional / roi: %.1fx (frame_ms), %.1fx (stages_ms); goal >= 5x\n",
+                g_results["traditional"].frame_ms / g_results["roi"].frame_ms,
+                g_results["traditional"].stages_ms / g_results["roi"].stages_ms);
+  if (g_results.count("traditional") && g_results.count("pixel-offset"))
+    std::printf("traditional / pixel-offset: %.1fx (frame_ms)\n",
+                g_results["traditional"].frame_ms / g_results["pixel-offset"].frame_ms);
+  std::printf("paper (real rig): mean error 8.63 / 8.36 / 3.62 mm, 6.91 / 6.61 / 4.66 s per localisation\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  print_summary();
+  return 0;
+}
