@@ -225,15 +225,24 @@ inline float fractal_noise(const Vec3& p, int drop_axis, const Material& m, doub
   const NoiseTables& tables = noise_tables();
   double frequency = inv_scale;
   float amplitude = 1.0f, sum = 0.0f, total = 0.0f;
-  const double a = drop_axis == 0 ? p.y : p.x;
-  const double b = drop_axis == 2 ? p.y : p.z;
-  for (int o = 0; o < m.octaves; ++o) {
-    const std::uint32_t seed = m.seed + 0x9e3779b9u * static_cast<std::uint32_t>(o);
-    sum += amplitude * (drop_axis >= 0 ? value_noise_2d(tables, a * frequency, b * frequency, seed)
-                                       : value_noise(tables, p.x * frequency, p.y * frequency, p.z * frequency, seed));
-    total += amplitude;
-    amplitude *= 0.5f;
-    frequency *= 2.0;
+  if (drop_axis >= 0) {
+    const double a = drop_axis == 0 ? p.y : p.x;
+    const double b = drop_axis == 2 ? p.y : p.z;
+    for (int o = 0; o < m.octaves; ++o) {
+      const std::uint32_t seed = m.seed + 0x9e3779b9u * static_cast<std::uint32_t>(o);
+      sum += amplitude * value_noise_2d(tables, a * frequency, b * frequency, seed);
+      total += amplitude;
+      amplitude *= 0.5f;
+      frequency *= 2.0;
+    }
+  } else {
+    for (int o = 0; o < m.octaves; ++o) {
+      const std::uint32_t seed = m.seed + 0x9e3779b9u * static_cast<std::uint32_t>(o);
+      sum += amplitude * value_noise(tables, p.x * frequency, p.y * frequency, p.z * frequency, seed);
+      total += amplitude;
+      amplitude *= 0.5f;
+      frequency *= 2.0;
+    }
   }
   return sum / total;
 }
