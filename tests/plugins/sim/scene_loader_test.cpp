@@ -35,6 +35,8 @@ struct BadScene {
   const char* message;   // a part of the message
 };
 
+void PrintTo(const BadScene& c, std::ostream* os) { *os << c.what; }
+
 class BadScenes : public ::testing::TestWithParam<BadScene> {};
 
 TEST_P(BadScenes, NameFileLineAndProblem) {
