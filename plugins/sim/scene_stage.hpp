@@ -96,8 +96,8 @@
 //   {type: sequence, segments: [{frames: N, pose | trajectory}, ...]}   one after another, each
 //       with its own local frame count and time; after the last, the last one continues
 //   any trajectory may add wobble: {roll_deg, pitch_deg, yaw_deg, period_s}   sinusoidal, on top
-// IMU rates come from central differences over 1 ms; trajectories that jump (random, sequence
-// boundaries) give meaningless rates at the jump.
+// IMU rates come from central differences over 1 ms (forward ones at frame 0, where the motion
+// starts); trajectories that jump (random, sequence boundaries) give meaningless rates there.
 //
 // Limitations: at most 8 cameras and 4 stereo pairs (the ports); no shadows, reflections or
 // refraction; one directional light; depth is z-depth, not ray length.
