@@ -1,6 +1,8 @@
 // The shipped pipelines/sim/*.yaml through the visionpipe CLI, as a user runs them.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <cstdlib>
 #include <string>
 
