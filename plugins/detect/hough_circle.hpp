@@ -19,8 +19,8 @@
 //                                        else the image's
 // Params:  method                 enum    gradient (HOUGH_GRADIENT) | gradient_alt       default gradient
 //          dp                     double  [1, 8] inverse accumulator resolution          default 1
-//          min_dist_px            double  (0, 1e5] minimum distance between centres      default 20
-//          canny_threshold        double  (0, 1000] upper Canny threshold (param1; the lower is half
+//          min_dist_px            double  [0.001, 1e5] minimum distance between centres  default 20
+//          canny_threshold        double  [0.001, 1000] upper Canny threshold (param1; the lower is half
 //                                         for gradient)                                   default 100
 //          accumulator_threshold  double  gradient: votes needed, [1, 1e5] (param2); gradient_alt:
 //                                         circle "perfectness" in (0, 1]                 default 30

@@ -18,7 +18,7 @@
 // Params:  statistic        enum    median | mean | trimmed_mean                default median
 //          trim_fraction    double  [0, 0.49] share cut at EACH end (trimmed_mean)   default 0.1
 //          region           enum    ellipse (inscribed in the box) | box         default ellipse
-//          region_scale     double  (0, 1], region size as a share of the box    default 0.8
+//          region_scale     double  [0.01, 1] region size as a share of the box  default 0.8
 //          min_valid_fraction double [0, 1] fewer valid pixels than this share of the region:
 //                                   no point for that target this frame          default 0.2
 //          method           enum    direct (eq. 14) | q (reprojection matrix)    default direct

@@ -1,0 +1,100 @@
+// pipelines/static-target/: the three localisation methods validate against the built stages,
+// the two improved methods differ from the traditional one only where they should, and the
+// pixel-offset method meets its accuracy goal (<= 2 mm) on the first rendered position.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+#include "../stage_test_support.hpp"
+#include "visionpipe/core/executor.hpp"
+#include "visionpipe/core/validate.hpp"
+
+namespace {
+
+using namespace vp_test;
+namespace core = visionpipe::core;
+
+const fs::path kDir = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines/static-target";
+
+const core::Registry& registry() {
+  static const core::Registry& r = []() -> const core::Registry& {
+    static core::Registry reg;
+    reg.load_directory(VISIONPIPE_PLUGIN_DIR);
+    return reg;
+  }();
+  return r;
+}
+
+core::ValidatedPipeline validated(const std::string& name, const fs::path& output_dir) {
+  const auto result = core::validate_pipeline(core::load_pipeline(kDir / name), registry(), {output_dir});
+  EXPECT_TRUE(result.ok()) << name << ":\n" << core::format_diagnostics(result.diagnostics);
+  return result.pipeline;
+}
+
+// node id -> stage name
+std::map<std::string, std::string> stages_of(const core::ValidatedPipeline& p) {
+  std::map<std::string, std::string> out;
+  for (const auto& n : p.nodes) out[n.id] = n.stage->info.name;
+  return out;
+}
+
+const core::ResolvedNode& node(const core::ValidatedPipeline& p, const std::string& id) {
+  for (const auto& n : p.nodes)
+    if (n.id == id) return n;
+  throw std::runtime_error("no node " + id);
+}
+
+std::set<std::string> input_ports(const core::ValidatedPipeline& p, const std::string& id) {
+  std::set<std::string> out;
+  for (const auto& in : node(p, id).inputs) out.insert(in.port);
+  return out;
+}
+
+}  // namespace
+
+TEST(StaticTargetPipelines, TheImprovedMethodsChangeOnlyWhatTheyShould) {
+  ScratchDir dir;
+  const auto traditional = validated("traditional.yaml", dir.path());
+  const auto roi = validated("roi.yaml", dir.path());
+  const auto offset = validated("pixel-offset.yaml", dir.path());
+  ASSERT_FALSE(traditional.nodes.empty());
+  ASSERT_FALSE(roi.nodes.empty());
+  ASSERT_FALSE(offset.nodes.empty());
+
+  // ROI matching: the same graph plus one ROI node feeding the matcher.
+  auto expected_roi = stages_of(traditional);
+  expected_roi["roi"] = "detect.roi";
+  EXPECT_EQ(stages_of(roi), expected_roi);
+  EXPECT_EQ(input_ports(traditional, "match"), (std::set<std::string>{"left", "right"}));
+  EXPECT_EQ(input_ports(roi, "match"), (std::set<std::string>{"left", "right", "roi"}));
+
+  // Pixel offset: no matching at all; the triangulator takes ROI-local centres and the ROIs.
+  const auto offset_stages = stages_of(offset);
+  for (const auto& [id, stage] : offset_stages) {
+    EXPECT_NE(stage, "stereo.sgbm") << id;
+    EXPECT_NE(stage, "stereo.bm") << id;
+  }
+  EXPECT_EQ(offset_stages.at("triangulate"), "geometry.triangulate_pixel_offset");
+  EXPECT_EQ(input_ports(offset, "triangulate"),
+            (std::set<std::string>{"left", "right", "left_roi", "right_roi", "geometry"}));
+  // The source is the one node a user swaps for real cameras: the same in all three.
+  for (const auto* p : {&traditional, &roi, &offset}) EXPECT_EQ(stages_of(*p).at("scene"), "sim.scene");
+}
+
+TEST(StaticTargetPipelines, PixelOffsetMeetsItsAccuracyGoalOnTheFirstPosition) {
+  ScratchDir dir;
+  const auto p = validated("pixel-offset.yaml", dir.path());
+  ASSERT_FALSE(p.nodes.empty());
+  core::RunOptions options;
+  options.output_dir = dir.path();
+  options.max_frames = 1;  // rendering a 2448 x 2048 pair takes seconds
+  options.threads = 2;
+  const auto result = core::run_pipeline(p, registry(), options);
+  ASSERT_TRUE(result.ok) << (result.failure ? result.failure->str() : "");
+  const auto& evaluation = result.metrics.at("evaluate");
+  ASSERT_EQ(evaluation.at("matched_count"), 1.0);
+  EXPECT_LE(evaluation.at("mean_error_mm"), 2.0);
+  EXPECT_TRUE(fs::exists(dir / "positions.csv"));
+  EXPECT_TRUE(fs::exists(dir / "errors.csv"));
+}
