@@ -13,8 +13,8 @@
 //          in  roi         (stereo.roi)  optional: search only inside this rectangle (clipped to the
 //                                        image); an empty rectangle gives no detections
 //          out detections  (detections)  one box per circle, centre ± radius, strongest first;
-//                                        score = the accumulator votes cv::HoughCircles reports (for
-//                                        gradient_alt its own circle measure), label 0 "circle";
+//                                        score = the votes cv::HoughCircles reports for the circle,
+//                                        label 0 "circle";
 //                                        image_size = the searched region's size in roi coordinates,
 //                                        else the image's
 // Params:  method                 enum    gradient (HOUGH_GRADIENT) | gradient_alt       default gradient

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <map>
 #include <set>
+#include <sstream>
 
 namespace visionpipe::eval {
 
@@ -32,6 +34,7 @@ void Position::Params::declare(ParamBinder<Params>& b) {
       .choices({"id", "index"});
   b.field("require_same_frame", &Params::require_same_frame, "fail when the two packets name different frames");
   b.field("truth_ids", &Params::truth_ids, "evaluate only these truth ids; empty = all").min(0);
+  b.field("log_each_frame", &Params::log_each_frame, "log each frame's error and the running mean error");
   b.field("per_frame_limit", &Params::per_frame_limit, "frames that get their own final frame<k>_error_mm metric")
       .range(0, 100000);
 }
@@ -94,6 +97,7 @@ void Position::process(ProcessContext& ctx) {
   missed_ += missed;
   extra_ += extra;
   matches_.insert(matches_.end(), matches.begin(), matches.end());
+  for (const Match& match : matches) error_sum_mm_ += cv::norm(match.error_mm);
 
   Metrics m;
   m.values["matched_count"] = static_cast<double>(matches.size());
@@ -111,6 +115,19 @@ void Position::process(ProcessContext& ctx) {
     m.values["error_x_mm"] = axes[0] / n;
     m.values["error_y_mm"] = axes[1] / n;
     m.values["error_z_mm"] = axes[2] / n;
+  }
+  if (params_.log_each_frame) {
+    std::ostringstream line;
+    line << std::fixed << std::setprecision(3) << "frame " << frame << ": ";
+    if (matches.empty()) {
+      line << "no estimate for " << missed << " target(s)";
+    } else {
+      line << "error " << m.values["error_mm"] << " mm (x " << m.values["error_x_mm"] << ", y "
+           << m.values["error_y_mm"] << ", z " << m.values["error_z_mm"] << ")";
+    }
+    if (!matches_.empty())
+      line << "; mean " << error_sum_mm_ / static_cast<double>(matches_.size()) << " mm over " << matches_.size();
+    ctx.log(LogLevel::kInfo, line.str());
   }
   ctx.put(kMetrics, std::move(m));
 }

@@ -15,6 +15,8 @@
 //          require_same_frame  bool  the two packets' frame names must be equal         default false
 //          truth_ids           int_list  evaluate only these truth ids (e.g. the ball, not the
 //                                    scene's other targets); empty = all               default []
+//          log_each_frame      bool  log (info) each frame's error and the running mean error,
+//                                    so a run prints the per-position table as it goes  default true
 //          per_frame_limit     int   [0, 100000] frames that get their own final metric
 //                                    frame<k>_error_mm (k = frame index; frame<k>_id<i>_error_mm when
 //                                    a frame has several targets); 0 = none             default 100
@@ -54,6 +56,7 @@ class Position final : public Stage {
     std::string match = "id";
     bool require_same_frame = false;
     std::vector<int> truth_ids;
+    bool log_each_frame = true;
     int per_frame_limit = 100;
     static void declare(ParamBinder<Params>& b);
   };
@@ -77,6 +80,7 @@ class Position final : public Stage {
   Params params_;
   std::vector<Match> matches_;
   std::uint64_t frames_ = 0, missed_ = 0, extra_ = 0;
+  double error_sum_mm_ = 0;  // of the Euclidean errors so far, for the running mean in the log
 };
 
 }  // namespace visionpipe::eval
