@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <system_error>
@@ -76,12 +77,30 @@ std::vector<fs::path> plugin_dirs_for(const HarnessOptions& options, bool& missi
   return dirs;
 }
 
+// One registry per distinct folder list, loaded once and never unloaded (deliberately leaked:
+// destroying it at exit could unload a plugin before a static holding one of its packets dies).
+std::shared_ptr<const core::Registry> registry_for(const std::vector<std::filesystem::path>& dirs,
+                                                   bool missing_ok) {
+  static std::mutex mutex;
+  static auto* cache =
+      new std::map<std::pair<std::vector<std::filesystem::path>, bool>, std::shared_ptr<const core::Registry>>();
+  std::lock_guard lock(mutex);
+  auto& slot = (*cache)[{dirs, missing_ok}];
+  if (!slot) {
+    auto registry = std::make_shared<core::Registry>();
+    registry->load_directories(dirs, missing_ok);
+    slot = std::move(registry);
+  }
+  return slot;
+}
+
 }  // namespace
 
 struct StageHarness::Impl {
-  // Declared first so that it is destroyed last: the stage and the packets it made run code of a
-  // plugin library that the registry keeps loaded.
-  std::unique_ptr<core::Registry> registry;
+  // Shared with every harness of the process that searches the same folders (see
+  // registry_for): the libraries stay loaded until the process ends, so packets a test keeps after
+  // its harness is gone still find their plugin's code.
+  std::shared_ptr<const core::Registry> registry;
   const core::StageEntry* entry = nullptr;
   std::string node_id;
   HarnessOptions options;
@@ -174,10 +193,9 @@ StageHarness StageHarness::from_yaml(const std::string& yaml, const HarnessOptio
 
   auto impl = std::make_unique<Impl>();
   impl->options = options;
-  impl->registry = std::make_unique<core::Registry>();
   bool missing_ok = true;
   const auto dirs = plugin_dirs_for(options, missing_ok);
-  impl->registry->load_directories(dirs, missing_ok);
+  impl->registry = registry_for(dirs, missing_ok);
 
   impl->entry = impl->registry->find_stage(stage_name);
   if (!impl->entry) {

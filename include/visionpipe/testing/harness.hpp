@@ -14,6 +14,7 @@
 // Parameters are validated exactly as in a pipeline; bad ones make from_yaml throw a
 // visionpipe::Error listing every problem. The stage is opened at the first run_frame() and closed
 // by close() or the destructor. Errors thrown by the stage propagate as visionpipe::Error.
+// Plugins loaded by a harness stay loaded until the process ends, so packets may outlive it.
 #pragma once
 
 #include <filesystem>
