@@ -173,9 +173,10 @@ int cmd_run(const GlobalOptions& global, const RunCommand& cmd) {
   for (const core::RunFailure& later : result.later_failures)
     std::cerr << "visionpipe: error (after the first failure): " << later.str() << "\n";
   if (result.interrupted) {
-    std::cerr << "visionpipe: "
-              << (result.failure ? result.failure->str() : "interrupted after " + std::to_string(result.frames) + " frames")
-              << "\n";
+    if (result.failure)
+      std::cerr << "visionpipe: " << result.failure->str() << "\n";
+    else
+      std::cerr << "visionpipe: interrupted after " << result.frames << " frames\n";
     return kExitInterrupted;
   }
   if (result.failure) {

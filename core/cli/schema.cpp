@@ -35,8 +35,11 @@ json value_schema(const ParamSpec& spec) {
   }
   // Integer bounds as integers, so that an editor shows "minimum: 3", not "3.0".
   const bool integral = spec.type == ParamType::kInt || spec.type == ParamType::kIntList;
-  if (spec.min) element["minimum"] = integral ? json(static_cast<std::int64_t>(std::ceil(*spec.min))) : json(*spec.min);
-  if (spec.max) element["maximum"] = integral ? json(static_cast<std::int64_t>(std::floor(*spec.max))) : json(*spec.max);
+  const auto bound = [integral](double value, double rounded) {
+    return integral ? json(static_cast<std::int64_t>(rounded)) : json(value);
+  };
+  if (spec.min) element["minimum"] = bound(*spec.min, std::ceil(*spec.min));
+  if (spec.max) element["maximum"] = bound(*spec.max, std::floor(*spec.max));
 
   json schema = is_list ? json{{"type", "array"}, {"items", element}} : element;
   std::string description = spec.doc;
