@@ -14,6 +14,8 @@ namespace {
 
 constexpr double kSampleStep = 0.25;  // px along a ray
 constexpr int kRejectionRounds = 3;
+constexpr int kPasses = 4;             // refinement passes at most
+constexpr double kConverged = 0.005;   // px: a pass that moves the circle less ends the refinement
 
 // Bilinear sample of a CV_32FC1 image; the caller keeps (x, y) inside [0, cols-1] x [0, rows-1].
 double sample(const cv::Mat& image, double x, double y) {
@@ -76,9 +78,10 @@ std::optional<Circle> fit_circle(const std::vector<cv::Point2d>& points) {
   return Circle{{a + mean.x, b + mean.y}, r};
 }
 
-std::optional<RefineResult> refine_circle(const cv::Mat& image, const Circle& coarse, const RefineOptions& options) {
-  VP_CHECK(image.channels() == 1 && !image.empty(),
-           "circle refinement needs a non-empty single-channel image, got " << image.channels() << " channels");
+namespace {
+
+// Steps 0-2 of the header, once, from `coarse`.
+std::optional<RefineResult> refine_once(const cv::Mat& image, const Circle& coarse, const RefineOptions& options) {
   // Work on a float patch just big enough for every ray (one pixel spare for the interpolation).
   const double reach = coarse.radius + options.band_px + 2.0;
   const cv::Rect wanted(static_cast<int>(std::floor(coarse.center.x - reach)),
@@ -156,6 +159,26 @@ std::optional<RefineResult> refine_circle(const cv::Mat& image, const Circle& co
     sum += e * e;
   }
   result.rms_px = std::sqrt(sum / static_cast<double>(inliers.size()));
+  return result;
+}
+
+}  // namespace
+
+std::optional<RefineResult> refine_circle(const cv::Mat& image, const Circle& coarse, const RefineOptions& options) {
+  VP_CHECK(image.channels() == 1 && !image.empty(),
+           "circle refinement needs a non-empty single-channel image, got " << image.channels() << " channels");
+  // Rays cast from a better centre cross the edge more squarely and sample it more evenly: repeat
+  // from each fit until it stops moving, so the result hardly depends on the Hough start.
+  std::optional<RefineResult> result;
+  Circle start = coarse;
+  for (int pass = 0; pass < kPasses; ++pass) {
+    auto r = refine_once(image, start, options);
+    if (!r) break;  // keep the last pass that found the circle (or none)
+    const double moved = cv::norm(r->circle.center - start.center) + std::abs(r->circle.radius - start.radius);
+    result = r;
+    start = r->circle;
+    if (moved < kConverged) break;
+  }
   return result;
 }
 

@@ -12,7 +12,9 @@
 //   2. a circle is fitted to those edge points: algebraic least squares (Kåsa) to start, then
 //      Gauss-Newton on the geometric distance |p - c| - r; points farther than
 //      max(3 · 1.4826 · MAD, 0.25 px) from the circle (clutter, an occluder's edge) are dropped and
-//      the fit repeated, up to three times.
+//      the fit repeated, up to three times;
+//   3. steps 0-2 are repeated from the fitted circle (at most 4 passes, until a pass moves it by
+//      less than 0.005 px), so the result hardly depends on where the Hough transform put it.
 // On a clean, antialiased edge this puts the centre within a few hundredths of a pixel (see the
 // detect tests); it does not model the perspective ellipse of a sphere, whose centre lies
 // x·(R/D)² outward of the projected sphere centre (see geometry.triangulate_pixel_offset).

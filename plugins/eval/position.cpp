@@ -118,7 +118,7 @@ void Position::process(ProcessContext& ctx) {
   }
   if (params_.log_each_frame) {
     std::ostringstream line;
-    line << std::fixed << std::setprecision(3) << "frame " << frame << ": ";
+    line << std::fixed << std::setprecision(3);  // the log line already names the frame
     if (matches.empty()) {
       line << "no estimate for " << missed << " target(s)";
     } else {

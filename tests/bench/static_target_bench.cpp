@@ -13,7 +13,7 @@
 //                of one localisation, as if its stages ran one after another
 //   cpu_ms       process CPU time (all threads) / frames: less sensitive to other load on the machine
 //   mean_error_mm, max_error_mm   eval.position's final metrics against the scene's ground truth
-// After the runs a table lists the per-position errors and the ratios the issue sets goals for
+// After the runs, tables list the per-position errors, the per-stage times and the ratios the issue sets goals for
 // (traditional / roi >= 5, pixel-offset mean error <= 2 mm, pixel-offset <= 100 ms per frame).
 //
 // Run: <build>/bin/visionpipe_static_target_bench [--benchmark_filter=pixel]
@@ -131,6 +131,7 @@ double cpu_seconds() {
 
 struct MethodResult {
   double frame_ms = 0, stages_ms = 0, cpu_ms = 0;
+  std::vector<core::StageTiming> timing;     // the executor's per-node timing
   std::map<std::string, double> evaluation;  // eval.position's final metrics
   bool ok = false;
 };
@@ -182,6 +183,7 @@ void BM_StaticTarget(benchmark::State& state) {
     for (const auto& t : run.timing)
       if (t.node_id != "scene") stages += t.total_ms;
     if (auto it = run.metrics.find("evaluate"); it != run.metrics.end()) result.evaluation = it->second;
+    result.timing = run.timing;
   }
   std::error_code ec;
   fs::remove_all(out, ec);
@@ -224,6 +226,15 @@ void print_summary() {
       if (e == it->second.evaluation.end()) std::printf(" %7s", "miss");
       else std::printf(" %7.3f", e->second);
     }
+    std::printf("\n");
+  }
+  std::printf("\nmean process() time per frame (ms), stages over 0.05 ms:\n");
+  for (const char* method : kMethods) {
+    auto it = g_results.find(method);
+    if (it == g_results.end() || !it->second.ok) continue;
+    std::printf("%-13s", method);
+    for (const auto& t : it->second.timing)
+      if (t.node_id != "scene" && t.mean_ms >= 0.05) std::printf(" %s %.1f", t.node_id.c_str(), t.mean_ms);
     std::printf("\n");
   }
   if (g_results.count("traditional") && g_results.count("roi"))
