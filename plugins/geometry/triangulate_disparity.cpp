@@ -24,10 +24,28 @@ void TriangulateDisparity::Params::declare(ParamBinder<Params>& b) {
   b.field("max_targets", &Params::max_targets, "number of detections triangulated, best score first")
       .range(1, 1000);
   b.field("first_id", &Params::first_id, "id of the best target; the k-th best gets first_id + k").range(0, 1e6);
+  b.field("sphere_radius_m", &Params::sphere_radius_m,
+          "radius of a spherical target: move the point from its visible surface to its centre; 0 = off")
+      .range(0.0, 10.0).unit("m");
+  b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
+    if (!(p.sphere_radius_m > 0)) return;
+    // The correction integrates the visible depth over an inscribed disc, for these statistics.
+    if (p.region != "ellipse")
+      issues.push_back({"sphere_radius_m", "needs region: ellipse (the correction assumes a disc), got region box"});
+    if (p.statistic == "trimmed_mean")
+      issues.push_back({"sphere_radius_m", "needs statistic median or mean, got trimmed_mean"});
+  });
 }
 
 TriangulateDisparity::TriangulateDisparity(const Params& params)
-    : params_(params), statistic_(parse_statistic(params.statistic)) {}
+    : params_(params), statistic_(parse_statistic(params.statistic)) {
+  const double r = params.sphere_radius_m, s2 = params.region_scale * params.region_scale;
+  // Orthographic sphere, pixels uniform over a disc of relative radius s: the visible depth in
+  // front of the centre is r·sqrt(1 - u) with u = ρ² uniform in [0, s²].
+  if (r > 0)
+    surface_to_center_m_ = statistic_ == Statistic::kMedian ? r * std::sqrt(1 - s2 / 2)
+                                                            : r * 2 * (1 - std::pow(1 - s2, 1.5)) / (3 * s2);
+}
 
 TriangulateDisparity::RegionResult TriangulateDisparity::measure_region(const cv::Mat& disparity,
                                                                         const cv::Rect2d& box) {
@@ -98,8 +116,11 @@ void TriangulateDisparity::process(ProcessContext& ctx) {
     // A statistic at or below the principal-point offset is no point in front of the cameras:
     // the target is not triangulated this frame rather than the run stopping.
     if (!(r.disparity - (pair.principal_left.x - pair.principal_right_x) > 0)) continue;
-    points.points.push_back(params_.method == "q" ? triangulate_with_q(geometry.Q, r.center, r.disparity)
-                                                  : triangulate_rectified(pair, r.center, r.disparity));
+    cv::Point3d p = params_.method == "q" ? triangulate_with_q(geometry.Q, r.center, r.disparity)
+                                          : triangulate_rectified(pair, r.center, r.disparity);
+    // Along the ray through the region centre (which passes through the sphere's centre).
+    if (surface_to_center_m_ > 0) p *= (p.z + surface_to_center_m_) / p.z;
+    points.points.push_back(p);
     points.ids.push_back(params_.first_id + static_cast<int>(k));
     ++triangulated;
   }

@@ -5,9 +5,10 @@
 //          statistic of the valid disparities inside the region and triangulate the region's
 //          centre: X = B·x/d, Y = B·y/d, Z = B·f/d (x, y relative to the left principal point), or
 //          the same through Q. The point is in the left rectified camera frame (geometry.frame),
-//          metres. Note that a disparity map sees the target's SURFACE: for a ball of radius r the
-//          median visible surface lies about 0.7·r in front of its centre, which this method, like
-//          the paper's, does not correct.
+//          metres. Note that a disparity map sees the target's SURFACE: for a ball of radius r and
+//          a region of relative size s, the median visible surface lies r·sqrt(1 - s²/2) in front
+//          of the centre (0.82·r for s = 0.8), which the paper's method does not correct; with
+//          sphere_radius_m this stage does (below).
 // Ports:   in  disparity   (disparity)        left-view disparity of the rectified pair, float px
 //          in  detections  (detections)       target regions in left rectified pixels
 //          in  geometry    (stereo.geometry)  P1/P2/Q/baseline of the rectified pair
@@ -24,7 +25,15 @@
 //          method           enum    direct (eq. 14) | q (reprojection matrix)    default direct
 //          max_targets      int     [1, 1000] detections used, best score first  default 1
 //          first_id         int     [0, 1e6] id of the best target               default 0
-// Errors:  process: disparity map and geometry image sizes differ; a detection box outside the
+//          sphere_radius_m  double  [0, 10] the target is a sphere of this radius (m): the point
+//                                   is moved along its ray from the surface statistic to the
+//                                   centre — by r·sqrt(1 - s²/2) for the median, by
+//                                   r·2(1 - (1 - s²)^1.5)/(3s²) for the mean (visible depth over
+//                                   an inscribed disc of relative radius s = region_scale, pixels
+//                                   uniform in it); ellipse region and median or mean only;
+//                                   0 = no correction (the paper's method)        default 0
+// Errors:  validate: sphere_radius_m with region box or statistic trimmed_mean;
+//          process: disparity map and geometry image sizes differ; a detection box outside the
 //          map is clipped (entirely outside: no point, counted as not triangulated).
 //
 //   - id: triangulate
@@ -64,6 +73,7 @@ class TriangulateDisparity final : public Stage {
     std::string method = "direct";
     int max_targets = 1;
     int first_id = 0;
+    double sphere_radius_m = 0.0;
     static void declare(ParamBinder<Params>& b);
   };
 
@@ -86,6 +96,7 @@ class TriangulateDisparity final : public Stage {
  private:
   Params params_;
   Statistic statistic_;
+  double surface_to_center_m_ = 0;  // sphere_radius_m: depth from the surface statistic to the centre
   std::vector<float> scratch_;  // the region's valid disparities, reused across frames
   std::uint64_t targets_total_ = 0, triangulated_total_ = 0;
 };

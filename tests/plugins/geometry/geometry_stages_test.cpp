@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
@@ -166,6 +167,49 @@ TEST(TriangulateDisparity, SeveralTargetsBestScoreFirstWithIds) {
   EXPECT_EQ(p->ids, (std::vector<int>{5, 6}));
   EXPECT_NEAR(p->points[0].z, kFocal * kBaseline / 400.0, 1e-9);
   EXPECT_NEAR(p->points[1].z, kFocal * kBaseline / 300.0, 1e-9);
+}
+
+TEST(TriangulateDisparity, SphereCorrectionMovesTheSurfaceMedianToTheCentre) {
+  // The exact disparity map of a ball (ray-sphere intersections, perspective), its box the
+  // bounding box of the pixels that see it, as sim.scene's boxes are.
+  const cv::Point3d c(0.05, -0.01, 0.7);
+  const double r = 0.02;
+  Disparity disparity;
+  disparity.values = cv::Mat(kSize, CV_32F, cv::Scalar(Disparity::kInvalid));
+  cv::Rect box;
+  for (int v = 850; v < 1150; ++v)
+    for (int u = 1300; u < 1650; ++u) {
+      const cv::Vec3d d((u - kCx) / kFocal, (v - kCy) / kFocal, 1.0), cc(c.x, c.y, c.z);
+      const double b = d.dot(cc), a = d.dot(d), disc = b * b - a * (cc.dot(cc) - r * r);
+      if (disc < 0) continue;
+      const double z = (b - std::sqrt(disc)) / a;  // depth of the nearer intersection (d has z = 1)
+      disparity.values.at<float>(v, u) = static_cast<float>(kFocal * kBaseline / z);
+      box |= cv::Rect(u, v, 1, 1);
+    }
+  Detections det;
+  det.image_size = kSize;
+  det.items.push_back({cv::Rect2d(box.x - 0.5, box.y - 0.5, box.width, box.height), 1.0, 0, ""});
+  ScratchDir dir;
+  const auto z_error = [&](const std::string& params) {
+    auto h = make_stage("stage: geometry.triangulate_disparity\nparams: " + params + "\n", dir.path());
+    h.push("disparity", disparity);
+    h.push("detections", det);
+    h.push("geometry", rectified_geometry());
+    h.run_frame();
+    const double e = h.outputs_as<Points3D>("points")[0]->points.at(0).z - c.z;
+    std::printf("%s: Z error %.3f mm\n", params.c_str(), e * 1e3);
+    return e;
+  };
+  // Uncorrected: the median surface, r·sqrt(1 - 0.8²/2) = 0.825·r = 16.5 mm in front.
+  EXPECT_NEAR(z_error("{}"), -r * std::sqrt(1 - 0.32), 0.5e-3);
+  // Corrected, median and mean: what is left is the orthographic approximation (sub-millimetre).
+  EXPECT_NEAR(z_error("{sphere_radius_m: 0.02}"), 0.0, 0.5e-3);
+  EXPECT_NEAR(z_error("{sphere_radius_m: 0.02, statistic: mean}"), 0.0, 0.5e-3);
+  EXPECT_NEAR(z_error("{sphere_radius_m: 0.02, region_scale: 0.5}"), 0.0, 0.5e-3);
+  const std::string message = error_of([&] {
+    make_stage("stage: geometry.triangulate_disparity\nparams: {sphere_radius_m: 0.02, region: box}\n", dir.path());
+  });
+  EXPECT_NE(message.find("region: ellipse"), std::string::npos) << message;
 }
 
 TEST(TriangulateDisparity, SizeMismatchAndBadParamsAreClearErrors) {
