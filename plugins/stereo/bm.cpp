@@ -71,26 +71,12 @@ void BlockMatcher::process(ProcessContext& ctx) {
   const Image& right = ctx.require(kRight);
   const auto roi = ctx.get(kRoiPort);
   const std::uint64_t frame = ctx.frame_index();
-  if (roi && params_.view == "right")
-    VP_THROW("frame " << frame << ": ROI matching is for the left view; disconnect 'roi' or use view: left");
-  if (roi && !roi->camera.empty() && !left.camera.empty() && roi->camera != left.camera)
-    VP_THROW("frame " << frame << ": the ROI is in camera '" << roi->camera << "' but the left image is camera '"
-                      << left.camera << "'; the matcher's ROI is in left-image pixels");
   const MatcherInputs in = prepare_inputs(left, right, /*need_gray=*/true, frame, gray_left_, gray_right_);
   if (in.left.cols <= params_.block_size || in.left.rows <= params_.block_size)
     VP_THROW("frame " << frame << ": images are " << in.left.cols << "x" << in.left.rows
                       << "; StereoBM needs both sides larger than block_size = " << params_.block_size);
-  Disparity out;
-  if (params_.view == "right") {
-    // createRightMatcher's matcher runs on (right, left): its map belongs to the right view.
-    const MatcherInputs swapped{in.right, in.left};
-    out = run_matcher(*matcher_, swapped, nullptr, 0, 0, frame, scratch_);
-    out.camera = right.camera;
-  } else {
-    const int context = params_.block_size / 2 + params_.roi_context;
-    out = run_matcher(*matcher_, in, roi.get(), context, params_.block_size + 1, frame, scratch_);
-    out.camera = left.camera;
-  }
+  Disparity out = match_view(*matcher_, params_.view, in, left, right, roi.get(), params_.block_size,
+                             params_.roi_context, frame, scratch_);
   ++frames_;
   if (roi) ++roi_frames_;
   ctx.put(kDisparity, std::move(out));

@@ -139,4 +139,25 @@ Disparity run_matcher(cv::StereoMatcher& matcher, const MatcherInputs& in, const
   return out;
 }
 
+Disparity match_view(cv::StereoMatcher& matcher, const std::string& view, const MatcherInputs& in,
+                     const Image& left, const Image& right, const Roi* roi, int block_size, int roi_context,
+                     std::uint64_t frame, MatchScratch& scratch) {
+  if (roi && view == "right")
+    VP_THROW("frame " << frame << ": ROI matching is for the left view; disconnect 'roi' or use view: left");
+  if (roi && !roi->camera.empty() && !left.camera.empty() && roi->camera != left.camera)
+    VP_THROW("frame " << frame << ": the ROI is in camera '" << roi->camera << "' but the left image is camera '"
+                      << left.camera << "'; the matcher's ROI is in left-image pixels");
+  Disparity out;
+  if (view == "right") {
+    const MatcherInputs swapped{in.right, in.left};
+    out = run_matcher(matcher, swapped, nullptr, 0, 0, frame, scratch);
+    out.camera = right.camera;
+  } else {
+    const int context = block_size / 2 + roi_context;
+    out = run_matcher(matcher, in, roi, context, block_size + 1, frame, scratch);
+    out.camera = left.camera;
+  }
+  return out;
+}
+
 }  // namespace visionpipe::stereo

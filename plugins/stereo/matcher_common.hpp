@@ -51,6 +51,14 @@ struct MatchScratch {
 Disparity run_matcher(cv::StereoMatcher& matcher, const MatcherInputs& in, const Roi* roi, int context,
                       int min_size, std::uint64_t frame, MatchScratch& scratch);
 
+// What stereo.bm and stereo.sgbm do per frame once their inputs are prepared: refuse an ROI for
+// the right view or in another camera, then match the left view (with the ROI) or, for
+// view == "right", the swapped pair with a right matcher (createRightMatcher's matcher runs on
+// (right, left), so its map belongs to the right view). The result names its camera.
+Disparity match_view(cv::StereoMatcher& matcher, const std::string& view, const MatcherInputs& in,
+                     const Image& left, const Image& right, const Roi* roi, int block_size, int roi_context,
+                     std::uint64_t frame, MatchScratch& scratch);
+
 // The `roi` input port the matchers share.
 inline constexpr InputPort<Roi> kRoiPort{
     "roi", "optional region of the left image to match (stereo.roi); absent = whole image, empty = nothing",
