@@ -1,4 +1,6 @@
-# geometry: triangulators (geometry.triangulate_*) and io.positions_writer.
+# geometry: triangulators (geometry.triangulate_*), geometry.stereo_calibration and io.positions_writer.
+# geometry.stereo_calibration reads calibration files with the calib plugin's reader, compiled in here
+# too (plugins are separate modules and do not link each other), as the stereo plugin does.
 # The maths is a static library so that tests and the benchmark can call it directly.
 find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d)
 add_library(visionpipe_geometry_lib STATIC triangulation.cpp)
@@ -10,7 +12,8 @@ set_target_properties(visionpipe_geometry_lib PROPERTIES
 
 visionpipe_add_plugin(geometry
   SOURCES triangulate_disparity.cpp triangulate_pixel_offset.cpp triangulate_general.cpp
-          positions_writer.cpp plugin.cpp
+          stereo_calibration.cpp positions_writer.cpp plugin.cpp
+          ${PROJECT_SOURCE_DIR}/plugins/calib/calibration_file.cpp
   LIBRARIES visionpipe_geometry_lib opencv_calib3d nlohmann_json::nlohmann_json)
 # stereo/stereo_geometry.hpp: the packet types shared with the stereo plugin.
 target_include_directories(visionpipe_plugin_geometry PRIVATE ${PROJECT_SOURCE_DIR}/plugins)

@@ -1,7 +1,8 @@
 // The static-target paper's three localisation methods, timed per frame on the synthetic scenario
 // (Google Benchmark, target visionpipe_static_target_bench).
 //
-// Each benchmark runs one of pipelines/static-target/{traditional,roi,pixel-offset}.yaml exactly as
+// Each benchmark runs one of pipelines/static-target/{traditional, roi, pixel-offset,
+// pixel-offset-rectified}.yaml exactly as
 // written — parsed, validated and run by the executor — except its `scene` node: the frames of
 // share/scenes/static_target.yaml are rendered ONCE (with the scene node's own antialias and
 // samples) and a host stage replays them (image0, image1, positions0, the ports sim.scene has), so
@@ -50,7 +51,7 @@ using visionpipe::Points3D;
 using visionpipe::ProcessContext;
 using Clock = std::chrono::steady_clock;
 
-const char* const kMethods[] = {"traditional", "roi", "pixel-offset"};
+const char* const kMethods[] = {"traditional", "roi", "pixel-offset", "pixel-offset-rectified"};
 
 // ---- the rendered frames and the stage that replays them -----------------------------------------
 
@@ -199,28 +200,28 @@ void BM_StaticTarget(benchmark::State& state) {
   g_results[method] = result;
 }
 
-BENCHMARK(BM_StaticTarget)->DenseRange(0, 2)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_StaticTarget)->DenseRange(0, 3)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void print_summary() {
   if (g_results.empty()) return;
   std::printf("\nstatic-target, %zu frames; errors in mm, times in ms per frame\n", g_frames.left.size());
-  std::printf("%-13s %9s %9s %9s %9s %9s %9s\n", "method", "mean_err", "rmse", "max_err", "frame_ms", "stages_ms",
+  std::printf("%-22s %9s %9s %9s %9s %9s %9s\n", "method", "mean_err", "rmse", "max_err", "frame_ms", "stages_ms",
               "cpu_ms");
   for (const char* method : kMethods) {
     auto it = g_results.find(method);
     if (it == g_results.end() || !it->second.ok) continue;
     const auto& r = it->second;
     const auto value = [&](const char* name) { return r.evaluation.count(name) ? r.evaluation.at(name) : -1.0; };
-    std::printf("%-13s %9.3f %9.3f %9.3f %9.1f %9.1f %9.1f\n", method, value("mean_error_mm"), value("rmse_mm"),
+    std::printf("%-22s %9.3f %9.3f %9.3f %9.1f %9.1f %9.1f\n", method, value("mean_error_mm"), value("rmse_mm"),
                 value("max_error_mm"), r.frame_ms, r.stages_ms, r.cpu_ms);
   }
-  std::printf("\nerror per position (mm):\n%-13s", "method");
+  std::printf("\nerror per position (mm):\n%-22s", "method");
   for (size_t k = 0; k < g_frames.left.size(); ++k) std::printf(" %7zu", k + 1);
   std::printf("\n");
   for (const char* method : kMethods) {
     auto it = g_results.find(method);
     if (it == g_results.end() || !it->second.ok) continue;
-    std::printf("%-13s", method);
+    std::printf("%-22s", method);
     for (size_t k = 0; k < g_frames.left.size(); ++k) {
       const auto e = it->second.evaluation.find("frame" + std::to_string(k) + "_error_mm");
       if (e == it->second.evaluation.end()) std::printf(" %7s", "miss");
@@ -232,7 +233,7 @@ void print_summary() {
   for (const char* method : kMethods) {
     auto it = g_results.find(method);
     if (it == g_results.end() || !it->second.ok) continue;
-    std::printf("%-13s", method);
+    std::printf("%-22s", method);
     for (const auto& t : it->second.timing)
       if (t.node_id != "scene" && t.mean_ms >= 0.05) std::printf(" %s %.1f", t.node_id.c_str(), t.mean_ms);
     std::printf("\n");

@@ -1,4 +1,5 @@
-// pipelines/static-target/: the three localisation methods validate against the built stages,
+// pipelines/static-target/: the three localisation methods (and the rectified variant of the
+// third) validate against the built stages,
 // the two improved methods differ from the traditional one only where they should, and the
 // pixel-offset method meets its accuracy goal (<= 2 mm) on the first rendered position.
 #include <gtest/gtest.h>
@@ -69,17 +70,29 @@ TEST(StaticTargetPipelines, TheImprovedMethodsChangeOnlyWhatTheyShould) {
   EXPECT_EQ(input_ports(traditional, "match"), (std::set<std::string>{"left", "right"}));
   EXPECT_EQ(input_ports(roi, "match"), (std::set<std::string>{"left", "right", "roi"}));
 
-  // Pixel offset: no matching at all; the triangulator takes ROI-local centres and the ROIs.
-  const auto offset_stages = stages_of(offset);
-  for (const auto& [id, stage] : offset_stages) {
-    EXPECT_NE(stage, "stereo.sgbm") << id;
-    EXPECT_NE(stage, "stereo.bm") << id;
+  // Pixel offset: no matching and no resampling at all (the least squares takes the calibrated
+  // cameras' projection matrices); the triangulator takes ROI-local centres and the ROIs. Its
+  // rectified variant rectifies first and nothing else.
+  const auto rectified = validated("pixel-offset-rectified.yaml", dir.path());
+  for (const auto* p : {&offset, &rectified}) {
+    const auto stages = stages_of(*p);
+    for (const auto& [id, stage] : stages) {
+      EXPECT_NE(stage, "stereo.sgbm") << id;
+      EXPECT_NE(stage, "stereo.bm") << id;
+    }
+    EXPECT_EQ(stages.at("triangulate"), "geometry.triangulate_pixel_offset");
+    EXPECT_EQ(input_ports(*p, "triangulate"),
+              (std::set<std::string>{"left", "right", "left_roi", "right_roi", "geometry"}));
   }
-  EXPECT_EQ(offset_stages.at("triangulate"), "geometry.triangulate_pixel_offset");
-  EXPECT_EQ(input_ports(offset, "triangulate"),
-            (std::set<std::string>{"left", "right", "left_roi", "right_roi", "geometry"}));
-  // The source is the one node a user swaps for real cameras: the same in all three.
-  for (const auto* p : {&traditional, &roi, &offset}) EXPECT_EQ(stages_of(*p).at("scene"), "sim.scene");
+  EXPECT_EQ(stages_of(offset).count("rectify"), 0u);
+  EXPECT_EQ(std::get<std::string>(node(offset, "triangulate").params.at("projection")), "original");
+  auto expected_rectified = stages_of(offset);
+  expected_rectified.erase("calibration");
+  expected_rectified["rectify"] = "stereo.rectify";
+  EXPECT_EQ(stages_of(rectified), expected_rectified);
+  EXPECT_EQ(std::get<std::string>(node(rectified, "triangulate").params.at("projection")), "rectified");
+  // The source is the one node a user swaps for real cameras: the same in all of them.
+  for (const auto* p : {&traditional, &roi, &offset, &rectified}) EXPECT_EQ(stages_of(*p).at("scene"), "sim.scene");
 }
 
 TEST(StaticTargetPipelines, PixelOffsetMeetsItsAccuracyGoalOnTheFirstPosition) {
