@@ -23,19 +23,6 @@ std::string with_suggestion(std::string message, const std::string& suggestion) 
   return message;
 }
 
-std::string join(const std::vector<std::string>& names) {
-  if (names.empty()) return "none";
-  std::string out;
-  for (size_t i = 0; i < names.size(); ++i) out += (i ? ", " : "") + names[i];
-  return out;
-}
-
-std::vector<std::string> port_names(const std::vector<PortSpec>& ports) {
-  std::vector<std::string> names;
-  for (const auto& p : ports) names.push_back(p.name);
-  return names;
-}
-
 const PortSpec* find_port(const std::vector<PortSpec>& ports, const std::string& name) {
   for (const auto& p : ports)
     if (p.name == name) return &p;
@@ -129,7 +116,7 @@ class Validator {
         for (const auto& p : contract.params) names.push_back(p.name);
         add(kind::kUnknownKey, setting.key_loc.line ? setting.key_loc : setting.loc, node.id, key,
             with_suggestion("stage " + node.stage + " has no parameter '" + key + "' (parameters: " +
-                                join(names) + ")",
+                                join_names(names) + ")",
                             nearest_name(key, names)));
         continue;
       }
@@ -180,7 +167,7 @@ class Validator {
         if (!input) {
           add(kind::kUnknownPort, binding.key_loc.line ? binding.key_loc : binding.loc, node.id, port,
               with_suggestion("stage " + node.stage + " has no input '" + port + "' (inputs: " +
-                                  join(port_names(inputs)) + ")",
+                                  join_names(port_names(inputs)) + ")",
                               nearest_name(port, port_names(inputs))));
         }
       }
@@ -201,7 +188,7 @@ class Validator {
       if (!output) {
         add(kind::kUnknownPort, binding.loc, node.id, port,
             with_suggestion("node '" + from.id + "' (" + from.stage + ") has no output '" + binding.from_port +
-                                "' (outputs: " + join(port_names(outputs)) + ")",
+                                "' (outputs: " + join_names(port_names(outputs)) + ")",
                             nearest_name(binding.from_port, port_names(outputs))));
         continue;
       }
@@ -366,6 +353,19 @@ class Validator {
 };
 
 }  // namespace
+
+std::string join_names(const std::vector<std::string>& names) {
+  if (names.empty()) return "none";
+  std::string out;
+  for (size_t i = 0; i < names.size(); ++i) out += (i ? ", " : "") + names[i];
+  return out;
+}
+
+std::vector<std::string> port_names(const std::vector<PortSpec>& ports) {
+  std::vector<std::string> names;
+  for (const auto& p : ports) names.push_back(p.name);
+  return names;
+}
 
 ValidationResult validate_pipeline(const ParseResult& parsed, const Registry& registry,
                                    const ValidateOptions& options) {

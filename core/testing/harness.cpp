@@ -28,19 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string join(const std::vector<std::string>& names) {
-  if (names.empty()) return "none";
-  std::string out;
-  for (size_t i = 0; i < names.size(); ++i) out += (i ? ", " : "") + names[i];
-  return out;
-}
-
-std::vector<std::string> port_names(const std::vector<PortSpec>& ports) {
-  std::vector<std::string> names;
-  for (const auto& p : ports) names.push_back(p.name);
-  return names;
-}
-
 std::string suggestion_for(const std::string& name, const std::vector<std::string>& candidates) {
   const std::string nearest = core::nearest_name(name, candidates);
   return nearest.empty() ? std::string() : "; did you mean " + nearest + "?";
@@ -187,7 +174,7 @@ StageHarness StageHarness::from_yaml(const std::string& yaml, const HarnessOptio
   const YAML::Node stage_node = root["stage"];
   if (!stage_node || !stage_node.IsScalar() || stage_node.Scalar().empty()) {
     problems.push_back("'stage' must name a stage, e.g. stage: util.passthrough");
-    VP_THROW("harness YAML: " << join(problems));
+    VP_THROW("harness YAML: " << core::join_names(problems));
   }
   const std::string stage_name = stage_node.Scalar();
 
@@ -229,7 +216,7 @@ StageHarness StageHarness::from_yaml(const std::string& yaml, const HarnessOptio
                                        [&](const ParamSpec& s) { return s.name == key; });
         if (spec == contract.params.end()) {
           problems.push_back(where(kv.first) + "key '" + key + "': stage " + stage_name +
-                             " has no parameter '" + key + "' (parameters: " + join(names) + ")" +
+                             " has no parameter '" + key + "' (parameters: " + core::join_names(names) + ")" +
                              suggestion_for(key, names));
           continue;
         }
@@ -292,8 +279,8 @@ void StageHarness::push(std::string_view port, Packet packet) {
   const int i = h.input_index(port);
   if (i < 0)
     VP_THROW("harness: stage " << h.entry->info.name << " has no input '" << port << "' (inputs: "
-                               << join(port_names(inputs)) << ")"
-                               << suggestion_for(std::string(port), port_names(inputs)));
+                               << core::join_names(core::port_names(inputs)) << ")"
+                               << suggestion_for(std::string(port), core::port_names(inputs)));
   const PortSpec& spec = inputs[static_cast<size_t>(i)];
   if (packet.empty()) VP_THROW("harness: pushed an empty packet to input '" << port << "'");
   if (spec.type != kAnyPacketType && packet.type() != spec.type)
@@ -357,9 +344,9 @@ const std::vector<Packet>& StageHarness::outputs(std::string_view port) const {
   const Impl& h = *impl_;
   const int i = h.output_index(port);
   if (i < 0) {
-    const auto names = port_names(h.contract().outputs);
+    const auto names = core::port_names(h.contract().outputs);
     VP_THROW("harness: stage " << h.entry->info.name << " has no output '" << port << "' (outputs: "
-                               << join(names) << ")" << suggestion_for(std::string(port), names));
+                               << core::join_names(names) << ")" << suggestion_for(std::string(port), names));
   }
   return h.produced[static_cast<size_t>(i)];
 }

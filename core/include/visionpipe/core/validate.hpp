@@ -66,4 +66,11 @@ std::optional<ParamValue> decode_param(const ParamSpec& spec, const YAML::Node& 
 ParamValue resolve_default_path(const ParamSpec& spec, const std::filesystem::path& base_dir,
                                 const std::filesystem::path& output_dir);
 
+// For messages listing what exists: "a, b, c", or "none" when empty. Shared with the test harness
+// so that both word their "(inputs: ...)" lists alike.
+std::string join_names(const std::vector<std::string>& names);
+
+// The names of `ports`, in declaration order.
+std::vector<std::string> port_names(const std::vector<PortSpec>& ports);
+
 }  // namespace visionpipe::core
