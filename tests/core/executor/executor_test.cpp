@@ -198,6 +198,16 @@ class ExecutorTest : public ::testing::Test {
   static RunResult run(const PipelineBuilder& b, RunOptions options = {}) {
     return visionpipe::core::run_pipeline(b.pipeline(), *registry_, options);
   }
+  // Wall-time comparisons take the fastest of a few runs: the least disturbed estimate of each
+  // configuration when other processes (ctest -j2, builds) share the two cores.
+  static RunResult fastest_run(const PipelineBuilder& b, const RunOptions& options, int runs = 3) {
+    RunResult best = run(b, options);
+    for (int i = 1; i < runs && best.ok; ++i) {
+      RunResult next = run(b, options);
+      if (!next.ok || next.wall_ms < best.wall_ms) best = std::move(next);
+    }
+    return best;
+  }
   static RunOptions threads(int n) {
     RunOptions o;
     o.threads = n;
@@ -264,9 +274,9 @@ TEST_F(ExecutorTest, IndependentBranchesRunInParallel) {
       .node("sink", "test.record", {}, {{"in", "sum.sum"}});
 
   RunOptions options = threads(2);
-  const RunResult r1 = run(one, options);
+  const RunResult r1 = fastest_run(one, options);
   options.trace_file = scratch_ / "two.json";
-  const RunResult r2 = run(two, options);
+  const RunResult r2 = fastest_run(two, options);
   ASSERT_TRUE(r1.ok) << failure_text(r1);
   ASSERT_TRUE(r2.ok) << failure_text(r2);
   EXPECT_EQ(r2.frames, static_cast<std::uint64_t>(kFrames));
@@ -287,10 +297,10 @@ TEST_F(ExecutorTest, ConsecutiveStagesArePipelined) {
       .node("a", "test.sleep", {{"ms", 20.0}}, {{"in", "src.value"}})
       .node("b", "test.sleep", {{"ms", 20.0}}, {{"in", "a.out"}})
       .node("sink", "test.record", {}, {{"in", "b.out"}});
-  const RunResult serial = run(chain, threads(1));
+  const RunResult serial = fastest_run(chain, threads(1));
   RunOptions options = threads(2);
   options.trace_file = scratch_ / "trace.json";
-  const RunResult pipelined = run(chain, options);
+  const RunResult pipelined = fastest_run(chain, options);
   ASSERT_TRUE(serial.ok) << failure_text(serial);
   ASSERT_TRUE(pipelined.ok) << failure_text(pipelined);
   // One thread: 12 sleeps of 20 ms. Two threads, pipelined: about 7 of them.
