@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -58,6 +60,46 @@ inline void write_file_atomically(const std::filesystem::path& path, std::string
     }
   }
   commit_file(tmp, path);
+}
+
+// --- text of table files (CSV) --------------------------------------------------------------------
+
+// Shortest text that reads back as the same double ("0.1", not "0.10000000000000001"); "nan",
+// "inf", "-inf" for the non-finite values.
+inline std::string format_number(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, result.ptr);
+}
+
+// RFC 4180: quote a field holding a comma, quote or line break; double the quotes inside.
+inline std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// --- output paths ---------------------------------------------------------------------------------
+
+// Whether two paths name the same file (compared after weakly_canonical; neither needs to exist).
+inline bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
+  std::error_code ec;
+  return std::filesystem::weakly_canonical(a, ec) == std::filesystem::weakly_canonical(b, ec);
+}
+
+// The run writes its own reports, metrics.json and timing.json, into the output folder at the end:
+// a stage writing a file there under one of those names would lose it, so refuse it at open().
+inline void refuse_run_report_path(const std::string& path, const std::filesystem::path& output_dir) {
+  for (const char* reserved : {"metrics.json", "timing.json"}) {
+    if (same_file(path, output_dir / reserved))
+      VP_THROW("path '" << path << "' is the run's own " << reserved << "; choose another name");
+  }
 }
 
 }  // namespace visionpipe

@@ -1,6 +1,5 @@
 #include "positions_writer.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 
@@ -10,34 +9,9 @@ namespace visionpipe::geometry {
 
 namespace {
 
-// Shortest text that reads back as the same double.
-std::string format_number(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
-
-// RFC 4180 quoting for the frame name.
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
 nlohmann::ordered_json json_number(double v) {
   if (std::isfinite(v)) return v;
   return nullptr;  // JSON has no NaN or infinity
-}
-
-bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
-  std::error_code ec;
-  return std::filesystem::weakly_canonical(a, ec) == std::filesystem::weakly_canonical(b, ec);
 }
 
 }  // namespace
@@ -49,10 +23,7 @@ void PositionsWriter::Params::declare(ParamBinder<Params>& b) {
 }
 
 void PositionsWriter::open(const OpenContext& ctx) {
-  for (const char* reserved : {"metrics.json", "timing.json"}) {
-    if (same_file(params_.path, ctx.output_dir() / reserved))
-      VP_THROW("path '" << params_.path << "' is the run's own " << reserved << "; choose another name");
-  }
+  refuse_run_report_path(params_.path, ctx.output_dir());
   rows_.clear();
 }
 

@@ -1,6 +1,5 @@
 #include "metrics_writer.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 
@@ -13,31 +12,6 @@ namespace {
 constexpr std::string_view kFrameColumn = "frame_index";
 constexpr std::string_view kTimestampColumn = "timestamp_ns";
 
-// Shortest text that reads back as the same double ("0.1", not "0.10000000000000001").
-std::string format_number(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
-
-// RFC 4180: quote a field holding a comma, quote or line break; double the quotes inside.
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
-bool same_file(const std::filesystem::path& a, const std::filesystem::path& b) {
-  std::error_code ec;
-  return std::filesystem::weakly_canonical(a, ec) == std::filesystem::weakly_canonical(b, ec);
-}
-
 }  // namespace
 
 void MetricsWriter::Params::declare(ParamBinder<Params>& b) {
@@ -46,11 +20,7 @@ void MetricsWriter::Params::declare(ParamBinder<Params>& b) {
 }
 
 void MetricsWriter::open(const OpenContext& ctx) {
-  // The run writes its own reports there at the end: refuse before the run rather than lose data.
-  for (const char* reserved : {"metrics.json", "timing.json"}) {
-    if (same_file(params_.path, ctx.output_dir() / reserved))
-      VP_THROW("path '" << params_.path << "' is the run's own " << reserved << "; choose another name");
-  }
+  refuse_run_report_path(params_.path, ctx.output_dir());
   const auto folder = std::filesystem::path(params_.path).parent_path();
   std::error_code ec;
   if (!folder.empty()) std::filesystem::create_directories(folder, ec);
