@@ -1,18 +1,10 @@
 #include "stereo_calibration.hpp"
 
+#include "stereo/geometry_from_calibration.hpp"
+
 #include <opencv2/calib3d.hpp>
 
 namespace visionpipe::geometry {
-
-namespace {
-
-std::vector<double> to_vector(const cv::Mat& m) {
-  std::vector<double> v;
-  for (int i = 0; i < static_cast<int>(m.total()); ++i) v.push_back(m.at<double>(i));
-  return v;
-}
-
-}  // namespace
 
 void StereoCalibrationStage::Params::declare(ParamBinder<Params>& b) {
   b.field("calibration", &Params::calibration,
@@ -48,29 +40,10 @@ void StereoCalibrationStage::build(cv::Size image_size, const std::string& left_
   } catch (const cv::Exception& e) {
     VP_THROW("cannot compute the rectification of calibration '" << calibration_.source << "': " << e.err);
   }
-  auto g = std::make_shared<stereo::StereoGeometry>();
-  g->P1 = cv::Matx34d(P1);
-  g->P2 = cv::Matx34d(P2);
-  g->Q = cv::Matx44d(Q);
-  g->R1 = cv::Matx33d(R1);
-  g->R2 = cv::Matx33d(R2);
-  g->focal_px = P1.at<double>(0, 0);
-  g->baseline_m = cv::norm(T);
-  g->principal_left = {P1.at<double>(0, 2), P1.at<double>(1, 2)};
-  g->principal_right = {P2.at<double>(0, 2), P2.at<double>(1, 2)};
-  g->image_size = image_size;
-  g->valid_roi_left = valid_left;
-  g->valid_roi_right = valid_right;
-  g->K1 = cv::Matx33d(calibration_.K1);
-  g->K2 = cv::Matx33d(calibration_.K2);
-  g->D1 = to_vector(calibration_.D1);
-  g->D2 = to_vector(calibration_.D2);
-  g->R = cv::Matx33d(calibration_.R);
-  g->T = cv::Vec3d(T.at<double>(0), T.at<double>(1), T.at<double>(2));
-  g->calibration_image_size = image_size;
+  auto g = stereo::geometry_from_calibration(calibration_, T, {R1, R2, P1, P2, Q, valid_left, valid_right}, image_size,
+                                             image_size, cv::norm(T), params_.frame);
   if (!left_camera.empty()) g->left_camera = left_camera;
   if (!right_camera.empty()) g->right_camera = right_camera;
-  g->frame = params_.frame;
   geometry_ = std::move(g);
 }
 

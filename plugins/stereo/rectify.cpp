@@ -1,5 +1,7 @@
 #include "rectify.hpp"
 
+#include "geometry_from_calibration.hpp"
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -11,12 +13,6 @@ int interpolation_flag(const std::string& name) {
   if (name == "cubic") return cv::INTER_CUBIC;
   if (name == "lanczos4") return cv::INTER_LANCZOS4;
   return cv::INTER_LINEAR;
-}
-
-std::vector<double> to_vector(const cv::Mat& m) {
-  std::vector<double> v;
-  for (int i = 0; i < static_cast<int>(m.total()); ++i) v.push_back(m.at<double>(i));
-  return v;
 }
 
 }  // namespace
@@ -73,29 +69,11 @@ void Rectify::build(cv::Size image_size) {
   } catch (const cv::Exception& e) {
     VP_THROW("cannot rectify with calibration '" << calibration_.source << "': " << e.err);
   }
-  auto g = std::make_shared<StereoGeometry>();
-  g->P1 = cv::Matx34d(P1);
-  g->P2 = cv::Matx34d(P2);
-  g->Q = cv::Matx44d(Q);
-  g->R1 = cv::Matx33d(R1);
-  g->R2 = cv::Matx33d(R2);
-  g->focal_px = P1.at<double>(0, 0);
+  const double focal_px = P1.at<double>(0, 0);
   // P2(0,3) = -f * baseline along the rectified x axis (Bouguet puts the whole baseline there).
-  g->baseline_m = g->focal_px > 0 ? std::abs(P2.at<double>(0, 3)) / g->focal_px : cv::norm(T);
-  g->principal_left = {P1.at<double>(0, 2), P1.at<double>(1, 2)};
-  g->principal_right = {P2.at<double>(0, 2), P2.at<double>(1, 2)};
-  g->image_size = out_size;
-  g->valid_roi_left = valid_left;
-  g->valid_roi_right = valid_right;
-  g->K1 = cv::Matx33d(calibration_.K1);
-  g->K2 = cv::Matx33d(calibration_.K2);
-  g->D1 = to_vector(calibration_.D1);
-  g->D2 = to_vector(calibration_.D2);
-  g->R = cv::Matx33d(calibration_.R);
-  g->T = cv::Vec3d(T.at<double>(0), T.at<double>(1), T.at<double>(2));
-  g->calibration_image_size = image_size;
-  g->frame = params_.frame;
-  geometry_ = std::move(g);
+  const double baseline_m = focal_px > 0 ? std::abs(P2.at<double>(0, 3)) / focal_px : cv::norm(T);
+  geometry_ = geometry_from_calibration(calibration_, T, {R1, R2, P1, P2, Q, valid_left, valid_right}, out_size,
+                                        image_size, baseline_m, params_.frame);
   image_size_ = image_size;
 }
 

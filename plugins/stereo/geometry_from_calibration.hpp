@@ -1,0 +1,67 @@
+// The stereo.geometry packet of a stereo calibration and cv::stereoRectify's output for it.
+// Shared by stereo.rectify and geometry.stereo_calibration (both compile the calib plugin's file
+// reader) so that the two stages fill the packet alike. Header-only: the plugins do not link
+// each other.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "../calib/calibration_file.hpp"
+#include "stereo_geometry.hpp"
+
+namespace visionpipe::stereo {
+
+// cv::stereoRectify's outputs (CV_64F) for one calibration.
+struct BouguetRectification {
+  cv::Mat R1, R2, P1, P2, Q;
+  cv::Rect valid_roi_left, valid_roi_right;
+};
+
+// Elements of a CV_64F matrix in storage order (a 1xN distortion vector as OpenCV orders it).
+inline std::vector<double> to_vector(const cv::Mat& m) {
+  std::vector<double> v;
+  for (int i = 0; i < static_cast<int>(m.total()); ++i) v.push_back(m.at<double>(i));
+  return v;
+}
+
+// The packet for `calibration` rectified as `rectification`.
+//   T_m               the calibration's T in metres (the file's T times the stage's translation_scale)
+//   rectified_size    size of the rectified images (stereoRectify's newImageSize)
+//   calibration_size  image size the calibration is for
+//   baseline_m        the caller's baseline (the stages derive it differently, see each)
+// The camera names are left at the packet's defaults.
+inline std::shared_ptr<StereoGeometry> geometry_from_calibration(const calib::StereoCalibration& calibration,
+                                                                 const cv::Mat& T_m,
+                                                                 const BouguetRectification& rectification,
+                                                                 cv::Size rectified_size, cv::Size calibration_size,
+                                                                 double baseline_m, const std::string& frame) {
+  const BouguetRectification& r = rectification;
+  auto g = std::make_shared<StereoGeometry>();
+  g->P1 = cv::Matx34d(r.P1);
+  g->P2 = cv::Matx34d(r.P2);
+  g->Q = cv::Matx44d(r.Q);
+  g->R1 = cv::Matx33d(r.R1);
+  g->R2 = cv::Matx33d(r.R2);
+  g->focal_px = r.P1.at<double>(0, 0);
+  g->baseline_m = baseline_m;
+  g->principal_left = {r.P1.at<double>(0, 2), r.P1.at<double>(1, 2)};
+  g->principal_right = {r.P2.at<double>(0, 2), r.P2.at<double>(1, 2)};
+  g->image_size = rectified_size;
+  g->valid_roi_left = r.valid_roi_left;
+  g->valid_roi_right = r.valid_roi_right;
+  g->K1 = cv::Matx33d(calibration.K1);
+  g->K2 = cv::Matx33d(calibration.K2);
+  g->D1 = to_vector(calibration.D1);
+  g->D2 = to_vector(calibration.D2);
+  g->R = cv::Matx33d(calibration.R);
+  g->T = cv::Vec3d(T_m.at<double>(0), T_m.at<double>(1), T_m.at<double>(2));
+  g->calibration_image_size = calibration_size;
+  g->frame = frame;
+  return g;
+}
+
+}  // namespace visionpipe::stereo
