@@ -107,7 +107,9 @@ TEST(EvalDisparity, EveryMiddleburyPairIsScoredSanely) {
       EXPECT_LE(f->at(prefix + "bad_4px_pct"), f->at(prefix + "bad_2px_pct"));
       EXPECT_LE(f->at(prefix + "bad_2px_pct"), f->at(prefix + "bad_1px_pct"));
       EXPECT_LE(f->at(prefix + "bad_1px_pct"), f->at(prefix + "bad_0_5px_pct"));
-      if (scene.has_masks) EXPECT_LE(f->at("nonocc_bad_1px_pct"), f->at("all_bad_1px_pct"));
+      if (scene.has_masks) {
+        EXPECT_LE(f->at("nonocc_bad_1px_pct"), f->at("all_bad_1px_pct"));
+      }
     }
     EXPECT_GT(sgbm.at("density_pct"), bm.at("density_pct"));
     std::cout << "[ figures  ] " << scene.name << (scene.has_masks ? " (nonocc)" : " (all known GT)")
