@@ -43,7 +43,11 @@ def main():
         accepted = subprocess.run([cli, "validate", path], capture_output=True).returncode == 0
         errors = [f"{list(e.absolute_path)}: {e.message}" for e in validator.iter_errors(doc)]
         name = os.path.relpath(path, source_dir)
-        if accepted and errors:
+        shipped = name.startswith("pipelines" + os.sep)
+        if shipped and not accepted:
+            print(f"FAIL {name}: a shipped pipeline does not validate")
+            failed += 1
+        elif accepted and errors:
             print(f"FAIL {name}: valid pipeline, but the schema objects: {errors}")
             failed += 1
         else:

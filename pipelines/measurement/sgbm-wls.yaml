@@ -1,0 +1,21 @@
+# SGBM followed by the WLS post-filter (cv::ximgproc) with left-right confidence: a second matcher
+# node computes the right view's disparity with the same parameters (view: right), and the
+# evaluation scores the filtered map instead of the raw one. Measured on tsukuba with the default
+# lambda 8000 / sigma_color 1.5: 7.10 % bad > 1 px on nonocc, against 5.22 % unfiltered — WLS fills
+# holes (density 100 %) but over-smooths this small scene; tune lambda with --set wls.lambda=...
+# Run: build/bin/visionpipe run pipelines/measurement/sgbm-wls.yaml --output out/sgbm-wls
+extends: sgbm.yaml
+name: measurement-sgbm-wls
+description: StereoSGBM + WLS filter with left-right confidence on Middlebury tsukuba, scored against its ground truth.
+nodes:
+  - id: match_right
+    stage: stereo.sgbm
+    params: {num_disparities: 16, block_size: 5, p1: 200, p2: 800, view: right}
+    inputs: {left: left.image, right: right.image}
+  - id: wls
+    stage: stereo.wls_filter
+    inputs: {disparity: match.disparity, left: left.image, right_disparity: match_right.disparity}
+  - id: score
+    inputs: {disparity: wls.disparity}
+  - id: save
+    inputs: {disparity: wls.disparity}
