@@ -51,11 +51,7 @@ void StereoCalibrationStage::process(ProcessContext& ctx) {
   const Image& left = ctx.require(kLeft);
   const Image& right = ctx.require(kRight);
   const std::uint64_t frame = ctx.frame_index();
-  if (left.mat.empty() || right.mat.empty())
-    VP_THROW("frame " << frame << ": the " << (left.mat.empty() ? "left" : "right") << " image is empty");
-  if (left.mat.size() != right.mat.size())
-    VP_THROW("frame " << frame << ": left image is " << left.mat.cols << "x" << left.mat.rows << " but right is "
-                      << right.mat.cols << "x" << right.mat.rows << "; both cameras must have the calibrated size");
+  stereo::check_calibrated_pair(left, right, frame);
   // OpenCV's files give no image size: the first frame's is taken, and later frames must match.
   const cv::Size calibrated = !calibration_.image_size.empty() ? calibration_.image_size
                               : geometry_                      ? geometry_->calibration_image_size

@@ -64,4 +64,14 @@ inline std::shared_ptr<StereoGeometry> geometry_from_calibration(const calib::St
   return g;
 }
 
+// The frame checks both calibrated-pair stages make before anything else: neither image empty, and
+// both the same size. Throws naming the frame.
+inline void check_calibrated_pair(const Image& left, const Image& right, std::uint64_t frame) {
+  if (left.mat.empty() || right.mat.empty())
+    VP_THROW("frame " << frame << ": the " << (left.mat.empty() ? "left" : "right") << " image is empty");
+  if (left.mat.size() != right.mat.size())
+    VP_THROW("frame " << frame << ": left image is " << left.mat.cols << "x" << left.mat.rows << " but right is "
+                      << right.mat.cols << "x" << right.mat.rows << "; both cameras must have the calibrated size");
+}
+
 }  // namespace visionpipe::stereo

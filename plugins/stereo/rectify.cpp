@@ -81,11 +81,7 @@ void Rectify::process(ProcessContext& ctx) {
   const Image& left = ctx.require(kLeftIn);
   const Image& right = ctx.require(kRightIn);
   const std::uint64_t frame = ctx.frame_index();
-  if (left.mat.empty() || right.mat.empty())
-    VP_THROW("frame " << frame << ": the " << (left.mat.empty() ? "left" : "right") << " image is empty");
-  if (left.mat.size() != right.mat.size())
-    VP_THROW("frame " << frame << ": left image is " << left.mat.cols << "x" << left.mat.rows << " but right is "
-                      << right.mat.cols << "x" << right.mat.rows << "; both cameras must have the calibrated size");
+  check_calibrated_pair(left, right, frame);
   if (image_size_.empty()) build(left.mat.size());
   if (left.mat.size() != image_size_)
     VP_THROW("frame " << frame << ": images are " << left.mat.cols << "x" << left.mat.rows << " but the calibration '"
