@@ -24,9 +24,12 @@
 #include <visionpipe/core/registry.hpp>
 #include <visionpipe/visionpipe.hpp>
 
+#include "host_stage.hpp"
 #include "pipeline_builder.hpp"
 
 namespace {
+
+using vp_test::host_stage;
 
 using visionpipe::Image;
 using visionpipe::Packet;
@@ -69,16 +72,6 @@ class BenchSink final : public visionpipe::Stage {
     if (p->as<Image>()->mat.data != g_log.image->mat.data) ++g_log.copies;
   }
 };
-
-visionpipe::StageInfo host_stage(std::string name, visionpipe::Contract contract,
-                                 std::function<std::unique_ptr<visionpipe::Stage>()> make) {
-  visionpipe::StageInfo info;
-  info.name = std::move(name);
-  info.summary = "benchmark stage";
-  info.contract = std::move(contract);
-  info.create = [make = std::move(make)](const visionpipe::ParamValues&) { return make(); };
-  return info;
-}
 
 visionpipe::core::Registry& registry() {
   static visionpipe::core::Registry* r = [] {

@@ -35,9 +35,12 @@
 #include <visionpipe/core/registry.hpp>
 #include <visionpipe/visionpipe.hpp>
 
+#include "host_stage.hpp"
 #include "pipeline_builder.hpp"
 
 namespace {
+
+using vp_test::host_stage;
 
 namespace fs = std::filesystem;
 using visionpipe::Disparity;
@@ -82,16 +85,6 @@ class DisparitySink final : public visionpipe::Stage {
     if (g_sink.frames++ == 0) g_sink.first = d.values.clone();
   }
 };
-
-visionpipe::StageInfo host_stage(std::string name, visionpipe::Contract contract,
-                                 std::function<std::unique_ptr<visionpipe::Stage>()> make) {
-  visionpipe::StageInfo info;
-  info.name = std::move(name);
-  info.summary = "benchmark stage";
-  info.contract = std::move(contract);
-  info.create = [make = std::move(make)](const visionpipe::ParamValues&) { return make(); };
-  return info;
-}
 
 visionpipe::core::Registry& registry() {
   static visionpipe::core::Registry* r = [] {

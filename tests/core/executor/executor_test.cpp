@@ -24,10 +24,13 @@
 #include <visionpipe/core/registry.hpp>
 #include <visionpipe/visionpipe.hpp>
 
+#include "host_stage.hpp"
 #include "pipeline_builder.hpp"
 #include "test_number.hpp"
 
 namespace {
+
+using vp_test::host_stage;
 
 namespace fs = std::filesystem;
 using visionpipe::Contract;
@@ -68,16 +71,6 @@ HostLog g_host_log;
 
 // One shared 64x48 image, emitted every frame without a copy.
 std::shared_ptr<const Image> g_fixed_image;
-
-visionpipe::StageInfo host_stage(std::string name, Contract contract,
-                                 std::function<std::unique_ptr<visionpipe::Stage>()> make) {
-  visionpipe::StageInfo info;
-  info.name = std::move(name);
-  info.summary = "registered by executor_test";
-  info.contract = std::move(contract);
-  info.create = [make = std::move(make)](const visionpipe::ParamValues&) { return make(); };
-  return info;
-}
 
 // Source: emits g_fixed_image for 5 frames.
 class FixedImageSource final : public visionpipe::Stage {
