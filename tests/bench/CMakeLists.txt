@@ -39,3 +39,11 @@ if(TARGET visionpipe_sim_lib)
                    visionpipe_plugin_detect visionpipe_plugin_geometry visionpipe_plugin_eval
                    visionpipe_plugin_image visionpipe_plugin_io)
 endif()
+
+# Further benchmarks each bring their own <name>_bench.cmake beside their source, so adding one
+# never edits this file.
+file(GLOB bench_fragments CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cmake)
+list(SORT bench_fragments)
+foreach(fragment IN LISTS bench_fragments)
+  include(${fragment})
+endforeach()
