@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -53,6 +54,30 @@ std::vector<std::string> read_names(const std::string& path) {
     if (names[i].empty()) VP_THROW("names file '" << path << "': line " << i + 1 << " is empty (one class name per line)");
   if (names.empty()) VP_THROW("names file '" << path << "' names no class");
   return names;
+}
+
+// OpenCV's Darknet importer reads the .weights without checking its length: a truncated file
+// gives a network with garbage weights and no error. The file must hold exactly the values of the
+// loaded layers (every blob except the Region layers' anchors, which come from the cfg).
+void check_darknet_weights_size(const cv::dnn::Net& net, const std::string& cfg, const std::string& weights) {
+  std::ifstream in(weights, std::ios::binary);
+  std::int32_t version[3] = {0, 0, 0};
+  if (!in.read(reinterpret_cast<char*>(version), sizeof version))
+    VP_THROW("weights file '" << weights << "' is too short for a Darknet header (major, minor, revision, seen)");
+  // Darknet writes "seen" as 64 bits from version 0.2 on, as 32 bits before.
+  const bool wide_seen = version[0] * 10 + version[1] >= 2 && version[0] < 1000 && version[1] < 1000;
+  const std::uintmax_t header = 12 + (wide_seen ? 8 : 4);
+  const std::uintmax_t size = fs::file_size(weights);
+  std::uintmax_t needed = 0;
+  for (const std::string& name : net.getLayerNames()) {
+    const cv::Ptr<cv::dnn::Layer> layer = net.getLayer(net.getLayerId(name));
+    if (layer->type == "Region") continue;
+    for (const cv::Mat& blob : layer->blobs) needed += blob.total();
+  }
+  const std::uintmax_t held = size >= header ? (size - header) / sizeof(float) : 0;
+  if (size < header || (size - header) % sizeof(float) != 0 || held != needed)
+    VP_THROW("weights file '" << weights << "' holds " << held << " values but the network of '" << cfg << "' needs "
+                              << needed << " (a truncated file, or weights for another cfg)");
 }
 
 std::string shape_text(const cv::Mat& m) {
@@ -147,6 +172,7 @@ void DnnDetector::open(const OpenContext& /*ctx*/) {
                                           << ": " << e.err);
   }
   if (net_.empty()) VP_THROW("OpenCV DNN loaded an empty network from '" << params_.model << "'");
+  if (darknet) check_darknet_weights_size(net_, params_.model, params_.weights);
   net_.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
   net_.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
   output_names_ = net_.getUnconnectedOutLayersNames();
