@@ -87,6 +87,32 @@ void write_darknet_weights(const vp_test::fs::path& file, size_t drop_bytes = 0)
   std::ofstream(file, std::ios::binary) << bytes;
 }
 
+// The same network behind a batch-normalised 1x1 [convolutional] layer (as every YOLOv3 layer but
+// the three before a [yolo] is) that passes its input through: identity weights, scale 1, mean 0,
+// variance 1, shift 0, leaky (inputs are >= 0). Batch-norm layers store shift ("biases"), scales,
+// rolling mean, rolling variance, then weights.
+void write_tiny_darknet_with_batch_norm(const ScratchDir& dir) {
+  std::string cfg = kTinyCfg;
+  cfg.insert(cfg.find("[convolutional]"),
+             "[convolutional]\nbatch_normalize=1\nfilters=3\nsize=1\nstride=1\npad=0\nactivation=leaky\n\n");
+  vp_test::write_text(dir / "bn.cfg", cfg);
+  write_darknet_weights(dir / "plain.weights");
+  const std::string plain = vp_test::read_text(dir / "plain.weights");
+  std::vector<float> bn_layer;
+  for (float v : {0.f, 0.f, 0.f}) bn_layer.push_back(v);  // shift
+  for (float v : {1.f, 1.f, 1.f}) bn_layer.push_back(v);  // scales
+  for (float v : {0.f, 0.f, 0.f}) bn_layer.push_back(v);  // rolling mean
+  for (float v : {1.f, 1.f, 1.f}) bn_layer.push_back(v);  // rolling variance
+  for (int o = 0; o < 3; ++o)
+    for (int i = 0; i < 3; ++i) bn_layer.push_back(o == i ? 1.f : 0.f);
+  const size_t header = 20;
+  std::string bytes = plain.substr(0, header);
+  bytes.append(reinterpret_cast<const char*>(bn_layer.data()), bn_layer.size() * sizeof(float));
+  bytes += plain.substr(header);
+  vp_test::write_text(dir / "bn.weights", bytes);
+  vp_test::write_text(dir / "bn_short.weights", bytes.substr(0, bytes.size() - 4));
+}
+
 void write_tiny_darknet(const ScratchDir& dir) {
   vp_test::write_text(dir / "tiny.cfg", kTinyCfg);
   write_darknet_weights(dir / "tiny.weights");
@@ -200,6 +226,23 @@ TEST(DnnDarknet, NmsOverAllClassesLetsBoxesOfOneClassSuppressAnother) {
   const auto one = detect_once(kDarknet + ", nms_threshold: 0.3, max_detections: 1}", image, dir);
   ASSERT_EQ(one.size(), 1u);
   EXPECT_EQ(one[0].label, 0);
+}
+
+TEST(DnnDarknet, BatchNormalisedLayersLoadAndTheirWeightsAreCounted) {
+  ScratchDir dir;
+  write_tiny_darknet_with_batch_norm(dir);
+  const cv::Mat image = grid_image({{{1, 1}, kYellow}});
+  // Batch norm divides by sqrt(variance + epsilon), epsilon <= 1e-5: logits change by < 2e-4.
+  // 77 values: 3 x 4 batch-norm values + 3 x 3 weights, then the 14 + 14 x 3 of the yolo conv.
+  const auto d = detect_once("{model: bn.cfg, weights: bn.weights, input_width: 64, input_height: 64}", image, dir);
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_NEAR(d[0].score, kScoreAnchor0, 1e-4);
+  expect_box(d[0], 7.5, 15.5, 32, 16);
+  auto h = make_stage("stage: detect.dnn\nparams: {model: bn.cfg, weights: bn_short.weights}\n", dir.path());
+  h.push("image", Image{image, "cam0"});
+  const std::string e = error_of([&] { h.run_frame(); });
+  EXPECT_NE(e.find("holds 76 values but"), std::string::npos) << e;
+  EXPECT_NE(e.find("needs 77"), std::string::npos) << e;
 }
 
 TEST(DnnDarknet, ClassFilterByIndexAndByName) {
