@@ -11,6 +11,25 @@
 #include <sstream>
 #include <system_error>
 
+// share/colornames/derived_w2c.csv, embedded by the assembler (CMake passes its path and rebuilds
+// this file when the table changes), so the plugin needs no data file at run time.
+#ifndef VISIONPIPE_DERIVED_COLOR_NAMES_CSV
+#error "VISIONPIPE_DERIVED_COLOR_NAMES_CSV (the path of derived_w2c.csv) must be defined"
+#endif
+asm(".pushsection .rodata\n"
+    ".global visionpipe_derived_color_names_begin\n"
+    ".hidden visionpipe_derived_color_names_begin\n"
+    "visionpipe_derived_color_names_begin:\n"
+    ".incbin \"" VISIONPIPE_DERIVED_COLOR_NAMES_CSV "\"\n"
+    ".global visionpipe_derived_color_names_end\n"
+    ".hidden visionpipe_derived_color_names_end\n"
+    "visionpipe_derived_color_names_end:\n"
+    ".popsection\n");
+extern "C" {
+__attribute__((visibility("hidden"))) extern const char visionpipe_derived_color_names_begin[];
+__attribute__((visibility("hidden"))) extern const char visionpipe_derived_color_names_end[];
+}
+
 namespace visionpipe::hogcn {
 
 namespace {
@@ -176,10 +195,16 @@ ColorNamesTable ColorNamesTable::parse(std::string_view text, const std::string&
                                                 << " rows, expected " << kColorTableRows);
 
   if (form == TableForm::kRgb) {
-    // Bin indices when nothing exceeds 31, else 8-bit values (any value inside the bin).
-    double largest = 0;
-    for (const RgbRow& r : rgb_rows) largest = std::max({largest, r.rgb[0], r.rgb[1], r.rgb[2]});
-    const bool bin_indices = largest <= kColorBinsPerChannel - 1;
+    // 0-based bin indices when nothing exceeds 31, 1-based (MATLAB) when the largest is 32 and the
+    // smallest 1, else 8-bit values (any value inside the bin).
+    double largest = 0, smallest = 256;
+    for (const RgbRow& r : rgb_rows) {
+      largest = std::max({largest, r.rgb[0], r.rgb[1], r.rgb[2]});
+      smallest = std::min({smallest, r.rgb[0], r.rgb[1], r.rgb[2]});
+    }
+    const bool one_based = largest == kColorBinsPerChannel && smallest >= 1;
+    const bool bin_indices = largest <= kColorBinsPerChannel - 1 || one_based;
+    const int first_bin = one_based ? 1 : 0;
     std::vector<float> placed(table.probabilities_.size());
     std::vector<int> placed_from_line(kColorTableRows, 0);
     for (std::size_t k = 0; k < rgb_rows.size(); ++k) {
@@ -188,9 +213,10 @@ ColorNamesTable ColorNamesTable::parse(std::string_view text, const std::string&
       for (int c = 0; c < 3; ++c) {
         const double v = r.rgb[c];
         if (bin_indices) {
-          VP_CHECK(v >= 0 && v == std::floor(v), source_name << ':' << r.line << ": column " << c + 1 << ": " << v
-                                                            << " is not a bin index 0..31");
-          bin[c] = static_cast<int>(v);
+          VP_CHECK(v == std::floor(v) && v >= first_bin,
+                   source_name << ':' << r.line << ": column " << c + 1 << ": " << v << " is not a bin index "
+                               << first_bin << ".." << first_bin + kColorBinsPerChannel - 1);
+          bin[c] = static_cast<int>(v) - first_bin;
         } else {
           VP_CHECK(v >= 0 && v < 256, source_name << ':' << r.line << ": column " << c + 1 << ": " << v
                                                   << " is not an 8-bit value 0 <= v < 256");
@@ -211,7 +237,12 @@ ColorNamesTable ColorNamesTable::parse(std::string_view text, const std::string&
 }
 
 const ColorNamesTable& ColorNamesTable::derived() {
-  VP_THROW("the derived colour-names table is not embedded yet in this build; give the published table's path");
+  // A function-local static: parsed once, on first use, thread-safe.
+  static const ColorNamesTable table = parse(
+      std::string_view(visionpipe_derived_color_names_begin,
+                       static_cast<std::size_t>(visionpipe_derived_color_names_end - visionpipe_derived_color_names_begin)),
+      "derived:" + std::string(kDerivedColorNamesVersion));
+  return table;
 }
 
 }  // namespace visionpipe::hogcn

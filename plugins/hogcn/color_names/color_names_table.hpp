@@ -11,9 +11,10 @@
 //   csv        11 comma-separated probabilities per line (w2c.csv);
 //   plain      11 whitespace-separated probabilities per line;
 //   rgb        14 whitespace-separated numbers "R G B p1 ... p11" (the w2c.txt text distribution);
-//              R,G,B are bin indices 0..31 when no value in the file exceeds 31, otherwise 8-bit
-//              values (bin lower edge, bin centre or any value inside the bin, 0 <= v < 256) and the
-//              bin is floor(v/8). Lines may come in any order; every bin must appear exactly once.
+//              R,G,B are 0-based bin indices when no value in the file exceeds 31, 1-based (MATLAB)
+//              indices when the largest is 32 and the smallest 1, otherwise 8-bit values (bin lower
+//              edge, bin centre or any value inside the bin, 0 <= v < 256) and the bin is floor(v/8).
+//              Lines may come in any order; every bin must appear exactly once.
 // In the csv and plain forms, line k (0-based, counting data lines) is row k, with
 //   row = R/8 + 32*(G/8) + 1024*(B/8)   (R fastest, integer division, as MATLAB's im2c.m).
 // Blank lines and lines whose first non-blank character is '#' or '%' are ignored.
@@ -39,6 +40,9 @@ inline constexpr int kColorTableRows = kColorBinsPerChannel * kColorBinsPerChann
 // float32; a table printed with 4 decimals can be off by up to 11 * 5e-5 = 5.5e-4; 1e-3 accepts both
 // and still rejects a row that is not a distribution.
 inline constexpr double kRowSumTolerance = 1e-3;
+
+// Version of the derivation method behind ColorNamesTable::derived(); source() is "derived:" + it.
+inline constexpr std::string_view kDerivedColorNamesVersion = "x11-lab-kde-1";
 
 const std::array<std::string_view, kColorNameCount>& color_name_labels();
 

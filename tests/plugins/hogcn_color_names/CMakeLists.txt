@@ -5,4 +5,4 @@ if(NOT TARGET visionpipe_color_names)
   add_subdirectory(${PROJECT_SOURCE_DIR}/plugins/hogcn/color_names ${CMAKE_CURRENT_BINARY_DIR}/color_names)
 endif()
 visionpipe_add_test(plugin_hogcn_color_names_test SOURCES color_names_table_test.cpp
-                    LIBRARIES visionpipe_color_names)
+                    LIBRARIES visionpipe_color_names_derivation Threads::Threads)
