@@ -1,0 +1,96 @@
+#include "detector.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Core>
+
+#include <visionpipe/error.hpp>
+
+namespace visionpipe::hogcn {
+
+double intersection_over_union(const cv::Rect2d& a, const cv::Rect2d& b) {
+  const double overlap = (a & b).area();
+  const double joint = a.area() + b.area() - overlap;
+  return joint > 0 ? overlap / joint : 0.0;
+}
+
+std::vector<ScoredWindow> non_maximum_suppression(std::vector<ScoredWindow> windows, double overlap,
+                                                  size_t max_kept) {
+  std::stable_sort(windows.begin(), windows.end(),
+                   [](const ScoredWindow& a, const ScoredWindow& b) { return a.score > b.score; });
+  std::vector<ScoredWindow> kept;
+  for (const ScoredWindow& w : windows) {
+    if (kept.size() >= max_kept) break;
+    const bool suppressed = std::any_of(kept.begin(), kept.end(), [&](const ScoredWindow& k) {
+      return intersection_over_union(k.box, w.box) > overlap;
+    });
+    if (!suppressed) kept.push_back(w);
+  }
+  return kept;
+}
+
+SlidingWindowDetector::SlidingWindowDetector(const LinearModel& model, const ColorNamesTable* table)
+    : model_(model), extractor_(model.options, table) {
+  const FeatureOptions& o = model.options;
+  VP_CHECK(model.weights.size() == static_cast<size_t>(o.descriptor_length()),
+           "the model has " << model.weights.size() << " weights, its features need " << o.descriptor_length());
+  const int n = o.cells_per_side(), hog = o.hog_values_per_cell(), cn = o.cn_values_per_cell(), ch = hog + cn;
+  cell_weights_.resize(static_cast<size_t>(n) * n * ch);
+  for (int cell = 0; cell < n * n; ++cell) {
+    for (int k = 0; k < hog; ++k) cell_weights_[static_cast<size_t>(cell) * ch + k] = model.weights[cell * hog + k];
+    for (int k = 0; k < cn; ++k)
+      cell_weights_[static_cast<size_t>(cell) * ch + hog + k] = model.weights[n * n * hog + cell * cn + k];
+  }
+}
+
+std::vector<ScoredWindow> SlidingWindowDetector::scan(const cv::Mat& image, const ScanOptions& options) {
+  const FeatureOptions& o = model_.options;
+  VP_CHECK(!image.empty(), "the image is empty");
+  VP_CHECK(image.cols >= options.min_object_px && image.rows >= options.min_object_px,
+           "a " << image.cols << "x" << image.rows << " image is smaller than the smallest window (min_object_px "
+                << options.min_object_px << " px)");
+  VP_CHECK(options.scale_step > 1.0 && options.stride_cells >= 1, "scale_step must be > 1 and stride_cells >= 1");
+  const int n = o.cells_per_side(), ch = o.values_per_cell();
+  const size_t row_length = static_cast<size_t>(n) * ch;
+  std::vector<ScoredWindow> found;
+  const double base = static_cast<double>(o.window_px) / options.min_object_px;
+  for (int level = 0;; ++level) {
+    const double f = base / std::pow(options.scale_step, level);
+    const cv::Size size(static_cast<int>(std::lround(image.cols * f)), static_cast<int>(std::lround(image.rows * f)));
+    if (size.width < o.window_px || size.height < o.window_px) break;
+    if (options.max_object_px > 0 && o.window_px / f > options.max_object_px * (1 + 1e-9)) break;
+    resize_for_features(image, level_, size);
+    extractor_.compute_cells(level_, grid_);
+    // Actual factors of this level (rounded sizes), per axis.
+    const double fx = static_cast<double>(size.width) / image.cols, fy = static_cast<double>(size.height) / image.rows;
+    for (int r = 0; r + n <= grid_.rows; r += options.stride_cells) {
+      for (int c = 0; c + n <= grid_.cols; c += options.stride_cells) {
+        double s = model_.bias;
+        for (int i = 0; i < n; ++i) {
+          const float* w = cell_weights_.data() + i * row_length;
+          const float* v = grid_.cell(r + i, c);  // n cells of this row are contiguous
+          s += Eigen::Map<const Eigen::VectorXf>(w, static_cast<Eigen::Index>(row_length))
+                   .dot(Eigen::Map<const Eigen::VectorXf>(v, static_cast<Eigen::Index>(row_length)));
+        }
+        ++windows_scored_;
+        if (s >= options.threshold)
+          found.push_back({cv::Rect2d(c * o.cell_px / fx, r * o.cell_px / fy, o.window_px / fx, o.window_px / fy), s});
+      }
+    }
+  }
+  return found;
+}
+
+std::vector<ScoredWindow> SlidingWindowDetector::detect(const cv::Mat& image, const ScanOptions& options) {
+  return non_maximum_suppression(scan(image, options), options.nms_overlap,
+                                 static_cast<size_t>(std::max(0, options.max_detections)));
+}
+
+double SlidingWindowDetector::score_whole_image(const cv::Mat& image) {
+  const std::vector<float> d = extractor_.crop_descriptor(image);
+  ++windows_scored_;
+  return model_.score(d.data());
+}
+
+}  // namespace visionpipe::hogcn

@@ -1,0 +1,72 @@
+// Sliding-window scan of a linear HOG-CN model over an image pyramid, and non-maximum suppression.
+//
+// Level k of the pyramid is the image scaled by f_k = window_px / min_object_px / scale_step^k, so
+// a window of window_px pixels at level k covers window_px / f_k pixels of the image: the first
+// level finds objects of min_object_px, each next one objects scale_step times larger, until the
+// level is smaller than one window or the window would exceed max_object_px. Each level's cells
+// are computed once (FeatureExtractor::compute_cells) and every window is scored from them:
+// score = weights . descriptor + bias, read straight from the cell grid with the weights laid out
+// per cell (no descriptor is assembled), stride_cells cells apart.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include <visionpipe/types.hpp>
+
+#include "features.hpp"
+#include "model.hpp"
+
+namespace visionpipe::hogcn {
+
+struct ScanOptions {
+  int stride_cells = 1;
+  double scale_step = 1.2;
+  double min_object_px = 64.0;
+  double max_object_px = 0.0;  // 0 = up to the whole image
+  double threshold = 0.0;      // windows scoring below are dropped
+  double nms_overlap = 0.3;    // a window overlapping a stronger kept one by more IoU is dropped
+  int max_detections = 100;
+};
+
+struct ScoredWindow {
+  cv::Rect2d box;  // image pixels
+  double score = 0.0;
+};
+
+double intersection_over_union(const cv::Rect2d& a, const cv::Rect2d& b);
+
+// Greedy NMS: strongest first, a window is kept when its IoU with every kept one is <= overlap.
+// Returns the kept windows, strongest first, at most max_kept.
+std::vector<ScoredWindow> non_maximum_suppression(std::vector<ScoredWindow> windows, double overlap,
+                                                  size_t max_kept);
+
+class SlidingWindowDetector {
+ public:
+  // `model` and `table` must outlive the detector (table may be null for features: hog).
+  SlidingWindowDetector(const LinearModel& model, const ColorNamesTable* table);
+
+  // Every window scoring >= threshold, before NMS. Throws when the image is smaller than the
+  // smallest window (min_object_px).
+  std::vector<ScoredWindow> scan(const cv::Mat& image, const ScanOptions& options);
+  // scan + NMS + max_detections.
+  std::vector<ScoredWindow> detect(const cv::Mat& image, const ScanOptions& options);
+
+  // Score of a whole image resized to the window (whole_image mode).
+  double score_whole_image(const cv::Mat& image);
+
+  std::uint64_t windows_scored() const { return windows_scored_; }
+  FeatureExtractor& extractor() { return extractor_; }
+
+ private:
+  const LinearModel& model_;
+  FeatureExtractor extractor_;
+  std::vector<float> cell_weights_;  // weights re-ordered per cell: n x n x values_per_cell
+  cv::Mat level_;
+  CellGrid grid_;
+  std::uint64_t windows_scored_ = 0;
+};
+
+}  // namespace visionpipe::hogcn

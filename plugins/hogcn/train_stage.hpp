@@ -1,0 +1,135 @@
+// train.hogcn_svm — trains the linear soft-margin SVM of the HOG + Colour Names detector (the RGB-D
+// + IMU cooperative localisation paper, section 3.2) and writes its model file (model.hpp).
+//
+// Purpose: a sink fed by labelled images (io.labelled_images, sim.detection_samples). Per frame:
+//          every truth box is a positive (the box resized to the window, the frame around it as the
+//          HOG margin; mirrored too with flip_positives); a frame without boxes is a negative (the
+//          whole image resized to the window); random_negatives_per_frame background windows (at
+//          most 20 % of their area on a truth box, random size and place, seeded) are negatives.
+//          At close(): cv::ml::SVM (C_SVC, LINEAR kernel, C) on the descriptors, collapsed to one
+//          weight vector + bias; then mining_rounds rounds of hard-negative mining: the stored
+//          frames are scanned with the current model (detector.hpp), windows scoring
+//          >= mining_threshold that cover a truth box by IoU < 0.3 are added as negatives (at most
+//          mining_max_per_frame per frame), and the SVM is retrained. The model file is written
+//          atomically: a failed run writes nothing.
+// Ports:   in  image  (image)       8-bit BGR (grey and BGRA are converted)
+//          in  truth  (detections)  boxes of the objects, pixels; no boxes = a negative image
+// Params:  model                      output_path  model file written (required)
+//          features                   enum    hog | cn | hog+cn                          default hog+cn
+//          window_px                  int     [16, 512] window side                      default 64
+//          cell_px                    int     [2, 64] cell side                          default 8
+//          color_names_table          path    table file; empty = derived               default ""
+//          C                          double  [1e-6, 1e6] SVM soft-margin cost           default 1
+//          flip_positives             bool    also train on each positive mirrored       default true
+//          random_negatives_per_frame int     [0, 1000] background windows per frame     default 2
+//          seed                       int     [0, 2^31) random negatives' seed           default 1
+//          min_positive_px            int     [1, 10000] smallest truth box accepted     default 8
+//          label_name                 string  class name in the model; empty = the truth boxes'  default ""
+//          mining_rounds              int     [0, 10] hard-negative mining rounds         default 0
+//          mining_threshold           double  [-10, 10] score that makes a window a false positive  default 0
+//          mining_max_per_frame       int     [1, 1000] hard negatives added per frame per round  default 10
+//          mining_min_object_px       double  [8, 10000] smallest window the mining scan tries  default 64
+//          mining_scale_step          double  [1.01, 4] pyramid step of the mining scan  default 1.2
+//          max_stored_frames          int     [1, 100000] frames kept for mining         default 200
+// Errors:  open: an unreadable table, the model path is the run's metrics.json/timing.json;
+//          process: an empty or non-8-bit image, a truth box smaller than min_positive_px or outside
+//          the image; close: no positive or no negative sample (e.g. an empty training folder), an
+//          SVM failure. After any error no model file is written.
+// Metrics: frames_count, positives_count, negatives_count, hard_negatives_count, mining_rounds_count,
+//          descriptor_length, training_accuracy_pct (on the training samples, final model).
+//
+//   - id: train
+//     stage: train.hogcn_svm
+//     params: {model: hogcn_model.json, features: hog+cn, C: 1, mining_rounds: 1}
+//     inputs: {image: samples.image, truth: samples.truth}
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <visionpipe/visionpipe.hpp>
+
+#include "features.hpp"
+#include "model.hpp"
+
+namespace visionpipe::hogcn {
+
+// Training samples and the SVM, independent of the stage (tests call it directly).
+struct TrainingSet {
+  std::vector<float> descriptors;  // rows of descriptor_length
+  std::vector<int> labels;         // +1 object, -1 background
+  void add(const std::vector<float>& d, int label) {
+    descriptors.insert(descriptors.end(), d.begin(), d.end());
+    labels.push_back(label);
+  }
+  size_t size() const { return labels.size(); }
+};
+
+// Linear C-SVC with OpenCV ml, collapsed to weights + bias (score > 0 = label +1). Returns the
+// percentage of training samples the model classifies correctly in `accuracy_pct`.
+void train_linear_svm(const TrainingSet& set, int descriptor_length, double c, std::vector<float>& weights,
+                      double& bias, double& accuracy_pct);
+
+class TrainStage final : public Stage {
+ public:
+  static constexpr std::string_view kName = "train.hogcn_svm";
+  static constexpr std::string_view kSummary =
+      "trains the HOG + Colour Names linear SVM (OpenCV ml, hard-negative mining) and writes the model file";
+  static constexpr InputPort<Image> kImage{"image", "8-bit BGR image: a crop or a full frame"};
+  static constexpr InputPort<Detections> kTruth{"truth", "object boxes in pixels; none = a negative image"};
+
+  struct Params {
+    std::string model;
+    std::string features = "hog+cn";
+    int window_px = 64;
+    int cell_px = 8;
+    std::string color_names_table;
+    double C = 1.0;
+    bool flip_positives = true;
+    int random_negatives_per_frame = 2;
+    int seed = 1;
+    int min_positive_px = 8;
+    std::string label_name;
+    int mining_rounds = 0;
+    double mining_threshold = 0.0;
+    int mining_max_per_frame = 10;
+    double mining_min_object_px = 64.0;
+    double mining_scale_step = 1.2;
+    int max_stored_frames = 200;
+    static void declare(ParamBinder<Params>& b);
+  };
+
+  static Contract contract() { return Contract{}.input(kImage).input(kTruth); }
+  explicit TrainStage(const Params& params) : params_(params) {}
+  void open(const OpenContext& ctx) override;
+  void process(ProcessContext& ctx) override;
+  void close() override;
+  Metrics metrics() const override;
+
+ private:
+  struct StoredFrame {
+    cv::Mat image;
+    std::vector<cv::Rect2d> boxes;
+  };
+  void add_random_negatives(const cv::Mat& image, const std::vector<cv::Rect2d>& boxes);
+  void train_and_mine();
+
+  Params params_;
+  FeatureOptions options_;
+  std::unique_ptr<ColorNamesTable> owned_table_;
+  const ColorNamesTable* table_ = nullptr;
+  std::optional<FeatureExtractor> extractor_;
+  std::mt19937 random_;
+  TrainingSet set_;
+  std::vector<StoredFrame> stored_;
+  std::string truth_label_;
+  bool failed_ = false;
+  std::uint64_t frames_ = 0, positives_ = 0, negatives_ = 0, hard_negatives_ = 0, rounds_done_ = 0;
+  double accuracy_pct_ = 0.0;
+};
+
+}  // namespace visionpipe::hogcn
