@@ -1,0 +1,2 @@
+visionpipe_add_test(plugin_detect_hsv_test SOURCES detect_hsv_test.cpp LIBRARIES opencv_imgproc)
+add_dependencies(plugin_detect_hsv_test visionpipe_plugin_detect)
