@@ -8,3 +8,11 @@ if(TARGET visionpipe_sim_lib)
     LIBRARIES visionpipe_sim_lib opencv_calib3d opencv_imgcodecs nlohmann_json::nlohmann_json)
   add_dependencies(plugin_sim_test visionpipe_plugin_sim visionpipe)
 endif()
+
+# sim.detection_samples: the generator directly and the stage through the harness.
+if(TARGET visionpipe_detection_samples_lib)
+  visionpipe_add_test(plugin_sim_detection_samples_test
+    SOURCES detection_samples_test.cpp
+    LIBRARIES visionpipe_detection_samples_lib opencv_imgproc)
+  add_dependencies(plugin_sim_detection_samples_test visionpipe_plugin_sim)
+endif()
