@@ -1,5 +1,7 @@
 #include "image_sequence.hpp"
 #include "image_writer.hpp"
+#include "labelled_image_writer.hpp"
+#include "labelled_images.hpp"
 #include "metrics_writer.hpp"
 #include "video.hpp"
 
@@ -8,4 +10,6 @@ VISIONPIPE_PLUGIN("io", "0.1.0", "image and video sources, image and metrics sin
   registrar.add<visionpipe::io::Video>();
   registrar.add<visionpipe::io::ImageWriter>();
   registrar.add<visionpipe::io::MetricsWriter>();
+  registrar.add<visionpipe::io::LabelledImages>();
+  registrar.add<visionpipe::io::LabelledImageWriter>();
 }

@@ -4,3 +4,7 @@ visionpipe_add_test(plugin_io_test
 # The tests load the built plugin through the harness. (Linking videoio here also keeps its large
 # dependency tree loaded between harnesses, instead of reloading it for each test.)
 add_dependencies(plugin_io_test visionpipe_plugin_io)
+
+# io.labelled_images and io.labelled_image_writer (the detector data sets).
+visionpipe_add_test(plugin_io_labelled_test SOURCES labelled_images_test.cpp LIBRARIES opencv_imgcodecs)
+add_dependencies(plugin_io_labelled_test visionpipe_plugin_io)

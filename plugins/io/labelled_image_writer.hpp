@@ -1,0 +1,77 @@
+// io.labelled_image_writer — writes images with their ground truth as a data set that
+// io.labelled_images reads back.
+//
+// Purpose: keep a rendered or filtered labelled set (e.g. sim.detection_samples) on disk, to train
+//          or test on it later or with other tools. Two layouts:
+//            - frames: <directory>/<name>.png and <directory>/<name>.txt, a darknet/YOLO label file
+//              with one line "class cx cy w h" per truth box (normalised to [0, 1] by the image size,
+//              class = the box's label, 10 significant digits). Boxes are clipped to the image; a box
+//              with nothing inside the image is dropped (both counted).
+//            - crops:  a truth with at least one box is a positive, written to <directory>/pos/,
+//              one without boxes a negative, written to <directory>/neg/.
+//          At close it writes <directory>/list.txt (one line per image, the list format of
+//          io.labelled_images: "<file>" for frames, "<file> positive|negative" for crops) and, when
+//          `names` is set, <directory>/obj.names. Every file is written atomically (temporary name,
+//          then rename), so a failed run never leaves half a file.
+// Ports:   in image  (image)       8-bit image (1, 3 or 4 channels)
+//          in truth  (detections)  its ground truth, boxes in pixels
+// Params:  directory  output_path  folder of the set, relative to --output         default "dataset"
+//          layout     enum         frames | crops                                 default frames
+//          filename   string       image file name pattern: {index}, {index:06}, {camera}; must
+//                                  contain {index}; the extension picks the format
+//                                                                          default "{index:06}.png"
+//          names      string_list  class names written to obj.names; [] = no names file
+//                                                                                  default []
+// Errors:  process: an empty or non-8-bit image, a truth label < 0 (or >= the number of `names`
+//          when set), a file that cannot be written (each names the frame and the file).
+// Metrics: images_written_count, positives_written_count, negatives_written_count,
+//          boxes_written_count, boxes_clipped_count, boxes_dropped_count.
+//
+//   - id: save
+//     stage: io.labelled_image_writer
+//     params: {directory: synthetic-crops, layout: crops}
+//     inputs: {image: samples.image, truth: samples.truth}
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <visionpipe/visionpipe.hpp>
+
+namespace visionpipe::io {
+
+class LabelledImageWriter final : public Stage {
+ public:
+  static constexpr std::string_view kName = "io.labelled_image_writer";
+  static constexpr std::string_view kSummary =
+      "writes images + ground truth as a labelled set (YOLO frames or pos/neg crops) io.labelled_images reads";
+  static constexpr InputPort<Image> kImage{"image", "the image to write (8-bit)"};
+  static constexpr InputPort<Detections> kTruth{"truth", "its ground truth, boxes in pixels"};
+
+  struct Params {
+    std::string directory = "dataset";
+    std::string layout = "frames";
+    std::string filename = "{index:06}.png";
+    std::vector<std::string> names;
+    static void declare(ParamBinder<Params>& b);
+  };
+
+  static Contract contract() { return Contract{}.input(kImage).input(kTruth); }
+  explicit LabelledImageWriter(const Params& params);
+
+  void open(const OpenContext& ctx) override;
+  void process(ProcessContext& ctx) override;
+  void close() override;
+  Metrics metrics() const override;
+
+ private:
+  Params params_;
+  std::string extension_;
+  std::vector<std::uint8_t> encoded_;  // scratch, reused across frames
+  std::string list_;                   // list.txt, written at close
+  bool opened_ = false;
+  std::uint64_t images_ = 0, positives_ = 0, negatives_ = 0, boxes_ = 0, clipped_ = 0, dropped_ = 0;
+};
+
+}  // namespace visionpipe::io
