@@ -49,6 +49,18 @@ struct RunCommand {
   std::optional<std::filesystem::path> trace_file;
 };
 
+// `visionpipe compare`: see compare.cpp.
+struct CompareCommand {
+  std::vector<std::filesystem::path> pipelines;
+  std::vector<std::string> overrides;  // applied to every pipeline
+  std::optional<std::uint64_t> frames;
+  int threads = 0;
+  std::size_t max_in_flight = 0;
+  std::filesystem::path report_dir;
+  bool allow_different_inputs = false;
+  std::size_t images_per_folder = 4;
+};
+
 struct PluginsCommand {
   Format format = Format::kText;
 };
@@ -70,6 +82,7 @@ struct SchemaCommand {
 
 int cmd_validate(const GlobalOptions& global, const ValidateCommand& cmd);
 int cmd_run(const GlobalOptions& global, const RunCommand& cmd);
+int cmd_compare(const GlobalOptions& global, const CompareCommand& cmd);
 int cmd_plugins(const GlobalOptions& global, const PluginsCommand& cmd);
 int cmd_describe(const GlobalOptions& global, const DescribeCommand& cmd);
 int cmd_graph(const GlobalOptions& global, const GraphCommand& cmd);

@@ -93,6 +93,38 @@ int main(int argc, char** argv) {
   run_app->add_option("--trace", run.trace_file, "write a Chrome trace (Perfetto, chrome://tracing)")
       ->type_name("FILE");
 
+  cli::CompareCommand compare;
+  CLI::App* compare_app = app.add_subcommand(
+      "compare",
+      "run several pipelines on the same input frames and write a comparison report (summary.csv, "
+      "summary.json, index.html)");
+  compare_app->footer(
+      "Each pipeline runs in turn into DIR/runs/<name>/ (its metrics.json, timing.json, trace.json and "
+      "the files its stages write). The pipelines' source nodes must have the same stage and "
+      "parameters after the overrides, or nothing runs. Exit status 1 when any pipeline is invalid or "
+      "its run fails; the others are still run and reported. The charts need gnuplot.");
+  compare_app->add_option("pipelines", compare.pipelines, "pipeline YAML files")->required()->expected(1, -1);
+  add_overrides_option(compare_app, compare.overrides);
+  compare_app->add_option("--frames", compare.frames, "stop every run after N frames (default: until its sources end)")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber);
+  compare_app->add_option("--threads", compare.threads, "worker threads per run (default 0: all cores)")
+      ->type_name("N")
+      ->check(CLI::NonNegativeNumber);
+  compare_app->add_option("--max-in-flight", compare.max_in_flight,
+                          "frames in the graph at once (default 0: twice the threads)")
+      ->type_name("N")
+      ->check(CLI::NonNegativeNumber);
+  compare_app->add_option("--report", compare.report_dir, "folder for the report and the runs' outputs")
+      ->type_name("DIR")
+      ->required();
+  compare_app->add_flag("--allow-different-inputs", compare.allow_different_inputs,
+                        "run even when the pipelines' sources differ (a warning in the report)");
+  compare_app->add_option("--images-per-folder", compare.images_per_folder,
+                          "image rows shown per output folder in index.html (default 4)")
+      ->type_name("N")
+      ->check(CLI::PositiveNumber);
+
   cli::PluginsCommand plugins;
   CLI::App* plugins_app = app.add_subcommand("plugins", "list plugin files, their stages and load errors");
   add_format_option(plugins_app, plugins.format);
@@ -132,7 +164,7 @@ int main(int argc, char** argv) {
     if (dynamic_cast<const CLI::RequiredError*>(&e) && !unparsed.empty() && !unparsed.front().empty() &&
         unparsed.front()[0] != '-') {
       std::cerr << "unknown command '" << unparsed.front()
-                << "' (commands: validate, run, plugins, describe, graph, schema)\n"
+                << "' (commands: validate, run, compare, plugins, describe, graph, schema)\n"
                    "Run with --help for more information.\n";
       return cli::kExitUsage;
     }
@@ -148,6 +180,7 @@ int main(int argc, char** argv) {
   try {
     if (validate_app->parsed()) return cli::cmd_validate(global, validate);
     if (run_app->parsed()) return cli::cmd_run(global, run);
+    if (compare_app->parsed()) return cli::cmd_compare(global, compare);
     if (plugins_app->parsed()) return cli::cmd_plugins(global, plugins);
     if (describe_app->parsed()) return cli::cmd_describe(global, describe);
     if (graph_app->parsed()) return cli::cmd_graph(global, graph);

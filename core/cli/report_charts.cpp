@@ -1,0 +1,308 @@
+// `visionpipe compare`: the report's charts, drawn by gnuplot as SVG.
+//
+// One gnuplot script (data as inline datablocks) writes every chart into the scratch folder; the
+// SVGs are read back and the folder removed. Each pipeline keeps its colour in every chart.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <system_error>
+
+#include "compare.hpp"
+#include "visionpipe/error.hpp"
+#include "visionpipe/io.hpp"
+
+extern char** environ;
+
+namespace visionpipe::cli::compare {
+
+namespace fs = std::filesystem;
+
+std::optional<fs::path> find_gnuplot() {
+  const char* path = std::getenv("PATH");
+  if (!path) return std::nullopt;
+  std::istringstream dirs(path);
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    if (dir.empty()) continue;
+    const fs::path candidate = fs::path(dir) / "gnuplot";
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+// Tableau 10: distinct on screen and in print; pipeline k gets kPalette[k % 10].
+constexpr const char* kPalette[] = {"#4e79a7", "#f28e2b", "#e15759", "#76b7b2", "#59a14f",
+                                    "#edc948", "#b07aa1", "#ff9da7", "#9c755f", "#bab0ac"};
+constexpr std::size_t kMaxBarsPerChart = 12;  // metrics per error chart; more go to the next chart
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += (c == '\n' ? ' ' : c);
+  }
+  return out + "\"";
+}
+
+std::string number(double v) { return std::isfinite(v) ? format_number(v) : "NaN"; }
+
+std::string metric_part(const std::string& flat_name) {
+  const auto dot = flat_name.find('.');
+  return dot == std::string::npos ? flat_name : flat_name.substr(dot + 1);
+}
+std::string node_part(const std::string& flat_name) { return flat_name.substr(0, flat_name.find('.')); }
+
+// Error-like metrics, by name: what the evaluation stages report (bad-pixel rates, errors, RMSE,
+// density). Counts are not charted.
+bool is_error_metric(const std::string& metric) {
+  static const std::regex kError(R"((^|_)(bad|error|err|rmse|mae|density|outlier|outliers|invalid|accuracy|recall|precision)(_|$))",
+                                 std::regex::icase);
+  if (is_per_frame_metric(metric)) return false;
+  if (metric.size() >= 6 && metric.compare(metric.size() - 6, 6, "_count") == 0) return false;
+  return std::regex_search(metric, kError);
+}
+
+// The unit a metric name ends with (names carry their unit: bad_1px_pct, rmse_mm).
+std::string unit_of(const std::string& metric) {
+  const auto underscore = metric.rfind('_');
+  return underscore == std::string::npos ? "" : metric.substr(underscore + 1);
+}
+
+std::string unit_label(const std::string& unit) {
+  if (unit == "pct") return "%";
+  return unit;
+}
+
+class ScriptBuilder {
+ public:
+  explicit ScriptBuilder(fs::path dir) : dir_(std::move(dir)) {}
+
+  // A clustered bar chart: one cluster per row label, one bar per series (pipeline).
+  void bars(const std::string& title, const std::string& ylabel, const std::vector<std::string>& rows,
+            const std::vector<std::pair<std::string, std::string>>& series,  // name, colour
+            const std::vector<std::vector<double>>& values,                  // [row][series]
+            bool rotate_labels) {
+    const std::string block = "$bars" + std::to_string(charts_.size());
+    script_ << block << " << EOD\n";
+    for (size_t r = 0; r < rows.size(); ++r) {
+      script_ << quoted(rows[r]);
+      for (double v : values[r]) script_ << " " << number(v);
+      script_ << "\n";
+    }
+    script_ << "EOD\n";
+    begin_chart(title);
+    script_ << "set style data histograms\nset style histogram clustered gap 1\n"
+            << "set style fill solid 1.0 border rgb \"#333333\"\nset boxwidth 0.9\n"
+            << "set yrange [0:*]\nset ylabel " << quoted(ylabel) << "\nunset xlabel\n"
+            << (rotate_labels ? "set xtics rotate by -25 nomirror\n" : "set xtics norotate nomirror\n")
+            << "plot ";
+    for (size_t s = 0; s < series.size(); ++s)
+      script_ << (s ? ", '' " : block + " ") << "using " << s + 2 << (s ? "" : ":xtic(1)") << " title "
+              << quoted(series[s].first) << " lc rgb " << quoted(series[s].second);
+    script_ << "\n";
+    end_chart();
+  }
+
+  // Lines: one (x, y) series each.
+  void lines(const std::string& title, const std::string& xlabel, const std::string& ylabel,
+             const std::vector<std::string>& names, const std::vector<std::string>& colours,
+             const std::vector<std::vector<std::pair<double, double>>>& points) {
+    std::vector<std::string> blocks;
+    for (size_t s = 0; s < points.size(); ++s) {
+      blocks.push_back("$line" + std::to_string(charts_.size()) + "_" + std::to_string(s));
+      script_ << blocks.back() << " << EOD\n";
+      for (const auto& [x, y] : points[s]) script_ << number(x) << " " << number(y) << "\n";
+      script_ << "EOD\n";
+    }
+    begin_chart(title);
+    script_ << "set style data linespoints\nset yrange [0:*]\nset xtics norotate nomirror autofreq\n"
+            << "set xlabel " << quoted(xlabel) << "\nset ylabel " << quoted(ylabel) << "\nplot ";
+    for (size_t s = 0; s < points.size(); ++s)
+      script_ << (s ? ", " : "") << blocks[s] << " using 1:2 title " << quoted(names[s])
+              << " lw 2 pt 7 ps 0.6 lc rgb " << quoted(colours[s]);
+    script_ << "\n";
+    end_chart();
+  }
+
+  bool empty() const { return charts_.empty(); }
+
+  std::vector<Chart> run(const fs::path& gnuplot) {
+    const fs::path script_file = dir_ / "charts.gp";
+    const fs::path log_file = dir_ / "gnuplot.log";
+    write_file_atomically(script_file, script_.str());
+
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+    std::string program = gnuplot.string(), script_arg = script_file.string();
+    char* argv[] = {program.data(), script_arg.data(), nullptr};
+    pid_t pid = 0;
+    const int spawn_error = ::posix_spawn(&pid, program.c_str(), &actions, nullptr, argv, environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (spawn_error != 0)
+      VP_THROW("cannot start gnuplot '" << program << "': " << std::generic_category().message(spawn_error));
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      std::ifstream log(log_file);
+      std::ostringstream text;
+      text << log.rdbuf();
+      VP_THROW("gnuplot failed drawing the report's charts (script " << script_file.string()
+                                                                     << "): " << text.str());
+    }
+    for (Chart& chart : charts_) {
+      const fs::path svg_file = dir_ / chart.svg;  // the file name until read
+      std::ifstream in(svg_file, std::ios::binary);
+      if (!in) VP_THROW("gnuplot wrote no '" << svg_file.string() << "'");
+      std::ostringstream svg;
+      svg << in.rdbuf();
+      chart.svg = svg.str();
+    }
+    return std::move(charts_);
+  }
+
+ private:
+  void begin_chart(const std::string& title) {
+    const std::string file = "chart" + std::to_string(charts_.size()) + ".svg";
+    charts_.push_back({title, file});
+    script_ << "reset\n"  // each chart from the same defaults (datablocks stay)
+            << "set terminal svg size 900,400 dynamic noenhanced font \"sans,12\" background rgb \"white\"\n"
+            << "set datafile missing \"NaN\"\nset key outside right top noenhanced\nset grid ytics\n"
+            << "set output " << quoted((dir_ / file).string()) << "\n";
+  }
+  void end_chart() { script_ << "unset output\n"; }
+
+  fs::path dir_;
+  std::ostringstream script_;
+  std::vector<Chart> charts_;
+};
+
+}  // namespace
+
+std::vector<Chart> render_charts(const CompareReport& report, const HtmlOptions& options) {
+  std::vector<const ComparedRun*> ran;
+  std::vector<std::pair<std::string, std::string>> series;  // name, colour
+  for (size_t k = 0; k < report.runs.size(); ++k) {
+    if (!report.runs[k].ran()) continue;
+    ran.push_back(&report.runs[k]);
+    series.emplace_back(report.runs[k].name, kPalette[k % std::size(kPalette)]);
+  }
+  if (ran.empty()) return {};
+
+  ScriptBuilder script(options.scratch_dir);
+
+  // Time per frame: compute (sum of the stages) and latency, median and p95.
+  {
+    const std::vector<std::string> rows = {"compute median", "compute p95", "latency median", "latency p95"};
+    std::vector<std::vector<double>> values(rows.size());
+    for (const ComparedRun* run : ran) {
+      const FrameTimes& t = run->frame_times;
+      const bool any = t.compute.samples > 0;
+      values[0].push_back(any ? t.compute.median_ms : NAN);
+      values[1].push_back(any ? t.compute.p95_ms : NAN);
+      values[2].push_back(any ? t.latency.median_ms : NAN);
+      values[3].push_back(any ? t.latency.p95_ms : NAN);
+    }
+    script.bars("Time per frame (ms)", "ms", rows, series, values, false);
+  }
+
+  // Time per stage: the median process() time of each node id.
+  {
+    std::vector<std::string> nodes;
+    std::set<std::string> seen;
+    for (const ComparedRun* run : ran)
+      for (const core::StageTiming& t : run->result.timing)
+        if (seen.insert(t.node_id).second) nodes.push_back(t.node_id);
+    std::vector<std::vector<double>> values;
+    for (const std::string& node : nodes) {
+      std::vector<double> row;
+      for (const ComparedRun* run : ran) {
+        double v = NAN;
+        for (const core::StageTiming& t : run->result.timing)
+          if (t.node_id == node && t.frames > 0) v = t.p50_ms;
+        row.push_back(v);
+      }
+      values.push_back(std::move(row));
+    }
+    if (!nodes.empty()) script.bars("Median time per stage (ms)", "ms", nodes, series, values, nodes.size() > 6);
+  }
+
+  // Error metrics, one chart per node and unit (at most kMaxBarsPerChart metrics each).
+  {
+    std::vector<std::map<std::string, double>> flat;
+    for (const ComparedRun* run : ran) flat.push_back(flat_metrics(*run));
+    std::map<std::pair<std::string, std::string>, std::vector<std::string>> groups;  // (node, unit) -> names
+    std::set<std::string> seen;
+    for (const auto& metrics : flat)
+      for (const auto& [name, value] : metrics)
+        if (is_error_metric(metric_part(name)) && seen.insert(name).second)
+          groups[{node_part(name), unit_of(metric_part(name))}].push_back(name);
+    for (auto& [key, names] : groups) {
+      std::sort(names.begin(), names.end());
+      const size_t parts = (names.size() + kMaxBarsPerChart - 1) / kMaxBarsPerChart;
+      for (size_t part = 0; part < parts; ++part) {
+        std::vector<std::string> rows;
+        std::vector<std::vector<double>> values;
+        for (size_t i = part * kMaxBarsPerChart; i < std::min(names.size(), (part + 1) * kMaxBarsPerChart); ++i) {
+          rows.push_back(metric_part(names[i]));
+          std::vector<double> row;
+          for (const auto& metrics : flat) {
+            const auto it = metrics.find(names[i]);
+            row.push_back(it == metrics.end() ? NAN : it->second);
+          }
+          values.push_back(std::move(row));
+        }
+        std::string title = "Node '" + key.first + "'" +
+                            (key.second.empty() ? "" : ", metrics in " + unit_label(key.second));
+        if (parts > 1) title += " (" + std::to_string(part + 1) + "/" + std::to_string(parts) + ")";
+        script.bars(title, unit_label(key.second), rows, series, values, true);
+      }
+    }
+  }
+
+  // Localization: error per position (frame), from the per-frame metrics eval.position reports.
+  {
+    static const std::regex kPerFrame(R"(^frame([0-9]+)_(?:id(-?[0-9]+)_)?error_mm$)");
+    std::vector<std::string> names, colours;
+    std::vector<std::vector<std::pair<double, double>>> points;
+    for (size_t k = 0; k < ran.size(); ++k) {
+      std::map<std::string, std::vector<std::pair<double, double>>> by_series;  // "node id<i>" -> points
+      for (const auto& [node, metrics] : ran[k]->result.metrics)
+        for (const auto& [name, value] : metrics) {
+          std::smatch m;
+          if (!std::regex_match(name, m, kPerFrame)) continue;
+          const std::string key = node + (m[2].matched ? " id " + m[2].str() : "");
+          by_series[key].emplace_back(std::stod(m[1].str()), value);
+        }
+      for (auto& [key, pts] : by_series) {
+        std::sort(pts.begin(), pts.end());
+        names.push_back(by_series.size() == 1 && !key.empty() && key.find(' ') == std::string::npos
+                            ? ran[k]->name
+                            : ran[k]->name + " (" + key + ")");
+        colours.push_back(series[k].second);
+        points.push_back(std::move(pts));
+      }
+    }
+    if (!points.empty())
+      script.lines("Position error per frame (mm)", "frame", "error (mm)", names, colours, points);
+  }
+
+  std::error_code ec;
+  fs::create_directories(options.scratch_dir, ec);
+  if (ec) VP_THROW("cannot create folder '" << options.scratch_dir.string() << "': " << ec.message());
+  return script.run(options.gnuplot);
+}
+
+}  // namespace visionpipe::cli::compare
