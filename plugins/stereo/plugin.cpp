@@ -1,13 +1,15 @@
 #include "bm.hpp"
+#include "gc.hpp"
 #include "rectify.hpp"
 #include "sgbm.hpp"
 #include "stereo_geometry.hpp"
 #include "wls_filter.hpp"
 
-VISIONPIPE_PLUGIN("stereo", "0.1.0", "stereo rectification, BM / SGBM matching and WLS filtering (OpenCV)") {
+VISIONPIPE_PLUGIN("stereo", "0.1.0", "stereo rectification, BM / SGBM (OpenCV) and graph-cut matching, WLS filtering") {
   visionpipe::stereo::add_packet_types(registrar);
   registrar.add<visionpipe::stereo::Rectify>();
   registrar.add<visionpipe::stereo::BlockMatcher>();
   registrar.add<visionpipe::stereo::SemiGlobalMatcher>();
+  registrar.add<visionpipe::stereo::GraphCutMatcher>();
   registrar.add<visionpipe::stereo::WlsFilter>();
 }

@@ -1,0 +1,166 @@
+#include "gc.hpp"
+
+#include <stdexcept>
+
+#include <opencv2/core.hpp>
+
+namespace visionpipe::stereo {
+
+void GraphCutMatcher::Params::declare(ParamBinder<Params>& b) {
+  b.field("num_disparities", &Params::num_disparities,
+          "number of disparities searched (labels); time and memory grow linearly with it")
+      .unit("px").range(2, 1024);
+  b.field("min_disparity", &Params::min_disparity, "smallest disparity searched").unit("px").range(-1024, 1024);
+  b.field("data_truncation", &Params::data_truncation,
+          "the Birchfield-Tomasi data cost is capped here (robust to occlusion and specularities)")
+      .range(1, 255);
+  b.field("lambda", &Params::lambda,
+          "smoothness weight: cost of a disparity change between neighbours across an intensity edge "
+          "(grey levels; Potts); 0 = winner-take-all")
+      .range(0, 65535);
+  b.field("edge_threshold", &Params::edge_threshold,
+          "neighbours whose left-image intensities differ by less than this are in a uniform region")
+      .range(0, 256);
+  b.field("edge_factor", &Params::edge_factor,
+          "lambda is multiplied by this inside uniform regions (disparity edges follow intensity edges)")
+      .range(1, 64);
+  b.field("smoothness", &Params::smoothness,
+          "potts: any change costs the same; truncated_linear: cost grows with |d_p - d_q| up to "
+          "smoothness_truncation")
+      .choices({"potts", "truncated_linear"});
+  b.field("smoothness_truncation", &Params::smoothness_truncation,
+          "truncated_linear only: |d_p - d_q| is capped here").unit("px").range(1, 1024);
+  b.field("max_cycles", &Params::max_cycles,
+          "expansion cycles (one move per disparity) at most; stops earlier when a cycle lowers nothing")
+      .range(1, 100);
+  b.field("max_flow", &Params::max_flow,
+          "minimum-cut solver: own (Boykov-Kolmogorov on the pixel grid) or boost "
+          "(boost::boykov_kolmogorov_max_flow; the same cut, slower)")
+      .choices({"own", "boost"});
+  b.field("roi_context", &Params::roi_context,
+          "image context kept around a ROI, beyond the disparity range").unit("px").range(0, 1024);
+  b.field("view", &Params::view, "left: the left view's map; right: the right view's (the pair matched mirrored)")
+      .choices({"left", "right"});
+  b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
+    const long long largest = static_cast<long long>(p.lambda) * p.edge_factor *
+                              (p.smoothness == "potts" ? 1 : p.smoothness_truncation);
+    if (largest > (1 << 24))
+      issues.push_back({"lambda", "lambda * edge_factor" + std::string(p.smoothness == "potts" ? "" :
+                                                                         " * smoothness_truncation") +
+                                      " = " + std::to_string(largest) +
+                                      " exceeds 16777216, the largest pair cost the cut capacities hold"});
+  });
+}
+
+gc::GcOptions GraphCutMatcher::options_of(const Params& p) {
+  gc::GcOptions o;
+  o.min_disparity = p.min_disparity;
+  o.num_disparities = p.num_disparities;
+  o.data_truncation = p.data_truncation;
+  o.lambda = p.lambda;
+  o.edge_threshold = p.edge_threshold;
+  o.edge_factor = p.edge_factor;
+  o.smoothness = p.smoothness == "truncated_linear" ? gc::Smoothness::kTruncatedLinear : gc::Smoothness::kPotts;
+  o.smoothness_truncation = p.smoothness_truncation;
+  o.max_cycles = p.max_cycles;
+  o.solver = p.max_flow == "boost" ? gc::Solver::kBoost : gc::Solver::kOwn;
+  return o;
+}
+
+GraphCutMatcher::GraphCutMatcher(const Params& params) : params_(params), options_(options_of(params)) {}
+
+namespace {
+
+// Labels -> float disparities; a pixel none of whose candidates x - d lies inside the matched
+// image had nothing to match (its label came from the smoothness term alone): kInvalid.
+void labels_to_disparity(const cv::Mat& labels, int min_disparity, int num_disparities, cv::Mat& out) {
+  out.create(labels.size(), CV_32FC1);
+  const int max_disparity = min_disparity + num_disparities - 1;
+  for (int y = 0; y < labels.rows; ++y) {
+    const std::int16_t* src = labels.ptr<std::int16_t>(y);
+    float* dst = out.ptr<float>(y);
+    for (int x = 0; x < labels.cols; ++x) {
+      const bool matchable = x - min_disparity >= 0 && x - max_disparity <= labels.cols - 1;
+      dst[x] = matchable ? static_cast<float>(min_disparity + src[x]) : Disparity::kInvalid;
+    }
+  }
+}
+
+}  // namespace
+
+void GraphCutMatcher::process(ProcessContext& ctx) {
+  const Image& left = ctx.require(kLeft);
+  const Image& right = ctx.require(kRight);
+  const auto roi = ctx.get(kRoiPort);
+  const std::uint64_t frame = ctx.frame_index();
+  const MatcherInputs in = prepare_inputs(left, right, /*need_gray=*/false, frame, unused_left_, unused_right_);
+  if (roi && params_.view == "right")
+    VP_THROW("frame " << frame << ": ROI matching is for the left view; disconnect 'roi' or use view: left");
+  if (roi && !roi->camera.empty() && !left.camera.empty() && roi->camera != left.camera)
+    VP_THROW("frame " << frame << ": the ROI is in camera '" << roi->camera << "' but the left image is camera '"
+                      << left.camera << "'; the matcher's ROI is in left-image pixels");
+
+  Disparity out;
+  out.min_disparity = params_.min_disparity;
+  out.num_disparities = params_.num_disparities;
+  out.camera = params_.view == "right" ? right.camera : left.camera;
+  const auto stopping = [&ctx] { return ctx.stop_requested(); };
+  gc::GcResult result;
+  try {
+    if (params_.view == "right") {
+      // The right view's map is the left view's map of the mirrored, swapped pair:
+      // x_l = x_r + d becomes x'_r = x'_l - d with x' = width - 1 - x.
+      cv::flip(in.right, flipped_left_, 1);
+      cv::flip(in.left, flipped_right_, 1);
+      result = matcher_.match(flipped_left_, flipped_right_, options_, stopping);
+      cv::Mat mirrored;
+      labels_to_disparity(result.labels, params_.min_disparity, params_.num_disparities, mirrored);
+      cv::flip(mirrored, out.values, 1);
+    } else if (!roi) {
+      result = matcher_.match(in.left, in.right, options_, stopping);
+      labels_to_disparity(result.labels, params_.min_disparity, params_.num_disparities, out.values);
+    } else {
+      out.values.create(in.left.size(), CV_32FC1);
+      out.values.setTo(Disparity::kInvalid);
+      const RoiPlan plan = plan_roi(roi->rect, in.left.size(), params_.min_disparity, params_.num_disparities,
+                                    params_.roi_context, /*min_size=*/2);
+      ++roi_frames_;
+      if (plan.roi.empty()) {
+        ++frames_;
+        ctx.put(kDisparity, std::move(out));
+        return;
+      }
+      result = matcher_.match(in.left(plan.crop), in.right(plan.crop), options_, stopping);
+      cv::Mat crop_values;
+      labels_to_disparity(result.labels, params_.min_disparity, params_.num_disparities, crop_values);
+      crop_values(cv::Rect(plan.roi.tl() - plan.crop.tl(), plan.roi.size())).copyTo(out.values(plan.roi));
+    }
+  } catch (const std::invalid_argument& e) {
+    VP_THROW("frame " << frame << ": " << e.what());
+  }
+  if (result.cancelled) {
+    ++cancelled_frames_;  // the run is stopping: the half-optimised map is not emitted
+    return;
+  }
+  ++frames_;
+  moves_ += static_cast<std::uint64_t>(result.moves);
+  last_cycles_ = result.cycles;
+  last_initial_energy_ = result.initial_energy;
+  last_final_energy_ = result.final_energy();
+  ctx.put(kDisparity, std::move(out));
+}
+
+Metrics GraphCutMatcher::metrics() const {
+  Metrics m;
+  m.values["frames_count"] = static_cast<double>(frames_);
+  m.values["roi_frames_count"] = static_cast<double>(roi_frames_);
+  m.values["cancelled_frames_count"] = static_cast<double>(cancelled_frames_);
+  m.values["gc_iterations"] = last_cycles_;
+  m.values["gc_moves_count"] = static_cast<double>(moves_);
+  m.values["gc_energy_initial"] = last_initial_energy_;
+  m.values["gc_energy_final"] = last_final_energy_;
+  m.values["gc_memory_bytes"] = static_cast<double>(matcher_.memory_bytes());
+  return m;
+}
+
+}  // namespace visionpipe::stereo

@@ -1,0 +1,104 @@
+// stereo.gc — global stereo matching by graph cuts: α-expansion (Boykov, Veksler, Zabih 2001) on a
+// rectified pair.
+//
+// Purpose: the accurate, slow matcher. Minimises E = sum_p D_p(d_p) + sum_pq w_pq V(d_p, d_q) over
+//          4-connected pixels (see gc_matcher.hpp for the exact terms): D a Birchfield–Tomasi
+//          dissimilarity truncated at data_truncation, V Potts or truncated linear, w_pq = lambda,
+//          times edge_factor where the left image's neighbours differ by less than edge_threshold
+//          (smooth inside uniform regions, cheap discontinuities at intensity edges). Expansion moves
+//          over every disparity in increasing order, each an exact minimum cut (own Boykov–Kolmogorov
+//          max-flow on the pixel grid by default; Boost.Graph's boykov_kolmogorov_max_flow with
+//          max_flow: boost, same result, slower: tests/bench/gc_bench.cpp), until a cycle lowers
+//          nothing or max_cycles cycles ran. Deterministic. Every pixel gets a disparity (occluded
+//          pixels are filled by the smoothness term; no occlusion term, no left-right check); only
+//          pixels whose every candidate lies outside the right image are Disparity::kInvalid.
+//          Gray and BGR 8-bit images are matched as they are (D is the mean over channels).
+//          The defaults were tuned once on tsukuba and kept for the other Middlebury pairs.
+//          ROI and view: right work as in stereo.bm (the ROI's crop is matched on its own, so
+//          results near the crop border differ from a full-image match).
+//          Memory: 2 bytes per pixel per disparity plus about 60 bytes per pixel (max_flow: own;
+//          about 400 with boost), kept between frames.
+//          Cancellable: a stopping run (ctx.stop_requested()) ends the frame between two moves;
+//          nothing is emitted for it.
+// Ports:   in  left (image), right (image)       rectified pair, 8-bit gray or BGR, same size
+//              roi (stereo.roi, optional)        region of the left image to match
+//          out disparity (disparity)             float pixels, invalid = Disparity::kInvalid
+// Params:  num_disparities        int 2..1024                  disparities searched (px)   default 16
+//          min_disparity          int -1024..1024              smallest disparity (px)     default 0
+//          data_truncation        int 1..255                   cap of the data cost (grey levels) default 20
+//          lambda                 int 0..65535                 smoothness weight (grey levels) default 10
+//          edge_threshold         int 0..256                   |I_p - I_q| below which lambda is
+//                                                              multiplied by edge_factor   default 8
+//          edge_factor            int 1..64                    that multiplier             default 2
+//          smoothness             enum potts | truncated_linear                            default potts
+//          smoothness_truncation  int 1..1024                  cap of |d_p - d_q| (truncated_linear) default 2
+//          max_cycles             int 1..100                   expansion cycles at most    default 3
+//          max_flow               enum own | boost             minimum-cut solver          default own
+//          roi_context            int 0..1024 (px)             context around a ROI        default 16
+//          view                   enum left | right            which view's disparity      default left
+// Errors:  process: images not 8-bit, left/right sizes or channel counts differ (names the
+//          frame), a ROI with view: right.
+// Metrics: frames_count, roi_frames_count, cancelled_frames_count, gc_iterations (cycles of the
+//          last frame), gc_moves_count (all frames), gc_energy_initial and gc_energy_final (last
+//          frame, grey levels), gc_memory_bytes.
+//
+//   - id: match
+//     stage: stereo.gc
+//     params: {num_disparities: 16, lambda: 10}
+//     inputs: {left: rectify.left, right: rectify.right}
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <visionpipe/visionpipe.hpp>
+
+#include "gc_matcher.hpp"
+#include "matcher_common.hpp"
+
+namespace visionpipe::stereo {
+
+class GraphCutMatcher final : public Stage {
+ public:
+  static constexpr std::string_view kName = "stereo.gc";
+  static constexpr std::string_view kSummary =
+      "graph-cut stereo (alpha-expansion, Birchfield-Tomasi data, adaptive Potts), dense float disparity";
+  static constexpr InputPort<Image> kLeft{"left", "rectified left image (8-bit gray or BGR)"};
+  static constexpr InputPort<Image> kRight{"right", "rectified right image, same size and channels"};
+  static constexpr OutputPort<Disparity> kDisparity{"disparity", "disparity of the left (or right) view, float px"};
+
+  struct Params {
+    int num_disparities = 16;
+    int min_disparity = 0;
+    int data_truncation = 20;
+    int lambda = 10;
+    int edge_threshold = 8;
+    int edge_factor = 2;
+    std::string smoothness = "potts";
+    int smoothness_truncation = 2;
+    int max_cycles = 3;
+    std::string max_flow = "own";
+    int roi_context = 16;
+    std::string view = "left";
+    static void declare(ParamBinder<Params>& b);
+  };
+
+  static Contract contract() { return Contract{}.input(kLeft).input(kRight).input(kRoiPort).output(kDisparity); }
+  explicit GraphCutMatcher(const Params& params);
+
+  void process(ProcessContext& ctx) override;
+  Metrics metrics() const override;
+
+  static gc::GcOptions options_of(const Params& params);
+
+ private:
+  Params params_;
+  gc::GcOptions options_;
+  gc::GcMatcher matcher_;
+  cv::Mat unused_left_, unused_right_, flipped_left_, flipped_right_;
+  std::uint64_t frames_ = 0, roi_frames_ = 0, cancelled_frames_ = 0, moves_ = 0;
+  int last_cycles_ = 0;
+  double last_initial_energy_ = 0, last_final_energy_ = 0;
+};
+
+}  // namespace visionpipe::stereo

@@ -1,0 +1,236 @@
+#include "gc_matcher.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+namespace visionpipe::stereo::gc {
+
+GcMatcher::GcMatcher() = default;
+GcMatcher::~GcMatcher() = default;
+
+int GcMatcher::pair_cost(int a, int b) const {
+  if (options_.smoothness == Smoothness::kPotts) return a != b;
+  return std::min(std::abs(a - b), options_.smoothness_truncation);
+}
+
+void GcMatcher::compute_data_costs(const cv::Mat& left, const cv::Mat& right) {
+  const int w = width_, h = height_, labels = options_.num_disparities, channels = left.channels();
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  data_.resize(n * static_cast<std::size_t>(labels));
+  const int truncation = 2 * options_.data_truncation;
+  // Per channel of one row: 2 * I and the min / max of the intensities interpolated half a pixel
+  // either way (Birchfield & Tomasi), all in half grey levels.
+  std::vector<int> l2(static_cast<std::size_t>(w) * channels), l_min(l2.size()), l_max(l2.size());
+  std::vector<int> r2(l2.size()), r_min(l2.size()), r_max(l2.size());
+  auto prepare = [&](const unsigned char* row, std::vector<int>& v2, std::vector<int>& vmin, std::vector<int>& vmax) {
+    for (int x = 0; x < w; ++x)
+      for (int c = 0; c < channels; ++c) {
+        const int i = row[x * channels + c];
+        const int before = x > 0 ? row[(x - 1) * channels + c] : i;
+        const int after = x + 1 < w ? row[(x + 1) * channels + c] : i;
+        const std::size_t k = static_cast<std::size_t>(x) * channels + c;
+        v2[k] = 2 * i;
+        vmin[k] = std::min({2 * i, i + before, i + after});
+        vmax[k] = std::max({2 * i, i + before, i + after});
+      }
+  };
+  for (int y = 0; y < h; ++y) {
+    prepare(left.ptr<unsigned char>(y), l2, l_min, l_max);
+    prepare(right.ptr<unsigned char>(y), r2, r_min, r_max);
+    for (int label = 0; label < labels; ++label) {
+      const int d = options_.min_disparity + label;
+      std::int16_t* out = &data_[static_cast<std::size_t>(label) * n + static_cast<std::size_t>(y) * w];
+      for (int x = 0; x < w; ++x) {
+        const int xr = x - d;
+        if (xr < 0 || xr >= w) {
+          out[x] = static_cast<std::int16_t>(truncation);
+          continue;
+        }
+        int sum = 0;
+        for (int c = 0; c < channels; ++c) {
+          const std::size_t kl = static_cast<std::size_t>(x) * channels + c;
+          const std::size_t kr = static_cast<std::size_t>(xr) * channels + c;
+          const int left_to_right = std::max({0, l2[kl] - r_max[kr], r_min[kr] - l2[kl]});
+          const int right_to_left = std::max({0, r2[kr] - l_max[kl], l_min[kl] - r2[kr]});
+          sum += std::min(left_to_right, right_to_left);
+        }
+        const int mean = (sum + channels / 2) / channels;
+        out[x] = static_cast<std::int16_t>(std::min(mean, truncation));
+      }
+    }
+  }
+}
+
+void GcMatcher::compute_weights(const cv::Mat& left) {
+  const int w = width_, h = height_, channels = left.channels();
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  weight_right_.assign(n, 0);
+  weight_down_.assign(n, 0);
+  const int base = 2 * options_.lambda, strong = base * options_.edge_factor;
+  auto difference = [&](const unsigned char* a, const unsigned char* b) {
+    int largest = 0;
+    for (int c = 0; c < channels; ++c) largest = std::max(largest, std::abs(int(a[c]) - int(b[c])));
+    return largest;
+  };
+  for (int y = 0; y < h; ++y) {
+    const unsigned char* row = left.ptr<unsigned char>(y);
+    const unsigned char* below = y + 1 < h ? left.ptr<unsigned char>(y + 1) : nullptr;
+    for (int x = 0; x < w; ++x) {
+      const std::size_t p = static_cast<std::size_t>(y) * w + x;
+      const unsigned char* here = row + x * channels;
+      if (x + 1 < w)
+        weight_right_[p] = difference(here, here + channels) < options_.edge_threshold ? strong : base;
+      if (below) weight_down_[p] = difference(here, below + x * channels) < options_.edge_threshold ? strong : base;
+    }
+  }
+}
+
+std::int64_t GcMatcher::energy_internal(const std::vector<std::int16_t>& labels) const {
+  const int w = width_, h = height_;
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  std::int64_t e = 0;
+  for (std::size_t p = 0; p < n; ++p) e += data_[static_cast<std::size_t>(labels[p]) * n + p];
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t p = static_cast<std::size_t>(y) * w + x;
+      if (x + 1 < w) e += std::int64_t(weight_right_[p]) * pair_cost(labels[p], labels[p + 1]);
+      if (y + 1 < h) e += std::int64_t(weight_down_[p]) * pair_cost(labels[p], labels[p + w]);
+    }
+  return e;
+}
+
+double GcMatcher::energy(const cv::Mat& labels) const {
+  if (labels.type() != CV_16SC1 || labels.cols != width_ || labels.rows != height_)
+    throw std::invalid_argument("gc: labels must be CV_16SC1 of the size last matched");
+  std::vector<std::int16_t> flat(labels.begin<std::int16_t>(), labels.end<std::int16_t>());
+  for (const std::int16_t l : flat)
+    if (l < 0 || l >= options_.num_disparities) throw std::invalid_argument("gc: label out of range");
+  return static_cast<double>(energy_internal(flat)) / 2.0;
+}
+
+std::size_t GcMatcher::memory_bytes() const {
+  std::size_t bytes = data_.capacity() * sizeof(std::int16_t) +
+                      (weight_right_.capacity() + weight_down_.capacity() + unary_sink_.capacity()) * 4 +
+                      labels_.capacity() * 2 + sink_side_.capacity() +
+                      (problem_.source.capacity() * 6) * sizeof(Capacity);
+  if (own_) bytes += own_->memory_bytes();
+  if (boost_) bytes += boost_->memory_bytes();
+  return bytes;
+}
+
+GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOptions& options,
+                          const std::function<bool()>& cancelled) {
+  if (left.empty() || left.size() != right.size() || left.type() != right.type() ||
+      (left.type() != CV_8UC1 && left.type() != CV_8UC3))
+    throw std::invalid_argument("gc: the pair must be two non-empty 8-bit gray or BGR images of one size and type");
+  if (options.num_disparities < 1 || options.num_disparities > 32767)
+    throw std::invalid_argument("gc: num_disparities must be in [1, 32767], got " +
+                                std::to_string(options.num_disparities));
+  if (options.data_truncation < 1 || options.data_truncation > 255 || options.lambda < 0 || options.edge_factor < 1 ||
+      options.smoothness_truncation < 1 || options.max_cycles < 1 || options.edge_threshold < 0)
+    throw std::invalid_argument("gc: an option is out of range (see GcOptions)");
+  // w_pq * V must stay far from int32 overflow in the cut capacities: 2 * lambda * factor * V * 4.
+  if (static_cast<std::int64_t>(options.lambda) * options.edge_factor *
+          (options.smoothness == Smoothness::kPotts ? 1 : options.smoothness_truncation) >
+      (1 << 24))
+    throw std::invalid_argument("gc: lambda * edge_factor * smoothness_truncation must be <= 2^24");
+  options_ = options;
+  width_ = left.cols;
+  height_ = left.rows;
+  const int w = width_, h = height_, labels = options_.num_disparities;
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  compute_data_costs(left, right);
+  compute_weights(left);
+
+  // Winner-take-all start (first minimum: deterministic).
+  labels_.assign(n, 0);
+  for (int label = 1; label < labels; ++label) {
+    const std::int16_t* cost = &data_[static_cast<std::size_t>(label) * n];
+    for (std::size_t p = 0; p < n; ++p)
+      if (cost[p] < data_[static_cast<std::size_t>(labels_[p]) * n + p]) labels_[p] = static_cast<std::int16_t>(label);
+  }
+
+  MaxFlowSolver* solver = nullptr;
+  if (options_.solver == Solver::kOwn) {
+    if (!own_) own_ = make_grid_solver();
+    solver = own_.get();
+  } else {
+    if (!boost_) boost_ = make_boost_solver();
+    solver = boost_.get();
+  }
+  problem_.resize(w, h);
+  unary_sink_.resize(n);
+
+  GcResult result;
+  std::int64_t energy = energy_internal(labels_);
+  result.initial_energy = static_cast<double>(energy) / 2.0;
+  for (int cycle = 0; cycle < options_.max_cycles && !result.cancelled; ++cycle) {
+    bool lowered = false;
+    for (int alpha = 0; alpha < labels; ++alpha) {
+      if (cancelled && cancelled()) {
+        result.cancelled = true;
+        break;
+      }
+      // The move's binary energy: x_p = 0 keeps f_p, x_p = 1 takes alpha. Each pair term
+      // E(x_p, x_q) = A (0,0), B (0,1), C (1,0), 0 (1,1) becomes A + (C - A) x_p - C x_q +
+      // (B + C - A) (1 - x_p) x_q (Kolmogorov & Zabih 2004); B + C - A >= 0 because V is a metric.
+      std::fill(unary_sink_.begin(), unary_sink_.end(), 0);
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const std::size_t p = static_cast<std::size_t>(y) * w + x;
+          const int fp = labels_[p];
+          const int b_right = x + 1 < w ? weight_right_[p] : 0, b_down = y + 1 < h ? weight_down_[p] : 0;
+          if (b_right) {
+            const int fq = labels_[p + 1];
+            const int a = b_right * pair_cost(fp, fq), b = b_right * pair_cost(fp, alpha),
+                      c = b_right * pair_cost(alpha, fq);
+            unary_sink_[p] += c - a;
+            unary_sink_[p + 1] -= c;
+            problem_.right_forward[p] = b + c - a;
+          } else {
+            problem_.right_forward[p] = 0;
+          }
+          problem_.right_backward[p] = 0;
+          if (b_down) {
+            const int fq = labels_[p + w];
+            const int a = b_down * pair_cost(fp, fq), b = b_down * pair_cost(fp, alpha),
+                      c = b_down * pair_cost(alpha, fq);
+            unary_sink_[p] += c - a;
+            unary_sink_[p + w] -= c;
+            problem_.down_forward[p] = b + c - a;
+          } else {
+            problem_.down_forward[p] = 0;
+          }
+          problem_.down_backward[p] = 0;
+        }
+      const std::int16_t* alpha_cost = &data_[static_cast<std::size_t>(alpha) * n];
+      for (std::size_t p = 0; p < n; ++p) {
+        const int keep = data_[static_cast<std::size_t>(labels_[p]) * n + p];
+        const int take = alpha_cost[p] + unary_sink_[p];
+        problem_.source[p] = std::max(take - keep, 0);  // paid when p takes alpha
+        problem_.sink[p] = std::max(keep - take, 0);    // paid when p keeps its label
+      }
+      solver->solve(problem_, sink_side_);
+      for (std::size_t p = 0; p < n; ++p)
+        if (sink_side_[p]) labels_[p] = static_cast<std::int16_t>(alpha);
+      const std::int64_t after = energy_internal(labels_);
+      if (after < energy) {
+        lowered = true;
+        ++result.moves_changing;
+      }
+      energy = after;
+      ++result.moves;
+      result.energy_per_move.push_back(static_cast<double>(energy) / 2.0);
+    }
+    ++result.cycles;
+    if (!result.cancelled) result.energy_per_cycle.push_back(static_cast<double>(energy) / 2.0);
+    if (!lowered) break;
+  }
+  result.labels = cv::Mat(h, w, CV_16SC1);
+  std::copy(labels_.begin(), labels_.end(), result.labels.begin<std::int16_t>());
+  return result;
+}
+
+}  // namespace visionpipe::stereo::gc

@@ -1,0 +1,99 @@
+// The stereo energy stereo.gc minimises, and the α-expansion (Boykov, Veksler, Zabih, PAMI 2001)
+// that minimises it. A library of its own so that tests and the benchmark call it directly.
+//
+// Energy of a labelling f (f_p = disparity of left pixel p minus min_disparity):
+//   E(f) = sum_p D_p(f_p) + sum_{p,q 4-neighbours} w_pq * V(f_p, f_q)
+//   D_p(d)  Birchfield–Tomasi dissimilarity of left pixel (x, y) and right pixel (x - d, y) (both
+//           linearly interpolated half a pixel either way; mean over colour channels), truncated
+//           at data_truncation; a right pixel outside the image costs data_truncation.
+//   V(a, b) Potts: [a != b]; truncated linear: min(|a - b|, smoothness_truncation).
+//   w_pq    lambda * (|I_p - I_q| < edge_threshold ? edge_factor : 1), I the left image (largest
+//           channel difference): smoothing is stronger inside uniform regions than across edges.
+// Costs are kept as integers in half grey levels (Birchfield–Tomasi's interpolation halves); the
+// energies reported are in grey levels.
+//
+// Optimisation: start from the winner-take-all labelling of D, then cycles of expansion moves,
+// α = 0, 1, ..., L - 1 in that order (deterministic); each move is an exact minimum cut, so the
+// energy never increases. Stops after a cycle that lowered nothing, after max_cycles cycles, or
+// when `cancelled` returns true (checked before every move; the labelling is then the best so far).
+//
+// Memory: 2 bytes per pixel per label (the data cost volume, int16) plus about 60 bytes per pixel
+// independent of the labels (labels, weights, the cut problem and the own max-flow's arrays);
+// Boost's solver needs about 400 bytes per pixel instead.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "gc_maxflow.hpp"
+
+namespace visionpipe::stereo::gc {
+
+enum class Smoothness { kPotts, kTruncatedLinear };
+enum class Solver { kOwn, kBoost };
+
+struct GcOptions {
+  int min_disparity = 0;
+  int num_disparities = 16;
+  int data_truncation = 20;   // grey levels
+  int lambda = 20;            // grey levels per unit of V
+  int edge_threshold = 8;     // grey levels
+  int edge_factor = 2;        // multiplies lambda inside uniform regions
+  Smoothness smoothness = Smoothness::kPotts;
+  int smoothness_truncation = 2;  // labels (truncated linear only)
+  int max_cycles = 4;
+  Solver solver = Solver::kOwn;
+};
+
+struct GcResult {
+  cv::Mat labels;                       // CV_16SC1, f_p in [0, num_disparities)
+  double initial_energy = 0;            // of the winner-take-all start
+  std::vector<double> energy_per_move;  // after every expansion move, in order
+  std::vector<double> energy_per_cycle; // after every completed cycle
+  int cycles = 0;                       // cycles run (the last may be partial when cancelled)
+  int moves = 0;
+  int moves_changing = 0;               // moves that lowered the energy
+  bool cancelled = false;
+  double final_energy() const { return energy_per_move.empty() ? initial_energy : energy_per_move.back(); }
+};
+
+// Matches a rectified 8-bit pair (gray or BGR, same size and type; checked with exceptions of type
+// std::invalid_argument). Scratch memory is kept between calls.
+class GcMatcher {
+ public:
+  GcMatcher();
+  ~GcMatcher();
+  GcMatcher(const GcMatcher&) = delete;
+  GcMatcher& operator=(const GcMatcher&) = delete;
+
+  GcResult match(const cv::Mat& left, const cv::Mat& right, const GcOptions& options,
+                 const std::function<bool()>& cancelled = {});
+
+  // E(labels) for the pair last matched (in grey levels): the same energy the moves minimise.
+  double energy(const cv::Mat& labels) const;
+  // Bytes held between calls for the last size matched.
+  std::size_t memory_bytes() const;
+
+ private:
+  void compute_data_costs(const cv::Mat& left, const cv::Mat& right);
+  void compute_weights(const cv::Mat& left);
+  std::int64_t energy_internal(const std::vector<std::int16_t>& labels) const;
+  int pair_cost(int a, int b) const;
+
+  GcOptions options_;
+  int width_ = 0, height_ = 0;
+  std::vector<std::int16_t> data_;             // [label][pixel], half grey levels
+  std::vector<std::int32_t> weight_right_, weight_down_;  // w_pq, half grey levels
+  std::vector<std::int16_t> labels_;
+  std::vector<std::int32_t> unary_sink_;       // per move: extra cost of x_p = 1
+  GridCutProblem problem_;
+  std::vector<std::uint8_t> sink_side_;
+  std::unique_ptr<MaxFlowSolver> own_, boost_;
+};
+
+}  // namespace visionpipe::stereo::gc

@@ -1,0 +1,51 @@
+// Minimum s-t cuts of the graphs one α-expansion move of stereo.gc builds: one node per pixel of a
+// W x H grid, a source and a sink edge per node, and an edge each way between 4-neighbours. The
+// topology is the same for every move of a frame, only the capacities change, so a solver builds
+// its graph once per image size and reuses it (and its memory) for every move.
+//
+// Two solvers of the same problem, for the benchmark (tests/bench/gc_bench.cpp) that decides which
+// stereo.gc uses:
+//   BoostGridMaxFlow  boost::boykov_kolmogorov_max_flow on a compressed_sparse_row_graph built
+//                     once per size (capacities copied in per move);
+//   GridMaxFlow       an own Boykov–Kolmogorov implementation (search trees grown from both
+//                     terminals, orphan adoption, no tree reuse between moves) over the grid's
+//                     implicit neighbour structure: no adjacency lists at all.
+// Both return the minimum cut value and, per node, whether it ends on the sink side. Minimum cuts
+// are not unique; both solvers put a node on the source side exactly when it is reachable from the
+// source in the final residual graph, so they return the same cut.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace visionpipe::stereo::gc {
+
+using Capacity = std::int32_t;
+
+// Capacities of one cut problem. Index p = y * width + x. right_* / down_* are the edges from p to
+// its right (p + 1) / lower (p + width) neighbour (forward) and back (backward); entries of the
+// last column (right_*) / last row (down_*) are ignored. All capacities must be >= 0.
+struct GridCutProblem {
+  int width = 0, height = 0;
+  std::vector<Capacity> source, sink;                 // source -> p, p -> sink
+  std::vector<Capacity> right_forward, right_backward;
+  std::vector<Capacity> down_forward, down_backward;
+  void resize(int w, int h);                          // sets sizes; contents unspecified
+  std::size_t nodes() const { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
+};
+
+class MaxFlowSolver {
+ public:
+  virtual ~MaxFlowSolver() = default;
+  // Minimum cut value; sink_side[p] = 1 when node p is not reachable from the source in the final
+  // residual graph (the side that costs problem.source[p] when cut).
+  virtual std::int64_t solve(const GridCutProblem& problem, std::vector<std::uint8_t>& sink_side) = 0;
+  // Bytes held between calls (graph and work arrays) for the last size solved.
+  virtual std::size_t memory_bytes() const = 0;
+};
+
+std::unique_ptr<MaxFlowSolver> make_boost_solver();
+std::unique_ptr<MaxFlowSolver> make_grid_solver();
+
+}  // namespace visionpipe::stereo::gc

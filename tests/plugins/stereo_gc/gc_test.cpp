@@ -1,0 +1,452 @@
+// stereo.gc: the graph-cut matcher through the one-stage harness (synthetic pairs with known
+// disparity, both views, ROI, parameter and input errors, determinism, Tsukuba accuracy) and its
+// library directly (the energy over the moves, cancellation, both max-flow solvers against a
+// brute-force minimum cut).
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <functional>
+#include <optional>
+#include <random>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "../stage_test_support.hpp"
+#include "../stereo/stereo_test_data.hpp"
+#include "stereo/gc_matcher.hpp"
+#include "stereo/gc_maxflow.hpp"
+#include "stereo/stereo_geometry.hpp"
+
+namespace {
+
+using namespace vp_test;
+using namespace vp_stereo_test;
+using visionpipe::Disparity;
+using visionpipe::Image;
+namespace gc = visionpipe::stereo::gc;
+
+// A rectified pair of two fronto-parallel textured planes: a background at disparity `back` and a
+// rectangle in front at `front`, each plane with its own random texture (blurred a little so that
+// neighbouring pixels correlate, as in a real image). x_right = x_left - d, as in Middlebury.
+struct SyntheticPair {
+  cv::Mat left, right;              // 8-bit gray
+  cv::Mat left_truth, right_truth;  // CV_32F disparity of every pixel of each view
+};
+
+SyntheticPair render_planes(cv::Size size, cv::Rect front_rect, int back, int front, unsigned seed,
+                            double noise_sigma = 0) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> grey(0, 255);
+  auto texture = [&] {
+    cv::Mat t(size.height, size.width + 64, CV_8UC1);
+    for (int y = 0; y < t.rows; ++y)
+      for (int x = 0; x < t.cols; ++x) t.at<unsigned char>(y, x) = static_cast<unsigned char>(grey(rng));
+    cv::GaussianBlur(t, t, cv::Size(3, 3), 0.8);
+    return t;
+  };
+  const cv::Mat back_texture = texture(), front_texture = texture();
+  SyntheticPair p;
+  p.left.create(size, CV_8UC1);
+  p.right.create(size, CV_8UC1);
+  p.left_truth.create(size, CV_32FC1);
+  p.right_truth.create(size, CV_32FC1);
+  // Texture coordinates are those of the left view (+32 so the right view never reads outside).
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      const bool left_front = front_rect.contains({x, y});
+      p.left.at<unsigned char>(y, x) = (left_front ? front_texture : back_texture).at<unsigned char>(y, x + 32);
+      p.left_truth.at<float>(y, x) = static_cast<float>(left_front ? front : back);
+      const bool right_front = front_rect.contains({x + front, y});
+      p.right.at<unsigned char>(y, x) = right_front ? front_texture.at<unsigned char>(y, x + front + 32)
+                                                    : back_texture.at<unsigned char>(y, x + back + 32);
+      p.right_truth.at<float>(y, x) = static_cast<float>(right_front ? front : back);
+    }
+  if (noise_sigma > 0) {
+    for (cv::Mat* img : {&p.left, &p.right}) {
+      cv::Mat noise(size, CV_16SC1);
+      cv::randn(noise, 0, noise_sigma);
+      cv::Mat sum;
+      img->convertTo(sum, CV_16SC1);
+      sum += noise;
+      sum.convertTo(*img, CV_8UC1);
+    }
+  }
+  return p;
+}
+
+// Percentage of pixels with an error above 1 px (invalid = bad), counted where the truth is
+// visible in the other view (the other view's truth at the matching pixel agrees) and the match
+// lies inside the image; `other_sign` = -1 for the left view (x_r = x_l - d), +1 for the right.
+double bad_percent(const cv::Mat& disparity, const cv::Mat& truth, const cv::Mat& other_truth, int other_sign) {
+  int counted = 0, bad = 0;
+  for (int y = 0; y < truth.rows; ++y)
+    for (int x = 0; x < truth.cols; ++x) {
+      const float d = truth.at<float>(y, x);
+      const int xo = x + other_sign * static_cast<int>(d);
+      if (xo < 0 || xo >= truth.cols || other_truth.at<float>(y, xo) != d) continue;
+      ++counted;
+      const float v = disparity.at<float>(y, x);
+      bad += !Disparity::is_valid(v) || std::abs(v - d) > 1.0f;
+    }
+  EXPECT_GT(counted, truth.total() / 2);
+  return 100.0 * bad / std::max(counted, 1);
+}
+
+// One frame through stereo.gc; a copy of its disparity (the packet belongs to the plugin).
+std::optional<Disparity> match(const std::string& params, const cv::Mat& left, const cv::Mat& right,
+                               const visionpipe::stereo::Roi* roi = nullptr,
+                               visionpipe::Metrics* metrics = nullptr) {
+  ScratchDir dir;
+  auto h = make_stage("stage: stereo.gc\nparams: {" + params + "}\n", dir.path());
+  h.push("left", Image{left, "left"});
+  h.push("right", Image{right, "right"});
+  if (roi) h.push("roi", *roi);
+  h.run_frame();
+  auto out = h.outputs_as<Disparity>("disparity");
+  EXPECT_EQ(out.size(), 1u);
+  h.close();
+  if (metrics) *metrics = h.metrics();
+  if (out.empty()) return std::nullopt;
+  Disparity copy = *out[0];
+  copy.values = out[0]->values.clone();
+  return copy;
+}
+
+const cv::Size kSize(128, 96);
+const cv::Rect kFront(40, 24, 48, 40);
+
+TEST(GraphCut, SyntheticPlanesAreRecoveredAlmostExactly) {
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 1);
+  visionpipe::Metrics metrics;
+  const auto d = match("num_disparities: 16", p.left, p.right, nullptr, &metrics);
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->min_disparity, 0);
+  EXPECT_EQ(d->num_disparities, 16);
+  EXPECT_EQ(d->camera, "left");
+  const double bad = bad_percent(d->values, p.left_truth, p.right_truth, -1);
+  // Two planes of random texture, no noise: only pixels next to the occluded strips may be off
+  // (measured 0 %); 0.5 % leaves room for a pixel-wide band along the occlusion edges.
+  EXPECT_LT(bad, 0.5);
+  std::cout << "[ figures  ] synthetic planes: " << bad << " % bad > 1 px; energy "
+            << metrics.values.at("gc_energy_initial") << " -> " << metrics.values.at("gc_energy_final") << " in "
+            << metrics.values.at("gc_iterations") << " cycles\n";
+  EXPECT_EQ(metrics.values.at("frames_count"), 1);
+  EXPECT_GE(metrics.values.at("gc_iterations"), 1);
+  EXPECT_LT(metrics.values.at("gc_energy_final"), metrics.values.at("gc_energy_initial"));
+  EXPECT_GT(metrics.values.at("gc_memory_bytes"), 2.0 * 16 * kSize.area());
+  // Columns x < min_disparity have nothing to match: here none (min 0), so every pixel is valid.
+  EXPECT_EQ(cv::countNonZero(d->values == Disparity::kInvalid), 0);
+}
+
+TEST(GraphCut, NoisySyntheticPairStaysAccurateAndBgrWorks) {
+  const SyntheticPair p = render_planes(kSize, kFront, 2, 7, 2, /*noise_sigma=*/4.0);
+  const auto gray = match("num_disparities: 12", p.left, p.right);
+  ASSERT_TRUE(gray);
+  // Noise of sigma 4 grey levels on both views; winner-take-all alone is off on several % here,
+  // the smoothness term pulls it back under 2 % (measured about 0.3 %).
+  EXPECT_LT(bad_percent(gray->values, p.left_truth, p.right_truth, -1), 2.0);
+  cv::Mat left_bgr, right_bgr;
+  cv::cvtColor(p.left, left_bgr, cv::COLOR_GRAY2BGR);
+  cv::cvtColor(p.right, right_bgr, cv::COLOR_GRAY2BGR);
+  const auto bgr = match("num_disparities: 12", left_bgr, right_bgr);
+  ASSERT_TRUE(bgr);
+  // Three equal channels: the mean over channels equals the gray cost, so the map is the same.
+  EXPECT_EQ(cv::countNonZero(bgr->values != gray->values), 0);
+}
+
+TEST(GraphCut, RightViewMatchesTheRightTruth) {
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 3);
+  const auto d = match("num_disparities: 16, view: right", p.left, p.right);
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->camera, "right");
+  EXPECT_LT(bad_percent(d->values, p.right_truth, p.left_truth, +1), 0.5);
+}
+
+TEST(GraphCut, NonZeroMinDisparityAndUnmatchableColumns) {
+  const SyntheticPair p = render_planes(kSize, kFront, 6, 11, 4);
+  const auto d = match("num_disparities: 8, min_disparity: 5", p.left, p.right);
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->min_disparity, 5);
+  EXPECT_LT(bad_percent(d->values, p.left_truth, p.right_truth, -1), 1.0);
+  // Columns 0..4 have no candidate inside the right image (x - 5 < 0): invalid; all others valid.
+  EXPECT_EQ(cv::countNonZero(d->values.colRange(0, 5) != Disparity::kInvalid), 0);
+  EXPECT_EQ(cv::countNonZero(d->values.colRange(5, kSize.width) == Disparity::kInvalid), 0);
+}
+
+TEST(GraphCut, RoiIsMatchedAndTheRestIsInvalid) {
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 5);
+  const visionpipe::stereo::Roi roi{cv::Rect(50, 30, 40, 30), "left"};
+  const auto d = match("num_disparities: 16", p.left, p.right, &roi);
+  ASSERT_TRUE(d);
+  cv::Mat outside = cv::Mat::ones(kSize, CV_8UC1);
+  outside(roi.rect).setTo(0);
+  EXPECT_EQ(cv::countNonZero((d->values != Disparity::kInvalid) & outside), 0);
+  const cv::Mat inside = d->values(roi.rect);
+  EXPECT_EQ(cv::countNonZero(inside == Disparity::kInvalid), 0);
+  // Inside the ROI the truth is recovered as in a full-image match.
+  int bad = 0;
+  for (int y = roi.rect.y; y < roi.rect.br().y; ++y)
+    for (int x = roi.rect.x; x < roi.rect.br().x; ++x)
+      bad += std::abs(d->values.at<float>(y, x) - p.left_truth.at<float>(y, x)) > 1.0f;
+  EXPECT_LT(bad, roi.rect.area() / 100) << "ROI pixels off by more than 1 px";
+  const visionpipe::stereo::Roi empty{cv::Rect(500, 500, 10, 10), "left"};
+  const auto none = match("num_disparities: 16", p.left, p.right, &empty);
+  ASSERT_TRUE(none);
+  EXPECT_EQ(cv::countNonZero(none->values != Disparity::kInvalid), 0);
+}
+
+TEST(GraphCut, TwoRunsAreBitIdentical) {
+  const SyntheticPair p = render_planes(kSize, kFront, 2, 7, 6, /*noise_sigma=*/6.0);
+  const auto a = match("num_disparities: 12", p.left, p.right);
+  const auto b = match("num_disparities: 12", p.left, p.right);
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(std::memcmp(a->values.data, b->values.data, a->values.total() * sizeof(float)), 0);
+  // The same stage object on a second frame gives the same map too (scratch memory reused).
+  ScratchDir dir;
+  auto h = make_stage("stage: stereo.gc\nparams: {num_disparities: 12}\n", dir.path());
+  for (int frame = 0; frame < 2; ++frame) {
+    h.push("left", Image{p.left, "left"});
+    h.push("right", Image{p.right, "right"});
+    h.run_frame();
+  }
+  const auto out = h.outputs_as<Disparity>("disparity");
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(cv::countNonZero(out[0]->values != a->values), 0);
+  EXPECT_EQ(cv::countNonZero(out[1]->values != a->values), 0);
+}
+
+TEST(GraphCut, BadParametersAreRefusedNamingTheKey) {
+  ScratchDir dir;
+  struct Case {
+    std::string params, key, words;
+  } cases[] = {
+      {"num_disparities: 0", "num_disparities", ""},
+      {"num_disparities: 1", "num_disparities", ""},
+      {"num_disparities: 2000", "num_disparities", ""},
+      {"min_disparity: 1500", "min_disparity", ""},
+      {"lambda: -1", "lambda", ""},
+      {"data_truncation: 0", "data_truncation", ""},
+      {"edge_factor: 0", "edge_factor", ""},
+      {"max_cycles: 0", "max_cycles", ""},
+      {"smoothness: linear", "smoothness", ""},
+      {"max_flow: fast", "max_flow", ""},
+      {"view: middle", "view", ""},
+      {"lambda: 65535, edge_factor: 64, smoothness: truncated_linear, smoothness_truncation: 1000", "lambda",
+       "16777216"},
+      {"lamda: 10", "lambda", "did you mean"},
+  };
+  for (const auto& c : cases) {
+    const std::string message =
+        error_of([&] { make_stage("stage: stereo.gc\nparams: {" + c.params + "}\n", dir.path()); });
+    EXPECT_NE(message.find(c.key), std::string::npos) << c.params << "\n" << message;
+    EXPECT_NE(message.find(c.words), std::string::npos) << c.params << "\n" << message;
+  }
+  // The same huge lambda is fine with Potts (no truncation factor).
+  EXPECT_NO_THROW(make_stage("stage: stereo.gc\nparams: {lambda: 65535, edge_factor: 64}\n", dir.path()));
+}
+
+TEST(GraphCut, InputErrorsNameTheFrame) {
+  const cv::Mat a(40, 60, CV_8UC1, cv::Scalar(1)), b(40, 62, CV_8UC1, cv::Scalar(1));
+  ScratchDir dir;
+  auto run = [&](const std::string& params, const cv::Mat& l, const cv::Mat& r, const visionpipe::stereo::Roi* roi) {
+    auto h = make_stage("stage: stereo.gc\nparams: {" + params + "}\n", dir.path());
+    h.push("left", Image{l, "left"});
+    h.push("right", Image{r, "right"});
+    if (roi) h.push("roi", *roi);
+    h.run_frame();
+  };
+  std::string message = error_of([&] { run("", a, b, nullptr); });
+  EXPECT_NE(message.find("frame 0"), std::string::npos) << message;
+  EXPECT_NE(message.find("62x40"), std::string::npos) << message;
+  const cv::Mat deep(40, 60, CV_16UC1, cv::Scalar(1));
+  message = error_of([&] { run("", deep, deep, nullptr); });
+  EXPECT_NE(message.find("8-bit"), std::string::npos) << message;
+  const visionpipe::stereo::Roi roi{cv::Rect(5, 5, 10, 10), "left"};
+  message = error_of([&] { run("view: right", a, a, &roi); });
+  EXPECT_NE(message.find("view: left"), std::string::npos) << message;
+  const visionpipe::stereo::Roi other{cv::Rect(5, 5, 10, 10), "right"};
+  message = error_of([&] { run("", a, a, &other); });
+  EXPECT_NE(message.find("camera 'right'"), std::string::npos) << message;
+}
+
+// --- the library directly ----------------------------------------------------------------------
+
+TEST(GraphCutEnergy, DecreasesMonotonicallyOverTheMovesAndMatchesItsDefinition) {
+  const SyntheticPair p = render_planes(kSize, kFront, 2, 7, 7, /*noise_sigma=*/8.0);
+  for (const gc::Smoothness smoothness : {gc::Smoothness::kPotts, gc::Smoothness::kTruncatedLinear}) {
+    gc::GcOptions o;
+    o.num_disparities = 12;
+    o.smoothness = smoothness;
+    o.max_cycles = 5;
+    gc::GcMatcher m;
+    const gc::GcResult r = m.match(p.left, p.right, o);
+    ASSERT_EQ(r.energy_per_move.size(), static_cast<std::size_t>(r.moves));
+    ASSERT_GE(r.moves, 12);
+    double previous = r.initial_energy;
+    for (std::size_t i = 0; i < r.energy_per_move.size(); ++i) {
+      EXPECT_LE(r.energy_per_move[i], previous) << "move " << i << " raised the energy";
+      previous = r.energy_per_move[i];
+    }
+    // Strictly lower overall: the noisy winner-take-all start is far from optimal.
+    EXPECT_LT(r.final_energy(), 0.5 * r.initial_energy);
+    // The reported energy is the energy of the labels returned, recomputed from its definition.
+    EXPECT_DOUBLE_EQ(m.energy(r.labels), r.final_energy());
+    // Stopping rule: the last full cycle lowered nothing, or max_cycles cycles ran.
+    ASSERT_FALSE(r.energy_per_cycle.empty());
+    if (r.cycles < o.max_cycles) {
+      ASSERT_GE(r.energy_per_cycle.size(), 2u);
+      EXPECT_EQ(r.energy_per_cycle.back(), r.energy_per_cycle[r.energy_per_cycle.size() - 2]);
+    }
+    // Converged, so a local optimum w.r.t. expansion moves: the labels are no worse than any
+    // relabelling of one pixel (a move every expansion contains).
+    ASSERT_LT(r.cycles, o.max_cycles) << "did not converge in " << o.max_cycles << " cycles";
+    cv::Mat labels = r.labels.clone();
+    for (const cv::Point q : {cv::Point(10, 10), cv::Point(60, 40), cv::Point(100, 80)})
+      for (int l = 0; l < o.num_disparities; ++l) {
+        const short keep = labels.at<short>(q);
+        labels.at<short>(q) = static_cast<short>(l);
+        EXPECT_GE(m.energy(labels), r.final_energy() - 1e-9) << "pixel " << q << " label " << l;
+        labels.at<short>(q) = keep;
+      }
+  }
+}
+
+TEST(GraphCutEnergy, CancellationStopsBetweenMoves) {
+  const SyntheticPair p = render_planes(kSize, kFront, 2, 7, 8, 4.0);
+  gc::GcOptions o;
+  o.num_disparities = 12;
+  int calls = 0;
+  gc::GcMatcher m;
+  const gc::GcResult r = m.match(p.left, p.right, o, [&] { return ++calls > 5; });
+  EXPECT_TRUE(r.cancelled);
+  EXPECT_EQ(r.moves, 5);
+  EXPECT_EQ(r.energy_per_move.size(), 5u);
+  EXPECT_TRUE(r.energy_per_cycle.empty());
+  EXPECT_EQ(r.labels.size(), kSize);
+}
+
+TEST(GraphCutEnergy, BoostAndOwnMaxFlowGiveTheSameLabels) {
+  const SyntheticPair p = render_planes(cv::Size(64, 48), cv::Rect(20, 12, 24, 20), 2, 6, 9, 6.0);
+  gc::GcOptions o;
+  o.num_disparities = 10;
+  gc::GcMatcher own, boost;
+  const gc::GcResult a = own.match(p.left, p.right, o);
+  o.solver = gc::Solver::kBoost;
+  const gc::GcResult b = boost.match(p.left, p.right, o);
+  EXPECT_EQ(cv::countNonZero(a.labels != b.labels), 0);
+  EXPECT_EQ(a.energy_per_move, b.energy_per_move);
+}
+
+// Minimum cut of a tiny grid by enumerating every labelling, against both solvers.
+std::int64_t brute_force_cut(const gc::GridCutProblem& g) {
+  const int n = static_cast<int>(g.nodes());
+  std::int64_t best = std::numeric_limits<std::int64_t>::max();
+  for (int mask = 0; mask < (1 << n); ++mask) {
+    auto sink = [&](int p) { return (mask >> p) & 1; };
+    std::int64_t cut = 0;
+    for (int y = 0; y < g.height; ++y)
+      for (int x = 0; x < g.width; ++x) {
+        const int p = y * g.width + x;
+        cut += sink(p) ? g.source[p] : g.sink[p];
+        if (x + 1 < g.width) {
+          if (!sink(p) && sink(p + 1)) cut += g.right_forward[p];
+          if (sink(p) && !sink(p + 1)) cut += g.right_backward[p];
+        }
+        if (y + 1 < g.height) {
+          if (!sink(p) && sink(p + g.width)) cut += g.down_forward[p];
+          if (sink(p) && !sink(p + g.width)) cut += g.down_backward[p];
+        }
+      }
+    best = std::min(best, cut);
+  }
+  return best;
+}
+
+// The value of the cut a solver's labelling describes.
+std::int64_t cut_value(const gc::GridCutProblem& g, const std::vector<std::uint8_t>& sink) {
+  std::int64_t cut = 0;
+  for (int y = 0; y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x) {
+      const int p = y * g.width + x;
+      cut += sink[p] ? g.source[p] : g.sink[p];
+      if (x + 1 < g.width) cut += !sink[p] && sink[p + 1] ? g.right_forward[p] : sink[p] && !sink[p + 1] ? g.right_backward[p] : 0;
+      if (y + 1 < g.height)
+        cut += !sink[p] && sink[p + g.width] ? g.down_forward[p] : sink[p] && !sink[p + g.width] ? g.down_backward[p] : 0;
+    }
+  return cut;
+}
+
+TEST(GraphCutMaxFlow, BothSolversFindTheMinimumCut) {
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> terminal(-30, 30), edge(0, 20);
+  auto own = gc::make_grid_solver();
+  auto boost = gc::make_boost_solver();
+  for (int trial = 0; trial < 60; ++trial) {
+    gc::GridCutProblem g;
+    const int w = 2 + trial % 3, h = 2 + (trial / 3) % 3;  // up to 4 x 4 = 16 nodes
+    g.resize(w, h);
+    for (std::size_t p = 0; p < g.nodes(); ++p) {
+      const int t = terminal(rng);
+      g.source[p] = std::max(t, 0);
+      g.sink[p] = std::max(-t, 0);
+      g.right_forward[p] = edge(rng);
+      g.right_backward[p] = edge(rng);
+      g.down_forward[p] = edge(rng);
+      g.down_backward[p] = edge(rng);
+    }
+    const std::int64_t expected = brute_force_cut(g);
+    std::vector<std::uint8_t> sink_own, sink_boost;
+    EXPECT_EQ(own->solve(g, sink_own), expected) << "trial " << trial;
+    EXPECT_EQ(boost->solve(g, sink_boost), expected) << "trial " << trial;
+    EXPECT_EQ(cut_value(g, sink_own), expected) << "trial " << trial;
+    EXPECT_EQ(sink_own, sink_boost) << "trial " << trial << ": the source side is what the source reaches";
+  }
+  // A larger random grid (no brute force): the two solvers agree on value and cut.
+  gc::GridCutProblem g;
+  g.resize(97, 61);
+  for (std::size_t p = 0; p < g.nodes(); ++p) {
+    const int t = terminal(rng) * 3;
+    g.source[p] = std::max(t, 0);
+    g.sink[p] = std::max(-t, 0);
+    g.right_forward[p] = edge(rng);
+    g.right_backward[p] = edge(rng);
+    g.down_forward[p] = edge(rng);
+    g.down_backward[p] = edge(rng);
+  }
+  std::vector<std::uint8_t> sink_own, sink_boost;
+  const std::int64_t flow = own->solve(g, sink_own);
+  EXPECT_EQ(boost->solve(g, sink_boost), flow);
+  EXPECT_EQ(cut_value(g, sink_own), flow);
+  EXPECT_EQ(sink_own, sink_boost);
+}
+
+// --- real data ---------------------------------------------------------------------------------
+
+TEST(GraphCut, TsukubaNonOccludedErrorIsAtMostTwoAndAHalfPercent) {
+  VP_REQUIRE_SHARED_DATA();
+  const MiddleburyScene& s = middlebury_scenes()[0];
+  const cv::Mat left = cv::imread(s.path(s.left).string(), cv::IMREAD_COLOR);
+  const cv::Mat right = cv::imread(s.path(s.right).string(), cv::IMREAD_COLOR);
+  const cv::Mat gt = cv::imread(s.path(s.gt).string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat nonocc = cv::imread(s.path("nonocc.png").string(), cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(left.empty() || right.empty() || gt.empty() || nonocc.empty()) << s.path("");
+  // Default parameters except the range: one run only (about 1.5 s on this machine).
+  const auto d = match("num_disparities: 16", left, right);
+  ASSERT_TRUE(d);
+  int counted = 0, bad = 0;
+  for (int y = 0; y < gt.rows; ++y)
+    for (int x = 0; x < gt.cols; ++x) {
+      if (nonocc.at<unsigned char>(y, x) != 255 || gt.at<unsigned char>(y, x) == 0) continue;
+      ++counted;
+      const float v = d->values.at<float>(y, x);
+      bad += !Disparity::is_valid(v) || std::abs(v - gt.at<unsigned char>(y, x) / s.gt_scale) > 1.0;
+    }
+  const double percent = 100.0 * bad / counted;
+  std::cout << "[ figures  ] Tsukuba stereo.gc defaults, colour: " << percent << " % bad > 1 px (nonocc)\n";
+  // Issue 5's goal: <= 2.5 % (Kolmogorov-Zabih's program: 2.5 %; BVZ's paper about 2 %); measured
+  // 1.98 % with the defaults. OpenCV SGBM gives 5.2 % on the same mask.
+  EXPECT_LE(percent, 2.5);
+}
+
+}  // namespace
