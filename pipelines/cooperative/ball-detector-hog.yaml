@@ -1,0 +1,34 @@
+# The paper's recognition rate on REAL data, HOG-only features: the held-back test part (25 %,
+# split_seed 1: 93 positive + 341 negative crops) of the RoboCup ball crops (see
+# ball-train-hog.yaml for the set and the split), each classified as a whole
+# (detect.hogcn_svm, whole_image) and scored by eval.detection in crops mode.
+#
+#   crops (io.labelled_images, split_part test) -> detect (detect.hogcn_svm, whole_image)
+#                                                -> evaluate (eval.detection, crops) -> metrics.json
+#
+# The model is the one ball-train-hog.yaml writes with --output out/cooperative from the
+# repository root; another one with --set detect.model=PATH.
+#   build/bin/visionpipe run pipelines/cooperative/ball-detector-hog.yaml --output out/cooperative/ball-hog
+# ball-detector-hogcn.yaml is this file with the HOG + Colour Names model.
+name: cooperative-ball-detector-hog
+description: >
+  Recognition rate of the HOG-only SVM on the held-back 25 % of the real RoboCup ball crops.
+nodes:
+  - id: crops
+    stage: io.labelled_images
+    params:
+      positives: ../../../shared/data/detect/robocup_msl_ball/pos
+      negatives: ../../../shared/data/detect/robocup_msl_ball/neg
+      crop_label: ball
+      split_fraction: 0.25
+      split_seed: 1
+      split_part: test
+  - id: detect
+    stage: detect.hogcn_svm
+    params: {model: ../../out/cooperative/hog-ball.json, features: hog, window_px: 32, cell_px: 4,
+             mode: whole_image, threshold: 0}
+    inputs: {image: crops.image}
+  - id: evaluate
+    stage: eval.detection
+    params: {mode: crops}
+    inputs: {detections: detect.detections, truth: crops.truth}

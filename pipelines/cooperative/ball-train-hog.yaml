@@ -1,0 +1,32 @@
+# The paper's detector on REAL data: the RoboCup Middle-Size-League ball crops of the shared data
+# folder (../shared/data/detect/robocup_msl_ball from the repository root, ../../../shared/data/...
+# from this file; not part of the repository: see its README.txt). 373 positive and 1365 negative
+# 32x32 crops (pos/, neg/, derived there from 456 labelled 608x800 frames). io.labelled_images
+# holds back a test part: 25 % of the positives and 25 % of the negatives, chosen by a hash of the
+# file name and split_seed 1 (93 + 341 crops); this pipeline trains on the other 75 % (280 + 1024).
+#
+#   crops (io.labelled_images, split_part train) -> train (train.hogcn_svm, features: hog)
+#                                                 -> <output>/hog-ball.json
+#
+# Run from the repository root, so that ball-detector-hog.yaml finds the model:
+#   build/bin/visionpipe run pipelines/cooperative/ball-train-hog.yaml --output out/cooperative
+#   build/bin/visionpipe run pipelines/cooperative/ball-detector-hog.yaml --output out/cooperative/ball-hog
+# ball-train-hogcn.yaml is this file with HOG + Colour Names features.
+name: cooperative-ball-train-hog
+description: >
+  Trains the HOG-only linear SVM on the training part (75 %) of the real RoboCup ball crops.
+nodes:
+  - id: crops
+    stage: io.labelled_images
+    params:
+      positives: ../../../shared/data/detect/robocup_msl_ball/pos
+      negatives: ../../../shared/data/detect/robocup_msl_ball/neg
+      crop_label: ball
+      split_fraction: 0.25
+      split_seed: 1
+      split_part: train
+  - id: train
+    stage: train.hogcn_svm
+    params: {model: hog-ball.json, features: hog, window_px: 32, cell_px: 4, C: 1,
+             random_negatives_per_frame: 0, flip_positives: true}
+    inputs: {image: crops.image, truth: crops.truth}

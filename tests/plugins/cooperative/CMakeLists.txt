@@ -1,0 +1,11 @@
+# The cooperative detector pipelines (pipelines/cooperative) run through the visionpipe CLI.
+if(NOT (TARGET visionpipe_plugin_io AND TARGET visionpipe_plugin_eval AND TARGET visionpipe_plugin_hogcn
+        AND TARGET visionpipe_plugin_sim))
+  message(STATUS "tests/plugins/cooperative: the io, eval, hogcn or sim plugin is switched off; not built")
+  return()
+endif()
+visionpipe_add_test(plugin_cooperative_test
+  SOURCES cooperative_test.cpp ${PROJECT_SOURCE_DIR}/tests/cli/process.cpp
+  LIBRARIES opencv_imgcodecs nlohmann_json::nlohmann_json)
+add_dependencies(plugin_cooperative_test visionpipe visionpipe_plugin_io visionpipe_plugin_eval
+                 visionpipe_plugin_hogcn visionpipe_plugin_sim)

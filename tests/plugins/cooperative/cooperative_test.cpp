@@ -1,0 +1,141 @@
+// The pipelines of pipelines/cooperative run through the visionpipe CLI: train the paper's SVM with
+// HOG and with HOG + Colour Names features, score both on held-back crops, and check that the
+// Colour Names help (the RGB-D + IMU cooperative localisation paper: 73.08 % HOG alone, 89.26 %
+// HOG + CN on its 200 test images). The figures are deterministic (seeded renderer, seeded split,
+// deterministic SVM); the bounds sit a few points below the measured values (given with each), so
+// a real regression fails while small changes of renderer or trainer do not.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "../../cli/process.hpp"
+#include "../stage_test_support.hpp"
+
+namespace {
+
+using namespace vp_test;
+using visionpipe::cli_test::ProcessResult;
+using visionpipe::cli_test::run_process;
+
+const fs::path kPipelines = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "cooperative";
+
+ProcessResult run_pipeline(const std::string& name, const fs::path& output, std::vector<std::string> sets = {}) {
+  std::vector<std::string> args = {"run", (kPipelines / name).string(), "--output", output.string()};
+  for (auto& s : sets) {
+    args.push_back("--set");
+    args.push_back(std::move(s));
+  }
+  return run_process(VISIONPIPE_CLI, args, std::chrono::seconds(120));
+}
+
+nlohmann::json metrics_of(const fs::path& output) {
+  std::ifstream in(output / "metrics.json");
+  return nlohmann::json::parse(in);
+}
+
+struct Scores {
+  double hog = 0, hogcn = 0;
+  nlohmann::json hog_metrics, hogcn_metrics;
+};
+
+// Trains with <prefix>train-<features>.yaml, then scores with <prefix>detector-<features>.yaml.
+Scores train_and_score(const std::string& prefix, const std::string& model_suffix, const fs::path& dir,
+                       const std::vector<std::string>& extra_sets = {}) {
+  Scores s;
+  for (const std::string features : {"hog", "hogcn"}) {
+    const ProcessResult train = run_pipeline(prefix + "train-" + features + ".yaml", dir, extra_sets);
+    EXPECT_EQ(train.exit_code, 0) << train.err;
+    const fs::path model = dir / (features + "-" + model_suffix + ".json");
+    EXPECT_TRUE(fs::is_regular_file(model)) << model;
+    const fs::path out = dir / features;
+    std::vector<std::string> sets = extra_sets;
+    sets.push_back("detect.model=" + model.string());
+    const ProcessResult detect = run_pipeline(prefix + "detector-" + features + ".yaml", out, sets);
+    EXPECT_EQ(detect.exit_code, 0) << detect.err;
+    const auto m = metrics_of(out);
+    (features == "hog" ? s.hog : s.hogcn) = m.at("evaluate").at("recognition_rate_pct").get<double>();
+    (features == "hog" ? s.hog_metrics : s.hogcn_metrics) = m;
+  }
+  return s;
+}
+
+// Synthetic robot crops: 600 training crops (seed 1), 200 test crops (seed 2).
+// Measured: HOG 87.5 %, HOG + CN 91.0 % (of 200: 175 vs 182 correct). Bounds 80 % and 85 %: 15
+// and 12 more misclassified crops than measured.
+TEST(Cooperative, SyntheticHogCnBeatsHog) {
+  ScratchDir dir;
+  const Scores s = train_and_score("", "synthetic", dir.path());
+  EXPECT_DOUBLE_EQ(s.hog_metrics.at("evaluate").at("samples").get<double>(), 200);
+  EXPECT_GE(s.hog, 80.0);
+  EXPECT_GE(s.hogcn, 85.0);
+  EXPECT_GT(s.hogcn, s.hog);
+  // Both report precision, recall and AP alongside the rate.
+  for (const auto* m : {&s.hog_metrics, &s.hogcn_metrics})
+    for (const char* key : {"precision_pct", "recall_pct", "average_precision_pct", "true_negative_rate_pct"})
+      EXPECT_TRUE(m->at("evaluate").contains(key)) << key;
+}
+
+fs::path ball_set() {
+  fs::path data;
+  if (const char* env = std::getenv("VISIONPIPE_DATA"); env && *env)
+    data = env;
+  else
+    data = fs::path(VISIONPIPE_SOURCE_DIR) / ".." / "shared" / "data";
+  return data / "detect" / "robocup_msl_ball";
+}
+
+// Real RoboCup ball crops, 25 % held back (split_seed 1): 1304 training and 434 test crops
+// (93 positive, 341 negative). Measured: HOG 96.54 %, HOG + CN 98.39 % (419 vs 427 of 434
+// correct). Bounds 93 % and 95 %: 15 more misclassified crops than measured each.
+TEST(Cooperative, RealBallCropsHogCnBeatsHog) {
+  const fs::path set = ball_set();
+  if (!fs::is_directory(set / "pos")) GTEST_SKIP() << "no ball set at " << set << " (set VISIONPIPE_DATA)";
+  ScratchDir dir;
+  const std::vector<std::string> sets = {"crops.positives=" + (set / "pos").string(),
+                                         "crops.negatives=" + (set / "neg").string()};
+  const Scores s = train_and_score("ball-", "ball", dir.path(), sets);
+  const auto& evaluate = s.hog_metrics.at("evaluate");
+  EXPECT_DOUBLE_EQ(evaluate.at("positives").get<double>(), 93);
+  EXPECT_DOUBLE_EQ(evaluate.at("negatives").get<double>(), 341);
+  EXPECT_GE(s.hog, 93.0);
+  EXPECT_GE(s.hogcn, 95.0);
+  EXPECT_GT(s.hogcn, s.hog);
+}
+
+TEST(Cooperative, EmptyTrainingFolderIsAClearErrorAndWritesNoModel) {
+  ScratchDir dir;
+  fs::create_directories(dir / "empty");
+  fs::create_directories(dir / "neg");
+  ASSERT_TRUE(cv::imwrite((dir / "neg" / "n.png").string(), cv::Mat(32, 32, CV_8UC3, cv::Scalar::all(9))));
+  const ProcessResult r = run_pipeline("ball-train-hog.yaml", dir / "out",
+                                       {"crops.positives=" + (dir / "empty").string(),
+                                        "crops.negatives=" + (dir / "neg").string(), "crops.split_part=all"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("`positives`: folder '" + (dir / "empty").string() + "' holds no image"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "hog-ball.json"));
+}
+
+// Crops smaller than the smallest object the trainer accepts (min_positive_px, 8 px): refused,
+// naming the size. (Crops between that and the 32 px window are scaled up to the window.)
+TEST(Cooperative, CropsSmallerThanTheWindowMinimumAreAClearError) {
+  ScratchDir dir;
+  for (const char* sub : {"pos", "neg"}) {
+    fs::create_directories(dir / sub);
+    for (int i = 0; i < 3; ++i)
+      ASSERT_TRUE(cv::imwrite((dir / sub / cv::format("c%d.png", i)).string(), cv::Mat(6, 6, CV_8UC3, cv::Scalar::all(i))));
+  }
+  const ProcessResult r = run_pipeline("ball-train-hog.yaml", dir / "out",
+                                       {"crops.positives=" + (dir / "pos").string(),
+                                        "crops.negatives=" + (dir / "neg").string(), "crops.split_part=all"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("smaller than min_positive_px"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("c0"), std::string::npos) << r.err;  // the frame's crop is named
+  EXPECT_FALSE(fs::exists(dir / "out" / "hog-ball.json"));
+}
+
+}  // namespace
