@@ -377,6 +377,27 @@ bool hit(const Object& o, double x, double y, Hit* out) {
   return false;
 }
 
+// Crops come in blocks of kLabelBlock consecutive indices holding round(p B (b+1)) - round(p B b)
+// positives (so any prefix of whole blocks has the exact fraction, rounded), at positions of the block
+// chosen by a seeded shuffle: the label is still a function of (seed, index) alone.
+constexpr std::uint64_t kLabelBlock = 20;
+
+bool is_positive_crop(std::uint64_t seed, std::uint64_t index, double fraction) {
+  const std::uint64_t block = index / kLabelBlock, slot = index % kLabelBlock;
+  const auto positives_before = [&](std::uint64_t blocks) {
+    return static_cast<std::uint64_t>(std::floor(fraction * static_cast<double>(kLabelBlock * blocks) + 0.5));
+  };
+  const std::uint64_t positives = positives_before(block + 1) - positives_before(block);
+  auto key = [&](std::uint64_t j) { return det::hash(seed, block, j, 0x1abe1ULL); };
+  const std::uint64_t mine = key(slot);
+  std::uint64_t rank = 0;
+  for (std::uint64_t j = 0; j < kLabelBlock; ++j) {
+    const std::uint64_t other = key(j);
+    rank += other < mine || (other == mine && j < slot);
+  }
+  return rank < positives;
+}
+
 // --- building objects -----------------------------------------------------------------------------
 
 cv::Matx33d rotation_zyx(double yaw, double pitch, double roll) {
@@ -826,7 +847,7 @@ RenderedSample DetectionSampleGenerator::render(std::uint64_t index) const {
     // distance U(min, max) m. The virtual focal length follows from the object's physical size, so the
     // floor behind it is seen at the right scale.
     const double size = cfg.crop_size;
-    out.positive = rng.uniform() < cfg.positive_fraction;
+    out.positive = is_positive_crop(cfg.seed, index, cfg.positive_fraction);
     out.negative = cfg.negatives[static_cast<size_t>(rng.integer(0, static_cast<int>(cfg.negatives.size()) - 1))];
     // Distance U(min, far) m, far = max_distance_m or, when nearer, where the mean transmission falls to
     // kMinTargetTransmission (a hazy crop at 3 m would show nothing at all).

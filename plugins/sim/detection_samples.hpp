@@ -50,7 +50,7 @@ struct GeneratorConfig {
   bool frames = false;        // false: one crop per sample; true: full frames
   int crop_size = 64;         // px, crops
   int width = 640, height = 480;  // px, frames
-  double positive_fraction = 0.5;  // crops: probability that a sample is a robot
+  double positive_fraction = 0.5;  // crops: fraction of robots, exact (rounded) in every block of 20
   std::vector<Water> waters{Water::kClear, Water::kStained, Water::kHazy};  // drawn uniformly
   std::vector<NegativeKind> negatives{NegativeKind::kStone, NegativeKind::kCoral, NegativeKind::kFish,
                                       NegativeKind::kBackground};  // drawn uniformly (frames: not background)

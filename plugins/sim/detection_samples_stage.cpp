@@ -41,7 +41,7 @@ void DetectionSamplesStage::Params::declare(ParamBinder<Params>& b) {
   b.field("width", &Params::width, "frame width (kind frames)").range(64, 4096).unit("px");
   b.field("height", &Params::height, "frame height (kind frames)").range(64, 4096).unit("px");
   b.field("positive_fraction", &Params::positive_fraction,
-          "kind crops: probability that a crop shows a robot (drawn per crop)")
+          "kind crops: fraction of crops showing a robot, exact in every block of 20 frames (shuffled in it)")
       .range(0.0, 1.0);
   b.field("water", &Params::water, "water conditions, drawn uniformly per sample")
       .check(names_among({"clear", "stained", "hazy"}));

@@ -21,7 +21,8 @@
 //   seed               int      >= 0; with the frame index the only source of randomness
 //   size               int      crop side, px (16..512)
 //   width, height      int      frame size, px (64..4096)
-//   positive_fraction  double   crops: probability that a crop shows a robot (Bernoulli per crop)
+//   positive_fraction  double   crops: fraction of crops that show a robot; exact (rounded) in every
+//                               block of 20 consecutive frames, shuffled within the block by the seed
 //   water              [enum]   conditions drawn uniformly per sample: clear, stained, hazy
 //   negatives          [enum]   negative kinds drawn uniformly per negative crop: stone, coral, fish,
 //                               background (frames: the distractor kinds; background is ignored)

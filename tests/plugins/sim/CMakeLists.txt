@@ -12,7 +12,7 @@ endif()
 # sim.detection_samples: the generator directly and the stage through the harness.
 if(TARGET visionpipe_detection_samples_lib)
   visionpipe_add_test(plugin_sim_detection_samples_test
-    SOURCES detection_samples_test.cpp
+    SOURCES detection_samples_test.cpp detection_pipeline_test.cpp
     LIBRARIES visionpipe_detection_samples_lib opencv_imgproc)
-  add_dependencies(plugin_sim_detection_samples_test visionpipe_plugin_sim)
+  add_dependencies(plugin_sim_detection_samples_test visionpipe_plugin_sim visionpipe_plugin_io visionpipe)
 endif()

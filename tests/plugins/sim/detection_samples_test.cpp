@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -87,18 +88,20 @@ TEST(DetectionSamples, DifferentSeedOrIndexDiffers) {
 }
 
 TEST(DetectionSamples, PositiveFractionRespected) {
-  // Crops are Bernoulli(p) draws: over 400 crops the count of positives has a standard deviation of
-  // sqrt(400 p (1 - p)) <= 10; the bound is 4 standard deviations (a fixed seed: the test cannot flake).
-  for (double p : {0.0, 0.3, 0.75, 1.0}) {
+  // Labels come in blocks of 20 with round(20 p (b+1)) - round(20 p b) positives: any prefix of whole
+  // blocks holds exactly round(n p) positives, and a block is shuffled, not a fixed pattern.
+  for (double p : {0.0, 0.3, 0.55, 0.75, 1.0}) {
     GeneratorConfig c = crops(7, 16);
     c.samples = 1;
     c.positive_fraction = p;
     const DetectionSampleGenerator g(c);
     int positives = 0;
-    const int n = 400;
+    const int n = 200;
+    std::vector<bool> labels;
     for (int k = 0; k < n; ++k) {
       const RenderedSample s = g.render(static_cast<std::uint64_t>(k));
       positives += s.positive;
+      labels.push_back(s.positive);
       // A positive crop shows exactly one robot; a negative one a negative kind (or nothing).
       if (s.positive) {
         ASSERT_EQ(s.objects.size(), 1u);
@@ -110,9 +113,21 @@ TEST(DetectionSamples, PositiveFractionRespected) {
         EXPECT_NE(s.objects[0].kind, ObjectKind::kRobot);
       }
     }
-    const double sigma = std::sqrt(n * p * (1 - p));
-    EXPECT_NEAR(positives, n * p, 4 * sigma + 1e-9) << "positive_fraction " << p;
+    EXPECT_EQ(positives, static_cast<int>(std::lround(n * p))) << "positive_fraction " << p;
+    if (p > 0 && p < 1) {
+      int differing_blocks = 0;  // the shuffle differs between blocks
+      for (int b = 1; b < n / 20; ++b)
+        differing_blocks += !std::equal(labels.begin() + 20 * b, labels.begin() + 20 * b + 20, labels.begin());
+      EXPECT_GT(differing_blocks, 5) << "positive_fraction " << p;
+    }
   }
+  // Another seed shuffles differently.
+  GeneratorConfig c1 = crops(1, 16), c2 = crops(2, 16);
+  c1.samples = c2.samples = 1;
+  const DetectionSampleGenerator g1(c1), g2(c2);
+  int differ = 0;
+  for (std::uint64_t k = 0; k < 40; ++k) differ += g1.render(k).positive != g2.render(k).positive;
+  EXPECT_GT(differ, 4);
 }
 
 TEST(DetectionSamples, NegativeKindsAllDrawn) {
@@ -209,16 +224,20 @@ WaterStats stats_of(Water water) {
 
 TEST(DetectionSamples, WaterConditionsChangeTheStatistics) {
   const WaterStats clear = stats_of(Water::kClear), stained = stats_of(Water::kStained), hazy = stats_of(Water::kHazy);
-  // Hazy water attenuates about 5x more than clear water in green/blue (0.7 vs 0.07-0.05 per m): the
-  // robot's contrast against the veil falls. Measured (seed 5): clear ~ 40, hazy ~ 15 grey levels;
-  // the bound asks only for a 1.5x drop.
+  // Hazy water attenuates about 5x more than clear water in green/blue (0.7 vs 0.07-0.05 per m) and
+  // blurs: the robot's contrast against the veil falls. Measured (seed 5, 40 crops each): grey-level
+  // standard deviation clear 34.5, stained 23.7, hazy 19.9; mean transmission 0.80, 0.47, 0.48. The
+  // bounds ask for a 1.5x drop in haze and any drop in stained water.
   EXPECT_LT(hazy.contrast * 1.5, clear.contrast) << "clear " << clear.contrast << ", hazy " << hazy.contrast;
+  EXPECT_LT(stained.contrast, clear.contrast);
   EXPECT_LT(hazy.transmission, clear.transmission);
   EXPECT_LT(stained.transmission, clear.transmission);
-  // Colour cast: clear water is blue (veil b > r by ~100 levels), stained water olive (g > b, r > b).
-  EXPECT_GT(clear.blue_minus_red, 40) << clear.blue_minus_red;
-  EXPECT_LT(stained.blue_minus_red, -10) << stained.blue_minus_red;
+  // Colour cast: clear water is blue (measured mean B - R = 52.5 levels), stained water olive
+  // (B - R = -30.5, G - B = 44.7), hazy nearly grey (B - R = 7.5). Bounds at about half the measured.
+  EXPECT_GT(clear.blue_minus_red, 25) << clear.blue_minus_red;
+  EXPECT_LT(stained.blue_minus_red, -15) << stained.blue_minus_red;
   EXPECT_GT(stained.green_minus_blue, 20) << stained.green_minus_blue;
+  EXPECT_LT(std::abs(hazy.blue_minus_red), std::abs(clear.blue_minus_red));
 }
 
 TEST(DetectionSamples, BadConfigurationRejected) {
