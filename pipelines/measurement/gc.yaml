@@ -3,8 +3,9 @@
 # its size and the scoring). The matcher node is the only change from base.yaml: a different
 # `stage` replaces the node's stage and params; the parameters not given are stereo.gc's defaults
 # (lambda 10, data_truncation 20, edge_threshold 8, edge_factor 2, 3 expansion cycles).
-# Expected at tsukuba's native 384x288 in colour: 1.98 % bad > 1 px on nonocc (SGBM: 5.2 %); the
-# measurement notes have the figures at this pipeline's size.
+# Measured with base.yaml's 320x240 grey pair: 3.1 % bad > 1 px on nonocc (sgbm.yaml: 5.7 %,
+# bm.yaml: 15.2 %), about 0.7 s of CPU for the match; at tsukuba's native 384x288 in colour
+# stereo.gc gives 1.98 % (OpenCV SGBM 5.2 %).
 # Run: build/bin/visionpipe run pipelines/measurement/gc.yaml --output out/gc
 #      ... --set match.smoothness=truncated_linear   for the truncated-linear smoothness term
 extends: base.yaml

@@ -16,8 +16,8 @@
 //          The defaults were tuned once on tsukuba and kept for the other Middlebury pairs.
 //          ROI and view: right work as in stereo.bm (the ROI's crop is matched on its own, so
 //          results near the crop border differ from a full-image match).
-//          Memory: 2 bytes per pixel per disparity plus about 60 bytes per pixel (max_flow: own;
-//          about 400 with boost), kept between frames.
+//          Memory: 2 bytes per pixel per disparity plus 75 bytes per pixel (max_flow: own;
+//          about 430 with boost), kept between frames.
 //          Cancellable: a stopping run (ctx.stop_requested()) ends the frame between two moves;
 //          nothing is emitted for it.
 // Ports:   in  left (image), right (image)       rectified pair, 8-bit gray or BGR, same size

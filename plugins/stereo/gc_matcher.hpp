@@ -17,9 +17,11 @@
 // energy never increases. Stops after a cycle that lowered nothing, after max_cycles cycles, or
 // when `cancelled` returns true (checked before every move; the labelling is then the best so far).
 //
-// Memory: 2 bytes per pixel per label (the data cost volume, int16) plus about 60 bytes per pixel
-// independent of the labels (labels, weights, the cut problem and the own max-flow's arrays);
-// Boost's solver needs about 400 bytes per pixel instead.
+// Memory: 2 bytes per pixel per label (the data cost volume, int16) plus 75 bytes per pixel
+// independent of the labels: labels 2, weights 8, move unary 4, the cut problem 24, the cut 1, the
+// own max-flow's arrays 36. Boost's solver instead of the own one: about 430 bytes per pixel (its
+// CSR graph with 8 arcs per pixel, residuals, reverse-edge map). All of it is reused between moves
+// and between frames of one size (measured: gc_memory_bytes, the benchmark's memory_bytes).
 #pragma once
 
 #include <cstdint>
@@ -37,16 +39,17 @@ namespace visionpipe::stereo::gc {
 enum class Smoothness { kPotts, kTruncatedLinear };
 enum class Solver { kOwn, kBoost };
 
+// The defaults are stereo.gc's (tuned once on tsukuba, see gc.hpp).
 struct GcOptions {
   int min_disparity = 0;
   int num_disparities = 16;
   int data_truncation = 20;   // grey levels
-  int lambda = 20;            // grey levels per unit of V
+  int lambda = 10;            // grey levels per unit of V
   int edge_threshold = 8;     // grey levels
   int edge_factor = 2;        // multiplies lambda inside uniform regions
   Smoothness smoothness = Smoothness::kPotts;
   int smoothness_truncation = 2;  // labels (truncated linear only)
-  int max_cycles = 4;
+  int max_cycles = 3;
   Solver solver = Solver::kOwn;
 };
 

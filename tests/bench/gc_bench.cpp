@@ -6,7 +6,7 @@
 //                                 expansion cycles with the stage's defaults: lambda 10, 3 cycles),
 //                                 16 disparities; size 320x240 = tsukuba resized with INTER_AREA
 //                                 (issue 5's speed goal: <= 1 s there), full = 384x288.
-//                                 Counters: moves, ms_per_move, bad_nonocc_percent (full size
+//                                 Counters: moves, ms_per_move (wall), bad_nonocc_percent (full size
 //                                 only: error > 1 px on the nonocc mask), memory_bytes (held by
 //                                 the matcher), energy (final, grey levels).
 //   BM_OpenCvSgbm/<size>          cv::StereoSGBM (block 5, P1 = 200, P2 = 800, 16 disparities),
@@ -17,6 +17,8 @@
 // Run: build/bin/visionpipe_gc_bench [--benchmark_repetitions=3]
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -94,14 +96,17 @@ void BM_GraphCut(benchmark::State& state) {
   o.solver = state.range(1) == 0 ? gc::Solver::kOwn : gc::Solver::kBoost;
   gc::GcMatcher matcher;
   gc::GcResult result;
+  double total_ms = 0;
+  std::int64_t moves = 0;
   for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
     result = matcher.match(im.left, im.right, o);
     benchmark::DoNotOptimize(result.labels.data);
+    total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    moves += result.moves;
   }
   state.counters["moves"] = result.moves;
-  state.counters["ms_per_move"] = benchmark::Counter(static_cast<double>(result.moves) * 1e-3,
-                                                     benchmark::Counter::kIsIterationInvariantRate |
-                                                         benchmark::Counter::kInvert);
+  state.counters["ms_per_move"] = moves > 0 ? total_ms / static_cast<double>(moves) : 0.0;
   state.counters["memory_bytes"] = static_cast<double>(matcher.memory_bytes());
   state.counters["energy"] = result.final_energy();
   if (state.range(0) == 0) state.counters["bad_nonocc_percent"] = bad_nonocc_percent(result.labels, im);
