@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <Eigen/Core>
+#include <opencv2/core/utility.hpp>
 
 #include <visionpipe/error.hpp>
 
@@ -51,35 +52,61 @@ std::vector<ScoredWindow> SlidingWindowDetector::scan(const cv::Mat& image, cons
            "a " << image.cols << "x" << image.rows << " image is smaller than the smallest window (min_object_px "
                 << options.min_object_px << " px)");
   VP_CHECK(options.scale_step > 1.0 && options.stride_cells >= 1, "scale_step must be > 1 and stride_cells >= 1");
-  const int n = o.cells_per_side(), ch = o.values_per_cell();
-  const size_t row_length = static_cast<size_t>(n) * ch;
-  std::vector<ScoredWindow> found;
+  // The pyramid's level sizes first, so that the levels can be computed in parallel.
+  std::vector<cv::Size> sizes;
   const double base = static_cast<double>(o.window_px) / options.min_object_px;
   for (int level = 0;; ++level) {
     const double f = base / std::pow(options.scale_step, level);
     const cv::Size size(static_cast<int>(std::lround(image.cols * f)), static_cast<int>(std::lround(image.rows * f)));
     if (size.width < o.window_px || size.height < o.window_px) break;
     if (options.max_object_px > 0 && o.window_px / f > options.max_object_px * (1 + 1e-9)) break;
-    resize_for_features(image, level_, size);
-    extractor_.compute_cells(level_, grid_);
-    // Actual factors of this level (rounded sizes), per axis.
-    const double fx = static_cast<double>(size.width) / image.cols, fy = static_cast<double>(size.height) / image.rows;
-    for (int r = 0; r + n <= grid_.rows; r += options.stride_cells) {
-      for (int c = 0; c + n <= grid_.cols; c += options.stride_cells) {
-        double s = model_.bias;
-        for (int i = 0; i < n; ++i) {
-          const float* w = cell_weights_.data() + i * row_length;
-          const float* v = grid_.cell(r + i, c);  // n cells of this row are contiguous
-          s += Eigen::Map<const Eigen::VectorXf>(w, static_cast<Eigen::Index>(row_length))
-                   .dot(Eigen::Map<const Eigen::VectorXf>(v, static_cast<Eigen::Index>(row_length)));
-        }
-        ++windows_scored_;
-        if (s >= options.threshold)
-          found.push_back({cv::Rect2d(c * o.cell_px / fx, r * o.cell_px / fy, o.window_px / fx, o.window_px / fy), s});
+    sizes.push_back(size);
+  }
+  std::vector<std::vector<ScoredWindow>> found(sizes.size());
+  std::vector<std::uint64_t> scored(sizes.size(), 0);
+  // One task per level (OpenCV's thread pool, capped by the run's --threads); each has its own
+  // scratch, and the results are joined in level order, so the output does not depend on timing.
+  cv::parallel_for_(cv::Range(0, static_cast<int>(sizes.size())), [&](const cv::Range& range) {
+    FeatureExtractor extractor(o, extractor_.table());
+    cv::Mat level;
+    CellGrid grid;
+    for (int k = range.start; k < range.end; ++k) {
+      resize_for_features(image, level, sizes[k]);
+      extractor.compute_cells(level, grid);
+      scored[k] = score_level(grid, sizes[k], image.size(), options, found[k]);
+    }
+  });
+  std::vector<ScoredWindow> all;
+  for (size_t k = 0; k < sizes.size(); ++k) {
+    windows_scored_ += scored[k];
+    all.insert(all.end(), found[k].begin(), found[k].end());
+  }
+  return all;
+}
+
+std::uint64_t SlidingWindowDetector::score_level(const CellGrid& grid, cv::Size level_size, cv::Size image_size,
+                                                 const ScanOptions& options, std::vector<ScoredWindow>& found) const {
+  const FeatureOptions& o = model_.options;
+  const int n = o.cells_per_side(), ch = o.values_per_cell();
+  const auto row_length = static_cast<Eigen::Index>(n) * ch;
+  // Actual factors of this level (rounded sizes), per axis.
+  const double fx = static_cast<double>(level_size.width) / image_size.width;
+  const double fy = static_cast<double>(level_size.height) / image_size.height;
+  std::uint64_t scored = 0;
+  for (int r = 0; r + n <= grid.rows; r += options.stride_cells) {
+    for (int c = 0; c + n <= grid.cols; c += options.stride_cells) {
+      double s = model_.bias;
+      for (int i = 0; i < n; ++i) {
+        const float* w = cell_weights_.data() + i * row_length;
+        const float* v = grid.cell(r + i, c);  // the n cells of this row are contiguous
+        s += Eigen::Map<const Eigen::VectorXf>(w, row_length).dot(Eigen::Map<const Eigen::VectorXf>(v, row_length));
       }
+      ++scored;
+      if (s >= options.threshold)
+        found.push_back({cv::Rect2d(c * o.cell_px / fx, r * o.cell_px / fy, o.window_px / fx, o.window_px / fy), s});
     }
   }
-  return found;
+  return scored;
 }
 
 std::vector<ScoredWindow> SlidingWindowDetector::detect(const cv::Mat& image, const ScanOptions& options) {

@@ -6,7 +6,8 @@
 // level is smaller than one window or the window would exceed max_object_px. Each level's cells
 // are computed once (FeatureExtractor::compute_cells) and every window is scored from them:
 // score = weights . descriptor + bias, read straight from the cell grid with the weights laid out
-// per cell (no descriptor is assembled), stride_cells cells apart.
+// per cell (no descriptor is assembled), stride_cells cells apart. The levels are computed in
+// parallel on OpenCV's thread pool (cv::parallel_for_, which the run's --threads caps).
 #pragma once
 
 #include <cstdint>
@@ -61,11 +62,13 @@ class SlidingWindowDetector {
   FeatureExtractor& extractor() { return extractor_; }
 
  private:
+  // Scores every window of one level's cells, appends those >= threshold; returns how many.
+  std::uint64_t score_level(const CellGrid& grid, cv::Size level_size, cv::Size image_size,
+                            const ScanOptions& options, std::vector<ScoredWindow>& found) const;
+
   const LinearModel& model_;
-  FeatureExtractor extractor_;
+  FeatureExtractor extractor_;       // for score_whole_image; scan() uses one per level task
   std::vector<float> cell_weights_;  // weights re-ordered per cell: n x n x values_per_cell
-  cv::Mat level_;
-  CellGrid grid_;
   std::uint64_t windows_scored_ = 0;
 };
 

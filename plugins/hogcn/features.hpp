@@ -64,6 +64,7 @@ class FeatureExtractor {
   FeatureExtractor(const FeatureOptions& options, const ColorNamesTable* table);
 
   const FeatureOptions& options() const { return options_; }
+  const ColorNamesTable* table() const { return table_; }
 
   // Cells of a whole 8-bit BGR (or grey) image: floor(cols / cell) x floor(rows / cell) cells, a
   // partial last row/column of pixels dropped; the one-cell margin is replicated border.
