@@ -24,6 +24,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "../stage_test_support.hpp"
+#include "tiny_networks.hpp"
 
 using visionpipe::Detection;
 using visionpipe::Detections;
@@ -31,6 +32,10 @@ using visionpipe::Image;
 using vp_test::error_of;
 using vp_test::make_stage;
 using vp_test::ScratchDir;
+using vp_test::write_darknet_weights;
+using vp_test::write_tiny_darknet;
+using vp_test::write_tiny_darknet_with_batch_norm;
+using vp_test::write_tiny_onnx;
 
 namespace {
 
@@ -38,96 +43,6 @@ double sigmoid(double x) { return 1.0 / (1.0 + std::exp(-x)); }
 
 const double kScoreAnchor0 = sigmoid(4) * sigmoid(8);  // yellow / magenta cell, anchor 0
 const double kScoreAnchor1 = sigmoid(3) * sigmoid(8);  // the same cell, anchor 1
-
-const char* kTinyCfg = R"([net]
-width=64
-height=64
-channels=3
-
-[convolutional]
-filters=14
-size=1
-stride=16
-pad=0
-activation=linear
-
-[yolo]
-mask=0,1
-anchors=16,16, 32,32
-classes=2
-num=2
-)";
-
-// Darknet .weights: int32 major, minor, revision; "seen" as uint64 (major·10 + minor >= 2); then
-// per convolutional layer (no batch norm) its biases, then its weights [filters][channels][k][k].
-void write_darknet_weights(const vp_test::fs::path& file, size_t drop_bytes = 0) {
-  constexpr int kFilters = 14, kChannels = 3;
-  std::vector<float> biases(kFilters, 0.0f), weights(kFilters * kChannels, 0.0f);
-  for (int a = 0; a < 2; ++a) {
-    const int base = a * 7;
-    biases[base + 2] = a == 0 ? static_cast<float>(std::log(2.0)) : 0.0f;  // tw
-    biases[base + 4] = a == 0 ? -12.0f : -13.0f;                           // objectness
-    weights[(base + 4) * kChannels + 0] = 16.0f;                           // from R
-    biases[base + 5] = -8.0f;                                              // class 0
-    weights[(base + 5) * kChannels + 1] = 16.0f;                           // from G
-    biases[base + 6] = -8.0f;                                              // class 1
-    weights[(base + 6) * kChannels + 2] = 16.0f;                           // from B
-  }
-  std::string bytes;
-  const auto append = [&](const void* data, size_t size) { bytes.append(static_cast<const char*>(data), size); };
-  const std::int32_t major = 0, minor = 2, revision = 0;
-  const std::uint64_t seen = 0;
-  append(&major, 4);
-  append(&minor, 4);
-  append(&revision, 4);
-  append(&seen, 8);
-  append(biases.data(), biases.size() * sizeof(float));
-  append(weights.data(), weights.size() * sizeof(float));
-  bytes.resize(bytes.size() - drop_bytes);
-  std::ofstream(file, std::ios::binary) << bytes;
-}
-
-// The same network behind a batch-normalised 1x1 [convolutional] layer (as every YOLOv3 layer but
-// the three before a [yolo] is) that passes its input through: identity weights, scale 1, mean 0,
-// variance 1, shift 0, leaky (inputs are >= 0). Batch-norm layers store shift ("biases"), scales,
-// rolling mean, rolling variance, then weights.
-void write_tiny_darknet_with_batch_norm(const ScratchDir& dir) {
-  std::string cfg = kTinyCfg;
-  cfg.insert(cfg.find("[convolutional]"),
-             "[convolutional]\nbatch_normalize=1\nfilters=3\nsize=1\nstride=1\npad=0\nactivation=leaky\n\n");
-  vp_test::write_text(dir / "bn.cfg", cfg);
-  write_darknet_weights(dir / "plain.weights");
-  const std::string plain = vp_test::read_text(dir / "plain.weights");
-  std::vector<float> bn_layer;
-  for (float v : {0.f, 0.f, 0.f}) bn_layer.push_back(v);  // shift
-  for (float v : {1.f, 1.f, 1.f}) bn_layer.push_back(v);  // scales
-  for (float v : {0.f, 0.f, 0.f}) bn_layer.push_back(v);  // rolling mean
-  for (float v : {1.f, 1.f, 1.f}) bn_layer.push_back(v);  // rolling variance
-  for (int o = 0; o < 3; ++o)
-    for (int i = 0; i < 3; ++i) bn_layer.push_back(o == i ? 1.f : 0.f);
-  const size_t header = 20;
-  std::string bytes = plain.substr(0, header);
-  bytes.append(reinterpret_cast<const char*>(bn_layer.data()), bn_layer.size() * sizeof(float));
-  bytes += plain.substr(header);
-  vp_test::write_text(dir / "bn.weights", bytes);
-  vp_test::write_text(dir / "bn_short.weights", bytes.substr(0, bytes.size() - 4));
-}
-
-void write_tiny_darknet(const ScratchDir& dir) {
-  vp_test::write_text(dir / "tiny.cfg", kTinyCfg);
-  write_darknet_weights(dir / "tiny.weights");
-  vp_test::write_text(dir / "tiny.names", "ball\nrobot\n");
-}
-
-// Runs make_tiny_onnx.py with the system python3 (python3-onnx, installed by .ci/setup). A missing
-// python3 or onnx module fails the test: the ONNX path would otherwise go untested.
-void write_tiny_onnx(const vp_test::fs::path& file, const char* layout = "rows") {
-  const std::string command = std::string(VISIONPIPE_PYTHON3) + " " + VISIONPIPE_SOURCE_DIR +
-                              "/tests/plugins/detect_dnn/make_tiny_onnx.py '" + file.string() + "' --layout " + layout;
-  ASSERT_EQ(std::system(command.c_str()), 0)
-      << command << " failed: the ONNX tests need /usr/bin/python3 with python3-onnx (bash .ci/setup installs it)";
-  ASSERT_TRUE(vp_test::fs::exists(file));
-}
 
 // 64x64 black image with 16x16 cells painted (BGR colours).
 cv::Mat grid_image(const std::vector<std::pair<cv::Point, cv::Scalar>>& cells, int cell = 16, cv::Size size = {64, 64}) {
