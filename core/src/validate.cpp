@@ -150,8 +150,13 @@ class Validator {
       }
       for (const auto& issue : issues) {
         auto setting = node.params.find(issue.key);
-        add(kind::kOutOfRange, setting != node.params.end() ? setting->second.loc : node.loc, node.id, issue.key,
-            issue.message);
+        const SourceLoc where = setting != node.params.end() ? setting->second.loc : node.loc;
+        if (issue.severity == IssueSeverity::kWarning) {
+          add(kind::kParamWarning, where, node.id, issue.key, issue.message);
+          diagnostics_.back().severity = Severity::kWarning;
+        } else {
+          add(kind::kOutOfRange, where, node.id, issue.key, issue.message);
+        }
       }
     }
     params_[i] = std::move(values);

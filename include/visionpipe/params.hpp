@@ -136,10 +136,14 @@ class ParamValues {
   std::map<std::string, ParamValue> values_;
 };
 
-// A problem found by a stage's cross-parameter check, keyed by the parameter it is about.
+// A problem found by a stage's cross-parameter check, keyed by the parameter it is about. An
+// error fails validation; a warning (from ParamBinder::warn_check) is reported with file, line,
+// node and key but the pipeline stays valid and runs.
+enum class IssueSeverity { kError, kWarning };
 struct ParamIssue {
   std::string key;
   std::string message;
+  IssueSeverity severity = IssueSeverity::kError;
 };
 
 namespace detail {
@@ -240,8 +244,29 @@ class ParamBinder {
     return ParamBuilder(specs_.back());
   }
 
+  // A parameter only validate-time checks read (advice to the validator, e.g. the working distance
+  // a matcher's search range should cover): declared, typed, range-checked and shown by describe
+  // like a field, but stored in no member of P. A warn_check reads it with param_as<F>(values, name).
+  template <class F>
+  ParamBuilder validate_only(std::string name, F default_value, std::string doc) {
+    ParamSpec spec;
+    spec.name = std::move(name);
+    spec.type = detail::ParamTypeOf<F>::kType;
+    spec.default_value = detail::to_value(default_value);
+    spec.doc = std::move(doc);
+    specs_.push_back(std::move(spec));
+    setters_.push_back([](P&, const ParamValue&) {});
+    return ParamBuilder(specs_.back());
+  }
+
   // A check across several fields (e.g. "window larger than the image"), run at validate time.
   void cross_check(Cross c) { cross_.push_back(std::move(c)); }
+
+  // A check whose findings are warnings, not errors: `visionpipe validate` lists them (severity
+  // warning, with file, line, node and key) and the pipeline still validates and runs. It sees the
+  // decoded struct and every value, validate_only parameters included.
+  using WarnCheck = std::function<void(const P&, const ParamValues&, std::vector<ParamIssue>&)>;
+  void warn_check(WarnCheck c) { warn_.push_back(std::move(c)); }
 
   const std::vector<ParamSpec>& specs() const { return specs_; }
 
@@ -253,11 +278,20 @@ class ParamBinder {
     return p;
   }
 
+  // Errors of the cross checks, then warnings of the warn checks (severity set here, whatever the
+  // check wrote).
   std::vector<ParamIssue> check_all(const ParamValues& values) const {
     std::vector<ParamIssue> issues;
-    if (cross_.empty()) return issues;
+    if (cross_.empty() && warn_.empty()) return issues;
     const P p = decode(values);
     for (const auto& c : cross_) c(p, issues);
+    for (auto& issue : issues) issue.severity = IssueSeverity::kError;
+    std::vector<ParamIssue> warnings;
+    for (const auto& w : warn_) w(p, values, warnings);
+    for (auto& issue : warnings) {
+      issue.severity = IssueSeverity::kWarning;
+      issues.push_back(std::move(issue));
+    }
     return issues;
   }
 
@@ -265,7 +299,15 @@ class ParamBinder {
   std::vector<ParamSpec> specs_;
   std::vector<std::function<void(P&, const ParamValue&)>> setters_;
   std::vector<Cross> cross_;
+  std::vector<WarnCheck> warn_;
 };
+
+// A value of `values` as a field of type F would hold it (for warn checks reading validate_only
+// parameters). Throws when the name is not declared or the type does not fit.
+template <class F>
+F param_as(const ParamValues& values, const std::string& name) {
+  return detail::from_value<F>(values.at(name), name);
+}
 
 // Reusable single-value checks.
 namespace checks {

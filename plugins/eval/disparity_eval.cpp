@@ -1,12 +1,16 @@
 #include "disparity_eval.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "../stereo/pfm.hpp"
+#include "stereo_io/disparity_writer.hpp"
+#include "stereo_io/file_naming.hpp"
 
 namespace visionpipe::eval {
 namespace {
@@ -22,6 +26,15 @@ bool is_pfm(const std::string& file) {
 
 double percent(std::uint64_t part, std::uint64_t whole) {
   return whole == 0 ? 0.0 : 100.0 * static_cast<double>(part) / static_cast<double>(whole);
+}
+
+// Every non-finite value of a CV_32FC1 map becomes `value`.
+void replace_non_finite(cv::Mat& values, float value) {
+  for (int y = 0; y < values.rows; ++y) {
+    float* v = values.ptr<float>(y);
+    for (int x = 0; x < values.cols; ++x)
+      if (!std::isfinite(v[x])) v[x] = value;
+  }
 }
 
 }  // namespace
@@ -66,13 +79,76 @@ DisparityCounts score_disparity(const cv::Mat& disparity, const cv::Mat& gt, con
   return c;
 }
 
+cv::Mat resize_ground_truth(const cv::Mat& gt, cv::Size size) {
+  CV_Assert(gt.type() == CV_32FC1 && !gt.empty());
+  if (gt.size() == size) return gt.clone();
+  cv::Mat out;
+  // Nearest neighbour: no interpolated disparities across depth edges, NaN (unknown) stays NaN.
+  cv::resize(gt, out, size, 0, 0, cv::INTER_NEAREST);
+  out *= static_cast<double>(size.width) / static_cast<double>(gt.cols);
+  return out;
+}
+
+cv::Mat resize_mask(const cv::Mat& mask, cv::Size size) {
+  if (mask.empty() || mask.size() == size) return mask;
+  cv::Mat out;
+  cv::resize(mask, out, size, 0, 0, cv::INTER_NEAREST);
+  return out;
+}
+
+cv::Mat render_error_image(const cv::Mat& disparity, const cv::Mat& gt, const cv::Mat& mask, double threshold) {
+  CV_Assert(disparity.type() == CV_32FC1 && gt.type() == CV_32FC1 && disparity.size() == gt.size());
+  CV_Assert(mask.empty() || (mask.type() == CV_8UC1 && mask.size() == gt.size()));
+  const cv::Vec3b kCorrect(0, 0, 0), kWrong(0, 0, 255), kMissing(0, 255, 255), kNotEvaluated(128, 128, 128);
+  cv::Mat out(gt.size(), CV_8UC3);
+  for (int y = 0; y < gt.rows; ++y) {
+    const float* d = disparity.ptr<float>(y);
+    const float* g = gt.ptr<float>(y);
+    const unsigned char* m = mask.empty() ? nullptr : mask.ptr<unsigned char>(y);
+    cv::Vec3b* o = out.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < gt.cols; ++x) {
+      if ((m && m[x] != 255) || !std::isfinite(g[x]))
+        o[x] = kNotEvaluated;
+      else if (!Disparity::is_valid(d[x]))
+        o[x] = kMissing;
+      else
+        o[x] = std::abs(static_cast<double>(d[x]) - static_cast<double>(g[x])) > threshold ? kWrong : kCorrect;
+    }
+  }
+  return out;
+}
+
 void DisparityEval::Params::declare(ParamBinder<Params>& b) {
   b.field("ground_truth", &Params::ground_truth,
-          "ground-truth disparity of the left view: PGM/PNG holding disparity * scale, or PFM")
-      .path().required();
+          "ground-truth disparity of the left view: PGM/PNG holding disparity * scale, or PFM; "
+          "empty = take it from the ground_truth input")
+      .path();
   b.field("scale", &Params::scale, "ground-truth value / scale = disparity in px (1 for PFM)").range(1e-6, 1e6);
   b.field("masks", &Params::masks, "evaluation masks, 255 = evaluated (e.g. nonocc.png, all.png, disc.png)").path();
   b.field("mask_names", &Params::mask_names, "metric name prefix per mask; empty = the masks' file stems");
+  b.field("resize_ground_truth", &Params::resize_ground_truth,
+          "score a map of another size than the ground truth (a resized pair): GT and masks resampled "
+          "(nearest) to the map's size, GT times map width / GT width");
+  b.field("images", &Params::images,
+          "PNGs written per frame: the colour-mapped ground truth, the error image, both, or none")
+      .choices({"none", "ground_truth", "error", "both"});
+  b.field("directory", &Params::directory, "folder of the images, relative to the run's --output folder")
+      .output_path();
+  b.field("ground_truth_filename", &Params::ground_truth_filename,
+          "file name stem of the ground-truth image; {index} or {index:06} is the frame index")
+      .check(stereo_io::stem_pattern_check());
+  b.field("error_filename", &Params::error_filename,
+          "file name stem of the error image; {index} or {index:06} is the frame index")
+      .check(stereo_io::stem_pattern_check());
+  b.field("colormap", &Params::colormap, "colour map of the ground-truth image (as io.disparity_writer's)")
+      .choices({"turbo", "jet", "inferno", "magma", "plasma", "viridis", "bone", "gray"});
+  b.field("max_disparity", &Params::max_disparity,
+          "top of the ground-truth image's colour scale; 0 = the scored map's searched range (as io.disparity_writer)")
+      .unit("px").range(0, 1e5);
+  b.field("error_threshold", &Params::error_threshold, "error image: a pixel off by more than this is red")
+      .unit("px").range(1e-6, 1e5);
+  b.field("error_mask", &Params::error_mask,
+          "error image: name of the mask (mask_names or file stem) outside which pixels are grey; empty = none");
   b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
     if (!p.mask_names.empty() && p.mask_names.size() != p.masks.size())
       issues.push_back({"mask_names", "has " + std::to_string(p.mask_names.size()) + " name(s) for " +
@@ -80,6 +156,17 @@ void DisparityEval::Params::declare(ParamBinder<Params>& b) {
     if (is_pfm(p.ground_truth) && p.scale != 1.0)
       issues.push_back({"scale", "must be 1 for a PFM ground truth (it holds disparities in px), got " +
                                      format_value(p.scale)});
+    if (!p.error_mask.empty()) {
+      std::vector<std::string> names = p.mask_names;
+      if (names.empty())
+        for (const auto& m : p.masks) names.push_back(std::filesystem::path(m).stem().string());
+      if (std::find(names.begin(), names.end(), p.error_mask) == names.end()) {
+        std::string list;
+        for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+        issues.push_back({"error_mask", "names no mask: '" + p.error_mask + "' (masks: " +
+                                            (list.empty() ? std::string("none") : list) + ")"});
+      }
+    }
   });
 }
 
@@ -115,7 +202,7 @@ cv::Mat DisparityEval::load_mask(const std::string& file, cv::Size expected_size
   if (!std::filesystem::is_regular_file(file, ec)) VP_THROW("mask '" << file << "' does not exist or is not a file");
   cv::Mat mask = cv::imread(file, cv::IMREAD_GRAYSCALE);
   if (mask.empty()) VP_THROW("mask '" << file << "' is not an image OpenCV can read");
-  if (mask.size() != expected_size)
+  if (!expected_size.empty() && mask.size() != expected_size)
     VP_THROW("mask '" << file << "' is " << mask.cols << "x" << mask.rows << " but the ground truth '" << gt_file
                       << "' is " << expected_size.width << "x" << expected_size.height);
   int evaluated = 0;
@@ -134,32 +221,105 @@ cv::Mat DisparityEval::load_mask(const std::string& file, cv::Size expected_size
 }
 
 void DisparityEval::open(const OpenContext&) {
-  gt_ = load_ground_truth(params_.ground_truth, params_.scale);
+  file_gt_ = params_.ground_truth.empty() ? cv::Mat() : load_ground_truth(params_.ground_truth, params_.scale);
   names_ = {""};
   masks_ = {cv::Mat()};
+  error_mask_index_ = 0;
   for (size_t i = 0; i < params_.masks.size(); ++i) {
-    masks_.push_back(load_mask(params_.masks[i], gt_.size(), params_.ground_truth));
-    names_.push_back((params_.mask_names.empty() ? std::filesystem::path(params_.masks[i]).stem().string()
-                                                 : params_.mask_names[i]) + "_");
+    masks_.push_back(load_mask(params_.masks[i], file_gt_.size(), params_.ground_truth));
+    const std::string name =
+        params_.mask_names.empty() ? std::filesystem::path(params_.masks[i]).stem().string() : params_.mask_names[i];
+    if (!params_.error_mask.empty() && name == params_.error_mask) error_mask_index_ = static_cast<int>(i + 1);
+    names_.push_back(name + "_");
   }
+  if (params_.images != "none") {
+    std::error_code ec;
+    std::filesystem::create_directories(params_.directory, ec);
+    if (ec) VP_THROW("cannot create folder '" << params_.directory << "': " << ec.message());
+  }
+  file_truth_ = Truth{};
   totals_.assign(names_.size(), DisparityCounts{});
   frames_ = 0;
+  images_written_ = 0;
+}
+
+DisparityEval::Truth DisparityEval::truth_at(const cv::Mat& gt, cv::Size size, std::uint64_t frame,
+                                             const std::string& gt_name) const {
+  if (gt.size() != size && !params_.resize_ground_truth)
+    VP_THROW("frame " << frame << ": the disparity map is " << size.width << "x" << size.height << " but the ground truth "
+                      << gt_name << " is " << gt.cols << "x" << gt.rows
+                      << "; set resize_ground_truth: true to score a map of a resized pair");
+  Truth t;
+  t.gt = gt.size() == size ? gt : resize_ground_truth(gt, size);
+  for (size_t i = 0; i < masks_.size(); ++i) {
+    if (!masks_[i].empty() && masks_[i].size() != gt.size())
+      VP_THROW("frame " << frame << ": mask '" << params_.masks[i - 1] << "' is " << masks_[i].cols << "x"
+                        << masks_[i].rows << " but the ground truth " << gt_name << " is " << gt.cols << "x"
+                        << gt.rows);
+    t.masks.push_back(resize_mask(masks_[i], size));
+  }
+  return t;
+}
+
+void DisparityEval::write_images(const Disparity& disparity, const Truth& truth, std::uint64_t frame) {
+  auto write_png = [&](const std::string& pattern, const cv::Mat& bgr) {
+    const std::filesystem::path file =
+        std::filesystem::path(params_.directory) / (stereo_io::expand_stem(pattern, frame) + ".png");
+    std::vector<unsigned char> bytes;
+    if (!cv::imencode(".png", bgr, bytes)) VP_THROW("frame " << frame << ": PNG encoding of '" << file.string() << "' failed");
+    try {
+      write_file_atomically(file, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+    } catch (const Error& e) {
+      VP_THROW("frame " << frame << ": " << e.what());
+    }
+    ++images_written_;
+  };
+  if (params_.images == "ground_truth" || params_.images == "both") {
+    // The ground truth as a map of the scored map's range, so the writer's range rule applies.
+    Disparity as_map = disparity;
+    as_map.values = truth.gt.clone();
+    replace_non_finite(as_map.values, Disparity::kInvalid);  // unknown -> no value (black)
+    write_png(params_.ground_truth_filename,
+              stereo_io::DisparityWriter::colorize(as_map, params_.max_disparity, params_.colormap));
+  }
+  if (params_.images == "error" || params_.images == "both")
+    write_png(params_.error_filename, render_error_image(disparity.values, truth.gt,
+                                                         truth.masks[static_cast<size_t>(error_mask_index_)],
+                                                         params_.error_threshold));
 }
 
 void DisparityEval::process(ProcessContext& ctx) {
   const Disparity& disparity = ctx.require(kDisparity);
-  if (disparity.values.type() != CV_32FC1)
-    VP_THROW("frame " << ctx.frame_index() << ": the disparity map is not CV_32FC1");
-  if (disparity.values.size() != gt_.size())
-    VP_THROW("frame " << ctx.frame_index() << ": the disparity map is " << disparity.values.cols << "x"
-                      << disparity.values.rows << " but the ground truth '" << params_.ground_truth << "' is "
-                      << gt_.cols << "x" << gt_.rows);
+  const auto gt_packet = ctx.get(kGroundTruth);
+  const std::uint64_t frame = ctx.frame_index();
+  if (disparity.values.type() != CV_32FC1) VP_THROW("frame " << frame << ": the disparity map is not CV_32FC1");
+  const cv::Size size = disparity.values.size();
+  Truth packet_truth;
+  const Truth* truth = nullptr;
+  if (gt_packet) {
+    if (!file_gt_.empty())
+      VP_THROW("frame " << frame << ": ground truth from both the file '" << params_.ground_truth
+                        << "' and the ground_truth input; use one (ground_truth: \"\" to take the input's)");
+    if (gt_packet->values.type() != CV_32FC1 || gt_packet->values.empty())
+      VP_THROW("frame " << frame << ": the ground_truth input is not a CV_32FC1 disparity map");
+    cv::Mat gt = gt_packet->values.clone();
+    replace_non_finite(gt, std::numeric_limits<float>::quiet_NaN());  // no value = unknown
+    packet_truth = truth_at(gt, size, frame, "input");
+    truth = &packet_truth;
+  } else {
+    if (file_gt_.empty())
+      VP_THROW("frame " << frame << ": no ground truth: set the ground_truth file or connect the ground_truth "
+                        << "input (e.g. sim.scene's disparity0)");
+    if (file_truth_.gt.size() != size) file_truth_ = truth_at(file_gt_, size, frame, "'" + params_.ground_truth + "'");
+    truth = &file_truth_;
+  }
   Metrics frame_metrics;
-  for (size_t i = 0; i < masks_.size(); ++i) {
-    const DisparityCounts c = score_disparity(disparity.values, gt_, masks_[i]);
+  for (size_t i = 0; i < truth->masks.size(); ++i) {
+    const DisparityCounts c = score_disparity(disparity.values, truth->gt, truth->masks[i]);
     c.report(names_[i], frame_metrics.values);
     totals_[i].add(c);
   }
+  if (params_.images != "none") write_images(disparity, *truth, frame);
   ++frames_;
   ctx.put(kMetrics, std::move(frame_metrics));
 }
@@ -168,6 +328,7 @@ Metrics DisparityEval::metrics() const {
   Metrics m;
   for (size_t i = 0; i < totals_.size(); ++i) totals_[i].report(names_[i], m.values);
   m.values["frames_count"] = static_cast<double>(frames_);
+  m.values["images_written_count"] = static_cast<double>(images_written_);
   return m;
 }
 

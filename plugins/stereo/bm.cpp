@@ -35,6 +35,7 @@ void BlockMatcher::Params::declare(ParamBinder<Params>& b) {
   b.field("view", &Params::view,
           "left: the left view's map; right: the right view's, as cv::ximgproc::createRightMatcher computes it")
       .choices({"left", "right"});
+  declare_working_range(b, &Params::num_disparities, &Params::min_disparity);
   b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
     if (p.speckle_window_size > 0 && p.speckle_range == 0)
       issues.push_back({"speckle_range", "is 0 while speckle_window_size is " + std::to_string(p.speckle_window_size) +

@@ -1,7 +1,10 @@
 #include "matcher_common.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <numbers>
+#include <sstream>
 
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
@@ -158,6 +161,53 @@ Disparity match_view(cv::StereoMatcher& matcher, const std::string& view, const 
     out.camera = left.camera;
   }
   return out;
+}
+
+double focal_length_px(double image_width_px, double horizontal_fov_deg) {
+  return 0.5 * image_width_px / std::tan(0.5 * horizontal_fov_deg * std::numbers::pi / 180.0);
+}
+
+double expected_disparity_px(double baseline_m, double distance_m, double horizontal_fov_deg, double image_width_px) {
+  return focal_length_px(image_width_px, horizontal_fov_deg) * baseline_m / distance_m;
+}
+
+int num_disparities_to_reach(double disparity_px, int min_disparity) {
+  // Searched: min .. min + num - 1; reach ceil(d).
+  const double needed = std::ceil(disparity_px) - min_disparity + 1;
+  const int n = static_cast<int>(std::max(needed, 1.0));
+  return (n + 15) / 16 * 16;
+}
+
+std::string search_range_problem(const WorkingRange& r, int min_disparity, int num_disparities) {
+  if (r.working_distance_m <= 0) return {};
+  std::vector<std::string> missing;
+  if (r.baseline_m <= 0) missing.push_back("baseline_m");
+  if (r.horizontal_fov_deg <= 0) missing.push_back("horizontal_fov_deg");
+  if (r.image_width_px <= 0) missing.push_back("image_width_px");
+  if (!missing.empty()) {
+    std::string list;
+    for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
+    return "working_distance_m is set but " + list + (missing.size() == 1 ? " is" : " are") +
+           " not: the search range cannot be checked against it";
+  }
+  const double f = focal_length_px(r.image_width_px, r.horizontal_fov_deg);
+  const double expected = f * r.baseline_m / r.working_distance_m;
+  const int top = min_disparity + num_disparities - 1;
+  if (expected <= top) return {};
+  std::ostringstream os;
+  os.precision(3);
+  os << std::fixed;
+  os << "searches disparities " << min_disparity << ".." << top << " px, but a point at the working distance "
+     << r.working_distance_m << " m has " << expected << " px (f = (" << r.image_width_px << " / 2) / tan("
+     << r.horizontal_fov_deg << " / 2) = " << f << " px, baseline " << r.baseline_m
+     << " m); nothing nearer than ";
+  if (top > 0)
+    os << f * r.baseline_m / top << " m";
+  else
+    os << "infinity";
+  os << " is matched: set num_disparities: " << num_disparities_to_reach(expected, min_disparity)
+     << " (or raise min_disparity)";
+  return os.str();
 }
 
 }  // namespace visionpipe::stereo

@@ -1,6 +1,11 @@
 // What stereo.bm, stereo.sgbm and stereo.wls_filter share: input checks, the fixed-point to float
-// conversion, and ROI matching (crop with a disparity margin, match, paste back).
+// conversion, ROI matching (crop with a disparity margin, match, paste back), and the check that a
+// search range reaches the working distance (any matcher with num_disparities / min_disparity can
+// declare it with declare_working_range).
 #pragma once
+
+#include <string>
+#include <vector>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
@@ -58,6 +63,59 @@ Disparity run_matcher(cv::StereoMatcher& matcher, const MatcherInputs& in, const
 Disparity match_view(cv::StereoMatcher& matcher, const std::string& view, const MatcherInputs& in,
                      const Image& left, const Image& right, const Roi* roi, int block_size, int roi_context,
                      std::uint64_t frame, MatchScratch& scratch);
+
+// --- search range vs working distance (a validate-time warning) -----------------------------------
+//
+// A rectified pair of baseline B whose images are W px wide with horizontal field of view FOV has
+// the focal length f = (W / 2) / tan(FOV / 2) px, and a point at distance Z (along the optical
+// axis) has the disparity d = f B / Z. A matcher searching [min_disparity, min_disparity +
+// num_disparities - 1] therefore matches nothing nearer than f B / (min_disparity +
+// num_disparities - 1).
+
+// f = (W / 2) / tan(FOV / 2), in px. `horizontal_fov_deg` in (0, 180).
+double focal_length_px(double image_width_px, double horizontal_fov_deg);
+// d = f B / Z, in px.
+double expected_disparity_px(double baseline_m, double distance_m, double horizontal_fov_deg, double image_width_px);
+// The smallest num_disparities (a multiple of 16, as OpenCV requires) whose range from
+// `min_disparity` reaches `disparity_px`.
+int num_disparities_to_reach(double disparity_px, int min_disparity);
+
+// The empty string when [min_disparity, min_disparity + num_disparities - 1] reaches the expected
+// disparity at working_distance_m, or when the check is off (working_distance_m 0); otherwise
+// what is wrong, with the figures and the num_disparities that would cover it.
+struct WorkingRange {
+  double working_distance_m = 0;  // nearest distance the matcher must cover; 0 = no check
+  double baseline_m = 0;
+  double horizontal_fov_deg = 0;
+  int image_width_px = 0;         // width of the images the matcher sees
+};
+std::string search_range_problem(const WorkingRange& range, int min_disparity, int num_disparities);
+
+// Declares the validate-only parameters working_distance_m, baseline_m, horizontal_fov_deg and
+// image_width_px of a matcher, and a warn check (ParamBinder::warn_check) on the key
+// num_disparities when the search range cannot reach the working distance, or when the
+// working distance is set without the geometry to check it. Matching does not read them.
+template <class P>
+void declare_working_range(ParamBinder<P>& b, int P::*num_disparities, int P::*min_disparity) {
+  b.validate_only("working_distance_m", 0.0,
+                  "nearest distance the search range must cover (validate warns otherwise); 0 = no check")
+      .unit("m").range(0, 1e6);
+  b.validate_only("baseline_m", 0.0, "baseline of the rectified pair, for the working-distance check")
+      .unit("m").range(0, 1e3);
+  b.validate_only("horizontal_fov_deg", 0.0, "horizontal field of view of the matched images, for the working-distance check")
+      .unit("deg").range(0, 179.9);
+  b.validate_only("image_width_px", 0, "width of the matched images, for the working-distance check")
+      .unit("px").range(0, 1 << 20);
+  b.warn_check([num_disparities, min_disparity](const P& p, const ParamValues& values, std::vector<ParamIssue>& issues) {
+    WorkingRange range;
+    range.working_distance_m = param_as<double>(values, "working_distance_m");
+    range.baseline_m = param_as<double>(values, "baseline_m");
+    range.horizontal_fov_deg = param_as<double>(values, "horizontal_fov_deg");
+    range.image_width_px = param_as<int>(values, "image_width_px");
+    const std::string problem = search_range_problem(range, p.*min_disparity, p.*num_disparities);
+    if (!problem.empty()) issues.push_back({"num_disparities", problem});
+  });
+}
 
 // The `roi` input port the matchers share.
 inline constexpr InputPort<Roi> kRoiPort{

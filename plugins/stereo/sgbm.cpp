@@ -36,6 +36,7 @@ void SemiGlobalMatcher::Params::declare(ParamBinder<Params>& b) {
   b.field("view", &Params::view,
           "left: the left view's map; right: the right view's, as cv::ximgproc::createRightMatcher computes it")
       .choices({"left", "right"});
+  declare_working_range(b, &Params::num_disparities, &Params::min_disparity);
   b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
     if (p.p2 <= p.p1)
       issues.push_back({"p2", "must be greater than p1 = " + std::to_string(p.p1) + ", got " + std::to_string(p.p2) +

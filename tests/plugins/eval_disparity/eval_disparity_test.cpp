@@ -6,11 +6,13 @@
 #include <optional>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <visionpipe/io.hpp>
 
 #include "../stage_test_support.hpp"
 #include "../stereo/stereo_test_data.hpp"
+#include "eval/disparity_eval.hpp"
 #include "stereo/pfm.hpp"
 
 namespace {
@@ -220,8 +222,10 @@ TEST(EvalDisparity, BadMasksAndGroundTruthAreNamed) {
                c.dir.path());
   });
   EXPECT_NE(m.find("mask_names"), std::string::npos) << m;
-  m = error_of([&] { make_stage("stage: eval.disparity\nparams: {}\n", c.dir.path()); });
-  EXPECT_NE(m.find("ground_truth"), std::string::npos) << m;
+  // Without a file, the ground truth must come on the input: a frame without it is refused.
+  m = first_frame_error("stage: eval.disparity\nparams: {}\n", c.dir.path(), c.d);
+  EXPECT_NE(m.find("no ground truth"), std::string::npos) << m;
+  EXPECT_NE(m.find("frame 0"), std::string::npos) << m;
 }
 
 TEST(EvalDisparity, DisparityOfAnotherSizeNamesTheFrame) {
@@ -235,6 +239,221 @@ TEST(EvalDisparity, DisparityOfAnotherSizeNamesTheFrame) {
   const std::string m = error_of([&] { h.run_frame(); });
   EXPECT_NE(m.find("frame 1"), std::string::npos) << m;
   EXPECT_NE(m.find("4x3"), std::string::npos) << m;
+  EXPECT_NE(m.find("resize_ground_truth"), std::string::npos) << m << ": the option that would score it";
+}
+
+// --- ground truth of another size (a resized pair) ------------------------------------------------
+
+TEST(EvalDisparity, ResizedGroundTruthIsNearestAndScaledByTheWidthRatio) {
+  // 8x4 GT (scale 1): column x holds 8 + 2x px, row 1 unknown at x = 2; a 4x2 map sees every other
+  // column and row (nearest: source pixel 2x, 2y) with disparities halved.
+  ScratchDir dir;
+  cv::Mat gt(4, 8, CV_8UC1);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 8; ++x) gt.at<unsigned char>(y, x) = static_cast<unsigned char>(8 + 2 * x);
+  gt.at<unsigned char>(2, 4) = 0;  // unknown; the 4x2 map's pixel (2, 1) samples it
+  cv::imwrite((dir / "gt.png").string(), gt);
+  cv::Mat mask(4, 8, CV_8UC1, cv::Scalar(255));
+  mask.at<unsigned char>(0, 6) = 0;  // not evaluated; map pixel (3, 0) samples it
+  cv::imwrite((dir / "mask.png").string(), mask);
+
+  const cv::Mat native = visionpipe::eval::DisparityEval::load_ground_truth((dir / "gt.png").string(), 1.0);
+  const cv::Mat small = visionpipe::eval::resize_ground_truth(native, cv::Size(4, 2));
+  ASSERT_EQ(small.size(), cv::Size(4, 2));
+  for (int x = 0; x < 4; ++x) EXPECT_FLOAT_EQ(small.at<float>(0, x), (8 + 2 * (2 * x)) * 0.5f) << x;
+  EXPECT_TRUE(std::isnan(small.at<float>(1, 2))) << "unknown stays unknown (no interpolation)";
+  const cv::Mat small_mask = visionpipe::eval::resize_mask(mask, cv::Size(4, 2));
+  EXPECT_EQ(small_mask.at<unsigned char>(0, 3), 0);
+  EXPECT_EQ(cv::countNonZero(small_mask == 255), 7) << "values kept exactly: 0 or 255";
+
+  // Through the stage: the map is exact except pixel (0, 0), 1.5 px off.
+  Disparity d;
+  d.num_disparities = 16;
+  d.values = small.clone();
+  d.values.at<float>(1, 2) = 3.0f;  // under unknown GT: not scored
+  d.values.at<float>(0, 0) += 1.5f;
+  const Figures f = score("stage: eval.disparity\nparams: {ground_truth: gt.png, masks: [mask.png], "
+                          "resize_ground_truth: true}\n", d, dir.path());
+  EXPECT_EQ(f.at("evaluated_count"), 7);
+  EXPECT_NEAR(f.at("bad_1px_pct"), 100.0 / 7, 1e-9);
+  EXPECT_NEAR(f.at("mean_abs_error_px"), 1.5 / 7, 1e-6);
+  EXPECT_EQ(f.at("mask_evaluated_count"), 6);
+  EXPECT_NEAR(f.at("mask_bad_1px_pct"), 100.0 / 6, 1e-9);
+  // Same size with the option on: nothing is resampled.
+  Disparity full;
+  full.num_disparities = 32;
+  full.values = native.clone();
+  cv::patchNaNs(full.values, 0.0);
+  EXPECT_EQ(score("stage: eval.disparity\nparams: {ground_truth: gt.png, resize_ground_truth: true}\n", full,
+                  dir.path()).at("bad_0_5px_pct"), 0.0);
+}
+
+TEST(EvalDisparity, Tsukuba320x240ScoresLikeTheNativeResolution) {
+  VP_REQUIRE_SHARED_DATA();
+  const auto& tsukuba = middlebury_scenes()[0];
+  const Pair p = load_gray(tsukuba);
+  cv::Mat left, right;
+  cv::resize(p.left, left, cv::Size(320, 240), 0, 0, cv::INTER_AREA);
+  cv::resize(p.right, right, cv::Size(320, 240), 0, 0, cv::INTER_AREA);
+  const std::string yaml = eval_yaml(tsukuba) + "  resize_ground_truth: true\n";
+  const Figures bm = score(yaml, match(kBmBlock11, left, right));
+  const Figures sgbm = score(yaml, match(kSgbm, left, right));
+  std::cout << "[ figures  ] tsukuba 320x240 nonocc bad>1px: BM " << bm.at("nonocc_bad_1px_pct") << " %, SGBM "
+            << sgbm.at("nonocc_bad_1px_pct") << " %\n";
+  // The scaled pair has 320*240/(384*288) = 69 % of the pixels, masks resampled alike.
+  EXPECT_NEAR(bm.at("nonocc_evaluated_count") / score(eval_yaml(tsukuba), match(kBmBlock11, p.left, p.right))
+                                                      .at("nonocc_evaluated_count"),
+              320.0 * 240 / (384.0 * 288), 0.01);
+  // Downscaling by 5/6 changes the figures by about a point at most (native: BM 12.9 %, SGBM
+  // 5.3 %; measured at 320x240: see the measurement notes); a GT left unscaled (x 1 instead of
+  // x 5/6) would put most pixels of the far planes beyond 1 px and give far worse figures.
+  EXPECT_NEAR(bm.at("nonocc_bad_1px_pct"), 12.9, 3.0);
+  EXPECT_NEAR(sgbm.at("nonocc_bad_1px_pct"), 5.3, 3.0);
+  EXPECT_LT(sgbm.at("nonocc_bad_1px_pct"), bm.at("nonocc_bad_1px_pct"));
+}
+
+// --- the ground truth on an input -----------------------------------------------------------------
+
+TEST(EvalDisparity, GroundTruthFromTheInputPortPerFrame) {
+  HandCase c;
+  Disparity truth;
+  truth.values = cv::Mat(2, 4, CV_32FC1, cv::Scalar(10.0f));
+  truth.values.at<float>(1, 2) = Disparity::kInvalid;  // no surface: unknown
+  truth.values.at<float>(1, 3) = Disparity::kInvalid;
+  auto h = make_stage("stage: eval.disparity\nparams: {masks: [nonocc.png]}\n", c.dir.path());
+  h.push("disparity", c.d);
+  h.push("ground_truth", truth);
+  h.run_frame();
+  const Figures f = h.outputs_as<visionpipe::Metrics>("metrics").at(0)->values;
+  // The same pixels as the file case (GT 10 px, two unknown): the same figures.
+  EXPECT_EQ(f.at("evaluated_count"), 6);
+  EXPECT_NEAR(f.at("bad_1px_pct"), 100.0 * 4 / 6, 1e-9);
+  EXPECT_EQ(f.at("nonocc_evaluated_count"), 4);
+  // A frame without the packet and without a file: refused, naming the frame.
+  h.push("disparity", c.d);
+  std::string m = error_of([&] { h.run_frame(); });
+  EXPECT_NE(m.find("frame 1"), std::string::npos) << m;
+  EXPECT_NE(m.find("no ground truth"), std::string::npos) << m;
+  // Both a file and a packet: refused (which one is meant is not guessed).
+  auto both = make_stage("stage: eval.disparity\nparams: {ground_truth: gt.png, scale: 2}\n", c.dir.path());
+  both.push("disparity", c.d);
+  both.push("ground_truth", truth);
+  m = error_of([&] { both.run_frame(); });
+  EXPECT_NE(m.find("both"), std::string::npos) << m;
+  // A mask of another size than the packet's GT.
+  auto small = make_stage("stage: eval.disparity\nparams: {masks: [nonocc.png]}\n", c.dir.path());
+  Disparity big = truth;
+  big.values = cv::Mat(4, 8, CV_32FC1, cv::Scalar(10.0f));
+  small.push("disparity", Disparity{cv::Mat(4, 8, CV_32FC1, cv::Scalar(10.0f)), 0, 16, ""});
+  small.push("ground_truth", big);
+  m = error_of([&] { small.run_frame(); });
+  EXPECT_NE(m.find("nonocc.png"), std::string::npos) << m;
+  EXPECT_NE(m.find("4x2"), std::string::npos) << m;
+}
+
+// --- images ---------------------------------------------------------------------------------------
+
+TEST(EvalDisparity, ErrorImageColoursCountedByHand) {
+  HandCase c;
+  const cv::Mat gt = visionpipe::eval::DisparityEval::load_ground_truth((c.dir / "gt.png").string(), 2.0);
+  const cv::Mat mask = cv::imread((c.dir / "nonocc.png").string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat img = visionpipe::eval::render_error_image(c.d.values, gt, cv::Mat(), 1.0);
+  const cv::Vec3b black(0, 0, 0), red(0, 0, 255), yellow(0, 255, 255), grey(128, 128, 128);
+  // Row 0: errors 0, 0.75, 1.5, 3; row 1: 5, invalid, unknown GT, unknown GT.
+  const cv::Vec3b expected[2][4] = {{black, black, red, red}, {red, yellow, grey, grey}};
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 4; ++x) EXPECT_EQ(img.at<cv::Vec3b>(y, x), expected[y][x]) << x << "," << y;
+  const cv::Mat masked = visionpipe::eval::render_error_image(c.d.values, gt, mask, 2.0);
+  // Mask row 0: 255 255 0 255; row 1: 128 255 255 255. Threshold 2: 1.5 is fine now.
+  const cv::Vec3b expected_masked[2][4] = {{black, black, grey, red}, {grey, yellow, grey, grey}};
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 4; ++x) EXPECT_EQ(masked.at<cv::Vec3b>(y, x), expected_masked[y][x]) << x << "," << y;
+}
+
+TEST(EvalDisparity, GroundTruthImageMatchesTheDisparityWritersPngOfAPerfectMap) {
+  HandCase c;
+  // A map equal to the ground truth (unknown GT = no disparity): io.disparity_writer's PNG of it
+  // and eval.disparity's ground-truth PNG must be the same pixels, for each colour-scale rule.
+  Disparity perfect = c.d;
+  perfect.values = visionpipe::eval::DisparityEval::load_ground_truth((c.dir / "gt.png").string(), 2.0);
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 4; ++x)
+      if (std::isnan(perfect.values.at<float>(y, x))) perfect.values.at<float>(y, x) = Disparity::kInvalid;
+  perfect.min_disparity = 4;
+  perfect.num_disparities = 16;
+  int run = 0;
+  for (const std::string extra : {"", ", max_disparity: 12, colormap: jet"}) {
+    SCOPED_TRACE(extra);
+    const fs::path out = c.dir / ("out" + std::to_string(run++));
+    auto writer = make_stage("stage: io.disparity_writer\nparams: {format: png, directory: " + out.string() + extra +
+                             "}\n", c.dir.path());
+    writer.push("disparity", perfect);
+    writer.run_frame();
+    writer.close();
+    auto eval = make_stage("stage: eval.disparity\nparams: {ground_truth: gt.png, scale: 2, images: both, "
+                           "directory: " + out.string() + extra + "}\n", c.dir.path());
+    eval.push("disparity", perfect);
+    eval.run_frame();
+    eval.close();
+    EXPECT_EQ(eval.metrics().values.at("images_written_count"), 2);
+    const cv::Mat written = cv::imread((out / "disparity_000000.png").string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat truth = cv::imread((out / "ground_truth_000000.png").string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat error = cv::imread((out / "error_000000.png").string(), cv::IMREAD_UNCHANGED);
+    ASSERT_FALSE(written.empty());
+    ASSERT_FALSE(truth.empty());
+    ASSERT_FALSE(error.empty());
+    EXPECT_EQ(cv::norm(written, truth, cv::NORM_INF), 0.0);
+    // Perfect map: black where GT is known, grey where unknown.
+    EXPECT_EQ(error.at<cv::Vec3b>(0, 0), cv::Vec3b(0, 0, 0));
+    EXPECT_EQ(error.at<cv::Vec3b>(1, 3), cv::Vec3b(128, 128, 128));
+    EXPECT_EQ(entries(out).size(), 3u) << "no temporary file left";
+  }
+}
+
+TEST(EvalDisparity, ImagesFollowThePatternsAndTheErrorMask) {
+  HandCase c;
+  auto h = make_stage("stage: eval.disparity\nparams: {ground_truth: gt.png, scale: 2, masks: [nonocc.png], "
+                      "images: error, directory: imgs, error_filename: 'err_{index}', error_mask: nonocc}\n",
+                      c.dir.path());
+  // Relative directories are under the output folder (the harness's output_dir is c.dir here).
+  h.push("disparity", c.d);
+  h.run_frame();
+  h.push("disparity", c.d);
+  h.run_frame();
+  h.close();
+  EXPECT_EQ(entries(c.dir / "imgs"), (std::vector<std::string>{"err_0.png", "err_1.png"}));
+  const cv::Mat error = cv::imread((c.dir / "imgs" / "err_0.png").string(), cv::IMREAD_UNCHANGED);
+  EXPECT_EQ(error.at<cv::Vec3b>(0, 2), cv::Vec3b(128, 128, 128)) << "outside nonocc: grey";
+  EXPECT_EQ(error.at<cv::Vec3b>(0, 3), cv::Vec3b(0, 0, 255)) << "3 px off inside nonocc: red";
+  EXPECT_EQ(h.metrics().values.at("images_written_count"), 2);
+}
+
+TEST(EvalDisparity, BadImageParametersAreRefusedAtValidateTime) {
+  HandCase c;
+  const struct {
+    std::string params;
+    std::string expected;
+  } cases[] = {
+      {"images: all", "images"},
+      {"images: error, error_mask: disc, masks: [nonocc.png]", "names no mask: 'disc' (masks: nonocc)"},
+      {"error_mask: nonocc", "(masks: none)"},
+      {"ground_truth_filename: truth", "{index}"},
+      {"error_filename: 'a/{index}'", "without '/'"},
+      {"error_threshold: 0", "error_threshold"},
+      {"max_disparity: -1", "max_disparity"},
+      {"colormap: rainbow", "colormap"},
+      {"resize_ground_truth: sometimes", "resize_ground_truth"},
+  };
+  for (const auto& k : cases) {
+    SCOPED_TRACE(k.params);
+    const std::string m = error_of([&] {
+      make_stage("stage: eval.disparity\nparams: {ground_truth: gt.png, " + k.params + "}\n", c.dir.path());
+    });
+    EXPECT_NE(m.find(k.expected), std::string::npos) << m;
+  }
+  // mask_names rename what error_mask refers to.
+  EXPECT_NO_THROW(make_stage("stage: eval.disparity\nparams: {ground_truth: gt.png, masks: [nonocc.png], "
+                             "mask_names: [visible], error_mask: visible}\n", c.dir.path()));
 }
 
 }  // namespace

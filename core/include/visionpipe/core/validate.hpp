@@ -2,7 +2,8 @@
 //
 // Everything is checked before any stage is constructed or any file opened: unknown stage, unknown
 // key (with the nearest valid name), wrong type, value out of range or not among the choices,
-// failed value checks and cross-parameter checks, missing required parameter or input, an input
+// failed value checks and cross-parameter checks (and, as warnings that do not fail validation, the
+// stages' warn checks), missing required parameter or input, an input
 // that names no node (dangling) or no port, an input connected to a port of another type,
 // duplicate ids, cycles, no source. All problems are reported, not just the first.
 #pragma once
@@ -19,6 +20,13 @@
 #include "visionpipe/core/registry.hpp"
 
 namespace visionpipe::core {
+
+namespace kind {
+// A stage's warn check found something worth a look (e.g. a search range that cannot reach the
+// declared working distance); severity warning, validation still passes. Kept here beside the
+// validator that emits it until diagnostic.hpp's list takes it in.
+inline constexpr const char* kParamWarning = "param_warning";
+}  // namespace kind
 
 struct ResolvedInput {
   std::string port;       // input port of this node

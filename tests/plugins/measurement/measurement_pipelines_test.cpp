@@ -1,0 +1,348 @@
+// pipelines/measurement/: every pipeline validates; the Middlebury ones run on the shared data
+// (tsukuba at 320x240 and at its native size) and the synthetic ones on sim.scene's pair, each
+// writing its metrics and images; the accuracy orderings that hold robustly (SGBM better than BM;
+// graph cuts better than BM when stereo.gc is installed); the working-distance warning of the
+// matchers, in `visionpipe validate`'s output, and the formula behind it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <numbers>
+#include <set>
+#include <sys/wait.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "../stage_test_support.hpp"
+#include "../stereo/stereo_test_data.hpp"
+#include "stereo/matcher_common.hpp"
+#include "visionpipe/core/executor.hpp"
+#include "visionpipe/core/validate.hpp"
+
+namespace {
+
+using namespace vp_test;
+using vp_stereo_test::shared_data_dir;
+namespace core = visionpipe::core;
+namespace stereo = visionpipe::stereo;
+using Metrics = std::map<std::string, double>;
+
+const fs::path kDir = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines/measurement";
+
+const core::Registry& registry() {
+  static const core::Registry& r = []() -> const core::Registry& {
+    static core::Registry reg;
+    reg.load_directory(VISIONPIPE_PLUGIN_DIR);
+    return reg;
+  }();
+  return r;
+}
+
+bool has_stage(const std::string& name) { return registry().find_stage(name) != nullptr; }
+
+// The Middlebury pipelines name the shared data relative to the repository; with VISIONPIPE_DATA
+// elsewhere, the same files are set from there.
+std::vector<std::string> tsukuba_overrides() {
+  const fs::path t = shared_data_dir() / "middlebury2001/tsukuba";
+  return {"left.files=[" + (t / "scene1.row3.col3.ppm").string() + "]",
+          "right.files=[" + (t / "scene1.row3.col4.ppm").string() + "]",
+          "score.ground_truth=" + (t / "truedisp.row3.col3.pgm").string(),
+          "score.masks=[" + (t / "nonocc.png").string() + "," + (t / "all.png").string() + "," +
+              (t / "disc.png").string() + "]"};
+}
+
+// The Middlebury pipelines: a node `left` reading files (the synthetic ones render their pair).
+bool reads_shared_data(const std::string& name) {
+  for (const auto& node : core::load_pipeline(kDir / name).doc.nodes)
+    if (node.id == "left" && node.stage == "io.image_sequence") return true;
+  return false;
+}
+
+core::ValidationResult validate(const std::string& name, const fs::path& output_dir,
+                                std::vector<std::string> overrides = {}) {
+  if (reads_shared_data(name) && !shared_data_dir().empty())
+    for (auto& o : tsukuba_overrides()) overrides.push_back(o);
+  return core::validate_pipeline(core::load_pipeline(kDir / name, overrides), registry(), {output_dir});
+}
+
+// Runs one pipeline into `dir`; its metrics by node.
+std::map<std::string, Metrics> run(const std::string& name, const fs::path& dir) {
+  const auto v = validate(name, dir);
+  EXPECT_TRUE(v.ok()) << name << ":\n" << core::format_diagnostics(v.diagnostics);
+  if (!v.ok()) return {};
+  core::RunOptions options;
+  options.output_dir = dir;
+  options.threads = 2;
+  const auto result = core::run_pipeline(v.pipeline, registry(), options);
+  EXPECT_TRUE(result.ok) << name << ": " << (result.failure ? result.failure->str() : "");
+  return result.metrics;
+}
+
+// The three PNGs of frame 0 exist, have `size`, and the error image uses only its four colours.
+void expect_images(const fs::path& dir, cv::Size size) {
+  for (const char* file : {"disparity/disparity_000000.png", "disparity/ground_truth_000000.png",
+                           "disparity/error_000000.png", "disparity/disparity_000000.pfm"}) {
+    SCOPED_TRACE(file);
+    ASSERT_TRUE(fs::exists(dir / file));
+    if (fs::path(file).extension() != ".png") continue;
+    const cv::Mat img = cv::imread((dir / file).string(), cv::IMREAD_COLOR);
+    EXPECT_EQ(img.size(), size);
+  }
+  const cv::Mat error = cv::imread((dir / "disparity/error_000000.png").string(), cv::IMREAD_COLOR);
+  std::map<std::string, int> colours;
+  for (int y = 0; y < error.rows; ++y)
+    for (int x = 0; x < error.cols; ++x) {
+      const cv::Vec3b c = error.at<cv::Vec3b>(y, x);
+      const std::string name = c == cv::Vec3b(0, 0, 0)         ? "black"
+                               : c == cv::Vec3b(0, 0, 255)     ? "red"
+                               : c == cv::Vec3b(0, 255, 255)   ? "yellow"
+                               : c == cv::Vec3b(128, 128, 128) ? "grey"
+                                                               : "other";
+      ++colours[name];
+    }
+  EXPECT_EQ(colours.count("other"), 0u);
+  EXPECT_GT(colours["black"], error.rows * error.cols / 2) << "most pixels are right";
+  EXPECT_GT(colours["red"] + colours["yellow"], 0);
+}
+
+}  // namespace
+
+TEST(MeasurementPipelines, EveryPipelineValidates) {
+  ScratchDir dir;
+  int checked = 0;
+  for (const auto& entry : fs::directory_iterator(kDir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    const std::string name = entry.path().filename().string();
+    SCOPED_TRACE(name);
+    if (read_text(entry.path()).rfind("%YAML", 0) == 0) continue;  // an OpenCV calibration file
+    const auto parsed = core::load_pipeline(entry.path());
+    bool uses_gc = false;
+    for (const auto& node : parsed.doc.nodes) uses_gc |= node.stage == "stereo.gc";
+    if (uses_gc && !has_stage("stereo.gc")) {
+      std::cout << "[ skipped  ] " << name << ": stage stereo.gc is not installed\n";
+      continue;
+    }
+    const auto v = validate(name, dir.path());
+    EXPECT_TRUE(v.ok()) << core::format_diagnostics(v.diagnostics);
+    for (const auto& d : v.diagnostics) EXPECT_NE(d.severity, core::Severity::kWarning) << core::format_diagnostic(d);
+    ++checked;
+  }
+  EXPECT_GE(checked, 8);
+}
+
+TEST(MeasurementPipelines, TsukubaAt320x240SgbmBeatsBm) {
+  VP_REQUIRE_SHARED_DATA();
+  ScratchDir bm_dir, sgbm_dir, wls_dir;
+  const auto bm = run("bm.yaml", bm_dir.path());
+  const auto sgbm = run("sgbm.yaml", sgbm_dir.path());
+  const auto wls = run("sgbm-wls.yaml", wls_dir.path());
+  ASSERT_TRUE(bm.count("score") && sgbm.count("score") && wls.count("score"));
+  const double bm_bad = bm.at("score").at("nonocc_bad_1px_pct");
+  const double sgbm_bad = sgbm.at("score").at("nonocc_bad_1px_pct");
+  std::cout << "[ figures  ] tsukuba 320x240 nonocc bad>1px: BM " << bm_bad << " %, SGBM " << sgbm_bad
+            << " %, SGBM+WLS " << wls.at("score").at("nonocc_bad_1px_pct") << " %\n";
+  // Native: BM 12.9 %, SGBM 5.3 % (shared data README); at 5/6 of the size both stay within about
+  // 1 point of that (measured: see the notes), far apart enough for the ordering to be robust.
+  EXPECT_LT(sgbm_bad, bm_bad - 3.0);
+  EXPECT_LT(bm_bad, 16.0);
+  EXPECT_LT(sgbm_bad, 8.0);
+  // WLS fills the holes (measured 99.7 %: only the columns no disparity reaches stay empty).
+  EXPECT_GT(wls.at("score").at("density_pct"), 99.0);
+  EXPECT_GT(wls.at("score").at("density_pct"), sgbm.at("score").at("density_pct"));
+  for (const auto* dir : {&bm_dir, &sgbm_dir, &wls_dir}) expect_images(dir->path(), cv::Size(320, 240));
+  EXPECT_EQ(bm.at("score").at("images_written_count"), 2);
+  if (!has_stage("stereo.gc")) {
+    std::cout << "[ skipped  ] gc.yaml: stage stereo.gc is not installed\n";
+    return;
+  }
+  ScratchDir gc_dir;
+  const auto gc = run("gc.yaml", gc_dir.path());
+  ASSERT_TRUE(gc.count("score"));
+  const double gc_bad = gc.at("score").at("nonocc_bad_1px_pct");
+  std::cout << "[ figures  ] tsukuba 320x240 nonocc bad>1px: GC " << gc_bad << " %\n";
+  // Graph cuts is the most accurate of the three in the paper; against BM the margin is large.
+  EXPECT_LT(gc_bad, bm_bad);
+}
+
+TEST(MeasurementPipelines, NativeResolutionReproducesTheReadmeFigures) {
+  VP_REQUIRE_SHARED_DATA();
+  ScratchDir bm_dir, sgbm_dir;
+  const auto bm = run("native.yaml", bm_dir.path());
+  const auto sgbm = run("native-sgbm.yaml", sgbm_dir.path());
+  ASSERT_TRUE(bm.count("score") && sgbm.count("score"));
+  // The README rounds to 0.1 %.
+  EXPECT_NEAR(bm.at("score").at("nonocc_bad_1px_pct"), 12.9, 0.1);
+  EXPECT_NEAR(sgbm.at("score").at("nonocc_bad_1px_pct"), 5.3, 0.1);
+  expect_images(bm_dir.path(), cv::Size(384, 288));
+}
+
+TEST(MeasurementPipelines, SyntheticPairRunsWithoutSharedData) {
+  ScratchDir bm_dir, sgbm_dir;
+  const auto bm = run("synthetic-base.yaml", bm_dir.path());
+  const auto sgbm = run("synthetic-sgbm.yaml", sgbm_dir.path());
+  ASSERT_TRUE(bm.count("score") && sgbm.count("score"));
+  const double bm_bad = bm.at("score").at("bad_1px_pct");
+  const double sgbm_bad = sgbm.at("score").at("bad_1px_pct");
+  std::cout << "[ figures  ] synthetic 320x240 bad>1px (all pixels with a surface): BM " << bm_bad << " %, SGBM "
+            << sgbm_bad << " %; mean abs error BM " << bm.at("score").at("mean_abs_error_px") << " px, SGBM "
+            << sgbm.at("score").at("mean_abs_error_px") << " px\n";
+  // Every pixel hits a surface (the wall and floor fill the view): all 76800 are scored.
+  EXPECT_EQ(bm.at("score").at("evaluated_count"), 320.0 * 240.0);
+  // Bounds: see the measured figures in the notes; these leave a few points of margin.
+  EXPECT_LT(bm_bad, 35.0);
+  EXPECT_LT(sgbm_bad, bm_bad);
+  EXPECT_LT(sgbm.at("score").at("mean_abs_error_px"), 1.0);
+  expect_images(bm_dir.path(), cv::Size(320, 240));
+}
+
+TEST(MeasurementPipelines, SyntheticGraphCutsBeatsBmWhenInstalled) {
+  if (!has_stage("stereo.gc")) GTEST_SKIP() << "stage stereo.gc is not installed";
+  ScratchDir bm_dir, gc_dir;
+  const auto bm = run("synthetic-base.yaml", bm_dir.path());
+  const auto gc = run("synthetic-gc.yaml", gc_dir.path());
+  ASSERT_TRUE(bm.count("score") && gc.count("score"));
+  std::cout << "[ figures  ] synthetic 320x240 bad>1px: GC " << gc.at("score").at("bad_1px_pct") << " %\n";
+  // Measured: GC 11.3 %, BM 30.7 % (BM leaves the occlusions and the 47 left columns empty).
+  EXPECT_LT(gc.at("score").at("bad_1px_pct"), bm.at("score").at("bad_1px_pct"));
+}
+
+TEST(MeasurementPipelines, GeneralTriangulationOnAToedInPairMeetsOneMillimetre) {
+  if (!has_stage("geometry.triangulate_general") || !has_stage("detect.hough_circle"))
+    GTEST_SKIP() << "the geometry or detect plugin is not installed";
+  ScratchDir dir;
+  const auto v = validate("general-localization.yaml", dir.path());
+  ASSERT_TRUE(v.ok()) << core::format_diagnostics(v.diagnostics);
+  core::RunOptions options;
+  options.output_dir = dir.path();
+  options.max_frames = 1;  // two 2448 x 2048 renders take a few seconds
+  options.threads = 2;
+  const auto result = core::run_pipeline(v.pipeline, registry(), options);
+  ASSERT_TRUE(result.ok) << (result.failure ? result.failure->str() : "");
+  const auto& evaluation = result.metrics.at("evaluate");
+  ASSERT_EQ(evaluation.at("matched_count"), 1.0);
+  std::cout << "[ figures  ] toed-in pair, general triangulation, frame 0: " << evaluation.at("mean_error_mm")
+            << " mm\n";
+  // Measured 0.18 mm on frame 0 (0.15 mm mean over the 10 positions); the static-target goal is
+  // 2 mm, and a calibration that ignored the 6 deg rotation would be off by centimetres.
+  EXPECT_LE(evaluation.at("mean_error_mm"), 1.0);
+  EXPECT_TRUE(fs::exists(dir / "errors.csv"));
+}
+
+// --- the working-distance warning -----------------------------------------------------------------
+
+TEST(WorkingRange, FocalLengthAndExpectedDisparity) {
+  // FOV 90 deg: tan(45) = 1, f = W / 2.
+  EXPECT_NEAR(stereo::focal_length_px(640, 90), 320.0, 1e-9);
+  // The synthetic pair: f = 300 px at 56.145 deg over 320 px.
+  EXPECT_NEAR(stereo::focal_length_px(320, 2 * std::atan(160.0 / 300.0) * 180 / std::numbers::pi), 300.0, 1e-9);
+  EXPECT_NEAR(stereo::expected_disparity_px(0.1, 1.0, 90, 640), 32.0, 1e-9);   // f B / Z = 320 * 0.1 / 1
+  EXPECT_NEAR(stereo::expected_disparity_px(0.1, 0.5, 90, 640), 64.0, 1e-9);   // half the distance, twice d
+  EXPECT_NEAR(stereo::expected_disparity_px(0.2, 1.0, 90, 1280), 128.0, 1e-9); // linear in B and W
+  // Searched d in [min, min + num - 1]: reaching 32 px from 0 needs 33 values -> 48.
+  EXPECT_EQ(stereo::num_disparities_to_reach(32.0, 0), 48);
+  EXPECT_EQ(stereo::num_disparities_to_reach(31.0, 0), 32);
+  EXPECT_EQ(stereo::num_disparities_to_reach(31.2, 0), 48) << "0..31 stops short of 31.2";
+  EXPECT_EQ(stereo::num_disparities_to_reach(100.0, 64), 48);
+  EXPECT_EQ(stereo::num_disparities_to_reach(3.0, 0), 16);
+}
+
+TEST(WorkingRange, ProblemOnlyWhenTheRangeFallsShort) {
+  stereo::WorkingRange r{1.0, 0.1, 90, 640};  // d = 32 px at the working distance
+  EXPECT_EQ(stereo::search_range_problem(r, 0, 48), "") << "0..47 covers 32";
+  EXPECT_EQ(stereo::search_range_problem(r, 16, 32), "") << "16..47 covers 32";
+  const std::string m = stereo::search_range_problem(r, 0, 32);  // 0..31 < 32
+  EXPECT_NE(m.find("searches disparities 0..31 px"), std::string::npos) << m;
+  EXPECT_NE(m.find("32.000 px"), std::string::npos) << m;
+  EXPECT_NE(m.find("nothing nearer than 1.032 m"), std::string::npos) << m << ": f B / 31 = 32 / 31";
+  EXPECT_NE(m.find("set num_disparities: 48"), std::string::npos) << m;
+  EXPECT_EQ(stereo::search_range_problem({0.0, 0.1, 90, 640}, 0, 16), "") << "working distance 0: no check";
+  const std::string incomplete = stereo::search_range_problem({1.0, 0.1, 0, 0}, 0, 16);
+  EXPECT_NE(incomplete.find("horizontal_fov_deg, image_width_px are not"), std::string::npos) << incomplete;
+}
+
+TEST(WorkingRange, MatchersDeclareTheCheckAndPassWhenCovered) {
+  for (const std::string stage : {"stereo.bm", "stereo.sgbm"}) {
+    SCOPED_TRACE(stage);
+    const auto* entry = registry().find_stage(stage);
+    ASSERT_NE(entry, nullptr);
+    std::set<std::string> names;
+    for (const auto& p : entry->info.contract.params) names.insert(p.name);
+    for (const char* n : {"working_distance_m", "baseline_m", "horizontal_fov_deg", "image_width_px"})
+      EXPECT_TRUE(names.count(n)) << n;
+    // Covered: the harness builds it (a warning would be reported as a problem there).
+    ScratchDir dir;
+    EXPECT_NO_THROW(make_stage("stage: " + stage + "\nparams: {num_disparities: 48, working_distance_m: 1.0, "
+                                                   "baseline_m: 0.1, horizontal_fov_deg: 90, image_width_px: 640}\n",
+                               dir.path()));
+    // Bad values of the new parameters are errors like any other.
+    const std::string m = error_of([&] {
+      make_stage("stage: " + stage + "\nparams: {working_distance_m: -1, horizontal_fov_deg: 200}\n", dir.path());
+    });
+    EXPECT_NE(m.find("working_distance_m"), std::string::npos) << m;
+    EXPECT_NE(m.find("horizontal_fov_deg"), std::string::npos) << m;
+  }
+}
+
+namespace {
+
+struct CliResult {
+  int status = -1;
+  std::string out;
+};
+CliResult run_cli(const std::string& args) {
+  CliResult r;
+  const std::string command = std::string(VISIONPIPE_CLI) + " " + args + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return r;
+  char buffer[4096];
+  while (size_t n = std::fread(buffer, 1, sizeof buffer, pipe)) r.out.append(buffer, n);
+  const int status = ::pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+// 1-based line of the first line of `file` containing `text`.
+int line_of(const fs::path& file, const std::string& text) {
+  const std::string all = read_text(file);
+  size_t at = all.find(text);
+  if (at == std::string::npos) return 0;
+  int line = 1;
+  for (size_t i = 0; i < at; ++i) line += all[i] == '\n';
+  return line;
+}
+
+}  // namespace
+
+TEST(WorkingRange, ValidateWarnsWithFileLineAndKeyAndExitsZero) {
+  const fs::path file = kDir / "synthetic-base.yaml";
+  // Declared covered: no warning.
+  CliResult r = run_cli("validate " + file.string());
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.out.find("warning"), std::string::npos) << r.out;
+  // A nearer working distance than 48 disparities reach (f B / 0.5 m = 60 px > 47).
+  r = run_cli("validate " + file.string() + " --set match.working_distance_m=0.5");
+  EXPECT_EQ(r.status, 0) << r.out;
+  const int line = line_of(file, "num_disparities: 48");
+  ASSERT_GT(line, 0);
+  const std::string where = file.string() + ":" + std::to_string(line) + ":";
+  EXPECT_NE(r.out.find(where), std::string::npos) << r.out << "(expected " << where << ")";
+  EXPECT_NE(r.out.find("warning: node 'match', key 'num_disparities': searches disparities 0..47 px"),
+            std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("set num_disparities: 64"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("[param_warning]"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ok, 4 nodes, 1 warning"), std::string::npos) << r.out;
+  // JSON: ok stays true, one warning.
+  r = run_cli("validate " + file.string() + " --set match.working_distance_m=0.5 --format json");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("\"ok\": true"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"warnings\": 1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"severity\": \"warning\""), std::string::npos) << r.out;
+  // The same for SGBM.
+  r = run_cli("validate " + (kDir / "synthetic-sgbm.yaml").string() + " --set match.working_distance_m=0.5");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("key 'num_disparities': searches disparities 0..47 px"), std::string::npos) << r.out;
+  // `describe` lists the parameters.
+  r = run_cli("describe stereo.bm");
+  EXPECT_NE(r.out.find("working_distance_m"), std::string::npos) << r.out;
+}
