@@ -1028,7 +1028,19 @@ RenderedSample DetectionSampleGenerator::render(std::uint64_t index) const {
     }
   }
 
-  // Objects with their visible boxes.
+  // Objects with their visible boxes: one pass over the object map.
+  std::vector<cv::Vec4i> extent(s.objects.size(), cv::Vec4i(width, height, -1, -1));  // x0, y0, x1, y1
+  for (int v = 0; v < height; ++v) {
+    const std::int32_t* ids = out.object_index.ptr<std::int32_t>(v);
+    for (int u = 0; u < width; ++u) {
+      if (ids[u] < 0) continue;
+      cv::Vec4i& e = extent[static_cast<size_t>(ids[u])];
+      e[0] = std::min(e[0], u);
+      e[1] = std::min(e[1], v);
+      e[2] = std::max(e[2], u);
+      e[3] = std::max(e[3], v);
+    }
+  }
   for (size_t i = 0; i < s.objects.size(); ++i) {
     const Object& o = s.objects[i];
     SampleObject so;
@@ -1037,19 +1049,9 @@ RenderedSample DetectionSampleGenerator::render(std::uint64_t index) const {
     so.distance_m = o.distance_m;
     so.centre = o.centre;
     so.radius_px = o.radius_px;
-    int x0 = width, y0 = height, x1 = -1, y1 = -1;
-    for (int v = 0; v < height; ++v) {
-      const std::int32_t* ids = out.object_index.ptr<std::int32_t>(v);
-      for (int u = 0; u < width; ++u)
-        if (ids[u] == static_cast<std::int32_t>(i)) {
-          x0 = std::min(x0, u);
-          x1 = std::max(x1, u);
-          y0 = std::min(y0, v);
-          y1 = std::max(y1, v);
-        }
-    }
-    so.visible = x1 >= 0;
-    if (so.visible) so.box = cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+    const cv::Vec4i& e = extent[i];
+    so.visible = e[2] >= 0;
+    if (so.visible) so.box = cv::Rect(e[0], e[1], e[2] - e[0] + 1, e[3] - e[1] + 1);
     out.objects.push_back(std::move(so));
   }
   return out;
