@@ -110,6 +110,9 @@ void TrainStage::open(const OpenContext& ctx) {
 }
 
 void TrainStage::process(ProcessContext& ctx) {
+  // The run is stopping (a failure elsewhere, Ctrl-C): the samples are incomplete, so close()
+  // must not write a model from them. (close() itself is not told why it is called.)
+  if (ctx.stop_requested()) failed_ = true;
   try {
     const Image& image = ctx.require(kImage);
     const Detections& truth = ctx.require(kTruth);
@@ -217,7 +220,7 @@ void TrainStage::train_and_mine() {
 }
 
 void TrainStage::close() {
-  if (failed_ || !extractor_) return;  // a failed run leaves no model behind
+  if (failed_ || !extractor_) return;  // a failed or stopped run leaves no model behind
   if (positives_ == 0 || negatives_ == 0)
     VP_THROW("cannot train '" << params_.model << "': " << positives_ << " positive and " << negatives_
                               << " negative samples from " << frames_

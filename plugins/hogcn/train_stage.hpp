@@ -34,7 +34,10 @@
 // Errors:  open: an unreadable table, the model path is the run's metrics.json/timing.json;
 //          process: an empty or non-8-bit image, a truth box smaller than min_positive_px or outside
 //          the image; close: no positive or no negative sample (e.g. an empty training folder), an
-//          SVM failure. After any error no model file is written.
+//          SVM failure. After any error of this stage, or when a frame arrives while the run is
+//          stopping, no model file is written. Limit: close() is not told whether the run failed, so
+//          a failure elsewhere that leaves this stage no further frame to see still trains on the
+//          frames received and writes the model.
 // Metrics: frames_count, positives_count, negatives_count, hard_negatives_count, mining_rounds_count,
 //          descriptor_length, training_accuracy_pct (on the training samples, final model).
 //
