@@ -260,12 +260,13 @@ int cmd_compare(const GlobalOptions& global, const CompareCommand& cmd) {
   try {
     const std::string page = compare::build_html_report(report, html);
     write_file_atomically(cmd.report_dir / "index.html", page);
+    std::cerr << "compare: report in " << (cmd.report_dir / "index.html").string() << "\n";
   } catch (const std::exception& e) {
     std::cerr << "visionpipe: error: index.html not written: " << e.what() << "\n";
+    fs::remove(cmd.report_dir / "index.html", ec);  // an earlier comparison's page would mislead
     status = kExitFailure;
   }
   fs::remove_all(html.scratch_dir, ec);
-  std::cerr << "compare: report in " << (cmd.report_dir / "index.html").string() << "\n";
   return status;
 }
 

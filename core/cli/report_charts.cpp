@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <regex>
@@ -124,7 +125,12 @@ class ScriptBuilder {
       script_ << "EOD\n";
     }
     begin_chart(title);
-    script_ << "set style data linespoints\nset yrange [0:*]\nset xtics norotate nomirror autofreq\n"
+    // Frame indices are integers: one tic per frame while that stays readable.
+    double max_x = 0;
+    for (const auto& series_points : points)
+      for (const auto& point : series_points) max_x = std::max(max_x, point.first);
+    script_ << "set style data linespoints\nset yrange [0:*]\nset xtics norotate nomirror "
+            << (max_x <= 20 ? "1" : "autofreq") << "\nset format x \"%g\"\n"
             << "set xlabel " << quoted(xlabel) << "\nset ylabel " << quoted(ylabel) << "\nplot ";
     for (size_t s = 0; s < points.size(); ++s)
       script_ << (s ? ", " : "") << blocks[s] << " using 1:2 title " << quoted(names[s])
@@ -189,6 +195,47 @@ class ScriptBuilder {
   std::vector<Chart> charts_;
 };
 
+// Per-frame CSV tables under `run_dir` with frame_index and error_mm columns: relative path ->
+// (frame, error) points. Rows without a number in either column are skipped.
+std::map<std::string, std::vector<std::pair<double, double>>> error_tables(const fs::path& run_dir) {
+  std::map<std::string, std::vector<std::pair<double, double>>> tables;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(run_dir, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    if (!it->is_regular_file(ec) || it->path().extension() != ".csv") continue;
+    std::ifstream in(it->path());
+    std::string line;
+    if (!std::getline(in, line)) continue;
+    const auto cells = [](const std::string& text) {
+      std::vector<std::string> out;
+      std::istringstream is(text);
+      for (std::string cell; std::getline(is, cell, ',');) {
+        if (cell.size() >= 2 && cell.front() == '"' && cell.back() == '"') cell = cell.substr(1, cell.size() - 2);
+        out.push_back(cell);
+      }
+      return out;
+    };
+    const std::vector<std::string> header = cells(line);
+    const auto frame_col = std::find(header.begin(), header.end(), "frame_index");
+    const auto error_col = std::find(header.begin(), header.end(), "error_mm");
+    if (frame_col == header.end() || error_col == header.end()) continue;
+    const size_t f = static_cast<size_t>(frame_col - header.begin()), e = static_cast<size_t>(error_col - header.begin());
+    std::vector<std::pair<double, double>> points;
+    while (std::getline(in, line)) {
+      const std::vector<std::string> row = cells(line);
+      if (row.size() <= std::max(f, e)) continue;
+      char* end_f = nullptr;
+      char* end_e = nullptr;
+      const double frame = std::strtod(row[f].c_str(), &end_f);
+      const double error = std::strtod(row[e].c_str(), &end_e);
+      if (end_f == row[f].c_str() || end_e == row[e].c_str() || !std::isfinite(error)) continue;
+      points.emplace_back(frame, error);
+    }
+    if (!points.empty()) tables[it->path().lexically_relative(run_dir).generic_string()] = std::move(points);
+  }
+  return tables;
+}
+
 }  // namespace
 
 std::vector<Chart> render_charts(const CompareReport& report, const HtmlOptions& options) {
@@ -248,7 +295,9 @@ std::vector<Chart> render_charts(const CompareReport& report, const HtmlOptions&
     for (const auto& metrics : flat)
       for (const auto& [name, value] : metrics)
         if (is_error_metric(metric_part(name)) && seen.insert(name).second)
-          groups[{node_part(name), unit_of(metric_part(name))}].push_back(name);
+          groups[{node_part(name), unit_of(metric_part(name)) +
+                                       (metric_part(name).find("density") != std::string::npos ? " density" : "")}]
+              .push_back(name);
     for (auto& [key, names] : groups) {
       std::sort(names.begin(), names.end());
       const size_t parts = (names.size() + kMaxBarsPerChart - 1) / kMaxBarsPerChart;
@@ -264,15 +313,21 @@ std::vector<Chart> render_charts(const CompareReport& report, const HtmlOptions&
           }
           values.push_back(std::move(row));
         }
-        std::string title = "Node '" + key.first + "'" +
-                            (key.second.empty() ? "" : ", metrics in " + unit_label(key.second));
+        // key.second: the unit, with " density" when these are the density metrics (higher is
+        // better, unlike the error rates beside them: a chart of their own).
+        const std::string unit = key.second.substr(0, key.second.find(' '));
+        const bool density = key.second.find(" density") != std::string::npos;
+        std::string title = "Node '" + key.first + "'" + (density ? ", density" : ", error metrics") +
+                            (unit.empty() ? "" : " in " + unit_label(unit));
         if (parts > 1) title += " (" + std::to_string(part + 1) + "/" + std::to_string(parts) + ")";
-        script.bars(title, unit_label(key.second), rows, series, values, true);
+        script.bars(title, unit_label(unit), rows, series, values, true);
       }
     }
   }
 
-  // Localization: error per position (frame), from the per-frame metrics eval.position reports.
+  // Localization: error per position (frame), from the per-frame metrics eval.position reports
+  // (frame<k>_error_mm, frame<k>_id<i>_error_mm), else from per-frame CSV tables in the run's folder
+  // with frame_index and error_mm columns (io.metrics_writer fed by eval.position).
   {
     static const std::regex kPerFrame(R"(^frame([0-9]+)_(?:id(-?[0-9]+)_)?error_mm$)");
     std::vector<std::string> names, colours;
@@ -286,17 +341,17 @@ std::vector<Chart> render_charts(const CompareReport& report, const HtmlOptions&
           const std::string key = node + (m[2].matched ? " id " + m[2].str() : "");
           by_series[key].emplace_back(std::stod(m[1].str()), value);
         }
+      if (by_series.empty()) by_series = error_tables(ran[k]->run_dir);
       for (auto& [key, pts] : by_series) {
         std::sort(pts.begin(), pts.end());
-        names.push_back(by_series.size() == 1 && !key.empty() && key.find(' ') == std::string::npos
-                            ? ran[k]->name
-                            : ran[k]->name + " (" + key + ")");
+        names.push_back(by_series.size() == 1 ? ran[k]->name : ran[k]->name + " (" + key + ")");
         colours.push_back(series[k].second);
         points.push_back(std::move(pts));
       }
     }
     if (!points.empty())
-      script.lines("Position error per frame (mm)", "frame", "error (mm)", names, colours, points);
+      script.lines("Position error per frame (mm)", "frame (one target position each)", "error (mm)", names,
+                   colours, points);
   }
 
   std::error_code ec;
