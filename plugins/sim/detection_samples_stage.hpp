@@ -28,8 +28,9 @@
 //                               background (frames: the distractor kinds; background is ignored)
 //   max_targets        int      frames: robots per frame, uniform in 0..max_targets
 //   max_distractors    int      frames: distractors per frame, uniform in 0..max_distractors
-//   distance_m         [2]      object distance range, m (frames: robots also kept within an apparent
-//                               radius <= 0.4 x the short side and mean transmission >= 0.25)
+//   distance_m         [2]      object distance range, m; the far end is cut where the mean channel
+//                               transmission exp(-a d) falls to 0.25 (crops, and robots in frames);
+//                               frames also keep a robot's apparent radius <= 0.4 x the short side
 //   samples            int      supersampling grid per axis (1..4)
 //
 //   - id: samples
