@@ -1,16 +1,18 @@
 // Benchmark of the HOG-CN detector (Google Benchmark, target visionpipe_hogcn_bench).
 //
 //   BM_WindowFeatures/<set>     one 64x64 crop -> descriptor (hog 1984, cn 704, hog+cn 2688 values)
-//   BM_Detect/<w>/<h>/<set>     detect.hogcn_svm's scan on a whole frame with the defaults
+//   BM_Detect/<w>/<h>/<set>/<threads>  detect.hogcn_svm's scan on a whole frame with the defaults
 //                               (min_object_px 64, scale_step 1.2, stride 1 cell, NMS): the issue's
-//                               goal is >= 10 frames/s at 640x480 on this 2-core machine
+//                               goal is >= 10 frames/s at 640x480 on this 2-core machine; threads =
+//                               OpenCV threads for the pyramid levels (the 2-thread runs report
+//                               wall time)
 //   BM_DlibFhogPyramid/<w>/<h>  reference: dlib extract_fhog_features on the same pyramid levels,
 //                               called directly (the HOG part of the scan, nothing else)
 //   BM_OpenCvHogPeople/<w>/<h>  reference: cv::HOGDescriptor (64x128 window, default people SVM)
 //                               detectMultiScale with the same pyramid step 1.2 and an 8 px stride
 // items_per_second = frames (or windows) per second. The model is trained at start-up on synthetic
 // crops (tests/plugins/hogcn/synthetic_targets.hpp); its weights do not change the scan's cost.
-// All runs single-threaded (OpenCV threads set to 1) so that they compare like with like.
+// All other runs single-threaded (OpenCV threads set to 1) so that they compare like with like.
 //   <build>/bin/visionpipe_hogcn_bench
 #include <benchmark/benchmark.h>
 
@@ -76,7 +78,7 @@ void BM_WindowFeatures(benchmark::State& state) {
 BENCHMARK(BM_WindowFeatures)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 void BM_Detect(benchmark::State& state) {
-  cv::setNumThreads(1);
+  cv::setNumThreads(state.range(3));
   const FeatureSet set = kSets[state.range(2)];
   const LinearModel model = trained_model(set);
   SlidingWindowDetector detector(model, table_for(set));
@@ -96,8 +98,10 @@ void BM_Detect(benchmark::State& state) {
   state.SetLabel(std::string(feature_set_name(set)));
 }
 BENCHMARK(BM_Detect)
-    ->Args({640, 480, 0})->Args({640, 480, 1})->Args({640, 480, 2})->Args({1280, 720, 2})
+    ->Args({640, 480, 0, 1})->Args({640, 480, 1, 1})->Args({640, 480, 2, 1})->Args({1280, 720, 2, 1})
     ->Unit(benchmark::kMillisecond);
+// The pyramid levels on two threads: wall time (CPU time would count only this thread).
+BENCHMARK(BM_Detect)->Args({640, 480, 2, 2})->Args({1280, 720, 2, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 
 void BM_DlibFhogPyramid(benchmark::State& state) {
   cv::setNumThreads(1);
