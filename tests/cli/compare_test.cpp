@@ -7,6 +7,7 @@
 // stereo.bm and stereo.sgbm and scored by eval.disparity; every pipeline also copies a magenta
 // swatch image into its folder, so the page holds a colour no chart or disparity map has.
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -82,6 +83,13 @@ cv::Vec3b turbo_colour(double level) {
   cv::Mat gray(1, 1, CV_8U, cv::Scalar(level)), bgr;
   cv::applyColorMap(gray, bgr, cv::COLORMAP_TURBO);
   return bgr.at<cv::Vec3b>(0, 0);
+}
+
+// The shared data folder: VISIONPIPE_DATA when set, else <source>/../shared/data; empty if absent.
+fs::path shared_data_dir() {
+  fs::path dir = fs::path(VISIONPIPE_SOURCE_DIR) / ".." / "shared" / "data";
+  if (const char* env = std::getenv("VISIONPIPE_DATA"); env && *env) dir = env;
+  return fs::is_directory(dir) ? dir : fs::path();
 }
 
 class CompareTest : public ::testing::Test {
@@ -355,6 +363,39 @@ TEST_F(CompareTest, MissingGnuplotIsAClearErrorBeforeAnythingRuns) {
   EXPECT_EQ(r.exit_code, 1) << show(r);
   EXPECT_THAT(r.err, HasSubstr("gnuplot not found"));
   EXPECT_FALSE(fs::exists(report_dir()));
+}
+
+// The shipped Middlebury pipelines on the real tsukuba pair, when the shared data is there: the
+// comparison reproduces what each run alone measures (SGBM well ahead of BM on bad pixels > 1 px,
+// the shared data README's 5.3 % against 12.9 % on nonocc), and images every run writes alike (the
+// ground truth) are shown once.
+TEST_F(CompareTest, MiddleburyMatchersOnTheSharedData) {
+  const fs::path data = shared_data_dir();
+  if (data.empty()) GTEST_SKIP() << "no shared data (set VISIONPIPE_DATA)";
+  const fs::path t = data / "middlebury2001/tsukuba";
+  const fs::path pipelines = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines/measurement";
+  const auto r = vp({"compare", (pipelines / "bm.yaml").string(), (pipelines / "sgbm.yaml").string(),
+                     "--set", "left.files=[" + (t / "scene1.row3.col3.ppm").string() + "]",
+                     "--set", "right.files=[" + (t / "scene1.row3.col4.ppm").string() + "]",
+                     "--set", "score.ground_truth=" + (t / "truedisp.row3.col3.pgm").string(),
+                     "--set", "score.masks=[" + (t / "nonocc.png").string() + "," + (t / "all.png").string() + "," +
+                                  (t / "disc.png").string() + "]",
+                     "--report", report_dir().string()});
+  ASSERT_EQ(r.exit_code, 0) << show(r);
+  const json summary = json::parse(read_text(report_dir() / "summary.json"));
+  ASSERT_EQ(summary.at("pipelines").size(), 2u);
+  const json& bm = summary.at("pipelines")[0];
+  const json& sgbm = summary.at("pipelines")[1];
+  const double bm_bad = bm.at("metrics").at("score").at("nonocc_bad_1px_pct").get<double>();
+  const double sgbm_bad = sgbm.at("metrics").at("score").at("nonocc_bad_1px_pct").get<double>();
+  EXPECT_LT(sgbm_bad, bm_bad);
+  EXPECT_GT(bm_bad, 5.0);  // BM on tsukuba is nowhere near perfect: the figures are real scores
+  for (const json& p : summary.at("pipelines")) {
+    const fs::path gt = report_dir() / "runs" / p.at("name").get<std::string>() / "disparity/ground_truth_000000.png";
+    if (!fs::exists(gt)) return;  // eval.disparity writes no ground-truth image in this build
+  }
+  EXPECT_THAT(read_text(report_dir() / "index.html"),
+              HasSubstr("disparity/ground_truth_000000.png</code> <span class=\"note\">(identical in every run)"));
 }
 
 }  // namespace
