@@ -160,6 +160,32 @@ TEST(DnnDarknet, BatchNormalisedLayersLoadAndTheirWeightsAreCounted) {
   EXPECT_NE(e.find("needs 77"), std::string::npos) << e;
 }
 
+TEST(DnnDarknet, OutputsOfSeveralYoloHeadsAreDecodedAndSuppressedTogether) {
+  ScratchDir dir;
+  vp_test::write_two_head_darknet(dir);
+  // Yellow pixels 32..47: head A's cell (2, 2) → A0 = 32 x 16 around (40, 40); head B samples
+  // pixel (32, 32) for its cell (1, 1) → B2 = 48 x 48 around (48, 48), clipped by the image to
+  // 24..64 (40 x 40); both score sigmoid(4)·sigmoid(8). NMS sees the clipped boxes: A0 lies inside
+  // B2, IoU 512 / 1600 = 0.32, so both stay at 0.4; A1 (IoU 0.5 with A0) and B3 (64 x 64 clipped
+  // to 16..64, IoU 0.69 with B2) go.
+  const cv::Mat image = grid_image({{{2, 2}, kYellow}});
+  const auto d = detect_once("{model: heads.cfg, weights: heads.weights, input_width: 64, input_height: 64, "
+                             "nms_threshold: 0.4}",
+                             image, dir);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_NEAR(d[0].score, kScoreAnchor0, 1e-4);
+  EXPECT_NEAR(d[1].score, kScoreAnchor0, 1e-4);
+  // Equal scores keep the network's order: head A's output first.
+  expect_box(d[0], 40 - 16 - 0.5, 40 - 8 - 0.5, 32, 16);
+  expect_box(d[1], 48 - 24 - 0.5, 48 - 24 - 0.5, 40, 40);
+  // Without suppression: 2 anchors x 2 heads, the weaker ones last; B3 clipped to 16..64.
+  const auto all = detect_once("{model: heads.cfg, weights: heads.weights, input_width: 64, input_height: 64, "
+                               "nms_threshold: 1}",
+                               image, dir);
+  ASSERT_EQ(all.size(), 4u);
+  expect_box(all[3], 16 - 0.5, 16 - 0.5, 48, 48);
+}
+
 TEST(DnnDarknet, ClassFilterByIndexAndByName) {
   ScratchDir dir;
   write_tiny_darknet(dir);

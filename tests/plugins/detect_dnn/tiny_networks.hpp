@@ -90,6 +90,77 @@ inline void write_tiny_darknet_with_batch_norm(const ScratchDir& dir) {
   write_text(dir / "bn_short.weights", bytes.substr(0, bytes.size() - 4));
 }
 
+// Two detection heads, as YOLOv3 has three: an identity 1x1 layer (0), head A = the network above
+// on it (layers 1-2: stride 16, 4x4 grid, anchors 0 and 1), then [route] back to layer 0 and head B
+// (layers 3-5: stride 32, 2x2 grid, anchors 2 = 48x48 and 3 = 64x64, objectness logits 16·R - 12
+// and 16·R - 13, zero tw and th, the same class logits).
+inline void write_two_head_darknet(const ScratchDir& dir) {
+  write_text(dir / "heads.cfg", R"([net]
+width=64
+height=64
+channels=3
+
+[convolutional]
+filters=3
+size=1
+stride=1
+pad=0
+activation=linear
+
+[convolutional]
+filters=14
+size=1
+stride=16
+pad=0
+activation=linear
+
+[yolo]
+mask=0,1
+anchors=16,16, 32,32, 48,48, 64,64
+classes=2
+num=4
+
+[route]
+layers=0
+
+[convolutional]
+filters=14
+size=1
+stride=32
+pad=0
+activation=linear
+
+[yolo]
+mask=2,3
+anchors=16,16, 32,32, 48,48, 64,64
+classes=2
+num=4
+)");
+  write_darknet_weights(dir / "head_a.weights");
+  const std::string head_a = read_text(dir / "head_a.weights");
+  const size_t header = 20;
+  std::vector<float> identity = {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f};  // biases, weights
+  std::vector<float> head_b_biases(14, 0.f), head_b_weights(14 * 3, 0.f);
+  for (int a = 0; a < 2; ++a) {
+    const int base = a * 7;
+    head_b_biases[base + 4] = a == 0 ? -12.f : -13.f;
+    head_b_weights[(base + 4) * 3 + 0] = 16.f;
+    head_b_biases[base + 5] = -8.f;
+    head_b_weights[(base + 5) * 3 + 1] = 16.f;
+    head_b_biases[base + 6] = -8.f;
+    head_b_weights[(base + 6) * 3 + 2] = 16.f;
+  }
+  std::string bytes = head_a.substr(0, header);
+  const auto append = [&](const std::vector<float>& v) {
+    bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(float));
+  };
+  append(identity);
+  bytes += head_a.substr(header);
+  append(head_b_biases);
+  append(head_b_weights);
+  write_text(dir / "heads.weights", bytes);
+}
+
 inline void write_tiny_darknet(const ScratchDir& dir) {
   write_text(dir / "tiny.cfg", kTinyCfg);
   write_darknet_weights(dir / "tiny.weights");
