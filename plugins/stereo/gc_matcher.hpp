@@ -93,7 +93,7 @@ class GcMatcher {
   std::vector<std::int16_t> data_;             // [label][pixel], half grey levels
   std::vector<std::int32_t> weight_right_, weight_down_;  // w_pq, half grey levels
   std::vector<std::int16_t> labels_;
-  std::vector<std::int32_t> unary_sink_;       // per move: extra cost of x_p = 1
+  std::vector<std::int32_t> keep_cost_;        // per move: pair terms moved onto "p keeps f_p"
   GridCutProblem problem_;
   std::vector<std::uint8_t> sink_side_;
   std::unique_ptr<MaxFlowSolver> own_, boost_;
