@@ -43,6 +43,8 @@
 // Errors:  validate: a model that is neither .cfg nor .onnx, a .cfg without weights or an .onnx with
 //          them, a class name without a names file, an empty class entry;
 //          open: a missing or unreadable model/weights/names file, a network OpenCV cannot load,
+//          a .weights file whose length does not fit the cfg (OpenCV's importer does not check: a
+//          truncated file would load with garbage weights), an empty line inside the names file,
 //          a class index out of range of the names file or a name not in it;
 //          process: a non-8-bit image, an output whose shape does not fit the decoding, a network
 //          with more classes than the names file names, a class filter index >= its class count.
