@@ -186,6 +186,23 @@ TEST(DnnDarknet, OutputsOfSeveralYoloHeadsAreDecodedAndSuppressedTogether) {
   expect_box(all[3], 16 - 0.5, 16 - 0.5, 48, 48);
 }
 
+TEST(DnnDarknet, ScoresBelowTheYoloLayersThreshAreZeroedByOpenCv) {
+  ScratchDir dir;
+  write_tiny_darknet(dir);
+  // G = 102/255 = 0.4: class-0 score sigmoid(4)·sigmoid(16·0.4 - 8) = 0.165, under the [yolo]
+  // layer's default thresh (0.2 in OpenCV's importer), which zeroes it before detect.dnn sees it,
+  // whatever confidence_threshold says. With thresh=0.1 in the cfg it comes through.
+  const cv::Mat image = grid_image({{{1, 1}, cv::Scalar(0, 102, 255)}});
+  const double score = sigmoid(4) * sigmoid(16 * 0.4 - 8);
+  EXPECT_TRUE(detect_once(kDarknet + ", confidence_threshold: 0.1}", image, dir).empty());
+  std::string cfg = vp_test::kTinyCfg;
+  cfg += "thresh=0.1\n";
+  vp_test::write_text(dir / "tiny.cfg", cfg);
+  const auto d = detect_once(kDarknet + ", confidence_threshold: 0.1}", image, dir);
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_NEAR(d[0].score, score, 1e-4);
+}
+
 TEST(DnnDarknet, ClassFilterByIndexAndByName) {
   ScratchDir dir;
   write_tiny_darknet(dir);
