@@ -19,6 +19,8 @@ constexpr double kBackgroundIou = 0.3;
 // A random background window may lie on truth boxes by at most this fraction of its area.
 constexpr double kMaxRandomOverlap = 0.2;
 constexpr int kRandomAttempts = 50;
+// Largest random background window, as a fraction of the image's shorter side.
+constexpr double kMaxRandomSide = 0.75;
 
 }  // namespace
 
@@ -159,13 +161,15 @@ void TrainStage::process(ProcessContext& ctx) {
 }
 
 void TrainStage::add_random_negatives(const cv::Mat& image, const std::vector<cv::Rect2d>& boxes) {
-  const int largest = std::min(image.cols, image.rows);
+  // Up to 3/4 of the shorter side: a window the size of the whole image would repeat the image's
+  // own sample (a negative crop) instead of showing a part of the background.
+  const double largest = kMaxRandomSide * std::min(image.cols, image.rows);
   if (params_.random_negatives_per_frame == 0 || largest < options_.window_px) return;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   for (int added = 0, attempt = 0; added < params_.random_negatives_per_frame && attempt < kRandomAttempts;
        ++attempt) {
-    // Log-uniform size between one window and the image's shorter side.
-    const double side = options_.window_px * std::pow(static_cast<double>(largest) / options_.window_px, unit(random_));
+    // Log-uniform size between one window and `largest`.
+    const double side = options_.window_px * std::pow(largest / options_.window_px, unit(random_));
     const cv::Rect2d window(unit(random_) * (image.cols - side), unit(random_) * (image.rows - side), side, side);
     double covered = 0;
     for (const cv::Rect2d& b : boxes) covered += (window & b).area();

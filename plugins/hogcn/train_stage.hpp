@@ -5,7 +5,9 @@
 //          every truth box is a positive (the box resized to the window, the frame around it as the
 //          HOG margin; mirrored too with flip_positives); a frame without boxes is a negative (the
 //          whole image resized to the window); random_negatives_per_frame background windows (at
-//          most 20 % of their area on a truth box, random size and place, seeded) are negatives.
+//          most 20 % of their area on a truth box, side log-uniform from one window to 3/4 of the
+//          image's shorter side, random place, seeded; none from an image under 4/3 window) are
+//          negatives.
 //          At close(): cv::ml::SVM (C_SVC, LINEAR kernel, C) on the descriptors, collapsed to one
 //          weight vector + bias; then mining_rounds rounds of hard-negative mining: the stored
 //          frames are scanned with the current model (detector.hpp), windows scoring

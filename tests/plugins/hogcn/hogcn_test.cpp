@@ -328,6 +328,25 @@ TEST(Detection, FindsTheTargetInAFrameAndNmsRemovesDuplicates) {
       EXPECT_LE(intersection_over_union(with_nms.items[i].box, with_nms.items[j].box), 0.3);
 }
 
+TEST(Training, RandomBackgroundWindowsComeFromFramesNotFromWindowSizedCrops) {
+  ScratchDir dir;
+  auto h = make_stage(train_yaml("model: m.json, random_negatives_per_frame: 5, flip_positives: false"), dir.path());
+  const cv::Mat frame = frame_with_target({320, 240}, {100, 100}, 34, 5);
+  h.push("image", Image{frame, "cam"});
+  h.push("truth", frame_truth(frame.size(), {66, 66, 68, 68}));
+  h.run_frame();
+  const cv::Mat crop = textured_background({64, 64}, 6);  // the whole-image negative only
+  h.push("image", Image{crop, "crop"});
+  h.push("truth", crop_truth(crop, false));
+  h.run_frame();
+  h.close();
+  const auto m = h.metrics().values;
+  EXPECT_EQ(m.at("positives_count"), 1);
+  EXPECT_EQ(m.at("negatives_count"), 5 + 1);
+  EXPECT_EQ(m.at("frames_count"), 2);
+  EXPECT_EQ(m.at("descriptor_length"), 2688);
+}
+
 TEST(Model, RoundTripKeepsEverything) {
   ScratchDir dir;
   LinearModel m;
