@@ -5,6 +5,7 @@
 // side by side, the charts, then the per-stage and per-metric tables.
 #include <algorithm>
 #include <cctype>
+#include <cstdint>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -234,7 +235,15 @@ std::string build_html_report(const CompareReport& report, const HtmlOptions& op
     }
     h << "<td class=\"text\">" << escape(run.file.string()) << "</td></tr>\n";
   }
-  h << "</table>\n<p class=\"note\">frame: the sum of the stages' process() times for one frame; latency: "
+  std::size_t fewest_frames = SIZE_MAX;
+  for (const ComparedRun& run : report.runs)
+    if (run.ran()) fewest_frames = std::min(fewest_frames, run.frame_times.compute.samples);
+  h << "</table>\n";
+  if (fewest_frames < 5)
+    h << "<p class=\"warning\">Some run timed fewer than 5 frames: its median and p95 include "
+         "first-call costs (allocations, encoder set-up) and say little about steady speed. Give it more "
+         "frames (e.g. the same image listed several times) for a steady figure.</p>\n";
+  h << "<p class=\"note\">frame: the sum of the stages' process() times for one frame; latency: "
        "from the frame's first stage call starting to its last ending (stages of consecutive frames "
        "overlap, so frames/s can exceed 1000 / latency). Both from each run's trace.json.</p>\n";
 

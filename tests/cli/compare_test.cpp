@@ -353,7 +353,7 @@ TEST_F(CompareTest, DifferentInputsAreRefusedUnlessAllowed) {
   const json summary = json::parse(read_text(report_dir() / "summary.json"));
   EXPECT_EQ(summary.at("same_input"), false);
   EXPECT_THAT(summary.at("input_check").get<std::string>(), HasSubstr("other-input"));
-  EXPECT_THAT(read_text(report_dir() / "index.html"), HasSubstr("class=\"warning\""));
+  EXPECT_THAT(read_text(report_dir() / "index.html"), HasSubstr("<p class=\"warning\">The pipelines read different inputs:"));
 }
 
 TEST_F(CompareTest, MissingGnuplotIsAClearErrorBeforeAnythingRuns) {
