@@ -1,5 +1,6 @@
 #include "gc.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include <opencv2/core.hpp>
@@ -37,6 +38,10 @@ void GraphCutMatcher::Params::declare(ParamBinder<Params>& b) {
           "minimum-cut solver: own (Boykov-Kolmogorov on the pixel grid) or boost "
           "(boost::boykov_kolmogorov_max_flow; the same cut, slower)")
       .choices({"own", "boost"});
+  b.field("disp12_max_diff", &Params::disp12_max_diff,
+          "left-right check: -1 = none (every matchable pixel keeps its disparity); >= 0 also matches the "
+          "other view (twice the time) and invalidates pixels whose match disagrees by more than this")
+      .unit("px").range(-1, 1024);
   b.field("roi_context", &Params::roi_context,
           "image context kept around a ROI, beyond the disparity range").unit("px").range(0, 1024);
   b.field("view", &Params::view, "left: the left view's map; right: the right view's (the pair matched mirrored)")
@@ -88,6 +93,53 @@ void labels_to_disparity(const cv::Mat& labels, int min_disparity, int num_dispa
 
 }  // namespace
 
+gc::GcResult GraphCutMatcher::match_one(const cv::Mat& left, const cv::Mat& right, bool right_view,
+                                        ProcessContext& ctx, cv::Mat& values) {
+  const auto stopping = [&ctx] { return ctx.stop_requested(); };
+  if (!right_view) {
+    gc::GcResult r = matcher_.match(left, right, options_, stopping);
+    labels_to_disparity(r.labels, params_.min_disparity, params_.num_disparities, values);
+    return r;
+  }
+  // The right view's map is the left view's map of the mirrored, swapped pair:
+  // x_l = x_r + d becomes x'_r = x'_l - d with x' = width - 1 - x.
+  cv::flip(right, flipped_left_, 1);
+  cv::flip(left, flipped_right_, 1);
+  gc::GcResult r = matcher_.match(flipped_left_, flipped_right_, options_, stopping);
+  labels_to_disparity(r.labels, params_.min_disparity, params_.num_disparities, mirrored_);
+  cv::flip(mirrored_, values, 1);
+  return r;
+}
+
+gc::GcResult GraphCutMatcher::match_checked(const cv::Mat& left, const cv::Mat& right, bool right_view,
+                                            ProcessContext& ctx, cv::Mat& values) {
+  gc::GcResult r = match_one(left, right, right_view, ctx, values);
+  if (params_.disp12_max_diff < 0 || r.cancelled) return r;
+  // Left-right check: the other view's map, then keep a pixel only where the pixel it matches
+  // carries the same disparity (within disp12_max_diff). Occluded pixels fail it.
+  const gc::GcResult other = match_one(left, right, !right_view, ctx, other_values_);
+  if (other.cancelled) {
+    r.cancelled = true;
+    return r;
+  }
+  const int sign = right_view ? 1 : -1;  // the matching pixel: x - d from the left view, x + d from the right
+  for (int y = 0; y < values.rows; ++y) {
+    float* row = values.ptr<float>(y);
+    const float* partner = other_values_.ptr<float>(y);
+    for (int x = 0; x < values.cols; ++x) {
+      if (!Disparity::is_valid(row[x])) continue;
+      const int xo = x + sign * static_cast<int>(row[x]);
+      const bool consistent = xo >= 0 && xo < values.cols && Disparity::is_valid(partner[xo]) &&
+                              std::abs(partner[xo] - row[x]) <= static_cast<float>(params_.disp12_max_diff);
+      if (!consistent) {
+        row[x] = Disparity::kInvalid;
+        ++checked_out_;
+      }
+    }
+  }
+  return r;
+}
+
 void GraphCutMatcher::process(ProcessContext& ctx) {
   const Image& left = ctx.require(kLeft);
   const Image& right = ctx.require(kRight);
@@ -104,21 +156,11 @@ void GraphCutMatcher::process(ProcessContext& ctx) {
   out.min_disparity = params_.min_disparity;
   out.num_disparities = params_.num_disparities;
   out.camera = params_.view == "right" ? right.camera : left.camera;
-  const auto stopping = [&ctx] { return ctx.stop_requested(); };
+  const bool right_view = params_.view == "right";
   gc::GcResult result;
   try {
-    if (params_.view == "right") {
-      // The right view's map is the left view's map of the mirrored, swapped pair:
-      // x_l = x_r + d becomes x'_r = x'_l - d with x' = width - 1 - x.
-      cv::flip(in.right, flipped_left_, 1);
-      cv::flip(in.left, flipped_right_, 1);
-      result = matcher_.match(flipped_left_, flipped_right_, options_, stopping);
-      cv::Mat mirrored;
-      labels_to_disparity(result.labels, params_.min_disparity, params_.num_disparities, mirrored);
-      cv::flip(mirrored, out.values, 1);
-    } else if (!roi) {
-      result = matcher_.match(in.left, in.right, options_, stopping);
-      labels_to_disparity(result.labels, params_.min_disparity, params_.num_disparities, out.values);
+    if (!roi) {
+      result = match_checked(in.left, in.right, right_view, ctx, out.values);
     } else {
       out.values.create(in.left.size(), CV_32FC1);
       out.values.setTo(Disparity::kInvalid);
@@ -130,9 +172,8 @@ void GraphCutMatcher::process(ProcessContext& ctx) {
         ctx.put(kDisparity, std::move(out));
         return;
       }
-      result = matcher_.match(in.left(plan.crop), in.right(plan.crop), options_, stopping);
       cv::Mat crop_values;
-      labels_to_disparity(result.labels, params_.min_disparity, params_.num_disparities, crop_values);
+      result = match_checked(in.left(plan.crop), in.right(plan.crop), false, ctx, crop_values);
       crop_values(cv::Rect(plan.roi.tl() - plan.crop.tl(), plan.roi.size())).copyTo(out.values(plan.roi));
     }
   } catch (const std::invalid_argument& e) {
@@ -155,6 +196,7 @@ Metrics GraphCutMatcher::metrics() const {
   m.values["frames_count"] = static_cast<double>(frames_);
   m.values["roi_frames_count"] = static_cast<double>(roi_frames_);
   m.values["cancelled_frames_count"] = static_cast<double>(cancelled_frames_);
+  m.values["lr_check_invalidated_count"] = static_cast<double>(checked_out_);
   m.values["gc_iterations"] = last_cycles_;
   m.values["gc_moves_count"] = static_cast<double>(moves_);
   m.values["gc_energy_initial"] = last_initial_energy_;

@@ -10,8 +10,10 @@
 //          max-flow on the pixel grid by default; Boost.Graph's boykov_kolmogorov_max_flow with
 //          max_flow: boost, same result, slower: tests/bench/gc_bench.cpp), until a cycle lowers
 //          nothing or max_cycles cycles ran. Deterministic. Every pixel gets a disparity (occluded
-//          pixels are filled by the smoothness term; no occlusion term, no left-right check); only
-//          pixels whose every candidate lies outside the right image are Disparity::kInvalid.
+//          pixels are filled by the smoothness term: there is no occlusion term); only pixels whose
+//          every candidate lies outside the right image are Disparity::kInvalid, and with
+//          disp12_max_diff >= 0 also those failing a left-right check (the other view is matched
+//          too, twice the time).
 //          Gray and BGR 8-bit images are matched as they are (D is the mean over channels).
 //          The defaults were tuned once on tsukuba and kept for the other Middlebury pairs.
 //          ROI and view: right work as in stereo.bm (the ROI's crop is matched on its own, so
@@ -34,11 +36,13 @@
 //          smoothness_truncation  int 1..1024                  cap of |d_p - d_q| (truncated_linear) default 2
 //          max_cycles             int 1..100                   expansion cycles at most    default 3
 //          max_flow               enum own | boost             minimum-cut solver          default own
+//          disp12_max_diff        int -1..1024 (px)            left-right check tolerance; -1 = none default -1
 //          roi_context            int 0..1024 (px)             context around a ROI        default 16
 //          view                   enum left | right            which view's disparity      default left
 // Errors:  process: images not 8-bit, left/right sizes or channel counts differ (names the
 //          frame), a ROI with view: right.
-// Metrics: frames_count, roi_frames_count, cancelled_frames_count, gc_iterations (cycles of the
+// Metrics: frames_count, roi_frames_count, cancelled_frames_count, lr_check_invalidated_count
+//          (pixels the left-right check removed, all frames), gc_iterations (cycles of the
 //          last frame), gc_moves_count (all frames), gc_energy_initial and gc_energy_final (last
 //          frame, grey levels), gc_memory_bytes.
 //
@@ -78,6 +82,7 @@ class GraphCutMatcher final : public Stage {
     int smoothness_truncation = 2;
     int max_cycles = 3;
     std::string max_flow = "own";
+    int disp12_max_diff = -1;
     int roi_context = 16;
     std::string view = "left";
     static void declare(ParamBinder<Params>& b);
@@ -92,11 +97,18 @@ class GraphCutMatcher final : public Stage {
   static gc::GcOptions options_of(const Params& params);
 
  private:
+  // One view's map of the pair (left, right) into `values` (float, kInvalid where unmatchable).
+  gc::GcResult match_one(const cv::Mat& left, const cv::Mat& right, bool right_view, ProcessContext& ctx,
+                         cv::Mat& values);
+  // match_one, then the left-right check when disp12_max_diff >= 0 (the result is the first match's).
+  gc::GcResult match_checked(const cv::Mat& left, const cv::Mat& right, bool right_view, ProcessContext& ctx,
+                             cv::Mat& values);
+
   Params params_;
   gc::GcOptions options_;
   gc::GcMatcher matcher_;
-  cv::Mat unused_left_, unused_right_, flipped_left_, flipped_right_;
-  std::uint64_t frames_ = 0, roi_frames_ = 0, cancelled_frames_ = 0, moves_ = 0;
+  cv::Mat unused_left_, unused_right_, flipped_left_, flipped_right_, mirrored_, other_values_;
+  std::uint64_t frames_ = 0, roi_frames_ = 0, cancelled_frames_ = 0, moves_ = 0, checked_out_ = 0;
   int last_cycles_ = 0;
   double last_initial_energy_ = 0, last_final_energy_ = 0;
 };

@@ -196,6 +196,38 @@ TEST(GraphCut, RoiIsMatchedAndTheRestIsInvalid) {
   EXPECT_EQ(cv::countNonZero(none->values != Disparity::kInvalid), 0);
 }
 
+TEST(GraphCut, LeftRightCheckRemovesTheOccludedStrip) {
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 10);
+  visionpipe::Metrics metrics;
+  const auto d = match("num_disparities: 16, disp12_max_diff: 0", p.left, p.right, nullptr, &metrics);
+  ASSERT_TRUE(d);
+  int occluded = 0, occluded_invalid = 0, visible = 0, visible_wrong = 0;
+  for (int y = 0; y < kSize.height; ++y)
+    for (int x = 16; x < kSize.width; ++x) {  // x >= 16: every candidate inside the right image
+      const float truth = p.left_truth.at<float>(y, x), v = d->values.at<float>(y, x);
+      const bool seen = p.right_truth.at<float>(y, x - static_cast<int>(truth)) == truth;
+      if (seen) {
+        ++visible;
+        visible_wrong += !Disparity::is_valid(v) || std::abs(v - truth) > 1.0f;
+      } else {
+        ++occluded;
+        occluded_invalid += !Disparity::is_valid(v);
+      }
+    }
+  // The strip the front plane hides in the right view: 6 columns (9 - 3) left of it, 40 rows.
+  EXPECT_EQ(occluded, 6 * kFront.height);
+  // The smoothness term fills the strip with a wrong disparity; the check must catch most of it
+  // (a pixel filled with the background's value next to its true match may pass).
+  EXPECT_GE(occluded_invalid * 10, occluded * 8) << occluded_invalid << " of " << occluded;
+  EXPECT_LT(visible_wrong * 100, visible) << visible_wrong << " of " << visible << " visible pixels lost or wrong";
+  EXPECT_EQ(metrics.values.at("lr_check_invalidated_count"),
+            cv::countNonZero(d->values == Disparity::kInvalid));
+  // Without the check the strip is filled.
+  const auto unchecked = match("num_disparities: 16", p.left, p.right);
+  ASSERT_TRUE(unchecked);
+  EXPECT_EQ(cv::countNonZero(unchecked->values == Disparity::kInvalid), 0);
+}
+
 TEST(GraphCut, TwoRunsAreBitIdentical) {
   const SyntheticPair p = render_planes(kSize, kFront, 2, 7, 6, /*noise_sigma=*/6.0);
   const auto a = match("num_disparities: 12", p.left, p.right);
@@ -232,6 +264,7 @@ TEST(GraphCut, BadParametersAreRefusedNamingTheKey) {
       {"smoothness: linear", "smoothness", ""},
       {"max_flow: fast", "max_flow", ""},
       {"view: middle", "view", ""},
+      {"disp12_max_diff: -2", "disp12_max_diff", ""},
       {"lambda: 65535, edge_factor: 64, smoothness: truncated_linear, smoothness_truncation: 1000", "lambda",
        "16777216"},
       {"lamda: 10", "lambda", "did you mean"},
