@@ -45,14 +45,13 @@ SlidingWindowDetector::SlidingWindowDetector(const LinearModel& model, const Col
   }
 }
 
-std::vector<ScoredWindow> SlidingWindowDetector::scan(const cv::Mat& image, const ScanOptions& options) {
+std::vector<cv::Size> SlidingWindowDetector::level_sizes(const cv::Mat& image, const ScanOptions& options) const {
   const FeatureOptions& o = model_.options;
   VP_CHECK(!image.empty(), "the image is empty");
   VP_CHECK(image.cols >= options.min_object_px && image.rows >= options.min_object_px,
            "a " << image.cols << "x" << image.rows << " image is smaller than the smallest window (min_object_px "
                 << options.min_object_px << " px)");
   VP_CHECK(options.scale_step > 1.0 && options.stride_cells >= 1, "scale_step must be > 1 and stride_cells >= 1");
-  // The pyramid's level sizes first, so that the levels can be computed in parallel.
   std::vector<cv::Size> sizes;
   const double base = static_cast<double>(o.window_px) / options.min_object_px;
   for (int level = 0;; ++level) {
@@ -62,6 +61,13 @@ std::vector<ScoredWindow> SlidingWindowDetector::scan(const cv::Mat& image, cons
     if (options.max_object_px > 0 && o.window_px / f > options.max_object_px * (1 + 1e-9)) break;
     sizes.push_back(size);
   }
+  return sizes;
+}
+
+std::vector<ScoredWindow> SlidingWindowDetector::scan(const cv::Mat& image, const ScanOptions& options) {
+  const FeatureOptions& o = model_.options;
+  // The pyramid's level sizes first, so that the levels can be computed in parallel.
+  const std::vector<cv::Size> sizes = level_sizes(image, options);
   std::vector<std::vector<ScoredWindow>> found(sizes.size());
   std::vector<std::uint64_t> scored(sizes.size(), 0);
   // One task per level (OpenCV's thread pool, capped by the run's --threads); each has its own
@@ -73,7 +79,7 @@ std::vector<ScoredWindow> SlidingWindowDetector::scan(const cv::Mat& image, cons
     for (int k = range.start; k < range.end; ++k) {
       resize_for_features(image, level, sizes[k]);
       extractor.compute_cells(level, grid);
-      scored[k] = score_level(grid, sizes[k], image.size(), options, found[k]);
+      scored[k] = score_level(grid, k, sizes[k], image.size(), options, found[k]);
     }
   });
   std::vector<ScoredWindow> all;
@@ -84,7 +90,8 @@ std::vector<ScoredWindow> SlidingWindowDetector::scan(const cv::Mat& image, cons
   return all;
 }
 
-std::uint64_t SlidingWindowDetector::score_level(const CellGrid& grid, cv::Size level_size, cv::Size image_size,
+std::uint64_t SlidingWindowDetector::score_level(const CellGrid& grid, int level, cv::Size level_size,
+                                                 cv::Size image_size,
                                                  const ScanOptions& options, std::vector<ScoredWindow>& found) const {
   const FeatureOptions& o = model_.options;
   const int n = o.cells_per_side(), ch = o.values_per_cell();
@@ -103,7 +110,8 @@ std::uint64_t SlidingWindowDetector::score_level(const CellGrid& grid, cv::Size 
       }
       ++scored;
       if (s >= options.threshold)
-        found.push_back({cv::Rect2d(c * o.cell_px / fx, r * o.cell_px / fy, o.window_px / fx, o.window_px / fy), s});
+        found.push_back({cv::Rect2d(c * o.cell_px / fx, r * o.cell_px / fy, o.window_px / fx, o.window_px / fy), s,
+                         level, r, c});
     }
   }
   return scored;
@@ -112,6 +120,31 @@ std::uint64_t SlidingWindowDetector::score_level(const CellGrid& grid, cv::Size 
 std::vector<ScoredWindow> SlidingWindowDetector::detect(const cv::Mat& image, const ScanOptions& options) {
   return non_maximum_suppression(scan(image, options), options.nms_overlap,
                                  static_cast<size_t>(std::max(0, options.max_detections)));
+}
+
+std::vector<std::vector<float>> SlidingWindowDetector::descriptors_of(const cv::Mat& image, const ScanOptions& options,
+                                                                     const std::vector<ScoredWindow>& windows) {
+  const std::vector<cv::Size> sizes = level_sizes(image, options);
+  std::vector<std::vector<float>> out(windows.size());
+  cv::Mat level;
+  CellGrid grid;
+  for (int k = 0; k < static_cast<int>(sizes.size()); ++k) {
+    bool computed = false;
+    for (size_t i = 0; i < windows.size(); ++i) {
+      if (windows[i].level != k) continue;
+      if (!computed) {
+        resize_for_features(image, level, sizes[k]);
+        extractor_.compute_cells(level, grid);
+        computed = true;
+      }
+      out[i].resize(static_cast<size_t>(model_.options.descriptor_length()));
+      extractor_.window_descriptor(grid, windows[i].row, windows[i].col, out[i].data());
+    }
+  }
+  for (size_t i = 0; i < windows.size(); ++i)
+    VP_CHECK(!out[i].empty(), "window " << windows[i].box << " was not found by a scan of this image (level "
+                                        << windows[i].level << ")");
+  return out;
 }
 
 double SlidingWindowDetector::score_whole_image(const cv::Mat& image) {

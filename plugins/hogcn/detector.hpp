@@ -35,6 +35,7 @@ struct ScanOptions {
 struct ScoredWindow {
   cv::Rect2d box;  // image pixels
   double score = 0.0;
+  int level = -1, row = -1, col = -1;  // where the scan found it: pyramid level, top-left cell
 };
 
 double intersection_over_union(const cv::Rect2d& a, const cv::Rect2d& b);
@@ -55,6 +56,12 @@ class SlidingWindowDetector {
   // scan + NMS + max_detections.
   std::vector<ScoredWindow> detect(const cv::Mat& image, const ScanOptions& options);
 
+  // The exact descriptors the scan scored for `windows` (found by scan/detect on this image with
+  // these options): their levels are recomputed, nothing is resampled around a box. Hard-negative
+  // mining uses it, so that a mined window is what the detector saw.
+  std::vector<std::vector<float>> descriptors_of(const cv::Mat& image, const ScanOptions& options,
+                                                 const std::vector<ScoredWindow>& windows);
+
   // Score of a whole image resized to the window (whole_image mode).
   double score_whole_image(const cv::Mat& image);
 
@@ -62,8 +69,10 @@ class SlidingWindowDetector {
   FeatureExtractor& extractor() { return extractor_; }
 
  private:
+  // Sizes of the pyramid levels for an image (see the top of this file).
+  std::vector<cv::Size> level_sizes(const cv::Mat& image, const ScanOptions& options) const;
   // Scores every window of one level's cells, appends those >= threshold; returns how many.
-  std::uint64_t score_level(const CellGrid& grid, cv::Size level_size, cv::Size image_size,
+  std::uint64_t score_level(const CellGrid& grid, int level, cv::Size level_size, cv::Size image_size,
                             const ScanOptions& options, std::vector<ScoredWindow>& found) const;
 
   const LinearModel& model_;

@@ -199,14 +199,17 @@ void TrainStage::train_and_mine() {
     std::uint64_t added = 0;
     for (const StoredFrame& frame : stored_) {
       if (frame.image.cols < scan.min_object_px || frame.image.rows < scan.min_object_px) continue;
+      std::vector<ScoredWindow> false_positives;
       for (const ScoredWindow& w : detector.detect(frame.image, scan)) {
         const bool on_object = std::any_of(frame.boxes.begin(), frame.boxes.end(), [&](const cv::Rect2d& b) {
           return intersection_over_union(b, w.box) >= kBackgroundIou;
         });
-        if (on_object) continue;
-        set_.add(extractor_->box_descriptor(frame.image, w.box), -1);
-        ++added;
+        if (!on_object) false_positives.push_back(w);
       }
+      // The descriptors exactly as the scan scored them (not resampled around the box: on small
+      // windows a sub-pixel shift changes the HOG enough to miss the window the detector sees).
+      for (const auto& d : detector.descriptors_of(frame.image, scan, false_positives)) set_.add(d, -1);
+      added += false_positives.size();
     }
     ++rounds_done_;
     hard_negatives_ += added;

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <iostream>
 #include <numeric>
+#include <set>
 
 #include <dlib/image_transforms/fhog.h>
 #include <dlib/opencv/cv_image.h>
@@ -253,6 +254,38 @@ TEST(Nms, KeepsTheStrongestOfOverlappingWindows) {
   EXPECT_EQ(non_maximum_suppression(w, 1.0, 10).size(), 4u);
   EXPECT_EQ(non_maximum_suppression(w, 1.0, 3).size(), 3u);
   EXPECT_NEAR(intersection_over_union({0, 0, 10, 10}, {5, 0, 10, 10}), 50.0 / 150.0, 1e-12);
+}
+
+TEST(Scan, WindowScoresEqualTheirDescriptorsTimesTheWeights) {
+  // The scan scores windows straight from the cell grid with re-laid weights; descriptors_of gives
+  // the descriptors in the model's order. Both must agree on every level (float sums of 2688
+  // products of values below 1: 1e-4 is far above their rounding, far below any real mismatch).
+  LinearModel model;
+  model.options = options_for(FeatureSet::kHogCn);
+  model.color_names_source = table()->source();
+  cv::RNG rng(3);
+  model.weights.resize(static_cast<size_t>(model.options.descriptor_length()));
+  for (float& w : model.weights) w = static_cast<float>(rng.uniform(-0.1, 0.1));
+  model.bias = 0.25;
+  SlidingWindowDetector detector(model, table());
+  ScanOptions scan;
+  scan.threshold = -100;
+  scan.min_object_px = 40;  // the first level is enlarged
+  const cv::Mat frame = frame_with_target({200, 150}, {90, 70}, 30, 8);
+  const auto windows = detector.scan(frame, scan);
+  ASSERT_GT(windows.size(), 100u);
+  std::vector<ScoredWindow> sample;
+  for (size_t i = 0; i < windows.size(); i += 37) sample.push_back(windows[i]);
+  const auto descriptors = detector.descriptors_of(frame, scan, sample);
+  std::set<int> levels;
+  for (size_t i = 0; i < sample.size(); ++i) {
+    EXPECT_NEAR(model.score(descriptors[i].data()), sample[i].score, 1e-4) << sample[i].box;
+    levels.insert(sample[i].level);
+  }
+  EXPECT_GE(levels.size(), 3u);
+  // A window's box maps back to its level's cell grid.
+  const ScoredWindow& w = sample.back();
+  EXPECT_NEAR(w.box.width, 40.0 * std::pow(1.2, w.level), 0.5);
 }
 
 // --- training and detection ---------------------------------------------------------------------
