@@ -3,7 +3,8 @@
 # MODULE library.
 add_executable(visionpipe_detect_dnn_bench ${CMAKE_CURRENT_LIST_DIR}/detect_dnn_bench.cpp
                ${PROJECT_SOURCE_DIR}/plugins/detect/dnn.cpp)
-target_include_directories(visionpipe_detect_dnn_bench PRIVATE ${PROJECT_SOURCE_DIR}/plugins/detect)
+target_include_directories(visionpipe_detect_dnn_bench PRIVATE ${PROJECT_SOURCE_DIR}/plugins/detect
+                           ${PROJECT_SOURCE_DIR}/tests/plugins/detect_dnn)
 target_link_libraries(visionpipe_detect_dnn_bench PRIVATE visionpipe::sdk benchmark::benchmark opencv_dnn
                       opencv_imgproc)
 target_compile_options(visionpipe_detect_dnn_bench PRIVATE ${VISIONPIPE_WARNINGS})

@@ -25,6 +25,7 @@
 
 #include "../stage_test_support.hpp"
 #include "tiny_networks.hpp"
+#include "yolov3_tiny_layout.hpp"
 
 using visionpipe::Detection;
 using visionpipe::Detections;
@@ -201,6 +202,32 @@ TEST(DnnDarknet, ScoresBelowTheYoloLayersThreshAreZeroedByOpenCv) {
   const auto d = detect_once(kDarknet + ", confidence_threshold: 0.1}", image, dir);
   ASSERT_EQ(d.size(), 1u);
   EXPECT_NEAR(d[0].score, score, 1e-4);
+}
+
+TEST(DnnDarknet, YoloV3TinyLayoutLoadsRunsAndItsWeightsAreCounted) {
+  ScratchDir dir;
+  // The real layout (batch norm, maxpool stride 1, route, upsample, two heads) at a small input.
+  vp_test::write_yolov3_tiny(dir.path(), 96);
+  const std::uint64_t values = vp_test::yolov3_tiny_weight_count();
+  ASSERT_EQ(values, 8858734u);
+  cv::Mat image(96, 96, CV_8UC3);
+  cv::randu(image, cv::Scalar::all(0), cv::Scalar::all(256));
+  const std::string params =
+      "{model: yolov3-tiny.cfg, weights: yolov3-tiny.weights, input_width: 96, input_height: 96, "
+      "confidence_threshold: 0}";
+  // Random weights: every box scores about sigmoid(0)², and all 3 x (3² + 6²) = 135 rows of the
+  // two heads are decoded (the Region layer zeroes none: 0.25 > its thresh 0.2); NMS merges them.
+  const auto d = detect_once(params, image, dir);
+  EXPECT_FALSE(d.empty());
+  for (const Detection& det : d) {
+    EXPECT_GT(det.score, 0.2);
+    EXPECT_LT(det.score, 0.3);
+  }
+  vp_test::write_yolov3_tiny(dir.path(), 96, 4);
+  auto h = make_stage("stage: detect.dnn\nparams: " + params + "\n", dir.path());
+  h.push("image", Image{image, "cam0"});
+  const std::string e = error_of([&] { h.run_frame(); });
+  EXPECT_NE(e.find("holds " + std::to_string(values - 1) + " values but"), std::string::npos) << e;
 }
 
 TEST(DnnDarknet, ClassFilterByIndexAndByName) {
