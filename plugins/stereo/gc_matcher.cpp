@@ -166,12 +166,20 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
   GcResult result;
   std::int64_t energy = energy_internal(labels_);
   result.initial_energy = static_cast<double>(energy) / 2.0;
+  // A move that changed nothing changes nothing again while the labelling stays the same: it is
+  // skipped (exact; saves most of the last, converging cycle).
+  no_change_at_.assign(static_cast<std::size_t>(labels), -1);
+  int last_change = -1, move_index = 0;
   for (int cycle = 0; cycle < options_.max_cycles && !result.cancelled; ++cycle) {
     bool lowered = false;
     for (int alpha = 0; alpha < labels; ++alpha) {
       if (cancelled && cancelled()) {
         result.cancelled = true;
         break;
+      }
+      if (no_change_at_[alpha] > last_change) {
+        ++result.moves_skipped;
+        continue;
       }
       // The move's binary energy: x_p = 0 keeps f_p, x_p = 1 takes alpha. A pair term with
       // E(0,0) = A, E(0,1) = B, E(1,0) = C, E(1,1) = 0 becomes A on "p keeps", then the edges
@@ -213,8 +221,17 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
         problem_.sink[p] = std::max(keep - take, 0);    // paid when p keeps its label
       }
       solver->solve(problem_, sink_side_);
+      bool changed = false;
       for (std::size_t p = 0; p < n; ++p)
-        if (sink_side_[p]) labels_[p] = static_cast<std::int16_t>(alpha);
+        if (sink_side_[p] && labels_[p] != alpha) {
+          labels_[p] = static_cast<std::int16_t>(alpha);
+          changed = true;
+        }
+      if (changed)
+        last_change = move_index;
+      else
+        no_change_at_[alpha] = move_index;
+      ++move_index;
       const std::int64_t after = energy_internal(labels_);
       if (after < energy) {
         lowered = true;

@@ -16,6 +16,8 @@
 // α = 0, 1, ..., L - 1 in that order (deterministic); each move is an exact minimum cut, so the
 // energy never increases. Stops after a cycle that lowered nothing, after max_cycles cycles, or
 // when `cancelled` returns true (checked before every move; the labelling is then the best so far).
+// A move is skipped when the labelling has not changed since the same α's previous move changed
+// nothing (it would change nothing again), which makes the converging last cycle cheap.
 //
 // Memory: 2 bytes per pixel per label (the data cost volume, int16) plus 75 bytes per pixel
 // independent of the labels: labels 2, weights 8, move unary 4, the cut problem 24, the cut 1, the
@@ -61,6 +63,8 @@ struct GcResult {
   int cycles = 0;                       // cycles run (the last may be partial when cancelled)
   int moves = 0;
   int moves_changing = 0;               // moves that lowered the energy
+  int moves_skipped = 0;                // moves not run: the labelling had not changed since the
+                                        // same alpha's last move, which changed nothing
   bool cancelled = false;
   double final_energy() const { return energy_per_move.empty() ? initial_energy : energy_per_move.back(); }
 };
@@ -96,6 +100,7 @@ class GcMatcher {
   std::vector<std::int32_t> keep_cost_;        // per move: pair terms moved onto "p keeps f_p"
   GridCutProblem problem_;
   std::vector<std::uint8_t> sink_side_;
+  std::vector<int> no_change_at_;              // per label: move index of its last no-change move
   std::unique_ptr<MaxFlowSolver> own_, boost_;
 };
 

@@ -54,8 +54,9 @@ class BoostGridMaxFlow final : public MaxFlowSolver {
         boost::make_iterator_property_map(color_.begin(), vertex_index),
         boost::make_iterator_property_map(distance_.begin(), vertex_index), vertex_index, n, n + 1);
     sink_side.resize(n);
-    // Black = the source's search tree, which at termination is everything the source reaches.
-    for (std::size_t p = 0; p < n; ++p) sink_side[p] = color_[p] != boost::black_color;
+    // White = the sink's search tree, which at termination is everything that reaches the sink
+    // (gray = free nodes, left on the source side).
+    for (std::size_t p = 0; p < n; ++p) sink_side[p] = color_[p] == boost::white_color;
     return flow;
   }
 
@@ -230,7 +231,8 @@ class GridMaxFlow final : public MaxFlowSolver {
       adopt_orphans();
     }
     sink_side.resize(static_cast<std::size_t>(n));
-    for (int p = 0; p < n; ++p) sink_side[p] = parent_[p] == kFree || sink_tree_[p];
+    // The sink's tree is everything that reaches the sink; free nodes stay on the source side.
+    for (int p = 0; p < n; ++p) sink_side[p] = parent_[p] != kFree && sink_tree_[p];
     return flow;
   }
 

@@ -11,8 +11,10 @@
 //                     terminals, orphan adoption, no tree reuse between moves) over the grid's
 //                     implicit neighbour structure: no adjacency lists at all.
 // Both return the minimum cut value and, per node, whether it ends on the sink side. Minimum cuts
-// are not unique; both solvers put a node on the source side exactly when it is reachable from the
-// source in the final residual graph, so they return the same cut.
+// are not unique; both solvers put a node on the sink side exactly when it reaches the sink in the
+// final residual graph (the minimum cut with the smallest sink side), so they return the same cut.
+// For α-expansion this means a pixel indifferent to the move keeps its label: no churn between
+// equal-energy labellings, so a converged cycle changes nothing.
 #pragma once
 
 #include <cstdint>
@@ -38,8 +40,8 @@ struct GridCutProblem {
 class MaxFlowSolver {
  public:
   virtual ~MaxFlowSolver() = default;
-  // Minimum cut value; sink_side[p] = 1 when node p is not reachable from the source in the final
-  // residual graph (the side that costs problem.source[p] when cut).
+  // Minimum cut value; sink_side[p] = 1 when node p reaches the sink in the final residual graph
+  // (the side that costs problem.source[p] when cut).
   virtual std::int64_t solve(const GridCutProblem& problem, std::vector<std::uint8_t>& sink_side) = 0;
   // Bytes held between calls (graph and work arrays) for the last size solved.
   virtual std::size_t memory_bytes() const = 0;

@@ -65,7 +65,8 @@ SyntheticPair render_planes(cv::Size size, cv::Rect front_rect, int back, int fr
   if (noise_sigma > 0) {
     for (cv::Mat* img : {&p.left, &p.right}) {
       cv::Mat noise(size, CV_16SC1);
-      cv::randn(noise, 0, noise_sigma);
+      cv::RNG noise_rng(seed + (img == &p.left ? 0 : 1000));  // not cv::theRNG(): independent of test order
+      noise_rng.fill(noise, cv::RNG::NORMAL, 0, noise_sigma);
       cv::Mat sum;
       img->convertTo(sum, CV_16SC1);
       sum += noise;
@@ -316,6 +317,11 @@ TEST(GraphCutEnergy, DecreasesMonotonicallyOverTheMovesAndMatchesItsDefinition) 
     const gc::GcResult r = m.match(p.left, p.right, o);
     ASSERT_EQ(r.energy_per_move.size(), static_cast<std::size_t>(r.moves));
     ASSERT_GE(r.moves, 12);
+    // Every cycle visits every label: run, or skipped because it would change nothing.
+    EXPECT_EQ(r.moves + r.moves_skipped, r.cycles * o.num_disparities);
+    std::cout << "[ figures  ] " << (smoothness == gc::Smoothness::kPotts ? "Potts" : "truncated linear")
+              << ": energy " << r.initial_energy << " -> " << r.final_energy() << ", " << r.cycles << " cycles, "
+              << r.moves << " moves run, " << r.moves_skipped << " skipped\n";
     double previous = r.initial_energy;
     for (std::size_t i = 0; i < r.energy_per_move.size(); ++i) {
       EXPECT_LE(r.energy_per_move[i], previous) << "move " << i << " raised the energy";
@@ -433,7 +439,7 @@ TEST(GraphCutMaxFlow, BothSolversFindTheMinimumCut) {
     EXPECT_EQ(own->solve(g, sink_own), expected) << "trial " << trial;
     EXPECT_EQ(boost->solve(g, sink_boost), expected) << "trial " << trial;
     EXPECT_EQ(cut_value(g, sink_own), expected) << "trial " << trial;
-    EXPECT_EQ(sink_own, sink_boost) << "trial " << trial << ": the source side is what the source reaches";
+    EXPECT_EQ(sink_own, sink_boost) << "trial " << trial << ": the sink side is what reaches the sink";
   }
   // A larger random grid (no brute force): the two solvers agree on value and cut.
   gc::GridCutProblem g;
@@ -478,7 +484,7 @@ TEST(GraphCut, TsukubaNonOccludedErrorIsAtMostTwoAndAHalfPercent) {
   const double percent = 100.0 * bad / counted;
   std::cout << "[ figures  ] Tsukuba stereo.gc defaults, colour: " << percent << " % bad > 1 px (nonocc)\n";
   // Issue 5's goal: <= 2.5 % (Kolmogorov-Zabih's program: 2.5 %; BVZ's paper about 2 %); measured
-  // 1.98 % with the defaults. OpenCV SGBM gives 5.2 % on the same mask.
+  // 1.91 % with the defaults. OpenCV SGBM gives 5.2 % on the same mask.
   EXPECT_LE(percent, 2.5);
 }
 
