@@ -178,7 +178,7 @@ int num_disparities_to_reach(double disparity_px, int min_disparity) {
   return (n + 15) / 16 * 16;
 }
 
-std::string search_range_problem(const WorkingRange& r, int min_disparity, int num_disparities) {
+std::string missing_geometry_problem(const WorkingRange& r) {
   if (r.working_distance_m <= 0) return {};
   std::vector<std::string> missing;
   if (r.baseline_m <= 0) missing.push_back("baseline_m");
@@ -187,9 +187,15 @@ std::string search_range_problem(const WorkingRange& r, int min_disparity, int n
   if (!missing.empty()) {
     std::string list;
     for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
-    return "working_distance_m is set but " + list + (missing.size() == 1 ? " is" : " are") +
-           " not: the search range cannot be checked against it";
+    return "is set but " + list + (missing.size() == 1 ? " is" : " are") +
+           " not: the search range cannot be checked against the working distance";
   }
+  return {};
+}
+
+std::string search_range_problem(const WorkingRange& r, int min_disparity, int num_disparities) {
+  if (r.working_distance_m <= 0) return {};
+  if (std::string missing = missing_geometry_problem(r); !missing.empty()) return "working_distance_m " + missing;
   const double f = focal_length_px(r.image_width_px, r.horizontal_fov_deg);
   const double expected = f * r.baseline_m / r.working_distance_m;
   const int top = min_disparity + num_disparities - 1;

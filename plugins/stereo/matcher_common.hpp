@@ -90,11 +90,14 @@ struct WorkingRange {
   int image_width_px = 0;         // width of the images the matcher sees
 };
 std::string search_range_problem(const WorkingRange& range, int min_disparity, int num_disparities);
+// The empty string, or which of baseline_m, horizontal_fov_deg, image_width_px are missing while
+// working_distance_m is set (search_range_problem then reports the same).
+std::string missing_geometry_problem(const WorkingRange& range);
 
 // Declares the validate-only parameters working_distance_m, baseline_m, horizontal_fov_deg and
-// image_width_px of a matcher, and a warn check (ParamBinder::warn_check) on the key
-// num_disparities when the search range cannot reach the working distance, or when the
-// working distance is set without the geometry to check it. Matching does not read them.
+// image_width_px of a matcher, and a warn check (ParamBinder::warn_check): on the key
+// num_disparities when the search range cannot reach the working distance, on the key
+// working_distance_m when it is set without the geometry to check it. Matching does not read them.
 template <class P>
 void declare_working_range(ParamBinder<P>& b, int P::*num_disparities, int P::*min_disparity) {
   b.validate_only("working_distance_m", 0.0,
@@ -112,6 +115,10 @@ void declare_working_range(ParamBinder<P>& b, int P::*num_disparities, int P::*m
     range.baseline_m = param_as<double>(values, "baseline_m");
     range.horizontal_fov_deg = param_as<double>(values, "horizontal_fov_deg");
     range.image_width_px = param_as<int>(values, "image_width_px");
+    if (const std::string missing = missing_geometry_problem(range); !missing.empty()) {
+      issues.push_back({"working_distance_m", missing});
+      return;
+    }
     const std::string problem = search_range_problem(range, p.*min_disparity, p.*num_disparities);
     if (!problem.empty()) issues.push_back({"num_disparities", problem});
   });

@@ -258,7 +258,11 @@ TEST(WorkingRange, ProblemOnlyWhenTheRangeFallsShort) {
   EXPECT_NE(m.find("set num_disparities: 48"), std::string::npos) << m;
   EXPECT_EQ(stereo::search_range_problem({0.0, 0.1, 90, 640}, 0, 16), "") << "working distance 0: no check";
   const std::string incomplete = stereo::search_range_problem({1.0, 0.1, 0, 0}, 0, 16);
-  EXPECT_NE(incomplete.find("horizontal_fov_deg, image_width_px are not"), std::string::npos) << incomplete;
+  EXPECT_NE(incomplete.find("working_distance_m is set but horizontal_fov_deg, image_width_px are not"),
+            std::string::npos) << incomplete;
+  EXPECT_EQ(stereo::missing_geometry_problem({1.0, 0.0, 90, 640}),
+            "is set but baseline_m is not: the search range cannot be checked against the working distance");
+  EXPECT_EQ(stereo::missing_geometry_problem({1.0, 0.1, 90, 640}), "");
 }
 
 TEST(WorkingRange, MatchersDeclareTheCheckAndPassWhenCovered) {
@@ -338,6 +342,11 @@ TEST(WorkingRange, ValidateWarnsWithFileLineAndKeyAndExitsZero) {
   EXPECT_NE(r.out.find("\"ok\": true"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"warnings\": 1"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"severity\": \"warning\""), std::string::npos) << r.out;
+  // Working distance without the geometry: a warning on working_distance_m.
+  r = run_cli("validate " + file.string() + " --set match.baseline_m=0");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("warning: node 'match', key 'working_distance_m': is set but baseline_m is not"),
+            std::string::npos) << r.out;
   // The same for SGBM.
   r = run_cli("validate " + (kDir / "synthetic-sgbm.yaml").string() + " --set match.working_distance_m=0.5");
   EXPECT_EQ(r.status, 0) << r.out;
