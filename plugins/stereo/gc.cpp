@@ -185,6 +185,7 @@ void GraphCutMatcher::process(ProcessContext& ctx) {
   }
   ++frames_;
   moves_ += static_cast<std::uint64_t>(result.moves);
+  skipped_moves_ += static_cast<std::uint64_t>(result.moves_skipped);
   last_cycles_ = result.cycles;
   last_initial_energy_ = result.initial_energy;
   last_final_energy_ = result.final_energy();
@@ -199,6 +200,7 @@ Metrics GraphCutMatcher::metrics() const {
   m.values["lr_check_invalidated_count"] = static_cast<double>(checked_out_);
   m.values["gc_iterations"] = last_cycles_;
   m.values["gc_moves_count"] = static_cast<double>(moves_);
+  m.values["gc_moves_skipped_count"] = static_cast<double>(skipped_moves_);
   m.values["gc_energy_initial"] = last_initial_energy_;
   m.values["gc_energy_final"] = last_final_energy_;
   m.values["gc_memory_bytes"] = static_cast<double>(matcher_.memory_bytes());

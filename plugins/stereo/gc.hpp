@@ -43,8 +43,9 @@
 //          frame), a ROI with view: right.
 // Metrics: frames_count, roi_frames_count, cancelled_frames_count, lr_check_invalidated_count
 //          (pixels the left-right check removed, all frames), gc_iterations (cycles of the
-//          last frame), gc_moves_count (all frames), gc_energy_initial and gc_energy_final (last
-//          frame, grey levels), gc_memory_bytes.
+//          last frame), gc_moves_count and gc_moves_skipped_count (expansion moves run / skipped
+//          as no-ops, all frames, the requested view's match only), gc_energy_initial and
+//          gc_energy_final (last frame, grey levels), gc_memory_bytes.
 //
 //   - id: match
 //     stage: stereo.gc
@@ -108,7 +109,8 @@ class GraphCutMatcher final : public Stage {
   gc::GcOptions options_;
   gc::GcMatcher matcher_;
   cv::Mat unused_left_, unused_right_, flipped_left_, flipped_right_, mirrored_, other_values_;
-  std::uint64_t frames_ = 0, roi_frames_ = 0, cancelled_frames_ = 0, moves_ = 0, checked_out_ = 0;
+  std::uint64_t frames_ = 0, roi_frames_ = 0, cancelled_frames_ = 0, moves_ = 0, skipped_moves_ = 0,
+                checked_out_ = 0;
   int last_cycles_ = 0;
   double last_initial_energy_ = 0, last_final_energy_ = 0;
 };

@@ -4,7 +4,7 @@
 //
 //   BM_GraphCut/<size>/<solver>   one full match per iteration (data costs, winner-take-all start,
 //                                 expansion cycles with the stage's defaults: lambda 10, 3 cycles),
-//                                 16 disparities; size 320x240 = tsukuba resized with INTER_AREA
+//                                 16 disparities (also 32 at 320x240); size 320x240 = tsukuba resized with INTER_AREA
 //                                 (issue 5's speed goal: <= 1 s there), full = 384x288.
 //                                 Counters: moves, ms_per_move (wall), bad_nonocc_percent (full size
 //                                 only: error > 1 px on the nonocc mask), memory_bytes (held by
@@ -90,7 +90,7 @@ void BM_GraphCut(benchmark::State& state) {
   const Images& im = images(static_cast<int>(state.range(0)));
   if (!im.ok) return state.SkipWithError("tsukuba not found (set VISIONPIPE_DATA)");
   gc::GcOptions o;  // the stage's defaults
-  o.num_disparities = 16;
+  o.num_disparities = static_cast<int>(state.range(2));
   o.lambda = 10;
   o.max_cycles = 3;
   o.solver = state.range(1) == 0 ? gc::Solver::kOwn : gc::Solver::kBoost;
@@ -109,14 +109,15 @@ void BM_GraphCut(benchmark::State& state) {
   state.counters["ms_per_move"] = moves > 0 ? total_ms / static_cast<double>(moves) : 0.0;
   state.counters["memory_bytes"] = static_cast<double>(matcher.memory_bytes());
   state.counters["energy"] = result.final_energy();
-  if (state.range(0) == 0) state.counters["bad_nonocc_percent"] = bad_nonocc_percent(result.labels, im);
+  if (state.range(0) == 0 && o.num_disparities == 16) state.counters["bad_nonocc_percent"] = bad_nonocc_percent(result.labels, im);
 }
 BENCHMARK(BM_GraphCut)
-    ->ArgNames({"full0_qvga1", "boost"})
-    ->Args({1, 0})
-    ->Args({0, 0})
-    ->Args({1, 1})
-    ->Args({0, 1})
+    ->ArgNames({"full0_qvga1", "boost", "disparities"})
+    ->Args({1, 0, 16})
+    ->Args({1, 0, 32})
+    ->Args({0, 0, 16})
+    ->Args({1, 1, 16})
+    ->Args({0, 1, 16})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -134,6 +134,8 @@ TEST(GraphCut, SyntheticPlanesAreRecoveredAlmostExactly) {
             << metrics.values.at("gc_iterations") << " cycles\n";
   EXPECT_EQ(metrics.values.at("frames_count"), 1);
   EXPECT_GE(metrics.values.at("gc_iterations"), 1);
+  EXPECT_EQ(metrics.values.at("gc_moves_count") + metrics.values.at("gc_moves_skipped_count"),
+            16 * metrics.values.at("gc_iterations"));
   EXPECT_LT(metrics.values.at("gc_energy_final"), metrics.values.at("gc_energy_initial"));
   EXPECT_GT(metrics.values.at("gc_memory_bytes"), 2.0 * 16 * kSize.area());
   // Columns x < min_disparity have nothing to match: here none (min 0), so every pixel is valid.
