@@ -12,6 +12,9 @@
 //   BM_OpenCvSgbm/<size>          cv::StereoSGBM (block 5, P1 = 200, P2 = 800, 16 disparities),
 //   BM_OpenCvBm/<size>            cv::StereoBM (block 11): the ratio GC / OpenCV is the ratio of
 //                                 the reported times.
+//   BM_MiddleburyAccuracy/<pair>  the accuracy table on all six Middlebury pairs of the shared data
+//                                 (see below): counters gc_colour_bad_percent,
+//                                 gc_grey_bad_percent, sgbm_bad_percent; ~1 min in all.
 // All single-threaded work: the GC code uses one thread; OpenCV's matchers may use more.
 //
 // Run: build/bin/visionpipe_gc_bench [--benchmark_repetitions=3]
@@ -19,6 +22,8 @@
 
 #include <chrono>
 #include <cstdint>
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -144,6 +149,77 @@ void BM_OpenCvBm(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_OpenCvBm)->ArgName("full0_qvga1")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The accuracy table of the notes: every Middlebury pair of the shared data, GC with the stage's
+// defaults (colour and grey input, the pair's exact range) against OpenCV SGBM (grey, block 5,
+// P1 = 200, P2 = 800, the range rounded up to a multiple of 16). Error > 1 px, invalid = bad, on
+// the nonocc mask where the pair has one, else on every pixel with ground truth. One iteration:
+// the time is GC's on the colour pair.
+struct Scene {
+  const char* name;
+  const char* folder;
+  const char* left;
+  const char* right;
+  const char* gt;
+  double gt_scale;
+  int gc_disparities, sgbm_disparities;
+  bool has_mask;
+};
+const Scene kScenes[] = {
+    {"tsukuba", "middlebury2001/tsukuba", "scene1.row3.col3.ppm", "scene1.row3.col4.ppm", "truedisp.row3.col3.pgm",
+     16, 16, 16, true},
+    {"venus", "middlebury2001/venus", "im2.ppm", "im6.ppm", "disp2.pgm", 8, 20, 32, true},
+    {"sawtooth", "middlebury2001/sawtooth", "im2.ppm", "im6.ppm", "disp2.pgm", 8, 20, 32, false},
+    {"map", "middlebury2001/map", "im0.pgm", "im1.pgm", "disp0.pgm", 8, 30, 32, false},
+    {"cones", "middlebury2003/cones", "im2.ppm", "im6.ppm", "disp2.pgm", 4, 60, 64, true},
+    {"teddy", "middlebury2003/teddy", "im2.ppm", "im6.ppm", "disp2.pgm", 4, 60, 64, true},
+};
+
+// Percentage of evaluated pixels off by more than 1 px; `disparity(x, y)` < 0 = invalid.
+template <class Get>
+double bad_percent(const cv::Mat& gt, const cv::Mat& mask, double scale, Get disparity) {
+  int counted = 0, bad = 0;
+  for (int y = 0; y < gt.rows; ++y)
+    for (int x = 0; x < gt.cols; ++x) {
+      if (gt.at<unsigned char>(y, x) == 0 || (!mask.empty() && mask.at<unsigned char>(y, x) != 255)) continue;
+      ++counted;
+      const double d = disparity(x, y);
+      bad += d < 0 || std::abs(d - gt.at<unsigned char>(y, x) / scale) > 1.0;
+    }
+  return 100.0 * bad / std::max(counted, 1);
+}
+
+void BM_MiddleburyAccuracy(benchmark::State& state) {
+  const Scene& s = kScenes[state.range(0)];
+  const fs::path dir = tsukuba_dir().parent_path().parent_path() / s.folder;
+  const cv::Mat left = cv::imread((dir / s.left).string(), cv::IMREAD_COLOR);
+  const cv::Mat right = cv::imread((dir / s.right).string(), cv::IMREAD_COLOR);
+  const cv::Mat gt = cv::imread((dir / s.gt).string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat mask = s.has_mask ? cv::imread((dir / "nonocc.png").string(), cv::IMREAD_GRAYSCALE) : cv::Mat();
+  if (left.empty() || right.empty() || gt.empty() || (s.has_mask && mask.empty()))
+    return state.SkipWithError(("pair not found in " + dir.string()).c_str());
+  state.SetLabel(s.name);
+  gc::GcOptions o;  // the stage's defaults
+  o.num_disparities = s.gc_disparities;
+  gc::GcMatcher matcher;
+  gc::GcResult colour;
+  for (auto _ : state) colour = matcher.match(left, right, o);
+  auto labels_of = [](const gc::GcResult& r) { return [&r](int x, int y) { return double(r.labels.at<short>(y, x)); }; };
+  state.counters["gc_colour_bad_percent"] = bad_percent(gt, mask, s.gt_scale, labels_of(colour));
+  cv::Mat gray_left, gray_right;
+  cv::cvtColor(left, gray_left, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(right, gray_right, cv::COLOR_BGR2GRAY);
+  const gc::GcResult gray = matcher.match(gray_left, gray_right, o);
+  state.counters["gc_grey_bad_percent"] = bad_percent(gt, mask, s.gt_scale, labels_of(gray));
+  cv::Mat fixed;
+  cv::StereoSGBM::create(0, s.sgbm_disparities, 5, 200, 800, 1, 15, 10, 0, 0, cv::StereoSGBM::MODE_SGBM)
+      ->compute(gray_left, gray_right, fixed);
+  state.counters["sgbm_bad_percent"] = bad_percent(gt, mask, s.gt_scale, [&](int x, int y) {
+    const short v = fixed.at<short>(y, x);
+    return v < 0 ? -1.0 : v / 16.0;
+  });
+}
+BENCHMARK(BM_MiddleburyAccuracy)->DenseRange(0, 5)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 
