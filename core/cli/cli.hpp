@@ -4,6 +4,9 @@
 // is the process exit status (see the kExit* constants).
 #pragma once
 
+#include <signal.h>
+
+#include <atomic>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -92,6 +95,22 @@ int cmd_schema(const GlobalOptions& global, const SchemaCommand& cmd);
 
 // The folders plugins are loaded from, in order: default_plugin_dirs(executable), then --plugin-path.
 std::vector<std::filesystem::path> default_search_path(const GlobalOptions& global);
+
+// Routes SIGINT and SIGTERM to a stop flag while it lives (run, compare); restores the previous
+// handlers after. A second signal kills the process the usual way, should a stage not return.
+class StopOnSignal {
+ public:
+  StopOnSignal();
+  ~StopOnSignal();
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+  const std::atomic<bool>* flag() const;
+  bool requested() const { return flag()->load(); }
+
+ private:
+  struct sigaction previous_int_ {};
+  struct sigaction previous_term_ {};
+};
 
 // A registry with every plugin of the search path loaded. A missing folder named by the user
 // (--plugin-path, VISIONPIPE_PLUGIN_PATH) is a load error. Load errors are recorded, never thrown.

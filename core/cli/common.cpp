@@ -1,5 +1,9 @@
 // Shared helpers of the CLI commands: plugin search path and registry, value formatting, tables.
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
+#include <csignal>
 #include <iomanip>
 #include <sstream>
 
@@ -9,6 +13,41 @@
 namespace visionpipe::cli {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// Set from the signal handler; lock-free, so writing it there is async-signal-safe.
+std::atomic<bool> g_stop_requested{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+
+extern "C" void on_stop_signal(int signal_number) {
+  g_stop_requested.store(true);
+  // A second Ctrl-C kills the process the usual way, should a stage not return.
+  struct sigaction default_action {};
+  default_action.sa_handler = SIG_DFL;
+  sigemptyset(&default_action.sa_mask);
+  sigaction(signal_number, &default_action, nullptr);
+  static const char kMessage[] = "\nvisionpipe: stopping after the frames in flight (again to force)\n";
+  [[maybe_unused]] ssize_t n = ::write(STDERR_FILENO, kMessage, sizeof(kMessage) - 1);
+}
+
+}  // namespace
+
+StopOnSignal::StopOnSignal() {
+  g_stop_requested.store(false);
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, &previous_int_);
+  sigaction(SIGTERM, &action, &previous_term_);
+}
+
+StopOnSignal::~StopOnSignal() {
+  sigaction(SIGINT, &previous_int_, nullptr);
+  sigaction(SIGTERM, &previous_term_, nullptr);
+}
+
+const std::atomic<bool>* StopOnSignal::flag() const { return &g_stop_requested; }
 
 std::vector<fs::path> default_search_path(const GlobalOptions& global) {
   return core::default_plugin_dirs(global.executable);

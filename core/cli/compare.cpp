@@ -126,8 +126,9 @@ std::string utc_now() {
 
 // Runs one valid pipeline into run.run_dir and records how it went in `run`.
 void run_one(const GlobalOptions& global, const CompareCommand& cmd, const core::Registry& registry,
-             const core::ValidatedPipeline& pipeline, ComparedRun& run) {
+             const core::ValidatedPipeline& pipeline, const std::atomic<bool>* stop, ComparedRun& run) {
   core::RunOptions options;
+  options.stop = stop;
   options.max_frames = cmd.frames;
   options.threads = cmd.threads;
   options.max_frames_in_flight = cmd.max_in_flight;
@@ -216,8 +217,18 @@ int cmd_compare(const GlobalOptions& global, const CompareCommand& cmd) {
               << "\n";
     return kExitFailure;
   }
+  // Ctrl-C stops the run in progress after its frames in flight, skips the remaining ones and
+  // still writes the report of what ran; the exit status is then 130, as for `run`.
+  StopOnSignal stop_on_signal;
   for (size_t k = 0; k < report.runs.size(); ++k) {
     ComparedRun& run = report.runs[k];
+    if (stop_on_signal.requested()) {
+      if (validations[k].ok()) {
+        run.status = RunStatus::kNotRun;
+        run.error = "not run: the comparison was interrupted";
+      }
+      continue;
+    }
     // The folder is compare's own: what an earlier comparison left there must not show up again.
     fs::remove_all(run.run_dir, ec);
     if (ec) {
@@ -233,7 +244,7 @@ int cmd_compare(const GlobalOptions& global, const CompareCommand& cmd) {
       continue;
     }
     std::cerr << "compare: running " << run.name << " (" << k + 1 << "/" << report.runs.size() << ")\n";
-    run_one(global, cmd, *registry, validations[k].pipeline, run);
+    run_one(global, cmd, *registry, validations[k].pipeline, stop_on_signal.flag(), run);
     if (run.status != RunStatus::kOk)
       std::cerr << "visionpipe: error: pipeline '" << run.name << "' " << compare::to_string(run.status)
                 << ": " << run.error << "\n";
@@ -242,6 +253,7 @@ int cmd_compare(const GlobalOptions& global, const CompareCommand& cmd) {
   int status = kExitOk;
   for (const ComparedRun& run : report.runs)
     if (run.status != RunStatus::kOk) status = kExitFailure;
+  if (stop_on_signal.requested()) status = kExitInterrupted;
 
   compare::print_summary(report, std::cout);
   std::cout.flush();

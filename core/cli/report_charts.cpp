@@ -92,6 +92,12 @@ class ScriptBuilder {
             const std::vector<std::pair<std::string, std::string>>& series,  // name, colour
             const std::vector<std::vector<double>>& values,                  // [row][series]
             bool rotate_labels) {
+    // gnuplot refuses a plot with no valid point (e.g. every run stopped before its first frame):
+    // such a chart would say nothing anyway.
+    bool any_value = false;
+    for (const auto& row : values)
+      for (double v : row) any_value = any_value || std::isfinite(v);
+    if (!any_value) return;
     const std::string block = "$bars" + std::to_string(charts_.size());
     script_ << block << " << EOD\n";
     for (size_t r = 0; r < rows.size(); ++r) {

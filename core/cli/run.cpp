@@ -5,7 +5,6 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <mutex>
@@ -19,45 +18,6 @@ namespace visionpipe::cli {
 namespace fs = std::filesystem;
 
 namespace {
-
-// Set from the signal handler; lock-free, so writing it there is async-signal-safe.
-std::atomic<bool> g_stop_requested{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
-
-extern "C" void on_stop_signal(int signal_number) {
-  g_stop_requested.store(true);
-  // A second Ctrl-C kills the process the usual way, should a stage not return.
-  struct sigaction default_action {};
-  default_action.sa_handler = SIG_DFL;
-  sigemptyset(&default_action.sa_mask);
-  sigaction(signal_number, &default_action, nullptr);
-  static const char kMessage[] = "\nvisionpipe: stopping after the frames in flight (again to force)\n";
-  [[maybe_unused]] ssize_t n = ::write(STDERR_FILENO, kMessage, sizeof(kMessage) - 1);
-}
-
-// Routes SIGINT and SIGTERM to the stop flag while it lives; restores the previous handlers after.
-class StopOnSignal {
- public:
-  StopOnSignal() {
-    g_stop_requested.store(false);
-    struct sigaction action {};
-    action.sa_handler = on_stop_signal;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &previous_int_);
-    sigaction(SIGTERM, &action, &previous_term_);
-  }
-  ~StopOnSignal() {
-    sigaction(SIGINT, &previous_int_, nullptr);
-    sigaction(SIGTERM, &previous_term_, nullptr);
-  }
-  StopOnSignal(const StopOnSignal&) = delete;
-  StopOnSignal& operator=(const StopOnSignal&) = delete;
-  const std::atomic<bool>* flag() const { return &g_stop_requested; }
-
- private:
-  struct sigaction previous_int_ {};
-  struct sigaction previous_term_ {};
-};
 
 // A progress line on stderr ("frames 120  24.1 fps"), redrawn at most 5 times a second by its own
 // thread so that the executor's threads never wait on the terminal. Only used on a terminal.

@@ -6,6 +6,8 @@
 // (a textured background at 4 px disparity, a textured square in front at 10 px), matched by
 // stereo.bm and stereo.sgbm and scored by eval.disparity; every pipeline also copies a magenta
 // swatch image into its folder, so the page holds a colour no chart or disparity map has.
+#include <csignal>
+
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -363,6 +365,33 @@ TEST_F(CompareTest, MissingGnuplotIsAClearErrorBeforeAnythingRuns) {
   EXPECT_EQ(r.exit_code, 1) << show(r);
   EXPECT_THAT(r.err, HasSubstr("gnuplot not found"));
   EXPECT_FALSE(fs::exists(report_dir()));
+}
+
+// Ctrl-C during a comparison stops the run in progress, skips the others, still writes the
+// report of what ran, and exits 130 as `run` does. The pipelines read an endless stream, so without
+// the signal the comparison never ends (the process helper kills it after 60 s: a failure here).
+TEST_F(CompareTest, SigintStopsTheComparisonAndStillReports) {
+  const std::string endless = (fs::path(VISIONPIPE_SOURCE_DIR) / "tests/cli/data/endless.yaml").string();
+  bool signalled = false;
+  const auto r = visionpipe::cli_test::run_with_terminal_stderr(
+      VISIONPIPE_CLI, {"compare", endless, endless, "--report", report_dir().string()},
+      [&](pid_t pid, const std::string& err) {
+        if (!signalled && err.find("compare: running cli-small (1/2)") != std::string::npos) {
+          signalled = true;
+          ::kill(pid, SIGINT);
+        }
+      });
+  ASSERT_TRUE(signalled) << show(r);
+  ASSERT_FALSE(r.timed_out) << show(r);
+  EXPECT_EQ(r.killed_by, 0) << "the signal was not handled: " << show(r);
+  EXPECT_EQ(r.exit_code, 130) << show(r);
+
+  const json summary = json::parse(read_text(report_dir() / "summary.json"));
+  ASSERT_EQ(summary.at("pipelines").size(), 2u);
+  EXPECT_EQ(summary.at("pipelines")[0].at("status"), "interrupted");
+  EXPECT_EQ(summary.at("pipelines")[1].at("status"), "not_run");
+  EXPECT_TRUE(fs::is_regular_file(report_dir() / "runs" / "cli-small" / "metrics.json"));
+  EXPECT_FALSE(fs::exists(report_dir() / "runs" / "cli-small-2" / "metrics.json"));
 }
 
 // The shipped Middlebury pipelines on the real tsukuba pair, when the shared data is there: the
