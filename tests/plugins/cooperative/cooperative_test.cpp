@@ -79,6 +79,26 @@ TEST(Cooperative, SyntheticHogCnBeatsHog) {
       EXPECT_TRUE(m->at("evaluate").contains(key)) << key;
 }
 
+// The sliding-window family on synthetic frames, cut down to run in seconds: 30 training frames
+// without the mining round, 12 test frames (11 robots). Measured: AP 81.71 %, recall 100 %
+// (11/11), precision 10.78 % (threshold -0.5 lets many weak windows through; the full pipelines'
+// mining round removes most). Bounds: AP >= 70 %, recall >= 90 % (one robot of 11 may go).
+TEST(Cooperative, SyntheticFramesGivePrecisionRecallAndAp) {
+  ScratchDir dir;
+  const ProcessResult train = run_pipeline("frames-train-hogcn.yaml", dir.path(),
+                                           {"samples.count=30", "train.mining_rounds=0"});
+  ASSERT_EQ(train.exit_code, 0) << train.err;
+  const ProcessResult detect =
+      run_pipeline("frames-detector-hogcn.yaml", dir / "detect",
+                   {"samples.count=12", "detect.model=" + (dir / "hogcn-synthetic-frames.json").string()});
+  ASSERT_EQ(detect.exit_code, 0) << detect.err;
+  const auto evaluate = metrics_of(dir / "detect").at("evaluate");
+  EXPECT_DOUBLE_EQ(evaluate.at("ground_truth_objects").get<double>(), 11);
+  EXPECT_GE(evaluate.at("average_precision_pct").get<double>(), 70.0);
+  EXPECT_GE(evaluate.at("recall_pct").get<double>(), 90.0);
+  EXPECT_TRUE(evaluate.contains("precision_pct"));
+}
+
 fs::path ball_set() {
   fs::path data;
   if (const char* env = std::getenv("VISIONPIPE_DATA"); env && *env)
