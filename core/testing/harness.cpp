@@ -91,7 +91,8 @@ struct StageHarness::Impl {
   const core::StageEntry* entry = nullptr;
   std::string node_id;
   HarnessOptions options;
-  std::atomic<bool> never_stopping{false};
+  std::atomic<bool> stop_requested{false};  // what ProcessContext::stop_requested() reports
+  std::vector<std::string> parameter_warnings;
   std::vector<Packet> queued;                 // per contract input, for the next frame
   std::vector<std::vector<Packet>> produced;  // per contract output, every frame's packet
   std::vector<Packet> frame_outputs;          // per contract output, scratch for one frame
@@ -243,8 +244,14 @@ StageHarness StageHarness::from_yaml(const std::string& yaml, const HarnessOptio
     // Cross checks assume every field holds a valid value, as in the validator.
     if (all_decoded && problems.empty() && contract.check_params) {
       try {
-        for (const auto& issue : contract.check_params(values))
-          problems.push_back("key '" + issue.key + "': " + issue.message);
+        // Warnings (ParamBinder::warn_check) do not stop the stage, as in `visionpipe validate`.
+        for (const auto& issue : contract.check_params(values)) {
+          std::string text = "key '" + issue.key + "': " + issue.message;
+          if (issue.severity == IssueSeverity::kWarning)
+            impl->parameter_warnings.push_back(std::move(text));
+          else
+            problems.push_back(std::move(text));
+        }
       } catch (...) {
         problems.push_back("the stage's parameter check failed: " + current_exception_message());
       }
@@ -264,7 +271,7 @@ StageHarness StageHarness::from_yaml(const std::string& yaml, const HarnessOptio
   impl->produced.resize(contract.outputs.size());
   impl->frame_outputs.resize(contract.outputs.size());
   impl->context = std::make_unique<core::internal::StageProcessContext>(
-      impl->node_id, contract, std::vector<const std::atomic<bool>*>{&impl->never_stopping});
+      impl->node_id, contract, std::vector<const std::atomic<bool>*>{&impl->stop_requested});
   return StageHarness(std::move(impl));
 }
 
@@ -369,5 +376,9 @@ Metrics StageHarness::metrics() const {
 }
 
 std::uint64_t StageHarness::frames_run() const { return impl_->frames_run; }
+
+const std::vector<std::string>& StageHarness::parameter_warnings() const { return impl_->parameter_warnings; }
+
+void StageHarness::request_stop() { impl_->stop_requested.store(true); }
 
 }  // namespace visionpipe::testing

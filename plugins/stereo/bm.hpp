@@ -29,6 +29,10 @@
 //          roi_context          int 0..1024 (px)               context around a ROI, added to the
 //                                                              block half-size               default 8
 //          view                 enum left | right              which view's disparity   default left
+//          working_distance_m, baseline_m, horizontal_fov_deg, image_width_px   validate-only
+//                               (m, m, deg, px; 0 = no check): `visionpipe validate` warns when the
+//                               search range cannot reach the nearest working distance
+//                               (d = f*B/Z, f = (W/2)/tan(FOV/2); matcher_common.hpp)
 // Errors:  process: images not 8-bit, left/right sizes differ, an image side not larger than block_size
 //          (names the frame), a ROI with view: right.
 // Metrics: frames_count, roi_frames_count (frames matched inside a ROI).

@@ -46,6 +46,7 @@ void GraphCutMatcher::Params::declare(ParamBinder<Params>& b) {
           "image context kept around a ROI, beyond the disparity range").unit("px").range(0, 1024);
   b.field("view", &Params::view, "left: the left view's map; right: the right view's (the pair matched mirrored)")
       .choices({"left", "right"});
+  declare_working_range(b, &Params::num_disparities, &Params::min_disparity);
   b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
     const long long largest = static_cast<long long>(p.lambda) * p.edge_factor *
                               (p.smoothness == "potts" ? 1 : p.smoothness_truncation);

@@ -39,6 +39,10 @@
 //          disp12_max_diff        int -1..1024 (px)            left-right check tolerance; -1 = none default -1
 //          roi_context            int 0..1024 (px)             context around a ROI        default 16
 //          view                   enum left | right            which view's disparity      default left
+//          working_distance_m, baseline_m, horizontal_fov_deg, image_width_px   validate-only
+//                               (m, m, deg, px; 0 = no check): `visionpipe validate` warns when the
+//                               search range cannot reach the nearest working distance
+//                               (d = f*B/Z, f = (W/2)/tan(FOV/2); matcher_common.hpp)
 // Errors:  process: images not 8-bit, left/right sizes or channel counts differ (names the
 //          frame), a ROI with view: right.
 // Metrics: frames_count, roi_frames_count, cancelled_frames_count, lr_check_invalidated_count

@@ -62,6 +62,10 @@ class StageHarness {
   void close();
   Metrics metrics() const;  // after close()
   std::uint64_t frames_run() const;
+  // The parameters' warnings ("key 'k': message"), which the validator reports without failing.
+  const std::vector<std::string>& parameter_warnings() const;
+  // From now on the stage's ProcessContext reports a stop request, as after Ctrl-C in a run.
+  void request_stop();
 
  private:
   struct Impl;

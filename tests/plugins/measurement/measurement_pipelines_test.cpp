@@ -266,7 +266,7 @@ TEST(WorkingRange, ProblemOnlyWhenTheRangeFallsShort) {
 }
 
 TEST(WorkingRange, MatchersDeclareTheCheckAndPassWhenCovered) {
-  for (const std::string stage : {"stereo.bm", "stereo.sgbm"}) {
+  for (const std::string stage : {"stereo.bm", "stereo.sgbm", "stereo.gc"}) {
     SCOPED_TRACE(stage);
     const auto* entry = registry().find_stage(stage);
     ASSERT_NE(entry, nullptr);
@@ -279,6 +279,15 @@ TEST(WorkingRange, MatchersDeclareTheCheckAndPassWhenCovered) {
     EXPECT_NO_THROW(make_stage("stage: " + stage + "\nparams: {num_disparities: 48, working_distance_m: 1.0, "
                                                    "baseline_m: 0.1, horizontal_fov_deg: 90, image_width_px: 640}\n",
                                dir.path()));
+    // Not covered: at 0.3 m the disparity is f*B/Z = 320 * 0.1 / 0.3 = 107 px, beyond 0..47. The
+    // stage is still built (a warning, as in `visionpipe validate`) and the harness lists it.
+    const auto short_range =
+        make_stage("stage: " + stage + "\nparams: {num_disparities: 48, working_distance_m: 0.3, "
+                                       "baseline_m: 0.1, horizontal_fov_deg: 90, image_width_px: 640}\n",
+                   dir.path());
+    ASSERT_EQ(short_range.parameter_warnings().size(), 1u);
+    EXPECT_NE(short_range.parameter_warnings()[0].find("key 'num_disparities'"), std::string::npos)
+        << short_range.parameter_warnings()[0];
     // Bad values of the new parameters are errors like any other.
     const std::string m = error_of([&] {
       make_stage("stage: " + stage + "\nparams: {working_distance_m: -1, horizontal_fov_deg: 200}\n", dir.path());

@@ -306,6 +306,24 @@ TEST(GraphCut, InputErrorsNameTheFrame) {
   EXPECT_NE(message.find("camera 'right'"), std::string::npos) << message;
 }
 
+// A stop request (Ctrl-C in a run) is seen before the first move: the frame emits nothing, and
+// the next frame after the request does the same, instead of a half-optimised disparity map.
+TEST(GraphCut, StopRequestEmitsNoDisparity) {
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 1);
+  ScratchDir dir;
+  auto h = make_stage("stage: stereo.gc\nparams: {num_disparities: 16}\n", dir.path());
+  h.push("left", Image{p.left, "left"});
+  h.push("right", Image{p.right, "right"});
+  h.run_frame();
+  ASSERT_EQ(h.outputs_as<Disparity>("disparity").size(), 1u);  // not stopped: one map
+  h.request_stop();
+  h.push("left", Image{p.left, "left"});
+  h.push("right", Image{p.right, "right"});
+  h.run_frame();
+  EXPECT_EQ(h.outputs_as<Disparity>("disparity").size(), 1u);  // stopped: nothing more
+  h.close();
+}
+
 // --- the library directly ----------------------------------------------------------------------
 
 TEST(GraphCutEnergy, DecreasesMonotonicallyOverTheMovesAndMatchesItsDefinition) {
