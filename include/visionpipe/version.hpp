@@ -7,7 +7,8 @@
 
 namespace visionpipe {
 
-inline constexpr int kApiVersion = 1;
+// 2: ParamIssue gained a severity (ParamBinder::warn_check).
+inline constexpr int kApiVersion = 2;
 inline constexpr const char* kVersion = "0.1.0";
 
 }  // namespace visionpipe
