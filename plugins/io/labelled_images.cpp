@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
@@ -50,7 +51,7 @@ std::vector<LabelledImages::Sample> images_in(const std::string& folder, bool re
   const auto add = [&](const fs::directory_entry& entry) {
     std::error_code e;
     if (!entry.is_regular_file(e) || !is_image_file(entry.path())) return;
-    samples.push_back({entry.path().string(), fs::relative(entry.path(), folder, e).generic_string(), kind, {}});
+    samples.push_back({entry.path().string(), fs::relative(entry.path(), folder, e).generic_string(), kind, {}, {}});
   };
   try {
     if (recursive) {
@@ -137,6 +138,9 @@ void LabelledImages::Params::declare(ParamBinder<Params>& b) {
       .choices({"error", "skip", "empty"});
   b.field("split_fraction", &Params::split_fraction, "fraction of each kind held back as the test part").range(0.0, 1.0);
   b.field("split_seed", &Params::split_seed, "seed of the split (a hash of seed and relative file path)");
+  b.field("groups", &Params::groups,
+          "CSV files 'image,group,...' (header line first; image relative to the CSV): split whole groups")
+      .path();
   b.field("split_part", &Params::split_part, "which part to emit").choices({"all", "train", "test"});
   b.field("shuffle", &Params::shuffle, "emit the selected images in a seeded random order");
   b.field("shuffle_seed", &Params::shuffle_seed, "seed of the shuffle");
@@ -182,6 +186,19 @@ void LabelledImages::split(std::vector<Sample> samples, double fraction, int see
   std::sort(train_part.begin(), train_part.end(), natural);
   test.insert(test.end(), std::make_move_iterator(test_part.begin()), std::make_move_iterator(test_part.end()));
   train.insert(train.end(), std::make_move_iterator(train_part.begin()), std::make_move_iterator(train_part.end()));
+}
+
+std::vector<std::string> LabelledImages::test_groups(std::vector<std::string> groups, double fraction, int seed) {
+  std::sort(groups.begin(), groups.end());
+  groups.erase(std::unique(groups.begin(), groups.end()), groups.end());
+  std::vector<std::pair<std::uint64_t, std::string>> ranking;
+  for (auto& g : groups) ranking.emplace_back(split_hash(seed, g), std::move(g));
+  std::sort(ranking.begin(), ranking.end());
+  const auto test_count = static_cast<size_t>(std::llround(fraction * static_cast<double>(ranking.size())));
+  std::vector<std::string> test;
+  for (size_t r = 0; r < test_count; ++r) test.push_back(ranking[r].second);
+  std::sort(test.begin(), test.end());
+  return test;
 }
 
 std::vector<LabelledImages::LabelBox> LabelledImages::read_label_file(const std::string& file, int class_count) {
@@ -260,11 +277,44 @@ void LabelledImages::open(const OpenContext& ctx) {
       const fs::path file = fs::path(tokens[0]).is_absolute() ? fs::path(tokens[0]) : base / tokens[0];
       std::error_code ec;
       if (!fs::is_regular_file(file, ec)) VP_THROW(where << "'" << file.string() << "' does not exist or is not a file");
-      Sample sample{file.string(), fs::path(tokens[0]).lexically_normal().generic_string(), kind, {}};
+      Sample sample{file.string(), fs::path(tokens[0]).lexically_normal().generic_string(), kind, {}, {}};
       (kind == Kind::kPositive ? positives : kind == Kind::kNegative ? negatives : frames).push_back(std::move(sample));
     }
     if (positives.empty() && negatives.empty() && frames.empty())
       VP_THROW("`list`: '" << params_.list << "' names no image");
+  }
+
+  // Groups: image -> group key, from the CSV files.
+  std::vector<std::string> test_group_keys;
+  if (!params_.groups.empty()) {
+    std::map<std::string, std::string> group_of;
+    for (const auto& csv : params_.groups) {
+      std::ifstream in(csv);
+      if (!in) VP_THROW("`groups`: cannot read '" << csv << "'");
+      const fs::path base = fs::path(csv).parent_path();
+      std::string line;
+      int line_number = 0;
+      while (std::getline(in, line)) {
+        if (++line_number == 1 || trim(line).empty()) continue;  // the header
+        const auto first = line.find(',');
+        const auto second = first == std::string::npos ? std::string::npos : line.find(',', first + 1);
+        const std::string image = first == std::string::npos ? std::string() : trim(line.substr(0, first));
+        const std::string group = first == std::string::npos ? std::string() : trim(line.substr(first + 1, second - first - 1));
+        if (image.empty() || group.empty())
+          VP_THROW(csv << ":" << line_number << ": expected 'image,group,...', got '" << trim(line) << "'");
+        group_of[fs::weakly_canonical(base / image).string()] = group;
+      }
+    }
+    std::vector<std::string> keys;
+    for (auto* kind : {&positives, &negatives, &frames}) {
+      for (auto& sample : *kind) {
+        const auto it = group_of.find(fs::weakly_canonical(sample.file).string());
+        if (it == group_of.end()) VP_THROW("`groups`: '" << sample.file << "' is in none of the group files");
+        sample.group = it->second;
+        keys.push_back(sample.group);
+      }
+    }
+    test_group_keys = test_groups(std::move(keys), params_.split_fraction, params_.split_seed);
   }
 
   // Frames: read the label files now, so a malformed one fails before the first frame.
@@ -304,7 +354,13 @@ void LabelledImages::open(const OpenContext& ctx) {
     const size_t total = kind->size();
     const char* name = kind_name(kind->front().kind);
     std::vector<Sample> test, train;
-    split(std::move(*kind), params_.split_fraction, params_.split_seed, test, train);
+    if (params_.groups.empty()) {
+      split(std::move(*kind), params_.split_fraction, params_.split_seed, test, train);
+    } else {
+      for (auto& sample : *kind)
+        (std::binary_search(test_group_keys.begin(), test_group_keys.end(), sample.group) ? test : train)
+            .push_back(std::move(sample));
+    }
     auto& part = params_.split_part == "test" ? test : train;
     if (params_.split_part == "all") {
       // Both parts, back in natural order.
@@ -325,9 +381,10 @@ void LabelledImages::open(const OpenContext& ctx) {
       std::swap(selected_[i - 1], selected_[state % i]);
     }
   }
-  ctx.log(LogLevel::kInfo, "selected " + summary.str() + " (split_part " + params_.split_part + ", split_fraction " +
-                               format_number(params_.split_fraction) + ", split_seed " +
-                               std::to_string(params_.split_seed) + ")");
+  std::string split_text = "split_part " + params_.split_part + ", split_fraction " +
+                           format_number(params_.split_fraction) + ", split_seed " + std::to_string(params_.split_seed);
+  if (!params_.groups.empty()) split_text += ", " + std::to_string(test_group_keys.size()) + " test group(s)";
+  ctx.log(LogLevel::kInfo, "selected " + summary.str() + " (" + split_text + ")");
   next_ = 0;
   frames_ = positives_ = negatives_ = labelled_frames_ = objects_ = 0;
 }

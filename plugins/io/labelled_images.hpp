@@ -24,6 +24,12 @@
 //          the ranking form the test part, the rest the train part. So the split is disjoint,
 //          keeps the positive/negative ratio, does not depend on where the set is stored or on
 //          the order files are listed, and two runs with the same seed agree.
+//          With `groups` (CSV files whose first two columns are an image path, relative to the CSV's
+//          folder, and a group key, after a header line; plain commas, no quoting), whole groups are
+//          held back instead: the groups of all kinds together are ranked by the hash of seed and
+//          key, the first round(split_fraction * groups) are the test groups, and an image is in
+//          the test part when its group is. So crops cut from one source frame never fall on both
+//          sides; every image must then be in a group.
 // Ports:   out image  (image)       the image, 8-bit BGR; Image::camera = the file stem
 //          out truth  (detections)  its ground truth (camera = file stem, image_size set)
 // Params:  positives       path       folder of positive crops                     default ""
@@ -42,6 +48,7 @@
 //          split_fraction  double     [0, 1] fraction of each kind held back as the test part
 //                                                                                   default 0
 //          split_seed      int        seed of the split hash                        default 0
+//          groups          path_list  CSV files: image -> group; split by group     default []
 //          split_part      enum       all | train | test                            default all
 //          shuffle         bool       emit the selected images in a seeded random order
 //                                                                                   default false
@@ -49,7 +56,8 @@
 // Errors:  validation: not exactly one way to name images, classes < 0, split_part train/test with
 //          split_fraction 0 (test part empty) or train with 1. open: a folder or list file that
 //          does not exist, a folder without images, a list line naming a missing file or an unknown
-//          tag (file:line), a missing label file (with missing_labels: error), a malformed label
+//          tag (file:line), a `groups` line without two fields (file:line), an image in no group,
+//          a missing label file (with missing_labels: error), a malformed label
 //          line (file:line: what is wrong), a class id (in a label file or in `classes`) out of
 //          range of `names`, a selected part that is empty. process: an image that cannot be read (names the file
 //          and the frame).
@@ -91,6 +99,7 @@ class LabelledImages final : public Stage {
     std::string missing_labels = "error";
     double split_fraction = 0.0;
     int split_seed = 0;
+    std::vector<std::string> groups;
     std::string split_part = "all";
     bool shuffle = false;
     int shuffle_seed = 0;
@@ -110,6 +119,7 @@ class LabelledImages final : public Stage {
     std::string key;                 // path relative to its folder: what the split hashes
     Kind kind = Kind::kFrame;
     std::vector<LabelBox> objects;   // frames only, after the `classes` filter
+    std::string group;               // with `groups`: the group key
   };
 
   static Contract contract() { return Contract{}.output(kImage).output(kTruth); }
@@ -124,6 +134,8 @@ class LabelledImages final : public Stage {
   // Splits `samples` (one kind) into the test part (first) and the train part, as described above.
   static void split(std::vector<Sample> samples, double fraction, int seed, std::vector<Sample>& test,
                     std::vector<Sample>& train);
+  // The test groups: the first round(fraction * n) of the distinct `groups` ranked by split_hash.
+  static std::vector<std::string> test_groups(std::vector<std::string> groups, double fraction, int seed);
   // Parses one YOLO label file; throws naming file:line (exposed for tests).
   static std::vector<LabelBox> read_label_file(const std::string& file, int class_count);
 

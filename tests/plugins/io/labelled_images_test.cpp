@@ -219,6 +219,50 @@ TEST(LabelledImages, SplitIsDisjointStratifiedAndReproducible) {
   EXPECT_EQ(moved.cameras, test.cameras);
 }
 
+// 12 source frames, each with 2 positive and 3 negative crops (like the ball set's pos.csv and
+// neg.csv): with `groups` the crops of one frame all land in the same part. 25 % of 12 frames = 3
+// test frames = 6 positives + 9 negatives.
+TEST(LabelledImages, GroupsKeepTheCropsOfOneSourceTogether) {
+  ScratchDir dir;
+  std::string pos_csv = "crop,source_image\n", neg_csv = "crop,source_image,x0\n";
+  for (int frame = 0; frame < 12; ++frame) {
+    for (int k = 0; k < 2; ++k) {
+      const std::string name = cv::format("pos/p%d_%d.png", frame, k);
+      write_marker(dir / name, frame);
+      pos_csv += name + cv::format(",images/f%d.jpg\n", frame);
+    }
+    for (int k = 0; k < 3; ++k) {
+      const std::string name = cv::format("neg/n%d_%d.png", frame, k);
+      write_marker(dir / name, frame);
+      neg_csv += name + cv::format(",images/f%d.jpg,7\n", frame);
+    }
+  }
+  write_text(dir / "pos.csv", pos_csv);
+  write_text(dir / "neg.csv", neg_csv);
+  const std::string crops = "positives: pos, negatives: neg, split_fraction: 0.25, groups: [pos.csv, neg.csv]";
+  const Read test = read_all("{" + crops + ", split_part: test}", dir.path());
+  const Read train = read_all("{" + crops + ", split_part: train}", dir.path());
+  EXPECT_DOUBLE_EQ(test.metrics.values.at("positives_count"), 6);
+  EXPECT_DOUBLE_EQ(test.metrics.values.at("negatives_count"), 9);
+  EXPECT_DOUBLE_EQ(train.metrics.values.at("positives_count") + train.metrics.values.at("negatives_count"), 45);
+  // The source frame of a crop is the number after p / n: no frame on both sides.
+  const auto frames_of = [](const Read& r) {
+    std::set<std::string> frames;
+    for (const auto& c : r.cameras) frames.insert(c.substr(1, c.find('_') - 1));
+    return frames;
+  };
+  const auto test_frames = frames_of(test), train_frames = frames_of(train);
+  EXPECT_EQ(test_frames.size(), 3u);
+  for (const auto& f : test_frames) EXPECT_EQ(train_frames.count(f), 0u) << "frame " << f << " on both sides";
+
+  write_text(dir / "neg.csv", "crop,source_image\nneg/n0_0.png\n");
+  std::string message = error_of([&] { read_all("{" + crops + "}", dir.path()); });
+  EXPECT_NE(message.find("neg.csv:2: expected 'image,group,...'"), std::string::npos) << message;
+  write_text(dir / "neg.csv", "crop,source_image\n");
+  message = error_of([&] { read_all("{" + crops + "}", dir.path()); });
+  EXPECT_NE(message.find("n0_0.png' is in none of the group files"), std::string::npos) << message;
+}
+
 TEST(LabelledImages, ShuffleIsASeededPermutation) {
   ScratchDir dir;
   make_crops(dir.path(), 10, 10);
