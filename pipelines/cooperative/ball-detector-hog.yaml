@@ -1,6 +1,6 @@
-# The paper's recognition rate on REAL data, HOG-only features: the held-back test part (25 %,
-# split_seed 1: 93 positive + 341 negative crops) of the RoboCup ball crops (see
-# ball-train-hog.yaml for the set and the split), each classified as a whole
+# The paper's recognition rate on REAL data, HOG-only features: the held-back test part (the
+# crops of 25 % of the source frames, split_seed 1: 90 positive + 342 negative crops) of the
+# RoboCup ball crops (see ball-train-hog.yaml for the set and the split), each classified as a whole
 # (detect.hogcn_svm, whole_image) and scored by eval.detection in crops mode.
 #
 #   crops (io.labelled_images, split_part test) -> detect (detect.hogcn_svm, whole_image)
@@ -12,7 +12,7 @@
 # ball-detector-hogcn.yaml is this file with the HOG + Colour Names model.
 name: cooperative-ball-detector-hog
 description: >
-  Recognition rate of the HOG-only SVM on the held-back 25 % of the real RoboCup ball crops.
+  Recognition rate of the HOG-only SVM on the crops of the held-back 25 % of the source frames (real RoboCup ball crops).
 nodes:
   - id: crops
     stage: io.labelled_images
@@ -22,6 +22,7 @@ nodes:
       crop_label: ball
       split_fraction: 0.25
       split_seed: 1
+      groups: [../../../shared/data/detect/robocup_msl_ball/pos.csv, ../../../shared/data/detect/robocup_msl_ball/neg.csv]
       split_part: test
   - id: detect
     stage: detect.hogcn_svm

@@ -4,7 +4,7 @@
 extends: ball-detector-hog.yaml
 name: cooperative-ball-detector-hogcn
 description: >
-  Recognition rate of the HOG + Colour Names SVM on the held-back 25 % of the real RoboCup ball crops.
+  Recognition rate of the HOG + Colour Names SVM on the crops of the held-back 25 % of the source frames (real RoboCup ball crops).
 nodes:
   - id: detect
     params: {model: ../../out/cooperative/hogcn-ball.json, features: hog+cn}

@@ -2,8 +2,10 @@
 # folder (../shared/data/detect/robocup_msl_ball from the repository root, ../../../shared/data/...
 # from this file; not part of the repository: see its README.txt). 373 positive and 1365 negative
 # 32x32 crops (pos/, neg/, derived there from 456 labelled 608x800 frames). io.labelled_images
-# holds back a test part: 25 % of the positives and 25 % of the negatives, chosen by a hash of the
-# file name and split_seed 1 (93 + 341 crops); this pipeline trains on the other 75 % (280 + 1024).
+# holds back a test part by SOURCE FRAME (`groups`: pos.csv / neg.csv name the frame each crop was
+# cut from): 25 % of the frames, chosen by a hash of the frame's path and split_seed 1 (114
+# frames), give the test crops (90 positive + 342 negative); this pipeline trains on the crops of
+# the other frames (283 + 1023). So no frame has crops on both sides.
 #
 #   crops (io.labelled_images, split_part train) -> train (train.hogcn_svm, features: hog)
 #                                                 -> <output>/hog-ball.json
@@ -14,7 +16,7 @@
 # ball-train-hogcn.yaml is this file with HOG + Colour Names features.
 name: cooperative-ball-train-hog
 description: >
-  Trains the HOG-only linear SVM on the training part (75 %) of the real RoboCup ball crops.
+  Trains the HOG-only linear SVM on the crops of 75 % of the source frames of the real RoboCup ball crops.
 nodes:
   - id: crops
     stage: io.labelled_images
@@ -24,6 +26,7 @@ nodes:
       crop_label: ball
       split_fraction: 0.25
       split_seed: 1
+      groups: [../../../shared/data/detect/robocup_msl_ball/pos.csv, ../../../shared/data/detect/robocup_msl_ball/neg.csv]
       split_part: train
   - id: train
     stage: train.hogcn_svm

@@ -3,7 +3,7 @@
 extends: ball-train-hog.yaml
 name: cooperative-ball-train-hogcn
 description: >
-  Trains the HOG + Colour Names linear SVM on the training part (75 %) of the real RoboCup ball crops.
+  Trains the HOG + Colour Names linear SVM on the crops of 75 % of the source frames of the real RoboCup ball crops.
 nodes:
   - id: train
     params: {model: hogcn-ball.json, features: hog+cn}

@@ -108,20 +108,22 @@ fs::path ball_set() {
   return data / "detect" / "robocup_msl_ball";
 }
 
-// Real RoboCup ball crops, 25 % held back (split_seed 1): 1304 training and 434 test crops
-// (93 positive, 341 negative). Measured: HOG 96.54 %, HOG + CN 98.39 % (419 vs 427 of 434
-// correct). Bounds 93 % and 95 %: 15 more misclassified crops than measured each.
+// Real RoboCup ball crops, the crops of 25 % of the source frames held back (split_seed 1, grouped
+// by pos.csv / neg.csv): 1306 training and 432 test crops (90 positive, 342 negative). Measured:
+// HOG 96.06 %, HOG + CN 98.15 % (415 vs 424 of 432 correct). Bounds 92 % and 95 %: 17 and 13
+// more misclassified crops than measured.
 TEST(Cooperative, RealBallCropsHogCnBeatsHog) {
   const fs::path set = ball_set();
   if (!fs::is_directory(set / "pos")) GTEST_SKIP() << "no ball set at " << set << " (set VISIONPIPE_DATA)";
   ScratchDir dir;
-  const std::vector<std::string> sets = {"crops.positives=" + (set / "pos").string(),
-                                         "crops.negatives=" + (set / "neg").string()};
+  const std::vector<std::string> sets = {
+      "crops.positives=" + (set / "pos").string(), "crops.negatives=" + (set / "neg").string(),
+      "crops.groups=[" + (set / "pos.csv").string() + ", " + (set / "neg.csv").string() + "]"};
   const Scores s = train_and_score("ball-", "ball", dir.path(), sets);
   const auto& evaluate = s.hog_metrics.at("evaluate");
-  EXPECT_DOUBLE_EQ(evaluate.at("positives").get<double>(), 93);
-  EXPECT_DOUBLE_EQ(evaluate.at("negatives").get<double>(), 341);
-  EXPECT_GE(s.hog, 93.0);
+  EXPECT_DOUBLE_EQ(evaluate.at("positives").get<double>(), 90);
+  EXPECT_DOUBLE_EQ(evaluate.at("negatives").get<double>(), 342);
+  EXPECT_GE(s.hog, 92.0);
   EXPECT_GE(s.hogcn, 95.0);
   EXPECT_GT(s.hogcn, s.hog);
 }
@@ -133,7 +135,7 @@ TEST(Cooperative, EmptyTrainingFolderIsAClearErrorAndWritesNoModel) {
   ASSERT_TRUE(cv::imwrite((dir / "neg" / "n.png").string(), cv::Mat(32, 32, CV_8UC3, cv::Scalar::all(9))));
   const ProcessResult r = run_pipeline("ball-train-hog.yaml", dir / "out",
                                        {"crops.positives=" + (dir / "empty").string(),
-                                        "crops.negatives=" + (dir / "neg").string(), "crops.split_part=all"});
+                                        "crops.negatives=" + (dir / "neg").string(), "crops.split_part=all", "crops.groups=[]"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("`positives`: folder '" + (dir / "empty").string() + "' holds no image"), std::string::npos)
       << r.err;
@@ -151,7 +153,7 @@ TEST(Cooperative, CropsSmallerThanTheWindowMinimumAreAClearError) {
   }
   const ProcessResult r = run_pipeline("ball-train-hog.yaml", dir / "out",
                                        {"crops.positives=" + (dir / "pos").string(),
-                                        "crops.negatives=" + (dir / "neg").string(), "crops.split_part=all"});
+                                        "crops.negatives=" + (dir / "neg").string(), "crops.split_part=all", "crops.groups=[]"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("smaller than min_positive_px"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("c0"), std::string::npos) << r.err;  // the frame's crop is named
