@@ -10,6 +10,7 @@
 # repository root; another one with --set detect.model=PATH.
 #   build/bin/visionpipe run pipelines/cooperative/ball-detector-hog.yaml --output out/cooperative/ball-hog
 # ball-detector-hogcn.yaml is this file with the HOG + Colour Names model.
+# Measured: recognition rate HOG 96.06 % (415/432), HOG + CN 98.15 % (424/432).
 name: cooperative-ball-detector-hog
 description: >
   Recognition rate of the HOG-only SVM on the crops of the held-back 25 % of the source frames (real RoboCup ball crops).
