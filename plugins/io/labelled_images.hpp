@@ -14,7 +14,7 @@
 //            - `list`: a text file, one image per line, relative to the list file's folder:
 //              "<image> positive", "<image> negative" (crops) or "<image>" alone (a frame with its
 //              label file beside it). Blank lines and lines starting with '#' are skipped.
-//          Images are files ending in .png .jpg .jpeg .bmp .ppm .pgm .pnm .tif .tiff .webp (any
+//          Images are files ending in .png .jpg .jpeg .jpe .bmp .ppm .pgm .pnm .tif .tiff .webp (any
 //          case); other files are ignored. Order: positives, then negatives, then frames, each in
 //          natural order of the path ("b2" before "b10"); `shuffle` permutes that with
 //          `shuffle_seed`.
@@ -57,9 +57,9 @@
 //          split_fraction 0 (test part empty) or train with 1. open: a folder or list file that
 //          does not exist, a folder without images, a list line naming a missing file or an unknown
 //          tag (file:line), a `groups` line without two fields (file:line), an image in no group,
-//          a missing label file (with missing_labels: error), a malformed label
-//          line (file:line: what is wrong), a class id (in a label file or in `classes`) out of
-//          range of `names`, a selected part that is empty. process: an image that cannot be read (names the file
+//          a missing label file (with missing_labels: error), a malformed label line (file:line:
+//          what is wrong), a class id (in a label file or in `classes`) out of range of `names`,
+//          a selected part that is empty. process: an image that cannot be read (names the file
 //          and the frame).
 // Metrics: frames_count, positives_count, negatives_count, labelled_frames_count (emitted),
 //          objects_count (boxes emitted), available_count (images before the split),
