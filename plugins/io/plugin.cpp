@@ -5,7 +5,7 @@
 #include "metrics_writer.hpp"
 #include "video.hpp"
 
-VISIONPIPE_PLUGIN("io", "0.1.0", "image and video sources, image and metrics sinks") {
+VISIONPIPE_PLUGIN("io", "0.1.0", "image, video and labelled-set sources; image, metrics and labelled-set sinks") {
   registrar.add<visionpipe::io::ImageSequence>();
   registrar.add<visionpipe::io::Video>();
   registrar.add<visionpipe::io::ImageWriter>();
