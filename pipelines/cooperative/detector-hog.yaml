@@ -12,7 +12,7 @@
 #   --set detect.model=PATH
 #   build/bin/visionpipe run pipelines/cooperative/detector-hog.yaml --output out/cooperative/hog
 # detector-hogcn.yaml is this file with the HOG + Colour Names model.
-# Measured (this 2-core machine): recognition rate HOG 87.50 % (175/200), HOG + CN 91.00 % (182/200);
+# Measured (this 2-core machine): recognition rate HOG 88.50 % (177/200), HOG + CN 92.50 % (185/200);
 # the paper: 73.08 % vs 89.26 % on its 200 test images.
 name: cooperative-detector-hog
 description: >

@@ -64,8 +64,8 @@ Scores train_and_score(const std::string& prefix, const std::string& model_suffi
 }
 
 // Synthetic robot crops: 600 training crops (seed 1), 200 test crops (seed 2).
-// Measured: HOG 87.5 %, HOG + CN 91.0 % (of 200: 175 vs 182 correct). Bounds 80 % and 85 %: 15
-// and 12 more misclassified crops than measured.
+// Measured: HOG 88.5 %, HOG + CN 92.5 % (of 200, 100 robots: 177 vs 185 correct). Bounds 80 % and
+// 85 %: 17 and 15 more misclassified crops than measured.
 TEST(Cooperative, SyntheticHogCnBeatsHog) {
   ScratchDir dir;
   const Scores s = train_and_score("", "synthetic", dir.path());
