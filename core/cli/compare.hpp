@@ -49,6 +49,12 @@ enum class RunStatus {
 };
 const char* to_string(RunStatus status);
 
+// Numbers in the report's tables (terminal and page): `digits` decimals; metric values with enough
+// digits for percentages and millimetres and no exponent for counts. Non-finite values as
+// format_number writes them.
+std::string fixed_text(double v, int digits = 3);
+std::string metric_text(double v);
+
 struct ComparedRun {
   std::string name;                // unique among the runs, safe as a folder name
   std::filesystem::path file;      // the pipeline YAML as given

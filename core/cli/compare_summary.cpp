@@ -128,20 +128,21 @@ double frames_per_second(const core::RunResult& r) {
   return r.wall_ms > 0 ? static_cast<double>(r.frames) * 1000.0 / r.wall_ms : 0.0;
 }
 
-std::string fixed(double v, int digits = 3) {
+
+}  // namespace
+
+std::string fixed_text(double v, int digits) {
+  if (!std::isfinite(v)) return format_number(v);
   std::ostringstream os;
   os << std::fixed << std::setprecision(digits) << v;
   return os.str();
 }
 
-// Metric values in tables: enough digits for percentages and millimetres, no exponent for counts.
 std::string metric_text(double v) {
   if (!std::isfinite(v)) return format_number(v);
-  if (v == std::floor(v) && std::abs(v) < 1e15) return fixed(v, 0);
-  return fixed(v, std::abs(v) >= 100 ? 2 : 4);
+  if (v == std::floor(v) && std::abs(v) < 1e15) return fixed_text(v, 0);
+  return fixed_text(v, std::abs(v) >= 100 ? 2 : 4);
 }
-
-}  // namespace
 
 std::string summary_csv(const CompareReport& report) {
   const Columns columns = columns_of(report);
@@ -245,16 +246,16 @@ void print_summary(const CompareReport& report, std::ostream& out) {
     }
     const FrameTimes& ft = run.frame_times;
     runs.add_row({run.name, to_string(run.status), std::to_string(run.result.frames),
-                  fixed(ft.compute.median_ms), fixed(ft.compute.p95_ms), fixed(ft.latency.median_ms),
-                  fixed(ft.latency.p95_ms), fixed(frames_per_second(run.result), 1)});
+                  fixed_text(ft.compute.median_ms), fixed_text(ft.compute.p95_ms), fixed_text(ft.latency.median_ms),
+                  fixed_text(ft.latency.p95_ms), fixed_text(frames_per_second(run.result), 1)});
   }
   runs.print(out);
 
   TextTable stages({"pipeline", "node", "stage", "frames", "p50 ms", "p95 ms"});
   for (const ComparedRun& run : report.runs)
     for (const core::StageTiming& t : run.result.timing)
-      stages.add_row({run.name, t.node_id, t.stage, std::to_string(t.frames), fixed(t.p50_ms),
-                      fixed(t.p95_ms)});
+      stages.add_row({run.name, t.node_id, t.stage, std::to_string(t.frames), fixed_text(t.p50_ms),
+                      fixed_text(t.p95_ms)});
   if (!stages.empty()) {
     out << "\n";
     stages.print(out);

@@ -84,18 +84,6 @@ std::string image_mime(const fs::path& file) {
   return "";
 }
 
-std::string fixed(double v, int digits = 3) {
-  if (!std::isfinite(v)) return format_number(v);
-  std::ostringstream os;
-  os << std::fixed << std::setprecision(digits) << v;
-  return os.str();
-}
-
-std::string metric_text(double v) {
-  if (!std::isfinite(v)) return format_number(v);
-  if (v == std::floor(v) && std::abs(v) < 1e15) return fixed(v, 0);
-  return fixed(v, std::abs(v) >= 100 ? 2 : 4);
-}
 
 // One row of the image grid: a relative path and, per run, its file (empty when that run has none).
 struct ImageRow {
@@ -227,9 +215,9 @@ std::string build_html_report(const CompareReport& report, const HtmlOptions& op
     if (run.ran()) {
       const FrameTimes& t = run.frame_times;
       const double fps = run.result.wall_ms > 0 ? static_cast<double>(run.result.frames) * 1000 / run.result.wall_ms : 0;
-      h << "<td>" << run.result.frames << "</td><td>" << fixed(t.compute.median_ms) << "</td><td>"
-        << fixed(t.compute.p95_ms) << "</td><td>" << fixed(t.latency.median_ms) << "</td><td>"
-        << fixed(t.latency.p95_ms) << "</td><td>" << fixed(fps, 1) << "</td>";
+      h << "<td>" << run.result.frames << "</td><td>" << fixed_text(t.compute.median_ms) << "</td><td>"
+        << fixed_text(t.compute.p95_ms) << "</td><td>" << fixed_text(t.latency.median_ms) << "</td><td>"
+        << fixed_text(t.latency.p95_ms) << "</td><td>" << fixed_text(fps, 1) << "</td>";
     } else {
       h << "<td colspan=\"6\"></td>";
     }
@@ -287,8 +275,8 @@ std::string build_html_report(const CompareReport& report, const HtmlOptions& op
     for (const core::StageTiming& t : run.result.timing)
       h << "<tr><td class=\"text\">" << escape(run.name) << "</td><td class=\"text\">" << escape(t.node_id)
         << "</td><td class=\"text\">" << escape(t.stage) << "</td><td>" << t.frames << "</td><td>"
-        << fixed(t.mean_ms) << "</td><td>" << fixed(t.p50_ms) << "</td><td>" << fixed(t.p95_ms) << "</td><td>"
-        << fixed(t.max_ms) << "</td><td>" << fixed(t.total_ms) << "</td></tr>\n";
+        << fixed_text(t.mean_ms) << "</td><td>" << fixed_text(t.p50_ms) << "</td><td>" << fixed_text(t.p95_ms) << "</td><td>"
+        << fixed_text(t.max_ms) << "</td><td>" << fixed_text(t.total_ms) << "</td></tr>\n";
   h << "</table>\n";
 
   // Metrics, one column per pipeline.
