@@ -40,6 +40,9 @@ inline constexpr const char* kDuplicateId = "duplicate_id";
 inline constexpr const char* kCycle = "cycle";
 inline constexpr const char* kPluginLoad = "plugin_load";
 inline constexpr const char* kNoSource = "no_source";                // graph has no source node
+// The one warning kind: a stage's warn check found something worth a look (e.g. a search range
+// that cannot reach the declared working distance); validation still passes.
+inline constexpr const char* kParamWarning = "param_warning";
 }  // namespace kind
 
 struct Diagnostic {

@@ -21,13 +21,6 @@
 
 namespace visionpipe::core {
 
-namespace kind {
-// A stage's warn check found something worth a look (e.g. a search range that cannot reach the
-// declared working distance); severity warning, validation still passes. Kept here beside the
-// validator that emits it until diagnostic.hpp's list takes it in.
-inline constexpr const char* kParamWarning = "param_warning";
-}  // namespace kind
-
 struct ResolvedInput {
   std::string port;       // input port of this node
   size_t from_node = 0;   // index into ValidatedPipeline::nodes
