@@ -147,11 +147,7 @@ void GraphCutMatcher::process(ProcessContext& ctx) {
   const auto roi = ctx.get(kRoiPort);
   const std::uint64_t frame = ctx.frame_index();
   const MatcherInputs in = prepare_inputs(left, right, /*need_gray=*/false, frame, unused_left_, unused_right_);
-  if (roi && params_.view == "right")
-    VP_THROW("frame " << frame << ": ROI matching is for the left view; disconnect 'roi' or use view: left");
-  if (roi && !roi->camera.empty() && !left.camera.empty() && roi->camera != left.camera)
-    VP_THROW("frame " << frame << ": the ROI is in camera '" << roi->camera << "' but the left image is camera '"
-                      << left.camera << "'; the matcher's ROI is in left-image pixels");
+  check_roi_request(roi.get(), params_.view, left, frame);
 
   Disparity out;
   out.min_disparity = params_.min_disparity;

@@ -142,14 +142,18 @@ Disparity run_matcher(cv::StereoMatcher& matcher, const MatcherInputs& in, const
   return out;
 }
 
-Disparity match_view(cv::StereoMatcher& matcher, const std::string& view, const MatcherInputs& in,
-                     const Image& left, const Image& right, const Roi* roi, int block_size, int roi_context,
-                     std::uint64_t frame, MatchScratch& scratch) {
+void check_roi_request(const Roi* roi, const std::string& view, const Image& left, std::uint64_t frame) {
   if (roi && view == "right")
     VP_THROW("frame " << frame << ": ROI matching is for the left view; disconnect 'roi' or use view: left");
   if (roi && !roi->camera.empty() && !left.camera.empty() && roi->camera != left.camera)
     VP_THROW("frame " << frame << ": the ROI is in camera '" << roi->camera << "' but the left image is camera '"
                       << left.camera << "'; the matcher's ROI is in left-image pixels");
+}
+
+Disparity match_view(cv::StereoMatcher& matcher, const std::string& view, const MatcherInputs& in,
+                     const Image& left, const Image& right, const Roi* roi, int block_size, int roi_context,
+                     std::uint64_t frame, MatchScratch& scratch) {
+  check_roi_request(roi, view, left, frame);
   Disparity out;
   if (view == "right") {
     const MatcherInputs swapped{in.right, in.left};

@@ -56,6 +56,10 @@ struct MatchScratch {
 Disparity run_matcher(cv::StereoMatcher& matcher, const MatcherInputs& in, const Roi* roi, int context,
                       int min_size, std::uint64_t frame, MatchScratch& scratch);
 
+// Refuses an ROI for the right view, or one in another camera than the left image (every matcher
+// takes its ROI in left-image pixels); names the frame.
+void check_roi_request(const Roi* roi, const std::string& view, const Image& left, std::uint64_t frame);
+
 // What stereo.bm and stereo.sgbm do per frame once their inputs are prepared: refuse an ROI for
 // the right view or in another camera, then match the left view (with the ROI) or, for
 // view == "right", the swapped pair with a right matcher (createRightMatcher's matcher runs on
