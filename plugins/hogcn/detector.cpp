@@ -64,19 +64,22 @@ std::vector<cv::Size> SlidingWindowDetector::level_sizes(const cv::Mat& image, c
   return sizes;
 }
 
-std::vector<ScoredWindow> SlidingWindowDetector::scan(const cv::Mat& image, const ScanOptions& options) {
+std::vector<ScoredWindow> SlidingWindowDetector::scan(const cv::Mat& image, const ScanOptions& options,
+                                                      std::vector<CellGrid>* level_grids) {
   const FeatureOptions& o = model_.options;
   // The pyramid's level sizes first, so that the levels can be computed in parallel.
   const std::vector<cv::Size> sizes = level_sizes(image, options);
   std::vector<std::vector<ScoredWindow>> found(sizes.size());
   std::vector<std::uint64_t> scored(sizes.size(), 0);
+  if (level_grids) level_grids->assign(sizes.size(), CellGrid{});
   // One task per level (OpenCV's thread pool, capped by the run's --threads); each has its own
   // scratch, and the results are joined in level order, so the output does not depend on timing.
   cv::parallel_for_(cv::Range(0, static_cast<int>(sizes.size())), [&](const cv::Range& range) {
     FeatureExtractor extractor(o, extractor_.table());
     cv::Mat level;
-    CellGrid grid;
+    CellGrid scratch;
     for (int k = range.start; k < range.end; ++k) {
+      CellGrid& grid = level_grids ? (*level_grids)[static_cast<size_t>(k)] : scratch;
       resize_for_features(image, level, sizes[k]);
       extractor.compute_cells(level, grid);
       scored[k] = score_level(grid, k, sizes[k], image.size(), options, found[k]);
@@ -117,33 +120,41 @@ std::uint64_t SlidingWindowDetector::score_level(const CellGrid& grid, int level
   return scored;
 }
 
-std::vector<ScoredWindow> SlidingWindowDetector::detect(const cv::Mat& image, const ScanOptions& options) {
-  return non_maximum_suppression(scan(image, options), options.nms_overlap,
+std::vector<ScoredWindow> SlidingWindowDetector::detect(const cv::Mat& image, const ScanOptions& options,
+                                                        std::vector<CellGrid>* level_grids) {
+  return non_maximum_suppression(scan(image, options, level_grids), options.nms_overlap,
                                  static_cast<size_t>(std::max(0, options.max_detections)));
 }
 
 std::vector<std::vector<float>> SlidingWindowDetector::descriptors_of(const cv::Mat& image, const ScanOptions& options,
                                                                      const std::vector<ScoredWindow>& windows) {
+  // Only the levels some window is on are computed; the others stay empty grids.
   const std::vector<cv::Size> sizes = level_sizes(image, options);
-  std::vector<std::vector<float>> out(windows.size());
+  std::vector<CellGrid> grids(sizes.size());
   cv::Mat level;
-  CellGrid grid;
-  for (int k = 0; k < static_cast<int>(sizes.size()); ++k) {
-    bool computed = false;
-    for (size_t i = 0; i < windows.size(); ++i) {
-      if (windows[i].level != k) continue;
-      if (!computed) {
-        resize_for_features(image, level, sizes[k]);
-        extractor_.compute_cells(level, grid);
-        computed = true;
-      }
-      out[i].resize(static_cast<size_t>(model_.options.descriptor_length()));
-      extractor_.window_descriptor(grid, windows[i].row, windows[i].col, out[i].data());
-    }
+  for (const ScoredWindow& w : windows) {
+    if (w.level < 0 || w.level >= static_cast<int>(sizes.size())) continue;  // reported below
+    CellGrid& grid = grids[static_cast<size_t>(w.level)];
+    if (!grid.values.empty()) continue;
+    resize_for_features(image, level, sizes[static_cast<size_t>(w.level)]);
+    extractor_.compute_cells(level, grid);
   }
-  for (size_t i = 0; i < windows.size(); ++i)
-    VP_CHECK(!out[i].empty(), "window " << windows[i].box << " was not found by a scan of this image (level "
-                                        << windows[i].level << ")");
+  return descriptors_of(grids, windows);
+}
+
+std::vector<std::vector<float>> SlidingWindowDetector::descriptors_of(const std::vector<CellGrid>& level_grids,
+                                                                     const std::vector<ScoredWindow>& windows) const {
+  const int n = model_.options.cells_per_side();
+  std::vector<std::vector<float>> out(windows.size());
+  for (size_t i = 0; i < windows.size(); ++i) {
+    const ScoredWindow& w = windows[i];
+    const bool found = w.level >= 0 && w.level < static_cast<int>(level_grids.size()) && w.row >= 0 && w.col >= 0 &&
+                       w.row + n <= level_grids[static_cast<size_t>(w.level)].rows &&
+                       w.col + n <= level_grids[static_cast<size_t>(w.level)].cols;
+    VP_CHECK(found, "window " << w.box << " was not found by a scan of this image (level " << w.level << ")");
+    out[i].resize(static_cast<size_t>(model_.options.descriptor_length()));
+    extractor_.window_descriptor(level_grids[static_cast<size_t>(w.level)], w.row, w.col, out[i].data());
+  }
   return out;
 }
 

@@ -51,16 +51,22 @@ class SlidingWindowDetector {
   SlidingWindowDetector(const LinearModel& model, const ColorNamesTable* table);
 
   // Every window scoring >= threshold, before NMS. Throws when the image is smaller than the
-  // smallest window (min_object_px).
-  std::vector<ScoredWindow> scan(const cv::Mat& image, const ScanOptions& options);
+  // smallest window (min_object_px). With `level_grids`, the cells of every pyramid level are kept
+  // there (index = ScoredWindow::level) for descriptors_of, instead of being dropped.
+  std::vector<ScoredWindow> scan(const cv::Mat& image, const ScanOptions& options,
+                                 std::vector<CellGrid>* level_grids = nullptr);
   // scan + NMS + max_detections.
-  std::vector<ScoredWindow> detect(const cv::Mat& image, const ScanOptions& options);
+  std::vector<ScoredWindow> detect(const cv::Mat& image, const ScanOptions& options,
+                                   std::vector<CellGrid>* level_grids = nullptr);
 
   // The exact descriptors the scan scored for `windows` (found by scan/detect on this image with
-  // these options): their levels are recomputed, nothing is resampled around a box. Hard-negative
-  // mining uses it, so that a mined window is what the detector saw.
+  // these options), nothing resampled around a box. Hard-negative mining uses it, so that a mined
+  // window is what the detector saw. The first form recomputes the windows' levels; the second
+  // reads the grids the scan kept.
   std::vector<std::vector<float>> descriptors_of(const cv::Mat& image, const ScanOptions& options,
                                                  const std::vector<ScoredWindow>& windows);
+  std::vector<std::vector<float>> descriptors_of(const std::vector<CellGrid>& level_grids,
+                                                 const std::vector<ScoredWindow>& windows) const;
 
   // Score of a whole image resized to the window (whole_image mode).
   double score_whole_image(const cv::Mat& image);

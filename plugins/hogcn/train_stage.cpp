@@ -56,21 +56,24 @@ void train_linear_svm(const TrainingSet& set, int descriptor_length, double c, s
   // model so that a positive score agrees with OpenCV's own prediction of label +1.
   cv::Mat predicted;
   svm->predict(samples, predicted);
-  int agree = 0, correct = 0;
+  std::vector<double> scores(static_cast<size_t>(rows));
+  int agree = 0;
   for (int i = 0; i < rows; ++i) {
     double s = bias;
     const float* x = samples.ptr<float>(i);
     for (int k = 0; k < descriptor_length; ++k) s += static_cast<double>(weights[k]) * x[k];
+    scores[static_cast<size_t>(i)] = s;
     if ((s > 0) == (predicted.at<float>(i) > 0)) ++agree;
   }
-  if (agree * 2 < rows) {
+  const bool flip = agree * 2 < rows;
+  if (flip) {
     for (float& w : weights) w = -w;
     bias = -bias;
   }
+  // Negating every weight and the bias negates every score exactly: no second pass over the set.
+  int correct = 0;
   for (int i = 0; i < rows; ++i) {
-    double s = bias;
-    const float* x = samples.ptr<float>(i);
-    for (int k = 0; k < descriptor_length; ++k) s += static_cast<double>(weights[k]) * x[k];
+    const double s = flip ? -scores[static_cast<size_t>(i)] : scores[static_cast<size_t>(i)];
     if ((s > 0) == (set.labels[i] > 0)) ++correct;
   }
   accuracy_pct = 100.0 * correct / rows;
@@ -197,10 +200,11 @@ void TrainStage::train_and_mine() {
   for (int round = 0; round < params_.mining_rounds; ++round) {
     SlidingWindowDetector detector(model, table_);
     std::uint64_t added = 0;
+    std::vector<CellGrid> level_grids;  // the scan's cells, reused for the mined descriptors
     for (const StoredFrame& frame : stored_) {
       if (frame.image.cols < scan.min_object_px || frame.image.rows < scan.min_object_px) continue;
       std::vector<ScoredWindow> false_positives;
-      for (const ScoredWindow& w : detector.detect(frame.image, scan)) {
+      for (const ScoredWindow& w : detector.detect(frame.image, scan, &level_grids)) {
         const bool on_object = std::any_of(frame.boxes.begin(), frame.boxes.end(), [&](const cv::Rect2d& b) {
           return intersection_over_union(b, w.box) >= kBackgroundIou;
         });
@@ -208,7 +212,7 @@ void TrainStage::train_and_mine() {
       }
       // The descriptors exactly as the scan scored them (not resampled around the box: on small
       // windows a sub-pixel shift changes the HOG enough to miss the window the detector sees).
-      for (const auto& d : detector.descriptors_of(frame.image, scan, false_positives)) set_.add(d, -1);
+      for (const auto& d : detector.descriptors_of(level_grids, false_positives)) set_.add(d, -1);
       added += false_positives.size();
     }
     ++rounds_done_;
