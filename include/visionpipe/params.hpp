@@ -232,16 +232,9 @@ class ParamBinder {
   ParamBuilder field(std::string name, F P::*member, std::string doc) {
     static_assert(std::is_default_constructible_v<P>, "parameter structs need defaults");
     const P defaults{};
-    ParamSpec spec;
-    spec.name = name;
-    spec.type = detail::ParamTypeOf<F>::kType;
-    spec.default_value = detail::to_value(defaults.*member);
-    spec.doc = std::move(doc);
-    specs_.push_back(std::move(spec));
-    setters_.push_back([member, name](P& p, const ParamValue& v) {
-      p.*member = detail::from_value<F>(v, name);
-    });
-    return ParamBuilder(specs_.back());
+    auto setter = [member, name](P& p, const ParamValue& v) { p.*member = detail::from_value<F>(v, name); };
+    return declare(std::move(name), detail::ParamTypeOf<F>::kType, detail::to_value(defaults.*member), std::move(doc),
+                   std::move(setter));
   }
 
   // A parameter only validate-time checks read (advice to the validator, e.g. the working distance
@@ -249,14 +242,8 @@ class ParamBinder {
   // like a field, but stored in no member of P. A warn_check reads it with param_as<F>(values, name).
   template <class F>
   ParamBuilder validate_only(std::string name, F default_value, std::string doc) {
-    ParamSpec spec;
-    spec.name = std::move(name);
-    spec.type = detail::ParamTypeOf<F>::kType;
-    spec.default_value = detail::to_value(default_value);
-    spec.doc = std::move(doc);
-    specs_.push_back(std::move(spec));
-    setters_.push_back([](P&, const ParamValue&) {});
-    return ParamBuilder(specs_.back());
+    return declare(std::move(name), detail::ParamTypeOf<F>::kType, detail::to_value(default_value), std::move(doc),
+                   [](P&, const ParamValue&) {});
   }
 
   // A check across several fields (e.g. "window larger than the image"), run at validate time.
@@ -296,8 +283,21 @@ class ParamBinder {
   }
 
  private:
+  using Setter = std::function<void(P&, const ParamValue&)>;
+  // One spec and its setter (a no-op for validate_only parameters).
+  ParamBuilder declare(std::string name, ParamType type, ParamValue default_value, std::string doc, Setter setter) {
+    ParamSpec spec;
+    spec.name = std::move(name);
+    spec.type = type;
+    spec.default_value = std::move(default_value);
+    spec.doc = std::move(doc);
+    specs_.push_back(std::move(spec));
+    setters_.push_back(std::move(setter));
+    return ParamBuilder(specs_.back());
+  }
+
   std::vector<ParamSpec> specs_;
-  std::vector<std::function<void(P&, const ParamValue&)>> setters_;
+  std::vector<Setter> setters_;
   std::vector<Cross> cross_;
   std::vector<WarnCheck> warn_;
 };
