@@ -9,7 +9,7 @@
 #   build/bin/visionpipe run pipelines/cooperative/ball-frames-detector-hog.yaml --output out/cooperative/ball-frames-hog
 # Measured (109 balls, models of the training pipelines with 3 mining rounds): HOG AP 34.16 %,
 # recall 40.37 %, precision 12.61 %; HOG + CN AP 59.97 %, recall 66.97 %, precision 25.17 % (up to
-# 10 detections per frame at threshold -0.5); ~0.5 s/frame. Training takes ~13-19 min.
+# 10 detections per frame at threshold -0.5); ~0.5 s/frame. Training takes ~8-19 min (loaded machine).
 name: cooperative-ball-frames-detector-hog
 description: >
   Precision / recall / AP at IoU 0.5 of the HOG-only ball detector on 25 % held-back real frames.
