@@ -81,10 +81,37 @@ struct OutputPort {
   }
 };
 
+// Which way a metric is better. Tools that rank or chart results (`compare`, its report) read this
+// from the contract instead of guessing from the metric's name.
+enum class MetricGoal {
+  kNone,    // neither: a count, a size, a setting echoed back
+  kLower,   // lower is better: errors, bad-pixel percentages, times
+  kHigher,  // higher is better: recall, precision, average precision, density
+};
+
+inline const char* to_string(MetricGoal goal) {
+  switch (goal) {
+    case MetricGoal::kNone: return "none";
+    case MetricGoal::kLower: return "lower";
+    case MetricGoal::kHigher: return "higher";
+  }
+  return "?";
+}
+
+// One measurement a stage reports in metrics(). `name` is the exact key, or a pattern whose
+// {placeholder} parts stand for integers (e.g. "frame{frame}_error_mm": one value per frame).
+struct MetricSpec {
+  std::string name;
+  std::string unit;                       // "mm", "pct", "ms", "count", ...; empty when unitless
+  MetricGoal goal = MetricGoal::kNone;
+  std::string doc;                        // one line
+};
+
 struct Contract {
   std::vector<PortSpec> inputs;
   std::vector<PortSpec> outputs;
   std::vector<ParamSpec> params;
+  std::vector<MetricSpec> metrics;
   // Cross-parameter check run at validate time on the decoded values.
   std::function<std::vector<ParamIssue>(const ParamValues&)> check_params;
 
@@ -92,6 +119,10 @@ struct Contract {
   Contract& input(const Port& p) { inputs.push_back(p.spec()); return *this; }
   template <class Port>
   Contract& output(const Port& p) { outputs.push_back(p.spec()); return *this; }
+  Contract& metric(std::string name, std::string unit, MetricGoal goal, std::string doc) {
+    metrics.push_back({std::move(name), std::move(unit), goal, std::move(doc)});
+    return *this;
+  }
   bool is_source() const { return inputs.empty(); }
 };
 
