@@ -1,11 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# visionpipe_add_test(<name> SOURCES <files...> [LIBRARIES <targets...>])
+# visionpipe_add_test(<name> SOURCES <files...> [LIBRARIES <targets...>] [TIMEOUT <seconds>])
 # A GoogleTest executable registered with CTest; the tests run from the source tree's root so that
-# pipelines/ and share/ resolve, and see the build's plugin folder.
+# pipelines/ and share/ resolve, and see the build's plugin folder. TIMEOUT: each test's limit.
 function(visionpipe_add_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "SOURCES;LIBRARIES")
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "TIMEOUT" "SOURCES;LIBRARIES")
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE visionpipe::testing GTest::gtest_main GTest::gmock ${ARG_LIBRARIES})
   target_compile_options(${name} PRIVATE ${VISIONPIPE_WARNINGS})
@@ -14,7 +14,12 @@ function(visionpipe_add_test name)
     VISIONPIPE_BINARY_DIR="${PROJECT_BINARY_DIR}"
     VISIONPIPE_CLI="$<TARGET_FILE:visionpipe>"
     VISIONPIPE_PLUGIN_DIR="${VISIONPIPE_PLUGIN_OUTPUT_DIR}")
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  if(ARG_TIMEOUT)
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  else()
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 file(GLOB test_subdirs LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)

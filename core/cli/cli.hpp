@@ -40,6 +40,7 @@ struct ValidateCommand {
   std::filesystem::path pipeline;
   std::vector<std::string> overrides;  // --set node.key=value
   Format format = Format::kText;
+  bool check_input_files = true;       // off with --no-file-checks
 };
 
 struct RunCommand {
@@ -50,6 +51,7 @@ struct RunCommand {
   std::size_t max_in_flight = 0;    // 0 = the executor's default
   std::filesystem::path output_dir = ".";
   std::optional<std::filesystem::path> trace_file;
+  bool check_input_files = true;
 };
 
 // `visionpipe compare`: see compare.cpp.
@@ -62,6 +64,7 @@ struct CompareCommand {
   std::filesystem::path report_dir;
   bool allow_different_inputs = false;
   std::size_t images_per_folder = 4;
+  bool check_input_files = true;
 };
 
 struct PluginsCommand {
@@ -120,11 +123,12 @@ std::unique_ptr<core::Registry> load_registry(const GlobalOptions& global);
 void print_load_errors(const core::Registry& registry, std::ostream& out);
 
 // Parse the pipeline file with its --set overrides and check it against the registry's contracts
-// (plugin load errors are among the diagnostics: validate_pipeline reports them).
+// (plugin load errors are among the diagnostics: validate_pipeline reports them), input files
+// included unless check_input_files is false.
 core::ValidationResult validate_file(const core::Registry& registry,
                                      const std::filesystem::path& pipeline,
                                      const std::vector<std::string>& overrides,
-                                     const std::filesystem::path& output_dir);
+                                     const std::filesystem::path& output_dir, bool check_input_files);
 
 nlohmann::json param_value_to_json(const ParamValue& value);
 // "[16, 1024]", ">= 0", "<= 1", or "" when unbounded.

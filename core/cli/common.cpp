@@ -70,10 +70,11 @@ void print_load_errors(const core::Registry& registry, std::ostream& out) {
 
 core::ValidationResult validate_file(const core::Registry& registry, const fs::path& pipeline,
                                      const std::vector<std::string>& overrides,
-                                     const fs::path& output_dir) {
+                                     const fs::path& output_dir, bool check_input_files) {
   const core::ParseResult parsed = core::load_pipeline(pipeline, overrides);
   core::ValidateOptions options;
   options.output_dir = fs::absolute(output_dir);
+  options.check_input_files = check_input_files;
   return core::validate_pipeline(parsed, registry, options);
 }
 

@@ -115,8 +115,9 @@ std::string render_with_dot(const std::string& dot_text, const std::string& form
 
 int cmd_graph(const GlobalOptions& global, const GraphCommand& cmd) {
   const auto registry = load_registry(global);
+  // A drawing shows the structure: the input files need not be on this machine.
   const core::ValidationResult validation =
-      validate_file(*registry, cmd.pipeline, cmd.overrides, ".");
+      validate_file(*registry, cmd.pipeline, cmd.overrides, ".", /*check_input_files=*/false);
   std::cerr << core::format_diagnostics(validation.diagnostics);
   if (!validation.ok()) {
     std::cerr << cmd.pipeline.string() << ": invalid pipeline, no graph drawn\n";

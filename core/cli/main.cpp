@@ -35,6 +35,30 @@ void add_format_option(CLI::App* command, Format& format) {
       ->default_str("text");
 }
 
+void add_file_checks_flag(CLI::App* command, bool& check_input_files) {
+  command->add_flag("!--no-file-checks", check_input_files,
+                    "do not check that input files exist and globs match (to validate a pipeline for "
+                    "another machine)");
+}
+
+// A whole number of at least `least`. CLI11's PositiveNumber names its range up to the largest
+// double, 300 digits long, in its message.
+CLI::Validator count_at_least(long long least) {
+  return CLI::Validator(
+      [least](std::string& value) -> std::string {
+        long long n = 0;
+        size_t used = 0;
+        try {
+          n = std::stoll(value, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == value.size() && used > 0 && n >= least) return {};
+        return "must be a whole number >= " + std::to_string(least) + ", got '" + value + "'";
+      },
+      "N >= " + std::to_string(least));
+}
+
 void add_overrides_option(CLI::App* command, std::vector<std::string>& overrides) {
   command
       ->add_option("--set", overrides,
@@ -72,6 +96,7 @@ int main(int argc, char** argv) {
   validate_app->add_option("pipeline", validate.pipeline, "pipeline YAML file")->required();
   add_overrides_option(validate_app, validate.overrides);
   add_format_option(validate_app, validate.format);
+  add_file_checks_flag(validate_app, validate.check_input_files);
 
   cli::RunCommand run;
   CLI::App* run_app = app.add_subcommand("run", "validate and run a pipeline");
@@ -79,14 +104,15 @@ int main(int argc, char** argv) {
   add_overrides_option(run_app, run.overrides);
   run_app->add_option("--frames", run.frames, "stop after N frames (default: until every source ends)")
       ->type_name("N")
-      ->check(CLI::PositiveNumber);
+      ->check(count_at_least(1));
   run_app->add_option("--threads", run.threads, "worker threads (default 0: all cores)")
       ->type_name("N")
-      ->check(CLI::NonNegativeNumber);
+      ->check(count_at_least(0));
   run_app->add_option("--max-in-flight", run.max_in_flight,
                       "frames in the graph at once (default 0: twice the threads)")
       ->type_name("N")
-      ->check(CLI::NonNegativeNumber);
+      ->check(count_at_least(0));
+  add_file_checks_flag(run_app, run.check_input_files);
   run_app->add_option("--output", run.output_dir,
                       "folder for metrics.json, timing.json and relative output paths (default: .)")
       ->type_name("DIR");
@@ -107,14 +133,15 @@ int main(int argc, char** argv) {
   add_overrides_option(compare_app, compare.overrides);
   compare_app->add_option("--frames", compare.frames, "stop every run after N frames (default: until its sources end)")
       ->type_name("N")
-      ->check(CLI::PositiveNumber);
+      ->check(count_at_least(1));
   compare_app->add_option("--threads", compare.threads, "worker threads per run (default 0: all cores)")
       ->type_name("N")
-      ->check(CLI::NonNegativeNumber);
+      ->check(count_at_least(0));
   compare_app->add_option("--max-in-flight", compare.max_in_flight,
                           "frames in the graph at once (default 0: twice the threads)")
       ->type_name("N")
-      ->check(CLI::NonNegativeNumber);
+      ->check(count_at_least(0));
+  add_file_checks_flag(compare_app, compare.check_input_files);
   compare_app->add_option("--report", compare.report_dir, "folder for the report and the runs' outputs")
       ->type_name("DIR")
       ->required();
@@ -123,7 +150,7 @@ int main(int argc, char** argv) {
   compare_app->add_option("--images-per-folder", compare.images_per_folder,
                           "image rows shown per output folder in index.html (default 4)")
       ->type_name("N")
-      ->check(CLI::PositiveNumber);
+      ->check(count_at_least(1));
 
   cli::PluginsCommand plugins;
   CLI::App* plugins_app = app.add_subcommand("plugins", "list plugin files, their stages and load errors");

@@ -79,7 +79,7 @@ class ProgressLine {
 int cmd_run(const GlobalOptions& global, const RunCommand& cmd) {
   const auto registry = load_registry(global);
   const core::ValidationResult validation =
-      validate_file(*registry, cmd.pipeline, cmd.overrides, cmd.output_dir);
+      validate_file(*registry, cmd.pipeline, cmd.overrides, cmd.output_dir, cmd.check_input_files);
   std::cerr << core::format_diagnostics(validation.diagnostics);
   if (!validation.ok()) {
     std::cerr << cmd.pipeline.string() << ": invalid pipeline, nothing was run\n";

@@ -8,7 +8,7 @@ namespace visionpipe::cli {
 
 int cmd_validate(const GlobalOptions& global, const ValidateCommand& cmd) {
   const auto registry = load_registry(global);
-  const core::ValidationResult result = validate_file(*registry, cmd.pipeline, cmd.overrides, ".");
+  const core::ValidationResult result = validate_file(*registry, cmd.pipeline, cmd.overrides, ".", cmd.check_input_files);
   const auto errors = std::count_if(result.diagnostics.begin(), result.diagnostics.end(),
                                     [](const auto& d) { return d.severity == core::Severity::kError; });
   const auto warnings = static_cast<long>(result.diagnostics.size()) - errors;
@@ -20,6 +20,8 @@ int cmd_validate(const GlobalOptions& global, const ValidateCommand& cmd) {
                           {"nodes", nodes},
                           {"errors", errors},
                           {"warnings", warnings},
+                          // "diagnostics" lists the first core::kMaxListedDiagnostics of these
+                          {"diagnostics_total", result.diagnostics.size()},
                           {"diagnostics", core::diagnostics_to_json(result.diagnostics)}};
     std::cout << out.dump(2) << "\n";
   } else {

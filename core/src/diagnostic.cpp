@@ -28,13 +28,25 @@ std::string format_diagnostic(const Diagnostic& d) {
 
 std::string format_diagnostics(const std::vector<Diagnostic>& ds) {
   std::string out;
-  for (const auto& d : ds) out += format_diagnostic(d) + "\n";
+  const size_t listed = std::min(ds.size(), kMaxListedDiagnostics);
+  for (size_t i = 0; i < listed; ++i) out += format_diagnostic(ds[i]) + "\n";
+  if (listed == ds.size()) return out;
+  const auto errors = static_cast<size_t>(std::count_if(ds.begin() + static_cast<std::ptrdiff_t>(listed), ds.end(),
+                                                        [](const Diagnostic& d) { return d.severity == Severity::kError; }));
+  const size_t warnings = ds.size() - listed - errors;
+  out += "... and ";
+  if (errors > 0) out += std::to_string(errors) + " more " + (errors == 1 ? "error" : "errors");
+  if (errors > 0 && warnings > 0) out += " and ";
+  if (warnings > 0) out += std::to_string(warnings) + " more " + (warnings == 1 ? "warning" : "warnings");
+  out += " (the first " + std::to_string(listed) + " are listed)\n";
   return out;
 }
 
 nlohmann::json diagnostics_to_json(const std::vector<Diagnostic>& ds) {
   nlohmann::json list = nlohmann::json::array();
-  for (const auto& d : ds) {
+  const size_t listed = std::min(ds.size(), kMaxListedDiagnostics);
+  for (size_t i = 0; i < listed; ++i) {
+    const Diagnostic& d = ds[i];
     list.push_back({{"severity", d.severity == Severity::kError ? "error" : "warning"},
                     {"kind", d.kind},
                     {"file", d.loc.file},
@@ -53,37 +65,47 @@ bool has_errors(const std::vector<Diagnostic>& ds) {
 
 namespace {
 // Optimal string alignment distance (Levenshtein with transpositions): "num_disparites" is one edit
-// from "num_disparities".
-size_t edit_distance(const std::string& a, const std::string& b) {
+// from "num_disparities". Three rolling rows; stops as soon as every entry of a row exceeds
+// `limit` (the answer is then "more than limit").
+size_t edit_distance(const std::string& a, const std::string& b, size_t limit) {
   const size_t n = a.size(), m = b.size();
-  std::vector<std::vector<size_t>> d(n + 1, std::vector<size_t>(m + 1));
-  for (size_t i = 0; i <= n; ++i) d[i][0] = i;
-  for (size_t j = 0; j <= m; ++j) d[0][j] = j;
+  std::vector<size_t> before(m + 1), previous(m + 1), current(m + 1);
+  for (size_t j = 0; j <= m; ++j) previous[j] = j;
   for (size_t i = 1; i <= n; ++i) {
+    current[0] = i;
+    size_t row_min = current[0];
     for (size_t j = 1; j <= m; ++j) {
       const size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      current[j] = std::min({previous[j] + 1, current[j - 1] + 1, previous[j - 1] + cost});
       if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+        current[j] = std::min(current[j], before[j - 2] + 1);
+      row_min = std::min(row_min, current[j]);
     }
+    if (row_min > limit) return limit + 1;
+    std::swap(before, previous);
+    std::swap(previous, current);
   }
-  return d[n][m];
+  return previous[m];
 }
 }  // namespace
 
 std::string nearest_name(const std::string& name, const std::vector<std::string>& candidates) {
+  if (name.size() > kMaxSuggestedName) return {};
+  // Plausible: at most a third of the name's letters wrong (and at least one allowed).
+  const size_t allowed = std::max<size_t>(1, name.size() / 3);
   std::string best;
-  size_t best_distance = std::string::npos;
+  size_t best_distance = allowed + 1;
   for (const auto& c : candidates) {
-    const size_t dist = edit_distance(name, c);
+    // The distance is at least the difference in length: most candidates need no table.
+    const size_t length_gap = c.size() > name.size() ? c.size() - name.size() : name.size() - c.size();
+    if (length_gap >= best_distance) continue;
+    const size_t dist = edit_distance(name, c, best_distance - 1);
     if (dist < best_distance) {
       best_distance = dist;
       best = c;
     }
   }
-  // Plausible: at most a third of the name's letters wrong (and at least one allowed).
-  const size_t allowed = std::max<size_t>(1, name.size() / 3);
-  return best_distance <= allowed ? best : std::string();
+  return best;
 }
 
 }  // namespace visionpipe::core

@@ -1,5 +1,6 @@
 #include "executor_trace.hpp"
 
+#include <cerrno>
 #include <system_error>
 #include <utility>
 
@@ -30,7 +31,11 @@ TraceWriter::TraceWriter(std::filesystem::path target, Clock::time_point origin,
     VP_THROW("cannot create the folder of trace file '" << target_.string() << "': " << ec.message());
   temporary_ = temporary_path_for(target_);
   out_.open(temporary_, std::ios::binary | std::ios::trunc);
-  if (!out_) VP_THROW("cannot open trace file '" << temporary_.string() << "' for writing");
+  if (!out_) {
+    const int error = errno;
+    throw_write_error(target_, "cannot create a file in its folder (" + std::generic_category().message(error) + ")",
+                      temporary_, __FILE__, __LINE__);
+  }
   const nlohmann::json name_event = {{"name", "process_name"}, {"ph", "M"}, {"pid", 1}, {"tid", 0},
                                      {"args", {{"name", process_name}}}};
   out_ << "{\"displayTimeUnit\":\"ms\",\"traceEvents\":[\n"

@@ -5,11 +5,17 @@
 #include "visionpipe/core/pipeline.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <string_view>
 #include <system_error>
+#include <unordered_map>
+#include <unordered_set>
 #include <utility>
+
+#include <yaml-cpp/eventhandler.h>
 
 namespace visionpipe::core {
 
@@ -29,14 +35,217 @@ std::string with_suggestion(std::string message, const std::string& suggestion) 
   return message;
 }
 
-// The words for what a YAML node is, for "expected X, got Y" messages.
+// The words for what a YAML node is, for "expected X, got Y" messages. A long text is cut: the
+// message names the value, it does not echo a file's content.
 std::string node_kind(const YAML::Node& node) {
+  constexpr size_t kShown = 40;
   switch (node.Type()) {
-    case YAML::NodeType::Scalar: return "'" + node.Scalar() + "'";
+    case YAML::NodeType::Scalar:
+      if (node.Scalar().size() > kShown) return "'" + node.Scalar().substr(0, kShown) + "...' (a text)";
+      return "'" + node.Scalar() + "'";
     case YAML::NodeType::Sequence: return "a list";
     case YAML::NodeType::Map: return "a mapping";
     default: return "nothing";
   }
+}
+
+// What one pass over the parser's events finds before the text is built into nodes: yaml-cpp
+// recurses once per nesting level, and YAML::Load silently drops every document after the first
+// and keeps `<<` as an ordinary key (yaml-cpp 0.7 implements no merge keys).
+struct DocumentScan {
+  struct Problem {
+    const char* kind;
+    YAML::Mark mark;
+    std::string message;
+  };
+  std::vector<Problem> problems;  // empty: the text may be loaded
+  // Where each alias was written, by its path ("/nodes/3"): the loaded node only knows its anchor's place.
+  std::unordered_map<std::string, YAML::Mark> alias_marks;
+};
+
+class ScanHandler final : public YAML::EventHandler {
+ public:
+  struct TooDeep {
+    YAML::Mark mark;
+  };
+
+  ScanHandler(DocumentScan& scan, int documents_seen) : scan_(scan), documents_(documents_seen) {}
+
+  bool second_document_started = false;
+  YAML::Mark second_document_mark;
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (documents_++ == 0) return;
+    second_document_started = true;
+    second_document_mark = mark;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { leaf(mark, false, ""); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { leaf(mark, true, ""); }
+  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t,
+                const std::string& value) override {
+    // "<<" as a plain (untagged, unquoted) key is YAML 1.1's merge key.
+    if (tag == "?" && value == "<<" && expecting_key())
+      scan_.problems.push_back({kind::kBadStructure, mark,
+                                "merge keys ('<<: *anchor') are not supported (YAML 1.2 has none, and "
+                                "yaml-cpp would keep '<<' as a plain key): write the keys out, or share "
+                                "nodes between files with 'extends'"});
+    leaf(mark, false, value);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    open(mark, false);
+  }
+  void OnSequenceEnd() override { frames_.pop_back(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    open(mark, true);
+  }
+  void OnMapEnd() override { frames_.pop_back(); }
+
+ private:
+  struct Frame {
+    bool is_map = false;
+    bool key_next = true;  // maps: the next node is a key
+    size_t index = 0;      // sequences: the next item's index
+    std::string segment;   // this container's own path segment
+  };
+
+  bool expecting_key() const { return !frames_.empty() && frames_.back().is_map && frames_.back().key_next; }
+
+  // The path segment of the node that starts now, and the parent's state moved past it. Keys get
+  // no path (only values and items are looked up). Returns false for a key.
+  bool next_segment(const std::string& scalar, std::string& segment) {
+    if (frames_.empty()) return true;
+    Frame& parent = frames_.back();
+    if (parent.is_map) {
+      const bool is_key = parent.key_next;
+      parent.key_next = !parent.key_next;
+      if (is_key) {
+        last_key_ = scalar;
+        return false;
+      }
+      segment = last_key_;
+      return true;
+    }
+    segment = std::to_string(parent.index++);
+    return true;
+  }
+
+  std::string path_with(const std::string& segment) const {
+    std::string path;
+    for (size_t i = 1; i < frames_.size(); ++i) path += "/" + frames_[i].segment;  // [0] is the root
+    return frames_.empty() ? path : path + "/" + segment;
+  }
+
+  void leaf(const YAML::Mark& mark, bool alias, const std::string& scalar) {
+    std::string segment;
+    const bool is_value = next_segment(scalar, segment);
+    if (alias && is_value) scan_.alias_marks.emplace(path_with(segment), mark);
+  }
+
+  void open(const YAML::Mark& mark, bool is_map) {
+    if (frames_.size() >= kMaxNesting) throw TooDeep{mark};
+    std::string segment;
+    if (!next_segment("", segment)) last_key_.clear();
+    Frame frame;
+    frame.is_map = is_map;
+    frame.segment = frames_.empty() ? std::string() : segment;
+    frames_.push_back(std::move(frame));
+  }
+
+  DocumentScan& scan_;
+  std::vector<Frame> frames_;
+  std::string last_key_;
+  int documents_;
+};
+
+// Whether the event pass could find anything in `text`, judged from the characters alone (that
+// pass costs a third of loading a large file). It may answer yes for nothing; it answers no only
+// when the text has no document marker, no anchor, alias or merge key, and a nesting bound (two
+// levels per column of indentation, plus the open flow brackets) within kMaxNesting.
+bool may_need_scan(const std::string& text) {
+  size_t flow = 0;            // open [ and { outside quotes (never below 0)
+  char quote = 0;             // the quote of an open quoted scalar, which may span lines
+  size_t pos = 0;
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view line(text.data() + pos, end - pos);
+    pos = end + 1;
+    if (line.size() >= 3 && (line.substr(0, 3) == "---" || line.substr(0, 3) == "...") &&
+        (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r'))
+      return true;
+    size_t column = 0;
+    while (column < line.size() && line[column] == ' ') ++column;
+    // Compact entries ("- - x", "? x") open a level each on one line.
+    while (column + 1 < line.size() && (line[column] == '-' || line[column] == '?') &&
+           (line[column + 1] == ' ' || line[column + 1] == '\t')) {
+      column += 2;
+      while (column < line.size() && line[column] == ' ') ++column;
+    }
+    if (2 * (column + 1) + 1 + flow > kMaxNesting) return true;
+    for (size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (quote) {
+        if (c == '\\' && quote == '"') ++i;
+        else if (c == quote) quote = 0;
+        continue;
+      }
+      const bool token_start = i == 0 || std::strchr(" \t[{,:", line[i - 1]) != nullptr;
+      if (c == '#' && token_start) break;  // a comment
+      if ((c == '\'' || c == '"') && token_start) quote = c;
+      else if ((c == '&' || c == '*') && token_start) return true;
+      else if (c == '<' && i + 1 < line.size() && line[i + 1] == '<') return true;
+      else if (c == '[' || c == '{') {
+        if (++flow > kMaxNesting) return true;
+      } else if ((c == ']' || c == '}') && flow > 0) {
+        --flow;
+      }
+    }
+  }
+  return false;
+}
+
+// One pass over the parser's events: nesting depth (stopped at kMaxNesting, before yaml-cpp
+// recurses any deeper), a second document, merge keys, alias places. A syntax error is left for
+// YAML::Load to report as it always did.
+DocumentScan scan_document(const std::string& text) {
+  DocumentScan scan;
+  if (!may_need_scan(text)) return scan;
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  ScanHandler handler(scan, 0);
+  try {
+    if (!parser.HandleNextDocument(handler)) return scan;
+  } catch (const ScanHandler::TooDeep& deep) {
+    scan.problems.push_back({kind::kBadStructure, deep.mark,
+                             "nesting deeper than " + std::to_string(kMaxNesting) +
+                                 " levels (lists and mappings inside each other); a pipeline needs a few"});
+    return scan;
+  } catch (const YAML::Exception&) {
+    scan.problems.clear();  // YAML::Load reports the syntax error
+    return scan;
+  }
+  const std::string one_document =
+      "a pipeline file holds one YAML document; everything after this '---' would be ignored";
+  // A second pass for what follows; the depth check guards it too, its other findings are dropped.
+  DocumentScan rest;
+  ScanHandler rest_handler(rest, /*documents_seen=*/1);
+  try {
+    const bool more = parser.HandleNextDocument(rest_handler);
+    if (more || rest_handler.second_document_started)
+      scan.problems.push_back({kind::kBadStructure, rest_handler.second_document_mark,
+                               "a second YAML document starts here; " + one_document});
+  } catch (const ScanHandler::TooDeep&) {
+    scan.problems.push_back({kind::kBadStructure, rest_handler.second_document_mark,
+                             "a second YAML document starts here; " + one_document});
+  } catch (const YAML::Exception& e) {
+    scan.problems.push_back({kind::kBadStructure,
+                             rest_handler.second_document_started ? rest_handler.second_document_mark : e.mark,
+                             "a second YAML document starts here (and is not valid YAML: " + e.msg + "); " +
+                                 one_document});
+  }
+  return scan;
 }
 
 // One node as written in one file, before it is merged with what the file extends.
@@ -119,20 +328,23 @@ class Loader {
   PipelineDoc load_base(const YAML::Node& extends_key, const YAML::Node& extends_value,
                         const std::string& file, const fs::path& absolute);
   std::vector<WrittenNode> parse_nodes(const YAML::Node& nodes, const std::string& file,
-                                       const fs::path& base_dir);
-  std::optional<WrittenNode> parse_node(const YAML::Node& node, const std::string& file,
+                                       const fs::path& base_dir, const DocumentScan& scan);
+  std::optional<WrittenNode> parse_node(const YAML::Node& node, SourceLoc node_loc, const std::string& file,
                                         const fs::path& base_dir);
   void parse_params(const YAML::Node& params, const std::string& file, const fs::path& base_dir,
                     NodeDecl& decl);
   void parse_inputs(const YAML::Node& inputs, const std::string& file, NodeDecl& decl);
   void apply_removals(const YAML::Node& remove, const std::string& file, PipelineDoc& doc);
-  void merge_node(WrittenNode written, PipelineDoc& doc);
+  void merge_node(WrittenNode written, PipelineDoc& doc, std::unordered_map<std::string, size_t>& position);
+  // Suggestions search every candidate; past the diagnostics anyone is shown, they are skipped.
+  bool suggestions_wanted() const { return diagnostics_.size() < kMaxListedDiagnostics; }
   bool scalar_string(const YAML::Node& value, const std::string& file, const std::string& node_id,
                      const std::string& key, std::string& out);
 
   std::vector<Diagnostic>& diagnostics_;
   std::vector<fs::path> chain_;             // files being loaded, outermost first
   std::vector<std::string> chain_display_;  // the same, as named in diagnostics
+  SourceLoc extends_loc_;                   // the `extends` that names the file being loaded
 };
 
 bool Loader::scalar_string(const YAML::Node& value, const std::string& file,
@@ -150,6 +362,9 @@ PipelineDoc Loader::parse_document(const std::string& text, const std::string& f
                                    const fs::path& absolute) {
   PipelineDoc doc;
   doc.file = absolute;
+  const DocumentScan scan = scan_document(text);
+  for (const auto& problem : scan.problems) add(problem.kind, loc_of(file, problem.mark), "", "", problem.message);
+  if (!scan.problems.empty()) return doc;
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -162,6 +377,24 @@ PipelineDoc Loader::parse_document(const std::string& text, const std::string& f
         "the pipeline file is empty; expected a mapping with 'nodes'");
     return doc;
   }
+  // A base that is some other YAML file (a scene, a calibration) is refused as a whole, rather
+  // than listing each of its keys as unknown.
+  if (chain_.size() > 1) {
+    bool has_pipeline_key = false;
+    if (root.IsMap())
+      for (const auto& entry : root)
+        if (entry.first.IsScalar() && (entry.first.Scalar() == "nodes" || entry.first.Scalar() == "extends"))
+          has_pipeline_key = true;
+    if (!has_pipeline_key) {
+      const char* top = root.IsMap() ? "a mapping" : root.IsSequence() ? "a list" : "a text";
+      add(kind::kExtends, extends_loc_, "", "extends",
+          "'extends' names '" + file + "', which is not a pipeline file: " +
+              (root.IsMap() ? std::string("it has no 'nodes' list and extends no other file")
+                            : std::string("its top level is ") + top + ", not a mapping with 'nodes'"));
+      return doc;
+    }
+  }
+
   if (!root.IsMap()) {
     add(kind::kBadStructure, loc_of(file, root.Mark()), "", "",
         "the top level must be a mapping (name, description, extends, remove, nodes), got " +
@@ -203,7 +436,10 @@ PipelineDoc Loader::parse_document(const std::string& text, const std::string& f
 
   const fs::path base_dir = absolute.parent_path();
   if (auto it = fields.find("nodes"); it != fields.end()) {
-    for (auto& written : parse_nodes(it->second.second, file, base_dir)) merge_node(std::move(written), doc);
+    std::unordered_map<std::string, size_t> position;  // id -> index in doc.nodes
+    for (size_t i = 0; i < doc.nodes.size(); ++i) position.emplace(doc.nodes[i].id, i);
+    for (auto& written : parse_nodes(it->second.second, file, base_dir, scan))
+      merge_node(std::move(written), doc, position);
   } else if (!extends_something) {
     add(kind::kBadStructure, loc_of(file, root.Mark()), "", "nodes",
         "the pipeline has no 'nodes' list (and extends no other file)");
@@ -242,6 +478,7 @@ PipelineDoc Loader::load_base(const YAML::Node& extends_key, const YAML::Node& e
             " (extends is relative to the folder of '" + file + "')");
     return empty;
   }
+  extends_loc_ = key_loc;
   return load_text(text, base_display, base_absolute);
 }
 
@@ -253,24 +490,31 @@ void Loader::apply_removals(const YAML::Node& remove, const std::string& file, P
     return;
   }
   // Ids known before this file's own removals: suggestions come from these.
-  std::vector<std::string> inherited;
-  for (const auto& n : doc.nodes) inherited.push_back(n.id);
+  std::unordered_set<std::string> inherited;
+  for (const auto& n : doc.nodes) inherited.insert(n.id);
+  std::unordered_set<std::string> removed;
   for (const auto& item : remove) {
     std::string id;
     if (!scalar_string(item, file, "", "remove", id)) continue;
-    auto it = std::find_if(doc.nodes.begin(), doc.nodes.end(), [&](const NodeDecl& n) { return n.id == id; });
-    if (it == doc.nodes.end()) {
+    if (!inherited.count(id) || removed.count(id)) {
+      std::string suggestion;
+      if (suggestions_wanted()) {
+        std::vector<std::string> ids;
+        for (const auto& n : doc.nodes) ids.push_back(n.id);
+        suggestion = nearest_name(id, ids);
+      }
       add(kind::kDanglingReference, loc_of(file, item.Mark()), id, "remove",
-          with_suggestion("'remove' names node '" + id + "', which is not inherited from a base file",
-                          nearest_name(id, inherited)));
+          with_suggestion("'remove' names node '" + id + "', which is not inherited from a base file", suggestion));
       continue;
     }
-    doc.nodes.erase(it);
+    removed.insert(id);
   }
+  // One pass, not one erase per id.
+  std::erase_if(doc.nodes, [&](const NodeDecl& n) { return removed.count(n.id) > 0; });
 }
 
 std::vector<WrittenNode> Loader::parse_nodes(const YAML::Node& nodes, const std::string& file,
-                                             const fs::path& base_dir) {
+                                             const fs::path& base_dir, const DocumentScan& scan) {
   std::vector<WrittenNode> out;
   if (nodes.IsNull()) return out;
   if (!nodes.IsSequence()) {
@@ -278,15 +522,21 @@ std::vector<WrittenNode> Loader::parse_nodes(const YAML::Node& nodes, const std:
         "'nodes' must be a list of nodes (each '- id: ...'), got " + node_kind(nodes));
     return out;
   }
-  std::map<std::string, SourceLoc> first_seen;
+  out.reserve(nodes.size());
+  std::unordered_map<std::string, SourceLoc> first_seen;
+  size_t index = 0;
   for (const auto& node : nodes) {
-    auto written = parse_node(node, file, base_dir);
+    // An alias (`- *camera`) is the anchored node itself, marked where the anchor is: name the alias.
+    auto alias = scan.alias_marks.find("/nodes/" + std::to_string(index++));
+    const bool is_alias = alias != scan.alias_marks.end();
+    auto written = parse_node(node, loc_of(file, is_alias ? alias->second : node.Mark()), file, base_dir);
     if (!written) continue;
     const auto& id = written->decl.id;
     if (auto it = first_seen.find(id); it != first_seen.end()) {
       add(kind::kDuplicateId, written->decl.loc, id, "id",
-          "node id '" + id + "' is used twice: at " + it->second.str() + " and at " +
-              written->decl.loc.str() + " (ids must be unique within a file)");
+          "node id '" + id + "' is used twice: at " + it->second.str() + " and at " + written->decl.loc.str() +
+              " (" + (is_alias ? "an alias of the node anchored at " + loc_of(file, node.Mark()).str() + "; " : "") +
+              "ids must be unique within a file)");
       continue;
     }
     first_seen.emplace(id, written->decl.loc);
@@ -295,9 +545,8 @@ std::vector<WrittenNode> Loader::parse_nodes(const YAML::Node& nodes, const std:
   return out;
 }
 
-std::optional<WrittenNode> Loader::parse_node(const YAML::Node& node, const std::string& file,
+std::optional<WrittenNode> Loader::parse_node(const YAML::Node& node, SourceLoc node_loc, const std::string& file,
                                               const fs::path& base_dir) {
-  const SourceLoc node_loc = loc_of(file, node.Mark());
   if (!node.IsMap()) {
     add(kind::kBadStructure, node_loc, "", "",
         "a node must be a mapping with id, stage, params, inputs; got " + node_kind(node));
@@ -438,22 +687,29 @@ void Loader::parse_inputs(const YAML::Node& inputs, const std::string& file, Nod
   }
 }
 
-void Loader::merge_node(WrittenNode written, PipelineDoc& doc) {
+void Loader::merge_node(WrittenNode written, PipelineDoc& doc, std::unordered_map<std::string, size_t>& position) {
   NodeDecl& own = written.decl;
-  auto it = std::find_if(doc.nodes.begin(), doc.nodes.end(), [&](const NodeDecl& n) { return n.id == own.id; });
-  if (it == doc.nodes.end()) {
+  auto found = position.find(own.id);
+  if (found == position.end()) {
     if (!written.stage_written) {
-      std::vector<std::string> ids;
-      for (const auto& n : doc.nodes) ids.push_back(n.id);
       std::string message = "node '" + own.id + "' has no 'stage'";
-      if (!ids.empty()) message += " and overrides no inherited node";
-      add(kind::kBadStructure, own.loc, own.id, "stage", with_suggestion(message, nearest_name(own.id, ids)));
+      std::string suggestion;
+      if (!doc.nodes.empty()) {
+        message += " and overrides no inherited node";
+        if (suggestions_wanted()) {
+          std::vector<std::string> ids;
+          for (const auto& n : doc.nodes) ids.push_back(n.id);
+          suggestion = nearest_name(own.id, ids);
+        }
+      }
+      add(kind::kBadStructure, own.loc, own.id, "stage", with_suggestion(message, suggestion));
     }
     // Kept even without a stage, so that its consumers are not also reported as dangling.
+    position.emplace(own.id, doc.nodes.size());
     doc.nodes.push_back(std::move(own));
     return;
   }
-  NodeDecl& inherited = *it;
+  NodeDecl& inherited = doc.nodes[found->second];
   if (written.has_stage && own.stage != inherited.stage) {
     // Another stage has other parameters: nothing of the old ones carries over.
     inherited.stage = own.stage;
@@ -497,6 +753,10 @@ void Loader::apply_overrides(PipelineDoc& doc, const std::vector<std::string>& o
           "--set '" + text + "' has no value after '=' (write '' for an empty text)");
       continue;
     }
+    if (const DocumentScan scan = scan_document(value_text); !scan.problems.empty()) {
+      add(kind::kBadOverride, at(eq + 1), node_id, key, "--set " + target + ": " + scan.problems.front().message);
+      continue;
+    }
     YAML::Node value;
     try {
       value = YAML::Load(value_text);
@@ -508,11 +768,15 @@ void Loader::apply_overrides(PipelineDoc& doc, const std::vector<std::string>& o
     }
     auto node = std::find_if(doc.nodes.begin(), doc.nodes.end(), [&](const NodeDecl& n) { return n.id == node_id; });
     if (node == doc.nodes.end()) {
-      std::vector<std::string> ids;
-      for (const auto& n : doc.nodes) ids.push_back(n.id);
+      std::string suggestion;
+      if (suggestions_wanted()) {
+        std::vector<std::string> ids;
+        for (const auto& n : doc.nodes) ids.push_back(n.id);
+        suggestion = nearest_name(node_id, ids);
+      }
       add(kind::kDanglingReference, at(0), node_id, key,
           with_suggestion("--set '" + text + "' names node '" + node_id + "', which the pipeline does not have",
-                          nearest_name(node_id, ids)));
+                          suggestion));
       continue;
     }
     ParamSetting setting;

@@ -4,6 +4,8 @@
 // reported, so that one `visionpipe validate` lists all that must be fixed.
 #include "visionpipe/core/validate.hpp"
 
+#include <glob.h>
+
 #include <algorithm>
 #include <deque>
 #include <exception>
@@ -29,6 +31,24 @@ const PortSpec* find_port(const std::vector<PortSpec>& ports, const std::string&
   return nullptr;
 }
 
+bool is_glob(const std::string& path) { return path.find_first_of("*?[") != std::string::npos; }
+
+// What is wrong with an input path at validate time, or "" when it exists (a glob: matches).
+std::string missing_input(const std::string& path) {
+  if (path.empty()) return {};
+  if (is_glob(path)) {
+    glob_t matches{};
+    const int rc = ::glob(path.c_str(), GLOB_NOSORT, nullptr, &matches);
+    ::globfree(&matches);
+    if (rc == GLOB_NOMATCH) return "no file matches '" + path + "'";
+    if (rc != 0) return "cannot expand '" + path + "': a folder on the way could not be read";
+    return {};
+  }
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return "'" + path + "' does not exist";
+  return {};
+}
+
 const ParamSpec* find_param(const std::vector<ParamSpec>& params, const std::string& name) {
   for (const auto& p : params)
     if (p.name == name) return &p;
@@ -43,6 +63,7 @@ class Validator {
     fs::path output_dir = fs::absolute(options.output_dir, ec);
     output_dir_ = (ec ? options.output_dir : output_dir).lexically_normal();
     pipeline_dir_ = doc_.file.parent_path();
+    check_input_files_ = options.check_input_files;
     diagnostics_ = parsed.diagnostics;
     parse_failed_ = has_errors(parsed.diagnostics);
   }
@@ -127,6 +148,7 @@ class Validator {
         add(error_kind.empty() ? kind::kWrongType : error_kind.c_str(), setting.loc, node.id, key, error_message);
         continue;
       }
+      if (check_input_files_) check_input_files(node, key, *spec, *value, setting.loc);
       values.set(key, std::move(*value));
     }
     for (const auto& spec : contract.params) {
@@ -138,7 +160,9 @@ class Validator {
                 (spec.doc.empty() ? std::string() : ": " + spec.doc));
         continue;
       }
-      values.set(spec.name, resolve_default_path(spec, pipeline_dir_, output_dir_));
+      ParamValue value = resolve_default_path(spec, pipeline_dir_, output_dir_);
+      if (check_input_files_) check_input_files(node, spec.name, spec, value, node.loc);
+      values.set(spec.name, std::move(value));
     }
     // Cross checks assume every field holds a valid value.
     if (all_decoded && contract.check_params) {
@@ -162,6 +186,25 @@ class Validator {
     params_[i] = std::move(values);
   }
 
+  // An input path (kPath, kPathList) must name something that exists now, a glob must match;
+  // an empty path means "not given". Stages mark the paths an earlier run may write (may_not_exist).
+  void check_input_files(const NodeDecl& node, const std::string& key, const ParamSpec& spec,
+                         const ParamValue& value, const SourceLoc& loc) {
+    if (spec.may_not_exist) return;
+    if (spec.type == ParamType::kPath) {
+      if (const auto* path = std::get_if<std::string>(&value)) {
+        if (std::string problem = missing_input(*path); !problem.empty())
+          add(kind::kMissingFile, loc, node.id, key, problem);
+      }
+    } else if (spec.type == ParamType::kPathList) {
+      if (const auto* paths = std::get_if<std::vector<std::string>>(&value)) {
+        for (size_t e = 0; e < paths->size(); ++e)
+          if (std::string problem = missing_input((*paths)[e]); !problem.empty())
+            add(kind::kMissingFile, loc, node.id, key, "element " + std::to_string(e + 1) + ": " + problem);
+      }
+    }
+  }
+
   void check_inputs(size_t i, const StageEntry* entry) {
     const NodeDecl& node = *nodes_[i];
     for (const auto& [port, binding] : node.inputs) {
@@ -178,9 +221,11 @@ class Validator {
       }
       auto producer = index_.find(binding.from_node);
       if (producer == index_.end()) {
+        // Every id is a candidate: past the listed diagnostics the search is not worth its time.
+        const bool suggest = diagnostics_.size() < kMaxListedDiagnostics;
         add(kind::kDanglingReference, binding.loc, node.id, port,
             with_suggestion("input '" + port + "' names node '" + binding.from_node + "', which does not exist",
-                            nearest_name(binding.from_node, ids_)));
+                            suggest ? nearest_name(binding.from_node, ids_) : std::string()));
         continue;
       }
       edges_[producer->second].push_back(i);
@@ -248,41 +293,72 @@ class Validator {
     return order;
   }
 
+  // Tarjan's strongly connected components (iterative: a long chain must not exhaust the stack),
+  // linear in nodes and edges. Each component that holds a cycle is reported once, through its
+  // earliest node in the file.
   void report_cycles(const std::vector<size_t>& in_degree) {
     const size_t n = nodes_.size();
-    std::vector<std::vector<size_t>> reverse(n);
-    for (size_t u = 0; u < n; ++u)
-      for (size_t v : edges_[u]) reverse[v].push_back(u);
-    auto reach = [&](size_t start, const std::vector<std::vector<size_t>>& graph) {
-      std::vector<bool> seen(n, false);
-      std::deque<size_t> queue{start};
-      while (!queue.empty()) {
-        const size_t u = queue.front();
-        queue.pop_front();
-        for (size_t v : graph[u])
-          if (!seen[v]) {
-            seen[v] = true;
-            queue.push_back(v);
+    constexpr size_t kUnvisited = static_cast<size_t>(-1);
+    std::vector<size_t> visit_index(n, kUnvisited), low(n, 0);
+    std::vector<size_t> component(n, kUnvisited);
+    std::vector<bool> on_stack(n, false);
+    std::vector<size_t> stack;
+    std::vector<std::pair<size_t, size_t>> call;  // (node, next edge to follow)
+    size_t counter = 0, components = 0;
+    std::vector<size_t> earliest;  // per component, its earliest node
+    std::vector<bool> has_cycle;
+    for (size_t root = 0; root < n; ++root) {
+      if (in_degree[root] == 0 || visit_index[root] != kUnvisited) continue;
+      call.push_back({root, 0});
+      visit_index[root] = low[root] = counter++;
+      stack.push_back(root);
+      on_stack[root] = true;
+      while (!call.empty()) {
+        auto& [u, next] = call.back();
+        if (next < edges_[u].size()) {
+          const size_t v = edges_[u][next++];
+          if (visit_index[v] == kUnvisited) {
+            visit_index[v] = low[v] = counter++;
+            stack.push_back(v);
+            on_stack[v] = true;
+            call.push_back({v, 0});
+          } else if (on_stack[v]) {
+            low[u] = std::min(low[u], visit_index[v]);
           }
+          continue;
+        }
+        const size_t done = u;
+        call.pop_back();
+        if (!call.empty()) low[call.back().first] = std::min(low[call.back().first], low[done]);
+        if (low[done] != visit_index[done]) continue;
+        size_t first = done, size = 0;
+        for (size_t w = kUnvisited; w != done;) {
+          w = stack.back();
+          stack.pop_back();
+          on_stack[w] = false;
+          component[w] = components;
+          first = std::min(first, w);
+          ++size;
+        }
+        bool self_loop = false;
+        for (size_t v : edges_[done]) self_loop |= v == done;
+        earliest.push_back(first);
+        has_cycle.push_back(size > 1 || self_loop);
+        ++components;
       }
-      return seen;  // start is marked only if it lies on a cycle
-    };
-    std::vector<bool> reported(n, false);
-    for (size_t s = 0; s < n; ++s) {
-      if (in_degree[s] == 0 || reported[s]) continue;
-      const auto forward = reach(s, edges_);
-      if (!forward[s]) continue;  // downstream of a cycle, not on one
-      const auto backward = reach(s, reverse);
-      for (size_t u = 0; u < n; ++u)
-        if (forward[u] && backward[u]) reported[u] = true;
-      report_cycle_through(s, forward, backward);
     }
+    std::vector<size_t> starts;
+    for (size_t c = 0; c < components; ++c)
+      if (has_cycle[c]) starts.push_back(earliest[c]);
+    std::sort(starts.begin(), starts.end());
+    std::vector<size_t> parent(n, n);  // reset after each search, so one array serves all
+    for (size_t start : starts) report_cycle_through(start, component, parent);
   }
 
   // Shortest cycle through `start` inside its strongly connected component.
-  void report_cycle_through(size_t start, const std::vector<bool>& forward, const std::vector<bool>& backward) {
+  void report_cycle_through(size_t start, const std::vector<size_t>& component, std::vector<size_t>& parent) {
     const size_t n = nodes_.size();
-    std::vector<size_t> parent(n, n);
+    std::vector<size_t> touched;
     std::deque<size_t> queue{start};
     size_t last = n;  // the node whose edge closes the cycle back to start
     while (!queue.empty() && last == n) {
@@ -293,8 +369,9 @@ class Validator {
           last = u;
           break;
         }
-        if (forward[v] && backward[v] && parent[v] == n) {
+        if (component[v] == component[start] && parent[v] == n) {
           parent[v] = u;
+          touched.push_back(v);
           queue.push_back(v);
         }
       }
@@ -319,6 +396,7 @@ class Validator {
     }
     add(kind::kCycle, loc, node.id, port,
         "the inputs form a cycle: " + text + " (each feeds the next); a node cannot depend on its own output");
+    for (size_t v : touched) parent[v] = n;
   }
 
   ValidatedPipeline build(const std::vector<size_t>& order) const {
@@ -348,6 +426,7 @@ class Validator {
   fs::path pipeline_dir_;
   std::vector<Diagnostic> diagnostics_;
   bool parse_failed_ = false;
+  bool check_input_files_ = true;
 
   std::vector<const NodeDecl*> nodes_;  // unique ids, file order
   std::vector<std::string> ids_;

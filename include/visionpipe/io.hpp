@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -32,13 +33,22 @@ inline std::filesystem::path temporary_path_for(const std::filesystem::path& tar
   return target.parent_path() / name;
 }
 
+// A failed write is about the target the user named; the temporary file beside it is only the
+// how, so it goes into the error's detail.
+[[noreturn]] inline void throw_write_error(const std::filesystem::path& target, const std::string& reason,
+                                           const std::filesystem::path& temporary, const char* file, int line) {
+  throw Error("cannot write '" + target.string() + "': " + reason,
+              "temporary file '" + temporary.string() + "'; " + detail::source_location(file, line));
+}
+
 // Move a finished temporary file into place; removes the temporary on failure.
 inline void commit_file(const std::filesystem::path& temporary, const std::filesystem::path& target) {
   std::error_code ec;
   std::filesystem::rename(temporary, target, ec);
   if (ec) {
+    const std::string reason = ec.message();
     std::filesystem::remove(temporary, ec);
-    VP_THROW("cannot write '" << target.string() << "': " << ec.message());
+    throw_write_error(target, reason, temporary, __FILE__, __LINE__);
   }
 }
 
@@ -50,13 +60,17 @@ inline void write_file_atomically(const std::filesystem::path& path, std::string
   const auto tmp = temporary_path_for(path);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) VP_THROW("cannot open '" << tmp.string() << "' for writing");
+    if (!out) {
+      const int error = errno;
+      throw_write_error(path, "cannot create a file in its folder (" + std::generic_category().message(error) + ")",
+                        tmp, __FILE__, __LINE__);
+    }
     out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
     out.flush();
     if (!out) {
       out.close();
       std::filesystem::remove(tmp, ec);
-      VP_THROW("cannot write '" << path.string() << "' (disk full?)");
+      throw_write_error(path, "writing failed (disk full?)", tmp, __FILE__, __LINE__);
     }
   }
   commit_file(tmp, path);

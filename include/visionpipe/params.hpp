@@ -40,7 +40,8 @@ enum class ParamType {
   kDouble,
   kString,
   kEnum,        // a string from a fixed set of choices
-  kPath,        // input file/folder/glob; relative paths resolve against the pipeline file's folder
+  kPath,        // input file/folder/glob; relative paths resolve against the pipeline file's folder;
+                // validate checks it exists (a glob: matches), unless ParamBuilder::may_not_exist()
   kOutputPath,  // output file/folder; relative paths resolve against the run's --output folder
   kIntList,
   kDoubleList,
@@ -111,6 +112,9 @@ struct ParamSpec {
   std::string unit;                   // "px", "mm", "ms", ...; empty when unitless
   std::string doc;                    // one line
   std::vector<ValueCheck> checks;
+  // kPath / kPathList: validate checks that the path exists (a glob: matches a file) unless this
+  // is set, for inputs an earlier run writes (a trained model).
+  bool may_not_exist = false;
 };
 
 // Validated parameter values of one node: every declared name present (defaults filled in), paths
@@ -212,6 +216,9 @@ class ParamBuilder {
     spec_->type = spec_->type == ParamType::kStringList ? ParamType::kPathList : ParamType::kPath;
     return *this;
   }
+  // The input path may be absent when the pipeline is validated (an earlier run writes it): the
+  // stage reports it at open() instead.
+  ParamBuilder& may_not_exist() { spec_->may_not_exist = true; return *this; }
   // The field is an output path: resolved against the run's --output folder.
   ParamBuilder& output_path() { spec_->type = ParamType::kOutputPath; return *this; }
   // No default: the pipeline must set it.

@@ -14,7 +14,8 @@
 # --set detector.resize=letterbox --set detector.pad_value=114).
 # The public COCO YOLOv3 (github.com/pjreddie/darknet cfg/yolov3.cfg, data/coco.names, and
 # pjreddie.com/media/files/yolov3.weights, 248 MB) loads and runs here too, but knows no robot class.
-# Without the files, validate passes and run stops at open with "model file '...' does not exist".
+# Without the files, validate reports each missing one (node 'detector', key 'model': '...' does not
+# exist); `visionpipe validate --no-file-checks` checks the rest of the pipeline.
 #
 #   scene (sim.scene) -> detector (detect.dnn on image0) -> evaluate (eval.detection vs boxes0)
 #

@@ -5,7 +5,11 @@
 namespace visionpipe::hogcn {
 
 void DetectStage::Params::declare(ParamBinder<Params>& b) {
-  b.field("model", &Params::model, "model file written by train.hogcn_svm").path().required();
+  // Written by a training run, which may come after this pipeline is validated.
+  b.field("model", &Params::model, "model file written by train.hogcn_svm (may not exist yet at validate time)")
+      .path()
+      .may_not_exist()
+      .required();
   declare_feature_params(b);
   b.field("mode", &Params::mode,
           "sliding: pyramid scan + NMS; whole_image: the image resized to the window is one sample (crops)")

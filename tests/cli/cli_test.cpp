@@ -120,6 +120,16 @@ TEST_F(CliTest, BadOptionValuesAreUsageErrors) {
   EXPECT_FALSE(fs::exists(scratch() / "graph.txt"));
 }
 
+TEST_F(CliTest, BadCountsAreNamedBriefly) {
+  // CLI11's own check printed the range up to the largest double, 300 digits.
+  for (const std::string& option : {"--frames", "--threads"}) {
+    const auto r = vp({"run", data("small.yaml"), option, option == "--frames" ? "0" : "-1"});
+    EXPECT_EQ(r.exit_code, 2) << show(r);
+    EXPECT_THAT(r.err, HasSubstr(option == "--frames" ? "must be a whole number >= 1" : "must be a whole number >= 0"));
+    EXPECT_LT(r.err.size(), 300u) << r.err;
+  }
+}
+
 TEST_F(CliTest, HelpAndVersionSucceed) {
   const auto help = vp({"--help"});
   EXPECT_EQ(help.exit_code, 0) << show(help);
@@ -210,6 +220,43 @@ TEST_F(CliTest, ValidateReportsAMissingFile) {
   const auto r = vp({"validate", (scratch() / "no-such.yaml").string()});
   EXPECT_EQ(r.exit_code, 1) << show(r);
   EXPECT_THAT(r.out, HasSubstr("no-such.yaml"));
+}
+
+TEST_F(CliTest, ValidateChecksInputFilesUnlessToldNotTo) {
+  const fs::path pipeline = scratch() / "p.yaml";
+  std::ofstream(pipeline) << "nodes:\n  - id: camera\n    stage: io.image_sequence\n    params: {pattern: nowhere/*.png}\n";
+  const auto r = vp({"validate", pipeline.string()});
+  EXPECT_EQ(r.exit_code, 1) << show(r);
+  EXPECT_THAT(r.out, HasSubstr("p.yaml:4:23: error: node 'camera', key 'pattern': no file matches '" +
+                               (scratch() / "nowhere/*.png").string() + "' [missing_file]"));
+  for (const std::string command : {"validate", "run"}) {
+    const auto unchecked = vp({command, pipeline.string(), "--no-file-checks", "--output", (scratch() / "out").string()});
+    if (command == "validate") {
+      EXPECT_EQ(unchecked.exit_code, 0) << show(unchecked);
+    } else {
+      // The run gets past validation and fails where the files are opened.
+      EXPECT_EQ(unchecked.exit_code, 1) << show(unchecked);
+      EXPECT_THAT(unchecked.err, HasSubstr("matches no file"));
+    }
+  }
+}
+
+TEST_F(CliTest, ValidateListsTheFirstHundredErrorsAndCountsTheRest) {
+  const fs::path pipeline = scratch() / "many.yaml";
+  {
+    std::ofstream out(pipeline);
+    out << "nodes:\n";
+    for (int i = 0; i < 150; ++i) out << "  - {id: n" << i << ", stage: no.such}\n";
+  }
+  const auto text = vp({"validate", pipeline.string()});
+  EXPECT_EQ(text.exit_code, 1);
+  EXPECT_EQ(lines_of(text.out).size(), 102u) << text.out;  // 100, the count, the summary
+  EXPECT_THAT(text.out, HasSubstr("... and 50 more errors"));
+  const auto json_run = vp({"validate", pipeline.string(), "--format", "json"});
+  const json j = json::parse(json_run.out);
+  EXPECT_EQ(j.at("errors"), 150);
+  EXPECT_EQ(j.at("diagnostics_total"), 150);
+  EXPECT_EQ(j.at("diagnostics").size(), 100u);
 }
 
 // --- run ------------------------------------------------------------------------------------------

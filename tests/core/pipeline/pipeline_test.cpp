@@ -160,7 +160,7 @@ TEST_F(ExtendsTest, SameStageMergesParamsKeyByKey) {
   EXPECT_EQ(match->params.at("num_disparities").loc.file, data_path("stereo/base.yaml"));
   EXPECT_EQ(match->inputs.size(), 2u);
 
-  const auto result = core::validate_pipeline(parsed, registry_);
+  const auto result = core::validate_pipeline(parsed, registry_, without_file_checks());
   ASSERT_TRUE(result.ok()) << core::format_diagnostics(result.diagnostics);
   EXPECT_EQ(std::get<std::int64_t>(node(result.pipeline, "match").params.at("block_size")), 21);
 }
@@ -169,7 +169,7 @@ TEST_F(ExtendsTest, AddsAndRemovesNodes) {
   const auto parsed = core::load_pipeline(data_dir() / "stereo/add_remove.yaml");
   ASSERT_TRUE(parsed.diagnostics.empty()) << core::format_diagnostics(parsed.diagnostics);
   EXPECT_EQ(ids_of(parsed.doc), (std::vector<std::string>{"left", "right", "rectify", "match", "save"}));
-  EXPECT_TRUE(core::validate_pipeline(parsed, registry_).ok());
+  EXPECT_TRUE(core::validate_pipeline(parsed, registry_, without_file_checks()).ok());
 }
 
 TEST_F(ExtendsTest, ReplacedStageMergesInputsPortByPort) {
@@ -243,7 +243,7 @@ TEST_F(ExtendsTest, OverrideOfAMisspeltNodeSuggestsTheInheritedOne) {
   EXPECT_EQ(parsed.diagnostics[0].node_id, "mach");
   EXPECT_THAT(parsed.diagnostics[0].message, HasSubstr("overrides no inherited node; did you mean match?"));
   // The validator does not report the empty stage a second time.
-  const auto result = core::validate_pipeline(parsed, registry_);
+  const auto result = core::validate_pipeline(parsed, registry_, without_file_checks());
   EXPECT_EQ(count_errors(result.diagnostics), 1u) << core::format_diagnostics(result.diagnostics);
 }
 
@@ -293,7 +293,8 @@ TEST_F(PipelineTest, SetOverridesAnIntParamWithItsCommandLineLocation) {
   EXPECT_EQ(setting.key_loc.column, 7);
 
   const auto result = core::validate_pipeline(
-      core::load_pipeline(data_dir() / "stereo/base.yaml", {"match.num_disparities=128"}), registry_);
+      core::load_pipeline(data_dir() / "stereo/base.yaml", {"match.num_disparities=128"}), registry_,
+      without_file_checks());
   ASSERT_TRUE(result.ok()) << core::format_diagnostics(result.diagnostics);
   EXPECT_EQ(std::get<std::int64_t>(node(result.pipeline, "match").params.at("num_disparities")), 128);
   // The other parameters of the node are untouched.

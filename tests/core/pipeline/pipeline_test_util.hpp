@@ -38,13 +38,21 @@ class PipelineTest : public ::testing::Test {
  protected:
   PipelineTest() { register_test_stages(registry_); }
 
+  // The fixtures name input files that are not there (they are about structure): by default the
+  // input-file check is off here; the tests of that check turn it on.
+  static core::ValidateOptions without_file_checks() {
+    core::ValidateOptions options;
+    options.check_input_files = false;
+    return options;
+  }
   core::ValidationResult validate_file(const std::string& relative, const std::vector<std::string>& overrides = {},
-                                       const core::ValidateOptions& options = {}) {
+                                       const core::ValidateOptions& options = without_file_checks()) {
     return core::validate_pipeline(core::load_pipeline(data_dir() / relative, overrides), registry_, options);
   }
-  core::ValidationResult validate_text(const std::string& yaml, const std::vector<std::string>& overrides = {}) {
+  core::ValidationResult validate_text(const std::string& yaml, const std::vector<std::string>& overrides = {},
+                                       const core::ValidateOptions& options = without_file_checks()) {
     return core::validate_pipeline(core::load_pipeline_string(yaml, data_dir() / "inline.yaml", overrides),
-                                   registry_);
+                                   registry_, options);
   }
   static const core::ResolvedNode& node(const core::ValidatedPipeline& p, const std::string& id) {
     for (const auto& n : p.nodes)

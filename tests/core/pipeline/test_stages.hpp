@@ -166,6 +166,25 @@ class Filter final : public Inert {
   explicit Filter(const Params&) {}
 };
 
+// test.model: a source reading a model an earlier run may write (may_not_exist) and a names file
+// that must exist.  out image (image).
+class ModelReader final : public Inert {
+ public:
+  static constexpr std::string_view kName = "test.model";
+  static constexpr std::string_view kSummary = "source with a model file";
+  static constexpr OutputPort<Image> kImage{"image", "frames"};
+  struct Params {
+    std::string model;
+    std::string names;
+    static void declare(ParamBinder<Params>& b) {
+      b.field("model", &Params::model, "written by a training run").path().may_not_exist();
+      b.field("names", &Params::names, "class names").path();
+    }
+  };
+  static Contract contract() { return Contract{}.output(kImage); }
+  explicit ModelReader(const Params&) {}
+};
+
 // Lets Registrar::add<S>() (the plugin path: binder, specs, cross checks) fill a Registry.
 class RegistryRegistrar final : public Registrar {
  public:
@@ -186,6 +205,7 @@ inline void register_test_stages(core::Registry& registry) {
   registrar.add<Writer>();
   registrar.add<Recorder>();
   registrar.add<Filter>();
+  registrar.add<ModelReader>();
 }
 
 }  // namespace visionpipe::test

@@ -1,9 +1,11 @@
 // validate_pipeline: one case per diagnostic kind (kind, node, key, line, column), all errors
 // reported together, suggestions, topological order, plugin load errors, JSON output.
 #include <algorithm>
+#include <fstream>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
 
 #include "pipeline_test_util.hpp"
@@ -207,7 +209,7 @@ TEST_F(PipelineTest, TopologicalOrderIsStableAndInputsPointBackwards) {
 }
 
 TEST_F(PipelineTest, FillsDefaultsAndResolvesPaths) {
-  core::ValidateOptions options;
+  core::ValidateOptions options = without_file_checks();
   options.output_dir = "/tmp/vp-out";
   const auto result = validate_file("kinds/good.yaml", {}, options);
   ASSERT_TRUE(result.ok()) << core::format_diagnostics(result.diagnostics);
@@ -269,6 +271,79 @@ TEST_F(PipelineTest, FormattedDiagnosticNamesFileLineNodeAndKey) {
   EXPECT_EQ(core::format_diagnostic(result.diagnostics[0]),
             (data_dir() / "kinds/wrong_type.yaml").lexically_normal().string() +
                 ":9:24: error: node 'match', key 'num_disparities': expected int, got 3.5 [wrong_type]");
+}
+
+// --- input files ------------------------------------------------------------------------------------
+
+class InputFiles : public PipelineTest {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() / ("vp-input-files-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_ / "images");
+    std::ofstream(dir_ / "images" / "a.png") << "x";
+    std::ofstream(dir_ / "calib.yml") << "x";
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  core::ValidationResult validate_here(const std::string& yaml, bool check = true) {
+    core::ValidateOptions options;
+    options.check_input_files = check;
+    return core::validate_pipeline(core::load_pipeline_string(yaml, dir_ / "p.yaml"), registry_, options);
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(InputFiles, AGlobMatchingNothingIsAnErrorAtTheKey) {
+  const auto result = validate_here("nodes:\n  - id: camera\n    stage: test.camera\n    params: {pattern: images/*.jpg}\n");
+  ASSERT_EQ(result.diagnostics.size(), 1u) << core::format_diagnostics(result.diagnostics);
+  const auto& d = result.diagnostics[0];
+  EXPECT_EQ(d.kind, core::kind::kMissingFile);
+  EXPECT_EQ(d.node_id, "camera");
+  EXPECT_EQ(d.key, "pattern");
+  EXPECT_EQ(d.loc.line, 4);
+  EXPECT_EQ(d.loc.column, 23);
+  EXPECT_EQ(d.message, "no file matches '" + (dir_ / "images/*.jpg").string() + "'");
+}
+
+TEST_F(InputFiles, AMissingFileIsAnErrorAnExistingOneAndAnEmptyPathAreNot) {
+  const std::string yaml =
+      "nodes:\n"
+      "  - {id: left, stage: test.camera, params: {pattern: images/*.png}}\n"
+      "  - {id: right, stage: test.camera, params: {pattern: ''}}\n"
+      "  - id: rectify\n"
+      "    stage: test.rectify\n"
+      "    params: {calibration: calib.yaml}\n"
+      "    inputs: {left: left.image, right: right.image}\n"
+      "  - id: save\n"
+      "    stage: test.writer\n"
+      "    params: {overlays: [calib.yml, images/b.png]}\n"
+      "    inputs: {image: rectify.left}\n";
+  const auto result = validate_here(yaml);
+  ASSERT_EQ(count_errors(result.diagnostics), 2u) << core::format_diagnostics(result.diagnostics);
+  const auto* calibration = find_diagnostic(result.diagnostics, core::kind::kMissingFile, "rectify", "calibration");
+  ASSERT_NE(calibration, nullptr);
+  EXPECT_EQ(calibration->message, "'" + (dir_ / "calib.yaml").string() + "' does not exist");
+  EXPECT_EQ(calibration->loc.line, 6);
+  const auto* overlay = find_diagnostic(result.diagnostics, core::kind::kMissingFile, "save", "overlays");
+  ASSERT_NE(overlay, nullptr);
+  EXPECT_EQ(overlay->message, "element 2: '" + (dir_ / "images/b.png").string() + "' does not exist");
+  // Validating for another machine: nothing is looked up.
+  EXPECT_TRUE(validate_here(yaml, /*check=*/false).ok());
+}
+
+TEST_F(InputFiles, APathTheStageMarksMayNotExistIsNotChecked) {
+  const auto result =
+      validate_here("nodes:\n  - {id: detect, stage: test.model, params: {model: out/model.json, names: names.txt}}\n");
+  ASSERT_EQ(result.diagnostics.size(), 1u) << core::format_diagnostics(result.diagnostics);
+  EXPECT_EQ(result.diagnostics[0].key, "names");
+}
+
+TEST_F(InputFiles, ASetOverrideIsCheckedAtTheCommandLine) {
+  const auto parsed = core::load_pipeline_string("nodes:\n  - {id: camera, stage: test.camera, params: {pattern: images/*.png}}\n",
+                                                 dir_ / "p.yaml", {"camera.pattern=" + (dir_ / "none/*.png").string()});
+  const auto result = core::validate_pipeline(parsed, registry_);
+  ASSERT_EQ(result.diagnostics.size(), 1u) << core::format_diagnostics(result.diagnostics);
+  EXPECT_EQ(result.diagnostics[0].loc.file, "<command line>");
+  EXPECT_EQ(result.diagnostics[0].kind, core::kind::kMissingFile);
 }
 
 }  // namespace

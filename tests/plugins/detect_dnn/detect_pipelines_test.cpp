@@ -1,6 +1,6 @@
 // The shipped pipelines of detect.dnn and detect.hsv through the visionpipe CLI:
-//  - pipelines/panoramic/detector-yolo.yaml without its (unshipped) network stops at open naming the
-//    missing file, and runs end to end when pointed at the tiny Darknet network (tiny_networks.hpp);
+//  - pipelines/panoramic/detector-yolo.yaml without its (unshipped) network stops at validation naming
+//    the missing file, and runs end to end when pointed at the tiny Darknet network (tiny_networks.hpp);
 //  - pipelines/detect/ball-hsv.yaml on the real RoboCup ball frames (skipped, visibly, without the
 //    shared data): precision, recall and AP at IoU 0.5 on the 114 held-back frames. The run is
 //    deterministic (fixed split, no randomness in detect.hsv); the bounds sit below the measured
@@ -46,12 +46,13 @@ fs::path shared_data() {
 
 }  // namespace
 
-TEST(DetectorYoloPipeline, WithoutTheNetworkRunStopsAtOpenNamingTheFile) {
+TEST(DetectorYoloPipeline, WithoutTheNetworkRunStopsAtValidationNamingTheFile) {
   ScratchDir dir;
   const ProcessResult r = run_pipeline("panoramic/detector-yolo.yaml", dir / "out", {});
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("node 'detector'"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("share/models/yolov3.cfg' does not exist"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[missing_file]"), std::string::npos) << r.err;
 }
 
 TEST(DetectorYoloPipeline, RunsEndToEndOnTheTinyNetwork) {

@@ -5,6 +5,7 @@
 // match on it (`visionpipe validate --format json`).
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,7 @@ inline constexpr const char* kDuplicateId = "duplicate_id";
 inline constexpr const char* kCycle = "cycle";
 inline constexpr const char* kPluginLoad = "plugin_load";
 inline constexpr const char* kNoSource = "no_source";                // graph has no source node
+inline constexpr const char* kMissingFile = "missing_file";          // input path absent, glob matches nothing
 // The one warning kind: a stage's warn check found something worth a look (e.g. a search range
 // that cannot reach the declared working distance); validation still passes.
 inline constexpr const char* kParamWarning = "param_warning";
@@ -54,13 +56,21 @@ struct Diagnostic {
   std::string message;  // what is wrong, expected vs actual, and a suggestion when there is one
 };
 
+// How many diagnostics a report lists; the rest are counted ("... and 4900 more errors"). The
+// parser and validator also stop searching for "did you mean" suggestions past this many.
+inline constexpr size_t kMaxListedDiagnostics = 100;
+
 // "file:3:7: error: node 'match', key 'num_disparities': message [kind]"
 std::string format_diagnostic(const Diagnostic& d);
+// The first kMaxListedDiagnostics, one per line, then "... and N more errors" (and warnings).
 std::string format_diagnostics(const std::vector<Diagnostic>& ds);
+// The first kMaxListedDiagnostics (callers state the totals beside the list).
 nlohmann::json diagnostics_to_json(const std::vector<Diagnostic>& ds);
 bool has_errors(const std::vector<Diagnostic>& ds);
 
-// The candidate closest to `name` by edit distance, or "" when none is plausibly meant.
+// The candidate closest to `name` by edit distance, or "" when none is plausibly meant. Names
+// longer than kMaxSuggestedName characters get no suggestion (nobody mistypes one that long).
+inline constexpr size_t kMaxSuggestedName = 200;
 std::string nearest_name(const std::string& name, const std::vector<std::string>& candidates);
 
 }  // namespace visionpipe::core

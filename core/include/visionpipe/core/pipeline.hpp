@@ -15,6 +15,10 @@
 // the base overrides it: a different `stage` replaces stage and params; the same or no `stage`
 // merges params key by key; inputs merge port by port. New ids are appended. `--set
 // node.key=value` overrides are applied last (value parsed as YAML).
+//
+// A file holds one YAML document (a second `---` document is an error); merge keys (`<<: *anchor`)
+// are refused (YAML 1.2 has none); nesting deeper than kMaxNesting levels is refused before the
+// YAML is built into nodes.
 #pragma once
 
 #include <filesystem>
@@ -27,6 +31,9 @@
 #include "visionpipe/core/diagnostic.hpp"
 
 namespace visionpipe::core {
+
+// Lists and mappings inside each other, at most (a pipeline needs about five).
+inline constexpr size_t kMaxNesting = 64;
 
 struct ParamSetting {
   YAML::Node value;

@@ -3,7 +3,8 @@
 // Everything is checked before any stage is constructed or any file opened: unknown stage, unknown
 // key (with the nearest valid name), wrong type, value out of range or not among the choices,
 // failed value checks and cross-parameter checks (and, as warnings that do not fail validation, the
-// stages' warn checks), missing required parameter or input, an input
+// stages' warn checks), an input file that does not exist or a glob that matches nothing (see
+// ValidateOptions::check_input_files), missing required parameter or input, an input
 // that names no node (dangling) or no port, an input connected to a port of another type,
 // duplicate ids, cycles, no source. All problems are reported, not just the first.
 #pragma once
@@ -44,6 +45,9 @@ struct ValidatedPipeline {
 
 struct ValidateOptions {
   std::filesystem::path output_dir = ".";  // base of relative output_path parameters
+  // Input paths (kPath, kPathList) must exist and globs match, unless the stage marks the
+  // parameter may_not_exist; off to validate a pipeline for another machine (--no-file-checks).
+  bool check_input_files = true;
 };
 
 struct ValidationResult {
