@@ -1,0 +1,55 @@
+# cmake -DBINARY_DIR=<build> -DPREFIX=<scratch prefix> -P validate_installed.cmake
+#
+# Installs the build into PREFIX and validates every installed pipeline with the installed
+# binary. Pipelines that name the external shared data (../../../shared/data, outside the install)
+# or the network that is not shipped (share/models) are validated with --no-file-checks, and listed
+# as such; every other one must find all its input files. One synthetic pipeline is also run for
+# a frame, which needs its scene to be really there.
+file(REMOVE_RECURSE "${PREFIX}")
+execute_process(COMMAND "${CMAKE_COMMAND}" --install "${BINARY_DIR}" --prefix "${PREFIX}"
+                RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "cmake --install failed (${rc}): ${err}")
+endif()
+set(vp "${PREFIX}/bin/visionpipe")
+file(GLOB_RECURSE files "${PREFIX}/share/visionpipe/pipelines/*.yaml")
+list(SORT files)
+set(failures "")
+set(checked 0)
+set(unchecked "")
+foreach(file IN LISTS files)
+  file(READ "${file}" text)
+  # OpenCV calibration files sit beside the pipelines; a pipeline has nodes or extends another.
+  if(NOT text MATCHES "(^|\n)(nodes|extends):")
+    continue()
+  endif()
+  set(args validate "${file}")
+  if(text MATCHES "shared/data|share/models")
+    list(APPEND args --no-file-checks)
+    list(APPEND unchecked "${file}")
+  else()
+    math(EXPR checked "${checked} + 1")
+  endif()
+  execute_process(COMMAND "${vp}" ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    string(APPEND failures "\n${file}:\n${out}${err}")
+  endif()
+endforeach()
+string(REPLACE ";" "\n  " unchecked_text "${unchecked}")
+message(STATUS "validated with file checks: ${checked}; without (external data or models):\n  ${unchecked_text}")
+if(checked LESS 5)
+  message(FATAL_ERROR "only ${checked} installed pipelines were validated with file checks")
+endif()
+if(failures)
+  message(FATAL_ERROR "installed pipelines that do not validate:${failures}")
+endif()
+
+# The scene must be readable, not only present: one frame of the static-target dataset.
+set(run_dir "${PREFIX}/../run")
+file(REMOVE_RECURSE "${run_dir}")
+execute_process(COMMAND "${vp}" run "${PREFIX}/share/visionpipe/pipelines/sim/static_target_dataset.yaml"
+                        --frames 1 --output "${run_dir}"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the installed static_target_dataset.yaml does not run:\n${out}${err}")
+endif()
