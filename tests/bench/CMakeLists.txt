@@ -10,6 +10,12 @@ target_compile_options(visionpipe_executor_bench PRIVATE ${VISIONPIPE_WARNINGS})
 target_compile_definitions(visionpipe_executor_bench PRIVATE
   VISIONPIPE_PLUGIN_DIR="${VISIONPIPE_PLUGIN_OUTPUT_DIR}")
 
+# Loading and validating large pipeline files (the parser tests' stages, no plugin).
+add_executable(visionpipe_validate_bench validate_bench.cpp)
+target_link_libraries(visionpipe_validate_bench PRIVATE visionpipe::core benchmark::benchmark)
+target_include_directories(visionpipe_validate_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/core/pipeline)
+target_compile_options(visionpipe_validate_bench PRIVATE ${VISIONPIPE_WARNINGS})
+
 # BM / SGBM through the framework vs OpenCV directly, on Middlebury tsukuba from the shared data.
 add_executable(visionpipe_stereo_bench stereo_bench.cpp)
 target_link_libraries(visionpipe_stereo_bench PRIVATE visionpipe::core benchmark::benchmark visionpipe_test_support
