@@ -122,7 +122,7 @@ TEST_F(CliTest, BadOptionValuesAreUsageErrors) {
 
 TEST_F(CliTest, BadCountsAreNamedBriefly) {
   // CLI11's own check printed the range up to the largest double, 300 digits.
-  for (const std::string& option : {"--frames", "--threads"}) {
+  for (const std::string option : {"--frames", "--threads"}) {
     const auto r = vp({"run", data("small.yaml"), option, option == "--frames" ? "0" : "-1"});
     EXPECT_EQ(r.exit_code, 2) << show(r);
     EXPECT_THAT(r.err, HasSubstr(option == "--frames" ? "must be a whole number >= 1" : "must be a whole number >= 0"));
@@ -229,16 +229,12 @@ TEST_F(CliTest, ValidateChecksInputFilesUnlessToldNotTo) {
   EXPECT_EQ(r.exit_code, 1) << show(r);
   EXPECT_THAT(r.out, HasSubstr("p.yaml:4:23: error: node 'camera', key 'pattern': no file matches '" +
                                (scratch() / "nowhere/*.png").string() + "' [missing_file]"));
-  for (const std::string command : {"validate", "run"}) {
-    const auto unchecked = vp({command, pipeline.string(), "--no-file-checks", "--output", (scratch() / "out").string()});
-    if (command == "validate") {
-      EXPECT_EQ(unchecked.exit_code, 0) << show(unchecked);
-    } else {
-      // The run gets past validation and fails where the files are opened.
-      EXPECT_EQ(unchecked.exit_code, 1) << show(unchecked);
-      EXPECT_THAT(unchecked.err, HasSubstr("matches no file"));
-    }
-  }
+  const auto unchecked = vp({"validate", pipeline.string(), "--no-file-checks"});
+  EXPECT_EQ(unchecked.exit_code, 0) << show(unchecked);
+  // The run gets past validation and fails where the files are opened.
+  const auto run = vp({"run", pipeline.string(), "--no-file-checks", "--output", (scratch() / "out").string()});
+  EXPECT_EQ(run.exit_code, 1) << show(run);
+  EXPECT_THAT(run.err, HasSubstr("matches no file"));
 }
 
 TEST_F(CliTest, ValidateListsTheFirstHundredErrorsAndCountsTheRest) {
