@@ -20,17 +20,13 @@
 
 #include "visionpipe/core/executor.hpp"
 
-#include <cxxabi.h>
-
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
 #include <iomanip>
 #include <memory>
 #include <mutex>
 #include <sstream>
 #include <tuple>
-#include <typeinfo>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -44,6 +40,8 @@
 #include "executor_context.hpp"
 #include "executor_timing.hpp"
 #include "executor_trace.hpp"
+#include "stage_failure.hpp"
+#include "visionpipe/core/metrics.hpp"
 #include "visionpipe/io.hpp"
 
 namespace visionpipe::core {
@@ -75,36 +73,12 @@ namespace {
 
 namespace flow = tbb::flow;
 using Clock = std::chrono::steady_clock;
+using internal::CaughtError;
+using internal::describe_current_exception;
 using internal::LatencyHistogram;
 using internal::StageOpenContext;
 using internal::StageProcessContext;
 using internal::TraceWriter;
-
-struct CaughtError {
-  std::string message;
-  std::string detail;
-};
-
-std::string demangle(const char* name) {
-  int status = 0;
-  std::unique_ptr<char, void (*)(void*)> out(abi::__cxa_demangle(name, nullptr, nullptr, &status),
-                                             std::free);
-  return status == 0 && out ? std::string(out.get()) : std::string(name);
-}
-
-// Call only inside a catch block. Copies everything out of the exception object, which may live
-// in a plugin library.
-CaughtError describe_current_exception() {
-  try {
-    throw;
-  } catch (const Error& e) {
-    return {e.what(), e.detail()};
-  } catch (const std::exception& e) {
-    return {e.what(), "exception of type " + demangle(typeid(e).name())};
-  } catch (...) {
-    return {"unknown exception (not derived from std::exception)", ""};
-  }
-}
 
 double to_ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
@@ -562,6 +536,11 @@ class PipelineRun {
       if (!n.opened) continue;
       try {
         Metrics m = n.stage->metrics();
+        // A key the contract does not declare fails the run: compare and its report read unit and
+        // goal from the declaration, so a drifted name would be shown wrongly or not at all.
+        const std::string undeclared = undeclared_metrics_message(n.entry->info.name, n.decl->id,
+                                                                  n.entry->info.contract.metrics, m);
+        if (!undeclared.empty()) record_failure(node_failure(i, "metrics", std::nullopt, {undeclared, ""}));
         if (!m.values.empty()) metrics_[n.decl->id] = std::move(m.values);
       } catch (...) {
         record_failure(node_failure(i, "metrics", std::nullopt, describe_current_exception()));

@@ -21,6 +21,7 @@
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
 
+#include "stage_failure.hpp"
 #include "visionpipe/types.hpp"
 
 namespace visionpipe::core {
@@ -372,12 +373,11 @@ std::shared_ptr<Stage> Registry::create_stage(const StageEntry& entry, const Par
   std::unique_ptr<Stage> stage;
   try {
     stage = entry.info.create(params);
-  } catch (const Error& e) {
-    // A fresh Error made here: the plugin's exception object (and its vtable) stays behind.
-    throw Error(e.what(), e.detail());
   } catch (...) {
-    VP_THROW("stage '" << name << "' (" << describe_owner(entry.plugin_name, entry.plugin_file)
-                       << ") failed to construct: " << current_exception_message());
+    // A fresh Error made here: the plugin's exception object (and its vtable) stays behind. The
+    // caller names node, stage and plugin; the message is the stage's own, whatever it threw.
+    internal::CaughtError caught = internal::describe_current_exception();
+    throw Error(caught.message, caught.detail);
   }
   if (!stage) VP_THROW("stage '" << name << "' factory returned no stage");
   if (!entry.library) return std::shared_ptr<Stage>(std::move(stage));

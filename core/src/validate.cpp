@@ -12,6 +12,8 @@
 #include <system_error>
 #include <utility>
 
+#include "stage_failure.hpp"
+
 namespace visionpipe::core {
 
 namespace fs = std::filesystem;
@@ -33,6 +35,17 @@ const ParamSpec* find_param(const std::vector<ParamSpec>& params, const std::str
   for (const auto& p : params)
     if (p.name == name) return &p;
   return nullptr;
+}
+
+Diagnostic error_diagnostic(const char* kind, SourceLoc loc, std::string node_id, std::string key,
+                            std::string message) {
+  Diagnostic d;
+  d.kind = kind;
+  d.loc = std::move(loc);
+  d.node_id = std::move(node_id);
+  d.key = std::move(key);
+  d.message = std::move(message);
+  return d;
 }
 
 class Validator {
@@ -67,13 +80,8 @@ class Validator {
 
  private:
   void add(const char* kind, SourceLoc loc, std::string node_id, std::string key, std::string message) {
-    Diagnostic d;
-    d.kind = kind;
-    d.loc = std::move(loc);
-    d.node_id = std::move(node_id);
-    d.key = std::move(key);
-    d.message = std::move(message);
-    diagnostics_.push_back(std::move(d));
+    diagnostics_.push_back(
+        error_diagnostic(kind, std::move(loc), std::move(node_id), std::move(key), std::move(message)));
   }
 
   // The parser keeps ids unique; a document built by other means is checked all the same.
@@ -105,61 +113,9 @@ class Validator {
   }
 
   void check_params(size_t i, const StageEntry& entry) {
-    const NodeDecl& node = *nodes_[i];
-    const Contract& contract = entry.info.contract;
-    ParamValues values;
-    bool all_decoded = true;
-    for (const auto& [key, setting] : node.params) {
-      const ParamSpec* spec = find_param(contract.params, key);
-      if (!spec) {
-        std::vector<std::string> names;
-        for (const auto& p : contract.params) names.push_back(p.name);
-        add(kind::kUnknownKey, setting.key_loc.line ? setting.key_loc : setting.loc, node.id, key,
-            with_suggestion("stage " + node.stage + " has no parameter '" + key + "' (parameters: " +
-                                join_names(names) + ")",
-                            nearest_name(key, names)));
-        continue;
-      }
-      std::string error_kind, error_message;
-      auto value = decode_param(*spec, setting.value, setting.base_dir, output_dir_, error_kind, error_message);
-      if (!value) {
-        all_decoded = false;
-        add(error_kind.empty() ? kind::kWrongType : error_kind.c_str(), setting.loc, node.id, key, error_message);
-        continue;
-      }
-      values.set(key, std::move(*value));
-    }
-    for (const auto& spec : contract.params) {
-      if (node.params.count(spec.name)) continue;
-      if (spec.required) {
-        all_decoded = false;
-        add(kind::kMissingParam, node.loc, node.id, spec.name,
-            "required parameter '" + spec.name + "' (" + to_string(spec.type) + ") is not set" +
-                (spec.doc.empty() ? std::string() : ": " + spec.doc));
-        continue;
-      }
-      values.set(spec.name, resolve_default_path(spec, pipeline_dir_, output_dir_));
-    }
-    // Cross checks assume every field holds a valid value.
-    if (all_decoded && contract.check_params) {
-      std::vector<ParamIssue> issues;
-      try {
-        issues = contract.check_params(values);
-      } catch (const std::exception& e) {
-        issues.push_back({"", std::string("the stage's parameter check failed: ") + e.what()});
-      }
-      for (const auto& issue : issues) {
-        auto setting = node.params.find(issue.key);
-        const SourceLoc where = setting != node.params.end() ? setting->second.loc : node.loc;
-        if (issue.severity == IssueSeverity::kWarning) {
-          add(kind::kParamWarning, where, node.id, issue.key, issue.message);
-          diagnostics_.back().severity = Severity::kWarning;
-        } else {
-          add(kind::kOutOfRange, where, node.id, issue.key, issue.message);
-        }
-      }
-    }
-    params_[i] = std::move(values);
+    NodeParamsResult checked = validate_node_params(*nodes_[i], entry, pipeline_dir_, output_dir_);
+    for (Diagnostic& d : checked.diagnostics) diagnostics_.push_back(std::move(d));
+    params_[i] = std::move(checked.values);
   }
 
   void check_inputs(size_t i, const StageEntry* entry) {
@@ -370,6 +326,71 @@ std::vector<std::string> port_names(const std::vector<PortSpec>& ports) {
   std::vector<std::string> names;
   for (const auto& p : ports) names.push_back(p.name);
   return names;
+}
+
+NodeParamsResult validate_node_params(const NodeDecl& node, const StageEntry& entry, const fs::path& pipeline_dir,
+                                      const fs::path& output_dir) {
+  NodeParamsResult result;
+  const auto add = [&result](const char* kind, SourceLoc loc, std::string node_id, std::string key,
+                             std::string message) {
+    result.diagnostics.push_back(
+        error_diagnostic(kind, std::move(loc), std::move(node_id), std::move(key), std::move(message)));
+  };
+  const Contract& contract = entry.info.contract;
+  ParamValues values;
+  bool all_decoded = true;
+  for (const auto& [key, setting] : node.params) {
+    const ParamSpec* spec = find_param(contract.params, key);
+    if (!spec) {
+      std::vector<std::string> names;
+      for (const auto& p : contract.params) names.push_back(p.name);
+      add(kind::kUnknownKey, setting.key_loc.line ? setting.key_loc : setting.loc, node.id, key,
+          with_suggestion("stage " + node.stage + " has no parameter '" + key + "' (parameters: " +
+                              join_names(names) + ")",
+                          nearest_name(key, names)));
+      continue;
+    }
+    std::string error_kind, error_message;
+    auto value = decode_param(*spec, setting.value, setting.base_dir, output_dir, error_kind, error_message);
+    if (!value) {
+      all_decoded = false;
+      add(error_kind.empty() ? kind::kWrongType : error_kind.c_str(), setting.loc, node.id, key, error_message);
+      continue;
+    }
+    values.set(key, std::move(*value));
+  }
+  for (const auto& spec : contract.params) {
+    if (node.params.count(spec.name)) continue;
+    if (spec.required) {
+      all_decoded = false;
+      add(kind::kMissingParam, node.loc, node.id, spec.name,
+          "required parameter '" + spec.name + "' (" + to_string(spec.type) + ") is not set" +
+              (spec.doc.empty() ? std::string() : ": " + spec.doc));
+      continue;
+    }
+    values.set(spec.name, resolve_default_path(spec, pipeline_dir, output_dir));
+  }
+  // Cross checks assume every field holds a valid value.
+  if (all_decoded && contract.check_params) {
+    std::vector<ParamIssue> issues;
+    try {
+      issues = contract.check_params(values);
+    } catch (...) {
+      issues.push_back({"", "the stage's parameter check failed: " + internal::describe_current_exception().message});
+    }
+    for (const auto& issue : issues) {
+      auto setting = node.params.find(issue.key);
+      const SourceLoc where = setting != node.params.end() ? setting->second.loc : node.loc;
+      if (issue.severity == IssueSeverity::kWarning) {
+        add(kind::kParamWarning, where, node.id, issue.key, issue.message);
+        result.diagnostics.back().severity = Severity::kWarning;
+      } else {
+        add(kind::kOutOfRange, where, node.id, issue.key, issue.message);
+      }
+    }
+  }
+  result.values = std::move(values);
+  return result;
 }
 
 ValidationResult validate_pipeline(const ParseResult& parsed, const Registry& registry,

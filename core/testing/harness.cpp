@@ -1,8 +1,10 @@
 // The one-stage test harness (see include/visionpipe/testing/harness.hpp).
 //
-// Parameters go through the validator's decode_param(), and the stage gets the executor's own
-// ProcessContext, so a stage behaves here exactly as in a pipeline: same parameter errors, same
-// checks on what it emits (declared port, declared type, one packet per port and frame).
+// Parameters go through the validator's own validate_node_params(), the stage gets the executor's
+// own ProcessContext, and what it throws is described as the executor describes it, so a stage
+// behaves here exactly as in a pipeline: the same parameter diagnostics, the same checks on what it
+// emits (declared port, declared type, one packet per port and frame) and on its metrics' names,
+// the same node/stage/plugin/frame failure message.
 #include "visionpipe/testing/harness.hpp"
 
 #include <algorithm>
@@ -17,7 +19,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include "../src/executor_context.hpp"
+#include "../src/stage_failure.hpp"
 #include "visionpipe/core/diagnostic.hpp"
+#include "visionpipe/core/executor.hpp"
+#include "visionpipe/core/metrics.hpp"
 #include "visionpipe/core/registry.hpp"
 #include "visionpipe/core/validate.hpp"
 #include "visionpipe/error.hpp"
@@ -40,14 +45,13 @@ std::string where(const YAML::Node& node) {
   return "line " + std::to_string(mark.line + 1) + ", column " + std::to_string(mark.column + 1) + ": ";
 }
 
-std::string current_exception_message() {
-  try {
-    throw;
-  } catch (const std::exception& e) {
-    return e.what();
-  } catch (...) {
-    return "unknown exception (not derived from std::exception)";
-  }
+// What the diagnostics name as the file: the snippet has none.
+constexpr const char* kSnippetName = "harness YAML";
+
+core::SourceLoc loc_of(const YAML::Node& node) {
+  const YAML::Mark mark = node.Mark();
+  if (mark.line < 0) return {kSnippetName, 0, 0};
+  return {kSnippetName, mark.line + 1, mark.column + 1};
 }
 
 std::vector<fs::path> plugin_dirs_for(const HarnessOptions& options, bool& missing_ok) {
@@ -112,7 +116,8 @@ struct StageHarness::Impl {
         stage->close();
       } catch (...) {
         core::internal::log_for_node(node_id, nullptr, LogLevel::kWarning,
-                                     "close() failed in the harness destructor: " + current_exception_message());
+                                     "close() failed in the harness destructor: " +
+                                         core::internal::describe_current_exception().message);
       }
     }
     stage.reset();
@@ -137,20 +142,27 @@ struct StageHarness::Impl {
     return -1;
   }
 
-  // Errors from the stage reach the test as visionpipe::Error, with the frame it failed on.
+  // What the stage threw, as the executor reports it: "node 'n' (stage s, plugin p) failed in
+  // process at frame 3: message". A fresh Error made here: the plugin's exception object (and its
+  // vtable) stays behind.
+  [[noreturn]] void fail(const char* phase, const std::optional<std::uint64_t>& frame,
+                         core::internal::CaughtError error) const {
+    core::RunFailure f;
+    f.node_id = node_id;
+    f.stage = entry->info.name;
+    f.plugin = entry->plugin_name;
+    f.frame_index = frame;
+    f.phase = phase;
+    f.message = std::move(error.message);
+    throw Error(f.str(), std::move(error.detail));
+  }
+
   template <class F>
-  void call_stage(const char* phase, const std::optional<std::uint64_t>& frame, F&& f) {
+  void call_stage(const char* phase, const std::optional<std::uint64_t>& frame, F&& f) const {
     try {
       f();
-    } catch (const Error& e) {
-      // A fresh Error made here: the plugin's exception object (and its vtable) stays behind.
-      throw Error(e.what(), e.detail());
     } catch (...) {
-      std::ostringstream os;
-      os << "stage " << entry->info.name << " failed in " << phase;
-      if (frame) os << " at frame " << *frame;
-      os << ": " << current_exception_message();
-      throw Error(os.str());
+      fail(phase, frame, core::internal::describe_current_exception());
     }
   }
 };
@@ -200,61 +212,30 @@ StageHarness StageHarness::from_yaml(const std::string& yaml, const HarnessOptio
 
   ParamValues values;
   if (impl->entry) {
-    const Contract& contract = impl->entry->info.contract;
-    std::vector<std::string> names;
-    for (const auto& spec : contract.params) names.push_back(spec.name);
     const YAML::Node params = root["params"];
-    std::map<std::string, bool> given;
-    bool all_decoded = true;
     if (params && !params.IsNull() && !params.IsMap()) {
       problems.push_back(where(params) + "'params' must be a mapping of parameter names to values");
-      all_decoded = false;
-    } else if (params && params.IsMap()) {
-      for (const auto& kv : params) {
-        const std::string key = kv.first.as<std::string>();
-        given[key] = true;
-        const auto spec = std::find_if(contract.params.begin(), contract.params.end(),
-                                       [&](const ParamSpec& s) { return s.name == key; });
-        if (spec == contract.params.end()) {
-          problems.push_back(where(kv.first) + "key '" + key + "': stage " + stage_name +
-                             " has no parameter '" + key + "' (parameters: " + core::join_names(names) + ")" +
-                             suggestion_for(key, names));
-          continue;
-        }
-        std::string kind, message;
-        auto value = core::decode_param(*spec, kv.second, options.base_dir, options.output_dir, kind, message);
-        if (!value) {
-          all_decoded = false;
-          problems.push_back(where(kv.second) + "key '" + key + "': " + message);
-          continue;
-        }
-        values.set(key, std::move(*value));
+    } else {
+      // The node as a pipeline file would declare it, checked by the validator's own code.
+      core::NodeDecl node;
+      node.id = impl->node_id;
+      node.stage = stage_name;
+      node.loc = loc_of(root);
+      node.stage_loc = loc_of(stage_node);
+      if (params && params.IsMap()) {
+        for (const auto& kv : params)
+          node.params[kv.first.as<std::string>()] = {kv.second, loc_of(kv.second), loc_of(kv.first), options.base_dir};
       }
-    }
-    for (const auto& spec : contract.params) {
-      if (given.count(spec.name)) continue;
-      if (spec.required) {
-        all_decoded = false;
-        problems.push_back("key '" + spec.name + "': required parameter (" + to_string(spec.type) +
-                           ") is not set" + (spec.doc.empty() ? std::string() : ": " + spec.doc));
-        continue;
+      core::NodeParamsResult checked =
+          core::validate_node_params(node, *impl->entry, options.base_dir, options.output_dir);
+      for (const core::Diagnostic& d : checked.diagnostics) {
+        // Warnings do not stop the stage, as in `visionpipe validate`.
+        if (d.severity == core::Severity::kWarning)
+          impl->parameter_warnings.push_back(core::format_diagnostic(d));
+        else
+          problems.push_back(core::format_diagnostic(d));
       }
-      values.set(spec.name, core::resolve_default_path(spec, options.base_dir, options.output_dir));
-    }
-    // Cross checks assume every field holds a valid value, as in the validator.
-    if (all_decoded && problems.empty() && contract.check_params) {
-      try {
-        // Warnings (ParamBinder::warn_check) do not stop the stage, as in `visionpipe validate`.
-        for (const auto& issue : contract.check_params(values)) {
-          std::string text = "key '" + issue.key + "': " + issue.message;
-          if (issue.severity == IssueSeverity::kWarning)
-            impl->parameter_warnings.push_back(std::move(text));
-          else
-            problems.push_back(std::move(text));
-        }
-      } catch (...) {
-        problems.push_back("the stage's parameter check failed: " + current_exception_message());
-      }
+      values = std::move(checked.values);
     }
   }
   if (!problems.empty()) {
@@ -265,7 +246,9 @@ StageHarness StageHarness::from_yaml(const std::string& yaml, const HarnessOptio
     throw Error(os.str());
   }
 
-  impl->stage = impl->registry->create_stage(*impl->entry, values);
+  impl->call_stage("construct", std::nullopt,
+                    [&] { impl->stage = impl->registry->create_stage(*impl->entry, values); });
+  if (!impl->stage) impl->fail("construct", std::nullopt, {"the stage factory returned no stage", ""});
   const Contract& contract = impl->entry->info.contract;
   impl->queued.resize(contract.inputs.size());
   impl->produced.resize(contract.outputs.size());
@@ -368,11 +351,13 @@ void StageHarness::close() {
 Metrics StageHarness::metrics() const {
   const Impl& h = *impl_;
   if (!h.closed) VP_THROW("harness: metrics() is for after close(), as in a pipeline run");
-  try {
-    return h.stage->metrics();
-  } catch (...) {
-    throw Error("stage " + h.entry->info.name + " failed in metrics(): " + current_exception_message());
-  }
+  Metrics m;
+  h.call_stage("metrics", std::nullopt, [&] { m = h.stage->metrics(); });
+  // The executor's check: a key the contract does not declare is a failure of the stage.
+  const std::string undeclared =
+      core::undeclared_metrics_message(h.entry->info.name, h.node_id, h.contract().metrics, m);
+  if (!undeclared.empty()) h.fail("metrics", std::nullopt, {undeclared, ""});
+  return m;
 }
 
 std::uint64_t StageHarness::frames_run() const { return impl_->frames_run; }

@@ -99,7 +99,10 @@ inline const char* to_string(MetricGoal goal) {
 }
 
 // One measurement a stage reports in metrics(). `name` is the exact key, or a pattern whose
-// {placeholder} parts stand for integers (e.g. "frame{frame}_error_mm": one value per frame).
+// {placeholder} parts stand for integers (e.g. "frame{frame}_error_mm": one value per frame; a
+// {frame} placeholder makes it a per-frame series for `compare`), or, written {name:text}, for a
+// name (e.g. "{mask:text}_bad_2px_pct", one per mask the user names). Every key metrics() returns
+// must match a declaration: the executor and the test harness fail the stage otherwise.
 struct MetricSpec {
   std::string name;
   std::string unit;                       // "mm", "pct", "ms", "count", ...; empty when unitless
@@ -185,7 +188,8 @@ class Stage {
   virtual void open(const OpenContext& /*ctx*/) {}
   virtual void process(ProcessContext& ctx) = 0;
   virtual void close() {}
-  // Final measurements of the run, names carrying their unit ("frames_count", "mean_error_mm").
+  // Final measurements of the run, names carrying their unit ("frames_count", "mean_error_mm"),
+  // each declared with Contract::metric().
   virtual Metrics metrics() const { return {}; }
 };
 

@@ -8,7 +8,8 @@
 namespace visionpipe {
 
 // 2: ParamIssue gained a severity (ParamBinder::warn_check).
-inline constexpr int kApiVersion = 2;
+// 3: Contract gained `metrics` (MetricSpec: the metrics a stage declares).
+inline constexpr int kApiVersion = 3;
 inline constexpr const char* kVersion = "0.1.0";
 
 }  // namespace visionpipe

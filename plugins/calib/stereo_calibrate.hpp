@@ -82,7 +82,16 @@ class StereoCalibrate final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kLeft).input(kRight); }
+  static Contract contract() {
+    return Contract{}.input(kLeft).input(kRight)
+        .metric("views_seen_count", "count", MetricGoal::kNone, "view pairs seen")
+        .metric("views_used_count", "count", MetricGoal::kNone, "view pairs with the pattern found in both")
+        .metric("views_skipped_count", "count", MetricGoal::kNone, "view pairs without the pattern in both")
+        .metric("rms_px", "px", MetricGoal::kLower, "stereo reprojection error (RMS)")
+        .metric("left_rms_px", "px", MetricGoal::kLower, "left camera's reprojection error (RMS)")
+        .metric("right_rms_px", "px", MetricGoal::kLower, "right camera's reprojection error (RMS)")
+        .metric("baseline_m", "m", MetricGoal::kNone, "calibrated baseline");
+  }
   explicit StereoCalibrate(const Params& params) : params_(params) {}
 
   void open(const OpenContext& ctx) override;

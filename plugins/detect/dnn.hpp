@@ -97,7 +97,13 @@ class DnnDetector final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kImage).output(kDetections); }
+  static Contract contract() {
+    return Contract{}.input(kImage).output(kDetections)
+        .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
+        .metric("frames_with_detection_count", "count", MetricGoal::kNone, "frames with at least one detection")
+        .metric("detections_count", "count", MetricGoal::kNone, "detections over all frames")
+        .metric("forward_ms_mean", "ms", MetricGoal::kLower, "mean time of the network's forward pass per frame");
+  }
   explicit DnnDetector(const Params& params);
   void open(const OpenContext& ctx) override;
   void process(ProcessContext& ctx) override;

@@ -97,7 +97,13 @@ class HoughCircle final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kImage).input(kRoi).output(kDetections); }
+  static Contract contract() {
+    return Contract{}.input(kImage).input(kRoi).output(kDetections)
+        .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
+        .metric("frames_with_circle_count", "count", MetricGoal::kNone, "frames with at least one circle")
+        .metric("circles_count", "count", MetricGoal::kNone, "circles found over all frames")
+        .metric("refined_count", "count", MetricGoal::kNone, "circles whose centre and radius were refined");
+  }
   explicit HoughCircle(const Params& params) : params_(params) {}
   void process(ProcessContext& ctx) override;
   Metrics metrics() const override;

@@ -85,7 +85,12 @@ class HsvSegment final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kImage).output(kDetections).output(kMask); }
+  static Contract contract() {
+    return Contract{}.input(kImage).output(kDetections).output(kMask)
+        .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
+        .metric("frames_with_region_count", "count", MetricGoal::kNone, "frames with at least one region")
+        .metric("regions_count", "count", MetricGoal::kNone, "regions found over all frames");
+  }
   explicit HsvSegment(const Params& params);
   void process(ProcessContext& ctx) override;
   Metrics metrics() const override;

@@ -57,7 +57,11 @@ class RoiStage final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kImage).input(kDetections).output(kRoi); }
+  static Contract contract() {
+    return Contract{}.input(kImage).input(kDetections).output(kRoi)
+        .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
+        .metric("empty_count", "count", MetricGoal::kNone, "frames whose region of interest was empty");
+  }
   explicit RoiStage(const Params& params) : params_(params) {}
   void process(ProcessContext& ctx) override;
   Metrics metrics() const override;

@@ -61,7 +61,23 @@ class DetectionEval final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kDetections).input(kTruth).output(kMetrics); }
+  static Contract contract() {
+    return Contract{}.input(kDetections).input(kTruth).output(kMetrics)
+        .metric("samples", "count", MetricGoal::kNone, "samples scored (crops or frames)")
+        .metric("true_positives", "count", MetricGoal::kNone, "detections matched to a true object (or positive crops accepted)")
+        .metric("false_positives", "count", MetricGoal::kNone, "detections without a true object (or negative crops accepted)")
+        .metric("false_negatives", "count", MetricGoal::kNone, "true objects not detected (or positive crops refused)")
+        .metric("precision_pct", "pct", MetricGoal::kHigher, "true positives / all detections")
+        .metric("recall_pct", "pct", MetricGoal::kHigher, "true positives / all true objects")
+        .metric("average_precision_pct", "pct", MetricGoal::kHigher, "area under the precision-recall curve of the ranked detections")
+        .metric("true_negatives", "count", MetricGoal::kNone, "negative crops refused (crops mode)")
+        .metric("positives", "count", MetricGoal::kNone, "positive crops (crops mode)")
+        .metric("negatives", "count", MetricGoal::kNone, "negative crops (crops mode)")
+        .metric("recognition_rate_pct", "pct", MetricGoal::kHigher, "crops classified correctly (crops mode)")
+        .metric("true_negative_rate_pct", "pct", MetricGoal::kHigher, "negative crops refused / negative crops (crops mode)")
+        .metric("ground_truth_objects", "count", MetricGoal::kNone, "true objects over all frames (frames mode)")
+        .metric("detections", "count", MetricGoal::kNone, "detections over all frames (frames mode)");
+  }
   explicit DetectionEval(const Params& params) : params_(params) {}
   void process(ProcessContext& ctx) override;
   Metrics metrics() const override;

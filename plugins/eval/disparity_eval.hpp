@@ -127,7 +127,25 @@ class DisparityEval final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kDisparity).input(kGroundTruth).output(kMetrics); }
+  static Contract contract() {
+    return Contract{}.input(kDisparity).input(kGroundTruth).output(kMetrics)
+        .metric("bad_0_5px_pct", "pct", MetricGoal::kLower, "evaluated pixels off by more than 0.5 px or invalid")
+        .metric("bad_1px_pct", "pct", MetricGoal::kLower, "evaluated pixels off by more than 1 px or invalid")
+        .metric("bad_2px_pct", "pct", MetricGoal::kLower, "evaluated pixels off by more than 2 px or invalid")
+        .metric("bad_4px_pct", "pct", MetricGoal::kLower, "evaluated pixels off by more than 4 px or invalid")
+        .metric("mean_abs_error_px", "px", MetricGoal::kLower, "mean absolute error of the valid pixels")
+        .metric("density_pct", "pct", MetricGoal::kHigher, "evaluated pixels with a valid disparity")
+        .metric("evaluated_count", "count", MetricGoal::kNone, "pixels with known ground truth")
+        .metric("{mask:text}_bad_0_5px_pct", "pct", MetricGoal::kLower, "evaluated pixels off by more than 0.5 px or invalid, inside one mask")
+        .metric("{mask:text}_bad_1px_pct", "pct", MetricGoal::kLower, "evaluated pixels off by more than 1 px or invalid, inside one mask")
+        .metric("{mask:text}_bad_2px_pct", "pct", MetricGoal::kLower, "evaluated pixels off by more than 2 px or invalid, inside one mask")
+        .metric("{mask:text}_bad_4px_pct", "pct", MetricGoal::kLower, "evaluated pixels off by more than 4 px or invalid, inside one mask")
+        .metric("{mask:text}_mean_abs_error_px", "px", MetricGoal::kLower, "mean absolute error of the valid pixels, inside one mask")
+        .metric("{mask:text}_density_pct", "pct", MetricGoal::kHigher, "evaluated pixels with a valid disparity, inside one mask")
+        .metric("{mask:text}_evaluated_count", "count", MetricGoal::kNone, "pixels with known ground truth, inside one mask")
+        .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
+        .metric("images_written_count", "count", MetricGoal::kNone, "error images written");
+  }
   explicit DisparityEval(const Params& params) : params_(params) {}
 
   void open(const OpenContext& ctx) override;

@@ -61,7 +61,25 @@ class Position final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kEstimate).input(kTruth).output(kMetrics); }
+  static Contract contract() {
+    return Contract{}.input(kEstimate).input(kTruth).output(kMetrics)
+        .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
+        .metric("matched_count", "count", MetricGoal::kNone, "estimates matched to a true position")
+        .metric("missed_count", "count", MetricGoal::kNone, "true positions without an estimate")
+        .metric("extra_count", "count", MetricGoal::kNone, "estimates without a true position")
+        .metric("mean_error_mm", "mm", MetricGoal::kLower, "mean 3-D distance estimate - truth")
+        .metric("rmse_mm", "mm", MetricGoal::kLower, "root mean square 3-D error")
+        .metric("max_error_mm", "mm", MetricGoal::kLower, "largest 3-D error")
+        .metric("min_error_mm", "mm", MetricGoal::kLower, "smallest 3-D error")
+        .metric("std_error_mm", "mm", MetricGoal::kLower, "standard deviation of the 3-D error")
+        .metric("mean_error_{axis:text}_mm", "mm", MetricGoal::kNone, "mean signed error along an axis (x, y, z): a bias, either sign")
+        .metric("mean_abs_error_{axis:text}_mm", "mm", MetricGoal::kLower, "mean absolute error along an axis (x, y, z)")
+        .metric("max_abs_error_{axis:text}_mm", "mm", MetricGoal::kLower, "largest absolute error along an axis (x, y, z)")
+        .metric("std_error_{axis:text}_mm", "mm", MetricGoal::kLower, "standard deviation of the error along an axis (x, y, z)")
+        .metric("rmse_{axis:text}_mm", "mm", MetricGoal::kLower, "root mean square error along an axis (x, y, z)")
+        .metric("frame{frame}_error_mm", "mm", MetricGoal::kLower, "3-D error of the one target of a frame (first per_frame_limit frames)")
+        .metric("frame{frame}_id{id}_error_mm", "mm", MetricGoal::kLower, "3-D error of target id of a frame with several (first per_frame_limit frames)");
+  }
   explicit Position(const Params& params) : params_(params) {}
   void process(ProcessContext& ctx) override;
   Metrics metrics() const override;

@@ -50,7 +50,11 @@ class PositionsWriter final : public Stage {
     Points3D points;
   };
 
-  static Contract contract() { return Contract{}.input(kPoints); }
+  static Contract contract() {
+    return Contract{}.input(kPoints)
+        .metric("rows_count", "count", MetricGoal::kNone, "positions written (one row each)")
+        .metric("frames_count", "count", MetricGoal::kNone, "frames written");
+  }
   explicit PositionsWriter(const Params& params) : params_(params) {}
   void open(const OpenContext& ctx) override;
   void process(ProcessContext& ctx) override;

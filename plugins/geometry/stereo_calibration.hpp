@@ -61,7 +61,11 @@ class StereoCalibrationStage final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kLeft).input(kRight).output(kGeometry); }
+  static Contract contract() {
+    return Contract{}.input(kLeft).input(kRight).output(kGeometry)
+        .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
+        .metric("baseline_m", "m", MetricGoal::kNone, "baseline of the calibrated pair (when calibrated)");
+  }
   explicit StereoCalibrationStage(const Params& params) : params_(params) {}
   void open(const OpenContext& ctx) override;
   void process(ProcessContext& ctx) override;

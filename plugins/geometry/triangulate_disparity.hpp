@@ -78,7 +78,9 @@ class TriangulateDisparity final : public Stage {
   };
 
   static Contract contract() {
-    return Contract{}.input(kDisparity).input(kDetections).input(kGeometry).output(kPoints).output(kMetrics);
+    return Contract{}.input(kDisparity).input(kDetections).input(kGeometry).output(kPoints).output(kMetrics)
+        .metric("targets_count", "count", MetricGoal::kNone, "detections seen")
+        .metric("triangulated_count", "count", MetricGoal::kNone, "detections given a 3-D position");
   }
   explicit TriangulateDisparity(const Params& params);
   void process(ProcessContext& ctx) override;

@@ -55,7 +55,11 @@ class TriangulateGeneral final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kLeft).input(kRight).input(kGeometry).output(kPoints); }
+  static Contract contract() {
+    return Contract{}.input(kLeft).input(kRight).input(kGeometry).output(kPoints)
+        .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
+        .metric("triangulated_count", "count", MetricGoal::kNone, "targets given a 3-D position");
+  }
   explicit TriangulateGeneral(const Params& params);
   void process(ProcessContext& ctx) override;
   Metrics metrics() const override;

@@ -76,7 +76,10 @@ class TriangulatePixelOffset final : public Stage {
   static Contract contract() {
     return Contract{}
         .input(kLeft).input(kRight).input(kLeftRoi).input(kRightRoi).input(kGeometry)
-        .output(kPoints).output(kMetrics);
+        .output(kPoints).output(kMetrics)
+        .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
+        .metric("triangulated_count", "count", MetricGoal::kNone, "targets given a 3-D position")
+        .metric("rejected_row_difference_count", "count", MetricGoal::kNone, "pairs refused: rows differ more than allowed");
   }
   explicit TriangulatePixelOffset(const Params& params) : params_(params) {}
   void process(ProcessContext& ctx) override;

@@ -73,7 +73,12 @@ class DetectStage final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kImage).output(kDetections); }
+  static Contract contract() {
+    return Contract{}.input(kImage).output(kDetections)
+        .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
+        .metric("detections_count", "count", MetricGoal::kNone, "detections over all frames")
+        .metric("windows_scored_count", "count", MetricGoal::kNone, "windows the model scored");
+  }
   explicit DetectStage(const Params& params) : params_(params) {}
   void open(const OpenContext& ctx) override;
   void process(ProcessContext& ctx) override;

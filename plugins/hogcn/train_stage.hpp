@@ -108,7 +108,16 @@ class TrainStage final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kImage).input(kTruth); }
+  static Contract contract() {
+    return Contract{}.input(kImage).input(kTruth)
+        .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
+        .metric("positives_count", "count", MetricGoal::kNone, "positive windows trained on")
+        .metric("negatives_count", "count", MetricGoal::kNone, "negative windows trained on")
+        .metric("hard_negatives_count", "count", MetricGoal::kNone, "negatives added by hard-negative mining")
+        .metric("mining_rounds_count", "count", MetricGoal::kNone, "hard-negative mining rounds done")
+        .metric("descriptor_length", "count", MetricGoal::kNone, "values per window descriptor")
+        .metric("training_accuracy_pct", "pct", MetricGoal::kHigher, "training windows the final model classifies correctly");
+  }
   explicit TrainStage(const Params& params) : params_(params) {}
   void open(const OpenContext& ctx) override;
   void process(ProcessContext& ctx) override;

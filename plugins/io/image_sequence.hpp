@@ -50,7 +50,10 @@ class ImageSequence final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.output(kImage); }
+  static Contract contract() {
+    return Contract{}.output(kImage)
+        .metric("frames_count", "count", MetricGoal::kNone, "frames read");
+  }
   explicit ImageSequence(const Params& params) : params_(params) {}
 
   void open(const OpenContext& ctx) override;

@@ -49,7 +49,10 @@ class ImageWriter final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kImage); }
+  static Contract contract() {
+    return Contract{}.input(kImage)
+        .metric("images_written_count", "count", MetricGoal::kNone, "images written");
+  }
   explicit ImageWriter(const Params& params);
 
   void open(const OpenContext& ctx) override;

@@ -57,7 +57,15 @@ class LabelledImageWriter final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kImage).input(kTruth); }
+  static Contract contract() {
+    return Contract{}.input(kImage).input(kTruth)
+        .metric("images_written_count", "count", MetricGoal::kNone, "images written")
+        .metric("positives_written_count", "count", MetricGoal::kNone, "positive crops written")
+        .metric("negatives_written_count", "count", MetricGoal::kNone, "negative crops written")
+        .metric("boxes_written_count", "count", MetricGoal::kNone, "boxes written to the labels")
+        .metric("boxes_clipped_count", "count", MetricGoal::kNone, "boxes clipped to the image")
+        .metric("boxes_dropped_count", "count", MetricGoal::kNone, "boxes dropped: outside the image");
+  }
   explicit LabelledImageWriter(const Params& params);
 
   void open(const OpenContext& ctx) override;

@@ -122,7 +122,16 @@ class LabelledImages final : public Stage {
     std::string group;               // with `groups`: the group key
   };
 
-  static Contract contract() { return Contract{}.output(kImage).output(kTruth); }
+  static Contract contract() {
+    return Contract{}.output(kImage).output(kTruth)
+        .metric("frames_count", "count", MetricGoal::kNone, "images emitted")
+        .metric("positives_count", "count", MetricGoal::kNone, "positive images emitted")
+        .metric("negatives_count", "count", MetricGoal::kNone, "negative images emitted")
+        .metric("labelled_frames_count", "count", MetricGoal::kNone, "images with labelled boxes emitted")
+        .metric("objects_count", "count", MetricGoal::kNone, "labelled boxes emitted")
+        .metric("available_count", "count", MetricGoal::kNone, "images in the set before the split")
+        .metric("skipped_unlabelled_count", "count", MetricGoal::kNone, "images skipped for want of labels");
+  }
   explicit LabelledImages(const Params& params) : params_(params) {}
 
   void open(const OpenContext& ctx) override;

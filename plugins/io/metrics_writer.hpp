@@ -45,7 +45,10 @@ class MetricsWriter final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kMetrics); }
+  static Contract contract() {
+    return Contract{}.input(kMetrics)
+        .metric("rows_count", "count", MetricGoal::kNone, "rows written");
+  }
   explicit MetricsWriter(const Params& params) : params_(params) {}
 
   void open(const OpenContext& ctx) override;

@@ -30,6 +30,9 @@ Contract DatasetWriter::contract() {
   for (const auto& p : kImage) c.input(p);
   for (const auto& p : kDepth) c.input(p);
   for (const auto& p : kDisparity) c.input(p);
+  c.metric("frames_count", "count", MetricGoal::kNone, "frames written")
+      .metric("files_count", "count", MetricGoal::kNone, "files written")
+      .metric("written_mb", "MB", MetricGoal::kNone, "data written (10^6 bytes)");
   return c;
 }
 

@@ -65,6 +65,14 @@ void DetectionSamplesStage::Params::declare(ParamBinder<Params>& b) {
 Contract DetectionSamplesStage::contract() {
   Contract c;
   c.output(kImage).output(kTruth);
+  c.metric("frames_count", "count", MetricGoal::kNone, "samples emitted")
+      .metric("positives_count", "count", MetricGoal::kNone, "positive crops (kind crops)")
+      .metric("negatives_count", "count", MetricGoal::kNone, "negative crops (kind crops)")
+      .metric("targets_count", "count", MetricGoal::kNone, "targets drawn (kind frames)")
+      .metric("distractors_count", "count", MetricGoal::kNone, "distractors drawn (kind frames)")
+      .metric("clear_count", "count", MetricGoal::kNone, "samples in clear water")
+      .metric("stained_count", "count", MetricGoal::kNone, "samples in stained water")
+      .metric("hazy_count", "count", MetricGoal::kNone, "samples in hazy water");
   return c;
 }
 

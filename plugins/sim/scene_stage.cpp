@@ -22,6 +22,9 @@ Contract SceneStage::contract() {
   for (const auto& p : kBoxes) c.output(p);
   for (const auto& p : kPositions) c.output(p);
   c.output(kPositionsWorld).output(kPositionsBody).output(kRigPose).output(kImu).output(kEnvironment).output(kTruth);
+  c.metric("frames_count", "count", MetricGoal::kNone, "frames rendered")
+      .metric("cameras_count", "count", MetricGoal::kNone, "cameras of the scene")
+      .metric("antialiased_pixels_pct", "pct", MetricGoal::kNone, "mean share of pixels that needed antialiasing");
   return c;
 }
 

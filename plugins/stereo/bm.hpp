@@ -79,7 +79,11 @@ class BlockMatcher final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kLeft).input(kRight).input(kRoiPort).output(kDisparity); }
+  static Contract contract() {
+    return Contract{}.input(kLeft).input(kRight).input(kRoiPort).output(kDisparity)
+        .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
+        .metric("roi_frames_count", "count", MetricGoal::kNone, "frames matched inside a region of interest");
+  }
   explicit BlockMatcher(const Params& params);
 
   void process(ProcessContext& ctx) override;

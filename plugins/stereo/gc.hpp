@@ -93,7 +93,19 @@ class GraphCutMatcher final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kLeft).input(kRight).input(kRoiPort).output(kDisparity); }
+  static Contract contract() {
+    return Contract{}.input(kLeft).input(kRight).input(kRoiPort).output(kDisparity)
+        .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
+        .metric("roi_frames_count", "count", MetricGoal::kNone, "frames matched inside a region of interest")
+        .metric("cancelled_frames_count", "count", MetricGoal::kNone, "frames whose matching stopped on a stop request")
+        .metric("lr_check_invalidated_count", "count", MetricGoal::kNone, "pixels the left-right check invalidated")
+        .metric("gc_iterations", "count", MetricGoal::kNone, "expansion cycles of the last frame")
+        .metric("gc_moves_count", "count", MetricGoal::kNone, "alpha-expansion moves over all frames")
+        .metric("gc_moves_skipped_count", "count", MetricGoal::kNone, "moves skipped because they could not lower the energy")
+        .metric("gc_energy_initial", "", MetricGoal::kNone, "energy of the last frame before the first move")
+        .metric("gc_energy_final", "", MetricGoal::kNone, "energy of the last frame after the last move")
+        .metric("gc_memory_bytes", "bytes", MetricGoal::kNone, "memory of the graph-cut matcher's buffers");
+  }
   explicit GraphCutMatcher(const Params& params);
 
   void process(ProcessContext& ctx) override;

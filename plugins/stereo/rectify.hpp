@@ -76,7 +76,10 @@ class Rectify final : public Stage {
   };
 
   static Contract contract() {
-    return Contract{}.input(kLeftIn).input(kRightIn).output(kLeftOut).output(kRightOut).output(kGeometry);
+    return Contract{}.input(kLeftIn).input(kRightIn).output(kLeftOut).output(kRightOut).output(kGeometry)
+        .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
+        .metric("baseline_m", "m", MetricGoal::kNone, "baseline of the rectified pair (when calibrated)")
+        .metric("focal_px", "px", MetricGoal::kNone, "focal length of the rectified views (when calibrated)");
   }
   explicit Rectify(const Params& params) : params_(params) {}
 

@@ -78,7 +78,11 @@ class SemiGlobalMatcher final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kLeft).input(kRight).input(kRoiPort).output(kDisparity); }
+  static Contract contract() {
+    return Contract{}.input(kLeft).input(kRight).input(kRoiPort).output(kDisparity)
+        .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
+        .metric("roi_frames_count", "count", MetricGoal::kNone, "frames matched inside a region of interest");
+  }
   explicit SemiGlobalMatcher(const Params& params);
 
   void process(ProcessContext& ctx) override;

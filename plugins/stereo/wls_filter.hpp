@@ -65,7 +65,8 @@ class WlsFilter final : public Stage {
   };
 
   static Contract contract() {
-    return Contract{}.input(kDisparity).input(kLeft).input(kRightDisparity).output(kFiltered).output(kConfidence);
+    return Contract{}.input(kDisparity).input(kLeft).input(kRightDisparity).output(kFiltered).output(kConfidence)
+        .metric("frames_count", "count", MetricGoal::kNone, "frames processed");
   }
   explicit WlsFilter(const Params& params) : params_(params) {}
 

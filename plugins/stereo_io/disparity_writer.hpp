@@ -51,7 +51,10 @@ class DisparityWriter final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kDisparity); }
+  static Contract contract() {
+    return Contract{}.input(kDisparity)
+        .metric("files_written_count", "count", MetricGoal::kNone, "disparity files written");
+  }
   explicit DisparityWriter(const Params& params) : params_(params) {}
 
   void open(const OpenContext& ctx) override;

@@ -64,7 +64,11 @@ class PointsWriter final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.input(kDisparity).input(kGeometry).input(kImage); }
+  static Contract contract() {
+    return Contract{}.input(kDisparity).input(kGeometry).input(kImage)
+        .metric("files_written_count", "count", MetricGoal::kNone, "point files written")
+        .metric("points_written_count", "count", MetricGoal::kNone, "points written over all files");
+  }
   explicit PointsWriter(const Params& params) : params_(params) {}
 
   void open(const OpenContext& ctx) override;

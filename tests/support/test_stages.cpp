@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -159,15 +160,26 @@ void Record::more_metrics(Metrics& m) const {
 
 void Fail::Params::declare(ParamBinder<Params>& b) {
   b.field("at_frame", &Params::at_frame, "frame whose process() throws; -1 = none").min(-1);
+  b.field("in_construct", &Params::in_construct, "the constructor throws");
   b.field("in_open", &Params::in_open, "open() throws");
   b.field("in_close", &Params::in_close, "close() throws");
+  b.field("in_metrics", &Params::in_metrics, "metrics() throws");
+  b.field("undeclared_metric", &Params::undeclared_metric, "metrics() reports a key the contract does not declare");
   b.field("error", &Params::error, "what is thrown")
-      .choices({"visionpipe", "std", "other"});
+      .choices({"visionpipe", "std", "cv", "invalid_argument", "bad_alloc", "other"});
+}
+
+Fail::Fail(const Params& p) : p_(p) {
+  if (p_.in_construct) fail("in construct");
 }
 
 void Fail::fail(const std::string& where) const {
   const std::string message = "planned failure " + where;
   if (p_.error == "std") throw std::runtime_error(message);
+  if (p_.error == "invalid_argument") throw std::invalid_argument(message);
+  if (p_.error == "bad_alloc") throw std::bad_alloc();
+  // What CV_Assert throws, with the failed condition as its err text.
+  if (p_.error == "cv") CV_Error(cv::Error::StsAssert, message);
   if (p_.error == "other") throw 42;  // NOLINT: the executor must survive non-exceptions too
   VP_THROW(message);
 }
@@ -190,7 +202,11 @@ void Fail::close() {
   if (p_.in_close) fail("in close");
 }
 
-void Fail::more_metrics(Metrics& m) const { m.values["last_frame"] = static_cast<double>(last_frame_); }
+void Fail::more_metrics(Metrics& m) const {
+  if (p_.in_metrics) fail("in metrics");
+  m.values["last_frame"] = static_cast<double>(last_frame_);
+  if (p_.undeclared_metric) m.values["undeclared_value"] = 1.0;
+}
 
 // --- test.image_source -----------------------------------------------------------------------
 

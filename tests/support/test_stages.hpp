@@ -16,8 +16,11 @@
 //                       saw; metrics frames_count, first_frame, last_frame, value_sum,
 //                       order_violations, sequence_hash; with write_file it writes "frame value"
 //                       lines to `file` on close. Optional sleep_ms makes it a slow sink.
-//   test.fail           forwards test.number; throws at frame at_frame, in open or in close,
-//                       with a visionpipe::Error, a std::exception or a non-exception (`error`).
+//   test.fail           forwards test.number; throws at frame at_frame, in its constructor, open,
+//                       close or metrics, with a visionpipe::Error, a std::runtime_error, a
+//                       cv::Exception (CV_Assert), a std::invalid_argument, a std::bad_alloc or a
+//                       non-exception (`error`); with undeclared_metric its metrics() reports a
+//                       key its contract does not declare.
 //   test.image_source   source of width x height images (value = frame % 256) for count frames;
 //                       with count_live it counts live image payloads: metrics max_live_images,
 //                       live_images (at metrics time).
@@ -48,7 +51,15 @@ namespace visionpipe_test {
 
 using namespace visionpipe;
 
-// Counts lifecycle calls; stages add their own metrics in more_metrics().
+// The metrics every CountingStage reports, declared on top of `c`.
+inline Contract with_lifecycle_metrics(Contract c) {
+  return c.metric("open_calls", "count", MetricGoal::kNone, "open() calls")
+      .metric("process_calls", "count", MetricGoal::kNone, "process() calls")
+      .metric("close_calls", "count", MetricGoal::kNone, "close() calls");
+}
+
+// Counts lifecycle calls; stages add their own metrics in more_metrics() (and declare them with
+// with_lifecycle_metrics()).
 class CountingStage : public Stage {
  public:
   void open(const OpenContext& ctx) override;
@@ -77,7 +88,7 @@ class Counter final : public CountingStage {
     double timestamp_step_ms = 1.0;
     static void declare(ParamBinder<Params>& b);
   };
-  static Contract contract() { return Contract{}.output(kValue); }
+  static Contract contract() { return with_lifecycle_metrics(Contract{}.output(kValue)); }
   explicit Counter(const Params& p) : p_(p) {}
   void process(ProcessContext& ctx) override;
 
@@ -96,7 +107,7 @@ class Add final : public CountingStage {
   struct Params {
     static void declare(ParamBinder<Params>&) {}
   };
-  static Contract contract() { return Contract{}.input(kA).input(kB).output(kSum); }
+  static Contract contract() { return with_lifecycle_metrics(Contract{}.input(kA).input(kB).output(kSum)); }
   explicit Add(const Params&) {}
   void process(ProcessContext& ctx) override;
 };
@@ -112,7 +123,7 @@ class Scale final : public CountingStage {
     bool accumulate = false;
     static void declare(ParamBinder<Params>& b);
   };
-  static Contract contract() { return Contract{}.input(kIn).output(kOut); }
+  static Contract contract() { return with_lifecycle_metrics(Contract{}.input(kIn).output(kOut)); }
   explicit Scale(const Params& p) : p_(p) {}
   void process(ProcessContext& ctx) override;
 
@@ -132,7 +143,7 @@ class Sleep final : public CountingStage {
     double jitter_ms = 0.0;
     static void declare(ParamBinder<Params>& b);
   };
-  static Contract contract() { return Contract{}.input(kIn).output(kOut); }
+  static Contract contract() { return with_lifecycle_metrics(Contract{}.input(kIn).output(kOut)); }
   explicit Sleep(const Params& p) : p_(p) {}
   void process(ProcessContext& ctx) override;
 
@@ -151,7 +162,15 @@ class Record final : public CountingStage {
     double sleep_ms = 0.0;
     static void declare(ParamBinder<Params>& b);
   };
-  static Contract contract() { return Contract{}.input(kIn); }
+  static Contract contract() {
+    return with_lifecycle_metrics(Contract{}.input(kIn)
+        .metric("frames_count", "count", MetricGoal::kNone, "packets seen")
+        .metric("first_frame", "", MetricGoal::kNone, "first frame index seen, -1 when none")
+        .metric("last_frame", "", MetricGoal::kNone, "last frame index seen, -1 when none")
+        .metric("value_sum", "", MetricGoal::kNone, "sum of the test.number values")
+        .metric("order_violations", "count", MetricGoal::kLower, "frames that did not come after the previous one")
+        .metric("sequence_hash", "", MetricGoal::kNone, "FNV-1a hash of the (frame, value) sequence"));
+  }
   explicit Record(const Params& p) : p_(p) {}
   void process(ProcessContext& ctx) override;
   void close() override;
@@ -175,13 +194,19 @@ class Fail final : public CountingStage {
   static constexpr OutputPort<TestNumber> kOut{"out", "the same packet"};
   struct Params {
     int at_frame = -1;
+    bool in_construct = false;
     bool in_open = false;
     bool in_close = false;
+    bool in_metrics = false;
+    bool undeclared_metric = false;
     std::string error = "visionpipe";
     static void declare(ParamBinder<Params>& b);
   };
-  static Contract contract() { return Contract{}.input(kIn).output(kOut); }
-  explicit Fail(const Params& p) : p_(p) {}
+  static Contract contract() {
+    return with_lifecycle_metrics(Contract{}.input(kIn).output(kOut)
+        .metric("last_frame", "", MetricGoal::kNone, "last frame index processed, -1 when none"));
+  }
+  explicit Fail(const Params& p);
   void open(const OpenContext& ctx) override;
   void process(ProcessContext& ctx) override;
   void close() override;
@@ -207,7 +232,11 @@ class ImageSource final : public CountingStage {
     bool count_live = false;
     static void declare(ParamBinder<Params>& b);
   };
-  static Contract contract() { return Contract{}.output(kImage); }
+  static Contract contract() {
+    return with_lifecycle_metrics(Contract{}.output(kImage)
+        .metric("max_live_images", "count", MetricGoal::kNone, "most image payloads alive at once (count_live)")
+        .metric("live_images", "count", MetricGoal::kNone, "image payloads alive at metrics time (count_live)"));
+  }
   explicit ImageSource(const Params& p) : p_(p), live_(std::make_shared<std::atomic<int>>(0)) {}
   void process(ProcessContext& ctx) override;
 
@@ -227,7 +256,7 @@ class OrderCheck final : public CountingStage {
   struct Params {
     static void declare(ParamBinder<Params>&) {}
   };
-  static Contract contract() { return Contract{}.input(kIn); }
+  static Contract contract() { return with_lifecycle_metrics(Contract{}.input(kIn)); }
   explicit OrderCheck(const Params&) {}
   void process(ProcessContext& ctx) override;
 
@@ -247,7 +276,11 @@ class ParamsProbe final : public CountingStage {
     std::string mode = "fast";
     static void declare(ParamBinder<Params>& b);
   };
-  static Contract contract() { return Contract{}.input(kIn); }
+  static Contract contract() {
+    return with_lifecycle_metrics(Contract{}.input(kIn)
+        .metric("low", "", MetricGoal::kNone, "the low parameter")
+        .metric("high", "", MetricGoal::kNone, "the high parameter"));
+  }
   explicit ParamsProbe(const Params& p) : p_(p) {}
   void process(ProcessContext&) override { ++process_calls_; }
 

@@ -11,9 +11,13 @@
 //   h.run_frame();
 //   auto out = h.outputs_as<visionpipe::Image>("image");
 //
-// Parameters are validated exactly as in a pipeline; bad ones make from_yaml throw a
-// visionpipe::Error listing every problem. The stage is opened at the first run_frame() and closed
-// by close() or the destructor. Errors thrown by the stage propagate as visionpipe::Error.
+// Parameters are validated by the validator's own code; bad ones make from_yaml throw a
+// visionpipe::Error listing every diagnostic as `visionpipe validate` prints it (the file is
+// "harness YAML"). The stage is opened at the first run_frame() and closed by close() or the
+// destructor. Whatever the stage throws (in its constructor, open, process, close, metrics)
+// propagates as a visionpipe::Error with the executor's message: "node 'id' (stage s, plugin p)
+// failed in process at frame 3: the stage's message". metrics() fails the same way when a key is
+// not declared in the stage's contract.
 // Plugins loaded by a harness stay loaded until the process ends, so packets may outlive it.
 #pragma once
 
@@ -62,7 +66,7 @@ class StageHarness {
   void close();
   Metrics metrics() const;  // after close()
   std::uint64_t frames_run() const;
-  // The parameters' warnings ("key 'k': message"), which the validator reports without failing.
+  // The parameters' warnings, as `visionpipe validate` prints them (without failing).
   const std::vector<std::string>& parameter_warnings() const;
   // From now on the stage's ProcessContext reports a stop request, as after Ctrl-C in a run.
   void request_stop();

@@ -549,8 +549,86 @@ INSTANTIATE_TEST_SUITE_P(
     ErrorKinds, ExecutorProcessFailureTest,
     ::testing::Values(ProcessFailureCase{"visionpipe", "planned failure at frame 5"},
                       ProcessFailureCase{"std", "planned failure at frame 5"},
+                      ProcessFailureCase{"cv", "check failed: planned failure at frame 5"},
+                      ProcessFailureCase{"invalid_argument", "planned failure at frame 5"},
+                      ProcessFailureCase{"bad_alloc", "out of memory"},
                       ProcessFailureCase{"other", "unknown exception"}),
     [](const auto& info) { return std::string(info.param.error); });
+
+// One error path: every kind of exception, in every phase, reaches the user as the same
+// node/stage/plugin(/frame) line with the stage's own message.
+struct PhaseFailureCase {
+  const char* phase;      // RunFailure::phase
+  const char* parameter;  // the test.fail parameter that makes it throw there
+  const char* error;
+  const char* expected_message;
+};
+
+class ExecutorPhaseFailureTest : public ExecutorTest, public ::testing::WithParamInterface<PhaseFailureCase> {};
+
+TEST_P(ExecutorPhaseFailureTest, EveryKindOfExceptionInEveryPhaseGivesTheSameMessage) {
+  const PhaseFailureCase& c = GetParam();
+  auto b = builder();
+  b.node("src", "test.counter", {{"count", i64(3)}})
+      .node("boom", "test.fail", {{c.parameter, true}, {"error", str(c.error)}}, {{"in", "src.value"}});
+  const RunResult r = run(b, threads(2));
+  ASSERT_FALSE(r.ok);
+  ASSERT_TRUE(r.failure);
+  EXPECT_EQ(r.failure->phase, c.phase);
+  EXPECT_FALSE(r.failure->frame_index);
+  const std::string line = r.failure->str();
+  EXPECT_EQ(line.rfind("node 'boom' (stage test.fail, plugin test) failed in " + std::string(c.phase) + ": ", 0), 0u)
+      << line;
+  EXPECT_NE(line.find(c.expected_message), std::string::npos) << line;
+  // cv::Exception: its err text, not OpenCV's multi-line banner; where it was thrown in the detail.
+  EXPECT_EQ(line.find('\n'), std::string::npos) << line;
+  if (std::string(c.error) == "cv") {
+    EXPECT_EQ(line.find("OpenCV("), std::string::npos) << line;
+    EXPECT_NE(r.failure->detail.find("test_stages.cpp:"), std::string::npos) << r.failure->detail;
+  }
+}
+
+std::vector<PhaseFailureCase> phase_failure_cases() {
+  std::vector<PhaseFailureCase> cases;
+  const std::pair<const char*, const char*> phases[] = {
+      {"construct", "in_construct"}, {"open", "in_open"}, {"close", "in_close"}, {"metrics", "in_metrics"}};
+  const std::pair<const char*, const char*> errors[] = {{"visionpipe", "planned failure in "},
+                                                        {"std", "planned failure in "},
+                                                        {"cv", "check failed: planned failure in "},
+                                                        {"invalid_argument", "planned failure in "},
+                                                        {"bad_alloc", "out of memory (std::bad_alloc)"},
+                                                        {"other", "unknown exception"}};
+  static std::vector<std::string> texts;  // the expected messages outlive the cases
+  texts.reserve(std::size(phases) * std::size(errors));
+  for (const auto& [phase, parameter] : phases)
+    for (const auto& [error, message] : errors) {
+      std::string expected = message;
+      if (expected.back() == ' ') expected += phase;
+      texts.push_back(std::move(expected));
+      cases.push_back({phase, parameter, error, texts.back().c_str()});
+    }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(PhasesAndErrorKinds, ExecutorPhaseFailureTest, ::testing::ValuesIn(phase_failure_cases()),
+                         [](const auto& info) { return std::string(info.param.phase) + "_" + info.param.error; });
+
+TEST_F(ExecutorTest, AnUndeclaredMetricFailsTheRunNamingStageNodeAndKey) {
+  auto b = builder();
+  b.node("src", "test.counter", {{"count", i64(3)}})
+      .node("boom", "test.fail", {{"undeclared_metric", true}}, {{"in", "src.value"}});
+  const RunResult r = run(b, threads(2));
+  ASSERT_FALSE(r.ok);
+  ASSERT_TRUE(r.failure);
+  EXPECT_EQ(r.failure->phase, "metrics");
+  EXPECT_EQ(r.failure->node_id, "boom");
+  const std::string line = r.failure->str();
+  for (const char* part : {"node 'boom'", "stage test.fail", "'undeclared_value'", "does not declare"})
+    EXPECT_NE(line.find(part), std::string::npos) << part << " missing from: " << line;
+  EXPECT_EQ(r.frames, 3u);                               // the frames ran; the report is what failed
+  EXPECT_EQ(metric(r, "src", "close_calls"), 1);         // declared metrics of other nodes are kept
+  EXPECT_EQ(metric(r, "boom", "undeclared_value"), 1);   // and what the stage said, on record
+}
 
 TEST_F(ExecutorTest, FailureDetailCarriesTheSourceLocation) {
   auto b = builder();

@@ -156,7 +156,8 @@ params:
   EXPECT_CONTAINS(message, "key 'start'");
   EXPECT_CONTAINS(message, "abc");
   EXPECT_CONTAINS(message, "key 'sleep_ms'");
-  EXPECT_CONTAINS(message, "line 4");  // cout's line in the snippet
+  EXPECT_CONTAINS(message, "harness YAML:4:");  // cout's line in the snippet, as `validate` prints it
+  EXPECT_CONTAINS(message, "[unknown_key]");    // the validator's diagnostic kinds
 }
 
 TEST(StageHarness, MissingRequiredParameter) {
@@ -242,6 +243,82 @@ TEST(StageHarness, OpenErrorsPropagate) {
   auto h = StageHarness::from_yaml("stage: test.fail\nparams: {in_open: true}", with_test_plugin());
   h.push("in", TestNumber{1});
   EXPECT_CONTAINS(error_of([&] { h.run_frame(); }), "planned failure in open");
+}
+
+// --- one error path: what the executor reports, whatever the stage threw -----------------------
+
+struct HarnessFailureCase {
+  const char* phase;
+  const char* parameter;
+  const char* error;
+  const char* expected;  // the stage's message as the user reads it
+};
+
+class HarnessFailureTest : public ::testing::TestWithParam<HarnessFailureCase> {};
+
+TEST_P(HarnessFailureTest, EveryKindOfExceptionInEveryPhaseGivesTheExecutorsMessage) {
+  const HarnessFailureCase& c = GetParam();
+  const std::string yaml = "stage: test.fail\nid: boom\nparams: {" + std::string(c.parameter) +
+                           ": " + (std::string(c.parameter) == "at_frame" ? "0" : "true") + ", error: " + c.error + "}";
+  const std::string message = error_of([&] {
+    auto h = StageHarness::from_yaml(yaml, with_test_plugin());
+    h.push("in", TestNumber{1});
+    h.run_frame();
+    h.close();
+    h.metrics();
+  });
+  std::string head = "node 'boom' (stage test.fail, plugin test) failed in " + std::string(c.phase);
+  if (std::string(c.phase) == "process") head += " at frame 0";
+  EXPECT_EQ(message.rfind(head + ": ", 0), 0u) << message;
+  EXPECT_CONTAINS(message, c.expected);
+  EXPECT_EQ(message.find("OpenCV("), std::string::npos) << "OpenCV's banner leaked: " << message;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    PhasesAndErrorKinds, HarnessFailureTest,
+    ::testing::Values(HarnessFailureCase{"construct", "in_construct", "invalid_argument", "planned failure in construct"},
+                      HarnessFailureCase{"construct", "in_construct", "visionpipe", "planned failure in construct"},
+                      HarnessFailureCase{"open", "in_open", "cv", "check failed: planned failure in open"},
+                      HarnessFailureCase{"process", "at_frame", "bad_alloc", "out of memory (std::bad_alloc)"},
+                      HarnessFailureCase{"process", "at_frame", "cv", "check failed: planned failure at frame 0"},
+                      HarnessFailureCase{"process", "at_frame", "other", "unknown exception"},
+                      HarnessFailureCase{"close", "in_close", "std", "planned failure in close"},
+                      HarnessFailureCase{"metrics", "in_metrics", "invalid_argument", "planned failure in metrics"}),
+    [](const auto& info) { return std::string(info.param.phase) + "_" + info.param.error; });
+
+TEST(StageHarness, CvExceptionDetailIsTheSourceLocation) {
+  auto h = StageHarness::from_yaml("stage: test.fail\nparams: {at_frame: 0, error: cv}", with_test_plugin());
+  h.push("in", TestNumber{1});
+  try {
+    h.run_frame();
+    ADD_FAILURE() << "did not throw";
+  } catch (const Error& e) {
+    EXPECT_CONTAINS(e.detail(), "test_stages.cpp:");
+  }
+}
+
+TEST(StageHarness, AnUndeclaredMetricIsAFailureOfTheStage) {
+  auto h = StageHarness::from_yaml("stage: test.fail\nparams: {undeclared_metric: true}", with_test_plugin());
+  h.push("in", TestNumber{1});
+  ASSERT_TRUE(h.run_frame());
+  h.close();
+  const std::string message = error_of([&] { h.metrics(); });
+  EXPECT_CONTAINS(message, "failed in metrics");
+  EXPECT_CONTAINS(message, "stage test.fail (node 'test.fail')");
+  EXPECT_CONTAINS(message, "'undeclared_value'");
+  EXPECT_CONTAINS(message, "does not declare");
+}
+
+TEST(StageHarness, ParameterWarningsAreTheValidatorsDiagnostics) {
+  // test.params has no warn check; a real one: stereo.sgbm's working-range check.
+  auto h = StageHarness::from_yaml(
+      "stage: stereo.sgbm\nparams: {num_disparities: 16, working_distance_m: 0.2, baseline_m: 0.1, "
+      "horizontal_fov_deg: 90, image_width_px: 640}\n",
+      with_test_plugin());
+  ASSERT_EQ(h.parameter_warnings().size(), 1u);
+  EXPECT_CONTAINS(h.parameter_warnings()[0], "harness YAML:");
+  EXPECT_CONTAINS(h.parameter_warnings()[0], "warning: node 'stereo.sgbm', key 'num_disparities'");
+  EXPECT_CONTAINS(h.parameter_warnings()[0], "[param_warning]");
 }
 
 }  // namespace

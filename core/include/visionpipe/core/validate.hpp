@@ -55,6 +55,18 @@ struct ValidationResult {
 ValidationResult validate_pipeline(const ParseResult& parsed, const Registry& registry,
                                    const ValidateOptions& options = {});
 
+// The checks validate_pipeline makes of one node's parameters, for callers that check one node
+// (the one-stage test harness): unknown keys, each value, required ones, defaults, then the
+// stage's cross-parameter checks (errors and warnings). `pipeline_dir` resolves relative path
+// defaults; written paths resolve against their setting's base_dir.
+struct NodeParamsResult {
+  ParamValues values;  // complete when there is no error
+  std::vector<Diagnostic> diagnostics;
+};
+NodeParamsResult validate_node_params(const NodeDecl& node, const StageEntry& entry,
+                                      const std::filesystem::path& pipeline_dir,
+                                      const std::filesystem::path& output_dir);
+
 // Decode one YAML value against a parameter spec (type, range, choices, checks; paths resolved
 // against base_dir or output_dir). On failure returns nullopt and sets kind and message.
 std::optional<ParamValue> decode_param(const ParamSpec& spec, const YAML::Node& value,
