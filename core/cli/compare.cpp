@@ -191,6 +191,8 @@ int cmd_compare(const GlobalOptions& global, const CompareCommand& cmd) {
     const core::ValidationResult& validation = validations.back();
     if (validation.ok()) {
       run.description = validation.pipeline.description;
+      for (const core::ResolvedNode& node : validation.pipeline.nodes)
+        run.declared_metrics[node.id] = node.stage->info.contract.metrics;
       std::cerr << core::format_diagnostics(validation.diagnostics);  // warnings
     } else {
       run.status = RunStatus::kInvalid;

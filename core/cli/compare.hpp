@@ -3,7 +3,8 @@
 // report_html.cpp, its charts drawn by gnuplot in report_charts.cpp).
 //
 // The core knows nothing of any algorithm, and neither does this: a run is described by its
-// RunResult (per-stage timing, every node's final metrics), its trace (per-frame times) and the
+// RunResult (per-stage timing, every node's final metrics), the metrics its stages' contracts
+// declare (unit, which way is better, per-frame patterns), its trace (per-frame times) and the
 // files it wrote into its own folder (images shown side by side).
 #pragma once
 
@@ -18,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "visionpipe/core/executor.hpp"
+#include "visionpipe/core/metrics.hpp"
 
 namespace visionpipe::cli::compare {
 
@@ -63,6 +65,8 @@ struct ComparedRun {
   std::string error;               // why it is not kOk (diagnostics or the run's failure), one text
   std::filesystem::path run_dir;   // <report>/runs/<name>: the run's --output folder
   core::RunResult result;          // default (empty) when not run
+  // Node id -> the metrics its stage's contract declares (for every node of a valid pipeline).
+  std::map<std::string, std::vector<MetricSpec>> declared_metrics;
   FrameTimes frame_times;
   bool ran() const { return status == RunStatus::kOk || status == RunStatus::kFailed ||
                             status == RunStatus::kInterrupted; }
@@ -89,9 +93,15 @@ struct CompareReport {
 
 // Every metric of a run, flattened: "node.metric" -> value.
 std::map<std::string, double> flat_metrics(const ComparedRun& run);
-// Whether a metric is one of a per-frame series (eval.position's frame<k>_error_mm,
-// frame<k>_id<i>_error_mm): plotted, kept in the files, left out of the printed tables.
-bool is_per_frame_metric(const std::string& metric_name);
+// The declaration a flattened metric ("node.metric") of `run` matches, or nullopt.
+std::optional<core::MetricMatch> declared_metric(const ComparedRun& run, const std::string& flat_name);
+// The same, in the first run of the report that declares it (columns are the union over the runs).
+std::optional<core::MetricMatch> declared_metric(const CompareReport& report, const std::string& flat_name);
+// Whether a metric is one of a per-frame series: its declaration is a pattern with a {frame}
+// placeholder. Plotted, kept in the files, left out of the printed tables.
+bool is_per_frame_metric(const core::MetricMatch& match);
+// "lower is better", "higher is better", or "" for MetricGoal::kNone.
+std::string goal_text(MetricGoal goal);
 
 // One row per pipeline: name, file, status, frames, wall_ms, frames_per_second, frame compute and
 // latency median/p95, then <node>.p50_ms / <node>.p95_ms per stage and <node>.<metric> per metric

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <fstream>
 #include <iomanip>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -86,18 +85,33 @@ std::map<std::string, double> flat_metrics(const ComparedRun& run) {
   return flat;
 }
 
-bool is_per_frame_metric(const std::string& metric_name) {
-  static const std::regex kPerFrame(R"(^frame[0-9]+_(id-?[0-9]+_)?error_mm$)");
-  return std::regex_match(metric_name, kPerFrame);
+std::optional<core::MetricMatch> declared_metric(const ComparedRun& run, const std::string& flat_name) {
+  // Node ids hold no '.', so the first one ends the node part; metric names may hold more.
+  const auto dot = flat_name.find('.');
+  if (dot == std::string::npos) return std::nullopt;
+  const auto specs = run.declared_metrics.find(flat_name.substr(0, dot));
+  if (specs == run.declared_metrics.end()) return std::nullopt;
+  return core::find_metric_spec(specs->second, std::string_view(flat_name).substr(dot + 1));
+}
+
+std::optional<core::MetricMatch> declared_metric(const CompareReport& report, const std::string& flat_name) {
+  for (const ComparedRun& run : report.runs)
+    if (auto match = declared_metric(run, flat_name)) return match;
+  return std::nullopt;
+}
+
+bool is_per_frame_metric(const core::MetricMatch& match) { return match.placeholders.count("frame") > 0; }
+
+std::string goal_text(MetricGoal goal) {
+  switch (goal) {
+    case MetricGoal::kLower: return "lower is better";
+    case MetricGoal::kHigher: return "higher is better";
+    case MetricGoal::kNone: break;
+  }
+  return "";
 }
 
 namespace {
-
-// "node.metric" -> the metric part.
-std::string metric_part(const std::string& flat_name) {
-  const auto dot = flat_name.find('.');
-  return dot == std::string::npos ? flat_name : flat_name.substr(dot + 1);
-}
 
 // Stage columns and metric columns: the union over the runs, stages in node order of the first run
 // that has them, metrics sorted.
@@ -224,6 +238,15 @@ json summary_json(const CompareReport& report) {
       }
       p["metrics"] = std::move(metrics);
     }
+    // What the stages declare about their metrics, so that tools need not guess from the names.
+    json declared = json::object();
+    for (const auto& [node, specs] : run.declared_metrics) {
+      json list = json::array();
+      for (const MetricSpec& spec : specs)
+        list.push_back({{"name", spec.name}, {"unit", spec.unit}, {"goal", to_string(spec.goal)}, {"doc", spec.doc}});
+      if (!list.empty()) declared[node] = std::move(list);
+    }
+    p["declared_metrics"] = std::move(declared);
     pipelines.push_back(std::move(p));
   }
   json j = {{"created", report.created_utc},
@@ -264,16 +287,21 @@ void print_summary(const CompareReport& report, std::ostream& out) {
   const Columns columns = columns_of(report);
   std::vector<std::string> header = {"metric"};
   for (const ComparedRun& run : report.runs) header.push_back(run.name);
+  header.insert(header.begin() + 1, {"unit", "better"});
   TextTable metrics(header);
   std::vector<std::map<std::string, double>> flat;
   for (const ComparedRun& run : report.runs) flat.push_back(flat_metrics(run));
   std::size_t per_frame = 0;
   for (const std::string& name : columns.metrics) {
-    if (is_per_frame_metric(metric_part(name))) {
+    const auto declared = declared_metric(report, name);
+    if (declared && is_per_frame_metric(*declared)) {
       ++per_frame;
       continue;
     }
-    std::vector<std::string> row = {name};
+    std::vector<std::string> row = {name, declared ? declared->spec->unit : "",
+                                    declared && declared->spec->goal != MetricGoal::kNone
+                                        ? to_string(declared->spec->goal)
+                                        : ""};
     for (const auto& values : flat) {
       const auto it = values.find(name);
       row.push_back(it == values.end() ? "-" : metric_text(it->second));
@@ -285,7 +313,7 @@ void print_summary(const CompareReport& report, std::ostream& out) {
     metrics.print(out);
   }
   if (per_frame)
-    out << "(" << per_frame << " per-frame error metrics are in summary.csv/json and plotted in index.html)\n";
+    out << "(" << per_frame << " per-frame metrics are in summary.csv/json and plotted in index.html)\n";
 }
 
 }  // namespace visionpipe::cli::compare

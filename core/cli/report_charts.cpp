@@ -11,9 +11,9 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
-#include <regex>
 #include <set>
 #include <sstream>
+#include <tuple>
 #include <system_error>
 
 #include "compare.hpp"
@@ -62,25 +62,20 @@ std::string metric_part(const std::string& flat_name) {
 }
 std::string node_part(const std::string& flat_name) { return flat_name.substr(0, flat_name.find('.')); }
 
-// Error-like metrics, by name: what the evaluation stages report (bad-pixel rates, errors, RMSE,
-// density). Counts are not charted.
-bool is_error_metric(const std::string& metric) {
-  static const std::regex kError(R"((^|_)(bad|error|err|rmse|mae|density|outlier|outliers|invalid|accuracy|recall|precision)(_|$))",
-                                 std::regex::icase);
-  if (is_per_frame_metric(metric)) return false;
-  if (metric.size() >= 6 && metric.compare(metric.size() - 6, 6, "_count") == 0) return false;
-  return std::regex_search(metric, kError);
-}
-
-// The unit a metric name ends with (names carry their unit: bad_1px_pct, rmse_mm).
-std::string unit_of(const std::string& metric) {
-  const auto underscore = metric.rfind('_');
-  return underscore == std::string::npos ? "" : metric.substr(underscore + 1);
-}
-
+// How a declared unit reads on an axis.
 std::string unit_label(const std::string& unit) {
   if (unit == "pct") return "%";
   return unit;
+}
+
+// "Node 'score', in % (lower is better)", "Node 'locate', per frame, in mm (lower is better)":
+// what a chart of declared metrics shows.
+std::string chart_title(const std::string& node, const std::string& what, const std::string& unit, MetricGoal goal) {
+  std::string title = "Node '" + node + "'";
+  if (!what.empty()) title += ", " + what;
+  if (!unit.empty()) title += ", in " + unit_label(unit);
+  if (goal != MetricGoal::kNone) title += " (" + goal_text(goal) + ")";
+  return title;
 }
 
 class ScriptBuilder {
@@ -292,19 +287,29 @@ std::vector<Chart> render_charts(const CompareReport& report, const HtmlOptions&
     if (!nodes.empty()) script.bars("Median time per stage (ms)", "ms", nodes, series, values, nodes.size() > 6);
   }
 
-  // Error metrics, one chart per node and unit (at most kMaxBarsPerChart metrics each).
+  // Metrics whose declaration says which way is better, one chart per node, unit and goal (at most
+  // kMaxBarsPerChart metrics each); kNone metrics (counts, settings) are in the tables only.
   {
     std::vector<std::map<std::string, double>> flat;
     for (const ComparedRun* run : ran) flat.push_back(flat_metrics(*run));
-    std::map<std::pair<std::string, std::string>, std::vector<std::string>> groups;  // (node, unit) -> names
+    struct Group {
+      std::string node;
+      std::string unit;
+      MetricGoal goal;
+      bool operator<(const Group& o) const {
+        return std::tie(node, unit, goal) < std::tie(o.node, o.unit, o.goal);
+      }
+    };
+    std::map<Group, std::vector<std::string>> groups;
     std::set<std::string> seen;
-    for (const auto& metrics : flat)
-      for (const auto& [name, value] : metrics)
-        if (is_error_metric(metric_part(name)) && seen.insert(name).second)
-          groups[{node_part(name), unit_of(metric_part(name)) +
-                                       (metric_part(name).find("density") != std::string::npos ? " density" : "")}]
-              .push_back(name);
-    for (auto& [key, names] : groups) {
+    for (size_t k = 0; k < ran.size(); ++k)
+      for (const auto& [name, value] : flat[k]) {
+        const auto declared = declared_metric(*ran[k], name);
+        if (!declared || declared->spec->goal == MetricGoal::kNone || is_per_frame_metric(*declared)) continue;
+        if (seen.insert(name).second)
+          groups[{node_part(name), declared->spec->unit, declared->spec->goal}].push_back(name);
+      }
+    for (auto& [group, names] : groups) {
       std::sort(names.begin(), names.end());
       const size_t parts = (names.size() + kMaxBarsPerChart - 1) / kMaxBarsPerChart;
       for (size_t part = 0; part < parts; ++part) {
@@ -319,45 +324,65 @@ std::vector<Chart> render_charts(const CompareReport& report, const HtmlOptions&
           }
           values.push_back(std::move(row));
         }
-        // key.second: the unit, with " density" when these are the density metrics (higher is
-        // better, unlike the error rates beside them: a chart of their own).
-        const std::string unit = key.second.substr(0, key.second.find(' '));
-        const bool density = key.second.find(" density") != std::string::npos;
-        std::string title = "Node '" + key.first + "'" + (density ? ", density" : ", error metrics") +
-                            (unit.empty() ? "" : " in " + unit_label(unit));
+        std::string title = chart_title(group.node, "", group.unit, group.goal);
         if (parts > 1) title += " (" + std::to_string(part + 1) + "/" + std::to_string(parts) + ")";
-        script.bars(title, unit_label(unit), rows, series, values, true);
+        script.bars(title, unit_label(group.unit), rows, series, values, true);
       }
     }
   }
 
-  // Localization: error per position (frame), from the per-frame metrics eval.position reports
-  // (frame<k>_error_mm, frame<k>_id<i>_error_mm), else from per-frame CSV tables in the run's folder
-  // with frame_index and error_mm columns (io.metrics_writer fed by eval.position).
+  // Per-frame series: metrics whose declaration is a pattern with a {frame} placeholder, one chart
+  // per node, unit and goal; one line per run and per value of the other placeholders. A run
+  // without any falls back to per-frame CSV tables in its folder with frame_index and error_mm
+  // columns (io.metrics_writer's files).
   {
-    static const std::regex kPerFrame(R"(^frame([0-9]+)_(?:id(-?[0-9]+)_)?error_mm$)");
-    std::vector<std::string> names, colours;
-    std::vector<std::vector<std::pair<double, double>>> points;
+    struct SeriesChart {
+      std::string node, unit;
+      MetricGoal goal = MetricGoal::kNone;
+      bool from_files = false;  // the CSV fallback
+      std::vector<std::string> names, colours;
+      std::vector<std::vector<std::pair<double, double>>> points;
+    };
+    std::map<std::string, SeriesChart> charts;  // "node/unit/goal" -> chart, in that order
     for (size_t k = 0; k < ran.size(); ++k) {
-      std::map<std::string, std::vector<std::pair<double, double>>> by_series;  // "node id<i>" -> points
+      std::map<std::string, std::map<std::string, std::vector<std::pair<double, double>>>> by_chart;
+      std::map<std::string, SeriesChart> heads;
       for (const auto& [node, metrics] : ran[k]->result.metrics)
         for (const auto& [name, value] : metrics) {
-          std::smatch m;
-          if (!std::regex_match(name, m, kPerFrame)) continue;
-          const std::string key = node + (m[2].matched ? " id " + m[2].str() : "");
-          by_series[key].emplace_back(std::stod(m[1].str()), value);
+          const auto declared = declared_metric(*ran[k], node + "." + name);
+          if (!declared || !is_per_frame_metric(*declared)) continue;
+          const std::string key = node + "/" + declared->spec->unit + "/" + to_string(declared->spec->goal);
+          heads[key] = SeriesChart{node, declared->spec->unit, declared->spec->goal, false, {}, {}, {}};
+          std::string line;  // the other placeholders: "id 3"
+          for (const auto& [placeholder, text] : declared->placeholders)
+            if (placeholder != "frame") line += (line.empty() ? "" : ", ") + placeholder + " " + text;
+          by_chart[key][line].emplace_back(std::stod(declared->placeholders.at("frame")), value);
         }
-      if (by_series.empty()) by_series = error_tables(ran[k]->run_dir);
-      for (auto& [key, pts] : by_series) {
-        std::sort(pts.begin(), pts.end());
-        names.push_back(by_series.size() == 1 ? ran[k]->name : ran[k]->name + " (" + key + ")");
-        colours.push_back(series[k].second);
-        points.push_back(std::move(pts));
+      if (by_chart.empty()) {
+        auto tables = error_tables(ran[k]->run_dir);
+        if (!tables.empty()) {
+          const std::string key;  // before every node's key: node ids are not empty
+          heads[key] = SeriesChart{"", "mm", MetricGoal::kLower, true, {}, {}, {}};
+          for (auto& [file, pts] : tables) by_chart[key][file] = std::move(pts);
+        }
+      }
+      for (auto& [key, lines] : by_chart) {
+        SeriesChart& chart = charts.try_emplace(key, heads[key]).first->second;
+        for (auto& [line, pts] : lines) {
+          std::sort(pts.begin(), pts.end());
+          chart.names.push_back(lines.size() == 1 && line.empty() ? ran[k]->name : ran[k]->name + " (" + line + ")");
+          chart.colours.push_back(series[k].second);
+          chart.points.push_back(std::move(pts));
+        }
       }
     }
-    if (!points.empty())
-      script.lines("Position error per frame (mm)", "frame (one target position each)", "error (mm)", names,
-                   colours, points);
+    for (const auto& entry : charts) {
+      const SeriesChart& chart = entry.second;
+      const std::string title = chart.from_files
+                                    ? "error_mm per frame, from the runs' per-frame CSV tables (lower is better)"
+                                    : chart_title(chart.node, "per frame", chart.unit, chart.goal);
+      script.lines(title, "frame", unit_label(chart.unit), chart.names, chart.colours, chart.points);
+    }
   }
 
   std::error_code ec;

@@ -284,14 +284,20 @@ std::string build_html_report(const CompareReport& report, const HtmlOptions& op
   std::vector<std::map<std::string, double>> flat;
   for (const ComparedRun& run : report.runs) {
     flat.push_back(flat_metrics(run));
-    for (const auto& [name, value] : flat.back())
-      if (!is_per_frame_metric(name.substr(name.find('.') + 1))) names.insert(name);
+    for (const auto& [name, value] : flat.back()) {
+      const auto declared = declared_metric(run, name);
+      if (!declared || !is_per_frame_metric(*declared)) names.insert(name);
+    }
   }
-  h << "<h2>Metrics</h2>\n<table>\n<tr><th class=\"text\">node.metric</th>";
+  h << "<h2>Metrics</h2>\n<table>\n<tr><th class=\"text\">node.metric</th><th class=\"text\">unit</th>"
+       "<th class=\"text\">better</th>";
   for (const ComparedRun& run : report.runs) h << "<th>" << escape(run.name) << "</th>";
   h << "</tr>\n";
   for (const std::string& name : names) {
-    h << "<tr><td class=\"text\">" << escape(name) << "</td>";
+    const auto declared = declared_metric(report, name);
+    h << "<tr><td class=\"text\">" << escape(name) << "</td><td class=\"text\">"
+      << escape(declared ? declared->spec->unit : "") << "</td><td class=\"text\">"
+      << escape(declared ? goal_text(declared->spec->goal) : "") << "</td>";
     for (const auto& values : flat) {
       const auto it = values.find(name);
       h << "<td>" << (it == values.end() ? "-" : metric_text(it->second)) << "</td>";

@@ -271,6 +271,19 @@ TEST_F(CompareTest, TwoMatchersGiveTablesAndARenderedReport) {
   EXPECT_THAT(html, HasSubstr("swatch/swatch_000000.png</code> <span class=\"note\">(identical in every run)"));
   EXPECT_THAT(html, HasSubstr("disparity/disparity_000001.png"));
   EXPECT_THAT(html, HasSubstr("data:image/svg+xml;base64,"));
+  // Units and goals come from eval.disparity's declarations: the error rates and the density are
+  // charted apart, each titled with which way is better; counts are listed, not charted.
+  EXPECT_THAT(html, HasSubstr("<figcaption>Node 'score', in % (lower is better)</figcaption>"));
+  EXPECT_THAT(html, HasSubstr("<figcaption>Node 'score', in % (higher is better)</figcaption>"));
+  EXPECT_THAT(html, Not(HasSubstr("<figcaption>Node 'score', in count")));
+  EXPECT_THAT(html, HasSubstr("<td class=\"text\">score.bad_1px_pct</td><td class=\"text\">pct</td>"
+                              "<td class=\"text\">lower is better</td>"));
+  const auto& declared = summary.at("pipelines")[0].at("declared_metrics").at("score");
+  const auto bad = std::find_if(declared.begin(), declared.end(),
+                                [](const auto& m) { return m.at("name") == "bad_1px_pct"; });
+  ASSERT_NE(bad, declared.end());
+  EXPECT_EQ(bad->at("unit"), "pct");
+  EXPECT_EQ(bad->at("goal"), "lower");
 
   // Rendered: the swatch's magenta (one 160 x 160 image at least: CSS min-width 160 px) and the
   // bars of both pipelines' colours (four time bars each, plus stage and metric bars) are on screen.
