@@ -2,7 +2,7 @@
 # tests and the benchmark can call them directly (energy per move, solver comparison).
 add_library(visionpipe_stereo_gc_lib STATIC gc_matcher.cpp gc_maxflow.cpp)
 target_include_directories(visionpipe_stereo_gc_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(visionpipe_stereo_gc_lib PUBLIC opencv_core PRIVATE Boost::headers)
+target_link_libraries(visionpipe_stereo_gc_lib PUBLIC opencv_core PRIVATE visionpipe::sdk Boost::headers)
 target_compile_options(visionpipe_stereo_gc_lib PRIVATE ${VISIONPIPE_WARNINGS})
 set_target_properties(visionpipe_stereo_gc_lib PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)

@@ -154,27 +154,24 @@ void GraphCutMatcher::process(ProcessContext& ctx) {
   out.num_disparities = params_.num_disparities;
   out.camera = params_.view == "right" ? right.camera : left.camera;
   const bool right_view = params_.view == "right";
+  // A pair GcMatcher refuses is a visionpipe::Error; the executor names the frame.
   gc::GcResult result;
-  try {
-    if (!roi) {
-      result = match_checked(in.left, in.right, right_view, ctx, out.values);
-    } else {
-      out.values.create(in.left.size(), CV_32FC1);
-      out.values.setTo(Disparity::kInvalid);
-      const RoiPlan plan = plan_roi(roi->rect, in.left.size(), params_.min_disparity, params_.num_disparities,
-                                    params_.roi_context, /*min_size=*/2);
-      ++roi_frames_;
-      if (plan.roi.empty()) {
-        ++frames_;
-        ctx.put(kDisparity, std::move(out));
-        return;
-      }
-      cv::Mat crop_values;
-      result = match_checked(in.left(plan.crop), in.right(plan.crop), false, ctx, crop_values);
-      crop_values(cv::Rect(plan.roi.tl() - plan.crop.tl(), plan.roi.size())).copyTo(out.values(plan.roi));
+  if (!roi) {
+    result = match_checked(in.left, in.right, right_view, ctx, out.values);
+  } else {
+    out.values.create(in.left.size(), CV_32FC1);
+    out.values.setTo(Disparity::kInvalid);
+    const RoiPlan plan = plan_roi(roi->rect, in.left.size(), params_.min_disparity, params_.num_disparities,
+                                  params_.roi_context, /*min_size=*/2);
+    ++roi_frames_;
+    if (plan.roi.empty()) {
+      ++frames_;
+      ctx.put(kDisparity, std::move(out));
+      return;
     }
-  } catch (const std::invalid_argument& e) {
-    VP_THROW("frame " << frame << ": " << e.what());
+    cv::Mat crop_values;
+    result = match_checked(in.left(plan.crop), in.right(plan.crop), false, ctx, crop_values);
+    crop_values(cv::Rect(plan.roi.tl() - plan.crop.tl(), plan.roi.size())).copyTo(out.values(plan.roi));
   }
   if (result.cancelled) {
     ++cancelled_frames_;  // the run is stopping: the half-optimised map is not emitted

@@ -1,5 +1,7 @@
 #include "gc_matcher.hpp"
 
+#include <visionpipe/error.hpp>
+
 #include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
@@ -102,11 +104,11 @@ std::int64_t GcMatcher::energy_internal(const std::vector<std::int16_t>& labels)
 }
 
 double GcMatcher::energy(const cv::Mat& labels) const {
-  if (labels.type() != CV_16SC1 || labels.cols != width_ || labels.rows != height_)
-    throw std::invalid_argument("gc: labels must be CV_16SC1 of the size last matched");
+  VP_CHECK(labels.type() == CV_16SC1 && labels.cols == width_ && labels.rows == height_,
+           "gc: labels must be CV_16SC1 of the size last matched");
   std::vector<std::int16_t> flat(labels.begin<std::int16_t>(), labels.end<std::int16_t>());
   for (const std::int16_t l : flat)
-    if (l < 0 || l >= options_.num_disparities) throw std::invalid_argument("gc: label out of range");
+    VP_CHECK(l >= 0 && l < options_.num_disparities, "gc: label " << l << " out of range [0, " << options_.num_disparities << ")");
   return static_cast<double>(energy_internal(flat)) / 2.0;
 }
 
@@ -122,20 +124,20 @@ std::size_t GcMatcher::memory_bytes() const {
 
 GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOptions& options,
                           const std::function<bool()>& cancelled) {
-  if (left.empty() || left.size() != right.size() || left.type() != right.type() ||
-      (left.type() != CV_8UC1 && left.type() != CV_8UC3))
-    throw std::invalid_argument("gc: the pair must be two non-empty 8-bit gray or BGR images of one size and type");
-  if (options.num_disparities < 1 || options.num_disparities > 32767)
-    throw std::invalid_argument("gc: num_disparities must be in [1, 32767], got " +
-                                std::to_string(options.num_disparities));
-  if (options.data_truncation < 1 || options.data_truncation > 255 || options.lambda < 0 || options.edge_factor < 1 ||
-      options.smoothness_truncation < 1 || options.max_cycles < 1 || options.edge_threshold < 0)
-    throw std::invalid_argument("gc: an option is out of range (see GcOptions)");
+  VP_CHECK(!left.empty() && left.size() == right.size() && left.type() == right.type() &&
+               (left.type() == CV_8UC1 || left.type() == CV_8UC3),
+           "gc: the pair must be two non-empty 8-bit gray or BGR images of one size and type");
+  VP_CHECK(options.num_disparities >= 1 && options.num_disparities <= 32767,
+           "gc: num_disparities must be in [1, 32767], got " << options.num_disparities);
+  VP_CHECK(options.data_truncation >= 1 && options.data_truncation <= 255 && options.lambda >= 0 &&
+               options.edge_factor >= 1 && options.smoothness_truncation >= 1 && options.max_cycles >= 1 &&
+               options.edge_threshold >= 0,
+           "gc: an option is out of range (see GcOptions)");
   // w_pq * V must stay far from int32 overflow in the cut capacities: 2 * lambda * factor * V * 4.
-  if (static_cast<std::int64_t>(options.lambda) * options.edge_factor *
-          (options.smoothness == Smoothness::kPotts ? 1 : options.smoothness_truncation) >
-      (1 << 24))
-    throw std::invalid_argument("gc: lambda * edge_factor * smoothness_truncation must be <= 2^24");
+  VP_CHECK(static_cast<std::int64_t>(options.lambda) * options.edge_factor *
+                   (options.smoothness == Smoothness::kPotts ? 1 : options.smoothness_truncation) <=
+               (1 << 24),
+           "gc: lambda * edge_factor * smoothness_truncation must be <= 2^24");
   options_ = options;
   width_ = left.cols;
   height_ = left.rows;

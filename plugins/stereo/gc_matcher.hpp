@@ -69,8 +69,8 @@ struct GcResult {
   double final_energy() const { return energy_per_move.empty() ? initial_energy : energy_per_move.back(); }
 };
 
-// Matches a rectified 8-bit pair (gray or BGR, same size and type; checked with exceptions of type
-// std::invalid_argument). Scratch memory is kept between calls.
+// Matches a rectified 8-bit pair (gray or BGR, same size and type; checked with VP_CHECK, so a
+// bad pair is a visionpipe::Error). Scratch memory is kept between calls.
 class GcMatcher {
  public:
   GcMatcher();
