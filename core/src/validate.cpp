@@ -14,6 +14,8 @@
 #include <system_error>
 #include <utility>
 
+#include "stage_failure.hpp"
+
 namespace visionpipe::core {
 
 namespace fs = std::filesystem;
@@ -55,6 +57,17 @@ const ParamSpec* find_param(const std::vector<ParamSpec>& params, const std::str
   return nullptr;
 }
 
+Diagnostic error_diagnostic(const char* kind, SourceLoc loc, std::string node_id, std::string key,
+                            std::string message) {
+  Diagnostic d;
+  d.kind = kind;
+  d.loc = std::move(loc);
+  d.node_id = std::move(node_id);
+  d.key = std::move(key);
+  d.message = std::move(message);
+  return d;
+}
+
 class Validator {
  public:
   Validator(const ParseResult& parsed, const Registry& registry, const ValidateOptions& options)
@@ -88,13 +101,8 @@ class Validator {
 
  private:
   void add(const char* kind, SourceLoc loc, std::string node_id, std::string key, std::string message) {
-    Diagnostic d;
-    d.kind = kind;
-    d.loc = std::move(loc);
-    d.node_id = std::move(node_id);
-    d.key = std::move(key);
-    d.message = std::move(message);
-    diagnostics_.push_back(std::move(d));
+    diagnostics_.push_back(
+        error_diagnostic(kind, std::move(loc), std::move(node_id), std::move(key), std::move(message)));
   }
 
   // The parser keeps ids unique; a document built by other means is checked all the same.
@@ -126,84 +134,11 @@ class Validator {
   }
 
   void check_params(size_t i, const StageEntry& entry) {
-    const NodeDecl& node = *nodes_[i];
-    const Contract& contract = entry.info.contract;
-    ParamValues values;
-    bool all_decoded = true;
-    for (const auto& [key, setting] : node.params) {
-      const ParamSpec* spec = find_param(contract.params, key);
-      if (!spec) {
-        std::vector<std::string> names;
-        for (const auto& p : contract.params) names.push_back(p.name);
-        add(kind::kUnknownKey, setting.key_loc.line ? setting.key_loc : setting.loc, node.id, key,
-            with_suggestion("stage " + node.stage + " has no parameter '" + key + "' (parameters: " +
-                                join_names(names) + ")",
-                            nearest_name(key, names)));
-        continue;
-      }
-      std::string error_kind, error_message;
-      auto value = decode_param(*spec, setting.value, setting.base_dir, output_dir_, error_kind, error_message);
-      if (!value) {
-        all_decoded = false;
-        add(error_kind.empty() ? kind::kWrongType : error_kind.c_str(), setting.loc, node.id, key, error_message);
-        continue;
-      }
-      if (check_input_files_) check_input_files(node, key, *spec, *value, setting.loc);
-      values.set(key, std::move(*value));
-    }
-    for (const auto& spec : contract.params) {
-      if (node.params.count(spec.name)) continue;
-      if (spec.required) {
-        all_decoded = false;
-        add(kind::kMissingParam, node.loc, node.id, spec.name,
-            "required parameter '" + spec.name + "' (" + to_string(spec.type) + ") is not set" +
-                (spec.doc.empty() ? std::string() : ": " + spec.doc));
-        continue;
-      }
-      ParamValue value = resolve_default_path(spec, pipeline_dir_, output_dir_);
-      if (check_input_files_) check_input_files(node, spec.name, spec, value, node.loc);
-      values.set(spec.name, std::move(value));
-    }
-    // Cross checks assume every field holds a valid value.
-    if (all_decoded && contract.check_params) {
-      std::vector<ParamIssue> issues;
-      try {
-        issues = contract.check_params(values);
-      } catch (const std::exception& e) {
-        issues.push_back({"", std::string("the stage's parameter check failed: ") + e.what()});
-      }
-      for (const auto& issue : issues) {
-        auto setting = node.params.find(issue.key);
-        const SourceLoc where = setting != node.params.end() ? setting->second.loc : node.loc;
-        if (issue.severity == IssueSeverity::kWarning) {
-          add(kind::kParamWarning, where, node.id, issue.key, issue.message);
-          diagnostics_.back().severity = Severity::kWarning;
-        } else {
-          add(kind::kOutOfRange, where, node.id, issue.key, issue.message);
-        }
-      }
-    }
-    params_[i] = std::move(values);
+    NodeParamsResult checked = validate_node_params(*nodes_[i], entry, pipeline_dir_, output_dir_, check_input_files_);
+    for (Diagnostic& d : checked.diagnostics) diagnostics_.push_back(std::move(d));
+    params_[i] = std::move(checked.values);
   }
 
-  // An input path (kPath, kPathList) must name something that exists now, a glob must match;
-  // an empty path means "not given". Stages mark the paths an earlier run may write (may_not_exist).
-  void check_input_files(const NodeDecl& node, const std::string& key, const ParamSpec& spec,
-                         const ParamValue& value, const SourceLoc& loc) {
-    if (spec.may_not_exist) return;
-    if (spec.type == ParamType::kPath) {
-      if (const auto* path = std::get_if<std::string>(&value)) {
-        if (std::string problem = missing_input(*path); !problem.empty())
-          add(kind::kMissingFile, loc, node.id, key, problem);
-      }
-    } else if (spec.type == ParamType::kPathList) {
-      if (const auto* paths = std::get_if<std::vector<std::string>>(&value)) {
-        for (size_t e = 0; e < paths->size(); ++e)
-          if (std::string problem = missing_input((*paths)[e]); !problem.empty())
-            add(kind::kMissingFile, loc, node.id, key, "element " + std::to_string(e + 1) + ": " + problem);
-      }
-    }
-  }
 
   void check_inputs(size_t i, const StageEntry* entry) {
     const NodeDecl& node = *nodes_[i];
@@ -449,6 +384,92 @@ std::vector<std::string> port_names(const std::vector<PortSpec>& ports) {
   std::vector<std::string> names;
   for (const auto& p : ports) names.push_back(p.name);
   return names;
+}
+
+NodeParamsResult validate_node_params(const NodeDecl& node, const StageEntry& entry, const fs::path& pipeline_dir,
+                                      const fs::path& output_dir, bool check_input_files) {
+  NodeParamsResult result;
+  const auto add = [&result](const char* kind, SourceLoc loc, std::string node_id, std::string key,
+                             std::string message) {
+    result.diagnostics.push_back(
+        error_diagnostic(kind, std::move(loc), std::move(node_id), std::move(key), std::move(message)));
+  };
+  // An input path (kPath, kPathList) must name something that exists now, a glob must match;
+  // an empty path means "not given". Stages mark the paths an earlier run may write (may_not_exist).
+  const auto check_files = [&](const std::string& key, const ParamSpec& spec, const ParamValue& value,
+                               const SourceLoc& loc) {
+    if (!check_input_files || spec.may_not_exist) return;
+    if (spec.type == ParamType::kPath) {
+      if (const auto* path = std::get_if<std::string>(&value)) {
+        if (std::string problem = missing_input(*path); !problem.empty())
+          add(kind::kMissingFile, loc, node.id, key, problem);
+      }
+    } else if (spec.type == ParamType::kPathList) {
+      if (const auto* paths = std::get_if<std::vector<std::string>>(&value)) {
+        for (size_t e = 0; e < paths->size(); ++e)
+          if (std::string problem = missing_input((*paths)[e]); !problem.empty())
+            add(kind::kMissingFile, loc, node.id, key, "element " + std::to_string(e + 1) + ": " + problem);
+      }
+    }
+  };
+  const Contract& contract = entry.info.contract;
+  ParamValues values;
+  bool all_decoded = true;
+  for (const auto& [key, setting] : node.params) {
+    const ParamSpec* spec = find_param(contract.params, key);
+    if (!spec) {
+      std::vector<std::string> names;
+      for (const auto& p : contract.params) names.push_back(p.name);
+      add(kind::kUnknownKey, setting.key_loc.line ? setting.key_loc : setting.loc, node.id, key,
+          with_suggestion("stage " + node.stage + " has no parameter '" + key + "' (parameters: " +
+                              join_names(names) + ")",
+                          nearest_name(key, names)));
+      continue;
+    }
+    std::string error_kind, error_message;
+    auto value = decode_param(*spec, setting.value, setting.base_dir, output_dir, error_kind, error_message);
+    if (!value) {
+      all_decoded = false;
+      add(error_kind.empty() ? kind::kWrongType : error_kind.c_str(), setting.loc, node.id, key, error_message);
+      continue;
+    }
+    check_files(key, *spec, *value, setting.loc);
+    values.set(key, std::move(*value));
+  }
+  for (const auto& spec : contract.params) {
+    if (node.params.count(spec.name)) continue;
+    if (spec.required) {
+      all_decoded = false;
+      add(kind::kMissingParam, node.loc, node.id, spec.name,
+          "required parameter '" + spec.name + "' (" + to_string(spec.type) + ") is not set" +
+              (spec.doc.empty() ? std::string() : ": " + spec.doc));
+      continue;
+    }
+    ParamValue value = resolve_default_path(spec, pipeline_dir, output_dir);
+    check_files(spec.name, spec, value, node.loc);
+    values.set(spec.name, std::move(value));
+  }
+  // Cross checks assume every field holds a valid value.
+  if (all_decoded && contract.check_params) {
+    std::vector<ParamIssue> issues;
+    try {
+      issues = contract.check_params(values);
+    } catch (...) {
+      issues.push_back({"", "the stage's parameter check failed: " + internal::describe_current_exception().message});
+    }
+    for (const auto& issue : issues) {
+      auto setting = node.params.find(issue.key);
+      const SourceLoc where = setting != node.params.end() ? setting->second.loc : node.loc;
+      if (issue.severity == IssueSeverity::kWarning) {
+        add(kind::kParamWarning, where, node.id, issue.key, issue.message);
+        result.diagnostics.back().severity = Severity::kWarning;
+      } else {
+        add(kind::kOutOfRange, where, node.id, issue.key, issue.message);
+      }
+    }
+  }
+  result.values = std::move(values);
+  return result;
 }
 
 ValidationResult validate_pipeline(const ParseResult& parsed, const Registry& registry,

@@ -9,6 +9,7 @@ namespace visionpipe {
 
 // 2: ParamIssue gained a severity (ParamBinder::warn_check).
 // 3: ParamSpec gained may_not_exist (validate checks input paths).
+//    Contract gained `metrics` (MetricSpec: the metrics a stage declares).
 inline constexpr int kApiVersion = 3;
 inline constexpr const char* kVersion = "0.1.0";
 
