@@ -35,11 +35,17 @@ nlohmann::json param_to_json(const ParamSpec& spec) {
                       {"default", param_value_to_json(spec.default_value)},
                       {"unit", spec.unit},
                       {"doc", spec.doc},
-                      {"checks", check_docs(spec)}};
+                      {"checks", check_docs(spec)},
+                      {"deprecated_aliases", spec.deprecated_aliases}};
   j["min"] = spec.min ? nlohmann::json(*spec.min) : nlohmann::json(nullptr);
   j["max"] = spec.max ? nlohmann::json(*spec.max) : nlohmann::json(nullptr);
   if (spec.type == ParamType::kEnum) j["choices"] = spec.choices;
   return j;
+}
+
+// A stage or parameter with its former names, which pipelines may still use for one release.
+std::string with_former_names(const std::string& name, const std::vector<std::string>& former) {
+  return former.empty() ? name : name + " (formerly " + join(former, ", ") + ")";
 }
 
 // Empty cells would make the columns hard to follow.
@@ -67,7 +73,9 @@ int cmd_plugins(const GlobalOptions& global, const PluginsCommand& cmd) {
       nlohmann::json stages = nlohmann::json::array();
       for (const auto& name : p.stages) {
         const core::StageEntry* entry = registry->find_stage(name);
-        stages.push_back({{"name", name}, {"summary", entry ? entry->info.summary : ""}});
+        stages.push_back({{"name", name},
+                          {"summary", entry ? entry->info.summary : ""},
+                          {"deprecated_names", entry ? entry->info.deprecated_names : std::vector<std::string>{}}});
       }
       out["plugins"].push_back({{"file", p.file.string()},
                                 {"name", p.name},
@@ -93,7 +101,8 @@ int cmd_plugins(const GlobalOptions& global, const PluginsCommand& cmd) {
       TextTable stages({"stage", "summary"});
       for (const auto& name : p.stages) {
         const core::StageEntry* entry = registry->find_stage(name);
-        stages.add_row({name, entry ? entry->info.summary : ""});
+        stages.add_row({entry ? with_former_names(name, entry->info.deprecated_names) : name,
+                        entry ? entry->info.summary : ""});
       }
       if (stages.empty()) std::cout << "  (no stages)\n";
       else stages.print(std::cout, "  ");
@@ -119,9 +128,12 @@ int cmd_describe(const GlobalOptions& global, const DescribeCommand& cmd) {
   }
   const StageInfo& info = entry->info;
   const core::PluginRecord* plugin = find_plugin_record(*registry, entry->plugin_file);
+  if (info.name != cmd.stage)
+    std::cerr << "visionpipe: warning: stage '" << cmd.stage << "' is deprecated: use '" << info.name
+              << "' (the old name goes in the next release); describing " << info.name << "\n";
 
   if (cmd.format == Format::kJson) {
-    nlohmann::json out = {{"name", info.name}, {"summary", info.summary}};
+    nlohmann::json out = {{"name", info.name}, {"summary", info.summary}, {"deprecated_names", info.deprecated_names}};
     out["plugin"] = {{"name", entry->plugin_name},
                      {"version", plugin ? plugin->version : ""},
                      {"file", entry->plugin_file.string()}};
@@ -135,7 +147,7 @@ int cmd_describe(const GlobalOptions& global, const DescribeCommand& cmd) {
     return kExitOk;
   }
 
-  std::cout << info.name << ": " << info.summary << "\n";
+  std::cout << with_former_names(info.name, info.deprecated_names) << ": " << info.summary << "\n";
   std::cout << "plugin: " << entry->plugin_name;
   if (plugin) std::cout << " " << plugin->version;
   if (!entry->plugin_file.empty()) std::cout << " (" << entry->plugin_file.string() << ")";
@@ -164,7 +176,7 @@ int cmd_describe(const GlobalOptions& global, const DescribeCommand& cmd) {
     TextTable t({"name", "type", "default", "range/choices", "unit", "checks", "doc"});
     for (const auto& p : info.contract.params) {
       const std::string allowed = p.type == ParamType::kEnum ? join(p.choices, "|") : format_range(p);
-      t.add_row({p.name, to_string(p.type), default_cell(p), or_dash(allowed), or_dash(p.unit),
+      t.add_row({with_former_names(p.name, p.deprecated_aliases), to_string(p.type), default_cell(p), or_dash(allowed), or_dash(p.unit),
                  or_dash(join(check_docs(p), ", ")), p.doc});
     }
     t.print(std::cout, "  ");

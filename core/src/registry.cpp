@@ -92,6 +92,7 @@ struct Registry::Impl {
   // members are code of its plugin, and StageEntry itself releases its library before its info.
   std::vector<std::shared_ptr<dll::shared_library>> libraries;
   std::map<std::string, std::unique_ptr<StageEntry>, std::less<>> stages;
+  std::map<std::string, std::string, std::less<>> aliases;  // deprecated stage name -> registry name
   std::vector<PluginRecord> plugins;
   std::vector<PluginLoadError> errors;
   std::vector<PacketTypeInfo> packet_types;
@@ -124,6 +125,9 @@ struct Registry::Impl {
                          [&](const PacketTypeInfo& t) { return t.name == type; });
     };
     std::set<std::string> names_in_batch;
+    std::set<std::string> all_batch_names;
+    for (const StageInfo& s : batch) all_batch_names.insert(s.name);
+    std::map<std::string, std::string> batch_aliases;  // deprecated name -> the stage declaring it
     for (const StageInfo& s : batch) {
       if (s.name.empty()) {
         problems.push_back("a stage has an empty name");
@@ -136,6 +140,9 @@ struct Registry::Impl {
         problems.push_back("stage '" + s.name + "' is already registered by " +
                            describe_owner(other.plugin_name, other.plugin_file));
       }
+      if (auto it = aliases.find(s.name); it != aliases.end())
+        problems.push_back("stage '" + s.name + "' is already a deprecated name of stage '" + it->second + "'");
+      for (std::string& p : check_deprecated_names(s, all_batch_names, batch_aliases)) problems.push_back(std::move(p));
       if (!s.create) problems.push_back("stage '" + s.name + "' has no factory");
       auto check_ports = [&](const std::vector<PortSpec>& ports, const char* direction) {
         std::set<std::string> port_names;
@@ -152,6 +159,47 @@ struct Registry::Impl {
       check_ports(s.contract.outputs, "output");
     }
     return problems;
+  }
+
+  // A stage's deprecated names must not be anyone's name or another deprecated name, or a pipeline
+  // naming one would mean two stages; the same for its parameters' deprecated names.
+  std::vector<std::string> check_deprecated_names(const StageInfo& s, const std::set<std::string>& batch_names,
+                                                  std::map<std::string, std::string>& batch_aliases) const {
+    std::vector<std::string> problems;
+    for (const std::string& old_name : s.deprecated_names) {
+      const std::string claim = "stage '" + s.name + "' declares the deprecated name '" + old_name + "'";
+      if (old_name.empty()) {
+        problems.push_back("stage '" + s.name + "' declares an empty deprecated name");
+      } else if (old_name == s.name) {
+        problems.push_back(claim + ", which is its own name");
+      } else if (auto it = stages.find(old_name); it != stages.end()) {
+        problems.push_back(claim + ", which is the name of a stage registered by " +
+                           describe_owner(it->second->plugin_name, it->second->plugin_file));
+      } else if (batch_names.count(old_name)) {
+        problems.push_back(claim + ", which is the name of another stage of the same plugin");
+      } else if (auto known = aliases.find(old_name); known != aliases.end()) {
+        problems.push_back(claim + ", which is already a deprecated name of stage '" + known->second + "'");
+      } else if (auto [other, fresh] = batch_aliases.emplace(old_name, s.name); !fresh) {
+        problems.push_back(claim + ", which stage '" + other->second + "' declares too");
+      }
+    }
+    std::map<std::string, std::string> param_names;  // name or deprecated name -> parameter
+    for (const ParamSpec& p : s.contract.params) param_names.emplace(p.name, p.name);
+    for (const ParamSpec& p : s.contract.params) {
+      for (const std::string& old_name : p.deprecated_aliases) {
+        auto [other, fresh] = param_names.emplace(old_name, p.name);
+        if (fresh) continue;
+        problems.push_back("stage '" + s.name + "' parameter '" + p.name + "' declares the deprecated name '" +
+                           old_name + "', which " +
+                           (other->first == other->second ? "is the name of a parameter"
+                                                          : "is a deprecated name of '" + other->second + "' too"));
+      }
+    }
+    return problems;
+  }
+
+  void commit_aliases(const StageInfo& s) {
+    for (const std::string& old_name : s.deprecated_names) aliases.emplace(old_name, s.name);
   }
 
   std::vector<std::string> check_packet_types(const std::vector<PacketTypeInfo>& batch) const {
@@ -309,6 +357,7 @@ void Registry::load_file(const fs::path& given) {
     entry->plugin_file = file;
     entry->library = library;
     entry->info = std::move(info);
+    impl_->commit_aliases(entry->info);
     const std::string name = entry->info.name;
     impl_->stages.emplace(name, std::move(entry));
   }
@@ -340,13 +389,16 @@ void Registry::add_stage(StageInfo info, const std::string& plugin_name) {
   auto entry = std::make_unique<StageEntry>();
   entry->plugin_name = plugin_name;
   entry->info = std::move(batch.front());
+  impl_->commit_aliases(entry->info);
   const std::string name = entry->info.name;
   impl_->stages.emplace(name, std::move(entry));
 }
 
 const StageEntry* Registry::find_stage(std::string_view name) const {
   auto it = impl_->stages.find(name);
-  return it == impl_->stages.end() ? nullptr : it->second.get();
+  if (it != impl_->stages.end()) return it->second.get();
+  auto alias = impl_->aliases.find(name);
+  return alias == impl_->aliases.end() ? nullptr : find_stage(alias->second);
 }
 
 std::vector<std::string> Registry::stage_names() const {

@@ -35,6 +35,18 @@ const ParamSpec* find_param(const std::vector<ParamSpec>& params, const std::str
   return nullptr;
 }
 
+// The parameter that `old_name` is a deprecated name of, or nullptr.
+const ParamSpec* find_param_by_alias(const std::vector<ParamSpec>& params, const std::string& old_name) {
+  for (const auto& p : params)
+    if (std::find(p.deprecated_aliases.begin(), p.deprecated_aliases.end(), old_name) != p.deprecated_aliases.end())
+      return &p;
+  return nullptr;
+}
+
+std::string deprecation_message(const std::string& what, const std::string& old_name, const std::string& new_name) {
+  return what + " '" + old_name + "' is deprecated: use '" + new_name + "' (the old name goes in the next release)";
+}
+
 class Validator {
  public:
   Validator(const ParseResult& parsed, const Registry& registry, const ValidateOptions& options)
@@ -76,6 +88,11 @@ class Validator {
     diagnostics_.push_back(std::move(d));
   }
 
+  void warn(const char* kind, SourceLoc loc, std::string node_id, std::string key, std::string message) {
+    add(kind, std::move(loc), std::move(node_id), std::move(key), std::move(message));
+    diagnostics_.back().severity = Severity::kWarning;
+  }
+
   // The parser keeps ids unique; a document built by other means is checked all the same.
   void index_nodes() {
     for (const auto& node : doc_.nodes) {
@@ -99,6 +116,9 @@ class Validator {
       add(kind::kUnknownStage, node.stage_loc.line ? node.stage_loc : node.loc, node.id, "stage",
           with_suggestion("unknown stage '" + node.stage + "'", nearest_name(node.stage, registry_.stage_names())));
     }
+    if (entry && entry->info.name != node.stage)
+      warn(kind::kDeprecated, node.stage_loc.line ? node.stage_loc : node.loc, node.id, "stage",
+           deprecation_message("stage", node.stage, entry->info.name));
     stages_[i] = entry;
     if (entry) check_params(i, *entry);
     check_inputs(i, entry);
@@ -109,8 +129,21 @@ class Validator {
     const Contract& contract = entry.info.contract;
     ParamValues values;
     bool all_decoded = true;
+    std::map<std::string, const ParamSetting*> given;  // by the parameter's name, whichever name was written
     for (const auto& [key, setting] : node.params) {
       const ParamSpec* spec = find_param(contract.params, key);
+      if (!spec && (spec = find_param_by_alias(contract.params, key))) {
+        if (auto both = node.params.find(spec->name); both != node.params.end()) {
+          add(kind::kBadStructure, setting.key_loc.line ? setting.key_loc : setting.loc, node.id, key,
+              "parameter '" + spec->name + "' is given twice: as '" + spec->name + "' at " +
+                  both->second.key_loc.str() + " and by its deprecated name '" + key + "' here; keep '" +
+                  spec->name + "'");
+          all_decoded = false;
+          continue;
+        }
+        warn(kind::kDeprecated, setting.key_loc.line ? setting.key_loc : setting.loc, node.id, key,
+             deprecation_message("parameter", key, spec->name));
+      }
       if (!spec) {
         std::vector<std::string> names;
         for (const auto& p : contract.params) names.push_back(p.name);
@@ -120,6 +153,7 @@ class Validator {
                             nearest_name(key, names)));
         continue;
       }
+      given[spec->name] = &setting;
       std::string error_kind, error_message;
       auto value = decode_param(*spec, setting.value, setting.base_dir, output_dir_, error_kind, error_message);
       if (!value) {
@@ -127,10 +161,10 @@ class Validator {
         add(error_kind.empty() ? kind::kWrongType : error_kind.c_str(), setting.loc, node.id, key, error_message);
         continue;
       }
-      values.set(key, std::move(*value));
+      values.set(spec->name, std::move(*value));
     }
     for (const auto& spec : contract.params) {
-      if (node.params.count(spec.name)) continue;
+      if (given.count(spec.name)) continue;
       if (spec.required) {
         all_decoded = false;
         add(kind::kMissingParam, node.loc, node.id, spec.name,
@@ -149,11 +183,10 @@ class Validator {
         issues.push_back({"", std::string("the stage's parameter check failed: ") + e.what()});
       }
       for (const auto& issue : issues) {
-        auto setting = node.params.find(issue.key);
-        const SourceLoc where = setting != node.params.end() ? setting->second.loc : node.loc;
+        auto setting = given.find(issue.key);
+        const SourceLoc where = setting != given.end() ? setting->second->loc : node.loc;
         if (issue.severity == IssueSeverity::kWarning) {
-          add(kind::kParamWarning, where, node.id, issue.key, issue.message);
-          diagnostics_.back().severity = Severity::kWarning;
+          warn(kind::kParamWarning, where, node.id, issue.key, issue.message);
         } else {
           add(kind::kOutOfRange, where, node.id, issue.key, issue.message);
         }

@@ -111,6 +111,8 @@ struct ParamSpec {
   std::string unit;                   // "px", "mm", "ms", ...; empty when unitless
   std::string doc;                    // one line
   std::vector<ValueCheck> checks;
+  // Former names of this parameter, accepted with a `deprecated` warning (ParamBuilder::deprecated_alias).
+  std::vector<std::string> deprecated_aliases;
 };
 
 // Validated parameter values of one node: every declared name present (defaults filled in), paths
@@ -217,6 +219,12 @@ class ParamBuilder {
   // No default: the pipeline must set it.
   ParamBuilder& required() { spec_->required = true; spec_->default_value = std::monostate{}; return *this; }
   ParamBuilder& check(ValueCheck c) { spec_->checks.push_back(std::move(c)); return *this; }
+  // A former name of the parameter: pipelines and --set may still write it, and `visionpipe
+  // validate` warns (kind `deprecated`) at its line; writing both names is an error.
+  ParamBuilder& deprecated_alias(std::string old_name) {
+    spec_->deprecated_aliases.push_back(std::move(old_name));
+    return *this;
+  }
 
  private:
   ParamSpec* spec_;

@@ -15,6 +15,8 @@
 //   struct Params { ...fields...; static void declare(visionpipe::ParamBinder<Params>&); };
 //   static visionpipe::Contract contract();        // ports (params are filled in from Params)
 //   explicit S(const Params&);
+// and, after a rename, optionally its former registry names, still accepted for one release:
+//   static constexpr std::array<std::string_view, 1> kDeprecatedNames{"old_family.old_name"};
 #pragma once
 
 #include <functional>
@@ -22,6 +24,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include <boost/dll/alias.hpp>
 
@@ -37,6 +40,9 @@ struct StageInfo {
   std::string summary;  // one line
   Contract contract;
   StageFactory create;
+  // Former registry names: a pipeline naming one validates and runs, with a `deprecated` warning
+  // that names `name`. The registry refuses an alias that is another stage's name or alias.
+  std::vector<std::string> deprecated_names;
 };
 
 struct PacketTypeInfo {
@@ -58,6 +64,8 @@ class Registrar {
     StageInfo info;
     info.name = std::string(S::kName);
     info.summary = std::string(S::kSummary);
+    if constexpr (requires { S::kDeprecatedNames; })
+      for (std::string_view old_name : S::kDeprecatedNames) info.deprecated_names.emplace_back(old_name);
     info.contract = S::contract();
     info.contract.params = binder->specs();
     info.contract.check_params = [binder](const ParamValues& v) { return binder->check_all(v); };

@@ -8,7 +8,8 @@
 namespace visionpipe {
 
 // 2: ParamIssue gained a severity (ParamBinder::warn_check).
-inline constexpr int kApiVersion = 2;
+// 3: StageInfo and ParamSpec gained deprecated names (renames keep the old name for one release).
+inline constexpr int kApiVersion = 3;
 inline constexpr const char* kVersion = "0.1.0";
 
 }  // namespace visionpipe

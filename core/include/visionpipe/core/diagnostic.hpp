@@ -40,9 +40,11 @@ inline constexpr const char* kDuplicateId = "duplicate_id";
 inline constexpr const char* kCycle = "cycle";
 inline constexpr const char* kPluginLoad = "plugin_load";
 inline constexpr const char* kNoSource = "no_source";                // graph has no source node
-// The one warning kind: a stage's warn check found something worth a look (e.g. a search range
-// that cannot reach the declared working distance); validation still passes.
+// The warning kinds; validation still passes. param_warning: a stage's warn check found something
+// worth a look (e.g. a search range that cannot reach the declared working distance). deprecated:
+// a stage or parameter written by a former name, which goes in the next release.
 inline constexpr const char* kParamWarning = "param_warning";
+inline constexpr const char* kDeprecated = "deprecated";
 }  // namespace kind
 
 struct Diagnostic {

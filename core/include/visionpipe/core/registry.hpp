@@ -1,8 +1,8 @@
 // visionpipe core: plugin loading (Boost.DLL) and the stage registry.
 //
 // Every regular file ending in ".so" in a plugin folder is loaded as a plugin; anything that fails
-// (not a shared library, no entry symbol, API version mismatch, a stage name another plugin already
-// registered, a missing dependency library) is recorded as a PluginLoadError with the file and the
+// (not a shared library, no entry symbol, API version mismatch, a stage name or deprecated name
+// another stage already uses, a missing dependency library) is recorded as a PluginLoadError with the file and the
 // loader's reason — never skipped silently. A library stays loaded as long as any stage it created,
 // or the registry, lives.
 #pragma once
@@ -61,6 +61,8 @@ class Registry {
   // (recorded like a plugin's duplicate, with plugin_name in the message).
   void add_stage(StageInfo info, const std::string& plugin_name = "<host>");
 
+  // By registry name or by a deprecated name (StageInfo::deprecated_names); the entry's info.name
+  // is the registry name, so a caller can tell which it was given.
   const StageEntry* find_stage(std::string_view name) const;
   std::vector<std::string> stage_names() const;  // sorted
   const std::vector<PluginRecord>& plugins() const;
