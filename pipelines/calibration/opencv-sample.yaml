@@ -29,5 +29,5 @@ nodes:
 
   - id: calibrate
     stage: calib.stereo_calibrate
-    params: {board_columns: 9, board_rows: 6, square_size: 0.025, output: stereo_calibration.yaml}
+    params: {board_columns: 9, board_rows: 6, square_size: 0.025, calibration: stereo_calibration.yaml}
     inputs: {left: left.image, right: right.image}

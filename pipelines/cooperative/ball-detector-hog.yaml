@@ -1,9 +1,9 @@
 # The paper's recognition rate on REAL data, HOG-only features: the held-back test part (the
 # crops of 25 % of the source frames, split_seed 1: 90 positive + 342 negative crops) of the
 # RoboCup ball crops (see ball-train-hog.yaml for the set and the split), each classified as a whole
-# (detect.hogcn_svm, whole_image) and scored by eval.detection in crops mode.
+# (hogcn.detect_svm, whole_image) and scored by eval.detection in crops mode.
 #
-#   crops (io.labelled_images, split_part test) -> detect (detect.hogcn_svm, whole_image)
+#   crops (io.labelled_images, split_part test) -> detect (hogcn.detect_svm, whole_image)
 #                                                -> evaluate (eval.detection, crops) -> metrics.json
 #
 # The model is the one ball-train-hog.yaml writes with --output out/cooperative from the
@@ -20,15 +20,15 @@ nodes:
     params:
       positives: ../../../shared/data/detect/robocup_msl_ball/pos
       negatives: ../../../shared/data/detect/robocup_msl_ball/neg
-      crop_label: ball
+      crop_label_name: ball
       split_fraction: 0.25
       split_seed: 1
       groups: [../../../shared/data/detect/robocup_msl_ball/pos.csv, ../../../shared/data/detect/robocup_msl_ball/neg.csv]
       split_part: test
   - id: detect
-    stage: detect.hogcn_svm
+    stage: hogcn.detect_svm
     params: {model: ../../out/cooperative/hog-ball.json, features: hog, window_px: 32, cell_px: 4,
-             mode: whole_image, threshold: 0}
+             mode: whole_image, score_threshold: 0}
     inputs: {image: crops.image}
   - id: evaluate
     stage: eval.detection

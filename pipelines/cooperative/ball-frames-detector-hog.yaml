@@ -3,7 +3,7 @@
 # split and the training). The pyramid starts at 12 px objects (balls in the set: median 16.6 px,
 # 5 % below about 8 px, which are then missed).
 #
-#   frames (io.labelled_images, split_part test) -> detect (detect.hogcn_svm, sliding)
+#   frames (io.labelled_images, split_part test) -> detect (hogcn.detect_svm, sliding)
 #                                                 -> evaluate (eval.detection, frames, iou 0.5)
 #
 #   build/bin/visionpipe run pipelines/cooperative/ball-frames-detector-hog.yaml --output out/cooperative/ball-frames-hog
@@ -26,10 +26,10 @@ nodes:
       split_seed: 1
       split_part: test
   - id: detect
-    stage: detect.hogcn_svm
+    stage: hogcn.detect_svm
     params: {model: ../../out/cooperative/hog-ball-frames.json, features: hog, window_px: 32, cell_px: 4,
              mode: sliding, min_object_px: 12, max_object_px: 128, scale_step: 1.2, stride_cells: 1,
-             threshold: -0.5, nms_overlap: 0.3, max_detections: 10}
+             score_threshold: -0.5, nms_threshold: 0.3, max_detections: 10}
     inputs: {image: frames.image}
   - id: evaluate
     stage: eval.detection

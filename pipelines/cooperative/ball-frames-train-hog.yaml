@@ -8,7 +8,7 @@
 # left background windows scoring far above the balls, AP 0.83 % for HOG). Trained on frames rather than on the pos/neg crops,
 # because those crops were cut from the same frames: the test frames would leak into training.
 #
-#   frames (io.labelled_images, classes [0], split_part train) -> train (train.hogcn_svm, hog)
+#   frames (io.labelled_images, classes [0], split_part train) -> train (hogcn.train_svm, hog)
 #                                                               -> <output>/hog-ball-frames.json
 #
 #   build/bin/visionpipe run pipelines/cooperative/ball-frames-train-hog.yaml --output out/cooperative
@@ -30,7 +30,7 @@ nodes:
       split_seed: 1
       split_part: train
   - id: train
-    stage: train.hogcn_svm
+    stage: hogcn.train_svm
     params: {model: hog-ball-frames.json, features: hog, window_px: 32, cell_px: 4, C: 1,
              min_positive_px: 4, random_negatives_per_frame: 10, mining_rounds: 3,
              mining_min_object_px: 12, mining_max_per_frame: 20, max_stored_frames: 400}

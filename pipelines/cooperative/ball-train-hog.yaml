@@ -7,7 +7,7 @@
 # frames), give the test crops (90 positive + 342 negative); this pipeline trains on the crops of
 # the other frames (283 + 1023). So no frame has crops on both sides.
 #
-#   crops (io.labelled_images, split_part train) -> train (train.hogcn_svm, features: hog)
+#   crops (io.labelled_images, split_part train) -> train (hogcn.train_svm, features: hog)
 #                                                 -> <output>/hog-ball.json
 #
 # Run from the repository root, so that ball-detector-hog.yaml finds the model:
@@ -23,13 +23,13 @@ nodes:
     params:
       positives: ../../../shared/data/detect/robocup_msl_ball/pos
       negatives: ../../../shared/data/detect/robocup_msl_ball/neg
-      crop_label: ball
+      crop_label_name: ball
       split_fraction: 0.25
       split_seed: 1
       groups: [../../../shared/data/detect/robocup_msl_ball/pos.csv, ../../../shared/data/detect/robocup_msl_ball/neg.csv]
       split_part: train
   - id: train
-    stage: train.hogcn_svm
+    stage: hogcn.train_svm
     params: {model: hog-ball.json, features: hog, window_px: 32, cell_px: 4, C: 1,
              random_negatives_per_frame: 0, flip_positives: true}
     inputs: {image: crops.image, truth: crops.truth}

@@ -1,10 +1,10 @@
 # The paper's recognition-rate measure on SYNTHETIC data, HOG-only features: 200 test crops from
 # sim.detection_samples with another seed (2) than the training set (1), each classified as a
-# whole (detect.hogcn_svm, mode whole_image: one detection when the SVM score >= threshold), scored
+# whole (hogcn.detect_svm, mode whole_image: one detection when the SVM score >= score_threshold), scored
 # by eval.detection in crops mode (recognition_rate_pct = correctly classified crops / crops, plus
 # precision, recall and the AP of the crops ranked by score).
 #
-#   samples (sim.detection_samples, seed 2) -> detect (detect.hogcn_svm, whole_image)
+#   samples (sim.detection_samples, seed 2) -> detect (hogcn.detect_svm, whole_image)
 #                                           -> evaluate (eval.detection, crops) -> metrics.json
 #
 # The model is the one train-hog.yaml writes when run with --output out/cooperative from the
@@ -22,9 +22,9 @@ nodes:
     stage: sim.detection_samples
     params: {kind: crops, count: 200, seed: 2, size: 64, positive_fraction: 0.5}
   - id: detect
-    stage: detect.hogcn_svm
+    stage: hogcn.detect_svm
     params: {model: ../../out/cooperative/hog-synthetic.json, features: hog, window_px: 64, cell_px: 8,
-             mode: whole_image, threshold: 0}
+             mode: whole_image, score_threshold: 0}
     inputs: {image: samples.image}
   - id: evaluate
     stage: eval.detection

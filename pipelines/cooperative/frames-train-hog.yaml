@@ -3,7 +3,7 @@
 # stained or hazy water). Every robot box is a positive (mirrored too), random background windows
 # negatives, then one round of hard-negative mining over the stored frames.
 #
-#   samples (sim.detection_samples, frames) -> train (train.hogcn_svm, features: hog)
+#   samples (sim.detection_samples, frames) -> train (hogcn.train_svm, features: hog)
 #                                            -> <output>/hog-synthetic-frames.json
 #
 #   build/bin/visionpipe run pipelines/cooperative/frames-train-hog.yaml --output out/cooperative
@@ -17,7 +17,7 @@ nodes:
     stage: sim.detection_samples
     params: {kind: frames, count: 150, seed: 1, width: 640, height: 480}
   - id: train
-    stage: train.hogcn_svm
+    stage: hogcn.train_svm
     params: {model: hog-synthetic-frames.json, features: hog, window_px: 64, cell_px: 8, C: 1,
              min_positive_px: 8, random_negatives_per_frame: 10, mining_rounds: 1,
              mining_min_object_px: 32, mining_max_per_frame: 10}

@@ -13,7 +13,7 @@ nodes:
   - id: video
     stage: io.video
     params:
-      file: /usr/share/doc/opencv-doc/examples/data/Megamind.avi
+      path: /usr/share/doc/opencv-doc/examples/data/Megamind.avi
       camera: megamind
 
   - id: gray

@@ -38,7 +38,7 @@ nodes:
       scale: 0.00392156862745098
       swap_rb: true
       resize: stretch
-      confidence_threshold: 0.5
+      score_threshold: 0.5
       nms_threshold: 0.4
       nms_per_class: false
       max_detections: 20

@@ -11,7 +11,7 @@ nodes:
     params: {scene: ../../share/scenes/cooperative_robots.yaml}
   - id: save
     stage: sim.dataset_writer
-    params: {folder: cooperative_robots, png_compression: 1}
+    params: {directory: cooperative_robots, png_compression: 1}
     inputs:
       truth: scene.truth
       image0: scene.image0

@@ -11,7 +11,7 @@ nodes:
     params: {scene: ../../share/scenes/service_robot.yaml}
   - id: save
     stage: sim.dataset_writer
-    params: {folder: service_robot, png_compression: 1}
+    params: {directory: service_robot, png_compression: 1}
     inputs:
       truth: scene.truth
       image0: scene.image0

@@ -11,7 +11,7 @@ nodes:
     params: {scene: ../../share/scenes/static_target.yaml}
   - id: save
     stage: sim.dataset_writer
-    params: {folder: static_target, png_compression: 1}
+    params: {directory: static_target, png_compression: 1}
     inputs:
       truth: scene.truth
       image0: scene.image0

@@ -5,7 +5,7 @@
 //   K1 D1 K2 D2                        intrinsics (3x3) and distortion (1x5: k1 k2 p1 p2 k3)
 //   R T                                p_right = R * p_left + T; T in metres
 //   E F                                essential and fundamental matrices
-//   R1 R2 P1 P2 Q                      Bouguet rectification (cv::stereoRectify) for `rectify_alpha`
+//   R1 R2 P1 P2 Q                      Bouguet rectification (cv::stereoRectify) for `alpha`
 //   rms_px, per_view_rms_px (Nx2: left, right), views (names or frame indices), board_columns,
 //   board_rows, square_size_m, length_unit ("m")
 // OpenCV's stereo_calib sample writes two files instead: intrinsics.yml (M1 D1 M2 D2) and

@@ -25,8 +25,8 @@ void StereoCalibrate::Params::declare(ParamBinder<Params>& b) {
   b.field("board_rows", &Params::board_rows, "inner corners per chessboard column").range(2, 100);
   b.field("square_size", &Params::square_size, "side of one chessboard square")
       .unit("m").max(100).check(strictly_positive());
-  b.field("output", &Params::output, "calibration file to write (YAML, cv::FileStorage)").output_path()
-      .check(checks::non_empty());
+  b.field("calibration", &Params::calibration, "calibration file to write (YAML, cv::FileStorage)").output_path()
+      .check(checks::non_empty()).deprecated_alias("output");
   b.field("min_views", &Params::min_views, "fewest views with the board found in both images").range(1, 10000);
   b.field("subpixel_window", &Params::subpixel_window, "half side of the cornerSubPix search window")
       .unit("px").range(1, 50);
@@ -44,10 +44,10 @@ void StereoCalibrate::Params::declare(ParamBinder<Params>& b) {
   b.field("max_iterations", &Params::max_iterations, "optimiser iterations (termination criterion)").range(1, 10000);
   b.field("epsilon", &Params::epsilon, "optimiser convergence threshold (termination criterion)")
       .max(1).check(strictly_positive());
-  b.field("rectify_alpha", &Params::rectify_alpha,
+  b.field("alpha", &Params::alpha,
           "stereoRectify alpha for the stored R1 R2 P1 P2 Q: 0 = valid pixels only, 1 = all pixels, "
           "-1 = OpenCV's default")
-      .range(-1, 1);
+      .range(-1, 1).deprecated_alias("rectify_alpha");
   b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
     if (p.board_columns == p.board_rows)
       issues.push_back({"board_rows", "a square board (" + std::to_string(p.board_rows) + "x" +
@@ -127,7 +127,7 @@ void StereoCalibrate::close() {
     VP_THROW("only " << used << " of " << views_seen_ << " view(s) show the " << params_.board_columns << "x"
                      << params_.board_rows << " chessboard in both images (" << views_skipped_
                      << " skipped, see the warnings); at least min_views = " << params_.min_views
-                     << " are needed; nothing was written to '" << params_.output << "'");
+                     << " are needed; nothing was written to '" << params_.calibration << "'");
 
   std::vector<cv::Point3f> board;
   for (int r = 0; r < params_.board_rows; ++r)
@@ -164,21 +164,21 @@ void StereoCalibrate::close() {
                                   c.R, c.T, c.E, c.F, per_view, stereo_flags, criteria);
     per_view.convertTo(c.per_view_rms_px, CV_64F);
     cv::stereoRectify(c.K1, c.D1, c.K2, c.D2, image_size_, c.R, c.T, c.R1, c.R2, c.P1, c.P2, c.Q,
-                      cv::CALIB_ZERO_DISPARITY, params_.rectify_alpha);
+                      cv::CALIB_ZERO_DISPARITY, params_.alpha);
   } catch (const cv::Exception& e) {
     VP_THROW("calibration from " << used << " view(s) failed in OpenCV: " << e.err
-                                 << "; nothing was written to '" << params_.output << "'");
+                                 << "; nothing was written to '" << params_.calibration << "'");
   }
   if (!std::isfinite(rms_px_))
     VP_THROW("calibration from " << used << " view(s) did not converge (RMS is not finite); nothing was written to '"
-                                 << params_.output << "'");
+                                 << params_.calibration << "'");
   c.rms_px = rms_px_;
   c.views = view_names_;
   c.board_columns = params_.board_columns;
   c.board_rows = params_.board_rows;
   c.square_size_m = params_.square_size;
   baseline_m_ = cv::norm(c.T);
-  write_file_atomically(params_.output, calibration_to_yaml(c));
+  write_file_atomically(params_.calibration, calibration_to_yaml(c));
   calibrated_ = true;
 }
 

@@ -6,7 +6,7 @@
 //          and skipped. At close() both cameras and their relative pose are estimated
 //          (cv::stereoCalibrate; with `intrinsics: refine` or `fixed`, each camera is calibrated
 //          alone first with cv::calibrateCamera), the Bouguet rectification is computed
-//          (cv::stereoRectify with `rectify_alpha`) and everything is written to `output`
+//          (cv::stereoRectify with `alpha`) and everything is written to `calibration`
 //          atomically, in the layout described in calibration_file.hpp:
 //          K1 D1 K2 D2 (k1 k2 p1 p2 k3) R T E F, image size, per-view and total RMS, R1 R2 P1 P2 Q.
 //          T and the baseline are in metres, because square_size is.
@@ -14,7 +14,7 @@
 // Params:  board_columns       int 2..100     inner corners per board row               default 9
 //          board_rows          int 2..100     inner corners per board column            default 6
 //          square_size         double > 0     side of one square (m)                    default 0.025
-//          output              output_path    calibration file (.yaml)                  default "stereo_calibration.yaml"
+//          calibration         output_path    calibration file (.yaml)                  default "stereo_calibration.yaml"
 //          min_views           int 1..10000   fewest usable views to calibrate          default 5
 //          subpixel_window     int 1..50      half side of the cornerSubPix window (px) default 11
 //          adaptive_threshold  bool           CALIB_CB_ADAPTIVE_THRESH                  default true
@@ -29,7 +29,7 @@
 //          fix_k3              bool           CALIB_FIX_K3 (k3 = 0)                     default false
 //          max_iterations      int 1..10000   optimiser iterations                      default 100
 //          epsilon             double > 0     optimiser convergence threshold           default 1e-6
-//          rectify_alpha       double -1..1   cv::stereoRectify alpha for R1..Q: 0 = only valid
+//          alpha               double -1..1   cv::stereoRectify alpha for R1..Q: 0 = only valid
 //                                             pixels, 1 = all source pixels, -1 = OpenCV's default
 //                                             scaling                                   default 0
 // Errors:  process: left/right of different sizes or a size different from the first view (names
@@ -40,7 +40,7 @@
 //
 //   - id: calibrate
 //     stage: calib.stereo_calibrate
-//     params: {board_columns: 9, board_rows: 6, square_size: 0.025, output: stereo.yaml}
+//     params: {board_columns: 9, board_rows: 6, square_size: 0.025, calibration: stereo.yaml}
 //     inputs: {left: left.image, right: right.image}
 #pragma once
 
@@ -65,7 +65,7 @@ class StereoCalibrate final : public Stage {
     int board_columns = 9;
     int board_rows = 6;
     double square_size = 0.025;
-    std::string output = "stereo_calibration.yaml";
+    std::string calibration = "stereo_calibration.yaml";
     int min_views = 5;
     int subpixel_window = 11;
     bool adaptive_threshold = true;
@@ -78,7 +78,7 @@ class StereoCalibrate final : public Stage {
     bool fix_k3 = false;
     int max_iterations = 100;
     double epsilon = 1e-6;
-    double rectify_alpha = 0.0;
+    double alpha = 0.0;
     static void declare(ParamBinder<Params>& b);
   };
 

@@ -109,8 +109,8 @@ void DnnDetector::Params::declare(ParamBinder<Params>& b) {
           "yolo: normalised Region-layer rows (Darknet); yolo_raw: [1,N,5+C] in input pixels (YOLOv5 ONNX); "
           "auto: by the model's extension")
       .choices({"auto", "yolo", "yolo_raw"});
-  b.field("confidence_threshold", &Params::confidence_threshold, "smallest score kept (objectness x class)")
-      .range(0.0, 1.0);
+  b.field("score_threshold", &Params::score_threshold, "smallest score kept (objectness x class)")
+      .range(0.0, 1.0).deprecated_alias("confidence_threshold");
   b.field("classes", &Params::classes, "class filter: indices (\"0\") or names from the names file; [] = all");
   b.field("nms_threshold", &Params::nms_threshold, "IoU above which the weaker of two boxes is dropped; 1 = keep all")
       .range(0.0, 1.0);
@@ -246,7 +246,7 @@ void DnnDetector::decode(const cv::Mat& output, const std::string& output_name, 
     if (best < 0) continue;
     // yolo: the Region layer already multiplied the class scores by the objectness.
     const float score = normalised ? best_score : row[4] * best_score;
-    if (!(score >= params_.confidence_threshold) || score <= 0.0f) continue;
+    if (!(score >= params_.score_threshold) || score <= 0.0f) continue;
     const double cx = row[0] * unit_x, cy = row[1] * unit_y, w = row[2] * unit_x, h = row[3] * unit_y;
     // Network-input pixels (origin at the input's corner) -> image pixels, SDK convention (-0.5).
     double x0 = (cx - w / 2 - mapping.offset_x) / mapping.factor_x - 0.5;
@@ -293,7 +293,7 @@ Detections DnnDetector::detect(const cv::Mat& bgr) {
       scores.push_back(scores_[static_cast<size_t>(i)]);
     }
     std::vector<int> survivors;
-    // Every candidate already passed the confidence threshold; 0 here keeps them all eligible.
+    // Every candidate already passed the score threshold; 0 here keeps them all eligible.
     cv::dnn::NMSBoxes(boxes, scores, 0.0f, static_cast<float>(params_.nms_threshold), survivors);
     for (int s : survivors) kept.push_back(candidates[static_cast<size_t>(s)]);
   };

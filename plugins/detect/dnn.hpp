@@ -4,7 +4,7 @@
 //          `weights` its .weights, as YOLOv3 ships) or an ONNX one (`model` a .onnx), resizes each
 //          image to the network input (stretched, or letterboxed: scaled to fit with the aspect ratio
 //          kept and padded with pad_value), runs it on OpenCV's own backend on the CPU, decodes every
-//          output row into a box, keeps boxes whose score reaches confidence_threshold and whose
+//          output row into a box, keeps boxes whose score reaches score_threshold and whose
 //          class passes the `classes` filter, applies non-maximum suppression (per class, or over all
 //          classes), and maps the boxes back to the original image.
 // Decoding: yolo      rows [cx, cy, w, h, objectness, score_0 .. score_C-1], box normalised to the
@@ -33,7 +33,7 @@
 //          resize                enum         stretch | letterbox                        default stretch
 //          pad_value             int          [0, 255] letterbox padding grey level      default 127
 //          decoding              enum         auto | yolo | yolo_raw                     default auto
-//          confidence_threshold  double       [0, 1] smallest score kept                 default 0.5
+//          score_threshold       double       [0, 1] smallest score kept                 default 0.5
 //          classes               string_list  class filter: indices ("0") or names from `names`;
 //                                             [] = every class                           default []
 //          nms_threshold         double       [0, 1] IoU above which the weaker box goes; 1 = no
@@ -53,7 +53,7 @@
 //   - id: detector
 //     stage: detect.dnn
 //     params: {model: models/yolov3.cfg, weights: models/yolov3.weights, names: models/coco.names,
-//              confidence_threshold: 0.5, nms_threshold: 0.4, classes: [person]}
+//              score_threshold: 0.5, nms_threshold: 0.4, classes: [person]}
 //     inputs: {image: camera.image}
 #pragma once
 
@@ -89,7 +89,7 @@ class DnnDetector final : public Stage {
     std::string resize = "stretch";
     int pad_value = 127;
     std::string decoding = "auto";
-    double confidence_threshold = 0.5;
+    double score_threshold = 0.5;
     std::vector<std::string> classes = {};
     double nms_threshold = 0.4;
     bool nms_per_class = true;

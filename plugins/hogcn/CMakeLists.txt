@@ -1,4 +1,4 @@
-# hogcn: train.hogcn_svm and detect.hogcn_svm (HOG + Colour Names features, linear SVM). The
+# hogcn: hogcn.train_svm and hogcn.detect_svm (HOG + Colour Names features, linear SVM). The
 # features, the model file and the sliding-window scan are a static library so that the tests and
 # the benchmark call them directly. HOG is dlib's extract_fhog_features (libdlib-dev); the Colour
 # Names table is color_names/ (visionpipe_color_names).

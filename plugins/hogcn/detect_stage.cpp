@@ -5,7 +5,7 @@
 namespace visionpipe::hogcn {
 
 void DetectStage::Params::declare(ParamBinder<Params>& b) {
-  b.field("model", &Params::model, "model file written by train.hogcn_svm").path().required();
+  b.field("model", &Params::model, "model file written by hogcn.train_svm").path().required();
   declare_feature_params(b);
   b.field("mode", &Params::mode,
           "sliding: pyramid scan + NMS; whole_image: the image resized to the window is one sample (crops)")
@@ -16,10 +16,10 @@ void DetectStage::Params::declare(ParamBinder<Params>& b) {
       .range(8.0, 10000.0).unit("px");
   b.field("max_object_px", &Params::max_object_px, "largest object searched; 0 = up to the whole image")
       .range(0.0, 1e5).unit("px");
-  b.field("threshold", &Params::threshold, "smallest SVM score reported (0 = the decision boundary)")
-      .range(-100.0, 100.0);
-  b.field("nms_overlap", &Params::nms_overlap, "IoU above which the weaker of two windows is dropped")
-      .range(0.0, 1.0);
+  b.field("score_threshold", &Params::score_threshold, "smallest SVM score reported (0 = the decision boundary)")
+      .range(-100.0, 100.0).deprecated_alias("threshold");
+  b.field("nms_threshold", &Params::nms_threshold, "IoU above which the weaker of two windows is dropped")
+      .range(0.0, 1.0).deprecated_alias("nms_overlap");
   b.field("max_detections", &Params::max_detections, "strongest detections kept per image").range(1, 10000);
   b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
     if (p.max_object_px > 0 && p.max_object_px < p.min_object_px)
@@ -39,8 +39,8 @@ void DetectStage::open(const OpenContext& /*ctx*/) {
   scan_.scale_step = params_.scale_step;
   scan_.min_object_px = params_.min_object_px;
   scan_.max_object_px = params_.max_object_px;
-  scan_.threshold = params_.threshold;
-  scan_.nms_overlap = params_.nms_overlap;
+  scan_.threshold = params_.score_threshold;
+  scan_.nms_overlap = params_.nms_threshold;
   scan_.max_detections = params_.max_detections;
 }
 
@@ -59,7 +59,7 @@ void DetectStage::process(ProcessContext& ctx) {
       if (m.cols < params_.cell_px || m.rows < params_.cell_px)
         VP_THROW("a " << m.cols << "x" << m.rows << " image is smaller than one " << params_.cell_px << " px cell");
       const double score = detector_->score_whole_image(m);
-      if (score >= params_.threshold)
+      if (score >= params_.score_threshold)
         out.items.push_back({cv::Rect2d(0, 0, m.cols, m.rows), score, 0, model_.label_name});
     } else {
       for (const ScoredWindow& w : detector_->detect(m, scan_))

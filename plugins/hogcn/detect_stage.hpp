@@ -1,10 +1,10 @@
-// detect.hogcn_svm — objects by a linear SVM on HOG + Colour Names window features (the RGB-D +
-// IMU cooperative localisation paper, section 3), from a model file train.hogcn_svm wrote.
+// hogcn.detect_svm — objects by a linear SVM on HOG + Colour Names window features (the RGB-D +
+// IMU cooperative localisation paper, section 3), from a model file hogcn.train_svm wrote.
 //
 // Purpose: mode sliding: scan an image pyramid with the model's window (detector.hpp), keep windows
-//          scoring >= threshold, remove overlapping ones by non-maximum suppression, report the
+//          scoring >= score_threshold, remove overlapping ones by non-maximum suppression, report the
 //          strongest. mode whole_image: the whole image resized to the window is one sample; one
-//          detection covering the image when its score >= threshold (classifies labelled crops).
+//          detection covering the image when its score >= score_threshold (classifies labelled crops).
 //          open() loads the model and refuses one whose format version, features, window_px,
 //          cell_px or Colour Names table differ from this stage's parameters.
 // Ports:   in  image       (image)       8-bit BGR (grey and BGRA are converted)
@@ -21,8 +21,8 @@
 //          scale_step         double  [1.01, 4] size ratio of consecutive pyramid levels  default 1.2
 //          min_object_px      double  [8, 10000] smallest object searched             default 64
 //          max_object_px      double  [0, 1e5] largest object searched; 0 = no limit   default 0
-//          threshold          double  [-100, 100] smallest score reported             default 0
-//          nms_overlap        double  [0, 1] IoU above which the weaker window is dropped  default 0.3
+//          score_threshold    double  [-100, 100] smallest score reported             default 0
+//          nms_threshold      double  [0, 1] IoU above which the weaker window is dropped  default 0.3
 //          max_detections     int     [1, 10000] strongest detections kept            default 20
 // Errors:  open: unreadable/invalid model file or table, another model version or feature set
 //          (the message names the file and the key); process: an empty or non-8-bit image, in
@@ -31,11 +31,12 @@
 // Metrics: frames_count, detections_count, windows_scored_count.
 //
 //   - id: detect
-//     stage: detect.hogcn_svm
-//     params: {model: ../../share/models/hogcn_robot.json, min_object_px: 48, threshold: 0.2}
+//     stage: hogcn.detect_svm
+//     params: {model: ../../share/models/hogcn_robot.json, min_object_px: 48, score_threshold: 0.2}
 //     inputs: {image: camera.image}
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -50,7 +51,9 @@ namespace visionpipe::hogcn {
 
 class DetectStage final : public Stage {
  public:
-  static constexpr std::string_view kName = "detect.hogcn_svm";
+  static constexpr std::string_view kName = "hogcn.detect_svm";
+  // The family is the plugin's folder; the old name works, with a warning, for one release.
+  static constexpr std::array<std::string_view, 1> kDeprecatedNames{"detect.hogcn_svm"};
   static constexpr std::string_view kSummary =
       "HOG + Colour Names linear-SVM detector: sliding window over an image pyramid with NMS, or whole-image";
   static constexpr InputPort<Image> kImage{"image", "8-bit BGR image"};
@@ -67,8 +70,8 @@ class DetectStage final : public Stage {
     double scale_step = 1.2;
     double min_object_px = 64.0;
     double max_object_px = 0.0;
-    double threshold = 0.0;
-    double nms_overlap = 0.3;
+    double score_threshold = 0.0;
+    double nms_threshold = 0.3;
     int max_detections = 20;
     static void declare(ParamBinder<Params>& b);
   };

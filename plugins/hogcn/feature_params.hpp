@@ -1,4 +1,4 @@
-// The feature parameters train.hogcn_svm and detect.hogcn_svm share (same names, same defaults, so
+// The feature parameters hogcn.train_svm and hogcn.detect_svm share (same names, same defaults, so
 // a pipeline's variant changes both with one line), and the Colour Names table they name.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The HOG-CN linear SVM model file: what train.hogcn_svm writes and detect.hogcn_svm reads.
+// The HOG-CN linear SVM model file: what hogcn.train_svm writes and hogcn.detect_svm reads.
 //
 // Format (JSON, one object; version 1):
 //   format              "visionpipe.hogcn_svm"

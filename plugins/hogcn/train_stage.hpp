@@ -1,4 +1,4 @@
-// train.hogcn_svm — trains the linear soft-margin SVM of the HOG + Colour Names detector (the RGB-D
+// hogcn.train_svm — trains the linear soft-margin SVM of the HOG + Colour Names detector (the RGB-D
 // + IMU cooperative localisation paper, section 3.2) and writes its model file (model.hpp).
 //
 // Purpose: a sink fed by labelled images (io.labelled_images, sim.detection_samples). Per frame:
@@ -44,11 +44,12 @@
 //          descriptor_length, training_accuracy_pct (on the training samples, final model).
 //
 //   - id: train
-//     stage: train.hogcn_svm
+//     stage: hogcn.train_svm
 //     params: {model: hogcn_model.json, features: hog+cn, C: 1, mining_rounds: 1}
 //     inputs: {image: samples.image, truth: samples.truth}
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -81,7 +82,9 @@ void train_linear_svm(const TrainingSet& set, int descriptor_length, double c, s
 
 class TrainStage final : public Stage {
  public:
-  static constexpr std::string_view kName = "train.hogcn_svm";
+  static constexpr std::string_view kName = "hogcn.train_svm";
+  // The family is the plugin's folder; the old name works, with a warning, for one release.
+  static constexpr std::array<std::string_view, 1> kDeprecatedNames{"train.hogcn_svm"};
   static constexpr std::string_view kSummary =
       "trains the HOG + Colour Names linear SVM (OpenCV ml, hard-negative mining) and writes the model file";
   static constexpr InputPort<Image> kImage{"image", "8-bit BGR image: a crop or a full frame"};

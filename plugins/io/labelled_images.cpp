@@ -131,8 +131,9 @@ void LabelledImages::Params::declare(ParamBinder<Params>& b) {
   b.field("names", &Params::names, "class names, one per line (darknet .names); class ids must be below their count")
       .path();
   b.field("classes", &Params::classes, "frames: keep only the objects of these class ids; [] = all").min(0);
-  b.field("crop_label", &Params::crop_label,
-          "label_name of a positive crop's box; empty = the first of `names`, or 'object' without names");
+  b.field("crop_label_name", &Params::crop_label_name,
+          "label_name of a positive crop's box; empty = the first of `names`, or 'object' without names")
+      .deprecated_alias("crop_label");
   b.field("missing_labels", &Params::missing_labels,
           "a frame without a label file: an error, skipped (counted), or a frame without objects")
       .choices({"error", "skip", "empty"});
@@ -409,7 +410,7 @@ void LabelledImages::process(ProcessContext& ctx) {
   truth.image_size = mat.size();
   switch (sample.kind) {
     case Kind::kPositive: {
-      std::string label = params_.crop_label;
+      std::string label = params_.crop_label_name;
       if (label.empty()) label = class_names_.empty() ? "object" : class_names_.front();
       truth.items.push_back({cv::Rect2d(0, 0, mat.cols, mat.rows), 1.0, 0, label});
       ++positives_;

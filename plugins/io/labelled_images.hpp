@@ -5,7 +5,7 @@
 //          one of which must be used:
 //            - crop folders: `positives` and/or `negatives`, every image file in them (not
 //              recursive). A positive's truth is one box covering the whole crop (label 0,
-//              label_name `crop_label`); a negative's truth has no box.
+//              label_name `crop_label_name`); a negative's truth has no box.
 //            - `frames`: a folder of full frames (with `recursive`, its sub-folders too), each with a
 //              darknet/YOLO label file beside it (same stem, .txt): one line per object
 //              "class cx cy w h", normalised to [0, 1] by the image width and height. The truth has
@@ -40,7 +40,7 @@
 //          names           path       class names, one per line (darknet .names); class ids
 //                                     must then be < the number of names            default ""
 //          classes         int_list   frames: keep only these class ids; [] = all   default []
-//          crop_label      string     label_name of positive crops; "" = the first name of
+//          crop_label_name string     label_name of positive crops; "" = the first name of
 //                                     `names`, or "object" without names            default ""
 //          missing_labels  enum       error | skip | empty: a frame without a label file is an
 //                                     error, is skipped (counted and logged), or is a frame
@@ -95,7 +95,7 @@ class LabelledImages final : public Stage {
     bool recursive = false;
     std::string names;
     std::vector<int> classes;
-    std::string crop_label;
+    std::string crop_label_name;
     std::string missing_labels = "error";
     double split_fraction = 0.0;
     int split_seed = 0;

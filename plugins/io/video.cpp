@@ -9,38 +9,38 @@
 namespace visionpipe::io {
 
 void Video::Params::declare(ParamBinder<Params>& b) {
-  b.field("file", &Params::file, "video file to read (set this or `device`)").path();
-  b.field("device", &Params::device, "camera index to open, -1 = none (set this or `file`)").range(-1, 1000);
+  b.field("path", &Params::path, "video file to read (set this or `device`)").path().deprecated_alias("file");
+  b.field("device", &Params::device, "camera index to open, -1 = none (set this or `path`)").range(-1, 1000);
   b.field("color", &Params::color, "8-bit BGR frames, or 8-bit gray").choices({"color", "gray"});
   b.field("camera", &Params::camera, "camera name stored in every image");
   b.field("max_frames", &Params::max_frames, "stop after this many frames, 0 = until the video ends").min(0);
   b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
-    if (!p.file.empty() && p.device >= 0)
-      issues.push_back({"device", "set either `file` or `device`, not both"});
-    else if (p.file.empty() && p.device < 0)
-      issues.push_back({"file", "set `file` (a video file) or `device` (a camera index)"});
+    if (!p.path.empty() && p.device >= 0)
+      issues.push_back({"device", "set either `path` or `device`, not both"});
+    else if (p.path.empty() && p.device < 0)
+      issues.push_back({"path", "set `path` (a video file) or `device` (a camera index)"});
   });
 }
 
 std::string Video::source_name() const {
-  return params_.file.empty() ? "camera " + std::to_string(params_.device) : "'" + params_.file + "'";
+  return params_.path.empty() ? "camera " + std::to_string(params_.device) : "'" + params_.path + "'";
 }
 
 void Video::open(const OpenContext&) {
-  if (!params_.file.empty()) {
+  if (!params_.path.empty()) {
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(params_.file, ec))
-      VP_THROW("video file '" << params_.file << "' does not exist or is not a file");
+    if (!std::filesystem::is_regular_file(params_.path, ec))
+      VP_THROW("video file '" << params_.path << "' does not exist or is not a file");
   }
   bool opened = false;
   try {
-    opened = params_.file.empty() ? capture_.open(params_.device) : capture_.open(params_.file);
+    opened = params_.path.empty() ? capture_.open(params_.device) : capture_.open(params_.path);
   } catch (const cv::Exception& e) {
     VP_THROW("cannot open " << source_name() << ": " << e.err);
   }
   if (!opened || !capture_.isOpened())
     VP_THROW("cannot open " << source_name()
-                            << (params_.file.empty() ? ": no such camera, or it is busy"
+                            << (params_.path.empty() ? ": no such camera, or it is busy"
                                                      : ": no video backend can decode it"));
   const double fps = capture_.get(cv::CAP_PROP_FPS);
   frame_period_ns_ = fps > 0 ? std::max<std::int64_t>(1, std::llround(1e9 / fps)) : 1;
@@ -56,7 +56,7 @@ void Video::process(ProcessContext& ctx) {
   }
   // The position before decoding is the frame's own time: after read() OpenCV's FFmpeg backend
   // reports the next frame's position, and 0 after the last frame.
-  const double position_ms = params_.file.empty() ? 0.0 : capture_.get(cv::CAP_PROP_POS_MSEC);
+  const double position_ms = params_.path.empty() ? 0.0 : capture_.get(cv::CAP_PROP_POS_MSEC);
   bool got = false;
   try {
     got = capture_.read(decoded_);
@@ -69,7 +69,7 @@ void Video::process(ProcessContext& ctx) {
     return;
   }
   std::int64_t timestamp_ns = 0;
-  if (params_.file.empty()) {
+  if (params_.path.empty()) {
     timestamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - opened_at_).count();
   } else {
     timestamp_ns = std::llround(position_ms * 1e6);

@@ -1,6 +1,6 @@
 // io.video — reads frames from a video file or a camera with cv::VideoCapture.
 //
-// Purpose: the source for recorded videos and live cameras. Set exactly one of `file` (a video
+// Purpose: the source for recorded videos and live cameras. Set exactly one of `path` (a video
 //          file, a path resolved like every path parameter, relative to the pipeline file) or
 //          `device` (a camera index, as in cv::VideoCapture(0)); two parameters instead of one
 //          string so that a file named "0" and camera 0 cannot be confused.
@@ -9,7 +9,7 @@
 //          the steady clock (cameras rarely report one). Always strictly increasing: a position
 //          that does not advance is replaced by the previous one plus one frame period.
 // Ports:   out image (image)   the frame; Image::camera = `camera`
-// Params:  file        path       video file                                    default ""
+// Params:  path        path       video file                                    default ""
 //          device      int        camera index 0..1000; -1 = no camera          default -1
 //          color       enum       color (8-bit BGR) | gray (8-bit)              default color
 //          camera      string     camera name put into every image              default ""
@@ -20,7 +20,7 @@
 //
 //   - id: video
 //     stage: io.video
-//     params: {file: clips/street.avi, color: gray}
+//     params: {path: clips/street.avi, color: gray}
 #pragma once
 
 #include <chrono>
@@ -39,7 +39,7 @@ class Video final : public Stage {
   static constexpr OutputPort<Image> kImage{"image", "the decoded frame"};
 
   struct Params {
-    std::string file;
+    std::string path;
     int device = -1;
     std::string color = "color";
     std::string camera;

@@ -20,7 +20,8 @@ std::string frame_name(std::uint64_t frame, const char* extension) {
 }  // namespace
 
 void DatasetWriter::Params::declare(ParamBinder<Params>& b) {
-  b.field("folder", &Params::folder, "dataset folder").output_path().check(checks::non_empty());
+  b.field("directory", &Params::directory, "dataset folder").output_path().check(checks::non_empty())
+      .deprecated_alias("folder");
   b.field("png_compression", &Params::png_compression, "PNG compression level").range(0, 9);
 }
 
@@ -34,7 +35,7 @@ Contract DatasetWriter::contract() {
 }
 
 void DatasetWriter::open(const OpenContext& ctx) {
-  folder_ = params_.folder;
+  folder_ = params_.directory;
   if (folder_.is_relative()) folder_ = ctx.output_dir() / folder_;
   std::error_code ec;
   std::filesystem::create_directories(folder_, ec);

@@ -9,21 +9,21 @@
 //   disparity0..disparity3 disparity  optional, written as PFM
 // Connect port k to the scene's port k (same numbering): file names come from the rig in `truth`.
 // Params:
-//   folder           output_path  dataset folder, relative to the run's --output folder
+//   directory        output_path  dataset folder, relative to the run's --output folder
 //   png_compression  int          0 (fast, large) .. 9 (slow, small)
 //
 // Layout (<f> = the scene's frame number, 6 digits):
-//   <folder>/dataset.json                     calibration, conventions, frame count (written at close)
-//   <folder>/images/<camera>/<f>.png          8-bit BGR or grey
-//   <folder>/depth/<camera>/<f>.pfm           float32 z-depth in metres, 0 = no surface
-//   <folder>/disparity/<left>_<right>/<f>.pfm float32 pixels, -inf = no surface, x_right = x_left - d
-//   <folder>/truth/<f>.json                   poses, target positions/boxes, IMU, pressure
+//   <directory>/dataset.json                     calibration, conventions, frame count (written at close)
+//   <directory>/images/<camera>/<f>.png          8-bit BGR or grey
+//   <directory>/depth/<camera>/<f>.pfm           float32 z-depth in metres, 0 = no surface
+//   <directory>/disparity/<left>_<right>/<f>.pfm float32 pixels, -inf = no surface, x_right = x_left - d
+//   <directory>/truth/<f>.json                   poses, target positions/boxes, IMU, pressure
 // JSON fields: dataset_format.hpp; PFM: pfm.hpp. Every file is written to a temporary name and
 // renamed, so an interrupted run leaves only complete files.
 //
 //   - id: save
 //     stage: sim.dataset_writer
-//     params: {folder: static_target}
+//     params: {directory: static_target}
 //     inputs: {truth: scene.truth, image0: scene.image0, image1: scene.image1,
 //              disparity0: scene.disparity0}
 #pragma once
@@ -61,7 +61,7 @@ class DatasetWriter final : public Stage {
       {"disparity2", "disparity of pair 2", false}, {"disparity3", "disparity of pair 3", false}}};
 
   struct Params {
-    std::string folder = "dataset";
+    std::string directory = "dataset";
     int png_compression = 3;
     static void declare(ParamBinder<Params>& b);
   };

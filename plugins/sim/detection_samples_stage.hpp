@@ -4,7 +4,7 @@
 //
 // Purpose: labelled crops (kind: crops, one sample per frame, default 64x64 as the HOG+CN detector's
 // window) or full frames with 0..N robots among distractors and their boxes (kind: frames), for
-// training and testing detect.hogcn_svm, detect.hsv, detect.dnn with eval.detection. A source: no
+// training and testing hogcn.detect_svm, detect.hsv, detect.dnn with eval.detection. A source: no
 // inputs; ends after `count` frames. Frame k depends only on (seed, k): `seed: 1` and `seed: 2` give
 // disjoint, reproducible sets, the same bytes on any thread count.
 //

@@ -1,7 +1,7 @@
 // Benchmark of the HOG-CN detector (Google Benchmark, target visionpipe_hogcn_bench).
 //
 //   BM_WindowFeatures/<set>     one 64x64 crop -> descriptor (hog 1984, cn 704, hog+cn 2688 values)
-//   BM_Detect/<w>/<h>/<set>/<threads>  detect.hogcn_svm's scan on a whole frame with the defaults
+//   BM_Detect/<w>/<h>/<set>/<threads>  hogcn.detect_svm's scan on a whole frame with the defaults
 //                               (min_object_px 64, scale_step 1.2, stride 1 cell, NMS): the issue's
 //                               goal is >= 10 frames/s at 640x480 on this 2-core machine; threads =
 //                               OpenCV threads for the pyramid levels (the 2-thread runs report

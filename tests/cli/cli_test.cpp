@@ -206,6 +206,77 @@ TEST_F(CliTest, ValidateAppliesSetOverrides) {
   EXPECT_THAT(malformed.out, HasSubstr("[bad_override]"));
 }
 
+// The stages and parameters renamed for issue 12 keep their old names for one release: a pipeline
+// written with them still validates and runs, and says, at each old name, what to write instead.
+TEST_F(CliTest, OldStageAndParameterNamesValidateAndRunWithWarnings) {
+  const fs::path pipeline = scratch() / "old-names.yaml";
+  std::ofstream(pipeline) << "nodes:\n"
+                             "  - id: samples\n"
+                             "    stage: sim.detection_samples\n"
+                             "    params: {kind: crops, count: 12, seed: 1, size: 32, samples: 1}\n"
+                             "  - id: train\n"
+                             "    stage: train.hogcn_svm\n"
+                             "    params: {model: m.json, features: hog, window_px: 32, cell_px: 8,\n"
+                             "             random_negatives_per_frame: 0}\n"
+                             "    inputs: {image: samples.image, truth: samples.truth}\n"
+                             "  - id: detect\n"
+                             "    stage: detect.hogcn_svm\n"
+                             "    params: {model: m.json, features: hog, window_px: 32, cell_px: 8, threshold: 0.5}\n"
+                             "    inputs: {image: samples.image}\n";
+  const std::string file = pipeline.string();
+  const auto r = vp({"validate", file});
+  EXPECT_EQ(r.exit_code, 0) << show(r);
+  EXPECT_THAT(r.out, HasSubstr(file + ":6:12: warning: node 'train', key 'stage': stage 'train.hogcn_svm' is "
+                                      "deprecated: use 'hogcn.train_svm' (the old name goes in the next release) "
+                                      "[deprecated]"));
+  EXPECT_THAT(r.out, HasSubstr(file + ":11:12: warning: node 'detect', key 'stage': stage 'detect.hogcn_svm' is "
+                                      "deprecated: use 'hogcn.detect_svm'"));
+  EXPECT_THAT(r.out, HasSubstr(file + ":12:71: warning: node 'detect', key 'threshold': parameter 'threshold' is "
+                                      "deprecated: use 'score_threshold'"));
+  EXPECT_THAT(r.out, HasSubstr("ok, 3 nodes, 3 warnings"));
+
+  const auto set = vp({"validate", file, "--set", "detect.nms_overlap=0.4", "--format", "json"});
+  EXPECT_EQ(set.exit_code, 0) << show(set);
+  const json out = json::parse(set.out);
+  EXPECT_EQ(out.at("warnings"), 4);
+  const json& diagnostics = out.at("diagnostics");
+  EXPECT_TRUE(std::any_of(diagnostics.begin(), diagnostics.end(), [](const json& d) {
+    return d.at("kind") == "deprecated" && d.at("file") == "<command line>" && d.at("key") == "nms_overlap" &&
+           d.at("severity") == "warning";
+  })) << diagnostics.dump(2);
+
+  const auto both = vp({"validate", file, "--set", "detect.score_threshold=0.1"});
+  EXPECT_EQ(both.exit_code, 1) << show(both);
+  EXPECT_THAT(both.out, HasSubstr("parameter 'score_threshold' is given twice"));
+
+  // Only the trainer runs (the detector would read the model before it exists).
+  std::ofstream(scratch() / "train-only.yaml") << "extends: old-names.yaml\nremove: [detect]\n";
+  const auto run = vp({"run", (scratch() / "train-only.yaml").string(), "--output", (scratch() / "out").string()});
+  EXPECT_EQ(run.exit_code, 0) << show(run);
+  EXPECT_THAT(run.err, HasSubstr("stage 'train.hogcn_svm' is deprecated"));
+  EXPECT_TRUE(fs::is_regular_file(scratch() / "out" / "m.json"));
+}
+
+TEST_F(CliTest, DescribeAnOldNameDescribesTheNewStageAndSaysSo) {
+  const auto r = vp({"describe", "train.hogcn_svm"});
+  EXPECT_EQ(r.exit_code, 0) << show(r);
+  EXPECT_THAT(r.err, HasSubstr("stage 'train.hogcn_svm' is deprecated: use 'hogcn.train_svm'"));
+  EXPECT_THAT(r.out, HasSubstr("hogcn.train_svm (formerly train.hogcn_svm): "));
+  const auto params = vp({"describe", "hogcn.detect_svm"});
+  EXPECT_THAT(params.out, HasSubstr("score_threshold (formerly threshold)"));
+  const json j = json::parse(vp({"describe", "hogcn.detect_svm", "--format", "json"}).out);
+  EXPECT_EQ(j.at("deprecated_names"), json::array({"detect.hogcn_svm"}));
+  const json plugins = json::parse(vp({"plugins", "--format", "json"}).out);
+  bool listed = false;
+  for (const json& plugin : plugins.at("plugins"))
+    for (const json& stage : plugin.at("stages"))
+      if (stage.at("name") == "hogcn.train_svm") {
+        EXPECT_EQ(stage.at("deprecated_names"), json::array({"train.hogcn_svm"}));
+        listed = true;
+      }
+  EXPECT_TRUE(listed) << plugins.dump(2);
+}
+
 TEST_F(CliTest, ValidateReportsAMissingFile) {
   const auto r = vp({"validate", (scratch() / "no-such.yaml").string()});
   EXPECT_EQ(r.exit_code, 1) << show(r);

@@ -29,7 +29,7 @@ cv::Mat gray(const fs::path& file) {
 
 // Runs the calibration stage over the opencv-doc pairs plus one blank pair (no board: skipped).
 visionpipe::Metrics calibrate_samples(const ScratchDir& dir, const std::string& output) {
-  auto h = make_stage(calibrate_yaml("{board_columns: 9, board_rows: 6, square_size: 0.025, output: " + output + "}"),
+  auto h = make_stage(calibrate_yaml("{board_columns: 9, board_rows: 6, square_size: 0.025, calibration: " + output + "}"),
                       dir.path());
   const auto pairs = opencv_chessboard_pairs();
   for (size_t i = 0; i < pairs.size(); ++i) {
@@ -135,7 +135,7 @@ TEST(StereoCalibrate, RectifiedSampleViewsHaveAlignedRows) {
 TEST(StereoCalibrate, TooFewViewsIsAClearErrorAndWritesNothing) {
   VP_REQUIRE_OPENCV_SAMPLES();
   ScratchDir dir;
-  auto h = make_stage(calibrate_yaml("{min_views: 5, output: stereo.yaml}"), dir.path());
+  auto h = make_stage(calibrate_yaml("{min_views: 5, calibration: stereo.yaml}"), dir.path());
   const auto pairs = opencv_chessboard_pairs();
   for (size_t i = 0; i < 2; ++i) {
     h.push("left", Image{gray(pairs[i].first), "left"});
@@ -170,7 +170,7 @@ TEST(StereoCalibrate, BadParametersAreRefusedAtValidation) {
       {"{board_columns: 1}", "board_columns"},
       {"{board_columns: 7, board_rows: 7}", "board_rows"},
       {"{intrinsics: guess}", "intrinsics"},
-      {"{rectify_alpha: 2}", "rectify_alpha"},
+      {"{alpha: 2}", "alpha"},
       {"{min_views: 0}", "min_views"},
   };
   for (const auto& c : cases) {

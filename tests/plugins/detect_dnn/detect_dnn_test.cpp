@@ -110,7 +110,7 @@ TEST(DnnDarknet, NmsAboveTheAnchorsIouKeepsBothSortedByScore) {
   expect_box(d[1], 7.5, 7.5, 32, 32);  // anchor 1: 32 x 32 around (24, 24)
   EXPECT_EQ(d[0].label_name, "0");     // no names file: the index
   // Without suppression only the threshold on the score separates the anchors.
-  const auto strict = detect_once(kDarknet + ", nms_threshold: 1, confidence_threshold: 0.97}", image, dir);
+  const auto strict = detect_once(kDarknet + ", nms_threshold: 1, score_threshold: 0.97}", image, dir);
   ASSERT_EQ(strict.size(), 1u);
   EXPECT_NEAR(strict[0].score, kScoreAnchor0, 1e-4);
 }
@@ -192,14 +192,14 @@ TEST(DnnDarknet, ScoresBelowTheYoloLayersThreshAreZeroedByOpenCv) {
   write_tiny_darknet(dir);
   // G = 102/255 = 0.4: class-0 score sigmoid(4)·sigmoid(16·0.4 - 8) = 0.165, under the [yolo]
   // layer's default thresh (0.2 in OpenCV's importer), which zeroes it before detect.dnn sees it,
-  // whatever confidence_threshold says. With thresh=0.1 in the cfg it comes through.
+  // whatever score_threshold says. With thresh=0.1 in the cfg it comes through.
   const cv::Mat image = grid_image({{{1, 1}, cv::Scalar(0, 102, 255)}});
   const double score = sigmoid(4) * sigmoid(16 * 0.4 - 8);
-  EXPECT_TRUE(detect_once(kDarknet + ", confidence_threshold: 0.1}", image, dir).empty());
+  EXPECT_TRUE(detect_once(kDarknet + ", score_threshold: 0.1}", image, dir).empty());
   std::string cfg = vp_test::kTinyCfg;
   cfg += "thresh=0.1\n";
   vp_test::write_text(dir / "tiny.cfg", cfg);
-  const auto d = detect_once(kDarknet + ", confidence_threshold: 0.1}", image, dir);
+  const auto d = detect_once(kDarknet + ", score_threshold: 0.1}", image, dir);
   ASSERT_EQ(d.size(), 1u);
   EXPECT_NEAR(d[0].score, score, 1e-4);
 }
@@ -214,7 +214,7 @@ TEST(DnnDarknet, YoloV3TinyLayoutLoadsRunsAndItsWeightsAreCounted) {
   cv::randu(image, cv::Scalar::all(0), cv::Scalar::all(256));
   const std::string params =
       "{model: yolov3-tiny.cfg, weights: yolov3-tiny.weights, input_width: 96, input_height: 96, "
-      "confidence_threshold: 0}";
+      "score_threshold: 0}";
   // Random weights: every box scores about sigmoid(0)², and all 3 x (3² + 6²) = 135 rows of the
   // two heads are decoded (the Region layer zeroes none: 0.25 > its thresh 0.2); NMS merges them.
   const auto d = detect_once(params, image, dir);
@@ -308,7 +308,7 @@ TEST(DnnOnnx, DecodesYoloRawRowsInInputPixels) {
   EXPECT_EQ(d[1].label_name, "robot");
   expect_box(d[1], 40 - 10 - 0.5, 56 - 6 - 0.5, 20, 12);
   // The threshold sits between the two scores; a class filter drops the other one.
-  EXPECT_EQ(detect_once("{model: tiny.onnx, input_width: 64, input_height: 64, confidence_threshold: 0.7}", image, dir)
+  EXPECT_EQ(detect_once("{model: tiny.onnx, input_width: 64, input_height: 64, score_threshold: 0.7}", image, dir)
                 .size(),
             1u);
   const auto robots =
@@ -351,7 +351,7 @@ TEST(DnnParams, RejectedAtValidation) {
       {"{model: net.onnx, classes: [ball]}", "needs a names file"},
       {"{model: net.onnx, classes: ['']}", "empty"},
       {"{model: net.onnx, mean: [0, 0]}", "exactly 3"},
-      {"{model: net.onnx, confidence_threshold: 1.5}", "confidence_threshold"},
+      {"{model: net.onnx, score_threshold: 1.5}", "score_threshold"},
       {"{model: net.onnx, decoding: ssd}", "yolo_raw"},
       {"{model: net.onnx, resize: crop}", "letterbox"},
       {"{weights: net.weights}", "model"},

@@ -1,4 +1,4 @@
-// HOG + Colour Names features, train.hogcn_svm and detect.hogcn_svm.
+// HOG + Colour Names features, hogcn.train_svm and hogcn.detect_svm.
 //
 // Features are checked against dlib called directly (the HOG is dlib's; what is ours is the margin,
 // the cell layout, the descriptor order and the window normalisation) and on inputs whose answer is
@@ -75,10 +75,10 @@ Detections frame_truth(cv::Size size, const cv::Rect2d& box) {
 }
 
 std::string train_yaml(const std::string& params) {
-  return "stage: train.hogcn_svm\nparams: {" + params + "}\n";
+  return "stage: hogcn.train_svm\nparams: {" + params + "}\n";
 }
 std::string detect_yaml(const std::string& params) {
-  return "stage: detect.hogcn_svm\nparams: {" + params + "}\n";
+  return "stage: hogcn.detect_svm\nparams: {" + params + "}\n";
 }
 
 // Trains on crops: `count` positives and `count` negatives, alternating.
@@ -340,7 +340,7 @@ TEST(Detection, FindsTheTargetInAFrameAndNmsRemovesDuplicates) {
     h.run_frame();
     return *h.outputs_as<Detections>("detections").at(0);
   };
-  const Detections with_nms = run("nms_overlap: 0.3");
+  const Detections with_nms = run("nms_threshold: 0.3");
   ASSERT_FALSE(with_nms.items.empty());
   EXPECT_GT(intersection_over_union(with_nms.items[0].box, truth), 0.5) << with_nms.items[0].box;
   EXPECT_EQ(with_nms.items[0].label_name, "robot");
@@ -354,7 +354,7 @@ TEST(Detection, FindsTheTargetInAFrameAndNmsRemovesDuplicates) {
                          [&](const Detection& x) { return intersection_over_union(x.box, truth) > 0.5; });
   };
   EXPECT_EQ(on_target(with_nms), 1);
-  const Detections without_nms = run("nms_overlap: 1, max_detections: 10000");
+  const Detections without_nms = run("nms_threshold: 1, max_detections: 10000");
   EXPECT_GT(on_target(without_nms), 1);  // the duplicates NMS removed
   for (size_t i = 0; i < with_nms.items.size(); ++i)
     for (size_t j = i + 1; j < with_nms.items.size(); ++j)

@@ -63,7 +63,7 @@ TEST(LabelledImages, CropFoldersGiveWholeImageBoxesForPositivesAndNoneForNegativ
   ScratchDir dir;
   make_crops(dir.path(), 3, 2);
   write_marker(dir / "pos" / "p10.png", 10, 12, 6);
-  const Read r = read_all("{positives: pos, negatives: neg, crop_label: ball}", dir.path());
+  const Read r = read_all("{positives: pos, negatives: neg, crop_label_name: ball}", dir.path());
   // Positives first, then negatives, each in natural order (p10 after p2).
   EXPECT_EQ(r.cameras, (std::vector<std::string>{"p0", "p1", "p2", "p10", "n0", "n1"}));
   ASSERT_EQ(r.truths.size(), 6u);

@@ -21,7 +21,7 @@ std::string video_yaml(const std::string& params) { return "stage: io.video\npar
 TEST(Video, ReadsFramesWithPositionTimestamps) {
   SKIP_WITHOUT_MEGAMIND();
   ScratchDir dir;
-  auto h = make_stage(video_yaml("{file: " + kMegamind.string() + ", camera: mm, max_frames: 4}"), dir.path());
+  auto h = make_stage(video_yaml("{path: " + kMegamind.string() + ", camera: mm, max_frames: 4}"), dir.path());
   while (h.run_frame()) {
   }
   const auto& packets = h.outputs("image");
@@ -51,7 +51,7 @@ TEST(Video, ReadsFramesWithPositionTimestamps) {
 TEST(Video, GrayAndEndOfStreamAtTheEndOfTheFile) {
   SKIP_WITHOUT_MEGAMIND();
   ScratchDir dir;
-  auto h = make_stage(video_yaml("{file: " + kMegamind.string() + ", color: gray}"), dir.path());
+  auto h = make_stage(video_yaml("{path: " + kMegamind.string() + ", color: gray}"), dir.path());
   std::uint64_t frames = 0;
   while (h.run_frame()) ++frames;
   EXPECT_EQ(frames, 270u);  // the whole file, then end of stream
@@ -64,7 +64,7 @@ TEST(Video, GrayAndEndOfStreamAtTheEndOfTheFile) {
 
 TEST(Video, MissingFileIsNamed) {
   ScratchDir dir;
-  auto h = make_stage(video_yaml("{file: clips/none.avi}"), dir.path());
+  auto h = make_stage(video_yaml("{path: clips/none.avi}"), dir.path());
   const std::string message = error_of([&] { h.run_frame(); });
   EXPECT_NE(message.find((dir / "clips/none.avi").string()), std::string::npos) << message;
 }
@@ -72,7 +72,7 @@ TEST(Video, MissingFileIsNamed) {
 TEST(Video, FileThatIsNoVideoIsNamed) {
   ScratchDir dir;
   write_text(dir / "fake.avi", "not a video at all");
-  auto h = make_stage(video_yaml("{file: fake.avi}"), dir.path());
+  auto h = make_stage(video_yaml("{path: fake.avi}"), dir.path());
   const std::string message = error_of([&] { h.run_frame(); });
   EXPECT_NE(message.find((dir / "fake.avi").string()), std::string::npos) << message;
   EXPECT_NE(message.find("cannot open"), std::string::npos) << message;
@@ -94,11 +94,11 @@ struct BadParamsCase {
 // Every case must be refused when the stage is built, with a message holding `expected`.
 TEST(Video, BadParamsAreRefusedWithTheKeyAndReason) {
   const BadParamsCase cases[] = {
-      {"file_and_device", "{file: a.avi, device: 0}", "not both"},
-      {"neither", "{}", "set `file`"},
+      {"file_and_device", "{path: a.avi, device: 0}", "not both"},
+      {"neither", "{}", "set `path`"},
       {"device_below_range", "{device: -2}", "device"},
-      {"color_unchanged", "{file: a.avi, color: unchanged}", "color"},
-      {"max_frames_negative", "{file: a.avi, max_frames: -1}", "max_frames"}};
+      {"color_unchanged", "{path: a.avi, color: unchanged}", "color"},
+      {"max_frames_negative", "{path: a.avi, max_frames: -1}", "max_frames"}};
   ScratchDir dir;
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);

@@ -119,7 +119,7 @@ TEST(SceneStage, FullSizeStaticTargetFrame) {
 TEST(DatasetWriter, WritesImagesPfmAndJson) {
   ScratchDir dir;
   auto scene = scene_stage(dir);
-  auto writer = vp_test::make_stage("stage: sim.dataset_writer\nparams: {folder: data, png_compression: 1}\n", dir.path());
+  auto writer = vp_test::make_stage("stage: sim.dataset_writer\nparams: {directory: data, png_compression: 1}\n", dir.path());
   while (scene.run_frame()) {
     const size_t f = scene.frames_run() - 1;
     writer.push("truth", scene.outputs("truth")[f]);
@@ -161,7 +161,7 @@ TEST(DatasetWriter, RefusesInputsTheRigDoesNotHave) {
   ScratchDir dir;
   auto scene = scene_stage(dir);
   ASSERT_TRUE(scene.run_frame());
-  auto writer = vp_test::make_stage("stage: sim.dataset_writer\nparams: {folder: data}\n", dir.path());
+  auto writer = vp_test::make_stage("stage: sim.dataset_writer\nparams: {directory: data}\n", dir.path());
   writer.push("truth", scene.outputs("truth")[0]);
   writer.push("image5", scene.outputs("image0")[0]);
   const std::string message = vp_test::error_of([&] { writer.run_frame(); });
