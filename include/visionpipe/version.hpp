@@ -10,6 +10,7 @@ namespace visionpipe {
 // 2: ParamIssue gained a severity (ParamBinder::warn_check).
 // 3: ParamSpec gained may_not_exist (validate checks input paths).
 //    Contract gained `metrics` (MetricSpec: the metrics a stage declares).
+//    StageInfo and ParamSpec gained deprecated names (renames keep the old name for one release).
 inline constexpr int kApiVersion = 3;
 inline constexpr const char* kVersion = "0.1.0";
 
