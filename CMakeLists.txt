@@ -51,6 +51,7 @@ include(share/cmake/visionpipe-plugin.cmake)
 
 add_subdirectory(core)
 add_subdirectory(plugins)
+add_subdirectory(docs)
 
 if(VISIONPIPE_BUILD_TESTS)
   enable_testing()

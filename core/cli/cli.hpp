@@ -28,7 +28,7 @@ inline constexpr int kExitFailure = 1;        // invalid pipeline, failed run, p
 inline constexpr int kExitUsage = 2;          // bad command line
 inline constexpr int kExitInterrupted = 130;  // 128 + SIGINT: what shells report for Ctrl-C
 
-enum class Format { kText, kJson };
+enum class Format { kText, kJson, kMarkdown };  // markdown: `describe` only
 
 struct GlobalOptions {
   std::filesystem::path executable;                 // this program, for the default plugin folders
@@ -69,8 +69,10 @@ struct PluginsCommand {
 };
 
 struct DescribeCommand {
-  std::string stage;
+  std::string stage;   // empty with `all`
+  bool all = false;    // every installed stage: the stage reference (docs/stages.md)
   Format format = Format::kText;
+  std::optional<std::filesystem::path> output;  // default: stdout
 };
 
 struct GraphCommand {
@@ -125,6 +127,10 @@ core::ValidationResult validate_file(const core::Registry& registry,
                                      const std::filesystem::path& pipeline,
                                      const std::vector<std::string>& overrides,
                                      const std::filesystem::path& output_dir);
+
+// `text` on stdout, or written atomically to `output` (temporary file, then renamed). The exit
+// status: kExitFailure, with the reason on stderr, when the file cannot be written.
+int write_output(const std::string& text, const std::optional<std::filesystem::path>& output);
 
 nlohmann::json param_value_to_json(const ParamValue& value);
 // "[16, 1024]", ">= 0", "<= 1", or "" when unbounded.

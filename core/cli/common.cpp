@@ -5,10 +5,12 @@
 #include <atomic>
 #include <csignal>
 #include <iomanip>
+#include <iostream>
 #include <sstream>
 
 #include "cli.hpp"
 #include "visionpipe/core/pipeline.hpp"
+#include "visionpipe/io.hpp"
 
 namespace visionpipe::cli {
 
@@ -75,6 +77,20 @@ core::ValidationResult validate_file(const core::Registry& registry, const fs::p
   core::ValidateOptions options;
   options.output_dir = fs::absolute(output_dir);
   return core::validate_pipeline(parsed, registry, options);
+}
+
+int write_output(const std::string& text, const std::optional<fs::path>& output) {
+  if (!output) {
+    std::cout << text;
+    return kExitOk;
+  }
+  try {
+    write_file_atomically(*output, text);
+  } catch (const std::exception& e) {
+    std::cerr << "visionpipe: error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  return kExitOk;
 }
 
 nlohmann::json param_value_to_json(const ParamValue& value) {

@@ -28,10 +28,15 @@ fs::path executable_path(const char* argv0) {
   return fs::absolute(argv0, ec);
 }
 
-void add_format_option(CLI::App* command, Format& format) {
+// Markdown is offered only where it is written (`describe`).
+void add_format_option(CLI::App* command, Format& format, bool with_markdown = false) {
   static const std::map<std::string, Format> kFormats = {{"text", Format::kText}, {"json", Format::kJson}};
-  command->add_option("--format", format, "output format: text or json")
-      ->transform(CLI::CheckedTransformer(kFormats, CLI::ignore_case))
+  static const std::map<std::string, Format> kWithMarkdown = {
+      {"text", Format::kText}, {"json", Format::kJson}, {"markdown", Format::kMarkdown}};
+  command
+      ->add_option("--format", format, with_markdown ? "output format: text, json or markdown"
+                                                     : "output format: text or json")
+      ->transform(CLI::CheckedTransformer(with_markdown ? kWithMarkdown : kFormats, CLI::ignore_case))
       ->default_str("text");
 }
 
@@ -130,9 +135,17 @@ int main(int argc, char** argv) {
   add_format_option(plugins_app, plugins.format);
 
   cli::DescribeCommand describe;
-  CLI::App* describe_app = app.add_subcommand("describe", "show a stage's ports and parameters");
-  describe_app->add_option("stage", describe.stage, "registry name, e.g. io.video")->required();
-  add_format_option(describe_app, describe.format);
+  CLI::App* describe_app =
+      app.add_subcommand("describe", "show a stage's ports, parameters and metrics, or every stage's");
+  CLI::Option* describe_stage = describe_app->add_option("stage", describe.stage, "registry name, e.g. io.video");
+  CLI::Option* describe_all =
+      describe_app->add_flag("--all", describe.all,
+                             "every installed stage, by plugin, and the packet types: the stage "
+                             "reference (docs/stages.md is `--all --format markdown`)");
+  describe_stage->excludes(describe_all);
+  add_format_option(describe_app, describe.format, /*with_markdown=*/true);
+  describe_app->add_option("-o,--output", describe.output, "write to FILE (atomically) instead of stdout")
+      ->type_name("FILE");
 
   cli::GraphCommand graph;
   CLI::App* graph_app = app.add_subcommand("graph", "draw a pipeline as a Graphviz graph");
@@ -170,6 +183,11 @@ int main(int argc, char** argv) {
     }
     const int status = app.exit(e);  // prints help, the version, or the error
     return status == 0 ? cli::kExitOk : cli::kExitUsage;
+  }
+
+  if (describe_app->parsed() && describe.stage.empty() && !describe.all) {
+    std::cerr << "describe: name a STAGE, or --all for every stage\nRun with --help for more information.\n";
+    return cli::kExitUsage;
   }
 
   // Log lines go to stderr: stdout carries the command's output (DOT, JSON, tables).

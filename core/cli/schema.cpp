@@ -5,7 +5,6 @@
 #include <iostream>
 
 #include "cli.hpp"
-#include "visionpipe/io.hpp"
 
 namespace visionpipe::cli {
 
@@ -124,18 +123,7 @@ json pipeline_schema(const core::Registry& registry) {
 int cmd_schema(const GlobalOptions& global, const SchemaCommand& cmd) {
   const auto registry = load_registry(global);
   print_load_errors(*registry, std::cerr);
-  const std::string text = pipeline_schema(*registry).dump(2) + "\n";
-  if (!cmd.output) {
-    std::cout << text;
-    return kExitOk;
-  }
-  try {
-    write_file_atomically(*cmd.output, text);
-  } catch (const std::exception& e) {
-    std::cerr << "visionpipe: error: " << e.what() << "\n";
-    return kExitFailure;
-  }
-  return kExitOk;
+  return write_output(pipeline_schema(*registry).dump(2) + "\n", cmd.output);
 }
 
 }  // namespace visionpipe::cli

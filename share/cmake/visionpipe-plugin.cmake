@@ -34,5 +34,7 @@ function(visionpipe_add_plugin name)
   endif()
   if(NOT ARG_NO_INSTALL)
     install(TARGETS ${target} LIBRARY DESTINATION "${VISIONPIPE_PLUGIN_INSTALL_DIR}")
+    # The plugins a user gets: what the stage reference (docs/CMakeLists.txt) is built from.
+    set_property(GLOBAL APPEND PROPERTY VISIONPIPE_INSTALLED_PLUGIN_TARGETS ${target})
   endif()
 endfunction()

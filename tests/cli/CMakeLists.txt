@@ -4,8 +4,14 @@ if(NOT (TARGET visionpipe_plugin_io AND TARGET visionpipe_plugin_image))
   return()
 endif()
 
+# A plugin whose stage declares metrics, for `describe` (its own folder: never among the real ones).
+set(VISIONPIPE_DESCRIBE_FIXTURE_DIR "${PROJECT_BINARY_DIR}/tests/cli-plugins")
+visionpipe_add_plugin(describe_fixture SOURCES describe_fixture_plugin.cpp
+                      OUTPUT_DIRECTORY "${VISIONPIPE_DESCRIBE_FIXTURE_DIR}" NO_INSTALL)
+
 visionpipe_add_test(cli_test SOURCES cli_test.cpp process.cpp)
-add_dependencies(cli_test visionpipe visionpipe_plugin_io visionpipe_plugin_image)
+add_dependencies(cli_test visionpipe visionpipe_plugin_io visionpipe_plugin_image visionpipe_plugin_describe_fixture)
+target_compile_definitions(cli_test PRIVATE VISIONPIPE_DESCRIBE_FIXTURE_DIR="${VISIONPIPE_DESCRIBE_FIXTURE_DIR}")
 
 # `visionpipe compare` on a synthetic stereo pair (stereo, stereo_io and eval plugins); renders the
 # report with Debian's chromium.

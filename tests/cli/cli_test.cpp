@@ -427,6 +427,119 @@ TEST_F(CliTest, DescribeUnknownStageSuggestsTheNearest) {
   EXPECT_THAT(r.err, HasSubstr("did you mean 'image.canny'"));
 }
 
+// The stage declaring metrics is in the describe_fixture plugin (describe_fixture_plugin.cpp).
+TEST_F(CliTest, DescribeShowsTheDeclaredMetrics) {
+  const auto text = vp({"--plugin-path", VISIONPIPE_DESCRIBE_FIXTURE_DIR, "describe", "describe_fixture.probe"});
+  ASSERT_EQ(text.exit_code, 0) << show(text);
+  EXPECT_THAT(text.out, testing::ContainsRegex("frames_count +count +none +frames seen"));
+  EXPECT_THAT(text.out, testing::ContainsRegex("frame\\{frame\\}_error_px +px +lower +error of one frame"));
+  EXPECT_THAT(text.out, testing::ContainsRegex("recall_pct +pct +higher +share of frames found"));
+
+  const auto j = vp({"--plugin-path", VISIONPIPE_DESCRIBE_FIXTURE_DIR, "describe", "describe_fixture.probe",
+                     "--format", "json"});
+  ASSERT_EQ(j.exit_code, 0) << show(j);
+  const json metrics = json::parse(j.out).at("metrics");
+  ASSERT_EQ(metrics.size(), 3u);
+  EXPECT_EQ(metrics[1], json({{"name", "frame{frame}_error_px"}, {"unit", "px"}, {"goal", "lower"},
+                              {"doc", "error of one frame"}}));
+
+}
+
+TEST_F(CliTest, DescribeAllMarkdownHasEveryStageSortedAndNoMachinePaths) {
+  const fs::path file = scratch() / "reference" / "stages.md";
+  const auto r = vp({"describe", "--all", "--format", "markdown", "-o", file.string()});
+  ASSERT_EQ(r.exit_code, 0) << show(r);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  const std::string md = read_text(file);
+  // Written through a temporary beside it, renamed: nothing else is left in the folder.
+  EXPECT_EQ(std::distance(fs::directory_iterator(file.parent_path()), fs::directory_iterator{}), 1);
+
+  for (const auto& p : registry().plugins()) {
+    const auto heading = md.find("\n## Plugin " + p.name + "\n");
+    ASSERT_NE(heading, std::string::npos) << p.name;
+    std::vector<std::string> sorted = p.stages;
+    std::sort(sorted.begin(), sorted.end());
+    size_t previous = heading;
+    for (const auto& name : sorted) {
+      const auto& info = registry().find_stage(name)->info;
+      const auto at = md.find("\n### " + name + "\n\n" + info.summary + "\n", previous);
+      ASSERT_NE(at, std::string::npos) << name << " missing or out of order";
+      previous = at;
+      for (const auto& param : info.contract.params) EXPECT_THAT(md, HasSubstr("| `" + param.name + "` |")) << name;
+      for (const auto& port : info.contract.inputs) EXPECT_THAT(md, HasSubstr("| `" + port.name + "` |")) << name;
+    }
+  }
+  for (const auto& t : registry().packet_types()) EXPECT_THAT(md, HasSubstr("| `" + t.name + "` |"));
+  EXPECT_THAT(md, HasSubstr("| `image` | SDK |"));
+  EXPECT_THAT(md, testing::Not(HasSubstr(VISIONPIPE_BINARY_DIR)));
+  EXPECT_THAT(md, testing::Not(HasSubstr(VISIONPIPE_SOURCE_DIR)));
+  EXPECT_THAT(md, testing::Not(HasSubstr("visionpipe-io.so")));
+
+  // Deterministic: the same bytes on stdout as in the file.
+  const auto again = vp({"describe", "--all", "--format", "markdown"});
+  ASSERT_EQ(again.exit_code, 0) << show(again);
+  EXPECT_EQ(again.out, md);
+}
+
+TEST_F(CliTest, DescribeAllMarkdownEscapesCellsAndListsMetricsAndPacketTypes) {
+  const auto r = vp({"--plugin-path", VISIONPIPE_DESCRIBE_FIXTURE_DIR, "describe", "--all", "--format", "markdown"});
+  ASSERT_EQ(r.exit_code, 0) << show(r);
+  EXPECT_THAT(r.out, HasSubstr("## Plugin describe_fixture\n\nVersion 0.2.0, plugin API " +
+                               std::to_string(visionpipe::kApiVersion) + ". fixture for the describe tests.\n"));
+  EXPECT_THAT(r.out, HasSubstr("| `mode` | enum | `a` | a\\|b | - | - | a \\| b: which tally |"));
+  EXPECT_THAT(r.out, HasSubstr("| `window` | int | `3` | [1, 9] | frames | - | frames per window |"));
+  EXPECT_THAT(r.out, HasSubstr("| `frame{frame}_error_px` | px | lower | error of one frame |"));
+  EXPECT_THAT(r.out, HasSubstr("| `describe_fixture.tally` | describe_fixture | a running total, for the describe tests |"));
+  EXPECT_THAT(r.out, HasSubstr("[describe_fixture.probe](#describe_fixtureprobe)"));
+}
+
+TEST_F(CliTest, DescribeAllJsonAndTextListEveryStage) {
+  const auto j = vp({"describe", "--all", "--format", "json"});
+  ASSERT_EQ(j.exit_code, 0) << show(j);
+  const json out = json::parse(j.out);
+  std::vector<std::string> plugin_names, stage_names;
+  for (const auto& p : out.at("plugins")) {
+    plugin_names.push_back(p.at("name"));
+    EXPECT_FALSE(p.contains("file")) << p.at("name");
+    for (const auto& stage : p.at("stages")) {
+      stage_names.push_back(stage.at("name"));
+      const auto& contract = registry().find_stage(stage_names.back())->info.contract;
+      EXPECT_EQ(stage.at("params").size(), contract.params.size()) << stage_names.back();
+      EXPECT_EQ(stage.at("metrics").size(), contract.metrics.size()) << stage_names.back();
+    }
+  }
+  EXPECT_TRUE(std::is_sorted(plugin_names.begin(), plugin_names.end()));
+  std::sort(stage_names.begin(), stage_names.end());
+  EXPECT_EQ(stage_names, registry().stage_names());
+  EXPECT_EQ(out.at("packet_types").size(), registry().packet_types().size());
+
+  const auto text = vp({"describe", "--all"});
+  ASSERT_EQ(text.exit_code, 0) << show(text);
+  for (const auto& name : registry().stage_names()) EXPECT_THAT(text.out, HasSubstr("\n" + name + ": ")) << name;
+  EXPECT_THAT(text.out, HasSubstr("packet types:"));
+}
+
+TEST_F(CliTest, DescribeAllWritesNothingWhenAPluginFailsToLoad) {
+  const fs::path file = scratch() / "stages.md";
+  const auto r = vp({"--plugin-path", (scratch() / "no-such-folder").string(), "describe", "--all", "--format",
+                     "markdown", "-o", file.string()});
+  EXPECT_EQ(r.exit_code, 1) << show(r);
+  EXPECT_THAT(r.err, HasSubstr("no-such-folder"));
+  EXPECT_THAT(r.err, HasSubstr("no stage reference written"));
+  EXPECT_FALSE(fs::exists(file));
+}
+
+TEST_F(CliTest, DescribeNeedsAStageOrAllButNotBoth) {
+  const auto both = vp({"describe", "image.canny", "--all"});
+  EXPECT_EQ(both.exit_code, 2) << show(both);
+  const auto neither = vp({"describe", "--format", "markdown"});
+  EXPECT_EQ(neither.exit_code, 2) << show(neither);
+  EXPECT_THAT(neither.err, HasSubstr("--all"));
+  // Markdown is describe's alone.
+  const auto validate = vp({"validate", data("small.yaml"), "--format", "markdown"});
+  EXPECT_EQ(validate.exit_code, 2) << show(validate);
+}
+
 // --- graph --------------------------------------------------------------------------------------
 
 TEST_F(CliTest, GraphPrintsDotWithEveryEdge) {

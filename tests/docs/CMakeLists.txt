@@ -1,0 +1,14 @@
+# docs/stages.md is current: printed again from the built plugins, it equals the committed file.
+get_property(switched_off GLOBAL PROPERTY VISIONPIPE_FAMILIES_SWITCHED_OFF)
+get_property(stage_docs_file GLOBAL PROPERTY VISIONPIPE_STAGE_DOCS_FILE)
+if(switched_off)
+  message(STATUS "tests/docs: plugin families switched off (${switched_off}); docs/stages.md is not checked")
+  return()
+endif()
+add_test(NAME docs_stages_md_is_current
+         COMMAND ${CMAKE_COMMAND}
+                 -DVISIONPIPE_CLI=$<TARGET_FILE:visionpipe>
+                 -DCOMMITTED=${stage_docs_file}
+                 -DFRESH=${PROJECT_BINARY_DIR}/tests/docs-scratch/stages.md
+                 -DBINARY_DIR=${PROJECT_BINARY_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_stage_docs.cmake)
