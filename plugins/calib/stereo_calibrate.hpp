@@ -10,33 +10,13 @@
 //          atomically, in the layout described in calibration_file.hpp:
 //          K1 D1 K2 D2 (k1 k2 p1 p2 k3) R T E F, image size, per-view and total RMS, R1 R2 P1 P2 Q.
 //          T and the baseline are in metres, because square_size is.
-// Ports:   in left (image), right (image)   8-bit, gray or BGR, both of the same size every frame
-// Params:  board_columns       int 2..100     inner corners per board row               default 9
-//          board_rows          int 2..100     inner corners per board column            default 6
-//          square_size         double > 0     side of one square (m)                    default 0.025
-//          output              output_path    calibration file (.yaml)                  default "stereo_calibration.yaml"
-//          min_views           int 1..10000   fewest usable views to calibrate          default 5
-//          subpixel_window     int 1..50      half side of the cornerSubPix window (px) default 11
-//          adaptive_threshold  bool           CALIB_CB_ADAPTIVE_THRESH                  default true
-//          normalize_image     bool           CALIB_CB_NORMALIZE_IMAGE                  default true
-//          fast_check          bool           CALIB_CB_FAST_CHECK (quick reject)        default false
-//          intrinsics          enum           joint | refine | fixed: estimate intrinsics inside
-//                                             stereoCalibrate from scratch, refine per-camera
-//                                             results, or keep them fixed               default refine
-//          fix_aspect_ratio    bool           CALIB_FIX_ASPECT_RATIO                    default false
-//          zero_tangent_dist   bool           CALIB_ZERO_TANGENT_DIST (p1 = p2 = 0)     default false
-//          same_focal_length   bool           CALIB_SAME_FOCAL_LENGTH (stereo step)     default false
-//          fix_k3              bool           CALIB_FIX_K3 (k3 = 0)                     default false
-//          max_iterations      int 1..10000   optimiser iterations                      default 100
-//          epsilon             double > 0     optimiser convergence threshold           default 1e-6
-//          rectify_alpha       double -1..1   cv::stereoRectify alpha for R1..Q: 0 = only valid
-//                                             pixels, 1 = all source pixels, -1 = OpenCV's default
-//                                             scaling                                   default 0
+// Input:   8-bit gray or BGR pairs, one size for the whole run. left_rms_px / right_rms_px are
+//          the per-camera calibrations' errors, 0 with intrinsics: joint (none is run).
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe calib.stereo_calibrate`.
 // Errors:  process: left/right of different sizes or a size different from the first view (names
 //          the frame), images that are not 8-bit. close: fewer usable views than min_views (says
 //          how many were seen and skipped), the file cannot be written.
-// Metrics: views_seen_count, views_used_count, views_skipped_count, rms_px, left_rms_px,
-//          right_rms_px (per-camera calibration, 0 with intrinsics: joint), baseline_m.
 //
 //   - id: calibrate
 //     stage: calib.stereo_calibrate

@@ -16,30 +16,11 @@
 //                     network-input pixels, objectness and class probabilities as probabilities;
 //                     score = objectness x best class probability.
 //           auto      yolo for a .cfg model, yolo_raw for an .onnx one.
-// Ports:   in  image       (image)       8-bit BGR (BGRA and grey are converted to BGR)
-//          out detections  (detections)  boxes in the image's pixels (SDK convention: origin at the
-//                                        centre of the top-left pixel), clipped to the image,
-//                                        highest score first; label = class index, label_name =
-//                                        its name from `names` (else the index as text)
-// Params:  model                 path         .cfg (Darknet) or .onnx, required
-//          weights               path         Darknet .weights; required with a .cfg, not allowed with .onnx
-//          names                 path         class names, one per line (darknet obj.names); optional
-//          input_width           int          [1, 8192] network input width              default 416
-//          input_height          int          [1, 8192] network input height             default 416
-//          scale                 double       (0, 1e3] multiplies pixel values           default 1/255
-//          mean                  double_list  3 values subtracted before scaling, in the network's
-//                                             channel order (RGB when swap_rb)           default [0, 0, 0]
-//          swap_rb               bool         feed RGB (Darknet and YOLOv5 are trained on RGB)  default true
-//          resize                enum         stretch | letterbox                        default stretch
-//          pad_value             int          [0, 255] letterbox padding grey level      default 127
-//          decoding              enum         auto | yolo | yolo_raw                     default auto
-//          confidence_threshold  double       [0, 1] smallest score kept                 default 0.5
-//          classes               string_list  class filter: indices ("0") or names from `names`;
-//                                             [] = every class                           default []
-//          nms_threshold         double       [0, 1] IoU above which the weaker box goes; 1 = no
-//                                             suppression                                default 0.4
-//          nms_per_class         bool         suppress only within a class               default true
-//          max_detections        int          [1, 100000] highest-scoring boxes kept     default 100
+// Output:  boxes in the image's pixels (SDK convention: origin at the centre of the top-left
+//          pixel), clipped to the image, highest score first; label = class index, label_name =
+//          its name from `names` (else the index as text). BGRA and grey input is converted to BGR.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe detect.dnn`.
 // Errors:  validate: a model that is neither .cfg nor .onnx, a .cfg without weights or an .onnx with
 //          them, a class name without a names file, an empty class entry;
 //          open: a missing or unreadable model/weights/names file, a network OpenCV cannot load,
@@ -48,7 +29,6 @@
 //          a class index out of range of the names file or a name not in it;
 //          process: a non-8-bit image, an output whose shape does not fit the decoding, a network
 //          with more classes than the names file names, a class filter index >= its class count.
-// Metrics: frames_count, frames_with_detection_count, detections_count, forward_ms_mean.
 //
 //   - id: detector
 //     stage: detect.dnn

@@ -9,44 +9,15 @@
 //          (radial edge profiles + robust circle fit, circle_fit.hpp) — the Hough centre is
 //          quantised to dp-wide accumulator cells, the refined one is not. A refined circle more
 //          than refine_band_px from the Hough one is discarded (it locked onto another edge).
-// Ports:   in  image       (image)       8-bit grey or BGR
-//          in  roi         (stereo.roi)  optional: search only inside this rectangle (clipped to the
-//                                        image); an empty rectangle gives no detections
-//          out detections  (detections)  one box per circle, centre ± radius, strongest first;
-//                                        score = the votes cv::HoughCircles reports for the circle,
-//                                        label 0 "circle";
-//                                        image_size = the searched region's size in roi coordinates,
-//                                        else the image's
-// Params:  method                 enum    gradient (HOUGH_GRADIENT) | gradient_alt       default gradient
-//          dp                     double  [1, 8] inverse accumulator resolution          default 1
-//          min_dist_px            double  [0.001, 1e5] minimum distance between centres  default 20
-//          canny_threshold        double  [0.001, 1000] upper Canny threshold (param1; the lower is half
-//                                         for gradient)                                   default 100
-//          accumulator_threshold  double  gradient: votes needed, [1, 1e5] (param2); gradient_alt:
-//                                         circle "perfectness" in (0, 1]                 default 30
-//          min_radius_px          int     [0, 1e5] smallest radius, full-resolution px   default 0
-//          max_radius_px          int     [0, 1e5] largest radius; 0 = no limit           default 0
-//          channel                enum    gray | saturation (HSV S) | red | green | blue: what
-//                                         the transform sees; a coloured target whose grey level
-//                                         equals its background's stands out in saturation  default gray
-//          blur                   enum    none | gaussian | median, before the transform  default median
-//          blur_kernel_px         int     [3, 31] odd smoothing kernel size               default 5
-//          downscale              double  [1, 16] search on the image shrunk by this factor
-//                                         (INTER_AREA); results in full-resolution px     default 1
-//          max_circles            int     [1, 1000] strongest circles kept                default 10
-//          refine                 enum    none | edge_fit                                 default edge_fit
-//          refine_band_px         double  [1, 100] edge search half-width around the radius  default 4
-//          refine_rays            int     [16, 3600] rays of the edge search              default 180
-//          refine_min_edge        double  [0, 1e4] weakest edge accepted, grey levels/px  default 4
-//          refine_sigma_px        double  [0, 10] Gaussian smoothing of the refinement patch  default 1
-//          coordinates            enum    image: full-image pixels (the ROI's offset added back) |
-//                                         roi: ROI-local pixels, as the pixel-offset method
-//                                         measures them (geometry.triangulate_pixel_offset adds
-//                                         the offset)                                    default image
+// Output:  one box per circle, centre ± radius, strongest first; score = the votes
+//          cv::HoughCircles reports, label 0 "circle"; image_size = the searched region's size with
+//          coordinates: roi, else the image's. The roi input is clipped to the image; an empty one
+//          gives no detections.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe detect.hough_circle`.
 // Errors:  validate: max_radius_px < min_radius_px, an accumulator threshold outside the method's
 //          range; process: a non-8-bit or empty image, a colour channel asked of a grey image, an
 //          ROI for another camera.
-// Metrics: frames_count, frames_with_circle_count, circles_count, refined_count.
 //
 //   - id: circle_left
 //     stage: detect.hough_circle

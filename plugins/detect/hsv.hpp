@@ -8,34 +8,14 @@
 //          8- (or 4-) connected component whose area is in [min_area_px, max_area_px] and whose fill
 //          ratio (area / box area) is at least min_fill_ratio becomes one region. A hue range with
 //          lo > hi wraps through 0: red is [170, 10] = 170..179 ∪ 0..10.
-// Ports:   in  image       (image)       8-bit BGR (or BGRA) image
-//          out detections  (detections)  one box per region, the component's pixel extent in the
-//                                        SDK convention (origin at the centre of the top-left
-//                                        pixel: a region over columns x0..x1 spans x0-0.5..x1+0.5);
-//                                        highest score first; label / label_name from the params
-//          out mask        (image)       8-bit mask, 255 = pixels of the regions that were kept
-// Params:  hue                int_list  [lo, hi] in 0..179, lo > hi wraps through 0   default [5, 35]
-//          saturation         int_list  [lo, hi] in 0..255                             default [100, 255]
-//          value              int_list  [lo, hi] in 0..255                             default [100, 255]
-//          second_hue         int_list  optional second box: [] = none                 default []
-//          second_saturation  int_list  second box's S; [] = the same as saturation     default []
-//          second_value       int_list  second box's V; [] = the same as value          default []
-//          blur_kernel_px     int       median filter before the conversion, odd; 0 = none  default 0
-//          open_kernel_px     int       [0, 101] opening kernel; 0 or 1 = none          default 3
-//          close_kernel_px    int       [0, 101] closing kernel; 0 or 1 = none          default 5
-//          kernel_shape       enum      ellipse | rect                                  default ellipse
-//          connectivity       int       4 or 8                                          default 8
-//          min_area_px        double    [0, 1e9] smallest region kept                   default 20
-//          max_area_px        double    [0, 1e9] largest region kept; 0 = no limit      default 0
-//          min_fill_ratio     double    [0, 1] area / box area at least this            default 0
-//          max_regions        int       [1, 100000] highest-scoring regions kept        default 10
-//          score              enum      area (px) | fill_ratio                          default area
-//          label              int       [0, 1e6] class index of every region            default 0
-//          label_name         string    class name of every region                      default "mark"
+// Output:  a box is the component's pixel extent in the SDK convention (origin at the centre of
+//          the top-left pixel: a region over columns x0..x1 spans x0-0.5..x1+0.5), highest score
+//          first; `mask` is 255 on the pixels of the regions that were kept.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe detect.hsv`.
 // Errors:  validate: a range that is not two numbers, lo > hi for S or V, second_saturation or
 //          second_value without second_hue, even blur kernel, max_area_px < min_area_px;
 //          process: an image that is not 8-bit with 3 or 4 channels.
-// Metrics: frames_count, frames_with_region_count, regions_count.
 //
 //   - id: ball
 //     stage: detect.hsv

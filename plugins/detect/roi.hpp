@@ -8,20 +8,13 @@
 //                           [width, height] centred on it (the paper uses 600 x 400), or its box
 //                           grown by `margin` on every side (px, or % of the box's width/height).
 //                           No detection this frame: an empty ROI (consumers treat it as "no target").
-// Ports:   in  image       (image)       the image the ROI is for (its size and camera)
-//          in  detections  (detections)  optional; required in mode detection (full-image pixels)
-//          out roi         (stereo.roi)  the rectangle, camera = the image's camera
-// Params:  mode         enum      fixed | detection                                 default detection
-//          rect         int_list  fixed: [x, y, width, height], px                  default [0, 0, 0, 0]
-//          margin       double    [0, 1e5] detection: growth on each side           default 20
-//          margin_unit  enum      px | pct (percent of the box's width / height)    default px
-//          size_px      int_list  detection: [width, height] centred on the detection; [0, 0] = use
-//                                 the margin instead                                default [0, 0]
+//          Detections are in full-image pixels; the ROI's camera is the image's.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe detect.roi`.
 // Errors:  validate: rect of wrong length or with width/height <= 0 in mode fixed, size_px of the
 //          wrong length or negative, size_px together with a non-zero margin; process: mode
 //          detection without a detections packet (not connected), detections for another camera,
 //          detections in ROI-local coordinates (their image size differs from the image's).
-// Metrics: frames_count, empty_count (frames with an empty ROI).
 //
 //   - id: roi_left
 //     stage: detect.roi

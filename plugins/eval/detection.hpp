@@ -13,14 +13,10 @@
 //          match. Over the run, all detections are ranked by score (stable: frame order, then the
 //          order within the frame) and the average precision is the VOC all-point interpolated one
 //          (area under the precision-recall curve made monotone from the right).
-// Ports:   in  detections  (detections)  the detector's output for the frame
-//          in  truth       (detections)  the ground truth (io.labelled_images, sim.detection_samples)
-//          out metrics     (metrics)     this frame: crops: positive, detected, correct (0/1);
-//                                        frames: true_positives, false_positives, false_negatives
-// Params:  mode          enum    crops | frames                                   default frames
-//          iou           double  (0, 1] frames: IoU a detection needs to match     default 0.5
-//          match_labels  bool    frames: a detection matches only truth of its label default false
-//          log_each_frame bool   log each frame's result (info)                   default false
+// Per-frame metrics packet: crops: positive, detected, correct (0/1); frames: true_positives,
+//          false_positives, false_negatives.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe eval.detection`.
 // Final metrics (percentages in [0, 100]; a ratio with a zero denominator is left out):
 //   crops:  recognition_rate_pct, precision_pct, recall_pct (= true-positive rate),
 //           true_negative_rate_pct, average_precision_pct, true_positives, false_positives,

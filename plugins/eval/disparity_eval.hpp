@@ -32,22 +32,8 @@
 //          disparity where the ground truth is known (bad too), grey = not evaluated (unknown
 //          ground truth, or outside the mask named by error_mask).
 //          Final metrics() pool the pixels of all frames.
-// Ports:   in  disparity (disparity)       the map to score (left view)
-//              ground_truth (disparity)    optional: this frame's ground truth, instead of the file
-//          out metrics (metrics)           this frame's figures
-// Params:  ground_truth   path         GT disparity (PGM/PNG with `scale`, or PFM); "" = the input default ""
-//          scale          double > 0   GT value / scale = disparity in px                   default 1
-//          masks          path_list    evaluation masks (255 = evaluated)                   default []
-//          mask_names     string_list  metric prefixes, one per mask; [] = file stems       default []
-//          resize_ground_truth bool    resample GT and masks to the map's size (see above)  default false
-//          images         enum         none | ground_truth | error | both                   default none
-//          directory      output_path  folder of the images                                 default "."
-//          ground_truth_filename string stem pattern ({index}, {index:06})  default "ground_truth_{index:06}"
-//          error_filename string       stem pattern of the error image      default "error_{index:06}"
-//          colormap       enum         as io.disparity_writer (turbo, jet, ...)             default turbo
-//          max_disparity  double 0..1e5 top of the colour scale; 0 = the map's range (px)   default 0
-//          error_threshold double > 0  error image: bad above this (px)                     default 1
-//          error_mask     string       error image: mask name whose outside is grey; "" = none default ""
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe eval.disparity`.
 // Metrics (per frame and final): bad_0_5px_pct bad_1px_pct bad_2px_pct bad_4px_pct
 //          mean_abs_error_px density_pct evaluated_count over known GT, and the same with the
 //          prefix "<mask name>_" per mask, e.g. nonocc_bad_1px_pct. Final only: frames_count,

@@ -5,21 +5,11 @@
 //          (or, with match: index, the same position in the list) and its error e = estimate - truth
 //          measured; over the run, the statistics of those errors. Both inputs must be in the same
 //          coordinate frame (metres); with require_same_frame the frame names must also be equal.
-// Ports:   in  estimate  (points3d)  estimated positions
-//          in  truth     (points3d)  ground-truth positions
-//          out metrics   (metrics)   per frame: matched_count, missed_count (truth without an
-//                                    estimate), extra_count (estimates without a truth) and, when
-//                                    something matched, error_mm (mean Euclidean error) and
-//                                    error_{x,y,z}_mm (mean signed error per axis)
-// Params:  match               enum  id | index                                        default id
-//          require_same_frame  bool  the two packets' frame names must be equal         default false
-//          truth_ids           int_list  evaluate only these truth ids (e.g. the ball, not the
-//                                    scene's other targets); empty = all               default []
-//          log_each_frame      bool  log (info) each frame's error and the running mean error,
-//                                    so a run prints the per-position table as it goes  default true
-//          per_frame_limit     int   [0, 100000] frames that get their own final metric
-//                                    frame<k>_error_mm (k = frame index; frame<k>_id<i>_error_mm when
-//                                    a frame has several targets); 0 = none             default 100
+// Per-frame metrics packet: matched_count, missed_count (truth without an estimate),
+//          extra_count (estimates without a truth) and, when something matched, error_mm (mean
+//          Euclidean error) and error_{x,y,z}_mm (mean signed error per axis).
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe eval.position`.
 // Final metrics (all errors in millimetres; std is the population one, divided by n):
 //   frames_count, matched_count, missed_count, extra_count,
 //   mean_error_mm, rmse_mm, max_error_mm, min_error_mm, std_error_mm (of the Euclidean error),

@@ -3,11 +3,8 @@
 // Purpose: the localisation results of a run as a table people and scripts can read (the paper's
 //          Table 3). Collected in memory and written atomically at close(), so a failed or
 //          interrupted run leaves a complete file of the frames so far, never half a file.
-// Ports:   in points (points3d)
-// Params:  path    output_path  file to write, relative to the run's --output folder (required; not
-//                               the run's own metrics.json / timing.json)
-//          format  enum         csv | json                                        default csv
-//          unit    enum         m | mm: unit of the coordinates written           default mm
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe io.positions_writer`.
 // Formats: csv   header "frame_index,timestamp_ns,id,x_<unit>,y_<unit>,z_<unit>,frame"; one row per
 //                point; id empty when the points carry no ids; numbers in shortest round-trip form.
 //          json  {"unit": "mm", "frames": [{"frame_index": 0, "timestamp_ns": 0, "frame": "...",
@@ -15,7 +12,6 @@
 //                an empty list; non-finite coordinates are null.
 // Errors:  open: the path is the run's metrics.json or timing.json; close: the file cannot be
 //          written (names it); process: ids and points of different lengths.
-// Metrics: rows_count (points written), frames_count.
 //
 //   - id: positions
 //     stage: io.positions_writer

@@ -10,20 +10,13 @@
 //          every frame's pair against the calibrated size, and emits the geometry: the original
 //          calibration, plus the Bouguet rectification (cv::stereoRectify for `alpha`) in P1, P2,
 //          Q, R1, R2 so that the packet is complete. The camera names are the images' names.
-// Ports:   in  left (image), right (image)      the raw pair (only their sizes and names are used)
-//          out geometry (stereo.geometry)       the same shared value every frame
-// Params:  calibration        path          calibration file                         required
-//          extrinsics         path          OpenCV's extrinsics.yml when `calibration` has no R/T;
-//                                           "" = extrinsics.yml beside it            default ""
-//          alpha              double -1..1  stereoRectify's free scaling, for P1/P2/Q  default 0
-//          zero_disparity     bool          CALIB_ZERO_DISPARITY for P1/P2/Q         default true
-//          translation_scale  double > 0    metres per unit of T in the file         default 1
-//          frame              string        frame name of the rectified left camera (P1/P2/Q's)
-//                                                                                    default left_rectified
+//          Of the images only their sizes and camera names are used; the geometry is the same
+//          shared value every frame.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe geometry.stereo_calibration`.
 // Errors:  open: file missing, unparsable or without a matrix (names the file and the key);
 //          process: left and right of different sizes, or not the calibrated size (names the frame,
 //          both sizes and the file).
-// Metrics: frames_count, baseline_m.
 //
 //   - id: calibration
 //     stage: geometry.stereo_calibration

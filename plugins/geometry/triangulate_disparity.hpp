@@ -9,29 +9,11 @@
 //          a region of relative size s, the median visible surface lies r·sqrt(1 - s²/2) in front
 //          of the centre (0.82·r for s = 0.8), which the paper's method does not correct; with
 //          sphere_radius_m this stage does (below).
-// Ports:   in  disparity   (disparity)        left-view disparity of the rectified pair, float px
-//          in  detections  (detections)       target regions in left rectified pixels
-//          in  geometry    (stereo.geometry)  P1/P2/Q/baseline of the rectified pair
-//          out points      (points3d)         one point per triangulated target, ids first_id + k
-//                                             for the k-th detection by decreasing score
-//          out metrics     (metrics)          per frame: targets_count, triangulated_count and, for
-//                                             the best target, disparity_px and valid_fraction
-// Params:  statistic        enum    median | mean | trimmed_mean                default median
-//          trim_fraction    double  [0, 0.49] share cut at EACH end (trimmed_mean)   default 0.1
-//          region           enum    ellipse (inscribed in the box) | box         default ellipse
-//          region_scale     double  [0.01, 1] region size as a share of the box  default 0.8
-//          min_valid_fraction double [0, 1] fewer valid pixels than this share of the region:
-//                                   no point for that target this frame          default 0.2
-//          method           enum    direct (eq. 14) | q (reprojection matrix)    default direct
-//          max_targets      int     [1, 1000] detections used, best score first  default 1
-//          first_id         int     [0, 1e6] id of the best target               default 0
-//          sphere_radius_m  double  [0, 10] the target is a sphere of this radius (m): the point
-//                                   is moved along its ray from the surface statistic to the
-//                                   centre — by r·sqrt(1 - s²/2) for the median, by
-//                                   r·2(1 - (1 - s²)^1.5)/(3s²) for the mean (visible depth over
-//                                   an inscribed disc of relative radius s = region_scale, pixels
-//                                   uniform in it); ellipse region and median or mean only;
-//                                   0 = no correction (the paper's method)        default 0
+// Output:  ids first_id + k for the k-th detection by decreasing score; per-frame metrics packet:
+//          targets_count, triangulated_count and, for the best target, disparity_px and
+//          valid_fraction.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe geometry.triangulate_disparity`.
 // Errors:  validate: sphere_radius_m with region box or statistic trimmed_mean;
 //          process: disparity map and geometry image sizes differ; a detection box outside the
 //          map is clipped (entirely outside: no point, counted as not triangulated).

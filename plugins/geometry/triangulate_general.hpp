@@ -11,14 +11,10 @@
 //          (so fx != fy and skew are handled) and, with `undistort`, freed of lens distortion D1/D2.
 //          The point is in the LEFT camera's frame (geometry.left_camera), metres. The best-scoring
 //          detection of each image is the target, its box centre the target centre.
-// Ports:   in  left      (detections)       target in the unrectified left image, full-image pixels
-//          in  right     (detections)       target in the unrectified right image
-//          in  geometry  (stereo.geometry)  K1, D1, K2, D2, R, T of the calibration
-//          out points    (points3d)         the target, id first_id; none when an image has no detection
-// Params:  equation   enum  horizontal (the paper's, from xb) | vertical (from yb, for a vertical
-//                           baseline) | best (the one with the larger denominator)  default best
-//          undistort  bool  remove lens distortion D1, D2 from the centres first     default true
-//          first_id   int   [0, 1e6] id of the output point                          default 0
+//          Detections are in full-image pixels of the unrectified images; no point when either
+//          image has no detection.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe geometry.triangulate_general`.
 // Errors:  process: geometry without K1, K2 or T; a degenerate equation for the pair (e.g.
 //          horizontal with a purely vertical baseline).
 //

@@ -8,30 +8,13 @@
 //          X = (MᵀM)⁻¹MᵀN (eq. 23; the rows are written out in triangulation.hpp).
 //          The centre of a detection is its box centre; the best-scoring detection of each image
 //          is the target.
-// Ports:   in  left       (detections)       target in the left image; ROI-local when left_roi is
-//                                            connected, else full-image pixels
-//          in  right      (detections)       the same for the right image
-//          in  left_roi   (stereo.roi)       optional: the ROI the left detection was made in
-//          in  right_roi  (stereo.roi)       optional: the ROI the right detection was made in
-//          in  geometry   (stereo.geometry)  projection matrices
-//          out points     (points3d)         the target, id first_id; none when either image has
-//                                            no detection (or an empty ROI) this frame
-//          out metrics    (metrics)          per frame: triangulated (0/1) and, when triangulated,
-//                                            residual_px (RMS reprojection error of the point in the
-//                                            two images), row_difference_px (v1 - v2),
-//                                            disparity_px (u1 - u2), left_u_px, left_v_px
-// Params:  projection          enum    rectified: P1, P2 of the rectified pair; the frame is the
-//                                      left rectified camera | original: K1[I|0] and K2[R|T] of the
-//                                      unrectified cameras, centres undistorted with D1, D2 first;
-//                                      the frame is the left camera's          default rectified
-//          max_row_difference_px double [0, 1e4] rectified only: |v1 - v2| larger than this means
-//                                      the two detections are not the same target: no point
-//                                      (0 = no check)                          default 4
-//          sphere_radius_m     double  [0, 10] the target is a sphere of this radius (metres):
-//                                      the centres are corrected for perspective, which moves the
-//                                      centre of a sphere's image outwards and would put it r²/Z
-//                                      too close (triangulation.hpp); 0 = no correction  default 0
-//          first_id            int     [0, 1e6] id of the output point          default 0
+// Input:   a detection is ROI-local when its ROI input is connected, else in full-image pixels.
+// Output:  no point when either image has no detection (or an empty ROI); per-frame metrics packet:
+//          triangulated (0/1) and, when triangulated, residual_px (RMS reprojection error of the
+//          point in the two images), row_difference_px (v1 - v2), disparity_px (u1 - u2),
+//          left_u_px, left_v_px.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe geometry.triangulate_pixel_offset`.
 // Errors:  process: detections whose image size differs from their ROI's size (a full-image
 //          detection given with an ROI, which would add the offset twice); unusable geometry.
 //

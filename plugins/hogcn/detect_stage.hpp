@@ -7,28 +7,15 @@
 //          detection covering the image when its score >= threshold (classifies labelled crops).
 //          open() loads the model and refuses one whose format version, features, window_px,
 //          cell_px or Colour Names table differ from this stage's parameters.
-// Ports:   in  image       (image)       8-bit BGR (grey and BGRA are converted)
-//          out detections  (detections)  one box per object, strongest first; score = SVM decision
-//                                        value (> 0 = object side of the margin); label 0, label_name
-//                                        from the model; image_size and camera of the image
-// Params:  model              path    model file (required)
-//          features           enum    hog | cn | hog+cn, must equal the model's      default hog+cn
-//          window_px          int     [16, 512] window side, must equal the model's   default 64
-//          cell_px            int     [2, 64] cell side, must equal the model's       default 8
-//          color_names_table  path    table file; empty = derived (must be the model's)  default ""
-//          mode               enum    sliding | whole_image                          default sliding
-//          stride_cells       int     [1, 16] window step, cells                     default 1
-//          scale_step         double  [1.01, 4] size ratio of consecutive pyramid levels  default 1.2
-//          min_object_px      double  [8, 10000] smallest object searched             default 64
-//          max_object_px      double  [0, 1e5] largest object searched; 0 = no limit   default 0
-//          threshold          double  [-100, 100] smallest score reported             default 0
-//          nms_overlap        double  [0, 1] IoU above which the weaker window is dropped  default 0.3
-//          max_detections     int     [1, 10000] strongest detections kept            default 20
+// Output:  one box per object, strongest first; score = the SVM decision value (> 0 = the object
+//          side of the margin); label 0, label_name from the model. Grey and BGRA input is
+//          converted to BGR.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe detect.hogcn_svm`.
 // Errors:  open: unreadable/invalid model file or table, another model version or feature set
 //          (the message names the file and the key); process: an empty or non-8-bit image, in
 //          sliding mode an image smaller than min_object_px, in whole_image mode one smaller than
 //          a cell.
-// Metrics: frames_count, detections_count, windows_scored_count.
 //
 //   - id: detect
 //     stage: detect.hogcn_svm

@@ -14,25 +14,10 @@
 //          >= mining_threshold that cover a truth box by IoU < 0.3 are added as negatives (at most
 //          mining_max_per_frame per frame), and the SVM is retrained. The model file is written
 //          atomically: a failed run writes nothing.
-// Ports:   in  image  (image)       8-bit BGR (grey and BGRA are converted)
-//          in  truth  (detections)  boxes of the objects, pixels; no boxes = a negative image
-// Params:  model                      output_path  model file written (required)
-//          features                   enum    hog | cn | hog+cn                          default hog+cn
-//          window_px                  int     [16, 512] window side                      default 64
-//          cell_px                    int     [2, 64] cell side                          default 8
-//          color_names_table          path    table file; empty = derived               default ""
-//          C                          double  [1e-6, 1e6] SVM soft-margin cost           default 1
-//          flip_positives             bool    also train on each positive mirrored       default true
-//          random_negatives_per_frame int     [0, 1000] background windows per frame     default 2
-//          seed                       int     [0, 2^31) random negatives' seed           default 1
-//          min_positive_px            int     [1, 10000] smallest truth box accepted     default 8
-//          label_name                 string  class name in the model; empty = the truth boxes'  default ""
-//          mining_rounds              int     [0, 10] hard-negative mining rounds         default 0
-//          mining_threshold           double  [-10, 10] score that makes a window a false positive  default 0
-//          mining_max_per_frame       int     [1, 1000] hard negatives added per frame per round  default 10
-//          mining_min_object_px       double  [8, 10000] smallest window the mining scan tries  default 64
-//          mining_scale_step          double  [1.01, 4] pyramid step of the mining scan  default 1.2
-//          max_stored_frames          int     [1, 100000] frames kept for mining         default 200
+//          A truth without boxes makes its image a negative one. Grey and BGRA input is converted to
+//          BGR.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe train.hogcn_svm`.
 // Errors:  open: an unreadable table, the model path is the run's metrics.json/timing.json;
 //          process: an empty or non-8-bit image, a truth box smaller than min_positive_px or outside
 //          the image; close: no positive or no negative sample (e.g. an empty training folder), an
@@ -40,8 +25,6 @@
 //          stopping, no model file is written. Limit: close() is not told whether the run failed, so
 //          a failure elsewhere that leaves this stage no further frame to see still trains on the
 //          frames received and writes the model.
-// Metrics: frames_count, positives_count, negatives_count, hard_negatives_count, mining_rounds_count,
-//          descriptor_length, training_accuracy_pct (on the training samples, final model).
 //
 //   - id: train
 //     stage: train.hogcn_svm

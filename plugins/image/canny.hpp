@@ -1,12 +1,9 @@
 // image.canny — Canny edge detector (cv::Canny).
 //
 // Purpose: an edge map, 255 on edges and 0 elsewhere, the same size as the input.
-// Ports:   in image (image, 8-bit, 1 or 3 channels)   out image (image, 8-bit gray, same camera)
-// Params:  low_threshold   double >= 0  hysteresis: weaker gradients than this are never edges;
-//                                       in gradient units of the Sobel filter      default 50
-//          high_threshold  double >= 0  gradients above this start an edge; >= low  default 150
-//          aperture_size   int 3|5|7    Sobel aperture (odd)                        default 3
-//          l2_gradient     bool         exact L2 gradient magnitude instead of L1   default false
+//          8-bit input with 1 or 3 channels; the output is 8-bit gray, with the input's camera.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe image.canny`.
 // Errors:  process: an image that is not 8-bit (names the frame and the depth).
 //
 //   - id: edges

@@ -3,8 +3,9 @@
 // Purpose: give downstream stages the channel layout they expect. 1-, 3- (BGR) and 4-channel (BGRA)
 //          inputs are accepted; an image already in the requested layout is passed on as the same
 //          packet, without a copy. Depth is kept.
-// Ports:   in image (image)   out image (image, same camera)
-// Params:  to  enum  gray (1 channel) | bgr (3 channels)   default gray
+//          The output keeps the input's camera.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe image.convert`.
 // Errors:  process: an image with another number of channels (names the frame).
 //
 //   - id: gray

@@ -4,12 +4,9 @@
 //          both sides, or `width`/`height` set the size: when only one of them is set (the other
 //          0) the other follows from the aspect ratio. Setting `scale` together with width/height
 //          is refused. scale 1 with no size passes the same packet on, without a copy.
-// Ports:   in image (image)   out image (image, same camera)
-// Params:  scale          double (0, 8]    factor for both sides                        default 1
-//          width          int 0..16384 px  output width, 0 = from height and aspect     default 0
-//          height         int 0..16384 px  output height, 0 = from width and aspect     default 0
-//          interpolation  enum  nearest | linear | cubic | area | lanczos4              default linear
-//                               (area is the best choice for shrinking)
+//          The output keeps the input's camera; `area` interpolation is the best for shrinking.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe image.resize`.
 //
 //   - id: small
 //     stage: image.resize

@@ -4,10 +4,10 @@
 //          metrics sink can tabulate. All channels are pooled: the figures are over every sample
 //          of the image. Values are in the image's own units: digital numbers (DN) for integer
 //          images, hence the _dn suffix.
-// Ports:   in image (image)   out metrics (metrics)
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe image.statistics`.
 // Metrics packet per frame: mean_intensity_dn, stddev_intensity_dn (population), min_intensity_dn,
 //          max_intensity_dn.
-// Params:  none
 // Errors:  process: an empty image (names the frame).
 //
 //   - id: stats

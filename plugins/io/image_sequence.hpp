@@ -4,20 +4,12 @@
 //          order: "f2.png" before "f10.png") or from an explicit `files` list (kept in the given
 //          order); exactly one of the two must be set. `start`/`step` select a subset, `loop`
 //          restarts at the first selected file after the last. Timestamps are frame/fps.
-// Ports:   out image (image)   the decoded image; Image::camera = `camera`
-// Params:  pattern  path         glob, e.g. "frames/*.png" (wildcards * ? [..] in any component);
-//                                relative to the pipeline file                           default ""
-//          files    path_list    explicit files, relative to the pipeline file           default []
-//          color    enum         color (8-bit BGR) | gray (8-bit) | unchanged (as stored) default color
-//          camera   string       camera name put into every image                        default ""
-//          fps      double       frames per second, for timestamps (Hz), in (0, 1e6]     default 25
-//          loop     bool         start again after the last file (an endless source)     default false
-//          start    int >= 0     index of the first selected file                        default 0
-//          step     int >= 1     take every step-th file from start                      default 1
+//          Every image's camera is the `camera` parameter.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe io.image_sequence`.
 // Errors:  open: the glob matches no file (names the pattern), a listed file does not exist, or
 //          start is past the last file. process: a file that is not a readable image (names the
 //          file and the frame index).
-// Metrics: frames_count (frames emitted).
 //
 //   - id: camera
 //     stage: io.image_sequence

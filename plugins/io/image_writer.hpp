@@ -5,19 +5,11 @@
 //          .png .jpg .bmp .tif .ppm ...). Each file is encoded in memory and written atomically
 //          (temporary name, then rename), so a failed or interrupted run never leaves half a file.
 //          The folder is created at open(); it stays empty when no frame is written.
-// Ports:   in image (image)
-// Params:  directory        output_path   folder, relative to the run's --output folder  default "."
-//          filename         string        file name pattern: {index} is the frame index,
-//                                         {index:06} the same zero-padded to 6 digits,
-//                                         {camera} the image's camera name; must contain
-//                                         {index}; no '/'                   default "frame_{index:06}.png"
-//          every            int >= 1      write frames whose index is a multiple of this default 1
-//          jpeg_quality     int 0..100    JPEG quality (.jpg/.jpeg only)                default 95
-//          png_compression  int 0..9      PNG zlib level (.png only); 0 = fastest        default 3
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe io.image_writer`.
 // Errors:  process: the format cannot hold the image as it is (float pixels in .png/.jpg/.bmp,
 //          16-bit in .jpg, 2 channels in anything; refused rather than silently saturated to
 //          8 bits), or the file cannot be written (both name the file and the frame index).
-// Metrics: images_written_count.
 //
 //   - id: save
 //     stage: io.image_writer

@@ -13,19 +13,10 @@
 //          io.labelled_images: "<file>" for frames, "<file> positive|negative" for crops) and, when
 //          `names` is set, <directory>/obj.names. Every file is written atomically (temporary name,
 //          then rename), so a failed run never leaves half a file.
-// Ports:   in image  (image)       8-bit image (1, 3 or 4 channels)
-//          in truth  (detections)  its ground truth, boxes in pixels
-// Params:  directory  output_path  folder of the set, relative to --output         default "dataset"
-//          layout     enum         frames | crops                                 default frames
-//          filename   string       image file name pattern: {index}, {index:06}, {camera}; must
-//                                  contain {index}; the extension picks the format
-//                                                                          default "{index:06}.png"
-//          names      string_list  class names written to obj.names; [] = no names file
-//                                                                                  default []
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe io.labelled_image_writer`.
 // Errors:  process: an empty or non-8-bit image, a truth label < 0 (or >= the number of `names`
 //          when set), a file that cannot be written (each names the frame and the file).
-// Metrics: images_written_count, positives_written_count, negatives_written_count,
-//          boxes_written_count, boxes_clipped_count, boxes_dropped_count.
 //
 //   - id: save
 //     stage: io.labelled_image_writer

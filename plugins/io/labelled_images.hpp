@@ -30,29 +30,10 @@
 //          key, the first round(split_fraction * groups) are the test groups, and an image is in
 //          the test part when its group is. So crops cut from one source frame never fall on both
 //          sides; every image must then be in a group.
-// Ports:   out image  (image)       the image, 8-bit BGR; Image::camera = the file stem
-//          out truth  (detections)  its ground truth (camera = file stem, image_size set)
-// Params:  positives       path       folder of positive crops                     default ""
-//          negatives       path       folder of negative crops                     default ""
-//          frames          path       folder of frames with YOLO .txt labels        default ""
-//          list            path       list file (see above)                         default ""
-//          recursive       bool       frames: also read sub-folders                 default false
-//          names           path       class names, one per line (darknet .names); class ids
-//                                     must then be < the number of names            default ""
-//          classes         int_list   frames: keep only these class ids; [] = all   default []
-//          crop_label      string     label_name of positive crops; "" = the first name of
-//                                     `names`, or "object" without names            default ""
-//          missing_labels  enum       error | skip | empty: a frame without a label file is an
-//                                     error, is skipped (counted and logged), or is a frame
-//                                     without objects                               default error
-//          split_fraction  double     [0, 1] fraction of each kind held back as the test part
-//                                                                                   default 0
-//          split_seed      int        seed of the split hash                        default 0
-//          groups          path_list  CSV files: image -> group; split by group     default []
-//          split_part      enum       all | train | test                            default all
-//          shuffle         bool       emit the selected images in a seeded random order
-//                                                                                   default false
-//          shuffle_seed    int        seed of the shuffle                           default 0
+// Output:  8-bit BGR images; image and truth carry the file stem as camera, and the truth its
+//          image size.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe io.labelled_images`.
 // Errors:  validation: not exactly one way to name images, classes < 0, split_part train/test with
 //          split_fraction 0 (test part empty) or train with 1. open: a folder or list file that
 //          does not exist, a folder without images, a list line naming a missing file or an unknown
@@ -61,9 +42,6 @@
 //          what is wrong), a class id (in a label file or in `classes`) out of range of `names`,
 //          a selected part that is empty. process: an image that cannot be read (names the file
 //          and the frame).
-// Metrics: frames_count, positives_count, negatives_count, labelled_frames_count (emitted),
-//          objects_count (boxes emitted), available_count (images before the split),
-//          skipped_unlabelled_count (frames skipped for a missing label file).
 //
 //   - id: samples
 //     stage: io.labelled_images

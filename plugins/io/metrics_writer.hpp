@@ -6,17 +6,14 @@
 //          were first seen; a metric a frame did not report is an empty CSV cell, or absent from
 //          that frame's JSON object. The file is written atomically at close(), so a run that
 //          fails or is interrupted leaves a complete file of the frames so far, never half a file.
-// Ports:   in metrics (metrics)
-// Params:  path    output_path  file to write, relative to the run's --output folder (required;
-//                               not the run's own metrics.json / timing.json)
-//          format  enum         csv | json                                     default csv
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe io.metrics_writer`.
 // Formats: csv   header "frame_index,timestamp_ns,<name>...", numbers in shortest round-trip form,
 //                names quoted as RFC 4180 requires; NaN and infinities as nan, inf, -inf.
 //          json  an array of objects, one per row: {"frame_index": 0, "timestamp_ns": 0,
 //                "<name>": value, ...}; NaN and infinities as null.
 // Errors:  open: the path is the run's metrics.json or timing.json; close: the file cannot be
 //          written (names it). A metric named frame_index or timestamp_ns is refused.
-// Metrics: rows_count.
 //
 //   - id: table
 //     stage: io.metrics_writer

@@ -8,15 +8,11 @@
 //          before decoding it: 0 for the first frame); for a camera, the time since open() on
 //          the steady clock (cameras rarely report one). Always strictly increasing: a position
 //          that does not advance is replaced by the previous one plus one frame period.
-// Ports:   out image (image)   the frame; Image::camera = `camera`
-// Params:  file        path       video file                                    default ""
-//          device      int        camera index 0..1000; -1 = no camera          default -1
-//          color       enum       color (8-bit BGR) | gray (8-bit)              default color
-//          camera      string     camera name put into every image              default ""
-//          max_frames  int >= 0   stop after this many frames; 0 = until the end default 0
+//          Every image's camera is the `camera` parameter.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe io.video`.
 // Errors:  open: the file is missing or no backend can open it, the camera cannot be opened
 //          (both name the source).
-// Metrics: frames_count (frames emitted).
 //
 //   - id: video
 //     stage: io.video

@@ -8,9 +8,8 @@
 //   depth0..depth7         image      optional, CV_32FC1 written as PFM
 //   disparity0..disparity3 disparity  optional, written as PFM
 // Connect port k to the scene's port k (same numbering): file names come from the rig in `truth`.
-// Params:
-//   folder           output_path  dataset folder, relative to the run's --output folder
-//   png_compression  int          0 (fast, large) .. 9 (slow, small)
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe sim.dataset_writer`.
 //
 // Layout (<f> = the scene's frame number, 6 digits):
 //   <folder>/dataset.json                     calibration, conventions, frame count (written at close)

@@ -15,23 +15,8 @@
 //                      the pixels whose centre shows it (cv::Rect convention: pixel u spans [u, u+1)).
 //                      Distractors are never in the truth.
 //
-// Params:
-//   kind               enum     crops | frames
-//   count              int      frames emitted (1..10^7)
-//   seed               int      >= 0; with the frame index the only source of randomness
-//   size               int      crop side, px (16..512)
-//   width, height      int      frame size, px (64..4096)
-//   positive_fraction  double   crops: fraction of crops that show a robot; exact (rounded) in every
-//                               block of 20 consecutive frames, shuffled within the block by the seed
-//   water              [enum]   conditions drawn uniformly per sample: clear, stained, hazy
-//   negatives          [enum]   negative kinds drawn uniformly per negative crop: stone, coral, fish,
-//                               background (frames: the distractor kinds; background is ignored)
-//   max_targets        int      frames: robots per frame, uniform in 0..max_targets
-//   max_distractors    int      frames: distractors per frame, uniform in 0..max_distractors
-//   distance_m         [2]      object distance range, m; the far end is cut where the mean channel
-//                               transmission exp(-a d) falls to 0.25 (crops, and robots in frames);
-//                               frames also keep a robot's apparent radius <= 0.4 x the short side
-//   samples            int      supersampling grid per axis (1..4)
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe sim.detection_samples`.
 //
 //   - id: samples
 //     stage: sim.detection_samples

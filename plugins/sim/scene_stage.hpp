@@ -26,13 +26,8 @@
 // from the pixel centre's ray (never averaged across an edge); a box covers whole pixels whose
 // centre ray hits the object (pixel k spans [k - 0.5, k + 0.5]).
 //
-// Params:
-//   scene      path    scene file (YAML, format below), required
-//   frames     int     number of frames; 0 = the scene's `frames`
-//   seed       int     replaces the scene's `seed` for image noise, IMU noise and random
-//                      trajectories; -1 = keep. Textures always follow the scene file's seed.
-//   antialias  enum    edges (supersample pixels on object/face/texture-region edges) | all | off
-//   samples    int     supersampling grid per axis (2..8)
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe sim.scene`.
 //
 //   - id: scene
 //     stage: sim.scene

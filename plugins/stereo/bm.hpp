@@ -11,31 +11,14 @@
 //          full-image match except where speckle filtering joins regions across the ROI border.
 //          view: right computes the right view's disparity the way cv::ximgproc::createRightMatcher
 //          does (for stereo.wls_filter's right_disparity input); no ROI then.
-// Ports:   in  left (image), right (image)       rectified pair, 8-bit gray or BGR, same size
-//              roi (stereo.roi, optional)        region of the left image to match
-//          out disparity (disparity)             float pixels, x_right = x_left - d;
-//                                                invalid (< min_disparity) = Disparity::kInvalid
-// Params:  num_disparities      int 16..2048, multiple of 16   search range (px)        default 64
-//          min_disparity        int -2048..2048                smallest disparity (px)  default 0
-//          block_size           int 5..255, odd                SAD window side (px)     default 21
-//          pre_filter_type      enum xsobel | normalized_response                       default xsobel
-//          pre_filter_size      int 5..255, odd                normalized_response window (px) default 9
-//          pre_filter_cap       int 1..63                      pre-filter clip value    default 31
-//          texture_threshold    int >= 0                       min texture (SAD of x-derivative) default 10
-//          uniqueness_ratio     int >= 0 (%)                   best must beat 2nd by this margin default 15
-//          speckle_window_size  int >= 0 (px)                  largest speckle removed; 0 = off default 0
-//          speckle_range        int >= 0 (px)                  disparity step inside a speckle default 0
-//          disp12_max_diff      int >= -1 (px)                 left-right check; -1 = off default -1
-//          roi_context          int 0..1024 (px)               context around a ROI, added to the
-//                                                              block half-size               default 8
-//          view                 enum left | right              which view's disparity   default left
-//          working_distance_m, baseline_m, horizontal_fov_deg, image_width_px   validate-only
-//                               (m, m, deg, px; 0 = no check): `visionpipe validate` warns when the
-//                               search range cannot reach the nearest working distance
-//                               (d = f*B/Z, f = (W/2)/tan(FOV/2); matcher_common.hpp)
+// Output:  float pixels, x_right = x_left - d; below min_disparity = Disparity::kInvalid.
+// Working range: working_distance_m, baseline_m, horizontal_fov_deg and image_width_px are
+//          validate-only (0 = no check): `visionpipe validate` warns when the search range cannot
+//          reach the nearest working distance (d = f*B/Z, f = (W/2)/tan(FOV/2); matcher_common.hpp).
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe stereo.bm`.
 // Errors:  process: images not 8-bit, left/right sizes differ, an image side not larger than block_size
 //          (names the frame), a ROI with view: right.
-// Metrics: frames_count, roi_frames_count (frames matched inside a ROI).
 //
 //   - id: match
 //     stage: stereo.bm

@@ -22,34 +22,12 @@
 //          about 430 with boost), kept between frames.
 //          Cancellable: a stopping run (ctx.stop_requested()) ends the frame between two moves;
 //          nothing is emitted for it.
-// Ports:   in  left (image), right (image)       rectified pair, 8-bit gray or BGR, same size
-//              roi (stereo.roi, optional)        region of the left image to match
-//          out disparity (disparity)             float pixels, invalid = Disparity::kInvalid
-// Params:  num_disparities        int 2..1024                  disparities searched (px)   default 16
-//          min_disparity          int -1024..1024              smallest disparity (px)     default 0
-//          data_truncation        int 1..255                   cap of the data cost (grey levels) default 20
-//          lambda                 int 0..65535                 smoothness weight (grey levels) default 10
-//          edge_threshold         int 0..256                   |I_p - I_q| below which lambda is
-//                                                              multiplied by edge_factor   default 8
-//          edge_factor            int 1..64                    that multiplier             default 2
-//          smoothness             enum potts | truncated_linear                            default potts
-//          smoothness_truncation  int 1..1024                  cap of |d_p - d_q| (truncated_linear) default 2
-//          max_cycles             int 1..100                   expansion cycles at most    default 3
-//          max_flow               enum own | boost             minimum-cut solver          default own
-//          disp12_max_diff        int -1..1024 (px)            left-right check tolerance; -1 = none default -1
-//          roi_context            int 0..1024 (px)             context around a ROI        default 16
-//          view                   enum left | right            which view's disparity      default left
-//          working_distance_m, baseline_m, horizontal_fov_deg, image_width_px   validate-only
-//                               (m, m, deg, px; 0 = no check): `visionpipe validate` warns when the
-//                               search range cannot reach the nearest working distance
-//                               (d = f*B/Z, f = (W/2)/tan(FOV/2); matcher_common.hpp)
+// Output:  float pixels, x_right = x_left - d. The working-range parameters are validate-only, as
+//          in stereo.bm (matcher_common.hpp).
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe stereo.gc`.
 // Errors:  process: images not 8-bit, left/right sizes or channel counts differ (names the
 //          frame), a ROI with view: right.
-// Metrics: frames_count, roi_frames_count, cancelled_frames_count, lr_check_invalidated_count
-//          (pixels the left-right check removed, all frames), gc_iterations (cycles of the
-//          last frame), gc_moves_count and gc_moves_skipped_count (expansion moves run / skipped
-//          as no-ops, all frames, the requested view's match only), gc_energy_initial and
-//          gc_energy_final (last frame, grey levels), gc_memory_bytes.
 //
 //   - id: match
 //     stage: stereo.gc

@@ -1,7 +1,9 @@
-// What stereo.bm, stereo.sgbm and stereo.wls_filter share: input checks, the fixed-point to float
-// conversion, ROI matching (crop with a disparity margin, match, paste back), and the check that a
-// search range reaches the working distance (any matcher with num_disparities / min_disparity can
-// declare it with declare_working_range).
+// What the stereo stages share. The matchers stereo.bm, stereo.sgbm and stereo.gc: the input checks
+// (prepare_inputs), the ROI input (kRoiPort; check_roi_request refuses an ROI for the right view or
+// another camera), ROI matching (plan_roi: crop with a disparity margin, match, paste back) and the
+// check that a search range reaches the working distance (declare_working_range). The OpenCV
+// matchers, stereo.bm and stereo.sgbm, also share run_matcher / match_view (stereo.gc runs its own
+// graph-cut matcher on the plan). stereo.wls_filter uses the fixed-point <-> float conversion.
 #pragma once
 
 #include <string>

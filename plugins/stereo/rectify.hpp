@@ -9,28 +9,13 @@
 //          size (OpenCV's files), the first frame's size is taken and later frames must match.
 //          The rectification stored in the file, if any, is not used: it was made for the
 //          calibrating run's alpha; this stage's alpha and size decide.
-// Ports:   in  left (image), right (image)        raw camera images, the calibrated size
-//          out left (image), right (image)        rectified images (same type; camera names kept)
-//              geometry (stereo.geometry)         P1 P2 Q baseline focal ... (stereo_geometry.hpp),
-//                                                 the same shared value every frame
-// Params:  calibration        path            calibration file (ours, or OpenCV's intrinsics.yml) required
-//          extrinsics         path            OpenCV's extrinsics.yml when `calibration` has no
-//                                             R/T; "" = extrinsics.yml beside it      default ""
-//          alpha              double -1..1    0 = only valid pixels, 1 = every source pixel,
-//                                             -1 = OpenCV's default scaling           default 0
-//          output_width       int 0..32768    rectified width; 0 = input width (px)    default 0
-//          output_height      int 0..32768    rectified height; 0 = input height (px)  default 0
-//          zero_disparity     bool            CALIB_ZERO_DISPARITY: same principal point in both
-//                                             views, so points at infinity have d = 0  default true
-//          interpolation      enum            nearest | linear | cubic | lanczos4      default linear
-//          translation_scale  double > 0      metres per unit of T in the file: 1 for our files;
-//                                             for OpenCV's sample files their square size default 1
-//          frame              string          coordinate frame name of the rectified left camera
-//                                                                                      default left_rectified
+// Output:  rectified images of the input's type with the camera names kept, and the geometry (P1 P2
+//          Q baseline focal ..., stereo_geometry.hpp), the same shared value every frame.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe stereo.rectify`.
 // Errors:  open: file missing / unparsable / without a matrix (names the file and the key).
 //          process: left and right of different sizes, or a size other than the calibration's
 //          (names the frame, both sizes and the file).
-// Metrics: frames_count, baseline_m, focal_px.
 //
 //   - id: rectify
 //     stage: stereo.rectify

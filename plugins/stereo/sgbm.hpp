@@ -10,30 +10,12 @@
 //          ROI and view: right work as in stereo.bm; inside the ROI the result differs from a
 //          full-image match near the ROI border because SGBM's paths start at the crop border
 //          (roi_context pushes that border away).
-// Ports:   in  left (image), right (image)       rectified pair, 8-bit gray or BGR, same size
-//              roi (stereo.roi, optional)        region of the left image to match
-//          out disparity (disparity)             float pixels, invalid = Disparity::kInvalid
-// Params:  num_disparities      int 16..2048, multiple of 16   search range (px)        default 64
-//          min_disparity        int -2048..2048                smallest disparity (px)  default 0
-//          block_size           int 1..255, odd                matching window side (px) default 5
-//          p1                   int >= 1                       penalty for a 1-px disparity step default 200
-//          p2                   int > p1                       penalty for larger steps default 800
-//          disp12_max_diff      int >= 1 (px)                  left-right check tolerance (SGBM
-//                                                              always checks)           default 1
-//          pre_filter_cap       int 15..127, odd               x-derivative clip value  default 15
-//          uniqueness_ratio     int 0..100 (%)                 margin of best over 2nd best cost default 10
-//          speckle_window_size  int >= 0 (px)                  largest speckle removed; 0 = off default 0
-//          speckle_range        int >= 0 (px)                  disparity step inside a speckle default 0
-//          mode                 enum sgbm | hh | sgbm_3way | hh4                        default sgbm
-//          roi_context          int 0..1024 (px)               context around a ROI     default 16
-//          view                 enum left | right              which view's disparity   default left
-//          working_distance_m, baseline_m, horizontal_fov_deg, image_width_px   validate-only
-//                               (m, m, deg, px; 0 = no check): `visionpipe validate` warns when the
-//                               search range cannot reach the nearest working distance
-//                               (d = f*B/Z, f = (W/2)/tan(FOV/2); matcher_common.hpp)
+// Output:  float pixels, x_right = x_left - d; invalid = Disparity::kInvalid. The working-range
+//          parameters are validate-only, as in stereo.bm (matcher_common.hpp).
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe stereo.sgbm`.
 // Errors:  process: images not 8-bit, left/right sizes or channel counts differ (names the
 //          frame), a ROI with view: right.
-// Metrics: frames_count, roi_frames_count.
 //
 //   - id: match
 //     stage: stereo.sgbm

@@ -3,14 +3,16 @@
 // under plugins/ (add ${PROJECT_SOURCE_DIR}/plugins to the include path) or by relative path.
 //
 // Two types:
-//   stereo.geometry  StereoGeometry: what stereo.rectify knows about the pair after rectification —
+//   stereo.geometry  StereoGeometry (from stereo.rectify or geometry.stereo_calibration): what is
+//                    known about the pair after rectification —
 //                    rectified projection matrices P1 P2, the disparity-to-depth matrix Q, baseline,
 //                    focal length, principal points — plus the original calibration (K, D, R, T) for
 //                    triangulation on unrectified images. Emitted once per frame (the same shared
 //                    value every frame, so it costs one shared_ptr copy).
 //   stereo.roi       Roi: one integer rectangle in one camera's image. The ROI input of the matchers
-//                    (stereo.bm, stereo.sgbm, stereo.wls_filter) takes a stereo.roi in LEFT image
-//                    coordinates. Decision (agreed for issue 4): a dedicated type rather than a
+//                    (stereo.bm, stereo.sgbm, stereo.gc) takes a stereo.roi in LEFT image
+//                    coordinates. detect.roi makes one; detect.hough_circle searches inside one and
+//                    geometry.triangulate_pixel_offset adds its top-left corner back. Decision (agreed for issue 4): a dedicated type rather than a
 //                    Detections packet with one box, because a matcher needs exactly one integer
 //                    rectangle and "which box of several?" must not be a frame-time question.
 //                    An empty rectangle means "no target this frame": the matcher then emits a

@@ -15,20 +15,13 @@
 //          into the neighbouring disparities.
 //          Only the columns where a matcher can produce a disparity (x >= min + num disparities)
 //          are filtered, as createDisparityWLSFilter(matcher) does; other pixels stay invalid.
-// Ports:   in  disparity (disparity)              left view's disparity (stereo.bm / stereo.sgbm)
-//              left (image)                       the left image, the guide (8-bit gray or BGR)
-//              right_disparity (disparity, opt.)  the right view's disparity (view: right)
-//          out disparity (disparity)              filtered, float px, invalid = Disparity::kInvalid
-//              confidence (image)                 CV_32F 0..255, only with right_disparity
-// Params:  lambda                     double 0..1e7   smoothing strength                 default 8000
-//          sigma_color                double > 0      edge sensitivity to the guide      default 1.5
-//          lrc_threshold              double 0..1e4   left-right consistency tolerance (px) default 1.5
-//          depth_discontinuity_radius int 0..255      radius of the low-confidence band at
-//                                                     depth edges (px)                   default 2
+// Output:  filtered float px, invalid = Disparity::kInvalid; `confidence` (CV_32F, 0..255) only
+//          with right_disparity.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe stereo.wls_filter`.
 // Errors:  process: disparity and guide of different sizes, right_disparity of another size or
 //          whose range does not mirror the left one (min_r = -(min + num) + 1, same num; names
 //          the frame and both ranges).
-// Metrics: frames_count.
 //
 //   - id: wls
 //     stage: stereo.wls_filter

@@ -8,17 +8,9 @@
 //          when set) through an OpenCV colour map; pixels without a disparity are black. Every
 //          file is built in memory and renamed into place, so an interrupted run never leaves
 //          half a file.
-// Ports:   in disparity (disparity)
-// Params:  directory      output_path   folder, relative to the run's --output folder   default "."
-//          filename       string        stem pattern: {index} / {index:06} = frame index;
-//                                       the extension (.pfm/.png) is added              default "disparity_{index:06}"
-//          format         enum          pfm | png | both                                default pfm
-//          colormap       enum          turbo | jet | inferno | magma | plasma | viridis |
-//                                       bone | gray                                     default turbo
-//          max_disparity  double 0..1e5 top of the PNG scale (px); 0 = the map's range  default 0
-//          every          int >= 1      write frames whose index is a multiple of this  default 1
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe io.disparity_writer`.
 // Errors:  process: the file cannot be written (names the file and the frame).
-// Metrics: files_written_count.
 //
 //   - id: save_disparity
 //     stage: io.disparity_writer

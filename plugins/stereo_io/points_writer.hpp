@@ -10,18 +10,11 @@
 //          Coordinates are in the units of Q's translation part (metres for stereo.rectify) and
 //          in the rectified left camera's frame (x right, y down, z forward). The file is built in
 //          memory and renamed into place.
-// Ports:   in  disparity (disparity)               left view's disparity
-//              geometry (stereo.geometry, optional) Q from stereo.rectify
-//              image (image, optional)             colours, same size as the disparity
-// Params:  directory   output_path        folder, relative to --output               default "."
-//          filename    string             stem pattern with {index} / {index:06}     default "points_{index:06}"
-//          format      enum               binary (little-endian) | ascii             default binary
-//          q           double_list        Q row-major, 16 values; [] = from geometry default []
-//          max_depth   double 0..1e9 (m)  farthest point kept; 0 = no limit          default 0
-//          every       int >= 1           write frames whose index is a multiple     default 1
+//          The colour image, when connected, has the disparity's size.
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe io.points_writer`.
 // Errors:  process: neither geometry nor q (or both), image size differs from the disparity,
 //          the file cannot be written (all name the frame).
-// Metrics: files_written_count, points_written_count.
 //
 //   - id: cloud
 //     stage: io.points_writer

@@ -1,8 +1,8 @@
 // util.passthrough — forwards its input image unchanged (the same shared packet, no copy).
 //
 // Purpose: measure framework overhead (bench/executor_bench) and splice graphs while developing.
-// Ports:   in  image (image)   out image (image)
-// Params:  none
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe util.passthrough`.
 //
 //   - id: pass
 //     stage: util.passthrough
