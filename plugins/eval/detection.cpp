@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -146,18 +147,18 @@ Metrics DetectionEval::metrics() const {
   v["false_positives"] = static_cast<double>(false_positives_);
   v["false_negatives"] = static_cast<double>(false_negatives_);
   const std::uint64_t relevant = true_positives_ + false_negatives_;  // positives / truth objects
-  if (true_positives_ + false_positives_ > 0)
-    v["precision_pct"] = percent(true_positives_, true_positives_ + false_positives_);
-  if (relevant > 0) {
-    v["recall_pct"] = percent(true_positives_, relevant);
-    v["average_precision_pct"] = 100.0 * average_precision(ranked_, relevant);
-  }
+  // A ratio with a zero denominator has no value: NaN (null in metrics.json), never left out or 0.
+  const double none = std::numeric_limits<double>::quiet_NaN();
+  v["precision_pct"] =
+      true_positives_ + false_positives_ > 0 ? percent(true_positives_, true_positives_ + false_positives_) : none;
+  v["recall_pct"] = relevant > 0 ? percent(true_positives_, relevant) : none;
+  v["average_precision_pct"] = relevant > 0 ? 100.0 * average_precision(ranked_, relevant) : none;
   if (params_.mode == "crops") {
     v["true_negatives"] = static_cast<double>(true_negatives_);
     v["positives"] = static_cast<double>(positives_);
     v["negatives"] = static_cast<double>(negatives_);
-    if (samples_ > 0) v["recognition_rate_pct"] = percent(true_positives_ + true_negatives_, samples_);
-    if (negatives_ > 0) v["true_negative_rate_pct"] = percent(true_negatives_, negatives_);
+    v["recognition_rate_pct"] = samples_ > 0 ? percent(true_positives_ + true_negatives_, samples_) : none;
+    v["true_negative_rate_pct"] = negatives_ > 0 ? percent(true_negatives_, negatives_) : none;
   } else {
     v["ground_truth_objects"] = static_cast<double>(truth_objects_);
     v["detections"] = static_cast<double>(detections_);

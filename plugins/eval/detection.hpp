@@ -21,7 +21,8 @@
 //          iou           double  (0, 1] frames: IoU a detection needs to match     default 0.5
 //          match_labels  bool    frames: a detection matches only truth of its label default false
 //          log_each_frame bool   log each frame's result (info)                   default false
-// Final metrics (percentages in [0, 100]; a ratio with a zero denominator is left out):
+// Final metrics (percentages in [0, 100]; a ratio with a zero denominator is NaN, null in
+// metrics.json):
 //   crops:  recognition_rate_pct, precision_pct, recall_pct (= true-positive rate),
 //           true_negative_rate_pct, average_precision_pct, true_positives, false_positives,
 //           true_negatives, false_negatives, positives, negatives, samples

@@ -24,8 +24,10 @@ bool is_pfm(const std::string& file) {
   return ext == ".pfm";
 }
 
+// NaN when nothing was scored: 0 % bad over no pixel would read as a perfect score.
 double percent(std::uint64_t part, std::uint64_t whole) {
-  return whole == 0 ? 0.0 : 100.0 * static_cast<double>(part) / static_cast<double>(whole);
+  return whole == 0 ? std::numeric_limits<double>::quiet_NaN()
+                    : 100.0 * static_cast<double>(part) / static_cast<double>(whole);
 }
 
 // Every non-finite value of a CV_32FC1 map becomes `value`.
@@ -48,7 +50,8 @@ void DisparityCounts::add(const DisparityCounts& o) {
 
 void DisparityCounts::report(const std::string& prefix, std::map<std::string, double>& out) const {
   for (int i = 0; i < 4; ++i) out[prefix + kThresholdNames[i]] = percent(bad[i], evaluated);
-  out[prefix + "mean_abs_error_px"] = valid == 0 ? 0.0 : abs_error_sum / static_cast<double>(valid);
+  out[prefix + "mean_abs_error_px"] =
+      valid == 0 ? std::numeric_limits<double>::quiet_NaN() : abs_error_sum / static_cast<double>(valid);
   out[prefix + "density_pct"] = percent(valid, evaluated);
   out[prefix + "evaluated_count"] = static_cast<double>(evaluated);
 }
@@ -177,10 +180,16 @@ cv::Mat DisparityEval::load_ground_truth(const std::string& file, double scale) 
   cv::Mat gt;
   if (is_pfm(file)) {
     gt = stereo::pfm::read(file);
+    // Middlebury marks unknown disparities with +infinity (or 0); NaN is no marker of the format,
+    // so a NaN is a broken file, not an unknown pixel.
     for (int y = 0; y < gt.rows; ++y) {
       float* g = gt.ptr<float>(y);
-      for (int x = 0; x < gt.cols; ++x)
-        if (!std::isfinite(g[x]) || g[x] == 0.f) g[x] = std::numeric_limits<float>::quiet_NaN();
+      for (int x = 0; x < gt.cols; ++x) {
+        if (std::isnan(g[x]))
+          VP_THROW("ground truth '" << file << "': pixel (" << x << ", " << y
+                                    << ") is NaN; PFM marks an unknown disparity with +infinity (or 0)");
+        if (std::isinf(g[x]) || g[x] == 0.f) g[x] = std::numeric_limits<float>::quiet_NaN();
+      }
     }
     return gt;
   }

@@ -139,7 +139,17 @@ Metrics Position::metrics() const {
   v["matched_count"] = static_cast<double>(matches_.size());
   v["missed_count"] = static_cast<double>(missed_);
   v["extra_count"] = static_cast<double>(extra_);
-  if (matches_.empty()) return out;
+  if (matches_.empty()) {
+    // Nothing was scored: each error statistic is present but has no value (NaN, null in
+    // metrics.json), so a run that matched nothing never reads as a zero error.
+    const double none = std::numeric_limits<double>::quiet_NaN();
+    for (const char* name : {"mean_error_mm", "rmse_mm", "max_error_mm", "min_error_mm", "std_error_mm"})
+      v[name] = none;
+    for (const char* axis : {"x", "y", "z"})
+      for (const char* stat : {"mean_error_", "mean_abs_error_", "max_abs_error_", "std_error_", "rmse_"})
+        v[std::string(stat) + axis + "_mm"] = none;
+    return out;
+  }
 
   const double n = static_cast<double>(matches_.size());
   double sum = 0, sum_sq = 0, max_error = 0, min_error = std::numeric_limits<double>::infinity();

@@ -24,7 +24,8 @@
 //   frames_count, matched_count, missed_count, extra_count,
 //   mean_error_mm, rmse_mm, max_error_mm, min_error_mm, std_error_mm (of the Euclidean error),
 //   mean_error_{x,y,z}_mm (signed: the bias), mean_abs_error_{x,y,z}_mm, max_abs_error_{x,y,z}_mm,
-//   std_error_{x,y,z}_mm, rmse_{x,y,z}_mm; the error statistics only when something matched.
+//   std_error_{x,y,z}_mm, rmse_{x,y,z}_mm; the error statistics are NaN (null in metrics.json)
+//   when nothing matched.
 // Errors:  process: match id with ids missing or not one per point, duplicate ids, different frame
 //          names with require_same_frame, truth_ids with a truth packet without ids.
 //

@@ -43,6 +43,14 @@ cv::Mat read_pfm(const std::filesystem::path& path) {
   if (!in || magic != "Pf" || width <= 0 || height <= 0 || scale == 0)
     VP_THROW("'" << path.string() << "' is not a one-channel PFM file (expected header 'Pf', width, height, scale)");
   in.get();  // the single whitespace after the scale
+  // Checked against the file's size before allocating: a broken header must not ask for gigabytes.
+  std::error_code ec;
+  const std::uintmax_t file_bytes = std::filesystem::file_size(path, ec);
+  const std::uintmax_t needed = static_cast<std::uintmax_t>(width) * static_cast<std::uintmax_t>(height) * sizeof(float);
+  const std::streamoff header_bytes = in.tellg();
+  if (ec || header_bytes < 0 || file_bytes - static_cast<std::uintmax_t>(header_bytes) < needed)
+    VP_THROW("'" << path.string() << "' is truncated: its header claims " << width << "x" << height << " floats ("
+                 << needed << " bytes), more than the file holds");
   cv::Mat map(height, width, CV_32FC1);
   const bool file_little = scale < 0;
   const bool swap = file_little != (std::endian::native == std::endian::little);

@@ -58,6 +58,17 @@ inline cv::Mat read(const std::filesystem::path& file) {
   if (!(in >> width >> height >> scale) || width <= 0 || height <= 0 || scale == 0)
     VP_THROW("PFM file '" << file.string() << "' has a malformed header (expected width, height and a non-zero scale)");
   in.get();  // the single whitespace character after the scale
+  // The header is checked against the file's size before anything is allocated: a broken header
+  // must not ask for gigabytes.
+  std::error_code ec;
+  const std::uintmax_t file_bytes = std::filesystem::file_size(file, ec);
+  const std::uintmax_t needed = static_cast<std::uintmax_t>(width) * static_cast<std::uintmax_t>(height) * sizeof(float);
+  const std::streamoff header_bytes = in.tellg();
+  if (ec || header_bytes < 0 || file_bytes - static_cast<std::uintmax_t>(header_bytes) < needed)
+    VP_THROW("PFM file '" << file.string() << "' is truncated: its header claims " << width << "x" << height
+                          << " floats (" << needed << " bytes) but the file holds "
+                          << (ec || header_bytes < 0 ? 0 : file_bytes - static_cast<std::uintmax_t>(header_bytes))
+                          << " bytes of data");
   const bool little = scale < 0;
   cv::Mat values(height, width, CV_32FC1);
   for (int y = height - 1; y >= 0; --y) {

@@ -1,6 +1,7 @@
 // eval.detection on small cases whose scores are worked out by hand in the comments.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <memory>
 
@@ -164,19 +165,23 @@ TEST(EvalDetection, MatchLabels) {
   EXPECT_DOUBLE_EQ(evaluate("{match_labels: true}", frame).m.at("true_positives"), 0);
 }
 
-// Ratios with a zero denominator are left out rather than reported as 0 or 100.
-TEST(EvalDetection, UndefinedRatiosAreLeftOut) {
+// Ratios with a zero denominator have no value (NaN, null in metrics.json): never 0 or 100, and
+// present, so a run that scored nothing cannot pass for one that was not asked for the figure.
+TEST(EvalDetection, UndefinedRatiosHaveNoValue) {
+  const auto no_value = [](const Scores& s, const char* name) {
+    return s.m.count(name) == 1 && std::isnan(s.m.at(name));
+  };
   const Scores nothing = evaluate("{}", {{kNone, kNone}});
-  EXPECT_EQ(nothing.m.count("precision_pct"), 0u);
-  EXPECT_EQ(nothing.m.count("recall_pct"), 0u);
-  EXPECT_EQ(nothing.m.count("average_precision_pct"), 0u);
+  EXPECT_TRUE(no_value(nothing, "precision_pct"));
+  EXPECT_TRUE(no_value(nothing, "recall_pct"));
+  EXPECT_TRUE(no_value(nothing, "average_precision_pct"));
   const Scores missed = evaluate("{}", {{kNone, boxes({box(0, 0, 4, 4)})}});
-  EXPECT_EQ(missed.m.count("precision_pct"), 0u);
+  EXPECT_TRUE(no_value(missed, "precision_pct"));
   EXPECT_DOUBLE_EQ(missed.m.at("recall_pct"), 0.0);
   EXPECT_DOUBLE_EQ(missed.m.at("average_precision_pct"), 0.0);
   const Scores negatives = evaluate("{mode: crops}", {{kNone, kNone}});
   EXPECT_DOUBLE_EQ(negatives.m.at("recognition_rate_pct"), 100.0);
-  EXPECT_EQ(negatives.m.count("recall_pct"), 0u);
+  EXPECT_TRUE(no_value(negatives, "recall_pct"));
 }
 
 TEST(EvalDetection, BadInputAndParameters) {

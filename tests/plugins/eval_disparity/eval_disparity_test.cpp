@@ -194,6 +194,56 @@ std::string first_frame_error(const std::string& yaml, const fs::path& dir, cons
   });
 }
 
+// A ground truth without one known pixel scores nothing: every figure over the evaluated pixels
+// is NaN (null in metrics.json), never 0 % bad, in the frame's metrics and the totals.
+TEST(EvalDisparity, AllUnknownGroundTruthHasNoScore) {
+  HandCase c;
+  const cv::Mat unknown(2, 4, CV_32FC1, cv::Scalar(std::numeric_limits<float>::infinity()));
+  visionpipe::write_file_atomically(c.dir / "unknown.pfm", visionpipe::stereo::pfm::encode(unknown));
+  auto h = make_stage("stage: eval.disparity\nparams: {ground_truth: unknown.pfm}\n", c.dir.path());
+  h.push("disparity", c.d);
+  h.run_frame();
+  const Figures frame = h.outputs_as<visionpipe::Metrics>("metrics").at(0)->values;
+  h.close();
+  const Figures total = h.metrics().values;
+  for (const Figures* f : {&frame, &total}) {
+    EXPECT_EQ(f->at("evaluated_count"), 0);
+    for (const char* name : {"bad_0_5px_pct", "bad_1px_pct", "bad_2px_pct", "bad_4px_pct", "density_pct",
+                             "mean_abs_error_px"})
+      EXPECT_TRUE(std::isnan(f->at(name))) << name << " = " << f->at(name);
+  }
+}
+
+// Raw PFM bytes (little-endian, rows bottom to top), for values the encoder would not write.
+void write_raw_pfm(const fs::path& file, int width, int height, const std::vector<float>& values) {
+  std::string bytes = "Pf\n" + std::to_string(width) + " " + std::to_string(height) + "\n-1\n";
+  bytes.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(float));
+  write_text(file, bytes);
+}
+
+// NaN is no marker of the PFM format (Middlebury's unknown is +infinity): refused, naming the file.
+TEST(EvalDisparity, NanInPfmGroundTruthIsAnError) {
+  HandCase c;
+  std::vector<float> values(8, 10.0f);
+  values[5] = std::numeric_limits<float>::quiet_NaN();
+  write_raw_pfm(c.dir / "nan.pfm", 4, 2, values);
+  const std::string m =
+      first_frame_error("stage: eval.disparity\nparams: {ground_truth: nan.pfm}\n", c.dir.path(), c.d);
+  EXPECT_NE(m.find("nan.pfm"), std::string::npos) << m;
+  EXPECT_NE(m.find("NaN"), std::string::npos) << m;
+}
+
+// A header claiming far more pixels than the file holds is refused before allocating, naming the file.
+TEST(EvalDisparity, PfmHeaderLargerThanTheFileIsRefused) {
+  HandCase c;
+  write_raw_pfm(c.dir / "huge.pfm", 2000000000, 2000000000, std::vector<float>(8, 1.0f));
+  const std::string m =
+      first_frame_error("stage: eval.disparity\nparams: {ground_truth: huge.pfm}\n", c.dir.path(), c.d);
+  EXPECT_NE(m.find("huge.pfm"), std::string::npos) << m;
+  EXPECT_NE(m.find("2000000000x2000000000"), std::string::npos) << m;
+  EXPECT_EQ(m.find("allocate"), std::string::npos) << m;
+}
+
 TEST(EvalDisparity, BadMasksAndGroundTruthAreNamed) {
   HandCase c;
   // A palette PNG decoded as indices has values 0/1: refused, not silently "evaluate nothing".

@@ -106,7 +106,9 @@ TEST(EvalPosition, ByIndexAndSeveralTargetsPerFrame) {
   EXPECT_NEAR(m.at("mean_error_mm"), 2.0, 1e-9);
 }
 
-TEST(EvalPosition, NothingMatchedGivesCountsOnly) {
+// Nothing matched: the counts, and error statistics without a value (NaN, null in metrics.json),
+// never a zero error.
+TEST(EvalPosition, NothingMatchedHasNoErrorValue) {
   ScratchDir dir;
   auto h = make_stage("stage: eval.position\n", dir.path());
   h.push("estimate", Points3D{{}, {}, "left"});
@@ -115,7 +117,11 @@ TEST(EvalPosition, NothingMatchedGivesCountsOnly) {
   h.close();
   const auto m = h.metrics().values;
   EXPECT_DOUBLE_EQ(m.at("missed_count"), 1.0);
-  EXPECT_EQ(m.count("mean_error_mm"), 0u);
+  for (const char* name : {"mean_error_mm", "rmse_mm", "max_error_mm", "min_error_mm", "std_error_mm",
+                           "mean_error_x_mm", "rmse_z_mm"}) {
+    ASSERT_EQ(m.count(name), 1u) << name;
+    EXPECT_TRUE(std::isnan(m.at(name))) << name << " = " << m.at(name);
+  }
 }
 
 TEST(EvalPosition, BadInputsAreClearErrors) {
