@@ -127,6 +127,8 @@ int cmd_run(const GlobalOptions& global, const RunCommand& cmd) {
     std::cerr << "visionpipe: error: " << e.what() << "\n";
     status = kExitFailure;
   }
+  for (const std::string& warning : core::metrics_without_value(result))
+    std::cerr << "visionpipe: warning: " << warning << "\n";
 
   // An interrupt is recorded as a failure of phase "interrupt" (with interrupted set); anything
   // else in `failure` is a real one.

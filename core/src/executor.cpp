@@ -24,6 +24,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <iomanip>
 #include <memory>
@@ -173,6 +174,7 @@ struct NodeRuntime {
   std::vector<size_t> consumers;  // distinct nodes reading this node's outputs
   int producer_count = 0;         // distinct nodes this node reads from
   std::unique_ptr<StageProcessContext> context;
+  std::unique_ptr<StageOpenContext> open_context;  // kept until close(): stages log through it there
   LatencyHistogram timing;
   std::uint64_t next_frame = 0;  // the frame index this node must see next
   bool source_done = false;
@@ -327,10 +329,10 @@ class PipelineRun {
   bool open_stages() {
     for (size_t i = 0; i < nodes_.size(); ++i) {
       NodeRuntime& n = nodes_[i];
-      const StageOpenContext ctx(n.decl->id, options_.output_dir);
+      n.open_context = std::make_unique<StageOpenContext>(n.decl->id, options_.output_dir);
       const auto t0 = Clock::now();
       try {
-        n.stage->open(ctx);
+        n.stage->open(*n.open_context);
         n.opened = true;
       } catch (...) {
         trace_event(i, t0, Clock::now(), std::nullopt, "open");
@@ -650,7 +652,8 @@ void write_run_reports(const RunResult& result, const std::filesystem::path& dir
   nlohmann::json metrics = nlohmann::json::object();
   for (const auto& [node, values] : result.metrics) {
     nlohmann::json per_node = nlohmann::json::object();
-    for (const auto& [name, value] : values) per_node[name] = value;
+    for (const auto& [name, value] : values)
+      per_node[name] = std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
     metrics[node] = std::move(per_node);
   }
 
@@ -680,6 +683,15 @@ void write_run_reports(const RunResult& result, const std::filesystem::path& dir
   };
   write_file_atomically(dir / "metrics.json", dump(metrics));
   write_file_atomically(dir / "timing.json", dump(timing));
+}
+
+std::vector<std::string> metrics_without_value(const RunResult& result) {
+  std::vector<std::string> warnings;
+  for (const auto& [node, values] : result.metrics)
+    for (const auto& [name, value] : values)
+      if (std::isnan(value))
+        warnings.push_back("node '" + node + "': metric '" + name + "' has no value: nothing was scored");
+  return warnings;
 }
 
 std::string format_timing_table(const RunResult& result) {

@@ -97,6 +97,7 @@ struct StageHarness::Impl {
   std::vector<std::vector<Packet>> produced;  // per contract output, every frame's packet
   std::vector<Packet> frame_outputs;          // per contract output, scratch for one frame
   std::unique_ptr<core::internal::StageProcessContext> context;
+  std::unique_ptr<core::internal::StageOpenContext> open_context;  // kept until close(), as in a run
   std::shared_ptr<Stage> stage;
   bool opened = false;
   bool closed = false;
@@ -309,8 +310,8 @@ bool StageHarness::run_frame() {
                                   << frame << ")");
   }
   if (!h.opened) {
-    const core::internal::StageOpenContext open_ctx(h.node_id, h.options.output_dir);
-    h.call_stage("open", std::nullopt, [&] { h.stage->open(open_ctx); });
+    h.open_context = std::make_unique<core::internal::StageOpenContext>(h.node_id, h.options.output_dir);
+    h.call_stage("open", std::nullopt, [&] { h.stage->open(*h.open_context); });
     h.opened = true;
   }
 

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -809,6 +810,23 @@ TEST_F(ExecutorTest, RunReportsAreWrittenAsJson) {
   EXPECT_EQ(timing["stages"][1].at("frames"), 6);
   for (const char* key : {"mean_ms", "p50_ms", "p95_ms", "max_ms", "total_ms"})
     EXPECT_TRUE(timing["stages"][1].at(key).is_number()) << key;
+}
+
+// An evaluator that scored nothing reports NaN: metrics.json holds null for it, never a number
+// that reads as a score, and run lists it as a warning without knowing what the metric means.
+TEST_F(ExecutorTest, MetricsWithoutValueAreNullAndListed) {
+  RunResult r;
+  r.ok = true;
+  r.metrics["evaluate"]["bad_1px_pct"] = std::numeric_limits<double>::quiet_NaN();
+  r.metrics["evaluate"]["evaluated_count"] = 0;
+  r.metrics["source"]["frames_count"] = 3;
+  visionpipe::core::write_run_reports(r, scratch_ / "out");
+  const auto metrics = nlohmann::json::parse(read_file(scratch_ / "out" / "metrics.json"));
+  EXPECT_TRUE(metrics.at("evaluate").at("bad_1px_pct").is_null()) << metrics.dump();
+  EXPECT_EQ(metrics.at("evaluate").at("evaluated_count"), 0);
+  EXPECT_EQ(metrics.at("source").at("frames_count"), 3);
+  EXPECT_EQ(visionpipe::core::metrics_without_value(r),
+            std::vector<std::string>{"node 'evaluate': metric 'bad_1px_pct' has no value: nothing was scored"});
 }
 
 TEST_F(ExecutorTest, TimingTableListsEveryStage) {

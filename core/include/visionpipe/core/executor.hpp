@@ -73,8 +73,12 @@ struct RunResult {
 RunResult run_pipeline(const ValidatedPipeline& pipeline, const Registry& registry,
                        const RunOptions& options);
 
-// DIR/metrics.json and DIR/timing.json, each written atomically.
+// DIR/metrics.json and DIR/timing.json, each written atomically. A metric without a value (NaN,
+// e.g. an evaluator that scored nothing) is written as null, never as a number.
 void write_run_reports(const RunResult& result, const std::filesystem::path& dir);
+// One warning per metric without a value, in node and metric order:
+// "node 'evaluate': metric 'bad_1px_pct' has no value: nothing was scored".
+std::vector<std::string> metrics_without_value(const RunResult& result);
 // The per-stage table printed at the end of a run.
 std::string format_timing_table(const RunResult& result);
 
