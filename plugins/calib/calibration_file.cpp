@@ -41,6 +41,12 @@ cv::Mat read_matrix(const cv::FileStorage& fs, const fs::path& file, std::initia
     }
     cv::Mat out;
     m.convertTo(out, CV_64F);
+    // NaN or infinity in a calibration gives images of nothing and distances of nothing, silently.
+    cv::Point bad;
+    if (!cv::checkRange(out, true, &bad))
+      VP_THROW("calibration file '" << file.string() << "': key '" << key << "' (" << what << ") holds "
+                                    << out.at<double>(bad) << " at row " << bad.y << ", column " << bad.x
+                                    << "; every value must be finite");
     return out;
   }
   if (required) {
@@ -55,6 +61,8 @@ cv::FileStorage open_storage(const fs::path& file) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec))
     VP_THROW("calibration file '" << file.string() << "' does not exist or is not a file");
+  // OpenCV refuses an empty file with an internal message ("buf"); say what is wrong instead.
+  if (fs::file_size(file, ec) == 0 && !ec) VP_THROW("calibration file '" << file.string() << "' is empty");
   cv::FileStorage fs;
   try {
     fs.open(file.string(), cv::FileStorage::READ);
@@ -101,21 +109,54 @@ std::string calibration_to_yaml(const StereoCalibration& c) {
     for (const auto& v : c.views) fs << v;
     fs << "]";
   }
+  if (!c.outlier_views.empty()) {
+    fs << "outlier_views" << "[";
+    for (const auto& v : c.outlier_views) fs << v;
+    fs << "]";
+  }
   if (c.board_columns > 0) fs << "board_columns" << c.board_columns << "board_rows" << c.board_rows;
   if (c.square_size_m > 0) fs << "square_size_m" << c.square_size_m;
   return fs.releaseAndGetString();
+}
+
+namespace {
+
+void read_intrinsics(const cv::FileStorage& fs, const fs::path& file, StereoCalibration& c) {
+  c.K1 = read_matrix(fs, file, {"K1", "M1"}, 3, 3, 3, true, "left camera matrix");
+  c.D1 = read_matrix(fs, file, {"D1"}, 1, 4, 14, true, "left distortion");
+  c.K2 = read_matrix(fs, file, {"K2", "M2"}, 3, 3, 3, true, "right camera matrix");
+  c.D2 = read_matrix(fs, file, {"D2"}, 1, 4, 14, true, "right distortion");
+}
+
+cv::Size read_image_size(const cv::FileStorage& fs, const fs::path& file) {
+  int width = 0, height = 0;
+  if (!fs["image_width"].empty()) fs["image_width"] >> width;
+  if (!fs["image_height"].empty()) fs["image_height"] >> height;
+  if ((width > 0) != (height > 0) || width < 0 || height < 0)
+    VP_THROW("calibration file '" << file.string() << "': 'image_width' and 'image_height' must both be positive, got "
+                                  << width << " and " << height);
+  return {width, height};
+}
+
+}  // namespace
+
+StereoCalibration load_intrinsics(const fs::path& file) {
+  StereoCalibration c;
+  cv::FileStorage fs = open_storage(file);
+  c.source = file.string();
+  read_intrinsics(fs, file, c);
+  c.image_size = read_image_size(fs, file);
+  return c;
 }
 
 StereoCalibration load_stereo_calibration(const fs::path& file, const fs::path& extrinsics) {
   StereoCalibration c;
   cv::FileStorage fs = open_storage(file);
   c.source = file.string();
-  c.K1 = read_matrix(fs, file, {"K1", "M1"}, 3, 3, 3, true, "left camera matrix");
-  c.D1 = read_matrix(fs, file, {"D1"}, 1, 4, 14, true, "left distortion");
-  c.K2 = read_matrix(fs, file, {"K2", "M2"}, 3, 3, 3, true, "right camera matrix");
-  c.D2 = read_matrix(fs, file, {"D2"}, 1, 4, 14, true, "right distortion");
+  read_intrinsics(fs, file, c);
 
   const bool has_extrinsics_here = !fs["R"].empty() || !fs["T"].empty();
+  fs::path extrinsics_file = file;  // the file R and T come from
   if (has_extrinsics_here) {
     c.R = read_matrix(fs, file, {"R"}, 3, 3, 3, true, "rotation left -> right");
     c.T = read_matrix(fs, file, {"T"}, 3, 1, 1, true, "translation left -> right");
@@ -128,21 +169,20 @@ StereoCalibration load_stereo_calibration(const fs::path& file, const fs::path& 
       VP_THROW("calibration file '" << file.string() << "' has no 'R' and 'T' (rotation and translation left -> right), "
                                     << "and the extrinsics file '" << ext.string() << "' does not exist");
     cv::FileStorage efs = open_storage(ext);
+    extrinsics_file = ext;
     c.source += " + " + ext.string();
     c.R = read_matrix(efs, ext, {"R"}, 3, 3, 3, true, "rotation left -> right");
     c.T = read_matrix(efs, ext, {"T"}, 3, 1, 1, true, "translation left -> right");
     read_optional_rectification(efs, ext, c);
   }
+  // T = 0 puts both cameras in one place: no baseline, no depth (OpenCV only says "nt > 0.0").
+  if (cv::norm(c.T) == 0)
+    VP_THROW("calibration file '" << extrinsics_file.string() << "': key 'T' (translation left -> right) is "
+                                  << "zero; a stereo pair needs cameras apart (a non-zero baseline)");
   c.E = read_matrix(fs, file, {"E"}, 3, 3, 3, false, "essential matrix");
   c.F = read_matrix(fs, file, {"F"}, 3, 3, 3, false, "fundamental matrix");
 
-  int width = 0, height = 0;
-  if (!fs["image_width"].empty()) fs["image_width"] >> width;
-  if (!fs["image_height"].empty()) fs["image_height"] >> height;
-  if ((width > 0) != (height > 0) || width < 0 || height < 0)
-    VP_THROW("calibration file '" << file.string() << "': 'image_width' and 'image_height' must both be positive, got "
-                                  << width << " and " << height);
-  c.image_size = cv::Size(width, height);
+  c.image_size = read_image_size(fs, file);
   if (!fs["rms_px"].empty()) fs["rms_px"] >> c.rms_px;
   if (!fs["per_view_rms_px"].empty()) fs["per_view_rms_px"] >> c.per_view_rms_px;
   if (!fs["board_columns"].empty()) fs["board_columns"] >> c.board_columns;
@@ -150,6 +190,8 @@ StereoCalibration load_stereo_calibration(const fs::path& file, const fs::path& 
   if (!fs["square_size_m"].empty()) fs["square_size_m"] >> c.square_size_m;
   if (const cv::FileNode views = fs["views"]; views.isSeq())
     for (const auto& v : views) c.views.push_back(static_cast<std::string>(v));
+  if (const cv::FileNode outliers = fs["outlier_views"]; outliers.isSeq())
+    for (const auto& v : outliers) c.outlier_views.push_back(static_cast<std::string>(v));
   return c;
 }
 

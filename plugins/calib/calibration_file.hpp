@@ -6,7 +6,8 @@
 //   R T                                p_right = R * p_left + T; T in metres
 //   E F                                essential and fundamental matrices
 //   R1 R2 P1 P2 Q                      Bouguet rectification (cv::stereoRectify) for `rectify_alpha`
-//   rms_px, per_view_rms_px (Nx2: left, right), views (names or frame indices), board_columns,
+//   rms_px, per_view_rms_px (Nx2: left, right), views ("<left file> | <right file>" or "frame N"),
+//   outlier_views (views whose error is far above the median), board_columns,
 //   board_rows, square_size_m, length_unit ("m")
 // OpenCV's stereo_calib sample writes two files instead: intrinsics.yml (M1 D1 M2 D2) and
 // extrinsics.yml (R T R1 R2 P1 P2 Q), without an image size and with T in units of its square size.
@@ -31,7 +32,8 @@ struct StereoCalibration {
   cv::Size image_size;     // 0x0 when the file does not say (OpenCV's files)
   double rms_px = -1.0;    // < 0 when unknown
   cv::Mat per_view_rms_px; // Nx2 CV_64F (left, right), optional
-  std::vector<std::string> views;
+  std::vector<std::string> views;          // one name per row of per_view_rms_px
+  std::vector<std::string> outlier_views;  // views whose error is far above the median
   int board_columns = 0, board_rows = 0;
   double square_size_m = 0.0;
   std::string source;      // file(s) it was read from, for messages
@@ -41,8 +43,14 @@ struct StereoCalibration {
 std::string calibration_to_yaml(const StereoCalibration& calibration);
 
 // Read ours or OpenCV's (see the top). Throws visionpipe::Error naming the file and the key when a
-// required matrix is missing or has the wrong shape, or when a file cannot be parsed.
+// required matrix is missing, has the wrong shape or a non-finite value, when T is zero, or when a
+// file is empty or cannot be parsed.
 StereoCalibration load_stereo_calibration(const std::filesystem::path& file,
                                           const std::filesystem::path& extrinsics = {});
+
+// Only the intrinsics K1 D1 K2 D2 (and the image size when stated) of ours or OpenCV's
+// intrinsics.yml, for calibrating a pair with cameras calibrated before; R and T are not needed.
+// Same errors as load_stereo_calibration (non-finite values included).
+StereoCalibration load_intrinsics(const std::filesystem::path& file);
 
 }  // namespace visionpipe::calib

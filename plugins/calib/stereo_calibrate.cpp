@@ -1,5 +1,6 @@
 #include "stereo_calibrate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -18,13 +19,51 @@ ValueCheck strictly_positive() {
           }};
 }
 
+constexpr double kMaxSquareSizeM = 10;        // beyond any board: refused
+constexpr double kPlausibleSquareSizeM = 0.5;  // beyond a hand-held or wall board: warned
+
+double median_of(std::vector<double> values) {
+  if (values.empty()) return 0;
+  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  if (values.size() % 2 == 1) return *mid;
+  return (*mid + *std::max_element(values.begin(), mid)) / 2;
+}
+
+// One RMS per view over both cameras, from stereoCalibrate's Nx2 per-view errors.
+std::vector<double> view_rms(const cv::Mat& per_view) {
+  std::vector<double> out;
+  for (int v = 0; v < per_view.rows; ++v) {
+    const double l = per_view.at<double>(v, 0), r = per_view.at<double>(v, 1);
+    out.push_back(std::sqrt((l * l + r * r) / 2));
+  }
+  return out;
+}
+
+// Views whose RMS exceeds factor x the median view's (none when factor is 0).
+std::vector<size_t> outlier_views(const std::vector<double>& rms, double factor) {
+  std::vector<size_t> out;
+  if (factor <= 0 || rms.empty()) return out;
+  const double limit = factor * median_of(rms);
+  for (size_t v = 0; v < rms.size(); ++v)
+    if (rms[v] > limit) out.push_back(v);
+  return out;
+}
+
 }  // namespace
+
+double StereoCalibrate::Params::effective_square_size_m() const {
+  return square_size > 0 ? square_size : square_size_m;
+}
 
 void StereoCalibrate::Params::declare(ParamBinder<Params>& b) {
   b.field("board_columns", &Params::board_columns, "inner corners per chessboard row").range(2, 100);
   b.field("board_rows", &Params::board_rows, "inner corners per chessboard column").range(2, 100);
-  b.field("square_size", &Params::square_size, "side of one chessboard square")
-      .unit("m").max(100).check(strictly_positive());
+  b.field("square_size_m", &Params::square_size_m, "side of one chessboard square, in metres (25 mm = 0.025)")
+      .unit("m").max(kMaxSquareSizeM).check(strictly_positive());
+  // The old name keeps working with a warning until the SDK has deprecation aliases; 0 = not given.
+  b.field("square_size", &Params::square_size, "deprecated name of square_size_m (metres); 0 = not given")
+      .unit("m").range(0, kMaxSquareSizeM);
   b.field("output", &Params::output, "calibration file to write (YAML, cv::FileStorage)").output_path()
       .check(checks::non_empty());
   b.field("min_views", &Params::min_views, "fewest views with the board found in both images").range(1, 10000);
@@ -36,7 +75,14 @@ void StereoCalibrate::Params::declare(ParamBinder<Params>& b) {
   b.field("intrinsics", &Params::intrinsics,
           "joint: estimate intrinsics in stereoCalibrate from scratch; refine: calibrate each camera "
           "first, then refine; fixed: calibrate each camera first and keep them")
-      .choices({"joint", "refine", "fixed"});
+      .choices({"joint", "refine", "fixed", "file"});
+  b.field("intrinsics_file", &Params::intrinsics_file,
+          "intrinsics: file: K1 D1 K2 D2 of cameras calibrated before (ours or OpenCV's intrinsics.yml), kept "
+          "fixed (CALIB_FIX_INTRINSIC) while the pair's R and T are estimated")
+      .path();
+  b.field("outlier_factor", &Params::outlier_factor,
+          "a view whose reprojection RMS exceeds this many times the median view's is reported (warning); 0 = off")
+      .range(0, 1000);
   b.field("fix_aspect_ratio", &Params::fix_aspect_ratio, "CALIB_FIX_ASPECT_RATIO: fx / fy stays as first estimated");
   b.field("zero_tangent_dist", &Params::zero_tangent_dist, "CALIB_ZERO_TANGENT_DIST: p1 = p2 = 0");
   b.field("same_focal_length", &Params::same_focal_length, "CALIB_SAME_FOCAL_LENGTH in the stereo step");
@@ -49,20 +95,44 @@ void StereoCalibrate::Params::declare(ParamBinder<Params>& b) {
           "-1 = OpenCV's default")
       .range(-1, 1);
   b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
+    if (p.square_size > 0 && p.square_size_m != Params{}.square_size_m)
+      issues.push_back({"square_size", "set square_size_m only (square_size is its deprecated name)"});
+    if (p.intrinsics == "file" && p.intrinsics_file.empty())
+      issues.push_back({"intrinsics_file", "intrinsics: file needs intrinsics_file (K1 D1 K2 D2 of both cameras)"});
+    if (p.intrinsics != "file" && !p.intrinsics_file.empty())
+      issues.push_back({"intrinsics_file", "is read only with intrinsics: file (intrinsics is '" + p.intrinsics + "')"});
     if (p.board_columns == p.board_rows)
       issues.push_back({"board_rows", "a square board (" + std::to_string(p.board_rows) + "x" +
                                           std::to_string(p.board_rows) +
                                           " inner corners) is ambiguous under rotation; use a board with "
                                           "different numbers of inner corners per row and column"});
   });
+  b.warn_check([](const Params& p, const ParamValues&, std::vector<ParamIssue>& issues) {
+    if (p.square_size > 0)
+      issues.push_back({"square_size", "is deprecated: use square_size_m (the same value, in metres)",
+                        IssueSeverity::kWarning});
+    // A board's squares are millimetres to a few centimetres wide; half a metre is far more likely
+    // millimetres given as metres (24.23 for 24.23 mm), which scales T and the baseline 1000 times.
+    const double size = p.effective_square_size_m();
+    if (size > kPlausibleSquareSizeM)
+      issues.push_back({p.square_size > 0 ? "square_size" : "square_size_m",
+                        "is " + format_value(size) + " m per square; did you give millimetres? (25 mm = 0.025)",
+                        IssueSeverity::kWarning});
+  });
 }
 
 void StereoCalibrate::open(const OpenContext& ctx) {
   node_id_ = ctx.node_id();
+  log_ = &ctx;
+  fixed_ = {};
+  if (params_.intrinsics == "file") fixed_ = load_intrinsics(params_.intrinsics_file);
   image_size_ = {};
   left_points_.clear();
   right_points_.clear();
   view_names_.clear();
+  view_frames_.clear();
+  view_rms_px_.clear();
+  outliers_.clear();
   views_seen_ = views_skipped_ = 0;
   calibrated_ = false;
 }
@@ -80,9 +150,19 @@ bool StereoCalibrate::find_corners(const cv::Mat& image, std::vector<cv::Point2f
 }
 
 void StereoCalibrate::process(ProcessContext& ctx) {
-  const Image& left = ctx.require(kLeft);
-  const Image& right = ctx.require(kRight);
   const auto frame = ctx.frame_index();
+  // Both ports are optional so that a view without its partner reaches the stage: with required
+  // ports the executor would skip it, and a right list one image shorter (or shifted) would pair
+  // the rest wrongly without a word.
+  const auto left_packet = ctx.get(kLeft);
+  const auto right_packet = ctx.get(kRight);
+  if (!left_packet || !right_packet)
+    VP_THROW("frame " << frame << ": a " << (left_packet ? "left" : "right") << " view without a "
+                      << (left_packet ? "right" : "left") << " one, after " << views_seen_
+                      << " pair(s): the left and right inputs have different numbers of views; "
+                      << "nothing was written to '" << params_.output << "'");
+  const Image& left = *left_packet;
+  const Image& right = *right_packet;
   for (const Image* img : {&left, &right}) {
     if (img->mat.empty()) VP_THROW("frame " << frame << ": the " << (img == &left ? "left" : "right") << " image is empty");
     if (img->mat.depth() != CV_8U || (img->mat.channels() != 1 && img->mat.channels() != 3))
@@ -94,6 +174,10 @@ void StereoCalibrate::process(ProcessContext& ctx) {
     VP_THROW("frame " << frame << ": left image is " << left.mat.cols << "x" << left.mat.rows << " but right is "
                       << right.mat.cols << "x" << right.mat.rows << "; a stereo view needs both of one size");
   if (image_size_.empty()) image_size_ = left.mat.size();
+  if (!fixed_.image_size.empty() && left.mat.size() != fixed_.image_size)
+    VP_THROW("frame " << frame << ": images are " << left.mat.cols << "x" << left.mat.rows << " but the intrinsics in '"
+                      << params_.intrinsics_file << "' are for " << fixed_.image_size.width << "x"
+                      << fixed_.image_size.height);
   if (left.mat.size() != image_size_)
     VP_THROW("frame " << frame << ": images are " << left.mat.cols << "x" << left.mat.rows << " but earlier views were "
                       << image_size_.width << "x" << image_size_.height << "; one calibration needs one image size");
@@ -111,13 +195,15 @@ void StereoCalibrate::process(ProcessContext& ctx) {
     ++views_skipped_;
     std::ostringstream os;
     os << "chessboard (" << params_.board_columns << "x" << params_.board_rows
-       << " inner corners) not found in the " << (left_found ? "right" : "left") << " image; view skipped";
+       << " inner corners) not found in the " << (left_found ? "right" : "left") << " image; view frame " << frame
+       << " skipped";
     ctx.log(LogLevel::kWarning, os.str());
     return;
   }
   left_points_.push_back(std::move(left_corners));
   right_points_.push_back(std::move(right_corners));
   view_names_.push_back("frame " + std::to_string(frame));
+  view_frames_.push_back(frame);
 }
 
 void StereoCalibrate::close() {
@@ -129,10 +215,11 @@ void StereoCalibrate::close() {
                      << " skipped, see the warnings); at least min_views = " << params_.min_views
                      << " are needed; nothing was written to '" << params_.output << "'");
 
+  const double square_size_m = params_.effective_square_size_m();
   std::vector<cv::Point3f> board;
   for (int r = 0; r < params_.board_rows; ++r)
     for (int c = 0; c < params_.board_columns; ++c)
-      board.emplace_back(static_cast<float>(c * params_.square_size), static_cast<float>(r * params_.square_size), 0.f);
+      board.emplace_back(static_cast<float>(c * square_size_m), static_cast<float>(r * square_size_m), 0.f);
   const std::vector<std::vector<cv::Point3f>> object_points(static_cast<size_t>(used), board);
   const cv::TermCriteria criteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, params_.max_iterations,
                                   params_.epsilon);
@@ -149,8 +236,15 @@ void StereoCalibrate::close() {
   c.D1 = cv::Mat::zeros(1, 5, CV_64F);
   c.D2 = cv::Mat::zeros(1, 5, CV_64F);
   int stereo_flags = mono_flags;
+  if (params_.intrinsics == "file") {
+    c.K1 = fixed_.K1.clone();
+    c.D1 = fixed_.D1.clone();
+    c.K2 = fixed_.K2.clone();
+    c.D2 = fixed_.D2.clone();
+    stereo_flags |= cv::CALIB_FIX_INTRINSIC;
+  }
   try {
-    if (params_.intrinsics != "joint") {
+    if (params_.intrinsics == "refine" || params_.intrinsics == "fixed") {
       std::vector<cv::Mat> rvecs, tvecs;
       left_rms_px_ = cv::calibrateCamera(object_points, left_points_, image_size_, c.K1, c.D1, rvecs, tvecs,
                                          mono_flags, criteria);
@@ -176,10 +270,21 @@ void StereoCalibrate::close() {
   c.views = view_names_;
   c.board_columns = params_.board_columns;
   c.board_rows = params_.board_rows;
-  c.square_size_m = params_.square_size;
+  c.square_size_m = square_size_m;
+  view_rms_px_ = view_rms(c.per_view_rms_px);
+  outliers_ = outlier_views(view_rms_px_, params_.outlier_factor);
+  for (size_t v : outliers_) c.outlier_views.push_back(view_names_[v]);
   baseline_m_ = cv::norm(c.T);
   write_file_atomically(params_.output, calibration_to_yaml(c));
   calibrated_ = true;
+  if (!outliers_.empty() && log_) {
+    const double median = median_of(view_rms_px_);
+    std::ostringstream os;
+    os << outliers_.size() << " view(s) with a reprojection RMS above " << params_.outlier_factor << " x the median ("
+       << median << " px), perhaps a blurred board or a mismatched pair:";
+    for (size_t v : outliers_) os << " " << view_names_[v] << " (" << view_rms_px_[v] << " px)";
+    log_->log(LogLevel::kWarning, os.str());
+  }
 }
 
 Metrics StereoCalibrate::metrics() const {
@@ -189,9 +294,15 @@ Metrics StereoCalibrate::metrics() const {
   m.values["views_skipped_count"] = views_skipped_;
   if (calibrated_) {
     m.values["rms_px"] = rms_px_;
-    m.values["left_rms_px"] = left_rms_px_;
-    m.values["right_rms_px"] = right_rms_px_;
+    // The per-camera calibrations run with intrinsics refine and fixed only.
+    if (params_.intrinsics == "refine" || params_.intrinsics == "fixed") {
+      m.values["left_rms_px"] = left_rms_px_;
+      m.values["right_rms_px"] = right_rms_px_;
+    }
     m.values["baseline_m"] = baseline_m_;
+    m.values["outlier_views_count"] = static_cast<double>(outliers_.size());
+    for (size_t v = 0; v < view_rms_px_.size(); ++v)
+      m.values["frame" + std::to_string(view_frames_[v]) + "_rms_px"] = view_rms_px_[v];
   }
   return m;
 }

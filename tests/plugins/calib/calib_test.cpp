@@ -2,6 +2,9 @@
 // OpenCV's layouts, and stereo.rectify with the result (rows of the two views must line up).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -29,7 +32,7 @@ cv::Mat gray(const fs::path& file) {
 
 // Runs the calibration stage over the opencv-doc pairs plus one blank pair (no board: skipped).
 visionpipe::Metrics calibrate_samples(const ScratchDir& dir, const std::string& output) {
-  auto h = make_stage(calibrate_yaml("{board_columns: 9, board_rows: 6, square_size: 0.025, output: " + output + "}"),
+  auto h = make_stage(calibrate_yaml("{board_columns: 9, board_rows: 6, square_size_m: 0.025, output: " + output + "}"),
                       dir.path());
   const auto pairs = opencv_chessboard_pairs();
   for (size_t i = 0; i < pairs.size(); ++i) {
@@ -166,7 +169,13 @@ TEST(StereoCalibrate, BadParametersAreRefusedAtValidation) {
   struct Case {
     std::string params, key;
   } cases[] = {
-      {"{square_size: 0}", "square_size"},
+      {"{square_size_m: 0}", "square_size_m"},
+      {"{square_size_m: 24.23}", "square_size_m"},  // millimetres given as metres
+      {"{square_size: 24.23}", "square_size"},
+      {"{square_size: 0.03, square_size_m: 0.03}", "square_size"},
+      {"{intrinsics: file}", "intrinsics_file"},
+      {"{intrinsics_file: cams.yaml}", "intrinsics_file"},
+      {"{outlier_factor: -1}", "outlier_factor"},
       {"{board_columns: 1}", "board_columns"},
       {"{board_columns: 7, board_rows: 7}", "board_rows"},
       {"{intrinsics: guess}", "intrinsics"},
@@ -177,6 +186,104 @@ TEST(StereoCalibrate, BadParametersAreRefusedAtValidation) {
     const std::string message = error_of([&] { make_stage(calibrate_yaml(c.params), dir.path()); });
     EXPECT_NE(message.find(c.key), std::string::npos) << c.params << ": " << message;
   }
+}
+
+// Plausible but suspicious sizes validate with a warning naming the key; the old name still works.
+TEST(StereoCalibrate, SquareSizeInMillimetresOrTheOldNameWarns) {
+  ScratchDir dir;
+  auto h = make_stage(calibrate_yaml("{square_size_m: 5}"), dir.path());
+  ASSERT_EQ(h.parameter_warnings().size(), 1u);
+  EXPECT_NE(h.parameter_warnings()[0].find("square_size_m"), std::string::npos) << h.parameter_warnings()[0];
+  EXPECT_NE(h.parameter_warnings()[0].find("did you give millimetres?"), std::string::npos)
+      << h.parameter_warnings()[0];
+  auto old_name = make_stage(calibrate_yaml("{square_size: 0.025}"), dir.path());
+  ASSERT_EQ(old_name.parameter_warnings().size(), 1u);
+  EXPECT_NE(old_name.parameter_warnings()[0].find("deprecated: use square_size_m"), std::string::npos)
+      << old_name.parameter_warnings()[0];
+  EXPECT_TRUE(make_stage(calibrate_yaml("{square_size_m: 0.025}"), dir.path()).parameter_warnings().empty());
+}
+
+// A right list one image shorter must not pair the rest wrongly: the view without a partner is
+// refused, naming the frame, and nothing is written.
+TEST(StereoCalibrate, ViewWithoutItsPartnerIsRefused) {
+  ScratchDir dir;
+  auto h = make_stage(calibrate_yaml("{output: stereo.yaml}"), dir.path());
+  const cv::Mat blank(48, 64, CV_8UC1, cv::Scalar(128));
+  h.push("left", Image{blank, "left"});
+  h.push("right", Image{blank, "right"});
+  h.run_frame();
+  h.push("left", Image{blank, "left"});
+  const std::string message = error_of([&] { h.run_frame(); });
+  EXPECT_NE(message.find("frame 1: a left view without a right one"), std::string::npos) << message;
+  EXPECT_NE(message.find("different numbers of views"), std::string::npos) << message;
+  EXPECT_TRUE(entries(dir.path()).empty());
+}
+
+// Each used view's RMS is reported by its frame in the metrics; a mismatched pair (the right image
+// of another board pose) stands out as an outlier, in the file and the metrics.
+TEST(StereoCalibrate, PerViewRmsAndAMismatchedPairAsOutlier) {
+  VP_REQUIRE_OPENCV_SAMPLES();
+  ScratchDir dir;
+  auto h = make_stage(calibrate_yaml("{board_columns: 9, board_rows: 6, square_size_m: 0.025, output: stereo.yaml}"),
+                      dir.path());
+  const auto pairs = opencv_chessboard_pairs();
+  constexpr size_t kMismatched = 4;
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    h.push("left", Image{gray(pairs[i].first), "left"});
+    h.push("right", Image{gray(pairs[i == kMismatched ? i + 1 : i].second), "right"});
+    h.run_frame();
+  }
+  h.close();
+  const auto m = h.metrics().values;
+  ASSERT_EQ(m.at("views_used_count"), static_cast<double>(pairs.size()));
+  for (size_t i = 0; i < pairs.size(); ++i) EXPECT_EQ(m.count("frame" + std::to_string(i) + "_rms_px"), 1u) << i;
+  const double mismatched = m.at("frame" + std::to_string(kMismatched) + "_rms_px");
+  EXPECT_GT(mismatched, 3 * m.at("frame0_rms_px")) << "the mismatched pair reprojects badly";
+  EXPECT_GE(m.at("outlier_views_count"), 1);
+  const auto c = visionpipe::calib::load_stereo_calibration(dir / "stereo.yaml");
+  EXPECT_NE(std::find(c.outlier_views.begin(), c.outlier_views.end(), "frame " + std::to_string(kMismatched)),
+            c.outlier_views.end());
+  EXPECT_EQ(c.views.size(), pairs.size());
+  std::cout << "[ figures  ] mismatched view " << mismatched << " px, frame 0 " << m.at("frame0_rms_px")
+            << " px, rms_px " << m.at("rms_px") << "\n";
+}
+
+// The usual workflow: cameras calibrated before, then the pair with their intrinsics fixed.
+TEST(StereoCalibrate, FixedIntrinsicsFromAFileAreKept) {
+  VP_REQUIRE_OPENCV_SAMPLES();
+  ScratchDir dir;
+  calibrate_samples(dir, "first.yaml");
+  const auto first = visionpipe::calib::load_stereo_calibration(dir / "first.yaml");
+  auto h = make_stage(calibrate_yaml("{board_columns: 9, board_rows: 6, square_size_m: 0.025, intrinsics: file, "
+                                     "intrinsics_file: first.yaml, output: pair.yaml}"),
+                      dir.path());
+  const auto pairs = opencv_chessboard_pairs();
+  for (const auto& [left, right] : pairs) {
+    h.push("left", Image{gray(left), "left"});
+    h.push("right", Image{gray(right), "right"});
+    h.run_frame();
+  }
+  h.close();
+  const auto m = h.metrics().values;
+  const auto pair = visionpipe::calib::load_stereo_calibration(dir / "pair.yaml");
+  EXPECT_EQ(cv::norm(pair.K1, first.K1, cv::NORM_INF), 0) << "K1 kept";
+  EXPECT_EQ(cv::norm(pair.D2, first.D2, cv::NORM_INF), 0) << "D2 kept";
+  EXPECT_LT(m.at("rms_px"), 1.0);
+  EXPECT_GT(m.at("baseline_m"), 0.07);
+  EXPECT_LT(m.at("baseline_m"), 0.10);
+  EXPECT_EQ(m.count("left_rms_px"), 0u) << "no per-camera calibration ran";
+
+  auto c = first;
+  c.K1.at<double>(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  write_text(dir / "nan.yaml", visionpipe::calib::calibration_to_yaml(c));
+  const std::string message = error_of([&] {
+    auto bad = make_stage(calibrate_yaml("{intrinsics: file, intrinsics_file: nan.yaml}"), dir.path());
+    bad.push("left", Image{gray(pairs[0].first), "left"});
+    bad.push("right", Image{gray(pairs[0].second), "right"});
+    bad.run_frame();
+  });
+  EXPECT_NE(message.find("nan.yaml"), std::string::npos) << message;
+  EXPECT_NE(message.find("'K1'"), std::string::npos) << message;
 }
 
 // --- the calibration file reader -------------------------------------------------------------
@@ -238,6 +345,51 @@ TEST(CalibrationFile, MissingOrMisshapenMatrixNamesFileAndKey) {
   write_text(file, "this: [is not: a calibration");
   message = error_of([&] { visionpipe::calib::load_stereo_calibration(file); });
   EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+}
+
+visionpipe::calib::StereoCalibration plausible_calibration() {
+  visionpipe::calib::StereoCalibration c;
+  c.K1 = (cv::Mat_<double>(3, 3) << 500, 0, 320, 0, 501, 240, 0, 0, 1);
+  c.K2 = c.K1.clone();
+  c.D1 = cv::Mat::zeros(1, 5, CV_64F);
+  c.D2 = cv::Mat::zeros(1, 5, CV_64F);
+  c.R = cv::Mat::eye(3, 3, CV_64F);
+  c.T = (cv::Mat_<double>(3, 1) << -0.12, 0.0, 0.0);
+  c.image_size = {640, 480};
+  return c;
+}
+
+// Values that would rectify into nothing or triangulate to nowhere are refused with file and key,
+// not passed to OpenCV (whose messages are "nt > 0.0" and "buf").
+TEST(CalibrationFile, NonFiniteValuesZeroBaselineAndEmptyFileAreNamed) {
+  ScratchDir dir;
+  const fs::path file = dir / "c.yaml";
+  auto c = plausible_calibration();
+  c.K2.at<double>(1, 2) = std::numeric_limits<double>::quiet_NaN();
+  write_text(file, visionpipe::calib::calibration_to_yaml(c));
+  std::string message = error_of([&] { visionpipe::calib::load_stereo_calibration(file); });
+  EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+  EXPECT_NE(message.find("'K2'"), std::string::npos) << message;
+  EXPECT_NE(message.find("finite"), std::string::npos) << message;
+
+  c = plausible_calibration();
+  c.D1.at<double>(0, 1) = std::numeric_limits<double>::infinity();
+  write_text(file, visionpipe::calib::calibration_to_yaml(c));
+  message = error_of([&] { visionpipe::calib::load_stereo_calibration(file); });
+  EXPECT_NE(message.find("'D1'"), std::string::npos) << message;
+
+  c = plausible_calibration();
+  c.T = cv::Mat::zeros(3, 1, CV_64F);
+  write_text(file, visionpipe::calib::calibration_to_yaml(c));
+  message = error_of([&] { visionpipe::calib::load_stereo_calibration(file); });
+  EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+  EXPECT_NE(message.find("'T'"), std::string::npos) << message;
+  EXPECT_NE(message.find("zero"), std::string::npos) << message;
+
+  write_text(file, "");
+  message = error_of([&] { visionpipe::calib::load_stereo_calibration(file); });
+  EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+  EXPECT_NE(message.find("is empty"), std::string::npos) << message;
 }
 
 TEST(CalibrationFile, OursRoundTrips) {
