@@ -1,7 +1,9 @@
 #include "model.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -56,6 +58,19 @@ T typed(const json& j, const char* key, const std::filesystem::path& file) {
   }
 }
 
+// An int key: a JSON integer in int's range. nlohmann's get<int>() converts any number, so
+// "version": 1e300 would read as -2147483648.
+int integer(const json& j, const char* key, const std::filesystem::path& file) {
+  const json& v = field(j, key, file);
+  constexpr std::int64_t kMin = std::numeric_limits<int>::min(), kMax = std::numeric_limits<int>::max();
+  if (v.is_number_unsigned() && v.get<std::uint64_t>() <= static_cast<std::uint64_t>(kMax)) return v.get<int>();
+  if (v.is_number_integer() && !v.is_number_unsigned() && v.get<std::int64_t>() >= kMin && v.get<std::int64_t>() <= kMax)
+    return v.get<int>();
+  VP_THROW("model file '" << file.string() << "': key '" << key << "' must be an integer in ["
+                          << std::numeric_limits<int>::min() << ", " << std::numeric_limits<int>::max() << "], got "
+                          << v.dump());
+}
+
 }  // namespace
 
 LinearModel LinearModel::load(const std::filesystem::path& file) {
@@ -74,7 +89,7 @@ LinearModel LinearModel::load(const std::filesystem::path& file) {
   if (format != kModelFormat)
     VP_THROW("model file '" << file.string() << "': key 'format' is '" << format << "', expected '" << kModelFormat
                             << "'");
-  const auto version = typed<int>(j, "version", file);
+  const auto version = integer(j, "version", file);
   if (version != kModelVersion)
     VP_THROW("model file '" << file.string() << "': key 'version' is " << version << ", this build reads version "
                             << kModelVersion << " only");
@@ -84,8 +99,8 @@ LinearModel LinearModel::load(const std::filesystem::path& file) {
   } catch (const Error& e) {
     VP_THROW("model file '" << file.string() << "': key 'features': " << e.what());
   }
-  m.options.window_px = typed<int>(j, "window_px", file);
-  m.options.cell_px = typed<int>(j, "cell_px", file);
+  m.options.window_px = integer(j, "window_px", file);
+  m.options.cell_px = integer(j, "cell_px", file);
   if (m.options.cell_px < 2 || m.options.window_px < m.options.cell_px || m.options.window_px % m.options.cell_px != 0)
     VP_THROW("model file '" << file.string() << "': keys 'window_px' (" << m.options.window_px << ") and 'cell_px' ("
                             << m.options.cell_px << "): the window must be a whole number of cells of at least 2 px");
@@ -93,7 +108,7 @@ LinearModel LinearModel::load(const std::filesystem::path& file) {
   m.label_name = typed<std::string>(j, "label_name", file);
   m.weights = typed<std::vector<float>>(j, "weights", file);
   m.bias = typed<double>(j, "bias", file);
-  const auto length = typed<int>(j, "descriptor_length", file);
+  const auto length = integer(j, "descriptor_length", file);
   if (length != m.options.descriptor_length())
     VP_THROW("model file '" << file.string() << "': key 'descriptor_length' is " << length << ", but features "
                             << feature_set_name(m.options.features) << " on a " << m.options.window_px << " px window of "
@@ -101,8 +116,10 @@ LinearModel LinearModel::load(const std::filesystem::path& file) {
   if (m.weights.size() != static_cast<size_t>(length))
     VP_THROW("model file '" << file.string() << "': key 'weights' has " << m.weights.size() << " values, expected "
                             << length);
-  for (float w : m.weights)
-    if (!std::isfinite(w)) VP_THROW("model file '" << file.string() << "': key 'weights' holds a non-finite value");
+  for (size_t i = 0; i < m.weights.size(); ++i)
+    if (!std::isfinite(m.weights[i]))
+      VP_THROW("model file '" << file.string() << "': key 'weights' holds a non-finite value at index " << i
+                              << " (a float's range is exceeded)");
   if (!std::isfinite(m.bias)) VP_THROW("model file '" << file.string() << "': key 'bias' is not finite");
   if (auto it = j.find("training"); it != j.end() && it->is_object())
     for (const auto& [key, value] : it->items())

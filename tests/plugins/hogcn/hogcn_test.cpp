@@ -487,6 +487,30 @@ TEST(BadInput, ModelOfAnotherVersionFormatOrFeatureSetIsRefusedNamingFileAndKey)
   EXPECT_NE(e.find("cannot open model file"), std::string::npos) << e;
 }
 
+// Numbers out of their type's range are refused naming file and key, not converted: a version of
+// 1e300 is no version (it used to read as -2147483648), a weight beyond a float's range is no weight.
+TEST(BadInput, ModelNumbersOutOfRangeAreRefusedNamingFileAndKey) {
+  ScratchDir dir;
+  write_model(dir / "huge_version.json", FeatureSet::kHog, [](auto& j) { j["version"] = 1e300; });
+  auto e = detect_open_error(dir.path(), "model: huge_version.json, features: hog");
+  EXPECT_NE(e.find("huge_version.json"), std::string::npos) << e;
+  EXPECT_NE(e.find("key 'version' must be an integer"), std::string::npos) << e;
+  EXPECT_EQ(e.find("-2147483648 "), std::string::npos) << e;
+
+  write_model(dir / "fraction.json", FeatureSet::kHog, [](auto& j) { j["cell_px"] = 8.5; });
+  e = detect_open_error(dir.path(), "model: fraction.json, features: hog");
+  EXPECT_NE(e.find("key 'cell_px' must be an integer"), std::string::npos) << e;
+
+  write_model(dir / "weight.json", FeatureSet::kHog, [](auto& j) { j["weights"][7] = 1e300; });
+  e = detect_open_error(dir.path(), "model: weight.json, features: hog");
+  EXPECT_NE(e.find("weight.json"), std::string::npos) << e;
+  EXPECT_NE(e.find("key 'weights' holds a non-finite value at index 7"), std::string::npos) << e;
+
+  write_model(dir / "bias.json", FeatureSet::kHog, [](auto& j) { j["bias"] = "large"; });
+  e = detect_open_error(dir.path(), "model: bias.json, features: hog");
+  EXPECT_NE(e.find("key 'bias'"), std::string::npos) << e;
+}
+
 TEST(BadInput, EmptyTrainingSetOrOneClassWritesNoModel) {
   ScratchDir dir;
   {
