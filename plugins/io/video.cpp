@@ -14,6 +14,8 @@ void Video::Params::declare(ParamBinder<Params>& b) {
   b.field("color", &Params::color, "8-bit BGR frames, or 8-bit gray").choices({"color", "gray"});
   b.field("camera", &Params::camera, "camera name stored in every image");
   b.field("max_frames", &Params::max_frames, "stop after this many frames, 0 = until the video ends").min(0);
+  b.field("allow_empty", &Params::allow_empty,
+          "a source that yields no frame at all is a warning, not an error (e.g. a possibly empty recording)");
   b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
     if (!p.file.empty() && p.device >= 0)
       issues.push_back({"device", "set either `file` or `device`, not both"});
@@ -63,8 +65,17 @@ void Video::process(ProcessContext& ctx) {
   } catch (const cv::Exception& e) {
     VP_THROW("frame " << ctx.frame_index() << ": cannot decode " << source_name() << ": " << e.err);
   }
-  // A file's end and a camera that stops delivering both end the stream.
+  // A file's end and a camera that stops delivering both end the stream; before the first frame
+  // that is a source with nothing in it, which must not pass for an empty but successful run.
   if (!got || decoded_.empty()) {
+    if (frames_emitted_ == 0) {
+      const std::string what = (params_.file.empty() ? "" : "video file ") + source_name() +
+                               " yields no frame: " +
+                               (params_.file.empty() ? "the camera delivered nothing"
+                                                     : "a backend opened it but decodes nothing (not a video, or empty)");
+      if (!params_.allow_empty) VP_THROW(what << "; set allow_empty: true if an empty source is expected");
+      ctx.log(LogLevel::kWarning, what + " (allow_empty: true)");
+    }
     ctx.end_of_stream();
     return;
   }

@@ -14,8 +14,14 @@
 //          color       enum       color (8-bit BGR) | gray (8-bit)              default color
 //          camera      string     camera name put into every image              default ""
 //          max_frames  int >= 0   stop after this many frames; 0 = until the end default 0
+//          allow_empty bool       a source that yields no frame is a warning,
+//                                 not an error                                  default false
 // Errors:  open: the file is missing or no backend can open it, the camera cannot be opened
-//          (both name the source).
+//          (both name the source). process: the source yields no frame at all (a file a
+//          backend opens but cannot decode, an empty video, a silent camera; names the source)
+//          unless allow_empty. A stage parameter rather than a run option: only this node knows
+//          that its source may legitimately be empty (e.g. a recording of an idle camera), and
+//          the other sources of the pipeline keep their check.
 // Metrics: frames_count (frames emitted).
 //
 //   - id: video
@@ -44,6 +50,7 @@ class Video final : public Stage {
     std::string color = "color";
     std::string camera;
     int max_frames = 0;
+    bool allow_empty = false;
     static void declare(ParamBinder<Params>& b);
   };
 

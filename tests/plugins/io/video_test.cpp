@@ -2,6 +2,8 @@
 // the tests that need it skip, visibly, when it is not installed).
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <opencv2/videoio.hpp>
 
 #include "../stage_test_support.hpp"
@@ -12,6 +14,9 @@ using namespace vp_test;
 using visionpipe::Image;
 
 const fs::path kMegamind = "/usr/share/doc/opencv-doc/examples/data/Megamind.avi";
+// Megamind.avi up to the start of its 'movi' list (at 0x2800, +12 bytes for the list's header):
+// every header, no frame.
+constexpr size_t kHeaderOnlyBytes = 0x2800 + 12;
 
 #define SKIP_WITHOUT_MEGAMIND()                                                                \
   if (!fs::exists(kMegamind)) GTEST_SKIP() << kMegamind.string() << " is not installed (apt install opencv-doc)"
@@ -76,6 +81,30 @@ TEST(Video, FileThatIsNoVideoIsNamed) {
   const std::string message = error_of([&] { h.run_frame(); });
   EXPECT_NE(message.find((dir / "fake.avi").string()), std::string::npos) << message;
   EXPECT_NE(message.find("cannot open"), std::string::npos) << message;
+}
+
+// A file a backend opens but decodes no frame from (here the container's headers without the
+// frames) must not pass for an empty but successful run: an error naming the file, or with
+// allow_empty a warning and an empty stream.
+TEST(Video, FileThatYieldsNoFrameIsAnErrorUnlessAllowedEmpty) {
+  SKIP_WITHOUT_MEGAMIND();
+  ScratchDir dir;
+  {
+    std::ifstream in(kMegamind, std::ios::binary);
+    std::string head(kHeaderOnlyBytes, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    write_text(dir / "headers_only.avi", head);
+  }
+  auto h = make_stage(video_yaml("{file: headers_only.avi}"), dir.path());
+  const std::string message = error_of([&] { h.run_frame(); });
+  EXPECT_NE(message.find((dir / "headers_only.avi").string()), std::string::npos) << message;
+  EXPECT_NE(message.find("yields no frame"), std::string::npos) << message;
+  EXPECT_NE(message.find("allow_empty"), std::string::npos) << message;
+
+  auto allowed = make_stage(video_yaml("{file: headers_only.avi, allow_empty: true}"), dir.path());
+  EXPECT_FALSE(allowed.run_frame()) << "end of stream at once";
+  allowed.close();
+  EXPECT_EQ(allowed.metrics().values.at("frames_count"), 0);
 }
 
 TEST(Video, CameraThatDoesNotExistIsNamed) {
