@@ -1,3 +1,4 @@
+#include "image_pairs.hpp"
 #include "image_sequence.hpp"
 #include "image_writer.hpp"
 #include "labelled_image_writer.hpp"
@@ -5,8 +6,9 @@
 #include "metrics_writer.hpp"
 #include "video.hpp"
 
-VISIONPIPE_PLUGIN("io", "0.1.0", "image, video and labelled-set sources; image, metrics and labelled-set sinks") {
+VISIONPIPE_PLUGIN("io", "0.1.0", "image, stereo-pair, video and labelled-set sources; image, metrics and labelled-set sinks") {
   registrar.add<visionpipe::io::ImageSequence>();
+  registrar.add<visionpipe::io::ImagePairs>();
   registrar.add<visionpipe::io::Video>();
   registrar.add<visionpipe::io::ImageWriter>();
   registrar.add<visionpipe::io::MetricsWriter>();

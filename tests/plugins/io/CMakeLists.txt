@@ -1,5 +1,5 @@
 visionpipe_add_test(plugin_io_test
-  SOURCES image_sequence_test.cpp video_test.cpp image_writer_test.cpp metrics_writer_test.cpp
+  SOURCES image_sequence_test.cpp image_pairs_test.cpp video_test.cpp image_writer_test.cpp metrics_writer_test.cpp
   LIBRARIES opencv_imgcodecs opencv_imgproc opencv_videoio)
 # The tests load the built plugin through the harness. (Linking videoio here also keeps its large
 # dependency tree loaded between harnesses, instead of reloading it for each test.)
