@@ -5,31 +5,41 @@
 //          either image does not show the whole board is logged (a warning; the log names the frame)
 //          and skipped. At close() both cameras and their relative pose are estimated
 //          (cv::stereoCalibrate; with `intrinsics: refine` or `fixed`, each camera is calibrated
-//          alone first with cv::calibrateCamera), the Bouguet rectification is computed
+//          alone first with cv::calibrateCamera; with `intrinsics: file` the cameras' K and D come
+//          from `intrinsics_file` and stay fixed), the Bouguet rectification is computed
 //          (cv::stereoRectify with `alpha`) and everything is written to `calibration`
 //          atomically, in the layout described in calibration_file.hpp:
 //          K1 D1 K2 D2 (k1 k2 p1 p2 k3) R T E F, image size, per-view and total RMS, R1 R2 P1 P2 Q.
-//          T and the baseline are in metres, because square_size is.
-// Input:   8-bit gray or BGR pairs, one size for the whole run. left_rms_px / right_rms_px are
-//          the per-camera calibrations' errors, 0 with intrinsics: joint (none is run).
+//          T and the baseline are in metres, because square_size_m is (> 0.5 m warns "did you
+//          give millimetres?"). Views whose RMS exceeds `outlier_factor` x the median view's are
+//          logged (a warning naming their files) and listed in the file as outlier_views; they
+//          are still used.
+// Input:   8-bit gray or BGR pairs, one size for the whole run. The ports are optional only so
+//          that a view without its partner is refused instead of skipped. left_rms_px /
+//          right_rms_px are the per-camera calibrations' errors, 0 with intrinsics: joint.
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe calib.stereo_calibrate`.
-// Errors:  process: left/right of different sizes or a size different from the first view (names
-//          the frame), images that are not 8-bit. close: fewer usable views than min_views (says
-//          how many were seen and skipped), the file cannot be written.
+// Errors:  process: a left view without a right one or the reverse (the inputs have different
+//          numbers of views), left/right of different sizes or a size different from the first
+//          view or from intrinsics_file's (names the frame), images that are not 8-bit. open: a
+//          bad intrinsics_file (names file and key). close: fewer usable views than min_views
+//          (says how many were seen and skipped), the file cannot be written.
 //
 //   - id: calibrate
 //     stage: calib.stereo_calibrate
-//     params: {board_columns: 9, board_rows: 6, square_size: 0.025, calibration: stereo.yaml}
+//     params: {board_columns: 9, board_rows: 6, square_size_m: 0.025, calibration: stereo.yaml}
 //     inputs: {left: left.image, right: right.image}
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
 #include <visionpipe/visionpipe.hpp>
+
+#include "calibration_file.hpp"
 
 namespace visionpipe::calib {
 
@@ -38,13 +48,14 @@ class StereoCalibrate final : public Stage {
   static constexpr std::string_view kName = "calib.stereo_calibrate";
   static constexpr std::string_view kSummary =
       "stereo calibration from chessboard views: intrinsics, R, T, rectification, RMS, to a YAML file";
-  static constexpr InputPort<Image> kLeft{"left", "left camera view of the chessboard"};
-  static constexpr InputPort<Image> kRight{"right", "right camera view of the same board pose"};
+  // Optional so that a view without its partner reaches process() and is refused (see there).
+  static constexpr InputPort<Image> kLeft{"left", "left camera view of the chessboard", false};
+  static constexpr InputPort<Image> kRight{"right", "right camera view of the same board pose", false};
 
   struct Params {
     int board_columns = 9;
     int board_rows = 6;
-    double square_size = 0.025;
+    double square_size_m = 0.025;
     std::string calibration = "stereo_calibration.yaml";
     int min_views = 5;
     int subpixel_window = 11;
@@ -52,6 +63,7 @@ class StereoCalibrate final : public Stage {
     bool normalize_image = true;
     bool fast_check = false;
     std::string intrinsics = "refine";
+    std::string intrinsics_file;
     bool fix_aspect_ratio = false;
     bool zero_tangent_dist = false;
     bool same_focal_length = false;
@@ -59,6 +71,7 @@ class StereoCalibrate final : public Stage {
     int max_iterations = 100;
     double epsilon = 1e-6;
     double alpha = 0.0;
+    double outlier_factor = 3.0;
     static void declare(ParamBinder<Params>& b);
   };
 
@@ -87,6 +100,11 @@ class StereoCalibrate final : public Stage {
   cv::Size image_size_;
   std::vector<std::vector<cv::Point2f>> left_points_, right_points_;
   std::vector<std::string> view_names_;
+  std::vector<std::uint64_t> view_frames_;  // frame index of each used view
+  std::vector<double> view_rms_px_;         // per used view, both cameras
+  std::vector<size_t> outliers_;            // indices into the used views
+  StereoCalibration fixed_;                 // intrinsics: file
+  const OpenContext* log_ = nullptr;        // open()'s context, valid until close() returns
   cv::Mat gray_;  // scratch
   int views_seen_ = 0;
   int views_skipped_ = 0;

@@ -17,7 +17,8 @@
 //          false_positives, false_negatives.
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe eval.detection`.
-// Final metrics (percentages in [0, 100]; a ratio with a zero denominator is left out):
+// Final metrics (percentages in [0, 100]; a ratio with a zero denominator is NaN, null in
+// metrics.json):
 //   crops:  recognition_rate_pct, precision_pct, recall_pct (= true-positive rate),
 //           true_negative_rate_pct, average_precision_pct, true_positives, false_positives,
 //           true_negatives, false_negatives, positives, negatives, samples

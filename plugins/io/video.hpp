@@ -12,7 +12,11 @@
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe io.video`.
 // Errors:  open: the file is missing or no backend can open it, the camera cannot be opened
-//          (both name the source).
+//          (both name the source). process: the source yields no frame at all (a file a
+//          backend opens but cannot decode, an empty video, a silent camera; names the source)
+//          unless allow_empty. A stage parameter rather than a run option: only this node knows
+//          that its source may legitimately be empty (e.g. a recording of an idle camera), and
+//          the other sources of the pipeline keep their check.
 //
 //   - id: video
 //     stage: io.video
@@ -40,6 +44,7 @@ class Video final : public Stage {
     std::string color = "color";
     std::string camera;
     int max_frames = 0;
+    bool allow_empty = false;
     static void declare(ParamBinder<Params>& b);
   };
 
