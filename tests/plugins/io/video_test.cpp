@@ -95,13 +95,13 @@ TEST(Video, FileThatYieldsNoFrameIsAnErrorUnlessAllowedEmpty) {
     in.read(head.data(), static_cast<std::streamsize>(head.size()));
     write_text(dir / "headers_only.avi", head);
   }
-  auto h = make_stage(video_yaml("{file: headers_only.avi}"), dir.path());
+  auto h = make_stage(video_yaml("{path: headers_only.avi}"), dir.path());
   const std::string message = error_of([&] { h.run_frame(); });
   EXPECT_NE(message.find((dir / "headers_only.avi").string()), std::string::npos) << message;
   EXPECT_NE(message.find("yields no frame"), std::string::npos) << message;
   EXPECT_NE(message.find("allow_empty"), std::string::npos) << message;
 
-  auto allowed = make_stage(video_yaml("{file: headers_only.avi, allow_empty: true}"), dir.path());
+  auto allowed = make_stage(video_yaml("{path: headers_only.avi, allow_empty: true}"), dir.path());
   EXPECT_FALSE(allowed.run_frame()) << "end of stream at once";
   allowed.close();
   EXPECT_EQ(allowed.metrics().values.at("frames_count"), 0);
