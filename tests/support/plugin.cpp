@@ -7,6 +7,7 @@ VISIONPIPE_PLUGIN("test", "0.1.0", "stages for testing the executor and the harn
   registrar.add<Add>();
   registrar.add<Scale>();
   registrar.add<Sleep>();
+  registrar.add<Meet>();
   registrar.add<Record>();
   registrar.add<Fail>();
   registrar.add<ImageSource>();

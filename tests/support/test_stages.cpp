@@ -2,10 +2,14 @@
 
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 namespace visionpipe_test {
 
@@ -103,6 +107,63 @@ void Sleep::process(ProcessContext& ctx) {
   ++process_calls_;
   sleep_ms(p_.ms + p_.jitter_ms * frame_noise(ctx.frame_index()));
   ctx.emit(kOut.name, *ctx.input(kIn.name));
+}
+
+// --- test.meet -------------------------------------------------------------------------------
+
+namespace {
+
+// Who is in Meet::process() now, per (group, key). An entry lives while someone waits in it, so a
+// later run (new stage objects) starts from nothing.
+struct MeetingPoints {
+  struct Slot {
+    int present = 0;
+    bool met = false;
+  };
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::map<std::pair<std::string, std::int64_t>, Slot> slots;
+};
+
+MeetingPoints& meeting_points() {
+  static MeetingPoints points;
+  return points;
+}
+
+}  // namespace
+
+void Meet::Params::declare(ParamBinder<Params>& b) {
+  b.field("group", &Params::group, "stages that meet share a group name");
+  b.field("parties", &Params::parties, "how many stages must be in process() at once").min(1);
+  b.field("key_offset", &Params::key_offset, "added to the frame index: the key stages meet on");
+  b.field("from_frame", &Params::from_frame, "first frame that meets").min(0);
+  b.field("to_frame", &Params::to_frame, "last frame that meets; -1 = no end").min(-1);
+  b.field("timeout_ms", &Params::timeout_ms, "how long to wait for the others").min(0).unit("ms");
+}
+
+void Meet::process(ProcessContext& ctx) {
+  ++process_calls_;
+  const auto frame = static_cast<std::int64_t>(ctx.frame_index());
+  if (frame >= p_.from_frame && (p_.to_frame < 0 || frame <= p_.to_frame)) {
+    MeetingPoints& points = meeting_points();
+    std::unique_lock lock(points.mutex);
+    const auto key = std::make_pair(p_.group, frame + p_.key_offset);
+    MeetingPoints::Slot& slot = points.slots[key];  // std::map: stays valid until erased
+    if (++slot.present >= p_.parties) {
+      slot.met = true;
+      points.changed.notify_all();
+    }
+    const bool met = points.changed.wait_for(lock, std::chrono::duration<double, std::milli>(p_.timeout_ms),
+                                             [&] { return slot.met; });
+    if (--slot.present == 0) points.slots.erase(key);
+    ++(met ? met_ : missed_);
+  }
+  ctx.emit(kOut.name, *ctx.input(kIn.name));
+}
+
+void Meet::more_metrics(Metrics& m) const {
+  m.values["met"] = static_cast<double>(met_);
+  m.values["missed"] = static_cast<double>(missed_);
 }
 
 // --- test.record -----------------------------------------------------------------------------

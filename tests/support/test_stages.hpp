@@ -12,6 +12,9 @@
 //                       stateful stage whose output depends on seeing every frame in order.
 //   test.sleep          forwards its test.number input after sleeping ms (+ a per-frame
 //                       pseudo-random 0..jitter_ms) per frame: parallelism and reordering tests.
+//   test.meet           forwards its test.number input once `parties` test.meet stages of its
+//                       group are in process() at once for the same key (frame + key_offset):
+//                       parallelism tests that time nothing; metrics met, missed.
 //   test.record         sink for any packet type: remembers the frames (and test.number values) it
 //                       saw; metrics frames_count, first_frame, last_frame, value_sum,
 //                       order_violations, sequence_hash; with write_file it writes "frame value"
@@ -138,6 +141,35 @@ class Sleep final : public CountingStage {
 
  private:
   Params p_;
+};
+
+// Waits in process() until `parties` test.meet stages of its group are in process() at once for the
+// same key (frame index + key_offset), or timeout_ms: a test that stages really run at the same
+// time, without timing anything. Only frames from_frame .. to_frame (-1: no end) meet; the others
+// pass straight through. Metrics: met (frames on which the meeting happened), missed (timeouts).
+class Meet final : public CountingStage {
+ public:
+  static constexpr std::string_view kName = "test.meet";
+  static constexpr std::string_view kSummary = "forwards a test.number once its group met in process()";
+  static constexpr InputPort<TestNumber> kIn{"in", "a number"};
+  static constexpr OutputPort<TestNumber> kOut{"out", "the same packet"};
+  struct Params {
+    std::string group = "meet";
+    int parties = 2;
+    int key_offset = 0;
+    int from_frame = 0;
+    int to_frame = -1;
+    double timeout_ms = 5000.0;
+    static void declare(ParamBinder<Params>& b);
+  };
+  static Contract contract() { return Contract{}.input(kIn).output(kOut); }
+  explicit Meet(const Params& p) : p_(p) {}
+  void process(ProcessContext& ctx) override;
+
+ private:
+  void more_metrics(Metrics& m) const override;
+  Params p_;
+  std::uint64_t met_ = 0, missed_ = 0;
 };
 
 class Record final : public CountingStage {

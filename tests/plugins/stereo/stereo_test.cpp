@@ -261,8 +261,8 @@ void check_roi_matching(const std::string& yaml, double min_equal_fraction, int 
   const RoiComparison c = compare_roi(*full, *roi_map, roi, border);
   EXPECT_TRUE(c.outside_all_invalid) << "pixels outside the ROI must be invalid";
   EXPECT_GE(c.equal_fraction, min_equal_fraction);
-  // The ROI plus its disparity margin is ~130x100 of 450x375 pixels: far less work.
-  EXPECT_LT(roi_ms * 2, full_ms) << "ROI " << roi_ms << " ms vs full " << full_ms << " ms";
+  // The ROI plus its disparity margin is ~130x100 of 450x375 pixels: far less work. Printed, not
+  // asserted: a time measured on a shared machine says as much about the other processes.
   std::cout << "[ figures  ] " << yaml.substr(7, yaml.find('\n') - 7) << ": ROI 60x50 " << roi_ms << " ms, full "
             << full_ms << " ms, " << 100 * c.equal_fraction << " % of ROI pixels (" << border
             << " px in from its border) equal to the full match\n";
