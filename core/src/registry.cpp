@@ -7,11 +7,18 @@
 #include "visionpipe/core/registry.hpp"
 
 #include <dlfcn.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -79,6 +86,45 @@ class StagingRegistrar final : public Registrar {
   std::vector<PacketTypeInfo> packet_types;
 };
 
+// Loads `file` and runs its registration in a child process; what the plugin registers does not
+// matter there (the parent does it again and checks it), only whether the process survives.
+// Returns why the plugin must be refused, or nothing when the child ended normally.
+std::optional<std::string> crash_in_child(const fs::path& file) {
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) return std::string("cannot start a process to try it in: ") + std::strerror(errno);
+  if (pid == 0) {
+    // Outside the try: the library must outlive the plugin's exception objects.
+    dll::shared_library library;
+    try {
+      library.load(file, kPluginLoadMode);
+      if (library.has(kPluginEntrySymbol)) {
+        const PluginDescriptor* descriptor = library.get_alias<PluginEntryFn>(kPluginEntrySymbol)();
+        if (descriptor != nullptr && descriptor->api_version == kApiVersion && descriptor->register_stages) {
+          StagingRegistrar staging;
+          descriptor->register_stages(staging);
+        }
+      }
+    } catch (...) {
+      // The parent reports exceptions and load failures with their messages.
+    }
+    std::fflush(nullptr);
+    // Neither unload the plugin nor run the parent's exit handlers: a crash there is not the plugin's.
+    ::_exit(0);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return std::string("lost the process it was tried in: ") + std::strerror(errno);
+  }
+  if (WIFSIGNALED(status))
+    return "it crashed while loading or registering its stages (" + describe_signal(WTERMSIG(status)) +
+           ", in a separate process); the plugin is refused";
+  if (WEXITSTATUS(status) != 0)
+    return "it ended the process while loading or registering its stages (exit status " +
+           std::to_string(WEXITSTATUS(status)) + ", in a separate process); the plugin is refused";
+  return std::nullopt;
+}
+
 fs::path canonical_or_absolute(const fs::path& p) {
   std::error_code ec;
   fs::path c = fs::weakly_canonical(fs::absolute(p), ec);
@@ -96,6 +142,7 @@ struct Registry::Impl {
   std::vector<PluginLoadError> errors;
   std::vector<PacketTypeInfo> packet_types;
   std::set<fs::path> loaded_files;  // canonical paths
+  bool probe_in_child = false;
 
   ~Impl() {
     stages.clear();
@@ -195,6 +242,8 @@ Registry::Registry() : impl_(std::make_unique<Impl>()) {
 
 Registry::~Registry() = default;
 
+void Registry::set_probe_in_child(bool on) { impl_->probe_in_child = on; }
+
 void Registry::load_directory(const fs::path& dir) {
   std::error_code ec;
   if (!fs::exists(dir, ec)) {
@@ -235,6 +284,13 @@ void Registry::load_file(const fs::path& given) {
   auto fail = [&](const std::string& reason) {
     impl_->error(file, "cannot load plugin " + quoted(file) + ": " + reason);
   };
+
+  if (impl_->probe_in_child) {
+    if (std::optional<std::string> crash = crash_in_child(file)) {
+      fail(*crash);
+      return;
+    }
+  }
 
   // Order matters: `library` must outlive `staging` and any exception object of the plugin.
   auto library = std::make_shared<dll::shared_library>();
@@ -384,6 +440,15 @@ std::shared_ptr<Stage> Registry::create_stage(const StageEntry& entry, const Par
   // The deleter owns a reference to the library: the stage's destructor is plugin code, so the
   // library must outlive it even when the registry is gone ("the library outlives what it made").
   return std::shared_ptr<Stage>(stage.release(), [library = entry.library](Stage* s) { delete s; });
+}
+
+std::string describe_signal(int signal_number) {
+  const char* abbreviation = ::sigabbrev_np(signal_number);
+  const char* description = ::strsignal(signal_number);
+  std::string text = "signal ";
+  text += abbreviation ? std::string("SIG") + abbreviation : std::to_string(signal_number);
+  if (description) text += std::string(" (") + description + ")";
+  return text;
 }
 
 std::vector<fs::path> default_plugin_dirs(const fs::path& executable) {

@@ -4,13 +4,14 @@ if(NOT (TARGET visionpipe_plugin_io AND TARGET visionpipe_plugin_image))
   return()
 endif()
 
-visionpipe_add_test(cli_test SOURCES cli_test.cpp process.cpp)
+visionpipe_add_test(cli_test SOURCES cli_test.cpp process.cpp LIBRARIES visionpipe_test_support)
 add_dependencies(cli_test visionpipe visionpipe_plugin_io visionpipe_plugin_image)
 
 # `visionpipe compare` on a synthetic stereo pair (stereo, stereo_io and eval plugins); renders the
 # report with Debian's chromium.
 if(TARGET visionpipe_plugin_stereo AND TARGET visionpipe_plugin_stereo_io AND TARGET visionpipe_plugin_eval)
-  visionpipe_add_test(compare_test SOURCES compare_test.cpp process.cpp LIBRARIES opencv_imgcodecs opencv_imgproc)
+  visionpipe_add_test(compare_test SOURCES compare_test.cpp process.cpp
+                      LIBRARIES opencv_imgcodecs opencv_imgproc visionpipe_test_support)
   add_dependencies(compare_test visionpipe visionpipe_plugin_io visionpipe_plugin_image visionpipe_plugin_stereo
                    visionpipe_plugin_stereo_io visionpipe_plugin_eval)
 endif()

@@ -355,6 +355,21 @@ TEST_F(CliTest, PluginsReportsLoadErrorsAndFails) {
   EXPECT_THAT(missing.out, HasSubstr("absent"));
 }
 
+// A plugin that segfaults while registering (tried in a child process first) is a load error with
+// its path and the signal; the command itself survives and lists the other plugins.
+TEST_F(CliTest, PluginThatCrashesWhileRegisteringIsReportedAndTheOthersLoad) {
+  const std::string crashing =
+      (fs::canonical(VISIONPIPE_CRASH_ON_REGISTER_PLUGIN_DIR) / "visionpipe-test_crash_on_register.so").string();
+  const auto r = vp({"--plugin-path", VISIONPIPE_CRASH_ON_REGISTER_PLUGIN_DIR, "plugins", "--format", "json"});
+  EXPECT_EQ(r.exit_code, 1) << show(r);
+  EXPECT_EQ(r.killed_by, 0) << show(r);
+  const json out = json::parse(r.out);
+  ASSERT_EQ(out.at("errors").size(), 1u) << r.out;
+  EXPECT_EQ(out.at("errors")[0].at("file"), crashing);
+  EXPECT_THAT(out.at("errors")[0].at("message").get<std::string>(), HasSubstr("SIGSEGV"));
+  EXPECT_THAT(out.at("plugins").dump(), HasSubstr("io.image_sequence"));
+}
+
 // --- describe -----------------------------------------------------------------------------------
 
 TEST_F(CliTest, DescribeShowsEveryPortAndParameterOfEveryStage) {

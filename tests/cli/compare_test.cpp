@@ -184,6 +184,16 @@ nodes:
   - id: score
     params: {ground_truth: gt_small.pgm}
 )");
+    // Valid, same input; a stage of the test_crash plugin kills the process at frame 0.
+    for (const char* how : {"segv", "abort"})
+      write_text(scratch_ / (std::string("crash_") + how + ".yaml"), std::string(R"(extends: bm.yaml
+name: crash-)") + how + R"(
+nodes:
+  - id: crash
+    stage: crash.on_frame
+    params: {at_frame: 0, how: )" + how + R"(}
+    inputs: {in: match.disparity}
+)");
     write_text(scratch_ / "invalid.yaml", R"(extends: bm.yaml
 name: invalid
 nodes:
@@ -332,6 +342,37 @@ TEST_F(CompareTest, FailedAndInvalidPipelinesMakeTheExitStatusOneAndTheOthersAre
   // Nothing half-written: no temporary files left in the report folder.
   for (const auto& entry : fs::directory_iterator(report_dir()))
     EXPECT_THAT(entry.path().filename().string(), Not(HasSubstr(".tmp"))) << entry.path();
+}
+
+// Each pipeline runs in its own process: one whose plugin segfaults or aborts is reported as
+// failed with the signal, the pipelines before and after it still run, and the report is written.
+TEST_F(CompareTest, APipelineThatCrashesIsReportedAsFailedWithItsSignalAndTheOthersStillRun) {
+  const auto r = vp({"--plugin-path", VISIONPIPE_CRASH_IN_PROCESS_PLUGIN_DIR, "compare", file("bm.yaml"),
+                     file("crash_segv.yaml"), file("crash_abort.yaml"), file("sgbm.yaml"), "--frames", "1",
+                     "--report", report_dir().string()});
+  EXPECT_EQ(r.exit_code, 1) << show(r);
+  EXPECT_EQ(r.killed_by, 0) << show(r);
+  EXPECT_THAT(r.err, HasSubstr("pipeline 'crash-segv' failed"));
+
+  const json summary = json::parse(read_text(report_dir() / "summary.json"));
+  ASSERT_EQ(summary.at("pipelines").size(), 4u);
+  const json& pipelines = summary.at("pipelines");
+  EXPECT_EQ(pipelines[0].at("status"), "ok");
+  EXPECT_TRUE(pipelines[0].at("metrics").at("score").contains("bad_1px_pct"));
+  EXPECT_EQ(pipelines[1].at("status"), "failed");
+  EXPECT_THAT(pipelines[1].at("error").get<std::string>(), HasSubstr("killed by signal SIGSEGV"));
+  EXPECT_EQ(pipelines[2].at("status"), "failed");
+  EXPECT_THAT(pipelines[2].at("error").get<std::string>(), HasSubstr("killed by signal SIGABRT"));
+  EXPECT_EQ(pipelines[3].at("status"), "ok");
+  EXPECT_EQ(pipelines[3].at("frames"), 1);
+  EXPECT_TRUE(fs::is_regular_file(report_dir() / "runs" / "sgbm" / "metrics.json"));
+  const std::string html = read_text(report_dir() / "index.html");
+  EXPECT_THAT(html, HasSubstr("<tr class=\"failed\"><td class=\"text\">crash-segv</td>"));
+  // The runs' result files are gone, and nothing is half-written.
+  for (const auto& entry : fs::directory_iterator(report_dir())) {
+    EXPECT_THAT(entry.path().filename().string(), Not(HasSubstr(".tmp"))) << entry.path();
+    EXPECT_THAT(entry.path().filename().string(), Not(HasSubstr(".run-"))) << entry.path();
+  }
 }
 
 TEST_F(CompareTest, DifferentInputsAreRefusedUnlessAllowed) {

@@ -34,7 +34,7 @@ file(WRITE "${fixture_root}/not_a_library/visionpipe-not_a_library.so"
 file(WRITE "${fixture_root}/not_a_library/README.txt" "not a plugin, not a .so: ignored\n")
 file(WRITE "${fixture_root}/not_a_library/nested/visionpipe-nested.so" "never looked at\n")
 
-visionpipe_add_test(registry_test SOURCES registry_test.cpp)
+visionpipe_add_test(registry_test SOURCES registry_test.cpp LIBRARIES visionpipe_test_support)
 target_include_directories(registry_test PRIVATE fixtures)
 target_link_libraries(registry_test PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(registry_test PRIVATE VP_TEST_FIXTURE_DIR="${fixture_root}")

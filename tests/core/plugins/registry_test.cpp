@@ -246,6 +246,37 @@ TEST(Registry, BrokenPluginsDoNotStopTheOthers) {
     EXPECT_THAT(e.message, testing::Not(HasSubstr("nested")));
 }
 
+// As GStreamer's plugin scanner: with the probe on, a plugin that segfaults in its registration is
+// a load error naming its file and the signal, and the plugins after it still load.
+TEST(Registry, PluginThatCrashesWhileRegisteringIsRefusedAndTheOthersLoad) {
+  const fs::path crashing = fs::canonical(fs::path(VISIONPIPE_CRASH_ON_REGISTER_PLUGIN_DIR) /
+                                          "visionpipe-test_crash_on_register.so");
+  Registry registry;
+  registry.set_probe_in_child(true);
+  registry.load_directories({VISIONPIPE_CRASH_ON_REGISTER_PLUGIN_DIR, fixture_dir("good")}, false);
+  ASSERT_EQ(registry.errors().size(), 1u) << all_errors(registry);
+  const PluginLoadError& error = registry.errors().front();
+  EXPECT_EQ(error.file, crashing);
+  EXPECT_THAT(error.message, HasSubstr(crashing.string()));
+  EXPECT_THAT(error.message, HasSubstr("crashed while loading or registering its stages"));
+  EXPECT_THAT(error.message, HasSubstr("SIGSEGV"));
+  ASSERT_EQ(registry.plugins().size(), 1u);
+  EXPECT_EQ(registry.plugins().front().name, "test_good");
+  EXPECT_FALSE(library_is_loaded(crashing)) << "the crashing plugin was loaded into this process";
+}
+
+// A plugin that survives the probe loads exactly as without it.
+TEST(Registry, ProbedPluginsLoadAsWithoutTheProbe) {
+  Registry probed, direct;
+  probed.set_probe_in_child(true);
+  for (Registry* r : {&probed, &direct})
+    r->load_directories({fixture_dir("good"), fixture_dir("throws")}, false);
+  EXPECT_EQ(probed.stage_names(), direct.stage_names());
+  ASSERT_EQ(probed.errors().size(), direct.errors().size()) << all_errors(probed);
+  for (size_t i = 0; i < probed.errors().size(); ++i)
+    EXPECT_EQ(probed.errors()[i].message, direct.errors()[i].message);
+}
+
 TEST(Registry, SameFileReachedTwiceIsLoadedOnce) {
   const fs::path link_dir = fs::path(testing::TempDir()) / "vp_registry_symlink";
   fs::remove_all(link_dir);

@@ -4,7 +4,9 @@
 // (not a shared library, no entry symbol, API version mismatch, a stage name another plugin already
 // registered, a missing dependency library) is recorded as a PluginLoadError with the file and the
 // loader's reason — never skipped silently. A library stays loaded as long as any stage it created,
-// or the registry, lives.
+// or the registry, lives. With set_probe_in_child(true), a plugin that crashes while it is loaded
+// or registers its stages (a segfault, an abort) is a load error too, instead of the end of the
+// process.
 #pragma once
 
 #include <filesystem>
@@ -51,6 +53,11 @@ class Registry {
   Registry(const Registry&) = delete;
   Registry& operator=(const Registry&) = delete;
 
+  // Crash isolation for the scan, as GStreamer's gst-plugin-scanner: each plugin is first loaded
+  // and registered in a child process; one that dies there (a signal) or ends the process is
+  // refused with its path and the signal, and never loaded here. The child is a fork() without
+  // exec: turn this on only while the process is single-threaded (the CLI does, at start-up).
+  void set_probe_in_child(bool on);
   // Loads every *.so in `dir` (not recursive), sorted by name. A missing folder is an error.
   void load_directory(const std::filesystem::path& dir);
   void load_file(const std::filesystem::path& file);
@@ -83,5 +90,9 @@ class Registry {
 // entries are kept even when absent, so load_directories(dirs, /*missing_ok=*/false) reports a
 // mistyped entry. An empty `executable` (or a bare name from argv[0]) means this process.
 std::vector<std::filesystem::path> default_plugin_dirs(const std::filesystem::path& executable);
+
+// "signal SIGSEGV (Segmentation fault)": how a process that a crash ended is described (the plugin
+// scan's child, compare's runs).
+std::string describe_signal(int signal_number);
 
 }  // namespace visionpipe::core

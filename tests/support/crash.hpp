@@ -1,0 +1,19 @@
+// How the crash test plugins crash: for real, as a bug in a plugin would, whatever signal handler
+// is installed (a sanitizer's SIGSEGV handler would otherwise turn the segfault into an exit status).
+#pragma once
+
+#include <csignal>
+#include <cstdlib>
+#include <string>
+
+namespace visionpipe_test {
+
+[[noreturn]] inline void crash(const std::string& how) {
+  if (how == "abort") std::abort();
+  std::signal(SIGSEGV, SIG_DFL);
+  volatile int* nowhere = nullptr;
+  *nowhere = 1;  // NOLINT: the segfault is the point
+  std::abort();  // not reached
+}
+
+}  // namespace visionpipe_test
