@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -39,6 +40,9 @@ void LinearModel::save(const std::filesystem::path& file) const {
 
 namespace {
 
+constexpr int kMaxModelWindowPx = 512;
+constexpr int kMaxModelCellPx = 64;
+
 const json& field(const json& j, const char* key, const std::filesystem::path& file) {
   auto it = j.find(key);
   if (it == j.end()) VP_THROW("model file '" << file.string() << "': missing key '" << key << "'");
@@ -54,6 +58,19 @@ T typed(const json& j, const char* key, const std::filesystem::path& file) {
     VP_THROW("model file '" << file.string() << "': key '" << key << "' has the wrong type (" << v.type_name()
                             << ")");
   }
+}
+
+// A JSON number that is a whole number within int's range: get<int>() would convert 1e300 or 2.5
+// without a word (1e300 is undefined behaviour and came out as -2147483648).
+int whole_number(const json& j, const char* key, const std::filesystem::path& file) {
+  const json& v = field(j, key, file);
+  if (v.is_number()) {
+    const double d = v.get<double>();
+    if (d == std::floor(d) && d >= std::numeric_limits<int>::min() && d <= std::numeric_limits<int>::max())
+      return static_cast<int>(d);
+  }
+  VP_THROW("model file '" << file.string() << "': key '" << key << "' is " << v.dump()
+                          << ", expected a whole number");
 }
 
 }  // namespace
@@ -74,7 +91,7 @@ LinearModel LinearModel::load(const std::filesystem::path& file) {
   if (format != kModelFormat)
     VP_THROW("model file '" << file.string() << "': key 'format' is '" << format << "', expected '" << kModelFormat
                             << "'");
-  const auto version = typed<int>(j, "version", file);
+  const auto version = whole_number(j, "version", file);
   if (version != kModelVersion)
     VP_THROW("model file '" << file.string() << "': key 'version' is " << version << ", this build reads version "
                             << kModelVersion << " only");
@@ -84,16 +101,22 @@ LinearModel LinearModel::load(const std::filesystem::path& file) {
   } catch (const Error& e) {
     VP_THROW("model file '" << file.string() << "': key 'features': " << e.what());
   }
-  m.options.window_px = typed<int>(j, "window_px", file);
-  m.options.cell_px = typed<int>(j, "cell_px", file);
+  m.options.window_px = whole_number(j, "window_px", file);
+  m.options.cell_px = whole_number(j, "cell_px", file);
   if (m.options.cell_px < 2 || m.options.window_px < m.options.cell_px || m.options.window_px % m.options.cell_px != 0)
     VP_THROW("model file '" << file.string() << "': keys 'window_px' (" << m.options.window_px << ") and 'cell_px' ("
                             << m.options.cell_px << "): the window must be a whole number of cells of at least 2 px");
+  // The stages' parameter ranges (feature_params.hpp); a larger window would also overflow the
+  // descriptor length.
+  if (m.options.window_px > kMaxModelWindowPx || m.options.cell_px > kMaxModelCellPx)
+    VP_THROW("model file '" << file.string() << "': keys 'window_px' (" << m.options.window_px << ") and 'cell_px' ("
+                            << m.options.cell_px << "): at most " << kMaxModelWindowPx << " and " << kMaxModelCellPx
+                            << " px");
   m.color_names_source = typed<std::string>(j, "color_names_table", file);
   m.label_name = typed<std::string>(j, "label_name", file);
   m.weights = typed<std::vector<float>>(j, "weights", file);
   m.bias = typed<double>(j, "bias", file);
-  const auto length = typed<int>(j, "descriptor_length", file);
+  const auto length = whole_number(j, "descriptor_length", file);
   if (length != m.options.descriptor_length())
     VP_THROW("model file '" << file.string() << "': key 'descriptor_length' is " << length << ", but features "
                             << feature_set_name(m.options.features) << " on a " << m.options.window_px << " px window of "

@@ -1,6 +1,7 @@
 #include "pfm.hpp"
 
 #include <bit>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -43,6 +44,15 @@ cv::Mat read_pfm(const std::filesystem::path& path) {
   if (!in || magic != "Pf" || width <= 0 || height <= 0 || scale == 0)
     VP_THROW("'" << path.string() << "' is not a one-channel PFM file (expected header 'Pf', width, height, scale)");
   in.get();  // the single whitespace after the scale
+  in.clear();  // a header that ends the file leaves no values: refused below as truncated
+  // Checked before allocating: a header may claim more than any memory holds.
+  const std::streamoff data_start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const auto data_bytes = static_cast<std::uint64_t>(in.tellg() - data_start);
+  in.seekg(data_start);
+  if (data_bytes / sizeof(float) / static_cast<std::uint64_t>(width) < static_cast<std::uint64_t>(height))
+    VP_THROW("'" << path.string() << "' is truncated: its header says " << width << "x" << height << " floats, it holds "
+                 << data_bytes << " bytes of values");
   cv::Mat map(height, width, CV_32FC1);
   const bool file_little = scale < 0;
   const bool swap = file_little != (std::endian::native == std::endian::little);

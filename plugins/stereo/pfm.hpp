@@ -58,6 +58,15 @@ inline cv::Mat read(const std::filesystem::path& file) {
   if (!(in >> width >> height >> scale) || width <= 0 || height <= 0 || scale == 0)
     VP_THROW("PFM file '" << file.string() << "' has a malformed header (expected width, height and a non-zero scale)");
   in.get();  // the single whitespace character after the scale
+  in.clear();  // a header that ends the file leaves no values: refused below as truncated
+  // Checked before allocating: a header may claim more than any memory holds.
+  const std::streamoff data_start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const auto data_bytes = static_cast<std::uint64_t>(in.tellg() - data_start);
+  in.seekg(data_start);
+  if (data_bytes / sizeof(float) / static_cast<std::uint64_t>(width) < static_cast<std::uint64_t>(height))
+    VP_THROW("PFM file '" << file.string() << "' is truncated: its header says " << width << "x" << height
+                          << " floats, it holds " << data_bytes << " bytes of values");
   const bool little = scale < 0;
   cv::Mat values(height, width, CV_32FC1);
   for (int y = height - 1; y >= 0; --y) {
