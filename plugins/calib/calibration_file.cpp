@@ -21,6 +21,20 @@ cv::Mat read_matrix(const cv::FileStorage& fs, const fs::path& file, std::initia
   for (const char* key : keys) {
     const cv::FileNode node = fs[key];
     if (node.empty()) continue;
+    // OpenCV allocates what the header claims before reading the data: a huge rows/cols (found by
+    // fuzzing) would exhaust memory. Calibration matrices are at most 4x4 or 1x14 (either way up).
+    constexpr int kMaxSide = 64;
+    if (node.isMap()) {
+      const bool ints = node["rows"].isInt() && node["cols"].isInt();
+      const int claimed_rows = ints ? static_cast<int>(node["rows"]) : 0;
+      const int claimed_cols = ints ? static_cast<int>(node["cols"]) : 0;
+      if (!ints)
+        VP_THROW("calibration file '" << file.string() << "': key '" << key << "' (" << what
+                                      << ") has no whole-number rows and cols");
+      if (claimed_rows < 1 || claimed_cols < 1 || claimed_rows > kMaxSide || claimed_cols > kMaxSide)
+        VP_THROW("calibration file '" << file.string() << "': key '" << key << "' (" << what << ") claims "
+                                      << claimed_rows << "x" << claimed_cols << " values");
+    }
     cv::Mat m;
     try {
       node >> m;
@@ -61,6 +75,11 @@ cv::FileStorage open_storage(const fs::path& file) {
   } catch (const cv::Exception& e) {
     VP_THROW("calibration file '" << file.string() << "' cannot be parsed as OpenCV FileStorage (YAML/XML/JSON): "
                                   << e.err);
+  } catch (const std::exception& e) {
+    // OpenCV's parser lets some standard exceptions through (std::length_error on a cut-off
+    // document, found by fuzzing): the same error, not an unexplained crash.
+    VP_THROW("calibration file '" << file.string() << "' cannot be parsed as OpenCV FileStorage (YAML/XML/JSON): "
+                                  << e.what());
   }
   if (!fs.isOpened())
     VP_THROW("calibration file '" << file.string() << "' cannot be opened as OpenCV FileStorage (YAML/XML/JSON)");
