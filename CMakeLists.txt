@@ -26,6 +26,28 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 set(VISIONPIPE_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
 
+# -DVISIONPIPE_SANITIZE=ON: AddressSanitizer + UndefinedBehaviorSanitizer on every target (core, CLI,
+# plugins, tests), so the runtime sits in each executable and the dlopen'ed plugins carry the same
+# instrumentation. Use its own build folder (build-asan). Suppressions: share/sanitizers/.
+option(VISIONPIPE_SANITIZE "Build everything with ASan + UBSan" OFF)
+# -DVISIONPIPE_FUZZ=ON (clang only): the libFuzzer targets in tests/fuzz, with the code they reach
+# instrumented for coverage, ASan and UBSan. Own build folder (build-fuzz); see tests/fuzz/README.md.
+option(VISIONPIPE_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(VISIONPIPE_SANITIZE OR VISIONPIPE_FUZZ)
+  # An undefined-behaviour report is an error (non-zero exit), not a line in a log nobody reads.
+  # -g1: file and line in the reports' stacks, at a fraction of full debug info's build time.
+  set(VISIONPIPE_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                                 -fno-omit-frame-pointer -g1)
+  add_compile_options(${VISIONPIPE_SANITIZER_FLAGS})
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(VISIONPIPE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VISIONPIPE_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
@@ -55,6 +77,10 @@ add_subdirectory(plugins)
 if(VISIONPIPE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(VISIONPIPE_FUZZ)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
 endif()
 
 # --- install + package config -----------------------------------------------------------------
