@@ -41,6 +41,9 @@ void LinearModel::save(const std::filesystem::path& file) const {
 
 namespace {
 
+constexpr int kMaxModelWindowPx = 512;
+constexpr int kMaxModelCellPx = 64;
+
 const json& field(const json& j, const char* key, const std::filesystem::path& file) {
   auto it = j.find(key);
   if (it == j.end()) VP_THROW("model file '" << file.string() << "': missing key '" << key << "'");
@@ -104,6 +107,12 @@ LinearModel LinearModel::load(const std::filesystem::path& file) {
   if (m.options.cell_px < 2 || m.options.window_px < m.options.cell_px || m.options.window_px % m.options.cell_px != 0)
     VP_THROW("model file '" << file.string() << "': keys 'window_px' (" << m.options.window_px << ") and 'cell_px' ("
                             << m.options.cell_px << "): the window must be a whole number of cells of at least 2 px");
+  // The stages' parameter ranges (feature_params.hpp); a larger window would also overflow the
+  // descriptor length.
+  if (m.options.window_px > kMaxModelWindowPx || m.options.cell_px > kMaxModelCellPx)
+    VP_THROW("model file '" << file.string() << "': keys 'window_px' (" << m.options.window_px << ") and 'cell_px' ("
+                            << m.options.cell_px << "): at most " << kMaxModelWindowPx << " and " << kMaxModelCellPx
+                            << " px");
   m.color_names_source = typed<std::string>(j, "color_names_table", file);
   m.label_name = typed<std::string>(j, "label_name", file);
   m.weights = typed<std::vector<float>>(j, "weights", file);

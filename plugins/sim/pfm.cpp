@@ -1,6 +1,7 @@
 #include "pfm.hpp"
 
 #include <bit>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <sstream>

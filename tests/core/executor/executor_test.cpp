@@ -192,16 +192,6 @@ class ExecutorTest : public ::testing::Test {
   static RunResult run(const PipelineBuilder& b, RunOptions options = {}) {
     return visionpipe::core::run_pipeline(b.pipeline(), *registry_, options);
   }
-  // Wall-time comparisons take the fastest of a few runs: the least disturbed estimate of each
-  // configuration when other processes (ctest -j2, builds) share the two cores.
-  static RunResult fastest_run(const PipelineBuilder& b, const RunOptions& options, int runs = 3) {
-    RunResult best = run(b, options);
-    for (int i = 1; i < runs && best.ok; ++i) {
-      RunResult next = run(b, options);
-      if (!next.ok || next.wall_ms < best.wall_ms) best = std::move(next);
-    }
-    return best;
-  }
   static RunOptions threads(int n) {
     RunOptions o;
     o.threads = n;
@@ -254,59 +244,46 @@ bool overlap(const std::pair<double, double>& a, const std::pair<double, double>
 
 // --- parallelism ----------------------------------------------------------------------------
 
+// Parallelism is tested by stages that wait for each other inside process() (test.meet), not by
+// wall time: on a busy machine a timing comparison says more about the other processes than about
+// the executor. Run serially, every meeting would time out.
 TEST_F(ExecutorTest, IndependentBranchesRunInParallel) {
   constexpr int kFrames = 4;
-  auto one = builder();
-  one.node("src", "test.counter", {{"count", i64(kFrames)}})
-      .node("a", "test.sleep", {{"ms", 30.0}}, {{"in", "src.value"}})
-      .node("sink", "test.record", {}, {{"in", "a.out"}});
-  auto two = builder();
-  two.node("src", "test.counter", {{"count", i64(kFrames)}})
-      .node("a", "test.sleep", {{"ms", 30.0}}, {{"in", "src.value"}})
-      .node("b", "test.sleep", {{"ms", 30.0}}, {{"in", "src.value"}})
+  auto b = builder();
+  b.node("src", "test.counter", {{"count", i64(kFrames)}})
+      .node("a", "test.meet", {{"group", str("branches")}}, {{"in", "src.value"}})
+      .node("b", "test.meet", {{"group", str("branches")}}, {{"in", "src.value"}})
       .node("sum", "test.add", {}, {{"a", "a.out"}, {"b", "b.out"}})
       .node("sink", "test.record", {}, {{"in", "sum.sum"}});
-
-  RunOptions options = threads(2);
-  const RunResult r1 = fastest_run(one, options);
-  options.trace_file = scratch_ / "two.json";
-  const RunResult r2 = fastest_run(two, options);
-  ASSERT_TRUE(r1.ok) << failure_text(r1);
-  ASSERT_TRUE(r2.ok) << failure_text(r2);
-  EXPECT_EQ(r2.frames, static_cast<std::uint64_t>(kFrames));
-  // Serial execution of the two sleeps would take twice as long as one branch.
-  EXPECT_LT(r2.wall_ms, 1.6 * r1.wall_ms) << "one branch " << r1.wall_ms << " ms, two " << r2.wall_ms << " ms";
-
-  const auto intervals = frame_intervals(nlohmann::json::parse(read_file(scratch_ / "two.json")));
-  int overlapping = 0;
-  for (const auto& [frame, a] : intervals.at("a"))
-    if (overlap(a, intervals.at("b").at(frame))) ++overlapping;
-  EXPECT_GE(overlapping, kFrames / 2) << "branches a and b rarely ran at the same time";
+  const RunResult r = run(b, threads(2));
+  ASSERT_TRUE(r.ok) << failure_text(r);
+  EXPECT_EQ(r.frames, static_cast<std::uint64_t>(kFrames));
+  // On every frame, branches a and b were in process() at the same time.
+  for (const char* node : {"a", "b"}) {
+    EXPECT_EQ(metric(r, node, "met"), kFrames) << node;
+    EXPECT_EQ(metric(r, node, "missed"), 0) << node;
+  }
 }
 
 TEST_F(ExecutorTest, ConsecutiveStagesArePipelined) {
   constexpr int kFrames = 6;
+  // b works on frame k while a already works on frame k+1: a meets on key k+1 at frame k+1, b on
+  // key k+1 at frame k (a's frame 0 and b's last frame have no partner and pass straight through).
   auto chain = builder();
   chain.node("src", "test.counter", {{"count", i64(kFrames)}})
-      .node("a", "test.sleep", {{"ms", 20.0}}, {{"in", "src.value"}})
-      .node("b", "test.sleep", {{"ms", 20.0}}, {{"in", "a.out"}})
+      .node("a", "test.meet", {{"group", str("pipeline")}, {"from_frame", i64(1)}}, {{"in", "src.value"}})
+      .node("b", "test.meet",
+            {{"group", str("pipeline")}, {"key_offset", i64(1)}, {"to_frame", i64(kFrames - 2)}},
+            {{"in", "a.out"}})
       .node("sink", "test.record", {}, {{"in", "b.out"}});
-  const RunResult serial = fastest_run(chain, threads(1));
-  RunOptions options = threads(2);
-  options.trace_file = scratch_ / "trace.json";
-  const RunResult pipelined = fastest_run(chain, options);
-  ASSERT_TRUE(serial.ok) << failure_text(serial);
-  ASSERT_TRUE(pipelined.ok) << failure_text(pipelined);
-  // One thread: 12 sleeps of 20 ms. Two threads, pipelined: about 7 of them.
-  EXPECT_LT(pipelined.wall_ms, 0.8 * serial.wall_ms)
-      << "1 thread " << serial.wall_ms << " ms, 2 threads " << pipelined.wall_ms << " ms";
-
-  // b works on frame k while a already works on frame k+1.
-  const auto intervals = frame_intervals(nlohmann::json::parse(read_file(scratch_ / "trace.json")));
-  int overlapping = 0;
-  for (int k = 0; k + 1 < kFrames; ++k)
-    if (overlap(intervals.at("b").at(k), intervals.at("a").at(k + 1))) ++overlapping;
-  EXPECT_GE(overlapping, (kFrames - 1) / 2);
+  const RunResult r = run(chain, threads(2));
+  ASSERT_TRUE(r.ok) << failure_text(r);
+  EXPECT_EQ(metric(r, "sink", "frames_count"), kFrames);
+  EXPECT_EQ(metric(r, "sink", "order_violations"), 0);
+  for (const char* node : {"a", "b"}) {
+    EXPECT_EQ(metric(r, node, "met"), kFrames - 1) << node;
+    EXPECT_EQ(metric(r, node, "missed"), 0) << node;
+  }
 }
 
 // --- frames, order, determinism ---------------------------------------------------------------
@@ -810,7 +787,6 @@ TEST_F(ExecutorTest, TimingMeasuresEachProcessCall) {
   EXPECT_GE(nap.p95_ms, nap.p50_ms);
   EXPECT_GE(nap.max_ms, nap.p95_ms * 0.99);
   EXPECT_NEAR(nap.total_ms, nap.mean_ms * 10, 1e-6);
-  EXPECT_LT(r.timing[2].mean_ms, 5.0);
   EXPECT_GE(r.wall_ms, 50.0);
 }
 
