@@ -7,7 +7,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "calibration_file.hpp"
+#include <visionpipe/common/calibration_file.hpp>
 
 namespace visionpipe::calib {
 namespace {
@@ -113,7 +113,7 @@ void StereoCalibrate::open(const OpenContext& ctx) {
   node_id_ = ctx.node_id();
   log_ = &ctx;
   fixed_ = {};
-  if (params_.intrinsics == "file") fixed_ = load_intrinsics(params_.intrinsics_file);
+  if (params_.intrinsics == "file") fixed_ = common::load_intrinsics(params_.intrinsics_file);
   image_size_ = {};
   left_points_.clear();
   right_points_.clear();
@@ -217,7 +217,7 @@ void StereoCalibrate::close() {
   if (params_.zero_tangent_dist) mono_flags |= cv::CALIB_ZERO_TANGENT_DIST;
   if (params_.fix_k3) mono_flags |= cv::CALIB_FIX_K3;
 
-  StereoCalibration c;
+  common::StereoCalibration c;
   c.image_size = image_size_;
   c.K1 = cv::Mat::eye(3, 3, CV_64F);
   c.K2 = cv::Mat::eye(3, 3, CV_64F);
@@ -263,7 +263,7 @@ void StereoCalibrate::close() {
   outliers_ = outlier_views(view_rms_px_, params_.outlier_factor);
   for (size_t v : outliers_) c.outlier_views.push_back(view_names_[v]);
   baseline_m_ = cv::norm(c.T);
-  write_file_atomically(params_.calibration, calibration_to_yaml(c));
+  write_file_atomically(params_.calibration, common::calibration_to_yaml(c));
   calibrated_ = true;
   if (!outliers_.empty() && log_) {
     const double median = median_of(view_rms_px_);

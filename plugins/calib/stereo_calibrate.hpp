@@ -39,7 +39,7 @@
 
 #include <visionpipe/visionpipe.hpp>
 
-#include "calibration_file.hpp"
+#include <visionpipe/common/calibration_file.hpp>
 
 namespace visionpipe::calib {
 
@@ -103,7 +103,7 @@ class StereoCalibrate final : public Stage {
   std::vector<std::uint64_t> view_frames_;  // frame index of each used view
   std::vector<double> view_rms_px_;         // per used view, both cameras
   std::vector<size_t> outliers_;            // indices into the used views
-  StereoCalibration fixed_;                 // intrinsics: file
+  common::StereoCalibration fixed_;         // intrinsics: file
   const OpenContext* log_ = nullptr;        // open()'s context, valid until close() returns
   cv::Mat gray_;  // scratch
   int views_seen_ = 0;

@@ -1,12 +1,16 @@
 #include "image_pairs.hpp"
+#include "disparity_writer.hpp"
 #include "image_sequence.hpp"
 #include "image_writer.hpp"
 #include "labelled_image_writer.hpp"
 #include "labelled_images.hpp"
 #include "metrics_writer.hpp"
+#include "points_writer.hpp"
+#include "positions_writer.hpp"
 #include "video.hpp"
 
-VISIONPIPE_PLUGIN("io", "0.1.0", "image, stereo-pair, video and labelled-set sources; image, metrics and labelled-set sinks") {
+VISIONPIPE_PLUGIN("io", "0.1.0", "image, stereo-pair, video and labelled-set sources; image, metrics, labelled-set, disparity (PFM, PNG), "
+                  "point-cloud (PLY) and position sinks") {
   registrar.add<visionpipe::io::ImageSequence>();
   registrar.add<visionpipe::io::ImagePairs>();
   registrar.add<visionpipe::io::Video>();
@@ -14,4 +18,7 @@ VISIONPIPE_PLUGIN("io", "0.1.0", "image, stereo-pair, video and labelled-set sou
   registrar.add<visionpipe::io::MetricsWriter>();
   registrar.add<visionpipe::io::LabelledImages>();
   registrar.add<visionpipe::io::LabelledImageWriter>();
+  registrar.add<visionpipe::io::DisparityWriter>();
+  registrar.add<visionpipe::io::PointsWriter>();
+  registrar.add<visionpipe::io::PositionsWriter>();
 }

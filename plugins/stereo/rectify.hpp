@@ -2,7 +2,7 @@
 //
 // Purpose: makes epipolar lines horizontal so that the matchers can search along rows. The
 //          calibration is read at open() (ours from calib.stereo_calibrate, or OpenCV's
-//          intrinsics.yml + extrinsics.yml; see plugins/calib/calibration_file.hpp), the
+//          intrinsics.yml + extrinsics.yml; see visionpipe/common/calibration_file.hpp), the
 //          rectification is computed with cv::stereoRectify for `alpha` and the output size, and
 //          the undistort-rectify maps are built once (cv::initUndistortRectifyMap, fixed-point
 //          CV_16SC2 maps) and reused for every frame (cv::remap). When the file gives no image
@@ -10,7 +10,7 @@
 //          The rectification stored in the file, if any, is not used: it was made for the
 //          calibrating run's alpha; this stage's alpha and size decide.
 // Output:  rectified images of the input's type with the camera names kept, and the geometry (P1 P2
-//          Q baseline focal ..., stereo_geometry.hpp), the same shared value every frame.
+//          Q baseline focal ..., visionpipe/geometry_types.hpp), the same shared value every frame.
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe stereo.rectify`.
 // Errors:  open: file missing / unparsable / without a matrix (names the file and the key).
@@ -29,10 +29,10 @@
 
 #include <opencv2/core.hpp>
 
+#include <visionpipe/geometry_types.hpp>
 #include <visionpipe/visionpipe.hpp>
 
-#include "../calib/calibration_file.hpp"
-#include "stereo_geometry.hpp"
+#include <visionpipe/common/calibration_file.hpp>
 
 namespace visionpipe::stereo {
 
@@ -76,7 +76,7 @@ class Rectify final : public Stage {
   void build(cv::Size image_size);
 
   Params params_;
-  calib::StereoCalibration calibration_;
+  common::StereoCalibration calibration_;
   cv::Size image_size_;  // input size the maps are for; empty until built
   cv::Mat map_left_x_, map_left_y_, map_right_x_, map_right_y_;
   std::shared_ptr<const StereoGeometry> geometry_;

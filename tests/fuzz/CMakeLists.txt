@@ -34,12 +34,8 @@ endfunction()
 
 visionpipe_add_fuzzer(pipeline_loader SOURCES pipeline_loader_fuzz.cpp LIBRARIES visionpipe::core)
 visionpipe_add_fuzzer(scene_loader SOURCES scene_loader_fuzz.cpp LIBRARIES visionpipe_sim_lib)
-# The calibration reader is a source file today (compiled into the calib and stereo plugins).
-visionpipe_add_fuzzer(calibration_reader
-  SOURCES calibration_reader_fuzz.cpp ${PROJECT_SOURCE_DIR}/plugins/calib/calibration_file.cpp
-  LIBRARIES opencv_core opencv_calib3d)
-target_include_directories(calibration_reader_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/plugins/calib)
-visionpipe_add_fuzzer(pfm_reader SOURCES pfm_reader_fuzz.cpp LIBRARIES visionpipe_sim_lib)
-target_include_directories(pfm_reader_fuzz PRIVATE ${PROJECT_SOURCE_DIR})
+# The calibration reader and the PFM codec live in the plugins' shared library.
+visionpipe_add_fuzzer(calibration_reader SOURCES calibration_reader_fuzz.cpp LIBRARIES visionpipe::plugin_common)
+visionpipe_add_fuzzer(pfm_reader SOURCES pfm_reader_fuzz.cpp LIBRARIES visionpipe::plugin_common)
 visionpipe_add_fuzzer(hogcn_model SOURCES hogcn_model_fuzz.cpp LIBRARIES visionpipe_hogcn_lib)
 visionpipe_add_fuzzer(color_names SOURCES color_names_fuzz.cpp LIBRARIES visionpipe_color_names)

@@ -3,7 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "calibration_file.hpp"
+#include <visionpipe/common/calibration_file.hpp>
 #include "fuzz_input.hpp"
 #include "visionpipe/error.hpp"
 
@@ -12,7 +12,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto& file = scratch.write(data, size);
   try {
     // The extrinsics file beside it never exists: OpenCV's two-file layout fails cleanly.
-    (void)visionpipe::calib::load_stereo_calibration(file, scratch.dir() / "missing-extrinsics.yml");
+    (void)visionpipe::common::load_stereo_calibration(file, scratch.dir() / "missing-extrinsics.yml");
   } catch (const visionpipe::Error&) {
   }
   return 0;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include <opencv2/imgcodecs.hpp>
@@ -12,8 +13,8 @@
 
 #include "../stage_test_support.hpp"
 #include "../stereo/stereo_test_data.hpp"
-#include "eval/disparity_eval.hpp"
-#include "stereo/pfm.hpp"
+#include "disparity_eval.hpp"
+#include "visionpipe/common/pfm.hpp"
 
 namespace {
 
@@ -163,8 +164,8 @@ TEST(EvalDisparity, PfmGroundTruthAndPooledTotalsOverFrames) {
   HandCase c;
   cv::Mat gt(2, 4, CV_32FC1, cv::Scalar(10.0f));
   gt.at<float>(1, 2) = std::numeric_limits<float>::infinity();  // unknown, Middlebury 2014 style
-  gt.at<float>(1, 3) = 0.0f;                                    // unknown, the shared data's convention
-  visionpipe::write_file_atomically(c.dir / "gt.pfm", visionpipe::stereo::pfm::encode(gt));
+  gt.at<float>(1, 3) = std::numeric_limits<float>::quiet_NaN();  // unknown too: any non-finite value
+  visionpipe::common::write_pfm(c.dir / "gt.pfm", gt);
   auto h = make_stage("stage: eval.disparity\nparams: {ground_truth: gt.pfm}\n", c.dir.path());
   Disparity perfect = c.d;
   perfect.values = cv::Mat(2, 4, CV_32FC1, cv::Scalar(10.0f));
@@ -194,12 +195,21 @@ std::string first_frame_error(const std::string& yaml, const fs::path& dir, cons
   });
 }
 
+// Raw PFM bytes (little-endian, rows bottom to top), for values the encoder would not write.
+void write_raw_pfm(const fs::path& file, int width, int height, const std::vector<float>& values) {
+  std::string bytes = "Pf\n" + std::to_string(width) + " " + std::to_string(height) + "\n-1\n";
+  bytes.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(float));
+  write_text(file, bytes);
+}
+
 // A ground truth without one known pixel scores nothing: every figure over the evaluated pixels
 // is NaN (null in metrics.json), never 0 % bad, in the frame's metrics and the totals.
+// The PFM rule (visionpipe/common/pfm.hpp): every non-finite value is "no value", so an all-NaN
+// file (raw bytes: the encoder writes +inf) is as unknown as an all-+inf one.
 TEST(EvalDisparity, AllUnknownGroundTruthHasNoScore) {
+  for (const float marker : {std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN()}) {
   HandCase c;
-  const cv::Mat unknown(2, 4, CV_32FC1, cv::Scalar(std::numeric_limits<float>::infinity()));
-  visionpipe::write_file_atomically(c.dir / "unknown.pfm", visionpipe::stereo::pfm::encode(unknown));
+  write_raw_pfm(c.dir / "unknown.pfm", 4, 2, std::vector<float>(8, marker));
   auto h = make_stage("stage: eval.disparity\nparams: {ground_truth: unknown.pfm}\n", c.dir.path());
   h.push("disparity", c.d);
   h.run_frame();
@@ -210,28 +220,11 @@ TEST(EvalDisparity, AllUnknownGroundTruthHasNoScore) {
     EXPECT_EQ(f->at("evaluated_count"), 0);
     for (const char* name : {"bad_0_5px_pct", "bad_1px_pct", "bad_2px_pct", "bad_4px_pct", "density_pct",
                              "mean_abs_error_px"})
-      EXPECT_TRUE(std::isnan(f->at(name))) << name << " = " << f->at(name);
+      EXPECT_TRUE(std::isnan(f->at(name))) << name << " = " << f->at(name) << " (marker " << marker << ")";
+  }
   }
 }
 
-// Raw PFM bytes (little-endian, rows bottom to top), for values the encoder would not write.
-void write_raw_pfm(const fs::path& file, int width, int height, const std::vector<float>& values) {
-  std::string bytes = "Pf\n" + std::to_string(width) + " " + std::to_string(height) + "\n-1\n";
-  bytes.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(float));
-  write_text(file, bytes);
-}
-
-// NaN is no marker of the PFM format (Middlebury's unknown is +infinity): refused, naming the file.
-TEST(EvalDisparity, NanInPfmGroundTruthIsAnError) {
-  HandCase c;
-  std::vector<float> values(8, 10.0f);
-  values[5] = std::numeric_limits<float>::quiet_NaN();
-  write_raw_pfm(c.dir / "nan.pfm", 4, 2, values);
-  const std::string m =
-      first_frame_error("stage: eval.disparity\nparams: {ground_truth: nan.pfm}\n", c.dir.path(), c.d);
-  EXPECT_NE(m.find("nan.pfm"), std::string::npos) << m;
-  EXPECT_NE(m.find("NaN"), std::string::npos) << m;
-}
 
 // A header claiming far more pixels than the file holds is refused before allocating, naming the file.
 TEST(EvalDisparity, PfmHeaderLargerThanTheFileIsRefused) {
