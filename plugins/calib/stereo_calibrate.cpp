@@ -50,6 +50,12 @@ std::vector<size_t> outlier_views(const std::vector<double>& rms, double factor)
   return out;
 }
 
+// A view by its files when the source says them ("left03.png | right03.png"), else by its frame.
+std::string view_name(const Image& left, const Image& right, std::uint64_t frame) {
+  if (left.source.empty() || right.source.empty()) return "frame " + std::to_string(frame);
+  return left.source + " | " + right.source;
+}
+
 }  // namespace
 
 void StereoCalibrate::Params::declare(ParamBinder<Params>& b) {
@@ -183,14 +189,14 @@ void StereoCalibrate::process(ProcessContext& ctx) {
     ++views_skipped_;
     std::ostringstream os;
     os << "chessboard (" << params_.board_columns << "x" << params_.board_rows
-       << " inner corners) not found in the " << (left_found ? "right" : "left") << " image; view frame " << frame
+       << " inner corners) not found in the " << (left_found ? "right" : "left") << " image; view " << view_name(left, right, frame)
        << " skipped";
     ctx.log(LogLevel::kWarning, os.str());
     return;
   }
   left_points_.push_back(std::move(left_corners));
   right_points_.push_back(std::move(right_corners));
-  view_names_.push_back("frame " + std::to_string(frame));
+  view_names_.push_back(view_name(left, right, frame));
   view_frames_.push_back(frame);
 }
 

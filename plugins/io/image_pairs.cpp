@@ -124,10 +124,9 @@ void ImagePairs::process(ProcessContext& ctx) {
   };
   cv::Mat left = read(left_file);
   cv::Mat right = read(right_file);
-  ctx.log(LogLevel::kInfo, "frame " + std::to_string(ctx.frame_index()) + ": '" + left_file + "' + '" + right_file + "'");
   ctx.set_timestamp_ns(std::llround(static_cast<double>(frames_emitted_) * 1e9 / params_.fps));
-  ctx.put(kLeft, Image{std::move(left), params_.left_camera});
-  ctx.put(kRight, Image{std::move(right), params_.right_camera});
+  ctx.put(kLeft, Image{std::move(left), params_.left_camera, std::filesystem::path(left_file).filename().string()});
+  ctx.put(kRight, Image{std::move(right), params_.right_camera, std::filesystem::path(right_file).filename().string()});
   ++frames_emitted_;
 }
 

@@ -98,7 +98,7 @@ void ImageSequence::process(ProcessContext& ctx) {
   if (mat.empty())
     VP_THROW("frame " << ctx.frame_index() << ": '" << file << "' is not a readable image");
   ctx.set_timestamp_ns(std::llround(static_cast<double>(frames_emitted_) * 1e9 / params_.fps));
-  ctx.put(kImage, Image{std::move(mat), params_.camera});
+  ctx.put(kImage, Image{std::move(mat), params_.camera, std::filesystem::path(file).filename().string()});
   ++frames_emitted_;
 }
 

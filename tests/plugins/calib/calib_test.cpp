@@ -44,12 +44,26 @@ visionpipe::Metrics calibrate_samples(const ScratchDir& dir, const std::string& 
       h.push("right", Image{blank, "right"});
       h.run_frame();
     }
-    h.push("left", Image{gray(pairs[i].first), "left"});
-    h.push("right", Image{gray(pairs[i].second), "right"});
+    // Named as io.image_sequence and io.image_pairs name them: the file, without its folder.
+    h.push("left", Image{gray(pairs[i].first), "left", pairs[i].first.filename().string()});
+    h.push("right", Image{gray(pairs[i].second), "right", pairs[i].second.filename().string()});
     h.run_frame();
   }
   h.close();
   return h.metrics();
+}
+
+// The calibration file names each used view by its two files (the sources say them), so a bad
+// view can be found; the blank view had no source and is skipped anyway.
+TEST(StereoCalibrate, ViewsAreNamedByTheirFiles) {
+  VP_REQUIRE_OPENCV_SAMPLES();
+  ScratchDir dir;
+  calibrate_samples(dir, "stereo.yaml");
+  const auto c = visionpipe::common::load_stereo_calibration(dir / "stereo.yaml");
+  const auto pairs = opencv_chessboard_pairs();
+  ASSERT_EQ(c.views.size(), pairs.size());
+  for (size_t i = 0; i < pairs.size(); ++i)
+    EXPECT_EQ(c.views[i], pairs[i].first.filename().string() + " | " + pairs[i].second.filename().string());
 }
 
 TEST(StereoCalibrate, OpenCvSampleBoardsGivePlausibleRmsAndBaseline) {
