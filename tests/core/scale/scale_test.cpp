@@ -60,10 +60,12 @@ TEST_F(Scale, FiftyThousandDanglingInputsAreAllFoundAndFewListed) {
 
 TEST_F(Scale, ManySmallCyclesAndOneLongOneAreEachReportedOnce) {
   std::string yaml = chain(kNodes);
-  // The chain's end feeds a merge of itself: one cycle through 2 nodes...
+  // 10 000 pairs that feed each other: a cycle through 2 nodes each...
   const size_t pairs = 10000;
   for (size_t i = 0; i < pairs; ++i) {
-    const std::string a = "a" + std::to_string(i), b = "b" + std::to_string(i);
+    std::string a = "a", b = "b";  // += : see chain()
+    a += std::to_string(i);
+    b += std::to_string(i);
     yaml += "  - {id: " + a + ", stage: test.filter, inputs: {image: " + b + ".image}}\n";
     yaml += "  - {id: " + b + ", stage: test.filter, inputs: {image: " + a + ".image}}\n";
   }
