@@ -1,7 +1,7 @@
 // detect.dnn (DnnDetector::detect, compiled in from plugins/detect/dnn.cpp) against OpenCV DNN
 // called directly, on a network shaped like YOLOv3-tiny (the panoramic paper's detector family;
 // 13 convolutional layers, two [yolo] heads, 80 classes, 416x416 input, 8.86 M weights) whose
-// weights the benchmark writes itself (tests/plugins/detect_dnn/yolov3_tiny_layout.hpp; no
+// weights the benchmark writes itself (tests/plugins/detect/dnn/yolov3_tiny_layout.hpp; no
 // weights can be downloaded): Gaussian, sigma 0.01, batch norm as identity. Timings do not depend on the weight values; no box passes the threshold, so
 // the decoding scans all 2535 rows and NMS has nothing to do, on both sides.
 //   BM_DnnStage    the stage on a 640x480 BGR image: stretch to 416x416, forward, decode, NMS

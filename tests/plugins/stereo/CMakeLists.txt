@@ -4,3 +4,6 @@ visionpipe_add_test(plugin_stereo_test
   SOURCES stereo_test.cpp
   LIBRARIES visionpipe::plugin_common opencv_calib3d opencv_imgcodecs opencv_imgproc opencv_ximgproc)
 add_dependencies(plugin_stereo_test visionpipe_plugin_stereo)
+
+# stereo.gc and its matcher library.
+add_subdirectory(gc)

@@ -5,7 +5,7 @@ if(NOT (TARGET visionpipe_plugin_io AND TARGET visionpipe_plugin_eval AND TARGET
   return()
 endif()
 visionpipe_add_test(plugin_cooperative_test
-  SOURCES cooperative_test.cpp ${PROJECT_SOURCE_DIR}/tests/cli/process.cpp
+  SOURCES cooperative_test.cpp ${PROJECT_SOURCE_DIR}/tests/core/cli/process.cpp
   LIBRARIES opencv_imgcodecs nlohmann_json::nlohmann_json)
 add_dependencies(plugin_cooperative_test visionpipe visionpipe_plugin_io visionpipe_plugin_eval
                  visionpipe_plugin_hogcn visionpipe_plugin_sim)

@@ -11,7 +11,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "../stage_test_support.hpp"
+#include "../../stage_test_support.hpp"
 
 using visionpipe::Detection;
 using visionpipe::Detections;

@@ -12,8 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "../../cli/process.hpp"
-#include "../stage_test_support.hpp"
+#include "../../core/cli/process.hpp"
+#include "../../plugins/stage_test_support.hpp"
 
 namespace {
 

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "../stage_test_support.hpp"
+#include "../../stage_test_support.hpp"
 
 using visionpipe::Metrics;
 using visionpipe::Points3D;

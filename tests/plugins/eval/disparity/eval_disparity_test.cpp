@@ -11,8 +11,8 @@
 
 #include <visionpipe/io.hpp>
 
-#include "../stage_test_support.hpp"
-#include "../stereo/stereo_test_data.hpp"
+#include "../../stage_test_support.hpp"
+#include "../../stereo/stereo_test_data.hpp"
 #include "disparity_eval.hpp"
 #include "visionpipe/common/pfm.hpp"
 

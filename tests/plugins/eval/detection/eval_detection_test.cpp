@@ -5,7 +5,7 @@
 #include <map>
 #include <memory>
 
-#include "../stage_test_support.hpp"
+#include "../../stage_test_support.hpp"
 
 namespace {
 

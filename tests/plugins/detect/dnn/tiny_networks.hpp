@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "../stage_test_support.hpp"
+#include "../../stage_test_support.hpp"
 
 namespace vp_test {
 
@@ -171,7 +171,7 @@ inline void write_tiny_darknet(const ScratchDir& dir) {
 // python3 or onnx module fails the test: the ONNX path would otherwise go untested.
 inline void write_tiny_onnx(const fs::path& file, const char* layout = "rows") {
   const std::string command = std::string(VISIONPIPE_PYTHON3) + " " + VISIONPIPE_SOURCE_DIR +
-                              "/tests/plugins/detect_dnn/make_tiny_onnx.py '" + file.string() + "' --layout " + layout;
+                              "/tests/plugins/detect/dnn/make_tiny_onnx.py '" + file.string() + "' --layout " + layout;
   ASSERT_EQ(std::system(command.c_str()), 0)
       << command << " failed: the ONNX tests need /usr/bin/python3 with python3-onnx (bash .ci/setup installs it)";
   ASSERT_TRUE(fs::exists(file));

@@ -425,7 +425,7 @@ TEST_F(CompareTest, MissingGnuplotIsAClearErrorBeforeAnythingRuns) {
 // report of what ran, and exits 130 as `run` does. The pipelines read an endless stream, so without
 // the signal the comparison never ends (the process helper kills it after 60 s: a failure here).
 TEST_F(CompareTest, SigintStopsTheComparisonAndStillReports) {
-  const std::string endless = (fs::path(VISIONPIPE_SOURCE_DIR) / "tests/cli/data/endless.yaml").string();
+  const std::string endless = (fs::path(VISIONPIPE_SOURCE_DIR) / "tests/core/cli/data/endless.yaml").string();
   bool signalled = false;
   const auto r = visionpipe::cli_test::run_with_terminal_stderr(
       VISIONPIPE_CLI, {"compare", endless, endless, "--report", report_dir().string()},

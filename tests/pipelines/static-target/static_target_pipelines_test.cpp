@@ -7,7 +7,7 @@
 #include <map>
 #include <set>
 
-#include "../stage_test_support.hpp"
+#include "../../plugins/stage_test_support.hpp"
 #include "visionpipe/core/executor.hpp"
 #include "visionpipe/core/validate.hpp"
 

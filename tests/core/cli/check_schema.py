@@ -3,7 +3,7 @@
 as an editor's YAML extension would use it:
 
 - the schema itself is a valid draft-07 schema;
-- no false alarms: every pipeline in pipelines/ and tests/cli/data/ that `visionpipe validate`
+- no false alarms: every pipeline in pipelines/ and tests/core/cli/data/ that `visionpipe validate`
   accepts is accepted by the schema too;
 - it catches what it can see: broken.yaml's unknown key, out-of-range value and unknown stage.
 

@@ -14,8 +14,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "../stage_test_support.hpp"
-#include "../stereo/stereo_test_data.hpp"
+#include "../../plugins/stage_test_support.hpp"
+#include "../../plugins/stereo/stereo_test_data.hpp"
 #include "matcher_common.hpp"
 #include "visionpipe/core/executor.hpp"
 #include "visionpipe/core/validate.hpp"

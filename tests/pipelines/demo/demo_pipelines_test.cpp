@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "../stage_test_support.hpp"
+#include "../../plugins/stage_test_support.hpp"
 #include "visionpipe/core/executor.hpp"
 #include "visionpipe/core/validate.hpp"
 

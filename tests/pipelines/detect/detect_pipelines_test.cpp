@@ -13,9 +13,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "../../cli/process.hpp"
-#include "../stage_test_support.hpp"
-#include "tiny_networks.hpp"
+#include "../../core/cli/process.hpp"
+#include "../../plugins/stage_test_support.hpp"
+#include "../../plugins/detect/dnn/tiny_networks.hpp"
 
 namespace {
 

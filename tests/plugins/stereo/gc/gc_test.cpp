@@ -14,8 +14,8 @@
 
 #include <visionpipe/geometry_types.hpp>
 
-#include "../stage_test_support.hpp"
-#include "../stereo/stereo_test_data.hpp"
+#include "../../stage_test_support.hpp"
+#include "../../stereo/stereo_test_data.hpp"
 #include "gc_matcher.hpp"
 #include "gc_maxflow.hpp"
 

@@ -23,7 +23,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "../stage_test_support.hpp"
+#include "../../stage_test_support.hpp"
 #include "tiny_networks.hpp"
 #include "yolov3_tiny_layout.hpp"
 
