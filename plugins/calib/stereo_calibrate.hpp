@@ -83,7 +83,10 @@ class StereoCalibrate final : public Stage {
         .metric("rms_px", "px", MetricGoal::kLower, "stereo reprojection error (RMS)")
         .metric("left_rms_px", "px", MetricGoal::kLower, "left camera's reprojection error (RMS)")
         .metric("right_rms_px", "px", MetricGoal::kLower, "right camera's reprojection error (RMS)")
-        .metric("baseline_m", "m", MetricGoal::kNone, "calibrated baseline");
+        .metric("baseline_m", "m", MetricGoal::kNone, "calibrated baseline")
+        .metric("outlier_views_count", "count", MetricGoal::kLower,
+                "used views whose RMS exceeds outlier_factor x the median view's (warned, still used)")
+        .metric("frame{frame}_rms_px", "px", MetricGoal::kLower, "one used view's reprojection error, both cameras (RMS)");
   }
   explicit StereoCalibrate(const Params& params) : params_(params) {}
 

@@ -56,7 +56,10 @@ class ImagePairs final : public Stage {
     static void declare(ParamBinder<Params>& b);
   };
 
-  static Contract contract() { return Contract{}.output(kLeft).output(kRight); }
+  static Contract contract() {
+    return Contract{}.output(kLeft).output(kRight).metric("frames_count", "count", MetricGoal::kNone,
+                                                          "image pairs read");
+  }
   explicit ImagePairs(const Params& params) : params_(params) {}
 
   void open(const OpenContext& ctx) override;
