@@ -23,7 +23,7 @@ namespace visionpipe {
 struct Image {
   cv::Mat mat;          // any depth/channels; colour images are BGR as OpenCV reads them
   std::string camera;   // camera name, e.g. "left", "cam3"; empty when unknown
-  std::string source;   // the file it was read from, for messages ("view left03.png"); empty otherwise
+  std::string source = {};  // the file it was read from, for messages ("view left03.png"); empty otherwise
 };
 
 // A dense disparity map in float pixels, for the left view: x_right = x_left - d.

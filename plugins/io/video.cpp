@@ -69,9 +69,9 @@ void Video::process(ProcessContext& ctx) {
   // that is a source with nothing in it, which must not pass for an empty but successful run.
   if (!got || decoded_.empty()) {
     if (frames_emitted_ == 0) {
-      const std::string what = (params_.file.empty() ? "" : "video file ") + source_name() +
+      const std::string what = (params_.path.empty() ? "" : "video file ") + source_name() +
                                " yields no frame: " +
-                               (params_.file.empty() ? "the camera delivered nothing"
+                               (params_.path.empty() ? "the camera delivered nothing"
                                                      : "a backend opened it but decodes nothing (not a video, or empty)");
       if (!params_.allow_empty) VP_THROW(what << "; set allow_empty: true if an empty source is expected");
       ctx.log(LogLevel::kWarning, what + " (allow_empty: true)");
