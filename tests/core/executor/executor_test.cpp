@@ -225,23 +225,6 @@ class ExecutorTest : public ::testing::Test {
 
 std::string failure_text(const RunResult& r) { return r.failure ? r.failure->str() : "(no failure)"; }
 
-// X events of the trace by node id: (start, end) in microseconds, indexed by frame.
-std::map<std::string, std::map<std::uint64_t, std::pair<double, double>>> frame_intervals(
-    const nlohmann::json& trace) {
-  std::map<std::string, std::map<std::uint64_t, std::pair<double, double>>> out;
-  for (const auto& e : trace.at("traceEvents")) {
-    if (e.at("ph") != "X" || !e.at("args").contains("frame")) continue;
-    const double ts = e.at("ts").get<double>();
-    out[e.at("name").get<std::string>()][e.at("args").at("frame").get<std::uint64_t>()] = {
-        ts, ts + e.at("dur").get<double>()};
-  }
-  return out;
-}
-
-bool overlap(const std::pair<double, double>& a, const std::pair<double, double>& b) {
-  return a.first < b.second && b.first < a.second;
-}
-
 // --- parallelism ----------------------------------------------------------------------------
 
 // Parallelism is tested by stages that wait for each other inside process() (test.meet), not by
