@@ -185,9 +185,9 @@ TEST(Registry, FactoryErrorsPropagateAsVisionpipeError) {
     registry.create_stage(*registry.find_stage("test.fails_with_std_exception"), {});
     FAIL() << "no exception";
   } catch (const visionpipe::Error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("stage 'test.fails_with_std_exception'"));
-    EXPECT_THAT(e.what(), HasSubstr("plugin 'test_good'"));
-    EXPECT_THAT(e.what(), HasSubstr("lookup table index 12"));
+    // The stage's own message; the executor and the harness put node, stage and plugin before it.
+    EXPECT_STREQ(e.what(), "lookup table index 12");
+    EXPECT_THAT(e.detail(), HasSubstr("exception of type std::"));
   }
 }
 
