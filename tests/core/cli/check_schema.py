@@ -31,7 +31,7 @@ def main():
 
     passed, failed = 0, 0
     files = sorted(glob.glob(os.path.join(source_dir, "pipelines", "**", "*.yaml"), recursive=True))
-    files += sorted(glob.glob(os.path.join(source_dir, "tests", "cli", "data", "*.yaml")))
+    files += sorted(glob.glob(os.path.join(source_dir, "tests", "core", "cli", "data", "*.yaml")))
     for path in files:
         try:
             with open(path) as f:
@@ -53,7 +53,7 @@ def main():
         else:
             passed += 1
 
-    broken = os.path.join(source_dir, "tests", "cli", "data", "broken.yaml")
+    broken = os.path.join(source_dir, "tests", "core", "cli", "data", "broken.yaml")
     with open(broken) as f:
         found = {tuple(e.absolute_path) for e in validator.iter_errors(yaml.safe_load(f))}
     expected = {("nodes", 0, "params"), ("nodes", 1, "params", "aperture_size"), ("nodes", 3, "stage")}

@@ -23,7 +23,7 @@ using nlohmann::json;
 using testing::HasSubstr;
 using visionpipe::cli_test::ProcessResult;
 
-const fs::path kData = fs::path(VISIONPIPE_SOURCE_DIR) / "tests" / "cli" / "data";
+const fs::path kData = fs::path(VISIONPIPE_SOURCE_DIR) / "tests" / "core" / "cli" / "data";
 
 std::string read_text(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);

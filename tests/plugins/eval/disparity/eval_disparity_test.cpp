@@ -304,7 +304,7 @@ TEST(EvalDisparity, ResizedGroundTruthIsNearestAndScaledByTheWidthRatio) {
   const cv::Mat small = visionpipe::eval::resize_ground_truth(native, cv::Size(4, 2));
   ASSERT_EQ(small.size(), cv::Size(4, 2));
   for (int x = 0; x < 4; ++x) EXPECT_FLOAT_EQ(small.at<float>(0, x), (8 + 2 * (2 * x)) * 0.5f) << x;
-  EXPECT_TRUE(std::isnan(small.at<float>(1, 2))) << "unknown stays unknown (no interpolation)";
+  EXPECT_EQ(small.at<float>(1, 2), Disparity::kInvalid) << "unknown stays unknown (no interpolation)";
   const cv::Mat small_mask = visionpipe::eval::resize_mask(mask, cv::Size(4, 2));
   EXPECT_EQ(small_mask.at<unsigned char>(0, 3), 0);
   EXPECT_EQ(cv::countNonZero(small_mask == 255), 7) << "values kept exactly: 0 or 255";
