@@ -21,6 +21,7 @@
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
 
+#include "visionpipe/geometry_types.hpp"
 #include "visionpipe/types.hpp"
 
 namespace visionpipe::core {
@@ -189,6 +190,8 @@ Registry::Registry() : impl_(std::make_unique<Impl>()) {
        std::string(PacketTraits<RigidTransform>::kDoc)},
       {std::string(PacketTraits<ImuSample>::kName), std::string(PacketTraits<ImuSample>::kDoc)},
       {std::string(PacketTraits<Metrics>::kName), std::string(PacketTraits<Metrics>::kDoc)},
+      {std::string(PacketTraits<StereoGeometry>::kName), std::string(PacketTraits<StereoGeometry>::kDoc)},
+      {std::string(PacketTraits<Roi>::kName), std::string(PacketTraits<Roi>::kDoc)},
       {std::string(kAnyPacketType), "accepts a packet of any type (generic sinks)"},
   };
 }

@@ -1,7 +1,7 @@
 %YAML:1.0
 ---
 # Calibration of the toed-in static-target rig (share/scenes/static_target_verged.yaml), written from
-# the scene file in the layout of calib.stereo_calibrate (plugins/calib/calibration_file.hpp): both
+# the scene file in the layout of calib.stereo_calibrate (visionpipe/common/calibration_file.hpp): both
 # cameras 3478.26 px, principal point (1223.5, 1023.5), no distortion, centres 100 mm apart, each
 # turned by a = atan(0.05 / 0.95) towards the axis. OpenCV's convention p_right = R * p_left + T
 # with optical frames (x right, y down, z forward): R = rotation by 2a = 6.0256 deg about y

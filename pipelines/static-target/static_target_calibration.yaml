@@ -1,7 +1,7 @@
 %YAML:1.0
 ---
 # Calibration of the synthetic static-target rig (share/scenes/static_target.yaml), written by hand
-# from the scene file in the layout of calib.stereo_calibrate (plugins/calib/calibration_file.hpp):
+# from the scene file in the layout of calib.stereo_calibrate (visionpipe/common/calibration_file.hpp):
 # both cameras 3478.26 px (12 mm lens, 3.45 um pixels), principal point (1223.5, 1023.5), no
 # distortion, parallel, the right camera 100 mm to the right of the left one. OpenCV's convention
 # p_right = R * p_left + T, so T = (-0.1, 0, 0) m. A real rig replaces this file by the output of

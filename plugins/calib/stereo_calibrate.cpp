@@ -6,7 +6,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "calibration_file.hpp"
+#include <visionpipe/common/calibration_file.hpp>
 
 namespace visionpipe::calib {
 namespace {
@@ -142,7 +142,7 @@ void StereoCalibrate::close() {
   if (params_.zero_tangent_dist) mono_flags |= cv::CALIB_ZERO_TANGENT_DIST;
   if (params_.fix_k3) mono_flags |= cv::CALIB_FIX_K3;
 
-  StereoCalibration c;
+  common::StereoCalibration c;
   c.image_size = image_size_;
   c.K1 = cv::Mat::eye(3, 3, CV_64F);
   c.K2 = cv::Mat::eye(3, 3, CV_64F);
@@ -178,7 +178,7 @@ void StereoCalibrate::close() {
   c.board_rows = params_.board_rows;
   c.square_size_m = params_.square_size;
   baseline_m_ = cv::norm(c.T);
-  write_file_atomically(params_.output, calibration_to_yaml(c));
+  write_file_atomically(params_.output, common::calibration_to_yaml(c));
   calibrated_ = true;
 }
 

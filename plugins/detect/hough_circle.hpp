@@ -59,10 +59,10 @@
 
 #include <opencv2/core.hpp>
 
+#include <visionpipe/geometry_types.hpp>
 #include <visionpipe/visionpipe.hpp>
 
 #include "circle_fit.hpp"
-#include "stereo/stereo_geometry.hpp"
 
 namespace visionpipe::detect {
 
@@ -72,7 +72,7 @@ class HoughCircle final : public Stage {
   static constexpr std::string_view kSummary =
       "Hough circle detection on an image or inside an ROI, with sub-pixel edge refinement";
   static constexpr InputPort<Image> kImage{"image", "8-bit grey or BGR image"};
-  static constexpr InputPort<stereo::Roi> kRoi{"roi", "search only inside this rectangle", false};
+  static constexpr InputPort<Roi> kRoi{"roi", "search only inside this rectangle", false};
   static constexpr OutputPort<Detections> kDetections{"detections", "circles as boxes, strongest first"};
 
   struct Params {

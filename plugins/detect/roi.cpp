@@ -55,7 +55,7 @@ void RoiStage::process(ProcessContext& ctx) {
   const Image& image = ctx.require(kImage);
   const cv::Rect full(0, 0, image.mat.cols, image.mat.rows);
   ++frames_;
-  stereo::Roi out;
+  Roi out;
   out.camera = image.camera;
   if (params_.mode == "fixed") {
     out.rect = cv::Rect(params_.rect[0], params_.rect[1], params_.rect[2], params_.rect[3]) & full;

@@ -33,9 +33,9 @@
 #include <string>
 #include <vector>
 
+#include <visionpipe/geometry_types.hpp>
 #include <visionpipe/visionpipe.hpp>
 
-#include "stereo/stereo_geometry.hpp"
 
 namespace visionpipe::detect {
 
@@ -46,7 +46,7 @@ class RoiStage final : public Stage {
       "region of interest: a fixed rectangle or a box around the best detection, clipped to the image";
   static constexpr InputPort<Image> kImage{"image", "the image the ROI is for"};
   static constexpr InputPort<Detections> kDetections{"detections", "targets, full-image pixels (mode detection)", false};
-  static constexpr OutputPort<stereo::Roi> kRoi{"roi", "the region, clipped to the image"};
+  static constexpr OutputPort<Roi> kRoi{"roi", "the region, clipped to the image"};
 
   struct Params {
     std::string mode = "detection";

@@ -7,6 +7,7 @@
 # plugin.cpp includes a generated eval_stages.inc that includes every *_stages.hpp and calls every
 # register_<family>_stages, so adding a family never touches plugin.cpp.
 file(GLOB eval_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM eval_sources ${CMAKE_CURRENT_SOURCE_DIR}/plugin.cpp)
 file(GLOB eval_stage_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_stages.hpp)
 list(SORT eval_stage_headers)
 
@@ -28,9 +29,15 @@ ${eval_calls}}
 }  // namespace visionpipe::eval
 ")
 
-visionpipe_add_plugin(eval
-  SOURCES ${eval_sources}
-  LIBRARIES opencv_imgcodecs opencv_imgproc opencv_calib3d)
-target_include_directories(visionpipe_plugin_eval PRIVATE
-  ${CMAKE_CURRENT_BINARY_DIR}/generated
-  ${PROJECT_SOURCE_DIR}/plugins)  # "stereo/stereo_geometry.hpp" and other shared plugin headers
+# The stages are a static library so that tests call their helpers directly; the plugin is
+# plugin.cpp plus that library.
+add_library(visionpipe_eval_lib STATIC ${eval_sources})
+target_include_directories(visionpipe_eval_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(visionpipe_eval_lib PUBLIC visionpipe::sdk opencv_core
+                      PRIVATE visionpipe::plugin_common opencv_imgcodecs opencv_imgproc opencv_calib3d)
+target_compile_options(visionpipe_eval_lib PRIVATE ${VISIONPIPE_WARNINGS})
+set_target_properties(visionpipe_eval_lib PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)
+
+visionpipe_add_plugin(eval SOURCES plugin.cpp LIBRARIES visionpipe_eval_lib)
+target_include_directories(visionpipe_plugin_eval PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -3,14 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <limits>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "../stereo/pfm.hpp"
-#include "stereo_io/disparity_writer.hpp"
-#include "stereo_io/file_naming.hpp"
+#include <visionpipe/common/disparity_colormap.hpp>
+#include <visionpipe/common/file_naming.hpp>
+#include <visionpipe/common/pfm.hpp>
 
 namespace visionpipe::eval {
 namespace {
@@ -26,15 +25,6 @@ bool is_pfm(const std::string& file) {
 
 double percent(std::uint64_t part, std::uint64_t whole) {
   return whole == 0 ? 0.0 : 100.0 * static_cast<double>(part) / static_cast<double>(whole);
-}
-
-// Every non-finite value of a CV_32FC1 map becomes `value`.
-void replace_non_finite(cv::Mat& values, float value) {
-  for (int y = 0; y < values.rows; ++y) {
-    float* v = values.ptr<float>(y);
-    for (int x = 0; x < values.cols; ++x)
-      if (!std::isfinite(v[x])) v[x] = value;
-  }
 }
 
 }  // namespace
@@ -83,7 +73,7 @@ cv::Mat resize_ground_truth(const cv::Mat& gt, cv::Size size) {
   CV_Assert(gt.type() == CV_32FC1 && !gt.empty());
   if (gt.size() == size) return gt.clone();
   cv::Mat out;
-  // Nearest neighbour: no interpolated disparities across depth edges, NaN (unknown) stays NaN.
+  // Nearest neighbour: no interpolated disparities across depth edges, unknown (non-finite) stays so.
   cv::resize(gt, out, size, 0, 0, cv::INTER_NEAREST);
   out *= static_cast<double>(size.width) / static_cast<double>(gt.cols);
   return out;
@@ -136,12 +126,12 @@ void DisparityEval::Params::declare(ParamBinder<Params>& b) {
       .output_path();
   b.field("ground_truth_filename", &Params::ground_truth_filename,
           "file name stem of the ground-truth image; {index} or {index:06} is the frame index")
-      .check(stereo_io::stem_pattern_check());
+      .check(common::stem_pattern_check());
   b.field("error_filename", &Params::error_filename,
           "file name stem of the error image; {index} or {index:06} is the frame index")
-      .check(stereo_io::stem_pattern_check());
+      .check(common::stem_pattern_check());
   b.field("colormap", &Params::colormap, "colour map of the ground-truth image (as io.disparity_writer's)")
-      .choices({"turbo", "jet", "inferno", "magma", "plasma", "viridis", "bone", "gray"});
+      .choices(common::disparity_colormap_names());
   b.field("max_disparity", &Params::max_disparity,
           "top of the ground-truth image's colour scale; 0 = the scored map's searched range (as io.disparity_writer)")
       .unit("px").range(0, 1e5);
@@ -174,16 +164,11 @@ cv::Mat DisparityEval::load_ground_truth(const std::string& file, double scale) 
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec))
     VP_THROW("ground truth '" << file << "' does not exist or is not a file");
+  // "No value" by format: a PFM's non-finite values (the codec reads them as Disparity::kInvalid;
+  // a 0 there is a disparity, a point at infinity); an integer image's 0, Middlebury's rule for its
+  // PNG/PGM ground truth (disparity * scale, 0 = unknown).
+  if (is_pfm(file)) return common::read_pfm(file);
   cv::Mat gt;
-  if (is_pfm(file)) {
-    gt = stereo::pfm::read(file);
-    for (int y = 0; y < gt.rows; ++y) {
-      float* g = gt.ptr<float>(y);
-      for (int x = 0; x < gt.cols; ++x)
-        if (!std::isfinite(g[x]) || g[x] == 0.f) g[x] = std::numeric_limits<float>::quiet_NaN();
-    }
-    return gt;
-  }
   const cv::Mat raw = cv::imread(file, cv::IMREAD_UNCHANGED);
   if (raw.empty()) VP_THROW("ground truth '" << file << "' is not an image OpenCV can read (PGM, PNG or PFM expected)");
   if (raw.channels() != 1)
@@ -192,8 +177,7 @@ cv::Mat DisparityEval::load_ground_truth(const std::string& file, double scale) 
     VP_THROW("ground truth '" << file << "' has depth " << cv::depthToString(raw.depth())
                               << "; an integer disparity image is 8 or 16 bit (use PFM for floats)");
   raw.convertTo(gt, CV_32F, 1.0 / scale);
-  // 0 = unknown: mark before scaling could blur it (0 / scale is still 0, but keep it explicit).
-  gt.setTo(std::numeric_limits<float>::quiet_NaN(), raw == 0);
+  gt.setTo(Disparity::kInvalid, raw == 0);
   return gt;
 }
 
@@ -264,7 +248,7 @@ DisparityEval::Truth DisparityEval::truth_at(const cv::Mat& gt, cv::Size size, s
 void DisparityEval::write_images(const Disparity& disparity, const Truth& truth, std::uint64_t frame) {
   auto write_png = [&](const std::string& pattern, const cv::Mat& bgr) {
     const std::filesystem::path file =
-        std::filesystem::path(params_.directory) / (stereo_io::expand_stem(pattern, frame) + ".png");
+        std::filesystem::path(params_.directory) / (common::expand_stem(pattern, frame) + ".png");
     std::vector<unsigned char> bytes;
     if (!cv::imencode(".png", bgr, bytes)) VP_THROW("frame " << frame << ": PNG encoding of '" << file.string() << "' failed");
     try {
@@ -275,12 +259,12 @@ void DisparityEval::write_images(const Disparity& disparity, const Truth& truth,
     ++images_written_;
   };
   if (params_.images == "ground_truth" || params_.images == "both") {
-    // The ground truth as a map of the scored map's range, so the writer's range rule applies.
+    // The ground truth as a map of the scored map's range, so the writer's range rule applies;
+    // unknown pixels are not finite, so black.
     Disparity as_map = disparity;
-    as_map.values = truth.gt.clone();
-    replace_non_finite(as_map.values, Disparity::kInvalid);  // unknown -> no value (black)
+    as_map.values = truth.gt;
     write_png(params_.ground_truth_filename,
-              stereo_io::DisparityWriter::colorize(as_map, params_.max_disparity, params_.colormap));
+              common::colorize_disparity(as_map, params_.max_disparity, params_.colormap));
   }
   if (params_.images == "error" || params_.images == "both")
     write_png(params_.error_filename, render_error_image(disparity.values, truth.gt,
@@ -302,9 +286,7 @@ void DisparityEval::process(ProcessContext& ctx) {
                         << "' and the ground_truth input; use one (ground_truth: \"\" to take the input's)");
     if (gt_packet->values.type() != CV_32FC1 || gt_packet->values.empty())
       VP_THROW("frame " << frame << ": the ground_truth input is not a CV_32FC1 disparity map");
-    cv::Mat gt = gt_packet->values.clone();
-    replace_non_finite(gt, std::numeric_limits<float>::quiet_NaN());  // no value = unknown
-    packet_truth = truth_at(gt, size, frame, "input");
+    packet_truth = truth_at(gt_packet->values, size, frame, "input");  // non-finite = unknown
     truth = &packet_truth;
   } else {
     if (file_gt_.empty())

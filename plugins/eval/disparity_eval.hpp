@@ -3,8 +3,8 @@
 // Purpose: bad-pixel percentages at 0.5 / 1 / 2 / 4 px, mean absolute error and density, over all
 //          pixels with known ground truth and over each evaluation mask. Conventions (Middlebury
 //          v2, and the shared data's README): a pixel is bad when |d - gt| > threshold; a pixel
-//          without a disparity (Disparity::kInvalid) counts as bad; ground truth 0 means unknown
-//          and is excluded (for PFM ground truth, non-finite values too). The mean absolute error
+//          without a disparity (Disparity::kInvalid) counts as bad; unknown ground truth is
+//          excluded (PGM/PNG: 0; PFM: non-finite values, common/pfm.hpp). The mean absolute error
 //          is over the pixels that have a disparity (density says how many those are).
 //          Ground truth, one of:
 //            - the file `ground_truth`: an integer image (PGM/PNG, 8 or 16 bit, one channel)
@@ -86,11 +86,11 @@ struct DisparityCounts {
   void report(const std::string& prefix, std::map<std::string, double>& out) const;
 };
 
-// Scores `disparity` against `gt` (float px, non-finite or 0 = unknown) within `mask` (CV_8U,
+// Scores `disparity` against `gt` (float px, non-finite = unknown) within `mask` (CV_8U,
 // 255 = evaluated; empty = every pixel). Exposed for tests.
 DisparityCounts score_disparity(const cv::Mat& disparity, const cv::Mat& gt, const cv::Mat& mask);
 
-// Ground truth (float px, NaN = unknown) resampled to `size`: nearest neighbour, values times
+// Ground truth (float px, non-finite = unknown) resampled to `size`: nearest neighbour, values times
 // size.width / gt.cols. Exposed for tests.
 cv::Mat resize_ground_truth(const cv::Mat& gt, cv::Size size);
 // A mask resampled to `size` with nearest neighbour (its values are kept exactly).
@@ -134,7 +134,8 @@ class DisparityEval final : public Stage {
   void process(ProcessContext& ctx) override;
   Metrics metrics() const override;
 
-  // Ground truth in float px (unknown = NaN), from an integer image with a scale or a PFM.
+  // Ground truth in float px (unknown = Disparity::kInvalid), from an integer image with a scale
+  // (0 = unknown) or a PFM (non-finite = unknown).
   static cv::Mat load_ground_truth(const std::string& file, double scale);
   // A checked evaluation mask (see the top of this file); an empty expected_size skips the size check.
   static cv::Mat load_mask(const std::string& file, cv::Size expected_size, const std::string& gt_file);
@@ -142,7 +143,7 @@ class DisparityEval final : public Stage {
  private:
   // Ground truth and masks at one size.
   struct Truth {
-    cv::Mat gt;                   // float px, NaN = unknown
+    cv::Mat gt;                   // float px, non-finite = unknown
     std::vector<cv::Mat> masks;   // empty Mat for the unmasked set first
   };
   Truth truth_at(const cv::Mat& gt, cv::Size size, std::uint64_t frame, const std::string& gt_name) const;

@@ -1,6 +1,5 @@
-# geometry: triangulators (geometry.triangulate_*), geometry.stereo_calibration and io.positions_writer.
-# geometry.stereo_calibration reads calibration files with the calib plugin's reader, compiled in here
-# too (plugins are separate modules and do not link each other), as the stereo plugin does.
+# geometry: triangulators (geometry.triangulate_*) and geometry.stereo_calibration (the calibration
+# file reader is the common library's).
 # The maths is a static library so that tests and the benchmark can call it directly.
 find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d)
 add_library(visionpipe_geometry_lib STATIC triangulation.cpp)
@@ -12,9 +11,5 @@ set_target_properties(visionpipe_geometry_lib PROPERTIES
 
 visionpipe_add_plugin(geometry
   SOURCES triangulate_disparity.cpp triangulate_pixel_offset.cpp triangulate_general.cpp
-          stereo_calibration.cpp positions_writer.cpp plugin.cpp
-          ${PROJECT_SOURCE_DIR}/plugins/calib/calibration_file.cpp
-  LIBRARIES visionpipe_geometry_lib opencv_calib3d nlohmann_json::nlohmann_json)
-# stereo/stereo_geometry.hpp: the packet types shared with the stereo plugin.
-target_include_directories(visionpipe_plugin_geometry PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
-target_include_directories(visionpipe_geometry_lib PUBLIC ${PROJECT_SOURCE_DIR}/plugins)
+          stereo_calibration.cpp plugin.cpp
+  LIBRARIES visionpipe_geometry_lib visionpipe::plugin_common opencv_calib3d)

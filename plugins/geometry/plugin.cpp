@@ -1,16 +1,12 @@
-#include "positions_writer.hpp"
 #include "stereo_calibration.hpp"
-#include "stereo/stereo_geometry.hpp"
 #include "triangulate_disparity.hpp"
 #include "triangulate_general.hpp"
 #include "triangulate_pixel_offset.hpp"
 
 VISIONPIPE_PLUGIN("geometry", "0.1.0",
-                  "triangulation: from disparity, pixel-offset least squares, general two-view; calibration as geometry; positions writer") {
-  visionpipe::stereo::add_packet_types(registrar);
+                  "triangulation: from disparity, pixel-offset least squares, general two-view; calibration as geometry") {
   registrar.add<visionpipe::geometry::TriangulateDisparity>();
   registrar.add<visionpipe::geometry::TriangulatePixelOffset>();
   registrar.add<visionpipe::geometry::TriangulateGeneral>();
   registrar.add<visionpipe::geometry::StereoCalibrationStage>();
-  registrar.add<visionpipe::geometry::PositionsWriter>();
 }

@@ -6,7 +6,7 @@
 //          two target centres) need the calibration — K1, D1, K2, D2, R, T — but not rectified
 //          images; stereo.rectify would remap two full images every frame for nothing. This stage
 //          reads the same files as stereo.rectify (ours from calib.stereo_calibrate, or OpenCV's
-//          intrinsics.yml + extrinsics.yml; plugins/calib/calibration_file.hpp) at open(), checks
+//          intrinsics.yml + extrinsics.yml; visionpipe/common/calibration_file.hpp) at open(), checks
 //          every frame's pair against the calibrated size, and emits the geometry: the original
 //          calibration, plus the Bouguet rectification (cv::stereoRectify for `alpha`) in P1, P2,
 //          Q, R1, R2 so that the packet is complete. The camera names are the images' names.
@@ -35,10 +35,10 @@
 #include <memory>
 #include <string>
 
+#include <visionpipe/geometry_types.hpp>
 #include <visionpipe/visionpipe.hpp>
 
-#include "calib/calibration_file.hpp"
-#include "stereo/stereo_geometry.hpp"
+#include <visionpipe/common/calibration_file.hpp>
 
 namespace visionpipe::geometry {
 
@@ -49,7 +49,7 @@ class StereoCalibrationStage final : public Stage {
       "a stereo calibration file as stereo.geometry (K, D, R, T and P1/P2/Q), no image resampled";
   static constexpr InputPort<Image> kLeft{"left", "raw left image (its size and camera name)"};
   static constexpr InputPort<Image> kRight{"right", "raw right image (its size and camera name)"};
-  static constexpr OutputPort<stereo::StereoGeometry> kGeometry{"geometry", "the calibration of the pair"};
+  static constexpr OutputPort<StereoGeometry> kGeometry{"geometry", "the calibration of the pair"};
 
   struct Params {
     std::string calibration;
@@ -70,8 +70,8 @@ class StereoCalibrationStage final : public Stage {
  private:
   void build(cv::Size image_size, const std::string& left_camera, const std::string& right_camera);
   Params params_;
-  calib::StereoCalibration calibration_;
-  std::shared_ptr<const stereo::StereoGeometry> geometry_;
+  common::StereoCalibration calibration_;
+  std::shared_ptr<const StereoGeometry> geometry_;
   std::uint64_t frames_ = 0;
 };
 

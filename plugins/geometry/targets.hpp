@@ -6,9 +6,9 @@
 #include <numeric>
 #include <vector>
 
+#include <visionpipe/geometry_types.hpp>
 #include <visionpipe/visionpipe.hpp>
 
-#include "stereo/stereo_geometry.hpp"
 
 namespace visionpipe::geometry {
 
@@ -27,7 +27,7 @@ inline std::vector<size_t> best_first(const Detections& detections, size_t limit
 }
 
 // The rectified part of a stereo.geometry packet must be usable before anything is triangulated.
-inline void check_rectified_geometry(const stereo::StereoGeometry& g, std::uint64_t frame) {
+inline void check_rectified_geometry(const StereoGeometry& g, std::uint64_t frame) {
   if (!(g.focal_px > 0) || !(g.baseline_m > 0))
     VP_THROW("frame " << frame << ": stereo geometry has focal " << g.focal_px << " px and baseline "
                       << g.baseline_m << " m; both must be positive (is the geometry from stereo.rectify?)");

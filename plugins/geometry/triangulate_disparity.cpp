@@ -85,7 +85,7 @@ TriangulateDisparity::RegionResult TriangulateDisparity::measure_region(const cv
 void TriangulateDisparity::process(ProcessContext& ctx) {
   const Disparity& disparity = ctx.require(kDisparity);
   const Detections& detections = ctx.require(kDetections);
-  const stereo::StereoGeometry& geometry = ctx.require(kGeometry);
+  const StereoGeometry& geometry = ctx.require(kGeometry);
   if (disparity.values.type() != CV_32FC1)
     VP_THROW("frame " << ctx.frame_index() << ": disparity must be CV_32FC1 (float pixels), got type "
                       << cv::typeToString(disparity.values.type()));

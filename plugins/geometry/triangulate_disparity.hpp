@@ -46,9 +46,9 @@
 #include <string>
 #include <vector>
 
+#include <visionpipe/geometry_types.hpp>
 #include <visionpipe/visionpipe.hpp>
 
-#include "stereo/stereo_geometry.hpp"
 #include "triangulation.hpp"
 
 namespace visionpipe::geometry {
@@ -60,7 +60,7 @@ class TriangulateDisparity final : public Stage {
       "3-D target positions from a robust statistic of the disparities inside each target region";
   static constexpr InputPort<Disparity> kDisparity{"disparity", "left-view disparity of the rectified pair"};
   static constexpr InputPort<Detections> kDetections{"detections", "target regions in left rectified pixels"};
-  static constexpr InputPort<stereo::StereoGeometry> kGeometry{"geometry", "geometry of the rectified pair"};
+  static constexpr InputPort<StereoGeometry> kGeometry{"geometry", "geometry of the rectified pair"};
   static constexpr OutputPort<Points3D> kPoints{"points", "target positions, left rectified frame, metres"};
   static constexpr OutputPort<Metrics> kMetrics{"metrics", "per-frame counts and the best target's disparity"};
 

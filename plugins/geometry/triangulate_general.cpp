@@ -23,7 +23,7 @@ TriangulateGeneral::TriangulateGeneral(const Params& params)
 void TriangulateGeneral::process(ProcessContext& ctx) {
   const Detections& left = ctx.require(kLeft);
   const Detections& right = ctx.require(kRight);
-  const stereo::StereoGeometry& g = ctx.require(kGeometry);
+  const StereoGeometry& g = ctx.require(kGeometry);
   ++frames_;
   if (!(g.K1(0, 0) > 0) || !(g.K1(1, 1) > 0) || !(g.K2(0, 0) > 0) || !(g.K2(1, 1) > 0) || !(cv::norm(g.T) > 0))
     VP_THROW("frame " << ctx.frame_index() << ": the stereo geometry has no usable calibration (K1 focal "

@@ -31,9 +31,9 @@
 #include <cstdint>
 #include <string>
 
+#include <visionpipe/geometry_types.hpp>
 #include <visionpipe/visionpipe.hpp>
 
-#include "stereo/stereo_geometry.hpp"
 #include "triangulation.hpp"
 
 namespace visionpipe::geometry {
@@ -45,7 +45,7 @@ class TriangulateGeneral final : public Stage {
       "closed-form two-view triangulation for non-rectified cameras from R, T and focal lengths";
   static constexpr InputPort<Detections> kLeft{"left", "target in the unrectified left image"};
   static constexpr InputPort<Detections> kRight{"right", "target in the unrectified right image"};
-  static constexpr InputPort<stereo::StereoGeometry> kGeometry{"geometry", "calibration K, D, R, T"};
+  static constexpr InputPort<StereoGeometry> kGeometry{"geometry", "calibration K, D, R, T"};
   static constexpr OutputPort<Points3D> kPoints{"points", "the target in the left camera frame, metres"};
 
   struct Params {

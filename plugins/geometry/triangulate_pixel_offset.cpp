@@ -23,7 +23,7 @@ void TriangulatePixelOffset::Params::declare(ParamBinder<Params>& b) {
 }
 
 std::optional<cv::Point2d> TriangulatePixelOffset::full_image_center(const Detections& detections,
-                                                                     const stereo::Roi* roi,
+                                                                     const Roi* roi,
                                                                      const cv::Size& image_size,
                                                                      const char* side,
                                                                      std::uint64_t frame) const {
@@ -50,7 +50,7 @@ std::optional<cv::Point2d> TriangulatePixelOffset::full_image_center(const Detec
 void TriangulatePixelOffset::process(ProcessContext& ctx) {
   const Detections& left = ctx.require(kLeft);
   const Detections& right = ctx.require(kRight);
-  const stereo::StereoGeometry& geometry = ctx.require(kGeometry);
+  const StereoGeometry& geometry = ctx.require(kGeometry);
   const auto left_roi = ctx.get(kLeftRoi);
   const auto right_roi = ctx.get(kRightRoi);
   const bool rectified = params_.projection == "rectified";

@@ -45,9 +45,9 @@
 #include <optional>
 #include <string>
 
+#include <visionpipe/geometry_types.hpp>
 #include <visionpipe/visionpipe.hpp>
 
-#include "stereo/stereo_geometry.hpp"
 #include "triangulation.hpp"
 
 namespace visionpipe::geometry {
@@ -59,9 +59,9 @@ class TriangulatePixelOffset final : public Stage {
       "paper's pixel-offset method: ROI-local centres plus ROI offsets, least squares from P1 and P2";
   static constexpr InputPort<Detections> kLeft{"left", "target in the left image (ROI-local with left_roi)"};
   static constexpr InputPort<Detections> kRight{"right", "target in the right image (ROI-local with right_roi)"};
-  static constexpr InputPort<stereo::Roi> kLeftRoi{"left_roi", "ROI of the left detection", false};
-  static constexpr InputPort<stereo::Roi> kRightRoi{"right_roi", "ROI of the right detection", false};
-  static constexpr InputPort<stereo::StereoGeometry> kGeometry{"geometry", "projection matrices of the pair"};
+  static constexpr InputPort<Roi> kLeftRoi{"left_roi", "ROI of the left detection", false};
+  static constexpr InputPort<Roi> kRightRoi{"right_roi", "ROI of the right detection", false};
+  static constexpr InputPort<StereoGeometry> kGeometry{"geometry", "projection matrices of the pair"};
   static constexpr OutputPort<Points3D> kPoints{"points", "the target's position, metres"};
   static constexpr OutputPort<Metrics> kMetrics{"metrics", "residual, row difference and disparity of the pair"};
 
@@ -84,7 +84,7 @@ class TriangulatePixelOffset final : public Stage {
 
  private:
   // Full-image pixel centre of the best detection, or none (no detection, empty ROI).
-  std::optional<cv::Point2d> full_image_center(const Detections& detections, const stereo::Roi* roi,
+  std::optional<cv::Point2d> full_image_center(const Detections& detections, const Roi* roi,
                                                const cv::Size& image_size, const char* side,
                                                std::uint64_t frame) const;
   Params params_;

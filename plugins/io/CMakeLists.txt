@@ -1,4 +1,7 @@
+# io: sources and sinks. The stereo writers (io.disparity_writer, io.points_writer) and
+# io.positions_writer live here with the other io.* stages; their shared code (PFM, colour map,
+# file naming) is the common library's.
 visionpipe_add_plugin(io
   SOURCES common.cpp image_sequence.cpp video.cpp image_writer.cpp metrics_writer.cpp plugin.cpp
-          labelled_images.cpp labelled_image_writer.cpp
-  LIBRARIES opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json)
+          labelled_images.cpp labelled_image_writer.cpp disparity_writer.cpp points_writer.cpp positions_writer.cpp
+  LIBRARIES visionpipe::plugin_common opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json)

@@ -2,7 +2,7 @@
 # The renderer and scene code form a static library so that tests and the benchmark can use the
 # classes directly; the plugin is that library plus the stages.
 add_library(visionpipe_sim_lib STATIC
-  camera_model.cpp scene_loader.cpp trajectory.cpp renderer.cpp simulator.cpp pfm.cpp dataset_format.cpp)
+  camera_model.cpp scene_loader.cpp trajectory.cpp renderer.cpp simulator.cpp dataset_format.cpp)
 target_include_directories(visionpipe_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(visionpipe_sim_lib PUBLIC visionpipe::sdk opencv_core yaml-cpp
                       PRIVATE opencv_imgcodecs nlohmann_json::nlohmann_json)
@@ -13,7 +13,8 @@ set_target_properties(visionpipe_sim_lib PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)
 
 visionpipe_add_plugin(sim SOURCES scene_stage.cpp dataset_writer.cpp plugin.cpp
-                      LIBRARIES visionpipe_sim_lib opencv_imgcodecs nlohmann_json::nlohmann_json)
+                      LIBRARIES visionpipe_sim_lib visionpipe::plugin_common opencv_imgcodecs
+                                nlohmann_json::nlohmann_json)
 
 # sim.detection_samples: the detection-sample generator is its own static library so that its tests
 # and benchmark can call it directly; the stage joins the sim plugin.

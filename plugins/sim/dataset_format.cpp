@@ -41,7 +41,7 @@ std::string calibration_json(const RigCalibration& rig, std::uint64_t frames) {
         {"pixels", "origin at the centre of the top-left pixel"},
         {"images", "images/<camera>/<frame:06>.png, 8-bit BGR or grey"},
         {"depth", "depth/<camera>/<frame:06>.pfm, float32 z-depth in metres, 0 = no surface"},
-        {"disparity", "disparity/<left>_<right>/<frame:06>.pfm, float32 pixels of the left view, -inf = none; x_right = x_left - d"},
+        {"disparity", "disparity/<left>_<right>/<frame:06>.pfm, float32 pixels of the left view, +inf = none; x_right = x_left - d"},
         {"truth", "truth/<frame:06>.json; transforms map from -> to: p_to = R p_from + t (R row-major)"}}},
       {"cameras", cameras},
       {"pairs", pairs}};

@@ -6,7 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "dataset_format.hpp"
-#include "pfm.hpp"
+#include <visionpipe/common/pfm.hpp>
 
 namespace visionpipe::sim {
 namespace {
@@ -68,7 +68,7 @@ void DatasetWriter::process(ProcessContext& ctx) {
     if (depth) {
       if (depth->mat.type() != CV_32FC1)
         VP_THROW("input " << kDepth[c].name << " must be a CV_32FC1 depth map, got type " << depth->mat.type());
-      write(folder_ / "depth" / rig.cameras[c].name / frame_name(truth.frame, "pfm"), encode_pfm(depth->mat));
+      write(folder_ / "depth" / rig.cameras[c].name / frame_name(truth.frame, "pfm"), common::encode_pfm(depth->mat));
     }
   }
   for (size_t p = 0; p < kMaxPairs; ++p) {
@@ -79,7 +79,7 @@ void DatasetWriter::process(ProcessContext& ctx) {
                         << " stereo pair(s)");
     const PairCalibration& pair = rig.pairs[p];
     write(folder_ / "disparity" / (pair.left + "_" + pair.right) / frame_name(truth.frame, "pfm"),
-          encode_pfm(disparity->values));
+          common::encode_pfm(disparity->values));
   }
   write(folder_ / "truth" / frame_name(truth.frame, "json"), truth_json(truth));
   ++frames_;

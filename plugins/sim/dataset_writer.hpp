@@ -16,10 +16,10 @@
 //   <folder>/dataset.json                     calibration, conventions, frame count (written at close)
 //   <folder>/images/<camera>/<f>.png          8-bit BGR or grey
 //   <folder>/depth/<camera>/<f>.pfm           float32 z-depth in metres, 0 = no surface
-//   <folder>/disparity/<left>_<right>/<f>.pfm float32 pixels, -inf = no surface, x_right = x_left - d
+//   <folder>/disparity/<left>_<right>/<f>.pfm float32 pixels, +inf = no surface, x_right = x_left - d
 //   <folder>/truth/<f>.json                   poses, target positions/boxes, IMU, pressure
-// JSON fields: dataset_format.hpp; PFM: pfm.hpp. Every file is written to a temporary name and
-// renamed, so an interrupted run leaves only complete files.
+// JSON fields: dataset_format.hpp; PFM: visionpipe/common/pfm.hpp. Every file is written to a
+// temporary name and renamed, so an interrupted run leaves only complete files.
 //
 //   - id: save
 //     stage: sim.dataset_writer

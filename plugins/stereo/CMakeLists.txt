@@ -7,9 +7,17 @@ target_compile_options(visionpipe_stereo_gc_lib PRIVATE ${VISIONPIPE_WARNINGS})
 set_target_properties(visionpipe_stereo_gc_lib PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)
 
-# The rectify stage reads calibration files with the calib plugin's reader, compiled in here too
-# (plugins are separate modules and do not link each other).
+# What the matchers share (input preparation, ROI, the working-distance arithmetic) is a static
+# library too, so that tests call the formulas without compiling plugin sources.
+add_library(visionpipe_stereo_matcher_lib STATIC matcher_common.cpp)
+target_include_directories(visionpipe_stereo_matcher_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(visionpipe_stereo_matcher_lib PUBLIC visionpipe::sdk opencv_core opencv_calib3d
+                      PRIVATE opencv_imgproc opencv_ximgproc)
+target_compile_options(visionpipe_stereo_matcher_lib PRIVATE ${VISIONPIPE_WARNINGS})
+set_target_properties(visionpipe_stereo_matcher_lib PROPERTIES
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)
+
 visionpipe_add_plugin(stereo
-  SOURCES rectify.cpp matcher_common.cpp bm.cpp sgbm.cpp wls_filter.cpp gc.cpp plugin.cpp
-          ${CMAKE_CURRENT_SOURCE_DIR}/../calib/calibration_file.cpp
-  LIBRARIES visionpipe_stereo_gc_lib opencv_calib3d opencv_imgproc opencv_ximgproc)
+  SOURCES rectify.cpp bm.cpp sgbm.cpp wls_filter.cpp gc.cpp plugin.cpp
+  LIBRARIES visionpipe_stereo_gc_lib visionpipe_stereo_matcher_lib visionpipe::plugin_common
+            opencv_calib3d opencv_imgproc opencv_ximgproc)

@@ -10,9 +10,8 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 
+#include <visionpipe/geometry_types.hpp>
 #include <visionpipe/visionpipe.hpp>
-
-#include "stereo_geometry.hpp"
 
 namespace visionpipe::stereo {
 

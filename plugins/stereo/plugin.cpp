@@ -2,11 +2,9 @@
 #include "gc.hpp"
 #include "rectify.hpp"
 #include "sgbm.hpp"
-#include "stereo_geometry.hpp"
 #include "wls_filter.hpp"
 
 VISIONPIPE_PLUGIN("stereo", "0.1.0", "stereo rectification, BM / SGBM (OpenCV) and graph-cut matching, WLS filtering") {
-  visionpipe::stereo::add_packet_types(registrar);
   registrar.add<visionpipe::stereo::Rectify>();
   registrar.add<visionpipe::stereo::BlockMatcher>();
   registrar.add<visionpipe::stereo::SemiGlobalMatcher>();

@@ -1,9 +1,9 @@
 #include "rectify.hpp"
 
-#include "geometry_from_calibration.hpp"
-
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+
+#include <visionpipe/common/stereo_calibration.hpp>
 
 namespace visionpipe::stereo {
 namespace {
@@ -18,12 +18,7 @@ int interpolation_flag(const std::string& name) {
 }  // namespace
 
 void Rectify::Params::declare(ParamBinder<Params>& b) {
-  b.field("calibration", &Params::calibration,
-          "stereo calibration file: ours (calib.stereo_calibrate) or OpenCV's intrinsics.yml")
-      .path().required();
-  b.field("extrinsics", &Params::extrinsics,
-          "OpenCV's extrinsics.yml (R, T) when `calibration` has none; empty = extrinsics.yml beside it")
-      .path();
+  common::declare_calibration_file_params(b);
   b.field("alpha", &Params::alpha,
           "free scaling: 0 = only valid pixels, 1 = every source pixel kept, -1 = OpenCV's default")
       .range(-1, 1);
@@ -35,11 +30,6 @@ void Rectify::Params::declare(ParamBinder<Params>& b) {
           "CALIB_ZERO_DISPARITY: both views share the principal point (points at infinity have d = 0)");
   b.field("interpolation", &Params::interpolation, "remap interpolation")
       .choices({"nearest", "linear", "cubic", "lanczos4"});
-  b.field("translation_scale", &Params::translation_scale,
-          "metres per unit of T in the file: 1 for calib.stereo_calibrate's files; the square size in "
-          "metres for OpenCV's stereo_calib sample files")
-      .range(1e-9, 1e9);
-  b.field("frame", &Params::frame, "coordinate frame name of the rectified left camera").check(checks::non_empty());
   b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
     if ((p.output_width == 0) != (p.output_height == 0))
       issues.push_back({p.output_width == 0 ? "output_width" : "output_height",
@@ -48,7 +38,7 @@ void Rectify::Params::declare(ParamBinder<Params>& b) {
 }
 
 void Rectify::open(const OpenContext&) {
-  calibration_ = calib::load_stereo_calibration(params_.calibration, params_.extrinsics);
+  calibration_ = common::load_stereo_calibration(params_.calibration, params_.extrinsics);
   image_size_ = {};
   geometry_.reset();
   frames_ = 0;
@@ -72,7 +62,7 @@ void Rectify::build(cv::Size image_size) {
   const double focal_px = P1.at<double>(0, 0);
   // P2(0,3) = -f * baseline along the rectified x axis (Bouguet puts the whole baseline there).
   const double baseline_m = focal_px > 0 ? std::abs(P2.at<double>(0, 3)) / focal_px : cv::norm(T);
-  geometry_ = geometry_from_calibration(calibration_, T, {R1, R2, P1, P2, Q, valid_left, valid_right}, out_size,
+  geometry_ = common::geometry_from_calibration(calibration_, T, {R1, R2, P1, P2, Q, valid_left, valid_right}, out_size,
                                         image_size, baseline_m, params_.frame);
   image_size_ = image_size;
 }
@@ -81,7 +71,7 @@ void Rectify::process(ProcessContext& ctx) {
   const Image& left = ctx.require(kLeftIn);
   const Image& right = ctx.require(kRightIn);
   const std::uint64_t frame = ctx.frame_index();
-  check_calibrated_pair(left, right, frame);
+  common::check_calibrated_pair(left, right, frame);
   if (image_size_.empty()) build(left.mat.size());
   if (left.mat.size() != image_size_)
     VP_THROW("frame " << frame << ": images are " << left.mat.cols << "x" << left.mat.rows << " but the calibration '"

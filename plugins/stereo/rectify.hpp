@@ -2,7 +2,7 @@
 //
 // Purpose: makes epipolar lines horizontal so that the matchers can search along rows. The
 //          calibration is read at open() (ours from calib.stereo_calibrate, or OpenCV's
-//          intrinsics.yml + extrinsics.yml; see plugins/calib/calibration_file.hpp), the
+//          intrinsics.yml + extrinsics.yml; see visionpipe/common/calibration_file.hpp), the
 //          rectification is computed with cv::stereoRectify for `alpha` and the output size, and
 //          the undistort-rectify maps are built once (cv::initUndistortRectifyMap, fixed-point
 //          CV_16SC2 maps) and reused for every frame (cv::remap). When the file gives no image
@@ -11,7 +11,7 @@
 //          calibrating run's alpha; this stage's alpha and size decide.
 // Ports:   in  left (image), right (image)        raw camera images, the calibrated size
 //          out left (image), right (image)        rectified images (same type; camera names kept)
-//              geometry (stereo.geometry)         P1 P2 Q baseline focal ... (stereo_geometry.hpp),
+//              geometry (stereo.geometry)         P1 P2 Q baseline focal ... (visionpipe/types.hpp),
 //                                                 the same shared value every frame
 // Params:  calibration        path            calibration file (ours, or OpenCV's intrinsics.yml) required
 //          extrinsics         path            OpenCV's extrinsics.yml when `calibration` has no
@@ -44,10 +44,10 @@
 
 #include <opencv2/core.hpp>
 
+#include <visionpipe/geometry_types.hpp>
 #include <visionpipe/visionpipe.hpp>
 
-#include "../calib/calibration_file.hpp"
-#include "stereo_geometry.hpp"
+#include <visionpipe/common/calibration_file.hpp>
 
 namespace visionpipe::stereo {
 
@@ -88,7 +88,7 @@ class Rectify final : public Stage {
   void build(cv::Size image_size);
 
   Params params_;
-  calib::StereoCalibration calibration_;
+  common::StereoCalibration calibration_;
   cv::Size image_size_;  // input size the maps are for; empty until built
   cv::Mat map_left_x_, map_left_y_, map_right_x_, map_right_y_;
   std::shared_ptr<const StereoGeometry> geometry_;

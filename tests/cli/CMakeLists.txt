@@ -7,12 +7,12 @@ endif()
 visionpipe_add_test(cli_test SOURCES cli_test.cpp process.cpp)
 add_dependencies(cli_test visionpipe visionpipe_plugin_io visionpipe_plugin_image)
 
-# `visionpipe compare` on a synthetic stereo pair (stereo, stereo_io and eval plugins); renders the
+# `visionpipe compare` on a synthetic stereo pair (stereo, io and eval plugins); renders the
 # report with Debian's chromium.
-if(TARGET visionpipe_plugin_stereo AND TARGET visionpipe_plugin_stereo_io AND TARGET visionpipe_plugin_eval)
+if(TARGET visionpipe_plugin_stereo AND TARGET visionpipe_plugin_eval)
   visionpipe_add_test(compare_test SOURCES compare_test.cpp process.cpp LIBRARIES opencv_imgcodecs opencv_imgproc)
   add_dependencies(compare_test visionpipe visionpipe_plugin_io visionpipe_plugin_image visionpipe_plugin_stereo
-                   visionpipe_plugin_stereo_io visionpipe_plugin_eval)
+                   visionpipe_plugin_eval)
 endif()
 
 # `visionpipe schema` against a real draft-07 validator, as an editor would use it. Debian's

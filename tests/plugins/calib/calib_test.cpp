@@ -6,10 +6,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <visionpipe/common/calibration_file.hpp>
+#include <visionpipe/geometry_types.hpp>
+#include <visionpipe/io.hpp>
+
 #include "../stage_test_support.hpp"
 #include "../stereo/stereo_test_data.hpp"
-#include "calib/calibration_file.hpp"
-#include "stereo/stereo_geometry.hpp"
 
 namespace {
 
@@ -125,7 +127,7 @@ TEST(StereoCalibrate, RectifiedSampleViewsHaveAlignedRows) {
             << " px, rectified <= " << worst_mean_dy << " px\n";
   EXPECT_LT(worst_mean_dy, 0.5);
   EXPECT_LT(worst_mean_dy * 2, best_raw_mean_dy);
-  const auto geometry = rectify.outputs_as<visionpipe::stereo::StereoGeometry>("geometry");
+  const auto geometry = rectify.outputs_as<visionpipe::StereoGeometry>("geometry");
   ASSERT_EQ(geometry.size(), 3u);
   EXPECT_EQ(geometry[0].get(), geometry[2].get()) << "one shared geometry value for every frame";
   EXPECT_NEAR(geometry[0]->baseline_m, cv::norm(geometry[0]->T), 1e-9);
@@ -194,7 +196,7 @@ TEST(CalibrationFile, ReadsOpenCvsIntrinsicsAndExtrinsicsPair) {
   ScratchDir dir;
   fs::copy_file(intrinsics, dir / "intrinsics.yml");
   write_opencv_extrinsics(dir / "extrinsics.yml");
-  const auto c = visionpipe::calib::load_stereo_calibration(dir / "intrinsics.yml");
+  const auto c = visionpipe::common::load_stereo_calibration(dir / "intrinsics.yml");
   EXPECT_NEAR(c.K1.at<double>(0, 0), 534.80326845051309, 1e-9) << "M1 is read as K1";
   EXPECT_NEAR(c.K2.at<double>(0, 2), 334.55744527912015, 1e-9) << "M2 is read as K2";
   EXPECT_EQ(c.D1.cols, 5);
@@ -207,7 +209,7 @@ TEST(CalibrationFile, MissingExtrinsicsFileIsNamed) {
   if (!fs::is_regular_file(intrinsics)) GTEST_SKIP() << intrinsics << " (opencv-doc) not installed";
   ScratchDir dir;
   fs::copy_file(intrinsics, dir / "intrinsics.yml");
-  const std::string message = error_of([&] { visionpipe::calib::load_stereo_calibration(dir / "intrinsics.yml"); });
+  const std::string message = error_of([&] { visionpipe::common::load_stereo_calibration(dir / "intrinsics.yml"); });
   EXPECT_NE(message.find("extrinsics.yml"), std::string::npos) << message;
   EXPECT_NE(message.find("'R'"), std::string::npos) << message;
 }
@@ -220,7 +222,7 @@ TEST(CalibrationFile, MissingOrMisshapenMatrixNamesFileAndKey) {
     fs << "K1" << cv::Mat::eye(3, 3, CV_64F) << "D1" << cv::Mat::zeros(1, 5, CV_64F);
     fs << "D2" << cv::Mat::zeros(1, 5, CV_64F) << "R" << cv::Mat::eye(3, 3, CV_64F) << "T" << cv::Mat::zeros(3, 1, CV_64F);
   }
-  std::string message = error_of([&] { visionpipe::calib::load_stereo_calibration(file); });
+  std::string message = error_of([&] { visionpipe::common::load_stereo_calibration(file); });
   EXPECT_NE(message.find(file.string()), std::string::npos) << message;
   EXPECT_NE(message.find("'K2'"), std::string::npos) << message;
   {
@@ -229,20 +231,20 @@ TEST(CalibrationFile, MissingOrMisshapenMatrixNamesFileAndKey) {
     fs << "K2" << cv::Mat::eye(2, 2, CV_64F) << "D2" << cv::Mat::zeros(1, 5, CV_64F);
     fs << "R" << cv::Mat::eye(3, 3, CV_64F) << "T" << cv::Mat::zeros(3, 1, CV_64F);
   }
-  message = error_of([&] { visionpipe::calib::load_stereo_calibration(file); });
+  message = error_of([&] { visionpipe::common::load_stereo_calibration(file); });
   EXPECT_NE(message.find("'K2'"), std::string::npos) << message;
   EXPECT_NE(message.find("2x2, expected 3x3"), std::string::npos) << message;
-  message = error_of([&] { visionpipe::calib::load_stereo_calibration(dir / "absent.yaml"); });
+  message = error_of([&] { visionpipe::common::load_stereo_calibration(dir / "absent.yaml"); });
   EXPECT_NE(message.find("absent.yaml"), std::string::npos) << message;
-  visionpipe::calib::StereoCalibration c;
+  visionpipe::common::StereoCalibration c;
   write_text(file, "this: [is not: a calibration");
-  message = error_of([&] { visionpipe::calib::load_stereo_calibration(file); });
+  message = error_of([&] { visionpipe::common::load_stereo_calibration(file); });
   EXPECT_NE(message.find(file.string()), std::string::npos) << message;
 }
 
 TEST(CalibrationFile, OursRoundTrips) {
   ScratchDir dir;
-  visionpipe::calib::StereoCalibration c;
+  visionpipe::common::StereoCalibration c;
   c.K1 = (cv::Mat_<double>(3, 3) << 500, 0, 320, 0, 501, 240, 0, 0, 1);
   c.K2 = (cv::Mat_<double>(3, 3) << 502, 0, 321, 0, 503, 241, 0, 0, 1);
   c.D1 = (cv::Mat_<double>(1, 5) << 0.1, -0.2, 0.001, 0.002, 0.03);
@@ -251,8 +253,8 @@ TEST(CalibrationFile, OursRoundTrips) {
   c.T = (cv::Mat_<double>(3, 1) << -0.12, 0.001, 0.002);
   c.image_size = {640, 480};
   c.rms_px = 0.25;
-  visionpipe::write_file_atomically(dir / "c.yaml", visionpipe::calib::calibration_to_yaml(c));
-  const auto back = visionpipe::calib::load_stereo_calibration(dir / "c.yaml");
+  visionpipe::write_file_atomically(dir / "c.yaml", visionpipe::common::calibration_to_yaml(c));
+  const auto back = visionpipe::common::load_stereo_calibration(dir / "c.yaml");
   EXPECT_EQ(cv::norm(back.K1, c.K1, cv::NORM_INF), 0);
   EXPECT_EQ(cv::norm(back.D1, c.D1, cv::NORM_INF), 0);
   EXPECT_EQ(cv::norm(back.T, c.T, cv::NORM_INF), 0);

@@ -11,15 +11,16 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <visionpipe/geometry_types.hpp>
+
 #include "../stage_test_support.hpp"
 #include "circle_fit.hpp"
 #include "drawn_circle.hpp"
-#include "stereo/stereo_geometry.hpp"
 
 using visionpipe::Detection;
 using visionpipe::Detections;
 using visionpipe::Image;
-using visionpipe::stereo::Roi;
+using visionpipe::Roi;
 using vp_test::error_of;
 using vp_test::make_stage;
 using vp_test::ScratchDir;

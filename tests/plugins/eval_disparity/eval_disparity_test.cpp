@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include <opencv2/imgcodecs.hpp>
@@ -12,8 +13,8 @@
 
 #include "../stage_test_support.hpp"
 #include "../stereo/stereo_test_data.hpp"
-#include "eval/disparity_eval.hpp"
-#include "stereo/pfm.hpp"
+#include "disparity_eval.hpp"
+#include "visionpipe/common/pfm.hpp"
 
 namespace {
 
@@ -163,8 +164,8 @@ TEST(EvalDisparity, PfmGroundTruthAndPooledTotalsOverFrames) {
   HandCase c;
   cv::Mat gt(2, 4, CV_32FC1, cv::Scalar(10.0f));
   gt.at<float>(1, 2) = std::numeric_limits<float>::infinity();  // unknown, Middlebury 2014 style
-  gt.at<float>(1, 3) = 0.0f;                                    // unknown, the shared data's convention
-  visionpipe::write_file_atomically(c.dir / "gt.pfm", visionpipe::stereo::pfm::encode(gt));
+  gt.at<float>(1, 3) = std::numeric_limits<float>::quiet_NaN();  // unknown too: any non-finite value
+  visionpipe::common::write_pfm(c.dir / "gt.pfm", gt);
   auto h = make_stage("stage: eval.disparity\nparams: {ground_truth: gt.pfm}\n", c.dir.path());
   Disparity perfect = c.d;
   perfect.values = cv::Mat(2, 4, CV_32FC1, cv::Scalar(10.0f));
@@ -261,7 +262,7 @@ TEST(EvalDisparity, ResizedGroundTruthIsNearestAndScaledByTheWidthRatio) {
   const cv::Mat small = visionpipe::eval::resize_ground_truth(native, cv::Size(4, 2));
   ASSERT_EQ(small.size(), cv::Size(4, 2));
   for (int x = 0; x < 4; ++x) EXPECT_FLOAT_EQ(small.at<float>(0, x), (8 + 2 * (2 * x)) * 0.5f) << x;
-  EXPECT_TRUE(std::isnan(small.at<float>(1, 2))) << "unknown stays unknown (no interpolation)";
+  EXPECT_EQ(small.at<float>(1, 2), Disparity::kInvalid) << "unknown stays unknown (no interpolation)";
   const cv::Mat small_mask = visionpipe::eval::resize_mask(mask, cv::Size(4, 2));
   EXPECT_EQ(small_mask.at<unsigned char>(0, 3), 0);
   EXPECT_EQ(cv::countNonZero(small_mask == 255), 7) << "values kept exactly: 0 or 255";

@@ -7,7 +7,6 @@ add_dependencies(plugin_geometry_test visionpipe_plugin_geometry)
 # The pixel-offset method end to end on frames rendered by sim.scene (when the sim plugin is built).
 if(TARGET visionpipe_plugin_sim)
   visionpipe_add_test(plugin_geometry_render_test SOURCES pixel_offset_render_test.cpp)
-  target_include_directories(plugin_geometry_render_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
   add_dependencies(plugin_geometry_render_test visionpipe_plugin_sim visionpipe_plugin_detect
                    visionpipe_plugin_geometry)
 

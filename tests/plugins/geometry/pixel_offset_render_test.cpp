@@ -14,15 +14,16 @@
 
 #include <cstdio>
 
+#include <visionpipe/geometry_types.hpp>
+
 #include "../stage_test_support.hpp"
-#include "stereo/stereo_geometry.hpp"
 
 using visionpipe::Detections;
 using visionpipe::Image;
 using visionpipe::Packet;
 using visionpipe::Points3D;
-using visionpipe::stereo::Roi;
-using visionpipe::stereo::StereoGeometry;
+using visionpipe::Roi;
+using visionpipe::StereoGeometry;
 using vp_test::make_stage;
 using vp_test::ScratchDir;
 

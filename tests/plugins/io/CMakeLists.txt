@@ -1,6 +1,7 @@
 visionpipe_add_test(plugin_io_test
   SOURCES image_sequence_test.cpp video_test.cpp image_writer_test.cpp metrics_writer_test.cpp
-  LIBRARIES opencv_imgcodecs opencv_imgproc opencv_videoio)
+          stereo_writers_test.cpp positions_writer_test.cpp
+  LIBRARIES opencv_calib3d opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json)
 # The tests load the built plugin through the harness. (Linking videoio here also keeps its large
 # dependency tree loaded between harnesses, instead of reloading it for each test.)
 add_dependencies(plugin_io_test visionpipe_plugin_io)

@@ -16,7 +16,7 @@
 
 #include "../stage_test_support.hpp"
 #include "../stereo/stereo_test_data.hpp"
-#include "stereo/matcher_common.hpp"
+#include "matcher_common.hpp"
 #include "visionpipe/core/executor.hpp"
 #include "visionpipe/core/validate.hpp"
 

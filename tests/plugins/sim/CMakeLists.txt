@@ -5,7 +5,7 @@ if(TARGET visionpipe_sim_lib)
   visionpipe_add_test(plugin_sim_test
     SOURCES camera_model_test.cpp scene_loader_test.cpp render_test.cpp scenario_test.cpp stage_test.cpp
             pipeline_test.cpp
-    LIBRARIES visionpipe_sim_lib opencv_calib3d opencv_imgcodecs nlohmann_json::nlohmann_json)
+    LIBRARIES visionpipe_sim_lib visionpipe::plugin_common opencv_calib3d opencv_imgcodecs nlohmann_json::nlohmann_json)
   add_dependencies(plugin_sim_test visionpipe_plugin_sim visionpipe)
 endif()
 

@@ -7,7 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "../stage_test_support.hpp"
-#include "pfm.hpp"
+#include "visionpipe/common/pfm.hpp"
 #include "sim_test_util.hpp"
 #include "truth.hpp"
 
@@ -137,7 +137,7 @@ TEST(DatasetWriter, WritesImagesPfmAndJson) {
   const auto& image = scene.outputs_as<Image>("image1")[1]->mat;
   ASSERT_EQ(png.size(), image.size());
   EXPECT_EQ(cv::norm(png, image, cv::NORM_INF), 0.0) << "PNG is lossless";
-  const cv::Mat disparity = sim::read_pfm(root / "disparity" / "left_right" / "000002.pfm");
+  const cv::Mat disparity = visionpipe::common::read_pfm(root / "disparity" / "left_right" / "000002.pfm");
   const auto& expected = scene.outputs_as<Disparity>("disparity0")[2]->values;
   ASSERT_EQ(disparity.size(), expected.size());
   EXPECT_EQ(std::memcmp(disparity.data, expected.data, expected.total() * sizeof(float)), 0) << "PFM keeps every bit";

@@ -12,9 +12,11 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ximgproc/disparity_filter.hpp>
 
+#include <visionpipe/common/calibration_file.hpp>
+#include <visionpipe/geometry_types.hpp>
+#include <visionpipe/io.hpp>
+
 #include "../stage_test_support.hpp"
-#include "calib/calibration_file.hpp"
-#include "stereo/stereo_geometry.hpp"
 #include "stereo_test_data.hpp"
 
 namespace {
@@ -70,7 +72,7 @@ Pair load_color(const MiddleburyScene& s) {
 // was allocated by the plugin, which the harness may unload when it goes; the cv::Mat buffers
 // belong to OpenCV and stay valid.)
 std::optional<Disparity> match(const std::string& yaml, const cv::Mat& left, const cv::Mat& right,
-                               const visionpipe::stereo::Roi* roi = nullptr) {
+                               const visionpipe::Roi* roi = nullptr) {
   ScratchDir dir;
   auto h = make_stage(yaml, dir.path());
   h.push("left", Image{left, "left"});
@@ -252,7 +254,7 @@ void check_roi_matching(const std::string& yaml, double min_equal_fraction, int 
   const double roi_ms = best_ms([&] {
     roi_h.push("left", Image{p.left, "left"});
     roi_h.push("right", Image{p.right, "right"});
-    roi_h.push("roi", visionpipe::stereo::Roi{roi, "left"});
+    roi_h.push("roi", visionpipe::Roi{roi, "left"});
     roi_h.run_frame();
   });
   const auto full = full_h.outputs_as<Disparity>("disparity").back();
@@ -285,13 +287,13 @@ TEST(RoiMatching, EmptyOrOutsideRoiMatchesNothingAndClippedRoiWorks) {
   cv::randu(left, 0, 255);
   cv::randu(right, 0, 255);
   for (const cv::Rect& r : {cv::Rect(), cv::Rect(200, 200, 10, 10)}) {
-    const visionpipe::stereo::Roi roi{r, ""};
+    const visionpipe::Roi roi{r, ""};
     const auto out = match(bm_yaml(16, 5), left, right, &roi);
     ASSERT_TRUE(out);
     EXPECT_EQ(cv::countNonZero(out->values == Disparity::kInvalid), left.total()) << r;
   }
   // Partly outside, at the image corner: clipped, no crash, and something is matched.
-  const visionpipe::stereo::Roi corner{cv::Rect(60, 40, 50, 50), "left"};
+  const visionpipe::Roi corner{cv::Rect(60, 40, 50, 50), "left"};
   const auto out = match(sgbm_yaml(16, "sgbm"), left, right, &corner);
   ASSERT_TRUE(out);
   EXPECT_EQ(out->values.size(), left.size());
@@ -299,7 +301,7 @@ TEST(RoiMatching, EmptyOrOutsideRoiMatchesNothingAndClippedRoiWorks) {
 
 TEST(RoiMatching, RoiOfAnotherCameraIsRefused) {
   const cv::Mat img(40, 60, CV_8UC1, cv::Scalar(7));
-  const visionpipe::stereo::Roi roi{cv::Rect(10, 10, 20, 20), "right"};
+  const visionpipe::Roi roi{cv::Rect(10, 10, 20, 20), "right"};
   const std::string message = error_of([&] { match(bm_yaml(16, 5), img, img, &roi); });
   EXPECT_NE(message.find("camera 'right'"), std::string::npos) << message;
 }
@@ -443,8 +445,8 @@ TEST(WlsFilter, WithoutRightDisparityFillsHolesAndLowersTheError) {
 
 // --- rectify -------------------------------------------------------------------------------------
 
-visionpipe::calib::StereoCalibration synthetic_calibration() {
-  visionpipe::calib::StereoCalibration c;
+visionpipe::common::StereoCalibration synthetic_calibration() {
+  visionpipe::common::StereoCalibration c;
   c.K1 = (cv::Mat_<double>(3, 3) << 400, 0, 160, 0, 400, 120, 0, 0, 1);
   c.K2 = (cv::Mat_<double>(3, 3) << 405, 0, 162, 0, 404, 118, 0, 0, 1);
   c.D1 = (cv::Mat_<double>(1, 5) << -0.1, 0.05, 0.001, -0.001, 0);
@@ -458,7 +460,7 @@ visionpipe::calib::StereoCalibration synthetic_calibration() {
 TEST(Rectify, EqualsOpenCvsStereoRectifyAndRemap) {
   ScratchDir dir;
   const auto c = synthetic_calibration();
-  visionpipe::write_file_atomically(dir / "c.yaml", visionpipe::calib::calibration_to_yaml(c));
+  visionpipe::write_file_atomically(dir / "c.yaml", visionpipe::common::calibration_to_yaml(c));
   cv::Mat left(240, 320, CV_8UC3), right(240, 320, CV_8UC3);
   cv::randu(left, cv::Scalar::all(0), cv::Scalar::all(255));
   cv::randu(right, cv::Scalar::all(0), cv::Scalar::all(255));
@@ -468,7 +470,7 @@ TEST(Rectify, EqualsOpenCvsStereoRectifyAndRemap) {
   h.run_frame();
   const auto out_left = h.outputs_as<Image>("left");
   const auto out_right = h.outputs_as<Image>("right");
-  const auto geometry = h.outputs_as<visionpipe::stereo::StereoGeometry>("geometry");
+  const auto geometry = h.outputs_as<visionpipe::StereoGeometry>("geometry");
   ASSERT_EQ(out_left.size(), 1u);
   ASSERT_EQ(geometry.size(), 1u);
   EXPECT_EQ(out_left[0]->camera, "cam0");
@@ -493,7 +495,7 @@ TEST(Rectify, EqualsOpenCvsStereoRectifyAndRemap) {
 
 TEST(Rectify, SizeMismatchNamesFrameAndFileAndMissingFileFailsAtOpen) {
   ScratchDir dir;
-  visionpipe::write_file_atomically(dir / "c.yaml", visionpipe::calib::calibration_to_yaml(synthetic_calibration()));
+  visionpipe::write_file_atomically(dir / "c.yaml", visionpipe::common::calibration_to_yaml(synthetic_calibration()));
   auto h = make_stage("stage: stereo.rectify\nparams: {calibration: c.yaml}\n", dir.path());
   const cv::Mat small(120, 160, CV_8UC1, cv::Scalar(0));
   h.push("left", Image{small, "left"});
@@ -526,7 +528,7 @@ TEST(Rectify, OpenCvFilesWithoutImageSizeTakeTheFirstFramesSize) {
   h.push("left", Image{a, "left"});
   h.push("right", Image{a, "right"});
   h.run_frame();
-  const auto geometry = h.outputs_as<visionpipe::stereo::StereoGeometry>("geometry");
+  const auto geometry = h.outputs_as<visionpipe::StereoGeometry>("geometry");
   ASSERT_EQ(geometry.size(), 1u);
   EXPECT_NEAR(geometry[0]->baseline_m, 3.3 * 0.025, 1e-9) << "T scaled to metres";
   EXPECT_EQ(geometry[0]->image_size, cv::Size(640, 480));

@@ -12,11 +12,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <visionpipe/geometry_types.hpp>
+
 #include "../stage_test_support.hpp"
 #include "../stereo/stereo_test_data.hpp"
-#include "stereo/gc_matcher.hpp"
-#include "stereo/gc_maxflow.hpp"
-#include "stereo/stereo_geometry.hpp"
+#include "gc_matcher.hpp"
+#include "gc_maxflow.hpp"
 
 namespace {
 
@@ -96,7 +97,7 @@ double bad_percent(const cv::Mat& disparity, const cv::Mat& truth, const cv::Mat
 
 // One frame through stereo.gc; a copy of its disparity (the packet belongs to the plugin).
 std::optional<Disparity> match(const std::string& params, const cv::Mat& left, const cv::Mat& right,
-                               const visionpipe::stereo::Roi* roi = nullptr,
+                               const visionpipe::Roi* roi = nullptr,
                                visionpipe::Metrics* metrics = nullptr) {
   ScratchDir dir;
   auto h = make_stage("stage: stereo.gc\nparams: {" + params + "}\n", dir.path());
@@ -179,7 +180,7 @@ TEST(GraphCut, NonZeroMinDisparityAndUnmatchableColumns) {
 
 TEST(GraphCut, RoiIsMatchedAndTheRestIsInvalid) {
   const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 5);
-  const visionpipe::stereo::Roi roi{cv::Rect(50, 30, 40, 30), "left"};
+  const visionpipe::Roi roi{cv::Rect(50, 30, 40, 30), "left"};
   const auto d = match("num_disparities: 16", p.left, p.right, &roi);
   ASSERT_TRUE(d);
   cv::Mat outside = cv::Mat::ones(kSize, CV_8UC1);
@@ -193,7 +194,7 @@ TEST(GraphCut, RoiIsMatchedAndTheRestIsInvalid) {
     for (int x = roi.rect.x; x < roi.rect.br().x; ++x)
       bad += std::abs(d->values.at<float>(y, x) - p.left_truth.at<float>(y, x)) > 1.0f;
   EXPECT_LT(bad, roi.rect.area() / 100) << "ROI pixels off by more than 1 px";
-  const visionpipe::stereo::Roi empty{cv::Rect(500, 500, 10, 10), "left"};
+  const visionpipe::Roi empty{cv::Rect(500, 500, 10, 10), "left"};
   const auto none = match("num_disparities: 16", p.left, p.right, &empty);
   ASSERT_TRUE(none);
   EXPECT_EQ(cv::countNonZero(none->values != Disparity::kInvalid), 0);
@@ -285,7 +286,7 @@ TEST(GraphCut, BadParametersAreRefusedNamingTheKey) {
 TEST(GraphCut, InputErrorsNameTheFrame) {
   const cv::Mat a(40, 60, CV_8UC1, cv::Scalar(1)), b(40, 62, CV_8UC1, cv::Scalar(1));
   ScratchDir dir;
-  auto run = [&](const std::string& params, const cv::Mat& l, const cv::Mat& r, const visionpipe::stereo::Roi* roi) {
+  auto run = [&](const std::string& params, const cv::Mat& l, const cv::Mat& r, const visionpipe::Roi* roi) {
     auto h = make_stage("stage: stereo.gc\nparams: {" + params + "}\n", dir.path());
     h.push("left", Image{l, "left"});
     h.push("right", Image{r, "right"});
@@ -298,10 +299,10 @@ TEST(GraphCut, InputErrorsNameTheFrame) {
   const cv::Mat deep(40, 60, CV_16UC1, cv::Scalar(1));
   message = error_of([&] { run("", deep, deep, nullptr); });
   EXPECT_NE(message.find("8-bit"), std::string::npos) << message;
-  const visionpipe::stereo::Roi roi{cv::Rect(5, 5, 10, 10), "left"};
+  const visionpipe::Roi roi{cv::Rect(5, 5, 10, 10), "left"};
   message = error_of([&] { run("view: right", a, a, &roi); });
   EXPECT_NE(message.find("view: left"), std::string::npos) << message;
-  const visionpipe::stereo::Roi other{cv::Rect(5, 5, 10, 10), "right"};
+  const visionpipe::Roi other{cv::Rect(5, 5, 10, 10), "right"};
   message = error_of([&] { run("", a, a, &other); });
   EXPECT_NE(message.find("camera 'right'"), std::string::npos) << message;
 }

@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace visionpipe::geometry {
+namespace visionpipe::io {
 
 namespace {
 
@@ -86,4 +86,4 @@ Metrics PositionsWriter::metrics() const {
   return {{{"rows_count", points}, {"frames_count", static_cast<double>(rows_.size())}}};
 }
 
-}  // namespace visionpipe::geometry
+}  // namespace visionpipe::io

@@ -33,7 +33,7 @@
 
 #include <visionpipe/visionpipe.hpp>
 
-namespace visionpipe::stereo_io {
+namespace visionpipe::io {
 
 class DisparityWriter final : public Stage {
  public:
@@ -58,12 +58,9 @@ class DisparityWriter final : public Stage {
   void process(ProcessContext& ctx) override;
   Metrics metrics() const override;
 
-  // The colour-mapped 8-bit BGR rendering (exposed for tests).
-  static cv::Mat colorize(const Disparity& disparity, double max_disparity, const std::string& colormap);
-
  private:
   Params params_;
   std::uint64_t files_written_ = 0;
 };
 
-}  // namespace visionpipe::stereo_io
+}  // namespace visionpipe::io

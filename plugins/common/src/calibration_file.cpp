@@ -1,4 +1,4 @@
-#include "calibration_file.hpp"
+#include "visionpipe/common/calibration_file.hpp"
 
 #include <system_error>
 
@@ -6,7 +6,7 @@
 
 #include <visionpipe/error.hpp>
 
-namespace visionpipe::calib {
+namespace visionpipe::common {
 namespace {
 
 namespace fs = std::filesystem;
@@ -153,4 +153,4 @@ StereoCalibration load_stereo_calibration(const fs::path& file, const fs::path& 
   return c;
 }
 
-}  // namespace visionpipe::calib
+}  // namespace visionpipe::common

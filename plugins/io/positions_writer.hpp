@@ -29,7 +29,7 @@
 
 #include <visionpipe/visionpipe.hpp>
 
-namespace visionpipe::geometry {
+namespace visionpipe::io {
 
 class PositionsWriter final : public Stage {
  public:
@@ -66,4 +66,4 @@ class PositionsWriter final : public Stage {
   std::vector<Row> rows_;
 };
 
-}  // namespace visionpipe::geometry
+}  // namespace visionpipe::io

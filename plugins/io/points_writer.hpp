@@ -35,11 +35,11 @@
 
 #include <opencv2/core.hpp>
 
+#include <visionpipe/geometry_types.hpp>
 #include <visionpipe/visionpipe.hpp>
 
-#include "stereo/stereo_geometry.hpp"
 
-namespace visionpipe::stereo_io {
+namespace visionpipe::io {
 
 struct ColoredPoint {
   float x, y, z;
@@ -51,7 +51,7 @@ class PointsWriter final : public Stage {
   static constexpr std::string_view kName = "io.points_writer";
   static constexpr std::string_view kSummary = "writes a coloured PLY point cloud from disparity + Q";
   static constexpr InputPort<Disparity> kDisparity{"disparity", "left view's disparity"};
-  static constexpr InputPort<stereo::StereoGeometry> kGeometry{"geometry", "rectified geometry with Q", false};
+  static constexpr InputPort<StereoGeometry> kGeometry{"geometry", "rectified geometry with Q", false};
   static constexpr InputPort<Image> kImage{"image", "colours (the rectified left image)", false};
 
   struct Params {
@@ -81,4 +81,4 @@ class PointsWriter final : public Stage {
   std::uint64_t files_written_ = 0, points_written_ = 0;
 };
 
-}  // namespace visionpipe::stereo_io
+}  // namespace visionpipe::io

@@ -6,14 +6,14 @@
 #include <filesystem>
 #include <sstream>
 
-#include "file_naming.hpp"
+#include <visionpipe/common/file_naming.hpp>
 
-namespace visionpipe::stereo_io {
+namespace visionpipe::io {
 
 void PointsWriter::Params::declare(ParamBinder<Params>& b) {
   b.field("directory", &Params::directory, "output folder, relative to the run's --output folder").output_path();
   b.field("filename", &Params::filename, "file name stem; {index} or {index:06} is the frame index; .ply is added")
-      .check(stem_pattern_check());
+      .check(common::stem_pattern_check());
   b.field("format", &Params::format, "PLY encoding").choices({"binary", "ascii"});
   b.field("q", &Params::q, "disparity-to-depth matrix Q, 16 values row-major; empty = from the geometry input");
   b.field("max_depth", &Params::max_depth, "farthest point kept; 0 = no limit").unit("m").range(0, 1e9);
@@ -119,7 +119,7 @@ void PointsWriter::process(ProcessContext& ctx) {
   }
   const auto points = reproject(disparity, Q, colors, params_.max_depth);
   const std::filesystem::path file =
-      std::filesystem::path(params_.directory) / (expand_stem(params_.filename, frame) + ".ply");
+      std::filesystem::path(params_.directory) / (common::expand_stem(params_.filename, frame) + ".ply");
   try {
     write_file_atomically(file, encode_ply(points, params_.format == "binary"));
   } catch (const Error& e) {
@@ -136,4 +136,4 @@ Metrics PointsWriter::metrics() const {
   return m;
 }
 
-}  // namespace visionpipe::stereo_io
+}  // namespace visionpipe::io

@@ -1,4 +1,4 @@
-// io.disparity_writer and io.points_writer (plugin stereo_io): files that other tools read back.
+// io.disparity_writer and io.points_writer: files that other tools read back.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,8 +8,9 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <visionpipe/geometry_types.hpp>
+
 #include "../stage_test_support.hpp"
-#include "stereo/stereo_geometry.hpp"
 
 namespace {
 
@@ -72,7 +73,7 @@ TEST(DisparityWriter, FilenameWithoutIndexIsRefused) {
 
 TEST(PointsWriter, PlyPointsEqualReprojectImageTo3D) {
   ScratchDir dir;
-  visionpipe::stereo::StereoGeometry g;
+  visionpipe::StereoGeometry g;
   const double f = 500, B = 0.1, cx = 2, cy = 1.5;
   g.Q = cv::Matx44d(1, 0, 0, -cx, 0, 1, 0, -cy, 0, 0, 0, f, 0, 0, 1 / B, 0);
   const Disparity d = ramp_disparity();

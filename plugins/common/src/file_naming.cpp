@@ -1,8 +1,8 @@
-#include "file_naming.hpp"
+#include "visionpipe/common/file_naming.hpp"
 
 #include <cstdio>
 
-namespace visionpipe::stereo_io {
+namespace visionpipe::common {
 namespace {
 
 // Finds the next "{index...}" placeholder from `from`; returns npos when none. `width` is the
@@ -76,4 +76,4 @@ ValueCheck stem_pattern_check() {
           }};
 }
 
-}  // namespace visionpipe::stereo_io
+}  // namespace visionpipe::common

@@ -12,7 +12,7 @@
 // extrinsics.yml (R T R1 R2 P1 P2 Q), without an image size and with T in units of its square size.
 // load_stereo_calibration reads both layouts: K1/M1, K2/M2 are accepted as synonyms; when the first
 // file has no R/T, they are read from the `extrinsics` file (default: extrinsics.yml beside it).
-// Shared source: compiled into the calib and the stereo plugins.
+// Used by calib.stereo_calibrate (writes), stereo.rectify and geometry.stereo_calibration (read).
 #pragma once
 
 #include <filesystem>
@@ -21,7 +21,7 @@
 
 #include <opencv2/core.hpp>
 
-namespace visionpipe::calib {
+namespace visionpipe::common {
 
 struct StereoCalibration {
   cv::Mat K1, D1, K2, D2;  // CV_64F, 3x3 and 1xN
@@ -45,4 +45,4 @@ std::string calibration_to_yaml(const StereoCalibration& calibration);
 StereoCalibration load_stereo_calibration(const std::filesystem::path& file,
                                           const std::filesystem::path& extrinsics = {});
 
-}  // namespace visionpipe::calib
+}  // namespace visionpipe::common

@@ -1,0 +1,59 @@
+// A stereo calibration file as the stereo.geometry packet: what stereo.rectify and
+// geometry.stereo_calibration share, so that the two stages declare the file alike and fill the
+// packet alike.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include <visionpipe/geometry_types.hpp>
+#include <visionpipe/visionpipe.hpp>
+
+#include "visionpipe/common/calibration_file.hpp"
+
+namespace visionpipe::common {
+
+// The parameters naming a calibration file and how to read it, declared once for every stage that
+// reads one. P needs the members calibration, extrinsics (std::string), translation_scale (double)
+// and frame (std::string).
+template <class P>
+void declare_calibration_file_params(ParamBinder<P>& b) {
+  b.field("calibration", &P::calibration,
+          "stereo calibration file: ours (calib.stereo_calibrate) or OpenCV's intrinsics.yml")
+      .path().required();
+  b.field("extrinsics", &P::extrinsics,
+          "OpenCV's extrinsics.yml (R, T) when `calibration` has none; empty = extrinsics.yml beside it")
+      .path();
+  b.field("translation_scale", &P::translation_scale,
+          "metres per unit of T in the file: 1 for calib.stereo_calibrate's files; the square size in "
+          "metres for OpenCV's stereo_calib sample files")
+      .range(1e-9, 1e9);
+  b.field("frame", &P::frame, "coordinate frame name of the rectified left camera").check(checks::non_empty());
+}
+
+// cv::stereoRectify's outputs (CV_64F) for one calibration.
+struct BouguetRectification {
+  cv::Mat R1, R2, P1, P2, Q;
+  cv::Rect valid_roi_left, valid_roi_right;
+};
+
+// The packet for `calibration` rectified as `rectification`.
+//   T_m               the calibration's T in metres (the file's T times the stage's translation_scale)
+//   rectified_size    size of the rectified images (stereoRectify's newImageSize)
+//   calibration_size  image size the calibration is for
+//   baseline_m        the caller's baseline (the stages derive it differently, see each)
+// The camera names are left at the packet's defaults.
+std::shared_ptr<StereoGeometry> geometry_from_calibration(const StereoCalibration& calibration, const cv::Mat& T_m,
+                                                          const BouguetRectification& rectification,
+                                                          cv::Size rectified_size, cv::Size calibration_size,
+                                                          double baseline_m, const std::string& frame);
+
+// The frame checks both calibrated-pair stages make before anything else: neither image empty, and
+// both the same size. Throws naming the frame.
+void check_calibrated_pair(const Image& left, const Image& right, std::uint64_t frame);
+
+}  // namespace visionpipe::common

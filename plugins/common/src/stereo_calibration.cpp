@@ -1,0 +1,52 @@
+#include "visionpipe/common/stereo_calibration.hpp"
+
+namespace visionpipe::common {
+namespace {
+
+// Elements of a CV_64F matrix in storage order (a 1xN distortion vector as OpenCV orders it).
+std::vector<double> to_vector(const cv::Mat& m) {
+  std::vector<double> v;
+  for (int i = 0; i < static_cast<int>(m.total()); ++i) v.push_back(m.at<double>(i));
+  return v;
+}
+
+}  // namespace
+
+std::shared_ptr<StereoGeometry> geometry_from_calibration(const StereoCalibration& calibration, const cv::Mat& T_m,
+                                                          const BouguetRectification& rectification,
+                                                          cv::Size rectified_size, cv::Size calibration_size,
+                                                          double baseline_m, const std::string& frame) {
+  const BouguetRectification& r = rectification;
+  auto g = std::make_shared<StereoGeometry>();
+  g->P1 = cv::Matx34d(r.P1);
+  g->P2 = cv::Matx34d(r.P2);
+  g->Q = cv::Matx44d(r.Q);
+  g->R1 = cv::Matx33d(r.R1);
+  g->R2 = cv::Matx33d(r.R2);
+  g->focal_px = r.P1.at<double>(0, 0);
+  g->baseline_m = baseline_m;
+  g->principal_left = {r.P1.at<double>(0, 2), r.P1.at<double>(1, 2)};
+  g->principal_right = {r.P2.at<double>(0, 2), r.P2.at<double>(1, 2)};
+  g->image_size = rectified_size;
+  g->valid_roi_left = r.valid_roi_left;
+  g->valid_roi_right = r.valid_roi_right;
+  g->K1 = cv::Matx33d(calibration.K1);
+  g->K2 = cv::Matx33d(calibration.K2);
+  g->D1 = to_vector(calibration.D1);
+  g->D2 = to_vector(calibration.D2);
+  g->R = cv::Matx33d(calibration.R);
+  g->T = cv::Vec3d(T_m.at<double>(0), T_m.at<double>(1), T_m.at<double>(2));
+  g->calibration_image_size = calibration_size;
+  g->frame = frame;
+  return g;
+}
+
+void check_calibrated_pair(const Image& left, const Image& right, std::uint64_t frame) {
+  if (left.mat.empty() || right.mat.empty())
+    VP_THROW("frame " << frame << ": the " << (left.mat.empty() ? "left" : "right") << " image is empty");
+  if (left.mat.size() != right.mat.size())
+    VP_THROW("frame " << frame << ": left image is " << left.mat.cols << "x" << left.mat.rows << " but right is "
+                      << right.mat.cols << "x" << right.mat.rows << "; both cameras must have the calibrated size");
+}
+
+}  // namespace visionpipe::common
