@@ -1,7 +1,5 @@
 #include "bm.hpp"
 
-#include <opencv2/ximgproc/disparity_filter.hpp>
-
 namespace visionpipe::stereo {
 
 void BlockMatcher::Params::declare(ParamBinder<Params>& b) {
@@ -37,10 +35,7 @@ void BlockMatcher::Params::declare(ParamBinder<Params>& b) {
       .choices({"left", "right"});
   declare_working_range(b, &Params::num_disparities, &Params::min_disparity);
   b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
-    if (p.speckle_window_size > 0 && p.speckle_range == 0)
-      issues.push_back({"speckle_range", "is 0 while speckle_window_size is " + std::to_string(p.speckle_window_size) +
-                                             ": speckle filtering would only join equal disparities; set a range "
-                                             "(e.g. 1-2 px) or speckle_window_size: 0"});
+    check_speckle_range(p.speckle_window_size, p.speckle_range, issues);
   });
 }
 
@@ -59,35 +54,17 @@ cv::Ptr<cv::StereoBM> BlockMatcher::make_matcher(const Params& p) {
   return bm;
 }
 
-BlockMatcher::BlockMatcher(const Params& params) : params_(params) {
-  cv::Ptr<cv::StereoBM> left = make_matcher(params_);
-  if (params_.view == "right")
-    matcher_ = cv::ximgproc::createRightMatcher(left);
-  else
-    matcher_ = left;
-}
+BlockMatcher::BlockMatcher(const Params& params)
+    : params_(params), matcher_(matcher_for_view(make_matcher(params_), params_.view)) {}
 
 void BlockMatcher::process(ProcessContext& ctx) {
-  const Image& left = ctx.require(kLeft);
-  const Image& right = ctx.require(kRight);
   const auto roi = ctx.get(kRoiPort);
-  const std::uint64_t frame = ctx.frame_index();
-  const MatcherInputs in = prepare_inputs(left, right, /*need_gray=*/true, frame, gray_left_, gray_right_);
-  if (in.left.cols <= params_.block_size || in.left.rows <= params_.block_size)
-    VP_THROW("frame " << frame << ": images are " << in.left.cols << "x" << in.left.rows
-                      << "; StereoBM needs both sides larger than block_size = " << params_.block_size);
-  Disparity out = match_view(*matcher_, params_.view, in, left, right, roi.get(), params_.block_size,
-                             params_.roi_context, frame, scratch_);
-  ++frames_;
-  if (roi) ++roi_frames_;
-  ctx.put(kDisparity, std::move(out));
+  const OpenCvMatchSettings settings{params_.view, params_.block_size, params_.roi_context, /*need_gray=*/true,
+                                     /*min_side=*/params_.block_size};
+  ctx.put(kDisparity, match_opencv_frame(*matcher_, settings, ctx.require(kLeft), ctx.require(kRight), roi.get(),
+                                         ctx.frame_index(), state_));
 }
 
-Metrics BlockMatcher::metrics() const {
-  Metrics m;
-  m.values["frames_count"] = static_cast<double>(frames_);
-  m.values["roi_frames_count"] = static_cast<double>(roi_frames_);
-  return m;
-}
+Metrics BlockMatcher::metrics() const { return state_.metrics(); }
 
 }  // namespace visionpipe::stereo

@@ -91,9 +91,7 @@ class BlockMatcher final : public Stage {
  private:
   Params params_;
   cv::Ptr<cv::StereoMatcher> matcher_;
-  cv::Mat gray_left_, gray_right_;
-  MatchScratch scratch_;
-  std::uint64_t frames_ = 0, roi_frames_ = 0;
+  OpenCvMatcherState state_;
 };
 
 }  // namespace visionpipe::stereo

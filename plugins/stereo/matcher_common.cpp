@@ -8,6 +8,7 @@
 
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/ximgproc/disparity_filter.hpp>
 
 namespace visionpipe::stereo {
 
@@ -164,6 +165,38 @@ Disparity match_view(cv::StereoMatcher& matcher, const std::string& view, const 
     out = run_matcher(matcher, in, roi, context, block_size + 1, frame, scratch);
     out.camera = left.camera;
   }
+  return out;
+}
+
+cv::Ptr<cv::StereoMatcher> matcher_for_view(const cv::Ptr<cv::StereoMatcher>& left, const std::string& view) {
+  if (view == "right") return cv::ximgproc::createRightMatcher(left);
+  return left;
+}
+
+void check_speckle_range(int speckle_window_size, int speckle_range, std::vector<ParamIssue>& issues) {
+  if (speckle_window_size > 0 && speckle_range == 0)
+    issues.push_back({"speckle_range", "is 0 while speckle_window_size is " + std::to_string(speckle_window_size) +
+                                           ": speckle filtering would only join equal disparities; set a range "
+                                           "(e.g. 1-2 px) or speckle_window_size: 0"});
+}
+
+Metrics OpenCvMatcherState::metrics() const {
+  Metrics m;
+  m.values["frames_count"] = static_cast<double>(frames);
+  m.values["roi_frames_count"] = static_cast<double>(roi_frames);
+  return m;
+}
+
+Disparity match_opencv_frame(cv::StereoMatcher& matcher, const OpenCvMatchSettings& settings, const Image& left,
+                             const Image& right, const Roi* roi, std::uint64_t frame, OpenCvMatcherState& state) {
+  const MatcherInputs in = prepare_inputs(left, right, settings.need_gray, frame, state.gray_left, state.gray_right);
+  if (settings.min_side > 0 && (in.left.cols <= settings.min_side || in.left.rows <= settings.min_side))
+    VP_THROW("frame " << frame << ": images are " << in.left.cols << "x" << in.left.rows
+                      << "; the matcher needs both sides larger than block_size = " << settings.min_side);
+  Disparity out = match_view(matcher, settings.view, in, left, right, roi, settings.block_size, settings.roi_context,
+                             frame, state.match);
+  ++state.frames;
+  if (roi) ++state.roi_frames;
   return out;
 }
 

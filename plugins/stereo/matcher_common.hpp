@@ -13,6 +13,7 @@
 #include <visionpipe/geometry_types.hpp>
 #include <visionpipe/visionpipe.hpp>
 
+
 namespace visionpipe::stereo {
 
 // OpenCV's matchers write disparity * 16 as CV_16S (StereoMatcher::DISP_SCALE).
@@ -66,6 +67,35 @@ void check_roi_request(const Roi* roi, const std::string& view, const Image& lef
 Disparity match_view(cv::StereoMatcher& matcher, const std::string& view, const MatcherInputs& in,
                      const Image& left, const Image& right, const Roi* roi, int block_size, int roi_context,
                      std::uint64_t frame, MatchScratch& scratch);
+
+// --- the OpenCV matcher stages (stereo.bm, stereo.sgbm) -------------------------------------------
+
+// `left` for view "left"; for "right", cv::ximgproc::createRightMatcher(left), the right view's matcher.
+cv::Ptr<cv::StereoMatcher> matcher_for_view(const cv::Ptr<cv::StereoMatcher>& left, const std::string& view);
+
+// The cross check both declare: a speckle window with range 0 would only join equal disparities.
+void check_speckle_range(int speckle_window_size, int speckle_range, std::vector<ParamIssue>& issues);
+
+// What an OpenCV matcher stage keeps across frames: scratch buffers (reused) and counts.
+struct OpenCvMatcherState {
+  cv::Mat gray_left, gray_right;  // BGR input converted for a matcher that needs gray
+  MatchScratch match;
+  std::uint64_t frames = 0, roi_frames = 0;
+  // frames_count, roi_frames_count (frames matched inside a ROI).
+  Metrics metrics() const;
+};
+
+// How an OpenCV matcher stage matches one frame.
+struct OpenCvMatchSettings {
+  std::string view = "left";
+  int block_size = 0;
+  int roi_context = 0;
+  bool need_gray = false;  // StereoBM takes gray images only
+  int min_side = 0;        // both image sides must be larger (StereoBM: block_size); 0 = any size
+};
+// One frame: prepare_inputs, the size check, match_view; counted in `state`.
+Disparity match_opencv_frame(cv::StereoMatcher& matcher, const OpenCvMatchSettings& settings, const Image& left,
+                             const Image& right, const Roi* roi, std::uint64_t frame, OpenCvMatcherState& state);
 
 // --- search range vs working distance (a validate-time warning) -----------------------------------
 //

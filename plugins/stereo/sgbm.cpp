@@ -1,7 +1,5 @@
 #include "sgbm.hpp"
 
-#include <opencv2/ximgproc/disparity_filter.hpp>
-
 namespace visionpipe::stereo {
 
 void SemiGlobalMatcher::Params::declare(ParamBinder<Params>& b) {
@@ -41,10 +39,7 @@ void SemiGlobalMatcher::Params::declare(ParamBinder<Params>& b) {
     if (p.p2 <= p.p1)
       issues.push_back({"p2", "must be greater than p1 = " + std::to_string(p.p1) + ", got " + std::to_string(p.p2) +
                                   " (OpenCV would silently use p1 + 1)"});
-    if (p.speckle_window_size > 0 && p.speckle_range == 0)
-      issues.push_back({"speckle_range", "is 0 while speckle_window_size is " + std::to_string(p.speckle_window_size) +
-                                             ": speckle filtering would only join equal disparities; set a range "
-                                             "(e.g. 1-2 px) or speckle_window_size: 0"});
+    check_speckle_range(p.speckle_window_size, p.speckle_range, issues);
   });
 }
 
@@ -61,32 +56,17 @@ cv::Ptr<cv::StereoSGBM> SemiGlobalMatcher::make_matcher(const Params& p) {
                                 mode_flag(p.mode));
 }
 
-SemiGlobalMatcher::SemiGlobalMatcher(const Params& params) : params_(params) {
-  cv::Ptr<cv::StereoSGBM> left = make_matcher(params_);
-  if (params_.view == "right")
-    matcher_ = cv::ximgproc::createRightMatcher(left);
-  else
-    matcher_ = left;
-}
+SemiGlobalMatcher::SemiGlobalMatcher(const Params& params)
+    : params_(params), matcher_(matcher_for_view(make_matcher(params_), params_.view)) {}
 
 void SemiGlobalMatcher::process(ProcessContext& ctx) {
-  const Image& left = ctx.require(kLeft);
-  const Image& right = ctx.require(kRight);
   const auto roi = ctx.get(kRoiPort);
-  const std::uint64_t frame = ctx.frame_index();
-  const MatcherInputs in = prepare_inputs(left, right, /*need_gray=*/false, frame, unused_left_, unused_right_);
-  Disparity out = match_view(*matcher_, params_.view, in, left, right, roi.get(), params_.block_size,
-                             params_.roi_context, frame, scratch_);
-  ++frames_;
-  if (roi) ++roi_frames_;
-  ctx.put(kDisparity, std::move(out));
+  const OpenCvMatchSettings settings{params_.view, params_.block_size, params_.roi_context, /*need_gray=*/false,
+                                     /*min_side=*/0};
+  ctx.put(kDisparity, match_opencv_frame(*matcher_, settings, ctx.require(kLeft), ctx.require(kRight), roi.get(),
+                                         ctx.frame_index(), state_));
 }
 
-Metrics SemiGlobalMatcher::metrics() const {
-  Metrics m;
-  m.values["frames_count"] = static_cast<double>(frames_);
-  m.values["roi_frames_count"] = static_cast<double>(roi_frames_);
-  return m;
-}
+Metrics SemiGlobalMatcher::metrics() const { return state_.metrics(); }
 
 }  // namespace visionpipe::stereo

@@ -90,9 +90,7 @@ class SemiGlobalMatcher final : public Stage {
  private:
   Params params_;
   cv::Ptr<cv::StereoMatcher> matcher_;
-  MatchScratch scratch_;
-  cv::Mat unused_left_, unused_right_;
-  std::uint64_t frames_ = 0, roi_frames_ = 0;
+  OpenCvMatcherState state_;
 };
 
 }  // namespace visionpipe::stereo
