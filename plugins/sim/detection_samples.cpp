@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <string>
+#include <string_view>
+#include <utility>
 
 #include <visionpipe/error.hpp>
 
@@ -758,45 +761,48 @@ void blur(cv::Mat& image, double sigma) {
 
 // --- names ----------------------------------------------------------------------------------------
 
-std::string_view name_of(Water w) {
-  switch (w) {
-    case Water::kClear: return "clear";
-    case Water::kStained: return "stained";
-    case Water::kHazy: return "hazy";
-  }
+namespace {
+
+// One table per enum: the names in enum order, so name_of and *_from_name cannot disagree.
+template <class E, size_t N>
+using NameTable = std::array<std::pair<E, std::string_view>, N>;
+
+constexpr NameTable<Water, 3> kWaterNames{{{Water::kClear, "clear"}, {Water::kStained, "stained"}, {Water::kHazy, "hazy"}}};
+constexpr NameTable<ObjectKind, 4> kObjectNames{
+    {{ObjectKind::kRobot, "robot"}, {ObjectKind::kStone, "stone"}, {ObjectKind::kCoral, "coral"}, {ObjectKind::kFish, "fish"}}};
+constexpr NameTable<NegativeKind, 4> kNegativeNames{{{NegativeKind::kStone, "stone"},
+                                                     {NegativeKind::kCoral, "coral"},
+                                                     {NegativeKind::kFish, "fish"},
+                                                     {NegativeKind::kBackground, "background"}}};
+
+template <class E, size_t N>
+std::string_view name_in(const NameTable<E, N>& table, E value) {
+  for (const auto& [e, name] : table)
+    if (e == value) return name;
   return "?";
 }
 
-std::string_view name_of(ObjectKind k) {
-  switch (k) {
-    case ObjectKind::kRobot: return "robot";
-    case ObjectKind::kStone: return "stone";
-    case ObjectKind::kCoral: return "coral";
-    case ObjectKind::kFish: return "fish";
+// The value named `name`; otherwise throws "unknown <what> '<name>' (<plural>: <the names>)".
+template <class E, size_t N>
+E value_in(const NameTable<E, N>& table, std::string_view name, const char* what, const char* plural) {
+  std::string list;
+  for (const auto& [e, n] : table) {
+    if (n == name) return e;
+    list += (list.empty() ? "" : ", ") + std::string(n);
   }
-  return "?";
+  VP_THROW("unknown " << what << " '" << name << "' (" << plural << ": " << list << ")");
 }
 
-std::string_view name_of(NegativeKind k) {
-  switch (k) {
-    case NegativeKind::kStone: return "stone";
-    case NegativeKind::kCoral: return "coral";
-    case NegativeKind::kFish: return "fish";
-    case NegativeKind::kBackground: return "background";
-  }
-  return "?";
-}
+}  // namespace
 
-Water water_from_name(std::string_view name) {
-  for (Water w : {Water::kClear, Water::kStained, Water::kHazy})
-    if (name == name_of(w)) return w;
-  VP_THROW("unknown water condition '" << name << "' (conditions: clear, stained, hazy)");
-}
+std::string_view name_of(Water w) { return name_in(kWaterNames, w); }
+std::string_view name_of(ObjectKind k) { return name_in(kObjectNames, k); }
+std::string_view name_of(NegativeKind k) { return name_in(kNegativeNames, k); }
+
+Water water_from_name(std::string_view name) { return value_in(kWaterNames, name, "water condition", "conditions"); }
 
 NegativeKind negative_from_name(std::string_view name) {
-  for (NegativeKind k : {NegativeKind::kStone, NegativeKind::kCoral, NegativeKind::kFish, NegativeKind::kBackground})
-    if (name == name_of(k)) return k;
-  VP_THROW("unknown negative kind '" << name << "' (kinds: stone, coral, fish, background)");
+  return value_in(kNegativeNames, name, "negative kind", "kinds");
 }
 
 // Conditions. Clear: pool-like blue-green water, red absorbed most (a = 0.35/0.07/0.05 per m, the
