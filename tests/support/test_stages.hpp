@@ -173,7 +173,11 @@ class Meet final : public CountingStage {
     double timeout_ms = 5000.0;
     static void declare(ParamBinder<Params>& b);
   };
-  static Contract contract() { return Contract{}.input(kIn).output(kOut); }
+  static Contract contract() {
+    return with_lifecycle_metrics(Contract{}.input(kIn).output(kOut))
+        .metric("met", "count", MetricGoal::kNone, "frames on which the partner was in process() too")
+        .metric("missed", "count", MetricGoal::kLower, "frames on which the partner never came (timed out)");
+  }
   explicit Meet(const Params& p) : p_(p) {}
   void process(ProcessContext& ctx) override;
 
