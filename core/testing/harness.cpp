@@ -227,8 +227,11 @@ StageHarness StageHarness::from_yaml(const std::string& yaml, const HarnessOptio
         for (const auto& kv : params)
           node.params[kv.first.as<std::string>()] = {kv.second, loc_of(kv.second), loc_of(kv.first), options.base_dir};
       }
-      core::NodeParamsResult checked =
-          core::validate_node_params(node, *impl->entry, options.base_dir, options.output_dir);
+      // Every check of `visionpipe validate` but the input-file one: a stage test is about what the
+      // stage does with its files (a missing model named at open), which validate would pre-empt;
+      // validate's own file check is tested with the validator and the CLI.
+      core::NodeParamsResult checked = core::validate_node_params(node, *impl->entry, options.base_dir,
+                                                                  options.output_dir, /*check_input_files=*/false);
       for (const core::Diagnostic& d : checked.diagnostics) {
         // Warnings do not stop the stage, as in `visionpipe validate`.
         if (d.severity == core::Severity::kWarning)
