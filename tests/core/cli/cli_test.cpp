@@ -594,7 +594,12 @@ TEST_F(CliTest, DescribeAllMarkdownHasEveryStageSortedAndNoMachinePaths) {
       const auto at = md.find("\n### " + name + "\n\n" + info.summary + "\n", previous);
       ASSERT_NE(at, std::string::npos) << name << " missing or out of order";
       previous = at;
-      for (const auto& param : info.contract.params) EXPECT_THAT(md, HasSubstr("| `" + param.name + "` |")) << name;
+      for (const auto& param : info.contract.params) {
+        std::string cell = param.name;  // a renamed parameter shows its former names beside it
+        for (size_t k = 0; k < param.deprecated_aliases.size(); ++k)
+          cell += (k ? ", " : " (formerly ") + param.deprecated_aliases[k] + (k + 1 == param.deprecated_aliases.size() ? ")" : "");
+        EXPECT_THAT(md, HasSubstr("| `" + cell + "` |")) << name;
+      }
       for (const auto& port : info.contract.inputs) EXPECT_THAT(md, HasSubstr("| `" + port.name + "` |")) << name;
     }
   }
