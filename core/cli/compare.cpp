@@ -282,6 +282,10 @@ void run_in_child(const GlobalOptions& global, const CompareCommand& cmd, const 
   std::cerr.flush();
   std::fflush(nullptr);
   const pid_t parent = ::getpid();
+  // A Ctrl-C that came before the fork is in the child's copy of the flag already, and the handler
+  // that caught it has put the default action back, which the child inherits: passing the signal
+  // on would kill the child instead of stopping its run.
+  const bool stop_before_fork = stop_on_signal.requested();
   const pid_t pid = ::fork();
   if (pid < 0) {
     run.status = RunStatus::kFailed;
@@ -307,7 +311,7 @@ void run_in_child(const GlobalOptions& global, const CompareCommand& cmd, const 
   }
 
   int wait_status = 0;
-  bool passed_on = false;
+  bool passed_on = stop_before_fork;
   for (;;) {
     const pid_t done = ::waitpid(pid, &wait_status, WNOHANG);
     if (done == pid) break;
