@@ -8,7 +8,7 @@ add_library(visionpipe_plugin_common STATIC
   src/calibration_file.cpp src/stereo_calibration.cpp src/pfm.cpp src/disparity_colormap.cpp src/file_naming.cpp)
 add_library(visionpipe::plugin_common ALIAS visionpipe_plugin_common)
 target_include_directories(visionpipe_plugin_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(visionpipe_plugin_common PUBLIC visionpipe::sdk opencv_core PRIVATE opencv_imgproc)
+target_link_libraries(visionpipe_plugin_common PUBLIC visionpipe::sdk opencv_core PRIVATE opencv_imgproc opencv_calib3d)
 target_compile_options(visionpipe_plugin_common PRIVATE ${VISIONPIPE_WARNINGS})
 set_target_properties(visionpipe_plugin_common PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)

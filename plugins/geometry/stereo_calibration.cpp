@@ -21,17 +21,10 @@ void StereoCalibrationStage::open(const OpenContext&) {
 void StereoCalibrationStage::build(cv::Size image_size, const std::string& left_camera,
                                    const std::string& right_camera) {
   const cv::Mat T = calibration_.T * params_.translation_scale;
-  cv::Mat R1, R2, P1, P2, Q;
-  cv::Rect valid_left, valid_right;
-  try {
-    cv::stereoRectify(calibration_.K1, calibration_.D1, calibration_.K2, calibration_.D2, image_size, calibration_.R, T,
-                      R1, R2, P1, P2, Q, params_.zero_disparity ? cv::CALIB_ZERO_DISPARITY : 0, params_.alpha,
-                      image_size, &valid_left, &valid_right);
-  } catch (const cv::Exception& e) {
-    VP_THROW("cannot compute the rectification of calibration '" << calibration_.source << "': " << e.err);
-  }
-  auto g = common::geometry_from_calibration(calibration_, T, {R1, R2, P1, P2, Q, valid_left, valid_right}, image_size,
-                                             image_size, cv::norm(T), params_.frame);
+  const common::BouguetRectification rectification =
+      common::bouguet_rectify(calibration_, T, image_size, image_size, params_.zero_disparity, params_.alpha);
+  auto g = common::geometry_from_calibration(calibration_, T, rectification, image_size, image_size, cv::norm(T),
+                                             params_.frame);
   if (!left_camera.empty()) g->left_camera = left_camera;
   if (!right_camera.empty()) g->right_camera = right_camera;
   geometry_ = std::move(g);

@@ -48,21 +48,22 @@ void Rectify::open(const OpenContext&) {
 void Rectify::build(cv::Size image_size) {
   const cv::Size out_size = params_.output_width > 0 ? cv::Size(params_.output_width, params_.output_height) : image_size;
   const cv::Mat T = calibration_.T * params_.translation_scale;
-  cv::Mat R1, R2, P1, P2, Q;
-  cv::Rect valid_left, valid_right;
+  const common::BouguetRectification rectification =
+      common::bouguet_rectify(calibration_, T, image_size, out_size, params_.zero_disparity, params_.alpha);
+  const cv::Mat& P1 = rectification.P1;
+  const cv::Mat& P2 = rectification.P2;
   try {
-    cv::stereoRectify(calibration_.K1, calibration_.D1, calibration_.K2, calibration_.D2, image_size, calibration_.R, T,
-                      R1, R2, P1, P2, Q, params_.zero_disparity ? cv::CALIB_ZERO_DISPARITY : 0, params_.alpha,
-                      out_size, &valid_left, &valid_right);
-    cv::initUndistortRectifyMap(calibration_.K1, calibration_.D1, R1, P1, out_size, CV_16SC2, map_left_x_, map_left_y_);
-    cv::initUndistortRectifyMap(calibration_.K2, calibration_.D2, R2, P2, out_size, CV_16SC2, map_right_x_, map_right_y_);
+    cv::initUndistortRectifyMap(calibration_.K1, calibration_.D1, rectification.R1, P1, out_size, CV_16SC2,
+                                map_left_x_, map_left_y_);
+    cv::initUndistortRectifyMap(calibration_.K2, calibration_.D2, rectification.R2, P2, out_size, CV_16SC2,
+                                map_right_x_, map_right_y_);
   } catch (const cv::Exception& e) {
     VP_THROW("cannot rectify with calibration '" << calibration_.source << "': " << e.err);
   }
   const double focal_px = P1.at<double>(0, 0);
   // P2(0,3) = -f * baseline along the rectified x axis (Bouguet puts the whole baseline there).
   const double baseline_m = focal_px > 0 ? std::abs(P2.at<double>(0, 3)) / focal_px : cv::norm(T);
-  geometry_ = common::geometry_from_calibration(calibration_, T, {R1, R2, P1, P2, Q, valid_left, valid_right}, out_size,
+  geometry_ = common::geometry_from_calibration(calibration_, T, rectification, out_size,
                                         image_size, baseline_m, params_.frame);
   image_size_ = image_size;
 }

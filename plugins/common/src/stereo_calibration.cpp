@@ -1,5 +1,7 @@
 #include "visionpipe/common/stereo_calibration.hpp"
 
+#include <opencv2/calib3d.hpp>
+
 namespace visionpipe::common {
 namespace {
 
@@ -11,6 +13,19 @@ std::vector<double> to_vector(const cv::Mat& m) {
 }
 
 }  // namespace
+
+BouguetRectification bouguet_rectify(const StereoCalibration& calibration, const cv::Mat& T_m, cv::Size image_size,
+                                     cv::Size rectified_size, bool zero_disparity, double alpha) {
+  BouguetRectification r;
+  try {
+    cv::stereoRectify(calibration.K1, calibration.D1, calibration.K2, calibration.D2, image_size, calibration.R, T_m,
+                      r.R1, r.R2, r.P1, r.P2, r.Q, zero_disparity ? cv::CALIB_ZERO_DISPARITY : 0, alpha,
+                      rectified_size, &r.valid_roi_left, &r.valid_roi_right);
+  } catch (const cv::Exception& e) {
+    VP_THROW("cannot rectify with calibration '" << calibration.source << "': " << e.err);
+  }
+  return r;
+}
 
 std::shared_ptr<StereoGeometry> geometry_from_calibration(const StereoCalibration& calibration, const cv::Mat& T_m,
                                                           const BouguetRectification& rectification,

@@ -41,6 +41,12 @@ struct BouguetRectification {
   cv::Rect valid_roi_left, valid_roi_right;
 };
 
+// cv::stereoRectify of `calibration` with T = T_m, for images of `image_size` rectified to
+// `rectified_size`. Throws naming the calibration file when OpenCV refuses it (both calibrated-pair
+// stages call it, so they rectify alike).
+BouguetRectification bouguet_rectify(const StereoCalibration& calibration, const cv::Mat& T_m, cv::Size image_size,
+                                     cv::Size rectified_size, bool zero_disparity, double alpha);
+
 // The packet for `calibration` rectified as `rectification`.
 //   T_m               the calibration's T in metres (the file's T times the stage's translation_scale)
 //   rectified_size    size of the rectified images (stereoRectify's newImageSize)
