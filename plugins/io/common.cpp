@@ -6,6 +6,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <visionpipe/common/file_naming.hpp>
+
 namespace visionpipe::io {
 
 ValueCheck positive() {
@@ -59,54 +61,10 @@ void natural_sort(std::vector<std::string>& paths) {
             [](const std::string& a, const std::string& b) { return natural_less(a, b); });
 }
 
-namespace {
-
-// One "{...}" field of a file-name pattern.
-struct Field {
-  std::string name;  // "index" or "camera"
-  int width = 0;     // zero-padded width for {index:0N}
-};
-
-// Parses the field starting at pattern[open] == '{'; sets `end` to the index after '}'.
-std::string parse_field(const std::string& pattern, size_t open, Field& field, size_t& end) {
-  const size_t close = pattern.find('}', open);
-  if (close == std::string::npos) return "unclosed '{' at position " + std::to_string(open);
-  const std::string body = pattern.substr(open + 1, close - open - 1);
-  end = close + 1;
-  const size_t colon = body.find(':');
-  field.name = body.substr(0, colon);
-  if (field.name != "index" && field.name != "camera")
-    return "unknown field '{" + body + "}' (known: {index}, {index:06}, {camera})";
-  if (colon != std::string::npos) {
-    const std::string spec = body.substr(colon + 1);
-    if (field.name != "index" || spec.size() < 2 || spec.size() > 3 || spec[0] != '0' ||
-        !std::all_of(spec.begin(), spec.end(), is_digit))
-      return "bad field '{" + body + "}': only {index:0N} with N in 1..20 is supported";
-    field.width = std::stoi(spec.substr(1));
-    if (field.width < 1 || field.width > 20)
-      return "bad field '{" + body + "}': width must be 1..20";
-  }
-  return {};
-}
-
-}  // namespace
-
 std::string FilenamePattern::problem(const std::string& pattern) {
-  if (pattern.empty()) return "must not be empty";
-  if (pattern.find('/') != std::string::npos)
-    return "must be a file name without '/', got '" + pattern + "' (use `directory` for folders)";
-  bool has_index = false;
-  for (size_t i = 0; i < pattern.size();) {
-    if (pattern[i] == '}') return "unmatched '}' at position " + std::to_string(i);
-    if (pattern[i] != '{') { ++i; continue; }
-    Field field;
-    size_t end = 0;
-    if (auto p = parse_field(pattern, i, field, end); !p.empty()) return p;
-    has_index = has_index || field.name == "index";
-    i = end;
-  }
-  // Without the index every frame would overwrite the same file.
-  if (!has_index) return "must contain {index} (or {index:06}), got '" + pattern + "'";
+  if (std::string problem = common::file_name_pattern_problem(pattern, common::NameFields::kIndexAndCamera);
+      !problem.empty())
+    return problem;
   const auto dot = pattern.rfind('.');
   if (dot == std::string::npos || dot + 1 == pattern.size())
     return "needs an image extension such as .png or .jpg, got '" + pattern + "'";
@@ -118,23 +76,7 @@ std::string FilenamePattern::problem(const std::string& pattern) {
 
 std::string FilenamePattern::expand(const std::string& pattern, std::uint64_t index,
                                     const std::string& camera) {
-  std::string out;
-  for (size_t i = 0; i < pattern.size();) {
-    if (pattern[i] != '{') { out += pattern[i++]; continue; }
-    Field field;
-    size_t end = 0;
-    if (auto p = parse_field(pattern, i, field, end); !p.empty()) VP_THROW("file name pattern '" << pattern << "': " << p);
-    if (field.name == "camera") {
-      out += camera;
-    } else {
-      std::string digits = std::to_string(index);
-      if (static_cast<int>(digits.size()) < field.width)
-        digits.insert(0, static_cast<size_t>(field.width) - digits.size(), '0');
-      out += digits;
-    }
-    i = end;
-  }
-  return out;
+  return common::expand_file_name(pattern, index, camera);
 }
 
 }  // namespace visionpipe::io

@@ -23,7 +23,9 @@ bool natural_less(std::string_view a, std::string_view b);
 // Sort paths in natural order of their full path string.
 void natural_sort(std::vector<std::string>& paths);
 
-// "{index}" / "{index:06}" / "{camera}" file-name patterns of io.image_writer.
+// "{index}" / "{index:06}" / "{camera}" file-name patterns of io.image_writer and
+// io.labelled_image_writer: the shared parser (visionpipe/common/file_naming.hpp) plus an image
+// extension OpenCV can write.
 struct FilenamePattern {
   // Empty when `pattern` is well-formed, else what is wrong with it.
   static std::string problem(const std::string& pattern);

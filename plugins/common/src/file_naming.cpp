@@ -1,73 +1,96 @@
 #include "visionpipe/common/file_naming.hpp"
 
-#include <cstdio>
+#include <algorithm>
 
 namespace visionpipe::common {
 namespace {
 
-// Finds the next "{index...}" placeholder from `from`; returns npos when none. `width` is the
-// padding (0 = none), `length` the placeholder's length; `problem` set when malformed.
-size_t find_placeholder(const std::string& p, size_t from, int& width, size_t& length, std::string& problem) {
-  const size_t open = p.find('{', from);
-  if (open == std::string::npos) return open;
-  const size_t close = p.find('}', open);
-  if (close == std::string::npos) {
-    problem = "unclosed '{' at character " + std::to_string(open + 1);
-    return std::string::npos;
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+// One "{...}" placeholder of a pattern.
+struct Placeholder {
+  bool camera = false;  // {camera}; else {index} / {index:0N}
+  int width = 0;        // zero-padded width of {index:0N}; 0 = none
+  size_t end = 0;       // index after the closing '}'
+};
+
+// Parses the placeholder at pattern[open] == '{'. Empty when well-formed, else what is wrong.
+std::string parse_placeholder(const std::string& pattern, size_t open, NameFields fields, Placeholder& out) {
+  const size_t close = pattern.find('}', open);
+  if (close == std::string::npos) return "unclosed '{' at character " + std::to_string(open + 1);
+  const std::string inner = pattern.substr(open + 1, close - open - 1);
+  out = {};
+  out.end = close + 1;
+  const bool camera_allowed = fields == NameFields::kIndexAndCamera;
+  if (inner == "index") return {};
+  if (inner == "camera" && camera_allowed) {
+    out.camera = true;
+    return {};
   }
-  const std::string inner = p.substr(open + 1, close - open - 1);
-  length = close - open + 1;
-  width = 0;
-  if (inner == "index") return open;
-  if (inner.rfind("index:0", 0) == 0 && inner.size() > 7 && inner.size() <= 9) {
-    const std::string digits = inner.substr(7);
-    if (digits.find_first_not_of("0123456789") == std::string::npos) {
-      width = std::stoi(digits);
-      if (width >= 1 && width <= 20) return open;
+  if (inner.rfind("index:", 0) == 0) {
+    const std::string spec = inner.substr(6);
+    if (spec.size() >= 2 && spec.size() <= 3 && spec[0] == '0' && std::all_of(spec.begin(), spec.end(), is_digit)) {
+      out.width = std::stoi(spec);
+      if (out.width >= 1 && out.width <= 20) return {};
     }
+    return "bad placeholder '{" + inner + "}': only {index:0N} with N in 1..20";
   }
-  problem = "unknown placeholder '{" + inner + "}' (use {index} or {index:06})";
-  return std::string::npos;
+  return "unknown placeholder '{" + inner + "}' (use " +
+         (camera_allowed ? std::string("{index}, {index:06} or {camera}") : std::string("{index} or {index:06}")) + ")";
 }
 
 }  // namespace
 
-std::string stem_pattern_problem(const std::string& pattern) {
+std::string file_name_pattern_problem(const std::string& pattern, NameFields fields) {
   if (pattern.empty()) return "must not be empty";
-  if (pattern.find('/') != std::string::npos) return "is a file name stem, without '/' (set `directory` for folders)";
+  if (pattern.find('/') != std::string::npos)
+    return "must be a file name without '/', got '" + pattern + "' (set `directory` for folders)";
   bool has_index = false;
-  std::string problem;
-  for (size_t pos = 0;;) {
-    int width = 0;
-    size_t length = 0;
-    const size_t at = find_placeholder(pattern, pos, width, length, problem);
-    if (!problem.empty()) return problem;
-    if (at == std::string::npos) break;
-    has_index = true;
-    pos = at + length;
+  for (size_t i = 0; i < pattern.size();) {
+    if (pattern[i] == '}') return "unmatched '}' at character " + std::to_string(i + 1);
+    if (pattern[i] != '{') {
+      ++i;
+      continue;
+    }
+    Placeholder placeholder;
+    if (std::string problem = parse_placeholder(pattern, i, fields, placeholder); !problem.empty()) return problem;
+    has_index = has_index || !placeholder.camera;
+    i = placeholder.end;
   }
+  // Without the index every frame would overwrite the same file.
   if (!has_index) return "must contain {index} (or {index:06}), else every frame overwrites the same file";
   return {};
 }
 
-std::string expand_stem(const std::string& pattern, std::uint64_t index) {
+std::string expand_file_name(const std::string& pattern, std::uint64_t index, const std::string& camera) {
   std::string out;
-  std::string problem;
-  size_t pos = 0;
-  for (;;) {
-    int width = 0;
-    size_t length = 0;
-    const size_t at = find_placeholder(pattern, pos, width, length, problem);
-    if (at == std::string::npos) break;
-    out += pattern.substr(pos, at - pos);
-    std::string number = std::to_string(index);
-    if (static_cast<int>(number.size()) < width) number.insert(0, static_cast<size_t>(width) - number.size(), '0');
-    out += number;
-    pos = at + length;
+  for (size_t i = 0; i < pattern.size();) {
+    if (pattern[i] != '{') {
+      out += pattern[i++];
+      continue;
+    }
+    Placeholder placeholder;
+    if (std::string problem = parse_placeholder(pattern, i, NameFields::kIndexAndCamera, placeholder);
+        !problem.empty())
+      VP_THROW("file name pattern '" << pattern << "': " << problem);
+    if (placeholder.camera) {
+      out += camera;
+    } else {
+      std::string digits = std::to_string(index);
+      if (static_cast<int>(digits.size()) < placeholder.width)
+        digits.insert(0, static_cast<size_t>(placeholder.width) - digits.size(), '0');
+      out += digits;
+    }
+    i = placeholder.end;
   }
-  out += pattern.substr(pos);
   return out;
 }
+
+std::string stem_pattern_problem(const std::string& pattern) {
+  return file_name_pattern_problem(pattern, NameFields::kIndex);
+}
+
+std::string expand_stem(const std::string& pattern, std::uint64_t index) { return expand_file_name(pattern, index); }
 
 ValueCheck stem_pattern_check() {
   return {"file name stem with {index}", [](const ParamValue& v) -> std::string {

@@ -122,7 +122,7 @@ TEST(ImageWriter, BadParamsAreRefusedWithTheKeyAndReason) {
       {"png_compression_above_9", "{png_compression: 10}", "png_compression"},
       {"filename_without_index", "{filename: out.png}", "must contain {index}"},
       {"filename_with_folder", "{filename: \"a/{index}.png\"}", "without '/'"},
-      {"filename_unknown_field", "{filename: \"{frame}.png\"}", "unknown field"},
+      {"filename_unknown_field", "{filename: \"{frame}.png\"}", "unknown placeholder"},
       {"filename_bad_width", "{filename: \"{index:6}.png\"}", "{index:0N}"},
       {"filename_unclosed", "{filename: \"{index.png\"}", "unclosed"},
       {"filename_no_extension", "{filename: \"f{index}\"}", "extension"},
