@@ -196,47 +196,6 @@ class ScriptBuilder {
   std::vector<Chart> charts_;
 };
 
-// Per-frame CSV tables under `run_dir` with frame_index and error_mm columns: relative path ->
-// (frame, error) points. Rows without a number in either column are skipped.
-std::map<std::string, std::vector<std::pair<double, double>>> error_tables(const fs::path& run_dir) {
-  std::map<std::string, std::vector<std::pair<double, double>>> tables;
-  std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(run_dir, ec); !ec && it != fs::recursive_directory_iterator();
-       it.increment(ec)) {
-    if (!it->is_regular_file(ec) || it->path().extension() != ".csv") continue;
-    std::ifstream in(it->path());
-    std::string line;
-    if (!std::getline(in, line)) continue;
-    const auto cells = [](const std::string& text) {
-      std::vector<std::string> out;
-      std::istringstream is(text);
-      for (std::string cell; std::getline(is, cell, ',');) {
-        if (cell.size() >= 2 && cell.front() == '"' && cell.back() == '"') cell = cell.substr(1, cell.size() - 2);
-        out.push_back(cell);
-      }
-      return out;
-    };
-    const std::vector<std::string> header = cells(line);
-    const auto frame_col = std::find(header.begin(), header.end(), "frame_index");
-    const auto error_col = std::find(header.begin(), header.end(), "error_mm");
-    if (frame_col == header.end() || error_col == header.end()) continue;
-    const size_t f = static_cast<size_t>(frame_col - header.begin()), e = static_cast<size_t>(error_col - header.begin());
-    std::vector<std::pair<double, double>> points;
-    while (std::getline(in, line)) {
-      const std::vector<std::string> row = cells(line);
-      if (row.size() <= std::max(f, e)) continue;
-      char* end_f = nullptr;
-      char* end_e = nullptr;
-      const double frame = std::strtod(row[f].c_str(), &end_f);
-      const double error = std::strtod(row[e].c_str(), &end_e);
-      if (end_f == row[f].c_str() || end_e == row[e].c_str() || !std::isfinite(error)) continue;
-      points.emplace_back(frame, error);
-    }
-    if (!points.empty()) tables[it->path().lexically_relative(run_dir).generic_string()] = std::move(points);
-  }
-  return tables;
-}
-
 }  // namespace
 
 std::vector<Chart> render_charts(const CompareReport& report, const HtmlOptions& options) {
@@ -332,14 +291,12 @@ std::vector<Chart> render_charts(const CompareReport& report, const HtmlOptions&
   }
 
   // Per-frame series: metrics whose declaration is a pattern with a {frame} placeholder, one chart
-  // per node, unit and goal; one line per run and per value of the other placeholders. A run
-  // without any falls back to per-frame CSV tables in its folder with frame_index and error_mm
-  // columns (io.metrics_writer's files).
+  // per node, unit and goal; one line per run and per value of the other placeholders. Only what
+  // the stages declare: the core reads no stage's files or column names.
   {
     struct SeriesChart {
       std::string node, unit;
       MetricGoal goal = MetricGoal::kNone;
-      bool from_files = false;  // the CSV fallback
       std::vector<std::string> names, colours;
       std::vector<std::vector<std::pair<double, double>>> points;
     };
@@ -352,20 +309,12 @@ std::vector<Chart> render_charts(const CompareReport& report, const HtmlOptions&
           const auto declared = declared_metric(*ran[k], node + "." + name);
           if (!declared || !is_per_frame_metric(*declared)) continue;
           const std::string key = node + "/" + declared->spec->unit + "/" + to_string(declared->spec->goal);
-          heads[key] = SeriesChart{node, declared->spec->unit, declared->spec->goal, false, {}, {}, {}};
+          heads[key] = SeriesChart{node, declared->spec->unit, declared->spec->goal, {}, {}, {}};
           std::string line;  // the other placeholders: "id 3"
           for (const auto& [placeholder, text] : declared->placeholders)
             if (placeholder != "frame") line += (line.empty() ? "" : ", ") + placeholder + " " + text;
           by_chart[key][line].emplace_back(std::stod(declared->placeholders.at("frame")), value);
         }
-      if (by_chart.empty()) {
-        auto tables = error_tables(ran[k]->run_dir);
-        if (!tables.empty()) {
-          const std::string key;  // before every node's key: node ids are not empty
-          heads[key] = SeriesChart{"", "mm", MetricGoal::kLower, true, {}, {}, {}};
-          for (auto& [file, pts] : tables) by_chart[key][file] = std::move(pts);
-        }
-      }
       for (auto& [key, lines] : by_chart) {
         SeriesChart& chart = charts.try_emplace(key, heads[key]).first->second;
         for (auto& [line, pts] : lines) {
@@ -378,9 +327,7 @@ std::vector<Chart> render_charts(const CompareReport& report, const HtmlOptions&
     }
     for (const auto& entry : charts) {
       const SeriesChart& chart = entry.second;
-      const std::string title = chart.from_files
-                                    ? "error_mm per frame, from the runs' per-frame CSV tables (lower is better)"
-                                    : chart_title(chart.node, "per frame", chart.unit, chart.goal);
+      const std::string title = chart_title(chart.node, "per frame", chart.unit, chart.goal);
       script.lines(title, "frame", unit_label(chart.unit), chart.names, chart.colours, chart.points);
     }
   }
