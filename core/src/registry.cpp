@@ -5,6 +5,7 @@
 // anything committed. A half-registered plugin would leave the registry in a state no plugin author
 // wrote, and the user could not tell which of its stages are missing.
 #include "visionpipe/core/registry.hpp"
+#include "visionpipe/core/metrics.hpp"
 
 #include <dlfcn.h>
 #include <signal.h>
@@ -193,6 +194,10 @@ struct Registry::Impl {
         problems.push_back("stage '" + s.name + "' is already a deprecated name of stage '" + it->second + "'");
       for (std::string& p : check_deprecated_names(s, all_batch_names, batch_aliases)) problems.push_back(std::move(p));
       if (!s.create) problems.push_back("stage '" + s.name + "' has no factory");
+      // A declaration that matches nothing (a malformed pattern) would make every run of the stage
+      // fail on its metrics: refused here, where the plugin is named.
+      for (const std::string& p : metric_spec_problems(s.contract.metrics))
+        problems.push_back("stage '" + s.name + "' declares a bad metric: " + p);
       auto check_ports = [&](const std::vector<PortSpec>& ports, const char* direction) {
         std::set<std::string> port_names;
         for (const PortSpec& port : ports) {

@@ -18,6 +18,7 @@ visionpipe_add_test_plugin(api_999 api_999.cpp)
 visionpipe_add_test_plugin(duplicate duplicate_stage.cpp)
 visionpipe_add_test_plugin(throws throws_on_register.cpp)
 visionpipe_add_test_plugin(bad_types bad_types.cpp)
+visionpipe_add_test_plugin(bad_metrics bad_metrics.cpp)
 
 # The helper lives in a folder of its own, and the plugin gets no build run path: the loader
 # cannot find libvp_test_missing_helper.so, exactly like a dependency that was never installed.

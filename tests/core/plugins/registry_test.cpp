@@ -229,6 +229,20 @@ TEST(Registry, ConflictingPacketTypeAndUnknownPortTypeAreBothReported) {
             1);
 }
 
+TEST(Registry, MalformedMetricDeclarationsRefuseThePlugin) {
+  Registry registry;
+  registry.load_directory(fixture_dir("bad_metrics"));
+  // One error per problem, each naming the file and the stage.
+  ASSERT_EQ(registry.errors().size(), 2u) << all_errors(registry);
+  for (const auto& e : registry.errors()) {
+    EXPECT_THAT(e.message, HasSubstr(fixture_file("bad_metrics").string()));
+    EXPECT_THAT(e.message, HasSubstr("stage 'test.bad_metrics' declares a bad metric: metric '"));
+  }
+  EXPECT_THAT(registry.errors()[0].message, HasSubstr("metric 'frame{frame_error_mm'"));
+  EXPECT_THAT(registry.errors()[1].message, HasSubstr("metric 'count' is declared twice"));
+  EXPECT_FALSE(has_stage(registry, "test.bad_metrics"));
+}
+
 TEST(Registry, BrokenPluginsDoNotStopTheOthers) {
   Registry registry;
   registry.load_directories({fixture_dir("not_a_library"), fixture_dir("no_entry"),
