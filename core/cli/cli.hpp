@@ -138,7 +138,7 @@ int write_output(const std::string& text, const std::optional<std::filesystem::p
 
 nlohmann::json param_value_to_json(const ParamValue& value);
 // "[16, 1024]", ">= 0", "<= 1", or "" when unbounded.
-std::string format_range(const ParamSpec& spec);
+using core::format_range;  // the validator's, so messages and describe print bounds alike
 // The record of the plugin loaded from `file`, or nullptr (host stages have no file).
 const core::PluginRecord* find_plugin_record(const core::Registry& registry,
                                              const std::filesystem::path& file);

@@ -107,15 +107,6 @@ nlohmann::json param_value_to_json(const ParamValue& value) {
       value);
 }
 
-std::string format_range(const ParamSpec& spec) {
-  // A stream rather than "literal" + std::string, which trips GCC 12's -Wrestrict false positive.
-  std::ostringstream os;
-  os << std::setprecision(10);
-  if (spec.min && spec.max) os << '[' << *spec.min << ", " << *spec.max << ']';
-  else if (spec.min) os << ">= " << *spec.min;
-  else if (spec.max) os << "<= " << *spec.max;
-  return os.str();
-}
 
 const core::PluginRecord* find_plugin_record(const core::Registry& registry, const fs::path& file) {
   if (file.empty()) return nullptr;

@@ -38,7 +38,9 @@ std::string describe(const YAML::Node& node) {
   }
 }
 
-std::string format_number(double value) {
+// A bound as people read it: plain digits up to 15 significant ones (1000000, not 1e+06). The
+// SDK's format_number writes the shortest text that reads back exactly, for files.
+std::string readable_number(double value) {
   std::ostringstream os;
   os << std::setprecision(15) << value;
   return os.str();
@@ -90,11 +92,10 @@ std::optional<double> parse_double(const std::string& text) {
   }
 }
 
-// "[16, 1024]", ">= 0", "<= 1".
+// "in [16, 1024]", ">= 0", "<= 1".
 std::string range_text(const ParamSpec& spec) {
-  if (spec.min && spec.max) return "in [" + format_number(*spec.min) + ", " + format_number(*spec.max) + "]";
-  if (spec.min) return ">= " + format_number(*spec.min);
-  return "<= " + format_number(*spec.max);
+  const std::string range = format_range(spec);
+  return spec.min && spec.max ? "in " + range : range;
 }
 
 // Written so that NaN is out of every range.
@@ -287,6 +288,15 @@ ParamValue resolve_default_path(const ParamSpec& spec, const fs::path& base_dir,
     default: break;
   }
   return value;
+}
+
+std::string format_range(const ParamSpec& spec) {
+  // A stream rather than "literal" + std::string, which trips GCC 12's -Wrestrict false positive.
+  std::ostringstream os;
+  if (spec.min && spec.max) os << '[' << readable_number(*spec.min) << ", " << readable_number(*spec.max) << ']';
+  else if (spec.min) os << ">= " << readable_number(*spec.min);
+  else if (spec.max) os << "<= " << readable_number(*spec.max);
+  return os.str();
 }
 
 }  // namespace visionpipe::core

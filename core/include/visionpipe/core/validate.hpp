@@ -82,6 +82,10 @@ std::optional<ParamValue> decode_param(const ParamSpec& spec, const YAML::Node& 
 
 // A spec's default value, with relative kPath / kPathList defaults resolved against base_dir and
 // kOutputPath defaults against output_dir (as decode_param resolves written values).
+// A parameter's numeric bounds as validate's messages, `describe` and the stage reference print
+// them: "[16, 1024]", ">= 0", "<= 1", or "" when it has none.
+std::string format_range(const ParamSpec& spec);
+
 ParamValue resolve_default_path(const ParamSpec& spec, const std::filesystem::path& base_dir,
                                 const std::filesystem::path& output_dir);
 
