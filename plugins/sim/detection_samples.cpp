@@ -426,6 +426,20 @@ Rgb jitter(Rng& rng, Rgb c, double amount) {
 
 // The robot: a white-ish plastic shell (the paper's TASR, the cooperative_robots scene) with four
 // coloured caps (red front, green left, blue right, yellow top) and dark seams, seen from any side.
+// A wavy outline: harmonics 2..5 with random amplitudes falling as 1/(k-1) and random phases, and
+// the radius bound they give (stones and coral heads alike; the same draws in the same order).
+void add_random_harmonics(Rng& rng, double amplitude, Object& o) {
+  double sum = 0;
+  for (int k = 2; k < 6; ++k) {
+    const double a = amplitude * rng.uniform(0.3, 1.0) / (k - 1);
+    const double phase = rng.uniform(0, 360) * kDeg;
+    o.harmonic_cos[k] = a * det::cos(phase);
+    o.harmonic_sin[k] = a * det::sin(phase);
+    sum += a;
+  }
+  o.bound = 1 + sum + 1e-6;
+}
+
 Object make_robot(Rng& rng) {
   Object o;
   o.kind = ObjectKind::kRobot;
@@ -479,15 +493,7 @@ Object make_stone(Rng& rng) {
     o.bump = rng.uniform(0.3, 0.8);
     o.specular = rng.uniform(0.0, 0.15);
   }
-  double sum = 0;
-  for (int k = 2; k < 6; ++k) {
-    const double a = amplitude * rng.uniform(0.3, 1.0) / (k - 1);
-    const double phase = rng.uniform(0, 360) * kDeg;
-    o.harmonic_cos[k] = a * det::cos(phase);
-    o.harmonic_sin[k] = a * det::sin(phase);
-    sum += a;
-  }
-  o.bound = 1 + sum + 1e-6;
+  add_random_harmonics(rng, amplitude, o);
   o.flatness = rng.uniform(0.6, 1.0);
   o.shininess = 15;
   o.texture_scale = rng.uniform(2, 5);
@@ -550,15 +556,7 @@ Object make_coral(Rng& rng) {
     set_angle(o, rng.uniform(-20, 20) * kDeg);
   } else {
     const double amplitude = rng.uniform(0.03, 0.09);
-    double sum = 0;
-    for (int k = 2; k < 6; ++k) {
-      const double a = amplitude * rng.uniform(0.3, 1.0) / (k - 1);
-      const double phase = rng.uniform(0, 360) * kDeg;
-      o.harmonic_cos[k] = a * det::cos(phase);
-      o.harmonic_sin[k] = a * det::sin(phase);
-      sum += a;
-    }
-    o.bound = 1 + sum + 1e-6;
+    add_random_harmonics(rng, amplitude, o);
     o.aspect = rng.uniform(0.6, 0.92);
     o.flatness = rng.uniform(0.7, 1.0);
     o.bump = rng.uniform(0.3, 0.7);
