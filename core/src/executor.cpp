@@ -144,7 +144,7 @@ struct NodeRuntime {
   bool opened = false;
   bool is_source = false;
   std::vector<int> input_slots;          // per contract input: slot index, -1 when not connected
-  std::vector<const Packet*> input_ptrs;  // per contract input, this frame's packets
+  std::vector<std::span<const Packet>> input_ptrs;  // per contract input, this frame's packets
   size_t output_offset = 0;
   std::vector<size_t> consumers;  // distinct nodes reading this node's outputs
   int producer_count = 0;         // distinct nodes this node reads from
@@ -235,7 +235,7 @@ class PipelineRun {
       const Contract& contract = n.entry->info.contract;
       n.is_source = contract.is_source();
       n.input_slots.assign(contract.inputs.size(), -1);
-      n.input_ptrs.assign(contract.inputs.size(), nullptr);
+      n.input_ptrs.assign(contract.inputs.size(), {});
       std::vector<size_t> producers;
       for (const ResolvedInput& in : n.decl->inputs) {
         auto bad = [&](const std::string& why) {
@@ -421,7 +421,7 @@ class PipelineRun {
           const Packet* p = slot >= 0 && !f.slots[static_cast<size_t>(slot)].empty()
                                 ? &f.slots[static_cast<size_t>(slot)]
                                 : nullptr;
-          n.input_ptrs[k] = p;
+          n.input_ptrs[k] = p ? std::span<const Packet>(p, 1) : std::span<const Packet>{};
           if (p) {
             if (!any_present) timestamp_ns = p->timestamp_ns();  // inherited from the first input
             any_present = true;

@@ -39,7 +39,7 @@ int StageProcessContext::output_index(std::string_view port) const {
 }
 
 void StageProcessContext::begin_frame(std::uint64_t frame_index, std::int64_t timestamp_ns,
-                                      const Packet* const* inputs, Packet* outputs) {
+                                      const std::span<const Packet>* inputs, Packet* outputs) {
   frame_index_ = frame_index;
   timestamp_ns_ = timestamp_ns;
   inputs_ = inputs;
@@ -66,7 +66,7 @@ void StageProcessContext::abandon_frame() {
   for (size_t i = 0; i < contract_->outputs.size(); ++i) outputs_[i] = Packet{};
 }
 
-const Packet* StageProcessContext::input(std::string_view port) const {
+int StageProcessContext::checked_input_index(std::string_view port) const {
   const int i = input_index(port);
   if (i < 0) {
     std::ostringstream names;
@@ -76,7 +76,23 @@ const Packet* StageProcessContext::input(std::string_view port) const {
                       << "', which its contract does not declare (inputs: "
                       << (contract_->inputs.empty() ? "none" : names.str()) << ")");
   }
-  return inputs_ ? inputs_[i] : nullptr;
+  return i;
+}
+
+const Packet* StageProcessContext::input(std::string_view port) const {
+  const int i = checked_input_index(port);
+  if (!inputs_) return nullptr;
+  const std::span<const Packet> packets = inputs_[i];
+  if (packets.empty()) return nullptr;
+  const PortSpec& spec = contract_->inputs[static_cast<size_t>(i)];
+  // A batch's newest; an array's first connection.
+  const Packet& p = spec.policy.kind == InputPolicy::Kind::kBetween && !spec.array ? packets.back() : packets.front();
+  return p.empty() ? nullptr : &p;
+}
+
+std::span<const Packet> StageProcessContext::packets(std::string_view port) const {
+  const int i = checked_input_index(port);
+  return inputs_ ? inputs_[i] : std::span<const Packet>{};
 }
 
 std::string StageProcessContext::declared_outputs() const {

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -43,10 +44,12 @@ class StageProcessContext final : public ProcessContext {
   int input_index(std::string_view port) const;
   int output_index(std::string_view port) const;
 
-  // Point the context at one frame. inputs[i] is the packet on contract input i (nullptr when
-  // absent); outputs has one empty slot per contract output and receives what the stage emits.
-  void begin_frame(std::uint64_t frame_index, std::int64_t timestamp_ns, const Packet* const* inputs,
-                   Packet* outputs);
+  // Point the context at one call. inputs[i] holds contract input i's packets for the call (none
+  // when absent; a `between` input's batch; an array input's packets, one per connection, empty
+  // where absent); outputs has one empty slot per contract output and receives what the stage
+  // emits.
+  void begin_frame(std::uint64_t frame_index, std::int64_t timestamp_ns,
+                   const std::span<const Packet>* inputs, Packet* outputs);
   // After process() returned: stamps every emitted packet with the frame index and the frame's
   // final timestamp (a source may set it after emitting), or drops them when the stage ended its
   // stream. Returns whether any packet is left on an output.
@@ -59,6 +62,7 @@ class StageProcessContext final : public ProcessContext {
   std::uint64_t frame_index() const override { return frame_index_; }
   std::int64_t timestamp_ns() const override { return timestamp_ns_; }
   const Packet* input(std::string_view port) const override;
+  std::span<const Packet> packets(std::string_view port) const override;
   void emit(std::string_view port, Packet packet) override;
   void set_timestamp_ns(std::int64_t timestamp_ns) override;
   void end_of_stream() override;
@@ -73,7 +77,9 @@ class StageProcessContext final : public ProcessContext {
   std::vector<const std::atomic<bool>*> stop_flags_;
   std::uint64_t frame_index_ = 0;
   std::int64_t timestamp_ns_ = 0;
-  const Packet* const* inputs_ = nullptr;
+  int checked_input_index(std::string_view port) const;
+
+  const std::span<const Packet>* inputs_ = nullptr;
   Packet* outputs_ = nullptr;
   bool ended_stream_ = false;
 };

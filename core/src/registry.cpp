@@ -283,16 +283,15 @@ struct Registry::Impl {
 
 Registry::Registry() : impl_(std::make_unique<Impl>()) {
   impl_->packet_types = {
-      {std::string(PacketTraits<Image>::kName), std::string(PacketTraits<Image>::kDoc)},
-      {std::string(PacketTraits<Disparity>::kName), std::string(PacketTraits<Disparity>::kDoc)},
-      {std::string(PacketTraits<Detections>::kName), std::string(PacketTraits<Detections>::kDoc)},
-      {std::string(PacketTraits<Points3D>::kName), std::string(PacketTraits<Points3D>::kDoc)},
-      {std::string(PacketTraits<RigidTransform>::kName),
-       std::string(PacketTraits<RigidTransform>::kDoc)},
-      {std::string(PacketTraits<ImuSample>::kName), std::string(PacketTraits<ImuSample>::kDoc)},
-      {std::string(PacketTraits<Metrics>::kName), std::string(PacketTraits<Metrics>::kDoc)},
-      {std::string(PacketTraits<StereoGeometry>::kName), std::string(PacketTraits<StereoGeometry>::kDoc)},
-      {std::string(PacketTraits<Roi>::kName), std::string(PacketTraits<Roi>::kDoc)},
+      packet_type_info<Image>(),
+      packet_type_info<Disparity>(),
+      packet_type_info<Detections>(),
+      packet_type_info<Points3D>(),
+      packet_type_info<RigidTransform>(),
+      packet_type_info<ImuSample>(),
+      packet_type_info<Metrics>(),
+      packet_type_info<StereoGeometry>(),
+      packet_type_info<Roi>(),
       {std::string(kAnyPacketType), "accepts a packet of any type (generic sinks)"},
   };
 }
@@ -479,6 +478,10 @@ const std::vector<PluginLoadError>& Registry::errors() const { return impl_->err
 
 bool Registry::knows_packet_type(std::string_view name) const {
   return impl_->find_packet_type(name) != nullptr;
+}
+
+const PacketTypeInfo* Registry::packet_type(std::string_view name) const {
+  return impl_->find_packet_type(name);
 }
 
 const std::vector<PacketTypeInfo>& Registry::packet_types() const { return impl_->packet_types; }

@@ -97,7 +97,7 @@ struct StageHarness::Impl {
   HarnessOptions options;
   std::atomic<bool> stop_requested{false};  // what ProcessContext::stop_requested() reports
   std::vector<std::string> parameter_warnings;
-  std::vector<Packet> queued;                 // per contract input, for the next frame
+  std::vector<std::vector<Packet>> queued;    // per contract input, for the next frame
   std::vector<std::vector<Packet>> produced;  // per contract output, every frame's packet
   std::vector<Packet> frame_outputs;          // per contract output, scratch for one frame
   std::unique_ptr<core::internal::StageProcessContext> context;
@@ -280,7 +280,10 @@ void StageHarness::push(std::string_view port, Packet packet) {
   if (spec.type != kAnyPacketType && packet.type() != spec.type)
     VP_THROW("harness: input '" << port << "' of stage " << h.entry->info.name << " takes '"
                                 << spec.type << "' packets, got '" << packet.type() << "'");
-  h.queued[static_cast<size_t>(i)] = std::move(packet);
+  // A batch (`between`) or an array collects what is pushed; any other input holds one packet.
+  auto& queue = h.queued[static_cast<size_t>(i)];
+  if (!spec.array && spec.policy.kind != InputPolicy::Kind::kBetween) queue.clear();
+  queue.push_back(std::move(packet));
 }
 
 bool StageHarness::run_frame() {
@@ -301,21 +304,34 @@ bool StageHarness::run_frame() {
     h.opened = true;
   }
 
-  std::vector<Packet> inputs(contract.inputs.size());
-  std::vector<const Packet*> input_ptrs(contract.inputs.size(), nullptr);
+  // A timed source is called only while it announces a next timestamp, as by the replay clock.
+  std::optional<std::int64_t> announced;
+  if (contract.is_source() && contract.timed) {
+    h.call_stage("process", frame, [&] { announced = h.stage->next_timestamp_ns(); });
+    if (!announced) {
+      h.ended = true;
+      return false;
+    }
+  }
+
+  std::vector<std::vector<Packet>> inputs(contract.inputs.size());
+  std::vector<std::span<const Packet>> input_spans(contract.inputs.size());
   std::int64_t timestamp_ns = 0;
   bool have_timestamp = false;
   for (size_t i = 0; i < contract.inputs.size(); ++i) {
-    if (h.queued[i].empty()) continue;
-    // Stamped like the executor does: the packet belongs to this frame; its timestamp is kept.
-    inputs[i] = h.queued[i].with_frame(frame, h.queued[i].timestamp_ns());
-    input_ptrs[i] = &inputs[i];
-    if (!have_timestamp) timestamp_ns = inputs[i].timestamp_ns();
-    have_timestamp = true;
-    h.queued[i] = Packet{};
+    // Stamped like the executor does: the packets belong to this call; their timestamps are kept.
+    for (const Packet& queued : h.queued[i]) {
+      inputs[i].push_back(queued.with_frame(frame, queued.timestamp_ns()));
+      if (!have_timestamp && contract.inputs[i].policy.triggers()) {
+        timestamp_ns = queued.timestamp_ns();
+        have_timestamp = true;
+      }
+    }
+    input_spans[i] = inputs[i];
+    h.queued[i].clear();
   }
   for (Packet& p : h.frame_outputs) p = Packet{};
-  h.context->begin_frame(frame, timestamp_ns, input_ptrs.data(), h.frame_outputs.data());
+  h.context->begin_frame(frame, announced.value_or(timestamp_ns), input_spans.data(), h.frame_outputs.data());
   ++h.next_frame;
   try {
     h.call_stage("process", frame, [&] { h.stage->process(*h.context); });
@@ -324,6 +340,11 @@ bool StageHarness::run_frame() {
     throw;
   }
   h.context->finish_frame();
+  if (announced && !h.context->ended_stream() && h.context->timestamp_ns() != *announced)
+    h.fail("process", frame,
+           {"timed source stamped its packets " + std::to_string(h.context->timestamp_ns()) +
+                " ns after announcing " + std::to_string(*announced) + " ns (next_timestamp_ns)",
+            ""});
   if (h.context->ended_stream()) {
     h.ended = true;
     return false;

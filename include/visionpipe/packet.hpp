@@ -26,6 +26,19 @@ namespace visionpipe {
 template <class T>
 struct PacketTraits;
 
+// Optional, for inputs with the `interpolate` policy: a packet type that can be blended in time
+// specialises Interpolation<T> with
+//   static T blend(const T& before, const T& after, double weight);  // weight in [0, 1]: 0 = before
+// (see types.hpp for the SDK's own). The registry records it with the type; validate refuses an
+// `interpolate` input whose type has none.
+template <class T>
+struct Interpolation;
+
+template <class T>
+concept Interpolable = requires(const T& a, const T& b, double w) {
+  { Interpolation<T>::blend(a, b, w) };
+};
+
 // Port type that accepts a packet of any type (for generic sinks such as a recorder).
 inline constexpr std::string_view kAnyPacketType = "any";
 

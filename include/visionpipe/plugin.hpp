@@ -48,7 +48,21 @@ struct StageInfo {
 struct PacketTypeInfo {
   std::string name;
   std::string doc;
+  // Set when the type specialises Interpolation<T>: blends two packets of the type (the result's
+  // frame and timestamp are set by the caller).
+  std::function<Packet(const Packet& before, const Packet& after, double weight)> interpolate = {};
 };
+
+// A packet type's registry entry, with its interpolation when it has one.
+template <class T>
+PacketTypeInfo packet_type_info() {
+  PacketTypeInfo info{std::string(PacketTraits<T>::kName), std::string(PacketTraits<T>::kDoc)};
+  if constexpr (Interpolable<T>)
+    info.interpolate = [](const Packet& before, const Packet& after, double weight) {
+      return Packet::make(Interpolation<T>::blend(*before.as<T>(), *after.as<T>(), weight));
+    };
+  return info;
+}
 
 class Registrar {
  public:
@@ -77,7 +91,7 @@ class Registrar {
 
   template <class T>
   void add_packet_type() {
-    add_packet_type({std::string(PacketTraits<T>::kName), std::string(PacketTraits<T>::kDoc)});
+    add_packet_type(packet_type_info<T>());
   }
 };
 

@@ -10,28 +10,43 @@
 // Lifecycle, all calls made by the executor:
 //   1. construction  Stage(const Params&), with validated parameters. Must not open files or
 //                    devices; may throw visionpipe::Error for problems only visible now.
-//   2. open(ctx)     once, before the first frame, in topological order of the graph: open files,
-//                    devices, load models. If open throws, no frame runs; close() is called on every
+//   2. open(ctx)     once, before the first call, in topological order of the graph: open files,
+//                    devices, load models. If open throws, nothing runs; close() is called on every
 //                    stage whose open() succeeded, in reverse order.
-//   3. process(ctx)  once per frame, frames in increasing order, never two calls of the same stage at
-//                    once (a stage may keep state between frames without locks). Different stages run
-//                    concurrently on the executor's threads, so a stage must not share mutable state
-//                    with another stage. Inputs of one call all belong to the same frame. A source (a
-//                    stage without inputs) calls ctx.end_of_stream() when it has no more frames.
-//                    A required input that is absent for a frame (its producer skipped it) means
-//                    process() is not called for that frame; optional inputs may be absent.
-//                    Throwing visionpipe::Error stops the run: no further frames are processed.
-//   4. close()       once, after the last frame or after a failure, in reverse topological order:
+//   3. process(ctx)  once per call, in increasing timestamp order, never two calls of the same stage
+//                    at once (a stage may keep state between calls without locks). Different stages
+//                    run concurrently on the executor's threads, so a stage must not share mutable
+//                    state with another stage. A source (a stage without inputs) calls
+//                    ctx.end_of_stream() when it has no more packets.
+//                    When a stage is called: its `exact` inputs trigger calls (see InputPolicy): one
+//                    call per timestamp at which some exact input has a packet, once every required
+//                    input is matched; the other inputs are matched to that timestamp by their
+//                    policy. A required input left unmatched means no call for that timestamp (the
+//                    executor counts it); optional inputs may be absent.
+//                    Throwing visionpipe::Error stops the run: no further calls are made.
+//   4. close()       once, after the last call or after a failure, in reverse topological order:
 //                    flush and finish outputs. Files must be complete when close returns (write
 //                    to a temporary name and rename; see io.hpp).
 //   5. metrics()     after close(): final measurements for the run's metrics.json.
 //   6. destruction   after close(), while the plugin library is still loaded.
+//
+// Time. Every packet carries its own timestamp (ns) and frame index. Sources stamp theirs from
+// their data (ctx.set_timestamp_ns); everything else stamps its outputs with the timestamp and
+// frame index of the call (those of its triggering input). Two execution modes, chosen by the
+// sources' contracts:
+//   lockstep  no source is timed: every source is called once per frame, frame indices 0, 1, 2 ...
+//             match packets (today's one-packet-per-port-per-frame model).
+//   timed     every source is timed (Contract::timed_source): each source says when its next
+//             packet is stamped (Stage::next_timestamp_ns) and the executor's replay clock calls
+//             the sources in timestamp order, each at its own rate; timestamps match packets.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -43,22 +58,90 @@
 
 namespace visionpipe {
 
+// How an input is matched to the timestamp of a call (in the spirit of ROS 2 message_filters and
+// MediaPipe's input stream handlers). Declared per input in the contract as the default; a pipeline
+// may override it per node (`inputs: {imu: {from: src.imu, policy: between}}`).
+//   exact        the packet with the call's timestamp (lockstep: the same frame). Exact inputs are
+//                the ones that trigger calls; every other policy only follows.
+//   nearest      the packet nearest in time, within tolerance_ns (ties: the earlier one). The call
+//                waits until the input has moved past timestamp + tolerance.
+//   interpolate  the packets just before and just after, each within tolerance_ns, blended by the
+//                packet type's Interpolation (a type without one is refused at validate time); a
+//                packet exactly at the timestamp is used as it is.
+//   between      every packet after the previous call's timestamp up to this one's, oldest first,
+//                as a batch (ctx.packets(port)): the IMU samples between two images.
+//   latest       the most recent packet at or before the call's timestamp (e.g. a pressure reading).
+//   once         the first packet the input ever receives, held for the whole run (calibration,
+//                a stereo geometry); later packets are not used.
+// In lockstep mode timestamps are frame indices: nearest and interpolate need a timed pipeline.
+struct InputPolicy {
+  enum class Kind { kExact, kNearest, kInterpolate, kBetween, kLatest, kOnce };
+  Kind kind = Kind::kExact;
+  std::int64_t tolerance_ns = 0;  // nearest, interpolate
+
+  static constexpr InputPolicy exact() { return {Kind::kExact, 0}; }
+  static constexpr InputPolicy nearest(std::int64_t tolerance_ns) { return {Kind::kNearest, tolerance_ns}; }
+  static constexpr InputPolicy interpolate(std::int64_t tolerance_ns) {
+    return {Kind::kInterpolate, tolerance_ns};
+  }
+  static constexpr InputPolicy between() { return {Kind::kBetween, 0}; }
+  static constexpr InputPolicy latest() { return {Kind::kLatest, 0}; }
+  static constexpr InputPolicy once() { return {Kind::kOnce, 0}; }
+  bool triggers() const { return kind == Kind::kExact; }
+  bool has_tolerance() const { return kind == Kind::kNearest || kind == Kind::kInterpolate; }
+  friend bool operator==(const InputPolicy&, const InputPolicy&) = default;
+};
+
+inline const char* to_string(InputPolicy::Kind kind) {
+  switch (kind) {
+    case InputPolicy::Kind::kExact: return "exact";
+    case InputPolicy::Kind::kNearest: return "nearest";
+    case InputPolicy::Kind::kInterpolate: return "interpolate";
+    case InputPolicy::Kind::kBetween: return "between";
+    case InputPolicy::Kind::kLatest: return "latest";
+    case InputPolicy::Kind::kOnce: return "once";
+  }
+  return "?";
+}
+
+inline std::optional<InputPolicy::Kind> input_policy_kind(std::string_view name) {
+  for (auto kind : {InputPolicy::Kind::kExact, InputPolicy::Kind::kNearest, InputPolicy::Kind::kInterpolate,
+                    InputPolicy::Kind::kBetween, InputPolicy::Kind::kLatest, InputPolicy::Kind::kOnce})
+    if (name == to_string(kind)) return kind;
+  return std::nullopt;
+}
+
+// Packets an input may hold while it waits to be matched, unless the port or the pipeline says
+// otherwise (`queue:`). Beyond it the oldest is dropped and counted (`<input>_dropped_count`).
+inline constexpr size_t kDefaultInputQueueCapacity = 256;
+
 struct PortSpec {
   std::string name;
   std::string type;       // packet type name, or kAnyPacketType
   bool required = true;   // inputs only
   std::string doc;
+  InputPolicy policy = {};  // inputs only
+  bool array = false;       // inputs only: takes a list of connections (ctx.packets(port))
+  size_t queue_capacity = 0;  // inputs only; 0 = kDefaultInputQueueCapacity
 };
 
 // Typed port constants, declared once per stage:
 //   static constexpr visionpipe::InputPort<visionpipe::Image> kLeft{"left", "left image"};
+//   static constexpr visionpipe::InputPort<visionpipe::ImuSample> kImu{
+//       .name = "imu", .doc = "IMU samples since the previous image", .policy = InputPolicy::between()};
+// `array`: the input takes N connections (`views: [p0.pos, p1.pos]`), read with ctx.packets(port),
+// one entry per connection in the order written (an empty Packet where that connection has none).
 template <class T>
 struct InputPort {
   std::string_view name;
   std::string_view doc;
   bool required = true;
+  InputPolicy policy = {};
+  bool array = false;
+  size_t queue_capacity = 0;
   PortSpec spec() const {
-    return {std::string(name), std::string(PacketTraits<T>::kName), required, std::string(doc)};
+    return {std::string(name), std::string(PacketTraits<T>::kName), required, std::string(doc),
+            policy, array, queue_capacity};
   }
 };
 
@@ -67,8 +150,12 @@ struct AnyInputPort {
   std::string_view name;
   std::string_view doc;
   bool required = true;
+  InputPolicy policy = {};
+  bool array = false;
+  size_t queue_capacity = 0;
   PortSpec spec() const {
-    return {std::string(name), std::string(kAnyPacketType), required, std::string(doc)};
+    return {std::string(name), std::string(kAnyPacketType), required, std::string(doc),
+            policy, array, queue_capacity};
   }
 };
 
@@ -117,6 +204,9 @@ struct Contract {
   std::vector<MetricSpec> metrics;
   // Cross-parameter check run at validate time on the decoded values.
   std::function<std::vector<ParamIssue>(const ParamValues&)> check_params;
+  // Sources only: the source stamps its packets from its data and announces each next timestamp
+  // (Stage::next_timestamp_ns), so that the executor can replay several sources in time order.
+  bool timed = false;
 
   template <class Port>
   Contract& input(const Port& p) { inputs.push_back(p.spec()); return *this; }
@@ -126,6 +216,7 @@ struct Contract {
     metrics.push_back({std::move(name), std::move(unit), goal, std::move(doc)});
     return *this;
   }
+  Contract& timed_source() { timed = true; return *this; }
   bool is_source() const { return inputs.empty(); }
 };
 
@@ -145,16 +236,24 @@ class ProcessContext {
  public:
   virtual ~ProcessContext() = default;
 
+  // The call's frame index: a source's count of its own packets (lockstep: the frame), inherited
+  // downstream from the triggering input.
   virtual std::uint64_t frame_index() const = 0;
-  // Timestamp of the frame (ns): set by sources, inherited by everything downstream.
+  // The call's timestamp (ns): that of its triggering input (sources: what they set).
   virtual std::int64_t timestamp_ns() const = 0;
-  // The packet on an input port for this frame, or nullptr when absent.
+  // The packet on an input port for this call, or nullptr when absent. For a `between` input the
+  // newest packet of the batch; for an array input the first connection's packet.
   virtual const Packet* input(std::string_view port) const = 0;
-  // Put a packet on an output port (stamped with this frame's index and timestamp).
+  // Every packet of an input for this call: a `between` input's batch (oldest first, possibly
+  // empty), an array input's packets (one per connection, an empty Packet where absent), or the
+  // one packet of any other input (an empty span when absent).
+  virtual std::span<const Packet> packets(std::string_view port) const = 0;
+  // Put a packet on an output port (stamped with this call's frame index and timestamp).
   virtual void emit(std::string_view port, Packet packet) = 0;
-  // Sources only: set this frame's timestamp before emitting.
+  // Sources only: set this packet's timestamp before emitting. A timed source must stamp what its
+  // next_timestamp_ns() announced.
   virtual void set_timestamp_ns(std::int64_t timestamp_ns) = 0;
-  // Sources only: no more frames. Nothing is emitted for this frame.
+  // Sources only: no more packets. Nothing is emitted by this call.
   virtual void end_of_stream() = 0;
   // True once the run is stopping (failure elsewhere, Ctrl-C): long loops may return early.
   virtual bool stop_requested() const = 0;
@@ -172,6 +271,13 @@ class ProcessContext {
     if (!p || p->empty()) VP_THROW("input '" << port.name << "' has no packet for frame " << frame_index());
     return *p->as<T>();
   }
+  // A `between` or array input's packets, typed; nullptr where a connection had none.
+  template <class T>
+  std::vector<std::shared_ptr<const T>> batch(const InputPort<T>& port) const {
+    std::vector<std::shared_ptr<const T>> out;
+    for (const Packet& p : packets(port.name)) out.push_back(p.empty() ? nullptr : p.template as<T>());
+    return out;
+  }
   template <class T>
   void put(const OutputPort<T>& port, T value) {
     emit(port.name, Packet::make(std::move(value)));
@@ -187,6 +293,10 @@ class Stage {
   virtual ~Stage() = default;
   virtual void open(const OpenContext& /*ctx*/) {}
   virtual void process(ProcessContext& ctx) = 0;
+  // Timed sources only (Contract::timed_source): the timestamp the next process() call will stamp
+  // its packets with, or nullopt when the stream has ended. Called after open() and after every
+  // process(); timestamps must strictly increase.
+  virtual std::optional<std::int64_t> next_timestamp_ns() { return std::nullopt; }
   virtual void close() {}
   // Final measurements of the run, names carrying their unit ("frames_count", "mean_error_mm"),
   // each declared with Contract::metric().

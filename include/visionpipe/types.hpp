@@ -6,6 +6,7 @@
 // check that transforms are chained correctly.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -95,6 +96,61 @@ struct ImuSample {
   cv::Vec3d angular_velocity{0, 0, 0};     // rad/s, sensor frame
   cv::Vec3d linear_acceleration{0, 0, 0};  // m/s^2, sensor frame
   std::string frame;                       // sensor frame name
+};
+
+namespace detail {
+// Rotation matrix <-> rotation vector (axis * angle), for blending rotations without calib3d.
+inline cv::Vec3d rotation_log(const cv::Matx33d& r) {
+  const double c = std::clamp((r(0, 0) + r(1, 1) + r(2, 2) - 1.0) / 2.0, -1.0, 1.0);
+  const double angle = std::acos(c);
+  const cv::Vec3d axis_sin(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1));  // 2 sin(a) axis
+  if (angle < 1e-9) return axis_sin * 0.5;
+  if (std::abs(M_PI - angle) < 1e-6) {  // near 180 degrees: the axis from the diagonal
+    const cv::Vec3d d(std::sqrt(std::max(0.0, (r(0, 0) + 1) / 2)), std::sqrt(std::max(0.0, (r(1, 1) + 1) / 2)),
+                      std::sqrt(std::max(0.0, (r(2, 2) + 1) / 2)));
+    cv::Vec3d axis = d;
+    if (r(0, 1) < 0) axis[1] = -axis[1];
+    if (r(0, 2) < 0) axis[2] = -axis[2];
+    return axis * angle;
+  }
+  return axis_sin * (angle / (2.0 * std::sin(angle)));
+}
+inline cv::Matx33d rotation_exp(const cv::Vec3d& w) {
+  const double angle = cv::norm(w);
+  if (angle < 1e-12) return cv::Matx33d::eye();
+  const cv::Vec3d k = w / angle;
+  const cv::Matx33d kx(0, -k[2], k[1], k[2], 0, -k[0], -k[1], k[0], 0);
+  return cv::Matx33d::eye() + std::sin(angle) * kx + (1 - std::cos(angle)) * (kx * kx);
+}
+// Angles blended the short way round.
+inline double blend_angle(double a, double b, double w) {
+  return a + w * std::remainder(b - a, 2.0 * M_PI);
+}
+}  // namespace detail
+
+// `interpolate` inputs: rates and accelerations linearly, angles the short way round.
+template <>
+struct Interpolation<ImuSample> {
+  static ImuSample blend(const ImuSample& a, const ImuSample& b, double w) {
+    ImuSample out = a;
+    out.roll = detail::blend_angle(a.roll, b.roll, w);
+    out.pitch = detail::blend_angle(a.pitch, b.pitch, w);
+    out.yaw = detail::blend_angle(a.yaw, b.yaw, w);
+    out.angular_velocity = a.angular_velocity + w * (b.angular_velocity - a.angular_velocity);
+    out.linear_acceleration = a.linear_acceleration + w * (b.linear_acceleration - a.linear_acceleration);
+    return out;
+  }
+};
+
+// `interpolate` inputs: translation linearly, rotation along the geodesic (slerp).
+template <>
+struct Interpolation<RigidTransform> {
+  static RigidTransform blend(const RigidTransform& a, const RigidTransform& b, double w) {
+    RigidTransform out = a;
+    out.translation = a.translation + w * (b.translation - a.translation);
+    out.rotation = a.rotation * detail::rotation_exp(w * detail::rotation_log(a.rotation.t() * b.rotation));
+    return out;
+  }
 };
 
 // Named scalar measurements of one frame. Names carry their unit: "mean_error_mm", "bad_1px_pct".

@@ -11,7 +11,10 @@ namespace visionpipe {
 // 3: ParamSpec gained may_not_exist (validate checks input paths).
 //    Contract gained `metrics` (MetricSpec: the metrics a stage declares).
 //    StageInfo and ParamSpec gained deprecated names (renames keep the old name for one release).
-inline constexpr int kApiVersion = 3;
+// 4: time. PortSpec gained an input policy, arrays and a queue capacity; Contract gained `timed`;
+//    Stage gained next_timestamp_ns(); ProcessContext gained packets(); PacketTypeInfo gained
+//    an interpolation.
+inline constexpr int kApiVersion = 4;
 inline constexpr const char* kVersion = "0.1.0";
 
 }  // namespace visionpipe

@@ -8,11 +8,19 @@
 // the run: no new frames start, frames in flight drain without further processing, every opened
 // stage is closed, and the failure names the node, stage, plugin and frame.
 //
-// Frames: a ticker starts frame 0, 1, 2, ... and every source is called once per frame until it
-// calls end_of_stream(); the run ends when every source has ended (or after max_frames). A stage
-// is skipped for a frame when a required input is absent, or when no input at all is present;
-// its outputs are then absent too. RunResult::frames counts frames some source produced and that
-// every stage handled to the end (frames after the sources ended, or dropped by a stop, are not).
+// Steps. Work travels through the graph in steps, each carrying what the sources produced at one
+// moment. Lockstep pipelines (no timed source): step k calls every source once, for frame k, until
+// it calls end_of_stream(). Timed pipelines (every source timed): the replay clock takes the
+// earliest timestamp any source announces, calls the sources due then (each at its own rate), and
+// makes that a step; --realtime paces steps at the recorded rate. The run ends when every source
+// has ended (or after max_frames steps). Each input keeps a bounded queue of what it received and
+// is matched to calls by its policy (stage.hpp, InputPolicy); a node calls its stage once per
+// timestamp of its exact inputs once every input is resolvable, which may be a later step (e.g.
+// `nearest` waits until its input has passed the tolerance). RunResult::frames counts steps some
+// source produced and that every stage handled to the end. Matching is counted per node and input:
+// `<input>_matched_count` / `<input>_unmatched_count` for every non-exact input, and
+// `<input>_dropped_count` when a queue overflowed; RunResult::stream_warnings says what went
+// unmatched or was dropped.
 #pragma once
 
 #include <atomic>
@@ -35,6 +43,7 @@ struct RunOptions {
   size_t max_frames_in_flight = 0;                   // 0 = 2 x threads (at least 2)
   std::filesystem::path output_dir = ".";
   std::optional<std::filesystem::path> trace_file;   // Chrome Trace Event JSON
+  bool realtime = false;  // timed pipelines: pace the replay at the recorded rate
   std::function<void(std::uint64_t frames_done)> on_frame_done;  // progress (any thread)
   const std::atomic<bool>* stop = nullptr;           // set to stop the run (e.g. from SIGINT)
 };
@@ -68,6 +77,8 @@ struct RunResult {
   double wall_ms = 0;
   std::vector<StageTiming> timing;     // in node order
   std::map<std::string, std::map<std::string, double>> metrics;  // node id -> name -> value
+  // Inputs whose packets went unmatched or were dropped, one line each, in node order.
+  std::vector<std::string> stream_warnings;
 };
 
 RunResult run_pipeline(const ValidatedPipeline& pipeline, const Registry& registry,

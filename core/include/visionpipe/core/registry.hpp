@@ -75,6 +75,7 @@ class Registry {
   const std::vector<PluginRecord>& plugins() const;
   const std::vector<PluginLoadError>& errors() const;
   bool knows_packet_type(std::string_view name) const;
+  const PacketTypeInfo* packet_type(std::string_view name) const;  // nullptr when unknown
   const std::vector<PacketTypeInfo>& packet_types() const;
 
   // A stage instance that keeps its plugin library loaded until it is destroyed.

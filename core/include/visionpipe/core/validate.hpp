@@ -23,9 +23,12 @@
 namespace visionpipe::core {
 
 struct ResolvedInput {
-  std::string port;       // input port of this node
+  std::string port;       // input port of this node (an array port has one entry per connection,
+                          // in the order written)
   size_t from_node = 0;   // index into ValidatedPipeline::nodes
   std::string from_port;  // output port of that node
+  InputPolicy policy;     // the contract's, or the pipeline's override
+  size_t queue_capacity = kDefaultInputQueueCapacity;
 };
 
 struct ResolvedNode {
@@ -41,6 +44,9 @@ struct ValidatedPipeline {
   std::string description;
   std::filesystem::path file;
   std::vector<ResolvedNode> nodes;  // topological order: producers before consumers
+  // Every source is timed (Contract::timed_source): the executor replays sources in timestamp
+  // order. Otherwise lockstep: one call of every source per frame.
+  bool timed = false;
 };
 
 struct ValidateOptions {

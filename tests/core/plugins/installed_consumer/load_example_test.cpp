@@ -25,6 +25,10 @@ class OneFrameContext final : public visionpipe::ProcessContext {
     auto it = inputs.find(port);
     return it == inputs.end() ? nullptr : &it->second;
   }
+  std::span<const visionpipe::Packet> packets(std::string_view port) const override {
+    auto it = inputs.find(port);
+    return it == inputs.end() ? std::span<const visionpipe::Packet>{} : std::span(&it->second, 1);
+  }
   void emit(std::string_view port, visionpipe::Packet packet) override {
     outputs[std::string(port)] = std::move(packet);
   }
