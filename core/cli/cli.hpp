@@ -48,6 +48,7 @@ struct RunCommand {
   std::vector<std::string> overrides;
   std::optional<std::uint64_t> frames;
   int threads = 0;                  // 0 = all cores
+  bool realtime = false;           // timed pipelines: replay at the recorded rate
   std::size_t max_in_flight = 0;    // 0 = the executor's default
   std::filesystem::path output_dir = ".";
   std::optional<std::filesystem::path> trace_file;

@@ -56,8 +56,11 @@ std::string to_dot(const core::ValidatedPipeline& pipeline) {
   }
   for (const auto& node : pipeline.nodes) {
     for (const auto& in : node.inputs) {
-      os << "  " << quoted(pipeline.nodes[in.from_node].id) << " -> " << quoted(node.id)
-         << " [label=" << quoted(in.from_port + "->" + in.port) << "];\n";
+      // Matching other than exact is drawn on the edge, dashed: the edge does not trigger calls.
+      const bool follows = !in.policy.triggers();
+      os << "  " << quoted(pipeline.nodes[in.from_node].id) << " -> " << quoted(node.id) << " [label="
+         << quoted(in.from_port + "->" + in.port + (follows ? " (" + policy_text(in.policy) + ")" : std::string()))
+         << (follows ? ", style=dashed" : "") << "];\n";
     }
   }
   os << "}\n";

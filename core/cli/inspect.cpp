@@ -31,7 +31,13 @@ std::vector<std::string> check_docs(const ParamSpec& spec) {
 
 nlohmann::json port_to_json(const PortSpec& port, bool is_input) {
   nlohmann::json j = {{"name", port.name}, {"type", port.type}, {"doc", port.doc}};
-  if (is_input) j["required"] = port.required;
+  if (is_input) {
+    j["required"] = port.required;
+    j["policy"] = to_string(port.policy.kind);
+    if (port.policy.has_tolerance()) j["tolerance_ns"] = port.policy.tolerance_ns;
+    j["array"] = port.array;
+    j["queue"] = port.queue_capacity > 0 ? port.queue_capacity : kDefaultInputQueueCapacity;
+  }
   return j;
 }
 
@@ -74,6 +80,7 @@ nlohmann::json metric_to_json(const MetricSpec& metric) {
 
 nlohmann::json stage_to_json(const StageInfo& info) {
   nlohmann::json out = {{"name", info.name}, {"summary", info.summary}, {"deprecated_names", info.deprecated_names}};
+  if (info.contract.is_source()) out["timed"] = info.contract.timed;
   out["inputs"] = nlohmann::json::array();
   for (const auto& p : info.contract.inputs) out["inputs"].push_back(port_to_json(p, true));
   out["outputs"] = nlohmann::json::array();
@@ -89,10 +96,11 @@ nlohmann::json stage_to_json(const StageInfo& info) {
 void print_contract_text(const Contract& contract, std::ostream& out) {
   out << "\ninputs:\n";
   if (contract.inputs.empty()) {
-    out << "  none (a source)\n";
+    out << (contract.timed ? "  none (a timed source: it stamps packets from its data)\n" : "  none (a source)\n");
   } else {
-    TextTable t({"name", "type", "required", "doc"});
-    for (const auto& p : contract.inputs) t.add_row({p.name, p.type, p.required ? "yes" : "no", p.doc});
+    TextTable t({"name", "type", "required", "policy", "doc"});
+    for (const auto& p : contract.inputs)
+      t.add_row({p.name + (p.array ? "[]" : ""), p.type, p.required ? "yes" : "no", policy_text(p.policy), p.doc});
     t.print(out, "  ");
   }
   out << "\noutputs:\n";
@@ -202,7 +210,8 @@ void print_stage_markdown(const StageInfo& info, std::ostream& out) {
 
   MdRows inputs, outputs, params, metrics;
   for (const auto& p : c.inputs)
-    inputs.push_back({md_code(p.name), md_code(p.type), p.required ? "yes" : "no", md_cell(p.doc)});
+    inputs.push_back({md_code(p.name + (p.array ? "[]" : "")), md_code(p.type), p.required ? "yes" : "no",
+                      md_cell(policy_text(p.policy)), md_cell(p.doc)});
   for (const auto& p : c.outputs) outputs.push_back({md_code(p.name), md_code(p.type), md_cell(p.doc)});
   for (const auto& p : c.params) {
     params.push_back({md_code(with_former_names(p.name, p.deprecated_aliases)), md_cell(to_string(p.type)), p.required ? "(required)" : md_code(default_cell(p)),
@@ -212,7 +221,8 @@ void print_stage_markdown(const StageInfo& info, std::ostream& out) {
   for (const auto& m : c.metrics)
     metrics.push_back({md_code(m.name), md_cell(m.unit), md_cell(to_string(m.goal)), md_cell(m.doc)});
 
-  md_section(out, "Inputs", "none (a source)", {"port", "type", "required", "doc"}, inputs);
+  md_section(out, "Inputs", c.timed ? "none (a timed source: it stamps packets from its data)" : "none (a source)",
+             {"port", "type", "required", "policy", "doc"}, inputs);
   md_section(out, "Outputs", "none (a sink)", {"port", "type", "doc"}, outputs);
   md_section(out, "Parameters", "none", {"name", "type", "default", "range / choices", "unit", "checks", "doc"},
              params);

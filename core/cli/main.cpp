@@ -117,6 +117,8 @@ int main(int argc, char** argv) {
                       "frames in the graph at once (default 0: twice the threads)")
       ->type_name("N")
       ->check(count_at_least(0));
+  run_app->add_flag("--realtime", run.realtime,
+                    "replay recorded data at its recorded rate (timed pipelines; default: as fast as possible)");
   add_file_checks_flag(run_app, run.check_input_files);
   run_app->add_option("--output", run.output_dir,
                       "folder for metrics.json, timing.json and relative output paths (default: .)")

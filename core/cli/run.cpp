@@ -85,6 +85,11 @@ int cmd_run(const GlobalOptions& global, const RunCommand& cmd) {
     std::cerr << cmd.pipeline.string() << ": invalid pipeline, nothing was run\n";
     return kExitFailure;
   }
+  if (cmd.realtime && !validation.pipeline.timed) {
+    std::cerr << "visionpipe: error: --realtime paces the replay of timed sources, and no source of "
+              << cmd.pipeline.string() << " is timed (its sources run frame by frame); nothing was run\n";
+    return kExitFailure;
+  }
 
   std::error_code ec;
   fs::create_directories(cmd.output_dir, ec);
@@ -98,6 +103,7 @@ int cmd_run(const GlobalOptions& global, const RunCommand& cmd) {
   options.max_frames = cmd.frames;
   options.threads = cmd.threads;
   options.max_frames_in_flight = cmd.max_in_flight;
+  options.realtime = cmd.realtime;
   options.output_dir = fs::absolute(cmd.output_dir);
   options.trace_file = cmd.trace_file;
 
@@ -129,6 +135,7 @@ int cmd_run(const GlobalOptions& global, const RunCommand& cmd) {
   }
   for (const std::string& warning : core::metrics_without_value(result))
     std::cerr << "visionpipe: warning: " << warning << "\n";
+  for (const std::string& warning : result.stream_warnings) std::cerr << "visionpipe: warning: " << warning << "\n";
 
   // An interrupt is recorded as a failure of phase "interrupt" (with interrupted set); anything
   // else in `failure` is a real one.

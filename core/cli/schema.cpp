@@ -67,8 +67,9 @@ json stage_constraints(const StageInfo& info) {
                  {"additionalProperties", false}};
   for (const auto& port : info.contract.inputs) {
     inputs["properties"][port.name] = {
-        {"$ref", "#/definitions/reference"},
-        {"description", port.doc + " (" + port.type + (port.required ? ", required)" : ", optional)")}};
+        {"$ref", port.array ? "#/definitions/array_input" : "#/definitions/input"},
+        {"description", port.doc + " (" + port.type + (port.required ? ", required" : ", optional") +
+                            ", policy " + policy_text(port.policy) + (port.array ? ", array)" : ")")}};
   }
   return {{"if", {{"properties", {{"stage", {{"const", info.name}}}}}, {"required", {"stage"}}}},
           {"then", {{"properties", {{"params", params}, {"inputs", inputs}}}}}};
@@ -91,7 +92,7 @@ json pipeline_schema(const core::Registry& registry) {
         {"params", {{"type", "object"}, {"description", "parameter values of the stage"}}},
         {"inputs", {{"type", "object"},
                     {"description", "input port -> producer 'node.port'"},
-                    {"additionalProperties", {{"$ref", "#/definitions/reference"}}}}}}},
+                    {"additionalProperties", {{"$ref", "#/definitions/array_input"}}}}}}},
       {"additionalProperties", false},
       {"allOf", per_stage}};
 
@@ -115,7 +116,25 @@ json pipeline_schema(const core::Registry& registry) {
        {{"node", node},
         {"reference", {{"type", "string"},
                        {"pattern", "^[^.\\s]+\\.[^.\\s]+$"},
-                       {"description", "an output port of another node: 'node.port'"}}}}}};
+                       {"description", "an output port of another node: 'node.port'"}}},
+        {"references", {{"type", "array"}, {"minItems", 1}, {"items", {{"$ref", "#/definitions/reference"}}},
+                        {"description", "an array input's producers, in order"}}},
+        {"input", {{"oneOf", {{{"$ref", "#/definitions/reference"}}, {{"$ref", "#/definitions/input_with_policy"}}}}}},
+        {"array_input", {{"oneOf", {{{"$ref", "#/definitions/reference"}}, {{"$ref", "#/definitions/references"}},
+                                    {{"$ref", "#/definitions/input_with_policy"}}}}}},
+        {"input_with_policy",
+         {{"type", "object"},
+          {"required", {"from"}},
+          {"additionalProperties", false},
+          {"description", "a connection with its matching overridden"},
+          {"properties",
+           {{"from", {{"oneOf", {{{"$ref", "#/definitions/reference"}}, {{"$ref", "#/definitions/references"}}}}}},
+            {"policy", {{"enum", {"exact", "nearest", "interpolate", "between", "latest", "once"}},
+                        {"description", "how packets are matched to calls (see README, Streams in time)"}}},
+            {"tolerance_ms", {{"type", "number"}, {"exclusiveMinimum", 0},
+                              {"description", "nearest / interpolate: the largest time difference"}}},
+            {"queue", {{"type", "integer"}, {"minimum", 1}, {"maximum", 1000000},
+                       {"description", "packets the input may hold while it waits"}}}}}}}}}};
 }
 
 }  // namespace

@@ -1,22 +1,34 @@
-// The executor: a validated pipeline becomes a oneTBB flow graph that frames stream through.
+// The executor: a validated pipeline becomes a oneTBB flow graph that steps stream through.
 //
 // Graph shape, for N stages:
 //
-//   ticker (input_node) -> limiter (limiter_node, frames in flight) -> sequencer[s] -> stage[s]
+//   ticker (input_node) -> limiter (limiter_node, steps in flight) -> sequencer[s] -> stage[s]
 //   stage[p] -> (gate[c] when c has several producers) -> sequencer[c] -> stage[c]
 //
-// A frame is one FrameState* travelling through every node, even nodes that skip it, so that every
-// sequencer sees the contiguous frame indices 0, 1, 2, ... it needs. The frame state holds one
-// packet slot per (node, output port) and, per node, the number of producers that have not yet
-// finished the frame: the gate of a node with several producers forwards the frame only when the
-// last producer is done, so a stage always reads the inputs of one frame. The sequencer in front of
-// each stage releases frames in index order and the stage node is serial: a stage sees frames in
-// increasing order and never runs twice at once, whatever the thread count and arrival order. When
-// the last node is done with a frame, its packets are released and the limiter lets the next frame
-// in, so memory is bounded by the frames in flight.
+// A step is one FrameState* travelling through every node, even nodes that do nothing with it, so
+// that every sequencer sees the contiguous step indices 0, 1, 2, ... it needs. The step holds, per
+// (node, output port), the packets that node emitted during the step, and per node a watermark: a
+// key (timestamp, or frame index in lockstep mode) below which that node will emit nothing more.
+// The gate of a node with several producers forwards the step when the last producer is done with
+// it, so a node always sees all of a step's packets. The sequencer in front of each stage releases
+// steps in index order and the stage node is serial: a stage sees packets in order and never runs
+// twice at once, whatever the thread count and arrival order. When the last node is done with a
+// step its packets are released and the limiter lets the next step in, so memory is bounded by the
+// steps in flight and the input queues' capacities.
 //
-// Failure: the first failure (or stop request) sets `stopping_`; the ticker starts no new frames
-// and the frames in flight drain through the graph without process() calls.
+// Sources. Lockstep: the sources are called in their graph nodes, once per step (frame). Timed:
+// the ticker is the replay clock: it calls the sources due at the earliest announced timestamp
+// itself (serially, so it knows each one's next timestamp before making the next step), and their
+// graph nodes only pass the step on.
+//
+// Matching. Each node keeps a queue per input connection. A call is due at the smallest key queued
+// on an exact (triggering) input; it is made once every input can be resolved at that key, as the
+// producers' watermarks tell (an exact input: the packet is there or the producer has passed the
+// key; nearest: the producer has passed key + tolerance; ...). In lockstep every packet of a step
+// has the step's key and every call resolves in its own step: today's behaviour, unchanged.
+//
+// Failure: the first failure (or stop request) sets `stopping_`; the ticker starts no new steps
+// and the steps in flight drain through the graph without process() calls.
 
 #include "visionpipe/core/executor.hpp"
 
@@ -24,6 +36,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
+#include <span>
+#include <thread>
 #include <iomanip>
 #include <memory>
 #include <mutex>
@@ -84,17 +99,25 @@ using internal::TraceWriter;
 
 double to_ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
+// Keys order packets: timestamps (ns) in timed pipelines, frame indices in lockstep ones.
+using Key = std::int64_t;
+constexpr Key kNoKey = std::numeric_limits<Key>::min();
+constexpr Key kForever = std::numeric_limits<Key>::max();  // a watermark: nothing more will come
+
+Key saturating_add(Key a, Key b) { return a > kForever - b ? kForever : a + b; }
+
 struct FrameState {
-  std::uint64_t index = 0;
-  std::vector<Packet> slots;                          // node_output_offset[node] + output port
+  std::uint64_t index = 0;                  // step index
+  std::vector<std::vector<Packet>> slots;   // node_output_offset[node] + output port
+  std::unique_ptr<Key[]> watermarks;        // per node, set when the node is done with the step
   std::unique_ptr<std::atomic<int>[]> pending_producers;  // per node
   std::atomic<int> nodes_remaining{0};
   std::atomic<bool> produced{false};  // some source emitted a packet
   std::atomic<bool> dropped{false};   // a node did not process it because the run was stopping
 };
 
-// Frame states are recycled: the pool holds about `frames in flight` of them, so a long run
-// allocates no per-frame bookkeeping.
+// Steps are recycled: the pool holds about `steps in flight` of them, so a long run allocates no
+// per-step bookkeeping (the slots keep their capacity).
 class FramePool {
  public:
   FramePool(size_t slot_count, std::vector<int> producer_counts)
@@ -111,19 +134,22 @@ class FramePool {
         all_.push_back(std::make_unique<FrameState>());
         f = all_.back().get();
         f->slots.resize(slot_count_);
+        f->watermarks = std::make_unique<Key[]>(producer_counts_.size());
         f->pending_producers = std::make_unique<std::atomic<int>[]>(producer_counts_.size());
       }
     }
     f->index = index;
-    for (size_t i = 0; i < producer_counts_.size(); ++i)
+    for (size_t i = 0; i < producer_counts_.size(); ++i) {
       f->pending_producers[i].store(producer_counts_[i], std::memory_order_relaxed);
+      f->watermarks[i] = kNoKey;
+    }
     f->nodes_remaining.store(static_cast<int>(producer_counts_.size()), std::memory_order_relaxed);
     f->produced.store(false, std::memory_order_relaxed);
     f->dropped.store(false, std::memory_order_relaxed);
     return f;
   }
 
-  // The frame's packets must already be released.
+  // The step's packets must already be released.
   void release(FrameState* f) {
     std::lock_guard lock(mutex_);
     free_.push_back(f);
@@ -137,22 +163,78 @@ class FramePool {
   std::vector<FrameState*> free_;
 };
 
+// Packets received on one connection and not yet used up, oldest first. A vector with a moving
+// head: pushing and popping one packet per step allocates nothing once warm.
+class PacketQueue {
+ public:
+  bool empty() const { return head_ == items_.size(); }
+  size_t size() const { return items_.size() - head_; }
+  const Packet& operator[](size_t k) const { return items_[head_ + k]; }
+  const Packet& front() const { return items_[head_]; }
+  const Packet& back() const { return items_.back(); }
+  void push_back(Packet p) { items_.push_back(std::move(p)); }
+  Packet pop_front() {
+    Packet p = std::move(items_[head_]);
+    ++head_;
+    if (head_ == items_.size()) {
+      items_.clear();
+      head_ = 0;
+    } else if (head_ >= 64 && head_ * 2 >= items_.size()) {
+      items_.erase(items_.begin(), items_.begin() + static_cast<std::ptrdiff_t>(head_));
+      head_ = 0;
+    }
+    return p;
+  }
+  void clear() {
+    items_.clear();
+    head_ = 0;
+  }
+
+ private:
+  std::vector<Packet> items_;
+  size_t head_ = 0;
+};
+
+// One connection into a node's input (an array input has several).
+struct Connection {
+  size_t input = 0;         // contract input index
+  size_t element = 0;       // position in an array input
+  int slot = -1;            // producer's output slot
+  size_t producer = 0;      // node index
+  InputPolicy policy;
+  size_t capacity = kDefaultInputQueueCapacity;
+  PacketQueue queue;
+  Key watermark = kNoKey;   // the producer's, as of the current step
+  Key last_arrival = kNoKey;
+  Packet held;              // latest: the newest packet at or before the last call; once: the first
+  bool holds_once = false;
+  // Counted for metrics.json and the run's warnings.
+  std::uint64_t matched = 0, unmatched = 0, dropped = 0;
+};
+
 struct NodeRuntime {
   const ResolvedNode* decl = nullptr;
   const StageEntry* entry = nullptr;
   std::shared_ptr<Stage> stage;
   bool opened = false;
   bool is_source = false;
-  std::vector<int> input_slots;          // per contract input: slot index, -1 when not connected
-  std::vector<std::span<const Packet>> input_ptrs;  // per contract input, this frame's packets
+  std::vector<Connection> connections;
+  std::vector<std::vector<size_t>> input_connections;  // per contract input: connection indices
+  std::vector<std::vector<Packet>> call_inputs;        // per contract input, one call's packets
+  std::vector<std::span<const Packet>> call_spans;     // views of call_inputs
+  std::vector<Packet> call_outputs;                    // per contract output, one call's packet
   size_t output_offset = 0;
+  bool has_trigger = false;        // some exact input is connected
   std::vector<size_t> consumers;  // distinct nodes reading this node's outputs
   int producer_count = 0;         // distinct nodes this node reads from
   std::unique_ptr<StageProcessContext> context;
   std::unique_ptr<StageOpenContext> open_context;  // kept until close(): stages log through it there
   LatencyHistogram timing;
-  std::uint64_t next_frame = 0;  // the frame index this node must see next
+  std::uint64_t next_step = 0;  // the step index this node must see next
+  // Sources.
   bool source_done = false;
+  std::uint64_t packets_emitted = 0;       // timed sources: their own frame index
+  std::optional<Key> next_timestamp;       // timed sources: what they announced
 };
 
 class PipelineRun {
@@ -230,12 +312,20 @@ class PipelineRun {
       n.output_offset = slots;
       slots += n.entry->info.contract.outputs.size();
     }
+    timed_ = pipeline_.timed;
     for (size_t i = 0; i < nodes_.size(); ++i) {
       NodeRuntime& n = nodes_[i];
       const Contract& contract = n.entry->info.contract;
       n.is_source = contract.is_source();
-      n.input_slots.assign(contract.inputs.size(), -1);
-      n.input_ptrs.assign(contract.inputs.size(), {});
+      if (timed_ && n.is_source && !contract.timed) {
+        record_failure(node_failure(i, "construct", std::nullopt,
+                                    {"the pipeline is timed but this source is not (was the pipeline validated?)", ""}));
+        return false;
+      }
+      n.input_connections.assign(contract.inputs.size(), {});
+      n.call_inputs.assign(contract.inputs.size(), {});
+      n.call_spans.assign(contract.inputs.size(), {});
+      n.call_outputs.assign(contract.outputs.size(), Packet{});
       std::vector<size_t> producers;
       for (const ResolvedInput& in : n.decl->inputs) {
         auto bad = [&](const std::string& why) {
@@ -253,15 +343,31 @@ class PipelineRun {
         const auto port = std::find_if(contract.inputs.begin(), contract.inputs.end(),
                                        [&](const PortSpec& p) { return p.name == in.port; });
         if (port == contract.inputs.end()) return bad("the stage has no such input port");
-        n.input_slots[static_cast<size_t>(port - contract.inputs.begin())] =
-            static_cast<int>(producer.output_offset + static_cast<size_t>(out - outputs.begin()));
+        const size_t k = static_cast<size_t>(port - contract.inputs.begin());
+        if (!port->array && !n.input_connections[k].empty()) return bad("only an array input takes several connections");
+        if (!timed_ && in.policy.has_tolerance()) return bad("policy '" + std::string(to_string(in.policy.kind)) + "' needs a timed pipeline");
+        Connection c;
+        c.input = k;
+        c.element = n.input_connections[k].size();
+        c.slot = static_cast<int>(producer.output_offset + static_cast<size_t>(out - outputs.begin()));
+        c.producer = in.from_node;
+        c.policy = in.policy;
+        c.capacity = in.queue_capacity > 0 ? in.queue_capacity : kDefaultInputQueueCapacity;
+        if (c.policy.kind == InputPolicy::Kind::kInterpolate) {
+          const PacketTypeInfo* type = registry_.packet_type(out->type);
+          if (!type || !type->interpolate) return bad("packets of type '" + out->type + "' cannot be interpolated");
+          interpolators_.emplace(out->type, type->interpolate);
+        }
+        if (c.policy.triggers()) n.has_trigger = true;
+        n.input_connections[k].push_back(n.connections.size());
+        n.connections.push_back(std::move(c));
         if (std::find(producers.begin(), producers.end(), in.from_node) == producers.end())
           producers.push_back(in.from_node);
       }
-      // Only optional inputs, none connected: the node never has anything to process. The frames
+      // Only optional inputs, none connected: the node never has anything to process. The steps
       // still pass through it (fed by the ticker), so that the graph's bookkeeping stays uniform.
-      if (!n.is_source && producers.empty())
-        spdlog::warn("[{}] none of its (optional) inputs is connected: {} will never be called",
+      if (!n.is_source && !n.has_trigger)
+        spdlog::warn("[{}] none of its triggering (exact) inputs is connected: {} will never be called",
                      n.decl->id, n.entry->info.name);
       n.producer_count = static_cast<int>(producers.size());
       for (size_t p : producers) nodes_[p].consumers.push_back(i);
@@ -316,6 +422,9 @@ class PipelineRun {
       }
       trace_event(i, t0, Clock::now(), std::nullopt, "open");
     }
+    if (timed_)
+      for (size_t i = 0; i < nodes_.size(); ++i)
+        if (nodes_[i].is_source && !announce(i, std::nullopt)) return false;
     return true;
   }
 
@@ -379,102 +488,380 @@ class PipelineRun {
     limiter_decrement_ = nullptr;
   }
 
-  // The ticker: called by the input node, one frame at a time.
+  // The ticker: called by the input node, one step at a time.
   FrameState* next_frame(tbb::flow_control& fc) {
     const bool stop_requested = options_.stop && options_.stop->load(std::memory_order_relaxed);
     if (stop_requested) request_interrupt();
-    if (stop_requested || stopping_.load(std::memory_order_acquire) ||
-        sources_remaining_.load(std::memory_order_acquire) == 0 ||
-        (options_.max_frames && next_index_ >= *options_.max_frames)) {
+    if (stop_requested || stopping_.load(std::memory_order_acquire)) {
       fc.stop();
       return nullptr;
     }
-    return pool_->acquire(next_index_++);
+    if (!timed_) {
+      if (sources_remaining_.load(std::memory_order_acquire) == 0 ||
+          (options_.max_frames && next_index_ >= *options_.max_frames)) {
+        fc.stop();
+        return nullptr;
+      }
+      return pool_->acquire(next_index_++);
+    }
+    return next_timed_step(fc);
+  }
+
+  // The replay clock: the next step is the earliest timestamp a source announced; the sources due
+  // then are called here. When every source has ended (or after max_frames steps) one last step
+  // carries the sources' end, so that what waits for later packets resolves.
+  FrameState* next_timed_step(tbb::flow_control& fc) {
+    if (flushed_) {
+      fc.stop();
+      return nullptr;
+    }
+    std::optional<Key> now;
+    for (const NodeRuntime& n : nodes_)
+      if (n.is_source && !n.source_done && n.next_timestamp && (!now || *n.next_timestamp < *now))
+        now = *n.next_timestamp;
+    const bool limit_reached = options_.max_frames && next_index_ >= *options_.max_frames;
+    FrameState* f = pool_->acquire(next_index_++);
+    if (!now || limit_reached) {
+      flushed_ = true;
+      for (size_t i = 0; i < nodes_.size(); ++i)
+        if (nodes_[i].is_source) f->watermarks[i] = kForever;
+      return f;
+    }
+    if (options_.realtime) {
+      if (!replay_origin_) replay_origin_ = std::pair{Clock::now(), *now};
+      std::this_thread::sleep_until(replay_origin_->first + std::chrono::nanoseconds(*now - replay_origin_->second));
+    }
+    for (size_t i = 0; i < nodes_.size(); ++i) {
+      NodeRuntime& n = nodes_[i];
+      if (!n.is_source) continue;
+      if (!n.source_done && n.next_timestamp == now) call_source(i, *f);
+      f->watermarks[i] = n.source_done || !n.next_timestamp ? kForever : *n.next_timestamp - 1;
+    }
+    return f;
+  }
+
+  // Timed sources announce their next timestamp after open() and after every call.
+  bool announce(size_t i, std::optional<std::uint64_t> step) {
+    NodeRuntime& n = nodes_[i];
+    std::optional<Key> next;
+    try {
+      next = n.stage->next_timestamp_ns();
+    } catch (...) {
+      record_failure(node_failure(i, "process", step, describe_current_exception()));
+      return false;
+    }
+    if (next && n.next_timestamp && *next <= *n.next_timestamp) {
+      record_failure(node_failure(i, "process", step,
+                                  {"timestamps must strictly increase: after " + std::to_string(*n.next_timestamp) +
+                                       " ns the source announced " + std::to_string(*next) + " ns",
+                                   ""}));
+      return false;
+    }
+    n.next_timestamp = next;
+    if (!next && !n.source_done) {
+      n.source_done = true;
+      sources_remaining_.fetch_sub(1, std::memory_order_acq_rel);
+    }
+    return true;
+  }
+
+  // One call of a source: in its graph node (lockstep) or in the ticker (timed).
+  void call_source(size_t i, FrameState& f) {
+    NodeRuntime& n = nodes_[i];
+    StageProcessContext& ctx = *n.context;
+    const std::uint64_t frame = timed_ ? n.packets_emitted : f.index;
+    const Key announced = timed_ ? *n.next_timestamp : 0;
+    for (Packet& p : n.call_outputs) p = Packet{};
+    ctx.begin_frame(frame, announced, n.call_spans.data(), n.call_outputs.data());
+    if (!invoke(i, f, ctx)) return;
+    if (timed_ && !ctx.ended_stream() && ctx.timestamp_ns() != announced) {
+      ctx.abandon_frame();
+      f.dropped.store(true, std::memory_order_relaxed);
+      record_failure(node_failure(i, "process", f.index,
+                                  {"the source announced its next packet at " + std::to_string(announced) +
+                                       " ns (next_timestamp_ns) but stamped it " + std::to_string(ctx.timestamp_ns()) +
+                                       " ns",
+                                   ""}));
+      return;
+    }
+    const bool emitted = deliver(n, f);
+    if (ctx.ended_stream()) {
+      if (!n.source_done) {
+        n.source_done = true;
+        sources_remaining_.fetch_sub(1, std::memory_order_acq_rel);
+      }
+      return;
+    }
+    if (emitted) {
+      f.produced.store(true, std::memory_order_relaxed);
+      ++n.packets_emitted;
+    }
+    if (timed_) announce(i, f.index);
+  }
+
+  // process() with timing and tracing; false when it threw (the failure is recorded).
+  bool invoke(size_t i, FrameState& f, StageProcessContext& ctx) {
+    NodeRuntime& n = nodes_[i];
+    const auto t0 = Clock::now();
+    bool threw = false;
+    CaughtError error;
+    try {
+      n.stage->process(ctx);
+    } catch (...) {
+      threw = true;
+      error = describe_current_exception();
+    }
+    const auto t1 = Clock::now();
+    // The call in which a source ends its stream produced nothing: not a call in the table.
+    if (!ctx.ended_stream())
+      n.timing.record(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
+    trace_event(i, t0, t1, f.index, nullptr);
+    if (threw) {
+      ctx.abandon_frame();
+      f.dropped.store(true, std::memory_order_relaxed);
+      record_failure(node_failure(i, "process", f.index, std::move(error)));
+      return false;
+    }
+    return true;
+  }
+
+  // Stamps what the call emitted and appends it to the step's slots. Whether anything was emitted.
+  bool deliver(NodeRuntime& n, FrameState& f) {
+    const bool any = n.context->finish_frame();
+    if (!any) return false;
+    for (size_t k = 0; k < n.call_outputs.size(); ++k)
+      if (!n.call_outputs[k].empty()) f.slots[n.output_offset + k].push_back(std::move(n.call_outputs[k]));
+    return true;
+  }
+
+  Key key_of(const Packet& p) const {
+    return timed_ ? p.timestamp_ns() : static_cast<Key>(p.frame_index());
   }
 
   void run_node(size_t i, FrameState& f) {
     NodeRuntime& n = nodes_[i];
+    Key watermark = kForever;
     try {
-      if (f.index != n.next_frame) {
+      if (f.index != n.next_step) {
         // The sequencer makes this impossible; checked because a stateful stage would silently
         // compute garbage if it ever happened.
         record_failure(node_failure(i, "process", f.index,
-                                    {"internal error: frame " + std::to_string(f.index) +
-                                         " arrived while frame " + std::to_string(n.next_frame) +
+                                    {"internal error: step " + std::to_string(f.index) +
+                                         " arrived while step " + std::to_string(n.next_step) +
                                          " was expected",
                                      ""}));
       }
-      n.next_frame = f.index + 1;
+      n.next_step = f.index + 1;
       if (options_.stop && options_.stop->load(std::memory_order_relaxed)) request_interrupt();
       if (stopping_.load(std::memory_order_acquire)) {  // draining: no more process() calls
         f.dropped.store(true, std::memory_order_relaxed);
+        f.watermarks[i] = kForever;
         return;
       }
-
-      std::int64_t timestamp_ns = 0;
       if (n.is_source) {
-        if (n.source_done) return;
-      } else {
-        bool any_present = false;
-        for (size_t k = 0; k < n.input_slots.size(); ++k) {
-          const int slot = n.input_slots[k];
-          const Packet* p = slot >= 0 && !f.slots[static_cast<size_t>(slot)].empty()
-                                ? &f.slots[static_cast<size_t>(slot)]
-                                : nullptr;
-          n.input_ptrs[k] = p ? std::span<const Packet>(p, 1) : std::span<const Packet>{};
-          if (p) {
-            if (!any_present) timestamp_ns = p->timestamp_ns();  // inherited from the first input
-            any_present = true;
-          } else if (n.entry->info.contract.inputs[k].required) {
-            return;  // a required input is absent: the stage skips this frame
-          }
-        }
-        // Nothing at all arrived (e.g. only optional inputs, all absent): nothing to do.
-        if (!any_present) return;
-      }
-
-      StageProcessContext& ctx = *n.context;
-      ctx.begin_frame(f.index, timestamp_ns, n.input_ptrs.data(), &f.slots[n.output_offset]);
-      const auto t0 = Clock::now();
-      bool threw = false;
-      CaughtError error;
-      try {
-        n.stage->process(ctx);
-      } catch (...) {
-        threw = true;
-        error = describe_current_exception();
-      }
-      const auto t1 = Clock::now();
-      // The call in which a source ends its stream produced no frame: not a frame in the table.
-      if (!ctx.ended_stream())
-        n.timing.record(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
-      trace_event(i, t0, t1, f.index, nullptr);
-      if (threw) {
-        ctx.abandon_frame();
-        f.dropped.store(true, std::memory_order_relaxed);
-        record_failure(node_failure(i, "process", f.index, std::move(error)));
+        if (timed_) return;  // called by the ticker, which set the watermark
+        if (!n.source_done) call_source(i, f);
+        f.watermarks[i] = n.source_done ? kForever : static_cast<Key>(f.index);
         return;
       }
-      const bool emitted = ctx.finish_frame();
-      if (n.is_source) {
-        if (ctx.ended_stream()) {
-          n.source_done = true;
-          sources_remaining_.fetch_sub(1, std::memory_order_acq_rel);
-        } else if (emitted) {
-          f.produced.store(true, std::memory_order_relaxed);
-        }
+      receive(n, f);
+      while (!stopping_.load(std::memory_order_acquire) && call_if_due(i, f)) {
+      }
+      // Every later call is stamped after the oldest packet still waiting on an exact input, and
+      // after what the exact inputs' producers may still send.
+      for (const Connection& c : n.connections) {
+        if (!c.policy.triggers()) continue;
+        watermark = std::min(watermark, c.queue.empty() ? c.watermark : std::min(c.watermark, key_of(c.queue.front()) - 1));
       }
     } catch (...) {
       // Only the executor's own bookkeeping can get here (e.g. out of memory while tracing).
       record_failure(node_failure(i, "process", f.index, describe_current_exception()));
     }
+    f.watermarks[i] = watermark;
+  }
+
+  // This step's packets into the node's queues.
+  void receive(NodeRuntime& n, const FrameState& f) {
+    for (Connection& c : n.connections) {
+      c.watermark = f.watermarks[c.producer];
+      for (const Packet& p : f.slots[static_cast<size_t>(c.slot)]) {
+        const Key key = key_of(p);
+        if (key <= c.last_arrival)  // producers emit in key order; checked, never assumed
+          throw Error("internal error: input '" + n.entry->info.contract.inputs[c.input].name +
+                      "' received key " + std::to_string(key) + " after " + std::to_string(c.last_arrival));
+        c.last_arrival = key;
+        if (c.policy.kind == InputPolicy::Kind::kOnce && (c.holds_once || !c.queue.empty())) continue;
+        c.queue.push_back(p);
+        if (c.queue.size() > c.capacity) {
+          c.queue.pop_front();
+          ++c.dropped;
+        }
+      }
+    }
+  }
+
+  // Whether the connection can be matched at `key` now: nothing it may still receive could change
+  // the match.
+  bool resolvable(const Connection& c, Key key) const {
+    switch (c.policy.kind) {
+      case InputPolicy::Kind::kExact:
+        return (!c.queue.empty() && key_of(c.queue.front()) >= key) || c.watermark >= key;
+      case InputPolicy::Kind::kLatest:
+      case InputPolicy::Kind::kBetween:
+        return c.watermark >= key;
+      case InputPolicy::Kind::kOnce:
+        return c.holds_once || !c.queue.empty() || c.watermark == kForever;
+      case InputPolicy::Kind::kNearest:
+        return c.watermark >= saturating_add(key, c.policy.tolerance_ns) ||
+               (!c.queue.empty() && key_of(c.queue.back()) >= saturating_add(key, c.policy.tolerance_ns));
+      case InputPolicy::Kind::kInterpolate:
+        return (!c.queue.empty() && key_of(c.queue.back()) >= key) ||
+               c.watermark >= saturating_add(key, c.policy.tolerance_ns);
+    }
+    return false;
+  }
+
+  // The connection's packet(s) for a call at `key`, appended to `out`; false when none matched.
+  bool resolve(Connection& c, Key key, const Packet& trigger, std::vector<Packet>& out) {
+    switch (c.policy.kind) {
+      case InputPolicy::Kind::kExact:
+        if (!c.queue.empty() && key_of(c.queue.front()) == key) {
+          out.push_back(c.queue.pop_front());
+          return true;
+        }
+        return false;
+      case InputPolicy::Kind::kLatest:
+        while (!c.queue.empty() && key_of(c.queue.front()) <= key) c.held = c.queue.pop_front();
+        if (c.held.empty()) return false;
+        out.push_back(c.held);
+        return true;
+      case InputPolicy::Kind::kBetween: {
+        const size_t before = out.size();
+        while (!c.queue.empty() && key_of(c.queue.front()) <= key) out.push_back(c.queue.pop_front());
+        return out.size() > before;
+      }
+      case InputPolicy::Kind::kOnce:
+        if (!c.holds_once && !c.queue.empty()) {
+          c.held = c.queue.pop_front();
+          c.holds_once = true;
+        }
+        if (!c.holds_once) return false;
+        out.push_back(c.held);
+        return true;
+      case InputPolicy::Kind::kNearest: {
+        const Key tolerance = c.policy.tolerance_ns;
+        // Nothing older than key - tolerance can match this call or a later one.
+        while (!c.queue.empty() && key_of(c.queue.front()) < key - tolerance) c.queue.pop_front();
+        const Packet* best = nullptr;
+        Key best_distance = kForever;
+        for (size_t k = 0; k < c.queue.size() && key_of(c.queue[k]) <= saturating_add(key, tolerance); ++k) {
+          const Key distance = key_of(c.queue[k]) > key ? key_of(c.queue[k]) - key : key - key_of(c.queue[k]);
+          if (distance < best_distance) {  // strict: ties go to the earlier packet
+            best = &c.queue[k];
+            best_distance = distance;
+          }
+        }
+        if (!best) return false;
+        out.push_back(*best);
+        return true;
+      }
+      case InputPolicy::Kind::kInterpolate: {
+        // Keep the newest packet at or before the key as the queue's front: it brackets this call
+        // and may bracket the next.
+        while (c.queue.size() >= 2 && key_of(c.queue[1]) <= key) c.queue.pop_front();
+        if (c.queue.empty()) return false;
+        const Packet& first = c.queue.front();
+        if (key_of(first) == key) {
+          out.push_back(first);
+          return true;
+        }
+        if (key_of(first) > key || c.queue.size() < 2) return false;
+        const Packet& after = c.queue[1];
+        const Key tolerance = c.policy.tolerance_ns;
+        if (key - key_of(first) > tolerance || key_of(after) - key > tolerance) return false;
+        const double weight = static_cast<double>(key - key_of(first)) /
+                              static_cast<double>(key_of(after) - key_of(first));
+        Packet blended = interpolators_.at(first.type())(first, after, weight);
+        out.push_back(blended.with_frame(trigger.frame_index(), key));
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // Makes the earliest due call if every input can be resolved for it. Whether it used up a key
+  // (a call was made or skipped), i.e. whether to look for the next.
+  bool call_if_due(size_t i, FrameState& f) {
+    NodeRuntime& n = nodes_[i];
+    Key key = kForever;
+    for (const Connection& c : n.connections)
+      if (c.policy.triggers() && !c.queue.empty()) key = std::min(key, key_of(c.queue.front()));
+    if (key == kForever) return false;
+    for (const Connection& c : n.connections)
+      if (!resolvable(c, key)) return false;
+
+    const Contract& contract = n.entry->info.contract;
+    // The call takes its frame index and timestamp from the first exact input (in contract order)
+    // with a packet at the key.
+    const Packet* trigger = nullptr;
+    for (size_t k = 0; k < contract.inputs.size() && !trigger; ++k)
+      for (size_t ci : n.input_connections[k]) {
+        const Connection& c = n.connections[ci];
+        if (c.policy.triggers() && !c.queue.empty() && key_of(c.queue.front()) == key) {
+          trigger = &c.queue.front();
+          break;
+        }
+      }
+    const Packet trigger_packet = *trigger;  // the queue moves on below
+    bool complete = true;
+    for (size_t k = 0; k < contract.inputs.size(); ++k) {
+      std::vector<Packet>& packets = n.call_inputs[k];
+      packets.clear();
+      bool any = false;
+      for (size_t ci : n.input_connections[k]) {
+        Connection& c = n.connections[ci];
+        const size_t before = packets.size();
+        const bool matched = resolve(c, key, trigger_packet, packets);
+        if (!c.policy.triggers()) ++(matched ? c.matched : c.unmatched);
+        if (contract.inputs[k].array && packets.size() == before) packets.emplace_back();  // keeps positions
+        any = any || matched;
+      }
+      if (contract.inputs[k].required && !any) complete = false;
+      n.call_spans[k] = packets;
+    }
+    // The call's packets go as soon as it is done: memory is bounded by the steps in flight.
+    struct ReleaseCallInputs {
+      NodeRuntime& n;
+      ~ReleaseCallInputs() {
+        for (auto& packets : n.call_inputs) packets.clear();
+        for (auto& span : n.call_spans) span = {};
+      }
+    } release{n};
+    if (!complete) {
+      // A required input unmatched: no call for this key. In a timed pipeline that is news: the
+      // exact packets that came for nothing are counted.
+      if (timed_)
+        for (size_t k = 0; k < contract.inputs.size(); ++k)
+          for (size_t ci : n.input_connections[k]) {
+            Connection& c = n.connections[ci];
+            if (c.policy.triggers() && !n.call_inputs[k].empty() && !n.call_inputs[k].front().empty()) ++c.unmatched;
+          }
+      return true;
+    }
+    StageProcessContext& ctx = *n.context;
+    for (Packet& p : n.call_outputs) p = Packet{};
+    ctx.begin_frame(trigger_packet.frame_index(), trigger_packet.timestamp_ns(), n.call_spans.data(),
+                    n.call_outputs.data());
+    if (!invoke(i, f, ctx)) return false;
+    deliver(n, f);
+    return true;
   }
 
   void node_finished(FrameState& f) {
     if (f.nodes_remaining.fetch_sub(1, std::memory_order_acq_rel) != 1) return;
-    // Every node is done with the frame: release its packets before the next frame may enter.
-    for (Packet& slot : f.slots) slot = Packet{};
-    // Counted: frames that some source produced and that every node handled to the end.
+    // Every node is done with the step: release its packets before the next step may enter.
+    for (auto& slot : f.slots) slot.clear();
+    // Counted: steps that some source produced and that every node handled to the end.
     const bool counted = f.produced.load(std::memory_order_relaxed) && !f.dropped.load(std::memory_order_relaxed);
     pool_->release(&f);
     if (counted) {
@@ -544,10 +931,49 @@ class PipelineRun {
         const std::string undeclared = undeclared_metrics_message(n.entry->info.name, n.decl->id,
                                                                   n.entry->info.contract.metrics, m);
         if (!undeclared.empty()) record_failure(node_failure(i, "metrics", std::nullopt, {undeclared, ""}));
+        add_stream_counts(n, m);
         if (!m.values.empty()) metrics_[n.decl->id] = std::move(m.values);
       } catch (...) {
         record_failure(node_failure(i, "metrics", std::nullopt, describe_current_exception()));
       }
+    }
+  }
+
+  // The executor's own counts, per input (an array's connections summed): matched / unmatched for
+  // every non-exact input, unmatched for exact inputs of timed pipelines when some were, dropped
+  // when a queue overflowed. Each non-zero problem also becomes a line of the run's warnings.
+  void add_stream_counts(const NodeRuntime& n, Metrics& m) {
+    const Contract& contract = n.entry->info.contract;
+    for (size_t k = 0; k < contract.inputs.size(); ++k) {
+      if (n.input_connections[k].empty()) continue;
+      std::uint64_t matched = 0, unmatched = 0, dropped = 0;
+      InputPolicy policy;
+      for (size_t ci : n.input_connections[k]) {
+        const Connection& c = n.connections[ci];
+        matched += c.matched;
+        unmatched += c.unmatched;
+        dropped += c.dropped;
+        policy = c.policy;
+      }
+      const std::string& port = contract.inputs[k].name;
+      if (!policy.triggers()) {
+        m.values[port + "_matched_count"] = static_cast<double>(matched);
+        m.values[port + "_unmatched_count"] = static_cast<double>(unmatched);
+      } else if (unmatched > 0) {
+        m.values[port + "_unmatched_count"] = static_cast<double>(unmatched);
+      }
+      if (dropped > 0) m.values[port + "_dropped_count"] = static_cast<double>(dropped);
+      std::ostringstream what;
+      what << "node '" << n.decl->id << "': input '" << port << "' (" << policy_text(policy) << ")";
+      if (unmatched > 0)
+        stream_warnings_.push_back(what.str() + ": " + std::to_string(unmatched) +
+                                   (policy.triggers() ? " packets found no partner on the other exact inputs"
+                                                      : " calls found no packet to match") +
+                                   " (" + std::to_string(matched) + " matched)");
+      if (dropped > 0)
+        stream_warnings_.push_back(what.str() + ": " + std::to_string(dropped) +
+                                   " packets dropped: its queue (" + std::to_string(n.connections[n.input_connections[k].front()].capacity) +
+                                   " packets) overflowed; raise it with `queue:`");
     }
   }
 
@@ -583,6 +1009,7 @@ class PipelineRun {
       r.timing.push_back(std::move(t));
     }
     r.metrics = std::move(metrics_);
+    r.stream_warnings = std::move(stream_warnings_);
     {
       std::lock_guard lock(failure_mutex_);
       r.failure = failure_;
@@ -607,7 +1034,13 @@ class PipelineRun {
   std::unique_ptr<TraceWriter> trace_;
   flow::receiver<int>* limiter_decrement_ = nullptr;
 
+  bool timed_ = false;
+  std::map<std::string, std::function<Packet(const Packet&, const Packet&, double)>> interpolators_;
+  std::vector<std::string> stream_warnings_;
+
   std::uint64_t next_index_ = 0;  // ticker only
+  bool flushed_ = false;          // ticker only: the sources' end went out
+  std::optional<std::pair<Clock::time_point, Key>> replay_origin_;  // ticker only, --realtime
   std::atomic<int> sources_remaining_{0};
   std::atomic<std::uint64_t> frames_done_{0};
   std::atomic<bool> stopping_{false};

@@ -669,20 +669,88 @@ void Loader::parse_inputs(const YAML::Node& inputs, const std::string& file, Nod
     }
     SourceLoc value_loc = loc_of(file, entry.second.Mark());
     if (value_loc.line == 0) value_loc = key_loc;
-    const std::string text = entry.second.IsScalar() ? entry.second.Scalar() : std::string();
-    const size_t dot = text.find('.');
-    if (!entry.second.IsScalar() || dot == std::string::npos || dot == 0 || dot + 1 == text.size() ||
-        text.find('.', dot + 1) != std::string::npos) {
-      add(kind::kBadStructure, value_loc, decl.id, port,
-          "input '" + port + "' must be written 'node.port' (e.g. 'camera.image'), got " +
-              node_kind(entry.second));
-      continue;
-    }
     InputBinding binding;
-    binding.from_node = text.substr(0, dot);
-    binding.from_port = text.substr(dot + 1);
-    binding.loc = value_loc;
     binding.key_loc = key_loc;
+    // Held in an optional: assigning one YAML::Node to another rebinds the node it refers to,
+    // which would overwrite the document.
+    std::optional<YAML::Node> from;
+    if (!entry.second.IsMap()) {
+      from.emplace(entry.second);
+    } else {
+      for (const auto& field : entry.second) {
+        const std::string name = field.first.IsScalar() ? field.first.Scalar() : std::string();
+        const SourceLoc field_loc = loc_of(file, field.first.Mark());
+        SourceLoc at = loc_of(file, field.second.Mark());
+        if (at.line == 0) at = field_loc;
+        const auto number = [&](auto& out, const char* what) {
+          try {
+            out = field.second.as<std::remove_reference_t<decltype(*out)>>();
+            return true;
+          } catch (const YAML::Exception&) {
+            add(kind::kBadStructure, at, decl.id, port,
+                "input '" + port + "': '" + name + "' must be " + what + ", got " + node_kind(field.second));
+            return false;
+          }
+        };
+        if (name == "from") {
+          from.emplace(field.second);
+          value_loc = at;
+        } else if (name == "policy") {
+          if (!field.second.IsScalar()) {
+            add(kind::kBadStructure, at, decl.id, port, "input '" + port + "': 'policy' must be a name, got " + node_kind(field.second));
+            continue;
+          }
+          binding.policy = field.second.Scalar();
+          binding.policy_loc = at;
+        } else if (name == "tolerance_ms") {
+          if (number(binding.tolerance_ms, "a number of milliseconds")) binding.tolerance_loc = at;
+        } else if (name == "queue") {
+          if (number(binding.queue, "a whole number of packets")) binding.queue_loc = at;
+        } else {
+          add(kind::kBadStructure, field_loc, decl.id, port,
+              with_suggestion("input '" + port + "': unknown field '" + name + "' (expected from, policy, tolerance_ms, queue)",
+                              nearest_name(name, {"from", "policy", "tolerance_ms", "queue"})));
+        }
+      }
+      if (!from) {
+        add(kind::kBadStructure, value_loc, decl.id, port, "input '" + port + "' has no 'from: node.port'");
+        continue;
+      }
+    }
+    const auto parse_source = [&](const YAML::Node& value, SourceLoc at) -> std::optional<InputSource> {
+      const std::string text = value.IsScalar() ? value.Scalar() : std::string();
+      const size_t dot = text.find('.');
+      if (!value.IsScalar() || dot == std::string::npos || dot == 0 || dot + 1 == text.size() ||
+          text.find('.', dot + 1) != std::string::npos) {
+        add(kind::kBadStructure, at, decl.id, port,
+            "input '" + port + "' must be written 'node.port' (e.g. 'camera.image'), a list of them, or "
+            "{from: node.port, policy: ...}; got " + node_kind(value));
+        return std::nullopt;
+      }
+      return InputSource{text.substr(0, dot), text.substr(dot + 1), at};
+    };
+    bool ok = true;
+    if (from->IsSequence()) {
+      binding.listed = true;
+      for (const auto& element : *from) {
+        SourceLoc at = loc_of(file, element.Mark());
+        if (at.line == 0) at = value_loc;
+        if (auto source = parse_source(element, at)) binding.sources.push_back(std::move(*source));
+        else ok = false;
+      }
+      if (ok && binding.sources.empty()) {
+        add(kind::kBadStructure, value_loc, decl.id, port, "input '" + port + "' lists no producer");
+        ok = false;
+      }
+    } else if (auto source = parse_source(*from, value_loc)) {
+      binding.sources.push_back(std::move(*source));
+    } else {
+      ok = false;
+    }
+    if (!ok) continue;
+    binding.from_node = binding.sources.front().from_node;
+    binding.from_port = binding.sources.front().from_port;
+    binding.loc = binding.sources.front().loc;
     decl.inputs.emplace(port, std::move(binding));
   }
 }

@@ -101,8 +101,11 @@ class Validator {
     stages_.assign(nodes_.size(), nullptr);
     params_.assign(nodes_.size(), ParamValues{});
     edges_.assign(nodes_.size(), {});
+    policies_.assign(nodes_.size(), {});
+    output_types_.assign(nodes_.size(), {});
     for (size_t i = 0; i < nodes_.size(); ++i) check_node(i);
     check_has_source();
+    check_timing();
     const std::vector<size_t> order = topological_order();
 
     ValidationResult result;
@@ -174,35 +177,10 @@ class Validator {
                               nearest_name(port, port_names(inputs))));
         }
       }
-      auto producer = index_.find(binding.from_node);
-      if (producer == index_.end()) {
-        // Every id is a candidate: past the listed diagnostics the search is not worth its time.
-        const bool suggest = diagnostics_.size() < kMaxListedDiagnostics;
-        add(kind::kDanglingReference, binding.loc, node.id, port,
-            with_suggestion("input '" + port + "' names node '" + binding.from_node + "', which does not exist",
-                            suggest ? nearest_name(binding.from_node, ids_) : std::string()));
-        continue;
-      }
-      edges_[producer->second].push_back(i);
-      const NodeDecl& from = *nodes_[producer->second];
-      // Stages are checked in file order; a later producer's entry is looked up here.
-      const StageEntry* from_entry = from.stage.empty() ? nullptr : registry_.find_stage(from.stage);
-      if (!from_entry) continue;  // its unknown stage is reported at the producer
-      const auto& outputs = from_entry->info.contract.outputs;
-      const PortSpec* output = find_port(outputs, binding.from_port);
-      if (!output) {
-        add(kind::kUnknownPort, binding.loc, node.id, port,
-            with_suggestion("node '" + from.id + "' (" + from.stage + ") has no output '" + binding.from_port +
-                                "' (outputs: " + join_names(port_names(outputs)) + ")",
-                            nearest_name(binding.from_port, port_names(outputs))));
-        continue;
-      }
-      // "any" on either side cannot be checked before the run.
-      if (input && input->type != output->type && input->type != kAnyPacketType &&
-          output->type != kAnyPacketType) {
-        add(kind::kTypeMismatch, binding.loc, node.id, port,
-            "input '" + port + "' takes '" + input->type + "', but " + from.id + "." + binding.from_port +
-                " produces '" + output->type + "'");
+      if (input) check_matching(i, port, binding, *input);
+      for (const InputSource& source : binding.sources) {
+        const std::string* output_type = check_source(i, port, source, input);
+        if (output_type) output_types_[i][port] = *output_type;
       }
     }
     if (!entry) return;
@@ -211,6 +189,141 @@ class Validator {
       add(kind::kMissingInput, node.loc, node.id, input.name,
           "required input '" + input.name + "' (" + input.type + ") of stage " + node.stage +
               " is not connected; write inputs: {" + input.name + ": <node>.<port>}");
+    }
+    if (!node.inputs.empty()) {
+      bool triggered = false;
+      for (const auto& [port, binding] : node.inputs)
+        if (auto it = policies_[i].find(port); it != policies_[i].end() && it->second.policy.triggers()) triggered = true;
+      if (!triggered && !policies_[i].empty())
+        add(kind::kBadPolicy, node.loc, node.id, "inputs",
+            "no connected input of node '" + node.id + "' triggers calls: every one is matched by a policy "
+            "other than exact, so the stage would never be called; connect an exact input or make one exact");
+    }
+  }
+
+  // The producer of one connection: exists, has the port, of a compatible type. Its type, or null.
+  const std::string* check_source(size_t i, const std::string& port, const InputSource& source, const PortSpec* input) {
+    const NodeDecl& node = *nodes_[i];
+    auto producer = index_.find(source.from_node);
+    if (producer == index_.end()) {
+      // Every id is a candidate: past the listed diagnostics the search is not worth its time.
+      const bool suggest = diagnostics_.size() < kMaxListedDiagnostics;
+      add(kind::kDanglingReference, source.loc, node.id, port,
+          with_suggestion("input '" + port + "' names node '" + source.from_node + "', which does not exist",
+                          suggest ? nearest_name(source.from_node, ids_) : std::string()));
+      return nullptr;
+    }
+    edges_[producer->second].push_back(i);
+    const NodeDecl& from = *nodes_[producer->second];
+    // Stages are checked in file order; a later producer's entry is looked up here.
+    const StageEntry* from_entry = from.stage.empty() ? nullptr : registry_.find_stage(from.stage);
+    if (!from_entry) return nullptr;  // its unknown stage is reported at the producer
+    const auto& outputs = from_entry->info.contract.outputs;
+    const PortSpec* output = find_port(outputs, source.from_port);
+    if (!output) {
+      add(kind::kUnknownPort, source.loc, node.id, port,
+          with_suggestion("node '" + from.id + "' (" + from.stage + ") has no output '" + source.from_port +
+                              "' (outputs: " + join_names(port_names(outputs)) + ")",
+                          nearest_name(source.from_port, port_names(outputs))));
+      return nullptr;
+    }
+    // "any" on either side cannot be checked before the run.
+    if (input && input->type != output->type && input->type != kAnyPacketType && output->type != kAnyPacketType) {
+      add(kind::kTypeMismatch, source.loc, node.id, port,
+          "input '" + port + "' takes '" + input->type + "', but " + from.id + "." + source.from_port +
+              " produces '" + output->type + "'");
+      return nullptr;
+    }
+    return &output->type;
+  }
+
+  // The input's policy: the contract's, or what the pipeline writes over it; arrays and queues.
+  void check_matching(size_t i, const std::string& port, const InputBinding& binding, const PortSpec& input) {
+    const NodeDecl& node = *nodes_[i];
+    if (binding.listed && !input.array)
+      add(kind::kBadPolicy, binding.loc, node.id, port,
+          "input '" + port + "' takes one connection, not a list (only array inputs take several)");
+    Matching m{input.policy, input.queue_capacity > 0 ? input.queue_capacity : kDefaultInputQueueCapacity, binding.key_loc};
+    bool ok = true;
+    if (!binding.policy.empty()) {
+      const auto parsed = input_policy_kind(binding.policy);
+      if (!parsed) {
+        add(kind::kBadPolicy, binding.policy_loc, node.id, port,
+            with_suggestion("input '" + port + "': unknown policy '" + binding.policy +
+                                "' (policies: exact, nearest, interpolate, between, latest, once)",
+                            nearest_name(binding.policy, {"exact", "nearest", "interpolate", "between", "latest", "once"})));
+        ok = false;
+      } else {
+        if (*parsed != input.policy.kind) m.policy = InputPolicy{*parsed, 0};
+        m.loc = binding.policy_loc;
+      }
+    }
+    if (binding.tolerance_ms) {
+      if (!m.policy.has_tolerance()) {
+        add(kind::kBadPolicy, binding.tolerance_loc, node.id, port,
+            "input '" + port + "': tolerance_ms applies to the nearest and interpolate policies, not to '" +
+                std::string(to_string(m.policy.kind)) + "'");
+        ok = false;
+      } else if (!(*binding.tolerance_ms > 0) || *binding.tolerance_ms > 1e9) {
+        add(kind::kBadPolicy, binding.tolerance_loc, node.id, port,
+            "input '" + port + "': tolerance_ms must be above 0 (and at most 1e9), got " +
+                readable_number(*binding.tolerance_ms));
+        ok = false;
+      } else {
+        m.policy.tolerance_ns = static_cast<std::int64_t>(std::llround(*binding.tolerance_ms * 1e6));
+      }
+    }
+    if (ok && m.policy.has_tolerance() && m.policy.tolerance_ns <= 0)
+      add(kind::kBadPolicy, binding.policy_loc.line ? binding.policy_loc : binding.key_loc, node.id, port,
+          "input '" + port + "': policy '" + std::string(to_string(m.policy.kind)) +
+              "' needs a tolerance: write tolerance_ms: <milliseconds>");
+    if (binding.queue) {
+      if (*binding.queue < 1 || *binding.queue > 1000000) {
+        add(kind::kBadPolicy, binding.queue_loc, node.id, port,
+            "input '" + port + "': queue must be 1 to 1000000 packets, got " + std::to_string(*binding.queue));
+      } else {
+        m.queue_capacity = static_cast<size_t>(*binding.queue);
+      }
+    }
+    if (m.policy.kind == InputPolicy::Kind::kBetween && input.array)
+      add(kind::kBadPolicy, m.loc, node.id, port, "input '" + port + "': an array input cannot batch (policy between)");
+    policies_[i][port] = m;
+  }
+
+  // After every node: timed and lockstep sources do not mix; policies that need timestamps need a
+  // timed pipeline; interpolation needs a type that can be blended.
+  void check_timing() {
+    std::vector<size_t> timed, lockstep;
+    for (size_t i = 0; i < nodes_.size(); ++i) {
+      if (!stages_[i] || !stages_[i]->info.contract.is_source()) continue;
+      (stages_[i]->info.contract.timed ? timed : lockstep).push_back(i);
+    }
+    timed_ = !timed.empty() && lockstep.empty();
+    if (!timed.empty() && !lockstep.empty()) {
+      const NodeDecl& a = *nodes_[timed.front()];
+      const NodeDecl& b = *nodes_[lockstep.front()];
+      add(kind::kMixedTiming, b.stage_loc.line ? b.stage_loc : b.loc, b.id, "stage",
+          "source '" + b.id + "' (" + b.stage + ") has no timestamps of its own, but source '" + a.id + "' (" +
+              a.stage + ", " + a.stage_loc.str() + ") is timed: a pipeline replays either every source by its "
+              "timestamps or every source frame by frame");
+    }
+    for (size_t i = 0; i < nodes_.size(); ++i) {
+      for (const auto& [port, m] : policies_[i]) {
+        if (m.policy.has_tolerance() && timed.empty())
+          add(kind::kBadPolicy, m.loc, nodes_[i]->id, port,
+              "input '" + port + "': policy '" + std::string(to_string(m.policy.kind)) +
+                  "' matches by timestamp, but no source of this pipeline is timed (frame-by-frame pipelines match "
+                  "by frame: use exact, latest, between or once)");
+        if (m.policy.kind == InputPolicy::Kind::kInterpolate) {
+          auto type = output_types_[i].find(port);
+          if (type == output_types_[i].end()) continue;
+          const PacketTypeInfo* info = registry_.packet_type(type->second);
+          if (!info || !info->interpolate)
+            add(kind::kBadPolicy, m.loc, nodes_[i]->id, port,
+                "input '" + port + "': policy 'interpolate' needs a packet type that can be blended; '" + type->second +
+                    "' cannot (use nearest)");
+        }
+      }
     }
   }
 
@@ -342,13 +455,12 @@ class Validator {
     const NodeDecl& node = *nodes_[start];
     std::string port;
     SourceLoc loc = node.loc;
-    for (const auto& [name, binding] : node.inputs) {
-      if (binding.from_node == nodes_[last]->id) {
-        port = name;
-        loc = binding.loc;
-        break;
-      }
-    }
+    for (const auto& [name, binding] : node.inputs)
+      for (const InputSource& source : binding.sources)
+        if (port.empty() && source.from_node == nodes_[last]->id) {
+          port = name;
+          loc = source.loc;
+        }
     add(kind::kCycle, loc, node.id, port,
         "the inputs form a cycle: " + text + " (each feeds the next); a node cannot depend on its own output");
     for (size_t v : touched) parent[v] = n;
@@ -359,6 +471,7 @@ class Validator {
     out.name = doc_.name;
     out.description = doc_.description;
     out.file = doc_.file;
+    out.timed = timed_;
     std::vector<size_t> position(nodes_.size(), 0);
     for (size_t k = 0; k < order.size(); ++k) position[order[k]] = k;
     for (size_t i : order) {
@@ -368,8 +481,12 @@ class Validator {
       resolved.stage = stages_[i];
       resolved.params = params_[i];
       resolved.loc = node.loc;
-      for (const auto& [port, binding] : node.inputs)
-        resolved.inputs.push_back({port, position[index_.at(binding.from_node)], binding.from_port});
+      for (const auto& [port, binding] : node.inputs) {
+        const Matching& m = policies_[i].at(port);
+        for (const InputSource& source : binding.sources)
+          resolved.inputs.push_back({port, position[index_.at(source.from_node)], source.from_port, m.policy,
+                                     m.queue_capacity});
+      }
       out.nodes.push_back(std::move(resolved));
     }
     return out;
@@ -382,6 +499,15 @@ class Validator {
   std::vector<Diagnostic> diagnostics_;
   bool parse_failed_ = false;
   bool check_input_files_ = true;
+
+  struct Matching {
+    InputPolicy policy;
+    size_t queue_capacity = kDefaultInputQueueCapacity;
+    SourceLoc loc;  // where the policy was written (or the port's name)
+  };
+  std::vector<std::map<std::string, Matching>> policies_;          // per node, per connected input
+  std::vector<std::map<std::string, std::string>> output_types_;  // per node, per input: its producer's type
+  bool timed_ = false;
 
   std::vector<const NodeDecl*> nodes_;  // unique ids, file order
   std::vector<std::string> ids_;

@@ -38,14 +38,6 @@ std::string describe(const YAML::Node& node) {
   }
 }
 
-// A bound as people read it: plain digits up to 15 significant ones (1000000, not 1e+06). The
-// SDK's format_number writes the shortest text that reads back exactly, for files.
-std::string readable_number(double value) {
-  std::ostringstream os;
-  os << std::setprecision(15) << value;
-  return os.str();
-}
-
 std::optional<bool> parse_bool(const std::string& text) {
   if (text == "true" || text == "True" || text == "TRUE") return true;
   if (text == "false" || text == "False" || text == "FALSE") return false;
@@ -296,6 +288,12 @@ std::string format_range(const ParamSpec& spec) {
   if (spec.min && spec.max) os << '[' << readable_number(*spec.min) << ", " << readable_number(*spec.max) << ']';
   else if (spec.min) os << ">= " << readable_number(*spec.min);
   else if (spec.max) os << "<= " << readable_number(*spec.max);
+  return os.str();
+}
+
+std::string readable_number(double value) {
+  std::ostringstream os;
+  os << std::setprecision(15) << value;
   return os.str();
 }
 

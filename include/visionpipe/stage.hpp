@@ -111,6 +111,19 @@ inline std::optional<InputPolicy::Kind> input_policy_kind(std::string_view name)
   return std::nullopt;
 }
 
+// "exact", "nearest 5 ms", "between", ...: how describe, graph and messages show a policy.
+inline std::string policy_text(const InputPolicy& policy) {
+  std::string text = to_string(policy.kind);
+  if (policy.has_tolerance()) {
+    const double ms = static_cast<double>(policy.tolerance_ns) / 1e6;
+    std::string number = std::to_string(ms);
+    number.erase(number.find_last_not_of('0') + 1);
+    if (!number.empty() && number.back() == '.') number.pop_back();
+    text += " " + number + " ms";
+  }
+  return text;
+}
+
 // Packets an input may hold while it waits to be matched, unless the port or the pipeline says
 // otherwise (`queue:`). Beyond it the oldest is dropped and counted (`<input>_dropped_count`).
 inline constexpr size_t kDefaultInputQueueCapacity = 256;

@@ -8,6 +8,12 @@
 //   frame_us      wall time per frame over the whole run (includes setup, open and close)
 //   copies        frames whose image reached the sink with another data pointer (must be 0)
 //
+// BM_TimedReplay: a 20 Hz image source and a 200 Hz IMU source, both timed, replayed as fast as
+// possible into a trivial stage that takes each image with the IMU samples since the previous one
+// (policy between), on one thread.
+//   realtime_factor  recorded seconds replayed per wall-clock second (goal >= 50)
+//   step_us          wall time per step of the replay clock (one step per distinct timestamp)
+//
 // Run: build/bin/visionpipe_executor_bench [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 
@@ -17,6 +23,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,6 +80,38 @@ class BenchSink final : public visionpipe::Stage {
   }
 };
 
+// Timed sources for the replay benchmark: `period_ns` apart over kReplaySeconds of recording.
+constexpr std::int64_t kReplaySeconds = 60;
+class PeriodicSource final : public visionpipe::Stage {
+ public:
+  static constexpr visionpipe::OutputPort<visionpipe::ImuSample> kOut{"out", "one sample per period"};
+  explicit PeriodicSource(std::int64_t period_ns) : period_ns_(period_ns) {}
+  std::optional<std::int64_t> next_timestamp_ns() override {
+    if (next_ > kReplaySeconds * 1'000'000'000) return std::nullopt;
+    return next_;
+  }
+  void process(ProcessContext& ctx) override {
+    ctx.set_timestamp_ns(next_);
+    next_ += period_ns_;
+    ctx.put(kOut, visionpipe::ImuSample{});
+  }
+
+ private:
+  std::int64_t period_ns_;
+  std::int64_t next_ = 0;
+};
+
+// Takes an image and the IMU batch since the previous image; counts what it got.
+std::uint64_t g_replay_samples = 0;
+class BatchConsumer final : public visionpipe::Stage {
+ public:
+  static constexpr visionpipe::InputPort<visionpipe::ImuSample> kImage{"image", "the 20 Hz trigger"};
+  static constexpr visionpipe::InputPort<visionpipe::ImuSample> kImu{
+      .name = "imu", .doc = "samples since the previous image", .required = false,
+      .policy = visionpipe::InputPolicy::between()};
+  void process(ProcessContext& ctx) override { g_replay_samples += ctx.packets(kImu.name).size(); }
+};
+
 visionpipe::core::Registry& registry() {
   static visionpipe::core::Registry* r = [] {
     auto* reg = new visionpipe::core::Registry();
@@ -81,6 +120,13 @@ visionpipe::core::Registry& registry() {
                               [] { return std::make_unique<BenchSource>(); }));
     reg->add_stage(host_stage("bench.sink", visionpipe::Contract{}.input(BenchSink::kIn),
                               [] { return std::make_unique<BenchSink>(); }));
+    reg->add_stage(host_stage("bench.camera_20hz", visionpipe::Contract{}.output(PeriodicSource::kOut).timed_source(),
+                              [] { return std::make_unique<PeriodicSource>(50'000'000); }));
+    reg->add_stage(host_stage("bench.imu_200hz", visionpipe::Contract{}.output(PeriodicSource::kOut).timed_source(),
+                              [] { return std::make_unique<PeriodicSource>(5'000'000); }));
+    reg->add_stage(host_stage("bench.batch_consumer",
+                              visionpipe::Contract{}.input(BatchConsumer::kImage).input(BatchConsumer::kImu),
+                              [] { return std::make_unique<BatchConsumer>(); }));
     for (const auto& e : reg->errors()) std::cerr << "plugin load error: " << e.message << "\n";
     return reg;
   }();
@@ -146,6 +192,36 @@ BENCHMARK(BM_ExecutorPassthroughChain)
     ->Args({2, 0})   // pipelined on both cores
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+void BM_TimedReplay(benchmark::State& state) {
+  visionpipe_test::PipelineBuilder b(registry(), "replay");
+  b.node("camera", "bench.camera_20hz");
+  b.node("imu", "bench.imu_200hz");
+  b.node("consume", "bench.batch_consumer", {}, {{"image", "camera.out"}, {"imu", "imu.out"}});
+  visionpipe::core::ValidatedPipeline pipeline = b.pipeline();
+  pipeline.timed = true;
+  for (auto& in : pipeline.nodes.back().inputs)
+    if (in.port == "imu") in.policy = visionpipe::InputPolicy::between();
+  std::uint64_t steps = 0;
+  g_replay_samples = 0;
+  const auto started = Clock::now();
+  for (auto _ : state) {
+    visionpipe::core::RunOptions options;
+    options.threads = 1;
+    const auto result = visionpipe::core::run_pipeline(pipeline, registry(), options);
+    if (!result.ok) {
+      state.SkipWithError(result.failure->str().c_str());
+      return;
+    }
+    steps += result.frames;
+  }
+  const double wall_s = std::chrono::duration<double>(Clock::now() - started).count();
+  state.counters["realtime_factor"] = static_cast<double>(state.iterations() * kReplaySeconds) / wall_s;
+  state.counters["step_us"] = steps ? wall_s * 1e6 / static_cast<double>(steps) : 0.0;
+  state.counters["imu_per_image"] =
+      static_cast<double>(g_replay_samples) / static_cast<double>(state.iterations() * (kReplaySeconds * 20 + 1));
+}
+BENCHMARK(BM_TimedReplay)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The same work without the framework: forward the packet envelope through 20 calls.
 void BM_DirectPassthroughChain(benchmark::State& state) {

@@ -4,3 +4,5 @@ visionpipe_add_test(executor_test SOURCES executor_test.cpp
 visionpipe_add_test(executor_timing_test SOURCES timing_test.cpp)
 # White-box: the histogram is internal to the core.
 target_include_directories(executor_timing_test PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+# Streams in time: timed sources, input policies, port arrays, bounded queues (stages of its own).
+visionpipe_add_test(streams_test SOURCES streams_test.cpp LIBRARIES visionpipe_test_support)

@@ -23,6 +23,7 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,11 +43,30 @@ struct ParamSetting {
   std::filesystem::path base_dir;  // folder of the file that wrote it (for relative paths)
 };
 
-struct InputBinding {
+struct InputSource {
   std::string from_node;
   std::string from_port;
-  SourceLoc loc;      // the "node.port" value
-  SourceLoc key_loc;  // the input port's name
+  SourceLoc loc;  // the "node.port" value
+};
+
+// One input port's connection(s), as written:
+//   port: node.out                      one producer
+//   port: [a.out, b.out]                an array input's producers, in order
+//   port: {from: node.out, policy: nearest, tolerance_ms: 5, queue: 64}   with overrides
+struct InputBinding {
+  std::string from_node;  // the first (or only) producer, sources[0]
+  std::string from_port;
+  SourceLoc loc;          // the first "node.port" value
+  SourceLoc key_loc;      // the input port's name
+  std::vector<InputSource> sources;  // every producer, in order (one unless written as a list)
+  bool listed = false;               // written as a list
+  // Overrides of the contract's matching, each with where it was written.
+  std::string policy;  // empty: the contract's
+  SourceLoc policy_loc;
+  std::optional<double> tolerance_ms;
+  SourceLoc tolerance_loc;
+  std::optional<long long> queue;
+  SourceLoc queue_loc;
 };
 
 struct NodeDecl {

@@ -92,6 +92,10 @@ std::optional<ParamValue> decode_param(const ParamSpec& spec, const YAML::Node& 
 // them: "[16, 1024]", ">= 0", "<= 1", or "" when it has none.
 std::string format_range(const ParamSpec& spec);
 
+// A number as people read it: plain digits up to 15 significant ones (1000000, not 1e+06). The
+// SDK's format_number writes the shortest text that reads back exactly, for files.
+std::string readable_number(double value);
+
 ParamValue resolve_default_path(const ParamSpec& spec, const std::filesystem::path& base_dir,
                                 const std::filesystem::path& output_dir);
 

@@ -1,0 +1,605 @@
+// Streams in time: timed sources replayed in timestamp order, each input matched by its policy
+// (exact, nearest, interpolate, between, latest, once), port arrays, bounded queues, and what the
+// validator says about policies. Hand-made streams (jitter, gaps, a branch that delays packets, a
+// source that ends early) run at 1, 2 and 4 threads and must give the same calls every time.
+//
+// Every pipeline is YAML, validated and run as `visionpipe run` does, over stages registered by
+// this program: timed sources whose timestamps the test chooses, and a recorder that writes down
+// what each call received.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <visionpipe/core/executor.hpp>
+#include <visionpipe/core/pipeline.hpp>
+#include <visionpipe/core/registry.hpp>
+#include <visionpipe/core/validate.hpp>
+#include <visionpipe/visionpipe.hpp>
+
+#include "host_stage.hpp"
+
+namespace {
+
+namespace core = visionpipe::core;
+using visionpipe::Contract;
+using visionpipe::ImuSample;
+using visionpipe::InputPolicy;
+using visionpipe::Packet;
+using visionpipe::ProcessContext;
+using visionpipe::RigidTransform;
+using vp_test::host_stage;
+
+constexpr std::int64_t kMs = 1'000'000;
+
+// Packets alive right now (payloads made by the test sources), and the most ever alive at once.
+std::atomic<long> g_live{0};
+std::atomic<long> g_most_live{0};
+
+// A timed source emitting one ImuSample per timestamp; angular_velocity[0] carries the timestamp
+// in ms so that receivers can tell packets apart (and interpolation is checkable).
+class ListSource final : public visionpipe::Stage {
+ public:
+  static constexpr visionpipe::OutputPort<ImuSample> kOut{"out", "one sample per timestamp"};
+  static constexpr visionpipe::OutputPort<RigidTransform> kPose{"pose", "x = timestamp in ms"};
+  explicit ListSource(std::vector<std::int64_t> stamps) : stamps_(std::move(stamps)) {}
+  std::optional<std::int64_t> next_timestamp_ns() override {
+    if (next_ >= stamps_.size()) return std::nullopt;
+    return stamps_[next_];
+  }
+  void process(ProcessContext& ctx) override {
+    const std::int64_t t = stamps_[next_++];
+    ctx.set_timestamp_ns(t);
+    const double ms = static_cast<double>(t) / kMs;
+    auto* sample = new ImuSample;
+    sample->angular_velocity = {ms, 0, 0};
+    const long live = ++g_live;
+    for (long most = g_most_live.load(); live > most && !g_most_live.compare_exchange_weak(most, live);) {
+    }
+    ctx.put_shared(kOut, std::shared_ptr<const ImuSample>(sample, [](const ImuSample* s) {
+                     --g_live;
+                     delete s;
+                   }));
+    RigidTransform pose;
+    pose.translation = {ms, 0, 0};
+    ctx.put(kPose, pose);
+  }
+
+ private:
+  std::vector<std::int64_t> stamps_;
+  size_t next_ = 0;
+};
+
+// A source that breaks the timing rules in the way its name says.
+class BadClock final : public visionpipe::Stage {
+ public:
+  explicit BadClock(std::string how) : how_(std::move(how)) {}
+  std::optional<std::int64_t> next_timestamp_ns() override {
+    if (calls_ >= 3) return std::nullopt;
+    if (how_ == "backwards") return calls_ == 2 ? 5 * kMs : (calls_ + 1) * 10 * kMs;
+    return (calls_ + 1) * 10 * kMs;
+  }
+  void process(ProcessContext& ctx) override {
+    ++calls_;
+    ctx.set_timestamp_ns(how_ == "misstamp" ? 7 : calls_ * 10 * kMs);
+    ctx.put(ListSource::kOut, ImuSample{});
+  }
+
+ private:
+  std::string how_;
+  std::int64_t calls_ = 0;
+};
+
+// Lockstep source: frames 0..4.
+class FrameSource final : public visionpipe::Stage {
+ public:
+  void process(ProcessContext& ctx) override {
+    if (ctx.frame_index() >= 5) return ctx.end_of_stream();
+    ctx.put(ListSource::kOut, ImuSample{});
+  }
+};
+
+// Writes down every call: "t=<ms> trigger=[..] follow=[..]" with the ms carried by each packet.
+struct CallLog {
+  std::mutex mutex;
+  std::map<std::string, std::vector<std::string>> lines;  // per node id
+};
+CallLog g_calls;
+
+std::string describe_packets(std::span<const Packet> packets) {
+  std::ostringstream os;
+  os << '[';
+  for (size_t k = 0; k < packets.size(); ++k) {
+    if (k) os << ' ';
+    if (packets[k].empty()) {
+      os << '-';
+    } else if (packets[k].holds<ImuSample>()) {
+      os << packets[k].as<ImuSample>()->angular_velocity[0];
+    } else {
+      os << packets[k].as<RigidTransform>()->translation[0];
+    }
+  }
+  os << ']';
+  return os.str();
+}
+
+class Recorder final : public visionpipe::Stage {
+ public:
+  explicit Recorder(std::string id, std::vector<std::string> ports) : id_(std::move(id)), ports_(std::move(ports)) {}
+  void process(ProcessContext& ctx) override {
+    std::ostringstream os;
+    os << "t=" << static_cast<double>(ctx.timestamp_ns()) / kMs;
+    for (const std::string& port : ports_) os << ' ' << port << '=' << describe_packets(ctx.packets(port));
+    std::lock_guard lock(g_calls.mutex);
+    g_calls.lines[id_].push_back(os.str());
+    // Forward the trigger, so that a recorder can feed another.
+    if (const Packet* p = ctx.input(ports_.front()); p && p->holds<ImuSample>())
+      ctx.emit("out", *p);
+  }
+
+ private:
+  std::string id_;
+  std::vector<std::string> ports_;
+};
+
+std::vector<std::int64_t> every(std::int64_t period_ms, std::int64_t from_ms, std::int64_t to_ms) {
+  std::vector<std::int64_t> out;
+  for (std::int64_t t = from_ms; t <= to_ms; t += period_ms) out.push_back(t * kMs);
+  return out;
+}
+
+class StreamsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::lock_guard lock(g_calls.mutex);
+    g_calls.lines.clear();
+  }
+
+  // A timed source named `name` emitting at `stamps` (ns).
+  void source(const std::string& name, std::vector<std::int64_t> stamps) {
+    registry_.add_stage(host_stage(name, Contract{}.output(ListSource::kOut).output(ListSource::kPose).timed_source(),
+                                   [stamps] { return std::make_unique<ListSource>(stamps); }));
+  }
+
+  // A recorder stage `name` with the given inputs (all ImuSample unless `type` says "transform").
+  void recorder(const std::string& name, const std::string& node_id, std::vector<visionpipe::PortSpec> inputs) {
+    Contract c;
+    std::vector<std::string> ports;
+    for (auto& in : inputs) {
+      ports.push_back(in.name);
+      c.inputs.push_back(std::move(in));
+    }
+    c.output(ListSource::kOut);
+    registry_.add_stage(host_stage(name, c, [node_id, ports] { return std::make_unique<Recorder>(node_id, ports); }));
+  }
+
+  static visionpipe::PortSpec port(std::string name, InputPolicy policy = {}, bool required = true,
+                                   std::string type = "imu") {
+    visionpipe::PortSpec p;
+    p.name = std::move(name);
+    p.type = std::move(type);
+    p.required = required;
+    p.doc = "recorded";
+    p.policy = policy;
+    return p;
+  }
+
+  core::ValidationResult validate(const std::string& yaml) {
+    return core::validate_pipeline(core::load_pipeline_string(yaml, "streams.yaml"), registry_);
+  }
+
+  core::RunResult run(const std::string& yaml, int threads = 2) {
+    const core::ValidationResult v = validate(yaml);
+    EXPECT_TRUE(v.ok()) << core::format_diagnostics(v.diagnostics);
+    core::RunOptions options;
+    options.threads = threads;
+    {
+      std::lock_guard lock(g_calls.mutex);
+      g_calls.lines.clear();
+    }
+    return core::run_pipeline(v.pipeline, registry_, options);
+  }
+
+  static std::vector<std::string> calls(const std::string& node) {
+    std::lock_guard lock(g_calls.mutex);
+    return g_calls.lines[node];
+  }
+
+  // The same calls at 1, 2 and 4 threads; returns them.
+  std::vector<std::string> run_deterministic(const std::string& yaml, const std::string& node) {
+    std::vector<std::string> first;
+    for (int threads : {1, 2, 4}) {
+      const core::RunResult r = run(yaml, threads);
+      EXPECT_TRUE(r.ok) << (r.failure ? r.failure->str() : "");
+      if (threads == 1) first = calls(node);
+      else EXPECT_EQ(calls(node), first) << "at " << threads << " threads";
+    }
+    return first;
+  }
+
+  static double metric(const core::RunResult& r, const std::string& node, const std::string& name) {
+    const auto n = r.metrics.find(node);
+    if (n == r.metrics.end() || !n->second.count(name)) {
+      ADD_FAILURE() << "no metric " << node << "." << name;
+      return std::nan("");
+    }
+    return n->second.at(name);
+  }
+
+  static bool has_diagnostic(const core::ValidationResult& v, const std::string& kind, const std::string& text) {
+    for (const auto& d : v.diagnostics)
+      if (d.kind == kind && d.message.find(text) != std::string::npos) return true;
+    return false;
+  }
+
+  core::Registry registry_;
+};
+
+// 200 Hz IMU beside 20 Hz images: every image gets the samples since the previous image.
+TEST_F(StreamsTest, BetweenDeliversTheSamplesSinceThePreviousTrigger) {
+  source("host.cam", every(50, 0, 200));
+  source("host.imu", every(5, 0, 200));
+  recorder("host.rec", "rec", {port("image"), port("imu", InputPolicy::between())});
+  const auto lines = run_deterministic(R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - {id: imu, stage: host.imu}
+  - {id: rec, stage: host.rec, inputs: {image: cam.out, imu: imu.out}}
+)", "rec");
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(lines[0], "t=0 image=[0] imu=[0]");
+  EXPECT_EQ(lines[1], "t=50 image=[50] imu=[5 10 15 20 25 30 35 40 45 50]");
+  EXPECT_EQ(lines[4], "t=200 image=[200] imu=[155 160 165 170 175 180 185 190 195 200]");
+  const core::RunResult r = run(R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - {id: imu, stage: host.imu}
+  - {id: rec, stage: host.rec, inputs: {image: cam.out, imu: imu.out}}
+)");
+  EXPECT_EQ(metric(r, "rec", "imu_matched_count"), 5);
+  EXPECT_EQ(metric(r, "rec", "imu_unmatched_count"), 0);
+  EXPECT_TRUE(r.stream_warnings.empty());
+}
+
+// A gap in the IMU and an IMU that ends early: empty batches, counted and reported.
+TEST_F(StreamsTest, GapsAndAnEarlyEndAreCountedNotHidden) {
+  std::vector<std::int64_t> imu = every(5, 0, 40);                  // nothing in (40, 100]: a gap
+  for (std::int64_t t : every(5, 105, 140)) imu.push_back(t);         // then it ends at 140
+  source("host.cam", every(50, 0, 250));
+  source("host.imu", imu);
+  recorder("host.rec", "rec", {port("image"), port("imu", InputPolicy::between(), false)});
+  const std::string yaml = R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - {id: imu, stage: host.imu}
+  - {id: rec, stage: host.rec, inputs: {image: cam.out, imu: imu.out}}
+)";
+  const auto lines = run_deterministic(yaml, "rec");
+  ASSERT_EQ(lines.size(), 6u);
+  EXPECT_EQ(lines[2], "t=100 image=[100] imu=[]");
+  EXPECT_EQ(lines[3], "t=150 image=[150] imu=[105 110 115 120 125 130 135 140]");
+  EXPECT_EQ(lines[5], "t=250 image=[250] imu=[]");
+  const core::RunResult r = run(yaml);
+  EXPECT_EQ(metric(r, "rec", "imu_matched_count"), 3);
+  EXPECT_EQ(metric(r, "rec", "imu_unmatched_count"), 3);
+  ASSERT_EQ(r.stream_warnings.size(), 1u);
+  EXPECT_NE(r.stream_warnings[0].find("input 'imu' (between): 3 calls found no packet"), std::string::npos)
+      << r.stream_warnings[0];
+}
+
+// Jittered images matched to 200 Hz truth: the nearest within the tolerance, or none.
+TEST_F(StreamsTest, NearestTakesTheClosestWithinTheTolerance) {
+  source("host.cam", {1 * kMs, 48 * kMs, 103 * kMs, 152 * kMs + kMs / 2});
+  std::vector<std::int64_t> truth = every(5, 0, 100);
+  truth.push_back(160 * kMs);  // nothing within 3 ms of 152.5
+  source("host.truth", truth);
+  recorder("host.rec", "rec", {port("image"), port("truth", InputPolicy::nearest(3 * kMs), false)});
+  const std::string yaml = R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - {id: truth, stage: host.truth}
+  - {id: rec, stage: host.rec, inputs: {image: cam.out, truth: truth.out}}
+)";
+  const auto lines = run_deterministic(yaml, "rec");
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0], "t=1 image=[1] truth=[0]");
+  EXPECT_EQ(lines[1], "t=48 image=[48] truth=[50]");
+  EXPECT_EQ(lines[2], "t=103 image=[103] truth=[100]");  // 105 never came; 100 is 3 ms off
+  EXPECT_EQ(lines[3], "t=152.5 image=[152.5] truth=[]");
+  const core::RunResult r = run(yaml);
+  EXPECT_EQ(metric(r, "rec", "truth_matched_count"), 3);
+  EXPECT_EQ(metric(r, "rec", "truth_unmatched_count"), 1);
+}
+
+// The pipeline overrides the contract's policy, and its tolerance.
+TEST_F(StreamsTest, APipelineOverridesThePolicyPerNode) {
+  source("host.cam", {1 * kMs, 48 * kMs});
+  source("host.truth", every(5, 0, 60));
+  recorder("host.rec", "rec", {port("image"), port("truth", InputPolicy::nearest(1 * kMs), false)});
+  const auto lines = run_deterministic(R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - {id: truth, stage: host.truth}
+  - id: rec
+    stage: host.rec
+    inputs: {image: cam.out, truth: {from: truth.out, policy: latest}}
+)", "rec");
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0], "t=1 image=[1] truth=[0]");
+  EXPECT_EQ(lines[1], "t=48 image=[48] truth=[45]");
+}
+
+// Poses at 10 ms blended to the images' timestamps; beyond the data, no extrapolation.
+TEST_F(StreamsTest, InterpolateBlendsTheNeighbours) {
+  source("host.cam", {5 * kMs, 12 * kMs, 20 * kMs, 35 * kMs});
+  source("host.truth", every(10, 0, 30));
+  recorder("host.rec", "rec",
+           {port("image"), port("pose", InputPolicy::interpolate(10 * kMs), false, "transform")});
+  const auto lines = run_deterministic(R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - {id: truth, stage: host.truth}
+  - {id: rec, stage: host.rec, inputs: {image: cam.out, pose: truth.pose}}
+)", "rec");
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0], "t=5 image=[5] pose=[5]");
+  EXPECT_EQ(lines[1], "t=12 image=[12] pose=[12]");
+  EXPECT_EQ(lines[2], "t=20 image=[20] pose=[20]");
+  EXPECT_EQ(lines[3], "t=35 image=[35] pose=[]");
+}
+
+// A rotation half-way between two poses is the geodesic mid-point.
+TEST(Interpolation, TransformsBlendAlongTheGeodesic) {
+  RigidTransform a, b;
+  const double angle = 1.2;
+  b.rotation = cv::Matx33d(std::cos(angle), -std::sin(angle), 0, std::sin(angle), std::cos(angle), 0, 0, 0, 1);
+  b.translation = {2, 0, 0};
+  const RigidTransform mid = visionpipe::Interpolation<RigidTransform>::blend(a, b, 0.5);
+  EXPECT_NEAR(mid.rotation(0, 0), std::cos(angle / 2), 1e-12);
+  EXPECT_NEAR(mid.rotation(1, 0), std::sin(angle / 2), 1e-12);
+  EXPECT_NEAR(mid.translation[0], 1.0, 1e-12);
+  ImuSample s, t;
+  s.yaw = 3.1;
+  t.yaw = -3.1;  // the short way round crosses pi
+  EXPECT_NEAR(std::abs(visionpipe::Interpolation<ImuSample>::blend(s, t, 0.5).yaw), M_PI, 1e-12);
+}
+
+// latest: the newest at or before the call; once: the first, for the whole run.
+TEST_F(StreamsTest, LatestAndOnceFollowTheirRules) {
+  source("host.cam", every(50, 0, 150));
+  source("host.pressure", {10 * kMs, 60 * kMs, 70 * kMs, 200 * kMs});
+  recorder("host.rec", "rec",
+           {port("image"), port("pressure", InputPolicy::latest(), false), port("first", InputPolicy::once(), false)});
+  const auto lines = run_deterministic(R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - {id: pressure, stage: host.pressure}
+  - {id: rec, stage: host.rec, inputs: {image: cam.out, pressure: pressure.out, first: pressure.out}}
+)", "rec");
+  ASSERT_EQ(lines.size(), 4u);
+  EXPECT_EQ(lines[0], "t=0 image=[0] pressure=[] first=[10]");  // once waits for its value
+  EXPECT_EQ(lines[1], "t=50 image=[50] pressure=[10] first=[10]");
+  EXPECT_EQ(lines[2], "t=100 image=[100] pressure=[70] first=[10]");
+  EXPECT_EQ(lines[3], "t=150 image=[150] pressure=[70] first=[10]");
+}
+
+// A branch that waits (nearest looks ahead) joined with one that does not: the join pairs packets
+// by timestamp although they reach it in different steps.
+TEST_F(StreamsTest, ExactJoinsPairByTimestampWhateverTheArrivalOrder) {
+  source("host.cam", every(50, 0, 300));
+  source("host.truth", every(5, 0, 400));
+  recorder("host.slow", "slow", {port("image"), port("truth", InputPolicy::nearest(20 * kMs))});
+  recorder("host.join", "join", {port("a"), port("b")});
+  const auto lines = run_deterministic(R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - {id: truth, stage: host.truth}
+  - {id: slow, stage: host.slow, inputs: {image: cam.out, truth: truth.out}}
+  - {id: join, stage: host.join, inputs: {a: slow.out, b: cam.out}}
+)", "join");
+  ASSERT_EQ(lines.size(), 7u);
+  for (size_t k = 0; k < lines.size(); ++k) {
+    const std::string t = std::to_string(50 * k);
+    EXPECT_EQ(lines[k], "t=" + t + " a=[" + t + "] b=[" + t + "]");
+  }
+}
+
+// An array input takes N connections, in the order written.
+TEST_F(StreamsTest, ArrayInputsTakeEveryConnectionInOrder) {
+  source("host.cam", every(50, 0, 100));
+  source("host.imu", every(25, 0, 100));
+  visionpipe::PortSpec views = port("views");
+  views.array = true;
+  recorder("host.fuse", "fuse", {views});
+  const auto lines = run_deterministic(R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - {id: imu, stage: host.imu}
+  - {id: fuse, stage: host.fuse, inputs: {views: [imu.out, cam.out, imu.out]}}
+)", "fuse");
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(lines[0], "t=0 views=[0 0 0]");
+  EXPECT_EQ(lines[1], "t=25 views=[25 - 25]");
+  EXPECT_EQ(lines[2], "t=50 views=[50 50 50]");
+}
+
+// 100 000 IMU samples through a 20 Hz consumer: what is alive at once stays small.
+TEST_F(StreamsTest, MemoryStaysBoundedOverALongImuStream) {
+  source("host.cam", every(50, 0, 500'000));
+  source("host.imu", every(5, 0, 500'000 - 5));
+  recorder("host.rec", "rec", {port("image"), port("imu", InputPolicy::between(), false)});
+  g_most_live = 0;
+  const core::RunResult r = run(R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - {id: imu, stage: host.imu}
+  - {id: rec, stage: host.rec, inputs: {image: cam.out, imu: imu.out}}
+)");
+  ASSERT_TRUE(r.ok) << r.failure->str();
+  EXPECT_EQ(metric(r, "rec", "imu_matched_count"), 10'001);
+  // The steps in flight (2 x threads) and one batch of ten: a few dozen packets, never thousands.
+  EXPECT_LT(g_most_live.load(), 200) << "packets alive at once";
+  EXPECT_EQ(g_live.load(), 0);
+}
+
+// A queue smaller than a batch drops the oldest, and says so.
+TEST_F(StreamsTest, AnOverflowingQueueDropsAndSaysSo) {
+  source("host.cam", every(50, 0, 100));
+  source("host.imu", every(5, 0, 100));
+  recorder("host.rec", "rec", {port("image"), port("imu", InputPolicy::between(), false)});
+  const core::RunResult r = run(R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - {id: imu, stage: host.imu}
+  - {id: rec, stage: host.rec, inputs: {image: cam.out, imu: {from: imu.out, queue: 4}}}
+)");
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(calls("rec")[1], "t=50 image=[50] imu=[35 40 45 50]");
+  EXPECT_EQ(metric(r, "rec", "imu_dropped_count"), 12);
+  ASSERT_FALSE(r.stream_warnings.empty());
+  EXPECT_NE(r.stream_warnings.back().find("12 packets dropped"), std::string::npos) << r.stream_warnings.back();
+}
+
+// Two exact inputs from sources that never share a timestamp: nothing pairs, and the run says so.
+TEST_F(StreamsTest, ExactInputsThatNeverMeetAreReported) {
+  source("host.left", every(50, 0, 100));
+  source("host.right", every(50, 1, 101));
+  recorder("host.join", "join", {port("a"), port("b")});
+  const core::RunResult r = run(R"(
+nodes:
+  - {id: left, stage: host.left}
+  - {id: right, stage: host.right}
+  - {id: join, stage: host.join, inputs: {a: left.out, b: right.out}}
+)");
+  ASSERT_TRUE(r.ok);
+  EXPECT_TRUE(calls("join").empty());
+  EXPECT_EQ(metric(r, "join", "a_unmatched_count"), 3);
+  EXPECT_EQ(metric(r, "join", "b_unmatched_count"), 3);
+  EXPECT_EQ(r.stream_warnings.size(), 2u);
+}
+
+TEST_F(StreamsTest, SourcesThatBreakTheClockFailTheRun) {
+  for (const std::string how : {"backwards", "misstamp"}) {
+    registry_.add_stage(host_stage("host." + how, Contract{}.output(ListSource::kOut).timed_source(),
+                                   [how] { return std::make_unique<BadClock>(how); }));
+    const core::RunResult r = run("nodes:\n  - {id: src, stage: host." + how + "}\n");
+    ASSERT_FALSE(r.ok) << how;
+    EXPECT_EQ(r.failure->node_id, "src");
+    EXPECT_NE(r.failure->message.find(how == "backwards" ? "strictly increase" : "announced"), std::string::npos)
+        << r.failure->message;
+  }
+}
+
+// --- validate ------------------------------------------------------------------------------------
+
+TEST_F(StreamsTest, ValidateChecksPoliciesWhereTheyAreWritten) {
+  source("host.cam", every(50, 0, 100));
+  recorder("host.rec", "rec", {port("image"), port("imu", InputPolicy::between(), false)});
+  {
+    const auto v = validate(R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - id: rec
+    stage: host.rec
+    inputs: {image: cam.out, imu: {from: cam.out, policy: nearst}}
+)");
+    ASSERT_TRUE(has_diagnostic(v, "bad_policy", "unknown policy 'nearst'")) << core::format_diagnostics(v.diagnostics);
+    EXPECT_NE(core::format_diagnostics(v.diagnostics).find("streams.yaml:6:"), std::string::npos);
+    EXPECT_NE(core::format_diagnostics(v.diagnostics).find("did you mean nearest?"), std::string::npos);
+  }
+  {
+    const auto v = validate(R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - {id: rec, stage: host.rec, inputs: {image: cam.out, imu: {from: cam.out, tolerance_ms: 5}}}
+)");
+    EXPECT_TRUE(has_diagnostic(v, "bad_policy", "tolerance_ms applies to the nearest and interpolate"));
+  }
+  {
+    const auto v = validate(R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - {id: rec, stage: host.rec, inputs: {image: cam.out, imu: {from: cam.out, policy: nearest}}}
+)");
+    EXPECT_TRUE(has_diagnostic(v, "bad_policy", "needs a tolerance"));
+  }
+  {
+    const auto v = validate(R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - {id: rec, stage: host.rec, inputs: {image: cam.out, imu: {from: cam.out, policy: interpolate, tolerance_ms: 5}}}
+)");
+    EXPECT_TRUE(v.ok()) << core::format_diagnostics(v.diagnostics);  // imu samples can be blended
+  }
+  {
+    const auto v = validate(R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - {id: rec, stage: host.rec, inputs: {image: [cam.out, cam.out]}}
+)");
+    EXPECT_TRUE(has_diagnostic(v, "bad_policy", "takes one connection, not a list"));
+  }
+  {
+    const auto v = validate(R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - {id: rec, stage: host.rec, inputs: {image: {from: cam.out, policy: latest}, imu: cam.out}}
+)");
+    EXPECT_TRUE(has_diagnostic(v, "bad_policy", "triggers calls"));
+  }
+  {
+    const auto v = validate(R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - {id: rec, stage: host.rec, inputs: {image: cam.out, imu: {from: cam.out, queue: 0}}}
+)");
+    EXPECT_TRUE(has_diagnostic(v, "bad_policy", "queue must be 1 to 1000000"));
+  }
+}
+
+TEST_F(StreamsTest, ValidateRefusesTimedAndFrameByFrameSourcesTogether) {
+  source("host.cam", every(50, 0, 100));
+  registry_.add_stage(host_stage("host.frames", Contract{}.output(ListSource::kOut),
+                                 [] { return std::make_unique<FrameSource>(); }));
+  recorder("host.rec", "rec", {port("image"), port("truth", InputPolicy::nearest(kMs), false)});
+  const auto mixed = validate(R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - {id: frames, stage: host.frames}
+  - {id: rec, stage: host.rec, inputs: {image: cam.out, truth: frames.out}}
+)");
+  EXPECT_TRUE(has_diagnostic(mixed, "mixed_timing", "source 'frames' (host.frames) has no timestamps of its own"))
+      << core::format_diagnostics(mixed.diagnostics);
+  const auto lockstep = validate(R"(
+nodes:
+  - {id: frames, stage: host.frames}
+  - {id: rec, stage: host.rec, inputs: {image: frames.out, truth: frames.out}}
+)");
+  EXPECT_TRUE(has_diagnostic(lockstep, "bad_policy", "no source of this pipeline is timed"))
+      << core::format_diagnostics(lockstep.diagnostics);
+}
+
+// Lockstep pipelines keep their frame-by-frame behaviour, and policies that need no timestamps
+// work there on frame indices.
+TEST_F(StreamsTest, LockstepPipelinesMatchByFrame) {
+  registry_.add_stage(host_stage("host.frames", Contract{}.output(ListSource::kOut),
+                                 [] { return std::make_unique<FrameSource>(); }));
+  recorder("host.rec", "rec", {port("image"), port("first", InputPolicy::once(), false)});
+  const core::RunResult r = run(R"(
+nodes:
+  - {id: frames, stage: host.frames}
+  - {id: rec, stage: host.rec, inputs: {image: frames.out, first: frames.out}}
+)");
+  ASSERT_TRUE(r.ok) << r.failure->str();
+  EXPECT_EQ(r.frames, 5u);
+  EXPECT_EQ(calls("rec").size(), 5u);
+  EXPECT_EQ(metric(r, "rec", "first_matched_count"), 5);
+}
+
+}  // namespace
