@@ -18,6 +18,13 @@
 // propagates as a visionpipe::Error with the executor's message: "node 'id' (stage s, plugin p)
 // failed in process at frame 3: the stage's message". metrics() fails the same way when a key is
 // not declared in the stage's contract.
+// Time: push() keeps each packet's timestamp (Packet::make(value, 0, t_ns)); the call is stamped
+// like the executor's, from the first exact input. A `between` or array input collects every
+// packet pushed before run_frame() (the stage reads them with ctx.packets()); any other input
+// holds the last one pushed. A timed source is asked next_timestamp_ns() before each call:
+// run_frame() returns false once it announces none, and fails when the source stamps its packets
+// otherwise than it announced. Matching across calls (nearest, latest, once, ...) is the
+// executor's: test it with a pipeline.
 // Plugins loaded by a harness stay loaded until the process ends, so packets may outlive it.
 #pragma once
 
@@ -47,7 +54,7 @@ class StageHarness {
   StageHarness& operator=(StageHarness&&) noexcept;
   ~StageHarness();
 
-  // Queue a packet for the next frame's input port.
+  // Queue a packet for the next call's input port (a batch or array input collects several).
   void push(std::string_view port, Packet packet);
   template <class T>
   void push(std::string_view port, T value) {
