@@ -26,6 +26,17 @@ int imread_flags(const std::string& color) {
   return cv::IMREAD_COLOR;
 }
 
+cv::Mat read_image(const std::string& file, int flags, std::uint64_t frame) {
+  cv::Mat mat;
+  try {
+    mat = cv::imread(file, flags);
+  } catch (const cv::Exception& e) {
+    VP_THROW("frame " << frame << ": cannot read '" << file << "': " << e.err);
+  }
+  if (mat.empty()) VP_THROW("frame " << frame << ": '" << file << "' is not a readable image");
+  return mat;
+}
+
 namespace {
 bool is_digit(char c) { return std::isdigit(static_cast<unsigned char>(c)) != 0; }
 }  // namespace

@@ -1,9 +1,12 @@
 // Helpers shared by the io stages: colour modes, value checks and file-name ordering.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <opencv2/core.hpp>
 
 #include <visionpipe/visionpipe.hpp>
 
@@ -15,6 +18,9 @@ ValueCheck positive();
 // cv::imread flags for the `color` parameter: "color" (BGR), "gray", "unchanged" (as stored,
 // keeping alpha and 16-bit depth).
 int imread_flags(const std::string& color);
+
+// cv::imread of `file` with `flags`; throws naming the frame and the file when it is no readable image.
+cv::Mat read_image(const std::string& file, int flags, std::uint64_t frame);
 
 // True when `a` sorts before `b` in natural order: digit runs compare by value, so "frame2.png"
 // comes before "frame10.png". Ties fall back to plain byte order, so the order is total.

@@ -112,18 +112,8 @@ void ImagePairs::process(ProcessContext& ctx) {
     return;
   }
   const auto& [left_file, right_file] = pairs_[next_++];
-  const auto read = [&](const std::string& file) {
-    cv::Mat mat;
-    try {
-      mat = cv::imread(file, imread_flags(params_.color));
-    } catch (const cv::Exception& e) {
-      VP_THROW("frame " << ctx.frame_index() << ": cannot read '" << file << "': " << e.err);
-    }
-    if (mat.empty()) VP_THROW("frame " << ctx.frame_index() << ": '" << file << "' is not a readable image");
-    return mat;
-  };
-  cv::Mat left = read(left_file);
-  cv::Mat right = read(right_file);
+  cv::Mat left = read_image(left_file, imread_flags(params_.color), ctx.frame_index());
+  cv::Mat right = read_image(right_file, imread_flags(params_.color), ctx.frame_index());
   ctx.set_timestamp_ns(std::llround(static_cast<double>(frames_emitted_) * 1e9 / params_.fps));
   ctx.put(kLeft, Image{std::move(left), params_.left_camera, std::filesystem::path(left_file).filename().string()});
   ctx.put(kRight, Image{std::move(right), params_.right_camera, std::filesystem::path(right_file).filename().string()});

@@ -89,14 +89,7 @@ void ImageSequence::process(ProcessContext& ctx) {
     next_ = 0;
   }
   const std::string& file = selected_[next_++];
-  cv::Mat mat;
-  try {
-    mat = cv::imread(file, imread_flags(params_.color));
-  } catch (const cv::Exception& e) {
-    VP_THROW("frame " << ctx.frame_index() << ": cannot read '" << file << "': " << e.err);
-  }
-  if (mat.empty())
-    VP_THROW("frame " << ctx.frame_index() << ": '" << file << "' is not a readable image");
+  cv::Mat mat = read_image(file, imread_flags(params_.color), ctx.frame_index());
   ctx.set_timestamp_ns(std::llround(static_cast<double>(frames_emitted_) * 1e9 / params_.fps));
   ctx.put(kImage, Image{std::move(mat), params_.camera, std::filesystem::path(file).filename().string()});
   ++frames_emitted_;

@@ -396,13 +396,7 @@ void LabelledImages::process(ProcessContext& ctx) {
     return;
   }
   const Sample& sample = selected_[next_++];
-  cv::Mat mat;
-  try {
-    mat = cv::imread(sample.file, cv::IMREAD_COLOR);
-  } catch (const cv::Exception& e) {
-    VP_THROW("frame " << ctx.frame_index() << ": cannot read '" << sample.file << "': " << e.err);
-  }
-  if (mat.empty()) VP_THROW("frame " << ctx.frame_index() << ": '" << sample.file << "' is not a readable image");
+  cv::Mat mat = read_image(sample.file, cv::IMREAD_COLOR, ctx.frame_index());
 
   const std::string stem = fs::path(sample.file).stem().string();
   Detections truth;
