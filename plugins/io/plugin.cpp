@@ -1,16 +1,21 @@
 #include "image_pairs.hpp"
 #include "disparity_writer.hpp"
+#include "euroc.hpp"
 #include "image_sequence.hpp"
 #include "image_writer.hpp"
+#include "imu_csv.hpp"
 #include "labelled_image_writer.hpp"
 #include "labelled_images.hpp"
 #include "metrics_writer.hpp"
 #include "points_writer.hpp"
+#include "pose_csv.hpp"
 #include "positions_writer.hpp"
+#include "tum_rgbd.hpp"
 #include "video.hpp"
 
-VISIONPIPE_PLUGIN("io", "0.1.0", "image, stereo-pair, video and labelled-set sources; image, metrics, labelled-set, disparity (PFM, PNG), "
-                  "point-cloud (PLY) and position sinks") {
+VISIONPIPE_PLUGIN("io", "0.1.0", "image, stereo-pair, video and labelled-set sources; recorded-data sources (EuRoC, "
+                  "TUM RGB-D, IMU and pose logs) at their own timestamps; image, metrics, labelled-set, disparity (PFM, "
+                  "PNG), point-cloud (PLY) and position sinks") {
   registrar.add<visionpipe::io::ImageSequence>();
   registrar.add<visionpipe::io::ImagePairs>();
   registrar.add<visionpipe::io::Video>();
@@ -21,4 +26,8 @@ VISIONPIPE_PLUGIN("io", "0.1.0", "image, stereo-pair, video and labelled-set sou
   registrar.add<visionpipe::io::DisparityWriter>();
   registrar.add<visionpipe::io::PointsWriter>();
   registrar.add<visionpipe::io::PositionsWriter>();
+  registrar.add<visionpipe::io::Euroc>();
+  registrar.add<visionpipe::io::TumRgbd>();
+  registrar.add<visionpipe::io::ImuCsv>();
+  registrar.add<visionpipe::io::PoseCsv>();
 }

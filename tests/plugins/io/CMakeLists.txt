@@ -9,3 +9,8 @@ add_dependencies(plugin_io_test visionpipe_plugin_io)
 # io.labelled_images and io.labelled_image_writer (the detector data sets).
 visionpipe_add_test(plugin_io_labelled_test SOURCES labelled_images_test.cpp LIBRARIES opencv_imgcodecs)
 add_dependencies(plugin_io_labelled_test visionpipe_plugin_io)
+
+# The recorded-data sources (io.euroc, io.tum_rgbd, io.imu_csv, io.pose_csv), timed.
+visionpipe_add_test(plugin_io_recorded_test
+  SOURCES euroc_test.cpp tum_rgbd_test.cpp imu_csv_test.cpp pose_csv_test.cpp LIBRARIES opencv_imgcodecs)
+add_dependencies(plugin_io_recorded_test visionpipe_plugin_io)

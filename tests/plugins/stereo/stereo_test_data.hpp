@@ -1,5 +1,6 @@
-// Where the stereo tests find their data: the real Middlebury pairs of the shared data folder
-// (never copied into the repository) and OpenCV's sample chessboards from Debian's opencv-doc.
+// Where the stereo tests find their data: the real Middlebury pairs and the EuRoC micro recording of
+// the shared data folder (never copied into the repository) and OpenCV's sample chessboards from
+// Debian's opencv-doc.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -47,6 +48,13 @@ inline const std::vector<MiddleburyScene>& middlebury_scenes() {
   return scenes;
 }
 
+// The EuRoC V1_01_easy micro subset (95 stereo pairs, the IMU; see its README.txt). Empty when absent.
+inline fs::path euroc_micro_dir() {
+  const fs::path data = shared_data_dir();
+  if (data.empty() || !fs::is_directory(data / "euroc-v1_01-micro" / "mav0")) return {};
+  return data / "euroc-v1_01-micro";
+}
+
 inline const fs::path kOpenCvSamples = "/usr/share/doc/opencv-doc/examples/data";
 
 // The stereo chessboard pairs of opencv-doc (left01..left14, right01..right14; 10 is missing).
@@ -70,6 +78,13 @@ inline std::vector<std::pair<fs::path, fs::path>> opencv_chessboard_pairs() {
     if (::vp_stereo_test::shared_data_dir().empty())                                              \
       GTEST_SKIP() << "shared data folder not found (set VISIONPIPE_DATA or provide "             \
                    << VISIONPIPE_SOURCE_DIR << "/../shared/data); real-data test skipped";       \
+  } while (false)
+
+#define VP_REQUIRE_EUROC_MICRO()                                                                  \
+  do {                                                                                            \
+    if (::vp_stereo_test::euroc_micro_dir().empty())                                              \
+      GTEST_SKIP() << "euroc-v1_01-micro not found in the shared data folder (set VISIONPIPE_DATA); " \
+                   << "real-data test skipped";                                                   \
   } while (false)
 
 #define VP_REQUIRE_OPENCV_SAMPLES()                                                               \
