@@ -1,8 +1,9 @@
 // stereo.rectify — undistorts and rectifies a stereo pair (Bouguet: cv::stereoRectify + remap).
 //
 // Purpose: makes epipolar lines horizontal so that the matchers can search along rows. The
-//          calibration is read at open() (ours from calib.stereo_calibrate, or OpenCV's
-//          intrinsics.yml + extrinsics.yml; see visionpipe/common/calibration_file.hpp), the
+//          calibration is read at open() (ours from calib.stereo_calibrate, OpenCV's
+//          intrinsics.yml + extrinsics.yml, or, when `calibration` names a EuRoC recording's folder,
+//          its cam0/cam1 sensor.yaml files; see visionpipe/common/calibration_file.hpp), the
 //          rectification is computed with cv::stereoRectify for `alpha` and the output size, and
 //          the undistort-rectify maps are built once (cv::initUndistortRectifyMap, fixed-point
 //          CV_16SC2 maps) and reused for every frame (cv::remap). When the file gives no image

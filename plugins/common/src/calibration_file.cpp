@@ -6,6 +6,8 @@
 
 #include <visionpipe/error.hpp>
 
+#include "visionpipe/common/euroc_calibration.hpp"
+
 namespace visionpipe::common {
 namespace {
 
@@ -157,9 +159,20 @@ cv::Size read_image_size(const cv::FileStorage& fs, const fs::path& file) {
   return {width, height};
 }
 
+// A folder is a EuRoC recording's cameras, or a mistake worth naming.
+bool names_euroc_folder(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_directory(file, ec)) return false;
+  if (!is_euroc_folder(file))
+    VP_THROW("calibration '" << file.string() << "' is a folder, not a calibration file; a EuRoC recording would hold "
+                             << "mav0/cam0/sensor.yaml and mav0/cam1/sensor.yaml");
+  return true;
+}
+
 }  // namespace
 
 StereoCalibration load_intrinsics(const fs::path& file) {
+  if (names_euroc_folder(file)) return load_euroc_stereo_calibration(file);
   StereoCalibration c;
   cv::FileStorage fs = open_storage(file);
   c.source = file.string();
@@ -169,6 +182,7 @@ StereoCalibration load_intrinsics(const fs::path& file) {
 }
 
 StereoCalibration load_stereo_calibration(const fs::path& file, const fs::path& extrinsics) {
+  if (names_euroc_folder(file)) return load_euroc_stereo_calibration(file);
   StereoCalibration c;
   cv::FileStorage fs = open_storage(file);
   c.source = file.string();

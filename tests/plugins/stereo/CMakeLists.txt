@@ -2,7 +2,7 @@
 # file writer makes calibration files for stereo.rectify.
 visionpipe_add_test(plugin_stereo_test
   SOURCES stereo_test.cpp
-  LIBRARIES visionpipe::plugin_common opencv_calib3d opencv_imgcodecs opencv_imgproc opencv_ximgproc)
+  LIBRARIES visionpipe::plugin_common opencv_calib3d opencv_features2d opencv_imgcodecs opencv_imgproc opencv_ximgproc)
 add_dependencies(plugin_stereo_test visionpipe_plugin_stereo)
 
 # stereo.gc and its matcher library.

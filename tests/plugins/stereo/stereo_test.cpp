@@ -5,9 +5,11 @@
 
 #include <chrono>
 #include <cstring>
+#include <iostream>
 #include <optional>
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/features2d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ximgproc/disparity_filter.hpp>
@@ -540,3 +542,61 @@ TEST(Rectify, OpenCvFilesWithoutImageSizeTakeTheFirstFramesSize) {
 }
 
 }  // namespace
+
+// Rows align after rectifying a real EuRoC pair with the calibration read from its sensor.yaml files:
+// ORB features matched between the views (mutual best matches passing Lowe's ratio test, a
+// disparity of 0..120 px and |dy| < 20 px against gross mismatches) differ in row by less than
+// 1 px on average, where the raw views are several pixels apart.
+TEST(Rectify, EurocSensorFilesAlignTheRowsOfARealPair) {
+  VP_REQUIRE_EUROC_MICRO();
+  const fs::path mav0 = euroc_micro_dir() / "mav0";
+  const std::string name = "1403715273262142976.png";
+  const cv::Mat left = cv::imread((mav0 / "cam0/data" / name).string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat right = cv::imread((mav0 / "cam1/data" / name).string(), cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(left.empty());
+  ASSERT_FALSE(right.empty());
+  auto h = make_stage("stage: stereo.rectify\nparams: {calibration: \"" + mav0.string() + "\"}\n", mav0);
+  h.push("left", Image{left, "cam0"});
+  h.push("right", Image{right, "cam1"});
+  ASSERT_TRUE(h.run_frame());
+  const auto geometry = h.outputs_as<visionpipe::StereoGeometry>("geometry");
+  ASSERT_EQ(geometry.size(), 1u);
+  EXPECT_NEAR(geometry[0]->baseline_m, 0.1101, 0.0005);
+  EXPECT_EQ(geometry[0]->calibration_image_size, cv::Size(752, 480));
+
+  struct RowOffsets {
+    double mean_abs_dy = 0;
+    size_t matches = 0;
+  };
+  const auto row_offsets = [](const cv::Mat& a, const cv::Mat& b) {
+    const auto orb = cv::ORB::create(3000);
+    std::vector<cv::KeyPoint> ka, kb;
+    cv::Mat da, db;
+    orb->detectAndCompute(a, cv::noArray(), ka, da);
+    orb->detectAndCompute(b, cv::noArray(), kb, db);
+    cv::BFMatcher matcher(cv::NORM_HAMMING);
+    std::vector<std::vector<cv::DMatch>> ab, ba;
+    matcher.knnMatch(da, db, ab, 2);
+    matcher.knnMatch(db, da, ba, 1);
+    RowOffsets r;
+    for (const auto& m : ab) {
+      if (m.size() < 2 || m[0].distance > 0.7f * m[1].distance) continue;
+      if (ba[static_cast<size_t>(m[0].trainIdx)].empty() || ba[static_cast<size_t>(m[0].trainIdx)][0].trainIdx != m[0].queryIdx)
+        continue;
+      const cv::Point2f pa = ka[static_cast<size_t>(m[0].queryIdx)].pt, pb = kb[static_cast<size_t>(m[0].trainIdx)].pt;
+      const float disparity = pa.x - pb.x, dy = pa.y - pb.y;
+      if (disparity < 0 || disparity > 120 || std::abs(dy) >= 20) continue;
+      r.mean_abs_dy += std::abs(dy);
+      ++r.matches;
+    }
+    if (r.matches > 0) r.mean_abs_dy /= static_cast<double>(r.matches);
+    return r;
+  };
+  const RowOffsets raw = row_offsets(left, right);
+  const RowOffsets rectified = row_offsets(h.outputs_as<Image>("left")[0]->mat, h.outputs_as<Image>("right")[0]->mat);
+  ASSERT_GE(rectified.matches, 100u);
+  EXPECT_LT(rectified.mean_abs_dy, 1.0) << rectified.matches << " matches";
+  EXPECT_GT(raw.mean_abs_dy, 3 * rectified.mean_abs_dy) << "raw: " << raw.mean_abs_dy << " px over " << raw.matches;
+  std::cout << "[ figures  ] EuRoC pair rows: mean |dy| " << raw.mean_abs_dy << " px raw (" << raw.matches << " matches), "
+            << rectified.mean_abs_dy << " px rectified (" << rectified.matches << " matches)\n";
+}

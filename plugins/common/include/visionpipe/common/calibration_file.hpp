@@ -13,6 +13,8 @@
 // extrinsics.yml (R T R1 R2 P1 P2 Q), without an image size and with T in units of its square size.
 // load_stereo_calibration reads both layouts: K1/M1, K2/M2 are accepted as synonyms; when the first
 // file has no R/T, they are read from the `extrinsics` file (default: extrinsics.yml beside it).
+// A folder instead of a file is read as a EuRoC/ASL recording's cameras (mav0/cam0/sensor.yaml and
+// mav0/cam1/sensor.yaml, see euroc_calibration.hpp).
 // Used by calib.stereo_calibrate (writes), stereo.rectify and geometry.stereo_calibration (read).
 #pragma once
 
@@ -42,7 +44,7 @@ struct StereoCalibration {
 // Serialise to our YAML layout (see the top of this file); returns the document text.
 std::string calibration_to_yaml(const StereoCalibration& calibration);
 
-// Read ours or OpenCV's (see the top). Throws visionpipe::Error naming the file and the key when a
+// Read ours, OpenCV's or a EuRoC folder's (see the top). Throws visionpipe::Error naming the file and the key when a
 // required matrix is missing, has the wrong shape or a non-finite value, when T is zero, or when a
 // file is empty or cannot be parsed.
 StereoCalibration load_stereo_calibration(const std::filesystem::path& file,

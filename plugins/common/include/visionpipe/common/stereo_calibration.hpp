@@ -23,7 +23,8 @@ namespace visionpipe::common {
 template <class P>
 void declare_calibration_file_params(ParamBinder<P>& b) {
   b.field("calibration", &P::calibration,
-          "stereo calibration file: ours (calib.stereo_calibrate) or OpenCV's intrinsics.yml")
+          "stereo calibration file: ours (calib.stereo_calibrate), OpenCV's intrinsics.yml, or a EuRoC "
+          "recording's folder (its mav0/cam0, cam1 sensor.yaml)")
       .path().required();
   b.field("extrinsics", &P::extrinsics,
           "OpenCV's extrinsics.yml (R, T) when `calibration` has none; empty = extrinsics.yml beside it")
