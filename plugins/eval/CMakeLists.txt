@@ -31,10 +31,11 @@ ${eval_calls}}
 
 # The stages are a static library so that tests call their helpers directly; the plugin is
 # plugin.cpp plus that library.
+find_package(Eigen3 REQUIRED NO_MODULE)  # eval.trajectory's Umeyama alignment
 add_library(visionpipe_eval_lib STATIC ${eval_sources})
 target_include_directories(visionpipe_eval_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(visionpipe_eval_lib PUBLIC visionpipe::sdk opencv_core
-                      PRIVATE visionpipe::plugin_common opencv_imgcodecs opencv_imgproc opencv_calib3d)
+                      PRIVATE visionpipe::plugin_common Eigen3::Eigen opencv_imgcodecs opencv_imgproc opencv_calib3d)
 target_compile_options(visionpipe_eval_lib PRIVATE ${VISIONPIPE_WARNINGS})
 set_target_properties(visionpipe_eval_lib PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)

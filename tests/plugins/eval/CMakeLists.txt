@@ -1,4 +1,5 @@
-# The eval plugin's stage families, a folder each (as plugins/eval/ names them: detection*, disparity*, position*).
+# The eval plugin's stage families, a folder each (as plugins/eval/ names them: detection*, disparity*, position*, trajectory*).
 add_subdirectory(detection)
 add_subdirectory(disparity)
 add_subdirectory(position)
+add_subdirectory(trajectory)
