@@ -1,0 +1,1 @@
+visionpipe_add_plugin(imu SOURCES attitude.cpp plugin.cpp)
