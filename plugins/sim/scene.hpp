@@ -147,6 +147,15 @@ struct ImuNoise {
   double accel = 0;  // m/s^2
 };
 
+// The scene's IMU: where it rides on the body, how often it samples, what it adds to the truth.
+struct ImuDesc {
+  double rate_hz = 0;   // 0: one sample per camera frame, at the frame's time
+  Pose pose;            // IMU frame in the body frame (default: the body frame itself)
+  bool posed = false;   // a pose was given: samples are in frame "imu", else "body"
+  Vec3 gyro_bias;       // rad/s, added to every rate
+  Vec3 accel_bias;      // m/s^2, added to every specific force
+};
+
 struct Scene {
   std::filesystem::path file;
   std::string name;
@@ -159,6 +168,7 @@ struct Scene {
   Photometric photometric;
   Water water;
   ImuNoise imu_noise;
+  ImuDesc imu;
   Trajectory rig_trajectory;  // body in world
   std::vector<CameraDesc> cameras;
   std::vector<StereoPair> pairs;

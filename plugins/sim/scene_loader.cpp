@@ -296,11 +296,20 @@ class SceneParser {
   }
 
   void parse_imu(const YAML::Node& n) {
-    r_.check_keys(n, "imu", {"angle_noise_deg", "gyro_noise", "accel_noise"});
+    r_.check_keys(n, "imu", {"angle_noise_deg", "gyro_noise", "accel_noise", "rate_hz", "pose", "gyro_bias",
+                             "accel_bias"});
     ImuNoise& i = scene_.imu_noise;
     i.angle = r_.number(n, "angle_noise_deg", 0, 0, 90, "imu") * kDeg;
     i.gyro = r_.number(n, "gyro_noise", 0, 0, 100, "imu");
     i.accel = r_.number(n, "accel_noise", 0, 0, 100, "imu");
+    ImuDesc& d = scene_.imu;
+    d.rate_hz = r_.number(n, "rate_hz", 0, 0, 100000, "imu");
+    if (const auto p = n["pose"]) {
+      d.pose = parse_pose(p, "imu.pose");
+      d.posed = true;
+    }
+    d.gyro_bias = r_.vec3(n, "gyro_bias", d.gyro_bias, "imu");
+    d.accel_bias = r_.vec3(n, "accel_bias", d.accel_bias, "imu");
   }
 
   // --- poses and trajectories --------------------------------------------------------------

@@ -21,9 +21,11 @@ Contract SceneStage::contract() {
   for (const auto& p : kDisparity) c.output(p);
   for (const auto& p : kBoxes) c.output(p);
   for (const auto& p : kPositions) c.output(p);
+  if (kTimedSource) c.timed_source();
   c.output(kPositionsWorld).output(kPositionsBody).output(kRigPose).output(kImu).output(kEnvironment).output(kTruth);
   c.metric("frames_count", "count", MetricGoal::kNone, "frames rendered")
       .metric("cameras_count", "count", MetricGoal::kNone, "cameras of the scene")
+      .metric("imu_samples_count", "count", MetricGoal::kNone, "IMU samples at the scene's imu.rate_hz (0 without)")
       .metric("antialiased_pixels_pct", "pct", MetricGoal::kNone, "mean share of pixels that needed antialiasing");
   return c;
 }
@@ -36,6 +38,10 @@ void SceneStage::open(const OpenContext& ctx) {
                                                     : RenderSettings::Antialias::kEdges;
   Scene scene = load_scene(params_.scene);
   frames_ = params_.frames > 0 ? params_.frames : scene.frames;
+  if (!kTimedSource && scene.imu.rate_hz > 0)
+    VP_THROW(scene.file.string() << ": imu.rate_hz " << scene.imu.rate_hz
+                                 << " needs sim.scene to be a timed source, which this build's executor does not "
+                                    "support yet; leave rate_hz out (one IMU sample per frame)");
   simulator_ = std::make_unique<Simulator>(std::move(scene), settings, params_.seed);
   const Scene& s = simulator_->scene();
   std::ostringstream os;
@@ -44,14 +50,56 @@ void SceneStage::open(const OpenContext& ctx) {
   ctx.log(LogLevel::kInfo, os.str());
 }
 
+std::int64_t SceneStage::frame_timestamp_ns(int frame) const {
+  return static_cast<std::int64_t>(std::llround(frame / simulator_->scene().fps * 1e9));
+}
+
+std::int64_t SceneStage::imu_timestamp_ns(std::uint64_t sample) const {
+  return static_cast<std::int64_t>(std::llround(static_cast<double>(sample) / simulator_->scene().imu.rate_hz * 1e9));
+}
+
+bool SceneStage::imu_sample_pending() const {
+  return simulator_->scene().imu.rate_hz > 0 && frames_ > 0 &&
+         imu_timestamp_ns(next_imu_sample_) <= frame_timestamp_ns(frames_ - 1);
+}
+
+std::optional<std::int64_t> SceneStage::next_timestamp_ns() {
+  std::optional<std::int64_t> next;
+  if (next_frame_ < frames_) next = frame_timestamp_ns(next_frame_);
+  if (imu_sample_pending()) {
+    const std::int64_t imu = imu_timestamp_ns(next_imu_sample_);
+    if (!next || imu < *next) next = imu;
+  }
+  return next;
+}
+
 void SceneStage::process(ProcessContext& ctx) {
-  if (next_frame_ >= frames_) {
+  if (!kTimedSource) {
+    if (next_frame_ >= frames_) {
+      ctx.end_of_stream();
+      return;
+    }
+    ctx.set_timestamp_ns(frame_timestamp_ns(next_frame_));
+    emit_frame(ctx, next_frame_++);
+    return;
+  }
+  const std::optional<std::int64_t> now = next_timestamp_ns();
+  if (!now) {
     ctx.end_of_stream();
     return;
   }
-  const int frame = next_frame_++;
+  ctx.set_timestamp_ns(*now);
+  if (next_frame_ < frames_ && frame_timestamp_ns(next_frame_) == *now) emit_frame(ctx, next_frame_++);
+  if (imu_sample_pending() && imu_timestamp_ns(next_imu_sample_) == *now) {
+    const Scene& scene = simulator_->scene();
+    const double frame_position = static_cast<double>(next_imu_sample_) / scene.imu.rate_hz * scene.fps;
+    ctx.put(kImu, simulator_->imu_at(frame_position, next_imu_sample_));
+    ++next_imu_sample_;
+  }
+}
+
+void SceneStage::emit_frame(ProcessContext& ctx, int frame) {
   const Scene& scene = simulator_->scene();
-  ctx.set_timestamp_ns(static_cast<std::int64_t>(std::llround(frame / scene.fps * 1e9)));
   SimFrame f = simulator_->render(frame);
   const FrameTruth& truth = f.truth;
 
@@ -104,7 +152,7 @@ void SceneStage::process(ProcessContext& ctx) {
   ctx.put(kPositionsWorld, std::move(world));
   ctx.put(kPositionsBody, std::move(body));
   ctx.put(kRigPose, truth.body_to_world);
-  ctx.put(kImu, truth.imu);
+  if (scene.imu.rate_hz == 0) ctx.put(kImu, truth.imu);  // else at its own rate (process)
   Metrics environment;
   environment.values = {{"pressure_pa", truth.pressure_pa},
                         {"water_depth_m", truth.water_depth_m},
@@ -117,6 +165,7 @@ void SceneStage::process(ProcessContext& ctx) {
 Metrics SceneStage::metrics() const {
   Metrics m;
   m.values["frames_count"] = next_frame_;
+  m.values["imu_samples_count"] = static_cast<double>(next_imu_sample_);
   m.values["cameras_count"] = simulator_ ? static_cast<double>(simulator_->scene().cameras.size()) : 0.0;
   m.values["antialiased_pixels_pct"] = next_frame_ > 0 ? 100.0 * antialiased_fraction_sum_ / next_frame_ : 0.0;
   return m;

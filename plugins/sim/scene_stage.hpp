@@ -19,7 +19,9 @@
 //   positions_world        points3d   target origins in the world frame
 //   positions_body         points3d   target origins in the rig's body frame
 //   rig_pose               transform  body -> world
-//   imu                    imu        body roll/pitch/yaw, body rates, specific force (+ noise)
+//   imu                    imu        the IMU's roll/pitch/yaw, rates and specific force (+ bias, noise):
+//                                     one per frame, or, with imu.rate_hz, at that rate on its own
+//                                     timestamps between the frames (a timed source, see below)
 //   environment            metrics    pressure_pa, water_depth_m, underwater (0/1)
 //   truth                  sim.truth  all of the above in one packet (truth.hpp)
 // Targets are all objects except planes, unless `target:` says otherwise. Depth and disparity come
@@ -51,7 +53,10 @@
 //     through_glass: false | {transmittance: 0.92, tint: [r, g, b], reflection: 0.03,
 //                             reflection_color: [r, g, b]}   a flat port; rays are not bent
 //   water: {surface_z: 0, density: 1000, air_pressure: 101325}   for the pressure output
-//   imu: {angle_noise_deg: 0, gyro_noise: 0 (rad/s), accel_noise: 0 (m/s^2)}
+//   imu: {angle_noise_deg: 0, gyro_noise: 0 (rad/s), accel_noise: 0 (m/s^2),
+//         rate_hz: 0 (0 = one sample per frame; else sample j at j / rate_hz, up to the last frame),
+//         pose: {position, roll_deg, pitch_deg, yaw_deg} (IMU in the body frame; samples then name
+//         frame "imu", else "body"), gyro_bias: [x, y, z] (rad/s), accel_bias: [x, y, z] (m/s^2)}
 //   rig:
 //     pose | trajectory                   body in world (default: identity)
 //     cameras:                            1..8
@@ -91,15 +96,22 @@
 //   {type: sequence, segments: [{frames: N, pose | trajectory}, ...]}   one after another, each
 //       with its own local frame count and time; after the last, the last one continues
 //   any trajectory may add wobble: {roll_deg, pitch_deg, yaw_deg, period_s}   sinusoidal, on top
-// IMU rates come from central differences over 1 ms (forward ones at frame 0, where the motion
-// starts); trajectories that jump (random, sequence boundaries) give meaningless rates there.
+// IMU rates come from central differences over 1 ms of the IMU's own pose (forward ones at time 0,
+// where the motion starts): errors are the O(h^2) truncation (rates: h^2/6 of the third derivative,
+// force: h^2/12 of the fourth; 1e-6 m/s^2 on a 2 m circle at 1.6 rad/s, 1e-5 under a fast wobble)
+// and exact within a waypoint segment (constant velocity); trajectories that jump (random,
+// sequence boundaries, waypoint corners) give meaningless rates within 1 ms of the jump.
+// Time: with imu.rate_hz the stage is a timed source (next_timestamp_ns: the earlier of the next
+// frame, k / fps, and the next IMU sample); without, it is called once per frame.
 //
 // Limitations: at most 8 cameras and 4 stereo pairs (the ports); no shadows, reflections or
 // refraction; one directional light; depth is z-depth, not ray length.
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <visionpipe/visionpipe.hpp>
@@ -157,13 +169,24 @@ class SceneStage final : public Stage {
   explicit SceneStage(const Params& params) : params_(params) {}
   void open(const OpenContext& ctx) override;
   void process(ProcessContext& ctx) override;
+  std::optional<std::int64_t> next_timestamp_ns() override;
   Metrics metrics() const override;
 
+  // Timed source: camera frames at k / fps and IMU samples at j / imu.rate_hz, interleaved in time.
+  // Off until the executor replays timed sources (issue 10); off, imu.rate_hz is refused at open.
+  static constexpr bool kTimedSource = false;
+
  private:
+  void emit_frame(ProcessContext& ctx, int frame);
+  std::int64_t frame_timestamp_ns(int frame) const;
+  std::int64_t imu_timestamp_ns(std::uint64_t sample) const;
+  bool imu_sample_pending() const;
+
   Params params_;
   std::unique_ptr<Simulator> simulator_;
   int frames_ = 0;
   int next_frame_ = 0;
+  std::uint64_t next_imu_sample_ = 0;
   double antialiased_fraction_sum_ = 0;
 };
 

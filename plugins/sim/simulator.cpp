@@ -109,16 +109,18 @@ FramePoses Simulator::poses_at(double frame) const {
   return out;
 }
 
-ImuSample Simulator::imu(int frame) const {
+ImuSample Simulator::imu_at(double frame, std::uint64_t sample) const {
   const double h = kImuStepS * scene_.fps;  // the step in frames
   // Central differences; at frame 0 the stencil moves forward, as there is no motion before it.
   const double centre = frame > 0 ? frame : h;
-  const Pose before = poses_at(centre - h).body_to_world;
-  const Pose after = poses_at(centre + h).body_to_world;
-  const Pose at_centre = poses_at(centre).body_to_world;
-  const Pose now = poses_at(frame).body_to_world;
+  const ImuDesc& imu = scene_.imu;
+  const auto imu_pose = [&](double f) { return poses_at(f).body_to_world.compose(imu.pose); };
+  const Pose before = imu_pose(centre - h);
+  const Pose after = imu_pose(centre + h);
+  const Pose at_centre = imu_pose(centre);
+  const Pose now = imu_pose(frame);
   ImuSample s;
-  s.frame = "body";
+  s.frame = imu.posed ? "imu" : "body";
   const Vec3 rpy = rpy_from_rotation(now.rotation);
   s.roll = rpy.x;
   s.pitch = rpy.y;
@@ -131,9 +133,11 @@ ImuSample Simulator::imu(int frame) const {
                            (1.0 / (kImuStepS * kImuStepS));
   const Vec3 specific = now.rotation.transposed() * (accel_world + Vec3{0, 0, kGravity});
   s.linear_acceleration = {specific.x, specific.y, specific.z};
+  s.angular_velocity += cv::Vec3d(imu.gyro_bias.x, imu.gyro_bias.y, imu.gyro_bias.z);
+  s.linear_acceleration += cv::Vec3d(imu.accel_bias.x, imu.accel_bias.y, imu.accel_bias.z);
   const ImuNoise& noise = scene_.imu_noise;
   if (noise.angle > 0 || noise.gyro > 0 || noise.accel > 0) {
-    const std::uint64_t key = det::hash(seed_, 0x1a0ULL, static_cast<std::uint64_t>(frame));
+    const std::uint64_t key = det::hash(seed_, 0x1a0ULL, sample);
     const auto g = [&](std::uint64_t channel) { return det::gaussian(det::hash(key, channel)); };
     s.roll += noise.angle * g(0);
     s.pitch += noise.angle * g(1);
@@ -174,7 +178,7 @@ SimFrame Simulator::render(int frame) const {
   t.body_to_world = to_transform(poses.body_to_world, "body", "world");
   for (size_t c = 0; c < scene_.cameras.size(); ++c)
     t.camera_to_world.push_back(to_transform(poses.optical_to_world[c], scene_.cameras[c].name, "world"));
-  t.imu = imu(frame);
+  t.imu = imu_at(frame, static_cast<std::uint64_t>(frame));
   const Water& water = scene_.water;
   t.pressure_pa = water.present ? water.air_pressure : 101325.0;
   if (water.present) {

@@ -36,12 +36,16 @@ class Simulator {
   const Scene& scene() const { return scene_; }
   std::uint64_t seed() const { return seed_; }
   FramePoses poses(int frame) const;
+  // Poses at a fractional frame position (time frame / fps), for IMU samples between frames.
+  FramePoses poses_at(double frame) const;
   SimFrame render(int frame) const;
+  // The IMU sample at frame position `frame` (time frame / fps): the IMU's roll/pitch/yaw, body rates
+  // and specific force of its own pose (body pose, then the scene's imu.pose), plus the scene's
+  // biases and noise; `sample` keys the noise draws (the frame for per-frame samples).
+  ImuSample imu_at(double frame, std::uint64_t sample) const;
   const std::shared_ptr<const RigCalibration>& calibration() const { return calibration_; }
 
  private:
-  FramePoses poses_at(double frame) const;
-  ImuSample imu(int frame) const;
   Scene scene_;
   std::uint64_t seed_;
   Renderer renderer_;
