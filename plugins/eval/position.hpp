@@ -16,6 +16,10 @@
 //   mean_error_{x,y,z}_mm (signed: the bias), mean_abs_error_{x,y,z}_mm, max_abs_error_{x,y,z}_mm,
 //   std_error_{x,y,z}_mm, rmse_{x,y,z}_mm; the error statistics are NaN (null in metrics.json)
 //   when nothing matched.
+// Time:    nothing here assumes that both inputs come from the same frame: a pipeline may match
+//          the truth to the estimate's timestamp with a non-exact policy, e.g.
+//          `truth: {from: mocap.points, policy: nearest, tolerance_ms: 5}` (points3d has no
+//          interpolation); frames are counted and named by the estimate's frame index.
 // Errors:  process: match id with ids missing or not one per point, duplicate ids, different frame
 //          names with require_same_frame, truth_ids with a truth packet without ids.
 //
