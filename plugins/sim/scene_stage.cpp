@@ -21,7 +21,7 @@ Contract SceneStage::contract() {
   for (const auto& p : kDisparity) c.output(p);
   for (const auto& p : kBoxes) c.output(p);
   for (const auto& p : kPositions) c.output(p);
-  if (kTimedSource) c.timed_source();
+  c.timed_source();
   c.output(kPositionsWorld).output(kPositionsBody).output(kRigPose).output(kImu).output(kEnvironment).output(kTruth);
   c.metric("frames_count", "count", MetricGoal::kNone, "frames rendered")
       .metric("cameras_count", "count", MetricGoal::kNone, "cameras of the scene")
@@ -38,10 +38,6 @@ void SceneStage::open(const OpenContext& ctx) {
                                                     : RenderSettings::Antialias::kEdges;
   Scene scene = load_scene(params_.scene);
   frames_ = params_.frames > 0 ? params_.frames : scene.frames;
-  if (!kTimedSource && scene.imu.rate_hz > 0)
-    VP_THROW(scene.file.string() << ": imu.rate_hz " << scene.imu.rate_hz
-                                 << " needs sim.scene to be a timed source, which this build's executor does not "
-                                    "support yet; leave rate_hz out (one IMU sample per frame)");
   simulator_ = std::make_unique<Simulator>(std::move(scene), settings, params_.seed);
   const Scene& s = simulator_->scene();
   std::ostringstream os;
@@ -74,15 +70,6 @@ std::optional<std::int64_t> SceneStage::next_timestamp_ns() {
 }
 
 void SceneStage::process(ProcessContext& ctx) {
-  if (!kTimedSource) {
-    if (next_frame_ >= frames_) {
-      ctx.end_of_stream();
-      return;
-    }
-    ctx.set_timestamp_ns(frame_timestamp_ns(next_frame_));
-    emit_frame(ctx, next_frame_++);
-    return;
-  }
   const std::optional<std::int64_t> now = next_timestamp_ns();
   if (!now) {
     ctx.end_of_stream();

@@ -101,8 +101,9 @@
 // force: h^2/12 of the fourth; 1e-6 m/s^2 on a 2 m circle at 1.6 rad/s, 1e-5 under a fast wobble)
 // and exact within a waypoint segment (constant velocity); trajectories that jump (random,
 // sequence boundaries, waypoint corners) give meaningless rates within 1 ms of the jump.
-// Time: with imu.rate_hz the stage is a timed source (next_timestamp_ns: the earlier of the next
-// frame, k / fps, and the next IMU sample); without, it is called once per frame.
+// Time: a timed source. Frame k is stamped k / fps; with imu.rate_hz, IMU sample j is stamped
+// j / rate_hz (up to the last frame's time) and next_timestamp_ns is the earlier of the next frame
+// and the next sample: a call emits the frame's ports, the imu port, or both when they coincide.
 //
 // Limitations: at most 8 cameras and 4 stereo pairs (the ports); no shadows, reflections or
 // refraction; one directional light; depth is z-depth, not ray length.
@@ -171,10 +172,6 @@ class SceneStage final : public Stage {
   void process(ProcessContext& ctx) override;
   std::optional<std::int64_t> next_timestamp_ns() override;
   Metrics metrics() const override;
-
-  // Timed source: camera frames at k / fps and IMU samples at j / imu.rate_hz, interleaved in time.
-  // Off until the executor replays timed sources (issue 10); off, imu.rate_hz is refused at open.
-  static constexpr bool kTimedSource = false;
 
  private:
   void emit_frame(ProcessContext& ctx, int frame);

@@ -7,7 +7,6 @@
 
 #include "../stage_test_support.hpp"
 #include "scene.hpp"
-#include "scene_stage.hpp"
 #include "sim_test_util.hpp"
 #include "simulator.hpp"
 
@@ -135,17 +134,11 @@ TEST(SimImu, BadImuKeysNameTheLine) {
   EXPECT_NE(message("{gyro_bias: [1, 2]}").find("gyro_bias"), std::string::npos);
 }
 
-// sim.scene with imu.rate_hz: a timed source interleaving 20 Hz frames and 200 Hz samples; without the
-// timed executor it refuses the rate instead of silently giving one sample per frame.
+// sim.scene with imu.rate_hz: a timed source interleaving 20 Hz frames and 200 Hz samples.
 TEST(SimImu, SceneStageEmitsTheImuAtItsOwnRate) {
   vp_test::ScratchDir dir;
   vp_test::write_text(dir / "scene.yaml", "fps: 20\nframes: 3\nimu: {rate_hz: 200}\n" + sim_test::stereo_rig(100, 32, 24));
   auto h = vp_test::make_stage("stage: sim.scene\nparams: {scene: scene.yaml}\n", dir.path());
-  if constexpr (!SceneStage::kTimedSource) {
-    const std::string message = vp_test::error_of([&] { h.run_frame(); });
-    EXPECT_NE(message.find("timed source"), std::string::npos) << message;
-    return;
-  }
   int calls = 0;
   while (h.run_frame()) ++calls;
   EXPECT_EQ(calls, 21) << "samples at 0, 5, ..., 100 ms; the frames at 0, 50, 100 ms coincide with three";
