@@ -3,6 +3,7 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <string>
 
@@ -30,8 +31,9 @@ CliRun cli(const std::string& args, const ScratchDir& dir) {
 
 TEST(SimPipelines, AllValidate) {
   ScratchDir dir;
-  for (const char* name : {"static_target", "panoramic_robot", "cooperative_robots", "service_robot"}) {
-    const CliRun r = cli(std::string("validate ") + VISIONPIPE_SOURCE_DIR + "/pipelines/sim/" + name + "_dataset.yaml", dir);
+  for (const char* name : {"static_target_dataset", "panoramic_robot_dataset", "cooperative_robots_dataset",
+                           "service_robot_dataset", "trajectory-imu"}) {
+    const CliRun r = cli(std::string("validate ") + VISIONPIPE_SOURCE_DIR + "/pipelines/sim/" + name + ".yaml", dir);
     EXPECT_EQ(r.exit_code, 0) << name << ": " << r.output;
   }
 }
@@ -70,3 +72,35 @@ TEST(SimPipelines, BadSceneFailsTheRunWithFileAndLine) {
 }
 
 }  // namespace
+
+// pipelines/sim/trajectory-imu.yaml: 20 Hz stereo and a 200 Hz exact IMU from one timed sim.scene,
+// ten samples per image into imu.attitude (policy between), its orientation scored against the exact
+// body pose. The gyro is exact, so what is left is the accelerometer's view of "up": the circle's
+// centripetal r w^2 = 1.2 (2 pi / 20)^2 = 0.1184 m/s^2 tilts it by atan(0.1184 / 9.80665) = 0.692 deg,
+// the tilt the filter starts with (levelled from the first sample) and keeps. Yaw starts at the
+// pipeline's 180 deg, but the wobble already turns the rig by 4 sin(4.2) = -3.486 deg at t = 0: the
+// rotation error is that offset and the tilt together, hypot(3.486, 0.692) = 3.554 deg.
+TEST(SimPipelines, TrajectoryImuAttitudeAgainstExactTruth) {
+  ScratchDir dir;
+  const CliRun r = cli(std::string("run ") + VISIONPIPE_SOURCE_DIR + "/pipelines/sim/trajectory-imu.yaml --output " + dir.str(), dir);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto metrics = nlohmann::json::parse(vp_test::read_text(dir / "metrics.json"));
+  const auto& scene = metrics["scene"];
+  EXPECT_EQ(scene["frames_count"], 80);
+  EXPECT_EQ(scene["imu_samples_count"], 791) << "0 to 3.95 s at 200 Hz";
+  const auto& attitude = metrics["attitude"];
+  EXPECT_EQ(attitude["attitudes_count"], 80);
+  EXPECT_EQ(attitude["samples_count"], 791);
+  EXPECT_EQ(attitude["imu_matched_count"], 80) << "one batch per image";
+  EXPECT_EQ(attitude["accel_rejected_count"], 0) << "|f| stays within 1 m/s^2 of g";
+  const auto& error = metrics["attitude_error"];
+  EXPECT_EQ(error["matched_count"], 80);
+  EXPECT_EQ(error["truth_unmatched_count"], 0);
+  const double tilt = std::atan(1.2 * std::pow(2 * M_PI / 20, 2) / 9.80665) * 180 / M_PI;
+  EXPECT_LT(error["tilt_max_deg"].get<double>(), tilt + 0.005);
+  EXPECT_GT(error["tilt_rmse_deg"].get<double>(), tilt - 0.05);
+  EXPECT_NEAR(error["ate_rot_max_deg"].get<double>(), std::hypot(4 * std::sin(4.2), tilt), 0.02);
+  // Between two images the filter turns as the exact gyro says, bar 50 ms of accelerometer pull.
+  EXPECT_LT(error["rpe_rot_rmse_deg"].get<double>(), 0.02);
+  EXPECT_TRUE(fs::exists(dir / "attitude_errors.csv"));
+}
