@@ -667,6 +667,7 @@ class PipelineRun {
       receive(n, f);
       while (!stopping_.load(std::memory_order_acquire) && call_if_due(i, f)) {
       }
+      trim(n);
       // Every later call is stamped after the oldest packet still waiting on an exact input, and
       // after what the exact inputs' producers may still send.
       for (const Connection& c : n.connections) {
@@ -696,6 +697,37 @@ class PipelineRun {
           c.queue.pop_front();
           ++c.dropped;
         }
+      }
+    }
+  }
+
+  // Drops what no later call can use: every later call is at or after the earliest key still
+  // queued on an exact input, or after what the exact inputs' producers may still send. Once no
+  // call can come (the triggers' producers have ended), the following inputs are simply emptied:
+  // those packets are unused, not dropped. Keeps queues short whatever the rates.
+  void trim(NodeRuntime& n) {
+    Key next_call = kForever;
+    for (const Connection& c : n.connections)
+      if (c.policy.triggers())
+        next_call = std::min(next_call, c.queue.empty() ? saturating_add(c.watermark, 1) : key_of(c.queue.front()));
+    for (Connection& c : n.connections) {
+      if (c.policy.triggers()) continue;
+      if (next_call == kForever) {
+        c.queue.clear();
+        continue;
+      }
+      switch (c.policy.kind) {
+        case InputPolicy::Kind::kNearest:
+          while (!c.queue.empty() && key_of(c.queue.front()) < next_call - c.policy.tolerance_ns) c.queue.pop_front();
+          break;
+        case InputPolicy::Kind::kLatest:
+          while (!c.queue.empty() && key_of(c.queue.front()) < next_call) c.held = c.queue.pop_front();
+          break;
+        case InputPolicy::Kind::kInterpolate:
+          while (c.queue.size() >= 2 && key_of(c.queue[1]) <= next_call) c.queue.pop_front();
+          break;
+        default:  // between: all of it goes to the next call; once: holds its first; exact: triggers
+          break;
       }
     }
   }
@@ -814,6 +846,7 @@ class PipelineRun {
       }
     const Packet trigger_packet = *trigger;  // the queue moves on below
     bool complete = true;
+    bool exact_missing = false;  // a required exact input had nothing at the key
     for (size_t k = 0; k < contract.inputs.size(); ++k) {
       std::vector<Packet>& packets = n.call_inputs[k];
       packets.clear();
@@ -826,7 +859,11 @@ class PipelineRun {
         if (contract.inputs[k].array && packets.size() == before) packets.emplace_back();  // keeps positions
         any = any || matched;
       }
-      if (contract.inputs[k].required && !any) complete = false;
+      if (contract.inputs[k].required && !any) {
+        complete = false;
+        if (!n.input_connections[k].empty() && n.connections[n.input_connections[k].front()].policy.triggers())
+          exact_missing = true;
+      }
       n.call_spans[k] = packets;
     }
     // The call's packets go as soon as it is done: memory is bounded by the steps in flight.
@@ -839,8 +876,9 @@ class PipelineRun {
     } release{n};
     if (!complete) {
       // A required input unmatched: no call for this key. In a timed pipeline that is news: the
-      // exact packets that came for nothing are counted.
-      if (timed_)
+      // exact packets that came for nothing because a partner was missing are counted (a follower
+      // that found nothing is counted at that input).
+      if (timed_ && exact_missing)
         for (size_t k = 0; k < contract.inputs.size(); ++k)
           for (size_t ci : n.input_connections[k]) {
             Connection& c = n.connections[ci];

@@ -466,6 +466,27 @@ nodes:
   EXPECT_NE(r.stream_warnings.back().find("12 packets dropped"), std::string::npos) << r.stream_warnings.back();
 }
 
+// Truth that outlasts the images by far: what no call can use any more is let go, not "dropped",
+// and nothing waits in a queue for a call that cannot come.
+TEST_F(StreamsTest, PacketsNoCallCanUseAreLetGoQuietly) {
+  source("host.cam", every(50, 0, 100));
+  source("host.truth", every(5, 0, 5000));
+  recorder("host.rec", "rec",
+           {port("image"), port("truth", InputPolicy::interpolate(10 * kMs), false, "transform"),
+            port("near", InputPolicy::nearest(10 * kMs), false), port("last", InputPolicy::latest(), false)});
+  g_most_live = 0;
+  const core::RunResult r = run(R"(
+nodes:
+  - {id: cam, stage: host.cam}
+  - {id: truth, stage: host.truth}
+  - {id: rec, stage: host.rec, inputs: {image: cam.out, truth: truth.pose, near: truth.out, last: truth.out}}
+)");
+  ASSERT_TRUE(r.ok);
+  EXPECT_EQ(calls("rec").back(), "t=100 image=[100] truth=[100] near=[100] last=[100]");
+  EXPECT_TRUE(r.stream_warnings.empty()) << r.stream_warnings.front();
+  EXPECT_LT(g_most_live.load(), 50) << "samples alive at once";
+}
+
 // Two exact inputs from sources that never share a timestamp: nothing pairs, and the run says so.
 TEST_F(StreamsTest, ExactInputsThatNeverMeetAreReported) {
   source("host.left", every(50, 0, 100));
