@@ -233,7 +233,8 @@ struct NodeRuntime {
   std::uint64_t next_step = 0;  // the step index this node must see next
   // Sources.
   bool source_done = false;
-  std::uint64_t packets_emitted = 0;       // timed sources: their own frame index
+  std::uint64_t packets_emitted = 0;       // timed sources: their calls, the frame index they see
+  std::vector<std::uint64_t> port_packets; // timed sources: per output, the packets it carried
   std::optional<Key> next_timestamp;       // timed sources: what they announced
 };
 
@@ -326,6 +327,7 @@ class PipelineRun {
       n.call_inputs.assign(contract.inputs.size(), {});
       n.call_spans.assign(contract.inputs.size(), {});
       n.call_outputs.assign(contract.outputs.size(), Packet{});
+      n.port_packets.assign(contract.outputs.size(), 0);
       std::vector<size_t> producers;
       for (const ResolvedInput& in : n.decl->inputs) {
         auto bad = [&](const std::string& why) {
@@ -582,6 +584,21 @@ class PipelineRun {
                                        " ns (next_timestamp_ns) but stamped it " + std::to_string(ctx.timestamp_ns()) +
                                        " ns",
                                    ""}));
+      return;
+    }
+    if (timed_ && !ctx.ended_stream()) {
+      // A timed source's streams each count their own packets: with a 200 Hz IMU beside 20 Hz
+      // images, image k is frame k of the image stream, not the k-th call of the source.
+      ctx.finish_frame();
+      for (size_t k = 0; k < n.call_outputs.size(); ++k) {
+        Packet& p = n.call_outputs[k];
+        if (p.empty()) continue;
+        f.slots[n.output_offset + k].push_back(p.with_frame(n.port_packets[k]++, p.timestamp_ns()));
+        p = Packet{};
+        f.produced.store(true, std::memory_order_relaxed);
+      }
+      ++n.packets_emitted;
+      announce(i, f.index);
       return;
     }
     const bool emitted = deliver(n, f);

@@ -249,8 +249,10 @@ class ProcessContext {
  public:
   virtual ~ProcessContext() = default;
 
-  // The call's frame index: a source's count of its own packets (lockstep: the frame), inherited
-  // downstream from the triggering input.
+  // The call's frame index, inherited downstream from the triggering input: lockstep, the frame;
+  // timed, the packet's place in its own stream (each output of a timed source counts its own
+  // packets: image k of a camera beside a 10x faster IMU is frame k). A timed source sees the
+  // count of its own calls.
   virtual std::uint64_t frame_index() const = 0;
   // The call's timestamp (ns): that of its triggering input (sources: what they set).
   virtual std::int64_t timestamp_ns() const = 0;
