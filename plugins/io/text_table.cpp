@@ -1,5 +1,6 @@
 #include "text_table.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -175,19 +176,26 @@ std::string format_timestamp(std::int64_t nanoseconds) {
   return text;
 }
 
-std::vector<TimedFile> read_timed_file_list(const fs::path& list, TimeUnit unit, const fs::path& folder) {
-  TextTableReader table(list);
+std::vector<TimedFile> read_timed_file_list(const fs::path& list, const TimedFileListFormat& format,
+                                            const fs::path& folder) {
+  TextTableReader table(list, format.header_lines);
   IncreasingTimestamps increasing;
   std::vector<TimedFile> rows;
   std::vector<std::string_view> fields;
+  const size_t needed = std::max(format.timestamp_column, format.file_column) + 1;
   while (table.next(fields)) {
-    if (fields.size() != 2)
-      table.fail("expected 2 fields (timestamp, file name), got " + std::to_string(fields.size()));
+    if (!format.extra_columns && fields.size() != needed)
+      table.fail("expected " + std::to_string(needed) + " fields (timestamp, file name), got " +
+                 std::to_string(fields.size()));
     TimedFile row;
-    row.timestamp_ns = timestamp_field(table, fields, 0, unit, "timestamp");
+    row.timestamp_ns = timestamp_field(table, fields, format.timestamp_column, format.unit, "timestamp");
     increasing.check(table, row.timestamp_ns);
-    if (fields[1].empty()) table.fail("the file name is empty");
-    row.path = folder / fs::path(std::string(fields[1]));
+    if (format.file_column >= fields.size())
+      table.fail("the row has " + std::to_string(fields.size()) + " field(s), the file name is in column " +
+                 std::to_string(format.file_column) + " (counted from 0)");
+    const std::string_view name = fields[format.file_column];
+    if (name.empty()) table.fail("the file name is empty");
+    row.path = folder / fs::path(std::string(name));
     row.line = table.line();
     rows.push_back(std::move(row));
   }

@@ -87,10 +87,24 @@ struct TimedFile {
   int line = 0;                // line of the list
 };
 
-// Every row of a list "timestamp, file name" (comma or blank separated), timestamps in `unit`,
-// strictly increasing, file names resolved against `folder`. Files are not checked here.
-std::vector<TimedFile> read_timed_file_list(const std::filesystem::path& list, TimeUnit unit,
+// Where a list of timestamped files keeps its fields. The defaults are EuRoC's cam*/data.csv and
+// TUM's rgb.txt: exactly two fields, "timestamp, file name".
+struct TimedFileListFormat {
+  TimeUnit unit = TimeUnit::kNanoseconds;
+  size_t timestamp_column = 0;
+  size_t file_column = 1;
+  int header_lines = 0;         // lines skipped at the top whatever they hold ('#' lines always are)
+  bool extra_columns = false;  // rows may hold further fields (ignored); else exactly the two
+};
+
+// Every row of a list "timestamp, file name" (comma or blank separated) laid out as `format` says,
+// timestamps strictly increasing, file names resolved against `folder`. Files are not checked here.
+std::vector<TimedFile> read_timed_file_list(const std::filesystem::path& list, const TimedFileListFormat& format,
                                             const std::filesystem::path& folder);
+inline std::vector<TimedFile> read_timed_file_list(const std::filesystem::path& list, TimeUnit unit,
+                                                   const std::filesystem::path& folder) {
+  return read_timed_file_list(list, TimedFileListFormat{.unit = unit}, folder);
+}
 
 // The `start` / `limit` parameters of a source (limit 0 = all) applied to `rows`; fails when start
 // skips every row ("start = 5 skips all 3 <what>").

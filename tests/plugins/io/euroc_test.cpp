@@ -13,6 +13,7 @@
 
 #include "../stage_test_support.hpp"
 #include "../stereo/stereo_test_data.hpp"
+#include "recorded_test_support.hpp"
 
 namespace {
 
@@ -24,28 +25,6 @@ std::string euroc_yaml(const std::string& params) { return "stage: io.euroc\npar
 
 std::string micro_params(const std::string& more = "") {
   return "{folder: \"" + vp_stereo_test::euroc_micro_dir().string() + "\"" + (more.empty() ? "" : ", " + more) + "}";
-}
-
-int run_all(visionpipe::testing::StageHarness& h) {
-  int calls = 0;
-  while (h.run_frame()) ++calls;
-  return calls;
-}
-
-// The first column of a EuRoC data.csv, read here independently of the stage.
-std::vector<std::int64_t> csv_timestamps(const fs::path& file) {
-  std::ifstream in(file);
-  std::vector<std::int64_t> stamps;
-  std::string line;
-  while (std::getline(in, line))
-    if (!line.empty() && line[0] != '#') stamps.push_back(std::stoll(line.substr(0, line.find(','))));
-  return stamps;
-}
-
-std::vector<std::int64_t> stamps_of(const std::vector<visionpipe::Packet>& packets) {
-  std::vector<std::int64_t> stamps;
-  for (const auto& p : packets) stamps.push_back(p.timestamp_ns());
-  return stamps;
 }
 
 TEST(Euroc, ReplaysTheMicroRecordingAtItsOwnTimestamps) {

@@ -8,6 +8,7 @@
 
 #include "../stage_test_support.hpp"
 #include "../stereo/stereo_test_data.hpp"
+#include "recorded_test_support.hpp"
 
 namespace {
 
@@ -15,12 +16,6 @@ using namespace vp_test;
 using visionpipe::RigidTransform;
 
 std::string pose_yaml(const std::string& params) { return "stage: io.pose_csv\nparams: " + params + "\n"; }
-
-int run_all(visionpipe::testing::StageHarness& h) {
-  int calls = 0;
-  while (h.run_frame()) ++calls;
-  return calls;
-}
 
 double rotation_error(const cv::Matx33d& a, const cv::Matx33d& b) { return cv::norm(a - b, cv::NORM_INF); }
 
