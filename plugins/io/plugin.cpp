@@ -10,12 +10,13 @@
 #include "points_writer.hpp"
 #include "pose_csv.hpp"
 #include "positions_writer.hpp"
+#include "stamped_images.hpp"
 #include "tum_rgbd.hpp"
 #include "video.hpp"
 
 VISIONPIPE_PLUGIN("io", "0.1.0", "image, stereo-pair, video and labelled-set sources; recorded-data sources (EuRoC, "
-                  "TUM RGB-D, IMU and pose logs) at their own timestamps; image, metrics, labelled-set, disparity (PFM, "
-                  "PNG), point-cloud (PLY) and position sinks") {
+                  "TUM RGB-D, IMU and pose logs, timestamped image sequences) at their own timestamps; image, "
+                  "metrics, labelled-set, disparity (PFM, PNG), point-cloud (PLY) and position sinks") {
   registrar.add<visionpipe::io::ImageSequence>();
   registrar.add<visionpipe::io::ImagePairs>();
   registrar.add<visionpipe::io::Video>();
@@ -30,4 +31,5 @@ VISIONPIPE_PLUGIN("io", "0.1.0", "image, stereo-pair, video and labelled-set sou
   registrar.add<visionpipe::io::TumRgbd>();
   registrar.add<visionpipe::io::ImuCsv>();
   registrar.add<visionpipe::io::PoseCsv>();
+  registrar.add<visionpipe::io::StampedImages>();
 }
