@@ -3,6 +3,6 @@
 
 #include "eval_stages.inc"
 
-VISIONPIPE_PLUGIN("eval", "0.1.0", "evaluation against ground truth: disparity maps, target positions") {
+VISIONPIPE_PLUGIN("eval", "0.1.0", "evaluation against ground truth: disparity maps, target positions, detections, trajectories") {
   visionpipe::eval::register_all_stages(registrar);
 }
