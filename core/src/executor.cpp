@@ -223,6 +223,7 @@ struct NodeRuntime {
   std::vector<std::vector<Packet>> call_inputs;        // per contract input, one call's packets
   std::vector<std::span<const Packet>> call_spans;     // views of call_inputs
   std::vector<Packet> call_outputs;                    // per contract output, one call's packet
+  std::vector<char> call_matched;                      // per connection, for one call
   size_t output_offset = 0;
   bool has_trigger = false;        // some exact input is connected
   std::vector<size_t> consumers;  // distinct nodes reading this node's outputs
@@ -377,6 +378,7 @@ class PipelineRun {
       n.context = std::make_unique<StageProcessContext>(
           n.decl->id, contract, std::vector<const std::atomic<bool>*>{&stopping_, options_.stop});
     }
+    for (NodeRuntime& n : nodes_) n.call_matched.assign(n.connections.size(), 0);
     std::vector<int> producer_counts;
     for (const NodeRuntime& n : nodes_) producer_counts.push_back(n.producer_count);
     pool_ = std::make_unique<FramePool>(slots, std::move(producer_counts));
@@ -872,7 +874,7 @@ class PipelineRun {
         Connection& c = n.connections[ci];
         const size_t before = packets.size();
         const bool matched = resolve(c, key, trigger_packet, packets);
-        if (!c.policy.triggers()) ++(matched ? c.matched : c.unmatched);
+        n.call_matched[ci] = matched;
         if (contract.inputs[k].array && packets.size() == before) packets.emplace_back();  // keeps positions
         any = any || matched;
       }
@@ -891,6 +893,11 @@ class PipelineRun {
         for (auto& span : n.call_spans) span = {};
       }
     } release{n};
+    // Followers are counted for calls that happened or that they prevented; when an exact partner
+    // was missing the call could not happen whatever they found.
+    if (!exact_missing)
+      for (size_t ci = 0; ci < n.connections.size(); ++ci)
+        if (Connection& c = n.connections[ci]; !c.policy.triggers()) ++(n.call_matched[ci] ? c.matched : c.unmatched);
     if (!complete) {
       // A required input unmatched: no call for this key. In a timed pipeline that is news: the
       // exact packets that came for nothing because a partner was missing are counted (a follower

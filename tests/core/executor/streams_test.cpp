@@ -491,17 +491,20 @@ nodes:
 TEST_F(StreamsTest, ExactInputsThatNeverMeetAreReported) {
   source("host.left", every(50, 0, 100));
   source("host.right", every(50, 1, 101));
-  recorder("host.join", "join", {port("a"), port("b")});
+  recorder("host.join", "join", {port("a"), port("b"), port("c", InputPolicy::latest(), false)});
   const core::RunResult r = run(R"(
 nodes:
   - {id: left, stage: host.left}
   - {id: right, stage: host.right}
-  - {id: join, stage: host.join, inputs: {a: left.out, b: right.out}}
+  - {id: join, stage: host.join, inputs: {a: left.out, b: right.out, c: left.out}}
 )");
   ASSERT_TRUE(r.ok);
   EXPECT_TRUE(calls("join").empty());
   EXPECT_EQ(metric(r, "join", "a_unmatched_count"), 3);
   EXPECT_EQ(metric(r, "join", "b_unmatched_count"), 3);
+  // No call could happen, so the follower neither matched nor missed anything.
+  EXPECT_EQ(metric(r, "join", "c_matched_count"), 0);
+  EXPECT_EQ(metric(r, "join", "c_unmatched_count"), 0);
   EXPECT_EQ(r.stream_warnings.size(), 2u);
 }
 
