@@ -246,22 +246,18 @@ TEST_F(StreamsTest, BetweenDeliversTheSamplesSinceThePreviousTrigger) {
   source("host.cam", every(50, 0, 200));
   source("host.imu", every(5, 0, 200));
   recorder("host.rec", "rec", {port("image"), port("imu", InputPolicy::between())});
-  const auto lines = run_deterministic(R"(
+  const std::string yaml = R"(
 nodes:
   - {id: cam, stage: host.cam}
   - {id: imu, stage: host.imu}
   - {id: rec, stage: host.rec, inputs: {image: cam.out, imu: imu.out}}
-)", "rec");
+)";
+  const auto lines = run_deterministic(yaml, "rec");
   ASSERT_EQ(lines.size(), 5u);
   EXPECT_EQ(lines[0], "t=0 image=[0] imu=[0]");
   EXPECT_EQ(lines[1], "t=50 image=[50] imu=[5 10 15 20 25 30 35 40 45 50]");
   EXPECT_EQ(lines[4], "t=200 image=[200] imu=[155 160 165 170 175 180 185 190 195 200]");
-  const core::RunResult r = run(R"(
-nodes:
-  - {id: cam, stage: host.cam}
-  - {id: imu, stage: host.imu}
-  - {id: rec, stage: host.rec, inputs: {image: cam.out, imu: imu.out}}
-)");
+  const core::RunResult r = run(yaml);
   EXPECT_EQ(metric(r, "rec", "imu_matched_count"), 5);
   EXPECT_EQ(metric(r, "rec", "imu_unmatched_count"), 0);
   EXPECT_TRUE(r.stream_warnings.empty());
