@@ -49,6 +49,8 @@ struct RunCommand {
   std::optional<std::uint64_t> frames;
   int threads = 0;                  // 0 = all cores
   bool realtime = false;           // timed pipelines: replay at the recorded rate
+  bool live = false;               // timed pipelines: sources never wait; drops are counted
+  size_t live_buffer = 1;
   std::size_t max_in_flight = 0;    // 0 = the executor's default
   std::filesystem::path output_dir = ".";
   std::optional<std::filesystem::path> trace_file;

@@ -58,9 +58,12 @@ std::string to_dot(const core::ValidatedPipeline& pipeline) {
     for (const auto& in : node.inputs) {
       // Matching other than exact is drawn on the edge, dashed: the edge does not trigger calls.
       const bool follows = !in.policy.triggers();
+      std::string label = in.from_port;
+      if (in.from_element) label += "." + std::to_string(*in.from_element);
+      label += "->" + in.port;
+      if (follows) label += " (" + policy_text(in.policy) + ")";
       os << "  " << quoted(pipeline.nodes[in.from_node].id) << " -> " << quoted(node.id) << " [label="
-         << quoted(in.from_port + "->" + in.port + (follows ? " (" + policy_text(in.policy) + ")" : std::string()))
-         << (follows ? ", style=dashed" : "") << "];\n";
+         << quoted(label) << (follows ? ", style=dashed" : "") << "];\n";
     }
   }
   os << "}\n";

@@ -37,6 +37,8 @@ nlohmann::json port_to_json(const PortSpec& port, bool is_input) {
     if (port.policy.has_tolerance()) j["tolerance_ns"] = port.policy.tolerance_ns;
     j["array"] = port.array;
     j["queue"] = port.queue_capacity > 0 ? port.queue_capacity : kDefaultInputQueueCapacity;
+  } else {
+    j["array"] = port.array;
   }
   return j;
 }
@@ -108,7 +110,7 @@ void print_contract_text(const Contract& contract, std::ostream& out) {
     out << "  none (a sink)\n";
   } else {
     TextTable t({"name", "type", "doc"});
-    for (const auto& p : contract.outputs) t.add_row({p.name, p.type, p.doc});
+    for (const auto& p : contract.outputs) t.add_row({p.name + (p.array ? ".k" : ""), p.type, p.doc});
     t.print(out, "  ");
   }
   out << "\nparameters:\n";
@@ -212,7 +214,7 @@ void print_stage_markdown(const StageInfo& info, std::ostream& out) {
   for (const auto& p : c.inputs)
     inputs.push_back({md_code(p.name + (p.array ? "[]" : "")), md_code(p.type), p.required ? "yes" : "no",
                       md_cell(policy_text(p.policy)), md_cell(p.doc)});
-  for (const auto& p : c.outputs) outputs.push_back({md_code(p.name), md_code(p.type), md_cell(p.doc)});
+  for (const auto& p : c.outputs) outputs.push_back({md_code(p.name + (p.array ? ".k" : "")), md_code(p.type), md_cell(p.doc)});
   for (const auto& p : c.params) {
     params.push_back({md_code(with_former_names(p.name, p.deprecated_aliases)), md_cell(to_string(p.type)), p.required ? "(required)" : md_code(default_cell(p)),
                       md_cell(allowed_cell(p)), md_cell(p.unit), md_cell(join(check_docs(p), ", ")),

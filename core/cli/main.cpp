@@ -119,6 +119,13 @@ int main(int argc, char** argv) {
       ->check(count_at_least(0));
   run_app->add_flag("--realtime", run.realtime,
                     "replay recorded data at its recorded rate (timed pipelines; default: as fast as possible)");
+  run_app->add_flag("--live", run.live,
+                    "run timed sources as live ones: paced at their rate, never waiting for the pipeline; "
+                    "calls it cannot take are dropped and counted (live_dropped_count)");
+  run_app->add_option("--live-buffer", run.live_buffer,
+                      "with --live: the newest calls of a source one step carries (default 1)")
+      ->type_name("N")
+      ->check(count_at_least(1));
   add_file_checks_flag(run_app, run.check_input_files);
   run_app->add_option("--output", run.output_dir,
                       "folder for metrics.json, timing.json and relative output paths (default: .)")

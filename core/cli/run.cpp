@@ -85,9 +85,10 @@ int cmd_run(const GlobalOptions& global, const RunCommand& cmd) {
     std::cerr << cmd.pipeline.string() << ": invalid pipeline, nothing was run\n";
     return kExitFailure;
   }
-  if (cmd.realtime && !validation.pipeline.timed) {
-    std::cerr << "visionpipe: error: --realtime paces the replay of timed sources, and no source of "
-              << cmd.pipeline.string() << " is timed (its sources run frame by frame); nothing was run\n";
+  if ((cmd.realtime || cmd.live) && !validation.pipeline.timed) {
+    std::cerr << "visionpipe: error: " << (cmd.live ? "--live" : "--realtime")
+              << " paces timed sources, and no source of " << cmd.pipeline.string()
+              << " is timed (its sources run frame by frame); nothing was run\n";
     return kExitFailure;
   }
 
@@ -104,6 +105,8 @@ int cmd_run(const GlobalOptions& global, const RunCommand& cmd) {
   options.threads = cmd.threads;
   options.max_frames_in_flight = cmd.max_in_flight;
   options.realtime = cmd.realtime;
+  options.live = cmd.live;
+  options.live_buffer = cmd.live_buffer;
   options.output_dir = fs::absolute(cmd.output_dir);
   options.trace_file = cmd.trace_file;
 

@@ -33,6 +33,7 @@
 #include "visionpipe/core/executor.hpp"
 
 #include <algorithm>
+#include <deque>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -222,9 +223,12 @@ struct NodeRuntime {
   std::vector<std::vector<size_t>> input_connections;  // per contract input: connection indices
   std::vector<std::vector<Packet>> call_inputs;        // per contract input, one call's packets
   std::vector<std::span<const Packet>> call_spans;     // views of call_inputs
-  std::vector<Packet> call_outputs;                    // per contract output, one call's packet
+  std::vector<Packet> call_outputs;                    // per output slot, one call's packet
   std::vector<char> call_matched;                      // per connection, for one call
   size_t output_offset = 0;
+  // Per contract output: its first packet slot (from output_offset) and how many it has (1; an
+  // array output: the elements read downstream).
+  std::vector<size_t> output_first, output_slots;
   bool has_trigger = false;        // some exact input is connected
   std::vector<size_t> consumers;  // distinct nodes reading this node's outputs
   int producer_count = 0;         // distinct nodes this node reads from
@@ -235,8 +239,11 @@ struct NodeRuntime {
   // Sources.
   bool source_done = false;
   std::uint64_t packets_emitted = 0;       // timed sources: their calls, the frame index they see
-  std::vector<std::uint64_t> port_packets; // timed sources: per output, the packets it carried
+  std::vector<std::uint64_t> port_packets; // timed sources: per output slot, the packets it carried
   std::optional<Key> next_timestamp;       // timed sources: what they announced
+  // Live runs: the calls made for the step being prepared (slot, packet each), and the counts.
+  std::deque<std::vector<std::pair<size_t, Packet>>> live_pending;
+  std::uint64_t live_calls = 0, live_dropped = 0;
 };
 
 class PipelineRun {
@@ -292,6 +299,15 @@ class PipelineRun {
       return false;
     }
     threads_ = options_.threads > 0 ? options_.threads : std::max(1, tbb::info::default_concurrency());
+    if (options_.live && !pipeline_.timed) {
+      fail_run("a live run needs timed sources (they stamp packets from their own clock); this pipeline runs in lockstep");
+      return false;
+    }
+    if (options_.live_buffer == 0) {
+      fail_run("live_buffer must be 1 or more (the calls of a source one step keeps)");
+      return false;
+    }
+    live_buffer_ = options_.live_buffer;
     frames_in_flight_ = options_.max_frames_in_flight > 0
                             ? options_.max_frames_in_flight
                             : std::max<size_t>(2, 2 * static_cast<size_t>(threads_));
@@ -304,15 +320,31 @@ class PipelineRun {
       nodes_[i].decl = &pipeline_.nodes[i];
       nodes_[i].entry = nodes_[i].decl->stage;
     }
-    size_t slots = 0;
     for (size_t i = 0; i < nodes_.size(); ++i) {
-      NodeRuntime& n = nodes_[i];
-      if (!n.entry) {
+      if (!nodes_[i].entry) {
         record_failure(node_failure(i, "construct", std::nullopt, {"the node has no resolved stage", ""}));
         return false;
       }
+      const auto& outputs = nodes_[i].entry->info.contract.outputs;
+      for (const PortSpec& p : outputs) nodes_[i].output_slots.push_back(p.array ? 0 : 1);
+    }
+    // An array output keeps the elements some consumer reads (up to the highest one connected).
+    for (const NodeRuntime& n : nodes_)
+      for (const ResolvedInput& in : n.decl->inputs) {
+        if (in.from_node >= nodes_.size() || !in.from_element) continue;
+        NodeRuntime& producer = nodes_[in.from_node];
+        const auto& outputs = producer.entry->info.contract.outputs;
+        for (size_t k = 0; k < outputs.size(); ++k)
+          if (outputs[k].name == in.from_port && outputs[k].array)
+            producer.output_slots[k] = std::max(producer.output_slots[k], *in.from_element + 1);
+      }
+    size_t slots = 0;
+    for (NodeRuntime& n : nodes_) {
       n.output_offset = slots;
-      slots += n.entry->info.contract.outputs.size();
+      for (size_t count : n.output_slots) {
+        n.output_first.push_back(slots - n.output_offset);
+        slots += count;
+      }
     }
     timed_ = pipeline_.timed;
     for (size_t i = 0; i < nodes_.size(); ++i) {
@@ -327,8 +359,9 @@ class PipelineRun {
       n.input_connections.assign(contract.inputs.size(), {});
       n.call_inputs.assign(contract.inputs.size(), {});
       n.call_spans.assign(contract.inputs.size(), {});
-      n.call_outputs.assign(contract.outputs.size(), Packet{});
-      n.port_packets.assign(contract.outputs.size(), 0);
+      const size_t output_slots = n.output_first.empty() ? 0 : n.output_first.back() + n.output_slots.back();
+      n.call_outputs.assign(output_slots, Packet{});
+      n.port_packets.assign(output_slots, 0);
       std::vector<size_t> producers;
       for (const ResolvedInput& in : n.decl->inputs) {
         auto bad = [&](const std::string& why) {
@@ -343,6 +376,10 @@ class PipelineRun {
                                       [&](const PortSpec& p) { return p.name == in.from_port; });
         if (out == outputs.end())
           return bad("node '" + producer.decl->id + "' has no output port '" + in.from_port + "'");
+        const size_t out_index = static_cast<size_t>(out - outputs.begin());
+        if (out->array != in.from_element.has_value())
+          return bad("output '" + in.from_port + "' of node '" + producer.decl->id + "' is " +
+                     (out->array ? "an array, connected without an element" : "not an array, connected with an element"));
         const auto port = std::find_if(contract.inputs.begin(), contract.inputs.end(),
                                        [&](const PortSpec& p) { return p.name == in.port; });
         if (port == contract.inputs.end()) return bad("the stage has no such input port");
@@ -352,7 +389,7 @@ class PipelineRun {
         Connection c;
         c.input = k;
         c.element = n.input_connections[k].size();
-        c.slot = static_cast<int>(producer.output_offset + static_cast<size_t>(out - outputs.begin()));
+        c.slot = static_cast<int>(producer.output_offset + producer.output_first[out_index] + in.from_element.value_or(0));
         c.producer = in.from_node;
         c.policy = in.policy;
         c.capacity = in.queue_capacity > 0 ? in.queue_capacity : kDefaultInputQueueCapacity;
@@ -377,6 +414,8 @@ class PipelineRun {
       if (n.is_source) ++sources_remaining_;
       n.context = std::make_unique<StageProcessContext>(
           n.decl->id, contract, std::vector<const std::atomic<bool>*>{&stopping_, options_.stop});
+      n.context->set_output_layout(n.output_first, n.output_slots,
+                                   std::vector<std::optional<size_t>>(contract.outputs.size()));
     }
     for (NodeRuntime& n : nodes_) n.call_matched.assign(n.connections.size(), 0);
     std::vector<int> producer_counts;
@@ -414,11 +453,12 @@ class PipelineRun {
   bool open_stages() {
     for (size_t i = 0; i < nodes_.size(); ++i) {
       NodeRuntime& n = nodes_[i];
-      n.open_context = std::make_unique<StageOpenContext>(n.decl->id, options_.output_dir);
+      n.open_context = std::make_unique<StageOpenContext>(n.decl->id, options_.output_dir, n.entry->info.contract);
       const auto t0 = Clock::now();
       try {
         n.stage->open(*n.open_context);
         n.opened = true;
+        n.context->set_output_layout(n.output_first, n.output_slots, n.open_context->output_sizes());
       } catch (...) {
         trace_event(i, t0, Clock::now(), std::nullopt, "open");
         record_failure(node_failure(i, "open", std::nullopt, describe_current_exception()));
@@ -426,9 +466,37 @@ class PipelineRun {
       }
       trace_event(i, t0, Clock::now(), std::nullopt, "open");
     }
+    if (!check_array_elements()) return false;
     if (timed_)
       for (size_t i = 0; i < nodes_.size(); ++i)
         if (nodes_[i].is_source && !announce(i, std::nullopt)) return false;
+    return true;
+  }
+
+  // Elements of array outputs exist once their producer is open (a rig's cameras come from its
+  // file): every `node.port.k` must name one.
+  bool check_array_elements() {
+    for (size_t i = 0; i < nodes_.size(); ++i) {
+      const NodeRuntime& n = nodes_[i];
+      for (const ResolvedInput& in : n.decl->inputs) {
+        if (!in.from_element) continue;
+        const NodeRuntime& producer = nodes_[in.from_node];
+        const auto& outputs = producer.entry->info.contract.outputs;
+        for (size_t k = 0; k < outputs.size(); ++k) {
+          if (outputs[k].name != in.from_port) continue;
+          const size_t size = producer.context->output_array_size(k);
+          if (*in.from_element < size) continue;
+          record_failure(node_failure(
+              i, "open", std::nullopt,
+              {"input '" + in.port + "' reads " + producer.decl->id + "." + in.from_port + "." +
+                   std::to_string(*in.from_element) + ", but '" + producer.decl->id + "' has " + std::to_string(size) +
+                   " element" + (size == 1 ? "" : "s") + " on '" + in.from_port + "' (" +
+                   (size ? "0.." + std::to_string(size - 1) : std::string("none")) + ") in this run",
+               ""}));
+          return false;
+        }
+      }
+    }
     return true;
   }
 
@@ -519,18 +587,10 @@ class PipelineRun {
       fc.stop();
       return nullptr;
     }
-    std::optional<Key> now;
-    for (const NodeRuntime& n : nodes_)
-      if (n.is_source && !n.source_done && n.next_timestamp && (!now || *n.next_timestamp < *now))
-        now = *n.next_timestamp;
-    const bool limit_reached = options_.max_frames && next_index_ >= *options_.max_frames;
+    const std::optional<Key> now = earliest_announced();
     FrameState* f = pool_->acquire(next_index_++);
-    if (!now || limit_reached) {
-      flushed_ = true;
-      for (size_t i = 0; i < nodes_.size(); ++i)
-        if (nodes_[i].is_source) f->watermarks[i] = kForever;
-      return f;
-    }
+    if (!now || (options_.max_frames && f->index >= *options_.max_frames)) return flush_step(f);
+    if (options_.live) return live_step(f, *now);
     if (options_.realtime) {
       if (!replay_origin_) replay_origin_ = std::pair{Clock::now(), *now};
       std::this_thread::sleep_until(replay_origin_->first + std::chrono::nanoseconds(*now - replay_origin_->second));
@@ -539,6 +599,52 @@ class PipelineRun {
       NodeRuntime& n = nodes_[i];
       if (!n.is_source) continue;
       if (!n.source_done && n.next_timestamp == now) call_source(i, *f);
+      f->watermarks[i] = n.source_done || !n.next_timestamp ? kForever : *n.next_timestamp - 1;
+    }
+    return f;
+  }
+
+  // The earliest timestamp a running source announced; nullopt once every source has ended.
+  std::optional<Key> earliest_announced() const {
+    std::optional<Key> first;
+    for (const NodeRuntime& n : nodes_)
+      if (n.is_source && !n.source_done && n.next_timestamp && (!first || *n.next_timestamp < *first))
+        first = *n.next_timestamp;
+    return first;
+  }
+
+  // The last step: it carries the sources' end, so that what waits for later packets resolves.
+  FrameState* flush_step(FrameState* f) {
+    flushed_ = true;
+    for (size_t i = 0; i < nodes_.size(); ++i)
+      if (nodes_[i].is_source) f->watermarks[i] = kForever;
+    return f;
+  }
+
+  // Live: the sources keep their own pace on the wall clock and never wait for the graph. The
+  // ticker runs when the graph has room for a step (the limiter); every call that came due since
+  // the last step is made now, and the step carries the newest `live_buffer` calls of each
+  // source: older ones are dropped and counted, as a camera driver overwrites frames nobody read.
+  FrameState* live_step(FrameState* f, Key first) {
+    if (!replay_origin_) replay_origin_ = std::pair{Clock::now(), first};
+    const auto [origin_wall, origin_key] = *replay_origin_;
+    Key now = origin_key + std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - origin_wall).count();
+    if (first > now) {
+      std::this_thread::sleep_until(origin_wall + std::chrono::nanoseconds(first - origin_key));
+      now = first;
+    }
+    for (size_t i = 0; i < nodes_.size(); ++i) {
+      NodeRuntime& n = nodes_[i];
+      if (!n.is_source) continue;
+      while (!n.source_done && n.next_timestamp && *n.next_timestamp <= now &&
+             !stopping_.load(std::memory_order_acquire))
+        call_source(i, *f);
+      for (auto& call : n.live_pending)
+        for (auto& [slot, packet] : call) {
+          f->slots[slot].push_back(std::move(packet));
+          f->produced.store(true, std::memory_order_relaxed);
+        }
+      n.live_pending.clear();
       f->watermarks[i] = n.source_done || !n.next_timestamp ? kForever : *n.next_timestamp - 1;
     }
     return f;
@@ -592,14 +698,31 @@ class PipelineRun {
       // A timed source's streams each count their own packets: with a 200 Hz IMU beside 20 Hz
       // images, image k is frame k of the image stream, not the k-th call of the source.
       ctx.finish_frame();
-      for (size_t k = 0; k < n.call_outputs.size(); ++k) {
-        Packet& p = n.call_outputs[k];
-        if (p.empty()) continue;
-        f.slots[n.output_offset + k].push_back(p.with_frame(n.port_packets[k]++, p.timestamp_ns()));
-        p = Packet{};
-        f.produced.store(true, std::memory_order_relaxed);
+      if (options_.live) {
+        // Held until the step is complete; frame indices count dropped calls too, so a gap shows.
+        std::vector<std::pair<size_t, Packet>> call;
+        for (size_t k = 0; k < n.call_outputs.size(); ++k) {
+          Packet& p = n.call_outputs[k];
+          if (p.empty()) continue;
+          call.emplace_back(n.output_offset + k, p.with_frame(n.port_packets[k]++, p.timestamp_ns()));
+          p = Packet{};
+        }
+        n.live_pending.push_back(std::move(call));
+        if (n.live_pending.size() > live_buffer_) {
+          n.live_pending.pop_front();
+          ++n.live_dropped;
+        }
+      } else {
+        for (size_t k = 0; k < n.call_outputs.size(); ++k) {
+          Packet& p = n.call_outputs[k];
+          if (p.empty()) continue;
+          f.slots[n.output_offset + k].push_back(p.with_frame(n.port_packets[k]++, p.timestamp_ns()));
+          p = Packet{};
+          f.produced.store(true, std::memory_order_relaxed);
+        }
       }
       ++n.packets_emitted;
+      ++n.live_calls;
       announce(i, f.index);
       return;
     }
@@ -1006,6 +1129,15 @@ class PipelineRun {
   // when a queue overflowed. Each non-zero problem also becomes a line of the run's warnings.
   void add_stream_counts(const NodeRuntime& n, Metrics& m) {
     const Contract& contract = n.entry->info.contract;
+    if (options_.live && n.is_source) {
+      m.values["live_dropped_count"] = static_cast<double>(n.live_dropped);
+      if (n.live_dropped > 0)
+        stream_warnings_.push_back("node '" + n.decl->id + "': " + std::to_string(n.live_dropped) + " of " +
+                                   std::to_string(n.live_calls) +
+                                   " calls dropped: the pipeline did not keep up with the live source (a step "
+                                   "carries its newest " + std::to_string(live_buffer_) +
+                                   (live_buffer_ == 1 ? " call" : " calls") + "; raise it with --live-buffer)");
+    }
     for (size_t k = 0; k < contract.inputs.size(); ++k) {
       if (n.input_connections[k].empty()) continue;
       std::uint64_t matched = 0, unmatched = 0, dropped = 0;
@@ -1102,7 +1234,8 @@ class PipelineRun {
 
   std::uint64_t next_index_ = 0;  // ticker only
   bool flushed_ = false;          // ticker only: the sources' end went out
-  std::optional<std::pair<Clock::time_point, Key>> replay_origin_;  // ticker only, --realtime
+  std::optional<std::pair<Clock::time_point, Key>> replay_origin_;  // ticker only, --realtime / --live
+  size_t live_buffer_ = 1;
   std::atomic<int> sources_remaining_{0};
   std::atomic<std::uint64_t> frames_done_{0};
   std::atomic<bool> stopping_{false};

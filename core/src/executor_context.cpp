@@ -1,5 +1,6 @@
 #include "executor_context.hpp"
 
+#include <algorithm>
 #include <sstream>
 #include <utility>
 
@@ -22,9 +23,46 @@ void StageOpenContext::log(LogLevel level, std::string_view message) const {
   log_for_node(node_id_, nullptr, level, message);
 }
 
+void StageOpenContext::set_output_size(std::string_view port, size_t size) const {
+  const auto& outputs = contract_->outputs;
+  const auto it = std::find_if(outputs.begin(), outputs.end(), [&](const PortSpec& p) { return p.name == port; });
+  if (it == outputs.end())
+    VP_THROW("node '" << node_id_ << "' set the size of output '" << port << "', which its contract does not declare");
+  if (!it->array)
+    VP_THROW("node '" << node_id_ << "' set the size of output '" << port << "', which is not an array");
+  sizes_.resize(outputs.size());
+  sizes_[static_cast<size_t>(it - outputs.begin())] = size;
+}
+
+std::vector<std::optional<size_t>> StageOpenContext::output_sizes() const {
+  std::vector<std::optional<size_t>> sizes = sizes_;
+  sizes.resize(contract_->outputs.size());
+  for (size_t k = 0; k < sizes.size(); ++k)
+    if (contract_->outputs[k].array && !sizes[k])
+      VP_THROW("node '" << node_id_ << "' did not say how many elements its array output '"
+                        << contract_->outputs[k].name << "' has (open() must call set_output_size)");
+  return sizes;
+}
+
 StageProcessContext::StageProcessContext(std::string node_id, const Contract& contract,
                                          std::vector<const std::atomic<bool>*> stop_flags)
-    : node_id_(std::move(node_id)), contract_(&contract), stop_flags_(std::move(stop_flags)) {}
+    : node_id_(std::move(node_id)), contract_(&contract), stop_flags_(std::move(stop_flags)) {
+  std::vector<size_t> first, count;
+  for (const PortSpec& p : contract.outputs) {
+    first.push_back(first.empty() ? 0 : first.back() + count.back());
+    count.push_back(p.array ? 0 : 1);
+  }
+  set_output_layout(std::move(first), std::move(count), std::vector<std::optional<size_t>>(contract.outputs.size()));
+}
+
+void StageProcessContext::set_output_layout(std::vector<size_t> first, std::vector<size_t> count,
+                                            std::vector<std::optional<size_t>> sizes) {
+  first_ = std::move(first);
+  count_ = std::move(count);
+  sizes_ = std::move(sizes);
+  slot_count_ = 0;
+  for (size_t k = 0; k < first_.size(); ++k) slot_count_ = std::max(slot_count_, first_[k] + count_[k]);
+}
 
 int StageProcessContext::input_index(std::string_view port) const {
   for (size_t i = 0; i < contract_->inputs.size(); ++i)
@@ -49,7 +87,7 @@ void StageProcessContext::begin_frame(std::uint64_t frame_index, std::int64_t ti
 
 bool StageProcessContext::finish_frame() {
   bool any = false;
-  for (size_t i = 0; i < contract_->outputs.size(); ++i) {
+  for (size_t i = 0; i < slot_count_; ++i) {
     Packet& slot = outputs_[i];
     if (slot.empty()) continue;
     if (ended_stream_) {
@@ -63,7 +101,7 @@ bool StageProcessContext::finish_frame() {
 }
 
 void StageProcessContext::abandon_frame() {
-  for (size_t i = 0; i < contract_->outputs.size(); ++i) outputs_[i] = Packet{};
+  for (size_t i = 0; i < slot_count_; ++i) outputs_[i] = Packet{};
 }
 
 int StageProcessContext::checked_input_index(std::string_view port) const {
@@ -103,13 +141,17 @@ std::string StageProcessContext::declared_outputs() const {
   return names.str();
 }
 
-void StageProcessContext::emit(std::string_view port, Packet packet) {
+size_t StageProcessContext::checked_output(std::string_view port, bool array, const Packet& packet) const {
   const int i = output_index(port);
   if (i < 0)
     VP_THROW("node '" << node_id_ << "' emitted on output port '" << port
                       << "', which its contract does not declare (outputs: " << declared_outputs()
                       << ")");
   const PortSpec& spec = contract_->outputs[static_cast<size_t>(i)];
+  if (spec.array != array)
+    VP_THROW("node '" << node_id_ << "' emitted on output port '" << port << "' with "
+                      << (array ? "emit_at(), but the port is not an array: use emit()"
+                                : "emit(), but the port is an array: use emit_at(port, element, packet)"));
   if (packet.empty())
     VP_THROW("node '" << node_id_ << "' emitted an empty packet on output port '" << port << "'");
   // Connections were type-checked against the contract; a packet of another type would reach a
@@ -117,11 +159,33 @@ void StageProcessContext::emit(std::string_view port, Packet packet) {
   if (spec.type != kAnyPacketType && packet.type() != spec.type)
     VP_THROW("node '" << node_id_ << "' emitted a '" << packet.type() << "' packet on output port '"
                       << port << "', which is declared as '" << spec.type << "'");
-  Packet& slot = outputs_[i];
-  if (!slot.empty())
+  return static_cast<size_t>(i);
+}
+
+void StageProcessContext::put_in_slot(size_t slot, std::string_view port, Packet packet) {
+  Packet& target = outputs_[slot];
+  if (!target.empty())
     VP_THROW("node '" << node_id_ << "' emitted twice on output port '" << port << "' in frame "
                       << frame_index_ << "; a port carries one packet per frame");
-  slot = std::move(packet);
+  target = std::move(packet);
+}
+
+void StageProcessContext::emit(std::string_view port, Packet packet) {
+  const size_t k = checked_output(port, false, packet);
+  put_in_slot(first_[k], port, std::move(packet));
+}
+
+void StageProcessContext::emit_at(std::string_view port, size_t index, Packet packet) {
+  const size_t k = checked_output(port, true, packet);
+  if (!sizes_[k])
+    VP_THROW("node '" << node_id_ << "' emitted on array output '" << port
+                      << "' before saying its size (open() must call set_output_size)");
+  if (index >= *sizes_[k])
+    VP_THROW("node '" << node_id_ << "' emitted on element " << index << " of output '" << port << "', which has "
+                      << *sizes_[k] << " element" << (*sizes_[k] == 1 ? "" : "s") << " (set in open())");
+  if (index >= count_[k]) return;  // nobody reads this element
+  const std::string element = std::string(port) + "." + std::to_string(index);
+  put_in_slot(first_[k] + index, element, std::move(packet));
 }
 
 void StageProcessContext::set_timestamp_ns(std::int64_t timestamp_ns) {

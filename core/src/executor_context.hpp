@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -21,15 +22,22 @@ void log_for_node(const std::string& node_id, const std::uint64_t* frame_index, 
 
 class StageOpenContext final : public OpenContext {
  public:
-  StageOpenContext(std::string node_id, std::filesystem::path output_dir)
-      : node_id_(std::move(node_id)), output_dir_(std::move(output_dir)) {}
+  StageOpenContext(std::string node_id, std::filesystem::path output_dir, const Contract& contract)
+      : node_id_(std::move(node_id)), output_dir_(std::move(output_dir)), contract_(&contract) {}
   const std::string& node_id() const override { return node_id_; }
   const std::filesystem::path& output_dir() const override { return output_dir_; }
   void log(LogLevel level, std::string_view message) const override;
+  void set_output_size(std::string_view port, size_t size) const override;
+
+  // After open(): per contract output, the array size the stage set (nullopt: not an array, or
+  // never set). Throws naming the first array output open() did not size.
+  std::vector<std::optional<size_t>> output_sizes() const;
 
  private:
   std::string node_id_;
   std::filesystem::path output_dir_;
+  const Contract* contract_;
+  mutable std::vector<std::optional<size_t>> sizes_;  // open() gets a const context: it only reports
 };
 
 // One per node, reused for every frame: a stage never runs twice at once, so the executor points
@@ -43,6 +51,17 @@ class StageProcessContext final : public ProcessContext {
   // Index of a port in the contract, -1 when the contract has no such port.
   int input_index(std::string_view port) const;
   int output_index(std::string_view port) const;
+
+  // Where each contract output's packets go in the `outputs` given to begin_frame: output k fills
+  // [first[k], first[k] + count[k]); element e of an array output goes to first[k] + e when
+  // e < count[k] (elements nobody reads are not kept). sizes[k]: an array output's size from
+  // open(), which emit_at() checks. By default every output has one slot and arrays none.
+  void set_output_layout(std::vector<size_t> first, std::vector<size_t> count,
+                         std::vector<std::optional<size_t>> sizes);
+  size_t output_slot_count() const { return slot_count_; }
+  size_t output_first_slot(size_t output) const { return first_[output]; }
+  size_t output_slots(size_t output) const { return count_[output]; }
+  size_t output_array_size(size_t output) const { return sizes_[output].value_or(0); }
 
   // Point the context at one call. inputs[i] holds contract input i's packets for the call (none
   // when absent; a `between` input's batch; an array input's packets, one per connection, empty
@@ -64,6 +83,7 @@ class StageProcessContext final : public ProcessContext {
   const Packet* input(std::string_view port) const override;
   std::span<const Packet> packets(std::string_view port) const override;
   void emit(std::string_view port, Packet packet) override;
+  void emit_at(std::string_view port, size_t index, Packet packet) override;
   void set_timestamp_ns(std::int64_t timestamp_ns) override;
   void end_of_stream() override;
   bool stop_requested() const override;
@@ -71,6 +91,10 @@ class StageProcessContext final : public ProcessContext {
 
  private:
   std::string declared_outputs() const;
+  // The contract output `port`, checked: declared, an array or not as `array` says, the packet's
+  // type. Its index.
+  size_t checked_output(std::string_view port, bool array, const Packet& packet) const;
+  void put_in_slot(size_t slot, std::string_view port, Packet packet);
 
   std::string node_id_;
   const Contract* contract_;
@@ -82,6 +106,9 @@ class StageProcessContext final : public ProcessContext {
   const std::span<const Packet>* inputs_ = nullptr;
   Packet* outputs_ = nullptr;
   bool ended_stream_ = false;
+  std::vector<size_t> first_, count_;
+  std::vector<std::optional<size_t>> sizes_;
+  size_t slot_count_ = 0;
 };
 
 }  // namespace visionpipe::core::internal

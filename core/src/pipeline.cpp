@@ -717,17 +717,26 @@ void Loader::parse_inputs(const YAML::Node& inputs, const std::string& file, Nod
         continue;
       }
     }
+    // `node.port`, or `node.port.k` for element k of an array output (a dot, not brackets: `[`
+    // would end a YAML flow list or map such as `inputs: {left: scene.image.0}`).
     const auto parse_source = [&](const YAML::Node& value, SourceLoc at) -> std::optional<InputSource> {
       const std::string text = value.IsScalar() ? value.Scalar() : std::string();
       const size_t dot = text.find('.');
+      const size_t second = dot == std::string::npos ? dot : text.find('.', dot + 1);
+      const std::string element = second == std::string::npos ? std::string() : text.substr(second + 1);
+      const bool whole = !element.empty() && element.size() <= 9 &&
+                         element.find_first_not_of("0123456789") == std::string::npos;
       if (!value.IsScalar() || dot == std::string::npos || dot == 0 || dot + 1 == text.size() ||
-          text.find('.', dot + 1) != std::string::npos) {
+          second == dot + 1 || (second != std::string::npos && !whole)) {
         add(kind::kBadStructure, at, decl.id, port,
-            "input '" + port + "' must be written 'node.port' (e.g. 'camera.image'), a list of them, or "
-            "{from: node.port, policy: ...}; got " + node_kind(value));
+            "input '" + port + "' must be written 'node.port' (e.g. 'camera.image'), 'node.port.k' for element k "
+            "of an array output (e.g. 'scene.image.0'), a list of them, or {from: node.port, policy: ...}; got " +
+                (value.IsScalar() ? "'" + text + "'" : node_kind(value)));
         return std::nullopt;
       }
-      return InputSource{text.substr(0, dot), text.substr(dot + 1), at};
+      InputSource source{text.substr(0, dot), text.substr(dot + 1, second - dot - 1), std::nullopt, at};
+      if (second != std::string::npos) source.from_element = std::stoul(element);
+      return source;
     };
     bool ok = true;
     if (from->IsSequence()) {

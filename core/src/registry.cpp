@@ -201,6 +201,10 @@ struct Registry::Impl {
       auto check_ports = [&](const std::vector<PortSpec>& ports, const char* direction) {
         std::set<std::string> port_names;
         for (const PortSpec& port : ports) {
+          // A pipeline writes `node.port` and `node.port.k`: a dot or space in the name would be read as that.
+          if (port.name.empty() || port.name.find_first_of(". \t") != std::string::npos)
+            problems.push_back("stage '" + s.name + "' declares " + direction + " port '" + port.name +
+                               "': a port name must be non-empty, without dots or spaces");
           if (!port_names.insert(port.name).second)
             problems.push_back("stage '" + s.name + "' declares " + direction + " port '" +
                                port.name + "' twice");

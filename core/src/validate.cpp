@@ -103,6 +103,7 @@ class Validator {
     edges_.assign(nodes_.size(), {});
     policies_.assign(nodes_.size(), {});
     output_types_.assign(nodes_.size(), {});
+    sources_.assign(nodes_.size(), {});
     for (size_t i = 0; i < nodes_.size(); ++i) check_node(i);
     check_has_source();
     check_timing();
@@ -201,6 +202,19 @@ class Validator {
     }
   }
 
+  // `image3` for an array output `image` that replaced numbered ports: that output, and `source`
+  // rewritten to element 3. Null otherwise.
+  static const PortSpec* numbered_alias(const std::vector<PortSpec>& outputs, InputSource& source) {
+    const std::string& name = source.from_port;
+    const size_t digits = name.find_last_not_of("0123456789") + 1;
+    if (digits == 0 || digits == name.size() || name.size() - digits > 9) return nullptr;
+    const PortSpec* output = find_port(outputs, name.substr(0, digits));
+    if (!output || !output->array || !output->numbered_aliases) return nullptr;
+    source.from_element = std::stoul(name.substr(digits));
+    source.from_port = output->name;
+    return output;
+  }
+
   // The producer of one connection: exists, has the port, of a compatible type. Its type, or null.
   const std::string* check_source(size_t i, const std::string& port, const InputSource& source, const PortSpec* input) {
     const NodeDecl& node = *nodes_[i];
@@ -219,7 +233,9 @@ class Validator {
     const StageEntry* from_entry = from.stage.empty() ? nullptr : registry_.find_stage(from.stage);
     if (!from_entry) return nullptr;  // its unknown stage is reported at the producer
     const auto& outputs = from_entry->info.contract.outputs;
+    InputSource resolved = source;
     const PortSpec* output = find_port(outputs, source.from_port);
+    if (!output && !source.from_element) output = numbered_alias(outputs, resolved);
     if (!output) {
       add(kind::kUnknownPort, source.loc, node.id, port,
           with_suggestion("node '" + from.id + "' (" + from.stage + ") has no output '" + source.from_port +
@@ -227,6 +243,23 @@ class Validator {
                           nearest_name(source.from_port, port_names(outputs))));
       return nullptr;
     }
+    const std::string written = from.id + "." + source.from_port;
+    if (resolved.from_element && !source.from_element) {
+      warn(kind::kDeprecated, source.loc, node.id, port,
+           deprecation_message("output", written, from.id + "." + resolved.from_port + "." +
+                                                      std::to_string(*resolved.from_element)));
+    } else if (output->array && !source.from_element) {
+      add(kind::kUnknownPort, source.loc, node.id, port,
+          "output '" + written + "' is an array (its size is known when the run starts): connect one "
+          "element, e.g. '" + written + ".0'");
+      return nullptr;
+    } else if (!output->array && source.from_element) {
+      add(kind::kUnknownPort, source.loc, node.id, port,
+          "output '" + written + "' is not an array: write '" + written + "' without ." +
+              std::to_string(*source.from_element));
+      return nullptr;
+    }
+    sources_[i][port].push_back(std::move(resolved));
     // "any" on either side cannot be checked before the run.
     if (input && input->type != output->type && input->type != kAnyPacketType && output->type != kAnyPacketType) {
       add(kind::kTypeMismatch, source.loc, node.id, port,
@@ -483,9 +516,9 @@ class Validator {
       resolved.loc = node.loc;
       for (const auto& [port, binding] : node.inputs) {
         const Matching& m = policies_[i].at(port);
-        for (const InputSource& source : binding.sources)
-          resolved.inputs.push_back({port, position[index_.at(source.from_node)], source.from_port, m.policy,
-                                     m.queue_capacity});
+        for (const InputSource& source : sources_[i].at(port))
+          resolved.inputs.push_back({port, position[index_.at(source.from_node)], source.from_port,
+                                     source.from_element, m.policy, m.queue_capacity});
       }
       out.nodes.push_back(std::move(resolved));
     }
@@ -507,6 +540,8 @@ class Validator {
   };
   std::vector<std::map<std::string, Matching>> policies_;          // per node, per connected input
   std::vector<std::map<std::string, std::string>> output_types_;  // per node, per input: its producer's type
+  // Per node, per input: its connections with old numbered port names resolved to elements.
+  std::vector<std::map<std::string, std::vector<InputSource>>> sources_;
   bool timed_ = false;
 
   std::vector<const NodeDecl*> nodes_;  // unique ids, file order

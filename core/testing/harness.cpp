@@ -98,8 +98,8 @@ struct StageHarness::Impl {
   std::atomic<bool> stop_requested{false};  // what ProcessContext::stop_requested() reports
   std::vector<std::string> parameter_warnings;
   std::vector<std::vector<Packet>> queued;    // per contract input, for the next frame
-  std::vector<std::vector<Packet>> produced;  // per contract output, every frame's packet
-  std::vector<Packet> frame_outputs;          // per contract output, scratch for one frame
+  std::vector<std::vector<Packet>> produced;  // per output slot, every frame's packet
+  std::vector<Packet> frame_outputs;          // per output slot, scratch for one frame
   std::unique_ptr<core::internal::StageProcessContext> context;
   std::unique_ptr<core::internal::StageOpenContext> open_context;  // kept until close(), as in a run
   std::shared_ptr<Stage> stage;
@@ -299,9 +299,20 @@ bool StageHarness::run_frame() {
                                   << frame << ")");
   }
   if (!h.opened) {
-    h.open_context = std::make_unique<core::internal::StageOpenContext>(h.node_id, h.options.output_dir);
+    h.open_context = std::make_unique<core::internal::StageOpenContext>(h.node_id, h.options.output_dir, contract);
     h.call_stage("open", std::nullopt, [&] { h.stage->open(*h.open_context); });
     h.opened = true;
+    // Every element of an array output is kept (a run keeps those the pipeline reads).
+    std::vector<std::optional<size_t>> sizes;
+    h.call_stage("open", std::nullopt, [&] { sizes = h.open_context->output_sizes(); });
+    std::vector<size_t> first, count;
+    for (size_t k = 0; k < contract.outputs.size(); ++k) {
+      first.push_back(k == 0 ? 0 : first.back() + count.back());
+      count.push_back(contract.outputs[k].array ? *sizes[k] : 1);
+    }
+    h.context->set_output_layout(first, count, sizes);
+    h.produced.assign(h.context->output_slot_count(), {});
+    h.frame_outputs.assign(h.context->output_slot_count(), Packet{});
   }
 
   // A timed source is called only while it announces a next timestamp, as by the replay clock.
@@ -357,13 +368,37 @@ bool StageHarness::run_frame() {
 
 const std::vector<Packet>& StageHarness::outputs(std::string_view port) const {
   const Impl& h = *impl_;
-  const int i = h.output_index(port);
+  // "image.2": element 2 of an array output, as a pipeline writes it.
+  std::string_view name = port;
+  std::optional<size_t> element;
+  if (const size_t dot = port.find('.'); dot != std::string_view::npos) {
+    name = port.substr(0, dot);
+    const std::string digits(port.substr(dot + 1));
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9)
+      VP_THROW("harness: '" << port << "': an element is written 'port.k' with k a whole number");
+    element = std::stoul(digits);
+  }
+  const int i = h.output_index(name);
   if (i < 0) {
     const auto names = core::port_names(h.contract().outputs);
-    VP_THROW("harness: stage " << h.entry->info.name << " has no output '" << port << "' (outputs: "
-                               << core::join_names(names) << ")" << suggestion_for(std::string(port), names));
+    VP_THROW("harness: stage " << h.entry->info.name << " has no output '" << name << "' (outputs: "
+                               << core::join_names(names) << ")" << suggestion_for(std::string(name), names));
   }
-  return h.produced[static_cast<size_t>(i)];
+  const size_t k = static_cast<size_t>(i);
+  const PortSpec& spec = h.contract().outputs[k];
+  if (spec.array != element.has_value())
+    VP_THROW("harness: output '" << name << "' of stage " << h.entry->info.name
+                                 << (spec.array ? " is an array: ask for one element, e.g. '" + std::string(name) + ".0'"
+                                                : " is not an array: ask for '" + std::string(name) + "'"));
+  static const std::vector<Packet> kNone;
+  if (!element) return h.opened ? h.produced[h.context->output_first_slot(k)] : kNone;
+  const size_t size = h.opened ? h.context->output_array_size(k) : 0;
+  if (*element >= size)
+    VP_THROW("harness: output '" << name << "' of stage " << h.entry->info.name << " has " << size
+                                 << " element" << (size == 1 ? "" : "s")
+                                 << (h.opened ? " (set in open())" : " before the first run_frame()") << "; asked for "
+                                 << port);
+  return h.produced[h.context->output_first_slot(k) + *element];
 }
 
 void StageHarness::close() {

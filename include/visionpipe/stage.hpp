@@ -134,8 +134,13 @@ struct PortSpec {
   bool required = true;   // inputs only
   std::string doc;
   InputPolicy policy = {};  // inputs only
-  bool array = false;       // inputs only: takes a list of connections (ctx.packets(port))
+  // Inputs: takes a list of connections (ctx.packets(port)). Outputs: N elements, N set in open()
+  // (OpenContext::set_output_size), written `node.port.k` in a pipeline, emitted with emit_at().
+  bool array = false;
   size_t queue_capacity = 0;  // inputs only; 0 = kDefaultInputQueueCapacity
+  // Array outputs that replaced fixed numbered ports: `node.<name>3` still means `node.<name>[3]`,
+  // with a `deprecated` warning (renames keep the old name for one release).
+  bool numbered_aliases = false;
 };
 
 // Typed port constants, declared once per stage:
@@ -172,12 +177,18 @@ struct AnyInputPort {
   }
 };
 
+// `array`: one port, N elements (N cameras of a rig): the stage says N in open() with
+// ctx.set_output_size(port.name, n) and emits element k with ctx.put_at(port, k, value); a pipeline
+// connects `node.port.k`.
 template <class T>
 struct OutputPort {
   std::string_view name;
   std::string_view doc;
+  bool array = false;
+  bool numbered_aliases = false;
   PortSpec spec() const {
-    return {std::string(name), std::string(PacketTraits<T>::kName), true, std::string(doc)};
+    return {.name = std::string(name), .type = std::string(PacketTraits<T>::kName), .required = true,
+            .doc = std::string(doc), .array = array, .numbered_aliases = numbered_aliases};
   }
 };
 
@@ -242,6 +253,10 @@ class OpenContext {
   virtual const std::string& node_id() const = 0;
   virtual const std::filesystem::path& output_dir() const = 0;
   virtual void log(LogLevel level, std::string_view message) const = 0;
+  // Array outputs only: how many elements this run's port has (a rig's cameras, read from its
+  // file). Must be called in open() for every array output; the run then checks the pipeline's
+  // `node.port.k` against it and emit_at() against it.
+  virtual void set_output_size(std::string_view port, size_t size) const = 0;
 };
 
 // Given to process(): this frame's inputs, and where to put outputs.
@@ -265,6 +280,8 @@ class ProcessContext {
   virtual std::span<const Packet> packets(std::string_view port) const = 0;
   // Put a packet on an output port (stamped with this call's frame index and timestamp).
   virtual void emit(std::string_view port, Packet packet) = 0;
+  // Put a packet on element `index` of an array output (index < the size set in open()).
+  virtual void emit_at(std::string_view port, size_t index, Packet packet) = 0;
   // Sources only: set this packet's timestamp before emitting. A timed source must stamp what its
   // next_timestamp_ns() announced.
   virtual void set_timestamp_ns(std::int64_t timestamp_ns) = 0;
@@ -300,6 +317,10 @@ class ProcessContext {
   template <class T>
   void put_shared(const OutputPort<T>& port, std::shared_ptr<const T> value) {
     emit(port.name, Packet::share(std::move(value)));
+  }
+  template <class T>
+  void put_at(const OutputPort<T>& port, size_t index, T value) {
+    emit_at(port.name, index, Packet::make(std::move(value)));
   }
 };
 

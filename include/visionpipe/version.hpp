@@ -14,7 +14,9 @@ namespace visionpipe {
 // 4: time. PortSpec gained an input policy, arrays and a queue capacity; Contract gained `timed`;
 //    Stage gained next_timestamp_ns(); ProcessContext gained packets(); PacketTypeInfo gained
 //    an interpolation.
-inline constexpr int kApiVersion = 4;
+// 5: output arrays. PortSpec/OutputPort gained `array` for outputs and `numbered_aliases`;
+//    OpenContext gained set_output_size(); ProcessContext gained emit_at().
+inline constexpr int kApiVersion = 5;
 inline constexpr const char* kVersion = "0.1.0";
 
 }  // namespace visionpipe

@@ -39,12 +39,12 @@ nodes:
       baseline_m: 0.1
       horizontal_fov_deg: 56.145
       image_width_px: 320
-    inputs: {left: scene.image0, right: scene.image1}
+    inputs: {left: scene.image.0, right: scene.image.1}
 
   - id: score
     stage: eval.disparity
     params: {images: both, directory: disparity}
-    inputs: {disparity: match.disparity, ground_truth: scene.disparity0}
+    inputs: {disparity: match.disparity, ground_truth: scene.disparity.0}
 
   - id: save
     stage: io.disparity_writer

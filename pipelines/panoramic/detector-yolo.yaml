@@ -43,8 +43,8 @@ nodes:
       nms_threshold: 0.4
       nms_per_class: false
       max_detections: 20
-    inputs: {image: scene.image0}
+    inputs: {image: scene.image.0}
   - id: evaluate
     stage: eval.detection
     params: {mode: frames, iou: 0.5}
-    inputs: {detections: detector.detections, truth: scene.boxes0}
+    inputs: {detections: detector.detections, truth: scene.boxes.0}

@@ -24,7 +24,7 @@ nodes:
     stage: detect.hsv
     params: {hue: [170, 10], saturation: [150, 255], value: [100, 255], open_kernel_px: 3, close_kernel_px: 3,
              min_area_px: 10, max_regions: 1, label: 2, label_name: head_mark}
-    inputs: {image: scene.image2}
+    inputs: {image: scene.image.2}
   - id: save_mask
     stage: io.image_writer
     params: {directory: head_mark_mask, every: 10}

@@ -13,6 +13,6 @@ extends: coarse-hsv.yaml
 nodes:
   - id: mark
     params: {hue: [50, 75], saturation: [150, 255], value: [80, 255], label: 9, label_name: plate_mark}
-    inputs: {image: scene.image1}
+    inputs: {image: scene.image.1}
   - id: save_mask
     params: {directory: plate_mark_mask}

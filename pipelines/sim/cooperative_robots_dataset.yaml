@@ -14,9 +14,5 @@ nodes:
     params: {directory: cooperative_robots, png_compression: 1}
     inputs:
       truth: scene.truth
-      image0: scene.image0
-      image1: scene.image1
-      image2: scene.image2
-      depth0: scene.depth0
-      depth1: scene.depth1
-      depth2: scene.depth2
+      image: [scene.image.0, scene.image.1, scene.image.2]
+      depth: [scene.depth.0, scene.depth.1, scene.depth.2]

@@ -14,15 +14,6 @@ nodes:
     params: {directory: panoramic_robot, png_compression: 1}
     inputs:
       truth: scene.truth
-      image0: scene.image0
-      image1: scene.image1
-      image2: scene.image2
-      image3: scene.image3
-      image4: scene.image4
-      image5: scene.image5
-      image6: scene.image6
-      image7: scene.image7
-      disparity0: scene.disparity0
-      disparity1: scene.disparity1
-      disparity2: scene.disparity2
-      disparity3: scene.disparity3
+      image: [scene.image.0, scene.image.1, scene.image.2, scene.image.3,
+             scene.image.4, scene.image.5, scene.image.6, scene.image.7]
+      disparity: [scene.disparity.0, scene.disparity.1, scene.disparity.2, scene.disparity.3]

@@ -14,7 +14,5 @@ nodes:
     params: {directory: service_robot, png_compression: 1}
     inputs:
       truth: scene.truth
-      image0: scene.image0
-      image1: scene.image1
-      image2: scene.image2
-      disparity0: scene.disparity0
+      image: [scene.image.0, scene.image.1, scene.image.2]
+      disparity: [scene.disparity.0]

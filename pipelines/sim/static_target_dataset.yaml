@@ -14,8 +14,6 @@ nodes:
     params: {directory: static_target, png_compression: 1}
     inputs:
       truth: scene.truth
-      image0: scene.image0
-      image1: scene.image1
-      depth0: scene.depth0
-      depth1: scene.depth1
-      disparity0: scene.disparity0
+      image: [scene.image.0, scene.image.1]
+      depth: [scene.depth.0, scene.depth.1]
+      disparity: [scene.disparity.0]

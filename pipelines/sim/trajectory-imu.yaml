@@ -20,7 +20,7 @@ nodes:
     params: {init_samples: 1, time_constant_s: 1, initial_yaw_deg: 180}  # the rig starts facing the centre (-x)
     inputs:
       imu: {from: scene.imu, policy: between}
-      at: scene.image0
+      at: scene.image.0
   - id: attitude_error
     stage: eval.trajectory
     params: {alignment: none, output_path: attitude_errors.csv}

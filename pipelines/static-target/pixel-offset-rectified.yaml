@@ -15,7 +15,7 @@ nodes:
   - id: rectify
     stage: stereo.rectify
     params: {calibration: static_target_calibration.yaml, alpha: 0}
-    inputs: {left: scene.image0, right: scene.image1}
+    inputs: {left: scene.image.0, right: scene.image.1}
 
   - id: locate
     inputs: {image: rectify.left}

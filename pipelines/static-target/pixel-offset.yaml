@@ -25,12 +25,12 @@ nodes:
   - id: calibration
     stage: geometry.stereo_calibration
     params: {calibration: static_target_calibration.yaml}
-    inputs: {left: scene.image0, right: scene.image1}
+    inputs: {left: scene.image.0, right: scene.image.1}
 
   # Only the coarse position is needed from the whole-image search; the ROI search refines.
   - id: locate
     params: {refine: none}
-    inputs: {image: scene.image0}
+    inputs: {image: scene.image.0}
 
   - id: locate_right
     stage: detect.hough_circle
@@ -46,18 +46,18 @@ nodes:
       blur_kernel_px: 5
       max_circles: 1
       refine: none
-    inputs: {image: scene.image1}
+    inputs: {image: scene.image.1}
 
   # A window 40 % of the ball's size bigger on every side: room for the coarse search's error.
   - id: roi_left
     stage: detect.roi
     params: {mode: detection, margin: 40, margin_unit: pct}
-    inputs: {image: scene.image0, detections: locate.detections}
+    inputs: {image: scene.image.0, detections: locate.detections}
 
   - id: roi_right
     stage: detect.roi
     params: {mode: detection, margin: 40, margin_unit: pct}
-    inputs: {image: scene.image1, detections: locate_right.detections}
+    inputs: {image: scene.image.1, detections: locate_right.detections}
 
   # Full-resolution Hough inside each ROI, centres refined on the edge, in ROI-local pixels.
   - id: circle_left
@@ -75,12 +75,12 @@ nodes:
       refine: edge_fit
       refine_band_px: 5
       coordinates: roi
-    inputs: {image: scene.image0, roi: roi_left.roi}
+    inputs: {image: scene.image.0, roi: roi_left.roi}
 
   - id: circle_right
     stage: detect.hough_circle
     params: *fine_circle
-    inputs: {image: scene.image1, roi: roi_right.roi}
+    inputs: {image: scene.image.1, roi: roi_right.roi}
 
   # The ball is a 40 mm sphere: correct the perspective shift of its image centres (0.57 mm in Z).
   - id: triangulate

@@ -27,7 +27,7 @@ nodes:
   - id: rectify
     stage: stereo.rectify
     params: {calibration: static_target_calibration.yaml, alpha: 0}
-    inputs: {left: scene.image0, right: scene.image1}
+    inputs: {left: scene.image.0, right: scene.image.1}
 
   # Where the ball is: a coarse Hough search on the left image shrunk 4x (radii 70..130 px at full
   # size: the ball from about 0.55 m to 1 m), in the HSV saturation: the orange ball has the grey
@@ -81,7 +81,7 @@ nodes:
   - id: evaluate
     stage: eval.position
     params: {truth_ids: [0]}
-    inputs: {estimate: triangulate.points, truth: scene.positions0}
+    inputs: {estimate: triangulate.points, truth: scene.positions.0}
 
   - id: errors
     stage: io.metrics_writer

@@ -25,7 +25,7 @@
 //
 //   - id: evaluate
 //     stage: eval.position
-//     inputs: {estimate: triangulate.points, truth: scene.positions0}
+//     inputs: {estimate: triangulate.points, truth: scene.positions.0}
 #pragma once
 
 #include <cstdint>

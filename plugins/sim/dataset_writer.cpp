@@ -1,5 +1,6 @@
 #include "dataset_writer.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <vector>
 
@@ -28,9 +29,7 @@ void DatasetWriter::Params::declare(ParamBinder<Params>& b) {
 Contract DatasetWriter::contract() {
   Contract c;
   c.input(kTruth);
-  for (const auto& p : kImage) c.input(p);
-  for (const auto& p : kDepth) c.input(p);
-  for (const auto& p : kDisparity) c.input(p);
+  c.input(kImage).input(kDepth).input(kDisparity);
   c.metric("frames_count", "count", MetricGoal::kNone, "frames written")
       .metric("files_count", "count", MetricGoal::kNone, "files written")
       .metric("written_mb", "MB", MetricGoal::kNone, "data written (10^6 bytes)");
@@ -56,31 +55,34 @@ void DatasetWriter::process(ProcessContext& ctx) {
     bytes_ += static_cast<double>(bytes.size());
   };
 
-  for (size_t c = 0; c < kMaxCameras; ++c) {
-    const auto image = ctx.get(kImage[c]);
-    const auto depth = ctx.get(kDepth[c]);
+  const auto images = ctx.batch(kImage);
+  const auto depths = ctx.batch(kDepth);
+  for (size_t c = 0; c < std::max(images.size(), depths.size()); ++c) {
+    const auto image = c < images.size() ? images[c] : nullptr;
+    const auto depth = c < depths.size() ? depths[c] : nullptr;
+    const std::string what = std::string(image ? kImage.name : kDepth.name) + "[" + std::to_string(c) + "]";
     if ((image || depth) && c >= rig.cameras.size())
-      VP_THROW("input " << (image ? kImage[c].name : kDepth[c].name) << " has a packet but the scene has only "
-                        << rig.cameras.size() << " camera(s)");
+      VP_THROW("input " << what << " has a packet but the scene has only " << rig.cameras.size() << " camera(s)");
     if (image) {
       std::vector<unsigned char> png;
       if (!cv::imencode(".png", image->mat, png, {cv::IMWRITE_PNG_COMPRESSION, params_.png_compression}))
-        VP_THROW("cannot encode " << kImage[c].name << " of frame " << truth.frame << " as PNG");
+        VP_THROW("cannot encode " << what << " of frame " << truth.frame << " as PNG");
       write(folder_ / "images" / rig.cameras[c].name / frame_name(truth.frame, "png"),
             std::string(png.begin(), png.end()));
     }
     if (depth) {
       if (depth->mat.type() != CV_32FC1)
-        VP_THROW("input " << kDepth[c].name << " must be a CV_32FC1 depth map, got type " << depth->mat.type());
+        VP_THROW("input depth[" << c << "] must be a CV_32FC1 depth map, got type " << depth->mat.type());
       write(folder_ / "depth" / rig.cameras[c].name / frame_name(truth.frame, "pfm"), common::encode_pfm(depth->mat));
     }
   }
-  for (size_t p = 0; p < kMaxPairs; ++p) {
-    const auto disparity = ctx.get(kDisparity[p]);
+  const auto disparities = ctx.batch(kDisparity);
+  for (size_t p = 0; p < disparities.size(); ++p) {
+    const auto& disparity = disparities[p];
     if (!disparity) continue;
     if (p >= rig.pairs.size())
-      VP_THROW("input " << kDisparity[p].name << " has a packet but the scene has only " << rig.pairs.size()
-                        << " stereo pair(s)");
+      VP_THROW("input disparity[" << p << "] has a packet but the scene has only " << rig.pairs.size()
+                                  << " stereo pair(s)");
     const PairCalibration& pair = rig.pairs[p];
     write(folder_ / "disparity" / (pair.left + "_" + pair.right) / frame_name(truth.frame, "pfm"),
           common::encode_pfm(disparity->values));

@@ -4,10 +4,11 @@
 // comparing methods outside visionpipe.
 // Ports (inputs):
 //   truth                  sim.truth  required: names the cameras and pairs, gives the frame number
-//   image0..image7         image      optional, written as PNG
-//   depth0..depth7         image      optional, CV_32FC1 written as PFM
-//   disparity0..disparity3 disparity  optional, written as PFM
-// Connect port k to the scene's port k (same numbering): file names come from the rig in `truth`.
+//   image[]                image      optional, written as PNG
+//   depth[]                image      optional, CV_32FC1 written as PFM
+//   disparity[]            disparity  optional, written as PFM
+// Array inputs: connection k is camera k (pair k for disparity) of the rig in `truth`, which names
+// the files: `image: [scene.image.0, scene.image.1]`.
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe sim.dataset_writer`.
 //
@@ -23,8 +24,8 @@
 //   - id: save
 //     stage: sim.dataset_writer
 //     params: {directory: static_target}
-//     inputs: {truth: scene.truth, image0: scene.image0, image1: scene.image1,
-//              disparity0: scene.disparity0}
+//     inputs: {truth: scene.truth, image: [scene.image.0, scene.image.1],
+//              disparity: [scene.disparity.0]}
 #pragma once
 
 #include <array>
@@ -45,19 +46,10 @@ class DatasetWriter final : public Stage {
   static constexpr std::string_view kSummary = "writes sim.scene frames and ground truth as PNG/PFM/JSON files";
 
   static constexpr InputPort<FrameTruth> kTruth{"truth", "ground truth of the frame (from sim.scene)"};
-  static constexpr std::array<InputPort<Image>, kMaxCameras> kImage{{
-      {"image0", "image of camera 0", false}, {"image1", "image of camera 1", false},
-      {"image2", "image of camera 2", false}, {"image3", "image of camera 3", false},
-      {"image4", "image of camera 4", false}, {"image5", "image of camera 5", false},
-      {"image6", "image of camera 6", false}, {"image7", "image of camera 7", false}}};
-  static constexpr std::array<InputPort<Image>, kMaxCameras> kDepth{{
-      {"depth0", "depth of camera 0", false}, {"depth1", "depth of camera 1", false},
-      {"depth2", "depth of camera 2", false}, {"depth3", "depth of camera 3", false},
-      {"depth4", "depth of camera 4", false}, {"depth5", "depth of camera 5", false},
-      {"depth6", "depth of camera 6", false}, {"depth7", "depth of camera 7", false}}};
-  static constexpr std::array<InputPort<Disparity>, kMaxPairs> kDisparity{{
-      {"disparity0", "disparity of pair 0", false}, {"disparity1", "disparity of pair 1", false},
-      {"disparity2", "disparity of pair 2", false}, {"disparity3", "disparity of pair 3", false}}};
+  static constexpr InputPort<Image> kImage{.name = "image", .doc = "image of camera k", .required = false, .array = true};
+  static constexpr InputPort<Image> kDepth{.name = "depth", .doc = "depth of camera k", .required = false, .array = true};
+  static constexpr InputPort<Disparity> kDisparity{
+      .name = "disparity", .doc = "disparity of stereo pair k", .required = false, .array = true};
 
   struct Params {
     std::string directory = "dataset";

@@ -178,8 +178,6 @@ struct Scene {
   int find_object(const std::string& name) const;
 };
 
-inline constexpr int kMaxCameras = 8;
-inline constexpr int kMaxPairs = 4;
 inline constexpr int kMaxMarks = 15;
 
 // Parse a scene file. Errors: visionpipe::Error "<file>:<line>:<col>: <what>".

@@ -612,14 +612,9 @@ class SceneParser {
     const auto cameras = n["cameras"];
     if (!cameras || !cameras.IsSequence() || cameras.size() == 0)
       r_.fail(cameras ? cameras : n, "rig needs 'cameras', a non-empty list");
-    if (cameras.size() > static_cast<size_t>(kMaxCameras))
-      r_.fail(cameras, "rig has " + std::to_string(cameras.size()) + " cameras; sim.scene supports at most " +
-                           std::to_string(kMaxCameras) + " (ports image0..image7)");
     for (size_t i = 0; i < cameras.size(); ++i) parse_camera(cameras[i], static_cast<int>(i));
     if (const auto pairs = n["stereo_pairs"]) {
       if (!pairs.IsSequence()) r_.fail(pairs, "rig.stereo_pairs must be a list of {left, right}");
-      if (pairs.size() > static_cast<size_t>(kMaxPairs))
-        r_.fail(pairs, "at most " + std::to_string(kMaxPairs) + " stereo pairs (ports disparity0..disparity3)");
       for (size_t i = 0; i < pairs.size(); ++i) parse_pair(pairs[i], "rig.stereo_pairs[" + std::to_string(i) + "]");
     }
   }

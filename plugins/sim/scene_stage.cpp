@@ -16,11 +16,7 @@ void SceneStage::Params::declare(ParamBinder<Params>& b) {
 
 Contract SceneStage::contract() {
   Contract c;
-  for (const auto& p : kImage) c.output(p);
-  for (const auto& p : kDepth) c.output(p);
-  for (const auto& p : kDisparity) c.output(p);
-  for (const auto& p : kBoxes) c.output(p);
-  for (const auto& p : kPositions) c.output(p);
+  c.output(kImage).output(kDepth).output(kDisparity).output(kBoxes).output(kPositions);
   c.timed_source();
   c.output(kPositionsWorld).output(kPositionsBody).output(kRigPose).output(kImu).output(kEnvironment).output(kTruth);
   c.metric("frames_count", "count", MetricGoal::kNone, "frames rendered")
@@ -40,6 +36,9 @@ void SceneStage::open(const OpenContext& ctx) {
   frames_ = params_.frames > 0 ? params_.frames : scene.frames;
   simulator_ = std::make_unique<Simulator>(std::move(scene), settings, params_.seed);
   const Scene& s = simulator_->scene();
+  for (std::string_view port : {kImage.name, kDepth.name, kBoxes.name, kPositions.name})
+    ctx.set_output_size(port, s.cameras.size());
+  ctx.set_output_size(kDisparity.name, s.pairs.size());
   std::ostringstream os;
   os << "scene '" << (s.name.empty() ? params_.scene : s.name) << "': " << s.cameras.size() << " camera(s), "
      << s.pairs.size() << " stereo pair(s), " << s.objects.size() << " object(s), " << frames_ << " frame(s)";
@@ -96,8 +95,8 @@ void SceneStage::emit_frame(ProcessContext& ctx, int frame) {
     RenderedView& view = f.views[c];
     pixels += view.image.total();
     antialiased += static_cast<size_t>(view.antialiased_pixels);
-    ctx.put(kImage[c], Image{view.image, camera});
-    ctx.put(kDepth[c], Image{view.depth, camera});
+    ctx.put_at(kImage, c, Image{view.image, camera});
+    ctx.put_at(kDepth, c, Image{view.depth, camera});
 
     Detections boxes;
     boxes.camera = camera;
@@ -109,8 +108,8 @@ void SceneStage::emit_frame(ProcessContext& ctx, int frame) {
       positions.ids.push_back(o.id);
       if (o.box[c]) boxes.items.push_back({*o.box[c], 1.0, o.id, o.name});
     }
-    ctx.put(kBoxes[c], std::move(boxes));
-    ctx.put(kPositions[c], std::move(positions));
+    ctx.put_at(kBoxes, c, std::move(boxes));
+    ctx.put_at(kPositions, c, std::move(positions));
   }
   for (size_t p = 0; p < f.disparities.size(); ++p) {
     Disparity d;
@@ -124,7 +123,7 @@ void SceneStage::emit_frame(ProcessContext& ctx, int frame) {
     }
     d.min_disparity = 0;
     d.num_disparities = static_cast<int>(std::ceil(largest)) + 1;
-    ctx.put(kDisparity[p], std::move(d));
+    ctx.put_at(kDisparity, p, std::move(d));
   }
 
   Points3D world, body;

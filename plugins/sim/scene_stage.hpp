@@ -5,17 +5,19 @@
 // parameter). Deterministic: the same scene file and seed give bit-identical outputs on any thread
 // count (and any IEEE-754 machine: pixel maths uses only basic operations, see detmath.hpp).
 //
-// Ports (all outputs). A stage has a fixed set of ports but a rig has N cameras, so ports are
-// numbered by the camera's position in `rig.cameras` (at most 8 cameras, 4 stereo pairs); ports of
-// cameras or pairs the scene does not have never emit, so do not connect them.
-//   image0..image7         image      8-bit BGR (CV_8UC3), or grey (CV_8UC1) for `mono` cameras
-//   depth0..depth7         image      CV_32FC1 z-depth (optical-axis distance) in metres, 0 = no surface
-//   disparity0..disparity3 disparity  per `rig.stereo_pairs` entry: exact f*B/Z of the left view,
+// Ports (all outputs). A rig has N cameras and M stereo pairs, so the per-camera and per-pair
+// ports are arrays: `scene.image.k` is camera k of `rig.cameras`, `scene.disparity.k` pair k of
+// `rig.stereo_pairs`; their sizes are the scene's (known at open; an element the scene does not
+// have is an error naming it). The former fixed ports `image0`..`image7` etc. are accepted for
+// one release as `image.0`..., with a `deprecated` warning.
+//   image.k               image      8-bit BGR (CV_8UC3), or grey (CV_8UC1) for `mono` cameras
+//   depth.k               image      CV_32FC1 z-depth (optical-axis distance) in metres, 0 = no surface
+//   disparity.k           disparity  per `rig.stereo_pairs` entry: exact f*B/Z of the left view,
 //                                     Disparity::kInvalid where no surface; min_disparity 0,
 //                                     num_disparities = ceil(largest disparity) + 1
-//   boxes0..boxes7         detections visible-pixel bounding box of each target (label = object
+//   boxes.k               detections visible-pixel bounding box of each target (label = object
 //                                     index, label_name = object name, score 1)
-//   positions0..positions7 points3d   target origins in camera k's optical frame (ids = object index)
+//   positions.k           points3d   target origins in camera k's optical frame (ids = object index)
 //   positions_world        points3d   target origins in the world frame
 //   positions_body         points3d   target origins in the rig's body frame
 //   rig_pose               transform  body -> world
@@ -59,7 +61,7 @@
 //         frame "imu", else "body"), gyro_bias: [x, y, z] (rad/s), accel_bias: [x, y, z] (m/s^2)}
 //   rig:
 //     pose | trajectory                   body in world (default: identity)
-//     cameras:                            1..8
+//     cameras:                            one or more
 //       - name: left
 //         intrinsics: {fx, fy, cx, cy, width, height}        required, pixels
 //         distortion: {k1, k2, p1, p2, k3}                   optional, OpenCV's model
@@ -105,8 +107,7 @@
 // j / rate_hz (up to the last frame's time) and next_timestamp_ns is the earlier of the next frame
 // and the next sample: a call emits the frame's ports, the imu port, or both when they coincide.
 //
-// Limitations: at most 8 cameras and 4 stereo pairs (the ports); no shadows, reflections or
-// refraction; one directional light; depth is z-depth, not ray length.
+// Limitations: no shadows, reflections or refraction; one directional light; depth is z-depth, not ray length.
 #pragma once
 
 #include <array>
@@ -129,27 +130,13 @@ class SceneStage final : public Stage {
   static constexpr std::string_view kSummary =
       "renders a synthetic scene for a camera rig with exact depth, disparity and target ground truth";
 
-  static constexpr std::array<OutputPort<Image>, kMaxCameras> kImage{{
-      {"image0", "image of camera 0"}, {"image1", "image of camera 1"}, {"image2", "image of camera 2"},
-      {"image3", "image of camera 3"}, {"image4", "image of camera 4"}, {"image5", "image of camera 5"},
-      {"image6", "image of camera 6"}, {"image7", "image of camera 7"}}};
-  static constexpr std::array<OutputPort<Image>, kMaxCameras> kDepth{{
-      {"depth0", "z-depth of camera 0 (CV_32F, m, 0 = none)"}, {"depth1", "z-depth of camera 1"},
-      {"depth2", "z-depth of camera 2"}, {"depth3", "z-depth of camera 3"}, {"depth4", "z-depth of camera 4"},
-      {"depth5", "z-depth of camera 5"}, {"depth6", "z-depth of camera 6"}, {"depth7", "z-depth of camera 7"}}};
-  static constexpr std::array<OutputPort<Disparity>, kMaxPairs> kDisparity{{
-      {"disparity0", "exact disparity of stereo pair 0 (left view)"}, {"disparity1", "exact disparity of stereo pair 1"},
-      {"disparity2", "exact disparity of stereo pair 2"}, {"disparity3", "exact disparity of stereo pair 3"}}};
-  static constexpr std::array<OutputPort<Detections>, kMaxCameras> kBoxes{{
-      {"boxes0", "visible target boxes in camera 0"}, {"boxes1", "visible target boxes in camera 1"},
-      {"boxes2", "visible target boxes in camera 2"}, {"boxes3", "visible target boxes in camera 3"},
-      {"boxes4", "visible target boxes in camera 4"}, {"boxes5", "visible target boxes in camera 5"},
-      {"boxes6", "visible target boxes in camera 6"}, {"boxes7", "visible target boxes in camera 7"}}};
-  static constexpr std::array<OutputPort<Points3D>, kMaxCameras> kPositions{{
-      {"positions0", "target positions in camera 0's optical frame"}, {"positions1", "target positions, camera 1"},
-      {"positions2", "target positions, camera 2"}, {"positions3", "target positions, camera 3"},
-      {"positions4", "target positions, camera 4"}, {"positions5", "target positions, camera 5"},
-      {"positions6", "target positions, camera 6"}, {"positions7", "target positions, camera 7"}}};
+  // One element per camera (in `rig.cameras` order) or per stereo pair (in `rig.stereo_pairs`
+  // order). `scene.image0` (the former fixed ports) still means `scene.image.0`, with a warning.
+  static constexpr OutputPort<Image> kImage{"image", "image of camera k", true, true};
+  static constexpr OutputPort<Image> kDepth{"depth", "z-depth of camera k (CV_32F, m, 0 = none)", true, true};
+  static constexpr OutputPort<Disparity> kDisparity{"disparity", "exact disparity of stereo pair k (left view)", true, true};
+  static constexpr OutputPort<Detections> kBoxes{"boxes", "visible target boxes in camera k", true, true};
+  static constexpr OutputPort<Points3D> kPositions{"positions", "target positions in camera k's optical frame", true, true};
   static constexpr OutputPort<Points3D> kPositionsWorld{"positions_world", "target positions in the world frame"};
   static constexpr OutputPort<Points3D> kPositionsBody{"positions_body", "target positions in the body frame"};
   static constexpr OutputPort<RigidTransform> kRigPose{"rig_pose", "rig pose, body -> world"};

@@ -61,6 +61,7 @@ class NullOpenContext final : public visionpipe::OpenContext {
   const std::string& node_id() const override { return id_; }
   const fs::path& output_dir() const override { return dir_; }
   void log(visionpipe::LogLevel, std::string_view) const override {}
+  void set_output_size(std::string_view, size_t) const override {}
 
  private:
   std::string id_ = "bench";

@@ -5,7 +5,7 @@
 // pixel-offset-rectified}.yaml exactly as
 // written — parsed, validated and run by the executor — except its `scene` node: the frames of
 // share/scenes/static_target.yaml are rendered ONCE (with the scene node's own antialias and
-// samples) and a host stage replays them (image0, image1, positions0, the ports sim.scene has), so
+// samples) and a host stage replays them (image[0], image[1], positions[0], as sim.scene's arrays), so
 // the ~3 s of ray casting per frame is not timed. One frame in flight at a time, so the wall time
 // per frame is the latency of one localisation.
 // Counters (per frame):
@@ -64,16 +64,19 @@ Rendered g_frames;
 
 class Replay final : public visionpipe::Stage {
  public:
-  static constexpr visionpipe::OutputPort<Image> kLeft{"image0", "left image"};
-  static constexpr visionpipe::OutputPort<Image> kRight{"image1", "right image"};
-  static constexpr visionpipe::OutputPort<Points3D> kTruth{"positions0", "target positions, left camera"};
+  static constexpr visionpipe::OutputPort<Image> kImage{"image", "left and right image", true};
+  static constexpr visionpipe::OutputPort<Points3D> kTruth{"positions", "target positions, left camera", true};
+  void open(const visionpipe::OpenContext& ctx) override {
+    ctx.set_output_size(kImage.name, 2);
+    ctx.set_output_size(kTruth.name, 1);
+  }
   void process(ProcessContext& ctx) override {
     const std::uint64_t k = ctx.frame_index();
     if (k >= g_frames.left.size()) return ctx.end_of_stream();
     ctx.set_timestamp_ns(static_cast<std::int64_t>(k * 1e9 / g_frames.fps));
-    ctx.put_shared(kLeft, g_frames.left[k]);
-    ctx.put_shared(kRight, g_frames.right[k]);
-    ctx.put_shared(kTruth, g_frames.truth[k]);
+    ctx.emit_at(kImage.name, 0, visionpipe::Packet::share(g_frames.left[k]));
+    ctx.emit_at(kImage.name, 1, visionpipe::Packet::share(g_frames.right[k]));
+    ctx.emit_at(kTruth.name, 0, visionpipe::Packet::share(g_frames.truth[k]));
   }
 };
 
@@ -84,7 +87,7 @@ core::Registry& registry() {
     visionpipe::StageInfo info;
     info.name = "bench.replay";
     info.summary = "replays pre-rendered static-target frames";
-    info.contract = visionpipe::Contract{}.output(Replay::kLeft).output(Replay::kRight).output(Replay::kTruth);
+    info.contract = visionpipe::Contract{}.output(Replay::kImage).output(Replay::kTruth);
     info.create = [](const visionpipe::ParamValues&) { return std::make_unique<Replay>(); };
     reg->add_stage(std::move(info));
     for (const auto& e : reg->errors()) std::cerr << "plugin load error: " << e.message << "\n";

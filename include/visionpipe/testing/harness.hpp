@@ -62,7 +62,8 @@ class StageHarness {
   }
   // Run one frame with the queued inputs. Returns false when a source signalled end of stream.
   bool run_frame();
-  // Everything an output port produced so far, one entry per frame that emitted on it.
+  // Everything an output port produced so far, one entry per frame that emitted on it. An array
+  // output's element k is "port.k" (every element the stage sized in open() is kept).
   const std::vector<Packet>& outputs(std::string_view port) const;
   template <class T>
   std::vector<std::shared_ptr<const T>> outputs_as(std::string_view port) const {

@@ -358,6 +358,20 @@ TEST_F(CliTest, RunStopsAfterFrames) {
   EXPECT_EQ(lines_of(read_text(out / "per_frame.csv")).size(), 4u);
 }
 
+// --live and --realtime pace timed sources; a frame-by-frame pipeline is refused before anything runs.
+TEST_F(CliTest, RunLiveOrRealtimeNeedsTimedSources) {
+  for (const char* flag : {"--live", "--realtime"}) {
+    const fs::path out = scratch() / "never";
+    const auto r = vp({"run", data("small.yaml"), flag, "--output", out.string()});
+    EXPECT_EQ(r.exit_code, 1) << show(r);
+    EXPECT_THAT(r.err, HasSubstr(std::string(flag) + " paces timed sources, and no source of"));
+    EXPECT_FALSE(fs::exists(out));
+  }
+  const auto zero = vp({"run", data("small.yaml"), "--live", "--live-buffer", "0"});
+  EXPECT_NE(zero.exit_code, 0) << show(zero);
+  EXPECT_THAT(zero.err, HasSubstr("--live-buffer"));
+}
+
 TEST_F(CliTest, RunWritesATrace) {
   const fs::path trace = scratch() / "trace.json";
   const auto r = vp({"run", data("small.yaml"), "--output", (scratch() / "out").string(), "--trace",

@@ -8,13 +8,17 @@
 // what each call received.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
+#include <tuple>
 #include <cmath>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <visionpipe/core/executor.hpp>
@@ -103,6 +107,47 @@ class FrameSource final : public visionpipe::Stage {
     if (ctx.frame_index() >= 5) return ctx.end_of_stream();
     ctx.put(ListSource::kOut, ImuSample{});
   }
+};
+
+// A timed source with an output array: element k of call t carries t + 1000 k (ms). `size` < 0:
+// open() never says the size; `emit_beyond` emits one element past it.
+class RigSource final : public visionpipe::Stage {
+ public:
+  static constexpr visionpipe::OutputPort<ImuSample> kView{"view", "one per camera", true, true};
+  RigSource(int size, bool emit_beyond) : size_(size), emit_beyond_(emit_beyond) {}
+  void open(const visionpipe::OpenContext& ctx) override {
+    if (size_ >= 0) ctx.set_output_size(kView.name, static_cast<size_t>(size_));
+  }
+  std::optional<std::int64_t> next_timestamp_ns() override {
+    return calls_ < 3 ? std::optional<std::int64_t>(calls_ * 10 * kMs) : std::nullopt;
+  }
+  void process(ProcessContext& ctx) override {
+    const std::int64_t t = calls_++ * 10 * kMs;
+    ctx.set_timestamp_ns(t);
+    for (int k = 0; k < size_ + (emit_beyond_ ? 1 : 0); ++k) {
+      ImuSample sample;
+      sample.angular_velocity = {static_cast<double>(t / kMs + 1000 * k), 0, 0};
+      ctx.put_at(kView, static_cast<size_t>(k), sample);
+    }
+  }
+
+ private:
+  int size_;
+  bool emit_beyond_;
+  std::int64_t calls_ = 0;
+};
+
+// Sleeps on every call: a consumer slower than its source.
+class SlowSink final : public visionpipe::Stage {
+ public:
+  static constexpr visionpipe::InputPort<ImuSample> kIn{"in", "anything"};
+  void process(ProcessContext& ctx) override {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const std::lock_guard lock(mutex);
+    stamps.push_back(ctx.timestamp_ns());
+  }
+  static inline std::mutex mutex;
+  static inline std::vector<std::int64_t> stamps;
 };
 
 // Writes down every call: "t=<ms> trigger=[..] follow=[..]" with the ms carried by each packet.
@@ -194,10 +239,9 @@ class StreamsTest : public ::testing::Test {
     return core::validate_pipeline(core::load_pipeline_string(yaml, "streams.yaml"), registry_);
   }
 
-  core::RunResult run(const std::string& yaml, int threads = 2) {
+  core::RunResult run(const std::string& yaml, int threads = 2, core::RunOptions options = {}) {
     const core::ValidationResult v = validate(yaml);
     EXPECT_TRUE(v.ok()) << core::format_diagnostics(v.diagnostics);
-    core::RunOptions options;
     options.threads = threads;
     {
       std::lock_guard lock(g_calls.mutex);
@@ -620,6 +664,108 @@ nodes:
   EXPECT_EQ(r.frames, 5u);
   EXPECT_EQ(calls("rec").size(), 5u);
   EXPECT_EQ(metric(r, "rec", "first_matched_count"), 5);
+}
+
+// Output arrays: `node.port[k]` reads element k; sizes come from open(), checked when the run
+// starts; the former numbered names still work, with a warning.
+TEST_F(StreamsTest, OutputArrayElementsReachTheirConsumers) {
+  registry_.add_stage(host_stage("host.rig", Contract{}.output(RigSource::kView).timed_source(),
+                                 [] { return std::make_unique<RigSource>(3, false); }));
+  recorder("host.rec", "rec", {port("first"), port("last")});
+  recorder("host.rec2", "rec2", {port("views")});
+  const std::string yaml = R"(
+nodes:
+  - {id: rig, stage: host.rig}
+  - {id: rec, stage: host.rec, inputs: {first: rig.view.0, last: rig.view.2}}
+  - {id: rec2, stage: host.rec2, inputs: {views: rig.view1}}
+)";
+  const auto v = validate(yaml);
+  EXPECT_TRUE(has_diagnostic(v, "deprecated", "output 'rig.view1' is deprecated: use 'rig.view.1'"))
+      << core::format_diagnostics(v.diagnostics);
+  const auto lines = run_deterministic(yaml, "rec");
+  EXPECT_EQ(lines, (std::vector<std::string>{"t=0 first=[0] last=[2000]", "t=10 first=[10] last=[2010]",
+                                             "t=20 first=[20] last=[2020]"}));
+  EXPECT_EQ(calls("rec2"), (std::vector<std::string>{"t=0 views=[1000]", "t=10 views=[1010]", "t=20 views=[1020]"}));
+}
+
+TEST_F(StreamsTest, OutputArrayMistakesAreClearErrors) {
+  for (const auto& [name, size, beyond] : std::vector<std::tuple<std::string, int, bool>>{
+           {"host.rig", 3, false}, {"host.unsized", -1, false}, {"host.overflow", 2, true}}) {
+    registry_.add_stage(host_stage(name, Contract{}.output(RigSource::kView).output(ListSource::kPose).timed_source(),
+                                   [size, beyond] { return std::make_unique<RigSource>(size, beyond); }));
+  }
+  recorder("host.rec", "rec", {port("in")});
+  recorder("host.pose", "pose", {port("in", {}, true, "transform")});
+  const auto whole = validate("nodes:\n  - {id: rig, stage: host.rig}\n  - {id: rec, stage: host.rec, inputs: {in: rig.view}}\n");
+  EXPECT_TRUE(has_diagnostic(whole, "unknown_port", "output 'rig.view' is an array (its size is known when the run starts): connect one element, e.g. 'rig.view.0'"))
+      << core::format_diagnostics(whole.diagnostics);
+  const auto plain = validate("nodes:\n  - {id: rig, stage: host.rig}\n  - {id: pose, stage: host.pose, inputs: {in: rig.pose.0}}\n");
+  EXPECT_TRUE(has_diagnostic(plain, "unknown_port", "output 'rig.pose' is not an array: write 'rig.pose' without .0"))
+      << core::format_diagnostics(plain.diagnostics);
+  const auto syntax = validate("nodes:\n  - {id: rig, stage: host.rig}\n  - {id: rec, stage: host.rec, inputs: {in: rig.view.one}}\n");
+  EXPECT_TRUE(has_diagnostic(syntax, "bad_structure", "'node.port.k' for element k of an array output (e.g. 'scene.image.0'), a list of them, or {from: node.port, policy: ...}; got 'rig.view.one'"))
+      << core::format_diagnostics(syntax.diagnostics);
+  EXPECT_EQ(syntax.diagnostics.front().loc.line, 3) << "the line of the reference";
+
+  core::RunResult r = run("nodes:\n  - {id: rig, stage: host.rig}\n  - {id: rec, stage: host.rec, inputs: {in: rig.view.3}}\n");
+  ASSERT_FALSE(r.ok);
+  EXPECT_EQ(r.failure->node_id, "rec");
+  EXPECT_NE(r.failure->message.find("input 'in' reads rig.view.3, but 'rig' has 3 elements on 'view' (0..2) in this run"),
+            std::string::npos) << r.failure->str();
+  EXPECT_TRUE(calls("rec").empty()) << "stopped before any call";
+  r = run("nodes:\n  - {id: rig, stage: host.unsized}\n  - {id: rec, stage: host.rec, inputs: {in: rig.view.0}}\n");
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.failure->message.find("did not say how many elements its array output 'view' has"), std::string::npos)
+      << r.failure->str();
+  r = run("nodes:\n  - {id: rig, stage: host.overflow}\n  - {id: rec, stage: host.rec, inputs: {in: rig.view.0}}\n");
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.failure->message.find("emitted on element 2 of output 'view', which has 2 elements"), std::string::npos)
+      << r.failure->str();
+}
+
+// --live: a 200 Hz source beside a consumer that needs 20 ms a call. The source never waits: what
+// the pipeline cannot take is dropped and counted, and every call is either delivered or counted.
+TEST_F(StreamsTest, LiveSourcesDropWhatTheConsumerCannotTakeAndCountIt) {
+  source("host.imu", every(5, 0, 300));  // 61 calls
+  registry_.add_stage(host_stage("host.slow", Contract{}.input(SlowSink::kIn),
+                                 [] { return std::make_unique<SlowSink>(); }));
+  const std::string yaml = "nodes:\n  - {id: imu, stage: host.imu}\n  - {id: slow, stage: host.slow, inputs: {in: imu.out}}\n";
+  for (size_t buffer : {size_t{1}, size_t{1000}}) {
+    SlowSink::stamps.clear();
+    core::RunOptions options;
+    options.live = true;
+    options.live_buffer = buffer;
+    const core::RunResult r = run(yaml, 2, options);
+    ASSERT_TRUE(r.ok) << r.failure->str();
+    const double dropped = metric(r, "imu", "live_dropped_count");
+    EXPECT_EQ(static_cast<double>(SlowSink::stamps.size()) + dropped, 61) << "delivered + dropped = every call";
+    EXPECT_TRUE(std::is_sorted(SlowSink::stamps.begin(), SlowSink::stamps.end()));
+    if (buffer == 1) {
+      // 300 ms of input; 20 ms a call: at most ~15 calls plus the few steps in flight fit.
+      EXPECT_GT(dropped, 20);
+      ASSERT_EQ(r.stream_warnings.size(), 1u);
+      EXPECT_NE(r.stream_warnings[0].find("node 'imu': "), std::string::npos);
+      EXPECT_NE(r.stream_warnings[0].find(" of 61 calls dropped: the pipeline did not keep up with the live source"),
+                std::string::npos) << r.stream_warnings[0];
+    } else {
+      EXPECT_EQ(dropped, 0) << "a step may carry every call: none is dropped";
+    }
+  }
+  // Replay (not live) never drops: the clock waits for the pipeline.
+  SlowSink::stamps.clear();
+  const core::RunResult replay = run(yaml);
+  ASSERT_TRUE(replay.ok);
+  EXPECT_EQ(SlowSink::stamps.size(), 61u);
+  EXPECT_TRUE(!replay.metrics.count("imu") || !replay.metrics.at("imu").count("live_dropped_count"));
+  // Live needs timed sources.
+  registry_.add_stage(host_stage("host.frames", Contract{}.output(ListSource::kOut),
+                                 [] { return std::make_unique<FrameSource>(); }));
+  core::RunOptions live;
+  live.live = true;
+  const core::RunResult lockstep =
+      run("nodes:\n  - {id: frames, stage: host.frames}\n  - {id: slow, stage: host.slow, inputs: {in: frames.out}}\n", 2, live);
+  ASSERT_FALSE(lockstep.ok);
+  EXPECT_NE(lockstep.failure->message.find("a live run needs timed sources"), std::string::npos) << lockstep.failure->str();
 }
 
 }  // namespace

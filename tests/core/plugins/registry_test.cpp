@@ -13,6 +13,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include "visionpipe/core/registry.hpp"
 #include "visionpipe/visionpipe.hpp"
 
@@ -352,6 +354,20 @@ TEST(Registry, HostStages) {
               HasSubstr("stage 'host.typo' input port 'in' has unknown packet type 'imgae'"));
   EXPECT_FALSE(has_stage(registry, "host.typo"));
   EXPECT_EQ(registry.stage_names(), std::vector<std::string>{"host.sink"});
+}
+
+// Pipelines write `node.port` and `node.port.k`: a port name with a dot could not be connected.
+TEST(Registry, PortNamesWithDotsOrSpacesAreRefused) {
+  Registry registry;
+  for (const char* name : {"left.image", "left image", ""}) {
+    visionpipe::StageInfo info = host_stage(std::string("host.port") + std::to_string(std::strlen(name)));
+    info.contract.inputs[0].name = name;
+    registry.add_stage(std::move(info));
+  }
+  ASSERT_EQ(registry.errors().size(), 3u) << all_errors(registry);
+  EXPECT_THAT(registry.errors()[0].message,
+              HasSubstr("declares input port 'left.image': a port name must be non-empty, without dots or spaces"));
+  EXPECT_TRUE(registry.stage_names().empty());
 }
 
 TEST(Registry, PluginStageClashingWithAHostStageIsRefused) {

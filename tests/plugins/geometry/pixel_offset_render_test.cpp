@@ -106,7 +106,7 @@ TEST(PixelOffsetRendered, BallWithinTheExplainedBound) {
   int frames = 0;
   while (scene.run_frame()) {
     const size_t k = static_cast<size_t>(frames++);
-    const Packet left = scene.outputs("image0").at(k), right = scene.outputs("image1").at(k);
+    const Packet left = scene.outputs("image.0").at(k), right = scene.outputs("image.1").at(k);
     const auto chain = [&](visionpipe::testing::StageHarness& coarse, visionpipe::testing::StageHarness& roi,
                            visionpipe::testing::StageHarness& fine, const Packet& image) {
       coarse.push("image", image);
@@ -128,7 +128,7 @@ TEST(PixelOffsetRendered, BallWithinTheExplainedBound) {
       triangulate->push("geometry", geometry);
       triangulate->run_frame();
     }
-    const auto truth = scene.outputs_as<Points3D>("positions0").at(k);
+    const auto truth = scene.outputs_as<Points3D>("positions.0").at(k);
     ASSERT_EQ(truth->ids.at(0), 0);  // the ball
     const cv::Point3d ball = truth->points.at(0);
     const auto estimate = corrected.outputs_as<Points3D>("points").at(k);

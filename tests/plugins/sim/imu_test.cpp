@@ -145,7 +145,7 @@ TEST(SimImu, SceneStageEmitsTheImuAtItsOwnRate) {
   const auto& imu = h.outputs("imu");
   ASSERT_EQ(imu.size(), 21u);
   for (size_t j = 0; j < imu.size(); ++j) EXPECT_EQ(imu[j].timestamp_ns(), static_cast<std::int64_t>(j) * 5'000'000);
-  const auto& images = h.outputs("image0");
+  const auto& images = h.outputs("image.0");
   ASSERT_EQ(images.size(), 3u);
   EXPECT_EQ(images[2].timestamp_ns(), 100'000'000);
   EXPECT_EQ(h.outputs("rig_pose").size(), 3u);

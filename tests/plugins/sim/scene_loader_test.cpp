@@ -88,9 +88,10 @@ INSTANTIATE_TEST_SUITE_P(
                  "    - {name: r, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}, pose: {position: [0, -0.1, 0]}}\n"
                  "  stereo_pairs: [{left: r, right: l}]\n",
                  "bad.yaml:5:18:", "the right camera is not to the right of the left one"},
-        BadScene{"too many cameras",
+        // No camera limit any more (sim.scene's ports are arrays): a ninth camera is checked like any.
+        BadScene{"ninth camera without intrinsics",
                  "rig:\n  cameras: [{name: a}, {name: b}, {name: c}, {name: d}, {name: e}, {name: f}, {name: g}, {name: h}, {name: i}]\n",
-                 "bad.yaml:2:12:", "at most 8"}),
+                 "bad.yaml:2:13:", "intrinsics"}),
     [](const ::testing::TestParamInfo<BadScene>& info) {
       std::string name = info.param.what;
       for (char& ch : name)

@@ -35,26 +35,26 @@ TEST(SceneStage, EmitsEveryOutputPerFrameAndEnds) {
   int frames = 0;
   while (h.run_frame()) ++frames;
   EXPECT_EQ(frames, 3) << "the scene's frames";
-  const auto images = h.outputs_as<Image>("image1");
+  const auto images = h.outputs_as<Image>("image.1");
   ASSERT_EQ(images.size(), 3u);
   EXPECT_EQ(images[0]->camera, "right");
   EXPECT_EQ(images[0]->mat.type(), CV_8UC3);
   EXPECT_EQ(images[0]->mat.size(), cv::Size(96, 72));
-  const auto depth = h.outputs_as<Image>("depth0");
+  const auto depth = h.outputs_as<Image>("depth.0");
   ASSERT_EQ(depth.size(), 3u);
   EXPECT_EQ(depth[0]->mat.type(), CV_32FC1);
   // Frame 2: the ball (centre 1.2 m ahead, 0.05 m right of the left camera) seen at its centre pixel.
   const int centre_u = static_cast<int>(std::lround(47.5 + 200 * 0.05 / 1.2));
   EXPECT_NEAR(depth[2]->mat.at<float>(35, centre_u), 1.1, 0.002) << "front of the ball at 1.2 - 0.1 m";
-  const auto disparity = h.outputs_as<Disparity>("disparity0");
+  const auto disparity = h.outputs_as<Disparity>("disparity.0");
   ASSERT_EQ(disparity.size(), 3u);
   EXPECT_EQ(disparity[0]->camera, "left");
   EXPECT_NEAR(disparity[0]->values.at<float>(35, 47), 200 * 0.1 / depth[0]->mat.at<float>(35, 47), 1e-4);
   EXPECT_GE(disparity[0]->num_disparities, 200 * 0.1 / 0.9);
-  const auto boxes = h.outputs_as<Detections>("boxes0");
+  const auto boxes = h.outputs_as<Detections>("boxes.0");
   ASSERT_EQ(boxes[0]->items.size(), 1u) << "the wall is not a target";
   EXPECT_EQ(boxes[0]->items[0].label_name, "ball");
-  const auto positions = h.outputs_as<Points3D>("positions0");
+  const auto positions = h.outputs_as<Points3D>("positions.0");
   EXPECT_EQ(positions[1]->frame, "left");
   EXPECT_NEAR(positions[1]->points[0].z, 1.1, 1e-12);
   EXPECT_NEAR(positions[1]->points[0].x, 0.05, 1e-12) << "the left camera sits at body y = +0.05";
@@ -63,8 +63,11 @@ TEST(SceneStage, EmitsEveryOutputPerFrameAndEnds) {
   EXPECT_NEAR(h.outputs_as<ImuSample>("imu")[0]->linear_acceleration[2], 9.80665, 1e-9);
   EXPECT_NEAR(h.outputs_as<Metrics>("environment")[0]->values.at("pressure_pa"), 101325 + 9806.65, 1e-6);
   EXPECT_EQ(h.outputs_as<sim::FrameTruth>("truth")[2]->frame, 2u);
-  EXPECT_TRUE(h.outputs("image2").empty()) << "ports beyond the rig's cameras never emit";
-  EXPECT_EQ(h.outputs("image1")[1].timestamp_ns(), 40'000'000) << "frame 1 at 25 fps";
+  // Two cameras, one pair: the arrays have the scene's sizes (set in open).
+  EXPECT_NE(vp_test::error_of([&] { h.outputs("image.2"); }).find("has 2 elements (set in open())"), std::string::npos);
+  EXPECT_NE(vp_test::error_of([&] { h.outputs("disparity.1"); }).find("has 1 element (set in open())"), std::string::npos);
+  EXPECT_NE(vp_test::error_of([&] { h.outputs("image"); }).find("is an array: ask for one element"), std::string::npos);
+  EXPECT_EQ(h.outputs("image.1")[1].timestamp_ns(), 40'000'000) << "frame 1 at 25 fps";
   h.close();
   const Metrics m = h.metrics();
   EXPECT_EQ(m.values.at("frames_count"), 3);
@@ -104,16 +107,46 @@ TEST(SceneStage, FullSizeStaticTargetFrame) {
                                    "/share/scenes/static_target.yaml, frames: 1}\n",
                                dir.path());
   ASSERT_TRUE(h.run_frame());
-  const auto left = h.outputs_as<Image>("image0");
+  const auto left = h.outputs_as<Image>("image.0");
   ASSERT_EQ(left.size(), 1u);
   EXPECT_EQ(left[0]->mat.size(), cv::Size(2448, 2048));
-  const auto boxes = h.outputs_as<Detections>("boxes1");
+  const auto boxes = h.outputs_as<Detections>("boxes.1");
   ASSERT_FALSE(boxes[0]->items.empty());
   EXPECT_EQ(boxes[0]->items[0].label_name, "ball");
   // The 40 mm ball 0.7 m ahead and 151.25 mm to the left of the right camera: its horizontal extent
   // is f (tan(theta + alpha) - tan(theta - alpha)), about 204 px.
   const double theta = std::atan(0.15125 / 0.7), alpha = std::asin(0.02 / std::hypot(0.7, 0.15125));
   EXPECT_NEAR(boxes[0]->items[0].box.width, 3478.26 * (std::tan(theta + alpha) - std::tan(theta - alpha)), 1.01);
+}
+
+// No camera limit: a ring of 12 cameras, 30 degrees apart, around a ball 1 m ahead of camera 0;
+// every camera is one element of each per-camera array.
+TEST(SceneStage, ARingOfTwelveCamerasIsTwelveElements) {
+  ScratchDir dir;
+  std::string scene = "frames: 1\nrig:\n  cameras:\n";
+  for (int k = 0; k < 12; ++k)
+    scene += "    - {name: cam" + std::to_string(k) +
+             ", intrinsics: {fx: 40, fy: 40, cx: 15.5, cy: 11.5, width: 32, height: 24}, pose: {position: [0, 0, 0], yaw_deg: " +
+             std::to_string(30 * k) + "}}\n";
+  scene += "objects:\n  - {name: ball, type: sphere, radius: 0.1, pose: {position: [1, 0, 0]}}\n";
+  vp_test::write_text(dir / "ring.yaml", scene);
+  auto h = vp_test::make_stage("stage: sim.scene\nparams: {scene: ring.yaml}\n", dir.path());
+  ASSERT_TRUE(h.run_frame());
+  for (int k = 0; k < 12; ++k) {
+    const std::string element = "." + std::to_string(k);
+    ASSERT_EQ(h.outputs("image" + element).size(), 1u) << k;
+    EXPECT_EQ(h.outputs_as<Image>("image" + element)[0]->camera, "cam" + std::to_string(k));
+    const auto boxes = h.outputs_as<Detections>("boxes" + element)[0];
+    EXPECT_EQ(boxes->items.size(), k == 0 ? 1u : 0u) << "only camera 0 faces the ball; camera " << k;
+    // The ball's centre in camera k's optical frame: x right, z forward, at yaw 30k degrees.
+    const cv::Point3d p = h.outputs_as<Points3D>("positions" + element)[0]->points[0];
+    const double yaw = 30.0 * k * M_PI / 180;
+    EXPECT_NEAR(p.z, std::cos(yaw), 1e-9) << k;
+    EXPECT_NEAR(p.x, std::sin(yaw), 1e-9) << k;
+  }
+  EXPECT_NE(vp_test::error_of([&] { h.outputs("image.12"); }).find("has 12 elements"), std::string::npos);
+  EXPECT_NE(vp_test::error_of([&] { h.outputs("disparity.0"); }).find("has 0 elements"), std::string::npos)
+      << "no stereo pairs";
 }
 
 TEST(DatasetWriter, WritesImagesPfmAndJson) {
@@ -123,10 +156,10 @@ TEST(DatasetWriter, WritesImagesPfmAndJson) {
   while (scene.run_frame()) {
     const size_t f = scene.frames_run() - 1;
     writer.push("truth", scene.outputs("truth")[f]);
-    writer.push("image0", scene.outputs("image0")[f]);
-    writer.push("image1", scene.outputs("image1")[f]);
-    writer.push("depth0", scene.outputs("depth0")[f]);
-    writer.push("disparity0", scene.outputs("disparity0")[f]);
+    writer.push("image", scene.outputs("image.0")[f]);
+    writer.push("image", scene.outputs("image.1")[f]);
+    writer.push("depth", scene.outputs("depth.0")[f]);
+    writer.push("disparity", scene.outputs("disparity.0")[f]);
     ASSERT_TRUE(writer.run_frame());
   }
   writer.close();
@@ -134,16 +167,16 @@ TEST(DatasetWriter, WritesImagesPfmAndJson) {
   EXPECT_EQ(vp_test::entries(root), (std::vector<std::string>{"dataset.json", "depth", "disparity", "images", "truth"}));
   EXPECT_EQ(vp_test::entries(root / "images" / "left"), (std::vector<std::string>{"000000.png", "000001.png", "000002.png"}));
   const cv::Mat png = cv::imread((root / "images" / "right" / "000001.png").string(), cv::IMREAD_UNCHANGED);
-  const auto& image = scene.outputs_as<Image>("image1")[1]->mat;
+  const auto& image = scene.outputs_as<Image>("image.1")[1]->mat;
   ASSERT_EQ(png.size(), image.size());
   EXPECT_EQ(cv::norm(png, image, cv::NORM_INF), 0.0) << "PNG is lossless";
   const cv::Mat disparity = visionpipe::common::read_pfm(root / "disparity" / "left_right" / "000002.pfm");
-  const auto& expected = scene.outputs_as<Disparity>("disparity0")[2]->values;
+  const auto& expected = scene.outputs_as<Disparity>("disparity.0")[2]->values;
   ASSERT_EQ(disparity.size(), expected.size());
   EXPECT_EQ(std::memcmp(disparity.data, expected.data, expected.total() * sizeof(float)), 0) << "PFM keeps every bit";
   const cv::Mat depth_cv = cv::imread((root / "depth" / "left" / "000000.pfm").string(), cv::IMREAD_UNCHANGED);
   ASSERT_FALSE(depth_cv.empty()) << "OpenCV reads our PFM";
-  EXPECT_EQ(cv::norm(depth_cv, scene.outputs_as<Image>("depth0")[0]->mat, cv::NORM_INF), 0.0) << "same orientation";
+  EXPECT_EQ(cv::norm(depth_cv, scene.outputs_as<Image>("depth.0")[0]->mat, cv::NORM_INF), 0.0) << "same orientation";
 
   const auto calibration = nlohmann::json::parse(vp_test::read_text(root / "dataset.json"));
   EXPECT_EQ(calibration["frames"], 3);
@@ -163,9 +196,9 @@ TEST(DatasetWriter, RefusesInputsTheRigDoesNotHave) {
   ASSERT_TRUE(scene.run_frame());
   auto writer = vp_test::make_stage("stage: sim.dataset_writer\nparams: {directory: data}\n", dir.path());
   writer.push("truth", scene.outputs("truth")[0]);
-  writer.push("image5", scene.outputs("image0")[0]);
+  for (int k = 0; k < 3; ++k) writer.push("image", scene.outputs("image.0")[0]);  // connections 0, 1, 2
   const std::string message = vp_test::error_of([&] { writer.run_frame(); });
-  EXPECT_NE(message.find("image5 has a packet but the scene has only 2 camera(s)"), std::string::npos) << message;
+  EXPECT_NE(message.find("image[2] has a packet but the scene has only 2 camera(s)"), std::string::npos) << message;
 }
 
 }  // namespace

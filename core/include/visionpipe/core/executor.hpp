@@ -44,6 +44,12 @@ struct RunOptions {
   std::filesystem::path output_dir = ".";
   std::optional<std::filesystem::path> trace_file;   // Chrome Trace Event JSON
   bool realtime = false;  // timed pipelines: pace the replay at the recorded rate
+  // Timed pipelines, as if the sources were live (cameras, sensors): paced like realtime, but a
+  // source never waits for the graph. Each step carries the newest `live_buffer` calls of every
+  // source that came due since the previous step; older ones are dropped and counted per source
+  // (metric live_dropped_count, and a run warning).
+  bool live = false;
+  size_t live_buffer = 1;
   std::function<void(std::uint64_t frames_done)> on_frame_done;  // progress (any thread)
   const std::atomic<bool>* stop = nullptr;           // set to stop the run (e.g. from SIGINT)
 };

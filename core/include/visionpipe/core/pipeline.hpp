@@ -46,11 +46,13 @@ struct ParamSetting {
 struct InputSource {
   std::string from_node;
   std::string from_port;
+  std::optional<size_t> from_element;  // `node.port.k`: element k of an array output
   SourceLoc loc;  // the "node.port" value
 };
 
 // One input port's connection(s), as written:
 //   port: node.out                      one producer
+//   port: node.out[2]                   element 2 of an array output
 //   port: [a.out, b.out]                an array input's producers, in order
 //   port: {from: node.out, policy: nearest, tolerance_ms: 5, queue: 64}   with overrides
 struct InputBinding {

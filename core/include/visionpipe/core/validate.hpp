@@ -27,6 +27,7 @@ struct ResolvedInput {
                           // in the order written)
   size_t from_node = 0;   // index into ValidatedPipeline::nodes
   std::string from_port;  // output port of that node
+  std::optional<size_t> from_element;  // element of an array output
   InputPolicy policy;     // the contract's, or the pipeline's override
   size_t queue_capacity = kDefaultInputQueueCapacity;
 };

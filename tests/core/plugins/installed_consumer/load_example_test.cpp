@@ -32,6 +32,9 @@ class OneFrameContext final : public visionpipe::ProcessContext {
   void emit(std::string_view port, visionpipe::Packet packet) override {
     outputs[std::string(port)] = std::move(packet);
   }
+  void emit_at(std::string_view port, size_t index, visionpipe::Packet packet) override {
+    outputs[std::string(port) + "[" + std::to_string(index) + "]"] = std::move(packet);
+  }
   void set_timestamp_ns(std::int64_t) override {}
   void end_of_stream() override {}
   bool stop_requested() const override { return false; }

@@ -31,7 +31,7 @@ std::string run(const ScratchDir& dir, const std::string& truth_input) {
                       "  - {id: estimated, stage: sim.scene, params: {scene: estimate.yaml}}\n"
                       "  - {id: true, stage: sim.scene, params: {scene: truth.yaml}}\n"
                       "  - id: evaluate\n    stage: eval.position\n"
-                      "    inputs: {estimate: estimated.positions0, truth: " + truth_input + "}\n");
+                      "    inputs: {estimate: estimated.positions.0, truth: " + truth_input + "}\n");
   const std::string command = std::string(VISIONPIPE_CLI) + " run " + (dir / "p.yaml").string() + " --output " +
                               (dir / "out").string() + " --plugin-path " + VISIONPIPE_PLUGIN_DIR + " > " +
                               (dir / "log").string() + " 2>&1 < /dev/null";
@@ -49,7 +49,7 @@ TEST(EvalPositionPipeline, TruthIsMatchedByTimestampWithinTheTolerance) {
   ScratchDir dir;
   vp_test::write_text(dir / "estimate.yaml", moving_ball_scene(20));
   vp_test::write_text(dir / "truth.yaml", moving_ball_scene(50));
-  const std::string log = run(dir, "{from: true.positions0, policy: nearest, tolerance_ms: 1}");
+  const std::string log = run(dir, "{from: true.positions.0, policy: nearest, tolerance_ms: 1}");
   const auto m = nlohmann::json::parse(vp_test::read_text(dir / "out" / "metrics.json"))["evaluate"];
   EXPECT_EQ(m["truth_matched_count"], 11);
   EXPECT_EQ(m["truth_unmatched_count"], 10);
@@ -65,7 +65,7 @@ TEST(EvalPositionPipeline, NearestTiesGoToTheEarlierTruth) {
   ScratchDir dir;
   vp_test::write_text(dir / "estimate.yaml", moving_ball_scene(20));
   vp_test::write_text(dir / "truth.yaml", moving_ball_scene(50));
-  run(dir, "{from: true.positions0, policy: nearest, tolerance_ms: 10}");
+  run(dir, "{from: true.positions.0, policy: nearest, tolerance_ms: 10}");
   const auto m = nlohmann::json::parse(vp_test::read_text(dir / "out" / "metrics.json"))["evaluate"];
   EXPECT_EQ(m["truth_matched_count"], 21);
   EXPECT_EQ(m["truth_unmatched_count"], 0);
