@@ -7,6 +7,10 @@
 #include <csignal>
 #include <cstring>
 #include <iostream>
+#include <algorithm>
+#include <functional>
+#include <map>
+#include <vector>
 #include <sstream>
 
 #include "cli.hpp"
@@ -44,16 +48,44 @@ std::string to_dot(const core::ValidatedPipeline& pipeline) {
   os << "  rankdir=LR;\n";
   os << "  node [shape=box, style=rounded, fontname=\"Helvetica\"];\n";
   os << "  edge [fontname=\"Helvetica\", fontsize=10];\n";
-  for (const auto& node : pipeline.nodes) {
-    const Contract& contract = node.stage->info.contract;
-    // Sources point into the graph, sinks close it: the shapes tell them apart from filters.
-    std::string shape;
-    if (contract.is_source()) shape = ", shape=invhouse, style=\"\"";
-    else if (contract.outputs.empty()) shape = ", shape=house, style=\"\"";
-    // "\n" inside a DOT label is a line break; written as the two characters backslash and n.
-    os << "  " << quoted(node.id) << " [label=\"" << escaped(node.id) << "\\n"
-       << escaped(node.stage->info.name) << "\"" << shape << "];\n";
+  // Subgraph instances ("pair0/match": instance pair0) are clusters, nested ones inside theirs.
+  std::map<std::string, std::vector<size_t>> members;  // instance prefix ("" = top level) -> nodes
+  std::map<std::string, std::vector<std::string>> children;
+  for (size_t i = 0; i < pipeline.nodes.size(); ++i) {
+    const std::string& id = pipeline.nodes[i].id;
+    const size_t slash = id.rfind('/');
+    const std::string prefix = slash == std::string::npos ? std::string() : id.substr(0, slash);
+    members[prefix].push_back(i);
+    for (std::string p = prefix; !p.empty();) {
+      const size_t up = p.rfind('/');
+      const std::string parent = up == std::string::npos ? std::string() : p.substr(0, up);
+      auto& list = children[parent];
+      if (std::find(list.begin(), list.end(), p) != list.end()) break;
+      list.push_back(p);
+      p = parent;
+    }
   }
+  const std::function<void(const std::string&, const std::string&)> emit = [&](const std::string& prefix,
+                                                                               const std::string& indent) {
+    for (size_t i : members[prefix]) {
+      const auto& node = pipeline.nodes[i];
+      const Contract& contract = node.stage->info.contract;
+      // Sources point into the graph, sinks close it: the shapes tell them apart from filters.
+      std::string shape;
+      if (contract.is_source()) shape = ", shape=invhouse, style=\"\"";
+      else if (contract.outputs.empty()) shape = ", shape=house, style=\"\"";
+      // "\n" inside a DOT label is a line break; written as the two characters backslash and n.
+      os << indent << quoted(node.id) << " [label=\"" << escaped(node.id) << "\\n"
+         << escaped(node.stage->info.name) << "\"" << shape << "];\n";
+    }
+    for (const std::string& child : children[prefix]) {
+      os << indent << "subgraph " << quoted("cluster_" + child) << " {\n"
+         << indent << "  label=" << quoted(child) << "; style=dashed;\n";
+      emit(child, indent + "  ");
+      os << indent << "}\n";
+    }
+  };
+  emit("", "  ");
   for (const auto& node : pipeline.nodes) {
     for (const auto& in : node.inputs) {
       // Matching other than exact is drawn on the edge, dashed: the edge does not trigger calls.

@@ -89,6 +89,16 @@ json pipeline_schema(const core::Registry& registry) {
         {"stage", {{"type", "string"}, {"enum", stage_names},
                    {"description", "registry name of the stage (`visionpipe describe STAGE`); may be "
                                    "left out when overriding a node of the base file"}}},
+        {"subgraph", {{"type", "string"},
+                      {"description", "a subgraph file (relative to this file) instead of a stage: the node "
+                                      "becomes its nodes, ids prefixed '<id>/'"}}},
+        {"for_each", {{"type", "array"},
+                      {"minItems", 1},
+                      {"description", "one subgraph instance per entry (<id>0, <id>1, ...), each adding params "
+                                      "and inputs"},
+                      {"items", {{"type", "object"},
+                                 {"additionalProperties", false},
+                                 {"properties", {{"params", {{"type", "object"}}}, {"inputs", {{"type", "object"}}}}}}}}},
         {"params", {{"type", "object"}, {"description", "parameter values of the stage"}}},
         {"inputs", {{"type", "object"},
                     {"description", "input port -> producer 'node.port'"},

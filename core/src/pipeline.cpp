@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string_view>
 #include <system_error>
@@ -16,6 +17,8 @@
 #include <utility>
 
 #include <yaml-cpp/eventhandler.h>
+
+#include "subgraph.hpp"
 
 namespace visionpipe::core {
 
@@ -284,6 +287,7 @@ class Loader {
   }
 
   void apply_overrides(PipelineDoc& doc, const std::vector<std::string>& overrides);
+  void expand_subgraphs(PipelineDoc& doc);
 
   static bool read_text(const fs::path& file, std::string& text, std::string& error) {
     std::error_code ec;
@@ -334,6 +338,8 @@ class Loader {
   void parse_params(const YAML::Node& params, const std::string& file, const fs::path& base_dir,
                     NodeDecl& decl);
   void parse_inputs(const YAML::Node& inputs, const std::string& file, NodeDecl& decl);
+  void parse_for_each(const YAML::Node& list, const std::string& file, const fs::path& base_dir, NodeDecl& decl);
+  std::optional<internal::SubgraphDef> load_subgraph(const NodeDecl& node);
   void apply_removals(const YAML::Node& remove, const std::string& file, PipelineDoc& doc);
   void merge_node(WrittenNode written, PipelineDoc& doc, std::unordered_map<std::string, size_t>& position);
   // Suggestions search every candidate; past the diagnostics anyone is shown, they are skipped.
@@ -402,6 +408,12 @@ PipelineDoc Loader::parse_document(const std::string& text, const std::string& f
     return doc;
   }
 
+  if (root["subgraph"]) {
+    add(kind::kSubgraph, loc_of(file, root.Mark()), "", "subgraph",
+        "'" + file + "' is a subgraph file (it declares 'subgraph:'): a pipeline uses it in a node "
+        "(`subgraph: " + fs::path(file).filename().string() + "`); it is not run or validated by itself");
+    return doc;
+  }
   static const std::vector<std::string> kTopKeys = {"name", "description", "extends", "remove", "nodes"};
   std::map<std::string, std::pair<YAML::Node, YAML::Node>> fields;  // key -> (key node, value)
   for (const auto& entry : root) {
@@ -552,7 +564,7 @@ std::optional<WrittenNode> Loader::parse_node(const YAML::Node& node, SourceLoc 
         "a node must be a mapping with id, stage, params, inputs; got " + node_kind(node));
     return std::nullopt;
   }
-  static const std::vector<std::string> kNodeFields = {"id", "stage", "params", "inputs"};
+  static const std::vector<std::string> kNodeFields = {"id", "stage", "params", "inputs", "subgraph", "for_each"};
   std::map<std::string, std::pair<YAML::Node, YAML::Node>> fields;
   struct Pending {
     const char* kind;
@@ -566,7 +578,7 @@ std::optional<WrittenNode> Loader::parse_node(const YAML::Node& node, SourceLoc 
     const SourceLoc key_loc = loc_of(file, entry.first.Mark());
     if (std::find(kNodeFields.begin(), kNodeFields.end(), key) == kNodeFields.end()) {
       pending.push_back({kind::kUnknownKey, key, key_loc,
-                         with_suggestion("unknown node field '" + key + "' (expected id, stage, params, inputs)",
+                         with_suggestion("unknown node field '" + key + "' (expected id, stage, params, inputs, subgraph, for_each)",
                                          nearest_name(key, kNodeFields))});
       continue;
     }
@@ -612,9 +624,227 @@ std::optional<WrittenNode> Loader::parse_node(const YAML::Node& node, SourceLoc 
         written.has_stage = true;
     }
   }
+  if (auto it = fields.find("subgraph"); it != fields.end()) {
+    written.stage_written = true;  // a subgraph stands where a stage would
+    const YAML::Node& value = it->second.second;
+    decl.subgraph_loc = loc_of(file, value.Mark());
+    if (fields.count("stage")) {
+      add(kind::kBadStructure, decl.subgraph_loc, decl.id, "subgraph",
+          "a node has a 'stage' or a 'subgraph', not both");
+    } else if (scalar_string(value, file, decl.id, "subgraph", decl.subgraph)) {
+      if (decl.subgraph.empty()) add(kind::kBadStructure, decl.subgraph_loc, decl.id, "subgraph", "'subgraph' must name a file");
+      decl.subgraph_base_dir = base_dir;
+    }
+  }
+  // Checked once merged: a file that extends another may give an inherited subgraph node new instances.
+  if (auto it = fields.find("for_each"); it != fields.end()) parse_for_each(it->second.second, file, base_dir, decl);
   if (auto it = fields.find("params"); it != fields.end()) parse_params(it->second.second, file, base_dir, decl);
   if (auto it = fields.find("inputs"); it != fields.end()) parse_inputs(it->second.second, file, decl);
   return written;
+}
+
+void Loader::parse_for_each(const YAML::Node& list, const std::string& file, const fs::path& base_dir,
+                            NodeDecl& decl) {
+  if (!list.IsSequence() || list.size() == 0) {
+    add(kind::kBadStructure, loc_of(file, list.Mark()), decl.id, "for_each",
+        "'for_each' must be a non-empty list of {params, inputs}, one per instance; got " + node_kind(list));
+    return;
+  }
+  for (const auto& item : list) {
+    NodeDecl entry;
+    entry.id = decl.id + std::to_string(decl.for_each.size());
+    const SourceLoc at = loc_of(file, item.Mark());
+    if (!item.IsMap()) {
+      add(kind::kBadStructure, at, entry.id, "for_each",
+          "a 'for_each' entry must be a mapping {params: ..., inputs: ...}; got " + node_kind(item));
+    } else {
+      for (const auto& field : item) {
+        const std::string key = field.first.IsScalar() ? field.first.Scalar() : std::string();
+        if (key == "params") {
+          parse_params(field.second, file, base_dir, entry);
+        } else if (key == "inputs") {
+          parse_inputs(field.second, file, entry);
+        } else {
+          add(kind::kUnknownKey, loc_of(file, field.first.Mark()), entry.id, key,
+              with_suggestion("unknown 'for_each' field '" + key + "' (expected params, inputs)",
+                              nearest_name(key, {"params", "inputs"})));
+        }
+      }
+    }
+    decl.for_each.push_back({at, std::move(entry.params), std::move(entry.inputs)});
+  }
+}
+
+// Replaces every subgraph node by its instances' nodes, then points references to an instance's
+// outputs at the inner ports they name.
+void Loader::expand_subgraphs(PipelineDoc& doc) {
+  for (NodeDecl& n : doc.nodes)
+    if (n.subgraph.empty() && !n.for_each.empty()) {
+      add(kind::kBadStructure, n.for_each.front().loc, n.id, "for_each",
+          "'for_each' makes instances of a subgraph: node '" + n.id + "' needs 'subgraph: file.yaml'" +
+              (n.stage.empty() ? "" : " instead of its stage"));
+      n.for_each.clear();
+    }
+  if (std::none_of(doc.nodes.begin(), doc.nodes.end(), [](const NodeDecl& n) { return !n.subgraph.empty(); })) return;
+  const internal::Report report = [this](const char* k, SourceLoc loc, std::string id, std::string key, std::string msg) {
+    add(k, std::move(loc), std::move(id), std::move(key), std::move(msg));
+  };
+  std::vector<NodeDecl> expanded;
+  std::map<std::string, InputSource> outputs;
+  std::map<std::string, std::string> instances;  // id -> subgraph file
+  std::set<std::string> failed;                   // instances of a subgraph that could not be read
+  for (NodeDecl& node : doc.nodes) {
+    if (node.subgraph.empty()) {
+      expanded.push_back(std::move(node));
+      continue;
+    }
+    const std::optional<internal::SubgraphDef> def = load_subgraph(node);
+    std::vector<std::string> ids;
+    const std::vector<SubgraphInstance> list = internal::subgraph_instances(node, ids);
+    for (size_t k = 0; k < list.size(); ++k) {
+      if (!def) {
+        failed.insert(ids[k]);
+        continue;
+      }
+      instances.emplace(ids[k], def->file);
+      internal::instantiate_subgraph(*def, ids[k], list[k], expanded, outputs, report);
+    }
+  }
+  doc.nodes = std::move(expanded);
+  // What reads an instance that could not be made was reported with it: no second error.
+  for (NodeDecl& n : doc.nodes) {
+    for (auto& [port, binding] : n.inputs)
+      std::erase_if(binding.sources, [&](const InputSource& source) { return failed.count(source.from_node) > 0; });
+    std::erase_if(n.inputs, [](const auto& entry) { return entry.second.sources.empty(); });
+  }
+  internal::resolve_subgraph_outputs(doc.nodes, outputs, instances, report);
+  std::unordered_map<std::string, SourceLoc> seen;
+  for (const NodeDecl& n : doc.nodes)
+    if (auto [it, fresh] = seen.emplace(n.id, n.loc); !fresh)
+      add(kind::kDuplicateId, n.loc, n.id, "id",
+          "node id '" + n.id + "' is used twice: at " + it->second.str() + " and at " + n.loc.str() +
+              " (a subgraph instance's nodes are named '<instance>/<node>')");
+}
+
+std::optional<internal::SubgraphDef> Loader::load_subgraph(const NodeDecl& node) {
+  const fs::path written = node.subgraph;
+  const fs::path absolute = (node.subgraph_base_dir / written).lexically_normal();
+  const std::string display =
+      (written.is_absolute() ? written : (fs::path(node.subgraph_loc.file).parent_path() / written).lexically_normal())
+          .string();
+  const fs::path identity = identity_of(absolute);
+  if (std::find(chain_.begin(), chain_.end(), identity) != chain_.end()) {
+    std::string loop;
+    for (const auto& f : chain_display_) loop += f + " -> ";
+    add(kind::kSubgraph, node.subgraph_loc, node.id, "subgraph", "subgraph loop: " + loop + display);
+    return std::nullopt;
+  }
+  std::string text, error;
+  if (!read_text(absolute, text, error)) {
+    add(kind::kSubgraph, node.subgraph_loc, node.id, "subgraph",
+        "cannot read subgraph '" + display + "': " + error + " (relative to the folder of '" + node.subgraph_loc.file + "')");
+    return std::nullopt;
+  }
+  const DocumentScan scan = scan_document(text);
+  for (const auto& problem : scan.problems) add(problem.kind, loc_of(display, problem.mark), "", "", problem.message);
+  if (!scan.problems.empty()) return std::nullopt;
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    add(kind::kYamlSyntax, loc_of(display, e.mark), "", "", "invalid YAML: " + e.msg);
+    return std::nullopt;
+  }
+  if (!root.IsMap() || !root["subgraph"] || !root["nodes"]) {
+    add(kind::kSubgraph, node.subgraph_loc, node.id, "subgraph",
+        "'" + display + "' is not a subgraph file: it needs a 'subgraph' block (inputs, params, outputs) and 'nodes'");
+    return std::nullopt;
+  }
+  internal::SubgraphDef def;
+  def.file = display;
+  static const std::vector<std::string> kTop = {"name", "description", "subgraph", "nodes"};
+  for (const auto& entry : root) {
+    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
+    if (std::find(kTop.begin(), kTop.end(), key) == kTop.end())
+      add(kind::kUnknownKey, loc_of(display, entry.first.Mark()), "", key,
+          with_suggestion("unknown top-level key '" + key + "' of a subgraph (expected name, description, subgraph, nodes)",
+                          nearest_name(key, kTop)));
+  }
+  const YAML::Node block = root["subgraph"];
+  const fs::path base_dir = absolute.parent_path();
+  if (!block.IsMap()) {
+    add(kind::kBadStructure, loc_of(display, block.Mark()), "", "subgraph",
+        "'subgraph' must be a mapping with inputs, params, outputs; got " + node_kind(block));
+    return std::nullopt;
+  }
+  for (const auto& entry : block) {
+    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
+    const YAML::Node& value = entry.second;
+    const SourceLoc at = loc_of(display, value.Mark());
+    if (key == "inputs") {
+      if (!value.IsSequence()) {
+        add(kind::kBadStructure, at, "", "inputs", "subgraph 'inputs' must be a list of names, got " + node_kind(value));
+        continue;
+      }
+      for (const auto& name : value) {
+        std::string text;
+        if (scalar_string(name, display, "", "inputs", text)) def.inputs.emplace_back(text, loc_of(display, name.Mark()));
+      }
+    } else if (key == "params") {
+      NodeDecl holder;
+      parse_params(value, display, base_dir, holder);
+      def.params_loc = at;
+      for (auto& [name, setting] : holder.params) {
+        if (setting.value.IsNull()) def.params.emplace(name, std::nullopt);
+        else def.params.emplace(name, std::move(setting));
+      }
+    } else if (key == "outputs") {
+      NodeDecl holder;
+      holder.id = "outputs";
+      parse_inputs(value, display, holder);  // the same `name: node.port` form
+      for (auto& [name, binding] : holder.inputs) {
+        if (binding.sources.size() != 1) {
+          add(kind::kBadStructure, binding.key_loc, "", name, "subgraph output '" + name + "' names one inner port");
+          continue;
+        }
+        def.outputs.emplace(name, binding.sources.front());
+      }
+    } else {
+      add(kind::kUnknownKey, loc_of(display, entry.first.Mark()), "", key,
+          with_suggestion("unknown subgraph field '" + key + "' (expected inputs, params, outputs)",
+                          nearest_name(key, {"inputs", "params", "outputs"})));
+    }
+  }
+  chain_.push_back(identity);
+  chain_display_.push_back(display);
+  PipelineDoc inner;
+  inner.file = absolute;
+  std::unordered_map<std::string, size_t> position;
+  for (auto& w : parse_nodes(root["nodes"], display, base_dir, scan)) merge_node(std::move(w), inner, position);
+  // The outputs ride along as the inputs of a node no file can name (ids have no dots), so that
+  // an output naming a nested instance's output is resolved like any reference.
+  NodeDecl outputs_node;
+  outputs_node.id = ".outputs";
+  for (const auto& [name, source] : def.outputs) {
+    InputBinding binding;
+    binding.sources.push_back(source);
+    outputs_node.inputs.emplace(name, std::move(binding));
+  }
+  inner.nodes.push_back(std::move(outputs_node));
+  expand_subgraphs(inner);
+  chain_.pop_back();
+  chain_display_.pop_back();
+  if (!inner.nodes.empty() && inner.nodes.back().id == ".outputs") {
+    for (auto& [name, binding] : inner.nodes.back().inputs)
+      if (!binding.sources.empty()) def.outputs[name] = binding.sources.front();
+    inner.nodes.pop_back();
+  }
+  for (const auto& [name, source] : def.outputs)
+    if (std::none_of(inner.nodes.begin(), inner.nodes.end(), [&](const NodeDecl& n) { return n.id == source.from_node; }))
+      add(kind::kDanglingReference, source.loc, "", name,
+          "subgraph output '" + name + "' names node '" + source.from_node + "', which the subgraph does not have");
+  def.nodes = std::move(inner.nodes);
+  return def;
 }
 
 void Loader::parse_params(const YAML::Node& params, const std::string& file, const fs::path& base_dir,
@@ -798,6 +1028,13 @@ void Loader::merge_node(WrittenNode written, PipelineDoc& doc, std::unordered_ma
     for (auto& [key, setting] : own.params) inherited.params[key] = std::move(setting);
   }
   for (auto& [port, binding] : own.inputs) inherited.inputs[port] = std::move(binding);
+  if (!own.subgraph.empty()) {
+    inherited.stage.clear();
+    inherited.subgraph = std::move(own.subgraph);
+    inherited.subgraph_loc = own.subgraph_loc;
+    inherited.subgraph_base_dir = std::move(own.subgraph_base_dir);
+  }
+  if (!own.for_each.empty()) inherited.for_each = std::move(own.for_each);
 }
 
 void Loader::apply_overrides(PipelineDoc& doc, const std::vector<std::string>& overrides) {
@@ -877,6 +1114,7 @@ ParseResult load_pipeline(const fs::path& file, const std::vector<std::string>& 
   ParseResult result;
   Loader loader(result.diagnostics);
   result.doc = loader.load_file(file.lexically_normal(), absolute_normal(file));
+  loader.expand_subgraphs(result.doc);
   loader.apply_overrides(result.doc, overrides);
   return result;
 }
@@ -886,6 +1124,7 @@ ParseResult load_pipeline_string(const std::string& yaml, const fs::path& file,
   ParseResult result;
   Loader loader(result.diagnostics);
   result.doc = loader.load_text(yaml, file.lexically_normal(), absolute_normal(file));
+  loader.expand_subgraphs(result.doc);
   loader.apply_overrides(result.doc, overrides);
   return result;
 }

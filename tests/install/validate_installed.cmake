@@ -20,7 +20,8 @@ set(unchecked "")
 foreach(file IN LISTS files)
   file(READ "${file}" text)
   # OpenCV calibration files sit beside the pipelines; a pipeline has nodes or extends another.
-  if(NOT text MATCHES "(^|\n)(nodes|extends):")
+  # A subgraph file (top-level `subgraph:`) is validated through the pipelines that use it.
+  if(NOT text MATCHES "(^|\n)(nodes|extends):" OR text MATCHES "(^|\n)subgraph:")
     continue()
   endif()
   # What the pipeline names includes what the files it extends name.

@@ -40,6 +40,8 @@ def main():
             continue  # not a pipeline (e.g. an OpenCV FileStorage calibration file)
         if not isinstance(doc, dict) or not ({"nodes", "extends"} & doc.keys()):
             continue
+        if "subgraph" in doc:
+            continue  # a subgraph file: checked through the pipelines that use it
         # --no-file-checks: the schema speaks of keys and values, not of whether the files they name exist here.
         accepted = subprocess.run([cli, "validate", "--no-file-checks", path], capture_output=True).returncode == 0
         errors = [f"{list(e.absolute_path)}: {e.message}" for e in validator.iter_errors(doc)]

@@ -49,6 +49,7 @@ inline constexpr const char* kMixedTiming = "mixed_timing";          // timed an
 // a stage or parameter written by a former name, which goes in the next release.
 inline constexpr const char* kParamWarning = "param_warning";
 inline constexpr const char* kDeprecated = "deprecated";
+inline constexpr const char* kSubgraph = "subgraph";                 // subgraph file missing, loop, not one
 }  // namespace kind
 
 struct Diagnostic {

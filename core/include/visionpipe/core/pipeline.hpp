@@ -11,6 +11,28 @@
 //       params: {num_disparities: 64}
 //       inputs: {left: rectify.left, right: rectify.right}
 //
+// Subgraphs: a node may name a subgraph file instead of a stage; the loader replaces it by the
+// file's nodes, ids prefixed with the instance ("pair0/match"), before `--set` is applied:
+//     - id: pair0
+//       subgraph: stereo_pair.yaml     # relative to this file
+//       params: {calibration: pair0.yaml}
+//       inputs: {left: scene.image.0, right: scene.image.1}
+//     - id: pair                       # instances pair0, pair1, ... (the node's params and inputs
+//       subgraph: stereo_pair.yaml     # are shared, each entry adds or overrides)
+//       for_each:
+//         - {params: {calibration: p0.yaml}, inputs: {left: scene.image.0, right: scene.image.1}}
+//         - {params: {calibration: p1.yaml}, inputs: {left: scene.image.2, right: scene.image.3}}
+//   A subgraph file declares what it takes and gives, then its nodes:
+//     subgraph:
+//       inputs: [left, right]                      # every one must be connected
+//       params: {calibration: null, num_disparities: 64}   # null: required; else the default
+//       outputs: {points: triangulate.points}      # others read `pair0.points`
+//     nodes: [...]   # inputs written `input.left`; in a parameter value, $name (the whole
+//                    # value, or inside a text: pair_$side.yaml) takes the instance's value;
+//                    # $instance is the instance's id, $$ a dollar sign
+//   Inner nodes read only `input.<name>` and each other: a subgraph is closed. Nested subgraphs
+//   are expanded the same way; a file including itself is an error.
+//
 // extends: the base is loaded first (recursively). A node of the derived file whose id exists in
 // the base overrides it: a different `stage` replaces stage and params; the same or no `stage`
 // merges params key by key; inputs merge port by port. New ids are appended. `--set
@@ -71,6 +93,14 @@ struct InputBinding {
   SourceLoc queue_loc;
 };
 
+// One `for_each` entry of a subgraph node: what this instance adds to the node's own params and
+// inputs.
+struct SubgraphInstance {
+  SourceLoc loc;
+  std::map<std::string, ParamSetting> params;
+  std::map<std::string, InputBinding> inputs;
+};
+
 struct NodeDecl {
   std::string id;
   std::string stage;
@@ -78,6 +108,12 @@ struct NodeDecl {
   SourceLoc stage_loc;  // the stage value
   std::map<std::string, ParamSetting> params;
   std::map<std::string, InputBinding> inputs;  // input port -> producer
+  // `subgraph: pair.yaml` instead of a stage: the loader replaces the node by the subgraph's nodes
+  // (see load_pipeline), so a loaded document never holds one.
+  std::string subgraph;
+  SourceLoc subgraph_loc;
+  std::filesystem::path subgraph_base_dir;
+  std::vector<SubgraphInstance> for_each;
 };
 
 struct PipelineDoc {

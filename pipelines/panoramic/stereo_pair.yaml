@@ -1,0 +1,35 @@
+# One stereo pair's work, as a subgraph (see README "Subgraphs"): the pair's calibration, SGBM
+# disparity, the target's 3-D position from the disparities inside its box, and its error against
+# the scene's truth in the pair's left camera frame. pairs.yaml makes one instance per pair.
+# The boxes come from sim.scene's ground truth (a perfect detector): this measures the geometry of
+# each pair, not a detector.
+name: panoramic-stereo-pair
+description: calibration, SGBM, triangulation of the target and its error, for one pair
+subgraph:
+  inputs: [left, right, boxes, truth]
+  params:
+    calibration: null          # the pair's calibration file (calib.stereo_calibrate's layout)
+    target: null               # the object id of the target this pair sees (sim.scene's ids)
+    num_disparities: 32        # 1.25 m at f = 200 px, B = 0.1 m is 16 px; 32 leaves room to 0.63 m
+  outputs: {points: triangulate.points}
+nodes:
+  - id: calibration
+    stage: geometry.stereo_calibration
+    params: {calibration: $calibration, frame: $instance}
+    inputs: {left: input.left, right: input.right}
+
+  - id: match
+    stage: stereo.sgbm
+    params: {num_disparities: $num_disparities, block_size: 5}
+    inputs: {left: input.left, right: input.right}
+
+  # The target is a 300 mm sphere: the median disparity of its visible surface, moved to its centre.
+  - id: triangulate
+    stage: geometry.triangulate_disparity
+    params: {sphere_radius_m: 0.15, first_id: $target}
+    inputs: {disparity: match.disparity, detections: input.boxes, geometry: calibration.geometry}
+
+  - id: evaluate
+    stage: eval.position
+    params: {truth_ids: [$target], log_each_frame: false}
+    inputs: {estimate: triangulate.points, truth: input.truth}

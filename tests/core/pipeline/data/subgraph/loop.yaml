@@ -1,0 +1,3 @@
+subgraph: {inputs: []}
+nodes:
+  - {id: again, subgraph: loop.yaml}

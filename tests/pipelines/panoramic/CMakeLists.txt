@@ -1,0 +1,10 @@
+# pipelines/panoramic/: the four-pair pipeline (subgraph instances) through the CLI on a test scene.
+if(TARGET visionpipe_plugin_sim AND TARGET visionpipe_plugin_stereo AND TARGET visionpipe_plugin_geometry AND TARGET visionpipe_plugin_eval)
+  visionpipe_add_test(panoramic_pipeline_test
+    SOURCES panoramic_pipeline_test.cpp ${PROJECT_SOURCE_DIR}/tests/core/cli/process.cpp
+    LIBRARIES nlohmann_json::nlohmann_json)
+  add_dependencies(panoramic_pipeline_test visionpipe visionpipe_plugin_sim visionpipe_plugin_stereo
+                   visionpipe_plugin_geometry visionpipe_plugin_eval)
+else()
+  message(STATUS "tests/pipelines/panoramic: a plugin it needs is switched off; pipeline test not built")
+endif()
