@@ -839,10 +839,12 @@ std::optional<internal::SubgraphDef> Loader::load_subgraph(const NodeDecl& node)
       if (!binding.sources.empty()) def.outputs[name] = binding.sources.front();
     inner.nodes.pop_back();
   }
-  for (const auto& [name, source] : def.outputs)
-    if (std::none_of(inner.nodes.begin(), inner.nodes.end(), [&](const NodeDecl& n) { return n.id == source.from_node; }))
+  for (const auto& [name, source] : def.outputs) {
+    const std::string& producer = source.from_node;  // a lambda may not capture a structured binding (clang 14)
+    if (std::none_of(inner.nodes.begin(), inner.nodes.end(), [&producer](const NodeDecl& n) { return n.id == producer; }))
       add(kind::kDanglingReference, source.loc, "", name,
-          "subgraph output '" + name + "' names node '" + source.from_node + "', which the subgraph does not have");
+          "subgraph output '" + name + "' names node '" + producer + "', which the subgraph does not have");
+  }
   def.nodes = std::move(inner.nodes);
   return def;
 }

@@ -692,7 +692,7 @@ TEST_F(StreamsTest, OutputArrayMistakesAreClearErrors) {
   for (const auto& [name, size, beyond] : std::vector<std::tuple<std::string, int, bool>>{
            {"host.rig", 3, false}, {"host.unsized", -1, false}, {"host.overflow", 2, true}}) {
     registry_.add_stage(host_stage(name, Contract{}.output(RigSource::kView).output(ListSource::kPose).timed_source(),
-                                   [size, beyond] { return std::make_unique<RigSource>(size, beyond); }));
+                                   [size = size, beyond = beyond] { return std::make_unique<RigSource>(size, beyond); }));
   }
   recorder("host.rec", "rec", {port("in")});
   recorder("host.pose", "pose", {port("in", {}, true, "transform")});
