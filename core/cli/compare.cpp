@@ -69,7 +69,9 @@ std::string source_signature(const core::ResolvedNode& node, bool with_id) {
   nlohmann::json params = nlohmann::json::object();
   for (const auto& [key, value] : node.params.all()) {
     const auto& specs = node.stage->info.contract.params;
-    const auto spec = std::find_if(specs.begin(), specs.end(), [&](const ParamSpec& s) { return s.name == key; });
+    // An init-capture: clang 14 (the sanitizer build's compiler) cannot capture a structured binding.
+    const auto spec =
+        std::find_if(specs.begin(), specs.end(), [&key = key](const ParamSpec& s) { return s.name == key; });
     if (spec != specs.end() && spec->type == ParamType::kOutputPath) continue;
     params[key] = param_value_to_json(value);
   }

@@ -272,7 +272,8 @@ TEST(Euroc, BadParametersAreRefusedNamingTheKey) {
            {"{folder: ., grayscale: true}", "grayscale"},
            {"{}", "folder"}}) {
     SCOPED_TRACE(params);
-    const std::string message = error_of([&] { make_stage(euroc_yaml(params), dir.path()); });
+    // An init-capture: clang 14 (the sanitizer build's compiler) cannot capture a structured binding.
+    const std::string message = error_of([&, &params = params] { make_stage(euroc_yaml(params), dir.path()); });
     EXPECT_NE(message.find(expected), std::string::npos) << message;
   }
 }

@@ -227,7 +227,8 @@ TEST(StampedImages, BadParametersAreRefusedNamingTheKey) {
            {"{folder: data, csv: data.csv, limit: -1}", "limit"},
            {"{csv: data.csv}", "folder"}}) {
     SCOPED_TRACE(params);
-    const std::string message = error_of([&] { make_stage(stamped_yaml(params), dir.path()); });
+    // An init-capture: clang 14 (the sanitizer build's compiler) cannot capture a structured binding.
+    const std::string message = error_of([&, &params = params] { make_stage(stamped_yaml(params), dir.path()); });
     EXPECT_NE(message.find(expected), std::string::npos) << message;
   }
   // Missing files: `visionpipe validate` names them; a stage built without it, at open.

@@ -162,7 +162,8 @@ TEST(TumRgbd, BadParametersAreRefusedNamingTheKey) {
            {"{folder: ., start: -2}", "start"},
            {"{}", "folder"}}) {
     SCOPED_TRACE(params);
-    const std::string message = error_of([&] { make_stage(tum_yaml(params), dir.path()); });
+    // An init-capture: clang 14 (the sanitizer build's compiler) cannot capture a structured binding.
+    const std::string message = error_of([&, &params = params] { make_stage(tum_yaml(params), dir.path()); });
     EXPECT_NE(message.find(key), std::string::npos) << message;
   }
   auto past = make_stage(tum_yaml("{folder: ., start: 1}"), dir.path());

@@ -326,8 +326,9 @@ TEST(DetectionSamplesStage, BadParametersRejected) {
       {"max_targets: -1", "max_targets"},
   };
   for (const auto& [params, expected] : cases) {
+    // An init-capture: clang 14 (the sanitizer build's compiler) cannot capture a structured binding.
     const std::string message = vp_test::error_of(
-        [&] { vp_test::make_stage("stage: sim.detection_samples\nparams: {" + params + "}\n", dir.path()); });
+        [&, &params = params] { vp_test::make_stage("stage: sim.detection_samples\nparams: {" + params + "}\n", dir.path()); });
     EXPECT_NE(message.find(expected), std::string::npos) << params << ": " << message;
   }
 }
