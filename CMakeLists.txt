@@ -40,6 +40,8 @@ if(VISIONPIPE_SANITIZE OR VISIONPIPE_FUZZ)
                                  -fno-omit-frame-pointer -g1)
   add_compile_options(${VISIONPIPE_SANITIZER_FLAGS})
   add_link_options(-fsanitize=address,undefined)
+  # Lets the core keep plugins mapped until exit (registry.cpp), so leak reports have symbols.
+  add_compile_definitions(VISIONPIPE_SANITIZE)
 endif()
 if(VISIONPIPE_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

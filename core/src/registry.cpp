@@ -47,7 +47,15 @@ namespace {
 //   bundling different versions of one helper cannot interpose each other. Plugins only talk to
 //   the core through the SDK's abstract classes and the entry symbol, which we look up on this
 //   library's own handle, so nothing needs to be global.
+#ifdef VISIONPIPE_SANITIZE
+// Sanitizer builds only: RTLD_NODELETE keeps an unloaded plugin mapped until exit, so that
+// LeakSanitizer, which runs at exit, can name the function of a plugin that leaked instead of
+// printing "<unknown module>". Boost.DLL passes native dlopen flags through on POSIX.
+constexpr dll::load_mode::type kPluginLoadMode = dll::load_mode::rtld_now | dll::load_mode::rtld_local |
+                                                 static_cast<dll::load_mode::type>(RTLD_NODELETE);
+#else
 constexpr dll::load_mode::type kPluginLoadMode = dll::load_mode::rtld_now | dll::load_mode::rtld_local;
+#endif
 
 std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
 

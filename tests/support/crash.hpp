@@ -8,7 +8,9 @@
 
 namespace visionpipe_test {
 
-[[noreturn]] inline void crash(const std::string& how) {
+// Not instrumented: UBSan would stop the null store with its own report and exit status 1, and ASan
+// would report the SEGV itself, before the plugin dies of the signal the tests expect.
+[[noreturn]] __attribute__((no_sanitize("address", "undefined"))) inline void crash(const std::string& how) {
   if (how == "abort") std::abort();
   std::signal(SIGSEGV, SIG_DFL);
   volatile int* nowhere = nullptr;
