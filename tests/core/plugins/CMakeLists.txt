@@ -43,6 +43,13 @@ add_dependencies(registry_test ${fixture_targets})
 
 # The installed package: install this build to a scratch prefix, build share/examples/hello-plugin
 # and a small test program against it, and load the example with the installed libvisionpipe.
+# A sanitizer build's libvisionpipe needs the sanitizer runtime in the program that loads it, so
+# the two projects are then built with this build's compiler and sanitizer flags.
+set(install_test_sanitizer_args)
+if(VISIONPIPE_SANITIZE OR VISIONPIPE_FUZZ)
+  string(JOIN " " sanitizer_flags ${VISIONPIPE_SANITIZER_FLAGS})
+  set(install_test_sanitizer_args "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}" "-DSANITIZER_FLAGS=${sanitizer_flags}")
+endif()
 add_test(NAME installed_package_builds_and_loads_example_plugin
          COMMAND ${CMAKE_COMMAND}
                  -DBUILD_DIR=${PROJECT_BINARY_DIR}
@@ -50,5 +57,6 @@ add_test(NAME installed_package_builds_and_loads_example_plugin
                  -DEXAMPLE_DIR=${PROJECT_SOURCE_DIR}/share/examples/hello-plugin
                  -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/installed_consumer
                  -DGENERATOR=${CMAKE_GENERATOR}
+                 ${install_test_sanitizer_args}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(installed_package_builds_and_loads_example_plugin PROPERTIES TIMEOUT 180)

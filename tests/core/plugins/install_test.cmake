@@ -1,5 +1,6 @@
 # cmake -DBUILD_DIR=<visionpipe build> -DWORK_DIR=<scratch> -DEXAMPLE_DIR=<share/examples/hello-plugin>
-#       -DCONSUMER_DIR=<installed_consumer> -DGENERATOR=<cmake generator> -P install_test.cmake
+#       -DCONSUMER_DIR=<installed_consumer> -DGENERATOR=<cmake generator>
+#       [-DCXX_COMPILER=<compiler> -DSANITIZER_FLAGS=<flags>] -P install_test.cmake
 #
 # Installs the build to a scratch prefix, builds the example plugin project and a test program
 # against that prefix only, then loads the plugin with the installed libvisionpipe (and with the
@@ -40,6 +41,10 @@ endif()
 # Only the scratch prefix: the projects must not see the build tree.
 set(configure_args -G "${GENERATOR}" -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}"
     -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
+if(DEFINED SANITIZER_FLAGS)
+  list(APPEND configure_args "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}" "-DCMAKE_CXX_FLAGS=${SANITIZER_FLAGS}"
+       "-DCMAKE_EXE_LINKER_FLAGS=${SANITIZER_FLAGS}" "-DCMAKE_MODULE_LINKER_FLAGS=${SANITIZER_FLAGS}")
+endif()
 run("configure example" "${CMAKE_COMMAND}" -S "${EXAMPLE_DIR}" -B "${WORK_DIR}/hello-build" ${configure_args})
 run("build example" "${CMAKE_COMMAND}" --build "${WORK_DIR}/hello-build" --parallel 2)
 set(plugin_dir "${WORK_DIR}/hello-build/plugins")
