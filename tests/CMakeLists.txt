@@ -1,6 +1,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Sanitizer builds: the tests' own code (mostly GoogleTest templates) at -O0 and without fuzzing
+# coverage, which takes about 40 % off its compile time; what they test (core, plugins) keeps
+# -O1 and every instrumentation, and the tests' code still has ASan + UBSan.
+if(VISIONPIPE_SANITIZE OR VISIONPIPE_FUZZ)
+  add_compile_options(-O0)
+  if(VISIONPIPE_FUZZ)
+    add_compile_options(-fno-sanitize=fuzzer-no-link)
+  endif()
+endif()
+
 # visionpipe_add_test(<name> SOURCES <files...> [LIBRARIES <targets...>] [TIMEOUT <seconds>])
 # A GoogleTest executable registered with CTest; the tests run from the source tree's root so that
 # pipelines/ and share/ resolve, and see the build's plugin folder. TIMEOUT: each test's limit.
