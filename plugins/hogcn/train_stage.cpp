@@ -173,7 +173,10 @@ void TrainStage::add_random_negatives(const cv::Mat& image, const std::vector<cv
        ++attempt) {
     // Log-uniform size between one window and `largest`.
     const double side = options_.window_px * std::pow(largest / options_.window_px, unit(random_));
-    const cv::Rect2d window(unit(random_) * (image.cols - side), unit(random_) * (image.rows - side), side, side);
+    // Two statements: the order of a call's arguments is unspecified (gcc draws the second first,
+    // clang the first), and one seed must give the same negatives under every compiler.
+    const double y = unit(random_) * (image.rows - side);
+    const cv::Rect2d window(unit(random_) * (image.cols - side), y, side, side);
     double covered = 0;
     for (const cv::Rect2d& b : boxes) covered += (window & b).area();
     if (covered > kMaxRandomOverlap * window.area()) continue;

@@ -24,6 +24,10 @@ constexpr double kRobotRadiusM = 0.175;
 constexpr double kMinTargetTransmission = 0.25;
 
 // --- random numbers: a counter over one hashed key per sample --------------------------------------
+// Each draw is its own statement: the arguments of one call are evaluated in an unspecified order
+// (gcc right to left, clang left to right), so two draws in one call gave other samples for one
+// seed under each compiler. Where a call took several, they are drawn last argument first, gcc's
+// order, so that the samples, and the figures measured on them, stay what they were.
 
 class Rng {
  public:
@@ -456,8 +460,10 @@ Object make_robot(Rng& rng) {
   // Viewpoint: yaw U(0, 360), pitch U(-60, 60), roll U(-20, 20) deg (object -> view, view z to camera).
   // Upright and facing the camera at zero angles: body x (forward) -> view +z, body z (up) -> view -y.
   const cv::Matx33d view_from_body(0, -1, 0, 0, 0, -1, 1, 0, 0);
-  o.rotation = view_from_body * rotation_zyx(rng.uniform(0, 360) * kDeg, rng.uniform(-60, 60) * kDeg,
-                                             rng.uniform(-20, 20) * kDeg);
+  const double roll = rng.uniform(-20, 20) * kDeg;
+  const double pitch = rng.uniform(-60, 60) * kDeg;
+  const double yaw = rng.uniform(0, 360) * kDeg;
+  o.rotation = view_from_body * rotation_zyx(yaw, pitch, roll);
   o.specular = rng.uniform(0.25, 0.45);
   o.shininess = rng.uniform(25, 60);
   o.texture_seed = rng.key();
@@ -489,7 +495,9 @@ Object make_stone(Rng& rng) {
   } else {
     amplitude = rng.uniform(0.02, 0.1);
     o.aspect = rng.uniform(0.6, 0.95);
-    o.color = hsv(rng.uniform(15, 40), rng.uniform(0.2, 0.5), rng.uniform(0.35, 0.75));
+    const double value = rng.uniform(0.35, 0.75);
+    const double saturation = rng.uniform(0.2, 0.5);
+    o.color = hsv(rng.uniform(15, 40), saturation, value);
     o.bump = rng.uniform(0.3, 0.8);
     o.specular = rng.uniform(0.0, 0.15);
   }
@@ -528,7 +536,9 @@ Object make_coral(Rng& rng) {
                                             {50, 0.55, 0.9, 0.7, 0.95}, {40, 0.12, 0.3, 0.75, 0.95},
                                             {25, 0.35, 0.6, 0.35, 0.6}, {75, 0.3, 0.6, 0.4, 0.7}}};
   const Family& fam = families[static_cast<size_t>(rng.integer(0, 7))];
-  o.color = hsv(fam.hue + rng.uniform(-10, 10), rng.uniform(fam.s_lo, fam.s_hi), rng.uniform(fam.v_lo, fam.v_hi));
+  const double value = rng.uniform(fam.v_lo, fam.v_hi);
+  const double saturation = rng.uniform(fam.s_lo, fam.s_hi);
+  o.color = hsv(fam.hue + rng.uniform(-10, 10), saturation, value);
   o.texture_seed = rng.key();
   o.shininess = 10;
   o.specular = rng.uniform(0.0, 0.1);
@@ -536,7 +546,9 @@ Object make_coral(Rng& rng) {
     // Trunk up from the base, 2-3 children per node, depth 3-4, each child 0.6-0.82 as long and 0.72
     // as thick, spread 0.3-0.65 rad; then scaled so the larger half-extent is 1 local unit.
     std::vector<Capsule> caps;
-    grow_branch(rng, caps, {0, 0}, rng.uniform(-0.2, 0.2), 0.55, rng.uniform(0.09, 0.15), rng.integer(3, 4));
+    const int depth = rng.integer(3, 4);
+    const double radius = rng.uniform(0.09, 0.15);
+    grow_branch(rng, caps, {0, 0}, rng.uniform(-0.2, 0.2), 0.55, radius, depth);
     double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
     for (const Capsule& c : caps) {
       x0 = std::min({x0, c.a.x - c.radius, c.b.x - c.radius});
@@ -581,22 +593,30 @@ Object make_fish(Rng& rng) {
       break;
     case Variant::kOrangeFish: {
       const double hue = rng.uniform(18, 50);
-      o.color = hsv(hue, rng.uniform(0.6, 0.85), rng.uniform(0.8, 0.98));
-      o.color2 = hsv(hue - 5, rng.uniform(0.75, 0.95), rng.uniform(0.55, 0.8));
+      const double value = rng.uniform(0.8, 0.98);
+      o.color = hsv(hue, rng.uniform(0.6, 0.85), value);
+      const double value2 = rng.uniform(0.55, 0.8);
+      o.color2 = hsv(hue - 5, rng.uniform(0.75, 0.95), value2);
       o.specular = rng.uniform(0.2, 0.45);
       break;
     }
-    case Variant::kStripedFish:
-      o.color = hsv(rng.uniform(40, 60), rng.uniform(0.1, 0.7), rng.uniform(0.8, 0.98));
+    case Variant::kStripedFish: {
+      const double value = rng.uniform(0.8, 0.98);
+      const double saturation = rng.uniform(0.1, 0.7);
+      o.color = hsv(rng.uniform(40, 60), saturation, value);
       o.color2 = o.color * 0.8;
       o.stripe_frequency = rng.uniform(1.5, 3.0);
       o.specular = rng.uniform(0.2, 0.45);
       break;
-    default:
-      o.color = hsv(rng.uniform(20, 220), rng.uniform(0.05, 0.3), rng.uniform(0.3, 0.5));
+    }
+    default: {
+      const double value = rng.uniform(0.3, 0.5);
+      const double saturation = rng.uniform(0.05, 0.3);
+      o.color = hsv(rng.uniform(20, 220), saturation, value);
       o.color2 = o.color * 0.6;
       o.specular = rng.uniform(0.1, 0.3);
       break;
+    }
   }
   o.fish_height = rng.uniform(0.22, 0.4);  // half height / half length
   o.shininess = 30;
@@ -648,7 +668,8 @@ void draw_environment(Rng& rng, Water water, SceneOfSample& s) {
   for (int c = 0; c < 3; ++c) s.medium.veil[c] = std::min(1.0, m.veil[c] * brightness * rng.uniform(0.93, 1.07));
   // Light from above: direction (U(-0.5, 0.5), -1, U(0.3, 0.8)) in the view frame, ambient U(0.3, 0.45),
   // intensity U(0.85, 1.15).
-  cv::Vec3d l(rng.uniform(-0.5, 0.5), -1, rng.uniform(0.3, 0.8));
+  const double light_z = rng.uniform(0.3, 0.8);
+  cv::Vec3d l(rng.uniform(-0.5, 0.5), -1, light_z);
   s.light.direction = l / std::sqrt(l.dot(l));
   cv::Vec3d h = s.light.direction + cv::Vec3d(0, 0, 1);
   s.light.half = h / std::sqrt(h.dot(h));
@@ -657,7 +678,9 @@ void draw_environment(Rng& rng, Water water, SceneOfSample& s) {
   s.light.intensity = rng.uniform(0.85, 1.15);
   s.light.floor_irradiance = s.light.ambient + s.light.diffuse * rng.uniform(0.7, 0.95);
   // Sand: hue U(30, 45) deg, saturation U(0.15, 0.35), value U(0.45, 0.75).
-  s.camera.sand = hsv(rng.uniform(30, 45), rng.uniform(0.15, 0.35), rng.uniform(0.45, 0.75));
+  const double sand_value = rng.uniform(0.45, 0.75);
+  const double sand_saturation = rng.uniform(0.15, 0.35);
+  s.camera.sand = hsv(rng.uniform(30, 45), sand_saturation, sand_value);
   s.camera.floor_scale_m = rng.uniform(0.08, 0.3);
   s.camera.floor_seed = rng.key();
 }
@@ -859,7 +882,8 @@ RenderedSample DetectionSampleGenerator::render(std::uint64_t index) const {
     const double far_m = std::max(cfg.min_distance_m, std::min(cfg.max_distance_m, -det::log(kMinTargetTransmission) / mean_a));
     const double distance = rng.uniform(cfg.min_distance_m, far_m);
     const double radius = rng.uniform(0.28, 0.46) * size;
-    const cv::Point2d centre(size / 2 + rng.uniform(-0.08, 0.08) * size, size / 2 + rng.uniform(-0.08, 0.08) * size);
+    const double centre_y = size / 2 + rng.uniform(-0.08, 0.08) * size;
+    const cv::Point2d centre(size / 2 + rng.uniform(-0.08, 0.08) * size, centre_y);
     double unit_m = 0.2;
     if (out.positive || out.negative != NegativeKind::kBackground) {
       const ObjectKind kind = out.positive ? ObjectKind::kRobot : kind_of(out.negative);
@@ -898,7 +922,8 @@ RenderedSample DetectionSampleGenerator::render(std::uint64_t index) const {
       for (int attempt = 0; attempt < 30; ++attempt) {
         const double d = rng.uniform(near_m, far_m);
         const double r = s.camera.f * kRobotRadiusM / d;
-        const cv::Point2d c(rng.uniform(r + 1, width - r - 1), rng.uniform(r + 1, height - r - 1));
+        const double cy = rng.uniform(r + 1, height - r - 1);
+        const cv::Point2d c(rng.uniform(r + 1, width - r - 1), cy);
         bool clash = r + 1 > width - r - 1 || r + 1 > height - r - 1;
         for (const Object& o : s.objects) clash = clash || cv::norm(o.centre - c) < o.radius_px + r + 2;
         if (clash) continue;
@@ -925,7 +950,8 @@ RenderedSample DetectionSampleGenerator::render(std::uint64_t index) const {
       for (int attempt = 0; attempt < 30; ++attempt) {
         const double d = rng.uniform(cfg.min_distance_m, cfg.max_distance_m);
         const double r = std::min(s.camera.f * unit_m / d, 0.45 * short_side);
-        const cv::Point2d c(rng.uniform(0, width), rng.uniform(0, height));
+        const double cy = rng.uniform(0, height);
+        const cv::Point2d c(rng.uniform(0, width), cy);
         bool clash = false;
         for (size_t k = 0; k < robots; ++k)
           clash = clash || cv::norm(s.objects[k].centre - c) < s.objects[k].radius_px + r * o.bound + 2;
