@@ -22,11 +22,18 @@ inline cv::Mat textured_background(cv::Size size, unsigned seed) {
   rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(12));
   cv::add(image, noise, image);
   const int lines = std::max(2, size.area() / 2000);
+  // One draw per statement: a call's arguments are evaluated in an unspecified order (gcc right to
+  // left, clang left to right), and one seed must draw one image. The order is gcc's, in which the
+  // figures the tests expect were measured.
   for (int i = 0; i < lines; ++i) {
-    const cv::Point a(rng.uniform(0, size.width), rng.uniform(0, size.height));
-    const cv::Point b(a.x + rng.uniform(-40, 41), a.y + rng.uniform(-40, 41));
-    cv::line(image, a, b, cv::Scalar(rng.uniform(20, 120), rng.uniform(40, 140), rng.uniform(0, 60)),
-             rng.uniform(1, 4), cv::LINE_AA);
+    const int ay = rng.uniform(0, size.height);
+    const cv::Point a(rng.uniform(0, size.width), ay);
+    const int by = a.y + rng.uniform(-40, 41);
+    const cv::Point b(a.x + rng.uniform(-40, 41), by);
+    const int thickness = rng.uniform(1, 4);
+    const int red = rng.uniform(0, 60);
+    const int green = rng.uniform(40, 140);
+    cv::line(image, a, b, cv::Scalar(rng.uniform(20, 120), green, red), thickness, cv::LINE_AA);
   }
   return image;
 }
@@ -37,7 +44,9 @@ inline void draw_target(cv::Mat& image, cv::Point2d centre, double radius, unsig
   constexpr int kShift = 4;  // sub-pixel drawing
   const cv::Point c(static_cast<int>(std::lround(centre.x * 16)), static_cast<int>(std::lround(centre.y * 16)));
   const int r = static_cast<int>(std::lround(radius * 16));
-  const cv::Scalar body(rng.uniform(0, 40), rng.uniform(110, 160), rng.uniform(220, 256));  // BGR orange
+  const int red = rng.uniform(220, 256);  // one draw per statement, gcc's order (textured_background)
+  const int green = rng.uniform(110, 160);
+  const cv::Scalar body(rng.uniform(0, 40), green, red);  // BGR orange
   cv::circle(image, c, r, body, cv::FILLED, cv::LINE_AA, kShift);
   cv::circle(image, c, r, cv::Scalar(20, 30, 60), std::max(2, static_cast<int>(radius / 10)), cv::LINE_AA, kShift);
   cv::circle(image, c - cv::Point(r / 3, r / 3), r / 5, cv::Scalar(200, 230, 255), cv::FILLED, cv::LINE_AA, kShift);

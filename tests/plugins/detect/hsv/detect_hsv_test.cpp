@@ -170,7 +170,9 @@ TEST(HsvSegment, OpeningRemovesSpecksAndClosingJoinsASplitRegion) {
   cv::Mat specks(size, CV_8UC1, cv::Scalar(0));
   cv::RNG rng(9);
   for (int i = 0; i < 40; ++i) {
-    const cv::Point p(rng.uniform(5, 120), rng.uniform(5, 150));
+    // Two statements: the order of a call's arguments is unspecified; this is gcc's (y drawn first).
+    const int y = rng.uniform(5, 150);
+    const cv::Point p(rng.uniform(5, 120), y);
     specks(cv::Rect(p, cv::Size(1 + i % 2, 1 + i % 2))).setTo(255);
   }
   paint(scene, specks, kOrange, 10);
