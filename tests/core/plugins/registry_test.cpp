@@ -39,6 +39,15 @@ std::string all_errors(const Registry& r) {
 
 bool has_stage(const Registry& r, const std::string& name) { return r.find_stage(name) != nullptr; }
 
+// Sanitizer builds keep every plugin mapped until exit (RTLD_NODELETE, registry.cpp) so that leak
+// reports name plugin code; there a released library stays mapped, and the normal build checks
+// that releasing the last reference unloads it.
+#ifdef VISIONPIPE_SANITIZE
+constexpr bool kReleasedLibrariesStayMapped = true;
+#else
+constexpr bool kReleasedLibrariesStayMapped = false;
+#endif
+
 // Is the library at `file` mapped in this process? RTLD_NOLOAD never loads it.
 bool library_is_loaded(const fs::path& file) {
   void* handle = ::dlopen(file.c_str(), RTLD_LAZY | RTLD_NOLOAD);
@@ -157,7 +166,7 @@ TEST(Registry, StageKeepsItsLibraryLoadedAfterTheRegistryIsGone) {
   EXPECT_EQ(m.values.at("next_value"), 40.0);
   // Destroying the stage releases the last reference: the library is unloaded.
   stage.reset();
-  EXPECT_FALSE(library_is_loaded(file));
+  EXPECT_EQ(library_is_loaded(file), kReleasedLibrariesStayMapped);
 }
 
 TEST(Registry, RegistryAloneUnloadsItsLibraries) {
@@ -167,7 +176,7 @@ TEST(Registry, RegistryAloneUnloadsItsLibraries) {
     registry.load_file(file);
     ASSERT_TRUE(library_is_loaded(file));
   }
-  EXPECT_FALSE(library_is_loaded(file));
+  EXPECT_EQ(library_is_loaded(file), kReleasedLibrariesStayMapped);
 }
 
 TEST(Registry, FactoryErrorsPropagateAsVisionpipeError) {
@@ -205,7 +214,7 @@ TEST(Registry, SecondPluginWithTheSameStageNameIsRefusedWhole) {
   EXPECT_EQ(registry.find_stage("test.counter")->plugin_name, "test_good");
   EXPECT_FALSE(has_stage(registry, "test.duplicate_only"));
   ASSERT_EQ(registry.plugins().size(), 1u);
-  EXPECT_FALSE(library_is_loaded(fixture_file("duplicate")));
+  EXPECT_EQ(library_is_loaded(fixture_file("duplicate")), kReleasedLibrariesStayMapped);
 }
 
 TEST(Registry, ConflictingPacketTypeAndUnknownPortTypeAreBothReported) {
