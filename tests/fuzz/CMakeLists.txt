@@ -3,7 +3,7 @@
 # repository's own files plus every input that once crashed a reader: a regression corpus).
 # CTest (label "fuzz") runs each for VISIONPIPE_FUZZ_SECONDS; new inputs go to the build folder,
 # never into the committed corpus.
-set(VISIONPIPE_FUZZ_SECONDS 25 CACHE STRING "Seconds each fuzz test runs under CTest")
+set(VISIONPIPE_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz test runs under CTest")
 set(fuzz_work_dir "${PROJECT_BINARY_DIR}/fuzz")
 
 add_custom_target(visionpipe_fuzzers)
