@@ -17,6 +17,29 @@ void write_matrix(cv::FileStorage& fs, const char* key, const cv::Mat& m) {
   if (!m.empty()) fs << key << m;
 }
 
+// The matrix at `node` (present), as CV_64F with one channel and finite values, or an error naming
+// `key`. OpenCV's own exceptions (a data list that is not numbers) become that error.
+cv::Mat read_node_matrix(const cv::FileNode& node, const fs::path& file, const char* key, const char* what) {
+  cv::Mat m;
+  try {
+    node >> m;
+  } catch (const cv::Exception& e) {
+    VP_THROW("calibration file '" << file.string() << "': key '" << key << "' is not a matrix ("
+                                  << e.err << ")");
+  }
+  if (m.empty() || m.channels() != 1)
+    VP_THROW("calibration file '" << file.string() << "': key '" << key << "' is not a matrix");
+  cv::Mat out;
+  m.convertTo(out, CV_64F);
+  // NaN or infinity in a calibration gives images of nothing and distances of nothing, silently.
+  cv::Point bad;
+  if (!cv::checkRange(out, true, &bad))
+    VP_THROW("calibration file '" << file.string() << "': key '" << key << "' (" << what << ") holds "
+                                  << out.at<double>(bad) << " at row " << bad.y << ", column " << bad.x
+                                  << "; every value must be finite");
+  return out;
+}
+
 // One matrix by any of its names; empty when absent. Checks shape when present.
 cv::Mat read_matrix(const cv::FileStorage& fs, const fs::path& file, std::initializer_list<const char*> keys,
                     int rows, int cols_min, int cols_max, bool required, const char* what) {
@@ -37,15 +60,7 @@ cv::Mat read_matrix(const cv::FileStorage& fs, const fs::path& file, std::initia
         VP_THROW("calibration file '" << file.string() << "': key '" << key << "' (" << what << ") claims "
                                       << claimed_rows << "x" << claimed_cols << " values");
     }
-    cv::Mat m;
-    try {
-      node >> m;
-    } catch (const cv::Exception& e) {
-      VP_THROW("calibration file '" << file.string() << "': key '" << key << "' is not a matrix ("
-                                    << e.err << ")");
-    }
-    if (m.empty() || m.channels() != 1)
-      VP_THROW("calibration file '" << file.string() << "': key '" << key << "' is not a matrix");
+    cv::Mat m = read_node_matrix(node, file, key, what);
     // Distortion vectors come as 1xN or Nx1: normalise to a row.
     if (rows == 1 && m.cols == 1 && m.rows > 1) m = m.t();
     if (rows == 3 && cols_min == 1 && m.rows == 1 && m.cols == 3) m = m.t();  // T written as a row
@@ -55,15 +70,7 @@ cv::Mat read_matrix(const cv::FileStorage& fs, const fs::path& file, std::initia
       VP_THROW("calibration file '" << file.string() << "': key '" << key << "' (" << what << ") is "
                                     << m.rows << "x" << m.cols << ", expected " << expected);
     }
-    cv::Mat out;
-    m.convertTo(out, CV_64F);
-    // NaN or infinity in a calibration gives images of nothing and distances of nothing, silently.
-    cv::Point bad;
-    if (!cv::checkRange(out, true, &bad))
-      VP_THROW("calibration file '" << file.string() << "': key '" << key << "' (" << what << ") holds "
-                                    << out.at<double>(bad) << " at row " << bad.y << ", column " << bad.x
-                                    << "; every value must be finite");
-    return out;
+    return m;
   }
   if (required) {
     std::string names;
@@ -93,7 +100,29 @@ cv::FileStorage open_storage(const fs::path& file) {
   }
   if (!fs.isOpened())
     VP_THROW("calibration file '" << file.string() << "' cannot be opened as OpenCV FileStorage (YAML/XML/JSON)");
+  // Every key is looked up in the top level, and OpenCV asserts that it is a map (a list or a bare
+  // value at the top, found by fuzzing, made its exception escape).
+  if (!fs.root().isMap())
+    VP_THROW("calibration file '" << file.string() << "' holds no map of keys at its top level (K1, D1, R, T, ...)");
   return fs;
+}
+
+// per_view_rms_px: one row (left, right) per calibration view, so no fixed row count.
+cv::Mat read_per_view_errors(const cv::FileStorage& fs, const fs::path& file) {
+  constexpr const char* kKey = "per_view_rms_px";
+  const cv::FileNode node = fs[kKey];
+  if (node.empty()) return {};
+  // As in read_matrix: OpenCV allocates what the header claims before it reads the data.
+  constexpr int kMaxViews = 100000;
+  if (node.isMap() && !(node["rows"].isInt() && node["cols"].isInt() && static_cast<int>(node["rows"]) >= 1 &&
+                        static_cast<int>(node["rows"]) <= kMaxViews && static_cast<int>(node["cols"]) == 2))
+    VP_THROW("calibration file '" << file.string() << "': key '" << kKey << "' must be an Nx2 matrix (left, right "
+                                  << "reprojection error per view), N from 1 to " << kMaxViews);
+  cv::Mat m = read_node_matrix(node, file, kKey, "reprojection error per view");
+  if (m.cols != 2)
+    VP_THROW("calibration file '" << file.string() << "': key '" << kKey << "' is " << m.rows << "x" << m.cols
+                                  << ", expected Nx2 (left, right reprojection error per view)");
+  return m;
 }
 
 void read_optional_rectification(const cv::FileStorage& fs, const fs::path& file, StereoCalibration& c) {
@@ -217,7 +246,7 @@ StereoCalibration load_stereo_calibration(const fs::path& file, const fs::path& 
 
   c.image_size = read_image_size(fs, file);
   if (!fs["rms_px"].empty()) fs["rms_px"] >> c.rms_px;
-  if (!fs["per_view_rms_px"].empty()) fs["per_view_rms_px"] >> c.per_view_rms_px;
+  c.per_view_rms_px = read_per_view_errors(fs, file);
   if (!fs["board_columns"].empty()) fs["board_columns"] >> c.board_columns;
   if (!fs["board_rows"].empty()) fs["board_rows"] >> c.board_rows;
   if (!fs["square_size_m"].empty()) fs["square_size_m"] >> c.square_size_m;
