@@ -84,7 +84,8 @@ LinearModel LinearModel::load(const std::filesystem::path& file) {
   json j;
   try {
     j = json::parse(text.str());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // Not only parse_error: a number too large for a double ("1e600", found by fuzzing) is out_of_range.
     VP_THROW("model file '" << file.string() << "' is not valid JSON: " << e.what());
   }
   if (!j.is_object()) VP_THROW("model file '" << file.string() << "': expected a JSON object");
