@@ -1,5 +1,7 @@
 #include "visionpipe/common/calibration_file.hpp"
 
+#include <fstream>
+#include <string>
 #include <system_error>
 
 #include <opencv2/core/persistence.hpp>
@@ -80,12 +82,26 @@ cv::Mat read_matrix(const cv::FileStorage& fs, const fs::path& file, std::initia
   return {};
 }
 
+// OpenCV 4.6's YAML reader never returns from a document marker with text on its line followed
+// by a line starting with "--" ("---a: 1" then "--x", found by fuzzing). No calibration file has
+// a line starting with "--" other than a "---" marker: such a line is refused before OpenCV reads.
+void refuse_what_opencv_cannot_parse(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number)
+    if (line.rfind("--", 0) == 0 && line.rfind("---", 0) != 0)
+      VP_THROW("calibration file '" << file.string() << "', line " << number
+                                    << ": starts with '--' but is not a '---' document marker (OpenCV's YAML "
+                                       "reader does not return from such a file)");
+}
+
 cv::FileStorage open_storage(const fs::path& file) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec))
     VP_THROW("calibration file '" << file.string() << "' does not exist or is not a file");
   // OpenCV refuses an empty file with an internal message ("buf"); say what is wrong instead.
   if (fs::file_size(file, ec) == 0 && !ec) VP_THROW("calibration file '" << file.string() << "' is empty");
+  refuse_what_opencv_cannot_parse(file);
   cv::FileStorage fs;
   try {
     fs.open(file.string(), cv::FileStorage::READ);

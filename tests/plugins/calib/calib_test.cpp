@@ -406,6 +406,11 @@ TEST(CalibrationFile, NonFiniteValuesZeroBaselineAndEmptyFileAreNamed) {
   message = error_of([&] { visionpipe::common::load_stereo_calibration(file); });
   EXPECT_NE(message.find(file.string()), std::string::npos) << message;
   EXPECT_NE(message.find("is empty"), std::string::npos) << message;
+
+  // OpenCV 4.6 never returns from this file (found by fuzzing): refused before it reads.
+  write_text(file, "%YAML:1.0\n---a: 1\n--x-\n");
+  message = error_of([&] { visionpipe::common::load_stereo_calibration(file); });
+  EXPECT_NE(message.find("line 3: starts with '--' but is not a '---' document marker"), std::string::npos) << message;
 }
 
 TEST(CalibrationFile, OursRoundTrips) {
