@@ -83,16 +83,21 @@ cv::Mat read_matrix(const cv::FileStorage& fs, const fs::path& file, std::initia
 }
 
 // OpenCV 4.6's YAML reader never returns from a document marker with text on its line followed
-// by a line starting with "--" ("---a: 1" then "--x", found by fuzzing). No calibration file has
-// a line starting with "--" other than a "---" marker: such a line is refused before OpenCV reads.
+// by a line starting with '-' ("---a: 1" then "--x" or "-D2", found by fuzzing). In a calibration
+// file a line may start with '-' only as a "---" marker or a "- item": anything else is refused
+// before OpenCV reads.
 void refuse_what_opencv_cannot_parse(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   std::string line;
-  for (int number = 1; std::getline(in, line); ++number)
-    if (line.rfind("--", 0) == 0 && line.rfind("---", 0) != 0)
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.empty() || line[0] != '-') continue;
+    const bool marker = line.rfind("---", 0) == 0 && line.find_first_not_of(" \t\r", 3) == std::string::npos;
+    const bool item = line.size() == 1 || line[1] == ' ' || line[1] == '\t' || line[1] == '\r';
+    if (!marker && !item)
       VP_THROW("calibration file '" << file.string() << "', line " << number
-                                    << ": starts with '--' but is not a '---' document marker (OpenCV's YAML "
-                                       "reader does not return from such a file)");
+                                    << ": a line starting with '-' must be a '---' document marker or a '- ' list "
+                                       "item (OpenCV's YAML reader does not return from some such files)");
+  }
 }
 
 cv::FileStorage open_storage(const fs::path& file) {

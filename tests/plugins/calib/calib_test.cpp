@@ -408,9 +408,13 @@ TEST(CalibrationFile, NonFiniteValuesZeroBaselineAndEmptyFileAreNamed) {
   EXPECT_NE(message.find("is empty"), std::string::npos) << message;
 
   // OpenCV 4.6 never returns from this file (found by fuzzing): refused before it reads.
-  write_text(file, "%YAML:1.0\n---a: 1\n--x-\n");
-  message = error_of([&] { visionpipe::common::load_stereo_calibration(file); });
-  EXPECT_NE(message.find("line 3: starts with '--' but is not a '---' document marker"), std::string::npos) << message;
+  for (const char* text : {"%YAML:1.0\n---a: 1\n--x-\n", "%YAML:1.0\n---L:1.0\n-D2-\n"}) {
+    write_text(file, text);
+    message = error_of([&] { visionpipe::common::load_stereo_calibration(file); });
+    EXPECT_NE(message.find("line 2: a line starting with '-' must be a '---' document marker or a '- ' list item"),
+              std::string::npos)
+        << message;
+  }
 }
 
 TEST(CalibrationFile, OursRoundTrips) {
