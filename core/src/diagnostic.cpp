@@ -89,6 +89,11 @@ size_t edit_distance(const std::string& a, const std::string& b, size_t limit) {
 }
 }  // namespace
 
+std::string with_suggestion(std::string message, const std::string& suggestion) {
+  if (!suggestion.empty()) message += "; did you mean " + suggestion + "?";
+  return message;
+}
+
 std::string nearest_name(const std::string& name, const std::vector<std::string>& candidates) {
   if (name.size() > kMaxSuggestedName) return {};
   // Plausible: at most a third of the name's letters wrong (and at least one allowed).

@@ -226,9 +226,9 @@ struct NodeRuntime {
   std::vector<Packet> call_outputs;                    // per output slot, one call's packet
   std::vector<char> call_matched;                      // per connection, for one call
   size_t output_offset = 0;
-  // Per contract output: its first packet slot (from output_offset) and how many it has (1; an
-  // array output: the elements read downstream).
-  std::vector<size_t> output_first, output_slots;
+  // Per contract output: how many packet slots it has (1; an array output: the elements read
+  // downstream). Where each starts: context->output_first_slot(), from output_offset.
+  std::vector<size_t> output_slots;
   bool has_trigger = false;        // some exact input is connected
   std::vector<size_t> consumers;  // distinct nodes reading this node's outputs
   int producer_count = 0;         // distinct nodes this node reads from
@@ -243,7 +243,7 @@ struct NodeRuntime {
   std::optional<Key> next_timestamp;       // timed sources: what they announced
   // Live runs: the calls made for the step being prepared (slot, packet each), and the counts.
   std::deque<std::vector<std::pair<size_t, Packet>>> live_pending;
-  std::uint64_t live_calls = 0, live_dropped = 0;
+  std::uint64_t live_dropped = 0;
 };
 
 class PipelineRun {
@@ -341,10 +341,7 @@ class PipelineRun {
     size_t slots = 0;
     for (NodeRuntime& n : nodes_) {
       n.output_offset = slots;
-      for (size_t count : n.output_slots) {
-        n.output_first.push_back(slots - n.output_offset);
-        slots += count;
-      }
+      for (size_t count : n.output_slots) slots += count;
     }
     timed_ = pipeline_.timed;
     for (size_t i = 0; i < nodes_.size(); ++i) {
@@ -359,9 +356,11 @@ class PipelineRun {
       n.input_connections.assign(contract.inputs.size(), {});
       n.call_inputs.assign(contract.inputs.size(), {});
       n.call_spans.assign(contract.inputs.size(), {});
-      const size_t output_slots = n.output_first.empty() ? 0 : n.output_first.back() + n.output_slots.back();
-      n.call_outputs.assign(output_slots, Packet{});
-      n.port_packets.assign(output_slots, 0);
+      n.context = std::make_unique<StageProcessContext>(
+          n.decl->id, contract, std::vector<const std::atomic<bool>*>{&stopping_, options_.stop});
+      n.context->set_output_layout(n.output_slots, std::vector<std::optional<size_t>>(contract.outputs.size()));
+      n.call_outputs.assign(n.context->output_slot_count(), Packet{});
+      n.port_packets.assign(n.context->output_slot_count(), 0);
       std::vector<size_t> producers;
       for (const ResolvedInput& in : n.decl->inputs) {
         auto bad = [&](const std::string& why) {
@@ -389,7 +388,8 @@ class PipelineRun {
         Connection c;
         c.input = k;
         c.element = n.input_connections[k].size();
-        c.slot = static_cast<int>(producer.output_offset + producer.output_first[out_index] + in.from_element.value_or(0));
+        c.slot = static_cast<int>(producer.output_offset + producer.context->output_first_slot(out_index) +
+                                  in.from_element.value_or(0));
         c.producer = in.from_node;
         c.policy = in.policy;
         c.capacity = in.queue_capacity > 0 ? in.queue_capacity : kDefaultInputQueueCapacity;
@@ -412,10 +412,6 @@ class PipelineRun {
       n.producer_count = static_cast<int>(producers.size());
       for (size_t p : producers) nodes_[p].consumers.push_back(i);
       if (n.is_source) ++sources_remaining_;
-      n.context = std::make_unique<StageProcessContext>(
-          n.decl->id, contract, std::vector<const std::atomic<bool>*>{&stopping_, options_.stop});
-      n.context->set_output_layout(n.output_first, n.output_slots,
-                                   std::vector<std::optional<size_t>>(contract.outputs.size()));
     }
     for (NodeRuntime& n : nodes_) n.call_matched.assign(n.connections.size(), 0);
     std::vector<int> producer_counts;
@@ -458,7 +454,7 @@ class PipelineRun {
       try {
         n.stage->open(*n.open_context);
         n.opened = true;
-        n.context->set_output_layout(n.output_first, n.output_slots, n.open_context->output_sizes());
+        n.context->set_output_layout(n.output_slots, n.open_context->output_sizes());
       } catch (...) {
         trace_event(i, t0, Clock::now(), std::nullopt, "open");
         record_failure(node_failure(i, "open", std::nullopt, describe_current_exception()));
@@ -591,10 +587,7 @@ class PipelineRun {
     FrameState* f = pool_->acquire(next_index_++);
     if (!now || (options_.max_frames && f->index >= *options_.max_frames)) return flush_step(f);
     if (options_.live) return live_step(f, *now);
-    if (options_.realtime) {
-      if (!replay_origin_) replay_origin_ = std::pair{Clock::now(), *now};
-      std::this_thread::sleep_until(replay_origin_->first + std::chrono::nanoseconds(*now - replay_origin_->second));
-    }
+    if (options_.realtime) std::this_thread::sleep_until(wall_time_of(*now));
     for (size_t i = 0; i < nodes_.size(); ++i) {
       NodeRuntime& n = nodes_[i];
       if (!n.is_source) continue;
@@ -613,6 +606,12 @@ class PipelineRun {
     return first;
   }
 
+  // --realtime and --live: when a timestamp is due on the wall clock (the first one asked for: now).
+  Clock::time_point wall_time_of(Key key) {
+    if (!replay_origin_) replay_origin_ = std::pair{Clock::now(), key};
+    return replay_origin_->first + std::chrono::nanoseconds(key - replay_origin_->second);
+  }
+
   // The last step: it carries the sources' end, so that what waits for later packets resolves.
   FrameState* flush_step(FrameState* f) {
     flushed_ = true;
@@ -626,13 +625,11 @@ class PipelineRun {
   // the last step is made now, and the step carries the newest `live_buffer` calls of each
   // source: older ones are dropped and counted, as a camera driver overwrites frames nobody read.
   FrameState* live_step(FrameState* f, Key first) {
-    if (!replay_origin_) replay_origin_ = std::pair{Clock::now(), first};
-    const auto [origin_wall, origin_key] = *replay_origin_;
-    Key now = origin_key + std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - origin_wall).count();
-    if (first > now) {
-      std::this_thread::sleep_until(origin_wall + std::chrono::nanoseconds(first - origin_key));
-      now = first;
-    }
+    const Clock::time_point due = wall_time_of(first);
+    const Clock::time_point wall = Clock::now();
+    Key now = first;
+    if (wall > due) now += std::chrono::duration_cast<std::chrono::nanoseconds>(wall - due).count();
+    else std::this_thread::sleep_until(due);
     for (size_t i = 0; i < nodes_.size(); ++i) {
       NodeRuntime& n = nodes_[i];
       if (!n.is_source) continue;
@@ -698,31 +695,25 @@ class PipelineRun {
       // A timed source's streams each count their own packets: with a 200 Hz IMU beside 20 Hz
       // images, image k is frame k of the image stream, not the k-th call of the source.
       ctx.finish_frame();
-      if (options_.live) {
-        // Held until the step is complete; frame indices count dropped calls too, so a gap shows.
-        std::vector<std::pair<size_t, Packet>> call;
-        for (size_t k = 0; k < n.call_outputs.size(); ++k) {
-          Packet& p = n.call_outputs[k];
-          if (p.empty()) continue;
-          call.emplace_back(n.output_offset + k, p.with_frame(n.port_packets[k]++, p.timestamp_ns()));
-          p = Packet{};
-        }
-        n.live_pending.push_back(std::move(call));
-        if (n.live_pending.size() > live_buffer_) {
-          n.live_pending.pop_front();
-          ++n.live_dropped;
-        }
-      } else {
-        for (size_t k = 0; k < n.call_outputs.size(); ++k) {
-          Packet& p = n.call_outputs[k];
-          if (p.empty()) continue;
-          f.slots[n.output_offset + k].push_back(p.with_frame(n.port_packets[k]++, p.timestamp_ns()));
-          p = Packet{};
+      // Live: held until the step is complete. Frame indices count dropped calls too, so a gap shows.
+      std::vector<std::pair<size_t, Packet>>* held = options_.live ? &n.live_pending.emplace_back() : nullptr;
+      for (size_t k = 0; k < n.call_outputs.size(); ++k) {
+        Packet& p = n.call_outputs[k];
+        if (p.empty()) continue;
+        Packet stamped = p.with_frame(n.port_packets[k]++, p.timestamp_ns());
+        p = Packet{};
+        if (held) {
+          held->emplace_back(n.output_offset + k, std::move(stamped));
+        } else {
+          f.slots[n.output_offset + k].push_back(std::move(stamped));
           f.produced.store(true, std::memory_order_relaxed);
         }
       }
+      if (held && n.live_pending.size() > live_buffer_) {
+        n.live_pending.pop_front();
+        ++n.live_dropped;
+      }
       ++n.packets_emitted;
-      ++n.live_calls;
       announce(i, f.index);
       return;
     }
@@ -1133,7 +1124,7 @@ class PipelineRun {
       m.values["live_dropped_count"] = static_cast<double>(n.live_dropped);
       if (n.live_dropped > 0)
         stream_warnings_.push_back("node '" + n.decl->id + "': " + std::to_string(n.live_dropped) + " of " +
-                                   std::to_string(n.live_calls) +
+                                   std::to_string(n.packets_emitted) +
                                    " calls dropped: the pipeline did not keep up with the live source (a step "
                                    "carries its newest " + std::to_string(live_buffer_) +
                                    (live_buffer_ == 1 ? " call" : " calls") + "; raise it with --live-buffer)");

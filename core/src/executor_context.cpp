@@ -47,21 +47,20 @@ std::vector<std::optional<size_t>> StageOpenContext::output_sizes() const {
 StageProcessContext::StageProcessContext(std::string node_id, const Contract& contract,
                                          std::vector<const std::atomic<bool>*> stop_flags)
     : node_id_(std::move(node_id)), contract_(&contract), stop_flags_(std::move(stop_flags)) {
-  std::vector<size_t> first, count;
-  for (const PortSpec& p : contract.outputs) {
-    first.push_back(first.empty() ? 0 : first.back() + count.back());
-    count.push_back(p.array ? 0 : 1);
-  }
-  set_output_layout(std::move(first), std::move(count), std::vector<std::optional<size_t>>(contract.outputs.size()));
+  std::vector<size_t> counts;
+  for (const PortSpec& p : contract.outputs) counts.push_back(p.array ? 0 : 1);
+  set_output_layout(std::move(counts), std::vector<std::optional<size_t>>(contract.outputs.size()));
 }
 
-void StageProcessContext::set_output_layout(std::vector<size_t> first, std::vector<size_t> count,
-                                            std::vector<std::optional<size_t>> sizes) {
-  first_ = std::move(first);
-  count_ = std::move(count);
+void StageProcessContext::set_output_layout(std::vector<size_t> counts, std::vector<std::optional<size_t>> sizes) {
+  count_ = std::move(counts);
   sizes_ = std::move(sizes);
+  first_.clear();
   slot_count_ = 0;
-  for (size_t k = 0; k < first_.size(); ++k) slot_count_ = std::max(slot_count_, first_[k] + count_[k]);
+  for (size_t count : count_) {
+    first_.push_back(slot_count_);
+    slot_count_ += count;
+  }
 }
 
 int StageProcessContext::input_index(std::string_view port) const {

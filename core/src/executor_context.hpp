@@ -52,12 +52,12 @@ class StageProcessContext final : public ProcessContext {
   int input_index(std::string_view port) const;
   int output_index(std::string_view port) const;
 
-  // Where each contract output's packets go in the `outputs` given to begin_frame: output k fills
-  // [first[k], first[k] + count[k]); element e of an array output goes to first[k] + e when
-  // e < count[k] (elements nobody reads are not kept). sizes[k]: an array output's size from
-  // open(), which emit_at() checks. By default every output has one slot and arrays none.
-  void set_output_layout(std::vector<size_t> first, std::vector<size_t> count,
-                         std::vector<std::optional<size_t>> sizes);
+  // Where each contract output's packets go in the `outputs` given to begin_frame: output k has
+  // counts[k] slots, after those of the outputs before it; element e of an array output goes to
+  // its e-th slot when e < counts[k] (elements nobody reads are not kept). sizes[k]: an array
+  // output's size from open(), which emit_at() checks. By default every output has one slot and
+  // arrays none.
+  void set_output_layout(std::vector<size_t> counts, std::vector<std::optional<size_t>> sizes);
   size_t output_slot_count() const { return slot_count_; }
   size_t output_first_slot(size_t output) const { return first_[output]; }
   size_t output_slots(size_t output) const { return count_[output]; }

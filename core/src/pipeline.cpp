@@ -33,11 +33,6 @@ SourceLoc loc_of(const std::string& file, const YAML::Mark& mark) {
   return {file, mark.line + 1, mark.column + 1};
 }
 
-std::string with_suggestion(std::string message, const std::string& suggestion) {
-  if (!suggestion.empty()) message += "; did you mean " + suggestion + "?";
-  return message;
-}
-
 // The words for what a YAML node is, for "expected X, got Y" messages. A long text is cut: the
 // message names the value, it does not echo a file's content.
 std::string node_kind(const YAML::Node& node) {
@@ -955,20 +950,17 @@ void Loader::parse_inputs(const YAML::Node& inputs, const std::string& file, Nod
       const std::string text = value.IsScalar() ? value.Scalar() : std::string();
       const size_t dot = text.find('.');
       const size_t second = dot == std::string::npos ? dot : text.find('.', dot + 1);
-      const std::string element = second == std::string::npos ? std::string() : text.substr(second + 1);
-      const bool whole = !element.empty() && element.size() <= 9 &&
-                         element.find_first_not_of("0123456789") == std::string::npos;
+      const std::optional<size_t> element =
+          second == std::string::npos ? std::nullopt : parse_element_index(std::string_view(text).substr(second + 1));
       if (!value.IsScalar() || dot == std::string::npos || dot == 0 || dot + 1 == text.size() ||
-          second == dot + 1 || (second != std::string::npos && !whole)) {
+          second == dot + 1 || (second != std::string::npos && !element)) {
         add(kind::kBadStructure, at, decl.id, port,
             "input '" + port + "' must be written 'node.port' (e.g. 'camera.image'), 'node.port.k' for element k "
             "of an array output (e.g. 'scene.image.0'), a list of them, or {from: node.port, policy: ...}; got " +
                 (value.IsScalar() ? "'" + text + "'" : node_kind(value)));
         return std::nullopt;
       }
-      InputSource source{text.substr(0, dot), text.substr(dot + 1, second - dot - 1), std::nullopt, at};
-      if (second != std::string::npos) source.from_element = std::stoul(element);
-      return source;
+      return InputSource{text.substr(0, dot), text.substr(dot + 1, second - dot - 1), element, at};
     };
     bool ok = true;
     if (from->IsSequence()) {
@@ -1111,6 +1103,12 @@ fs::path absolute_normal(const fs::path& file) {
 }
 
 }  // namespace
+
+std::optional<size_t> parse_element_index(std::string_view text) {
+  if (text.empty() || text.size() > 9 || text.find_first_not_of("0123456789") != std::string_view::npos)
+    return std::nullopt;
+  return std::stoul(std::string(text));
+}
 
 ParseResult load_pipeline(const fs::path& file, const std::vector<std::string>& overrides) {
   ParseResult result;

@@ -11,9 +11,10 @@ namespace visionpipe::core::internal {
 
 namespace {
 
+// Subgraph messages quote the name they suggest.
 std::string suggested(std::string message, const std::string& name, const std::vector<std::string>& candidates) {
   const std::string near = nearest_name(name, candidates);
-  return near.empty() ? message : message + "; did you mean '" + near + "'?";
+  return with_suggestion(std::move(message), near.empty() ? near : "'" + near + "'");
 }
 
 template <class Map>

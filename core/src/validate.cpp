@@ -22,11 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string with_suggestion(std::string message, const std::string& suggestion) {
-  if (!suggestion.empty()) message += "; did you mean " + suggestion + "?";
-  return message;
-}
-
 const PortSpec* find_port(const std::vector<PortSpec>& ports, const std::string& name) {
   for (const auto& p : ports)
     if (p.name == name) return &p;
@@ -207,10 +202,11 @@ class Validator {
   static const PortSpec* numbered_alias(const std::vector<PortSpec>& outputs, InputSource& source) {
     const std::string& name = source.from_port;
     const size_t digits = name.find_last_not_of("0123456789") + 1;
-    if (digits == 0 || digits == name.size() || name.size() - digits > 9) return nullptr;
+    const std::optional<size_t> element = parse_element_index(std::string_view(name).substr(digits));
+    if (digits == 0 || !element) return nullptr;
     const PortSpec* output = find_port(outputs, name.substr(0, digits));
     if (!output || !output->array || !output->numbered_aliases) return nullptr;
-    source.from_element = std::stoul(name.substr(digits));
+    source.from_element = element;
     source.from_port = output->name;
     return output;
   }

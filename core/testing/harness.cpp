@@ -23,6 +23,7 @@
 #include "visionpipe/core/diagnostic.hpp"
 #include "visionpipe/core/executor.hpp"
 #include "visionpipe/core/metrics.hpp"
+#include "visionpipe/core/pipeline.hpp"
 #include "visionpipe/core/registry.hpp"
 #include "visionpipe/core/validate.hpp"
 #include "visionpipe/error.hpp"
@@ -305,12 +306,9 @@ bool StageHarness::run_frame() {
     // Every element of an array output is kept (a run keeps those the pipeline reads).
     std::vector<std::optional<size_t>> sizes;
     h.call_stage("open", std::nullopt, [&] { sizes = h.open_context->output_sizes(); });
-    std::vector<size_t> first, count;
-    for (size_t k = 0; k < contract.outputs.size(); ++k) {
-      first.push_back(k == 0 ? 0 : first.back() + count.back());
-      count.push_back(contract.outputs[k].array ? *sizes[k] : 1);
-    }
-    h.context->set_output_layout(first, count, sizes);
+    std::vector<size_t> counts;
+    for (size_t k = 0; k < contract.outputs.size(); ++k) counts.push_back(contract.outputs[k].array ? *sizes[k] : 1);
+    h.context->set_output_layout(std::move(counts), sizes);
     h.produced.assign(h.context->output_slot_count(), {});
     h.frame_outputs.assign(h.context->output_slot_count(), Packet{});
   }
@@ -373,10 +371,8 @@ const std::vector<Packet>& StageHarness::outputs(std::string_view port) const {
   std::optional<size_t> element;
   if (const size_t dot = port.find('.'); dot != std::string_view::npos) {
     name = port.substr(0, dot);
-    const std::string digits(port.substr(dot + 1));
-    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9)
-      VP_THROW("harness: '" << port << "': an element is written 'port.k' with k a whole number");
-    element = std::stoul(digits);
+    element = core::parse_element_index(port.substr(dot + 1));
+    if (!element) VP_THROW("harness: '" << port << "': an element is written 'port.k' with k a whole number");
   }
   const int i = h.output_index(name);
   if (i < 0) {

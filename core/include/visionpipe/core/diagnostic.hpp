@@ -77,5 +77,7 @@ bool has_errors(const std::vector<Diagnostic>& ds);
 // longer than kMaxSuggestedName characters get no suggestion (nobody mistypes one that long).
 inline constexpr size_t kMaxSuggestedName = 200;
 std::string nearest_name(const std::string& name, const std::vector<std::string>& candidates);
+// `message` + "; did you mean <suggestion>?" when there is a suggestion.
+std::string with_suggestion(std::string message, const std::string& suggestion);
 
 }  // namespace visionpipe::core

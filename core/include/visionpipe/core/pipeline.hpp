@@ -47,6 +47,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -131,6 +132,9 @@ struct ParseResult {
 // `overrides` are "node.key=value" strings from --set. What they write carries the SourceLoc
 // {"<command line>", line = 1-based index of the override, column = 1-based character in it}, and
 // relative paths in them resolve against the current directory (where the shell user typed them).
+// The k of `node.port.k` (an element of an array output): a whole number of at most 9 digits.
+std::optional<size_t> parse_element_index(std::string_view text);
+
 ParseResult load_pipeline(const std::filesystem::path& file,
                           const std::vector<std::string>& overrides = {});
 ParseResult load_pipeline_string(const std::string& yaml, const std::filesystem::path& file,
