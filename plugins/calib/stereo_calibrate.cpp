@@ -65,6 +65,16 @@ void StereoCalibrate::Params::declare(ParamBinder<Params>& b) {
       .unit("m").max(kMaxSquareSizeM).check(strictly_positive()).deprecated_alias("square_size");
   b.field("calibration", &Params::calibration, "calibration file to write (YAML, cv::FileStorage)").output_path()
       .check(checks::non_empty()).deprecated_alias("output");
+  b.field("camera_info_left", &Params::camera_info_left,
+          "also write the left camera as a ROS camera_info YAML file; empty = not written").output_path();
+  b.field("camera_info_right", &Params::camera_info_right,
+          "also write the right camera as a ROS camera_info YAML file; empty = not written").output_path();
+  b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
+    if (p.camera_info_left.empty() != p.camera_info_right.empty())
+      issues.push_back({p.camera_info_left.empty() ? "camera_info_left" : "camera_info_right",
+                        "must be given with " + std::string(p.camera_info_left.empty() ? "camera_info_right" : "camera_info_left") +
+                            ": a ROS stereo calibration is the two cameras' files"});
+  });
   b.field("min_views", &Params::min_views, "fewest views with the board found in both images").range(1, 10000);
   b.field("subpixel_window", &Params::subpixel_window, "half side of the cornerSubPix search window")
       .unit("px").range(1, 50);
@@ -269,7 +279,18 @@ void StereoCalibrate::close() {
   outliers_ = outlier_views(view_rms_px_, params_.outlier_factor);
   for (size_t v : outliers_) c.outlier_views.push_back(view_names_[v]);
   baseline_m_ = cv::norm(c.T);
-  write_file_atomically(params_.calibration, common::calibration_to_yaml(c));
+  // Every text is made before any file is written, so a refusal leaves nothing half-written.
+  const std::string ours = common::calibration_to_yaml(c);
+  std::string left_info, right_info;
+  if (!params_.camera_info_left.empty()) {
+    left_info = common::camera_info_to_yaml(c, common::CameraSide::kLeft, "left");
+    right_info = common::camera_info_to_yaml(c, common::CameraSide::kRight, "right");
+  }
+  write_file_atomically(params_.calibration, ours);
+  if (!params_.camera_info_left.empty()) {
+    write_file_atomically(params_.camera_info_left, left_info);
+    write_file_atomically(params_.camera_info_right, right_info);
+  }
   calibrated_ = true;
   if (!outliers_.empty() && log_) {
     const double median = median_of(view_rms_px_);

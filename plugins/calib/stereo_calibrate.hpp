@@ -9,7 +9,9 @@
 //          from `intrinsics_file` and stay fixed), the Bouguet rectification is computed
 //          (cv::stereoRectify with `alpha`) and everything is written to `calibration`
 //          atomically, in the layout described in calibration_file.hpp:
-//          K1 D1 K2 D2 (k1 k2 p1 p2 k3) R T E F, image size, per-view and total RMS, R1 R2 P1 P2 Q.
+//          K1 D1 K2 D2 (k1 k2 p1 p2 k3) R T E F, image size, per-view and total RMS, R1 R2 P1 P2 Q;
+//          with camera_info_left/right, also as the two cameras' ROS camera_info files (which
+//          stereo.rectify reads back as the same pair).
 //          T and the baseline are in metres, because square_size_m is (> 0.5 m warns "did you
 //          give millimetres?"). Views whose RMS exceeds `outlier_factor` x the median view's are
 //          logged (a warning naming their files) and listed in the file as outlier_views; they
@@ -57,6 +59,8 @@ class StereoCalibrate final : public Stage {
     int board_rows = 6;
     double square_size_m = 0.025;
     std::string calibration = "stereo_calibration.yaml";
+    std::string camera_info_left;   // ROS camera_info files of the two cameras; empty = not written
+    std::string camera_info_right;
     int min_views = 5;
     int subpixel_window = 11;
     bool adaptive_threshold = true;

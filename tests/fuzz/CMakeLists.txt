@@ -8,11 +8,9 @@ set(fuzz_work_dir "${PROJECT_BINARY_DIR}/fuzz")
 
 add_custom_target(visionpipe_fuzzers)
 
-# visionpipe_add_fuzzer(<name> SOURCES <files...> LIBRARIES <targets...> [CORPUS_ONLY])
-# CORPUS_ONLY: CTest replays the committed corpus (every regression input) without mutating it,
-# for a target whose third-party parser hangs on mutated input (see the calibration reader below).
+# visionpipe_add_fuzzer(<name> SOURCES <files...> LIBRARIES <targets...>)
 function(visionpipe_add_fuzzer name)
-  cmake_parse_arguments(PARSE_ARGV 1 ARG "CORPUS_ONLY" "" "SOURCES;LIBRARIES")
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "" "SOURCES;LIBRARIES")
   set(target ${name}_fuzz)
   add_executable(${target} ${ARG_SOURCES})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -26,13 +24,8 @@ function(visionpipe_add_fuzzer name)
   endif()
   # The first folder receives what the run discovers; the committed corpus is only read.
   file(MAKE_DIRECTORY ${fuzz_work_dir}/${name}/corpus ${fuzz_work_dir}/${name}/artifacts)
-  if(ARG_CORPUS_ONLY)
-    set(duration -runs=0)
-  else()
-    set(duration -max_total_time=${VISIONPIPE_FUZZ_SECONDS})
-  endif()
   add_test(NAME fuzz.${name}
-           COMMAND $<TARGET_FILE:${target}> ${duration} -timeout=10
+           COMMAND $<TARGET_FILE:${target}> -max_total_time=${VISIONPIPE_FUZZ_SECONDS} -timeout=10
                    -rss_limit_mb=2048 -print_final_stats=1
                    -artifact_prefix=${fuzz_work_dir}/${name}/artifacts/
                    ${fuzz_work_dir}/${name}/corpus ${corpus})
@@ -41,13 +34,9 @@ endfunction()
 
 visionpipe_add_fuzzer(pipeline_loader SOURCES pipeline_loader_fuzz.cpp LIBRARIES visionpipe::core)
 visionpipe_add_fuzzer(scene_loader SOURCES scene_loader_fuzz.cpp LIBRARIES visionpipe_sim_lib)
-# The calibration reader and the PFM codec live in the plugins' shared library. OpenCV 4.6's
-# FileStorage YAML parser never returns from some mutated files (two found in 20 s runs: a `---x`
-# line followed by a line starting '-'; the reader now refuses that pattern, and both inputs are in
-# the corpus). A hang inside OpenCV would fail CI at random, so CTest replays the corpus only; a
-# longer mutating run is in tests/fuzz/README.md.
-visionpipe_add_fuzzer(calibration_reader SOURCES calibration_reader_fuzz.cpp LIBRARIES visionpipe::plugin_common
-                      CORPUS_ONLY)
+# The calibration reader (yaml-cpp, every layout it reads) and the PFM codec live in the plugins'
+# shared library.
+visionpipe_add_fuzzer(calibration_reader SOURCES calibration_reader_fuzz.cpp LIBRARIES visionpipe::plugin_common)
 visionpipe_add_fuzzer(pfm_reader SOURCES pfm_reader_fuzz.cpp LIBRARIES visionpipe::plugin_common)
 visionpipe_add_fuzzer(hogcn_model SOURCES hogcn_model_fuzz.cpp LIBRARIES visionpipe_hogcn_lib)
 visionpipe_add_fuzzer(color_names SOURCES color_names_fuzz.cpp LIBRARIES visionpipe_color_names)

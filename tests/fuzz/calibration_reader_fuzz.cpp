@@ -1,4 +1,4 @@
-// Fuzzes the stereo calibration file reader (ours and OpenCV's layouts): a file -> a calibration,
+// Fuzzes the stereo calibration file reader (ours, OpenCV's, ROS camera_info, Kalibr, EuRoC): a file -> a calibration,
 // or a visionpipe::Error naming the file and the key.
 #include <cstddef>
 #include <cstdint>
@@ -13,6 +13,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     // The extrinsics file beside it never exists: OpenCV's two-file layout fails cleanly.
     (void)visionpipe::common::load_stereo_calibration(file, scratch.dir() / "missing-extrinsics.yml");
+  } catch (const visionpipe::Error&) {
+  }
+  try {
+    // The file as its own second file: a ROS camera_info pair (left and right) is read whole.
+    (void)visionpipe::common::load_stereo_calibration(file, file);
   } catch (const visionpipe::Error&) {
   }
   return 0;

@@ -5,9 +5,9 @@
 #include <system_error>
 #include <vector>
 
-#include <opencv2/core/persistence.hpp>
-
 #include <visionpipe/error.hpp>
+
+#include "yaml_file.hpp"
 
 namespace visionpipe::common {
 namespace {
@@ -19,25 +19,6 @@ fs::path mav0_of(const fs::path& folder) {
   return fs::is_directory(folder / "mav0", ec) ? folder / "mav0" : folder;
 }
 
-// `count` numbers of a sequence key ([a, b, ...]), every one finite.
-std::vector<double> read_numbers(const cv::FileNode& node, const fs::path& file, const std::string& key, size_t count) {
-  if (node.empty()) VP_THROW("EuRoC sensor file '" << file.string() << "' has no '" << key << "'");
-  if (!node.isSeq() || node.size() != count)
-    VP_THROW("EuRoC sensor file '" << file.string() << "': '" << key << "' must be a list of " << count << " numbers");
-  std::vector<double> values;
-  for (const cv::FileNode& item : node) {
-    if (!item.isReal() && !item.isInt())
-      VP_THROW("EuRoC sensor file '" << file.string() << "': '" << key << "' holds a value that is not a number");
-    const double v = static_cast<double>(item);
-    if (!std::isfinite(v))
-      VP_THROW("EuRoC sensor file '" << file.string() << "': '" << key << "' holds " << v << "; every value must be finite");
-    values.push_back(v);
-  }
-  return values;
-}
-
-std::string text_of(const cv::FileNode& node) { return node.isString() ? static_cast<std::string>(node) : std::string(); }
-
 struct EurocCamera {
   cv::Matx33d R_B_S;  // sensor -> body
   cv::Vec3d t_B_S;
@@ -45,35 +26,22 @@ struct EurocCamera {
   cv::Size resolution;
 };
 
-EurocCamera read_camera(const fs::path& file) {
-  std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) VP_THROW("EuRoC sensor file '" << file.string() << "' does not exist");
-  cv::FileStorage storage;
-  try {
-    storage.open(file.string(), cv::FileStorage::READ);
-  } catch (const cv::Exception& e) {
-    VP_THROW("EuRoC sensor file '" << file.string() << "' cannot be parsed: " << e.err);
-  } catch (const std::exception& e) {
-    VP_THROW("EuRoC sensor file '" << file.string() << "' cannot be parsed: " << e.what());
-  }
-  if (!storage.isOpened()) VP_THROW("EuRoC sensor file '" << file.string() << "' cannot be opened");
-
-  const std::string model = text_of(storage["camera_model"]);
+EurocCamera read_camera_of(const YamlFile& file) {
+  const YAML::Node& root = file.root();
+  const std::string model = is_text(root["camera_model"]) ? root["camera_model"].Scalar() : std::string();
   if (model != "pinhole")
-    VP_THROW("EuRoC sensor file '" << file.string() << "': 'camera_model' is '" << model
-                                   << "'; only pinhole cameras are read");
-  const std::string distortion = text_of(storage["distortion_model"]);
+    file.fail(root["camera_model"], "'camera_model' is '" + model + "'; only pinhole cameras are read");
+  const std::string distortion = is_text(root["distortion_model"]) ? root["distortion_model"].Scalar() : std::string();
   if (distortion != "radial-tangential" && distortion != "radtan")
-    VP_THROW("EuRoC sensor file '" << file.string() << "': 'distortion_model' is '" << distortion
-                                   << "'; only radial-tangential (k1 k2 p1 p2) is read");
+    file.fail(root["distortion_model"],
+              "'distortion_model' is '" + distortion + "'; only radial-tangential (k1 k2 p1 p2) is read");
 
   EurocCamera camera;
-  const cv::FileNode pose = storage["T_BS"];
-  if (pose.empty() || !pose.isMap()) VP_THROW("EuRoC sensor file '" << file.string() << "' has no 'T_BS' {rows, cols, data}");
-  if (!pose["rows"].isInt() || !pose["cols"].isInt() || static_cast<int>(pose["rows"]) != 4 ||
-      static_cast<int>(pose["cols"]) != 4)
-    VP_THROW("EuRoC sensor file '" << file.string() << "': 'T_BS' must have rows: 4 and cols: 4");
-  const std::vector<double> m = read_numbers(pose["data"], file, "T_BS.data", 16);
+  const YAML::Node pose = root["T_BS"];
+  if (!is_map(pose)) file.fail("has no 'T_BS' {rows, cols, data}");
+  if (!is_text(pose["rows"]) || !is_text(pose["cols"]) || pose["rows"].Scalar() != "4" || pose["cols"].Scalar() != "4")
+    file.fail(pose, "'T_BS' must have rows: 4 and cols: 4");
+  const std::vector<double> m = file.numbers(pose["data"], "T_BS.data", 16);
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) camera.R_B_S(r, c) = m[static_cast<size_t>(4 * r + c)];
     camera.t_B_S[r] = m[static_cast<size_t>(4 * r + 3)];
@@ -82,22 +50,27 @@ EurocCamera read_camera(const fs::path& file) {
   const double orthonormality = cv::norm(camera.R_B_S.t() * camera.R_B_S - cv::Matx33d::eye(), cv::NORM_INF);
   if (m[12] != 0 || m[13] != 0 || m[14] != 0 || m[15] != 1 || orthonormality > 1e-4 ||
       cv::determinant(camera.R_B_S) < 0)
-    VP_THROW("EuRoC sensor file '" << file.string() << "': 'T_BS' is not a rigid transform (a rotation, "
-                                   << "translation, and a last row 0 0 0 1; |R^T R - I| = " << orthonormality << ")");
+    file.fail(pose, "'T_BS' is not a rigid transform (a rotation, translation, and a last row 0 0 0 1; |R^T R - I| = " +
+                        std::to_string(orthonormality) + ")");
 
-  const std::vector<double> resolution = read_numbers(storage["resolution"], file, "resolution", 2);
+  const std::vector<double> resolution = file.numbers(root["resolution"], "resolution", 2);
   if (resolution[0] < 1 || resolution[1] < 1 || resolution[0] > 65536 || resolution[1] > 65536 ||
       resolution[0] != std::floor(resolution[0]) || resolution[1] != std::floor(resolution[1]))
-    VP_THROW("EuRoC sensor file '" << file.string() << "': 'resolution' must be two whole numbers of pixels");
+    file.fail(root["resolution"], "'resolution' must be two whole numbers of pixels");
   camera.resolution = {static_cast<int>(resolution[0]), static_cast<int>(resolution[1])};
 
-  const std::vector<double> k = read_numbers(storage["intrinsics"], file, "intrinsics", 4);
+  const std::vector<double> k = file.numbers(root["intrinsics"], "intrinsics", 4);
   if (!(k[0] > 0) || !(k[1] > 0))
-    VP_THROW("EuRoC sensor file '" << file.string() << "': 'intrinsics' [fu, fv, cu, cv] needs positive focal lengths");
+    file.fail(root["intrinsics"], "'intrinsics' [fu, fv, cu, cv] needs positive focal lengths");
   camera.K = (cv::Mat_<double>(3, 3) << k[0], 0, k[2], 0, k[1], k[3], 0, 0, 1);
-  const std::vector<double> d = read_numbers(storage["distortion_coefficients"], file, "distortion_coefficients", 4);
+  const std::vector<double> d = file.numbers(root["distortion_coefficients"], "distortion_coefficients", 4);
   camera.D = (cv::Mat_<double>(1, 4) << d[0], d[1], d[2], d[3]);
   return camera;
+}
+
+EurocCamera read_camera(const fs::path& path) {
+  const YamlFile file(path, "EuRoC sensor file");
+  return file.guarded([&] { return read_camera_of(file); });
 }
 
 }  // namespace

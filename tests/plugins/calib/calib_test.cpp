@@ -33,9 +33,10 @@ cv::Mat gray(const fs::path& file) {
 }
 
 // Runs the calibration stage over the opencv-doc pairs plus one blank pair (no board: skipped).
-visionpipe::Metrics calibrate_samples(const ScratchDir& dir, const std::string& output) {
-  auto h = make_stage(calibrate_yaml("{board_columns: 9, board_rows: 6, square_size_m: 0.025, calibration: " + output + "}"),
-                      dir.path());
+visionpipe::Metrics calibrate_samples(const ScratchDir& dir, const std::string& output, const std::string& more = "") {
+  auto h = make_stage(
+      calibrate_yaml("{board_columns: 9, board_rows: 6, square_size_m: 0.025, calibration: " + output + more + "}"),
+      dir.path());
   const auto pairs = opencv_chessboard_pairs();
   for (size_t i = 0; i < pairs.size(); ++i) {
     if (i == 3) {  // a view without a board, in the middle of the sequence
@@ -103,6 +104,32 @@ TEST(StereoCalibrate, OpenCvSampleBoardsGivePlausibleRmsAndBaseline) {
   EXPECT_EQ(per_view.cols, 2) << "left and right per view";
   EXPECT_NEAR(static_cast<double>(fs["rms_px"]), m.at("rms_px"), 1e-12);
   EXPECT_EQ(entries(dir.path()), std::vector<std::string>{"stereo.yaml"}) << "no temporary file left";
+}
+
+// The ROS camera_info files of the two cameras read back as the same pair as our file: R = R2^T R1
+// and T = R2^T t from the rectification (exact up to rounding: stereoRectify aligns the baseline
+// with x, so P2 holds all of it).
+TEST(StereoCalibrate, RosCameraInfoFilesReadBackAsTheSamePair) {
+  VP_REQUIRE_OPENCV_SAMPLES();
+  ScratchDir dir;
+  calibrate_samples(dir, "stereo.yaml", ", camera_info_left: ros/left.yaml, camera_info_right: ros/right.yaml");
+  const auto ours = visionpipe::common::load_stereo_calibration(dir / "stereo.yaml");
+  const auto ros = visionpipe::common::load_stereo_calibration(dir / "ros/left.yaml");  // right.yaml beside it
+  EXPECT_EQ(ros.image_size, cv::Size(640, 480));
+  EXPECT_LT(cv::norm(ros.K1, ours.K1, cv::NORM_INF), 1e-9);
+  EXPECT_LT(cv::norm(ros.D2, ours.D2, cv::NORM_INF), 1e-12);
+  EXPECT_LT(cv::norm(ros.R, ours.R, cv::NORM_INF), 1e-9);
+  EXPECT_LT(cv::norm(ros.T, ours.T, cv::NORM_INF), 1e-9) << ros.T << " vs " << ours.T;
+  EXPECT_LT(cv::norm(ros.P2, ours.P2, cv::NORM_INF), 1e-9);
+  const std::string left = read_text(dir / "ros/left.yaml");
+  for (const char* key : {"image_width: 640", "camera_name: left", "camera_matrix:", "distortion_model: plumb_bob",
+                          "distortion_coefficients:", "rectification_matrix:", "projection_matrix:"})
+    EXPECT_NE(left.find(key), std::string::npos) << key << " in\n" << left;
+
+  // Only one of the two is refused before anything runs.
+  const std::string message =
+      error_of([&] { make_stage(calibrate_yaml("{camera_info_left: l.yaml}"), dir.path()); });
+  EXPECT_NE(message.find("camera_info_right"), std::string::npos) << message;
 }
 
 TEST(StereoCalibrate, RectifiedSampleViewsHaveAlignedRows) {
@@ -407,12 +434,14 @@ TEST(CalibrationFile, NonFiniteValuesZeroBaselineAndEmptyFileAreNamed) {
   EXPECT_NE(message.find(file.string()), std::string::npos) << message;
   EXPECT_NE(message.find("is empty"), std::string::npos) << message;
 
-  // OpenCV 4.6 never returns from this file (found by fuzzing): refused before it reads.
+  // OpenCV 4.6's FileStorage never returns from these files (found by fuzzing); yaml-cpp reads them
+  // at once, and they are no calibration.
   for (const char* text : {"%YAML:1.0\n---a: 1\n--x-\n", "%YAML:1.0\n---L:1.0\n-D2-\n"}) {
     write_text(file, text);
     message = error_of([&] { visionpipe::common::load_stereo_calibration(file); });
-    EXPECT_NE(message.find("line 2: a line starting with '-' must be a '---' document marker or a '- ' list item"),
-              std::string::npos)
+    EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+    EXPECT_TRUE(message.find("has no 'K1' or 'M1'") != std::string::npos ||
+                message.find("holds no map of keys") != std::string::npos)
         << message;
   }
 }

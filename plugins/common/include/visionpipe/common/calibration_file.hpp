@@ -1,4 +1,4 @@
-// Stereo calibration files: writing ours, reading ours and OpenCV's.
+// Stereo calibration files: writing ours (and ROS camera_info), reading the formats people have.
 //
 // Our file (written by calib.stereo_calibrate) is one cv::FileStorage YAML document:
 //   image_width, image_height          pixels
@@ -9,12 +9,18 @@
 //   rms_px, per_view_rms_px (Nx2: left, right), views ("<left file> | <right file>" or "frame N"),
 //   outlier_views (views whose error is far above the median), board_columns,
 //   board_rows, square_size_m, length_unit ("m")
-// OpenCV's stereo_calib sample writes two files instead: intrinsics.yml (M1 D1 M2 D2) and
-// extrinsics.yml (R T R1 R2 P1 P2 Q), without an image size and with T in units of its square size.
-// load_stereo_calibration reads both layouts: K1/M1, K2/M2 are accepted as synonyms; when the first
-// file has no R/T, they are read from the `extrinsics` file (default: extrinsics.yml beside it).
-// A folder instead of a file is read as a EuRoC/ASL recording's cameras (mav0/cam0/sensor.yaml and
-// mav0/cam1/sensor.yaml, see euroc_calibration.hpp).
+// Read, by what the file holds (all with yaml-cpp, errors naming file, line and key):
+//   - ours, and OpenCV's stereo_calib sample's two files: intrinsics.yml (M1 D1 M2 D2) and
+//     extrinsics.yml (R T R1 R2 P1 P2 Q; T in units of its square size); K1/M1, K2/M2 are synonyms;
+//     when the first file has no R/T they come from `extrinsics` (default: extrinsics.yml beside it);
+//   - ROS camera_info (camera_calibration_parsers: image_width, camera_matrix, distortion_model
+//     plumb_bob or rational_polynomial, distortion_coefficients, rectification_matrix,
+//     projection_matrix): one file per camera; the right one is `extrinsics`, or the file beside the
+//     left one with "left" in its name changed to "right" (ROS saves left.yaml and right.yaml). R and
+//     T follow from the rectification: R = R2^T R1, T = R2^T t with P2 = K2' [I | t];
+//   - Kalibr camchain.yaml (cam0, cam1: pinhole + radtan, intrinsics [fu fv pu pv], resolution;
+//     cam1.T_cn_cnm1 = the transform cam0 -> cam1);
+//   - a EuRoC/ASL recording: its folder, or its mav0/cam0/sensor.yaml (euroc_calibration.hpp).
 // Used by calib.stereo_calibrate (writes), stereo.rectify and geometry.stereo_calibration (read).
 #pragma once
 
@@ -44,14 +50,21 @@ struct StereoCalibration {
 // Serialise to our YAML layout (see the top of this file); returns the document text.
 std::string calibration_to_yaml(const StereoCalibration& calibration);
 
-// Read ours, OpenCV's or a EuRoC folder's (see the top). Throws visionpipe::Error naming the file and the key when a
+enum class CameraSide { kLeft, kRight };
+
+// One camera of the pair as a ROS camera_info YAML document (K, D, R1/R2, P1/P2 and the image
+// size; plumb_bob for 5 distortion values, rational_polynomial for 8). Throws when the calibration
+// has no rectification or image size, or another number of distortion values.
+std::string camera_info_to_yaml(const StereoCalibration& calibration, CameraSide side, const std::string& camera_name);
+
+// Read any layout above (chosen by the keys the file holds). Throws visionpipe::Error naming the file and the key when a
 // required matrix is missing, has the wrong shape or a non-finite value, when T is zero, or when a
 // file is empty or cannot be parsed.
 StereoCalibration load_stereo_calibration(const std::filesystem::path& file,
                                           const std::filesystem::path& extrinsics = {});
 
 // Only the intrinsics K1 D1 K2 D2 (and the image size when stated) of ours or OpenCV's
-// intrinsics.yml, for calibrating a pair with cameras calibrated before; R and T are not needed.
+// intrinsics.yml (the other layouts are read whole), for calibrating a pair with cameras calibrated before; R and T are not needed.
 // Same errors as load_stereo_calibration (non-finite values included).
 StereoCalibration load_intrinsics(const std::filesystem::path& file);
 
