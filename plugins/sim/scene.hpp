@@ -170,6 +170,7 @@ struct Scene {
   ImuNoise imu_noise;
   ImuDesc imu;
   Trajectory rig_trajectory;  // body in world
+  std::filesystem::path rig_file;  // the rig file the scene names; empty when the rig is inline
   std::vector<CameraDesc> cameras;
   std::vector<StereoPair> pairs;
   std::vector<Object> objects;

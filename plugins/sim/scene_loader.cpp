@@ -237,7 +237,42 @@ class SceneParser {
     // Objects before the rig: cameras may be mounted on objects.
     if (const auto n = root["objects"]) parse_objects(n);
     if (!root["rig"]) r_.fail(root, "the scene needs a 'rig' with at least one camera");
-    parse_rig(root["rig"]);
+    if (root["rig"].IsMap() && root["rig"]["file"]) parse_rig_file(root["rig"]);
+    else parse_rig(root["rig"]);
+  }
+
+  // `rig: {file: rig.yaml, pose: ...}`: the cameras (intrinsics, poses in the body) and
+  // stereo_pairs come from a rig file, relative to the scene file, in the layout of a scene's rig
+  // block, so scenes and pipelines share one rig; where the body is in the world (pose or
+  // trajectory) stays the scene's. Errors name the rig file's lines.
+  void parse_rig_file(const YAML::Node& n) {
+    r_.check_keys(n, "rig", {"file", "pose", "trajectory"});
+    scene_.rig_trajectory = parse_placement(n, "rig", scene_.frames);
+    std::filesystem::path path = r_.string(n, "file", "", "rig");
+    if (path.is_relative()) path = r_.file().parent_path() / path;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+      r_.fail(n["file"], "rig file '" + path.string() + "' does not exist or is not a file");
+    constexpr std::uintmax_t kMaxRigBytes = 1u << 20;
+    if (std::filesystem::file_size(path, ec) > kMaxRigBytes)
+      r_.fail(n["file"], "rig file '" + path.string() + "' is larger than 1 MB; a rig file is a few cameras");
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    const Reader rig_reader(path);
+    YAML::Node rig_root;
+    try {
+      rig_root = YAML::Load(text.str());
+    } catch (const YAML::ParserException& e) {
+      VP_THROW(rig_reader.where(e.mark) << ": YAML syntax error: " << e.msg);
+    }
+    if (!rig_root.IsMap()) VP_THROW(path.string() << ":1:1: a rig file is a mapping with 'rig:'");
+    rig_reader.check_keys(rig_root, "the rig file", {"name", "description", "rig"});
+    const YAML::Node rig = rig_root["rig"];
+    if (!rig || !rig.IsMap()) rig_reader.fail(rig ? rig : rig_root, "a rig file needs 'rig:', a mapping (cameras, stereo_pairs)");
+    rig_reader.check_keys(rig, "rig (in a rig file; the body's pose in the world is the scene's)", {"cameras", "stereo_pairs"});
+    SceneParser(rig_reader, scene_).parse_cameras_and_pairs(rig);
+    scene_.rig_file = path;
   }
 
  private:
@@ -607,8 +642,12 @@ class SceneParser {
   // --- rig ---------------------------------------------------------------------------------
 
   void parse_rig(const YAML::Node& n) {
-    r_.check_keys(n, "rig", {"pose", "trajectory", "cameras", "stereo_pairs"});
+    r_.check_keys(n, "rig", {"pose", "trajectory", "cameras", "stereo_pairs", "file"});
     scene_.rig_trajectory = parse_placement(n, "rig", scene_.frames);
+    parse_cameras_and_pairs(n);
+  }
+
+  void parse_cameras_and_pairs(const YAML::Node& n) {
     const auto cameras = n["cameras"];
     if (!cameras || !cameras.IsSequence() || cameras.size() == 0)
       r_.fail(cameras ? cameras : n, "rig needs 'cameras', a non-empty list");

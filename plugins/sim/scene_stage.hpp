@@ -71,6 +71,10 @@
 //         mono: false, gain: 1, bias: 0 (grey levels)        per-camera brightness
 //     stereo_pairs: [{left: name, right: name}]              must be rectified: equal intrinsics,
 //                                         no distortion, parallel, right camera at +x of the left
+//   or rig: {file: rig.yaml, pose | trajectory}   the cameras and stereo_pairs from a rig file
+//                                         (relative to the scene; `rig:` with cameras and
+//                                         stereo_pairs as above, e.g. share/rigs/panoramic.yaml),
+//                                         the body's place in the world from the scene
 //   objects:
 //     - name: ball
 //       type: sphere (radius) | box (size: [x, y, z]) | cylinder (radius, height; axis = local z)

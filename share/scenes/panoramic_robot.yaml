@@ -3,8 +3,8 @@
 # 2 atan(200 / 200) = 90 deg). A target robot (300 mm sphere) takes 20 random positions in a 0.5 m
 # square (horizontal, on the floor) centred 1.5 m in front of each pair — frames 0-79, pair by pair —
 # then circles the rig twice at 1.5 m (frames 80-159).
-# Cameras: pair k faces yaw 90k deg; each camera sits 10 cm out from the centre, the two of a pair
-# 10 cm apart: position = 0.1 * forward +- 0.05 * left, with forward = (cos yaw, sin yaw, 0).
+# The rig (share/rigs/panoramic.yaml): pair k faces yaw 90k deg; each camera sits 10 cm out from the
+# centre, the two of a pair 10 cm apart.
 name: panoramic-robot
 description: eight-camera panoramic rig; a 300 mm target robot at random positions per pair, then circling twice
 fps: 10
@@ -13,37 +13,8 @@ seed: 2
 background: [180, 190, 205]
 light: {direction: [0.3, -0.2, 0.93], ambient: 0.4, diffuse: 0.6}
 rig:
-  pose: {position: [0, 0, 0.30]}
-  cameras:
-    - name: pair0_left
-      intrinsics: &panoramic {fx: 200, fy: 200, cx: 428.5, cy: 199.5, width: 858, height: 400}
-      pose: {position: [0.100000, 0.050000, 0], yaw_deg: 0}
-    - name: pair0_right
-      intrinsics: *panoramic
-      pose: {position: [0.100000, -0.050000, 0], yaw_deg: 0}
-    - name: pair1_left
-      intrinsics: *panoramic
-      pose: {position: [-0.050000, 0.100000, 0], yaw_deg: 90}
-    - name: pair1_right
-      intrinsics: *panoramic
-      pose: {position: [0.050000, 0.100000, 0], yaw_deg: 90}
-    - name: pair2_left
-      intrinsics: *panoramic
-      pose: {position: [-0.100000, -0.050000, 0], yaw_deg: 180}
-    - name: pair2_right
-      intrinsics: *panoramic
-      pose: {position: [-0.100000, 0.050000, 0], yaw_deg: 180}
-    - name: pair3_left
-      intrinsics: *panoramic
-      pose: {position: [0.050000, -0.100000, 0], yaw_deg: 270}
-    - name: pair3_right
-      intrinsics: *panoramic
-      pose: {position: [-0.050000, -0.100000, 0], yaw_deg: 270}
-  stereo_pairs:
-    - {left: pair0_left, right: pair0_right}
-    - {left: pair1_left, right: pair1_right}
-    - {left: pair2_left, right: pair2_right}
-    - {left: pair3_left, right: pair3_right}
+  file: ../rigs/panoramic.yaml     # cameras and stereo pairs
+  pose: {position: [0, 0, 0.30]}  # the body in the world
 objects:
   - name: target_robot
     type: sphere

@@ -1,7 +1,10 @@
 // Scene files: what parses, and every user mistake gets "<file>:<line>:<column>: <what>".
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <string>
+
+#include <unistd.h>
 
 #include <visionpipe/error.hpp>
 
@@ -181,3 +184,84 @@ TEST(SceneFile, WaypointsRandomSequenceAndWobble) {
 }
 
 }  // namespace
+
+// --- rig files --------------------------------------------------------------------------------
+
+struct RigFolder {
+  std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                              ("vp-rig-test-" + std::to_string(::getpid()) + "-" +
+                               ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  RigFolder() { std::filesystem::create_directories(dir); }
+  ~RigFolder() { std::filesystem::remove_all(dir); }
+  std::filesystem::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir / name) << text;
+    return dir / name;
+  }
+};
+
+const std::string kTwoCameraRig =
+    "name: test-rig\n"
+    "rig:\n"
+    "  cameras:\n"
+    "    - {name: l, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}}\n"
+    "    - {name: r, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}, pose: {position: [0, -0.12, 0]}}\n"
+    "  stereo_pairs: [{left: l, right: r}]\n";
+
+TEST(SceneFile, RigFromARigFileWithTheScenesBodyPose) {
+  RigFolder folder;
+  folder.write("rig.yaml", kTwoCameraRig);
+  const Scene scene = parse_scene("rig: {file: rig.yaml, pose: {position: [0, 0, 0.5]}}\n", folder.dir / "scene.yaml");
+  ASSERT_EQ(scene.cameras.size(), 2u);
+  EXPECT_EQ(scene.cameras[1].name, "r");
+  ASSERT_EQ(scene.pairs.size(), 1u);
+  EXPECT_NEAR(scene.pairs[0].baseline, 0.12, 1e-12);
+  EXPECT_EQ(scene.rig_file, folder.dir / "rig.yaml");
+  EXPECT_EQ(scene.cameras[0].line, 4) << "the camera's line in the rig file";
+  // The shipped panoramic scene and its rig: eight cameras, four pairs 0.1 m wide.
+  const Scene panoramic = visionpipe::sim::load_scene("share/scenes/panoramic_robot.yaml");
+  EXPECT_EQ(panoramic.cameras.size(), 8u);
+  ASSERT_EQ(panoramic.pairs.size(), 4u);
+  for (const auto& pair : panoramic.pairs) EXPECT_NEAR(pair.baseline, 0.1, 1e-9);
+  EXPECT_EQ(panoramic.rig_file.filename(), "panoramic.yaml");
+}
+
+TEST(SceneFile, RigFileErrorsNameTheRigFilesLines) {
+  RigFolder folder;
+  struct Case {
+    std::string rig;
+    std::string location;
+    std::string message;
+  };
+  const Case cases[] = {
+      {kTwoCameraRig.substr(0, kTwoCameraRig.find("  stereo_pairs")) + "  stereo_pairs:\n    - {left: l, right: x}\n",
+       "rig.yaml:7:", "no camera named 'x'"},
+      {"rig:\n  cameras:\n    - {name: l, intrinsics: {fx: 1, fy: 1, cx: 0, cy: 0, width: 4, height: 4}}\n"
+       "    - {name: l, intrinsics: {fx: 1, fy: 1, cx: 0, cy: 0, width: 4, height: 4}}\n",
+       "rig.yaml:4:", "duplicate camera name 'l'"},
+      {"rig:\n  pose: {position: [0, 0, 1]}\n  cameras: []\n", "rig.yaml:2:", "unknown key 'pose'"},
+      {"cameras: []\n", "rig.yaml:1:", "unknown key 'cameras' in the rig file"},
+      {"rig: [\n", "rig.yaml:", "YAML syntax error"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.rig);
+    folder.write("rig.yaml", c.rig);
+    std::string message;
+    try {
+      parse_scene("rig: {file: rig.yaml}\n", folder.dir / "scene.yaml");
+      ADD_FAILURE() << "no error";
+    } catch (const visionpipe::Error& e) {
+      message = e.what();
+    }
+    EXPECT_EQ(message.rfind((folder.dir / c.location).string(), 0), 0u) << message;
+    EXPECT_NE(message.find(c.message), std::string::npos) << message;
+  }
+  std::string message;
+  try {
+    parse_scene("name: s\nrig: {file: absent.yaml}\n", folder.dir / "scene.yaml");
+  } catch (const visionpipe::Error& e) {
+    message = e.what();
+  }
+  EXPECT_EQ(message.rfind((folder.dir / "scene.yaml:2:").string(), 0), 0u) << message;
+  EXPECT_NE(message.find("rig file '" + (folder.dir / "absent.yaml").string() + "' does not exist"), std::string::npos)
+      << message;
+}
