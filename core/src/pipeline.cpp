@@ -253,6 +253,13 @@ struct WrittenNode {
   bool stage_written = false;  // a `stage` field was written, valid or not (then it was reported)
 };
 
+// One stereo pair of a rig file, as for_each sees it (read by Loader::read_rig_pairs).
+struct RigPair {
+  std::string name, left_name, right_name, calibration;  // calibration: as written, or empty
+  size_t left = 0, right = 0;                             // camera indices in rig.cameras
+  YAML::Mark mark;
+};
+
 class Loader {
  public:
   explicit Loader(std::vector<Diagnostic>& diagnostics) : diagnostics_(diagnostics) {}
@@ -323,6 +330,8 @@ class Loader {
     diagnostics_.push_back(std::move(d));
   }
 
+  std::set<std::string> unusable_for_each_;  // nodes whose for_each over a rig could not be made
+
   PipelineDoc parse_document(const std::string& text, const std::string& file, const fs::path& absolute);
   PipelineDoc load_base(const YAML::Node& extends_key, const YAML::Node& extends_value,
                         const std::string& file, const fs::path& absolute);
@@ -334,6 +343,11 @@ class Loader {
                     NodeDecl& decl);
   void parse_inputs(const YAML::Node& inputs, const std::string& file, NodeDecl& decl);
   void parse_for_each(const YAML::Node& list, const std::string& file, const fs::path& base_dir, NodeDecl& decl);
+  void parse_for_each_entry(const YAML::Node& item, const SourceLoc& at, const std::string& file,
+                            const fs::path& base_dir, NodeDecl& decl);
+  std::optional<std::vector<RigPair>> read_rig_pairs(const YAML::Node& rig_key, const std::string& file,
+                                                            const fs::path& base_dir, const std::string& node_id,
+                                                            std::string& rig_display, fs::path& rig_dir);
   std::optional<internal::SubgraphDef> load_subgraph(const NodeDecl& node);
   void apply_removals(const YAML::Node& remove, const std::string& file, PipelineDoc& doc);
   void merge_node(WrittenNode written, PipelineDoc& doc, std::unordered_map<std::string, size_t>& position);
@@ -638,17 +652,220 @@ std::optional<WrittenNode> Loader::parse_node(const YAML::Node& node, SourceLoc 
   return written;
 }
 
+namespace {
+
+// `$pair`, `$name`, `$left`, `$right`, `$left_name`, `$right_name`, `$calibration` in `text`
+// replaced by the pair's values ($$ is a dollar sign); the first unknown or unset name is returned
+// in `unknown`.
+std::string with_pair_values(const std::string& text, const RigPair& pair, size_t index, std::string& unknown) {
+  std::string out;
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (text[i] != '$') {
+      out += text[i];
+      continue;
+    }
+    if (i + 1 < text.size() && text[i + 1] == '$') {
+      out += '$';
+      ++i;
+      continue;
+    }
+    size_t end = i + 1;
+    while (end < text.size() && (std::isalnum(static_cast<unsigned char>(text[end])) || text[end] == '_')) ++end;
+    const std::string name = text.substr(i + 1, end - i - 1);
+    if (name == "pair") out += std::to_string(index);
+    else if (name == "name") out += pair.name;
+    else if (name == "left") out += std::to_string(pair.left);
+    else if (name == "right") out += std::to_string(pair.right);
+    else if (name == "left_name") out += pair.left_name;
+    else if (name == "right_name") out += pair.right_name;
+    else if (name == "calibration" && !pair.calibration.empty()) out += pair.calibration;
+    else {
+      if (unknown.empty()) unknown = name;
+      out += text.substr(i, end - i);
+    }
+    i = end - 1;
+  }
+  return out;
+}
+
+// A copy of `node` with every scalar's pair values filled in (marks are not kept: new nodes).
+YAML::Node with_pair_values(const YAML::Node& node, const RigPair& pair, size_t index, std::string& unknown) {
+  if (node.IsScalar()) return YAML::Node(with_pair_values(node.Scalar(), pair, index, unknown));
+  if (node.IsSequence()) {
+    YAML::Node out(YAML::NodeType::Sequence);
+    for (const auto& item : node) out.push_back(with_pair_values(item, pair, index, unknown));
+    return out;
+  }
+  if (node.IsMap()) {
+    YAML::Node out(YAML::NodeType::Map);
+    for (const auto& entry : node)
+      out[entry.first.IsScalar() ? entry.first.Scalar() : std::string()] = with_pair_values(entry.second, pair, index, unknown);
+    return out;
+  }
+  return YAML::Node(node);
+}
+
+}  // namespace
+
+// The stereo pairs of a rig file (its `rig.cameras` names and `rig.stereo_pairs`, the layout
+// sim.scene reads), each checked: a camera named twice, a pair naming an unknown camera or one
+// camera twice are errors at the rig file's line. Returns nullopt when the file cannot be used.
+std::optional<std::vector<RigPair>> Loader::read_rig_pairs(const YAML::Node& rig_key, const std::string& file,
+                                                           const fs::path& base_dir, const std::string& node_id,
+                                                           std::string& rig_display, fs::path& rig_dir) {
+  const SourceLoc at = loc_of(file, rig_key.Mark());
+  if (!rig_key.IsScalar() || rig_key.Scalar().empty()) {
+    add(kind::kBadStructure, at, node_id, "for_each", "'for_each.rig' names a rig file; got " + node_kind(rig_key));
+    return std::nullopt;
+  }
+  const fs::path written = rig_key.Scalar();
+  const fs::path absolute = (base_dir / written).lexically_normal();
+  rig_display = (written.is_absolute() ? written : (fs::path(file).parent_path() / written).lexically_normal()).string();
+  rig_dir = absolute.parent_path();
+  std::string text, error;
+  std::error_code ec;
+  constexpr std::uintmax_t kMaxRigBytes = 1u << 20;
+  if (read_text(absolute, text, error) && text.size() > kMaxRigBytes) error = "larger than 1 MB";
+  if (!error.empty()) {
+    add(kind::kMissingFile, at, node_id, "for_each",
+        "cannot read rig file '" + rig_display + "': " + error + " (relative to the folder of '" + file + "')");
+    return std::nullopt;
+  }
+  const DocumentScan scan = scan_document(text);
+  for (const auto& problem : scan.problems) add(problem.kind, loc_of(rig_display, problem.mark), node_id, "", problem.message);
+  if (!scan.problems.empty()) return std::nullopt;
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    add(kind::kYamlSyntax, loc_of(rig_display, e.mark), node_id, "", "invalid YAML: " + e.msg);
+    return std::nullopt;
+  }
+  const YAML::Node rig = root.IsMap() ? root["rig"] : YAML::Node();
+  const YAML::Node cameras = rig.IsMap() ? rig["cameras"] : YAML::Node();
+  const YAML::Node pairs = rig.IsMap() ? rig["stereo_pairs"] : YAML::Node();
+  if (!cameras.IsSequence() || !pairs.IsSequence() || pairs.size() == 0) {
+    add(kind::kBadStructure, loc_of(rig_display, root.Mark()), node_id, "for_each",
+        "'" + rig_display + "' is not a rig file with stereo pairs: it needs 'rig:' with 'cameras' and 'stereo_pairs'");
+    return std::nullopt;
+  }
+  std::map<std::string, size_t> index_of;
+  bool ok = true;
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    const YAML::Node name = cameras[i].IsMap() ? cameras[i]["name"] : YAML::Node();
+    const std::string text_name = name.IsScalar() ? name.Scalar() : "cam" + std::to_string(i);
+    if (!index_of.emplace(text_name, i).second) {
+      add(kind::kDuplicateId, loc_of(rig_display, (name.IsDefined() ? name : cameras[i]).Mark()), node_id, "for_each",
+          "rig file '" + rig_display + "' names camera '" + text_name + "' twice");
+      ok = false;
+    }
+  }
+  std::vector<RigPair> out;
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const YAML::Node p = pairs[k];
+    RigPair pair;
+    pair.mark = p.Mark();
+    pair.name = "pair" + std::to_string(k);
+    auto camera = [&](const char* side, std::string& name_out, size_t& index_out) {
+      const YAML::Node n = p.IsMap() ? p[side] : YAML::Node();
+      const std::string name = n.IsScalar() ? n.Scalar() : std::string();
+      const auto found = index_of.find(name);
+      if (found == index_of.end()) {
+        std::vector<std::string> names;
+        for (const auto& [known, i] : index_of) names.push_back(known);
+        add(kind::kDanglingReference, loc_of(rig_display, (n.IsDefined() ? n : p).Mark()), node_id, "for_each",
+            with_suggestion("stereo pair " + std::to_string(k) + " of rig file '" + rig_display + "': '" + side +
+                                "' names no camera of the rig ('" + name + "')",
+                            nearest_name(name, names)));
+        ok = false;
+        return;
+      }
+      name_out = name;
+      index_out = found->second;
+    };
+    camera("left", pair.left_name, pair.left);
+    camera("right", pair.right_name, pair.right);
+    if (p.IsMap() && p["name"] && p["name"].IsScalar()) pair.name = p["name"].Scalar();
+    if (p.IsMap() && p["calibration"] && p["calibration"].IsScalar()) {
+      // A path in the rig file is relative to the rig file; the instance's parameter, to the pipeline.
+      const fs::path calibration = p["calibration"].Scalar();
+      pair.calibration = calibration.is_absolute()
+                             ? calibration.string()
+                             : (rig_dir / calibration).lexically_normal().lexically_relative(base_dir).string();
+    }
+    if (!pair.left_name.empty() && pair.left_name == pair.right_name) {
+      add(kind::kBadStructure, loc_of(rig_display, pair.mark), node_id, "for_each",
+          "stereo pair " + std::to_string(k) + " of rig file '" + rig_display + "' uses camera '" + pair.left_name +
+              "' as both left and right");
+      ok = false;
+    }
+    out.push_back(std::move(pair));
+  }
+  if (!ok) return std::nullopt;
+  return out;
+}
+
 void Loader::parse_for_each(const YAML::Node& list, const std::string& file, const fs::path& base_dir,
                             NodeDecl& decl) {
+  // for_each: {rig: rig.yaml, each: {params, inputs}}: one instance per stereo pair of the rig.
+  if (list.IsMap()) {
+    for (const auto& field : list)
+      if (const std::string key = field.first.IsScalar() ? field.first.Scalar() : ""; key != "rig" && key != "each")
+        add(kind::kUnknownKey, loc_of(file, field.first.Mark()), decl.id, key,
+            with_suggestion("unknown 'for_each' field '" + key + "' (expected rig, each; or a list of {params, inputs})",
+                            nearest_name(key, {"rig", "each"})));
+    const YAML::Node each = list["each"];
+    if (!list["rig"] || !each || !each.IsMap()) {
+      add(kind::kBadStructure, loc_of(file, list.Mark()), decl.id, "for_each",
+          "'for_each' over a rig needs 'rig: <rig file>' and 'each: {params: ..., inputs: ...}' (with $pair, $left, "
+          "$right, $left_name, $right_name, $name, $calibration)");
+      return;
+    }
+    std::string rig_display;
+    fs::path rig_dir;
+    const auto pairs = read_rig_pairs(list["rig"], file, base_dir, decl.id, rig_display, rig_dir);
+    // A rig that cannot be used makes no instance at all (not one unnumbered instance), and what
+    // reads its instances is not a second error.
+    if (!pairs) {
+      unusable_for_each_.insert(decl.id);
+      return;
+    }
+    const SourceLoc template_loc = loc_of(file, each.Mark());
+    std::vector<YAML::Node> entries;
+    bool refused = false;
+    for (size_t k = 0; k < pairs->size(); ++k) {
+      std::string unknown;
+      entries.push_back(with_pair_values(each, (*pairs)[k], k, unknown));
+      refused = refused || !unknown.empty();
+      if (!unknown.empty())
+        add(kind::kDanglingReference, template_loc, decl.id + std::to_string(k), "for_each",
+            "'$" + unknown + "' is not a value of rig file '" + rig_display + "''s stereo pair " + std::to_string(k) +
+                " (values: $pair, $name, $left, $right, $left_name, $right_name" +
+                ((*pairs)[k].calibration.empty() ? std::string("; the pair gives no calibration)") : ", $calibration)"));
+    }
+    if (refused) {
+      unusable_for_each_.insert(decl.id);
+      return;
+    }
+    for (const YAML::Node& entry : entries) parse_for_each_entry(entry, template_loc, file, base_dir, decl);
+    return;
+  }
   if (!list.IsSequence() || list.size() == 0) {
     add(kind::kBadStructure, loc_of(file, list.Mark()), decl.id, "for_each",
         "'for_each' must be a non-empty list of {params, inputs}, one per instance; got " + node_kind(list));
     return;
   }
-  for (const auto& item : list) {
+  for (const auto& item : list) parse_for_each_entry(item, loc_of(file, item.Mark()), file, base_dir, decl);
+}
+
+// One instance's {params, inputs}. `at` is where it is written; a node made from a rig's pairs has
+// no place of its own, so what it says is reported at `at` (its `each` template).
+void Loader::parse_for_each_entry(const YAML::Node& item, const SourceLoc& at, const std::string& file,
+                                  const fs::path& base_dir, NodeDecl& decl) {
+  {
     NodeDecl entry;
     entry.id = decl.id + std::to_string(decl.for_each.size());
-    const SourceLoc at = loc_of(file, item.Mark());
+    const size_t first_diagnostic = diagnostics_.size();
     if (!item.IsMap()) {
       add(kind::kBadStructure, at, entry.id, "for_each",
           "a 'for_each' entry must be a mapping {params: ..., inputs: ...}; got " + node_kind(item));
@@ -666,6 +883,19 @@ void Loader::parse_for_each(const YAML::Node& list, const std::string& file, con
         }
       }
     }
+    // Generated nodes have no marks: place their settings, and what was said of them, at `at`.
+    auto placed = [&](SourceLoc& loc) {
+      if (loc.line == 0) loc = at;
+    };
+    for (auto& [key, setting] : entry.params) {
+      placed(setting.loc);
+      placed(setting.key_loc);
+    }
+    for (auto& [port, binding] : entry.inputs) {
+      placed(binding.key_loc);
+      for (InputSource& source : binding.sources) placed(source.loc);
+    }
+    for (size_t d = first_diagnostic; d < diagnostics_.size(); ++d) placed(diagnostics_[d].loc);
     decl.for_each.push_back({at, std::move(entry.params), std::move(entry.inputs)});
   }
 }
@@ -693,6 +923,10 @@ void Loader::expand_subgraphs(PipelineDoc& doc) {
       expanded.push_back(std::move(node));
       continue;
     }
+    if (unusable_for_each_.count(node.id)) {
+      failed.insert(node.id);
+      continue;
+    }
     const std::optional<internal::SubgraphDef> def = load_subgraph(node);
     std::vector<std::string> ids;
     const std::vector<SubgraphInstance> list = internal::subgraph_instances(node, ids);
@@ -706,10 +940,17 @@ void Loader::expand_subgraphs(PipelineDoc& doc) {
     }
   }
   doc.nodes = std::move(expanded);
+  // A node whose rig instances were never made is failed under its own id and its instance ids
+  // (id + digits).
+  auto is_failed = [&](const std::string& id) {
+    if (failed.count(id)) return true;
+    const size_t digits = id.find_last_not_of("0123456789") + 1;
+    return digits < id.size() && unusable_for_each_.count(id.substr(0, digits)) > 0;
+  };
   // What reads an instance that could not be made was reported with it: no second error.
   for (NodeDecl& n : doc.nodes) {
     for (auto& [port, binding] : n.inputs)
-      std::erase_if(binding.sources, [&](const InputSource& source) { return failed.count(source.from_node) > 0; });
+      std::erase_if(binding.sources, [&](const InputSource& source) { return is_failed(source.from_node); });
     std::erase_if(n.inputs, [](const auto& entry) { return entry.second.sources.empty(); });
   }
   internal::resolve_subgraph_outputs(doc.nodes, outputs, instances, report);

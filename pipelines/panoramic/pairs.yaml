@@ -1,5 +1,6 @@
-# The panoramic robot's four stereo pairs (share/scenes/panoramic_robot.yaml: eight cameras at
-# 90 deg), one subgraph instance per pair: pair0 ... pair3, each with its own calibration,
+# The panoramic robot's four stereo pairs (share/rigs/panoramic.yaml: eight cameras at 90 deg,
+# the rig of share/scenes/panoramic_robot.yaml), one subgraph instance per stereo pair of the rig
+# (for_each: {rig: ...}): pair0 ... pair3, each with its own calibration,
 # disparity, triangulated target and error (pair<k>/evaluate: mean_error_mm in metrics.json).
 #
 #   scene ─┬─ image.0, image.1, boxes.0, positions.0 ─ pair0 (stereo_pair.yaml) ─ pair0/evaluate
@@ -16,11 +17,13 @@ nodes:
     stage: sim.scene
     params: {scene: ../../share/scenes/panoramic_robot.yaml}
 
+  # One instance per stereo pair of the rig: pair0 ... pair3, each with the pair's calibration
+  # from the rig file and its cameras' images ($left, $right: camera indices in rig.cameras).
   - id: pair
     subgraph: stereo_pair.yaml
-    params: {calibration: pair_calibration.yaml, target: 0}
+    params: {target: 0}
     for_each:
-      - inputs: {left: scene.image.0, right: scene.image.1, boxes: scene.boxes.0, truth: scene.positions.0}
-      - inputs: {left: scene.image.2, right: scene.image.3, boxes: scene.boxes.2, truth: scene.positions.2}
-      - inputs: {left: scene.image.4, right: scene.image.5, boxes: scene.boxes.4, truth: scene.positions.4}
-      - inputs: {left: scene.image.6, right: scene.image.7, boxes: scene.boxes.6, truth: scene.positions.6}
+      rig: ../../share/rigs/panoramic.yaml
+      each:
+        params: {calibration: $calibration}
+        inputs: {left: scene.image.$left, right: scene.image.$right, boxes: scene.boxes.$left, truth: scene.positions.$left}

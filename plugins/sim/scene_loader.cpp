@@ -695,7 +695,8 @@ class SceneParser {
   }
 
   void parse_pair(const YAML::Node& n, const std::string& context) {
-    r_.check_keys(n, context, {"left", "right"});
+    // name and calibration are for pipelines (for_each over a rig's pairs); the sim renders the pair.
+    r_.check_keys(n, context, {"left", "right", "name", "calibration"});
     StereoPair p;
     for (const char* side : {"left", "right"}) {
       const auto node = n[side];

@@ -4,7 +4,9 @@
 # camera's view frame (x forward, y left, z up) in the body frame (x forward, y left, z up); pair k
 # faces yaw 90k deg, each camera 10 cm out from the centre, the two of a pair 10 cm apart:
 # position = 0.1 * forward +- 0.05 * left, with forward = (cos yaw, sin yaw, 0).
-# Used by share/scenes/panoramic_robot.yaml and the panoramic test scenes (rig: {file: ...}).
+# Every pair's calibration: panoramic_pair.yaml (the four are alike). Used by
+# share/scenes/panoramic_robot.yaml, the panoramic test scenes (rig: {file: ...}) and
+# pipelines/panoramic/pairs.yaml (for_each: {rig: ...}).
 name: panoramic-rig
 description: eight cameras in four parallel stereo pairs at 90 deg, baseline 0.1 m
 rig:
@@ -34,7 +36,7 @@ rig:
       intrinsics: *panoramic
       pose: {position: [-0.050000, -0.100000, 0], yaw_deg: 270}
   stereo_pairs:
-    - {left: pair0_left, right: pair0_right}
-    - {left: pair1_left, right: pair1_right}
-    - {left: pair2_left, right: pair2_right}
-    - {left: pair3_left, right: pair3_right}
+    - {name: pair0, left: pair0_left, right: pair0_right, calibration: panoramic_pair.yaml}
+    - {name: pair1, left: pair1_left, right: pair1_right, calibration: panoramic_pair.yaml}
+    - {name: pair2, left: pair2_left, right: pair2_right, calibration: panoramic_pair.yaml}
+    - {name: pair3, left: pair3_left, right: pair3_right, calibration: panoramic_pair.yaml}

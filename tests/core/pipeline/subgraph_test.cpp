@@ -123,5 +123,54 @@ TEST_F(SubgraphTest, ASubgraphNodeNeedsAFileAndNoStage) {
                              "subgraph: node 'b' needs 'subgraph: file.yaml' instead of its stage"));
 }
 
+// for_each over a rig file's stereo pairs: one instance per pair, the pair's values in `each`.
+TEST_F(SubgraphTest, ForEachOverARigsStereoPairs) {
+  const auto parsed = core::load_pipeline(data_dir() / "subgraph/over_rig.yaml");
+  ASSERT_TRUE(parsed.diagnostics.empty()) << messages(parsed.diagnostics);
+  EXPECT_EQ(ids_of(parsed.doc),
+            (std::vector<std::string>{"x", "y", "pair0/scale", "pair0/add", "pair1/scale", "pair1/add"}));
+  EXPECT_EQ(parsed.doc.nodes[2].params.at("factor").value.as<double>(), 1) << "$right: camera b is index 1";
+  EXPECT_EQ(parsed.doc.nodes[4].params.at("factor").value.as<double>(), 2) << "camera c is index 2";
+  EXPECT_EQ(parsed.doc.nodes[2].params.at("factor").loc.line, 12) << "placed at the 'each' template";
+  EXPECT_TRUE(validate_file("subgraph/over_rig.yaml").ok());
+  // $calibration is the pair's file, relative to the pipeline (here: beside the rig file).
+  const auto with_calibration = core::load_pipeline_string(
+      "nodes:\n"
+      "  - {id: x, stage: test.counter, params: {count: 1}}\n"
+      "  - id: p\n"
+      "    subgraph: affine.yaml\n"
+      "    for_each: {rig: rig.yaml, each: {params: {factor: 1, label: $calibration}, inputs: {x: x.value, y: x.value}}}\n",
+      data_dir() / "subgraph" / "inline.yaml");
+  const std::string all = messages(with_calibration.diagnostics);
+  EXPECT_THAT(all, HasSubstr("inline.yaml:5:37: error: node 'p1', key 'for_each': '$calibration' is not a value of rig "
+                             "file"));
+  EXPECT_THAT(all, HasSubstr("stereo pair 1 (values: $pair, $name, $left, $right, $left_name, $right_name; the pair "
+                             "gives no calibration)"));
+  EXPECT_EQ(with_calibration.doc.nodes.size(), 1u) << "no instance is made when one pair is refused";
+}
+
+TEST_F(SubgraphTest, RigMistakesAreNamedInTheRigFile) {
+  auto over = [&](const std::string& rig) {
+    return messages(core::load_pipeline_string(
+                        "nodes:\n"
+                        "  - {id: x, stage: test.counter, params: {count: 1}}\n"
+                        "  - id: p\n"
+                        "    subgraph: affine.yaml\n"
+                        "    for_each: {rig: " + rig + ", each: {params: {factor: 1}, inputs: {x: x.value, y: x.value}}}\n",
+                        data_dir() / "subgraph" / "inline.yaml")
+                        .diagnostics);
+  };
+  const std::string bad = over("bad_rig.yaml");
+  EXPECT_THAT(bad, HasSubstr("bad_rig.yaml:6:14: error: node 'p', key 'for_each': rig file "));
+  EXPECT_THAT(bad, HasSubstr("names camera 'a' twice"));
+  EXPECT_THAT(bad, HasSubstr("bad_rig.yaml:9:24: error: node 'p', key 'for_each': stereo pair 0 of rig file"));
+  EXPECT_THAT(bad, HasSubstr("'right' names no camera of the rig ('bb'); did you mean b?"));
+  EXPECT_THAT(bad, HasSubstr("bad_rig.yaml:10:7: error: node 'p', key 'for_each': stereo pair 1 of rig file"));
+  EXPECT_THAT(bad, HasSubstr("uses camera 'b' as both left and right"));
+  EXPECT_THAT(over("absent.yaml"), HasSubstr("inline.yaml:5:21: error: node 'p', key 'for_each': cannot read rig file"));
+  EXPECT_THAT(over("affine.yaml"), HasSubstr("is not a rig file with stereo pairs"));
+  EXPECT_THAT(bad, Not(HasSubstr("must set parameter"))) << "no instance made, so no second error";
+}
+
 }  // namespace
 }  // namespace visionpipe::test

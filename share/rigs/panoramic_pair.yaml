@@ -1,7 +1,7 @@
 %YAML:1.0
 ---
-# Calibration of one stereo pair of the synthetic panoramic rig (share/scenes/panoramic_robot.yaml):
-# all four pairs are alike. Written by hand from the scene file in the layout of
+# Calibration of one stereo pair of the synthetic panoramic rig (panoramic.yaml beside it): all
+# four pairs are alike. Written by hand from the scene file in the layout of
 # calib.stereo_calibrate: both cameras f = 200 px, principal point (428.5, 199.5), 858 x 400 px,
 # no distortion, parallel, the right camera 100 mm to the right of the left one (OpenCV's
 # p_right = R * p_left + T, so T = (-0.1, 0, 0) m). A real rig replaces it by calib.stereo_calibrate's
