@@ -1,0 +1,211 @@
+// The panoramic paper's four stereo pairs as one pipeline (pipelines/panoramic/pairs.yaml, one
+// subgraph instance per pair of the rig: SGBM, triangulation of the target, its error), at
+// 640 x 480 per camera (tests/bench/panoramic_pairs/: the panoramic rig at that size), timed with
+// --threads 1 and 2 (Google Benchmark, target visionpipe_panoramic_pairs_bench).
+//
+// The pipeline runs as written (parsed, validated, run by the executor) except its `scene` node:
+// the scene's two frames are rendered ONCE and a host stage replays them (image, boxes, positions
+// as sim.scene's arrays) for VISIONPIPE_PAIRS_BENCH_FRAMES frames (default 40), so ray casting is
+// not timed. The pairs are independent, so two threads can run two pairs' SGBM at once (and
+// OpenCV gets as many threads as the executor: --threads caps both).
+// Counters: frames_per_s (wall), frame_ms, cpu_ms (process CPU per frame), mean_error_mm (pair0).
+// After the runs: the speed-up threads 2 / threads 1 (the goal: >= 1.8x).
+//
+// Run: <build>/bin/visionpipe_panoramic_pairs_bench
+#include <benchmark/benchmark.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <visionpipe/core/executor.hpp>
+#include <visionpipe/core/pipeline.hpp>
+#include <visionpipe/core/registry.hpp>
+#include <visionpipe/core/validate.hpp>
+#include <visionpipe/visionpipe.hpp>
+
+#include "scene.hpp"
+#include "simulator.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace core = visionpipe::core;
+using visionpipe::Detections;
+using visionpipe::Image;
+using visionpipe::Points3D;
+using visionpipe::ProcessContext;
+using Clock = std::chrono::steady_clock;
+
+struct RenderedFrame {
+  std::vector<std::shared_ptr<const Image>> images;
+  std::vector<std::shared_ptr<const Detections>> boxes;
+  std::vector<std::shared_ptr<const Points3D>> positions;
+};
+std::vector<RenderedFrame> g_rendered;
+double g_fps = 10;
+std::uint64_t g_frames = 40;
+
+class Replay final : public visionpipe::Stage {
+ public:
+  static constexpr visionpipe::OutputPort<Image> kImage{"image", "camera k's image", true};
+  static constexpr visionpipe::OutputPort<Detections> kBoxes{"boxes", "camera k's target boxes", true};
+  static constexpr visionpipe::OutputPort<Points3D> kPositions{"positions", "targets in camera k's frame", true};
+  void open(const visionpipe::OpenContext& ctx) override {
+    const size_t cameras = g_rendered.front().images.size();
+    ctx.set_output_size(kImage.name, cameras);
+    ctx.set_output_size(kBoxes.name, cameras);
+    ctx.set_output_size(kPositions.name, cameras);
+  }
+  // A timed source, as sim.scene is (the pipeline is timed): frame k at k / fps.
+  std::optional<std::int64_t> next_timestamp_ns() override {
+    if (next_ >= g_frames) return std::nullopt;
+    return static_cast<std::int64_t>(static_cast<double>(next_) * 1e9 / g_fps);
+  }
+  void process(ProcessContext& ctx) override {
+    if (next_ >= g_frames) return ctx.end_of_stream();
+    const RenderedFrame& f = g_rendered[next_++ % g_rendered.size()];
+    for (size_t c = 0; c < f.images.size(); ++c) {
+      ctx.emit_at(kImage.name, c, visionpipe::Packet::share(f.images[c]));
+      ctx.emit_at(kBoxes.name, c, visionpipe::Packet::share(f.boxes[c]));
+      ctx.emit_at(kPositions.name, c, visionpipe::Packet::share(f.positions[c]));
+    }
+  }
+
+ private:
+  std::uint64_t next_ = 0;
+};
+
+core::Registry& registry() {
+  static core::Registry* r = [] {
+    auto* reg = new core::Registry();
+    reg->load_directory(VISIONPIPE_PLUGIN_DIR);
+    visionpipe::StageInfo info;
+    info.name = "bench.replay";
+    info.summary = "replays pre-rendered panoramic frames";
+    info.contract =
+        visionpipe::Contract{}.output(Replay::kImage).output(Replay::kBoxes).output(Replay::kPositions).timed_source();
+    info.create = [](const visionpipe::ParamValues&) { return std::make_unique<Replay>(); };
+    reg->add_stage(std::move(info));
+    for (const auto& e : reg->errors()) std::cerr << "plugin load error: " << e.message << "\n";
+    return reg;
+  }();
+  return *r;
+}
+
+void render_once(const std::string& scene_file) {
+  if (!g_rendered.empty()) return;
+  using namespace visionpipe::sim;
+  Simulator sim(load_scene(scene_file), RenderSettings{});
+  g_fps = sim.scene().fps;
+  if (const char* env = std::getenv("VISIONPIPE_PAIRS_BENCH_FRAMES"); env && std::atoi(env) > 0)
+    g_frames = static_cast<std::uint64_t>(std::atoi(env));
+  std::cerr << "rendering " << sim.scene().frames << " frames of " << sim.scene().cameras.size()
+            << " cameras (not timed)...\n";
+  for (int k = 0; k < sim.scene().frames; ++k) {
+    SimFrame f = sim.render(k);
+    RenderedFrame out;
+    for (size_t c = 0; c < f.views.size(); ++c) {
+      const std::string& camera = sim.scene().cameras[c].name;
+      out.images.push_back(std::make_shared<const Image>(Image{f.views[c].image, camera}));
+      auto boxes = std::make_shared<Detections>();
+      boxes->camera = camera;
+      boxes->image_size = f.views[c].image.size();
+      auto positions = std::make_shared<Points3D>();
+      positions->frame = camera;
+      for (const ObjectTruth& o : f.truth.objects) {
+        positions->points.push_back(o.position_camera[c]);
+        positions->ids.push_back(o.id);
+        if (o.box[c]) boxes->items.push_back({*o.box[c], 1.0, o.id, o.name});
+      }
+      out.boxes.push_back(std::move(boxes));
+      out.positions.push_back(std::move(positions));
+    }
+    g_rendered.push_back(std::move(out));
+  }
+}
+
+double cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec + 1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+std::map<int, double> g_frames_per_s;
+
+void BM_PanoramicPairs(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  const fs::path file = fs::path(VISIONPIPE_SOURCE_DIR) / "tests" / "bench" / "panoramic_pairs" / "pipeline.yaml";
+  const fs::path out = fs::temp_directory_path() / ("vp-pairs-bench-" + std::to_string(::getpid()));
+  core::ValidateOptions validate_options;
+  validate_options.output_dir = out;
+  core::ValidationResult validated = core::validate_pipeline(core::load_pipeline(file), registry(), validate_options);
+  if (!validated.ok()) {
+    std::string message = file.string() + " does not validate:";
+    for (const auto& d : validated.diagnostics) message += " " + d.message + ";";
+    state.SkipWithError(message.c_str());
+    return;
+  }
+  core::ValidatedPipeline pipeline = validated.pipeline;
+  bool replaced = false;
+  for (auto& node : pipeline.nodes) {
+    if (node.id != "scene") continue;
+    render_once(std::get<std::string>(node.params.at("scene")));
+    node.stage = registry().find_stage("bench.replay");
+    node.params = {};
+    replaced = true;
+  }
+  if (!replaced) {
+    state.SkipWithError("the pipeline has no node 'scene' to replace");
+    return;
+  }
+  core::RunOptions options;
+  options.output_dir = out;
+  options.threads = threads;
+  double frames = 0, wall_s = 0, cpu_s = 0, error_mm = -1;
+  for (auto _ : state) {
+    const double cpu0 = cpu_seconds();
+    const auto t0 = Clock::now();
+    const core::RunResult run = core::run_pipeline(pipeline, registry(), options);
+    wall_s += std::chrono::duration<double>(Clock::now() - t0).count();
+    cpu_s += cpu_seconds() - cpu0;
+    if (!run.ok) {
+      state.SkipWithError(run.failure->str().c_str());
+      return;
+    }
+    frames += static_cast<double>(run.frames);
+    if (auto it = run.metrics.find("pair0/evaluate"); it != run.metrics.end() && it->second.count("mean_error_mm"))
+      error_mm = it->second.at("mean_error_mm");
+  }
+  std::error_code ec;
+  fs::remove_all(out, ec);
+  state.counters["frames_per_s"] = frames / wall_s;
+  state.counters["frame_ms"] = 1e3 * wall_s / frames;
+  state.counters["cpu_ms"] = 1e3 * cpu_s / frames;
+  state.counters["mean_error_mm"] = error_mm;
+  g_frames_per_s[threads] = frames / wall_s;
+}
+
+BENCHMARK(BM_PanoramicPairs)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  if (g_frames_per_s.count(1) && g_frames_per_s.count(2))
+    std::printf("\nfour pairs at 640x480, SGBM: %.2f frames/s with 1 thread, %.2f with 2: speed-up %.2fx (goal >= 1.8x)\n",
+                g_frames_per_s[1], g_frames_per_s[2], g_frames_per_s[2] / g_frames_per_s[1]);
+  return 0;
+}
