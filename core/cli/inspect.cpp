@@ -292,7 +292,10 @@ std::string reference_json(const core::Registry& registry) {
   }
   out["packet_types"] = nlohmann::json::array();
   for (const auto& t : packet_types_by_name(registry))
-    out["packet_types"].push_back({{"name", t.info->name}, {"doc", t.info->doc}, {"registered_by", t.registered_by}});
+    out["packet_types"].push_back({{"name", t.info->name},
+                                   {"doc", t.info->doc},
+                                   {"registered_by", t.registered_by},
+                                   {"codec_layout", t.info->encode ? nlohmann::json(t.info->layout_version) : nlohmann::json()}});
   return out.dump(2) + "\n";
 }
 

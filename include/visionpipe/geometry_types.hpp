@@ -10,6 +10,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "visionpipe/codec.hpp"
 #include "visionpipe/packet.hpp"
 
 namespace visionpipe {
@@ -75,3 +76,81 @@ VISIONPIPE_PACKET_TYPE(visionpipe::StereoGeometry, "stereo.geometry",
                        "stereo geometry after rectification: P1, P2, Q, baseline (m), focal (px) and the original K D R T");
 VISIONPIPE_PACKET_TYPE(visionpipe::Roi, "stereo.roi",
                        "one integer rectangle in one camera's image (empty = no region this frame)");
+
+// Codecs (codec.hpp).
+
+template <>
+struct visionpipe::Codec<visionpipe::StereoGeometry> {
+  static constexpr std::uint32_t kLayoutVersion = 1;
+  static void encode(const StereoGeometry& v, ByteWriter& out) {
+    out.matrix(v.P1);
+    out.matrix(v.P2);
+    out.matrix(v.Q);
+    out.matrix(v.R1);
+    out.matrix(v.R2);
+    out.number(v.baseline_m);
+    out.number(v.focal_px);
+    for (double x : {v.principal_left.x, v.principal_left.y, v.principal_right.x, v.principal_right.y}) out.number(x);
+    out.size(v.image_size);
+    out.rect(v.valid_roi_left);
+    out.rect(v.valid_roi_right);
+    out.matrix(v.K1);
+    out.matrix(v.K2);
+    for (const std::vector<double>* d : {&v.D1, &v.D2}) {
+      out.count(d->size());
+      out.numbers(d->data(), d->size());
+    }
+    out.matrix(v.R);
+    out.matrix(cv::Matx31d(v.T));
+    out.size(v.calibration_image_size);
+    out.text(v.left_camera);
+    out.text(v.right_camera);
+    out.text(v.frame);
+  }
+  static StereoGeometry decode(ByteReader& in) {
+    StereoGeometry v;
+    v.P1 = in.matrix<3, 4>("P1");
+    v.P2 = in.matrix<3, 4>("P2");
+    v.Q = in.matrix<4, 4>("Q");
+    v.R1 = in.matrix<3, 3>("R1");
+    v.R2 = in.matrix<3, 3>("R2");
+    v.baseline_m = in.number<double>("baseline_m");
+    v.focal_px = in.number<double>("focal_px");
+    v.principal_left.x = in.number<double>("principal_left");
+    v.principal_left.y = in.number<double>("principal_left");
+    v.principal_right.x = in.number<double>("principal_right");
+    v.principal_right.y = in.number<double>("principal_right");
+    v.image_size = in.size("image_size");
+    v.valid_roi_left = in.rect("valid_roi_left");
+    v.valid_roi_right = in.rect("valid_roi_right");
+    v.K1 = in.matrix<3, 3>("K1");
+    v.K2 = in.matrix<3, 3>("K2");
+    for (std::vector<double>* d : {&v.D1, &v.D2}) {
+      d->resize(in.count("distortion", sizeof(double)));
+      for (double& x : *d) x = in.number<double>("distortion");
+    }
+    v.R = in.matrix<3, 3>("R");
+    const cv::Matx31d T = in.matrix<3, 1>("T");
+    v.T = {T(0), T(1), T(2)};
+    v.calibration_image_size = in.size("calibration_image_size");
+    v.left_camera = in.text("left_camera");
+    v.right_camera = in.text("right_camera");
+    v.frame = in.text("frame");
+    return v;
+  }
+};
+
+template <>
+struct visionpipe::Codec<visionpipe::Roi> {
+  static constexpr std::uint32_t kLayoutVersion = 1;
+  static void encode(const Roi& v, ByteWriter& out) {
+    out.rect(v.rect);
+    out.text(v.camera);
+  }
+  static Roi decode(ByteReader& in) {
+    Roi v;
+    v.rect = in.rect("rect");
+    v.camera = in.text("camera");
+    return v;
+  }
+};

@@ -28,6 +28,7 @@
 
 #include <boost/dll/alias.hpp>
 
+#include "visionpipe/codec.hpp"
 #include "visionpipe/stage.hpp"
 #include "visionpipe/version.hpp"
 
@@ -51,9 +52,14 @@ struct PacketTypeInfo {
   // Set when the type specialises Interpolation<T>: blends two packets of the type (the result's
   // frame and timestamp are set by the caller).
   std::function<Packet(const Packet& before, const Packet& after, double weight)> interpolate = {};
+  // Set when the type specialises Codec<T> (codec.hpp): its layout version and the packet to bytes
+  // (envelope included) and back; decode throws visionpipe::Error on bytes it cannot read.
+  std::uint32_t layout_version = 0;
+  std::function<std::string(const Packet& packet)> encode = {};
+  std::function<Packet(std::string_view bytes)> decode = {};
 };
 
-// A packet type's registry entry, with its interpolation when it has one.
+// A packet type's registry entry, with its interpolation and codec when it has them.
 template <class T>
 PacketTypeInfo packet_type_info() {
   PacketTypeInfo info{std::string(PacketTraits<T>::kName), std::string(PacketTraits<T>::kDoc)};
@@ -61,6 +67,13 @@ PacketTypeInfo packet_type_info() {
     info.interpolate = [](const Packet& before, const Packet& after, double weight) {
       return Packet::make(Interpolation<T>::blend(*before.as<T>(), *after.as<T>(), weight));
     };
+  if constexpr (Encodable<T>) {
+    info.layout_version = Codec<T>::kLayoutVersion;
+    info.encode = [](const Packet& packet) {
+      return encode_packet(*packet.as<T>(), packet.frame_index(), packet.timestamp_ns());
+    };
+    info.decode = [](std::string_view bytes) { return decode_packet<T>(bytes); };
+  }
   return info;
 }
 

@@ -16,6 +16,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "visionpipe/codec.hpp"
 #include "visionpipe/packet.hpp"
 
 namespace visionpipe {
@@ -55,6 +56,9 @@ struct Points3D {
   std::vector<cv::Point3d> points;   // metres
   std::vector<int> ids;              // optional per-point id (target index); empty or same size
   std::string frame;                 // coordinate frame of the points
+  // Optional: each point's covariance (m^2, in `frame`), empty or same size as points. A stereo
+  // triangulator's grows with Z^2 (a disparity error of s px is a depth error of Z^2 s / (f B)).
+  std::vector<cv::Matx33d> covariance = {};
 };
 
 // Rigid transform p_to = R * p_from + t, i.e. the pose of frame `from` expressed in frame `to`.
@@ -170,3 +174,170 @@ VISIONPIPE_PACKET_TYPE(visionpipe::RigidTransform, "transform",
                        "rigid transform / pose between two named frames");
 VISIONPIPE_PACKET_TYPE(visionpipe::ImuSample, "imu", "IMU sample: roll, pitch, yaw, rates");
 VISIONPIPE_PACKET_TYPE(visionpipe::Metrics, "metrics", "named scalar measurements with units");
+
+// Codecs (codec.hpp): the byte layout of each type, for transports between processes.
+
+template <>
+struct visionpipe::Codec<visionpipe::Image> {
+  static constexpr std::uint32_t kLayoutVersion = 1;
+  static void encode(const Image& v, ByteWriter& out) {
+    out.mat(v.mat);
+    out.text(v.camera);
+    out.text(v.source);
+  }
+  static Image decode(ByteReader& in) {
+    Image v;
+    v.mat = in.mat("mat");
+    v.camera = in.text("camera");
+    v.source = in.text("source");
+    return v;
+  }
+};
+
+template <>
+struct visionpipe::Codec<visionpipe::Disparity> {
+  static constexpr std::uint32_t kLayoutVersion = 1;
+  static void encode(const Disparity& v, ByteWriter& out) {
+    out.mat(v.values);
+    out.number<std::int32_t>(v.min_disparity);
+    out.number<std::int32_t>(v.num_disparities);
+    out.text(v.camera);
+  }
+  static Disparity decode(ByteReader& in) {
+    Disparity v;
+    v.values = in.mat("values");
+    if (!v.values.empty() && v.values.type() != CV_32FC1) in.fail("values", "is not CV_32FC1");
+    v.min_disparity = in.number<std::int32_t>("min_disparity");
+    v.num_disparities = in.number<std::int32_t>("num_disparities");
+    v.camera = in.text("camera");
+    return v;
+  }
+};
+
+template <>
+struct visionpipe::Codec<visionpipe::Detections> {
+  static constexpr std::uint32_t kLayoutVersion = 1;
+  static void encode(const Detections& v, ByteWriter& out) {
+    out.count(v.items.size());
+    for (const Detection& d : v.items) {
+      for (double x : {d.box.x, d.box.y, d.box.width, d.box.height}) out.number(x);
+      out.number(d.score);
+      out.number<std::int32_t>(d.label);
+      out.text(d.label_name);
+    }
+    out.text(v.camera);
+    out.size(v.image_size);
+  }
+  static Detections decode(ByteReader& in) {
+    Detections v;
+    const size_t n = in.count("items", 5 * sizeof(double) + sizeof(std::int32_t) + sizeof(std::uint64_t));
+    v.items.resize(n);
+    for (Detection& d : v.items) {
+      d.box.x = in.number<double>("items.box");
+      d.box.y = in.number<double>("items.box");
+      d.box.width = in.number<double>("items.box");
+      d.box.height = in.number<double>("items.box");
+      d.score = in.number<double>("items.score");
+      d.label = in.number<std::int32_t>("items.label");
+      d.label_name = in.text("items.label_name");
+    }
+    v.camera = in.text("camera");
+    v.image_size = in.size("image_size");
+    return v;
+  }
+};
+
+template <>
+struct visionpipe::Codec<visionpipe::Points3D> {
+  static constexpr std::uint32_t kLayoutVersion = 1;
+  static void encode(const Points3D& v, ByteWriter& out) {
+    out.count(v.points.size());
+    for (const cv::Point3d& p : v.points) out.point(p);
+    out.count(v.ids.size());
+    for (int id : v.ids) out.number<std::int32_t>(id);
+    out.count(v.covariance.size());
+    for (const cv::Matx33d& c : v.covariance) out.matrix(c);
+    out.text(v.frame);
+  }
+  static Points3D decode(ByteReader& in) {
+    Points3D v;
+    v.points.resize(in.count("points", 3 * sizeof(double)));
+    for (cv::Point3d& p : v.points) p = in.point("points");
+    v.ids.resize(in.count("ids", sizeof(std::int32_t)));
+    for (int& id : v.ids) id = in.number<std::int32_t>("ids");
+    if (!v.ids.empty() && v.ids.size() != v.points.size()) in.fail("ids", "has another count than 'points'");
+    v.covariance.resize(in.count("covariance", 9 * sizeof(double)));
+    for (cv::Matx33d& c : v.covariance) c = in.matrix<3, 3>("covariance");
+    if (!v.covariance.empty() && v.covariance.size() != v.points.size())
+      in.fail("covariance", "has another count than 'points'");
+    v.frame = in.text("frame");
+    return v;
+  }
+};
+
+template <>
+struct visionpipe::Codec<visionpipe::RigidTransform> {
+  static constexpr std::uint32_t kLayoutVersion = 1;
+  static void encode(const RigidTransform& v, ByteWriter& out) {
+    out.matrix(v.rotation);
+    out.matrix(cv::Matx31d(v.translation));
+    out.text(v.from_frame);
+    out.text(v.to_frame);
+  }
+  static RigidTransform decode(ByteReader& in) {
+    RigidTransform v;
+    v.rotation = in.matrix<3, 3>("rotation");
+    const cv::Matx31d t = in.matrix<3, 1>("translation");
+    v.translation = {t(0), t(1), t(2)};
+    v.from_frame = in.text("from_frame");
+    v.to_frame = in.text("to_frame");
+    return v;
+  }
+};
+
+template <>
+struct visionpipe::Codec<visionpipe::ImuSample> {
+  static constexpr std::uint32_t kLayoutVersion = 1;
+  static void encode(const ImuSample& v, ByteWriter& out) {
+    for (double x : {v.roll, v.pitch, v.yaw}) out.number(x);
+    out.matrix(cv::Matx31d(v.angular_velocity));
+    out.matrix(cv::Matx31d(v.linear_acceleration));
+    out.text(v.frame);
+  }
+  static ImuSample decode(ByteReader& in) {
+    ImuSample v;
+    v.roll = in.number<double>("roll");
+    v.pitch = in.number<double>("pitch");
+    v.yaw = in.number<double>("yaw");
+    const cv::Matx31d w = in.matrix<3, 1>("angular_velocity"), a = in.matrix<3, 1>("linear_acceleration");
+    v.angular_velocity = {w(0), w(1), w(2)};
+    v.linear_acceleration = {a(0), a(1), a(2)};
+    v.frame = in.text("frame");
+    return v;
+  }
+};
+
+template <>
+struct visionpipe::Codec<visionpipe::Metrics> {
+  static constexpr std::uint32_t kLayoutVersion = 1;
+  static void encode(const Metrics& v, ByteWriter& out) {
+    out.count(v.values.size());
+    for (const auto& [name, value] : v.values) {
+      out.text(name);
+      out.number(value);
+    }
+  }
+  static Metrics decode(ByteReader& in) {
+    Metrics v;
+    const size_t n = in.count("values", sizeof(std::uint64_t) + sizeof(double));
+    for (size_t i = 0; i < n; ++i) {
+      std::string name = in.text("values.name");
+      const double value = in.number<double>("values.value");
+      // In the order encode writes them (the map's), so one set of values has one spelling.
+      if (!v.values.empty() && !(v.values.rbegin()->first < name))
+        in.fail("values", "names '" + name + "' out of order or twice");
+      v.values.emplace_hint(v.values.end(), std::move(name), value);
+    }
+    return v;
+  }
+};

@@ -16,7 +16,9 @@ namespace visionpipe {
 //    an interpolation.
 // 5: output arrays. PortSpec/OutputPort gained `array` for outputs and `numbered_aliases`;
 //    OpenContext gained set_output_size(); ProcessContext gained emit_at().
-inline constexpr int kApiVersion = 5;
+// 6: packet codecs (codec.hpp): PacketTypeInfo gained layout_version, encode and decode, every SDK
+//    type a Codec; Points3D gained a covariance per point.
+inline constexpr int kApiVersion = 6;
 inline constexpr const char* kVersion = "0.1.0";
 
 }  // namespace visionpipe

@@ -1,6 +1,7 @@
 // visionpipe SDK: everything a plugin needs, in one include.
 #pragma once
 
+#include "visionpipe/codec.hpp"
 #include "visionpipe/error.hpp"
 #include "visionpipe/io.hpp"
 #include "visionpipe/packet.hpp"

@@ -27,6 +27,15 @@ void TriangulateDisparity::Params::declare(ParamBinder<Params>& b) {
   b.field("sphere_radius_m", &Params::sphere_radius_m,
           "radius of a spherical target: move the point from its visible surface to its centre; 0 = off")
       .range(0.0, 10.0).unit("m");
+  // Chosen on the panoramic test scenes (tests/pipelines/panoramic): SGBM's median disparity over
+  // a textured sphere was within 0.2 px of the truth at 1.4-1.7 m; the box centre of a detector is
+  // good to about a pixel.
+  b.field("disparity_sigma_px", &Params::disparity_sigma_px,
+          "standard deviation of a region's disparity statistic, for the points' covariance")
+      .range(0.0, 100.0).unit("px");
+  b.field("center_sigma_px", &Params::center_sigma_px,
+          "standard deviation of a region's centre in x and y, for the points' covariance")
+      .range(0.0, 1000.0).unit("px");
   b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
     if (!(p.sphere_radius_m > 0)) return;
     // The correction integrates the visible depth over an inscribed disc, for these statistics.
@@ -118,9 +127,17 @@ void TriangulateDisparity::process(ProcessContext& ctx) {
     if (!(r.disparity - (pair.principal_left.x - pair.principal_right_x) > 0)) continue;
     cv::Point3d p = params_.method == "q" ? triangulate_with_q(geometry.Q, r.center, r.disparity)
                                           : triangulate_rectified(pair, r.center, r.disparity);
-    // Along the ray through the region centre (which passes through the sphere's centre).
-    if (surface_to_center_m_ > 0) p *= (p.z + surface_to_center_m_) / p.z;
+    cv::Matx33d covariance =
+        rectified_point_covariance(pair, r.center, r.disparity, params_.center_sigma_px, params_.disparity_sigma_px);
+    // Along the ray through the region centre (which passes through the sphere's centre); the
+    // covariance scales with the point.
+    if (surface_to_center_m_ > 0) {
+      const double scale = (p.z + surface_to_center_m_) / p.z;
+      p *= scale;
+      covariance = covariance * (scale * scale);
+    }
     points.points.push_back(p);
+    points.covariance.push_back(covariance);
     points.ids.push_back(params_.first_id + static_cast<int>(k));
     ++triangulated;
   }

@@ -9,7 +9,9 @@
 //          a region of relative size s, the median visible surface lies r·sqrt(1 - s²/2) in front
 //          of the centre (0.82·r for s = 0.8), which the paper's method does not correct; with
 //          sphere_radius_m this stage does (below).
-// Output:  ids first_id + k for the k-th detection by decreasing score; per-frame metrics packet:
+// Output:  ids first_id + k for the k-th detection by decreasing score; each point's covariance
+//          from disparity_sigma_px and center_sigma_px through the triangulation's Jacobian (its
+//          depth part grows with Z^2: s_Z = Z^2 s_d / (f B)); per-frame metrics packet:
 //          targets_count, triangulated_count and, for the best target, disparity_px and
 //          valid_fraction.
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
@@ -56,6 +58,8 @@ class TriangulateDisparity final : public Stage {
     int max_targets = 1;
     int first_id = 0;
     double sphere_radius_m = 0.0;
+    double disparity_sigma_px = 0.25;
+    double center_sigma_px = 1.0;
     static void declare(ParamBinder<Params>& b);
   };
 

@@ -22,6 +22,19 @@ cv::Point3d triangulate_rectified(const RectifiedPair& pair, cv::Point2d left_px
   return {pair.baseline * x / d, pair.baseline * y / d, pair.baseline * pair.focal_px / d};
 }
 
+cv::Matx33d rectified_point_covariance(const RectifiedPair& pair, cv::Point2d left_px, double disparity,
+                                       double pixel_sigma, double disparity_sigma) {
+  const double d = disparity - (pair.principal_left.x - pair.principal_right_x);
+  if (!(d > 0)) VP_THROW("disparity " << disparity << " px is not in front of the cameras");
+  const double x = left_px.x - pair.principal_left.x;
+  const double y = left_px.y - pair.principal_left.y;
+  const double k = pair.baseline / d;
+  const cv::Matx33d J(k, 0, -k * x / d, 0, k, -k * y / d, 0, 0, -k * pair.focal_px / d);
+  const cv::Matx33d S = cv::Matx33d::diag({pixel_sigma * pixel_sigma, pixel_sigma * pixel_sigma,
+                                           disparity_sigma * disparity_sigma});
+  return J * S * J.t();
+}
+
 cv::Point3d triangulate_with_q(const cv::Matx44d& q, cv::Point2d left_px, double disparity) {
   const cv::Vec4d h = q * cv::Vec4d(left_px.x, left_px.y, disparity, 1.0);
   if (!(std::abs(h[3]) > 0) || !std::isfinite(h[3]))

@@ -32,6 +32,13 @@ struct RectifiedPair {
 // `disparity` must exceed cx1 - cx2 (a point in front of the cameras); throws visionpipe::Error else.
 cv::Point3d triangulate_rectified(const RectifiedPair& pair, cv::Point2d left_px, double disparity);
 
+// The covariance (m^2, left rectified frame) of triangulate_rectified's point when the pixel
+// (left_px) has a standard deviation of `pixel_sigma` px in x and y and the disparity one of
+// `disparity_sigma` px, all independent: J diag(s_p^2, s_p^2, s_d^2) J^T with J the Jacobian of
+// (X, Y, Z) by (x, y, d), J = B/d [1 0 -x/d; 0 1 -y/d; 0 0 -f/d]. So s_Z = Z^2 s_d / (f B).
+cv::Matx33d rectified_point_covariance(const RectifiedPair& pair, cv::Point2d left_px, double disparity,
+                                       double pixel_sigma, double disparity_sigma);
+
 // The same through Q (cv::reprojectImageTo3D's matrix): [X Y Z W]ᵀ = Q·[x y d 1]ᵀ.
 cv::Point3d triangulate_with_q(const cv::Matx44d& q, cv::Point2d left_px, double disparity);
 

@@ -37,6 +37,7 @@ visionpipe_add_fuzzer(scene_loader SOURCES scene_loader_fuzz.cpp LIBRARIES visio
 # The calibration reader (yaml-cpp, every layout it reads) and the PFM codec live in the plugins'
 # shared library.
 visionpipe_add_fuzzer(calibration_reader SOURCES calibration_reader_fuzz.cpp LIBRARIES visionpipe::plugin_common)
+visionpipe_add_fuzzer(packet_decoder SOURCES packet_decoder_fuzz.cpp LIBRARIES visionpipe::core)
 visionpipe_add_fuzzer(pfm_reader SOURCES pfm_reader_fuzz.cpp LIBRARIES visionpipe::plugin_common)
 visionpipe_add_fuzzer(hogcn_model SOURCES hogcn_model_fuzz.cpp LIBRARIES visionpipe_hogcn_lib)
 visionpipe_add_fuzzer(color_names SOURCES color_names_fuzz.cpp LIBRARIES visionpipe_color_names)

@@ -82,6 +82,9 @@ TEST(TriangulateDisparity, MedianOfADiscWithOutliersGivesEq14) {
   EXPECT_EQ(points[0]->frame, "left_rectified");
   // Exact up to float rounding of the stored disparity (~3e-5 px at 497 px: ~0.1 um in Z).
   EXPECT_LT(cv::norm(points[0]->points[0] - X), 1e-6);
+  // One covariance per point; its depth part is Z^2 s_d / (f B) for the default s_d = 0.25 px.
+  ASSERT_EQ(points[0]->covariance.size(), 1u);
+  EXPECT_NEAR(std::sqrt(points[0]->covariance[0](2, 2)), X.z * X.z * 0.25 / (kFocal * kBaseline), 1e-9);
   const auto metrics = h.outputs_as<Metrics>("metrics");
   EXPECT_NEAR(metrics[0]->values.at("disparity_px"), d, 1e-4);
   EXPECT_DOUBLE_EQ(metrics[0]->values.at("triangulated_count"), 1.0);
@@ -225,10 +228,11 @@ TEST(TriangulateDisparity, SizeMismatchAndBadParamsAreClearErrors) {
   EXPECT_NE(message.find("2448x2048"), std::string::npos) << message;
 
   const std::string params = error_of([&] {
-    make_stage("stage: geometry.triangulate_disparity\nparams: {statistic: mode, region_scale: 0, trim_fraction: 0.7}\n",
+    make_stage("stage: geometry.triangulate_disparity\nparams: {statistic: mode, region_scale: 0, trim_fraction: 0.7, "
+               "disparity_sigma_px: -1, center_sigma_px: 2000}\n",
                dir.path());
   });
-  for (const char* key : {"statistic", "region_scale", "trim_fraction"})
+  for (const char* key : {"statistic", "region_scale", "trim_fraction", "disparity_sigma_px", "center_sigma_px"})
     EXPECT_NE(params.find(key), std::string::npos) << key << " in: " << params;
 }
 

@@ -205,6 +205,34 @@ TEST(Rectified, DirectAndQAgreeWithOpenCvsRectificationWithoutZeroDisparity) {
   }
 }
 
+// The covariance of a rectified point is the linearised propagation of the pixel and disparity
+// noise: checked against the sample covariance of 40 000 noisy triangulations (at 0.3 px of
+// disparity noise on ~100 px the linearisation is good to well under 1 %; the sampling error of a
+// variance is sqrt(2/N) = 0.7 %, so 4 % bounds both), and sigma_Z = Z^2 sigma_d / (f B) exactly.
+TEST(Rectified, CovarianceIsThePropagatedPixelAndDisparityNoise) {
+  vg::RectifiedPair pair{kFocal, kBaseline, {1223.5, 1023.5}, 1223.5};
+  const cv::Point2d pixel(1500.25, 900.75);
+  const double disparity = 100.0, pixel_sigma = 0.8, disparity_sigma = 0.3;
+  const cv::Matx33d analytic = vg::rectified_point_covariance(pair, pixel, disparity, pixel_sigma, disparity_sigma);
+  const cv::Point3d X = vg::triangulate_rectified(pair, pixel, disparity);
+  EXPECT_NEAR(std::sqrt(analytic(2, 2)), X.z * X.z * disparity_sigma / (kFocal * kBaseline), 1e-12);
+  cv::RNG rng(7);
+  constexpr int kSamples = 40000;
+  cv::Matx33d sample = cv::Matx33d::zeros();
+  for (int i = 0; i < kSamples; ++i) {
+    const cv::Point2d noisy(pixel.x + rng.gaussian(pixel_sigma), pixel.y + rng.gaussian(pixel_sigma));
+    const double noisy_disparity = disparity + rng.gaussian(disparity_sigma);
+    const cv::Point3d e = vg::triangulate_rectified(pair, noisy, noisy_disparity) - X;
+    const cv::Vec3d v(e.x, e.y, e.z);
+    sample += v * v.t() * (1.0 / kSamples);
+  }
+  for (int r = 0; r < 3; ++r) {
+    EXPECT_NEAR(sample(r, r), analytic(r, r), 0.04 * analytic(r, r)) << "variance " << r;
+    for (int c = 0; c < r; ++c)
+      EXPECT_NEAR(sample(r, c), analytic(r, c), 0.04 * std::sqrt(analytic(r, r) * analytic(c, c))) << r << "," << c;
+  }
+}
+
 TEST(Rectified, DisparityBehindTheCamerasIsAnError) {
   vg::RectifiedPair pair{kFocal, kBaseline, {1223.5, 1023.5}, 1223.5};
   EXPECT_THROW(vg::triangulate_rectified(pair, {1000, 1000}, 0.0), visionpipe::Error);
