@@ -29,6 +29,13 @@ std::vector<std::string> check_docs(const ParamSpec& spec) {
   return docs;
 }
 
+// The checks column of describe's tables: the value checks, and whether a runtime profile may set it.
+std::string checks_cell(const ParamSpec& spec) {
+  std::vector<std::string> notes = check_docs(spec);
+  if (spec.reconfigurable) notes.push_back("reconfigurable");
+  return join(notes, ", ");
+}
+
 nlohmann::json port_to_json(const PortSpec& port, bool is_input) {
   nlohmann::json j = {{"name", port.name}, {"type", port.type}, {"doc", port.doc}};
   if (is_input) {
@@ -51,7 +58,8 @@ nlohmann::json param_to_json(const ParamSpec& spec) {
                       {"unit", spec.unit},
                       {"doc", spec.doc},
                       {"checks", check_docs(spec)},
-                      {"deprecated_aliases", spec.deprecated_aliases}};
+                      {"deprecated_aliases", spec.deprecated_aliases},
+                      {"reconfigurable", spec.reconfigurable}};
   j["min"] = spec.min ? nlohmann::json(*spec.min) : nlohmann::json(nullptr);
   j["max"] = spec.max ? nlohmann::json(*spec.max) : nlohmann::json(nullptr);
   if (spec.type == ParamType::kEnum) j["choices"] = spec.choices;
@@ -121,7 +129,7 @@ void print_contract_text(const Contract& contract, std::ostream& out) {
     for (const auto& p : contract.params) {
       t.add_row({with_former_names(p.name, p.deprecated_aliases), to_string(p.type), default_cell(p),
                  or_dash(allowed_cell(p)), or_dash(p.unit),
-                 or_dash(join(check_docs(p), ", ")), p.doc});
+                 or_dash(checks_cell(p)), p.doc});
     }
     t.print(out, "  ");
   }
@@ -217,7 +225,7 @@ void print_stage_markdown(const StageInfo& info, std::ostream& out) {
   for (const auto& p : c.outputs) outputs.push_back({md_code(p.name + (p.array ? ".k" : "")), md_code(p.type), md_cell(p.doc)});
   for (const auto& p : c.params) {
     params.push_back({md_code(with_former_names(p.name, p.deprecated_aliases)), md_cell(to_string(p.type)), p.required ? "(required)" : md_code(default_cell(p)),
-                      md_cell(allowed_cell(p)), md_cell(p.unit), md_cell(join(check_docs(p), ", ")),
+                      md_cell(allowed_cell(p)), md_cell(p.unit), md_cell(checks_cell(p)),
                       md_cell(p.doc)});
   }
   for (const auto& m : c.metrics)

@@ -202,6 +202,11 @@ struct Registry::Impl {
         problems.push_back("stage '" + s.name + "' is already a deprecated name of stage '" + it->second + "'");
       for (std::string& p : check_deprecated_names(s, all_batch_names, batch_aliases)) problems.push_back(std::move(p));
       if (!s.create) problems.push_back("stage '" + s.name + "' has no factory");
+      if (!s.reconfigure)
+        for (const ParamSpec& spec : s.contract.params)
+          if (spec.reconfigurable)
+            problems.push_back("stage '" + s.name + "' declares parameter '" + spec.name +
+                               "' reconfigurable but defines no reconfigure(const OpenContext&, const Params&)");
       // A declaration that matches nothing (a malformed pattern) would make every run of the stage
       // fail on its metrics: refused here, where the plugin is named.
       for (const std::string& p : metric_spec_problems(s.contract.metrics))
@@ -302,6 +307,7 @@ Registry::Registry() : impl_(std::make_unique<Impl>()) {
       packet_type_info<RigidTransform>(),
       packet_type_info<ImuSample>(),
       packet_type_info<Metrics>(),
+      packet_type_info<Scalar>(),
       packet_type_info<StereoGeometry>(),
       packet_type_info<Roi>(),
       {std::string(kAnyPacketType), "accepts a packet of any type (generic sinks)"},

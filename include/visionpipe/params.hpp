@@ -117,6 +117,9 @@ struct ParamSpec {
   bool may_not_exist = false;
   // Former names of this parameter, accepted with a `deprecated` warning (ParamBuilder::deprecated_alias).
   std::vector<std::string> deprecated_aliases;
+  // A pipeline's runtime profiles may set it between frames (ParamBuilder::reconfigurable); the
+  // stage then takes the new values in reconfigure() (stage.hpp, lifecycle).
+  bool reconfigurable = false;
 };
 
 // Validated parameter values of one node: every declared name present (defaults filled in), paths
@@ -232,6 +235,11 @@ class ParamBuilder {
     spec_->deprecated_aliases.push_back(std::move(old_name));
     return *this;
   }
+  // A runtime profile may change it between frames (a calibration file when the robot dives): the
+  // stage must define reconfigure(const OpenContext&, const Params&) (stage.hpp), which the
+  // executor calls with every value of the new profile before the first frame it applies to. A
+  // kPath parameter's file is the stage's to reload there.
+  ParamBuilder& reconfigurable() { spec_->reconfigurable = true; return *this; }
 
  private:
   ParamSpec* spec_;

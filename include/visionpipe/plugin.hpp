@@ -17,6 +17,9 @@
 //   explicit S(const Params&);
 // and, after a rename, optionally its former registry names, still accepted for one release:
 //   static constexpr std::array<std::string_view, 1> kDeprecatedNames{"old_family.old_name"};
+// and, when some parameter is reconfigurable, the hook the executor calls between frames when the
+// runtime profile changes (stage.hpp, lifecycle 3a):
+//   void reconfigure(const visionpipe::OpenContext& ctx, const Params& params);
 #pragma once
 
 #include <functional>
@@ -34,6 +37,8 @@
 namespace visionpipe {
 
 using StageFactory = std::function<std::unique_ptr<Stage>(const ParamValues&)>;
+// Hands a stage made by the same entry's factory its new parameter values (decoded into its Params).
+using StageReconfigure = std::function<void(Stage&, const OpenContext&, const ParamValues&)>;
 
 struct StageInfo {
   std::string name;     // registry name, "family.stage_name"
@@ -43,6 +48,9 @@ struct StageInfo {
   // Former registry names: a pipeline naming one validates and runs, with a `deprecated` warning
   // that names `name`. The registry refuses an alias that is another stage's name or alias.
   std::vector<std::string> deprecated_names;
+  // Set when the stage defines reconfigure(const OpenContext&, const Params&); empty otherwise.
+  // The registry refuses a stage with a reconfigurable parameter and no hook.
+  StageReconfigure reconfigure = {};
 };
 
 struct PacketTypeInfo {
@@ -86,6 +94,10 @@ class Registrar {
     info.create = [binder](const ParamValues& v) -> std::unique_ptr<Stage> {
       return std::make_unique<S>(binder->decode(v));
     };
+    if constexpr (requires(S& s, const OpenContext& c, const P& p) { s.reconfigure(c, p); })
+      info.reconfigure = [binder](Stage& stage, const OpenContext& ctx, const ParamValues& v) {
+        static_cast<S&>(stage).reconfigure(ctx, binder->decode(v));  // made by `create` above
+      };
     add_stage(std::move(info));
   }
 

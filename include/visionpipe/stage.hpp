@@ -24,6 +24,16 @@
 //                    policy. A required input left unmatched means no call for that timestamp (the
 //                    executor counts it); optional inputs may be absent.
 //                    Throwing visionpipe::Error stops the run: no further calls are made.
+//   3a. reconfigure(ctx, params)  stages with reconfigurable parameters only (ParamBuilder::
+//                    reconfigurable): when the pipeline's runtime profile changes, between two
+//                    process() calls and on the stage's own thread as process() (never during one),
+//                    before the first call the new profile applies to. `params` is the stage's
+//                    complete decoded Params struct: every value validated, the new profile's
+//                    settings over the node's own. A stage defines it as a plain member (not a
+//                    virtual), `void reconfigure(const visionpipe::OpenContext&, const Params&)`,
+//                    and registration (plugin.hpp) finds it; a stage declaring a reconfigurable
+//                    parameter without it is refused at load. It reloads what the new values name
+//                    (a calibration file); throwing visionpipe::Error stops the run like process().
 //   4. close()       once, after the last call or after a failure, in reverse topological order:
 //                    flush and finish outputs. Files must be complete when close returns (write
 //                    to a temporary name and rename; see io.hpp).

@@ -153,6 +153,19 @@ struct Interpolation<RigidTransform> {
   }
 };
 
+// One reading of a sensor or a signal (a pressure, a depth): what a runtime profile's selector
+// compares with its threshold.
+struct Scalar {
+  double value = 0.0;
+  std::string unit;  // "bar", "m", ...; empty when unitless
+};
+
+// `interpolate` inputs: linearly.
+template <>
+struct Interpolation<Scalar> {
+  static Scalar blend(const Scalar& a, const Scalar& b, double w) { return {a.value + w * (b.value - a.value), a.unit}; }
+};
+
 // Named scalar measurements of one frame. Names carry their unit: "mean_error_mm", "bad_1px_pct".
 struct Metrics {
   std::map<std::string, double> values;
@@ -169,4 +182,5 @@ VISIONPIPE_PACKET_TYPE(visionpipe::Points3D, "points3d",
 VISIONPIPE_PACKET_TYPE(visionpipe::RigidTransform, "transform",
                        "rigid transform / pose between two named frames");
 VISIONPIPE_PACKET_TYPE(visionpipe::ImuSample, "imu", "IMU sample: roll, pitch, yaw, rates");
+VISIONPIPE_PACKET_TYPE(visionpipe::Scalar, "scalar", "one reading (a value and its unit), e.g. a pressure");
 VISIONPIPE_PACKET_TYPE(visionpipe::Metrics, "metrics", "named scalar measurements with units");

@@ -16,7 +16,10 @@ namespace visionpipe {
 //    an interpolation.
 // 5: output arrays. PortSpec/OutputPort gained `array` for outputs and `numbered_aliases`;
 //    OpenContext gained set_output_size(); ProcessContext gained emit_at().
-inline constexpr int kApiVersion = 5;
+// 6: runtime profiles. ParamSpec gained `reconfigurable`; StageInfo gained `reconfigure` (a stage's
+//    reconfigure(const OpenContext&, const Params&), called between frames); the `scalar` packet
+//    type (Scalar).
+inline constexpr int kApiVersion = 6;
 inline constexpr const char* kVersion = "0.1.0";
 
 }  // namespace visionpipe

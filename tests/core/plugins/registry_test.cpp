@@ -365,6 +365,27 @@ TEST(Registry, HostStages) {
   EXPECT_EQ(registry.stage_names(), std::vector<std::string>{"host.sink"});
 }
 
+// A runtime profile may set a reconfigurable parameter between frames: the stage must take it.
+TEST(Registry, AReconfigurableParameterWithoutAReconfigureHookIsRefused) {
+  Registry registry;
+  visionpipe::StageInfo info = host_stage("host.tunable");
+  visionpipe::ParamSpec gain;
+  gain.name = "gain";
+  gain.type = visionpipe::ParamType::kDouble;
+  gain.default_value = 1.0;
+  gain.reconfigurable = true;
+  info.contract.params.push_back(gain);
+  registry.add_stage(info);
+  ASSERT_EQ(registry.errors().size(), 1u) << all_errors(registry);
+  EXPECT_THAT(registry.errors()[0].message,
+              HasSubstr("stage 'host.tunable' declares parameter 'gain' reconfigurable but defines no "
+                        "reconfigure(const OpenContext&, const Params&)"));
+  EXPECT_FALSE(has_stage(registry, "host.tunable"));
+  info.reconfigure = [](visionpipe::Stage&, const visionpipe::OpenContext&, const visionpipe::ParamValues&) {};
+  registry.add_stage(info);
+  EXPECT_TRUE(has_stage(registry, "host.tunable")) << all_errors(registry);
+}
+
 // Pipelines write `node.port` and `node.port.k`: a port name with a dot could not be connected.
 TEST(Registry, PortNamesWithDotsOrSpacesAreRefused) {
   Registry registry;
