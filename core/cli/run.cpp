@@ -125,6 +125,17 @@ int cmd_run(const GlobalOptions& global, const RunCommand& cmd) {
 
   // Reports are written whatever happened, so that what ran before a failure is on record.
   std::cout << core::format_timing_table(result);  // ends with "N frames in T ms (F frames/s)"
+  if (!result.initial_profile.empty()) {
+    // "profiles: started in 'land'; 1 switch: frame 61 land -> underwater (reading 1.0213)"
+    std::cout << "profiles: started in '" << result.initial_profile << "'; " << result.profile_switches.size()
+              << (result.profile_switches.size() == 1 ? " switch" : " switches");
+    for (size_t k = 0; k < result.profile_switches.size(); ++k) {
+      const core::ProfileSwitch& s = result.profile_switches[k];
+      std::cout << (k ? ", " : ": ") << "frame " << s.frame << " " << s.from << " -> " << s.to << " (reading "
+                << s.reading << ")";
+    }
+    std::cout << "\n";
+  }
   std::cout.flush();
   int status = kExitOk;
   try {

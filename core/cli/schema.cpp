@@ -48,6 +48,7 @@ json value_schema(const ParamSpec& spec) {
     description += " (relative to the pipeline file's folder)";
   if (spec.type == ParamType::kOutputPath) description += " (relative to the run's --output folder)";
   if (spec.required) description += " (required)";
+  if (spec.reconfigurable) description += " (reconfigurable: runtime profiles may set it)";
   schema["description"] = description;
   if (!spec.required) schema["default"] = param_value_to_json(spec.default_value);
   return schema;
@@ -120,10 +121,36 @@ json pipeline_schema(const core::Registry& registry) {
                                      "or extend its nodes"}}},
         {"remove", {{"type", "array"}, {"items", {{"type", "string"}}},
                     {"description", "ids of base nodes to drop"}}},
-        {"nodes", {{"type", "array"}, {"items", {{"$ref", "#/definitions/node"}}}}}}},
+        {"nodes", {{"type", "array"}, {"items", {{"$ref", "#/definitions/node"}}}}},
+        {"profiles", {{"$ref", "#/definitions/profiles"}}}}},
       {"additionalProperties", false},
       {"definitions",
        {{"node", node},
+        {"profiles",
+         {{"type", "object"},
+          {"description", "runtime profiles: named sets of reconfigurable parameter values, one in effect at a "
+                          "time, chosen between frames by `select` (README, Runtime profiles)"},
+          {"required", {"default"}},
+          {"properties",
+           {{"default", {{"type", "string"}, {"description", "the profile in effect from the first frame"}}},
+            {"select",
+             {{"type", "object"},
+              {"description", "reads a scalar output; the reading of frame N chooses the profile of frames N+1 on"},
+              {"required", {"from", "threshold", "above", "below"}},
+              {"additionalProperties", false},
+              {"properties",
+               {{"from", {{"$ref", "#/definitions/reference"}}},
+                {"threshold", {{"type", "number"}, {"description", "above it: the `above` profile"}}},
+                {"hysteresis", {{"type", "number"}, {"minimum", 0},
+                                {"description", "under threshold - hysteresis: the `below` profile; between, "
+                                                "the profile stays"}}},
+                {"above", {{"type", "string"}}},
+                {"below", {{"type", "string"}}}}}}}}},
+          {"additionalProperties",
+           {{"type", "object"},
+            {"description", "one profile: node.param -> value (reconfigurable parameters only; relative paths "
+                            "relative to this file)"},
+            {"propertyNames", {{"pattern", "^[^.\\s]+\\.[^.\\s]+$"}}}}}}},
         {"reference", {{"type", "string"},
                        {"pattern", "^[^.\\s]+\\.[^.\\s]+(\\.[0-9]+)?$"},
                        {"description", "an output port of another node: 'node.port', or 'node.port.k' for element k of an array output"}}},

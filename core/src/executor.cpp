@@ -244,6 +244,12 @@ struct NodeRuntime {
   // Live runs: the calls made for the step being prepared (slot, packet each), and the counts.
   std::deque<std::vector<std::pair<size_t, Packet>>> live_pending;
   std::uint64_t live_dropped = 0;
+  // Runtime profiles, for a node they set: its index in ResolvedProfiles::nodes, the profile its
+  // stage has, the next decision to look at, and the selector's node's watermark of this step.
+  std::optional<size_t> profile_slot;
+  size_t profile = 0;
+  size_t next_decision = 0;
+  Key selector_watermark = kNoKey;
 };
 
 class PipelineRun {
@@ -338,6 +344,22 @@ class PipelineRun {
           if (outputs[k].name == in.from_port && outputs[k].array)
             producer.output_slots[k] = std::max(producer.output_slots[k], *in.from_element + 1);
       }
+    profiles_ = pipeline_.profiles ? &*pipeline_.profiles : nullptr;
+    if (profiles_) {
+      selector_profile_ = profiles_->default_profile;
+      for (size_t k = 0; k < profiles_->nodes.size(); ++k)
+        if (profiles_->nodes[k] < nodes_.size()) {
+          nodes_[profiles_->nodes[k]].profile_slot = k;
+          nodes_[profiles_->nodes[k]].profile = profiles_->default_profile;
+        }
+      if (profiles_->selector_node && profiles_->selector_element && *profiles_->selector_node < nodes_.size()) {
+        NodeRuntime& selector = nodes_[*profiles_->selector_node];
+        const auto& outputs = selector.entry->info.contract.outputs;
+        for (size_t k = 0; k < outputs.size(); ++k)
+          if (outputs[k].name == profiles_->selector_port && outputs[k].array)
+            selector.output_slots[k] = std::max(selector.output_slots[k], *profiles_->selector_element + 1);
+      }
+    }
     size_t slots = 0;
     for (NodeRuntime& n : nodes_) {
       n.output_offset = slots;
@@ -404,6 +426,17 @@ class PipelineRun {
         if (std::find(producers.begin(), producers.end(), in.from_node) == producers.end())
           producers.push_back(in.from_node);
       }
+      // A node the profiles set waits for the selector's node in every step (see executor.hpp).
+      if (n.profile_slot && profiles_->selector_node) {
+        const size_t selector = *profiles_->selector_node;
+        if (selector >= i || n.is_source) {
+          record_failure(node_failure(i, "construct", std::nullopt,
+                                      {"the profiles' selector must come before the nodes they set, which have inputs "
+                                       "(was the pipeline validated?)", ""}));
+          return false;
+        }
+        if (std::find(producers.begin(), producers.end(), selector) == producers.end()) producers.push_back(selector);
+      }
       // Only optional inputs, none connected: the node never has anything to process. The steps
       // still pass through it (fed by the ticker), so that the graph's bookkeeping stays uniform.
       if (!n.is_source && !n.has_trigger)
@@ -414,6 +447,21 @@ class PipelineRun {
       if (n.is_source) ++sources_remaining_;
     }
     for (NodeRuntime& n : nodes_) n.call_matched.assign(n.connections.size(), 0);
+    if (profiles_ && profiles_->selector_node) {
+      const NodeRuntime& selector = nodes_[*profiles_->selector_node];
+      const auto& outputs = selector.entry->info.contract.outputs;
+      const auto out = std::find_if(outputs.begin(), outputs.end(),
+                                    [&](const PortSpec& p) { return p.name == profiles_->selector_port; });
+      if (out == outputs.end()) {
+        record_failure(node_failure(*profiles_->selector_node, "construct", std::nullopt,
+                                    {"the profiles' selector reads no output '" + profiles_->selector_port +
+                                         "' (was the pipeline validated?)", ""}));
+        return false;
+      }
+      selector_slot_ = selector.output_offset +
+                       selector.context->output_first_slot(static_cast<size_t>(out - outputs.begin())) +
+                       profiles_->selector_element.value_or(0);
+    }
     std::vector<int> producer_counts;
     for (const NodeRuntime& n : nodes_) producer_counts.push_back(n.producer_count);
     pool_ = std::make_unique<FramePool>(slots, std::move(producer_counts));
@@ -528,6 +576,7 @@ class PipelineRun {
           g, flow::serial,
           [this, i](FrameState* const& f, StageNode::output_ports_type& ports) {
             run_node(i, *f);
+            if (profiles_ && profiles_->selector_node == i) select_profiles(*f);
             std::get<0>(ports).try_put(f);
             node_finished(*f);  // last: `f` may be recycled once every node is done with it
           }));
@@ -814,8 +863,70 @@ class PipelineRun {
     f.watermarks[i] = watermark;
   }
 
+  // --- runtime profiles ----------------------------------------------------------------------
+
+  // The selector's node is done with the step: its readings, in key order, through the hysteresis.
+  void select_profiles(const FrameState& f) {
+    if (stopping_.load(std::memory_order_acquire)) return;
+    try {
+      select_profiles_of(f.slots[selector_slot_]);
+    } catch (...) {
+      record_failure(node_failure(*profiles_->selector_node, "process", f.index, describe_current_exception()));
+    }
+  }
+
+  void select_profiles_of(const std::vector<Packet>& readings) {
+    for (const Packet& p : readings) {
+      const auto reading = p.as<Scalar>();
+      const double value = reading->value;
+      size_t chosen = selector_profile_;
+      if (value > profiles_->threshold) chosen = profiles_->above;
+      else if (value < profiles_->threshold - profiles_->hysteresis) chosen = profiles_->below;
+      if (chosen == selector_profile_) continue;
+      ProfileSwitch change{p.frame_index(), p.timestamp_ns(), profiles_->names[selector_profile_],
+                           profiles_->names[chosen], value};
+      if (timed_)
+        spdlog::info("profile '{}' -> '{}': reading {} {} at {} ns (frame {}); from the next call on", change.from,
+                     change.to, value, reading->unit, change.timestamp_ns, change.frame);
+      else
+        spdlog::info("profile '{}' -> '{}': reading {} {} at frame {}; from frame {} on", change.from, change.to,
+                     value, reading->unit, change.frame, change.frame + 1);
+      selector_profile_ = chosen;
+      std::lock_guard lock(decisions_mutex_);
+      decisions_.push_back({key_of(p), chosen, std::move(change)});
+    }
+  }
+
+  // Before a call at `key` of a node the profiles set: the profile the readings before `key`
+  // chose, handed to the stage when it is not the one it has. False when reconfigure() threw.
+  bool apply_profile(size_t i, FrameState& f, Key key, std::uint64_t frame) {
+    NodeRuntime& n = nodes_[i];
+    size_t target = n.profile;
+    {
+      std::lock_guard lock(decisions_mutex_);
+      while (n.next_decision < decisions_.size() && decisions_[n.next_decision].key < key)
+        target = decisions_[n.next_decision++].profile;
+    }
+    if (target == n.profile) return true;
+    const auto t0 = Clock::now();
+    try {
+      if (!n.entry->info.reconfigure) throw Error("the stage has no reconfigure() (was the pipeline validated?)");
+      n.entry->info.reconfigure(*n.stage, *n.open_context, profiles_->values[target][*n.profile_slot]);
+    } catch (...) {
+      trace_event(i, t0, Clock::now(), frame, "reconfigure");
+      f.dropped.store(true, std::memory_order_relaxed);
+      record_failure(node_failure(i, "reconfigure", frame, describe_current_exception()));
+      return false;
+    }
+    trace_event(i, t0, Clock::now(), frame, "reconfigure");
+    spdlog::debug("[{}] profile '{}' from frame {}", n.decl->id, profiles_->names[target], frame);
+    n.profile = target;
+    return true;
+  }
+
   // This step's packets into the node's queues.
   void receive(NodeRuntime& n, const FrameState& f) {
+    if (n.profile_slot && profiles_->selector_node) n.selector_watermark = f.watermarks[*profiles_->selector_node];
     for (Connection& c : n.connections) {
       c.watermark = f.watermarks[c.producer];
       for (const Packet& p : f.slots[static_cast<size_t>(c.slot)]) {
@@ -978,6 +1089,11 @@ class PipelineRun {
         }
       }
     const Packet trigger_packet = *trigger;  // the queue moves on below
+    if (n.profile_slot) {
+      // Every reading before the key must be in: the selector's node has passed key - 1.
+      if (profiles_->selector_node && n.selector_watermark < key - 1) return false;
+      if (!apply_profile(i, f, key, trigger_packet.frame_index())) return false;
+    }
     bool complete = true;
     bool exact_missing = false;  // a required exact input had nothing at the key
     for (size_t k = 0; k < contract.inputs.size(); ++k) {
@@ -1195,6 +1311,11 @@ class PipelineRun {
     }
     r.metrics = std::move(metrics_);
     r.stream_warnings = std::move(stream_warnings_);
+    if (profiles_) {
+      r.initial_profile = profiles_->names[profiles_->default_profile];
+      std::lock_guard lock(decisions_mutex_);
+      for (Decision& d : decisions_) r.profile_switches.push_back(std::move(d.change));
+    }
     {
       std::lock_guard lock(failure_mutex_);
       r.failure = failure_;
@@ -1230,6 +1351,17 @@ class PipelineRun {
   std::atomic<int> sources_remaining_{0};
   std::atomic<std::uint64_t> frames_done_{0};
   std::atomic<bool> stopping_{false};
+
+  const ResolvedProfiles* profiles_ = nullptr;
+  size_t selector_slot_ = 0;      // the selector's output slot
+  size_t selector_profile_ = 0;   // the selector's node only: the profile its readings chose last
+  struct Decision {
+    Key key;          // of the reading: applies to calls after it
+    size_t profile;
+    ProfileSwitch change;
+  };
+  std::mutex decisions_mutex_;
+  std::vector<Decision> decisions_;  // in key order
 
   std::mutex failure_mutex_;
   std::optional<RunFailure> failure_;
@@ -1273,9 +1405,18 @@ void write_run_reports(const RunResult& result, const std::filesystem::path& dir
       {"failure", result.failure ? nlohmann::json(result.failure->str()) : nlohmann::json(nullptr)},
       {"frames", result.frames},
       {"wall_ms", result.wall_ms},
+      {"profile_switch_count", result.profile_switches.size()},
       {"frames_per_second",
        result.wall_ms > 0 ? static_cast<double>(result.frames) * 1000.0 / result.wall_ms : 0.0},
       {"stages", std::move(stages)}};
+  if (!result.initial_profile.empty()) {
+    nlohmann::json switches = nlohmann::json::array();
+    for (const ProfileSwitch& s : result.profile_switches)
+      switches.push_back({{"frame", s.frame}, {"timestamp_ns", s.timestamp_ns}, {"from", s.from}, {"to", s.to},
+                          {"reading", s.reading}});
+    timing["initial_profile"] = result.initial_profile;
+    timing["profile_switches"] = std::move(switches);
+  }
 
   const auto dump = [](const nlohmann::json& j) {
     return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";

@@ -5,6 +5,7 @@
 #include "visionpipe/core/pipeline.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <optional>
@@ -19,6 +20,7 @@
 #include <yaml-cpp/eventhandler.h>
 
 #include "subgraph.hpp"
+#include "visionpipe/core/validate.hpp"
 
 namespace visionpipe::core {
 
@@ -336,6 +338,11 @@ class Loader {
   void parse_for_each(const YAML::Node& list, const std::string& file, const fs::path& base_dir, NodeDecl& decl);
   std::optional<internal::SubgraphDef> load_subgraph(const NodeDecl& node);
   void apply_removals(const YAML::Node& remove, const std::string& file, PipelineDoc& doc);
+  void parse_profiles(const YAML::Node& key, const YAML::Node& block, const std::string& file,
+                      const fs::path& base_dir, ProfilesDecl& out);
+  void parse_profile(const std::string& name, const SourceLoc& name_loc, const YAML::Node& settings,
+                     const std::string& file, const fs::path& base_dir, ProfilesDecl& out);
+  void parse_selector(const YAML::Node& value, const SourceLoc& key_loc, const std::string& file, ProfilesDecl& out);
   void merge_node(WrittenNode written, PipelineDoc& doc, std::unordered_map<std::string, size_t>& position);
   // Suggestions search every candidate; past the diagnostics anyone is shown, they are skipped.
   bool suggestions_wanted() const { return diagnostics_.size() < kMaxListedDiagnostics; }
@@ -409,7 +416,7 @@ PipelineDoc Loader::parse_document(const std::string& text, const std::string& f
         "(`subgraph: " + fs::path(file).filename().string() + "`); it is not run or validated by itself");
     return doc;
   }
-  static const std::vector<std::string> kTopKeys = {"name", "description", "extends", "remove", "nodes"};
+  static const std::vector<std::string> kTopKeys = {"name", "description", "extends", "remove", "nodes", "profiles"};
   std::map<std::string, std::pair<YAML::Node, YAML::Node>> fields;  // key -> (key node, value)
   for (const auto& entry : root) {
     const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
@@ -417,7 +424,7 @@ PipelineDoc Loader::parse_document(const std::string& text, const std::string& f
     if (std::find(kTopKeys.begin(), kTopKeys.end(), key) == kTopKeys.end()) {
       add(kind::kUnknownKey, key_loc, "", key,
           with_suggestion("unknown top-level key '" + key +
-                              "' (expected name, description, extends, remove, nodes)",
+                              "' (expected name, description, extends, remove, nodes, profiles)",
                           nearest_name(key, kTopKeys)));
       continue;
     }
@@ -451,7 +458,161 @@ PipelineDoc Loader::parse_document(const std::string& text, const std::string& f
     add(kind::kBadStructure, loc_of(file, root.Mark()), "", "nodes",
         "the pipeline has no 'nodes' list (and extends no other file)");
   }
+  if (auto it = fields.find("profiles"); it != fields.end())
+    parse_profiles(it->second.first, it->second.second, file, base_dir, doc.profiles);
   return doc;
+}
+
+// `profiles:` into `out`, merged over what a base file declared (see pipeline.hpp).
+void Loader::parse_profiles(const YAML::Node& key, const YAML::Node& block, const std::string& file,
+                            const fs::path& base_dir, ProfilesDecl& out) {
+  out.present = true;
+  out.loc = loc_of(file, key.Mark());
+  if (!block.IsMap()) {
+    add(kind::kBadStructure, loc_of(file, block.Mark()), "", "profiles",
+        "'profiles' must be a mapping: default, select, and one mapping of node.param: value per profile; got " +
+            node_kind(block));
+    return;
+  }
+  std::set<std::string> seen;
+  for (const auto& entry : block) {
+    const SourceLoc key_loc = loc_of(file, entry.first.Mark());
+    const std::string name = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
+    SourceLoc at = loc_of(file, entry.second.Mark());
+    if (at.line == 0) at = key_loc;
+    if (!seen.insert(name).second) {
+      add(kind::kBadStructure, key_loc, "", name, "'" + name + "' is given twice in 'profiles'");
+      continue;
+    }
+    if (name == "default") {
+      if (scalar_string(entry.second, file, "", "default", out.default_profile)) out.default_loc = at;
+    } else if (name == "select") {
+      parse_selector(entry.second, key_loc, file, out);
+    } else if (name.empty() || name.find_first_of(". \t/") != std::string::npos) {
+      add(kind::kBadStructure, key_loc, "", name,
+          "a profile name must be a non-empty word without dots, slashes or spaces, got '" + name + "'");
+    } else {
+      parse_profile(name, key_loc, entry.second, file, base_dir, out);
+    }
+  }
+}
+
+void Loader::parse_profile(const std::string& name, const SourceLoc& name_loc, const YAML::Node& settings,
+                           const std::string& file, const fs::path& base_dir, ProfilesDecl& out) {
+  auto profile = std::find_if(out.profiles.begin(), out.profiles.end(),
+                              [&](const ProfileDecl& p) { return p.name == name; });
+  if (profile == out.profiles.end()) {
+    out.profiles.push_back({name, name_loc, {}});
+    profile = std::prev(out.profiles.end());
+  }
+  if (settings.IsNull()) return;
+  if (!settings.IsMap()) {
+    add(kind::kBadStructure, loc_of(file, settings.Mark()), "", name,
+        "profile '" + name + "' must be a mapping of node.param: value (e.g. rectify.calibration: water.yaml), got " +
+            node_kind(settings));
+    return;
+  }
+  // The same `name: value` form as a node's params; then each name split at its dot (ids have none),
+  // in file order. ProfileSettings are only ever constructed, never assigned: assigning a
+  // YAML::Node to another writes into the node it refers to, which would overwrite the document.
+  NodeDecl holder;
+  holder.id = name;
+  parse_params(settings, file, base_dir, holder);
+  std::vector<ProfileSetting> written;
+  for (const auto& entry : settings) {
+    const std::string target = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
+    auto parsed = holder.params.find(target);
+    if (parsed == holder.params.end()) continue;  // reported by parse_params
+    const size_t dot = target.find('.');
+    if (dot == std::string::npos || dot == 0 || dot + 1 == target.size() || target.find('.', dot + 1) != std::string::npos) {
+      add(kind::kBadStructure, parsed->second.key_loc, "", target,
+          "profile '" + name + "': a setting is written node.param (e.g. pair0/rectify.calibration), got '" + target + "'");
+      continue;
+    }
+    written.push_back(ProfileSetting{target.substr(0, dot), target.substr(dot + 1), parsed->second});
+    holder.params.erase(parsed);  // a key given twice was reported by parse_params; the first counts
+  }
+  // A derived file's setting replaces the base's (and moves to the end).
+  std::vector<ProfileSetting> merged;
+  for (ProfileSetting& kept : profile->settings)
+    if (std::none_of(written.begin(), written.end(), [&](const ProfileSetting& s) {
+          return s.node == kept.node && s.param == kept.param;
+        }))
+      merged.push_back(std::move(kept));
+  for (ProfileSetting& s : written) merged.push_back(std::move(s));
+  profile->settings = std::move(merged);
+}
+
+void Loader::parse_selector(const YAML::Node& value, const SourceLoc& key_loc, const std::string& file,
+                            ProfilesDecl& out) {
+  static const std::vector<std::string> kFields = {"from", "threshold", "hysteresis", "above", "below"};
+  if (!value.IsMap()) {
+    add(kind::kBadStructure, loc_of(file, value.Mark()), "", "select",
+        "'select' must be a mapping {from: node.port, threshold, hysteresis, above, below}, got " + node_kind(value));
+    return;
+  }
+  ProfileSelector selector;
+  selector.loc = key_loc;
+  bool ok = true;
+  NodeDecl holder;  // `from` is read like an input
+  holder.id = "select";
+  for (const auto& field : value) {
+    const std::string name = field.first.IsScalar() ? field.first.Scalar() : std::string();
+    const SourceLoc field_loc = loc_of(file, field.first.Mark());
+    SourceLoc at = loc_of(file, field.second.Mark());
+    if (at.line == 0) at = field_loc;
+    const auto number = [&](double& target, SourceLoc& target_loc) {
+      try {
+        target = field.second.as<double>();
+        if (!std::isfinite(target)) throw YAML::Exception(field.second.Mark(), "not finite");
+        target_loc = at;
+      } catch (const YAML::Exception&) {
+        add(kind::kBadStructure, at, "", name, "select: '" + name + "' must be a finite number, got " + node_kind(field.second));
+        ok = false;
+      }
+    };
+    if (name == "from") {
+      const size_t before = diagnostics_.size();
+      if (!field.second.IsScalar()) {
+        add(kind::kBadStructure, at, "", name, "select: 'from' names one scalar output, node.port; got " + node_kind(field.second));
+      } else {
+        YAML::Node inputs;
+        inputs["from"] = field.second;
+        parse_inputs(inputs, file, holder);
+      }
+      if (diagnostics_.size() != before) ok = false;
+    } else if (name == "threshold") {
+      double threshold = 0;
+      number(threshold, selector.threshold_loc);
+      selector.threshold = threshold;
+    } else if (name == "hysteresis") {
+      number(selector.hysteresis, selector.hysteresis_loc);
+      if (selector.hysteresis < 0) {
+        add(kind::kOutOfRange, at, "", name, "select: 'hysteresis' must be 0 or more, got " + readable_number(selector.hysteresis));
+        ok = false;
+      }
+    } else if (name == "above" || name == "below") {
+      std::string& target = name == "above" ? selector.above : selector.below;
+      if (scalar_string(field.second, file, "", name, target)) (name == "above" ? selector.above_loc : selector.below_loc) = at;
+      else ok = false;
+    } else {
+      add(kind::kUnknownKey, field_loc, "", name,
+          with_suggestion("select: unknown field '" + name + "' (expected from, threshold, hysteresis, above, below)",
+                          nearest_name(name, kFields)));
+      ok = false;
+    }
+  }
+  if (auto from = holder.inputs.find("from"); from != holder.inputs.end()) selector.from = from->second.sources.front();
+  const auto missing = [&](bool absent, const char* field, const char* what) {
+    if (!absent) return;
+    add(kind::kBadStructure, key_loc, "", "select", std::string("select: '") + field + "' is missing (" + what + ")");
+    ok = false;
+  };
+  missing(selector.from.from_node.empty() && ok, "from", "the scalar output it reads, node.port");
+  missing(!selector.threshold && ok, "threshold", "a number in the reading's unit");
+  missing(selector.above.empty() && ok, "above", "the profile chosen above the threshold");
+  missing(selector.below.empty() && ok, "below", "the profile chosen under threshold - hysteresis");
+  if (ok) out.selector = std::move(selector);
 }
 
 PipelineDoc Loader::load_base(const YAML::Node& extends_key, const YAML::Node& extends_value,
@@ -1075,6 +1236,17 @@ void Loader::apply_overrides(PipelineDoc& doc, const std::vector<std::string>& o
       continue;
     }
     auto node = std::find_if(doc.nodes.begin(), doc.nodes.end(), [&](const NodeDecl& n) { return n.id == node_id; });
+    if (node == doc.nodes.end() && node_id == "profiles" && doc.profiles.present) {
+      if (key != "default" || !value.IsScalar()) {
+        add(kind::kBadOverride, at(dot + 1), node_id, key,
+            "--set '" + text + "': of the profiles, the command line sets only the one in effect first: "
+            "profiles.default=NAME");
+        continue;
+      }
+      doc.profiles.default_profile = value.Scalar();
+      doc.profiles.default_loc = at(eq + 1);
+      continue;
+    }
     if (node == doc.nodes.end()) {
       std::string suggestion;
       if (suggestions_wanted()) {

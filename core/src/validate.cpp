@@ -100,6 +100,7 @@ class Validator {
     output_types_.assign(nodes_.size(), {});
     sources_.assign(nodes_.size(), {});
     for (size_t i = 0; i < nodes_.size(); ++i) check_node(i);
+    check_profiles();
     check_has_source();
     check_timing();
     const std::vector<size_t> order = topological_order();
@@ -195,6 +196,223 @@ class Validator {
             "no connected input of node '" + node.id + "' triggers calls: every one is matched by a policy "
             "other than exact, so the stage would never be called; connect an exact input or make one exact");
     }
+  }
+
+  // --- runtime profiles ----------------------------------------------------------------------
+
+  void check_profiles() {
+    const ProfilesDecl& decl = doc_.profiles;
+    if (!decl.present) return;
+    std::vector<std::string> names;
+    for (const ProfileDecl& p : decl.profiles) names.push_back(p.name);
+    ResolvedProfiles out;
+    out.names = names;
+    bool ok = true;
+    // A profile name written in default, above or below: its index.
+    const auto profile_index = [&](const std::string& name, const SourceLoc& loc, const char* field) -> size_t {
+      const auto it = std::find(names.begin(), names.end(), name);
+      if (it != names.end()) return static_cast<size_t>(it - names.begin());
+      add(kind::kProfile, loc, "", field,
+          with_suggestion("profiles: " + std::string(field) + " names profile '" + name + "', which is not declared (profiles: " +
+                              join_names(names) + ")",
+                          nearest_name(name, names)));
+      ok = false;
+      return 0;
+    };
+    if (names.empty()) {
+      add(kind::kProfile, decl.loc, "", "profiles", "'profiles' declares no profile (each is name: {node.param: value})");
+      return;
+    }
+    if (decl.default_profile.empty()) {
+      add(kind::kProfile, decl.loc, "", "default",
+          "profiles: 'default' is missing: the profile in effect from the first frame (one of " + join_names(names) + ")");
+      ok = false;
+    } else {
+      out.default_profile = profile_index(decl.default_profile, decl.default_loc, "default");
+    }
+    // Every profile's settings, node by node, validated as the node's own parameters are.
+    std::map<size_t, std::vector<std::vector<const ProfileSetting*>>> by_node;  // node -> per profile
+    for (size_t p = 0; p < decl.profiles.size(); ++p)
+      for (const ProfileSetting& setting : decl.profiles[p].settings)
+        if (const auto node = check_profile_setting(decl.profiles[p].name, setting)) {
+          auto& per_profile = by_node[*node];
+          per_profile.resize(decl.profiles.size());
+          per_profile[p].push_back(&setting);
+        } else {
+          ok = false;
+        }
+    out.values.assign(names.size(), {});
+    for (const auto& [node, per_profile] : by_node) {
+      out.nodes.push_back(node);
+      for (size_t p = 0; p < names.size(); ++p) {
+        std::optional<ParamValues> values = profile_values(node, names[p], per_profile[p]);
+        if (!values) ok = false;
+        out.values[p].push_back(values ? std::move(*values) : ParamValues{});
+      }
+    }
+    if (decl.selector && !check_selector(*decl.selector, out, profile_index)) ok = false;
+    if (!ok) return;
+    // The reconfigured nodes come after the selector's (the executor orders their steps so).
+    if (out.selector_node)
+      for (size_t node : out.nodes) edges_[*out.selector_node].push_back(node);
+    profiles_ = std::move(out);
+  }
+
+  // One `node.param` of a profile: the node exists, its stage declares the parameter, and the
+  // parameter is reconfigurable. The node's index, or nullopt (reported).
+  std::optional<size_t> check_profile_setting(const std::string& profile, const ProfileSetting& s) {
+    const std::string written = s.node + "." + s.param;
+    const SourceLoc& at = s.setting.key_loc;
+    const auto node = index_.find(s.node);
+    if (node == index_.end()) {
+      std::string hint;
+      for (const std::string& id : ids_)
+        if (id.rfind(s.node + "/", 0) == 0) {
+          hint = " ('" + s.node + "' is a subgraph instance: name one of its nodes, e.g. " + id + "." + s.param + ")";
+          break;
+        }
+      add(kind::kDanglingReference, at, s.node, s.param,
+          with_suggestion("profile '" + profile + "': '" + written + "' names node '" + s.node +
+                              "', which the pipeline does not have" + hint,
+                          hint.empty() && diagnostics_.size() < kMaxListedDiagnostics ? nearest_name(s.node, ids_)
+                                                                                       : std::string()));
+      return std::nullopt;
+    }
+    const StageEntry* entry = stages_[node->second];
+    if (!entry) return std::nullopt;  // its unknown stage is reported at the node
+    const auto& params = entry->info.contract.params;
+    const ParamSpec* spec = find_param(params, s.param);
+    std::vector<std::string> reconfigurable;
+    for (const auto& p : params)
+      if (p.reconfigurable) reconfigurable.push_back(p.name);
+    if (!spec) {
+      add(kind::kUnknownKey, at, s.node, s.param,
+          with_suggestion("profile '" + profile + "': stage " + entry->info.name + " (node '" + s.node +
+                              "') has no parameter '" + s.param + "' (reconfigurable: " + join_names(reconfigurable) + ")",
+                          nearest_name(s.param, port_names_of(params))));
+      return std::nullopt;
+    }
+    if (entry->info.contract.is_source()) {
+      add(kind::kProfile, at, s.node, s.param,
+          "profile '" + profile + "': node '" + s.node + "' is a source (" + entry->info.name + "): profiles set "
+          "stages with inputs, which wait for the selector's reading");
+      return std::nullopt;
+    }
+    if (!spec->reconfigurable) {
+      add(kind::kProfile, at, s.node, s.param,
+          "profile '" + profile + "': parameter '" + s.param + "' of stage " + entry->info.name +
+              " is not reconfigurable: it is fixed when the run starts (reconfigurable: " + join_names(reconfigurable) + ")");
+      return std::nullopt;
+    }
+    return node->second;
+  }
+
+  static std::vector<std::string> port_names_of(const std::vector<ParamSpec>& params) {
+    std::vector<std::string> names;
+    for (const auto& p : params) names.push_back(p.name);
+    return names;
+  }
+
+  // The node's complete parameters in one profile: its own, the profile's settings over them,
+  // checked like its own (values, files, cross checks). Only what the profile's settings cause
+  // is reported (the node's own problems were, once); nullopt on an error.
+  std::optional<ParamValues> profile_values(size_t node, const std::string& profile,
+                                            const std::vector<const ProfileSetting*>& settings) {
+    if (settings.empty()) return params_[node];
+    NodeDecl merged = *nodes_[node];
+    std::vector<SourceLoc> locs;
+    for (const ProfileSetting* s : settings) {
+      merged.params.erase(s->param);
+      merged.params.emplace(s->param, s->setting);
+      locs.push_back(s->setting.loc);
+      locs.push_back(s->setting.key_loc);
+    }
+    NodeParamsResult checked = validate_node_params(merged, *stages_[node], pipeline_dir_, output_dir_, check_input_files_);
+    bool failed = false;
+    for (Diagnostic& d : checked.diagnostics) {
+      const bool at_profile = std::find(locs.begin(), locs.end(), d.loc) != locs.end();
+      if (!at_profile && d.severity == Severity::kWarning) continue;
+      if (!at_profile && d.loc != merged.loc) continue;  // one of the node's own settings: reported already
+      if (d.severity == Severity::kError) failed = true;
+      d.message = "profile '" + profile + "': " + d.message;
+      diagnostics_.push_back(std::move(d));
+    }
+    if (failed) return std::nullopt;
+    return std::move(checked.values);
+  }
+
+  // The selector's output exists and is a scalar; its node does not depend on a node the profiles
+  // reconfigure (a reading cannot wait for a frame it decides); above and below are profiles.
+  template <class ProfileIndex>
+  bool check_selector(const ProfileSelector& sel, ResolvedProfiles& out, const ProfileIndex& profile_index) {
+    bool ok = true;
+    out.above = profile_index(sel.above, sel.above_loc, "above");
+    out.below = profile_index(sel.below, sel.below_loc, "below");
+    out.threshold = *sel.threshold;
+    out.hysteresis = sel.hysteresis;
+    const InputSource& from = sel.from;
+    const auto producer = index_.find(from.from_node);
+    if (producer == index_.end()) {
+      add(kind::kDanglingReference, from.loc, "", "from",
+          with_suggestion("select: 'from' names node '" + from.from_node + "', which does not exist",
+                          nearest_name(from.from_node, ids_)));
+      return false;
+    }
+    const StageEntry* entry = stages_[producer->second];
+    if (!entry) return false;
+    const auto& outputs = entry->info.contract.outputs;
+    const PortSpec* output = find_port(outputs, from.from_port);
+    const std::string written = from.from_node + "." + from.from_port;
+    if (!output) {
+      add(kind::kUnknownPort, from.loc, "", "from",
+          with_suggestion("select: node '" + from.from_node + "' (" + entry->info.name + ") has no output '" +
+                              from.from_port + "' (outputs: " + join_names(port_names(outputs)) + ")",
+                          nearest_name(from.from_port, port_names(outputs))));
+      return false;
+    }
+    if (output->array != from.from_element.has_value()) {
+      add(kind::kUnknownPort, from.loc, "", "from",
+          "select: output '" + written + "' is " + (output->array ? "an array: name one element, e.g. '" + written + ".0'"
+                                                                   : std::string("not an array")));
+      return false;
+    }
+    if (output->type != PacketTraits<Scalar>::kName) {
+      add(kind::kTypeMismatch, from.loc, "", "from",
+          "select: the selector compares a reading with its threshold: it needs a '" +
+              std::string(PacketTraits<Scalar>::kName) + "' output, but " + written + " produces '" + output->type + "'");
+      return false;
+    }
+    // Ordering: every reconfigured node waits for the selector's node (see the executor).
+    for (size_t node : out.nodes) {
+      if (node == producer->second || reaches(node, producer->second)) {
+        add(kind::kProfile, from.loc, "", "from",
+            "select: '" + written + "' depends on node '" + ids_[node] + "', which the profiles reconfigure: the "
+            "reading of a frame decides the profile of the frames after it, so the selector must not wait for "
+            "a node it reconfigures (read the reading from upstream of it)");
+        ok = false;
+      }
+    }
+    out.selector_node = producer->second;
+    out.selector_port = from.from_port;
+    out.selector_element = from.from_element;
+    return ok;
+  }
+
+  // Whether `to` depends on `from` through inputs.
+  bool reaches(size_t from, size_t to) const {
+    std::vector<bool> seen(nodes_.size(), false);
+    std::vector<size_t> stack{from};
+    while (!stack.empty()) {
+      const size_t u = stack.back();
+      stack.pop_back();
+      if (u == to) return true;
+      for (size_t v : edges_[u])
+        if (!seen[v]) {
+          seen[v] = true;
+          stack.push_back(v);
+        }
+    }
+    return false;
   }
 
   // `image3` for an array output `image` that replaced numbered ports: that output, and `source`
@@ -503,12 +721,22 @@ class Validator {
     out.timed = timed_;
     std::vector<size_t> position(nodes_.size(), 0);
     for (size_t k = 0; k < order.size(); ++k) position[order[k]] = k;
+    if (profiles_) {
+      ResolvedProfiles profiles = *profiles_;
+      for (size_t& node : profiles.nodes) node = position[node];
+      if (profiles.selector_node) profiles.selector_node = position[*profiles.selector_node];
+      out.profiles = std::move(profiles);
+    }
     for (size_t i : order) {
       const NodeDecl& node = *nodes_[i];
       ResolvedNode resolved;
       resolved.id = node.id;
       resolved.stage = stages_[i];
       resolved.params = params_[i];
+      // A node the profiles set starts with the default profile's values.
+      if (profiles_)
+        for (size_t k = 0; k < profiles_->nodes.size(); ++k)
+          if (profiles_->nodes[k] == i) resolved.params = profiles_->values[profiles_->default_profile][k];
       resolved.loc = node.loc;
       for (const auto& [port, binding] : node.inputs) {
         const Matching& m = policies_[i].at(port);
@@ -546,6 +774,7 @@ class Validator {
   std::vector<const StageEntry*> stages_;
   std::vector<ParamValues> params_;
   std::vector<std::vector<size_t>> edges_;  // producer -> consumers
+  std::optional<ResolvedProfiles> profiles_;  // node indices in file order until build()
 };
 
 }  // namespace

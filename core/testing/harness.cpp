@@ -95,6 +95,7 @@ struct StageHarness::Impl {
   std::shared_ptr<const core::Registry> registry;
   const core::StageEntry* entry = nullptr;
   std::string node_id;
+  core::NodeDecl decl;  // the node as written (reconfigure() writes over its params)
   HarnessOptions options;
   std::atomic<bool> stop_requested{false};  // what ProcessContext::stop_requested() reports
   std::vector<std::string> parameter_warnings;
@@ -167,16 +168,41 @@ struct StageHarness::Impl {
       fail(phase, frame, core::internal::describe_current_exception());
     }
   }
+
+  // open() before the first call, as in a run, and the output layout it sets.
+  void open_if_needed() {
+    if (opened) return;
+    const Contract& c = contract();
+    open_context = std::make_unique<core::internal::StageOpenContext>(node_id, options.output_dir, c);
+    call_stage("open", std::nullopt, [&] { stage->open(*open_context); });
+    opened = true;
+    // Every element of an array output is kept (a run keeps those the pipeline reads).
+    std::vector<std::optional<size_t>> sizes;
+    call_stage("open", std::nullopt, [&] { sizes = open_context->output_sizes(); });
+    std::vector<size_t> counts;
+    for (size_t k = 0; k < c.outputs.size(); ++k) counts.push_back(c.outputs[k].array ? *sizes[k] : 1);
+    context->set_output_layout(std::move(counts), sizes);
+    produced.assign(context->output_slot_count(), {});
+    frame_outputs.assign(context->output_slot_count(), Packet{});
+  }
 };
 
-StageHarness StageHarness::from_yaml(const std::string& yaml, const HarnessOptions& options) {
+namespace {
+// A snippet the test wrote, which must be a mapping (`expected` says of what).
+YAML::Node load_mapping(const std::string& yaml, const char* expected) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml);
   } catch (const YAML::Exception& e) {
     VP_THROW("harness YAML: line " << e.mark.line + 1 << ", column " << e.mark.column + 1 << ": " << e.msg);
   }
-  if (!root.IsMap()) VP_THROW("harness YAML: expected a mapping with 'stage' and 'params'");
+  if (!root.IsMap()) VP_THROW("harness YAML: expected " << expected);
+  return root;
+}
+}  // namespace
+
+StageHarness StageHarness::from_yaml(const std::string& yaml, const HarnessOptions& options) {
+  const YAML::Node root = load_mapping(yaml, "a mapping with 'stage' and 'params'");
 
   std::vector<std::string> problems;
   const std::vector<std::string> top_keys = {"stage", "params", "id"};
@@ -241,6 +267,7 @@ StageHarness StageHarness::from_yaml(const std::string& yaml, const HarnessOptio
           problems.push_back(core::format_diagnostic(d));
       }
       values = std::move(checked.values);
+      impl->decl = std::move(node);
     }
   }
   if (!problems.empty()) {
@@ -299,19 +326,7 @@ bool StageHarness::run_frame() {
       VP_THROW("harness: input '" << contract.inputs[i].name << "' is required; push() a packet before run_frame() (frame "
                                   << frame << ")");
   }
-  if (!h.opened) {
-    h.open_context = std::make_unique<core::internal::StageOpenContext>(h.node_id, h.options.output_dir, contract);
-    h.call_stage("open", std::nullopt, [&] { h.stage->open(*h.open_context); });
-    h.opened = true;
-    // Every element of an array output is kept (a run keeps those the pipeline reads).
-    std::vector<std::optional<size_t>> sizes;
-    h.call_stage("open", std::nullopt, [&] { sizes = h.open_context->output_sizes(); });
-    std::vector<size_t> counts;
-    for (size_t k = 0; k < contract.outputs.size(); ++k) counts.push_back(contract.outputs[k].array ? *sizes[k] : 1);
-    h.context->set_output_layout(std::move(counts), sizes);
-    h.produced.assign(h.context->output_slot_count(), {});
-    h.frame_outputs.assign(h.context->output_slot_count(), Packet{});
-  }
+  h.open_if_needed();
 
   // A timed source is called only while it announces a next timestamp, as by the replay clock.
   std::optional<std::int64_t> announced;
@@ -421,5 +436,52 @@ std::uint64_t StageHarness::frames_run() const { return impl_->frames_run; }
 const std::vector<std::string>& StageHarness::parameter_warnings() const { return impl_->parameter_warnings; }
 
 void StageHarness::request_stop() { impl_->stop_requested.store(true); }
+
+void StageHarness::reconfigure(const std::string& params_yaml) {
+  Impl& h = *impl_;
+  if (h.closed) VP_THROW("harness: reconfigure() after close()");
+  const YAML::Node root = load_mapping(params_yaml, "reconfigure() to take a mapping of parameter names to values");
+  const auto& params = h.contract().params;
+  std::vector<std::string> names, reconfigurable;
+  for (const ParamSpec& p : params) {
+    names.push_back(p.name);
+    if (p.reconfigurable) reconfigurable.push_back(p.name);
+  }
+  std::vector<std::string> problems;
+  core::NodeDecl merged = h.decl;
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    const auto spec = std::find_if(params.begin(), params.end(), [&](const ParamSpec& p) { return p.name == key; });
+    if (spec == params.end()) {
+      problems.push_back(where(kv.first) + "stage " + h.entry->info.name + " has no parameter '" + key + "'" +
+                         suggestion_for(key, names));
+    } else if (!spec->reconfigurable) {
+      problems.push_back(where(kv.first) + "parameter '" + key + "' of stage " + h.entry->info.name +
+                         " is not reconfigurable (reconfigurable: " + core::join_names(reconfigurable) + ")");
+    } else {
+      merged.params[key] = {kv.second, loc_of(kv.second), loc_of(kv.first), h.options.base_dir};
+    }
+  }
+  core::NodeParamsResult checked;
+  if (problems.empty()) {
+    checked = core::validate_node_params(merged, *h.entry, h.options.base_dir, h.options.output_dir,
+                                         /*check_input_files=*/false);
+    for (const core::Diagnostic& d : checked.diagnostics)
+      if (d.severity == core::Severity::kError) problems.push_back(core::format_diagnostic(d));
+  }
+  if (!problems.empty()) {
+    std::ostringstream os;
+    os << "harness: reconfigure stage '" << h.entry->info.name << "': " << problems.size()
+       << (problems.size() == 1 ? " problem" : " problems");
+    for (const auto& p : problems) os << "\n  " << p;
+    throw Error(os.str());
+  }
+  h.open_if_needed();
+  h.call_stage("reconfigure", h.next_frame, [&] {
+    if (!h.entry->info.reconfigure) throw Error("the stage defines no reconfigure()");
+    h.entry->info.reconfigure(*h.stage, *h.open_context, checked.values);
+  });
+  h.decl = std::move(merged);
+}
 
 }  // namespace visionpipe::testing

@@ -78,6 +78,13 @@ class StageHarness {
   const std::vector<std::string>& parameter_warnings() const;
   // From now on the stage's ProcessContext reports a stop request, as after Ctrl-C in a run.
   void request_stop();
+  // Between frames, as a runtime profile switch does in a run: `params_yaml` is a mapping of
+  // reconfigurable parameters (`{calibration: b.yaml}`), validated like the node's own (each
+  // other parameter keeps its value) and handed to the stage's reconfigure() before the next
+  // frame (the stage is opened first when no frame ran yet). Throws a visionpipe::Error listing
+  // the diagnostics for an unknown, non-reconfigurable or bad parameter, and the executor's
+  // message when reconfigure() throws.
+  void reconfigure(const std::string& params_yaml);
 
  private:
   struct Impl;

@@ -18,6 +18,7 @@ struct SourceLoc {
   int line = 0;      // 1-based; 0 = unknown
   int column = 0;    // 1-based; 0 = unknown
   std::string str() const;  // "file:line:column" (omits unknown parts)
+  friend bool operator==(const SourceLoc&, const SourceLoc&) = default;
 };
 
 enum class Severity { kError, kWarning };
@@ -44,6 +45,7 @@ inline constexpr const char* kNoSource = "no_source";                // graph ha
 inline constexpr const char* kMissingFile = "missing_file";          // input path absent, glob matches nothing
 inline constexpr const char* kBadPolicy = "bad_policy";              // input policy, tolerance, queue, array
 inline constexpr const char* kMixedTiming = "mixed_timing";          // timed and lockstep sources together
+inline constexpr const char* kProfile = "profile";                   // runtime profiles: selector, names, non-reconfigurable
 // The warning kinds; validation still passes. param_warning: a stage's warn check found something
 // worth a look (e.g. a search range that cannot reach the declared working distance). deprecated:
 // a stage or parameter written by a former name, which goes in the next release.

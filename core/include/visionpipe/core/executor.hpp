@@ -21,6 +21,15 @@
 // `<input>_matched_count` / `<input>_unmatched_count` for every non-exact input, and
 // `<input>_dropped_count` when a queue overflowed; RunResult::stream_warnings says what went
 // unmatched or was dropped.
+//
+// Runtime profiles (ValidatedPipeline::profiles). The selector reads one scalar output; each
+// reading goes through the hysteresis once, in key order, when the reading's node is done with its
+// step. A reading at key k (lockstep: frame k; timed: its timestamp) decides the profile of every
+// call after k: a node the profiles set makes its call at key K only once the selector's node has
+// passed K - 1 (it is one of the node's producers in the graph), then, if the profile of K differs
+// from its own, hands the stage the new values (reconfigure) before the call. Hence the same
+// switch frames whatever the thread count. Switches are logged (info) and listed in RunResult and
+// timing.json (profile_switch_count, profile_switches).
 #pragma once
 
 #include <atomic>
@@ -66,12 +75,21 @@ struct RunFailure {
   std::string stage;
   std::string plugin;
   std::optional<std::uint64_t> frame_index;  // none when it failed in open/close
-  // "construct", "open", "process", "close", "metrics"; "run" for the run itself (trace file,
+  // "construct", "open", "process", "reconfigure", "close", "metrics"; "run" for the run itself (trace file,
   // progress callback); "interrupt" for a stop request.
   std::string phase;
   std::string message;
   std::string detail;
   std::string str() const;  // one line for the user
+};
+
+// A runtime profile switch: the selector's reading of frame `frame` (stamped timestamp_ns) chose
+// `to`; it applies to every call after that key (lockstep: frames frame + 1 onwards).
+struct ProfileSwitch {
+  std::uint64_t frame = 0;
+  std::int64_t timestamp_ns = 0;
+  std::string from, to;
+  double reading = 0.0;
 };
 
 struct RunResult {
@@ -85,6 +103,9 @@ struct RunResult {
   std::map<std::string, std::map<std::string, double>> metrics;  // node id -> name -> value
   // Inputs whose packets went unmatched or were dropped, one line each, in node order.
   std::vector<std::string> stream_warnings;
+  // Runtime profiles: the profile in effect at the start and the switches, in reading order.
+  std::string initial_profile;
+  std::vector<ProfileSwitch> profile_switches;
 };
 
 RunResult run_pipeline(const ValidatedPipeline& pipeline, const Registry& registry,

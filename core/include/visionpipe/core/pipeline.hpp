@@ -33,6 +33,19 @@
 //   Inner nodes read only `input.<name>` and each other: a subgraph is closed. Nested subgraphs
 //   are expanded the same way; a file including itself is an error.
 //
+// Runtime profiles (README "Runtime profiles"): named sets of `node.param: value` settings, one
+// in effect at a time, chosen between frames by a selector reading a scalar output:
+//   profiles:
+//     default: land                       # in effect from the first frame
+//     select: {from: pressure.value, threshold: 1.02, hysteresis: 0.02, above: underwater, below: land}
+//     land: {}                            # the nodes' own values
+//     underwater:
+//       pair0/rectify.calibration: underwater.yaml   # relative to this file
+//       pair0/match.uniqueness_ratio: 5
+//   `default` and `select` are not profile names. A derived file's block merges into its base's:
+//   profile by profile, setting by setting; default and select replace. `--set
+//   profiles.default=NAME` starts the run in another profile.
+//
 // extends: the base is loaded first (recursively). A node of the derived file whose id exists in
 // the base overrides it: a different `stage` replaces stage and params; the same or no `stage`
 // merges params key by key; inputs merge port by port. New ids are appended. `--set
@@ -117,11 +130,47 @@ struct NodeDecl {
   std::vector<SubgraphInstance> for_each;
 };
 
+// One `node.param: value` of a profile; setting.key_loc is where `node.param` was written.
+struct ProfileSetting {
+  std::string node;   // a node id as the loaded document has it (an instance's: "pair0/rectify")
+  std::string param;
+  ParamSetting setting;
+};
+
+struct ProfileDecl {
+  std::string name;
+  SourceLoc loc;  // the name
+  std::vector<ProfileSetting> settings;  // in file order
+};
+
+// Chooses `above` when a reading is above `threshold`, `below` when it is under threshold -
+// hysteresis; in between the profile in effect stays.
+struct ProfileSelector {
+  InputSource from;  // a scalar output
+  std::optional<double> threshold;
+  SourceLoc threshold_loc;
+  double hysteresis = 0.0;
+  SourceLoc hysteresis_loc;
+  std::string above, below;
+  SourceLoc above_loc, below_loc;
+  SourceLoc loc;  // the `select` key
+};
+
+struct ProfilesDecl {
+  bool present = false;
+  SourceLoc loc;  // the `profiles` key
+  std::string default_profile;
+  SourceLoc default_loc;
+  std::optional<ProfileSelector> selector;
+  std::vector<ProfileDecl> profiles;  // in file order (base first)
+};
+
 struct PipelineDoc {
   std::filesystem::path file;  // absolute
   std::string name;
   std::string description;
   std::vector<NodeDecl> nodes;  // in file order (base first)
+  ProfilesDecl profiles;
 };
 
 struct ParseResult {

@@ -6,7 +6,10 @@
 // stages' warn checks), an input file that does not exist or a glob that matches nothing (see
 // ValidateOptions::check_input_files), missing required parameter or input, an input
 // that names no node (dangling) or no port, an input connected to a port of another type,
-// duplicate ids, cycles, no source. All problems are reported, not just the first.
+// duplicate ids, cycles, no source; runtime profiles: every profile's settings (unknown node or
+// parameter, a parameter the stage does not declare reconfigurable, each value as above, the
+// stage's cross checks on the profile's whole set), the profile names, the selector's output (a
+// scalar, not downstream of a node it reconfigures). All problems are reported, not just the first.
 #pragma once
 
 #include <filesystem>
@@ -40,6 +43,21 @@ struct ResolvedNode {
   SourceLoc loc;
 };
 
+// The runtime profiles, checked: every profile's values for every node some profile sets.
+struct ResolvedProfiles {
+  std::vector<std::string> names;  // in file order
+  size_t default_profile = 0;      // index into names: in effect from the first frame
+  // The selector, when there is one: node (index into ValidatedPipeline::nodes) and scalar output.
+  std::optional<size_t> selector_node;
+  std::string selector_port;
+  std::optional<size_t> selector_element;
+  double threshold = 0.0, hysteresis = 0.0;
+  size_t above = 0, below = 0;     // indices into names
+  std::vector<size_t> nodes;       // the nodes some profile sets (indices into ValidatedPipeline::nodes)
+  // values[p][k]: node nodes[k]'s complete parameters in profile p (its own, the profile's over them).
+  std::vector<std::vector<ParamValues>> values;
+};
+
 struct ValidatedPipeline {
   std::string name;
   std::string description;
@@ -47,7 +65,8 @@ struct ValidatedPipeline {
   std::vector<ResolvedNode> nodes;  // topological order: producers before consumers
   // Every source is timed (Contract::timed_source): the executor replays sources in timestamp
   // order. Otherwise lockstep: one call of every source per frame.
-  bool timed = false;
+  bool timed = false;  // `profiles:`; the nodes' params are those of the default profile.
+  std::optional<ResolvedProfiles> profiles;
 };
 
 struct ValidateOptions {
