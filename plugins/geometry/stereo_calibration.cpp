@@ -18,6 +18,16 @@ void StereoCalibrationStage::open(const OpenContext&) {
   frames_ = 0;
 }
 
+void StereoCalibrationStage::reconfigure(const OpenContext& ctx, const Params& params) {
+  // Read now, so that a bad file fails before the frame it was meant for; the geometry is made
+  // again at the next frame (it takes the images' camera names).
+  common::StereoCalibration calibration = common::load_stereo_calibration(params.calibration, params.extrinsics);
+  params_ = params;
+  calibration_ = std::move(calibration);
+  geometry_.reset();
+  ctx.log(LogLevel::kInfo, "calibration '" + calibration_.source + "'");
+}
+
 void StereoCalibrationStage::build(cv::Size image_size, const std::string& left_camera,
                                    const std::string& right_camera) {
   const cv::Mat T = calibration_.T * params_.translation_scale;

@@ -12,6 +12,8 @@
 //          Q, R1, R2 so that the packet is complete. The camera names are the images' names.
 //          Of the images only their sizes and camera names are used; the geometry is the same
 //          shared value every frame.
+//          Reconfigurable (runtime profiles): calibration, extrinsics, translation_scale. The new
+//          file is read before the next frame and the triangulators get its geometry from then on.
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe geometry.stereo_calibration`.
 // Errors:  open: file missing, unparsable or without a matrix (names the file and the key);
@@ -62,6 +64,7 @@ class StereoCalibrationStage final : public Stage {
   explicit StereoCalibrationStage(const Params& params) : params_(params) {}
   void open(const OpenContext& ctx) override;
   void process(ProcessContext& ctx) override;
+  void reconfigure(const OpenContext& ctx, const Params& params);
   Metrics metrics() const override;
 
  private:

@@ -1,10 +1,12 @@
 #include "dataset_writer.hpp"
 #include "detection_samples_stage.hpp"
 #include "scene_stage.hpp"
+#include "signal_stage.hpp"
 
-VISIONPIPE_PLUGIN("sim", "0.1.0", "synthetic scenes with exact ground truth: sim.scene, sim.dataset_writer, sim.detection_samples") {
+VISIONPIPE_PLUGIN("sim", "0.1.0", "synthetic scenes with exact ground truth: sim.scene, sim.dataset_writer, sim.detection_samples, sim.signal") {
   registrar.add_packet_type<visionpipe::sim::FrameTruth>();
   registrar.add<visionpipe::sim::SceneStage>();
   registrar.add<visionpipe::sim::DatasetWriter>();
   registrar.add<visionpipe::sim::DetectionSamplesStage>();
+  registrar.add<visionpipe::sim::SignalStage>();
 }

@@ -38,10 +38,23 @@ void Rectify::Params::declare(ParamBinder<Params>& b) {
 }
 
 void Rectify::open(const OpenContext&) {
+  frames_ = 0;
+  load();
+}
+
+void Rectify::reconfigure(const OpenContext& ctx, const Params& params) {
+  // A file that cannot be read fails here, before the frame it was meant for.
+  const cv::Size previous = image_size_;
+  params_ = params;
+  load();
+  if (image_size_.empty() && !previous.empty()) build(previous);
+  ctx.log(LogLevel::kInfo, "calibration '" + calibration_.source + "'");
+}
+
+void Rectify::load() {
   calibration_ = common::load_stereo_calibration(params_.calibration, params_.extrinsics);
   image_size_ = {};
   geometry_.reset();
-  frames_ = 0;
   if (!calibration_.image_size.empty()) build(calibration_.image_size);
 }
 

@@ -10,6 +10,9 @@
 //          size (OpenCV's files), the first frame's size is taken and later frames must match.
 //          The rectification stored in the file, if any, is not used: it was made for the
 //          calibrating run's alpha; this stage's alpha and size decide.
+//          Reconfigurable (runtime profiles): calibration, extrinsics, translation_scale. The new
+//          file is read and the maps rebuilt before the next frame (for its size when the file
+//          gives none); the geometry packet changes from that frame on.
 // Output:  rectified images of the input's type with the camera names kept, and the geometry (P1 P2
 //          Q baseline focal ..., visionpipe/geometry_types.hpp), the same shared value every frame.
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
@@ -71,9 +74,11 @@ class Rectify final : public Stage {
 
   void open(const OpenContext& ctx) override;
   void process(ProcessContext& ctx) override;
+  void reconfigure(const OpenContext& ctx, const Params& params);
   Metrics metrics() const override;
 
  private:
+  void load();
   void build(cv::Size image_size);
 
   Params params_;

@@ -9,9 +9,9 @@ void SemiGlobalMatcher::Params::declare(ParamBinder<Params>& b) {
   b.field("block_size", &Params::block_size, "side of the matching window (1 = pixel-wise)")
       .unit("px").range(1, 255).check(checks::odd());
   b.field("p1", &Params::p1, "smoothness penalty for a disparity change of 1 px (8*channels*block_size^2 is usual)")
-      .range(1, 1 << 24);
+      .range(1, 1 << 24).reconfigurable();
   b.field("p2", &Params::p2, "smoothness penalty for larger changes; must exceed p1 (32*channels*block_size^2 is usual)")
-      .range(2, 1 << 24);
+      .range(2, 1 << 24).reconfigurable();
   b.field("disp12_max_diff", &Params::disp12_max_diff,
           "left-right check tolerance; OpenCV's SGBM always checks (values <= 0 would silently mean 1)")
       .unit("px").range(1, 1 << 20);
@@ -19,7 +19,8 @@ void SemiGlobalMatcher::Params::declare(ParamBinder<Params>& b) {
           "x-derivative clip value; OpenCV uses max(cap, 15) | 1, so only odd values from 15 are distinct")
       .range(15, 127).check(checks::odd());
   b.field("uniqueness_ratio", &Params::uniqueness_ratio,
-          "the best cost must beat the second best by this percentage, else invalid").unit("%").range(0, 100);
+          "the best cost must beat the second best by this percentage, else invalid").unit("%").range(0, 100)
+      .reconfigurable();
   b.field("speckle_window_size", &Params::speckle_window_size,
           "regions of at most this many pixels with one disparity are removed; 0 = off")
       .unit("px").range(0, 1 << 20);
@@ -58,6 +59,11 @@ cv::Ptr<cv::StereoSGBM> SemiGlobalMatcher::make_matcher(const Params& p) {
 
 SemiGlobalMatcher::SemiGlobalMatcher(const Params& params)
     : params_(params), matcher_(matcher_for_view(make_matcher(params_), params_.view)) {}
+
+void SemiGlobalMatcher::reconfigure(const OpenContext&, const Params& params) {
+  params_ = params;
+  matcher_ = matcher_for_view(make_matcher(params_), params_.view);
+}
 
 void SemiGlobalMatcher::process(ProcessContext& ctx) {
   const auto roi = ctx.get(kRoiPort);

@@ -10,6 +10,8 @@
 //          ROI and view: right work as in stereo.bm; inside the ROI the result differs from a
 //          full-image match near the ROI border because SGBM's paths start at the crop border
 //          (roi_context pushes that border away).
+//          Reconfigurable (runtime profiles): p1, p2 and uniqueness_ratio; the matcher is made
+//          again with the new values before the next frame.
 // Output:  float pixels, x_right = x_left - d; invalid = Disparity::kInvalid. The working-range
 //          parameters are validate-only, as in stereo.bm (matcher_common.hpp).
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
@@ -68,6 +70,7 @@ class SemiGlobalMatcher final : public Stage {
   explicit SemiGlobalMatcher(const Params& params);
 
   void process(ProcessContext& ctx) override;
+  void reconfigure(const OpenContext& ctx, const Params& params);
   Metrics metrics() const override;
 
   static cv::Ptr<cv::StereoSGBM> make_matcher(const Params& params);

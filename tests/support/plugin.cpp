@@ -6,6 +6,7 @@ VISIONPIPE_PLUGIN("test", "0.1.0", "stages for testing the executor and the harn
   registrar.add<Counter>();
   registrar.add<Add>();
   registrar.add<Scale>();
+  registrar.add<Readings>();
   registrar.add<Sleep>();
   registrar.add<Meet>();
   registrar.add<Record>();

@@ -84,8 +84,33 @@ void Add::process(ProcessContext& ctx) {
 // --- test.scale ------------------------------------------------------------------------------
 
 void Scale::Params::declare(ParamBinder<Params>& b) {
-  b.field("factor", &Params::factor, "multiplier");
+  b.field("factor", &Params::factor, "multiplier").range(-1e6, 1e6).reconfigurable();
   b.field("accumulate", &Params::accumulate, "scale the running sum of the inputs instead");
+}
+
+void Scale::reconfigure(const OpenContext&, const Params& p) {
+  p_ = p;
+  ++reconfigure_calls_;
+}
+
+void Scale::more_metrics(Metrics& m) const { m.values["reconfigure_calls"] = static_cast<double>(reconfigure_calls_); }
+
+// --- test.readings ---------------------------------------------------------------------------
+
+void Readings::Params::declare(ParamBinder<Params>& b) {
+  b.field("values", &Params::values, "the readings, one per frame");
+  b.field("sleep_ms", &Params::sleep_ms, "time spent per call (a slow sensor)").min(0).unit("ms");
+}
+
+void Readings::process(ProcessContext& ctx) {
+  ++process_calls_;
+  sleep_ms(p_.sleep_ms);
+  const std::uint64_t k = ctx.frame_index();
+  if (k >= p_.values.size()) {
+    ctx.end_of_stream();
+    return;
+  }
+  ctx.put(kValue, Scalar{p_.values[k], "bar"});
 }
 
 void Scale::process(ProcessContext& ctx) {

@@ -10,6 +10,9 @@
 //                       frame being processed.
 //   test.scale          out = factor * in, or factor * (running sum of in) when accumulate: a
 //                       stateful stage whose output depends on seeing every frame in order.
+//                       factor is reconfigurable (runtime profiles); metrics reconfigure_calls.
+//   test.readings       source of scalar readings: `values`, one per frame, then end of stream;
+//                       optional sleep_ms per call (a slow sensor).
 //   test.sleep          forwards its test.number input after sleeping ms (+ a per-frame
 //                       pseudo-random 0..jitter_ms) per frame: parallelism and reordering tests.
 //   test.meet           forwards its test.number input once `parties` test.meet stages of its
@@ -126,13 +129,37 @@ class Scale final : public CountingStage {
     bool accumulate = false;
     static void declare(ParamBinder<Params>& b);
   };
-  static Contract contract() { return with_lifecycle_metrics(Contract{}.input(kIn).output(kOut)); }
+  static Contract contract() {
+    return with_lifecycle_metrics(Contract{}.input(kIn).output(kOut))
+        .metric("reconfigure_calls", "count", MetricGoal::kNone, "reconfigure() calls");
+  }
   explicit Scale(const Params& p) : p_(p) {}
+  void process(ProcessContext& ctx) override;
+  void reconfigure(const OpenContext& ctx, const Params& p);
+
+ private:
+  void more_metrics(Metrics& m) const override;
+  Params p_;
+  double running_sum_ = 0.0;
+  std::uint64_t reconfigure_calls_ = 0;
+};
+
+class Readings final : public CountingStage {
+ public:
+  static constexpr std::string_view kName = "test.readings";
+  static constexpr std::string_view kSummary = "source of scalar readings, one per frame";
+  static constexpr OutputPort<Scalar> kValue{"value", "the frame's reading"};
+  struct Params {
+    std::vector<double> values;
+    double sleep_ms = 0.0;
+    static void declare(ParamBinder<Params>& b);
+  };
+  static Contract contract() { return with_lifecycle_metrics(Contract{}.output(kValue)); }
+  explicit Readings(const Params& p) : p_(p) {}
   void process(ProcessContext& ctx) override;
 
  private:
   Params p_;
-  double running_sum_ = 0.0;
 };
 
 class Sleep final : public CountingStage {

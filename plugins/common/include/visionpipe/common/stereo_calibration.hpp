@@ -19,20 +19,21 @@ namespace visionpipe::common {
 
 // The parameters naming a calibration file and how to read it, declared once for every stage that
 // reads one. P needs the members calibration, extrinsics (std::string), translation_scale (double)
-// and frame (std::string).
+// and frame (std::string). The file's parameters are reconfigurable (a runtime profile swaps the
+// land and underwater calibrations): the stage reloads the file in reconfigure().
 template <class P>
 void declare_calibration_file_params(ParamBinder<P>& b) {
   b.field("calibration", &P::calibration,
           "stereo calibration file: ours (calib.stereo_calibrate), OpenCV's intrinsics.yml, or a EuRoC "
           "recording's folder (its mav0/cam0, cam1 sensor.yaml)")
-      .path().required();
+      .path().required().reconfigurable();
   b.field("extrinsics", &P::extrinsics,
           "OpenCV's extrinsics.yml (R, T) when `calibration` has none; empty = extrinsics.yml beside it")
-      .path();
+      .path().reconfigurable();
   b.field("translation_scale", &P::translation_scale,
           "metres per unit of T in the file: 1 for calib.stereo_calibrate's files; the square size in "
           "metres for OpenCV's stereo_calib sample files")
-      .range(1e-9, 1e9);
+      .range(1e-9, 1e9).reconfigurable();
   b.field("frame", &P::frame, "coordinate frame name of the rectified left camera").check(checks::non_empty());
 }
 
