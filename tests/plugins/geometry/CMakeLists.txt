@@ -11,3 +11,9 @@ if(TARGET visionpipe_plugin_sim)
                    visionpipe_plugin_geometry)
 
 endif()
+
+# geometry.stereo_calibration, its runtime reconfiguration included (calibration files written by the
+# plugins' common library).
+visionpipe_add_test(plugin_geometry_calibration_test SOURCES stereo_calibration_test.cpp
+                    LIBRARIES visionpipe::plugin_common)
+add_dependencies(plugin_geometry_calibration_test visionpipe_plugin_geometry)

@@ -16,3 +16,9 @@ if(TARGET visionpipe_detection_samples_lib)
     LIBRARIES visionpipe_detection_samples_lib opencv_imgproc)
   add_dependencies(plugin_sim_detection_samples_test visionpipe_plugin_sim visionpipe_plugin_io visionpipe)
 endif()
+
+# sim.signal through the harness.
+if(TARGET visionpipe_plugin_sim)
+  visionpipe_add_test(plugin_sim_signal_test SOURCES signal_test.cpp)
+  add_dependencies(plugin_sim_signal_test visionpipe_plugin_sim)
+endif()

@@ -600,3 +600,102 @@ TEST(Rectify, EurocSensorFilesAlignTheRowsOfARealPair) {
   std::cout << "[ figures  ] EuRoC pair rows: mean |dy| " << raw.mean_abs_dy << " px raw (" << raw.matches << " matches), "
             << rectified.mean_abs_dy << " px rectified (" << rectified.matches << " matches)\n";
 }
+
+// --- runtime profiles: reconfigure between frames ------------------------------------------------
+
+namespace {
+
+TEST(Rectify, ReconfigureReadsTheNewCalibrationBeforeTheNextFrame) {
+  ScratchDir dir;
+  // Without distortion, so that the rectified focal length follows K (with alpha 0 a distorted
+  // view's crop would set it).
+  auto land = synthetic_calibration();
+  land.D1 = cv::Mat::zeros(1, 5, CV_64F);
+  land.D2 = cv::Mat::zeros(1, 5, CV_64F);
+  auto water = land;
+  water.K1 = land.K1.clone();
+  water.K2 = land.K2.clone();
+  water.K1.at<double>(0, 0) *= 1.333;  // a flat port's focal length in water
+  water.K1.at<double>(1, 1) *= 1.333;
+  water.K2.at<double>(0, 0) *= 1.333;
+  water.K2.at<double>(1, 1) *= 1.333;
+  visionpipe::write_file_atomically(dir / "land.yaml", visionpipe::common::calibration_to_yaml(land));
+  visionpipe::write_file_atomically(dir / "water.yaml", visionpipe::common::calibration_to_yaml(water));
+  cv::Mat left(240, 320, CV_8UC1), right(240, 320, CV_8UC1);
+  cv::randu(left, cv::Scalar::all(0), cv::Scalar::all(255));
+  cv::randu(right, cv::Scalar::all(0), cv::Scalar::all(255));
+  auto h = make_stage("stage: stereo.rectify\nparams: {calibration: land.yaml}\n", dir.path());
+  const auto frame = [&] {
+    h.push("left", Image{left, "cam0"});
+    h.push("right", Image{right, "cam1"});
+    h.run_frame();
+  };
+  frame();
+  h.reconfigure("{calibration: water.yaml}");
+  frame();
+  const auto images = h.outputs_as<Image>("left");
+  const auto geometry = h.outputs_as<visionpipe::StereoGeometry>("geometry");
+  ASSERT_EQ(geometry.size(), 2u);
+  // What OpenCV makes of each file, frame by frame.
+  for (size_t k = 0; k < 2; ++k) {
+    const auto& c = k == 0 ? land : water;
+    cv::Mat R1, R2, P1, P2, Q, mx, my, expected;
+    cv::stereoRectify(c.K1, c.D1, c.K2, c.D2, c.image_size, c.R, c.T, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, 0);
+    cv::initUndistortRectifyMap(c.K1, c.D1, R1, P1, c.image_size, CV_16SC2, mx, my);
+    cv::remap(left, expected, mx, my, cv::INTER_LINEAR);
+    EXPECT_EQ(cv::norm(images[k]->mat, expected, cv::NORM_INF), 0) << "frame " << k;
+    EXPECT_NEAR(geometry[k]->focal_px, P1.at<double>(0, 0), 1e-9) << "frame " << k;
+  }
+  EXPECT_GT(geometry[1]->focal_px, 1.2 * geometry[0]->focal_px);
+  EXPECT_GT(cv::norm(images[0]->mat, images[1]->mat, cv::NORM_L1), 0);
+  h.close();
+  EXPECT_EQ(h.metrics().values.at("frames_count"), 2);
+}
+
+TEST(Rectify, ReconfigureRefusesFixedOrUnknownParametersAndReportsAMissingFile) {
+  ScratchDir dir;
+  visionpipe::write_file_atomically(dir / "c.yaml", visionpipe::common::calibration_to_yaml(synthetic_calibration()));
+  auto h = make_stage("stage: stereo.rectify\nparams: {calibration: c.yaml}\n", dir.path());
+  std::string message = error_of([&] { h.reconfigure("{alpha: 0.5}"); });
+  EXPECT_NE(message.find("parameter 'alpha' of stage stereo.rectify is not reconfigurable (reconfigurable: "
+                         "calibration, extrinsics, translation_scale)"),
+            std::string::npos)
+      << message;
+  message = error_of([&] { h.reconfigure("{calibraton: c.yaml}"); });
+  EXPECT_NE(message.find("did you mean calibration?"), std::string::npos) << message;
+  message = error_of([&] { h.reconfigure("{translation_scale: 0}"); });
+  EXPECT_NE(message.find("translation_scale"), std::string::npos) << message;
+  message = error_of([&] { h.reconfigure("{calibration: nowhere.yaml}"); });
+  EXPECT_NE(message.find("failed in reconfigure"), std::string::npos) << message;
+  EXPECT_NE(message.find("nowhere.yaml"), std::string::npos) << message;
+}
+
+TEST(StereoSgbm, ReconfiguredUniquenessReachesOpenCvFromTheNextFrame) {
+  cv::Mat left(120, 200, CV_8UC1), right;
+  cv::randu(left, cv::Scalar::all(0), cv::Scalar::all(255));
+  cv::GaussianBlur(left, left, cv::Size(3, 3), 0.8);
+  const cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, -6, 0, 1, 0);
+  cv::warpAffine(left, right, shift, left.size());
+  ScratchDir dir;
+  auto h = make_stage(sgbm_yaml(16, "sgbm"), dir.path());
+  for (int uniqueness : {10, 60}) {
+    if (uniqueness != 10) h.reconfigure("{uniqueness_ratio: " + std::to_string(uniqueness) + "}");
+    h.push("left", Image{left, "left"});
+    h.push("right", Image{right, "right"});
+    h.run_frame();
+  }
+  const auto out = h.outputs_as<Disparity>("disparity");
+  ASSERT_EQ(out.size(), 2u);
+  for (size_t k = 0; k < 2; ++k) {
+    auto direct = direct_sgbm(16, cv::StereoSGBM::MODE_SGBM);
+    direct->setUniquenessRatio(k == 0 ? 10 : 60);
+    cv::Mat fixed;
+    direct->compute(left, right, fixed);
+    EXPECT_TRUE(bit_identical(out[k]->values, expected_float(fixed, 0))) << "frame " << k;
+  }
+  const auto valid = [](const cv::Mat& d) { return cv::countNonZero(d != Disparity::kInvalid); };
+  EXPECT_LT(valid(out[1]->values), valid(out[0]->values)) << "a stricter uniqueness keeps fewer pixels";
+  EXPECT_NE(error_of([&] { h.reconfigure("{num_disparities: 32}"); }).find("not reconfigurable"), std::string::npos);
+}
+
+}  // namespace
