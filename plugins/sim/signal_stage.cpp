@@ -8,8 +8,8 @@ namespace visionpipe::sim {
 void SignalStage::Params::declare(ParamBinder<Params>& b) {
   b.field("start", &Params::start, "level before change_frame, in `unit`").range(-1e12, 1e12);
   b.field("end", &Params::end, "level from change_frame + ramp_frames on, in `unit`").range(-1e12, 1e12);
-  b.field("change_frame", &Params::change_frame, "first frame of the change").unit("frames").range(0, 1e9);
-  b.field("ramp_frames", &Params::ramp_frames, "frames the ramp from start to end takes; 0 = a step")
+  b.field("change_frame", &Params::change_frame, "first reading of the change").unit("frames").range(0, 1e9);
+  b.field("ramp_frames", &Params::ramp_frames, "readings the ramp from start to end takes; 0 = a step")
       .unit("frames").range(0, 1e9);
   b.field("noise_sigma", &Params::noise_sigma, "standard deviation of the Gaussian noise, in `unit`; 0 = none")
       .range(0, 1e12);

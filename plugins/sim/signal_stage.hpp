@@ -1,4 +1,4 @@
-// sim.signal — a synthetic scalar reading per frame: a level that steps or ramps from one value to
+// sim.signal — synthetic scalar readings: a level that steps or ramps from one value to
 // another, with seeded Gaussian noise (a pressure sensor as the robot dives, a depth, a battery).
 //
 // Purpose: drives what reads a scalar (a runtime profile's selector, README "Runtime profiles")
@@ -31,8 +31,8 @@ class SignalStage final : public Stage {
  public:
   static constexpr std::string_view kName = "sim.signal";
   static constexpr std::string_view kSummary =
-      "a synthetic scalar per frame: a step or ramp between two levels with seeded Gaussian noise";
-  static constexpr OutputPort<Scalar> kValue{"value", "the frame's reading, in `unit`"};
+      "timed synthetic scalar readings: a step or ramp between two levels with seeded Gaussian noise";
+  static constexpr OutputPort<Scalar> kValue{"value", "the reading, in `unit`"};
 
   struct Params {
     double start = 1.013;
