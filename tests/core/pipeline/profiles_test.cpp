@@ -11,6 +11,8 @@
 #include "visionpipe/core/pipeline.hpp"
 #include "visionpipe/core/registry.hpp"
 #include "visionpipe/core/validate.hpp"
+#include "host_stage.hpp"
+#include "test_number.hpp"
 
 namespace visionpipe::test {
 namespace {
@@ -159,6 +161,24 @@ TEST_F(ProfilesValidateTest, TheSelectorReadsAScalarOutputOfAnExistingNode) {
   std::string no_threshold = kHead + "    scale.factor: 3\n";
   no_threshold.replace(no_threshold.find("threshold: 1.5, "), 16, "");
   EXPECT_THAT(core::format_diagnostics(validate(no_threshold).diagnostics), HasSubstr("select: 'threshold' is missing"));
+}
+
+// A gauge reading what a reconfigured node made could only decide a frame after waiting for it.
+TEST_F(ProfilesValidateTest, TheSelectorMustNotDependOnANodeTheProfilesSet) {
+  struct Gauge final : Stage {
+    void process(ProcessContext&) override {}
+  };
+  registry_.add_stage(vp_test::host_stage(
+      "host.gauge",
+      Contract{}.input(InputPort<visionpipe_test::TestNumber>{"in", "a number"}).output(OutputPort<Scalar>{"value", "it"}),
+      [] { return std::make_unique<Gauge>(); }));
+  std::string yaml = kHead + "    scale.factor: 3\n" + "";
+  yaml.replace(yaml.find("profiles:\n"), 0, "  - id: gauge\n    stage: host.gauge\n    inputs: {in: scale.out}\n");
+  yaml.replace(yaml.find("from: pressure.value"), 20, "from: gauge.value");
+  const std::string text = core::format_diagnostics(validate(yaml).diagnostics);
+  EXPECT_THAT(text, HasSubstr("profiles.yaml:16:18: error: key 'from': select: 'gauge.value' depends on node 'scale', "
+                              "which the profiles reconfigure"))
+      << text;
 }
 
 TEST_F(ProfilesValidateTest, SubgraphInstancesAreNamedByTheirNodesIds) {

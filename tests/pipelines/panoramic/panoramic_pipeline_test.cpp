@@ -72,10 +72,11 @@ TEST(PanoramicPairsPipeline, TheShippedPipelineValidates) {
 TEST(PanoramicLandUnderwaterPipeline, ThePressureSwitchesTheCalibrationTheTriangulationUses) {
   ScratchDir dir;
   const fs::path pipeline = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "panoramic" / "land_underwater.yaml";
-  const auto run = [&](const std::string& name, const std::string& start_bar, const std::string& end_bar) {
+  const auto run = [&](const std::string& name, const std::string& start_bar, const std::string& end_bar,
+                       const std::string& threads = "2") {
     const ProcessResult r = run_process(
         VISIONPIPE_CLI,
-        {"run", pipeline.string(), "--output", (dir / name).string(), "--set",
+        {"run", pipeline.string(), "--threads", threads, "--output", (dir / name).string(), "--set",
          "scene.scene=" + (kHere / "four_targets.yaml").string(), "--set", "pressure.count=2", "--set",
          "pressure.change_frame=0", "--set", "pressure.ramp_frames=0", "--set", "pressure.start=" + start_bar,
          "--set", "pressure.end=" + end_bar},
@@ -85,6 +86,7 @@ TEST(PanoramicLandUnderwaterPipeline, ThePressureSwitchesTheCalibrationTheTriang
   };
   const ProcessResult land = run("land", "1.0", "1.0");  // 4 sigma of noise under the threshold
   const ProcessResult dive = run("dive", "1.0", "1.2");
+  run("dive1", "1.0", "1.2", "1");  // a timed pipeline: the same switch and errors on one thread
   const auto land_timing = nlohmann::json::parse(read_text(dir / "land" / "timing.json"));
   const auto dive_timing = nlohmann::json::parse(read_text(dir / "dive" / "timing.json"));
   EXPECT_EQ(land_timing.at("profile_switch_count"), 0);
@@ -112,6 +114,10 @@ TEST(PanoramicLandUnderwaterPipeline, ThePressureSwitchesTheCalibrationTheTriang
   EXPECT_GT(frame1_mm, 350) << "frame 1 used the underwater calibration";
   EXPECT_LT(frame1_mm, 600);
   EXPECT_GT(dive_mm, land_mm);
+  const auto one_thread = nlohmann::json::parse(read_text(dir / "dive1" / "metrics.json")).at("pair0/evaluate");
+  EXPECT_EQ(one_thread.at("frame1_error_mm"), dive_metrics.at("frame1_error_mm"));
+  EXPECT_EQ(nlohmann::json::parse(read_text(dir / "dive1" / "timing.json")).at("profile_switches"),
+            dive_timing.at("profile_switches"));
   std::cout << "[ figures  ] land_underwater on four_targets: pair0 mean error " << land_mm << " mm on land; "
             << "with the switch after frame 0: frame 0 " << frame0_mm << " mm, frame 1 " << frame1_mm << " mm\n";
 }
