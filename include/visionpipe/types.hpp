@@ -157,6 +157,19 @@ struct Interpolation<RigidTransform> {
   }
 };
 
+// One reading of a sensor or a signal (a pressure, a depth): what a runtime profile's selector
+// compares with its threshold.
+struct Scalar {
+  double value = 0.0;
+  std::string unit;  // "bar", "m", ...; empty when unitless
+};
+
+// `interpolate` inputs: linearly.
+template <>
+struct Interpolation<Scalar> {
+  static Scalar blend(const Scalar& a, const Scalar& b, double w) { return {a.value + w * (b.value - a.value), a.unit}; }
+};
+
 // Named scalar measurements of one frame. Names carry their unit: "mean_error_mm", "bad_1px_pct".
 struct Metrics {
   std::map<std::string, double> values;
@@ -173,6 +186,7 @@ VISIONPIPE_PACKET_TYPE(visionpipe::Points3D, "points3d",
 VISIONPIPE_PACKET_TYPE(visionpipe::RigidTransform, "transform",
                        "rigid transform / pose between two named frames");
 VISIONPIPE_PACKET_TYPE(visionpipe::ImuSample, "imu", "IMU sample: roll, pitch, yaw, rates");
+VISIONPIPE_PACKET_TYPE(visionpipe::Scalar, "scalar", "one reading (a value and its unit), e.g. a pressure");
 VISIONPIPE_PACKET_TYPE(visionpipe::Metrics, "metrics", "named scalar measurements with units");
 
 // Codecs (codec.hpp): the byte layout of each type, for transports between processes.
@@ -313,6 +327,21 @@ struct visionpipe::Codec<visionpipe::ImuSample> {
     v.angular_velocity = {w(0), w(1), w(2)};
     v.linear_acceleration = {a(0), a(1), a(2)};
     v.frame = in.text("frame");
+    return v;
+  }
+};
+
+template <>
+struct visionpipe::Codec<visionpipe::Scalar> {
+  static constexpr std::uint32_t kLayoutVersion = 1;
+  static void encode(const Scalar& v, ByteWriter& out) {
+    out.number(v.value);
+    out.text(v.unit);
+  }
+  static Scalar decode(ByteReader& in) {
+    Scalar v;
+    v.value = in.number<double>("value");
+    v.unit = in.text("unit");
     return v;
   }
 };

@@ -16,8 +16,11 @@ namespace visionpipe {
 //    an interpolation.
 // 5: output arrays. PortSpec/OutputPort gained `array` for outputs and `numbered_aliases`;
 //    OpenContext gained set_output_size(); ProcessContext gained emit_at().
-// 6: packet codecs (codec.hpp): PacketTypeInfo gained layout_version, encode and decode, every SDK
-//    type a Codec; Points3D gained a covariance per point.
+// 6: runtime profiles, packet codecs, points with uncertainty. ParamSpec gained `reconfigurable`;
+//    StageInfo gained `reconfigure` (a stage's reconfigure(const OpenContext&, const Params&),
+//    called between frames); the `scalar` packet type (Scalar). PacketTypeInfo gained
+//    layout_version, encode and decode (codec.hpp), every SDK type a Codec; Points3D gained a
+//    covariance per point.
 inline constexpr int kApiVersion = 6;
 inline constexpr const char* kVersion = "0.1.0";
 

@@ -121,7 +121,7 @@ TEST(PacketCodecs, GeometricTypesRoundTripExactly) {
   EXPECT_EQ(roi.camera, "left");
 }
 
-TEST(PacketCodecs, DetectionsAndMetricsRoundTrip) {
+TEST(PacketCodecs, DetectionsScalarsAndMetricsRoundTrip) {
   Detections d;
   d.items = {{{1.5, 2.5, 30, 40}, 0.9, 3, "ball"}, {{0, 0, 1, 1}, -2, 0, ""}};
   d.camera = "cam0";
@@ -132,6 +132,10 @@ TEST(PacketCodecs, DetectionsAndMetricsRoundTrip) {
   EXPECT_EQ(e.items[0].label_name, "ball");
   EXPECT_EQ(e.items[1].score, -2);
   EXPECT_EQ(e.image_size, d.image_size);
+
+  const Scalar pressure = round_trip(Scalar{1.0132, "bar"});
+  EXPECT_EQ(pressure.value, 1.0132);
+  EXPECT_EQ(pressure.unit, "bar");
 
   Metrics m;
   m.values = {{"pressure_pa", 101325}, {"nothing_scored", std::numeric_limits<double>::quiet_NaN()}};
@@ -189,7 +193,7 @@ TEST(PacketCodecs, EverySdkTypeHasOneThroughTheRegistry) {
     EXPECT_EQ(type.layout_version, 1u) << type.name;
     ++with_codec;
   }
-  EXPECT_EQ(with_codec, 9u);
+  EXPECT_EQ(with_codec, 10u);
   const PacketTypeInfo* points = registry.packet_type("points3d");
   ASSERT_NE(points, nullptr);
   Points3D p;
