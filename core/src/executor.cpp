@@ -315,6 +315,12 @@ class PipelineRun {
       fail_run("the pipeline has no nodes");
       return false;
     }
+    try {
+      frames_ = FrameTree(pipeline_.frames);  // validated: only a hand-built pipeline fails here
+    } catch (...) {
+      fail_run("the frame tree: " + describe_current_exception().message);
+      return false;
+    }
     nodes_.resize(pipeline_.nodes.size());
     for (size_t i = 0; i < nodes_.size(); ++i) {
       nodes_[i].decl = &pipeline_.nodes[i];
@@ -449,7 +455,8 @@ class PipelineRun {
   bool open_stages() {
     for (size_t i = 0; i < nodes_.size(); ++i) {
       NodeRuntime& n = nodes_[i];
-      n.open_context = std::make_unique<StageOpenContext>(n.decl->id, options_.output_dir, n.entry->info.contract);
+      n.open_context =
+          std::make_unique<StageOpenContext>(n.decl->id, options_.output_dir, n.entry->info.contract, &frames_);
       const auto t0 = Clock::now();
       try {
         n.stage->open(*n.open_context);
@@ -1209,6 +1216,7 @@ class PipelineRun {
   }
 
   const ValidatedPipeline& pipeline_;
+  FrameTree frames_;  // the stages' OpenContext::frames()
   const Registry& registry_;
   const RunOptions& options_;
   Clock::time_point origin_;

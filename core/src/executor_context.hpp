@@ -22,9 +22,12 @@ void log_for_node(const std::string& node_id, const std::uint64_t* frame_index, 
 
 class StageOpenContext final : public OpenContext {
  public:
-  StageOpenContext(std::string node_id, std::filesystem::path output_dir, const Contract& contract)
-      : node_id_(std::move(node_id)), output_dir_(std::move(output_dir)), contract_(&contract) {}
+  // `frames`: the pipeline's frame tree, outliving the context (null: none).
+  StageOpenContext(std::string node_id, std::filesystem::path output_dir, const Contract& contract,
+                   const FrameTree* frames = nullptr)
+      : node_id_(std::move(node_id)), output_dir_(std::move(output_dir)), contract_(&contract), frames_(frames) {}
   const std::string& node_id() const override { return node_id_; }
+  const FrameTree& frames() const override { return frames_ ? *frames_ : OpenContext::frames(); }
   const std::filesystem::path& output_dir() const override { return output_dir_; }
   void log(LogLevel level, std::string_view message) const override;
   void set_output_size(std::string_view port, size_t size) const override;
@@ -37,6 +40,7 @@ class StageOpenContext final : public OpenContext {
   std::string node_id_;
   std::filesystem::path output_dir_;
   const Contract* contract_;
+  const FrameTree* frames_;
   mutable std::vector<std::optional<size_t>> sizes_;  // open() gets a const context: it only reports
 };
 

@@ -409,7 +409,7 @@ PipelineDoc Loader::parse_document(const std::string& text, const std::string& f
         "(`subgraph: " + fs::path(file).filename().string() + "`); it is not run or validated by itself");
     return doc;
   }
-  static const std::vector<std::string> kTopKeys = {"name", "description", "extends", "remove", "nodes"};
+  static const std::vector<std::string> kTopKeys = {"name", "description", "extends", "remove", "frames", "nodes"};
   std::map<std::string, std::pair<YAML::Node, YAML::Node>> fields;  // key -> (key node, value)
   for (const auto& entry : root) {
     const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
@@ -417,7 +417,7 @@ PipelineDoc Loader::parse_document(const std::string& text, const std::string& f
     if (std::find(kTopKeys.begin(), kTopKeys.end(), key) == kTopKeys.end()) {
       add(kind::kUnknownKey, key_loc, "", key,
           with_suggestion("unknown top-level key '" + key +
-                              "' (expected name, description, extends, remove, nodes)",
+                              "' (expected name, description, extends, remove, frames, nodes)",
                           nearest_name(key, kTopKeys)));
       continue;
     }
@@ -440,6 +440,17 @@ PipelineDoc Loader::parse_document(const std::string& text, const std::string& f
     scalar_string(it->second.second, file, "", "description", doc.description);
 
   if (auto it = fields.find("remove"); it != fields.end()) apply_removals(it->second.second, file, doc);
+  if (auto it = fields.find("frames"); it != fields.end()) {
+    // This file's entries replace the base's of the same child; within one file a child written
+    // twice stays twice, for validate to report as two parents.
+    std::vector<FrameEntry> own = parse_frames_block(it->second.second, file, diagnostics_);
+    std::erase_if(doc.frames, [&own](const FrameEntry& base) {
+      return std::any_of(own.begin(), own.end(), [&base](const FrameEntry& e) {
+        return e.decl.transform.from_frame == base.decl.transform.from_frame;
+      });
+    });
+    for (auto& e : own) doc.frames.push_back(std::move(e));
+  }
 
   const fs::path base_dir = absolute.parent_path();
   if (auto it = fields.find("nodes"); it != fields.end()) {
@@ -760,7 +771,11 @@ std::optional<internal::SubgraphDef> Loader::load_subgraph(const NodeDecl& node)
   static const std::vector<std::string> kTop = {"name", "description", "subgraph", "nodes"};
   for (const auto& entry : root) {
     const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
-    if (std::find(kTop.begin(), kTop.end(), key) == kTop.end())
+    if (key == "frames")
+      add(kind::kFrames, loc_of(display, entry.first.Mark()), node.id, key,
+          "a subgraph declares no frames: declare them in the top-level pipeline's 'frames' block, which every "
+          "instance sees");
+    else if (std::find(kTop.begin(), kTop.end(), key) == kTop.end())
       add(kind::kUnknownKey, loc_of(display, entry.first.Mark()), "", key,
           with_suggestion("unknown top-level key '" + key + "' of a subgraph (expected name, description, subgraph, nodes)",
                           nearest_name(key, kTop)));

@@ -99,7 +99,16 @@ class Validator {
     policies_.assign(nodes_.size(), {});
     output_types_.assign(nodes_.size(), {});
     sources_.assign(nodes_.size(), {});
-    for (size_t i = 0; i < nodes_.size(); ++i) check_node(i);
+    // An entry that could not be read leaves the tree incomplete: its frames are not looked for.
+    const bool frames_unread = std::any_of(diagnostics_.begin(), diagnostics_.end(), [](const Diagnostic& d) {
+      return d.kind == kind::kFrames && d.severity == Severity::kError;
+    });
+    std::optional<FrameTree> tree = validate_frames(doc_.frames, diagnostics_);
+    if (frames_unread) tree.reset();
+    for (size_t i = 0; i < nodes_.size(); ++i) {
+      check_node(i);
+      if (tree && stages_[i]) check_frame_params(*nodes_[i], *stages_[i], params_[i], *tree, diagnostics_);
+    }
     check_has_source();
     check_timing();
     const std::vector<size_t> order = topological_order();
@@ -501,6 +510,7 @@ class Validator {
     out.description = doc_.description;
     out.file = doc_.file;
     out.timed = timed_;
+    for (const FrameEntry& e : doc_.frames) out.frames.push_back(e.decl);
     std::vector<size_t> position(nodes_.size(), 0);
     for (size_t k = 0; k < order.size(); ++k) position[order[k]] = k;
     for (size_t i : order) {
@@ -666,6 +676,63 @@ NodeParamsResult validate_node_params(const NodeDecl& node, const StageEntry& en
   }
   result.values = std::move(values);
   return result;
+}
+
+std::optional<FrameTree> validate_frames(const std::vector<FrameEntry>& frames, std::vector<Diagnostic>& diagnostics) {
+  std::vector<TransformDecl> list;
+  for (const FrameEntry& e : frames) list.push_back(e.decl);
+  const std::vector<TransformProblem> problems = check_transforms(list);
+  for (const TransformProblem& p : problems)
+    diagnostics.push_back(error_diagnostic(kind::kFrames, frames[p.index].loc, "", "frames", p.message));
+  if (!problems.empty()) return std::nullopt;
+  try {
+    return FrameTree(list);
+  } catch (const Error& e) {
+    diagnostics.push_back(error_diagnostic(kind::kFrames, frames.empty() ? SourceLoc{} : frames.front().loc, "", "frames", e.what()));
+    return std::nullopt;
+  }
+}
+
+void check_frame_params(const NodeDecl& node, const StageEntry& entry, const ParamValues& values,
+                        const FrameTree& tree, std::vector<Diagnostic>& diagnostics) {
+  // The root of each declared frame (dynamic edges join like static ones: they will be there).
+  std::map<std::string, std::string> parent;
+  for (const TransformDecl& d : tree.declarations()) parent[d.transform.from_frame] = d.transform.to_frame;
+  const auto root_of = [&parent](std::string frame) {
+    for (auto it = parent.find(frame); it != parent.end(); it = parent.find(frame)) frame = it->second;
+    return frame;
+  };
+  const ParamSpec* first = nullptr;  // the node's first frame parameter with a known frame
+  std::string first_frame;
+  for (const ParamSpec& spec : entry.info.contract.params) {
+    if (!spec.frame_name || !values.has(spec.name)) continue;
+    const auto* frame = std::get_if<std::string>(&values.at(spec.name));
+    if (!frame || frame->empty()) continue;
+    auto setting = node.params.find(spec.name);
+    const SourceLoc where = setting != node.params.end() ? setting->second.loc : node.loc;
+    if (tree.has_frame(*frame)) {
+      if (!first) {
+        first = &spec;
+        first_frame = *frame;
+      } else if (root_of(*frame) != root_of(first_frame)) {
+        diagnostics.push_back(error_diagnostic(
+            kind::kFrames, where, node.id, spec.name,
+            "no chain of transforms joins frame '" + *frame + "' (parameter '" + spec.name + "', in the tree of '" +
+                root_of(*frame) + "') and frame '" + first_frame + "' (parameter '" + first->name +
+                "', in the tree of '" + root_of(first_frame) + "'): a gap in the frame tree"));
+      }
+      continue;
+    }
+    const std::vector<std::string> names = tree.frame_names();
+    std::string message = "parameter '" + spec.name + "' names frame '" + *frame + "', which the pipeline's frame tree ";
+    message += names.empty() ? "does not have: the pipeline declares no frames"
+                             : "does not have (frames: " + join_names(names) + ")";
+    message += "; declare it in the top-level 'frames:' block (e.g. {child: " + *frame +
+               ", parent: body, translation: [...]}, or {child: body, parent: " + *frame +
+               ", dynamic: true} for a transform a stage gives)";
+    diagnostics.push_back(error_diagnostic(kind::kFrames, where, node.id, spec.name,
+                                           with_suggestion(std::move(message), nearest_name(*frame, names))));
+  }
 }
 
 ValidationResult validate_pipeline(const ParseResult& parsed, const Registry& registry,

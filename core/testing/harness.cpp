@@ -98,6 +98,7 @@ struct StageHarness::Impl {
   HarnessOptions options;
   std::atomic<bool> stop_requested{false};  // what ProcessContext::stop_requested() reports
   std::vector<std::string> parameter_warnings;
+  FrameTree frames;  // the snippet's `frames:` block: what OpenContext::frames() gives the stage
   std::vector<std::vector<Packet>> queued;    // per contract input, for the next frame
   std::vector<std::vector<Packet>> produced;  // per output slot, every frame's packet
   std::vector<Packet> frame_outputs;          // per output slot, scratch for one frame
@@ -179,11 +180,11 @@ StageHarness StageHarness::from_yaml(const std::string& yaml, const HarnessOptio
   if (!root.IsMap()) VP_THROW("harness YAML: expected a mapping with 'stage' and 'params'");
 
   std::vector<std::string> problems;
-  const std::vector<std::string> top_keys = {"stage", "params", "id"};
+  const std::vector<std::string> top_keys = {"stage", "params", "id", "frames"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     if (std::find(top_keys.begin(), top_keys.end(), key) == top_keys.end())
-      problems.push_back(where(kv.first) + "unknown key '" + key + "' (keys: stage, params, id)" +
+      problems.push_back(where(kv.first) + "unknown key '" + key + "' (keys: stage, params, id, frames)" +
                          suggestion_for(key, top_keys));
   }
   const YAML::Node stage_node = root["stage"];
@@ -241,6 +242,18 @@ StageHarness StageHarness::from_yaml(const std::string& yaml, const HarnessOptio
           problems.push_back(core::format_diagnostic(d));
       }
       values = std::move(checked.values);
+      // The pipeline's `frames:` block, as a pipeline file writes it: parsed, checked as a tree,
+      // and the stage's frame parameters checked against it.
+      std::vector<core::Diagnostic> frame_diagnostics;
+      const std::vector<core::FrameEntry> frames =
+          root["frames"] ? core::parse_frames_block(root["frames"], kSnippetName, frame_diagnostics)
+                         : std::vector<core::FrameEntry>{};
+      std::optional<FrameTree> tree = core::validate_frames(frames, frame_diagnostics);
+      if (tree && core::has_errors(frame_diagnostics)) tree.reset();
+      if (tree && !core::has_errors(checked.diagnostics))
+        core::check_frame_params(node, *impl->entry, values, *tree, frame_diagnostics);
+      for (const core::Diagnostic& d : frame_diagnostics) problems.push_back(core::format_diagnostic(d));
+      if (tree) impl->frames = std::move(*tree);
     }
   }
   if (!problems.empty()) {
@@ -300,7 +313,8 @@ bool StageHarness::run_frame() {
                                   << frame << ")");
   }
   if (!h.opened) {
-    h.open_context = std::make_unique<core::internal::StageOpenContext>(h.node_id, h.options.output_dir, contract);
+    h.open_context =
+        std::make_unique<core::internal::StageOpenContext>(h.node_id, h.options.output_dir, contract, &h.frames);
     h.call_stage("open", std::nullopt, [&] { h.stage->open(*h.open_context); });
     h.opened = true;
     // Every element of an array output is kept (a run keeps those the pipeline reads).

@@ -117,6 +117,10 @@ struct ParamSpec {
   bool may_not_exist = false;
   // Former names of this parameter, accepted with a `deprecated` warning (ParamBuilder::deprecated_alias).
   std::vector<std::string> deprecated_aliases;
+  // kString: the value names a coordinate frame the pipeline's frame tree must have, joined to the
+  // node's other frame parameters (ParamBuilder::frame_name); validate checks it against the
+  // `frames:` block. Empty: none.
+  bool frame_name = false;
 };
 
 // Validated parameter values of one node: every declared name present (defaults filled in), paths
@@ -226,6 +230,14 @@ class ParamBuilder {
   // No default: the pipeline must set it.
   ParamBuilder& required() { spec_->required = true; spec_->default_value = std::monostate{}; return *this; }
   ParamBuilder& check(ValueCheck c) { spec_->checks.push_back(std::move(c)); return *this; }
+  // The value names a frame of the pipeline's frame tree (frames.hpp): validate refuses one the
+  // pipeline's `frames:` block does not declare, at the value's line, and two frame parameters of
+  // one node that no chain of the tree joins. An empty value means "none" and is not checked.
+  ParamBuilder& frame_name() {
+    spec_->frame_name = true;
+    spec_->checks.push_back({"a frame of the pipeline's frame tree", [](const ParamValue&) { return std::string(); }});
+    return *this;
+  }
   // A former name of the parameter: pipelines and --set may still write it, and `visionpipe
   // validate` warns (kind `deprecated`) at its line; writing both names is an error.
   ParamBuilder& deprecated_alias(std::string old_name) {

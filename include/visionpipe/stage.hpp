@@ -52,6 +52,7 @@
 #include <utility>
 #include <vector>
 
+#include "visionpipe/frames.hpp"
 #include "visionpipe/packet.hpp"
 #include "visionpipe/params.hpp"
 #include "visionpipe/types.hpp"
@@ -257,6 +258,13 @@ class OpenContext {
   // file). Must be called in open() for every array output; the run then checks the pipeline's
   // `node.port.k` against it and emit_at() against it.
   virtual void set_output_size(std::string_view port, size_t size) const = 0;
+  // The pipeline's frame tree (its `frames:` block; frames.hpp): static edges with their values,
+  // declared dynamic ones without samples. A stage that transforms copies it and adds each call's
+  // dynamic samples. Empty when the pipeline declares none.
+  virtual const FrameTree& frames() const {
+    static const FrameTree kNone;
+    return kNone;
+  }
 };
 
 // Given to process(): this frame's inputs, and where to put outputs.

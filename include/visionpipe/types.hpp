@@ -2,8 +2,8 @@
 //
 // Conventions: lengths in metres unless a field name says otherwise; angles in radians; pixel
 // coordinates with the origin at the centre of the top-left pixel; every 3-D quantity names the
-// coordinate frame it is expressed in ("camera0", "body", "world", ...), so a later frame tree can
-// check that transforms are chained correctly.
+// coordinate frame it is expressed in ("camera0", "body", "world", ...), so that the frame tree
+// (frames.hpp) can chain transforms and check them.
 #pragma once
 
 #include <algorithm>

@@ -16,7 +16,9 @@ namespace visionpipe {
 //    an interpolation.
 // 5: output arrays. PortSpec/OutputPort gained `array` for outputs and `numbered_aliases`;
 //    OpenContext gained set_output_size(); ProcessContext gained emit_at().
-inline constexpr int kApiVersion = 5;
+// 6: frames. OpenContext gained frames() (the pipeline's FrameTree, frames.hpp); ParamSpec gained
+//    frame_name (ParamBuilder::frame_name).
+inline constexpr int kApiVersion = 6;
 inline constexpr const char* kVersion = "0.1.0";
 
 }  // namespace visionpipe

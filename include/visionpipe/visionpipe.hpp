@@ -2,6 +2,7 @@
 #pragma once
 
 #include "visionpipe/error.hpp"
+#include "visionpipe/frames.hpp"
 #include "visionpipe/io.hpp"
 #include "visionpipe/packet.hpp"
 #include "visionpipe/params.hpp"

@@ -11,6 +11,8 @@
 //   h.run_frame();
 //   auto out = h.outputs_as<visionpipe::Image>("image");
 //
+// A `frames:` key takes a pipeline's frames block (README "Frame tree"): the stage's
+// OpenContext::frames(), checked as validate checks it, frame_name parameters included.
 // Parameters are validated by the validator's own code; bad ones make from_yaml throw a
 // visionpipe::Error listing every diagnostic as `visionpipe validate` prints it (the file is
 // "harness YAML"). The stage is opened at the first run_frame() and closed by close() or the

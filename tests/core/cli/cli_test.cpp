@@ -736,7 +736,7 @@ TEST_F(CliTest, SchemaDescribesEveryStageAndItsParameters) {
   const json schema = json::parse(r.out);
   EXPECT_EQ(schema.at("$schema"), "http://json-schema.org/draft-07/schema#");
   EXPECT_EQ(schema.at("additionalProperties"), false);
-  for (const char* key : {"name", "description", "extends", "remove", "nodes"})
+  for (const char* key : {"name", "description", "extends", "remove", "frames", "nodes"})
     EXPECT_TRUE(schema.at("properties").contains(key)) << key;
 
   const json& node = schema.at("definitions").at("node");

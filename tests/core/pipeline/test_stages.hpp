@@ -185,6 +185,24 @@ class ModelReader final : public Inert {
   explicit ModelReader(const Params&) {}
 };
 
+// test.reframe: in image (image); out image (image); a frame parameter validate checks against
+// the pipeline's frame tree.
+class Reframe final : public Inert {
+ public:
+  static constexpr std::string_view kName = "test.reframe";
+  static constexpr std::string_view kSummary = "image to image, names a target frame";
+  static constexpr InputPort<Image> kIn{"image", "input"};
+  static constexpr OutputPort<Image> kOut{"image", "output"};
+  struct Params {
+    std::string target_frame = "body";
+    static void declare(ParamBinder<Params>& b) {
+      b.field("target_frame", &Params::target_frame, "a frame of the tree").frame_name();
+    }
+  };
+  static Contract contract() { return Contract{}.input(kIn).output(kOut); }
+  explicit Reframe(const Params&) {}
+};
+
 // Lets Registrar::add<S>() (the plugin path: binder, specs, cross checks) fill a Registry.
 class RegistryRegistrar final : public Registrar {
  public:
@@ -206,6 +224,7 @@ inline void register_test_stages(core::Registry& registry) {
   registrar.add<Recorder>();
   registrar.add<Filter>();
   registrar.add<ModelReader>();
+  registrar.add<Reframe>();
 }
 
 }  // namespace visionpipe::test

@@ -44,6 +44,7 @@ inline constexpr const char* kNoSource = "no_source";                // graph ha
 inline constexpr const char* kMissingFile = "missing_file";          // input path absent, glob matches nothing
 inline constexpr const char* kBadPolicy = "bad_policy";              // input policy, tolerance, queue, array
 inline constexpr const char* kMixedTiming = "mixed_timing";          // timed and lockstep sources together
+inline constexpr const char* kFrames = "frames";                     // frame tree: form, two parents, cycle, unknown frame
 // The warning kinds; validation still passes. param_warning: a stage's warn check found something
 // worth a look (e.g. a search range that cannot reach the declared working distance). deprecated:
 // a stage or parameter written by a former name, which goes in the next release.

@@ -5,6 +5,7 @@
 //   description: one paragraph
 //   extends: base.yaml            # optional; relative to this file
 //   remove: [node_a]              # optional; drop nodes inherited from the base
+//   frames: [...]                 # optional; the static frame tree (FrameEntry below)
 //   nodes:
 //     - id: match
 //       stage: stereo.sgbm
@@ -53,6 +54,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "visionpipe/core/diagnostic.hpp"
+#include "visionpipe/frames.hpp"
 
 namespace visionpipe::core {
 
@@ -117,11 +119,25 @@ struct NodeDecl {
   std::vector<SubgraphInstance> for_each;
 };
 
+// One entry of the `frames:` block (see README "Frame tree"):
+//   frames:
+//     - {child: pair0, parent: body, translation: [0.1, 0.05, 0], rpy_deg: [-90, 0, -90]}
+//     - {child: imu, parent: body, quaternion: [0, 0, 0.7071068, 0.7071068]}   # x, y, z, w
+//     - {child: body, parent: world, dynamic: true}    # given at run time by a stage
+// translation in metres (default 0); at most one of rpy (radians), rpy_deg, quaternion (default
+// identity); roll-pitch-yaw as R = Rz(yaw) Ry(pitch) Rx(roll). A file that extends another
+// replaces the base's entry of the same child.
+struct FrameEntry {
+  TransformDecl decl;  // decl.origin = loc.str()
+  SourceLoc loc;       // the entry
+};
+
 struct PipelineDoc {
   std::filesystem::path file;  // absolute
   std::string name;
   std::string description;
   std::vector<NodeDecl> nodes;  // in file order (base first)
+  std::vector<FrameEntry> frames;  // the `frames:` block (base first)
 };
 
 struct ParseResult {
@@ -134,6 +150,12 @@ struct ParseResult {
 // relative paths in them resolve against the current directory (where the shell user typed them).
 // The k of `node.port.k` (an element of an array output): a whole number of at most 9 digits.
 std::optional<size_t> parse_element_index(std::string_view text);
+
+// A `frames:` block's entries (FrameEntry), each mistake of its form reported through `diagnostics`
+// (kind frames) with its file:line:col. The tree itself (two parents, cycles, non-finite values) is
+// checked by validate_pipeline. Shared with the one-stage test harness.
+std::vector<FrameEntry> parse_frames_block(const YAML::Node& block, const std::string& file,
+                                           std::vector<Diagnostic>& diagnostics);
 
 ParseResult load_pipeline(const std::filesystem::path& file,
                           const std::vector<std::string>& overrides = {});

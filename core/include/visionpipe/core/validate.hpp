@@ -48,6 +48,8 @@ struct ValidatedPipeline {
   // Every source is timed (Contract::timed_source): the executor replays sources in timestamp
   // order. Otherwise lockstep: one call of every source per frame.
   bool timed = false;
+  // The `frames:` block, checked (a tree): what the executor builds the stages' FrameTree from.
+  std::vector<TransformDecl> frames;
 };
 
 struct ValidateOptions {
@@ -79,6 +81,16 @@ NodeParamsResult validate_node_params(const NodeDecl& node, const StageEntry& en
                                       const std::filesystem::path& pipeline_dir,
                                       const std::filesystem::path& output_dir,
                                       bool check_input_files = true);
+
+// The frame tree of a `frames:` block: each problem of the tree (a frame with two parents, a
+// cycle, a non-finite value, a matrix that is not a rotation) as a `frames` diagnostic at its
+// entry, naming the frames. The tree, or nullopt when there was a problem.
+std::optional<FrameTree> validate_frames(const std::vector<FrameEntry>& frames, std::vector<Diagnostic>& diagnostics);
+
+// A node's frame_name parameters (ParamBuilder::frame_name) against the tree: a frame the tree
+// does not have is a `frames` error at the value (the node, when it is the default).
+void check_frame_params(const NodeDecl& node, const StageEntry& entry, const ParamValues& values,
+                        const FrameTree& tree, std::vector<Diagnostic>& diagnostics);
 
 // Decode one YAML value against a parameter spec (type, range, choices, checks; paths resolved
 // against base_dir or output_dir). On failure returns nullopt and sets kind and message.

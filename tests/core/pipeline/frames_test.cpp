@@ -1,0 +1,143 @@
+// The `frames:` block: its syntax (translation, rpy, rpy_deg, quaternion, dynamic), what a file
+// that extends another inherits, and every mistake at its file:line:col naming the frames (a
+// frame with two parents, a cycle, a non-finite value, a bad quaternion, an unknown frame named
+// by a frame parameter).
+#include <cmath>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "pipeline_test_util.hpp"
+
+namespace visionpipe::test {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr const char* kNodes = R"(
+nodes:
+  - id: cam
+    stage: test.camera
+    params: {pattern: "*.png"}
+  - id: reframe
+    stage: test.reframe
+    params: {target_frame: body}
+    inputs: {image: cam.image}
+)";
+
+class FramesBlockTest : public PipelineTest {};
+
+TEST_F(FramesBlockTest, EntriesGiveTheTransformsOfTheTree) {
+  const auto result = validate_text(std::string(R"(frames:
+  - {child: camera, parent: body, translation: [0.1, 0.05, 0], rpy_deg: [-90, 0, -90]}
+  - {child: imu, parent: body, quaternion: [0, 0, 0.7071068, 0.7071068]}
+  - {child: mast, parent: body, rpy: [0, 0, 3.141592653589793]}
+  - {child: body, parent: world, dynamic: true}
+)") + kNodes);
+  ASSERT_TRUE(result.ok()) << core::format_diagnostics(result.diagnostics);
+  const auto& frames = result.pipeline.frames;
+  ASSERT_EQ(frames.size(), 4u);
+  EXPECT_EQ(frames[0].transform.from_frame, "camera");
+  EXPECT_EQ(frames[0].transform.to_frame, "body");
+  EXPECT_EQ(frames[0].origin, (data_dir() / "inline.yaml").string() + ":2:5");
+  // The camera's optical axis (z) looks along body x; its x (right) along body -y.
+  const FrameTree tree(frames);
+  const cv::Point3d ahead = tree.lookup("body", "camera", 0).apply({0, 0, 2});
+  EXPECT_NEAR(ahead.x, 2.1, 1e-12);
+  EXPECT_NEAR(ahead.y, 0.05, 1e-12);
+  const cv::Point3d imu_x = tree.lookup("body", "imu", 0).apply({1, 0, 0});
+  EXPECT_NEAR(imu_x.y, 1, 1e-6);  // yaw 90 deg
+  EXPECT_NEAR(tree.lookup("body", "mast", 0).apply({1, 0, 0}).x, -1, 1e-12);
+  EXPECT_TRUE(frames[3].dynamic);
+  EXPECT_TRUE(tree.has_frame("world"));
+}
+
+TEST_F(FramesBlockTest, ADerivedFileReplacesTheBaseEntryOfTheSameChild) {
+  const auto result = validate_file("frames/derived.yaml");
+  ASSERT_TRUE(result.ok()) << core::format_diagnostics(result.diagnostics);
+  const FrameTree tree(result.pipeline.frames);
+  EXPECT_NEAR(tree.lookup("body", "camera", 0).apply({0, 0, 0}).x, 0.3, 1e-12);  // the derived file's
+  EXPECT_NEAR(tree.lookup("body", "imu", 0).apply({0, 0, 0}).z, 0.1, 1e-12);     // the base's
+}
+
+struct FrameCase {
+  std::string name;
+  std::string frames;  // the block, from line 1
+  int line, column;
+  std::string key;
+  std::string message_part;
+};
+
+void PrintTo(const FrameCase& c, std::ostream* os) { *os << c.name; }
+
+class FrameMistakeTest : public PipelineTest, public ::testing::WithParamInterface<FrameCase> {};
+
+TEST_P(FrameMistakeTest, IsAnErrorAtItsLineNamingTheFrames) {
+  const FrameCase& c = GetParam();
+  const auto result = validate_text(c.frames + kNodes);
+  ASSERT_FALSE(result.ok());
+  const core::Diagnostic* d = find_diagnostic(result.diagnostics, core::kind::kFrames);
+  ASSERT_NE(d, nullptr) << core::format_diagnostics(result.diagnostics);
+  EXPECT_EQ(count_errors(result.diagnostics), 1u) << core::format_diagnostics(result.diagnostics);
+  EXPECT_EQ(d->loc.line, c.line) << d->message;
+  EXPECT_EQ(d->loc.column, c.column) << d->message;
+  EXPECT_EQ(d->key, c.key);
+  EXPECT_THAT(d->message, HasSubstr(c.message_part));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Frames, FrameMistakeTest,
+    ::testing::Values(
+        FrameCase{"two_parents",
+                  "frames:\n  - {child: camera, parent: body}\n  - {child: camera, parent: mast}\n", 3, 5, "frames",
+                  "frame 'camera' has two parents: 'body' (" + (data_dir() / "inline.yaml").string() +
+                      ":2:5) and 'mast' here"},
+        FrameCase{"cycle",
+                  "frames:\n  - {child: a, parent: b}\n  - {child: b, parent: c}\n  - {child: c, parent: a}\n", 4, 5,
+                  "frames", "the transforms form a cycle: 'a' -> 'b' -> 'c' -> 'a'"},
+        FrameCase{"not_finite", "frames:\n  - {child: camera, parent: body, translation: [.nan, 0, 0]}\n", 2, 5,
+                  "frames", "'camera' -> 'body' has a non-finite value"},
+        FrameCase{"own_parent", "frames:\n  - {child: body, parent: body}\n", 2, 5, "frames",
+                  "frame 'body' cannot be its own parent"},
+        FrameCase{"quaternion_norm", "frames:\n  - {child: imu, parent: body, quaternion: [0, 0, 1, 1]}\n", 2, 44,
+                  "quaternion", "must have length 1, got 1.41421356237"},
+        FrameCase{"two_rotations", "frames:\n  - {child: imu, parent: body, rpy: [0, 0, 1], rpy_deg: [0, 0, 1]}\n", 2,
+                  48, "rpy_deg", "give one rotation: 'rpy' and 'rpy_deg' are both written"},
+        FrameCase{"short_translation", "frames:\n  - {child: imu, parent: body, translation: [1, 2]}\n", 2, 45,
+                  "translation", "'translation' must be a list of 3 numbers"},
+        FrameCase{"unknown_key", "frames:\n  - {child: imu, parent: body, rotation: [1, 2, 3]}\n", 2, 32, "rotation",
+                  "unknown key 'rotation'"},
+        FrameCase{"no_parent", "frames:\n  - {child: imu, translation: [1, 2, 3]}\n", 2, 5, "parent",
+                  "'parent' is missing"},
+        FrameCase{"dynamic_with_value", "frames:\n  - {child: body, parent: world, dynamic: true, translation: [1, 0, 0]}\n",
+                  2, 5, "dynamic", "is dynamic (a stage gives its value at run time): it takes no translation"},
+        FrameCase{"not_a_list", "frames: {child: imu, parent: body}\n", 1, 9, "frames", "'frames' must be a list"},
+        // A frame parameter naming a frame the tree does not have (here the node's default, 'body').
+        FrameCase{"unknown_frame_param", "frames:\n  - {child: camera, parent: bdy}\n", 10, 28, "target_frame",
+                  "parameter 'target_frame' names frame 'body', which the pipeline's frame tree does not have "
+                  "(frames: bdy, camera); declare it"}),
+    [](const ::testing::TestParamInfo<FrameCase>& info) { return info.param.name; });
+
+TEST_F(FramesBlockTest, AFrameParameterNeedsADeclaredFrameEvenWithoutABlock) {
+  const auto result = validate_text(kNodes);
+  ASSERT_FALSE(result.ok());
+  const core::Diagnostic* d = find_diagnostic(result.diagnostics, core::kind::kFrames, "reframe", "target_frame");
+  ASSERT_NE(d, nullptr) << core::format_diagnostics(result.diagnostics);
+  EXPECT_THAT(d->message, HasSubstr("the pipeline declares no frames"));
+  EXPECT_EQ(d->loc.line, 8);
+  EXPECT_EQ(d->loc.column, 28);
+  // Declared, also as the parent of a dynamic edge only: valid.
+  EXPECT_TRUE(validate_text(std::string("frames:\n  - {child: body, parent: world, dynamic: true}\n") + kNodes).ok());
+}
+
+TEST_F(FramesBlockTest, ASubgraphDeclaresNoFrames) {
+  const auto result = validate_file("frames/uses_subgraph_with_frames.yaml");
+  const core::Diagnostic* d = find_diagnostic(result.diagnostics, core::kind::kFrames);
+  ASSERT_NE(d, nullptr) << core::format_diagnostics(result.diagnostics);
+  EXPECT_THAT(d->message, HasSubstr("a subgraph declares no frames: declare them in the top-level pipeline"));
+  EXPECT_THAT(d->loc.file, HasSubstr("subgraph_with_frames.yaml"));
+  EXPECT_EQ(d->loc.line, 4);
+}
+
+}  // namespace
+}  // namespace visionpipe::test
