@@ -1,12 +1,14 @@
 #include "stereo_calibration.hpp"
+#include "transform.hpp"
 #include "triangulate_disparity.hpp"
 #include "triangulate_general.hpp"
 #include "triangulate_pixel_offset.hpp"
 
 VISIONPIPE_PLUGIN("geometry", "0.1.0",
-                  "triangulation: from disparity, pixel-offset least squares, general two-view; calibration as geometry") {
+                  "triangulation: from disparity, pixel-offset least squares, general two-view; calibration as geometry; frame transforms") {
   registrar.add<visionpipe::geometry::TriangulateDisparity>();
   registrar.add<visionpipe::geometry::TriangulatePixelOffset>();
   registrar.add<visionpipe::geometry::TriangulateGeneral>();
   registrar.add<visionpipe::geometry::StereoCalibrationStage>();
+  registrar.add<visionpipe::geometry::TransformStage>();
 }

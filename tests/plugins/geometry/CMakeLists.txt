@@ -1,5 +1,5 @@
 find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d imgproc)
-visionpipe_add_test(plugin_geometry_test SOURCES triangulation_test.cpp geometry_stages_test.cpp
+visionpipe_add_test(plugin_geometry_test SOURCES triangulation_test.cpp geometry_stages_test.cpp transform_test.cpp
                     LIBRARIES visionpipe_geometry_lib opencv_calib3d opencv_imgproc nlohmann_json::nlohmann_json)
 # The stage tests load the built plugins through the harness.
 add_dependencies(plugin_geometry_test visionpipe_plugin_geometry)
@@ -10,4 +10,13 @@ if(TARGET visionpipe_plugin_sim)
   add_dependencies(plugin_geometry_render_test visionpipe_plugin_sim visionpipe_plugin_detect
                    visionpipe_plugin_geometry)
 
+endif()
+
+# geometry.transform on a dynamic chain (camera -> body static, body -> world from a pose stream at
+# another rate, interpolated) in a timed pipeline through the CLI.
+if(TARGET visionpipe_plugin_sim AND TARGET visionpipe_plugin_io AND TARGET visionpipe_plugin_eval)
+  visionpipe_add_test(plugin_geometry_transform_pipeline_test SOURCES transform_pipeline_test.cpp
+                      LIBRARIES nlohmann_json::nlohmann_json)
+  add_dependencies(plugin_geometry_transform_pipeline_test visionpipe visionpipe_plugin_sim visionpipe_plugin_io
+                   visionpipe_plugin_eval visionpipe_plugin_geometry)
 endif()
