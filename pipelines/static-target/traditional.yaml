@@ -3,9 +3,9 @@
 # inside it (X = B·x/d, Y = B·y/d, Z = B·f/d, eq. 14).
 #
 #   scene ─┬─ rectify ─┬─ gray_left ──┬─ match (SGBM, whole image) ─┐
-#          │           ├─ gray_right ─┘                             ├─ triangulate ─┬─ evaluate ── errors.csv
+#          │           ├─ gray_right ─┘                             ├─ triangulate ─┬─ to_camera ─ evaluate ── errors.csv
 #          │           └─ locate (Hough, left image shrunk 4x) ─────┘               └─ positions.csv
-#          └─ positions0 (ground truth) ──────────────────────────────────────────────┘
+#          └─ positions.0 (ground truth, left camera frame) ────────────────────────────────────┘
 #
 # Source: the synthetic scenario share/scenes/static_target.yaml (a 40 mm ball at 10 positions,
 # 700 mm in front of a 100 mm-baseline pair, 2448 x 2048, a cup behind it). For real cameras or
@@ -19,6 +19,12 @@ name: static-target-traditional
 description: >
   Whole-image SGBM on the rectified pair, Hough circle for the target region, median disparity in
   the region triangulated (the static-target paper's traditional localisation method).
+# The triangulated points are in the left RECTIFIED frame (stereo.rectify's `frame`), the truth in
+# the left camera's. They differ by the rectification rotation R1, which is the identity for this
+# calibration (parallel cameras, R = I, T along x): the tree says so, and to_camera moves the
+# points, so that eval.position compares like with like. A calibration with R != I needs R1 here.
+frames:
+  - {child: left_rectified, parent: left}
 nodes:
   - id: scene
     stage: sim.scene
@@ -77,11 +83,16 @@ nodes:
     params: {statistic: median, region: ellipse, region_scale: 0.8}
     inputs: {disparity: match.disparity, detections: locate.detections, geometry: rectify.geometry}
 
+  - id: to_camera
+    stage: geometry.transform
+    params: {target_frame: left}
+    inputs: {points: triangulate.points}
+
   # The ball is target 0 of the scene (the cup, target 1, is clutter here).
   - id: evaluate
     stage: eval.position
     params: {truth_ids: [0]}
-    inputs: {estimate: triangulate.points, truth: scene.positions.0}
+    inputs: {estimate: to_camera.points, truth: scene.positions.0}
 
   - id: errors
     stage: io.metrics_writer

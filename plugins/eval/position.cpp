@@ -32,7 +32,8 @@ std::map<int, cv::Point3d> by_id(const Points3D& points, const char* which, std:
 void Position::Params::declare(ParamBinder<Params>& b) {
   b.field("match", &Params::match, "pair estimates with truths by id, or by position in the lists")
       .choices({"id", "index"});
-  b.field("require_same_frame", &Params::require_same_frame, "fail when the two packets name different frames");
+  b.field("require_same_frame", &Params::require_same_frame,
+          "fail when a packet names no frame or the two name different frames");
   b.field("truth_ids", &Params::truth_ids, "evaluate only these truth ids; empty = all").min(0);
   b.field("log_each_frame", &Params::log_each_frame, "log each frame's error and the running mean error");
   b.field("per_frame_limit", &Params::per_frame_limit, "frames that get their own final frame<k>_error_mm metric")
@@ -87,9 +88,14 @@ void Position::process(ProcessContext& ctx) {
   const Points3D& estimate = ctx.require(kEstimate);
   const Points3D& truth = ctx.require(kTruth);
   const std::uint64_t frame = ctx.frame_index();
+  if (params_.require_same_frame && (estimate.frame.empty() || truth.frame.empty()))
+    VP_THROW("frame " << frame << ": the " << (estimate.frame.empty() ? "estimate" : "truth")
+                      << " names no coordinate frame (estimate '" << estimate.frame << "', truth '" << truth.frame
+                      << "'), so the two cannot be checked to be alike (require_same_frame)");
   if (params_.require_same_frame && estimate.frame != truth.frame)
     VP_THROW("frame " << frame << ": the estimate is in frame '" << estimate.frame << "' but the truth in '"
-                      << truth.frame << "' (require_same_frame is set)");
+                      << truth.frame << "': move one into the other's frame with geometry.transform "
+                      << "(require_same_frame)");
   size_t missed = 0, extra = 0;
   const std::vector<Match> matches =
       match_frame(estimate, params_.truth_ids.empty() ? truth : selected(truth, frame), frame, &missed, &extra);

@@ -4,7 +4,9 @@
 // Purpose: per frame, each estimated point is matched to the ground-truth point with the same id
 //          (or, with match: index, the same position in the list) and its error e = estimate - truth
 //          measured; over the run, the statistics of those errors. Both inputs must be in the same
-//          coordinate frame (metres); with require_same_frame the frame names must also be equal.
+//          coordinate frame (metres): by default (require_same_frame) both packets must name a frame
+//          and the same one, else the frame is refused naming both (move one with
+//          geometry.transform); require_same_frame: false compares whatever arrives.
 // Per-frame metrics packet: matched_count, missed_count (truth without an estimate),
 //          extra_count (estimates without a truth) and, when something matched, error_mm (mean
 //          Euclidean error) and error_{x,y,z}_mm (mean signed error per axis).
@@ -20,8 +22,8 @@
 //          the truth to the estimate's timestamp with a non-exact policy, e.g.
 //          `truth: {from: mocap.points, policy: nearest, tolerance_ms: 5}` (points3d has no
 //          interpolation); frames are counted and named by the estimate's frame index.
-// Errors:  process: match id with ids missing or not one per point, duplicate ids, different frame
-//          names with require_same_frame, truth_ids with a truth packet without ids.
+// Errors:  process: match id with ids missing or not one per point, duplicate ids, an empty or a
+//          different frame name with require_same_frame, truth_ids with a truth packet without ids.
 //
 //   - id: evaluate
 //     stage: eval.position
@@ -49,7 +51,7 @@ class Position final : public Stage {
 
   struct Params {
     std::string match = "id";
-    bool require_same_frame = false;
+    bool require_same_frame = true;
     std::vector<int> truth_ids;
     bool log_each_frame = true;
     int per_frame_limit = 100;

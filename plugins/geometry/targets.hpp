@@ -33,4 +33,13 @@ inline void check_rectified_geometry(const StereoGeometry& g, std::uint64_t fram
                       << g.baseline_m << " m; both must be positive (is the geometry from stereo.rectify?)");
 }
 
+// The frame a triangulator's points are in (the geometry's rectified frame or its left camera):
+// a point packet must name its frame (frames.hpp), so an empty name is refused here.
+inline const std::string& points_frame(const std::string& frame, const char* field, std::uint64_t frame_index) {
+  if (frame.empty())
+    VP_THROW("frame " << frame_index << ": the stereo geometry's " << field
+                      << " is empty, so the triangulated points would name no coordinate frame");
+  return frame;
+}
+
 }  // namespace visionpipe::geometry

@@ -102,7 +102,7 @@ void TriangulateDisparity::process(ProcessContext& ctx) {
   pair.principal_right_x = geometry.principal_right.x;
 
   Points3D points;
-  points.frame = geometry.frame;
+  points.frame = points_frame(geometry.frame, "frame", ctx.frame_index());
   Metrics frame_metrics;
   const std::vector<size_t> order = best_first(detections, static_cast<size_t>(params_.max_targets));
   size_t triangulated = 0;

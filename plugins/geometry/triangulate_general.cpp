@@ -30,7 +30,7 @@ void TriangulateGeneral::process(ProcessContext& ctx) {
                       << g.K1(0, 0) << " px, K2 focal " << g.K2(0, 0) << " px, |T| = " << cv::norm(g.T)
                       << " m); connect the output of the calibration or rectification stage");
   Points3D points;
-  points.frame = g.left_camera;
+  points.frame = points_frame(g.left_camera, "left_camera", ctx.frame_index());
   const auto best_left = best_first(left, 1);
   const auto best_right = best_first(right, 1);
   if (!best_left.empty() && !best_right.empty()) {

@@ -83,7 +83,7 @@ void TriangulatePixelOffset::process(ProcessContext& ctx) {
   }
 
   Points3D points;
-  points.frame = frame_name;
+  points.frame = points_frame(frame_name, rectified ? "frame" : "left_camera", frame);
   Metrics m;
   auto u1 = full_image_center(left, left_roi.get(), image_size, "left", frame);
   auto u2 = full_image_center(right, right_roi.get(), image_size, "right", frame);

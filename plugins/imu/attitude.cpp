@@ -37,6 +37,8 @@ void Attitude::Params::declare(ParamBinder<Params>& b) {
   b.field("init_samples", &Params::init_samples,
           "samples, taken at rest, whose mean specific force gives the initial roll and pitch")
       .range(1, 100000);
+  b.field("world_frame", &Params::world_frame, "frame the orientation output is expressed in (its to_frame)")
+      .check(checks::non_empty());
   b.field("initial_yaw_deg", &Params::initial_yaw_deg, "yaw at initialisation (gravity does not give it)")
       .range(-180, 180)
       .unit("deg");
@@ -87,6 +89,9 @@ void Attitude::process(ProcessContext& ctx) {
     if (last_timestamp_ns_ && t <= *last_timestamp_ns_)
       VP_THROW("frame " << ctx.frame_index() << ": IMU sample at " << t << " ns is not after the previous one at "
                         << *last_timestamp_ns_ << " ns (samples must be in increasing time order)");
+    if (sample.frame.empty())
+      VP_THROW("frame " << ctx.frame_index() << ": the IMU sample at " << t << " ns names no sensor frame (ImuSample::frame), "
+                        << "so its orientation '' -> '" << params_.world_frame << "' would name none; the stage that made it must set it");
     ++samples_;
     if (frame_.empty()) frame_ = sample.frame;
     if (!orientation_) initialise_with(sample);
@@ -108,7 +113,7 @@ void Attitude::process(ProcessContext& ctx) {
   attitude.linear_acceleration = last_force_;
   attitude.frame = frame_;
   ctx.put(kAttitude, std::move(attitude));
-  ctx.put(kOrientation, RigidTransform{*orientation_, {0, 0, 0}, frame_, "world"});
+  ctx.put(kOrientation, RigidTransform{*orientation_, {0, 0, 0}, frame_, params_.world_frame});
   ++attitudes_;
 }
 

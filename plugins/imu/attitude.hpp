@@ -20,13 +20,14 @@
 //          at (any type, exact): the trigger; one call, one attitude per trigger packet.
 //          attitude (imu): roll/pitch/yaw set; angular_velocity = the last rate minus gyro_bias,
 //          linear_acceleration = the last specific force, frame = the samples' frame.
-//          orientation (transform): rotation from the IMU frame (the samples' frame name) to
-//          "world", translation 0.
+//          orientation (transform): rotation from the IMU frame (the samples' frame name, which
+//          must be set) to `world_frame`, translation 0: a dynamic edge of the frame tree
+//          (geometry.transform's transforms input).
 //          Calls before the filter is initialised emit nothing (counted: uninitialised_count).
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe imu.attitude`.
 // Errors:  process: a sample whose timestamp is not after the previous one (names both, and the
-//          frame); a specific force of (near) zero length during initialisation (no gravity: not at rest).
+//          frame); a sample naming no frame; a specific force of (near) zero length during initialisation (no gravity: not at rest).
 //
 //   - id: attitude
 //     stage: imu.attitude
@@ -65,6 +66,7 @@ class Attitude final : public Stage {
     double initial_yaw_deg = 0.0;
     std::vector<double> gyro_bias = {0.0, 0.0, 0.0};
     double gravity = 9.80665;
+    std::string world_frame = "world";
     static void declare(ParamBinder<Params>& b);
   };
 

@@ -87,6 +87,22 @@ TEST(TriangulateDisparity, MedianOfADiscWithOutliersGivesEq14) {
   EXPECT_DOUBLE_EQ(metrics[0]->values.at("triangulated_count"), 1.0);
 }
 
+// Every point packet names its frame: a geometry without one is refused, not passed on unnamed.
+TEST(TriangulateDisparity, AGeometryNamingNoFrameIsRefused) {
+  ScratchDir dir;
+  auto h = make_stage("stage: geometry.triangulate_disparity\n", dir.path());
+  Disparity disparity;
+  disparity.values = cv::Mat(kSize, CV_32F, cv::Scalar(100.0));
+  StereoGeometry g = rectified_geometry();
+  g.frame.clear();
+  h.push("disparity", disparity);
+  h.push("detections", one_box({kCx, kCy}, 50, kSize));
+  h.push("geometry", g);
+  EXPECT_NE(error_of([&] { h.run_frame(); })
+                .find("the stereo geometry's frame is empty, so the triangulated points would name no coordinate frame"),
+            std::string::npos);
+}
+
 TEST(TriangulateDisparity, MeanIsPulledByOutliersTrimmedMeanLess) {
   ScratchDir dir;
   const auto run = [&](const std::string& params) {

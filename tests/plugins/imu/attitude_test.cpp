@@ -183,8 +183,26 @@ TEST(ImuAttitude, Errors) {
     const std::string message = error_of([&] { h.run_frame(); });
     EXPECT_NE(message.find("measures no gravity"), std::string::npos) << message;
   }
+  {
+    // A sample naming no sensor frame: its orientation would name none (an edge of no frame tree).
+    auto h = make_stage("stage: imu.attitude\nparams: {init_samples: 1}\n", dir.path());
+    ImuSample unnamed = sample({0, 0, 0}, {0, 0, kG});
+    unnamed.frame.clear();
+    h.push("imu", Packet::make(unnamed, 0, 0));
+    h.push("at", Packet::make(Metrics{}, 0, 0));
+    const std::string message = error_of([&] { h.run_frame(); });
+    EXPECT_NE(message.find("names no sensor frame"), std::string::npos) << message;
+  }
+  {
+    // world_frame names the orientation's to_frame.
+    auto h = make_stage("stage: imu.attitude\nparams: {init_samples: 1, world_frame: odom}\n", dir.path());
+    h.push("imu", Packet::make(sample({0, 0, 0}, {0, 0, kG}), 0, 0));
+    h.push("at", Packet::make(Metrics{}, 0, 0));
+    h.run_frame();
+    EXPECT_EQ(h.outputs_as<visionpipe::RigidTransform>("orientation").at(0)->to_frame, "odom");
+  }
   for (const char* bad : {"{time_constant_s: 0}", "{gyro_bias: [0.1, 0.2]}", "{init_samples: 0}",
-                          "{accel_tolerance: -1}", "{initial_yaw_deg: 200}", "{gravity: 0}"}) {
+                          "{accel_tolerance: -1}", "{initial_yaw_deg: 200}", "{gravity: 0}", "{world_frame: ''}"}) {
     SCOPED_TRACE(bad);
     const std::string message = error_of([&] { make_stage(std::string("stage: imu.attitude\nparams: ") + bad + "\n", dir.path()); });
     const std::string key = std::string(bad).substr(1, std::string(bad).find(':') - 1);

@@ -61,7 +61,8 @@ TEST(EvalPosition, HandMadeErrors) {
 
 TEST(EvalPosition, MatchesByIdCountsMissedAndExtra) {
   ScratchDir dir;
-  auto h = make_stage("stage: eval.position\nparams: {per_frame_limit: 1}\n", dir.path());
+  // Frames a and b differ: require_same_frame off compares them as they come.
+  auto h = make_stage("stage: eval.position\nparams: {per_frame_limit: 1, require_same_frame: false}\n", dir.path());
   // Truth ids 0 and 1; the estimate has 1 (2 mm off) and 7 (no truth): one match, one miss, one extra.
   h.push("estimate", Points3D{{{0, 0, 3}, {5, 5, 5.002}}, {7, 1}, "a"});
   h.push("truth", Points3D{{{0, 0, 1}, {5, 5, 5}}, {0, 1}, "b"});
@@ -139,11 +140,24 @@ TEST(EvalPosition, BadInputsAreClearErrors) {
     EXPECT_NE(error_of([&] { h.run_frame(); }).find("id 4 twice"), std::string::npos);
   }
   {
-    auto h = make_stage("stage: eval.position\nparams: {require_same_frame: true}\n", dir.path());
+    // Like with like, by default: different frames are refused naming both.
+    auto h = make_stage("stage: eval.position\n", dir.path());
     h.push("estimate", Points3D{{{0, 0, 1}}, {0}, "left_rectified"});
     h.push("truth", Points3D{{{0, 0, 1}}, {0}, "left"});
     const std::string message = error_of([&] { h.run_frame(); });
-    EXPECT_NE(message.find("'left_rectified'"), std::string::npos) << message;
+    EXPECT_NE(message.find("the estimate is in frame 'left_rectified' but the truth in 'left': move one into the "
+                           "other's frame with geometry.transform"),
+              std::string::npos)
+        << message;
+  }
+  {
+    // A packet naming no frame cannot be checked: refused.
+    auto h = make_stage("stage: eval.position\n", dir.path());
+    h.push("estimate", Points3D{{{0, 0, 1}}, {0}, ""});
+    h.push("truth", Points3D{{{0, 0, 1}}, {0}, "left"});
+    const std::string message = error_of([&] { h.run_frame(); });
+    EXPECT_NE(message.find("the estimate names no coordinate frame (estimate '', truth 'left')"), std::string::npos)
+        << message;
   }
   EXPECT_NE(error_of([&] { make_stage("stage: eval.position\nparams: {match: name}\n", dir.path()); }).find("match"),
             std::string::npos);
