@@ -1,6 +1,9 @@
 # One stereo pair's work, as a subgraph (see README "Subgraphs"): the pair's calibration, SGBM
-# disparity, the target's 3-D position from the disparities inside its box, and its error against
-# the scene's truth in the pair's left camera frame. pairs.yaml makes one instance per pair.
+# disparity, the target's 3-D position from the disparities inside its box (in the pair's left
+# rectified frame, named after the instance: pair0, ...), that position moved into the robot's body
+# frame through the frame tree (geometry.transform; the pipeline's `frames:` block says where each
+# pair sits on the body), and its error against the scene's truth in the body frame. pairs.yaml
+# makes one instance per pair.
 # The boxes come from sim.scene's ground truth (a perfect detector): this measures the geometry of
 # each pair, not a detector.
 name: panoramic-stereo-pair
@@ -11,7 +14,7 @@ subgraph:
     calibration: null          # the pair's calibration file (calib.stereo_calibrate's layout)
     target: null               # the object id of the target this pair sees (sim.scene's ids)
     num_disparities: 32        # 1.25 m at f = 200 px, B = 0.1 m is 16 px; 32 leaves room to 0.63 m
-  outputs: {points: triangulate.points}
+  outputs: {points: triangulate.points, points_body: to_body.points}
 nodes:
   - id: calibration
     stage: geometry.stereo_calibration
@@ -29,7 +32,13 @@ nodes:
     params: {sphere_radius_m: 0.15, first_id: $target}
     inputs: {disparity: match.disparity, detections: input.boxes, geometry: calibration.geometry}
 
+  - id: to_body
+    stage: geometry.transform
+    params: {target_frame: body, source_frame: $instance}   # validate checks the tree joins them
+    inputs: {points: triangulate.points}
+
+  # Like with like: the truth is sim.scene's positions_body (frame "body").
   - id: evaluate
     stage: eval.position
     params: {truth_ids: [$target], log_each_frame: false}
-    inputs: {estimate: triangulate.points, truth: input.truth}
+    inputs: {estimate: to_body.points, truth: input.truth}
