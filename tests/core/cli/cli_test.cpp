@@ -614,7 +614,9 @@ TEST_F(CliTest, DescribeAllMarkdownHasEveryStageSortedAndNoMachinePaths) {
           cell += (k ? ", " : " (formerly ") + param.deprecated_aliases[k] + (k + 1 == param.deprecated_aliases.size() ? ")" : "");
         EXPECT_THAT(md, HasSubstr("| `" + cell + "` |")) << name;
       }
-      for (const auto& port : info.contract.inputs) EXPECT_THAT(md, HasSubstr("| `" + port.name + "` |")) << name;
+      // An array input is printed `name[]` (geometry.transform's transforms).
+      for (const auto& port : info.contract.inputs)
+        EXPECT_THAT(md, HasSubstr("| `" + port.name + (port.array ? "[]" : "") + "` |")) << name;
     }
   }
   for (const auto& t : registry().packet_types()) EXPECT_THAT(md, HasSubstr("| `" + t.name + "` |"));
