@@ -99,6 +99,7 @@ struct StageHarness::Impl {
   HarnessOptions options;
   std::atomic<bool> stop_requested{false};  // what ProcessContext::stop_requested() reports
   std::vector<std::string> parameter_warnings;
+  FrameTree frames;  // the snippet's `frames:` block: what OpenContext::frames() gives the stage
   std::vector<std::vector<Packet>> queued;    // per contract input, for the next frame
   std::vector<std::vector<Packet>> produced;  // per output slot, every frame's packet
   std::vector<Packet> frame_outputs;          // per output slot, scratch for one frame
@@ -173,7 +174,7 @@ struct StageHarness::Impl {
   void open_if_needed() {
     if (opened) return;
     const Contract& c = contract();
-    open_context = std::make_unique<core::internal::StageOpenContext>(node_id, options.output_dir, c);
+    open_context = std::make_unique<core::internal::StageOpenContext>(node_id, options.output_dir, c, &frames);
     call_stage("open", std::nullopt, [&] { stage->open(*open_context); });
     opened = true;
     // Every element of an array output is kept (a run keeps those the pipeline reads).
@@ -205,11 +206,11 @@ StageHarness StageHarness::from_yaml(const std::string& yaml, const HarnessOptio
   const YAML::Node root = load_mapping(yaml, "a mapping with 'stage' and 'params'");
 
   std::vector<std::string> problems;
-  const std::vector<std::string> top_keys = {"stage", "params", "id"};
+  const std::vector<std::string> top_keys = {"stage", "params", "id", "frames"};
   for (const auto& kv : root) {
     const std::string key = kv.first.as<std::string>();
     if (std::find(top_keys.begin(), top_keys.end(), key) == top_keys.end())
-      problems.push_back(where(kv.first) + "unknown key '" + key + "' (keys: stage, params, id)" +
+      problems.push_back(where(kv.first) + "unknown key '" + key + "' (keys: stage, params, id, frames)" +
                          suggestion_for(key, top_keys));
   }
   const YAML::Node stage_node = root["stage"];
@@ -267,6 +268,18 @@ StageHarness StageHarness::from_yaml(const std::string& yaml, const HarnessOptio
           problems.push_back(core::format_diagnostic(d));
       }
       values = std::move(checked.values);
+      // The pipeline's `frames:` block, as a pipeline file writes it: parsed, checked as a tree,
+      // and the stage's frame parameters checked against it.
+      std::vector<core::Diagnostic> frame_diagnostics;
+      const std::vector<core::FrameEntry> frames =
+          root["frames"] ? core::parse_frames_block(root["frames"], kSnippetName, frame_diagnostics)
+                         : std::vector<core::FrameEntry>{};
+      std::optional<FrameTree> tree = core::validate_frames(frames, frame_diagnostics);
+      if (tree && core::has_errors(frame_diagnostics)) tree.reset();
+      if (tree && !core::has_errors(checked.diagnostics))
+        core::check_frame_params(node, *impl->entry, values, *tree, frame_diagnostics);
+      for (const core::Diagnostic& d : frame_diagnostics) problems.push_back(core::format_diagnostic(d));
+      if (tree) impl->frames = std::move(*tree);
       impl->decl = std::move(node);
     }
   }

@@ -120,6 +120,10 @@ struct ParamSpec {
   // A pipeline's runtime profiles may set it between frames (ParamBuilder::reconfigurable); the
   // stage then takes the new values in reconfigure() (stage.hpp, lifecycle).
   bool reconfigurable = false;
+  // kString: the value names a coordinate frame the pipeline's frame tree must have, joined to the
+  // node's other frame parameters (ParamBuilder::frame_name); validate checks it against the
+  // `frames:` block. Empty: none.
+  bool frame_name = false;
 };
 
 // Validated parameter values of one node: every declared name present (defaults filled in), paths
@@ -229,6 +233,14 @@ class ParamBuilder {
   // No default: the pipeline must set it.
   ParamBuilder& required() { spec_->required = true; spec_->default_value = std::monostate{}; return *this; }
   ParamBuilder& check(ValueCheck c) { spec_->checks.push_back(std::move(c)); return *this; }
+  // The value names a frame of the pipeline's frame tree (frames.hpp): validate refuses one the
+  // pipeline's `frames:` block does not declare, at the value's line, and two frame parameters of
+  // one node that no chain of the tree joins. An empty value means "none" and is not checked.
+  ParamBuilder& frame_name() {
+    spec_->frame_name = true;
+    spec_->checks.push_back({"a frame of the pipeline's frame tree", [](const ParamValue&) { return std::string(); }});
+    return *this;
+  }
   // A former name of the parameter: pipelines and --set may still write it, and `visionpipe
   // validate` warns (kind `deprecated`) at its line; writing both names is an error.
   ParamBuilder& deprecated_alias(std::string old_name) {

@@ -3,6 +3,7 @@
 
 #include "visionpipe/codec.hpp"
 #include "visionpipe/error.hpp"
+#include "visionpipe/frames.hpp"
 #include "visionpipe/io.hpp"
 #include "visionpipe/packet.hpp"
 #include "visionpipe/params.hpp"

@@ -5,7 +5,7 @@
 //
 // The pipeline runs as written (parsed, validated, run by the executor) except its `scene` node:
 // the scene's two frames are rendered ONCE and a host stage replays them (image, boxes, positions
-// as sim.scene's arrays) for VISIONPIPE_PAIRS_BENCH_FRAMES frames (default 40), so ray casting is
+// as sim.scene's arrays, positions_body) for VISIONPIPE_PAIRS_BENCH_FRAMES frames (default 40), so ray casting is
 // not timed. The pairs are independent, so two threads can run two pairs' SGBM at once (and
 // OpenCV gets as many threads as the executor: --threads caps both).
 // Counters: frames_per_s (wall), frame_ms, cpu_ms (process CPU per frame), mean_error_mm (pair0).
@@ -50,6 +50,7 @@ struct RenderedFrame {
   std::vector<std::shared_ptr<const Image>> images;
   std::vector<std::shared_ptr<const Detections>> boxes;
   std::vector<std::shared_ptr<const Points3D>> positions;
+  std::shared_ptr<const Points3D> positions_body;
 };
 std::vector<RenderedFrame> g_rendered;
 double g_fps = 10;
@@ -60,6 +61,7 @@ class Replay final : public visionpipe::Stage {
   static constexpr visionpipe::OutputPort<Image> kImage{"image", "camera k's image", true};
   static constexpr visionpipe::OutputPort<Detections> kBoxes{"boxes", "camera k's target boxes", true};
   static constexpr visionpipe::OutputPort<Points3D> kPositions{"positions", "targets in camera k's frame", true};
+  static constexpr visionpipe::OutputPort<Points3D> kPositionsBody{"positions_body", "targets in the body frame"};
   void open(const visionpipe::OpenContext& ctx) override {
     const size_t cameras = g_rendered.front().images.size();
     ctx.set_output_size(kImage.name, cameras);
@@ -79,6 +81,7 @@ class Replay final : public visionpipe::Stage {
       ctx.emit_at(kBoxes.name, c, visionpipe::Packet::share(f.boxes[c]));
       ctx.emit_at(kPositions.name, c, visionpipe::Packet::share(f.positions[c]));
     }
+    ctx.emit(kPositionsBody.name, visionpipe::Packet::share(f.positions_body));
   }
 
  private:
@@ -93,7 +96,7 @@ core::Registry& registry() {
     info.name = "bench.replay";
     info.summary = "replays pre-rendered panoramic frames";
     info.contract =
-        visionpipe::Contract{}.output(Replay::kImage).output(Replay::kBoxes).output(Replay::kPositions).timed_source();
+        visionpipe::Contract{}.output(Replay::kImage).output(Replay::kBoxes).output(Replay::kPositions).output(Replay::kPositionsBody).timed_source();
     info.create = [](const visionpipe::ParamValues&) { return std::make_unique<Replay>(); };
     reg->add_stage(std::move(info));
     for (const auto& e : reg->errors()) std::cerr << "plugin load error: " << e.message << "\n";
@@ -130,6 +133,13 @@ void render_once(const std::string& scene_file) {
       out.boxes.push_back(std::move(boxes));
       out.positions.push_back(std::move(positions));
     }
+    auto body = std::make_shared<Points3D>();
+    body->frame = "body";
+    for (const ObjectTruth& o : f.truth.objects) {
+      body->points.push_back(o.position_body);
+      body->ids.push_back(o.id);
+    }
+    out.positions_body = std::move(body);
     g_rendered.push_back(std::move(out));
   }
 }

@@ -8,5 +8,5 @@ nodes:
     for_each:
       rig: rig_640x480.yaml
       each:
-        params: {calibration: $calibration, target: $pair}
-        inputs: {left: scene.image.$left, right: scene.image.$right, boxes: scene.boxes.$left, truth: scene.positions.$left}
+        params: {calibration: $calibration, target: $pair, frame: $left_name}
+        inputs: {left: scene.image.$left, right: scene.image.$right, boxes: scene.boxes.$left}

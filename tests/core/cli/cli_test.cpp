@@ -614,7 +614,9 @@ TEST_F(CliTest, DescribeAllMarkdownHasEveryStageSortedAndNoMachinePaths) {
           cell += (k ? ", " : " (formerly ") + param.deprecated_aliases[k] + (k + 1 == param.deprecated_aliases.size() ? ")" : "");
         EXPECT_THAT(md, HasSubstr("| `" + cell + "` |")) << name;
       }
-      for (const auto& port : info.contract.inputs) EXPECT_THAT(md, HasSubstr("| `" + port.name + "` |")) << name;
+      // An array input is printed `name[]` (geometry.transform's transforms).
+      for (const auto& port : info.contract.inputs)
+        EXPECT_THAT(md, HasSubstr("| `" + port.name + (port.array ? "[]" : "") + "` |")) << name;
     }
   }
   for (const auto& t : registry().packet_types()) EXPECT_THAT(md, HasSubstr("| `" + t.name + "` |"));
@@ -736,7 +738,7 @@ TEST_F(CliTest, SchemaDescribesEveryStageAndItsParameters) {
   const json schema = json::parse(r.out);
   EXPECT_EQ(schema.at("$schema"), "http://json-schema.org/draft-07/schema#");
   EXPECT_EQ(schema.at("additionalProperties"), false);
-  for (const char* key : {"name", "description", "extends", "remove", "nodes"})
+  for (const char* key : {"name", "description", "extends", "remove", "frames", "nodes"})
     EXPECT_TRUE(schema.at("properties").contains(key)) << key;
 
   const json& node = schema.at("definitions").at("node");

@@ -7,5 +7,5 @@ nodes:
     for_each:
       rig: ../../../share/rigs/panoramic.yaml
       each:
-        params: {calibration: $calibration, target: $pair}
-        inputs: {left: scene.image.$left, right: scene.image.$right, boxes: scene.boxes.$left, truth: scene.positions.$left}
+        params: {calibration: $calibration, target: $pair, frame: $left_name}
+        inputs: {left: scene.image.$left, right: scene.image.$right, boxes: scene.boxes.$left}
