@@ -1107,7 +1107,10 @@ void Loader::apply_overrides(PipelineDoc& doc, const std::vector<std::string>& o
     setting.loc = at(eq + 1);
     setting.key_loc = at(dot + 1);
     setting.base_dir = cwd;
-    node->params[key] = std::move(setting);
+    // Replaced, not assigned: assigning a YAML::Node writes through to the node it refers to, which
+    // every instance of a subgraph shares (--set pair0/match.x would set it in pair1 too).
+    node->params.erase(key);
+    node->params.emplace(key, std::move(setting));
   }
 }
 

@@ -80,6 +80,15 @@ TEST_F(SubgraphTest, InstancesAreExpandedWiredAndRun) {
   ASSERT_TRUE(overridden.ok()) << messages(overridden.diagnostics);
 }
 
+// The instances share the subgraph file's YAML: --set on one instance's node leaves the others'.
+TEST_F(SubgraphTest, SetOnOneInstanceLeavesTheOthers) {
+  const auto parsed = core::load_pipeline(data_dir() / "subgraph/two_literal.yaml", {"pair0/scale.factor=5"});
+  ASSERT_FALSE(core::has_errors(parsed.diagnostics)) << messages(parsed.diagnostics);
+  ASSERT_EQ(ids_of(parsed.doc), (std::vector<std::string>{"x", "pair0/scale", "pair1/scale"}));
+  EXPECT_EQ(parsed.doc.nodes[1].params.at("factor").value.as<double>(), 5);
+  EXPECT_EQ(parsed.doc.nodes[2].params.at("factor").value.as<double>(), 3);
+}
+
 TEST_F(SubgraphTest, WhatTheInstanceGetsWrongIsNamedWhereItIsWritten) {
   const auto parsed = core::load_pipeline(data_dir() / "subgraph/mistakes.yaml");
   const std::string all = messages(parsed.diagnostics);
