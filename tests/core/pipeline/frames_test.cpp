@@ -75,7 +75,7 @@ TEST_F(FramesBlockTest, ARigFileGivesEachCamerasFrame) {
   EXPECT_THAT(all, HasSubstr("rig_stick.yaml:6:7: error: key 'rig': camera 'on_a_stick' of rig file"));
   EXPECT_THAT(all, HasSubstr("is not a fixed {position, roll_deg, pitch_deg, yaw_deg} pose on the body"));
   const auto missing = validate_text(std::string("frames:\n  - {rig: absent.yaml}\n") + kNodes);
-  EXPECT_THAT(core::format_diagnostics(missing.diagnostics), HasSubstr("inline.yaml:2:12: error: key 'rig': frames entry: cannot read rig file"));
+  EXPECT_THAT(core::format_diagnostics(missing.diagnostics), HasSubstr("inline.yaml:2:11: error: key 'rig': frames entry: cannot read rig file"));
 }
 
 TEST_F(FramesBlockTest, ADerivedFileReplacesTheBaseEntryOfTheSameChild) {

@@ -133,7 +133,7 @@ TEST(PanoramicLandUnderwaterPipeline, TheShippedPipelineValidatesEveryProfile) {
   const fs::path pipeline = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "panoramic" / "land_underwater.yaml";
   const ProcessResult r = run_process(VISIONPIPE_CLI, {"validate", pipeline.string()}, std::chrono::seconds(60));
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("ok, 18 nodes"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ok, 22 nodes"), std::string::npos) << r.out;  // pairs.yaml's 21 and the pressure
   // A derived file adds a non-reconfigurable setting to the underwater profile (profiles merge).
   ScratchDir dir;
   write_text(dir / "bad.yaml", "extends: " + pipeline.string() +
