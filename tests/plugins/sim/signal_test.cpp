@@ -74,7 +74,9 @@ TEST(SimSignal, BadParametersAreNamed) {
            {"{count: 0}", "count"}, {"{noise_sigma: -1}", "noise_sigma"}, {"{ramp_frames: 1.5}", "ramp_frames"},
            {"{change_frme: 3}", "change_frame"}}) {
     SCOPED_TRACE(params);
-    const std::string message = error_of([&] { make_stage("stage: sim.signal\nparams: " + params + "\n", dir.path()); });
+    // An init-capture: clang 14 (the sanitizer build) does not capture structured bindings.
+    const std::string message =
+        error_of([&, yaml = params] { make_stage("stage: sim.signal\nparams: " + yaml + "\n", dir.path()); });
     EXPECT_NE(message.find(key), std::string::npos) << message;
     EXPECT_NE(message.find("harness YAML:2:"), std::string::npos) << message;
   }
