@@ -13,7 +13,6 @@
 //
 // Run: <build>/bin/visionpipe_panoramic_pairs_bench
 #include <benchmark/benchmark.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -33,6 +32,7 @@
 #include <visionpipe/core/validate.hpp>
 #include <visionpipe/visionpipe.hpp>
 
+#include "pipeline_bench_support.hpp"
 #include "scene.hpp"
 #include "simulator.hpp"
 
@@ -144,50 +144,26 @@ void render_once(const std::string& scene_file) {
   }
 }
 
-double cpu_seconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec + 1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
-
 std::map<int, double> g_frames_per_s;
 
 void BM_PanoramicPairs(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   const fs::path file = fs::path(VISIONPIPE_SOURCE_DIR) / "tests" / "bench" / "panoramic_pairs" / "pipeline.yaml";
   const fs::path out = fs::temp_directory_path() / ("vp-pairs-bench-" + std::to_string(::getpid()));
-  core::ValidateOptions validate_options;
-  validate_options.output_dir = out;
-  core::ValidationResult validated = core::validate_pipeline(core::load_pipeline(file), registry(), validate_options);
-  if (!validated.ok()) {
-    std::string message = file.string() + " does not validate:";
-    for (const auto& d : validated.diagnostics) message += " " + d.message + ";";
-    state.SkipWithError(message.c_str());
-    return;
-  }
-  core::ValidatedPipeline pipeline = validated.pipeline;
-  bool replaced = false;
-  for (auto& node : pipeline.nodes) {
-    if (node.id != "scene") continue;
-    render_once(std::get<std::string>(node.params.at("scene")));
-    node.stage = registry().find_stage("bench.replay");
-    node.params = {};
-    replaced = true;
-  }
-  if (!replaced) {
-    state.SkipWithError("the pipeline has no node 'scene' to replace");
-    return;
-  }
+  const std::optional<core::ValidatedPipeline> replayed = visionpipe::bench::pipeline_with_replayed_scene(
+      state, file, out, registry(), "bench.replay", [](const core::ResolvedNode& node) { render_once(std::get<std::string>(node.params.at("scene"))); });
+  if (!replayed) return;
+  const core::ValidatedPipeline& pipeline = *replayed;
   core::RunOptions options;
   options.output_dir = out;
   options.threads = threads;
   double frames = 0, wall_s = 0, cpu_s = 0, error_mm = -1;
   for (auto _ : state) {
-    const double cpu0 = cpu_seconds();
+    const double cpu0 = visionpipe::bench::cpu_seconds();
     const auto t0 = Clock::now();
     const core::RunResult run = core::run_pipeline(pipeline, registry(), options);
     wall_s += std::chrono::duration<double>(Clock::now() - t0).count();
-    cpu_s += cpu_seconds() - cpu0;
+    cpu_s += visionpipe::bench::cpu_seconds() - cpu0;
     if (!run.ok) {
       state.SkipWithError(run.failure->str().c_str());
       return;

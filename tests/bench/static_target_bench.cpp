@@ -20,7 +20,6 @@
 // Run: <build>/bin/visionpipe_static_target_bench [--benchmark_filter=pixel]
 //      VISIONPIPE_STATIC_TARGET_FRAMES=n limits the frames (default: all 10 positions).
 #include <benchmark/benchmark.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -30,6 +29,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,6 +39,7 @@
 #include <visionpipe/core/validate.hpp>
 #include <visionpipe/visionpipe.hpp>
 
+#include "pipeline_bench_support.hpp"
 #include "scene.hpp"
 #include "simulator.hpp"
 
@@ -127,12 +128,6 @@ void render_once(const core::ResolvedNode& scene_node) {
   }
 }
 
-double cpu_seconds() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec + 1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
-}
-
 struct MethodResult {
   double frame_ms = 0, stages_ms = 0, cpu_ms = 0;
   std::vector<core::StageTiming> timing;     // the executor's per-node timing
@@ -146,39 +141,21 @@ void BM_StaticTarget(benchmark::State& state) {
   state.SetLabel(method);
   const fs::path file = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "static-target" / (method + ".yaml");
   const fs::path out = fs::temp_directory_path() / ("vp-static-target-bench-" + std::to_string(::getpid()));
-  core::ValidateOptions validate_options;
-  validate_options.output_dir = out;
-  core::ValidationResult validated = core::validate_pipeline(core::load_pipeline(file), registry(), validate_options);
-  if (!validated.ok()) {
-    std::string message = file.string() + " does not validate:";
-    for (const auto& d : validated.diagnostics) message += " " + d.message + ";";
-    state.SkipWithError(message.c_str());
-    return;
-  }
-  core::ValidatedPipeline pipeline = validated.pipeline;
-  bool replaced = false;
-  for (auto& node : pipeline.nodes) {
-    if (node.id != "scene") continue;
-    render_once(node);
-    node.stage = registry().find_stage("bench.replay");
-    node.params = {};
-    replaced = true;
-  }
-  if (!replaced) {
-    state.SkipWithError("the pipeline has no node 'scene' to replace");
-    return;
-  }
+  const std::optional<core::ValidatedPipeline> replayed = visionpipe::bench::pipeline_with_replayed_scene(
+      state, file, out, registry(), "bench.replay", [](const core::ResolvedNode& node) { render_once(node); });
+  if (!replayed) return;
+  const core::ValidatedPipeline& pipeline = *replayed;
   core::RunOptions options;
   options.output_dir = out;
   options.max_frames_in_flight = 1;  // latency of one localisation, not throughput
   MethodResult result;
   double frames = 0, wall_s = 0, cpu_s = 0, stages = 0;
   for (auto _ : state) {
-    const double cpu0 = cpu_seconds();
+    const double cpu0 = visionpipe::bench::cpu_seconds();
     const auto t0 = Clock::now();
     const core::RunResult run = core::run_pipeline(pipeline, registry(), options);
     wall_s += std::chrono::duration<double>(Clock::now() - t0).count();
-    cpu_s += cpu_seconds() - cpu0;
+    cpu_s += visionpipe::bench::cpu_seconds() - cpu0;
     if (!run.ok) {
       state.SkipWithError(run.failure->str().c_str());
       return;
