@@ -71,14 +71,21 @@ class Replay final : public visionpipe::Stage {
     ctx.set_output_size(kImage.name, 2);
     ctx.set_output_size(kTruth.name, 1);
   }
+  // A timed source, as sim.scene is (the pipeline is timed): frame k at k / fps.
+  std::optional<std::int64_t> next_timestamp_ns() override {
+    if (next_ >= g_frames.left.size()) return std::nullopt;
+    return static_cast<std::int64_t>(static_cast<double>(next_) * 1e9 / g_frames.fps);
+  }
   void process(ProcessContext& ctx) override {
-    const std::uint64_t k = ctx.frame_index();
-    if (k >= g_frames.left.size()) return ctx.end_of_stream();
-    ctx.set_timestamp_ns(static_cast<std::int64_t>(k * 1e9 / g_frames.fps));
+    if (next_ >= g_frames.left.size()) return ctx.end_of_stream();
+    const size_t k = next_++;
     ctx.emit_at(kImage.name, 0, visionpipe::Packet::share(g_frames.left[k]));
     ctx.emit_at(kImage.name, 1, visionpipe::Packet::share(g_frames.right[k]));
     ctx.emit_at(kTruth.name, 0, visionpipe::Packet::share(g_frames.truth[k]));
   }
+
+ private:
+  size_t next_ = 0;
 };
 
 core::Registry& registry() {
@@ -88,7 +95,7 @@ core::Registry& registry() {
     visionpipe::StageInfo info;
     info.name = "bench.replay";
     info.summary = "replays pre-rendered static-target frames";
-    info.contract = visionpipe::Contract{}.output(Replay::kImage).output(Replay::kTruth);
+    info.contract = visionpipe::Contract{}.output(Replay::kImage).output(Replay::kTruth).timed_source();
     info.create = [](const visionpipe::ParamValues&) { return std::make_unique<Replay>(); };
     reg->add_stage(std::move(info));
     for (const auto& e : reg->errors()) std::cerr << "plugin load error: " << e.message << "\n";
