@@ -1,26 +1,20 @@
 // `visionpipe compare`: the report's charts, drawn by gnuplot as SVG.
 //
-// One gnuplot script (data as inline datablocks) writes every chart into the scratch folder; the
-// SVGs are read back and the folder removed. Each pipeline keeps its colour in every chart.
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
+// One gnuplot script (gnuplot_script.hpp) writes every chart into the scratch folder; the SVGs
+// are read back and the folder removed. Each pipeline keeps its colour in every chart.
 #include <unistd.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <set>
 #include <sstream>
 #include <tuple>
 #include <system_error>
 
 #include "compare.hpp"
+#include "gnuplot_script.hpp"
 #include "visionpipe/error.hpp"
-#include "visionpipe/io.hpp"
-
-extern char** environ;
 
 namespace visionpipe::cli::compare {
 
@@ -40,21 +34,7 @@ std::optional<fs::path> find_gnuplot() {
 
 namespace {
 
-// Tableau 10: distinct on screen and in print; pipeline k gets kPalette[k % 10].
-constexpr const char* kPalette[] = {"#4e79a7", "#f28e2b", "#e15759", "#76b7b2", "#59a14f",
-                                    "#edc948", "#b07aa1", "#ff9da7", "#9c755f", "#bab0ac"};
 constexpr std::size_t kMaxBarsPerChart = 12;  // metrics per error chart; more go to the next chart
-
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += (c == '\n' ? ' ' : c);
-  }
-  return out + "\"";
-}
-
-std::string number(double v) { return std::isfinite(v) ? format_number(v) : "NaN"; }
 
 std::string metric_part(const std::string& flat_name) {
   const auto dot = flat_name.find('.');
@@ -78,124 +58,6 @@ std::string chart_title(const std::string& node, const std::string& what, const 
   return title;
 }
 
-class ScriptBuilder {
- public:
-  explicit ScriptBuilder(fs::path dir) : dir_(std::move(dir)) {}
-
-  // A clustered bar chart: one cluster per row label, one bar per series (pipeline).
-  void bars(const std::string& title, const std::string& ylabel, const std::vector<std::string>& rows,
-            const std::vector<std::pair<std::string, std::string>>& series,  // name, colour
-            const std::vector<std::vector<double>>& values,                  // [row][series]
-            bool rotate_labels) {
-    // gnuplot refuses a plot with no valid point (e.g. every run stopped before its first frame):
-    // such a chart would say nothing anyway.
-    bool any_value = false;
-    for (const auto& row : values)
-      for (double v : row) any_value = any_value || std::isfinite(v);
-    if (!any_value) return;
-    const std::string block = "$bars" + std::to_string(charts_.size());
-    script_ << block << " << EOD\n";
-    for (size_t r = 0; r < rows.size(); ++r) {
-      script_ << quoted(rows[r]);
-      for (double v : values[r]) script_ << " " << number(v);
-      script_ << "\n";
-    }
-    script_ << "EOD\n";
-    begin_chart(title);
-    script_ << "set style data histograms\nset style histogram clustered gap 1\n"
-            << "set style fill solid 1.0 border rgb \"#333333\"\nset boxwidth 0.9\n"
-            << "set yrange [0:*]\nset ylabel " << quoted(ylabel) << "\nunset xlabel\n"
-            << (rotate_labels ? "set xtics rotate by -25 nomirror\n" : "set xtics norotate nomirror\n")
-            << "plot ";
-    for (size_t s = 0; s < series.size(); ++s)
-      script_ << (s ? ", '' " : block + " ") << "using " << s + 2 << (s ? "" : ":xtic(1)") << " title "
-              << quoted(series[s].first) << " lc rgb " << quoted(series[s].second);
-    script_ << "\n";
-    end_chart();
-  }
-
-  // Lines: one (x, y) series each.
-  void lines(const std::string& title, const std::string& xlabel, const std::string& ylabel,
-             const std::vector<std::string>& names, const std::vector<std::string>& colours,
-             const std::vector<std::vector<std::pair<double, double>>>& points) {
-    std::vector<std::string> blocks;
-    for (size_t s = 0; s < points.size(); ++s) {
-      blocks.push_back("$line" + std::to_string(charts_.size()) + "_" + std::to_string(s));
-      script_ << blocks.back() << " << EOD\n";
-      for (const auto& [x, y] : points[s]) script_ << number(x) << " " << number(y) << "\n";
-      script_ << "EOD\n";
-    }
-    begin_chart(title);
-    // Frame indices are integers: one tic per frame while that stays readable.
-    double max_x = 0;
-    for (const auto& series_points : points)
-      for (const auto& point : series_points) max_x = std::max(max_x, point.first);
-    script_ << "set style data linespoints\nset yrange [0:*]\nset xtics norotate nomirror "
-            << (max_x <= 20 ? "1" : "autofreq") << "\nset format x \"%g\"\n"
-            << "set xlabel " << quoted(xlabel) << "\nset ylabel " << quoted(ylabel) << "\nplot ";
-    for (size_t s = 0; s < points.size(); ++s)
-      script_ << (s ? ", " : "") << blocks[s] << " using 1:2 title " << quoted(names[s])
-              << " lw 2 pt 7 ps 0.6 lc rgb " << quoted(colours[s]);
-    script_ << "\n";
-    end_chart();
-  }
-
-  bool empty() const { return charts_.empty(); }
-
-  std::vector<Chart> run(const fs::path& gnuplot) {
-    const fs::path script_file = dir_ / "charts.gp";
-    const fs::path log_file = dir_ / "gnuplot.log";
-    write_file_atomically(script_file, script_.str());
-
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-    std::string program = gnuplot.string(), script_arg = script_file.string();
-    char* argv[] = {program.data(), script_arg.data(), nullptr};
-    pid_t pid = 0;
-    const int spawn_error = ::posix_spawn(&pid, program.c_str(), &actions, nullptr, argv, environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (spawn_error != 0)
-      VP_THROW("cannot start gnuplot '" << program << "': " << std::generic_category().message(spawn_error));
-    int status = 0;
-    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-      std::ifstream log(log_file);
-      std::ostringstream text;
-      text << log.rdbuf();
-      VP_THROW("gnuplot failed drawing the report's charts (script " << script_file.string()
-                                                                     << "): " << text.str());
-    }
-    for (Chart& chart : charts_) {
-      const fs::path svg_file = dir_ / chart.svg;  // the file name until read
-      std::ifstream in(svg_file, std::ios::binary);
-      if (!in) VP_THROW("gnuplot wrote no '" << svg_file.string() << "'");
-      std::ostringstream svg;
-      svg << in.rdbuf();
-      chart.svg = svg.str();
-    }
-    return std::move(charts_);
-  }
-
- private:
-  void begin_chart(const std::string& title) {
-    const std::string file = "chart" + std::to_string(charts_.size()) + ".svg";
-    charts_.push_back({title, file});
-    script_ << "reset\n"  // each chart from the same defaults (datablocks stay)
-            << "set terminal svg size 900,400 dynamic noenhanced font \"sans,12\" background rgb \"white\"\n"
-            << "set datafile missing \"NaN\"\nset key outside right top noenhanced\nset grid ytics\n"
-            << "set output " << quoted((dir_ / file).string()) << "\n";
-  }
-  void end_chart() { script_ << "unset output\n"; }
-
-  fs::path dir_;
-  std::ostringstream script_;
-  std::vector<Chart> charts_;
-};
-
 }  // namespace
 
 std::vector<Chart> render_charts(const CompareReport& report, const HtmlOptions& options) {
@@ -204,11 +66,11 @@ std::vector<Chart> render_charts(const CompareReport& report, const HtmlOptions&
   for (size_t k = 0; k < report.runs.size(); ++k) {
     if (!report.runs[k].ran()) continue;
     ran.push_back(&report.runs[k]);
-    series.emplace_back(report.runs[k].name, kPalette[k % std::size(kPalette)]);
+    series.emplace_back(report.runs[k].name, palette_colour(k));
   }
   if (ran.empty()) return {};
 
-  ScriptBuilder script(options.scratch_dir);
+  GnuplotScript script(options.scratch_dir);
 
   // Time per frame: compute (sum of the stages) and latency, median and p95.
   {
