@@ -14,16 +14,39 @@
 #include <ctime>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "visionpipe/core/executor.hpp"
 #include "visionpipe/core/metrics.hpp"
+#include "visionpipe/core/pipeline.hpp"
 #include "visionpipe/io.hpp"
 
 namespace visionpipe::cli::compare {
 
 namespace fs = std::filesystem;
+
+// A folder name from the pipeline's name: letters, digits, '.', '_' and '-' kept, the rest '_'.
+std::string folder_name(const std::string& name) {
+  std::string out;
+  for (char c : name) {
+    const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                      c == '.' || c == '_' || c == '-';
+    out += keep ? c : '_';
+  }
+  if (out.empty() || out == "." || out == "..") out = "pipeline";
+  return out;
+}
+
+// The pipeline's `name`, else its file's stem; made unique with -2, -3, ...
+std::string unique_run_name(const fs::path& file, std::set<std::string>& taken) {
+  const core::ParseResult parsed = core::load_pipeline(file);
+  std::string base = folder_name(parsed.doc.name.empty() ? file.stem().string() : parsed.doc.name);
+  std::string name = base;
+  for (int k = 2; !taken.insert(name).second; ++k) name = base + "-" + std::to_string(k);
+  return name;
+}
 
 std::string utc_now() {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());

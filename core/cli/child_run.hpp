@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <set>
+#include <string>
 
 #include "cli.hpp"
 #include "compare.hpp"
@@ -51,6 +53,12 @@ void interrupt_child_run(ChildRun& child);
 void run_in_child(const GlobalOptions& global, const RunLimits& limits, const core::Registry& registry,
                   const core::ValidatedPipeline& pipeline, const StopOnSignal& stop_on_signal,
                   const std::filesystem::path& result_file, ComparedRun& run);
+
+// A folder name from a pipeline's name: letters, digits, '.', '_' and '-' kept, the rest '_'.
+std::string folder_name(const std::string& name);
+// The pipeline's `name`, else its file's stem, as a folder name; made unique among `taken` with
+// -2, -3, ... (and added to it).
+std::string unique_run_name(const std::filesystem::path& file, std::set<std::string>& taken);
 
 // "2026-12-12 23:01:02 UTC"
 std::string utc_now();

@@ -12,6 +12,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -70,6 +71,24 @@ struct CompareCommand {
   bool check_input_files = true;
 };
 
+// `visionpipe sweep`: see sweep.cpp.
+struct SweepCommand {
+  std::vector<std::filesystem::path> pipelines;
+  std::vector<std::pair<bool, std::string>> axes;  // in command-line order: {true: --over, false: --with}, "NODE.KEY=SPEC"
+  std::vector<std::string> overrides;              // --set, applied to every run before the swept values
+  std::optional<std::uint64_t> frames;
+  int threads = 0;
+  std::size_t max_in_flight = 0;
+  std::size_t jobs = 1;
+  std::size_t repeat = 1;
+  std::int64_t seed = 1;
+  std::optional<std::size_t> samples;   // random points instead of the grid
+  std::vector<std::string> plots;       // NODE.METRIC charted; default: every metric with a goal
+  std::vector<std::string> references;  // NODE.METRIC=VALUE[:LABEL] lines on its charts
+  std::filesystem::path report_dir;
+  bool check_input_files = true;
+};
+
 struct PluginsCommand {
   Format format = Format::kText;
 };
@@ -94,6 +113,7 @@ struct SchemaCommand {
 int cmd_validate(const GlobalOptions& global, const ValidateCommand& cmd);
 int cmd_run(const GlobalOptions& global, const RunCommand& cmd);
 int cmd_compare(const GlobalOptions& global, const CompareCommand& cmd);
+int cmd_sweep(const GlobalOptions& global, const SweepCommand& cmd);
 int cmd_plugins(const GlobalOptions& global, const PluginsCommand& cmd);
 int cmd_describe(const GlobalOptions& global, const DescribeCommand& cmd);
 int cmd_graph(const GlobalOptions& global, const GraphCommand& cmd);

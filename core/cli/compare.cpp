@@ -34,27 +34,6 @@ using compare::RunStatus;
 
 namespace {
 
-// A folder name from the pipeline's name: letters, digits, '.', '_' and '-' kept, the rest '_'.
-std::string folder_name(const std::string& name) {
-  std::string out;
-  for (char c : name) {
-    const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                      c == '.' || c == '_' || c == '-';
-    out += keep ? c : '_';
-  }
-  if (out.empty() || out == "." || out == "..") out = "pipeline";
-  return out;
-}
-
-// The pipeline's `name`, else its file's stem; made unique with -2, -3, ...
-std::string unique_run_name(const fs::path& file, std::set<std::string>& taken) {
-  const core::ParseResult parsed = core::load_pipeline(file);
-  std::string base = folder_name(parsed.doc.name.empty() ? file.stem().string() : parsed.doc.name);
-  std::string name = base;
-  for (int k = 2; !taken.insert(name).second; ++k) name = base + "-" + std::to_string(k);
-  return name;
-}
-
 // "id: stage {params}" of one source node, output paths left out (each run has its own folder).
 std::string source_signature(const core::ResolvedNode& node, bool with_id) {
   nlohmann::json params = nlohmann::json::object();
@@ -144,7 +123,7 @@ int cmd_compare(const GlobalOptions& global, const CompareCommand& cmd) {
   for (const fs::path& file : cmd.pipelines) {
     ComparedRun run;
     run.file = file;
-    run.name = unique_run_name(file, taken);
+    run.name = compare::unique_run_name(file, taken);
     run.run_dir = runs_root / run.name;
     // Relative output paths of each pipeline resolve against its own run folder.
     validations.push_back(validate_file(*registry, file, cmd.overrides, run.run_dir, cmd.check_input_files));

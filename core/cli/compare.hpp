@@ -129,6 +129,12 @@ std::vector<Chart> render_charts(const CompareReport& report, const HtmlOptions&
 // The whole self-contained page (images and charts as data: URIs). Throws when a chart fails.
 std::string build_html_report(const CompareReport& report, const HtmlOptions& options);
 
+// What the pages of `compare` and `sweep` share: HTML text escaping, base64 (for data: URIs), the
+// style sheet.
+std::string html_escape(const std::string& s);
+std::string base64(const std::string& bytes);
+extern const char* const kReportStyle;
+
 // The gnuplot executable found on PATH, or nullopt.
 std::optional<std::filesystem::path> find_gnuplot();
 

@@ -166,6 +166,70 @@ int main(int argc, char** argv) {
       ->type_name("N")
       ->check(count_at_least(1));
 
+  cli::SweepCommand sweep;
+  CLI::App* sweep_app = app.add_subcommand(
+      "sweep",
+      "run pipelines over a grid (or random samples) of parameter values and report how their metrics "
+      "change (sweep.csv, sweep.json, summary.csv, index.html)");
+  sweep_app->footer(
+      "SPEC is a:b:step (b included) or v1,v2,... (YAML values). Each --over is an axis of the grid; a "
+      "--with right after it varies together with it (as many values). Repeat r sets every int "
+      "parameter named 'seed' to S + r. Runs go to DIR/runs/<pipeline>/p<point>-r<repeat>/, --jobs of "
+      "them at once, each in a process of its own; a failing point is reported and the others go on; "
+      "Ctrl-C keeps what finished. The charts need gnuplot.");
+  sweep_app->add_option("pipelines", sweep.pipelines, "pipeline YAML files (one line per pipeline)")
+      ->required()
+      ->expected(1, -1);
+  sweep_app
+      ->add_option_function<std::string>(
+          "--over", [&sweep](const std::string& v) { sweep.axes.emplace_back(true, v); },
+          "an axis: NODE.KEY=a:b:step or NODE.KEY=v1,v2,... (repeatable: the grid is every combination)")
+      ->type_name("NODE.KEY=SPEC")
+      ->trigger_on_parse()
+      ->allow_extra_args(false);
+  sweep_app
+      ->add_option_function<std::string>(
+          "--with", [&sweep](const std::string& v) { sweep.axes.emplace_back(false, v); },
+          "a parameter that varies together with the --over before it (as many values)")
+      ->type_name("NODE.KEY=SPEC")
+      ->trigger_on_parse()
+      ->allow_extra_args(false);
+  add_overrides_option(sweep_app, sweep.overrides);
+  sweep_app->add_option("--samples", sweep.samples, "N random points instead of the grid")
+      ->type_name("N")
+      ->check(count_at_least(1));
+  sweep_app->add_option("--repeat", sweep.repeat, "runs per point, seed S + r for repeat r (default 1)")
+      ->type_name("N")
+      ->check(count_at_least(1));
+  sweep_app->add_option("--seed", sweep.seed, "S: the first repeat's seed, and the samples' (default 1)")
+      ->type_name("S")
+      ->check(count_at_least(0));
+  sweep_app->add_option("--jobs", sweep.jobs, "runs at once, each a process (default 1)")
+      ->type_name("N")
+      ->check(count_at_least(1));
+  sweep_app->add_option("--plot", sweep.plots,
+                        "chart NODE.METRIC (repeatable; default: every metric that declares which way is better)")
+      ->type_name("NODE.METRIC")
+      ->allow_extra_args(false);
+  sweep_app->add_option("--reference", sweep.references,
+                        "a horizontal line on NODE.METRIC's charts, e.g. evaluate.mean_error_mm=3.62:paper")
+      ->type_name("NODE.METRIC=VALUE[:LABEL]")
+      ->allow_extra_args(false);
+  sweep_app->add_option("--frames", sweep.frames, "stop every run after N frames (default: until its sources end)")
+      ->type_name("N")
+      ->check(count_at_least(1));
+  sweep_app->add_option("--threads", sweep.threads, "worker threads per run (default 0: all cores)")
+      ->type_name("N")
+      ->check(count_at_least(0));
+  sweep_app->add_option("--max-in-flight", sweep.max_in_flight,
+                        "frames in the graph at once (default 0: twice the threads)")
+      ->type_name("N")
+      ->check(count_at_least(0));
+  add_file_checks_flag(sweep_app, sweep.check_input_files);
+  sweep_app->add_option("--report", sweep.report_dir, "folder for the tables, the page and the runs' outputs")
+      ->type_name("DIR")
+      ->required();
+
   cli::PluginsCommand plugins;
   CLI::App* plugins_app = app.add_subcommand("plugins", "list plugin files, their stages and load errors");
   add_format_option(plugins_app, plugins.format);
@@ -213,7 +277,7 @@ int main(int argc, char** argv) {
     if (dynamic_cast<const CLI::RequiredError*>(&e) && !unparsed.empty() && !unparsed.front().empty() &&
         unparsed.front()[0] != '-') {
       std::cerr << "unknown command '" << unparsed.front()
-                << "' (commands: validate, run, compare, plugins, describe, graph, schema)\n"
+                << "' (commands: validate, run, compare, sweep, plugins, describe, graph, schema)\n"
                    "Run with --help for more information.\n";
       return cli::kExitUsage;
     }
@@ -235,6 +299,7 @@ int main(int argc, char** argv) {
     if (validate_app->parsed()) return cli::cmd_validate(global, validate);
     if (run_app->parsed()) return cli::cmd_run(global, run);
     if (compare_app->parsed()) return cli::cmd_compare(global, compare);
+    if (sweep_app->parsed()) return cli::cmd_sweep(global, sweep);
     if (plugins_app->parsed()) return cli::cmd_plugins(global, plugins);
     if (describe_app->parsed()) return cli::cmd_describe(global, describe);
     if (graph_app->parsed()) return cli::cmd_graph(global, graph);

@@ -21,9 +21,7 @@ namespace visionpipe::cli::compare {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-std::string escape(const std::string& s) {
+std::string html_escape(const std::string& s) {
   std::string out;
   out.reserve(s.size());
   for (char c : s) {
@@ -62,6 +60,10 @@ std::string base64(const std::string& bytes) {
   }
   return out;
 }
+
+namespace {
+
+std::string escape(const std::string& s) { return html_escape(s); }
 
 std::string read_bytes(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -156,7 +158,9 @@ std::string img_tag(const fs::path& file, const std::string& alt) {
          escape(alt) + "\">";
 }
 
-constexpr const char* kStyle = R"(
+}  // namespace
+
+const char* const kReportStyle = R"(
 body { font-family: sans-serif; margin: 1.5em; color: #222; background: #fff; }
 h1 { font-size: 1.5em; margin-bottom: 0.2em; }
 h2 { font-size: 1.2em; margin-top: 1.6em; border-bottom: 1px solid #ccc; }
@@ -176,13 +180,11 @@ figcaption { font-size: 0.85em; color: #444; }
 .swatch { display: inline-block; width: 0.9em; height: 0.9em; vertical-align: middle; margin-right: 4px; }
 )";
 
-}  // namespace
-
 std::string build_html_report(const CompareReport& report, const HtmlOptions& options) {
   const std::vector<Chart> charts = render_charts(report, options);
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-    << "<title>visionpipe compare</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n";
+    << "<title>visionpipe compare</title>\n<style>" << kReportStyle << "</style>\n</head>\n<body>\n";
   h << "<h1>visionpipe compare</h1>\n<p class=\"note\">" << escape(report.created_utc) << "; "
     << report.runs.size() << " pipelines; frames: "
     << (report.frames_limit ? "at most " + std::to_string(*report.frames_limit) : std::string("every frame"));
