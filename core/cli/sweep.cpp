@@ -8,7 +8,8 @@
 // SPEC is `a:b:step` (a to b inclusive; whole numbers stay whole, for int parameters) or a list
 // `v1,v2,...` of YAML values (commas inside [] or {} belong to the value). Each --over is one axis
 // of the grid; a --with right after it varies together with it (the same number of values), for
-// parameters that must follow the swept one (a disparity range that follows the target's distance).
+// parameters that must follow the swept one (a disparity range that follows the target's distance);
+// an --over key without a dot is a label that sets nothing itself, only its --with keys do.
 // --samples N draws N random points instead of the grid: a range axis uniformly in [a, b], a list
 // axis (or an axis with --with) one of its values. --repeat N runs every point N times; repeat r sets
 // every int parameter named `seed` of every node to S + r (S from --seed, default 1) — the core
@@ -55,6 +56,10 @@ struct SweptKey {
   double low = 0, high = 0;         // the range's ends (for --samples)
   bool whole = false;               // a, b and step are whole numbers: values stay integers
 };
+
+// An --over key without a dot names the axis (its values are the charts' x) and sets no parameter:
+// its --with keys do (`--over distance_m=0.5,1 --with scene.offset_m=[-0.2,0,0],[0.3,0,0]`).
+bool is_label(const SweptKey& key) { return key.key.find('.') == std::string::npos; }
 
 // An axis of the grid: the --over key and the --with keys that follow it.
 struct Axis {
@@ -136,8 +141,10 @@ SweptKey parse_swept_key(const std::string& option, const std::string& text) {
   SweptKey key;
   key.key = trim(text.substr(0, eq));
   const auto dot = key.key.find('.');
-  if (dot == std::string::npos || dot == 0 || dot + 1 == key.key.size())
-    throw std::invalid_argument(where + ": the key must be NODE.KEY, e.g. match.num_disparities");
+  const bool label = dot == std::string::npos && option == "--over";
+  if (!label && (dot == std::string::npos || dot == 0 || dot + 1 == key.key.size()))
+    throw std::invalid_argument(where + ": the key must be NODE.KEY, e.g. match.num_disparities" +
+                                std::string(option == "--over" ? " (or a label without a dot, with --with keys)" : ""));
   const std::string spec = text.substr(eq + 1);
 
   // a:b:step, when the three parts are numbers.
@@ -192,8 +199,13 @@ std::vector<Axis> parse_axes(const std::vector<std::pair<bool, std::string>>& sp
                                   " values, but --over " + first.key + " has " + std::to_string(first.values.size()));
     axes.back().keys.push_back(std::move(key));
   }
-  for (Axis& axis : axes)
+  for (Axis& axis : axes) {
+    if (is_label(axis.keys.front()) && axis.keys.size() == 1)
+      throw std::invalid_argument("--over '" + axis.keys.front().key +
+                                  "=...': a label (no dot) sets nothing itself; give the parameters it stands "
+                                  "for with --with NODE.KEY=...");
     for (const std::string& v : axis.keys.front().values) axis.numeric = axis.numeric && as_number(v).has_value();
+  }
   return axes;
 }
 
@@ -662,7 +674,7 @@ int cmd_sweep(const GlobalOptions& global, const SweepCommand& cmd) {
         run.overrides = cmd.overrides;
         for (std::size_t a = 0; a < axes.size(); ++a)
           for (std::size_t k = 0; k < axes[a].keys.size(); ++k)
-            run.overrides.push_back(axes[a].keys[k].key + "=" + points[i].values[a][k]);
+            if (!is_label(axes[a].keys[k])) run.overrides.push_back(axes[a].keys[k].key + "=" + points[i].values[a][k]);
         if (!seeds[p].empty()) {
           run.seed = cmd.seed + static_cast<std::int64_t>(r);
           for (const std::string& key : seeds[p]) run.overrides.push_back(key + "=" + std::to_string(*run.seed));

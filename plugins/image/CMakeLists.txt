@@ -1,3 +1,3 @@
 visionpipe_add_plugin(image
-  SOURCES convert.cpp resize.cpp canny.cpp statistics.cpp plugin.cpp
+  SOURCES convert.cpp resize.cpp canny.cpp statistics.cpp imaging_errors.cpp plugin.cpp
   LIBRARIES opencv_imgproc)

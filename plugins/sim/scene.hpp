@@ -58,6 +58,9 @@ struct Trajectory {
 
   std::vector<Segment> segments;    // kSequence: one after the other, each with local time/frames
 
+  // Added to the position of any trajectory, in the mount's frame (sim.scene's offset_m).
+  Vec3 offset;
+
   // Sinusoidal roll/pitch/yaw wobble added on top of any trajectory (amplitudes in rad).
   Vec3 wobble_amplitude;
   double wobble_period_s = 0;       // 0 = no wobble

@@ -1,5 +1,6 @@
 #include "scene_stage.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -12,6 +13,9 @@ void SceneStage::Params::declare(ParamBinder<Params>& b) {
   b.field("antialias", &Params::antialias, "supersample edge pixels, every pixel, or none")
       .choices({"edges", "all", "off"});
   b.field("samples", &Params::samples, "supersampling grid per axis").range(2, 8);
+  b.field("offset_object", &Params::offset_object, "object of the scene moved by offset_m; empty = none");
+  b.field("offset_m", &Params::offset_m, "added to offset_object's position, in its mount's frame (x, y, z)")
+      .unit("m").range(-1000, 1000).check(checks::list_size(3));
 }
 
 Contract SceneStage::contract() {
@@ -33,6 +37,17 @@ void SceneStage::open(const OpenContext& ctx) {
                        : params_.antialias == "off" ? RenderSettings::Antialias::kOff
                                                     : RenderSettings::Antialias::kEdges;
   Scene scene = load_scene(params_.scene);
+  if (!params_.offset_object.empty()) {
+    const auto object = std::find_if(scene.objects.begin(), scene.objects.end(),
+                                     [this](const Object& o) { return o.name == params_.offset_object; });
+    if (object == scene.objects.end()) {
+      std::string names;
+      for (const Object& o : scene.objects) names += (names.empty() ? "" : ", ") + o.name;
+      VP_THROW("offset_object '" << params_.offset_object << "': scene '" << params_.scene
+                                 << "' has no such object (objects: " << names << ")");
+    }
+    object->trajectory.offset = object->trajectory.offset + Vec3{params_.offset_m[0], params_.offset_m[1], params_.offset_m[2]};
+  }
   frames_ = params_.frames > 0 ? params_.frames : scene.frames;
   simulator_ = std::make_unique<Simulator>(std::move(scene), settings, params_.seed);
   const Scene& s = simulator_->scene();

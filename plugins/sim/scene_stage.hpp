@@ -111,6 +111,10 @@
 // j / rate_hz (up to the last frame's time) and next_timestamp_ns is the earlier of the next frame
 // and the next sample: a call emits the frame's ports, the imu port, or both when they coincide.
 //
+// Parameters that change the scene without editing it (for `visionpipe sweep`): `offset_object`
+// names an object whose trajectory is moved by `offset_m` (x, y, z in its mount's frame; objects
+// mounted on it move with it), e.g. a target's distance from the cameras.
+//
 // Limitations: no shadows, reflections or refraction; one directional light; depth is z-depth, not ray length.
 #pragma once
 
@@ -119,6 +123,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <visionpipe/visionpipe.hpp>
 
@@ -154,6 +159,8 @@ class SceneStage final : public Stage {
     int seed = -1;
     std::string antialias = "edges";
     int samples = 2;
+    std::string offset_object;
+    std::vector<double> offset_m = {0, 0, 0};
     static void declare(ParamBinder<Params>& b);
   };
 

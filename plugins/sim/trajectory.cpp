@@ -95,6 +95,7 @@ Pose evaluate(const Trajectory& tr, double frame, double fps, std::uint64_t seed
                                           a.z * det::sin(w + 4.2));
     pose.rotation = pose.rotation * wobble;
   }
+  pose.translation = pose.translation + tr.offset;
   return pose;
 }
 

@@ -18,7 +18,7 @@ int interpolation_flag(const std::string& name) {
 }  // namespace
 
 void Rectify::Params::declare(ParamBinder<Params>& b) {
-  common::declare_calibration_file_params(b);
+  common::declare_calibration_file_params(b, false);
   b.field("alpha", &Params::alpha,
           "free scaling: 0 = only valid pixels, 1 = every source pixel kept, -1 = OpenCV's default")
       .range(-1, 1);
@@ -52,15 +52,32 @@ void Rectify::reconfigure(const OpenContext& ctx, const Params& params) {
 }
 
 void Rectify::load() {
-  calibration_ = common::load_stereo_calibration(params_.calibration, params_.extrinsics);
   image_size_ = {};
   geometry_.reset();
+  calibration_packet_ = nullptr;
+  have_calibration_ = !params_.calibration.empty();
+  if (!have_calibration_) return;  // from the `calibration` input
+  calibration_ = common::load_stereo_calibration(params_.calibration, params_.extrinsics);
   if (!calibration_.image_size.empty()) build(calibration_.image_size);
+}
+
+void Rectify::take_calibration_packet(const Packet& packet, std::uint64_t frame) {
+  if (packet.payload_address() == calibration_packet_) return;
+  const StereoGeometry& g = *packet.as<StereoGeometry>();
+  calibration_ = common::calibration_from_geometry(
+      g, "the calibration input (" + g.left_camera + ", " + g.right_camera + ")");
+  if (calibration_.image_size.empty())
+    VP_THROW("frame " << frame << ": the calibration input gives no calibrated image size");
+  calibration_packet_ = packet.payload_address();
+  have_calibration_ = true;
+  image_size_ = {};
+  build(calibration_.image_size);
 }
 
 void Rectify::build(cv::Size image_size) {
   const cv::Size out_size = params_.output_width > 0 ? cv::Size(params_.output_width, params_.output_height) : image_size;
-  const cv::Mat T = calibration_.T * params_.translation_scale;
+  // A packet's T is in metres already; a file's is in its own unit.
+  const cv::Mat T = calibration_packet_ ? calibration_.T : calibration_.T * params_.translation_scale;
   const common::BouguetRectification rectification =
       common::bouguet_rectify(calibration_, T, image_size, out_size, params_.zero_disparity, params_.alpha);
   const cv::Mat& P1 = rectification.P1;
@@ -86,6 +103,10 @@ void Rectify::process(ProcessContext& ctx) {
   const Image& right = ctx.require(kRightIn);
   const std::uint64_t frame = ctx.frame_index();
   common::check_calibrated_pair(left, right, frame);
+  if (const Packet* packet = ctx.input(kCalibrationIn.name)) take_calibration_packet(*packet, frame);
+  if (!have_calibration_)
+    VP_THROW("frame " << frame << ": no calibration: the `calibration` file is empty and the `calibration` input "
+                         "gave no packet this frame");
   if (image_size_.empty()) build(left.mat.size());
   if (left.mat.size() != image_size_)
     VP_THROW("frame " << frame << ": images are " << left.mat.cols << "x" << left.mat.rows << " but the calibration '"

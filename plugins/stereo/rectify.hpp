@@ -13,6 +13,11 @@
 //          Reconfigurable (runtime profiles): calibration, extrinsics, translation_scale. The new
 //          file is read and the maps rebuilt before the next frame (for its size when the file
 //          gives none); the geometry packet changes from that frame on.
+//          The calibration may come as a packet instead (the optional `calibration` input, a
+//          stereo.geometry from geometry.stereo_calibration or calib.perturb): its original K, D,
+//          R and T (T already in metres: translation_scale is not applied) replace the file's,
+//          and the maps are rebuilt whenever a different packet arrives. `calibration` (the file)
+//          may then be empty; with neither, the first frame fails.
 // Output:  rectified images of the input's type with the camera names kept, and the geometry (P1 P2
 //          Q baseline focal ..., visionpipe/geometry_types.hpp), the same shared value every frame.
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
@@ -49,6 +54,8 @@ class Rectify final : public Stage {
   static constexpr InputPort<Image> kRightIn{"right", "right camera image"};
   static constexpr OutputPort<Image> kLeftOut{"left", "rectified left image"};
   static constexpr OutputPort<Image> kRightOut{"right", "rectified right image"};
+  static constexpr InputPort<StereoGeometry> kCalibrationIn{
+      "calibration", "optional: the calibration as a packet (its K, D, R, T), instead of the file", false};
   static constexpr OutputPort<StereoGeometry> kGeometry{"geometry", "rectified projection matrices, Q, baseline"};
 
   struct Params {
@@ -65,7 +72,7 @@ class Rectify final : public Stage {
   };
 
   static Contract contract() {
-    return Contract{}.input(kLeftIn).input(kRightIn).output(kLeftOut).output(kRightOut).output(kGeometry)
+    return Contract{}.input(kLeftIn).input(kRightIn).input(kCalibrationIn).output(kLeftOut).output(kRightOut).output(kGeometry)
         .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
         .metric("baseline_m", "m", MetricGoal::kNone, "baseline of the rectified pair (when calibrated)")
         .metric("focal_px", "px", MetricGoal::kNone, "focal length of the rectified views (when calibrated)");
@@ -80,12 +87,15 @@ class Rectify final : public Stage {
  private:
   void load();
   void build(cv::Size image_size);
+  void take_calibration_packet(const Packet& packet, std::uint64_t frame);
 
   Params params_;
   common::StereoCalibration calibration_;
   cv::Size image_size_;  // input size the maps are for; empty until built
   cv::Mat map_left_x_, map_left_y_, map_right_x_, map_right_y_;
   std::shared_ptr<const StereoGeometry> geometry_;
+  const void* calibration_packet_ = nullptr;  // the `calibration` input the maps are for, if any
+  bool have_calibration_ = false;
   std::uint64_t frames_ = 0;
 };
 

@@ -56,6 +56,21 @@ std::shared_ptr<StereoGeometry> geometry_from_calibration(const StereoCalibratio
   return g;
 }
 
+StereoCalibration calibration_from_geometry(const StereoGeometry& g, const std::string& source) {
+  StereoCalibration c;
+  c.K1 = cv::Mat(g.K1).clone();
+  c.K2 = cv::Mat(g.K2).clone();
+  // No distortion values: an empty matrix, which OpenCV reads as none (a 1x0 one it refuses).
+  const auto row = [](const std::vector<double>& d) { return d.empty() ? cv::Mat() : cv::Mat(d, true).reshape(1, 1); };
+  c.D1 = row(g.D1);
+  c.D2 = row(g.D2);
+  c.R = cv::Mat(g.R).clone();
+  c.T = (cv::Mat_<double>(3, 1) << g.T[0], g.T[1], g.T[2]);
+  c.image_size = g.calibration_image_size;
+  c.source = source;
+  return c;
+}
+
 void check_calibrated_pair(const Image& left, const Image& right, std::uint64_t frame) {
   if (left.mat.empty() || right.mat.empty())
     VP_THROW("frame " << frame << ": the " << (left.mat.empty() ? "left" : "right") << " image is empty");

@@ -20,13 +20,19 @@ namespace visionpipe::common {
 // The parameters naming a calibration file and how to read it, declared once for every stage that
 // reads one. P needs the members calibration, extrinsics (std::string), translation_scale (double)
 // and frame (std::string). The file's parameters are reconfigurable (a runtime profile swaps the
-// land and underwater calibrations): the stage reloads the file in reconfigure().
+// land and underwater calibrations): the stage reloads the file in reconfigure(). A stage that can
+// also take the calibration as a packet passes file_required = false (empty = from the packet).
 template <class P>
-void declare_calibration_file_params(ParamBinder<P>& b) {
-  b.field("calibration", &P::calibration,
-          "stereo calibration file: ours (calib.stereo_calibrate), OpenCV's intrinsics.yml, or a EuRoC "
-          "recording's folder (its mav0/cam0, cam1 sensor.yaml)")
-      .path().required().reconfigurable();
+void declare_calibration_file_params(ParamBinder<P>& b, bool file_required = true) {
+  ParamBuilder calibration = b.field("calibration", &P::calibration,
+                              file_required
+                                  ? "stereo calibration file: ours (calib.stereo_calibrate), OpenCV's intrinsics.yml, "
+                                    "or a EuRoC recording's folder (its mav0/cam0, cam1 sensor.yaml)"
+                                  : "stereo calibration file: ours (calib.stereo_calibrate), OpenCV's intrinsics.yml, "
+                                    "or a EuRoC recording's folder; empty = from the `calibration` input")
+                          .path()
+                          .reconfigurable();
+  if (file_required) calibration.required();
   b.field("extrinsics", &P::extrinsics,
           "OpenCV's extrinsics.yml (R, T) when `calibration` has none; empty = extrinsics.yml beside it")
       .path().reconfigurable();
@@ -59,6 +65,11 @@ std::shared_ptr<StereoGeometry> geometry_from_calibration(const StereoCalibratio
                                                           const BouguetRectification& rectification,
                                                           cv::Size rectified_size, cv::Size calibration_size,
                                                           double baseline_m, const std::string& frame);
+
+// The original calibration a stereo.geometry packet carries (K1 D1 K2 D2 R, T in metres, the
+// calibrated image size), for stages that take the calibration as a packet rather than a file
+// (stereo.rectify's `calibration` input, calib.perturb). `source` names it in messages.
+StereoCalibration calibration_from_geometry(const StereoGeometry& geometry, const std::string& source);
 
 // The frame checks both calibrated-pair stages make before anything else: neither image empty, and
 // both the same size. Throws naming the frame.
