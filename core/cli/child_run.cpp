@@ -1,6 +1,7 @@
 // Running a pipeline in a child process: see child_run.hpp.
 #include "child_run.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -198,7 +199,7 @@ void run_outcome_from_json(const nlohmann::json& j, ComparedRun& run) {
 std::optional<ChildRun> start_child_run(const GlobalOptions& global, const RunLimits& limits,
                                         const core::Registry& registry, const core::ValidatedPipeline& pipeline,
                                         const StopOnSignal& stop_on_signal, const fs::path& result_file,
-                                        ComparedRun& run) {
+                                        ComparedRun& run, const fs::path& log_file) {
   std::cout.flush();
   std::cerr.flush();
   std::fflush(nullptr);
@@ -217,6 +218,11 @@ std::optional<ChildRun> start_child_run(const GlobalOptions& global, const RunLi
     ::setpgid(0, 0);
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(1);
+    if (!log_file.empty()) {
+      const int fd = ::open(log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+      if (fd < 0 || ::dup2(fd, STDOUT_FILENO) < 0 || ::dup2(fd, STDERR_FILENO) < 0) ::_exit(1);
+      ::close(fd);
+    }
     int code = 0;
     try {
       run_one(global, limits, registry, pipeline, stop_on_signal.flag(), run);

@@ -36,12 +36,13 @@ struct ChildRun {
 // and writes its outcome to `result_file`. The parent must be single-threaded (it loads plugins and
 // validates, but never runs a pipeline), so fork() without exec is safe. The child has a process
 // group of its own (a Ctrl-C on the terminal reaches the parent only, which passes it on with
-// interrupt_child_run) and dies with the parent. Returns nullopt, with run marked failed, when no
-// process could be started.
+// interrupt_child_run) and dies with the parent. With a `log_file`, the child's stdout and stderr
+// (its stages' log lines) go there instead of the terminal, for commands that run several at once.
+// Returns nullopt, with run marked failed, when no process could be started.
 std::optional<ChildRun> start_child_run(const GlobalOptions& global, const RunLimits& limits,
                                         const core::Registry& registry, const core::ValidatedPipeline& pipeline,
                                         const StopOnSignal& stop_on_signal, const std::filesystem::path& result_file,
-                                        ComparedRun& run);
+                                        ComparedRun& run, const std::filesystem::path& log_file = {});
 
 // Whether the child has ended (then `run` holds its outcome, or why it has none); never blocks.
 bool poll_child_run(ChildRun& child, ComparedRun& run);

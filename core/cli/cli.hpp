@@ -81,7 +81,7 @@ struct SweepCommand {
   std::size_t max_in_flight = 0;
   std::size_t jobs = 1;
   std::size_t repeat = 1;
-  std::int64_t seed = 1;
+  std::optional<std::int64_t> seed;     // seeds are set only with --seed or --repeat > 1 (then S = 1 unless given)
   std::optional<std::size_t> samples;   // random points instead of the grid
   std::vector<std::string> plots;       // NODE.METRIC charted; default: every metric with a goal
   std::vector<std::string> references;  // NODE.METRIC=VALUE[:LABEL] lines on its charts

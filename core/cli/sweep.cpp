@@ -9,13 +9,18 @@
 // `v1,v2,...` of YAML values (commas inside [] or {} belong to the value). Each --over is one axis
 // of the grid; a --with right after it varies together with it (the same number of values), for
 // parameters that must follow the swept one (a disparity range that follows the target's distance);
-// an --over key without a dot is a label that sets nothing itself, only its --with keys do.
+// an --over key without a dot is a label that sets nothing itself, only its --with keys do; a --with
+// key written PIPELINE:NODE.KEY applies to that pipeline only (its name in the report), for
+// pipelines whose nodes differ.
 // --samples N draws N random points instead of the grid: a range axis uniformly in [a, b], a list
 // axis (or an axis with --with) one of its values. --repeat N runs every point N times; repeat r sets
 // every int parameter named `seed` of every node to S + r (S from --seed, default 1) — the core
 // reads no other parameter name, and a pipeline without one gets N identical runs, with a warning.
+// Without --seed and --repeat the seeds are the pipeline's own, so that a sweep's point gives what
+// `run` with the same --set gives.
 //
-// Each run is a child process (child_run.hpp), --jobs of them at once. A point that fails to
+// Each run is a child process (child_run.hpp), --jobs of them at once, its log lines in its folder's
+// run.log. A point that fails to
 // validate or run is reported and the others go on (exit status 1). Ctrl-C stops the runs in
 // progress after their frames in flight, starts no new one, and writes the tables and the page of
 // what finished (exit status 130).
@@ -51,6 +56,7 @@ constexpr std::size_t kMaxPoints = 100000;  // a typo in a step (0.0001 for 0.1)
 // One swept parameter: its NODE.KEY and the value texts (YAML) of the grid.
 struct SweptKey {
   std::string key;                  // "node.param"
+  std::string pipeline;             // "PIPELINE:node.param": only that pipeline's runs (its name); empty = all
   std::vector<std::string> values;  // as --set would take them
   bool range = false;               // from a:b:step
   double low = 0, high = 0;         // the range's ends (for --samples)
@@ -60,6 +66,8 @@ struct SweptKey {
 // An --over key without a dot names the axis (its values are the charts' x) and sets no parameter:
 // its --with keys do (`--over distance_m=0.5,1 --with scene.offset_m=[-0.2,0,0],[0.3,0,0]`).
 bool is_label(const SweptKey& key) { return key.key.find('.') == std::string::npos; }
+
+std::string scoped_name(const SweptKey& key) { return key.pipeline.empty() ? key.key : key.pipeline + ":" + key.key; }
 
 // An axis of the grid: the --over key and the --with keys that follow it.
 struct Axis {
@@ -140,6 +148,12 @@ SweptKey parse_swept_key(const std::string& option, const std::string& text) {
     throw std::invalid_argument(where + ": expected NODE.KEY=a:b:step or NODE.KEY=v1,v2,...");
   SweptKey key;
   key.key = trim(text.substr(0, eq));
+  if (const auto colon = key.key.find(':'); colon != std::string::npos) {
+    key.pipeline = key.key.substr(0, colon);
+    key.key = key.key.substr(colon + 1);
+    if (key.pipeline.empty() || option == "--over")
+      throw std::invalid_argument(where + ": only a --with key may name a pipeline (PIPELINE:NODE.KEY)");
+  }
   const auto dot = key.key.find('.');
   const bool label = dot == std::string::npos && option == "--over";
   if (!label && (dot == std::string::npos || dot == 0 || dot + 1 == key.key.size()))
@@ -186,7 +200,7 @@ std::vector<Axis> parse_axes(const std::vector<std::pair<bool, std::string>>& sp
   for (const auto& [is_over, text] : specs) {
     const std::string option = is_over ? "--over" : "--with";
     SweptKey key = parse_swept_key(option, text);
-    if (!seen.insert(key.key).second)
+    if (!seen.insert(key.pipeline + ":" + key.key).second)
       throw std::invalid_argument(option + " '" + text + "': " + key.key + " is swept twice");
     if (is_over) {
       axes.push_back(Axis{{std::move(key)}});
@@ -275,7 +289,7 @@ std::string point_label(const std::vector<Axis>& axes, const Point& p, std::opti
   for (std::size_t a = 0; a < axes.size(); ++a) {
     if (except_axis && *except_axis == a) continue;
     for (std::size_t k = 0; k < axes[a].keys.size(); ++k)
-      out += (out.empty() ? "" : ", ") + axes[a].keys[k].key + "=" + p.values[a][k];
+      if (axes[a].keys[k].pipeline.empty()) out += (out.empty() ? "" : ", ") + axes[a].keys[k].key + "=" + p.values[a][k];
   }
   return out;
 }
@@ -379,7 +393,7 @@ std::string sweep_csv(const std::vector<SweepRun>& runs, const std::vector<std::
   std::ostringstream out;
   std::vector<std::string> header = {"pipeline", "point", "repeat", "seed"};
   for (const Axis& axis : axes)
-    for (const SweptKey& key : axis.keys) header.push_back(key.key);
+    for (const SweptKey& key : axis.keys) header.push_back(scoped_name(key));
   for (const char* h : {"status", "frames", "wall_ms"}) header.emplace_back(h);
   header.insert(header.end(), t.metrics.begin(), t.metrics.end());
   header.emplace_back("error");
@@ -423,7 +437,7 @@ std::string summary_csv(const std::vector<SweepRun>& runs, const std::vector<std
   columns.emplace_back("wall_ms");
   std::vector<std::string> header = {"pipeline", "point"};
   for (const Axis& axis : axes)
-    for (const SweptKey& key : axis.keys) header.push_back(key.key);
+    for (const SweptKey& key : axis.keys) header.push_back(scoped_name(key));
   header.emplace_back("runs_ok");
   for (const std::string& m : columns)
     for (const char* s : {"_mean", "_std", "_min", "_max"}) header.push_back(m + s);
@@ -456,11 +470,12 @@ nlohmann::json sweep_json(const SweepCommand& cmd, const std::string& created, c
   j["axes"] = nlohmann::json::array();
   for (const Axis& axis : axes) {
     nlohmann::json keys = nlohmann::json::array();
-    for (const SweptKey& key : axis.keys) keys.push_back({{"key", key.key}, {"values", key.values}});
+    for (const SweptKey& key : axis.keys)
+      keys.push_back({{"key", key.key}, {"pipeline", key.pipeline}, {"values", key.values}});
     j["axes"].push_back({{"keys", keys}, {"numeric", axis.numeric}});
   }
   j["repeat"] = cmd.repeat;
-  j["seed"] = cmd.seed;
+  j["seed"] = cmd.seed ? nlohmann::json(*cmd.seed) : nlohmann::json(nullptr);
   j["samples"] = cmd.samples ? nlohmann::json(*cmd.samples) : nlohmann::json(nullptr);
   j["overrides"] = cmd.overrides;
   j["metrics"] = t.metrics;
@@ -468,7 +483,7 @@ nlohmann::json sweep_json(const SweepCommand& cmd, const std::string& created, c
   for (const SweepRun& r : runs) {
     nlohmann::json values = nlohmann::json::object();
     for (std::size_t a = 0; a < axes.size(); ++a)
-      for (std::size_t k = 0; k < axes[a].keys.size(); ++k) values[axes[a].keys[k].key] = points[r.point].values[a][k];
+      for (std::size_t k = 0; k < axes[a].keys.size(); ++k) values[scoped_name(axes[a].keys[k])] = points[r.point].values[a][k];
     nlohmann::json metrics = nlohmann::json::object();
     if (r.run.ran())
       for (const std::string& m : t.metrics) metrics[m] = number_json(metric_of(r, m));
@@ -554,7 +569,7 @@ std::string sweep_html(const SweepCommand& cmd, const std::string& created, cons
   for (const Axis& axis : axes) {
     h << "<li>";
     for (std::size_t k = 0; k < axis.keys.size(); ++k)
-      h << (k ? " with " : "") << "<code>" << html_escape(axis.keys[k].key) << "</code>";
+      h << (k ? " with " : "") << "<code>" << html_escape(scoped_name(axis.keys[k])) << "</code>";
     h << ": ";
     const SweptKey& first = axis.keys.front();
     if (cmd.samples && first.range && axis.keys.size() == 1)
@@ -619,7 +634,7 @@ int cmd_sweep(const GlobalOptions& global, const SweepCommand& cmd) {
     if (cmd.axes.empty() || !cmd.axes.front().first)
       throw std::invalid_argument("name at least one --over NODE.KEY=SPEC (a --with follows an --over)");
     axes = parse_axes(cmd.axes);
-    points = cmd.samples ? sampled_points(axes, *cmd.samples, static_cast<std::uint64_t>(cmd.seed))
+    points = cmd.samples ? sampled_points(axes, *cmd.samples, static_cast<std::uint64_t>(cmd.seed.value_or(1)))
                          : grid_points(axes);
     for (const std::string& r : cmd.references) references.push_back(parse_reference(r));
     for (const std::string& m : cmd.plots)
@@ -660,6 +675,16 @@ int cmd_sweep(const GlobalOptions& global, const SweepCommand& cmd) {
                 << ": no node has an int parameter 'seed'; its " << cmd.repeat << " repeats run the same way\n";
   }
 
+  for (const Axis& axis : axes)
+    for (const SweptKey& key : axis.keys)
+      if (!key.pipeline.empty() && std::find(names.begin(), names.end(), key.pipeline) == names.end()) {
+        std::string known;
+        for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+        std::cerr << "sweep: --with '" << key.pipeline << ":" << key.key << "': no pipeline is named '" << key.pipeline
+                  << "' (pipelines: " << known << ")\n";
+        return kExitUsage;
+      }
+
   // Every run, validated before any starts.
   std::vector<SweepRun> runs;
   std::vector<core::ValidationResult> validations;
@@ -674,9 +699,10 @@ int cmd_sweep(const GlobalOptions& global, const SweepCommand& cmd) {
         run.overrides = cmd.overrides;
         for (std::size_t a = 0; a < axes.size(); ++a)
           for (std::size_t k = 0; k < axes[a].keys.size(); ++k)
-            if (!is_label(axes[a].keys[k])) run.overrides.push_back(axes[a].keys[k].key + "=" + points[i].values[a][k]);
-        if (!seeds[p].empty()) {
-          run.seed = cmd.seed + static_cast<std::int64_t>(r);
+            if (!is_label(axes[a].keys[k]) && (axes[a].keys[k].pipeline.empty() || axes[a].keys[k].pipeline == names[p]))
+              run.overrides.push_back(axes[a].keys[k].key + "=" + points[i].values[a][k]);
+        if (!seeds[p].empty() && (cmd.seed || cmd.repeat > 1)) {
+          run.seed = cmd.seed.value_or(1) + static_cast<std::int64_t>(r);
           for (const std::string& key : seeds[p]) run.overrides.push_back(key + "=" + std::to_string(*run.seed));
         }
         run.run.name = names[p];
@@ -712,8 +738,14 @@ int cmd_sweep(const GlobalOptions& global, const SweepCommand& cmd) {
   const compare::RunLimits limits{cmd.frames, cmd.threads, cmd.max_in_flight};
   StopOnSignal stop_on_signal;
   std::vector<std::pair<std::size_t, compare::ChildRun>> active;
-  std::size_t next = 0, done = 0;
+  std::size_t next = 0, started = 0;
   const std::size_t to_run = runs.size() - invalid;
+  std::vector<std::size_t> order(runs.size(), 0);  // a run's place in the order of starts
+  const auto describe = [&](const SweepRun& r) {
+    std::string text = names[r.pipeline] + " " + point_label(axes, points[r.point]);
+    if (cmd.repeat > 1) text += " repeat " + std::to_string(r.repeat);
+    return text;
+  };
   while (next < runs.size() || !active.empty()) {
     while (!stop_on_signal.requested() && active.size() < cmd.jobs && next < runs.size()) {
       SweepRun& r = runs[next];
@@ -727,8 +759,11 @@ int cmd_sweep(const GlobalOptions& global, const SweepCommand& cmd) {
       }
       const fs::path result_file =
           cmd.report_dir / (".run-" + std::to_string(::getpid()) + "-" + std::to_string(index) + ".json");
+      order[index] = ++started;
+      std::cerr << "sweep: [" << started << "/" << to_run << "] running " << describe(r) << "\n";
+      // Runs side by side would interleave their log lines: each run's go to its own folder.
       if (auto child = compare::start_child_run(global, limits, *registry, validations[index].pipeline,
-                                                stop_on_signal, result_file, r.run))
+                                                stop_on_signal, result_file, r.run, r.run.run_dir / "run.log"))
         active.emplace_back(index, *child);
     }
     if (stop_on_signal.requested()) {
@@ -742,12 +777,13 @@ int cmd_sweep(const GlobalOptions& global, const SweepCommand& cmd) {
         ++it;
         continue;
       }
-      ++done;
-      std::cerr << "sweep: " << done << "/" << to_run << " " << names[r.pipeline] << " "
-                << point_label(axes, points[r.point]) << " repeat " << r.repeat << ": "
-                << compare::to_string(r.run.status) << "\n";
+      std::cerr << "sweep: [" << order[it->first] << "/" << to_run << "] " << compare::to_string(r.run.status) << " "
+                << describe(r);
+      if (r.run.ran()) std::cerr << " (" << compare::fixed_text(r.run.result.wall_ms / 1000.0, 1) << " s)";
+      std::cerr << "\n";
       if (r.run.status != RunStatus::kOk && r.run.status != RunStatus::kInterrupted)
-        std::cerr << "visionpipe: error: " << r.run.error << "\n";
+        std::cerr << "visionpipe: error: " << r.run.error << " (its log: " << (r.run.run_dir / "run.log").string()
+                  << ")\n";
       it = active.erase(it);
     }
     if (!active.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(20));

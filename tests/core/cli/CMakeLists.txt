@@ -21,6 +21,14 @@ if(TARGET visionpipe_plugin_stereo AND TARGET visionpipe_plugin_eval)
                    visionpipe_plugin_eval)
 endif()
 
+# `visionpipe sweep` on sim.scene's measurement pair (sim, image, stereo, eval plugins); renders the
+# page with Debian's chromium.
+if(TARGET visionpipe_plugin_sim AND TARGET visionpipe_plugin_stereo AND TARGET visionpipe_plugin_eval)
+  visionpipe_add_test(sweep_test SOURCES sweep_test.cpp process.cpp LIBRARIES opencv_imgcodecs visionpipe_test_support)
+  add_dependencies(sweep_test visionpipe visionpipe_plugin_io visionpipe_plugin_image visionpipe_plugin_sim
+                   visionpipe_plugin_stereo visionpipe_plugin_eval)
+endif()
+
 # `visionpipe schema` against a real draft-07 validator, as an editor would use it. Debian's
 # python3 with python3-jsonschema and python3-yaml (installed by .ci/setup).
 find_program(VISIONPIPE_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
