@@ -467,3 +467,131 @@ TEST(CalibrationFile, OursRoundTrips) {
 }
 
 }  // namespace
+
+// --- calib.perturb -------------------------------------------------------------------------------
+
+namespace perturb_test {
+
+// A verged 640 x 480 pair with distortion, as a stereo.geometry packet.
+std::shared_ptr<const visionpipe::StereoGeometry> truth() {
+  auto g = std::make_shared<visionpipe::StereoGeometry>();
+  g->K1 = cv::Matx33d(800, 0, 320, 0, 800, 240, 0, 0, 1);
+  g->K2 = cv::Matx33d(805, 0, 322, 0, 803, 238, 0, 0, 1);
+  g->D1 = {-0.1, 0.05, 0, 0, 0};
+  g->D2 = {-0.12, 0.04, 0, 0, 0};
+  cv::Mat R;
+  cv::Rodrigues(cv::Vec3d(0.01, -0.03, 0.002), R);
+  g->R = cv::Matx33d(R);
+  g->T = {-0.12, 0.001, 0.002};
+  g->calibration_image_size = g->image_size = {640, 480};
+  g->left_camera = "cam0";
+  g->right_camera = "cam1";
+  return g;
+}
+
+struct Perturbed {
+  std::shared_ptr<const visionpipe::StereoGeometry> geometry;
+  visionpipe::Metrics metrics;
+};
+
+Perturbed perturb(const std::string& params, int frames = 1) {
+  ScratchDir dir;
+  auto h = make_stage("stage: calib.perturb\nparams: " + params + "\n", dir.path());
+  const auto in = truth();
+  for (int k = 0; k < frames; ++k) {
+    h.push("geometry", visionpipe::Packet::share(in));
+    h.run_frame();
+  }
+  const auto out = h.outputs_as<visionpipe::StereoGeometry>("geometry");
+  EXPECT_EQ(out.size(), static_cast<size_t>(frames));
+  if (frames > 1) EXPECT_EQ(out[0].get(), out[1].get()) << "the same input was perturbed twice";
+  h.close();
+  return {out.empty() ? nullptr : out.front(), h.metrics()};
+}
+
+// The rotation between two R's and its axis, measured here, independently of the stage.
+cv::Vec3d rotation_between(const cv::Matx33d& from, const cv::Matx33d& to) {
+  cv::Vec3d r;
+  cv::Rodrigues(cv::Mat(to * from.t()), r);
+  return r;
+}
+
+}  // namespace perturb_test
+
+TEST(Perturb, NoErrorGivesTheSameCalibrationRectifiedAlike) {
+  const auto p = perturb_test::perturb("{}", 2);
+  const auto t = perturb_test::truth();
+  EXPECT_EQ(cv::norm(cv::Mat(p.geometry->R), cv::Mat(t->R), cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(p.geometry->T - t->T), 0);
+  EXPECT_EQ(cv::norm(cv::Mat(p.geometry->K2), cv::Mat(t->K2), cv::NORM_INF), 0);
+  EXPECT_EQ(p.geometry->D1, t->D1);
+  EXPECT_EQ(p.geometry->left_camera, "cam0");
+  cv::Mat R1, R2, P1, P2, Q;
+  cv::stereoRectify(cv::Mat(t->K1), t->D1, cv::Mat(t->K2), t->D2, t->image_size, cv::Mat(t->R), cv::Mat(t->T), R1, R2,
+                    P1, P2, Q, cv::CALIB_ZERO_DISPARITY, 0);
+  EXPECT_LT(cv::norm(cv::Mat(p.geometry->P2), P2, cv::NORM_INF), 1e-9);
+  EXPECT_EQ(p.metrics.values.at("rotation_error_deg"), 0);
+  EXPECT_EQ(p.metrics.values.at("frames_count"), 2);
+}
+
+// The error the stage claims is the error of what it emits, measured on the output against the
+// input: the angle and axis of R' Rᵀ, |T' - T|, the focal and principal-point changes.
+TEST(Perturb, TheErrorItClaimsIsTheErrorOfItsOutput) {
+  const auto t = perturb_test::truth();
+  for (const std::string axis : {"x", "y", "z"}) {
+    SCOPED_TRACE(axis);
+    const auto p = perturb_test::perturb("{rotation_error_deg: 0.05, rotation_axis: " + axis + "}");
+    const cv::Vec3d r = perturb_test::rotation_between(t->R, p.geometry->R);
+    EXPECT_NEAR(cv::norm(r) * 180 / CV_PI, 0.05, 1e-9);
+    const int k = axis == "x" ? 0 : axis == "y" ? 1 : 2;
+    EXPECT_NEAR(std::abs(r[k]) / cv::norm(r), 1.0, 1e-9);
+    EXPECT_NEAR(p.metrics.values.at("rotation_error_deg"), 0.05, 1e-9);
+    EXPECT_EQ(cv::norm(p.geometry->T - t->T), 0);
+  }
+  // A random axis: a unit vector drawn from the seed, the same again for the same seed.
+  const auto a = perturb_test::perturb("{rotation_error_deg: 0.1, seed: 3}");
+  const auto b = perturb_test::perturb("{rotation_error_deg: 0.1, seed: 3}");
+  const auto other = perturb_test::perturb("{rotation_error_deg: 0.1, seed: 4}");
+  const cv::Vec3d ra = perturb_test::rotation_between(t->R, a.geometry->R);
+  EXPECT_NEAR(cv::norm(ra) * 180 / CV_PI, 0.1, 1e-9);
+  EXPECT_EQ(cv::norm(cv::Mat(a.geometry->R), cv::Mat(b.geometry->R), cv::NORM_INF), 0);
+  EXPECT_GT(cv::norm(cv::Mat(a.geometry->R), cv::Mat(other.geometry->R), cv::NORM_INF), 1e-6);
+
+  const auto moved = perturb_test::perturb("{translation_error_mm: 2, translation_axis: z}");
+  EXPECT_NEAR(cv::norm(moved.geometry->T - t->T) * 1000, 2.0, 1e-9);
+  EXPECT_NEAR(moved.geometry->T[2] - t->T[2], 0.002, 1e-12);
+  EXPECT_NEAR(moved.metrics.values.at("translation_error_mm"), 2.0, 1e-9);
+  EXPECT_NEAR(moved.metrics.values.at("baseline_error_mm"), (cv::norm(moved.geometry->T) - cv::norm(t->T)) * 1000, 1e-9);
+  // The rectification follows the wrong calibration: its baseline is |T'|.
+  EXPECT_NEAR(moved.geometry->baseline_m, cv::norm(moved.geometry->T), 1e-12);
+  EXPECT_NEAR(-moved.geometry->P2(0, 3) / moved.geometry->P2(0, 0), cv::norm(moved.geometry->T), 1e-9);
+
+  const auto right = perturb_test::perturb(
+      "{focal_error_pct: 1, principal_error_px: 3, principal_direction_deg: 90, distortion_k1_error: 0.02, "
+      "cameras: right}");
+  EXPECT_NEAR(right.geometry->K2(0, 0), 805 * 1.01, 1e-9);
+  EXPECT_NEAR(right.geometry->K2(1, 1), 803 * 1.01, 1e-9);
+  EXPECT_NEAR(right.geometry->K2(0, 2), 322, 1e-9);
+  EXPECT_NEAR(right.geometry->K2(1, 2), 241, 1e-9);
+  EXPECT_NEAR(right.geometry->D2[0], -0.10, 1e-12);
+  EXPECT_EQ(cv::norm(cv::Mat(right.geometry->K1), cv::Mat(t->K1), cv::NORM_INF), 0);
+  EXPECT_EQ(right.geometry->D1, t->D1);
+  EXPECT_NEAR(right.metrics.values.at("focal_error_pct_right"), 1.0, 1e-9);
+  EXPECT_EQ(right.metrics.values.at("focal_error_pct_left"), 0.0);
+  EXPECT_NEAR(right.metrics.values.at("principal_error_px_right"), 3.0, 1e-9);
+}
+
+TEST(Perturb, BadParametersAreRefused) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"{rotation_error_deg: -1}", "rotation_error_deg"}, {"{rotation_error_deg: 50}", "rotation_error_deg"},
+      {"{rotation_axis: w}", "x, y, z, random"},          {"{cameras: middle}", "left, right, both"},
+      {"{focal_error_pct: 60}", "focal_error_pct"},       {"{translation_error_mm: -2}", "translation_error_mm"},
+      {"{seed: -3}", "seed"}};
+  ScratchDir dir;
+  for (const auto& [params, expected] : cases) {
+    SCOPED_TRACE(params);
+    const std::string message =
+        error_of([&] { make_stage(std::string("stage: calib.perturb\nparams: ") + params + "\n", dir.path()); });
+    EXPECT_NE(message.find(expected), std::string::npos) << message;
+  }
+}

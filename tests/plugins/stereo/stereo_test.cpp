@@ -495,6 +495,62 @@ TEST(Rectify, EqualsOpenCvsStereoRectifyAndRemap) {
   EXPECT_NEAR(g.reproject(g.principal_left.x, g.principal_left.y, d).z, 2.0, 1e-9);
 }
 
+// The calibration as a stereo.geometry packet (what calib.perturb and geometry.stereo_calibration
+// emit): its K, D, R, T rectify exactly as the same calibration read from a file; a different
+// packet rebuilds the maps; with neither a file nor a packet the frame fails, named.
+visionpipe::StereoGeometry geometry_of(const visionpipe::common::StereoCalibration& c) {
+  visionpipe::StereoGeometry g;
+  g.K1 = cv::Matx33d(c.K1);
+  g.K2 = cv::Matx33d(c.K2);
+  g.D1.assign(c.D1.begin<double>(), c.D1.end<double>());
+  g.D2.assign(c.D2.begin<double>(), c.D2.end<double>());
+  g.R = cv::Matx33d(c.R);
+  g.T = cv::Vec3d(c.T.at<double>(0), c.T.at<double>(1), c.T.at<double>(2));
+  g.calibration_image_size = c.image_size;
+  return g;
+}
+
+TEST(Rectify, TheCalibrationInputRectifiesAsTheFileDoes) {
+  ScratchDir dir;
+  const auto c = synthetic_calibration();
+  visionpipe::write_file_atomically(dir / "c.yaml", visionpipe::common::calibration_to_yaml(c));
+  cv::Mat left(240, 320, CV_8UC1), right(240, 320, CV_8UC1);
+  cv::randu(left, cv::Scalar::all(0), cv::Scalar::all(255));
+  cv::randu(right, cv::Scalar::all(0), cv::Scalar::all(255));
+  auto from_file = make_stage("stage: stereo.rectify\nparams: {calibration: c.yaml}\n", dir.path());
+  from_file.push("left", Image{left, "l"});
+  from_file.push("right", Image{right, "r"});
+  from_file.run_frame();
+
+  auto from_packet = make_stage("stage: stereo.rectify\nparams: {calibration: \"\"}\n", dir.path());
+  const auto truth = std::make_shared<const visionpipe::StereoGeometry>(geometry_of(c));
+  auto moved = c;
+  moved.T.at<double>(1) += 0.01;  // 1 cm up: other maps, other geometry
+  for (const auto& packet : {truth, truth, std::make_shared<const visionpipe::StereoGeometry>(geometry_of(moved))}) {
+    from_packet.push("left", Image{left, "l"});
+    from_packet.push("right", Image{right, "r"});
+    from_packet.push("calibration", visionpipe::Packet::share(packet));
+    from_packet.run_frame();
+  }
+  const auto file_left = from_file.outputs_as<Image>("left");
+  const auto packet_left = from_packet.outputs_as<Image>("left");
+  const auto file_geometry = from_file.outputs_as<visionpipe::StereoGeometry>("geometry");
+  const auto packet_geometry = from_packet.outputs_as<visionpipe::StereoGeometry>("geometry");
+  ASSERT_EQ(packet_left.size(), 3u);
+  EXPECT_EQ(cv::norm(file_left[0]->mat, packet_left[0]->mat, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(file_left[0]->mat, packet_left[1]->mat, cv::NORM_INF), 0);
+  EXPECT_GT(cv::norm(file_left[0]->mat, packet_left[2]->mat, cv::NORM_L1), 0);
+  EXPECT_EQ(cv::norm(cv::Mat(file_geometry[0]->Q), cv::Mat(packet_geometry[0]->Q), cv::NORM_INF), 0);
+  EXPECT_EQ(packet_geometry[0].get(), packet_geometry[1].get()) << "the same packet twice rebuilt the maps";
+  EXPECT_NEAR(packet_geometry[2]->baseline_m, cv::norm(moved.T), 1e-9);
+
+  auto neither = make_stage("stage: stereo.rectify\nparams: {calibration: \"\"}\n", dir.path());
+  neither.push("left", Image{left, "l"});
+  neither.push("right", Image{right, "r"});
+  const std::string message = error_of([&] { neither.run_frame(); });
+  EXPECT_NE(message.find("frame 0: no calibration"), std::string::npos) << message;
+}
+
 TEST(Rectify, SizeMismatchNamesFrameAndFileAndMissingFileFailsAtOpen) {
   ScratchDir dir;
   visionpipe::write_file_atomically(dir / "c.yaml", visionpipe::common::calibration_to_yaml(synthetic_calibration()));
