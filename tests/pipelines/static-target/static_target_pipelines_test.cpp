@@ -27,8 +27,9 @@ const core::Registry& registry() {
   return r;
 }
 
-core::ValidatedPipeline validated(const std::string& name, const fs::path& output_dir) {
-  const auto result = core::validate_pipeline(core::load_pipeline(kDir / name), registry(), {output_dir});
+core::ValidatedPipeline validated(const std::string& name, const fs::path& output_dir,
+                                  const std::vector<std::string>& overrides = {}) {
+  const auto result = core::validate_pipeline(core::load_pipeline(kDir / name, overrides), registry(), {output_dir});
   EXPECT_TRUE(result.ok()) << name << ":\n" << core::format_diagnostics(result.diagnostics);
   return result.pipeline;
 }
@@ -110,4 +111,52 @@ TEST(StaticTargetPipelines, PixelOffsetMeetsItsAccuracyGoalOnTheFirstPosition) {
   EXPECT_LE(evaluation.at("mean_error_mm"), 2.0);
   EXPECT_TRUE(fs::exists(dir / "positions.csv"));
   EXPECT_TRUE(fs::exists(dir / "errors.csv"));
+}
+
+// --- the error budget (budget/*.yaml) --------------------------------------------------------------
+
+namespace {
+
+// evaluate's metrics after the first position, with `overrides`.
+std::map<std::string, double> first_position(const std::string& name, const std::vector<std::string>& overrides) {
+  ScratchDir dir;
+  const auto p = validated(name, dir.path(), overrides);
+  if (p.nodes.empty()) return {};
+  core::RunOptions options;
+  options.output_dir = dir.path();
+  options.max_frames = 1;
+  options.threads = 2;
+  const auto result = core::run_pipeline(p, registry(), options);
+  EXPECT_TRUE(result.ok) << name << ": " << (result.failure ? result.failure->str() : "");
+  return result.ok ? result.metrics.at("evaluate") : std::map<std::string, double>{};
+}
+
+}  // namespace
+
+// The budget pipelines are the methods with their error stages neutral: the same errors as the
+// methods at the ball's first position (ROI: the 0.82 R surface bias, ~16.4 mm; pixel-offset below
+// 0.2 mm); a calibration rotation of 0.1 deg about y (the right camera turned: 1.75 mrad, about
+// f * 1.75e-3 = 6.1 px of the 497 px disparity at 0.7 m, so Z * 6.1 / 497 = 8.5 mm; measured 8.7 mm)
+// costs pixel-offset that much in depth; read noise of 8 DN (of 255) moves its circle centres by a
+// fraction of a pixel (measured 0.04 mm), well under 1 mm.
+TEST(StaticTargetBudget, NeutralErrorStagesChangeNothingAndEachErrorCostsWhatItShould) {
+  const auto roi = first_position("budget/roi.yaml", {});
+  ASSERT_FALSE(roi.empty());
+  EXPECT_NEAR(roi.at("mean_error_mm"), first_position("roi.yaml", {}).at("mean_error_mm"), 0.5);
+  const auto offset = first_position("budget/pixel-offset.yaml", {});
+  ASSERT_EQ(offset.at("matched_count"), 1.0);
+  EXPECT_LT(offset.at("mean_error_mm"), 0.2);
+
+  const auto rotated = first_position(
+      "budget/pixel-offset.yaml", {"calibration_error.rotation_error_deg=0.1", "calibration_error.rotation_axis=y"});
+  ASSERT_EQ(rotated.at("matched_count"), 1.0);
+  EXPECT_GT(rotated.at("mean_error_mm"), 6.0);
+  EXPECT_LT(rotated.at("mean_error_mm"), 12.0);
+  EXPECT_GT(std::abs(rotated.at("mean_error_z_mm")), 0.8 * rotated.at("mean_error_mm")) << "mostly depth";
+
+  const auto noisy = first_position("budget/pixel-offset.yaml",
+                                    {"imaging/noise_left.sigma_dn=8", "imaging/noise_right.sigma_dn=8"});
+  ASSERT_EQ(noisy.at("matched_count"), 1.0);
+  EXPECT_LT(noisy.at("mean_error_mm"), 1.0);
+  EXPECT_NE(noisy.at("mean_error_mm"), offset.at("mean_error_mm"));
 }

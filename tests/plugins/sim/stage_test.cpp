@@ -82,6 +82,33 @@ TEST(SceneStage, FramesAndSeedParams) {
   EXPECT_EQ(frames, 5);
 }
 
+// offset_object / offset_m move one object's whole trajectory (truth and image alike), for sweeps
+// over a target's place; an unknown object is an error naming the scene's objects.
+TEST(SceneStage, OffsetMovesOneObjectAndItsTruth) {
+  ScratchDir dir;
+  auto still = scene_stage(dir);
+  auto moved = scene_stage(dir, ", offset_object: ball, offset_m: [0.5, 0, 0.02]");
+  ASSERT_TRUE(still.run_frame());
+  ASSERT_TRUE(moved.run_frame());
+  const auto a = still.outputs_as<Points3D>("positions_world")[0]->points[0];
+  const auto b = moved.outputs_as<Points3D>("positions_world")[0]->points[0];
+  EXPECT_NEAR(b.x - a.x, 0.5, 1e-12);
+  EXPECT_NEAR(b.y - a.y, 0.0, 1e-12);
+  EXPECT_NEAR(b.z - a.z, 0.02, 1e-12);
+  // The image follows: the ball's disparity drops with its distance (f B / Z: 200 * 0.1 / 1.5 px at its centre).
+  const auto disparity = moved.outputs_as<Disparity>("disparity.0")[0];
+  const int centre_u = static_cast<int>(std::lround(47.5 + 200 * 0.05 / 1.5));
+  const int centre_v = static_cast<int>(std::lround(35.5 - 200 * 0.02 / 1.5));
+  EXPECT_NEAR(disparity->values.at<float>(centre_v, centre_u), 200 * 0.1 / 1.4, 0.05);
+
+  auto unknown = scene_stage(dir, ", offset_object: cube");
+  const std::string message = vp_test::error_of([&] { unknown.run_frame(); });
+  EXPECT_NE(message.find("offset_object 'cube'"), std::string::npos) << message;
+  EXPECT_NE(message.find("objects: ball, wall"), std::string::npos) << message;
+  const std::string bad = vp_test::error_of([&] { scene_stage(dir, ", offset_m: [1, 2]"); });
+  EXPECT_NE(bad.find("offset_m"), std::string::npos) << bad;
+}
+
 TEST(SceneStage, BadParamsAreRejectedBeforeOpen) {
   ScratchDir dir;
   const std::string message = vp_test::error_of([&] { scene_stage(dir, ", samples: 1"); });
