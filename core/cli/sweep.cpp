@@ -3,7 +3,7 @@
 // change: DIR/sweep.csv and DIR/sweep.json (one row per run: the swept values, every metric, the
 // time), DIR/summary.csv (mean, spread, min and max over the repeats of each point), DIR/index.html
 // (a line chart per swept parameter and metric, one line per pipeline, error bars over repeats) and
-// every run's folder DIR/runs/<pipeline>/p<point>-r<repeat>/.
+// every run's folder DIR/runs/<pipeline>/p<point>-r<repeat>/; the charts also as DIR/charts/*.svg.
 //
 // SPEC is `a:b:step` (a to b inclusive; whole numbers stay whole, for int parameters) or a list
 // `v1,v2,...` of YAML values (commas inside [] or {} belong to the value). Each --over is one axis
@@ -28,6 +28,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -553,6 +554,15 @@ std::vector<compare::Chart> sweep_charts(const std::vector<SweepRun>& runs, cons
   return script.run(gnuplot);
 }
 
+// "03-evaluate.mean_error_mm-against-distance_m.svg": the chart's title up to its parenthesis.
+std::string chart_file_name(std::size_t index, const std::string& title) {
+  std::string slug;
+  for (char ch : title.substr(0, title.find(" ("))) slug += ch == ' ' ? '-' : ch;
+  char number[8];
+  std::snprintf(number, sizeof number, "%02zu-", index);
+  return number + compare::folder_name(slug) + ".svg";
+}
+
 std::string sweep_html(const SweepCommand& cmd, const std::string& created, const std::vector<SweepRun>& runs,
                        const std::vector<std::string>& names, const std::vector<Axis>& axes,
                        const std::vector<Point>& points, const SweepTables& t, const std::vector<compare::Chart>& charts) {
@@ -833,6 +843,10 @@ int cmd_sweep(const GlobalOptions& global, const SweepCommand& cmd) {
                                      *gnuplot, scratch);
     write_file_atomically(cmd.report_dir / "index.html",
                           sweep_html(cmd, created, runs, names, axes, points, tables, charts));
+    // Each chart as a file too, for documents that show one (the README's budget figures).
+    fs::remove_all(cmd.report_dir / "charts", ec);
+    for (std::size_t k = 0; k < charts.size(); ++k)
+      write_file_atomically(cmd.report_dir / "charts" / chart_file_name(k, charts[k].title), charts[k].svg);
     std::cerr << "sweep: report in " << (cmd.report_dir / "index.html").string() << "\n";
   } catch (const std::exception& e) {
     std::cerr << "visionpipe: error: index.html not written: " << e.what() << "\n";

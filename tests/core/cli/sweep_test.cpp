@@ -299,6 +299,7 @@ TEST_F(SweepTest, ThePageRendersItsCharts) {
     EXPECT_GT(cv::countNonZero(mask), 200) << "a line is missing from the chart";
   }
   EXPECT_THAT(read_text(report() / "index.html"), HasSubstr("score.bad_1px_pct against match.block_size"));
+  EXPECT_THAT(read_text(report() / "charts" / "00-score.bad_1px_pct-against-match.block_size.svg"), HasSubstr("<svg"));
 }
 
 }  // namespace
