@@ -27,8 +27,8 @@ $vp sweep $methods $common --report "$out/blur" --set imaging/blur_left.kind=def
     --set imaging/blur_right.kind=defocus \
     --over imaging/blur_left.size_px=0,1,2,4,8 --with imaging/blur_right.size_px=0,1,2,4,8
 
-# Extrinsic rotation error of the calibration, about a random axis (3 axes per point).
-$vp sweep $methods $common --repeat 3 --report "$out/rotation" \
+# Extrinsic rotation error of the calibration, about a random axis (2 axes per point).
+$vp sweep $methods $common --repeat 2 --report "$out/rotation" \
     --over calibration_error.rotation_error_deg=0,0.005,0.01,0.02,0.05,0.1
 
 # Target distance 0.5-3 m: the ball moved along the optical axis; what is tuned for 0.7 m follows
