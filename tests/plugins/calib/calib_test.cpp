@@ -588,10 +588,11 @@ TEST(Perturb, BadParametersAreRefused) {
       {"{focal_error_pct: 60}", "focal_error_pct"},       {"{translation_error_mm: -2}", "translation_error_mm"},
       {"{seed: -3}", "seed"}};
   ScratchDir dir;
-  for (const auto& [params, expected] : cases) {
-    SCOPED_TRACE(params);
-    const std::string message =
-        error_of([&] { make_stage(std::string("stage: calib.perturb\nparams: ") + params + "\n", dir.path()); });
-    EXPECT_NE(message.find(expected), std::string::npos) << message;
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.first);
+    // Not a structured binding: clang 14 (the sanitizer build) cannot capture one in the lambda.
+    const std::string yaml = std::string("stage: calib.perturb\nparams: ") + c.first + "\n";
+    const std::string message = error_of([&] { make_stage(yaml, dir.path()); });
+    EXPECT_NE(message.find(c.second), std::string::npos) << message;
   }
 }
