@@ -23,6 +23,7 @@
 #   bm.yaml    StereoBM         build/bin/visionpipe run pipelines/measurement/bm.yaml   --output out/bm
 #   sgbm.yaml  StereoSGBM       build/bin/visionpipe run pipelines/measurement/sgbm.yaml --output out/sgbm
 #   gc.yaml    graph cuts (stereo.gc)
+#   ncc.yaml   zero-mean NCC with a left-right check (stereo.ncc)
 #   sgbm-wls.yaml  SGBM + WLS post-filter
 # Native resolution (the figures of the shared data's README, 384x288): native.yaml (BM) and
 # native-sgbm.yaml drop the two resize nodes.

@@ -1,7 +1,7 @@
 // pipelines/measurement/: every pipeline validates; the Middlebury ones run on the shared data
 // (tsukuba at 320x240 and at its native size) and the synthetic ones on sim.scene's pair, each
 // writing its metrics and images; the accuracy orderings that hold robustly (SGBM better than BM;
-// graph cuts better than BM when stereo.gc is installed); the working-distance warning of the
+// graph cuts better than BM when stereo.gc is installed; NCC near BM, behind SGBM); the working-distance warning of the
 // matchers, in `visionpipe validate`'s output, and the formula behind it.
 #include <gtest/gtest.h>
 
@@ -152,6 +152,17 @@ TEST(MeasurementPipelines, TsukubaAt320x240SgbmBeatsBm) {
   EXPECT_GT(wls.at("score").at("density_pct"), sgbm.at("score").at("density_pct"));
   for (const auto* dir : {&bm_dir, &sgbm_dir, &wls_dir}) expect_images(dir->path(), cv::Size(320, 240));
   EXPECT_EQ(bm.at("score").at("images_written_count"), 2);
+  ScratchDir ncc_dir;
+  const auto ncc = run("ncc.yaml", ncc_dir.path());
+  ASSERT_TRUE(ncc.count("score"));
+  const double ncc_bad = ncc.at("score").at("nonocc_bad_1px_pct");
+  std::cout << "[ figures  ] tsukuba 320x240 nonocc bad>1px: NCC " << ncc_bad << " % at "
+            << ncc.at("score").at("density_pct") << " % density\n";
+  // Measured 15.3 % (holes from the left-right check counted as bad): about BM's, far behind SGBM.
+  EXPECT_LT(ncc_bad, 17.0);
+  EXPECT_LT(sgbm_bad, ncc_bad - 3.0);
+  EXPECT_GT(ncc.at("match").at("lr_check_invalidated_count"), 0);
+  expect_images(ncc_dir.path(), cv::Size(320, 240));
   if (!has_stage("stereo.gc")) {
     std::cout << "[ skipped  ] gc.yaml: stage stereo.gc is not installed\n";
     return;
@@ -266,7 +277,7 @@ TEST(WorkingRange, ProblemOnlyWhenTheRangeFallsShort) {
 }
 
 TEST(WorkingRange, MatchersDeclareTheCheckAndPassWhenCovered) {
-  for (const std::string stage : {"stereo.bm", "stereo.sgbm", "stereo.gc"}) {
+  for (const std::string stage : {"stereo.bm", "stereo.sgbm", "stereo.gc", "stereo.ncc"}) {
     SCOPED_TRACE(stage);
     const auto* entry = registry().find_stage(stage);
     ASSERT_NE(entry, nullptr);

@@ -5,5 +5,11 @@ visionpipe_add_test(plugin_stereo_test
   LIBRARIES visionpipe::plugin_common opencv_calib3d opencv_features2d opencv_imgcodecs opencv_imgproc opencv_ximgproc)
 add_dependencies(plugin_stereo_test visionpipe_plugin_stereo)
 
+# stereo.ncc (brute-force reference, thread independence, Middlebury bounds).
+visionpipe_add_test(plugin_stereo_ncc_test
+  SOURCES ncc_test.cpp
+  LIBRARIES opencv_core opencv_imgcodecs opencv_imgproc)
+add_dependencies(plugin_stereo_ncc_test visionpipe_plugin_stereo)
+
 # stereo.gc and its matcher library.
 add_subdirectory(gc)
