@@ -5,18 +5,12 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <visionpipe/common/interpolation.hpp>
+
 namespace visionpipe::image {
 
 namespace {
 constexpr int kMaxSide = 16384;
-
-int interpolation_flag(const std::string& name) {
-  if (name == "nearest") return cv::INTER_NEAREST;
-  if (name == "cubic") return cv::INTER_CUBIC;
-  if (name == "area") return cv::INTER_AREA;
-  if (name == "lanczos4") return cv::INTER_LANCZOS4;
-  return cv::INTER_LINEAR;
-}
 }  // namespace
 
 void Resize::Params::declare(ParamBinder<Params>& b) {
@@ -43,7 +37,8 @@ void Resize::Params::declare(ParamBinder<Params>& b) {
   });
 }
 
-Resize::Resize(const Params& params) : params_(params), interpolation_flag_(interpolation_flag(params.interpolation)) {}
+Resize::Resize(const Params& params)
+    : params_(params), interpolation_flag_(common::interpolation_flag(params.interpolation)) {}
 
 cv::Size Resize::output_size(cv::Size in) const {
   auto rounded = [](double v) { return std::max(1, static_cast<int>(std::lround(v))); };

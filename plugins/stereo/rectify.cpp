@@ -3,19 +3,10 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <visionpipe/common/interpolation.hpp>
 #include <visionpipe/common/stereo_calibration.hpp>
 
 namespace visionpipe::stereo {
-namespace {
-
-int interpolation_flag(const std::string& name) {
-  if (name == "nearest") return cv::INTER_NEAREST;
-  if (name == "cubic") return cv::INTER_CUBIC;
-  if (name == "lanczos4") return cv::INTER_LANCZOS4;
-  return cv::INTER_LINEAR;
-}
-
-}  // namespace
 
 void Rectify::Params::declare(ParamBinder<Params>& b) {
   common::declare_calibration_file_params(b);
@@ -91,7 +82,7 @@ void Rectify::process(ProcessContext& ctx) {
     VP_THROW("frame " << frame << ": images are " << left.mat.cols << "x" << left.mat.rows << " but the calibration '"
                       << calibration_.source << "' is for " << image_size_.width << "x" << image_size_.height
                       << (calibration_.image_size.empty() ? " (the size of the first frame; the file gives none)" : ""));
-  const int interpolation = interpolation_flag(params_.interpolation);
+  const int interpolation = common::interpolation_flag(params_.interpolation);
   Image left_out{cv::Mat(), left.camera}, right_out{cv::Mat(), right.camera};
   cv::remap(left.mat, left_out.mat, map_left_x_, map_left_y_, interpolation, cv::BORDER_CONSTANT);
   cv::remap(right.mat, right_out.mat, map_right_x_, map_right_y_, interpolation, cv::BORDER_CONSTANT);
