@@ -1,5 +1,5 @@
-# geometry: triangulators (geometry.triangulate_*), geometry.stereo_calibration and geometry.transform (the calibration
-# file reader is the common library's).
+# geometry: triangulators (geometry.triangulate_*), geometry.stereo_calibration, geometry.transform and
+# geometry.ceiling_localize (the calibration and camera file readers are the common library's).
 # The maths is a static library so that tests and the benchmark can call it directly.
 find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d)
 add_library(visionpipe_geometry_lib STATIC triangulation.cpp)
@@ -11,5 +11,5 @@ set_target_properties(visionpipe_geometry_lib PROPERTIES
 
 visionpipe_add_plugin(geometry
   SOURCES triangulate_disparity.cpp triangulate_pixel_offset.cpp triangulate_general.cpp
-          stereo_calibration.cpp transform.cpp plugin.cpp
+          stereo_calibration.cpp transform.cpp ceiling_localize.cpp plugin.cpp
   LIBRARIES visionpipe_geometry_lib visionpipe::plugin_common opencv_calib3d)

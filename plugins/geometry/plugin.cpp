@@ -1,3 +1,4 @@
+#include "ceiling_localize.hpp"
 #include "stereo_calibration.hpp"
 #include "transform.hpp"
 #include "triangulate_disparity.hpp"
@@ -5,10 +6,11 @@
 #include "triangulate_pixel_offset.hpp"
 
 VISIONPIPE_PLUGIN("geometry", "0.1.0",
-                  "triangulation: from disparity, pixel-offset least squares, general two-view; calibration as geometry; frame transforms") {
+                  "triangulation: from disparity, pixel-offset least squares, general two-view; calibration as geometry; frame transforms; marks on a plane from a fixed camera") {
   registrar.add<visionpipe::geometry::TriangulateDisparity>();
   registrar.add<visionpipe::geometry::TriangulatePixelOffset>();
   registrar.add<visionpipe::geometry::TriangulateGeneral>();
   registrar.add<visionpipe::geometry::StereoCalibrationStage>();
   registrar.add<visionpipe::geometry::TransformStage>();
+  registrar.add<visionpipe::geometry::CeilingLocalize>();
 }

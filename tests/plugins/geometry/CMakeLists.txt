@@ -4,6 +4,10 @@ visionpipe_add_test(plugin_geometry_test SOURCES triangulation_test.cpp geometry
 # The stage tests load the built plugins through the harness.
 add_dependencies(plugin_geometry_test visionpipe_plugin_geometry)
 
+# geometry.ceiling_localize (projected reference points made with calib3d).
+visionpipe_add_test(plugin_geometry_ceiling_test SOURCES ceiling_localize_test.cpp LIBRARIES opencv_calib3d)
+add_dependencies(plugin_geometry_ceiling_test visionpipe_plugin_geometry)
+
 # The pixel-offset method end to end on frames rendered by sim.scene (when the sim plugin is built).
 if(TARGET visionpipe_plugin_sim)
   visionpipe_add_test(plugin_geometry_render_test SOURCES pixel_offset_render_test.cpp)

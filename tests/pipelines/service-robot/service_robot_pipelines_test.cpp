@@ -1,0 +1,70 @@
+// pipelines/service-robot/: every pipeline validates against the built stages, and the coarse
+// localization from the ceiling camera (coarse.yaml) meets the issue's +-2 cm on the synthetic
+// scenario wherever the head mark is seen whole.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "../../plugins/stage_test_support.hpp"
+#include "visionpipe/core/executor.hpp"
+#include "visionpipe/core/validate.hpp"
+
+namespace {
+
+using namespace vp_test;
+namespace core = visionpipe::core;
+
+const fs::path kDir = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines/service-robot";
+
+const core::Registry& registry() {
+  static const core::Registry& r = []() -> const core::Registry& {
+    static core::Registry reg;
+    reg.load_directory(VISIONPIPE_PLUGIN_DIR);
+    return reg;
+  }();
+  return r;
+}
+
+}  // namespace
+
+TEST(ServiceRobotPipelines, EveryPipelineValidatesWithoutWarnings) {
+  ScratchDir dir;
+  int checked = 0;
+  for (const auto& entry : fs::directory_iterator(kDir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().filename().string());
+    const auto v = core::validate_pipeline(core::load_pipeline(entry.path()), registry(), {dir.path()});
+    EXPECT_TRUE(v.ok()) << core::format_diagnostics(v.diagnostics);
+    for (const auto& d : v.diagnostics) EXPECT_NE(d.severity, core::Severity::kWarning) << core::format_diagnostic(d);
+    ++checked;
+  }
+  EXPECT_GE(checked, 3);
+}
+
+TEST(ServiceRobotPipelines, CoarseLocalizationIsWithinTwoCentimetres) {
+  ScratchDir dir;
+  const auto v = core::validate_pipeline(core::load_pipeline(kDir / "coarse.yaml"), registry(), {dir.path()});
+  ASSERT_TRUE(v.ok()) << core::format_diagnostics(v.diagnostics);
+  core::RunOptions options;
+  options.output_dir = dir.path();
+  options.threads = 2;
+  const auto result = core::run_pipeline(v.pipeline, registry(), options);
+  ASSERT_TRUE(result.ok) << (result.failure ? result.failure->str() : "");
+  const auto& error = result.metrics.at("coarse_error");
+  const auto& locate = result.metrics.at("locate");
+  std::cout << "[ figures  ] coarse: " << error.at("matched_count") << " of 50 frames located, mean error "
+            << error.at("mean_error_mm") << " mm (x " << error.at("mean_abs_error_x_mm") << ", y "
+            << error.at("mean_abs_error_y_mm") << ", z " << error.at("mean_abs_error_z_mm") << "), max "
+            << error.at("max_error_mm") << " mm; " << locate.at("cut_by_border_count") << " marks cut by the border\n";
+  // The mark is in the ceiling view in 38 of the 50 frames; 3 of those, entering the view, are
+  // cut by the image border and dropped (measured: 35 located).
+  EXPECT_GE(error.at("matched_count"), 33);
+  EXPECT_EQ(error.at("extra_count"), 0);
+  EXPECT_LT(error.at("mean_error_mm"), 20.0);
+  EXPECT_LT(error.at("max_error_mm"), 20.0);
+  // Horizontally the error is a few millimetres (measured max 4.6 mm); z is the 5 mm between the
+  // face the camera sees and the mark's centre, which the truth gives.
+  EXPECT_LT(std::hypot(error.at("max_abs_error_x_mm"), error.at("max_abs_error_y_mm")), 10.0);
+  EXPECT_NEAR(error.at("mean_error_z_mm"), 5.0, 0.01);
+}
