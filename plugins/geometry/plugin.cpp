@@ -1,4 +1,5 @@
 #include "ceiling_localize.hpp"
+#include "odometry_fusion.hpp"
 #include "stereo_calibration.hpp"
 #include "transform.hpp"
 #include "triangulate_disparity.hpp"
@@ -6,11 +7,12 @@
 #include "triangulate_pixel_offset.hpp"
 
 VISIONPIPE_PLUGIN("geometry", "0.1.0",
-                  "triangulation: from disparity, pixel-offset least squares, general two-view; calibration as geometry; frame transforms; marks on a plane from a fixed camera") {
+                  "triangulation: from disparity, pixel-offset least squares, general two-view; calibration as geometry; frame transforms; marks on a plane from a fixed camera; odometry fused with position fixes") {
   registrar.add<visionpipe::geometry::TriangulateDisparity>();
   registrar.add<visionpipe::geometry::TriangulatePixelOffset>();
   registrar.add<visionpipe::geometry::TriangulateGeneral>();
   registrar.add<visionpipe::geometry::StereoCalibrationStage>();
   registrar.add<visionpipe::geometry::TransformStage>();
   registrar.add<visionpipe::geometry::CeilingLocalize>();
+  registrar.add<visionpipe::geometry::OdometryFusion>();
 }

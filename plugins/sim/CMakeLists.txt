@@ -1,4 +1,5 @@
-# sim: synthetic scenes with exact ground truth (sim.scene, sim.dataset_writer) and signals (sim.signal).
+# sim: synthetic scenes with exact ground truth (sim.scene, sim.dataset_writer), signals (sim.signal) and
+# wheel odometry (sim.odometry).
 # The renderer and scene code form a static library so that tests and the benchmark can use the
 # classes directly; the plugin is that library plus the stages.
 add_library(visionpipe_sim_lib STATIC
@@ -12,7 +13,7 @@ target_compile_options(visionpipe_sim_lib PRIVATE ${VISIONPIPE_WARNINGS} -ffp-co
 set_target_properties(visionpipe_sim_lib PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)
 
-visionpipe_add_plugin(sim SOURCES scene_stage.cpp dataset_writer.cpp signal_stage.cpp plugin.cpp
+visionpipe_add_plugin(sim SOURCES scene_stage.cpp dataset_writer.cpp signal_stage.cpp odometry_stage.cpp plugin.cpp
                       LIBRARIES visionpipe_sim_lib visionpipe::plugin_common opencv_imgcodecs
                                 nlohmann_json::nlohmann_json)
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "seeded_gaussian.hpp"
+
 namespace visionpipe::sim {
 
 void SignalStage::Params::declare(ParamBinder<Params>& b) {
@@ -28,15 +30,6 @@ double SignalStage::level(const Params& p, std::uint64_t k) {
   return p.start + t * (p.end - p.start);
 }
 
-// Box-Muller from two 53-bit uniforms in (0, 1]: mt19937_64's words are fixed by the standard,
-// std::normal_distribution's algorithm is not.
-double SignalStage::gaussian() {
-  constexpr double kScale = 1.0 / 9007199254740992.0;  // 2^-53
-  const double u1 = (static_cast<double>(random_() >> 11) + 1.0) * kScale;
-  const double u2 = static_cast<double>(random_() >> 11) * kScale;
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-}
-
 std::optional<std::int64_t> SignalStage::next_timestamp_ns() {
   if (frames_ >= static_cast<std::uint64_t>(params_.count)) return std::nullopt;
   return static_cast<std::int64_t>(std::llround(static_cast<double>(frames_) / params_.rate_hz * 1e9));
@@ -51,7 +44,7 @@ void SignalStage::process(ProcessContext& ctx) {
   ctx.set_timestamp_ns(*now);
   double value = level(params_, frames_);
   if (params_.noise_sigma > 0) {
-    const double noise = gaussian();
+    const double noise = seeded_gaussian(random_);
     value += params_.noise_sigma * noise;
   }
   ctx.put(kValue, Scalar{value, params_.unit});

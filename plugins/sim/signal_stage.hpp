@@ -61,8 +61,6 @@ class SignalStage final : public Stage {
   static double level(const Params& p, std::uint64_t k);
 
  private:
-  double gaussian();
-
   Params params_;
   std::mt19937_64 random_;
   std::uint64_t frames_ = 0;

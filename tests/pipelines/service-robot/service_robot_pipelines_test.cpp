@@ -1,6 +1,6 @@
 // pipelines/service-robot/: every pipeline validates against the built stages, and the coarse
 // localization from the ceiling camera (coarse.yaml) meets the issue's +-2 cm on the synthetic
-// scenario wherever the head mark is seen whole.
+// scenario wherever the head mark is seen whole, and so does its fusion with the odometry.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -51,7 +51,9 @@ TEST(ServiceRobotPipelines, CoarseLocalizationIsWithinTwoCentimetres) {
   options.threads = 2;
   const auto result = core::run_pipeline(v.pipeline, registry(), options);
   ASSERT_TRUE(result.ok) << (result.failure ? result.failure->str() : "");
-  const auto& error = result.metrics.at("coarse_error");
+  const auto& error = result.metrics.at("fix_error");
+  const auto& fused = result.metrics.at("coarse_error");
+  const auto& fuse = result.metrics.at("fuse");
   const auto& locate = result.metrics.at("locate");
   std::cout << "[ figures  ] coarse: " << error.at("matched_count") << " of 50 frames located, mean error "
             << error.at("mean_error_mm") << " mm (x " << error.at("mean_abs_error_x_mm") << ", y "
@@ -67,4 +69,12 @@ TEST(ServiceRobotPipelines, CoarseLocalizationIsWithinTwoCentimetres) {
   // face the camera sees and the mark's centre, which the truth gives.
   EXPECT_LT(std::hypot(error.at("max_abs_error_x_mm"), error.at("max_abs_error_y_mm")), 10.0);
   EXPECT_NEAR(error.at("mean_error_z_mm"), 5.0, 0.01);
+  // The fused position at the images' timestamps: from the first fix on, every frame, as accurate.
+  std::cout << "[ figures  ] fused: " << fused.at("matched_count") << " frames, mean " << fused.at("mean_error_mm")
+            << " mm, max " << fused.at("max_error_mm") << " mm; heading offset " << fuse.at("heading_offset_deg")
+            << " deg; " << fuse.at("positions_count") << " positions at 50 Hz\n";
+  EXPECT_EQ(fused.at("matched_count"), 50 - 15) << "every frame from the first fix (frame 15) on";
+  EXPECT_LT(fused.at("max_error_mm"), 20.0);
+  EXPECT_NEAR(fuse.at("heading_offset_deg"), 30.0, 1.0) << "the robot starts at yaw 30 deg, its odometry at 0";
+  EXPECT_GT(fuse.at("positions_count"), 4 * fused.at("matched_count")) << "positions between the ceiling frames too";
 }

@@ -7,6 +7,9 @@ add_dependencies(plugin_geometry_test visionpipe_plugin_geometry)
 # geometry.ceiling_localize (projected reference points made with calib3d).
 visionpipe_add_test(plugin_geometry_ceiling_test SOURCES ceiling_localize_test.cpp LIBRARIES opencv_calib3d)
 add_dependencies(plugin_geometry_ceiling_test visionpipe_plugin_geometry)
+# geometry.odometry_fusion and its planar fit (the maths library).
+visionpipe_add_test(plugin_geometry_fusion_test SOURCES odometry_fusion_test.cpp LIBRARIES visionpipe_geometry_lib)
+add_dependencies(plugin_geometry_fusion_test visionpipe_plugin_geometry)
 
 # The pixel-offset method end to end on frames rendered by sim.scene (when the sim plugin is built).
 if(TARGET visionpipe_plugin_sim)
