@@ -19,7 +19,10 @@
 //          number of threads: rows are matched in stripes with cv::parallel_for_, each stripe
 //          starting its running sums afresh. BGR input is converted to gray (cv::cvtColor).
 //          ROI and view: right work as in stereo.bm; view: right is the right view's winner map
-//          from the same scores (no second match).
+//          from the same scores (no second match). Inside a ROI the map equals the full-image
+//          match except where a pixel's left-right partner searches past the crop (within
+//          num_disparities - roi_context of the ROI's right edge); the invalidation counts are
+//          of the whole crop.
 // Output:  float pixels, x_right = x_left - d. The working-range parameters are validate-only, as
 //          in stereo.bm (matcher_common.hpp).
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
