@@ -514,8 +514,12 @@ std::vector<compare::Chart> sweep_charts(const std::vector<SweepRun>& runs, cons
     const Axis& axis = axes[a];
     std::vector<std::string> x_labels;
     if (!axis.numeric) x_labels = axis.keys.front().values;
+    // The axis's name; the parameters that follow it are listed on the page, not on the axis.
     std::string xlabel = axis.keys.front().key;
-    for (std::size_t k = 1; k < axis.keys.size(); ++k) xlabel += " (with " + axis.keys[k].key + ")";
+    const std::size_t followers = axis.keys.size() - 1;
+    const std::string what = followers == 1 ? scoped_name(axis.keys[1]) : std::to_string(followers) + " parameters";
+    if (is_label(axis.keys.front())) xlabel += " (sets " + what + ")";
+    else if (followers > 0) xlabel += " (with " + what + ")";
     for (const std::string& metric : t.plotted) {
       std::vector<std::string> line_names, colours;
       std::vector<std::vector<compare::GnuplotScript::SpreadPoint>> lines;
