@@ -36,8 +36,14 @@ std::string checks_cell(const ParamSpec& spec) {
   return join(notes, ", ");
 }
 
+// A port's type as describe prints it: a type-generic port names the parameter that types it.
+std::string port_type_text(const PortSpec& port) {
+  return port.type_param.empty() ? port.type : "parameter " + port.type_param;
+}
+
 nlohmann::json port_to_json(const PortSpec& port, bool is_input) {
   nlohmann::json j = {{"name", port.name}, {"type", port.type}, {"doc", port.doc}};
+  if (!port.type_param.empty()) j["type_param"] = port.type_param;
   if (is_input) {
     j["required"] = port.required;
     j["policy"] = to_string(port.policy.kind);
@@ -110,7 +116,7 @@ void print_contract_text(const Contract& contract, std::ostream& out) {
   } else {
     TextTable t({"name", "type", "required", "policy", "doc"});
     for (const auto& p : contract.inputs)
-      t.add_row({p.name + (p.array ? "[]" : ""), p.type, p.required ? "yes" : "no", policy_text(p.policy), p.doc});
+      t.add_row({p.name + (p.array ? "[]" : ""), port_type_text(p), p.required ? "yes" : "no", policy_text(p.policy), p.doc});
     t.print(out, "  ");
   }
   out << "\noutputs:\n";
@@ -118,7 +124,7 @@ void print_contract_text(const Contract& contract, std::ostream& out) {
     out << "  none (a sink)\n";
   } else {
     TextTable t({"name", "type", "doc"});
-    for (const auto& p : contract.outputs) t.add_row({p.name + (p.array ? ".k" : ""), p.type, p.doc});
+    for (const auto& p : contract.outputs) t.add_row({p.name + (p.array ? ".k" : ""), port_type_text(p), p.doc});
     t.print(out, "  ");
   }
   out << "\nparameters:\n";
@@ -220,9 +226,9 @@ void print_stage_markdown(const StageInfo& info, std::ostream& out) {
 
   MdRows inputs, outputs, params, metrics;
   for (const auto& p : c.inputs)
-    inputs.push_back({md_code(p.name + (p.array ? "[]" : "")), md_code(p.type), p.required ? "yes" : "no",
+    inputs.push_back({md_code(p.name + (p.array ? "[]" : "")), md_code(port_type_text(p)), p.required ? "yes" : "no",
                       md_cell(policy_text(p.policy)), md_cell(p.doc)});
-  for (const auto& p : c.outputs) outputs.push_back({md_code(p.name + (p.array ? ".k" : "")), md_code(p.type), md_cell(p.doc)});
+  for (const auto& p : c.outputs) outputs.push_back({md_code(p.name + (p.array ? ".k" : "")), md_code(port_type_text(p)), md_cell(p.doc)});
   for (const auto& p : c.params) {
     params.push_back({md_code(with_former_names(p.name, p.deprecated_aliases)), md_cell(to_string(p.type)), p.required ? "(required)" : md_code(default_cell(p)),
                       md_cell(allowed_cell(p)), md_cell(p.unit), md_cell(checks_cell(p)),

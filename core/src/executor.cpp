@@ -60,6 +60,7 @@
 #include "executor_trace.hpp"
 #include "stage_failure.hpp"
 #include "visionpipe/core/metrics.hpp"
+#include "visionpipe/core/validate.hpp"
 #include "visionpipe/io.hpp"
 
 namespace visionpipe::core {
@@ -216,6 +217,7 @@ struct Connection {
 struct NodeRuntime {
   const ResolvedNode* decl = nullptr;
   const StageEntry* entry = nullptr;
+  Contract contract;  // the stage's, ports typed by parameters resolved (node_contract)
   std::shared_ptr<Stage> stage;
   bool opened = false;
   bool is_source = false;
@@ -337,7 +339,8 @@ class PipelineRun {
         record_failure(node_failure(i, "construct", std::nullopt, {"the node has no resolved stage", ""}));
         return false;
       }
-      const auto& outputs = nodes_[i].entry->info.contract.outputs;
+      nodes_[i].contract = node_contract(nodes_[i].entry->info.contract, nodes_[i].decl->params);
+      const auto& outputs = nodes_[i].contract.outputs;
       for (const PortSpec& p : outputs) nodes_[i].output_slots.push_back(p.array ? 0 : 1);
     }
     // An array output keeps the elements some consumer reads (up to the highest one connected).
@@ -345,7 +348,7 @@ class PipelineRun {
       for (const ResolvedInput& in : n.decl->inputs) {
         if (in.from_node >= nodes_.size() || !in.from_element) continue;
         NodeRuntime& producer = nodes_[in.from_node];
-        const auto& outputs = producer.entry->info.contract.outputs;
+        const auto& outputs = producer.contract.outputs;
         for (size_t k = 0; k < outputs.size(); ++k)
           if (outputs[k].name == in.from_port && outputs[k].array)
             producer.output_slots[k] = std::max(producer.output_slots[k], *in.from_element + 1);
@@ -360,7 +363,7 @@ class PipelineRun {
         }
       if (profiles_->selector_node && profiles_->selector_element && *profiles_->selector_node < nodes_.size()) {
         NodeRuntime& selector = nodes_[*profiles_->selector_node];
-        const auto& outputs = selector.entry->info.contract.outputs;
+        const auto& outputs = selector.contract.outputs;
         for (size_t k = 0; k < outputs.size(); ++k)
           if (outputs[k].name == profiles_->selector_port && outputs[k].array)
             selector.output_slots[k] = std::max(selector.output_slots[k], *profiles_->selector_element + 1);
@@ -374,7 +377,7 @@ class PipelineRun {
     timed_ = pipeline_.timed;
     for (size_t i = 0; i < nodes_.size(); ++i) {
       NodeRuntime& n = nodes_[i];
-      const Contract& contract = n.entry->info.contract;
+      const Contract& contract = n.contract;
       n.is_source = contract.is_source();
       if (timed_ && n.is_source && !contract.timed) {
         record_failure(node_failure(i, "construct", std::nullopt,
@@ -398,7 +401,7 @@ class PipelineRun {
         };
         if (in.from_node >= i) return bad("its producer does not come before it in topological order");
         const NodeRuntime& producer = nodes_[in.from_node];
-        const auto& outputs = producer.entry->info.contract.outputs;
+        const auto& outputs = producer.contract.outputs;
         const auto out = std::find_if(outputs.begin(), outputs.end(),
                                       [&](const PortSpec& p) { return p.name == in.from_port; });
         if (out == outputs.end())
@@ -455,7 +458,7 @@ class PipelineRun {
     for (NodeRuntime& n : nodes_) n.call_matched.assign(n.connections.size(), 0);
     if (profiles_ && profiles_->selector_node) {
       const NodeRuntime& selector = nodes_[*profiles_->selector_node];
-      const auto& outputs = selector.entry->info.contract.outputs;
+      const auto& outputs = selector.contract.outputs;
       const auto out = std::find_if(outputs.begin(), outputs.end(),
                                     [&](const PortSpec& p) { return p.name == profiles_->selector_port; });
       if (out == outputs.end()) {
@@ -504,7 +507,7 @@ class PipelineRun {
     for (size_t i = 0; i < nodes_.size(); ++i) {
       NodeRuntime& n = nodes_[i];
       n.open_context =
-          std::make_unique<StageOpenContext>(n.decl->id, options_.output_dir, n.entry->info.contract, &frames_);
+          std::make_unique<StageOpenContext>(n.decl->id, options_.output_dir, n.contract, &frames_, &registry_);
       const auto t0 = Clock::now();
       try {
         n.stage->open(*n.open_context);
@@ -532,7 +535,7 @@ class PipelineRun {
       for (const ResolvedInput& in : n.decl->inputs) {
         if (!in.from_element) continue;
         const NodeRuntime& producer = nodes_[in.from_node];
-        const auto& outputs = producer.entry->info.contract.outputs;
+        const auto& outputs = producer.contract.outputs;
         for (size_t k = 0; k < outputs.size(); ++k) {
           if (outputs[k].name != in.from_port) continue;
           const size_t size = producer.context->output_array_size(k);
@@ -939,7 +942,7 @@ class PipelineRun {
       for (const Packet& p : f.slots[static_cast<size_t>(c.slot)]) {
         const Key key = key_of(p);
         if (key <= c.last_arrival)  // producers emit in key order; checked, never assumed
-          throw Error("internal error: input '" + n.entry->info.contract.inputs[c.input].name +
+          throw Error("internal error: input '" + n.contract.inputs[c.input].name +
                       "' received key " + std::to_string(key) + " after " + std::to_string(c.last_arrival));
         c.last_arrival = key;
         if (c.policy.kind == InputPolicy::Kind::kOnce && (c.holds_once || !c.queue.empty())) continue;
@@ -1083,7 +1086,7 @@ class PipelineRun {
     for (const Connection& c : n.connections)
       if (!resolvable(c, key)) return false;
 
-    const Contract& contract = n.entry->info.contract;
+    const Contract& contract = n.contract;
     // The call takes its frame index and timestamp from the first exact input (in contract order)
     // with a packet at the key.
     const Packet* trigger = nullptr;
@@ -1228,7 +1231,7 @@ class PipelineRun {
         // A key the contract does not declare fails the run: compare and its report read unit and
         // goal from the declaration, so a drifted name would be shown wrongly or not at all.
         const std::string undeclared = undeclared_metrics_message(n.entry->info.name, n.decl->id,
-                                                                  n.entry->info.contract.metrics, m);
+                                                                  n.contract.metrics, m);
         if (!undeclared.empty()) record_failure(node_failure(i, "metrics", std::nullopt, {undeclared, ""}));
         add_stream_counts(n, m);
         if (!m.values.empty()) metrics_[n.decl->id] = std::move(m.values);
@@ -1242,7 +1245,7 @@ class PipelineRun {
   // every non-exact input, unmatched for exact inputs of timed pipelines when some were, dropped
   // when a queue overflowed. Each non-zero problem also becomes a line of the run's warnings.
   void add_stream_counts(const NodeRuntime& n, Metrics& m) {
-    const Contract& contract = n.entry->info.contract;
+    const Contract& contract = n.contract;
     if (options_.live && n.is_source) {
       m.values["live_dropped_count"] = static_cast<double>(n.live_dropped);
       if (n.live_dropped > 0)

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "visionpipe/core/registry.hpp"
 #include "visionpipe/stage.hpp"
 
 namespace visionpipe::core::internal {
@@ -23,10 +24,15 @@ void log_for_node(const std::string& node_id, const std::uint64_t* frame_index, 
 class StageOpenContext final : public OpenContext {
  public:
   // `frames`: the pipeline's frame tree, outliving the context (null: none).
+  // `registry`: answers packet_type() (null: no type is known).
   StageOpenContext(std::string node_id, std::filesystem::path output_dir, const Contract& contract,
-                   const FrameTree* frames = nullptr)
-      : node_id_(std::move(node_id)), output_dir_(std::move(output_dir)), contract_(&contract), frames_(frames) {}
+                   const FrameTree* frames = nullptr, const Registry* registry = nullptr)
+      : node_id_(std::move(node_id)), output_dir_(std::move(output_dir)), contract_(&contract), frames_(frames),
+        registry_(registry) {}
   const std::string& node_id() const override { return node_id_; }
+  const PacketTypeInfo* packet_type(std::string_view name) const override {
+    return registry_ ? registry_->packet_type(name) : nullptr;
+  }
   const FrameTree& frames() const override { return frames_ ? *frames_ : OpenContext::frames(); }
   const std::filesystem::path& output_dir() const override { return output_dir_; }
   void log(LogLevel level, std::string_view message) const override;
@@ -41,6 +47,7 @@ class StageOpenContext final : public OpenContext {
   std::filesystem::path output_dir_;
   const Contract* contract_;
   const FrameTree* frames_;
+  const Registry* registry_;
   mutable std::vector<std::optional<size_t>> sizes_;  // open() gets a const context: it only reports
 };
 

@@ -224,10 +224,32 @@ struct Registry::Impl {
           if (!known(port.type))
             problems.push_back("stage '" + s.name + "' " + direction + " port '" + port.name +
                                "' has unknown packet type '" + port.type + "'");
+          if (!port.type_param.empty()) {
+            const auto param = std::find_if(s.contract.params.begin(), s.contract.params.end(),
+                                            [&](const ParamSpec& p) { return p.name == port.type_param; });
+            if (param == s.contract.params.end() || param->type != ParamType::kString)
+              problems.push_back("stage '" + s.name + "' " + direction + " port '" + port.name +
+                                 "' takes its type from parameter '" + port.type_param +
+                                 "', which the stage does not declare as a string");
+            if (port.type != kAnyPacketType)
+              problems.push_back("stage '" + s.name + "' " + direction + " port '" + port.name +
+                                 "' takes its type from a parameter but declares type '" + port.type + "' too");
+          }
         }
       };
       check_ports(s.contract.inputs, "input");
       check_ports(s.contract.outputs, "output");
+      for (const TopicSpec& topic : s.contract.topics) {
+        const auto param = std::find_if(s.contract.params.begin(), s.contract.params.end(),
+                                        [&](const ParamSpec& p) { return p.name == topic.name_param; });
+        if (param == s.contract.params.end() || param->type != ParamType::kString)
+          problems.push_back("stage '" + s.name + "' names its topic by parameter '" + topic.name_param +
+                             "', which the stage does not declare as a string");
+        const auto& ports = topic.role == TopicSpec::Role::kPublish ? s.contract.inputs : s.contract.outputs;
+        if (std::none_of(ports.begin(), ports.end(), [&](const PortSpec& p) { return p.name == topic.port; }))
+          problems.push_back("stage '" + s.name + "' carries its topic's packets on port '" + topic.port + "', which it " +
+                             "does not declare as an " + (topic.role == TopicSpec::Role::kPublish ? "input" : "output"));
+      }
     }
     return problems;
   }

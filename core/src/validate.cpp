@@ -105,10 +105,13 @@ class Validator {
     });
     std::optional<FrameTree> tree = validate_frames(doc_.frames, diagnostics_);
     if (frames_unread) tree.reset();
+    contracts_.assign(nodes_.size(), Contract{});
     for (size_t i = 0; i < nodes_.size(); ++i) {
       check_node(i);
       if (tree && stages_[i]) check_frame_params(*nodes_[i], *stages_[i], params_[i], *tree, diagnostics_);
     }
+    // After every node's parameters: a port typed by a parameter is known on both ends.
+    for (size_t i = 0; i < nodes_.size(); ++i) check_inputs(i, stages_[i]);
     check_profiles();
     check_has_source();
     check_timing();
@@ -158,8 +161,38 @@ class Validator {
       warn(kind::kDeprecated, node.stage_loc.line ? node.stage_loc : node.loc, node.id, "stage",
            deprecation_message("stage", node.stage, entry->info.name));
     stages_[i] = entry;
-    if (entry) check_params(i, *entry);
-    check_inputs(i, entry);
+    if (entry) {
+      check_params(i, *entry);
+      check_port_types(i, *entry);
+    }
+  }
+
+  // The node's contract, each port typed by a parameter (PortSpec::type_param) typed by its value,
+  // which must name a known packet type.
+  void check_port_types(size_t i, const StageEntry& entry) {
+    const NodeDecl& node = *nodes_[i];
+    contracts_[i] = node_contract(entry.info.contract, params_[i]);
+    std::set<std::string> reported;
+    for (const auto* ports : {&entry.info.contract.inputs, &entry.info.contract.outputs})
+      for (const PortSpec& port : *ports) {
+        if (port.type_param.empty() || !params_[i].has(port.type_param) || reported.count(port.type_param)) continue;
+        const std::string& type = std::get<std::string>(params_[i].at(port.type_param));
+        if (type != kAnyPacketType && registry_.packet_type(type)) continue;
+        reported.insert(port.type_param);
+        // Reported once here; its connections are not checked against a type that does not exist.
+        for (auto* resolved : {&contracts_[i].inputs, &contracts_[i].outputs})
+          for (PortSpec& p : *resolved)
+            if (p.type_param == port.type_param) p.type = std::string(kAnyPacketType);
+        std::vector<std::string> types;
+        for (const PacketTypeInfo& t : registry_.packet_types())
+          if (t.name != kAnyPacketType) types.push_back(t.name);
+        const auto setting = node.params.find(port.type_param);
+        const SourceLoc loc = setting != node.params.end() ? setting->second.loc : node.loc;
+        add(kind::kOutOfRange, loc, node.id, port.type_param,
+            with_suggestion("parameter '" + port.type_param + "' (the packet type of port '" + port.name + "') is '" +
+                                type + "', which is not a packet type (types: " + join_names(types) + ")",
+                            nearest_name(type, types)));
+      }
   }
 
   void check_params(size_t i, const StageEntry& entry) {
@@ -174,7 +207,7 @@ class Validator {
     for (const auto& [port, binding] : node.inputs) {
       const PortSpec* input = nullptr;
       if (entry) {
-        const auto& inputs = entry->info.contract.inputs;
+        const auto& inputs = contracts_[i].inputs;
         input = find_port(inputs, port);
         if (!input) {
           add(kind::kUnknownPort, binding.key_loc.line ? binding.key_loc : binding.loc, node.id, port,
@@ -190,7 +223,7 @@ class Validator {
       }
     }
     if (!entry) return;
-    for (const auto& input : entry->info.contract.inputs) {
+    for (const auto& input : contracts_[i].inputs) {
       if (!input.required || node.inputs.count(input.name)) continue;
       add(kind::kMissingInput, node.loc, node.id, input.name,
           "required input '" + input.name + "' (" + input.type + ") of stage " + node.stage +
@@ -369,7 +402,7 @@ class Validator {
     }
     const StageEntry* entry = stages_[producer->second];
     if (!entry) return false;
-    const auto& outputs = entry->info.contract.outputs;
+    const auto& outputs = contracts_[producer->second].outputs;
     const PortSpec* output = find_port(outputs, from.from_port);
     const std::string written = from.from_node + "." + from.from_port;
     if (!output) {
@@ -452,10 +485,9 @@ class Validator {
     }
     edges_[producer->second].push_back(i);
     const NodeDecl& from = *nodes_[producer->second];
-    // Stages are checked in file order; a later producer's entry is looked up here.
-    const StageEntry* from_entry = from.stage.empty() ? nullptr : registry_.find_stage(from.stage);
+    const StageEntry* from_entry = stages_[producer->second];
     if (!from_entry) return nullptr;  // its unknown stage is reported at the producer
-    const auto& outputs = from_entry->info.contract.outputs;
+    const auto& outputs = contracts_[producer->second].outputs;
     InputSource resolved = source;
     const PortSpec* output = find_port(outputs, source.from_port);
     if (!output && !source.from_element) output = numbered_alias(outputs, resolved);
@@ -783,11 +815,70 @@ class Validator {
   std::map<std::string, size_t> index_;
   std::vector<const StageEntry*> stages_;
   std::vector<ParamValues> params_;
+  std::vector<Contract> contracts_;  // per node: its stage's contract, ports typed by parameters resolved
   std::vector<std::vector<size_t>> edges_;  // producer -> consumers
   std::optional<ResolvedProfiles> profiles_;  // node indices in file order until build()
 };
 
 }  // namespace
+
+Contract node_contract(const Contract& contract, const ParamValues& params) {
+  Contract out = contract;
+  for (auto* ports : {&out.inputs, &out.outputs})
+    for (PortSpec& port : *ports)
+      if (!port.type_param.empty() && params.has(port.type_param))
+        if (const auto* type = std::get_if<std::string>(&params.at(port.type_param))) port.type = *type;
+  return out;
+}
+
+std::vector<NodeTopic> pipeline_topics(const ValidatedPipeline& pipeline) {
+  std::vector<NodeTopic> topics;
+  for (const ResolvedNode& node : pipeline.nodes) {
+    if (!node.stage) continue;
+    const Contract contract = node_contract(node.stage->info.contract, node.params);
+    for (const TopicSpec& spec : contract.topics) {
+      if (!node.params.has(spec.name_param)) continue;
+      const auto& ports = spec.role == TopicSpec::Role::kPublish ? contract.inputs : contract.outputs;
+      const PortSpec* port = find_port(ports, spec.port);
+      topics.push_back({node.id, spec.role, std::get<std::string>(node.params.at(spec.name_param)),
+                        port ? port->type : std::string(kAnyPacketType), node.loc});
+    }
+  }
+  return topics;
+}
+
+std::vector<Diagnostic> check_topics(const std::vector<ValidatedPipeline>& pipelines) {
+  // Per topic, the first publisher: every other endpoint of the topic is compared with it.
+  std::map<std::string, NodeTopic> publishers;
+  std::vector<NodeTopic> all;
+  for (const ValidatedPipeline& p : pipelines)
+    for (NodeTopic& t : pipeline_topics(p)) {
+      if (t.role == TopicSpec::Role::kPublish) publishers.emplace(t.topic, t);
+      all.push_back(std::move(t));
+    }
+  std::vector<Diagnostic> out;
+  for (const NodeTopic& t : all) {
+    const auto first = publishers.find(t.topic);
+    if (first == publishers.end()) {
+      if (t.role == TopicSpec::Role::kSubscribe) {
+        Diagnostic d = error_diagnostic(kind::kTopic, t.loc, t.node_id, "topic",
+                                        "node '" + t.node_id + "' subscribes to topic '" + t.topic +
+                                            "', which no pipeline given publishes");
+        d.severity = Severity::kWarning;
+        out.push_back(std::move(d));
+      }
+      continue;
+    }
+    if (first->second.type == t.type) continue;
+    const NodeTopic& p = first->second;
+    out.push_back(error_diagnostic(kind::kTopic, t.loc, t.node_id, "type",
+                                   "node '" + t.node_id + "' " +
+                                       (t.role == TopicSpec::Role::kPublish ? "publishes" : "subscribes to") +
+                                       " topic '" + t.topic + "' as '" + t.type + "', but node '" + p.node_id +
+                                       "' (" + p.loc.str() + ") publishes it as '" + p.type + "'"));
+  }
+  return out;
+}
 
 std::string join_names(const std::vector<std::string>& names) {
   if (names.empty()) return "none";

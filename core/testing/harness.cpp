@@ -130,7 +130,9 @@ struct StageHarness::Impl {
     frame_outputs.clear();
   }
 
-  const Contract& contract() const { return entry->info.contract; }
+  // The stage's contract as this node sees it (ports typed by parameters resolved).
+  const Contract& contract() const { return node_contract; }
+  Contract node_contract;
 
   int input_index(std::string_view port) const {
     const auto& inputs = contract().inputs;
@@ -174,7 +176,7 @@ struct StageHarness::Impl {
   void open_if_needed() {
     if (opened) return;
     const Contract& c = contract();
-    open_context = std::make_unique<core::internal::StageOpenContext>(node_id, options.output_dir, c, &frames);
+    open_context = std::make_unique<core::internal::StageOpenContext>(node_id, options.output_dir, c, &frames, registry.get());
     call_stage("open", std::nullopt, [&] { stage->open(*open_context); });
     opened = true;
     // Every element of an array output is kept (a run keeps those the pipeline reads).
@@ -268,6 +270,12 @@ StageHarness StageHarness::from_yaml(const std::string& yaml, const HarnessOptio
           problems.push_back(core::format_diagnostic(d));
       }
       values = std::move(checked.values);
+      impl->node_contract = core::node_contract(impl->entry->info.contract, values);
+      for (const auto* ports : {&impl->node_contract.inputs, &impl->node_contract.outputs})
+        for (const PortSpec& port : *ports)
+          if (!port.type_param.empty() && !impl->registry->packet_type(port.type))
+            problems.push_back("parameter '" + port.type_param + "' (the type of port '" + port.name + "') is '" +
+                               port.type + "', which is not a packet type");
       // The pipeline's `frames:` block, as a pipeline file writes it: parsed, checked as a tree,
       // and the stage's frame parameters checked against it.
       std::vector<core::Diagnostic> frame_diagnostics;
@@ -294,7 +302,7 @@ StageHarness StageHarness::from_yaml(const std::string& yaml, const HarnessOptio
   impl->call_stage("construct", std::nullopt,
                     [&] { impl->stage = impl->registry->create_stage(*impl->entry, values); });
   if (!impl->stage) impl->fail("construct", std::nullopt, {"the stage factory returned no stage", ""});
-  const Contract& contract = impl->entry->info.contract;
+  const Contract& contract = impl->contract();
   impl->queued.resize(contract.inputs.size());
   impl->produced.resize(contract.outputs.size());
   impl->frame_outputs.resize(contract.outputs.size());

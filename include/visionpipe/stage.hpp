@@ -152,6 +152,11 @@ struct PortSpec {
   // Array outputs that replaced fixed numbered ports: `node.<name>3` still means `node.<name>[3]`,
   // with a `deprecated` warning (renames keep the old name for one release).
   bool numbered_aliases = false;
+  // Type-generic ports (transport stages): the port's packet type is the value of this string
+  // parameter on each node (`type: points3d`), and `type` is kAnyPacketType. The core checks that
+  // the value names a known packet type, every connection against it, and the packets the stage
+  // emits against it at run time, as for a port with a fixed type.
+  std::string type_param = {};
 };
 
 // Typed port constants, declared once per stage:
@@ -174,7 +179,8 @@ struct InputPort {
   }
 };
 
-// An input accepting any packet type (generic sinks).
+// An input accepting any packet type (generic sinks), or, with `type_param`, the type a string
+// parameter of the node names (see PortSpec::type_param).
 struct AnyInputPort {
   std::string_view name;
   std::string_view doc;
@@ -182,9 +188,11 @@ struct AnyInputPort {
   InputPolicy policy = {};
   bool array = false;
   size_t queue_capacity = 0;
+  std::string_view type_param = {};
   PortSpec spec() const {
-    return {std::string(name), std::string(kAnyPacketType), required, std::string(doc),
-            policy, array, queue_capacity};
+    return {.name = std::string(name), .type = std::string(kAnyPacketType), .required = required,
+            .doc = std::string(doc), .policy = policy, .array = array, .queue_capacity = queue_capacity,
+            .type_param = std::string(type_param)};
   }
 };
 
@@ -201,6 +209,30 @@ struct OutputPort {
     return {.name = std::string(name), .type = std::string(PacketTraits<T>::kName), .required = true,
             .doc = std::string(doc), .array = array, .numbered_aliases = numbered_aliases};
   }
+};
+
+// An output whose packet type is the value of the node's string parameter `type_param` (see
+// PortSpec::type_param): a subscriber's packets, typed by the pipeline.
+struct TypedByParamOutputPort {
+  std::string_view name;
+  std::string_view doc;
+  std::string_view type_param;
+  PortSpec spec() const {
+    return {.name = std::string(name), .type = std::string(kAnyPacketType), .required = true,
+            .doc = std::string(doc), .type_param = std::string(type_param)};
+  }
+};
+
+// A named channel between processes that a stage writes to or reads from (transport.publish,
+// transport.subscribe). `name_param` is the string parameter holding the topic's name, `port` the
+// port whose packet type the topic carries. When several pipeline files are validated together
+// (`visionpipe validate a.yaml b.yaml`), the core checks that every publisher and subscriber of
+// one topic agree on its type.
+struct TopicSpec {
+  enum class Role { kPublish, kSubscribe };
+  Role role = Role::kPublish;
+  std::string name_param;
+  std::string port;
 };
 
 // Which way a metric is better. Tools that rank or chart results (`compare`, its report) read this
@@ -242,6 +274,8 @@ struct Contract {
   // Sources only: the source stamps its packets from its data and announces each next timestamp
   // (Stage::next_timestamp_ns), so that the executor can replay several sources in time order.
   bool timed = false;
+  // The topics between processes the stage publishes or subscribes to (TopicSpec).
+  std::vector<TopicSpec> topics;
 
   template <class Port>
   Contract& input(const Port& p) { inputs.push_back(p.spec()); return *this; }
@@ -252,10 +286,16 @@ struct Contract {
     return *this;
   }
   Contract& timed_source() { timed = true; return *this; }
+  Contract& topic(TopicSpec::Role role, std::string_view name_param, std::string_view port) {
+    topics.push_back({role, std::string(name_param), std::string(port)});
+    return *this;
+  }
   bool is_source() const { return inputs.empty(); }
 };
 
 enum class LogLevel { kDebug, kInfo, kWarning };
+
+struct PacketTypeInfo;  // plugin.hpp
 
 // Given to open(): where the run writes, and a logger.
 class OpenContext {
@@ -275,6 +315,10 @@ class OpenContext {
     static const FrameTree kNone;
     return kNone;
   }
+  // The registry's entry for a packet type, its codec included (PacketTypeInfo::encode, decode),
+  // or nullptr when no loaded plugin registers the type. For stages that move packets of a type
+  // the pipeline names (transport.publish, transport.subscribe). Valid for the whole run.
+  virtual const PacketTypeInfo* packet_type(std::string_view /*name*/) const { return nullptr; }
 };
 
 // Given to process(): this frame's inputs, and where to put outputs.

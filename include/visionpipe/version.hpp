@@ -22,7 +22,11 @@ namespace visionpipe {
 //    OpenContext gained frames() (the pipeline's FrameTree, frames.hpp); the `scalar` packet type
 //    (Scalar). PacketTypeInfo gained layout_version, encode and decode (codec.hpp), every SDK
 //    type a Codec; Points3D gained a covariance per point.
-inline constexpr int kApiVersion = 6;
+// 7: processes. PortSpec gained `type_param` (a port typed by a string parameter of the node;
+//    AnyInputPort::type_param, TypedByParamOutputPort); Contract gained `topics` (TopicSpec: a
+//    topic between processes, checked across pipeline files); OpenContext gained packet_type()
+//    (the registry's entry for a type: its codec).
+inline constexpr int kApiVersion = 7;
 inline constexpr const char* kVersion = "0.1.0";
 
 }  // namespace visionpipe

@@ -400,6 +400,34 @@ TEST(Registry, PortNamesWithDotsOrSpacesAreRefused) {
   EXPECT_TRUE(registry.stage_names().empty());
 }
 
+// A port typed by a parameter (PortSpec::type_param) needs a string parameter of that name and no
+// fixed type; a topic (Contract::topics) a string parameter for its name and a port of its side.
+TEST(Registry, PortsTypedByAParameterAndTopicsAreCheckedAtRegistration) {
+  Registry registry;
+  visionpipe::ParamSpec type;
+  type.name = "type";
+  type.type = visionpipe::ParamType::kString;
+  visionpipe::StageInfo good = host_stage("host.generic");
+  good.contract.inputs[0] = visionpipe::AnyInputPort{.name = "in", .doc = "d", .type_param = "type"}.spec();
+  good.contract.params = {type};
+  good.contract.topic(visionpipe::TopicSpec::Role::kPublish, "type", "in");
+  registry.add_stage(good);
+  EXPECT_TRUE(has_stage(registry, "host.generic")) << all_errors(registry);
+
+  visionpipe::StageInfo bad = host_stage("host.bad_generic");
+  bad.contract.inputs[0].type_param = "kind";  // undeclared, and the port keeps its fixed type
+  bad.contract.topic(visionpipe::TopicSpec::Role::kSubscribe, "name", "in");  // subscribers emit on outputs
+  registry.add_stage(bad);
+  ASSERT_EQ(registry.errors().size(), 4u) << all_errors(registry);
+  const std::string message = all_errors(registry);
+  EXPECT_THAT(message, HasSubstr("input port 'in' takes its type from parameter 'kind', which the stage does not "
+                                 "declare as a string"));
+  EXPECT_THAT(message, HasSubstr("takes its type from a parameter but declares type 'image' too"));
+  EXPECT_THAT(message, HasSubstr("names its topic by parameter 'name', which the stage does not declare as a string"));
+  EXPECT_THAT(message, HasSubstr("carries its topic's packets on port 'in', which it does not declare as an output"));
+  EXPECT_FALSE(has_stage(registry, "host.bad_generic"));
+}
+
 TEST(Registry, PluginStageClashingWithAHostStageIsRefused) {
   Registry registry;
   registry.add_stage(host_stage("test.counter"), "embedding_app");

@@ -136,6 +136,26 @@ ParamValue resolve_default_path(const ParamSpec& spec, const std::filesystem::pa
 // so that both word their "(inputs: ...)" lists alike.
 std::string join_names(const std::vector<std::string>& names);
 
+// The stage's contract as one node sees it: every port typed by a parameter (PortSpec::type_param)
+// has the node's value of it as its type (kAnyPacketType while the parameter is unset).
+Contract node_contract(const Contract& contract, const ParamValues& params);
+
+// A topic between processes that one node publishes or subscribes to (Contract::topics): its
+// name and packet type, as the node's parameters set them.
+struct NodeTopic {
+  std::string node_id;
+  TopicSpec::Role role = TopicSpec::Role::kPublish;
+  std::string topic;
+  std::string type;
+  SourceLoc loc;  // the node's
+};
+std::vector<NodeTopic> pipeline_topics(const ValidatedPipeline& pipeline);
+
+// Pipelines that run together (`visionpipe validate a.yaml b.yaml`, `visionpipe launch`): every
+// publisher and subscriber of a topic must agree with its first publisher on the packet type (an
+// error at the node that differs); a subscription no pipeline publishes is a warning.
+std::vector<Diagnostic> check_topics(const std::vector<ValidatedPipeline>& pipelines);
+
 // The names of `ports`, in declaration order.
 std::vector<std::string> port_names(const std::vector<PortSpec>& ports);
 
