@@ -38,6 +38,9 @@ struct GlobalOptions {
 
 struct ValidateCommand {
   std::filesystem::path pipeline;
+  // Further pipelines validated with it, as pipelines that run together: their topics between
+  // processes (Contract::topics) are checked against each other (core::check_topics).
+  std::vector<std::filesystem::path> more_pipelines;
   std::vector<std::string> overrides;  // --set node.key=value
   Format format = Format::kText;
   bool check_input_files = true;       // off with --no-file-checks
@@ -91,6 +94,12 @@ struct SchemaCommand {
   std::optional<std::filesystem::path> output;  // default: stdout
 };
 
+// `visionpipe launch GROUP.yaml`: see launch.cpp.
+struct LaunchCommand {
+  std::filesystem::path group;
+  std::filesystem::path output_dir = ".";  // each pipeline's output: DIR/<name>
+};
+
 int cmd_validate(const GlobalOptions& global, const ValidateCommand& cmd);
 int cmd_run(const GlobalOptions& global, const RunCommand& cmd);
 int cmd_compare(const GlobalOptions& global, const CompareCommand& cmd);
@@ -98,6 +107,7 @@ int cmd_plugins(const GlobalOptions& global, const PluginsCommand& cmd);
 int cmd_describe(const GlobalOptions& global, const DescribeCommand& cmd);
 int cmd_graph(const GlobalOptions& global, const GraphCommand& cmd);
 int cmd_schema(const GlobalOptions& global, const SchemaCommand& cmd);
+int cmd_launch(const GlobalOptions& global, const LaunchCommand& cmd);
 
 // --- shared helpers (common.cpp) -------------------------------------------------------------
 

@@ -99,6 +99,8 @@ int main(int argc, char** argv) {
   cli::ValidateCommand validate;
   CLI::App* validate_app = app.add_subcommand("validate", "check a pipeline completely, without running it");
   validate_app->add_option("pipeline", validate.pipeline, "pipeline YAML file")->required();
+  validate_app->add_option("more", validate.more_pipelines,
+                           "further pipelines that run with it (their topics are checked against each other)");
   add_overrides_option(validate_app, validate.overrides);
   add_format_option(validate_app, validate.format);
   add_file_checks_flag(validate_app, validate.check_input_files);
@@ -205,6 +207,13 @@ int main(int argc, char** argv) {
       app.add_subcommand("schema", "print a JSON Schema of the pipeline format with every installed stage");
   schema_app->add_option("-o,--output", schema.output, "write to FILE instead of stdout")->type_name("FILE");
 
+  cli::LaunchCommand launch;
+  CLI::App* launch_app =
+      app.add_subcommand("launch", "run a group of pipelines, one process each (logs prefixed, Ctrl-C stops all)");
+  launch_app->add_option("group", launch.group, "group YAML file (pipelines: [{name, pipeline}])")->required();
+  launch_app->add_option("--output", launch.output_dir, "folder of the pipelines' outputs, DIR/<name> (default: .)")
+      ->type_name("DIR");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -213,7 +222,7 @@ int main(int argc, char** argv) {
     if (dynamic_cast<const CLI::RequiredError*>(&e) && !unparsed.empty() && !unparsed.front().empty() &&
         unparsed.front()[0] != '-') {
       std::cerr << "unknown command '" << unparsed.front()
-                << "' (commands: validate, run, compare, plugins, describe, graph, schema)\n"
+                << "' (commands: validate, run, compare, plugins, describe, graph, schema, launch)\n"
                    "Run with --help for more information.\n";
       return cli::kExitUsage;
     }
@@ -239,6 +248,7 @@ int main(int argc, char** argv) {
     if (describe_app->parsed()) return cli::cmd_describe(global, describe);
     if (graph_app->parsed()) return cli::cmd_graph(global, graph);
     if (schema_app->parsed()) return cli::cmd_schema(global, schema);
+    if (launch_app->parsed()) return cli::cmd_launch(global, launch);
   } catch (const std::exception& e) {
     // Commands report expected failures themselves; this is the last line of defence.
     std::cerr << "visionpipe: error: " << e.what() << "\n";
