@@ -111,7 +111,7 @@ TEST_F(CliTest, BadOptionValuesAreUsageErrors) {
       {"validate", p, "--format", "yaml"},
       {"plugins", "--format", "xml"},
       {"graph", p, "-o", (scratch() / "graph.txt").string()},
-      {"validate", p, "extra-argument"},
+      {"run", p, "extra-argument"},  // (validate takes several pipelines: they run together)
   };
   for (const auto& args : cases) {
     const auto r = vp(args);
