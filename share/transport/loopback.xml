@@ -1,9 +1,12 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Cyclone DDS configuration for the transport stages on one machine: traffic on the loopback
-     interface only (127.0.0.1), unicast discovery among the participants of this host (no
-     multicast), and a short participant lease so that a killed process is noticed within 2 s
-     (a subscriber counts it in publishers_lost_count). The tests and `visionpipe launch` of
-     pipelines/transport/*.yaml point CYCLONEDDS_URI at this file. -->
+     interface only (sent from 127.0.0.1, to peers at 127.0.0.1), unicast discovery among the
+     participants of this host (no multicast), and a short participant lease so that a killed
+     process is noticed within 2 s (a subscriber counts it in publishers_lost_count). Cyclone
+     0.10 still binds its receiving sockets to 0.0.0.0 (measured with ss; eclipse-cyclonedds
+     issue 1923): nothing is sent to or discovered on another interface, but those ports listen
+     on all of them. The tests and `visionpipe launch` of pipelines/transport/*.yaml point
+     CYCLONEDDS_URI at this file. -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain id="any">
     <General>
