@@ -681,8 +681,17 @@ int cmd_sweep(const GlobalOptions& global, const SweepCommand& cmd) {
   std::vector<std::vector<std::string>> seeds(cmd.pipelines.size());
   for (std::size_t p = 0; p < cmd.pipelines.size(); ++p) {
     names.push_back(compare::unique_run_name(cmd.pipelines[p], taken));
-    const core::ValidationResult first = validate_file(*registry, cmd.pipelines[p], cmd.overrides,
-                                                       runs_root / names[p], cmd.check_input_files);
+    // The pipeline as it is, or, when it needs a swept value to be valid, at the first point.
+    core::ValidationResult first = validate_file(*registry, cmd.pipelines[p], cmd.overrides, runs_root / names[p],
+                                                 cmd.check_input_files);
+    if (!first.ok() && !points.empty()) {
+      std::vector<std::string> overrides = cmd.overrides;
+      for (std::size_t a = 0; a < axes.size(); ++a)
+        for (std::size_t k = 0; k < axes[a].keys.size(); ++k)
+          if (!is_label(axes[a].keys[k]) && axes[a].keys[k].pipeline.empty())
+            overrides.push_back(axes[a].keys[k].key + "=" + points[0].values[a][k]);
+      first = validate_file(*registry, cmd.pipelines[p], overrides, runs_root / names[p], cmd.check_input_files);
+    }
     if (first.ok()) seeds[p] = seed_keys(first.pipeline);
     if (first.ok() && seeds[p].empty() && cmd.repeat > 1)
       std::cerr << "visionpipe: warning: " << cmd.pipelines[p].string()

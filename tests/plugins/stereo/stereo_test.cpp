@@ -334,7 +334,8 @@ TEST(StereoMatchers, BadParametersAreRefusedAtValidationNamingTheKey) {
       {"stage: stereo.sgbm\nparams: {uniqueness_ratio: -1}", "uniqueness_ratio", ""},
       {"stage: stereo.sgbm\nparams: {num_disparities: 100}", "num_disparities", "multiple of 16"},
       {"stage: stereo.wls_filter\nparams: {sigma_color: 0}", "sigma_color", ""},
-      {"stage: stereo.rectify\nparams: {}", "calibration", ""},
+      // stereo.rectify without a `calibration` file is valid (the calibration may come as a packet);
+      // with neither, its first frame fails (Rectify.TheCalibrationInputRectifiesAsTheFileDoes).
       {"stage: stereo.rectify\nparams: {calibration: c.yaml, output_width: 320}", "output_height", ""},
       {"stage: stereo.rectify\nparams: {calibration: c.yaml, alpha: 1.5}", "alpha", ""},
   };
