@@ -1,6 +1,7 @@
 // pipelines/service-robot/: every pipeline validates against the built stages, and the coarse
 // localization from the ceiling camera (coarse.yaml) meets the issue's +-2 cm on the synthetic
-// scenario wherever the head mark is seen whole, and so does its fusion with the odometry.
+// scenario wherever the head mark is seen whole, and so does its fusion with the odometry; the head
+// transform (head-transform.yaml) puts what the head camera sees where the robot has it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -77,4 +78,60 @@ TEST(ServiceRobotPipelines, CoarseLocalizationIsWithinTwoCentimetres) {
   EXPECT_LT(fused.at("max_error_mm"), 20.0);
   EXPECT_NEAR(fuse.at("heading_offset_deg"), 30.0, 1.0) << "the robot starts at yaw 30 deg, its odometry at 0";
   EXPECT_GT(fuse.at("positions_count"), 4 * fused.at("matched_count")) << "positions between the ceiling frames too";
+}
+
+namespace {
+
+// Runs a pipeline file; its metrics by node.
+std::map<std::string, std::map<std::string, double>> run_metrics(const fs::path& file, const fs::path& output) {
+  const auto v = core::validate_pipeline(core::load_pipeline(file), registry(), {output});
+  EXPECT_TRUE(v.ok()) << core::format_diagnostics(v.diagnostics);
+  if (!v.ok()) return {};
+  core::RunOptions options;
+  options.output_dir = output;
+  options.threads = 2;
+  const auto result = core::run_pipeline(v.pipeline, registry(), options);
+  EXPECT_TRUE(result.ok) << (result.failure ? result.failure->str() : "");
+  return result.metrics;
+}
+
+}  // namespace
+
+// head-transform.yaml: the encoders' 20 Hz stream, through geometry.head_transform and the frame
+// tree, puts the plate (seen from the head camera) where the renderer has it on the robot. Without
+// encoder noise the error is nil, so the paper's 6 cm offset, the tilt's sign and the head's mount
+// agree with how the scene mounts the cameras; the 0.05 deg noise costs millimetres; the offset's
+// sign flipped costs its 12 cm.
+TEST(ServiceRobotPipelines, HeadTransformPutsThePlateWhereTheRobotHasIt) {
+  ScratchDir dir;
+  const auto shipped = run_metrics(kDir / "head-transform.yaml", dir / "shipped");
+  ASSERT_FALSE(shipped.empty());
+  const auto& error = shipped.at("head_error");
+  std::cout << "[ figures  ] head transform, 0.05 deg encoder noise: " << error.at("matched_count")
+            << " target positions (50 frames x 6), mean " << error.at("mean_error_mm") << " mm, max " << error.at("max_error_mm") << " mm; "
+            << shipped.at("head").at("transforms_count") << " encoder samples\n";
+  EXPECT_EQ(error.at("matched_count"), 50 * 6);
+  EXPECT_EQ(error.at("extra_count"), 0);
+  EXPECT_GT(shipped.at("head").at("transforms_count"), 90) << "the encoders run at 20 Hz beside 10 Hz images";
+  EXPECT_LT(error.at("max_error_mm"), 10.0);
+  EXPECT_GT(error.at("max_error_mm"), 0.1) << "the encoder noise shows";
+
+  const auto variant = [&](const std::string& name, const std::string& nodes) {
+    const fs::path file = dir / (name + ".yaml");
+    write_text(file, "extends: " + (kDir / "head-transform.yaml").string() + "\nnodes:\n" + nodes);
+    return run_metrics(file, dir / name);
+  };
+  const auto exact = variant("exact", "  - {id: pan_encoder, params: {noise_sigma: 0}}\n"
+                                      "  - {id: tilt_encoder, params: {noise_sigma: 0}}\n");
+  ASSERT_FALSE(exact.empty());
+  std::cout << "[ figures  ] head transform, exact encoders: max " << exact.at("head_error").at("max_error_mm")
+            << " mm\n";
+  EXPECT_EQ(exact.at("head_error").at("matched_count"), 50 * 6);
+  EXPECT_LT(exact.at("head_error").at("max_error_mm"), 0.01);
+
+  const auto flipped = variant("flipped", "  - {id: pan_encoder, params: {noise_sigma: 0}}\n"
+                                          "  - {id: tilt_encoder, params: {noise_sigma: 0}}\n"
+                                          "  - {id: head, params: {offset_m: [0.06, 0, 0]}}\n");
+  ASSERT_FALSE(flipped.empty());
+  EXPECT_NEAR(flipped.at("head_error").at("mean_error_mm"), 120.0, 0.01);
 }

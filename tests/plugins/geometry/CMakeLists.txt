@@ -32,3 +32,6 @@ if(TARGET visionpipe_plugin_sim AND TARGET visionpipe_plugin_io AND TARGET visio
   add_dependencies(plugin_geometry_transform_pipeline_test visionpipe visionpipe_plugin_sim visionpipe_plugin_io
                    visionpipe_plugin_eval visionpipe_plugin_geometry)
 endif()
+# geometry.head_transform (the service-robot head's pan/tilt transform).
+visionpipe_add_test(plugin_geometry_head_test SOURCES head_transform_test.cpp LIBRARIES visionpipe_geometry_lib)
+add_dependencies(plugin_geometry_head_test visionpipe_plugin_geometry)
