@@ -19,9 +19,9 @@
 //          rotation of that point by 45° gives, its length kept).
 // Ports:   pan (scalar, exact): the neck encoder's pan angle θ, in angle_unit.
 //          tilt (scalar, exact): the head encoder's tilt angle α, in angle_unit.
-//          A timed encoder source at its own rate (sim.signal, or a CSV reader) feeds both; a call
-//          needs both at one timestamp (give one of them `policy: nearest` for unsynchronised
-//          streams).
+//          A timed encoder source at its own rate feeds both (sim.signal; no reader of recorded
+//          scalar streams exists yet); a call needs both at one timestamp (give one of them
+//          `policy: nearest` for unsynchronised streams).
 //          transform (output): camera_frame -> head_frame.
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe geometry.head_transform`.
