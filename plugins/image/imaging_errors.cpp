@@ -248,17 +248,23 @@ void Photometric::process(ProcessContext& ctx) {
   }
   const cv::Size size = image.mat.size();
   if (size != vignette_size_) {
+    // (gain · in · v)^gamma = (gain · in)^gamma · v^gamma: a 256-entry table for the first factor and
+    // this per-pixel map for the second, so a sample costs two multiplications, not a pow().
     vignette_.create(size, CV_32F);
     const double cx = (size.width - 1) / 2.0, cy = (size.height - 1) / 2.0;
     const double corner2 = cx * cx + cy * cy;
     for (int y = 0; y < size.height; ++y)
       for (int x = 0; x < size.width; ++x) {
         const double r2 = corner2 > 0 ? ((x - cx) * (x - cx) + (y - cy) * (y - cy)) / corner2 : 0;
-        vignette_.at<float>(y, x) = static_cast<float>(1.0 - params_.vignetting * r2);
+        vignette_.at<float>(y, x) = static_cast<float>(std::pow(std::max(0.0, 1.0 - params_.vignetting * r2), params_.gamma));
       }
     vignette_size_ = size;
   }
+  float response[256];
+  for (int v = 0; v < 256; ++v)
+    response[v] = static_cast<float>(255.0 * std::pow(std::max(0.0, params_.gain * v / 255.0), params_.gamma));
   const int channels = image.mat.channels();
+  const float offset = static_cast<float>(params_.offset_dn);
   Image out;
   out.camera = image.camera;
   out.source = image.source;
@@ -268,17 +274,14 @@ void Photometric::process(ProcessContext& ctx) {
     const uchar* src = image.mat.ptr<uchar>(y);
     uchar* dst = out.mat.ptr<uchar>(y);
     const float* v = vignette_.ptr<float>(y);
+    int row_clipped = 0;
     for (int x = 0; x < size.width; ++x)
       for (int c = 0; c < channels; ++c) {
-        const double light = std::max(0.0, params_.gain * src[x * channels + c] * v[x] / 255.0);
-        double value = params_.offset_dn + 255.0 * std::pow(light, params_.gamma);
-        value = std::round(value);
-        if (value < 0 || value > 255) {
-          clipped += 1;
-          value = std::clamp(value, 0.0, 255.0);
-        }
-        dst[x * channels + c] = static_cast<uchar>(value);
+        const float value = std::round(offset + response[src[x * channels + c]] * v[x]);
+        row_clipped += value < 0.0f || value > 255.0f;
+        dst[x * channels + c] = static_cast<uchar>(std::clamp(value, 0.0f, 255.0f));
       }
+    clipped += row_clipped;
   }
   clipped_ += clipped;
   ctx.put(kOut, std::move(out));

@@ -124,7 +124,7 @@ class Photometric final : public Stage {
  private:
   Params params_;
   cv::Size vignette_size_;
-  cv::Mat vignette_;  // CV_32F per-pixel factor for the last size
+  cv::Mat vignette_;  // CV_32F v(r)^gamma for the last image size
   std::uint64_t frames_ = 0;
   double samples_ = 0, clipped_ = 0;
 };
