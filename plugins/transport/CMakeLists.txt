@@ -4,6 +4,10 @@
 # side is a static library so that the tests and the benchmark can use it directly.
 find_package(CycloneDDS REQUIRED)
 enable_language(C)
+if(VISIONPIPE_FUZZ AND NOT CMAKE_C_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "VISIONPIPE_FUZZ needs clang for C too (idlc's generated C gets the libFuzzer "
+                      "flags): -DCMAKE_C_COMPILER=clang")
+endif()
 idlc_generate(TARGET visionpipe_transport_idl FILES packet_sample.idl)
 
 add_library(visionpipe_transport_lib STATIC dds_link.cpp)
