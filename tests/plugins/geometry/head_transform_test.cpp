@@ -129,7 +129,8 @@ TEST(HeadTransform, ErrorsNameTheFrameAndTheKey) {
   };
   for (const auto& [params, key] : bad_params) {
     SCOPED_TRACE(params);
-    const std::string m = error_of([&] { make_stage(stage_yaml(params), dir.path()); });
+    // An init-capture: clang 14 (the sanitizer build) cannot capture a structured binding.
+    const std::string m = error_of([&, yaml = stage_yaml(params)] { make_stage(yaml, dir.path()); });
     EXPECT_NE(m.find(key), std::string::npos) << m;
   }
 }
