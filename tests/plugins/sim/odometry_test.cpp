@@ -83,7 +83,9 @@ TEST(SimOdometry, BadParametersAndFilesAreRefused) {
            {"{scene: \"" + kScene + "\", frame: \"\"}", "frame"},
        }) {
     SCOPED_TRACE(params);
-    const std::string m = error_of([&] { make_stage("stage: sim.odometry\nparams: " + params + "\n", dir.path()); });
+    // An init-capture: clang 14 (the sanitizer build) cannot capture a structured binding.
+    const std::string m =
+        error_of([&, yaml = "stage: sim.odometry\nparams: " + params + "\n"] { make_stage(yaml, dir.path()); });
     EXPECT_NE(m.find(key), std::string::npos) << m;
   }
   const std::string m = error_of([&] {
