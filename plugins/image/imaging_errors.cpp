@@ -232,6 +232,12 @@ void Photometric::Params::declare(ParamBinder<Params>& b) {
       .range(0, 1);
 }
 
+Photometric::Photometric(const Params& params) : params_(params) {
+  // The response depends on the parameters only: made once, not per frame.
+  for (int v = 0; v < 256; ++v)
+    response_[v] = static_cast<float>(255.0 * std::pow(std::max(0.0, params_.gain * v / 255.0), params_.gamma));
+}
+
 void Photometric::process(ProcessContext& ctx) {
   const Packet* in = ctx.input(kIn.name);
   const Image& image = ctx.require(kIn);
@@ -260,9 +266,7 @@ void Photometric::process(ProcessContext& ctx) {
       }
     vignette_size_ = size;
   }
-  float response[256];
-  for (int v = 0; v < 256; ++v)
-    response[v] = static_cast<float>(255.0 * std::pow(std::max(0.0, params_.gain * v / 255.0), params_.gamma));
+  const float* response = response_.data();
   const int channels = image.mat.channels();
   const float offset = static_cast<float>(params_.offset_dn);
   Image out;

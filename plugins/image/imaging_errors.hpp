@@ -30,6 +30,7 @@
 //     inputs: {image: scene.image.0}
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 
@@ -117,13 +118,14 @@ class Photometric final : public Stage {
         .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
         .metric("clipped_pct", "pct", MetricGoal::kNone, "samples clipped at 0 or 255");
   }
-  explicit Photometric(const Params& params) : params_(params) {}
+  explicit Photometric(const Params& params);
   void process(ProcessContext& ctx) override;
   Metrics metrics() const override;
 
  private:
   Params params_;
   cv::Size vignette_size_;
+  std::array<float, 256> response_{};  // 255 (gain · in / 255)^gamma per input level
   cv::Mat vignette_;  // CV_32F v(r)^gamma for the last image size
   std::uint64_t frames_ = 0;
   double samples_ = 0, clipped_ = 0;
