@@ -27,7 +27,10 @@ target_compile_definitions(visionpipe_testing PRIVATE
 
 file(GLOB VISIONPIPE_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(visionpipe ${VISIONPIPE_CLI_SOURCES})
-target_link_libraries(visionpipe PRIVATE visionpipe::core CLI11::CLI11 spdlog::spdlog TBB::tbb)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # `data verify`: SHA-256 of the data sets' files
+target_link_libraries(visionpipe PRIVATE visionpipe::core CLI11::CLI11 spdlog::spdlog TBB::tbb OpenSSL::Crypto)
+# `data` finds the source tree's share/datasets.yaml when it is not installed.
+target_compile_definitions(visionpipe PRIVATE VISIONPIPE_SOURCE_SHARE_DIR="${PROJECT_SOURCE_DIR}/share")
 target_compile_options(visionpipe PRIVATE ${VISIONPIPE_WARNINGS})
 
 install(TARGETS visionpipe_core visionpipe_testing EXPORT visionpipeTargets

@@ -35,6 +35,7 @@ struct GlobalOptions {
   std::filesystem::path executable;                 // this program, for the default plugin folders
   std::vector<std::filesystem::path> plugin_paths;  // --plugin-path, searched after the defaults
   bool verbose = false;
+  core::Variables variables;  // --var name=value, for every pipeline a command loads
 };
 
 struct ValidateCommand {
@@ -103,6 +104,15 @@ struct DescribeCommand {
   std::optional<std::filesystem::path> output;  // default: stdout
 };
 
+// `data list|verify [DIR] [--dataset NAME]...`: the data set catalogue (share/datasets.yaml).
+struct DataCommand {
+  bool verify = false;                          // else list
+  std::optional<std::filesystem::path> folder;  // default: ${data} as the pipelines see it
+  std::vector<std::string> datasets;            // --dataset; default: every set (verify: those present)
+  std::optional<std::filesystem::path> catalogue;
+  Format format = Format::kText;
+};
+
 struct GraphCommand {
   std::filesystem::path pipeline;
   std::vector<std::string> overrides;
@@ -128,6 +138,7 @@ int cmd_describe(const GlobalOptions& global, const DescribeCommand& cmd);
 int cmd_graph(const GlobalOptions& global, const GraphCommand& cmd);
 int cmd_schema(const GlobalOptions& global, const SchemaCommand& cmd);
 int cmd_launch(const GlobalOptions& global, const LaunchCommand& cmd);
+int cmd_data(const GlobalOptions& global, const DataCommand& cmd);
 
 // --- shared helpers (common.cpp) -------------------------------------------------------------
 
@@ -160,7 +171,11 @@ void print_load_errors(const core::Registry& registry, std::ostream& out);
 // Parse the pipeline file with its --set overrides and check it against the registry's contracts
 // (plugin load errors are among the diagnostics: validate_pipeline reports them), input files
 // included unless check_input_files is false.
-core::ValidationResult validate_file(const core::Registry& registry,
+// "${data} = /srv/data (VISIONPIPE_DATA)", one line each, for the variables a pipeline used.
+std::string format_variables(const std::vector<core::VariableValue>& variables);
+nlohmann::json variables_to_json(const std::vector<core::VariableValue>& variables);
+
+core::ValidationResult validate_file(const core::Registry& registry, const core::Variables& variables,
                                      const std::filesystem::path& pipeline,
                                      const std::vector<std::string>& overrides,
                                      const std::filesystem::path& output_dir, bool check_input_files);

@@ -73,14 +73,26 @@ void print_load_errors(const core::Registry& registry, std::ostream& out) {
   for (const auto& e : registry.errors()) out << "visionpipe: warning: " << e.message << "\n";
 }
 
-core::ValidationResult validate_file(const core::Registry& registry, const fs::path& pipeline,
-                                     const std::vector<std::string>& overrides,
+core::ValidationResult validate_file(const core::Registry& registry, const core::Variables& variables,
+                                     const fs::path& pipeline, const std::vector<std::string>& overrides,
                                      const fs::path& output_dir, bool check_input_files) {
-  const core::ParseResult parsed = core::load_pipeline(pipeline, overrides);
+  const core::ParseResult parsed = core::load_pipeline(pipeline, overrides, variables);
   core::ValidateOptions options;
   options.output_dir = fs::absolute(output_dir);
   options.check_input_files = check_input_files;
   return core::validate_pipeline(parsed, registry, options);
+}
+
+std::string format_variables(const std::vector<core::VariableValue>& variables) {
+  std::string out;
+  for (const auto& v : variables) out += "${" + v.name + "} = " + v.value + " (" + v.origin + ")\n";
+  return out;
+}
+
+nlohmann::json variables_to_json(const std::vector<core::VariableValue>& variables) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& v : variables) out.push_back({{"name", v.name}, {"value", v.value}, {"origin", v.origin}});
+  return out;
 }
 
 int write_output(const std::string& text, const std::optional<fs::path>& output) {

@@ -126,7 +126,7 @@ int cmd_compare(const GlobalOptions& global, const CompareCommand& cmd) {
     run.name = compare::unique_run_name(file, taken);
     run.run_dir = runs_root / run.name;
     // Relative output paths of each pipeline resolve against its own run folder.
-    validations.push_back(validate_file(*registry, file, cmd.overrides, run.run_dir, cmd.check_input_files));
+    validations.push_back(validate_file(*registry, global.variables, file, cmd.overrides, run.run_dir, cmd.check_input_files));
     const core::ValidationResult& validation = validations.back();
     if (validation.ok()) {
       run.description = validation.pipeline.description;

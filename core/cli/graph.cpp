@@ -155,7 +155,7 @@ int cmd_graph(const GlobalOptions& global, const GraphCommand& cmd) {
   const auto registry = load_registry(global);
   // A drawing shows the structure: the input files need not be on this machine.
   const core::ValidationResult validation =
-      validate_file(*registry, cmd.pipeline, cmd.overrides, ".", /*check_input_files=*/false);
+      validate_file(*registry, global.variables, cmd.pipeline, cmd.overrides, ".", /*check_input_files=*/false);
   std::cerr << core::format_diagnostics(validation.diagnostics);
   if (!validation.ok()) {
     std::cerr << cmd.pipeline.string() << ": invalid pipeline, no graph drawn\n";

@@ -248,6 +248,7 @@ Child start(const GlobalOptions& global, const Group& group, const GroupEntry& e
   std::vector<std::string> args = {global.executable.string()};
   for (const fs::path& p : global.plugin_paths) args.insert(args.end(), {"--plugin-path", p.string()});
   if (global.verbose) args.push_back("--verbose");
+  for (const auto& [name, value] : global.variables) args.insert(args.end(), {"--var", name + "=" + value});
   args.insert(args.end(), {"run", e.pipeline.string(), "--output", (output_dir / e.name).string()});
   for (const std::string& o : e.overrides) args.insert(args.end(), {"--set", o});
   args.insert(args.end(), e.run_options.begin(), e.run_options.end());
@@ -367,7 +368,7 @@ int cmd_launch(const GlobalOptions& global, const LaunchCommand& cmd) {
   bool ok = true;
   for (const GroupEntry& e : group->pipelines) {
     const fs::path output = cmd.output_dir / e.name;
-    core::ValidationResult result = validate_file(*registry, e.pipeline, e.overrides, output, true);
+    core::ValidationResult result = validate_file(*registry, global.variables, e.pipeline, e.overrides, output, true);
     std::cout << core::format_diagnostics(result.diagnostics);
     if (!result.ok()) {
       std::cout << "[launch] " << e.name << ": " << e.pipeline.string() << " is not valid\n";

@@ -4,6 +4,8 @@
 // 130 a run stopped by Ctrl-C (SIGINT) or SIGTERM.
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <iostream>
 #include <map>
 #include <system_error>
@@ -95,6 +97,27 @@ int main(int argc, char** argv) {
       ->type_name("DIR")
       ->allow_extra_args(false);
   app.add_flag("-v,--verbose", global.verbose, "log what the core and the stages do");
+  app.add_option_function<std::string>(
+         "--var",
+         [&global](const std::string& text) {
+           const size_t eq = text.find('=');
+           const std::string name = text.substr(0, eq);
+           const bool name_ok = eq != std::string::npos && !name.empty() &&
+                                (std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_') &&
+                                std::all_of(name.begin(), name.end(), [](char c) {
+                                  return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+                                });
+           if (!name_ok)
+             throw CLI::ValidationError("--var", "expects NAME=VALUE with NAME letters, digits and '_' (e.g. "
+                                                 "data=/srv/datasets), got '" + text + "'");
+           if (!global.variables.emplace(name, text.substr(eq + 1)).second)
+             throw CLI::ValidationError("--var", "'" + name + "' is given twice");
+         },
+         "set the pipeline variable ${NAME} (repeatable; e.g. data=DIR, the data sets' folder, also "
+         "VISIONPIPE_DATA)")
+      ->type_name("NAME=VALUE")
+      ->trigger_on_parse()
+      ->allow_extra_args(false);
 
   cli::ValidateCommand validate;
   CLI::App* validate_app = app.add_subcommand("validate", "check a pipeline completely, without running it");
@@ -278,6 +301,27 @@ int main(int argc, char** argv) {
   launch_app->add_option("--output", launch.output_dir, "folder of the pipelines' outputs, DIR/<name> (default: .)")
       ->type_name("DIR");
 
+  cli::DataCommand data;
+  CLI::App* data_app = app.add_subcommand(
+      "data", "the public data sets the pipelines read (share/datasets.yaml): list them, verify a copy");
+  data_app->require_subcommand(1);
+  data_app->footer(
+      "DIR defaults to ${data} as the pipelines see it (--var data=DIR, VISIONPIPE_DATA, else "
+      "~/.local/share/visionpipe/data). verify checks each set found in DIR (or each --dataset, which "
+      "must be there): the files its layout requires and, where the catalogue lists checksums, every "
+      "listed file's SHA-256; exit 1 on any difference or when no set is found. Nothing is downloaded.");
+  CLI::App* data_list_app = data_app->add_subcommand("list", "the catalogue, and which sets DIR holds");
+  CLI::App* data_verify_app = data_app->add_subcommand("verify", "check the sets in DIR against the catalogue");
+  for (CLI::App* sub : {data_list_app, data_verify_app}) {
+    sub->add_option("folder", data.folder, "the data folder DIR")->type_name("DIR");
+    sub->add_option("--dataset", data.datasets, "only this set (repeatable)")
+        ->type_name("NAME")
+        ->allow_extra_args(false);
+    sub->add_option("--catalogue", data.catalogue, "another catalogue file (default: the installed share/datasets.yaml)")
+        ->type_name("FILE");
+    add_format_option(sub, data.format);
+  }
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -286,7 +330,7 @@ int main(int argc, char** argv) {
     if (dynamic_cast<const CLI::RequiredError*>(&e) && !unparsed.empty() && !unparsed.front().empty() &&
         unparsed.front()[0] != '-') {
       std::cerr << "unknown command '" << unparsed.front()
-                << "' (commands: validate, run, compare, sweep, launch, plugins, describe, graph, schema)\n"
+                << "' (commands: validate, run, compare, sweep, launch, plugins, describe, graph, schema, data)\n"
                    "Run with --help for more information.\n";
       return cli::kExitUsage;
     }
@@ -314,6 +358,10 @@ int main(int argc, char** argv) {
     if (graph_app->parsed()) return cli::cmd_graph(global, graph);
     if (schema_app->parsed()) return cli::cmd_schema(global, schema);
     if (launch_app->parsed()) return cli::cmd_launch(global, launch);
+    if (data_app->parsed()) {
+      data.verify = data_verify_app->parsed();
+      return cli::cmd_data(global, data);
+    }
   } catch (const std::exception& e) {
     // Commands report expected failures themselves; this is the last line of defence.
     std::cerr << "visionpipe: error: " << e.what() << "\n";

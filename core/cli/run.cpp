@@ -79,9 +79,10 @@ class ProgressLine {
 int cmd_run(const GlobalOptions& global, const RunCommand& cmd) {
   const auto registry = load_registry(global);
   const core::ValidationResult validation =
-      validate_file(*registry, cmd.pipeline, cmd.overrides, cmd.output_dir, cmd.check_input_files);
+      validate_file(*registry, global.variables, cmd.pipeline, cmd.overrides, cmd.output_dir, cmd.check_input_files);
   std::cerr << core::format_diagnostics(validation.diagnostics);
   if (!validation.ok()) {
+    std::cerr << format_variables(validation.variables);
     std::cerr << cmd.pipeline.string() << ": invalid pipeline, nothing was run\n";
     return kExitFailure;
   }

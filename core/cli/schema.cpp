@@ -12,6 +12,8 @@ namespace {
 
 using nlohmann::json;
 
+constexpr const char* kVariablePattern = "\\$\\{[A-Za-z_][A-Za-z0-9_]*\\}";
+
 // The JSON Schema of one parameter value.
 json value_schema(const ParamSpec& spec) {
   json element;  // of the value, or of each list element
@@ -40,6 +42,11 @@ json value_schema(const ParamSpec& spec) {
   if (spec.min) element["minimum"] = bound(*spec.min, std::ceil(*spec.min));
   if (spec.max) element["maximum"] = bound(*spec.max, std::floor(*spec.max));
 
+  // A `${name}` pipeline variable stands for any value until it is filled in (its value is
+  // checked then); an enum's or a number's element may be one.
+  const bool text_element = element.at("type") == "string" && !element.contains("enum");
+  if (!text_element)
+    element = json{{"anyOf", {element, {{"type", "string"}, {"pattern", kVariablePattern}}}}};
   json schema = is_list ? json{{"type", "array"}, {"items", element}} : element;
   std::string description = spec.doc;
   if (!spec.unit.empty()) description += " [" + spec.unit + "]";
@@ -127,6 +134,10 @@ json pipeline_schema(const core::Registry& registry) {
       {"properties",
        {{"name", {{"type", "string"}, {"description", "short name of the pipeline"}}},
         {"description", {{"type", "string"}, {"description", "what the pipeline does"}}},
+        {"vars", {{"type", "object"},
+                  {"description", "pipeline variables, name: default (null: none); ${name} in a value takes "
+                                  "--var name=VALUE, VISIONPIPE_NAME or this default (README \"Variables\")"},
+                  {"additionalProperties", {{"type", {"string", "number", "boolean", "null"}}}}}},
         {"extends", {{"type", "string"},
                      {"description", "base pipeline file, relative to this file; nodes here override "
                                      "or extend its nodes"}}},

@@ -682,7 +682,7 @@ int cmd_sweep(const GlobalOptions& global, const SweepCommand& cmd) {
   for (std::size_t p = 0; p < cmd.pipelines.size(); ++p) {
     names.push_back(compare::unique_run_name(cmd.pipelines[p], taken));
     // The pipeline as it is, or, when it needs a swept value to be valid, at the first point.
-    core::ValidationResult first = validate_file(*registry, cmd.pipelines[p], cmd.overrides, runs_root / names[p],
+    core::ValidationResult first = validate_file(*registry, global.variables, cmd.pipelines[p], cmd.overrides, runs_root / names[p],
                                                  cmd.check_input_files);
     if (!first.ok() && !points.empty()) {
       std::vector<std::string> overrides = cmd.overrides;
@@ -690,7 +690,7 @@ int cmd_sweep(const GlobalOptions& global, const SweepCommand& cmd) {
         for (std::size_t k = 0; k < axes[a].keys.size(); ++k)
           if (!is_label(axes[a].keys[k]) && axes[a].keys[k].pipeline.empty())
             overrides.push_back(axes[a].keys[k].key + "=" + points[0].values[a][k]);
-      first = validate_file(*registry, cmd.pipelines[p], overrides, runs_root / names[p], cmd.check_input_files);
+      first = validate_file(*registry, global.variables, cmd.pipelines[p], overrides, runs_root / names[p], cmd.check_input_files);
     }
     if (first.ok()) seeds[p] = seed_keys(first.pipeline);
     if (first.ok() && seeds[p].empty() && cmd.repeat > 1)
@@ -732,7 +732,7 @@ int cmd_sweep(const GlobalOptions& global, const SweepCommand& cmd) {
         run.run.file = cmd.pipelines[p];
         run.run.run_dir = runs_root / names[p] / ("p" + std::to_string(i) + "-r" + std::to_string(r));
         validations.push_back(
-            validate_file(*registry, cmd.pipelines[p], run.overrides, run.run.run_dir, cmd.check_input_files));
+            validate_file(*registry, global.variables, cmd.pipelines[p], run.overrides, run.run.run_dir, cmd.check_input_files));
         const core::ValidationResult& v = validations.back();
         run.valid = v.ok();
         if (v.ok()) {

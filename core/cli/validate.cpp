@@ -32,6 +32,7 @@ nlohmann::json file_json(const std::filesystem::path& file, const core::Validati
           {"errors", c.errors},
           {"warnings", c.warnings},
           // "diagnostics" lists the first core::kMaxListedDiagnostics of these
+          {"variables", variables_to_json(result.variables)},
           {"diagnostics_total", result.diagnostics.size()},
           {"diagnostics", core::diagnostics_to_json(result.diagnostics)}};
 }
@@ -39,6 +40,7 @@ nlohmann::json file_json(const std::filesystem::path& file, const core::Validati
 void print_file(const std::filesystem::path& file, const core::ValidationResult& result) {
   const Counts c = count(result.diagnostics);
   std::cout << core::format_diagnostics(result.diagnostics);
+  std::cout << format_variables(result.variables);
   const size_t nodes = result.ok() ? result.pipeline.nodes.size() : 0;
   std::cout << file.string() << ": ";
   if (result.ok())
@@ -56,7 +58,7 @@ int cmd_validate(const GlobalOptions& global, const ValidateCommand& cmd) {
   std::vector<std::filesystem::path> files = {cmd.pipeline};
   files.insert(files.end(), cmd.more_pipelines.begin(), cmd.more_pipelines.end());
   std::vector<core::ValidationResult> results;
-  for (const auto& file : files) results.push_back(validate_file(*registry, file, cmd.overrides, ".", cmd.check_input_files));
+  for (const auto& file : files) results.push_back(validate_file(*registry, global.variables, file, cmd.overrides, ".", cmd.check_input_files));
   const bool each_ok = std::all_of(results.begin(), results.end(), [](const auto& r) { return r.ok(); });
 
   if (files.size() == 1) {

@@ -20,6 +20,7 @@
 #include <yaml-cpp/eventhandler.h>
 
 #include "subgraph.hpp"
+#include "variables.hpp"
 #include "visionpipe/core/validate.hpp"
 
 namespace visionpipe::core {
@@ -264,7 +265,27 @@ struct RigPair {
 
 class Loader {
  public:
-  explicit Loader(std::vector<Diagnostic>& diagnostics) : diagnostics_(diagnostics) {}
+  Loader(std::vector<Diagnostic>& diagnostics, const Variables& variables)
+      : diagnostics_(diagnostics), variables_(variables, diagnostics), command_line_variables_(variables) {}
+
+  // The variables the files used; a --var no file declares or uses is reported (a misspelt name
+  // would otherwise change nothing, silently). `data` is left alone: one --var data=DIR is given to
+  // every pipeline of a compare or sweep, whether it reads data or not.
+  std::vector<VariableValue> finish_variables() {
+    std::vector<VariableValue> used = variables_.used();
+    for (const auto& [name, value] : command_line_variables_) {
+      if (name == "data" || declared_variables_.count(name)) continue;
+      if (std::any_of(used.begin(), used.end(), [&name](const VariableValue& v) { return v.name == name; })) continue;
+      Diagnostic d;
+      d.severity = Severity::kWarning;
+      d.kind = kind::kVariable;
+      d.loc = {kCommandLine, 0, 0};
+      d.key = name;
+      d.message = "--var " + name + " is given, but no file of the pipeline declares or uses ${" + name + "}";
+      diagnostics_.push_back(std::move(d));
+    }
+    return used;
+  }
 
   // `display` names the file in diagnostics (as the user spelled it, or joined from an extends);
   // `absolute` is where it really is.
@@ -292,6 +313,19 @@ class Loader {
 
   void apply_overrides(PipelineDoc& doc, const std::vector<std::string>& overrides);
   void expand_subgraphs(PipelineDoc& doc);
+
+  // A file's own `vars:` first (an extending file's, loaded earlier, win), then every value's
+  // ${name} filled in.
+  void fill_in_variables(YAML::Node root, const std::string& file, const fs::path& base_dir, bool keep_escapes) {
+    if (const YAML::Node& read_only = root; read_only["vars"]) {
+      const YAML::Node block = read_only["vars"];
+      if (block.IsMap())
+        for (const auto& entry : block)
+          if (entry.first.IsScalar()) declared_variables_.insert(entry.first.Scalar());
+      variables_.declare(block, file, base_dir);
+    }
+    variables_.substitute(root, file, "vars", keep_escapes);
+  }
 
   static bool read_text(const fs::path& file, std::string& text, std::string& error) {
     std::error_code ec;
@@ -364,6 +398,9 @@ class Loader {
                      const std::string& key, std::string& out);
 
   std::vector<Diagnostic>& diagnostics_;
+  internal::VariableScope variables_;
+  Variables command_line_variables_;
+  std::set<std::string> declared_variables_;  // names some file's `vars:` declares
   std::vector<fs::path> chain_;             // files being loaded, outermost first
   std::vector<std::string> chain_display_;  // the same, as named in diagnostics
   SourceLoc extends_loc_;                   // the `extends` that names the file being loaded
@@ -430,8 +467,9 @@ PipelineDoc Loader::parse_document(const std::string& text, const std::string& f
         "(`subgraph: " + fs::path(file).filename().string() + "`); it is not run or validated by itself");
     return doc;
   }
-  static const std::vector<std::string> kTopKeys = {"name", "description", "extends", "remove", "frames", "nodes",
-                                                     "profiles"};
+  fill_in_variables(root, file, absolute.parent_path(), /*keep_escapes=*/false);
+  static const std::vector<std::string> kTopKeys = {"name", "description", "vars", "extends", "remove", "frames",
+                                                     "nodes", "profiles"};
   std::map<std::string, std::pair<YAML::Node, YAML::Node>> fields;  // key -> (key node, value)
   for (const auto& entry : root) {
     const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
@@ -439,7 +477,7 @@ PipelineDoc Loader::parse_document(const std::string& text, const std::string& f
     if (std::find(kTopKeys.begin(), kTopKeys.end(), key) == kTopKeys.end()) {
       add(kind::kUnknownKey, key_loc, "", key,
           with_suggestion("unknown top-level key '" + key +
-                              "' (expected name, description, extends, remove, frames, nodes, profiles)",
+                              "' (expected name, description, vars, extends, remove, frames, nodes, profiles)",
                           nearest_name(key, kTopKeys)));
       continue;
     }
@@ -1169,9 +1207,11 @@ std::optional<internal::SubgraphDef> Loader::load_subgraph(const NodeDecl& node)
         "'" + display + "' is not a subgraph file: it needs a 'subgraph' block (inputs, params, outputs) and 'nodes'");
     return std::nullopt;
   }
+  // `$${` stays for the subgraph's own `$$` expansion to make it `${`.
+  fill_in_variables(root, display, absolute.parent_path(), /*keep_escapes=*/true);
   internal::SubgraphDef def;
   def.file = display;
-  static const std::vector<std::string> kTop = {"name", "description", "subgraph", "nodes"};
+  static const std::vector<std::string> kTop = {"name", "description", "vars", "subgraph", "nodes"};
   for (const auto& entry : root) {
     const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
     if (key == "frames")
@@ -1492,6 +1532,18 @@ void Loader::apply_overrides(PipelineDoc& doc, const std::vector<std::string>& o
           "--set '" + text + "': the value is not valid YAML: " + e.msg);
       continue;
     }
+    // ${name} in the value; a problem is placed in the --set text, with its node and key.
+    const size_t before = diagnostics_.size();
+    variables_.substitute(value, kCommandLine, "", /*keep_escapes=*/false);
+    if (diagnostics_.size() > before) {
+      for (size_t k = before; k < diagnostics_.size(); ++k) {
+        const int column = diagnostics_[k].loc.line == 1 ? diagnostics_[k].loc.column - 1 : 0;
+        diagnostics_[k].loc = at(eq + 1 + static_cast<size_t>(std::max(column, 0)));
+        diagnostics_[k].node_id = node_id;
+        diagnostics_[k].key = key;
+      }
+      continue;
+    }
     auto node = std::find_if(doc.nodes.begin(), doc.nodes.end(), [&](const NodeDecl& n) { return n.id == node_id; });
     if (node == doc.nodes.end() && node_id == "profiles" && doc.profiles.present) {
       if (key != "default" || !value.IsScalar()) {
@@ -1542,22 +1594,31 @@ std::optional<size_t> parse_element_index(std::string_view text) {
   return std::stoul(std::string(text));
 }
 
-ParseResult load_pipeline(const fs::path& file, const std::vector<std::string>& overrides) {
+std::optional<VariableValue> variable_value(const std::string& name, const Variables& command_line,
+                                            std::string& problem) {
+  std::vector<Diagnostic> unused;
+  return internal::VariableScope(command_line, unused).value_of(name, problem);
+}
+
+ParseResult load_pipeline(const fs::path& file, const std::vector<std::string>& overrides,
+                          const Variables& variables) {
   ParseResult result;
-  Loader loader(result.diagnostics);
+  Loader loader(result.diagnostics, variables);
   result.doc = loader.load_file(file.lexically_normal(), absolute_normal(file));
   loader.expand_subgraphs(result.doc);
   loader.apply_overrides(result.doc, overrides);
+  result.variables = loader.finish_variables();
   return result;
 }
 
 ParseResult load_pipeline_string(const std::string& yaml, const fs::path& file,
-                                 const std::vector<std::string>& overrides) {
+                                 const std::vector<std::string>& overrides, const Variables& variables) {
   ParseResult result;
-  Loader loader(result.diagnostics);
+  Loader loader(result.diagnostics, variables);
   result.doc = loader.load_text(yaml, file.lexically_normal(), absolute_normal(file));
   loader.expand_subgraphs(result.doc);
   loader.apply_overrides(result.doc, overrides);
+  result.variables = loader.finish_variables();
   return result;
 }
 

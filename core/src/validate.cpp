@@ -1057,7 +1057,9 @@ void check_frame_params(const NodeDecl& node, const StageEntry& entry, const Par
 
 ValidationResult validate_pipeline(const ParseResult& parsed, const Registry& registry,
                                    const ValidateOptions& options) {
-  return Validator(parsed, registry, options).run();
+  ValidationResult result = Validator(parsed, registry, options).run();
+  result.variables = parsed.variables;
+  return result;
 }
 
 }  // namespace visionpipe::core

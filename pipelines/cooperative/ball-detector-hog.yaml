@@ -18,12 +18,12 @@ nodes:
   - id: crops
     stage: io.labelled_images
     params:
-      positives: ../../../shared/data/detect/robocup_msl_ball/pos
-      negatives: ../../../shared/data/detect/robocup_msl_ball/neg
+      positives: ${data}/detect/robocup_msl_ball/pos
+      negatives: ${data}/detect/robocup_msl_ball/neg
       crop_label_name: ball
       split_fraction: 0.25
       split_seed: 1
-      groups: [../../../shared/data/detect/robocup_msl_ball/pos.csv, ../../../shared/data/detect/robocup_msl_ball/neg.csv]
+      groups: ["${data}/detect/robocup_msl_ball/pos.csv", "${data}/detect/robocup_msl_ball/neg.csv"]
       split_part: test
   - id: detect
     stage: hogcn.detect_svm

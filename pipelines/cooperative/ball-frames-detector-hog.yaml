@@ -17,9 +17,9 @@ nodes:
   - id: frames
     stage: io.labelled_images
     params:
-      frames: ../../../shared/data/detect/robocup_msl_ball/images
+      frames: ${data}/detect/robocup_msl_ball/images
       recursive: true
-      names: ../../../shared/data/detect/robocup_msl_ball/obj.names
+      names: ${data}/detect/robocup_msl_ball/obj.names
       classes: [0]
       missing_labels: skip
       split_fraction: 0.25

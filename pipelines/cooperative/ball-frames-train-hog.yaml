@@ -1,6 +1,6 @@
 # The paper's detector as a sliding-window detector on REAL full frames: the 608x800 RoboCup MSL
 # frames of the shared data folder with their YOLO labels (class 0 = ball; see
-# ../shared/data/detect/robocup_msl_ball/README.txt; one frame has no label file and is skipped).
+# ${data}/detect/robocup_msl_ball/README.txt; one frame has no label file and is skipped).
 # io.labelled_images holds back 25 % of the 455 labelled frames (a hash of the file path and
 # split_seed 1: 114 frames); this pipeline trains on the other 341 frames: every ball box a
 # positive (mirrored too), random background windows of every frame negatives, then three rounds
@@ -21,9 +21,9 @@ nodes:
   - id: frames
     stage: io.labelled_images
     params:
-      frames: ../../../shared/data/detect/robocup_msl_ball/images
+      frames: ${data}/detect/robocup_msl_ball/images
       recursive: true
-      names: ../../../shared/data/detect/robocup_msl_ball/obj.names
+      names: ${data}/detect/robocup_msl_ball/obj.names
       classes: [0]
       missing_labels: skip
       split_fraction: 0.25

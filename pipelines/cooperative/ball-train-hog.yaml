@@ -1,6 +1,6 @@
 # The paper's detector on REAL data: the RoboCup Middle-Size-League ball crops of the shared data
-# folder (../shared/data/detect/robocup_msl_ball from the repository root, ../../../shared/data/...
-# from this file; not part of the repository: see its README.txt). 373 positive and 1365 negative
+# folder (${data}/detect/robocup_msl_ball: --var data=DIR or VISIONPIPE_DATA, see share/datasets.yaml;
+# not part of the repository: see its README.txt). 373 positive and 1365 negative
 # 32x32 crops (pos/, neg/, derived there from 456 labelled 608x800 frames). io.labelled_images
 # holds back a test part by SOURCE FRAME (`groups`: pos.csv / neg.csv name the frame each crop was
 # cut from): 25 % of the frames, chosen by a hash of the frame's path and split_seed 1 (114
@@ -21,12 +21,12 @@ nodes:
   - id: crops
     stage: io.labelled_images
     params:
-      positives: ../../../shared/data/detect/robocup_msl_ball/pos
-      negatives: ../../../shared/data/detect/robocup_msl_ball/neg
+      positives: ${data}/detect/robocup_msl_ball/pos
+      negatives: ${data}/detect/robocup_msl_ball/neg
       crop_label_name: ball
       split_fraction: 0.25
       split_seed: 1
-      groups: [../../../shared/data/detect/robocup_msl_ball/pos.csv, ../../../shared/data/detect/robocup_msl_ball/neg.csv]
+      groups: ["${data}/detect/robocup_msl_ball/pos.csv", "${data}/detect/robocup_msl_ball/neg.csv"]
       split_part: train
   - id: train
     stage: hogcn.train_svm

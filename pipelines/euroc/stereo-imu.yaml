@@ -23,11 +23,11 @@ description: >
 nodes:
   - id: euroc
     stage: io.euroc
-    params: {folder: ../../../shared/data/euroc-v1_01-micro}
+    params: {folder: "${data}/euroc-v1_01-micro"}
 
   - id: rectify
     stage: stereo.rectify
-    params: {calibration: ../../../shared/data/euroc-v1_01-micro, alpha: 0}
+    params: {calibration: "${data}/euroc-v1_01-micro", alpha: 0}
     inputs: {left: euroc.left, right: euroc.right}
 
   # 64 disparities: the 0.11 m baseline and ~458 px focal length reach down to 0.8 m.
@@ -45,7 +45,7 @@ nodes:
   - id: truth
     stage: io.pose_csv
     params:
-      file: ../../../shared/data/euroc-v1_01-micro/gt_openvins/V1_01_easy.csv
+      file: ${data}/euroc-v1_01-micro/gt_openvins/V1_01_easy.csv
       format: asl
 
   - id: attitude_error

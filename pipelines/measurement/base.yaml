@@ -5,10 +5,10 @@
 # disparities by 320/384 (resize_ground_truth), so the scores are against the true disparities of
 # the scaled pair.
 #
-# This pipeline reads the shared data folder that sits beside the repository
-# (../shared/data from the repository root, i.e. ../../../shared/data from this file). That data
-# is not part of the repository and must not be copied into it; see its README.md for the other
-# pairs, their files and GT scales.
+# This pipeline reads the Middlebury 2001 pairs under the data folder ${data} (give it with --var
+# data=DIR or VISIONPIPE_DATA; share/datasets.yaml names each set, where it comes from and its
+# checksums; `visionpipe data verify DIR` checks a copy). That data is not part of the repository
+# and must not be copied into it; see its README.md for the other pairs, their files and GT scales.
 #
 #   left  -> small_left  -\
 #   right -> small_right --> match (stereo.bm) -> score (eval.disparity)  -> <output>/metrics.json,
@@ -44,14 +44,14 @@ nodes:
   - id: left
     stage: io.image_sequence
     params:
-      files: [../../../shared/data/middlebury2001/tsukuba/scene1.row3.col3.ppm]
+      files: ["${data}/middlebury2001/tsukuba/scene1.row3.col3.ppm"]
       color: gray
       camera: left
 
   - id: right
     stage: io.image_sequence
     params:
-      files: [../../../shared/data/middlebury2001/tsukuba/scene1.row3.col4.ppm]
+      files: ["${data}/middlebury2001/tsukuba/scene1.row3.col4.ppm"]
       color: gray
       camera: right
 
@@ -73,12 +73,12 @@ nodes:
   - id: score
     stage: eval.disparity
     params:
-      ground_truth: ../../../shared/data/middlebury2001/tsukuba/truedisp.row3.col3.pgm
+      ground_truth: ${data}/middlebury2001/tsukuba/truedisp.row3.col3.pgm
       scale: 16
       masks:
-        - ../../../shared/data/middlebury2001/tsukuba/nonocc.png
-        - ../../../shared/data/middlebury2001/tsukuba/all.png
-        - ../../../shared/data/middlebury2001/tsukuba/disc.png
+        - ${data}/middlebury2001/tsukuba/nonocc.png
+        - ${data}/middlebury2001/tsukuba/all.png
+        - ${data}/middlebury2001/tsukuba/disc.png
       resize_ground_truth: true
       images: both
       directory: disparity

@@ -46,3 +46,8 @@ else()
   message(WARNING "tests/cli: /usr/bin/python3 with jsonschema and yaml not found "
                   "(apt-get install python3-jsonschema python3-yaml); the schema check is not run")
 endif()
+
+# `visionpipe data list|verify` and `--var data`: a catalogue the test writes, the shipped one
+# against the shared data, every ${data} path of a shipped pipeline in a catalogued set.
+visionpipe_add_test(cli_data_test SOURCES data_test.cpp process.cpp)
+add_dependencies(cli_data_test visionpipe)

@@ -32,6 +32,7 @@ def main():
     passed, failed = 0, 0
     files = sorted(glob.glob(os.path.join(source_dir, "pipelines", "**", "*.yaml"), recursive=True))
     files += sorted(glob.glob(os.path.join(source_dir, "tests", "core", "cli", "data", "*.yaml")))
+    pipelines = {}  # path -> document
     for path in files:
         try:
             with open(path) as f:
@@ -42,8 +43,24 @@ def main():
             continue
         if "subgraph" in doc:
             continue  # a subgraph file: checked through the pipelines that use it
-        # --no-file-checks: the schema speaks of keys and values, not of whether the files they name exist here.
-        accepted = subprocess.run([cli, "validate", "--no-file-checks", path], capture_output=True).returncode == 0
+        pipelines[path] = doc
+    # One `validate` for all of them (each is validated on its own; its JSON says which passed),
+    # since every process loads every plugin. --no-file-checks: the schema speaks of keys and
+    # values, not of whether the files they name exist here.
+    out = subprocess.run([cli, "validate", "--no-file-checks", "--format", "json", *pipelines],
+                         capture_output=True, text=True)
+    try:
+        report = json.loads(out.stdout)
+    except json.JSONDecodeError:
+        print(f"FAIL visionpipe validate wrote no JSON (exit {out.returncode}): {out.stderr}")
+        return 1
+    results = report["pipelines"] if "pipelines" in report else [report]
+    accepted_by_file = {r["file"]: r["ok"] for r in results}
+    if len(accepted_by_file) != len(pipelines):
+        print(f"FAIL validate reported {len(accepted_by_file)} files of {len(pipelines)}")
+        return 1
+    for path, doc in pipelines.items():
+        accepted = accepted_by_file[path]
         errors = [f"{list(e.absolute_path)}: {e.message}" for e in validator.iter_errors(doc)]
         name = os.path.relpath(path, source_dir)
         shipped = name.startswith("pipelines" + os.sep)

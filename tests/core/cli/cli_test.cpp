@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -500,18 +501,31 @@ TEST_F(CliTest, PluginThatCrashesWhileRegisteringIsReportedAndTheOthersLoad) {
 
 // --- describe -----------------------------------------------------------------------------------
 
+// Every stage's section of `describe --all` (one process: each loads every plugin, about 1 s on
+// two cores; `describe STAGE` prints the same section, checked for some stages below).
 TEST_F(CliTest, DescribeShowsEveryPortAndParameterOfEveryStage) {
   ASSERT_FALSE(registry().stage_names().empty());
+  const auto all = vp({"describe", "--all"});
+  ASSERT_EQ(all.exit_code, 0) << show(all);
+  std::map<size_t, std::string> section_starts;  // offset of "name: summary" -> name
   for (const auto& name : registry().stage_names()) {
     const auto& info = registry().find_stage(name)->info;
-    const auto text = vp({"describe", name});
-    ASSERT_EQ(text.exit_code, 0) << name << ": " << show(text);
-    EXPECT_THAT(text.out, HasSubstr(info.summary));
-    for (const auto& p : info.contract.inputs) EXPECT_THAT(text.out, HasSubstr(p.name)) << name;
-    for (const auto& p : info.contract.outputs) EXPECT_THAT(text.out, HasSubstr(p.name)) << name;
+    const size_t at = all.out.find("\n" + name + ": " + info.summary + "\n");
+    ASSERT_NE(at, std::string::npos) << name << " has no section in describe --all";
+    section_starts.emplace(at + 1, name);
+  }
+  for (auto it = section_starts.begin(); it != section_starts.end(); ++it) {
+    const std::string& name = it->second;
+    const auto& info = registry().find_stage(name)->info;
+    const auto next = std::next(it);
+    const std::string section =
+        all.out.substr(it->first, next == section_starts.end() ? std::string::npos : next->first - it->first);
+    EXPECT_THAT(section, HasSubstr(info.summary));
+    for (const auto& p : info.contract.inputs) EXPECT_THAT(section, HasSubstr(p.name)) << name;
+    for (const auto& p : info.contract.outputs) EXPECT_THAT(section, HasSubstr(p.name)) << name;
     for (const auto& p : info.contract.params) {
-      EXPECT_THAT(text.out, HasSubstr(p.name)) << name;
-      EXPECT_THAT(text.out, HasSubstr(p.doc)) << name;
+      EXPECT_THAT(section, HasSubstr(p.name)) << name;
+      EXPECT_THAT(section, HasSubstr(p.doc)) << name;
     }
   }
 }
@@ -766,10 +780,15 @@ TEST_F(CliTest, SchemaDescribesEveryStageAndItsParameters) {
   });
   ASSERT_NE(canny, per_stage.end());
   const json& aperture = (*canny)["then"]["properties"]["params"]["properties"]["aperture_size"];
-  EXPECT_EQ(aperture.at("type"), "integer");
+  // An int, or a ${name} variable that validate checks once it is filled in.
+  ASSERT_EQ(aperture.at("anyOf").size(), 2u);
+  const json& number = aperture.at("anyOf")[0];
+  EXPECT_EQ(number.at("type"), "integer");
+  EXPECT_EQ(number.at("minimum"), 3);
+  EXPECT_EQ(number.at("maximum"), 7);
+  EXPECT_EQ(aperture.at("anyOf")[1].at("type"), "string");
+  EXPECT_EQ(aperture.at("anyOf")[1].at("pattern"), "\\$\\{[A-Za-z_][A-Za-z0-9_]*\\}");
   EXPECT_EQ(aperture.at("default"), 3);
-  EXPECT_EQ(aperture.at("minimum"), 3);
-  EXPECT_EQ(aperture.at("maximum"), 7);
   EXPECT_THAT(aperture.at("description").get<std::string>(), HasSubstr("odd"));
 
   const fs::path file = scratch() / "schema.json";

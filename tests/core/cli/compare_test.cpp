@@ -455,14 +455,10 @@ TEST_F(CompareTest, SigintStopsTheComparisonAndStillReports) {
 TEST_F(CompareTest, MiddleburyMatchersOnTheSharedData) {
   const fs::path data = shared_data_dir();
   if (data.empty()) GTEST_SKIP() << "no shared data (set VISIONPIPE_DATA)";
-  const fs::path t = data / "middlebury2001/tsukuba";
   const fs::path pipelines = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines/measurement";
-  const auto r = vp({"compare", (pipelines / "bm.yaml").string(), (pipelines / "sgbm.yaml").string(),
-                     "--set", "left.files=[" + (t / "scene1.row3.col3.ppm").string() + "]",
-                     "--set", "right.files=[" + (t / "scene1.row3.col4.ppm").string() + "]",
-                     "--set", "score.ground_truth=" + (t / "truedisp.row3.col3.pgm").string(),
-                     "--set", "score.masks=[" + (t / "nonocc.png").string() + "," + (t / "all.png").string() + "," +
-                                  (t / "disc.png").string() + "]",
+  // The pipelines read ${data}; --var reaches every run.
+  const auto r = vp({"--var", "data=" + data.string(), "compare", (pipelines / "bm.yaml").string(),
+                     (pipelines / "sgbm.yaml").string(),
                      "--report", report_dir().string()});
   ASSERT_EQ(r.exit_code, 0) << show(r);
   const json summary = json::parse(read_text(report_dir() / "summary.json"));

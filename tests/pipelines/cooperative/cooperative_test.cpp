@@ -23,8 +23,17 @@ using visionpipe::cli_test::run_process;
 
 const fs::path kPipelines = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "cooperative";
 
+fs::path shared_data() {
+  if (const char* env = std::getenv("VISIONPIPE_DATA"); env && *env) return env;
+  return fs::path(VISIONPIPE_SOURCE_DIR) / ".." / "shared" / "data";
+}
+
+fs::path ball_set() { return shared_data() / "detect" / "robocup_msl_ball"; }
+
+// The pipelines reach the shared data through ${data}.
 ProcessResult run_pipeline(const std::string& name, const fs::path& output, std::vector<std::string> sets = {}) {
-  std::vector<std::string> args = {"run", (kPipelines / name).string(), "--output", output.string()};
+  std::vector<std::string> args = {"--var", "data=" + shared_data().string(), "run", (kPipelines / name).string(),
+                                   "--output", output.string()};
   for (auto& s : sets) {
     args.push_back("--set");
     args.push_back(std::move(s));
@@ -99,14 +108,6 @@ TEST(Cooperative, SyntheticFramesGivePrecisionRecallAndAp) {
   EXPECT_TRUE(evaluate.contains("precision_pct"));
 }
 
-fs::path ball_set() {
-  fs::path data;
-  if (const char* env = std::getenv("VISIONPIPE_DATA"); env && *env)
-    data = env;
-  else
-    data = fs::path(VISIONPIPE_SOURCE_DIR) / ".." / "shared" / "data";
-  return data / "detect" / "robocup_msl_ball";
-}
 
 // Real RoboCup ball crops, the crops of 25 % of the source frames held back (split_seed 1, grouped
 // by pos.csv / neg.csv): 1306 training and 432 test crops (90 positive, 342 negative). Measured:
@@ -116,10 +117,7 @@ TEST(Cooperative, RealBallCropsHogCnBeatsHog) {
   const fs::path set = ball_set();
   if (!fs::is_directory(set / "pos")) GTEST_SKIP() << "no ball set at " << set << " (set VISIONPIPE_DATA)";
   ScratchDir dir;
-  const std::vector<std::string> sets = {
-      "crops.positives=" + (set / "pos").string(), "crops.negatives=" + (set / "neg").string(),
-      "crops.groups=[" + (set / "pos.csv").string() + ", " + (set / "neg.csv").string() + "]"};
-  const Scores s = train_and_score("ball-", "ball", dir.path(), sets);
+  const Scores s = train_and_score("ball-", "ball", dir.path());
   const auto& evaluate = s.hog_metrics.at("evaluate");
   EXPECT_DOUBLE_EQ(evaluate.at("positives").get<double>(), 90);
   EXPECT_DOUBLE_EQ(evaluate.at("negatives").get<double>(), 342);

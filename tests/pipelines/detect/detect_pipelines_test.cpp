@@ -25,8 +25,15 @@ using visionpipe::cli_test::run_process;
 
 const fs::path kPipelines = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines";
 
+fs::path shared_data() {
+  if (const char* env = std::getenv("VISIONPIPE_DATA"); env && *env) return env;
+  return fs::path(VISIONPIPE_SOURCE_DIR) / ".." / "shared" / "data";
+}
+
+// The pipelines reach the shared data through ${data}.
 ProcessResult run_pipeline(const std::string& name, const fs::path& output, const std::vector<std::string>& sets) {
-  std::vector<std::string> args = {"run", (kPipelines / name).string(), "--output", output.string()};
+  std::vector<std::string> args = {"--var", "data=" + shared_data().string(), "run", (kPipelines / name).string(),
+                                   "--output", output.string()};
   for (const auto& s : sets) {
     args.push_back("--set");
     args.push_back(s);
@@ -39,10 +46,6 @@ nlohmann::json metrics_of(const fs::path& output) {
   return nlohmann::json::parse(in);
 }
 
-fs::path shared_data() {
-  if (const char* env = std::getenv("VISIONPIPE_DATA"); env && *env) return env;
-  return fs::path(VISIONPIPE_SOURCE_DIR) / ".." / "shared" / "data";
-}
 
 }  // namespace
 
@@ -75,9 +78,7 @@ TEST(BallHsvPipeline, PrecisionRecallAndApOnTheHeldBackRealFrames) {
   const fs::path set = shared_data() / "detect" / "robocup_msl_ball";
   if (!fs::is_directory(set / "images")) GTEST_SKIP() << "no ball set at " << set << " (set VISIONPIPE_DATA)";
   ScratchDir dir;
-  const ProcessResult r = run_pipeline("detect/ball-hsv.yaml", dir / "out",
-                                       {"frames.frames=" + (set / "images").string(),
-                                        "frames.names=" + (set / "obj.names").string()});
+  const ProcessResult r = run_pipeline("detect/ball-hsv.yaml", dir / "out", {});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto e = metrics_of(dir / "out").at("evaluate");
   EXPECT_EQ(e.at("samples").get<double>(), 114);

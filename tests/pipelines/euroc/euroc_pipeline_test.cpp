@@ -40,9 +40,7 @@ TEST(EurocPipeline, StereoAndImuAtTheirOwnRatesEveryImageMatched) {
   const fs::path pipeline = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "euroc" / "stereo-imu.yaml";
   const ProcessResult r = run_process(
       VISIONPIPE_CLI,
-      {"run", pipeline.string(), "--output", (dir / "out").string(), "--set", "euroc.folder=" + set.string(),
-       "--set", "rectify.calibration=" + set.string(), "--set",
-       "truth.file=" + (set / "gt_openvins" / "V1_01_easy.csv").string()},
+      {"--var", "data=" + shared_data().string(), "run", pipeline.string(), "--output", (dir / "out").string()},
       std::chrono::seconds(300));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // Nothing went unmatched or was dropped, so run printed no stream warning.

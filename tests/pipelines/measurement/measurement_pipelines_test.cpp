@@ -41,29 +41,15 @@ const core::Registry& registry() {
 
 bool has_stage(const std::string& name) { return registry().find_stage(name) != nullptr; }
 
-// The Middlebury pipelines name the shared data relative to the repository; with VISIONPIPE_DATA
-// elsewhere, the same files are set from there.
-std::vector<std::string> tsukuba_overrides() {
-  const fs::path t = shared_data_dir() / "middlebury2001/tsukuba";
-  return {"left.files=[" + (t / "scene1.row3.col3.ppm").string() + "]",
-          "right.files=[" + (t / "scene1.row3.col4.ppm").string() + "]",
-          "score.ground_truth=" + (t / "truedisp.row3.col3.pgm").string(),
-          "score.masks=[" + (t / "nonocc.png").string() + "," + (t / "all.png").string() + "," +
-              (t / "disc.png").string() + "]"};
-}
-
-// The Middlebury pipelines: a node `left` reading files (the synthetic ones render their pair).
-bool reads_shared_data(const std::string& name) {
-  for (const auto& node : core::load_pipeline(kDir / name).doc.nodes)
-    if (node.id == "left" && node.stage == "io.image_sequence") return true;
-  return false;
+// The Middlebury pipelines reach the shared data through ${data}.
+core::Variables data_variable() {
+  if (shared_data_dir().empty()) return {};
+  return {{"data", shared_data_dir().string()}};
 }
 
 core::ValidationResult validate(const std::string& name, const fs::path& output_dir,
                                 std::vector<std::string> overrides = {}) {
-  if (reads_shared_data(name) && !shared_data_dir().empty())
-    for (auto& o : tsukuba_overrides()) overrides.push_back(o);
-  return core::validate_pipeline(core::load_pipeline(kDir / name, overrides), registry(), {output_dir});
+  return core::validate_pipeline(core::load_pipeline(kDir / name, overrides, data_variable()), registry(), {output_dir});
 }
 
 // Runs one pipeline into `dir`; its metrics by node.

@@ -48,6 +48,7 @@ inline constexpr const char* kMixedTiming = "mixed_timing";          // timed an
 inline constexpr const char* kProfile = "profile";                   // runtime profiles: selector, names, non-reconfigurable
 inline constexpr const char* kFrames = "frames";                     // frame tree: form, two parents, cycle, unknown frame
 inline constexpr const char* kTopic = "topic";                       // pipelines run together disagree on a topic's type
+inline constexpr const char* kVariable = "variable";                 // ${name}: unknown, unset, not closed; bad vars block
 // The warning kinds; validation still passes. param_warning: a stage's warn check found something
 // worth a look (e.g. a search range that cannot reach the declared working distance). deprecated:
 // a stage or parameter written by a former name, which goes in the next release.

@@ -47,6 +47,18 @@
 //   profile by profile, setting by setting; default and select replace. `--set
 //   profiles.default=NAME` starts the run in another profile.
 //
+// Variables: `${name}` anywhere in a value of a pipeline or subgraph file (and in --set values)
+// is filled in as the file is loaded, before anything is checked, so the value is then validated
+// like any other (its file must exist, its number be in range). A file may declare names with
+// defaults under a top-level `vars:` mapping (`name: value`, null for no default). The value of
+// `name` is, first found: `--var name=VALUE` on the command line; the environment variable
+// VISIONPIPE_NAME (upper case; for declared names and `data`); the default of the outermost file
+// that declares it (a derived file's over its base's); for `data` only, the built-in default
+// $XDG_DATA_HOME/visionpipe/data (~/.local/share/visionpipe/data). `data` is the folder of the
+// public data sets (share/datasets.yaml): a relative value is taken against where it was given
+// (the current directory for --var and the environment). Other variables are text, put in as
+// written. `$${` is a literal `${`. A name with no value is an error at the value, with its key.
+//
 // extends: the base is loaded first (recursively). A node of the derived file whose id exists in
 // the base overrides it: a different `stage` replaces stage and params; the same or no `stage`
 // merges params key by key; inputs merge port by port. New ids are appended. `--set
@@ -189,9 +201,19 @@ struct PipelineDoc {
   std::vector<FrameEntry> frames;  // the `frames:` block (base first)
 };
 
+// `--var name=value` settings, by name.
+using Variables = std::map<std::string, std::string>;
+
+// A variable the files used, with its value and where that came from ("--var data",
+// "VISIONPIPE_DATA", "the default at pipelines/x.yaml:3", ...).
+struct VariableValue {
+  std::string name, value, origin;
+};
+
 struct ParseResult {
   PipelineDoc doc;
   std::vector<Diagnostic> diagnostics;  // structural problems only; contracts are checked later
+  std::vector<VariableValue> variables;  // every variable used, by name
 };
 
 // `overrides` are "node.key=value" strings from --set. What they write carries the SourceLoc
@@ -206,9 +228,15 @@ std::optional<size_t> parse_element_index(std::string_view text);
 std::vector<FrameEntry> parse_frames_block(const YAML::Node& block, const std::string& file,
                                            std::vector<Diagnostic>& diagnostics);
 
+// A variable's value as a pipeline that does not declare it would see it: --var, the environment,
+// for `data` the built-in default. Nullopt (and `problem` says why) when it has none.
+std::optional<VariableValue> variable_value(const std::string& name, const Variables& command_line,
+                                            std::string& problem);
+
 ParseResult load_pipeline(const std::filesystem::path& file,
-                          const std::vector<std::string>& overrides = {});
+                          const std::vector<std::string>& overrides = {}, const Variables& variables = {});
 ParseResult load_pipeline_string(const std::string& yaml, const std::filesystem::path& file,
-                                 const std::vector<std::string>& overrides = {});
+                                 const std::vector<std::string>& overrides = {},
+                                 const Variables& variables = {});
 
 }  // namespace visionpipe::core

@@ -82,6 +82,7 @@ struct ValidateOptions {
 struct ValidationResult {
   ValidatedPipeline pipeline;            // meaningful only when ok()
   std::vector<Diagnostic> diagnostics;   // parse diagnostics are included
+  std::vector<VariableValue> variables;  // the ${name} variables the files used (ParseResult)
   bool ok() const { return !has_errors(diagnostics); }
 };
 
