@@ -273,7 +273,8 @@ class Loader {
   // every pipeline of a compare or sweep, whether it reads data or not.
   std::vector<VariableValue> finish_variables() {
     std::vector<VariableValue> used = variables_.used();
-    for (const auto& [name, value] : command_line_variables_) {
+    for (const auto& given : command_line_variables_) {
+      const std::string& name = given.first;  // not a structured binding: a lambda captures it (clang 14)
       if (name == "data" || declared_variables_.count(name)) continue;
       if (std::any_of(used.begin(), used.end(), [&name](const VariableValue& v) { return v.name == name; })) continue;
       Diagnostic d;
