@@ -28,7 +28,9 @@
 // has the step's key and every call resolves in its own step: today's behaviour, unchanged.
 //
 // Failure: the first failure (or stop request) sets `stopping_`; the ticker starts no new steps
-// and the steps in flight drain through the graph without process() calls.
+// and the steps in flight drain through the graph without process() calls. A stage's end_run()
+// sets `end_requested_`: the ticker starts no new steps (timed: one last flush step), and the steps
+// in flight are processed as usual.
 
 #include "visionpipe/core/executor.hpp"
 
@@ -388,7 +390,7 @@ class PipelineRun {
       n.call_inputs.assign(contract.inputs.size(), {});
       n.call_spans.assign(contract.inputs.size(), {});
       n.context = std::make_unique<StageProcessContext>(
-          n.decl->id, contract, std::vector<const std::atomic<bool>*>{&stopping_, options_.stop});
+          n.decl->id, contract, std::vector<const std::atomic<bool>*>{&stopping_, options_.stop}, &end_requested_);
       n.context->set_output_layout(n.output_slots, std::vector<std::optional<size_t>>(contract.outputs.size()));
       n.call_outputs.assign(n.context->output_slot_count(), Packet{});
       n.port_packets.assign(n.context->output_slot_count(), 0);
@@ -507,7 +509,8 @@ class PipelineRun {
     for (size_t i = 0; i < nodes_.size(); ++i) {
       NodeRuntime& n = nodes_[i];
       n.open_context =
-          std::make_unique<StageOpenContext>(n.decl->id, options_.output_dir, n.contract, &frames_, &registry_);
+          std::make_unique<StageOpenContext>(n.decl->id, options_.output_dir, n.contract, &frames_, &registry_,
+                                             std::vector<const std::atomic<bool>*>{&stopping_, options_.stop});
       const auto t0 = Clock::now();
       try {
         n.stage->open(*n.open_context);
@@ -623,28 +626,30 @@ class PipelineRun {
       fc.stop();
       return nullptr;
     }
+    // A stage's end_run(): as if every source had ended (the frames in flight finish).
+    const bool end_requested = end_requested_.load(std::memory_order_acquire);
     if (!timed_) {
-      if (sources_remaining_.load(std::memory_order_acquire) == 0 ||
+      if (end_requested || sources_remaining_.load(std::memory_order_acquire) == 0 ||
           (options_.max_frames && next_index_ >= *options_.max_frames)) {
         fc.stop();
         return nullptr;
       }
       return pool_->acquire(next_index_++);
     }
-    return next_timed_step(fc);
+    return next_timed_step(fc, end_requested);
   }
 
   // The replay clock: the next step is the earliest timestamp a source announced; the sources due
   // then are called here. When every source has ended (or after max_frames steps) one last step
   // carries the sources' end, so that what waits for later packets resolves.
-  FrameState* next_timed_step(tbb::flow_control& fc) {
+  FrameState* next_timed_step(tbb::flow_control& fc, bool end_requested) {
     if (flushed_) {
       fc.stop();
       return nullptr;
     }
     const std::optional<Key> now = earliest_announced();
     FrameState* f = pool_->acquire(next_index_++);
-    if (!now || (options_.max_frames && f->index >= *options_.max_frames)) return flush_step(f);
+    if (!now || end_requested || (options_.max_frames && f->index >= *options_.max_frames)) return flush_step(f);
     if (options_.live) return live_step(f, *now);
     if (options_.realtime) std::this_thread::sleep_until(wall_time_of(*now));
     for (size_t i = 0; i < nodes_.size(); ++i) {
@@ -1362,6 +1367,7 @@ class PipelineRun {
   std::atomic<int> sources_remaining_{0};
   std::atomic<std::uint64_t> frames_done_{0};
   std::atomic<bool> stopping_{false};
+  std::atomic<bool> end_requested_{false};  // a stage called end_run()
 
   const ResolvedProfiles* profiles_ = nullptr;
   size_t selector_slot_ = 0;      // the selector's output slot

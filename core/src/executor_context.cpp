@@ -45,8 +45,10 @@ std::vector<std::optional<size_t>> StageOpenContext::output_sizes() const {
 }
 
 StageProcessContext::StageProcessContext(std::string node_id, const Contract& contract,
-                                         std::vector<const std::atomic<bool>*> stop_flags)
-    : node_id_(std::move(node_id)), contract_(&contract), stop_flags_(std::move(stop_flags)) {
+                                         std::vector<const std::atomic<bool>*> stop_flags,
+                                         std::atomic<bool>* end_run_flag)
+    : node_id_(std::move(node_id)), contract_(&contract), stop_flags_(std::move(stop_flags)),
+      end_run_flag_(end_run_flag) {
   std::vector<size_t> counts;
   for (const PortSpec& p : contract.outputs) counts.push_back(p.array ? 0 : 1);
   set_output_layout(std::move(counts), std::vector<std::optional<size_t>>(contract.outputs.size()));
@@ -203,10 +205,25 @@ void StageProcessContext::end_of_stream() {
   ended_stream_ = true;
 }
 
-bool StageProcessContext::stop_requested() const {
-  for (const auto* flag : stop_flags_)
+namespace {
+
+bool any_set(const std::vector<const std::atomic<bool>*>& flags) {
+  for (const auto* flag : flags)
     if (flag && flag->load(std::memory_order_relaxed)) return true;
   return false;
+}
+
+}  // namespace
+
+bool StageOpenContext::stop_requested() const { return any_set(stop_flags_); }
+
+bool StageProcessContext::stop_requested() const { return any_set(stop_flags_); }
+
+void StageProcessContext::end_run() {
+  if (!end_run_flag_) ProcessContext::end_run();
+  if (!end_run_flag_->exchange(true, std::memory_order_acq_rel))
+    log_for_node(node_id_, &frame_index_, LogLevel::kInfo,
+                 "ends the run: no new frames start, the frames in flight are finished");
 }
 
 void StageProcessContext::log(LogLevel level, std::string_view message) const {

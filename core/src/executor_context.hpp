@@ -25,10 +25,13 @@ class StageOpenContext final : public OpenContext {
  public:
   // `frames`: the pipeline's frame tree, outliving the context (null: none).
   // `registry`: answers packet_type() (null: no type is known).
+  // `stop_flags`: polled by stop_requested(), as StageProcessContext's; null entries are ignored.
   StageOpenContext(std::string node_id, std::filesystem::path output_dir, const Contract& contract,
-                   const FrameTree* frames = nullptr, const Registry* registry = nullptr)
+                   const FrameTree* frames = nullptr, const Registry* registry = nullptr,
+                   std::vector<const std::atomic<bool>*> stop_flags = {})
       : node_id_(std::move(node_id)), output_dir_(std::move(output_dir)), contract_(&contract), frames_(frames),
-        registry_(registry) {}
+        registry_(registry), stop_flags_(std::move(stop_flags)) {}
+  bool stop_requested() const override;
   const std::string& node_id() const override { return node_id_; }
   const PacketTypeInfo* packet_type(std::string_view name) const override {
     return registry_ ? registry_->packet_type(name) : nullptr;
@@ -48,6 +51,7 @@ class StageOpenContext final : public OpenContext {
   const Contract* contract_;
   const FrameTree* frames_;
   const Registry* registry_;
+  std::vector<const std::atomic<bool>*> stop_flags_;
   mutable std::vector<std::optional<size_t>> sizes_;  // open() gets a const context: it only reports
 };
 
@@ -55,9 +59,11 @@ class StageOpenContext final : public OpenContext {
 // the same object at each frame's input packets and output slots in turn.
 class StageProcessContext final : public ProcessContext {
  public:
-  // `stop_flags` are polled by stop_requested(); null entries are ignored.
+  // `stop_flags` are polled by stop_requested(); null entries are ignored. `end_run_flag` is set
+  // by end_run() (null: end_run() throws, as the SDK's default).
   StageProcessContext(std::string node_id, const Contract& contract,
-                      std::vector<const std::atomic<bool>*> stop_flags);
+                      std::vector<const std::atomic<bool>*> stop_flags,
+                      std::atomic<bool>* end_run_flag = nullptr);
 
   // Index of a port in the contract, -1 when the contract has no such port.
   int input_index(std::string_view port) const;
@@ -98,6 +104,7 @@ class StageProcessContext final : public ProcessContext {
   void set_timestamp_ns(std::int64_t timestamp_ns) override;
   void end_of_stream() override;
   bool stop_requested() const override;
+  void end_run() override;
   void log(LogLevel level, std::string_view message) const override;
 
  private:
@@ -110,6 +117,7 @@ class StageProcessContext final : public ProcessContext {
   std::string node_id_;
   const Contract* contract_;
   std::vector<const std::atomic<bool>*> stop_flags_;
+  std::atomic<bool>* end_run_flag_ = nullptr;
   std::uint64_t frame_index_ = 0;
   std::int64_t timestamp_ns_ = 0;
   int checked_input_index(std::string_view port) const;

@@ -98,6 +98,7 @@ struct StageHarness::Impl {
   core::NodeDecl decl;  // the node as written (reconfigure() writes over its params)
   HarnessOptions options;
   std::atomic<bool> stop_requested{false};  // what ProcessContext::stop_requested() reports
+  std::atomic<bool> end_run_requested{false};  // set by ProcessContext::end_run()
   std::vector<std::string> parameter_warnings;
   FrameTree frames;  // the snippet's `frames:` block: what OpenContext::frames() gives the stage
   std::vector<std::vector<Packet>> queued;    // per contract input, for the next frame
@@ -176,7 +177,8 @@ struct StageHarness::Impl {
   void open_if_needed() {
     if (opened) return;
     const Contract& c = contract();
-    open_context = std::make_unique<core::internal::StageOpenContext>(node_id, options.output_dir, c, &frames, registry.get());
+    open_context = std::make_unique<core::internal::StageOpenContext>(node_id, options.output_dir, c, &frames, registry.get(),
+                                                                         std::vector<const std::atomic<bool>*>{&stop_requested});
     call_stage("open", std::nullopt, [&] { stage->open(*open_context); });
     opened = true;
     // Every element of an array output is kept (a run keeps those the pipeline reads).
@@ -307,7 +309,8 @@ StageHarness StageHarness::from_yaml(const std::string& yaml, const HarnessOptio
   impl->produced.resize(contract.outputs.size());
   impl->frame_outputs.resize(contract.outputs.size());
   impl->context = std::make_unique<core::internal::StageProcessContext>(
-      impl->node_id, contract, std::vector<const std::atomic<bool>*>{&impl->stop_requested});
+      impl->node_id, contract, std::vector<const std::atomic<bool>*>{&impl->stop_requested},
+      &impl->end_run_requested);
   return StageHarness(std::move(impl));
 }
 
@@ -457,6 +460,8 @@ std::uint64_t StageHarness::frames_run() const { return impl_->frames_run; }
 const std::vector<std::string>& StageHarness::parameter_warnings() const { return impl_->parameter_warnings; }
 
 void StageHarness::request_stop() { impl_->stop_requested.store(true); }
+
+bool StageHarness::end_run_requested() const { return impl_->end_run_requested.load(); }
 
 void StageHarness::reconfigure(const std::string& params_yaml) {
   Impl& h = *impl_;

@@ -319,6 +319,10 @@ class OpenContext {
   // or nullptr when no loaded plugin registers the type. For stages that move packets of a type
   // the pipeline names (transport.publish, transport.subscribe). Valid for the whole run.
   virtual const PacketTypeInfo* packet_type(std::string_view /*name*/) const { return nullptr; }
+  // True once the run is stopping (Ctrl-C, a failure elsewhere), as ProcessContext::stop_requested.
+  // The context outlives close(), so a stage that waits in close() (a viewer keeping its page open
+  // at the end of the stream) may keep a reference to it and poll this.
+  virtual bool stop_requested() const { return false; }
 };
 
 // Given to process(): this frame's inputs, and where to put outputs.
@@ -352,6 +356,11 @@ class ProcessContext {
   // True once the run is stopping (failure elsewhere, Ctrl-C): long loops may return early.
   virtual bool stop_requested() const = 0;
   virtual void log(LogLevel level, std::string_view message) const = 0;
+  // Any stage: end the run cleanly after this call, as if every source had ended (a viewer's `q`).
+  // No new frames start; the frames already in flight are processed to the end; every stage is
+  // closed; the run succeeds. Unlike a stop request (Ctrl-C) nothing is dropped. Calling it again
+  // changes nothing. Contexts that cannot end a run (none in the core) throw.
+  virtual void end_run() { VP_THROW("this ProcessContext cannot end the run"); }
 
   // Typed helpers.
   template <class T>

@@ -26,7 +26,9 @@ namespace visionpipe {
 //    AnyInputPort::type_param, TypedByParamOutputPort); Contract gained `topics` (TopicSpec: a
 //    topic between processes, checked across pipeline files); OpenContext gained packet_type()
 //    (the registry's entry for a type: its codec).
-inline constexpr int kApiVersion = 7;
+// 8: ProcessContext gained end_run() (a sink ends the run cleanly: a viewer's `q`); OpenContext
+//    gained stop_requested() (valid until close() returns: a stage waiting in close()).
+inline constexpr int kApiVersion = 8;
 inline constexpr const char* kVersion = "0.1.0";
 
 }  // namespace visionpipe

@@ -198,6 +198,7 @@ void Record::Params::declare(ParamBinder<Params>& b) {
   b.field("write_file", &Params::write_file, "write the frames and values to `file` on close");
   b.field("file", &Params::file, "where to write them").output_path();
   b.field("sleep_ms", &Params::sleep_ms, "time spent per frame (a slow sink)").min(0).unit("ms");
+  b.field("end_run_at", &Params::end_run_at, "frame index at which it ends the run (-1: never)").min(-1);
 }
 
 void Record::process(ProcessContext& ctx) {
@@ -208,6 +209,7 @@ void Record::process(ProcessContext& ctx) {
   const double value = in.holds<TestNumber>() ? in.as<TestNumber>()->value
                                               : std::numeric_limits<double>::quiet_NaN();
   seen_.push_back({in.frame_index(), value});
+  if (p_.end_run_at >= 0 && in.frame_index() >= static_cast<std::uint64_t>(p_.end_run_at)) ctx.end_run();
 }
 
 void Record::close() {

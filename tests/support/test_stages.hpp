@@ -21,7 +21,8 @@
 //   test.record         sink for any packet type: remembers the frames (and test.number values) it
 //                       saw; metrics frames_count, first_frame, last_frame, value_sum,
 //                       order_violations, sequence_hash; with write_file it writes "frame value"
-//                       lines to `file` on close. Optional sleep_ms makes it a slow sink.
+//                       lines to `file` on close. Optional sleep_ms makes it a slow sink; with
+//                       end_run_at it ends the run (ProcessContext::end_run) at that frame.
 //   test.fail           forwards test.number; throws at frame at_frame, in its constructor, open,
 //                       close or metrics, with a visionpipe::Error, a std::runtime_error, a
 //                       cv::Exception (CV_Assert), a std::invalid_argument, a std::bad_alloc or a
@@ -223,6 +224,7 @@ class Record final : public CountingStage {
     bool write_file = false;
     std::string file = "record.txt";
     double sleep_ms = 0.0;
+    int end_run_at = -1;
     static void declare(ParamBinder<Params>& b);
   };
   static Contract contract() {

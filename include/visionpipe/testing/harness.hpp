@@ -78,8 +78,10 @@ class StageHarness {
   std::uint64_t frames_run() const;
   // The parameters' warnings, as `visionpipe validate` prints them (without failing).
   const std::vector<std::string>& parameter_warnings() const;
-  // From now on the stage's ProcessContext reports a stop request, as after Ctrl-C in a run.
+  // From now on the stage's ProcessContext and OpenContext report a stop request, as after Ctrl-C.
   void request_stop();
+  // Whether the stage called ProcessContext::end_run() (the harness runs on: it only records it).
+  bool end_run_requested() const;
   // Between frames, as a runtime profile switch does in a run: `params_yaml` is a mapping of
   // reconfigurable parameters (`{calibration: b.yaml}`), validated like the node's own (each
   // other parameter keeps its value) and handed to the stage's reconfigure() before the next

@@ -369,6 +369,24 @@ TEST_F(ExecutorTest, MaxFramesStopsTheRun) {
   EXPECT_EQ(metric(r, "sink", "last_frame"), 11);
 }
 
+TEST_F(ExecutorTest, AStageEndingTheRunFinishesTheFramesInFlightAndTheRunSucceeds) {
+  for (int n : {1, 2, 4}) {
+    auto b = builder();
+    b.node("src", "test.counter", {{"count", i64(1000)}})
+        .node("sink", "test.record", {{"end_run_at", i64(5)}}, {{"in", "src.value"}});
+    const RunResult r = run(b, threads(n));
+    ASSERT_TRUE(r.ok) << failure_text(r);
+    EXPECT_FALSE(r.interrupted);
+    // No new frame after the request; those already started are processed, none dropped.
+    const double seen = metric(r, "sink", "frames_count");
+    EXPECT_GE(seen, 6) << n << " threads";
+    EXPECT_LT(seen, 1000) << n << " threads";
+    EXPECT_EQ(metric(r, "sink", "last_frame"), seen - 1);
+    EXPECT_EQ(static_cast<double>(r.frames), seen);
+    EXPECT_EQ(metric(r, "sink", "close_calls"), 1);
+  }
+}
+
 TEST_F(ExecutorTest, AbsentRequiredInputSkipsTheStageForThatFrame) {
   auto b = builder();
   b.node("src", "test.counter", {{"count", i64(10)}})

@@ -768,4 +768,33 @@ TEST_F(StreamsTest, LiveSourcesDropWhatTheConsumerCannotTakeAndCountIt) {
   EXPECT_NE(lockstep.failure->message.find("a live run needs timed sources"), std::string::npos) << lockstep.failure->str();
 }
 
+// Ends the run (ProcessContext::end_run) at its first call at or after 50 ms; records every stamp.
+class EndingSink final : public visionpipe::Stage {
+ public:
+  static constexpr visionpipe::InputPort<ImuSample> kIn{"in", "samples"};
+  static inline std::vector<std::int64_t> stamps;
+  void process(ProcessContext& ctx) override {
+    stamps.push_back(ctx.timestamp_ns());
+    if (ctx.timestamp_ns() >= 50 * kMs) ctx.end_run();
+  }
+};
+
+TEST_F(StreamsTest, AStageEndingATimedRunStopsTheClockAndTheRunSucceeds) {
+  source("host.imu", every(5, 0, 1000));  // 201 calls
+  registry_.add_stage(host_stage("host.ending", Contract{}.input(EndingSink::kIn),
+                                 [] { return std::make_unique<EndingSink>(); }));
+  for (int threads : {1, 2, 4}) {
+    EndingSink::stamps.clear();
+    const core::RunResult r =
+        run("nodes:\n  - {id: imu, stage: host.imu}\n  - {id: ending, stage: host.ending, inputs: {in: imu.out}}\n",
+            threads);
+    ASSERT_TRUE(r.ok) << r.failure->str();
+    EXPECT_FALSE(r.interrupted);
+    // Every stamp up to the request and the few steps in flight after it, in order, none skipped.
+    ASSERT_GE(EndingSink::stamps.size(), 11u);
+    EXPECT_LT(EndingSink::stamps.size(), 201u);
+    for (size_t k = 0; k < EndingSink::stamps.size(); ++k) EXPECT_EQ(EndingSink::stamps[k], static_cast<std::int64_t>(5 * k) * kMs);
+  }
+}
+
 }  // namespace

@@ -6,7 +6,9 @@
 // stays flat on an endless stream. A node with several inputs receives the packets of one frame.
 // Results do not depend on the thread count. A stage that throws (or SIGINT / external stop) stops
 // the run: no new frames start, frames in flight drain without further processing, every opened
-// stage is closed, and the failure names the node, stage, plugin and frame.
+// stage is closed, and the failure names the node, stage, plugin and frame. A stage that calls
+// ProcessContext::end_run() (a viewer's `q`) ends the run as if every source had ended: no new
+// frames start, those in flight are processed to the end, and the run succeeds.
 //
 // Steps. Work travels through the graph in steps, each carrying what the sources produced at one
 // moment. Lockstep pipelines (no timed source): step k calls every source once, for frame k, until
