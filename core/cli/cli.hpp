@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -21,6 +22,11 @@
 #include "visionpipe/core/registry.hpp"
 #include "visionpipe/core/validate.hpp"
 #include "visionpipe/params.hpp"
+
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
 
 namespace visionpipe::cli {
 
@@ -119,6 +125,17 @@ struct LaunchCommand {
   std::filesystem::path output_dir = ".";  // each pipeline's output: DIR/<name>
 };
 
+// `visionpipe complete ...` (hidden): the words of the bash completion; see complete.cpp.
+struct CompleteCommand {
+  enum class What { kCommands, kOptions, kStages, kNodes };
+  What what = What::kCommands;
+  std::string command;                              // kOptions: whose options
+  std::vector<std::filesystem::path> pipelines;     // kNodes
+  const CLI::App* app = nullptr;                    // the whole command line's tree (main.cpp)
+  // The values of enumerated options (--format), which CLI11's transformers do not expose.
+  std::map<const CLI::Option*, std::vector<std::string>> choices;
+};
+
 int cmd_validate(const GlobalOptions& global, const ValidateCommand& cmd);
 int cmd_run(const GlobalOptions& global, const RunCommand& cmd);
 int cmd_compare(const GlobalOptions& global, const CompareCommand& cmd);
@@ -128,6 +145,7 @@ int cmd_describe(const GlobalOptions& global, const DescribeCommand& cmd);
 int cmd_graph(const GlobalOptions& global, const GraphCommand& cmd);
 int cmd_schema(const GlobalOptions& global, const SchemaCommand& cmd);
 int cmd_launch(const GlobalOptions& global, const LaunchCommand& cmd);
+int cmd_complete(const GlobalOptions& global, const CompleteCommand& cmd);
 
 // --- shared helpers (common.cpp) -------------------------------------------------------------
 
@@ -152,7 +170,9 @@ class StopOnSignal {
 
 // A registry with every plugin of the search path loaded. A missing folder named by the user
 // (--plugin-path, VISIONPIPE_PLUGIN_PATH) is a load error. Load errors are recorded, never thrown.
-std::unique_ptr<core::Registry> load_registry(const GlobalOptions& global);
+// Each plugin is first tried in a child process unless probe_in_child is false (the completion,
+// which must answer quickly and only lists names).
+std::unique_ptr<core::Registry> load_registry(const GlobalOptions& global, bool probe_in_child = true);
 
 // Load errors as warnings ("visionpipe: warning: ..."), for commands other than `plugins`.
 void print_load_errors(const core::Registry& registry, std::ostream& out);

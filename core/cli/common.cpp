@@ -55,11 +55,11 @@ std::vector<fs::path> default_search_path(const GlobalOptions& global) {
   return core::default_plugin_dirs(global.executable);
 }
 
-std::unique_ptr<core::Registry> load_registry(const GlobalOptions& global) {
+std::unique_ptr<core::Registry> load_registry(const GlobalOptions& global, bool probe_in_child) {
   auto registry = std::make_unique<core::Registry>();
   // Still single-threaded here: each plugin is first tried in a child process, so one that crashes
   // while registering is reported, not the end of the command.
-  registry->set_probe_in_child(true);
+  registry->set_probe_in_child(probe_in_child);
   // default_plugin_dirs() lists the build/install folders only when they exist, so every folder
   // left that is missing was named by the user (VISIONPIPE_PLUGIN_PATH, --plugin-path): an error.
   // load_directories() skips a folder named twice.

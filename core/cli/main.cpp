@@ -28,16 +28,21 @@ fs::path executable_path(const char* argv0) {
   return fs::absolute(argv0, ec);
 }
 
-// Markdown is offered only where it is written (`describe`).
-void add_format_option(CLI::App* command, Format& format, bool with_markdown = false) {
+// Markdown is offered only where it is written (`describe`). The values go into `choices` for the
+// completion.
+void add_format_option(CLI::App* command, Format& format, visionpipe::cli::CompleteCommand& completion,
+                       bool with_markdown = false) {
   static const std::map<std::string, Format> kFormats = {{"text", Format::kText}, {"json", Format::kJson}};
   static const std::map<std::string, Format> kWithMarkdown = {
       {"text", Format::kText}, {"json", Format::kJson}, {"markdown", Format::kMarkdown}};
-  command
-      ->add_option("--format", format, with_markdown ? "output format: text, json or markdown"
-                                                     : "output format: text or json")
-      ->transform(CLI::CheckedTransformer(with_markdown ? kWithMarkdown : kFormats, CLI::ignore_case))
-      ->default_str("text");
+  const auto& formats = with_markdown ? kWithMarkdown : kFormats;
+  CLI::Option* option =
+      command
+          ->add_option("--format", format, with_markdown ? "output format: text, json or markdown"
+                                                         : "output format: text or json")
+          ->transform(CLI::CheckedTransformer(formats, CLI::ignore_case))
+          ->default_str("text");
+  for (const auto& entry : formats) completion.choices[option].push_back(entry.first);
 }
 
 void add_file_checks_flag(CLI::App* command, bool& check_input_files) {
@@ -89,6 +94,8 @@ int main(int argc, char** argv) {
 
   cli::GlobalOptions global;
   global.executable = executable_path(argv[0]);
+  cli::CompleteCommand complete;  // filled as the commands are added (their enumerated options)
+  complete.app = &app;
   app.add_option("--plugin-path", global.plugin_paths,
                  "also load plugins from DIR (repeatable; searched after the default folders and "
                  "VISIONPIPE_PLUGIN_PATH)")
@@ -102,7 +109,7 @@ int main(int argc, char** argv) {
   validate_app->add_option("more", validate.more_pipelines,
                            "further pipelines that run with it (their topics are checked against each other)");
   add_overrides_option(validate_app, validate.overrides);
-  add_format_option(validate_app, validate.format);
+  add_format_option(validate_app, validate.format, complete);
   add_file_checks_flag(validate_app, validate.check_input_files);
 
   cli::RunCommand run;
@@ -234,7 +241,7 @@ int main(int argc, char** argv) {
 
   cli::PluginsCommand plugins;
   CLI::App* plugins_app = app.add_subcommand("plugins", "list plugin files, their stages and load errors");
-  add_format_option(plugins_app, plugins.format);
+  add_format_option(plugins_app, plugins.format, complete);
 
   cli::DescribeCommand describe;
   CLI::App* describe_app =
@@ -245,7 +252,7 @@ int main(int argc, char** argv) {
                              "every installed stage, by plugin, and the packet types: the stage "
                              "reference (docs/stages.md is `--all --format markdown`)");
   describe_stage->excludes(describe_all);
-  add_format_option(describe_app, describe.format, /*with_markdown=*/true);
+  add_format_option(describe_app, describe.format, complete, /*with_markdown=*/true);
   describe_app->add_option("-o,--output", describe.output, "write to FILE (atomically) instead of stdout")
       ->type_name("FILE");
 
@@ -277,6 +284,22 @@ int main(int argc, char** argv) {
   launch_app->add_option("group", launch.group, "group YAML file (pipelines: [{name, pipeline}])")->required();
   launch_app->add_option("--output", launch.output_dir, "folder of the pipelines' outputs, DIR/<name> (default: .)")
       ->type_name("DIR");
+
+  // Hidden (no group): the bash completion's questions, see complete.cpp.
+  CLI::App* complete_app = app.add_subcommand("complete", "words for the shell completion")->group("");
+  complete_app->require_subcommand(1);
+  complete_app->add_subcommand("commands", "the sub-commands")->final_callback([&complete] {
+    complete.what = cli::CompleteCommand::What::kCommands;
+  });
+  CLI::App* complete_options = complete_app->add_subcommand("options", "a command's options");
+  complete_options->add_option("command", complete.command, "sub-command (none: the global options)");
+  complete_options->final_callback([&complete] { complete.what = cli::CompleteCommand::What::kOptions; });
+  complete_app->add_subcommand("stages", "the installed stages")->final_callback([&complete] {
+    complete.what = cli::CompleteCommand::What::kStages;
+  });
+  CLI::App* complete_nodes = complete_app->add_subcommand("nodes", "NODE.KEY of the pipelines' parameters");
+  complete_nodes->add_option("pipelines", complete.pipelines, "pipeline YAML files")->required()->expected(1, -1);
+  complete_nodes->final_callback([&complete] { complete.what = cli::CompleteCommand::What::kNodes; });
 
   try {
     app.parse(argc, argv);
@@ -314,6 +337,7 @@ int main(int argc, char** argv) {
     if (graph_app->parsed()) return cli::cmd_graph(global, graph);
     if (schema_app->parsed()) return cli::cmd_schema(global, schema);
     if (launch_app->parsed()) return cli::cmd_launch(global, launch);
+    if (complete_app->parsed()) return cli::cmd_complete(global, complete);
   } catch (const std::exception& e) {
     // Commands report expected failures themselves; this is the last line of defence.
     std::cerr << "visionpipe: error: " << e.what() << "\n";
