@@ -571,8 +571,10 @@ std::vector<fs::path> default_plugin_dirs(const fs::path& executable) {
     std::error_code ec;
     exe = dll::program_location(ec);
   }
+  // The plugin folder relative to the prefix as configured (lib/visionpipe/plugins, or
+  // lib/<multiarch>/visionpipe/plugins for a /usr prefix), so a tree moved elsewhere still finds it.
   if (!exe.empty())
-    add(canonical_or_absolute(exe).parent_path() / ".." / "lib" / "visionpipe" / "plugins", true);
+    add(canonical_or_absolute(exe).parent_path() / ".." / VISIONPIPE_RELATIVE_PLUGIN_DIR, true);
 #ifdef VISIONPIPE_INSTALL_PLUGIN_DIR
   add(VISIONPIPE_INSTALL_PLUGIN_DIR, true);
 #endif
