@@ -109,3 +109,6 @@ install(DIRECTORY pipelines DESTINATION ${CMAKE_INSTALL_DATADIR}/visionpipe)
 # The pipelines name their scenes as ../../share/scenes/...: installed at the same place relative
 # to them, so that the installed pipelines validate and run as they do in the source tree.
 install(DIRECTORY share/scenes share/rigs share/transport DESTINATION ${CMAKE_INSTALL_DATADIR}/visionpipe/share)
+# Where bash-completion looks for a command's completion (loaded on first TAB).
+install(FILES share/bash-completion/completions/visionpipe
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)
