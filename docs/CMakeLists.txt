@@ -6,6 +6,8 @@
 #
 # Only a build with every plugin family switched on prints the whole reference: otherwise the
 # target refuses, rather than write a reference with families missing.
+add_subdirectory(man)
+
 set(stage_docs_file "${CMAKE_CURRENT_SOURCE_DIR}/stages.md")
 set(switched_off "")
 file(GLOB family_lists RELATIVE "${PROJECT_SOURCE_DIR}/plugins" "${PROJECT_SOURCE_DIR}/plugins/*/CMakeLists.txt")

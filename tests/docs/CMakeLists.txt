@@ -1,3 +1,9 @@
+# The man pages (docs/man): one per sub-command the binary has, each rendering cleanly.
+get_property(man_dir GLOBAL PROPERTY VISIONPIPE_MAN_DIR)
+add_test(NAME man_pages_cover_every_command
+         COMMAND ${CMAKE_COMMAND} -DVISIONPIPE_CLI=$<TARGET_FILE:visionpipe> -DMAN_DIR=${man_dir}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_man_pages.cmake)
+
 # docs/stages.md is current: printed again from the built plugins, it equals the committed file.
 get_property(switched_off GLOBAL PROPERTY VISIONPIPE_FAMILIES_SWITCHED_OFF)
 get_property(stage_docs_file GLOBAL PROPERTY VISIONPIPE_STAGE_DOCS_FILE)
