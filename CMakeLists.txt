@@ -112,3 +112,35 @@ install(DIRECTORY share/scenes share/rigs share/transport DESTINATION ${CMAKE_IN
 # Where bash-completion looks for a command's completion (loaded on first TAB).
 install(FILES share/bash-completion/completions/visionpipe
         DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)
+install(DIRECTORY share/examples/hello-plugin DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
+
+# --- Debian package: `cpack -G DEB` in the build folder -> visionpipe_<version>_<arch>.deb -------
+# Everything `cmake --install` installs, under /usr. Depends comes from the libraries the binaries
+# really link (dpkg-shlibdeps); what only plugin authors need (the -dev packages find_package
+# (visionpipe) looks for) is suggested. tests/install/package_test.cmake builds and checks it.
+set(VISIONPIPE_PACKAGE_MAINTAINER "visionpipe maintainers <maintainers@users.noreply.visionpipe.example>"
+    CACHE STRING "Maintainer field of the Debian package")
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME visionpipe)
+set(CPACK_PACKAGE_VENDOR visionpipe)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${VISIONPIPE_PACKAGE_MAINTAINER}")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
+# The extended description; CPack puts the summary above it as the synopsis.
+string(CONCAT CPACK_DEBIAN_PACKAGE_DESCRIPTION
+  "A pipeline is a graph of stages written in YAML. Stages live in plugins, each\n"
+  "declaring typed ports and a parameter schema that the core checks before a run.\n"
+  "The visionpipe command validates, runs, compares, sweeps and draws pipelines.\n"
+  "Ships the plugins, the pipelines with their scenes and rigs, man pages, bash\n"
+  "completion, and the plugin SDK (headers, CMake package, an example plugin).")
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "bash-completion, opencv-doc, graphviz, gnuplot-nox")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS
+    "cmake, g++, libopencv-dev, libboost-dev, libyaml-cpp-dev, nlohmann-json3-dev, libtbb-dev")
+set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
+include(CPack)

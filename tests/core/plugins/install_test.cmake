@@ -1,28 +1,31 @@
 # cmake -DBUILD_DIR=<visionpipe build> -DWORK_DIR=<scratch> -DEXAMPLE_DIR=<share/examples/hello-plugin>
 #       -DCONSUMER_DIR=<installed_consumer> -DGENERATOR=<cmake generator>
-#       [-DCXX_COMPILER=<compiler> -DSANITIZER_FLAGS=<flags>] -P install_test.cmake
+#       [-DCXX_COMPILER=<compiler> -DSANITIZER_FLAGS=<flags>] [-DINSTALLED_PREFIX=<prefix>]
+#       -P install_test.cmake
 #
 # Installs the build to a scratch prefix, builds the example plugin project and a test program
 # against that prefix only, then loads the plugin with the installed libvisionpipe (and with the
-# installed CLI's `visionpipe plugins`, once the CLI has that command).
-foreach(var BUILD_DIR WORK_DIR EXAMPLE_DIR CONSUMER_DIR GENERATOR)
+# installed CLI's `visionpipe plugins`, once the CLI has that command). With INSTALLED_PREFIX
+# (the package test: a .deb extracted there), that prefix is checked instead and BUILD_DIR unused.
+set(required_vars WORK_DIR EXAMPLE_DIR CONSUMER_DIR GENERATOR)
+if(NOT DEFINED INSTALLED_PREFIX)
+  list(APPEND required_vars BUILD_DIR)
+endif()
+foreach(var IN LISTS required_vars)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "install_test.cmake: -D${var}=... is required")
   endif()
 endforeach()
 
-function(run step)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${step} failed (${rc}):\n  ${ARGN}\n${out}")
-  endif()
-  message(STATUS "${step}: ok")
-  set(last_output "${out}" PARENT_SCOPE)
-endfunction()
+include("${CMAKE_CURRENT_LIST_DIR}/../../support/run_step.cmake")
 
-set(prefix "${WORK_DIR}/prefix")
 file(REMOVE_RECURSE "${WORK_DIR}")
-run("install" "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${prefix}")
+if(DEFINED INSTALLED_PREFIX)
+  set(prefix "${INSTALLED_PREFIX}")
+else()
+  set(prefix "${WORK_DIR}/prefix")
+  run("install" "${CMAKE_COMMAND}" --install "${BUILD_DIR}" --prefix "${prefix}")
+endif()
 foreach(installed
     "${prefix}/lib/cmake/visionpipe/visionpipeConfig.cmake"
     "${prefix}/lib/cmake/visionpipe/visionpipe-plugin.cmake"
