@@ -105,7 +105,7 @@ install(FILES "${PROJECT_BINARY_DIR}/visionpipeConfig.cmake"
               "${PROJECT_BINARY_DIR}/visionpipeConfigVersion.cmake"
               share/cmake/visionpipe-plugin.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/visionpipe)
-install(DIRECTORY pipelines DESTINATION ${CMAKE_INSTALL_DATADIR}/visionpipe)
+install(DIRECTORY pipelines DESTINATION ${CMAKE_INSTALL_DATADIR}/visionpipe USE_SOURCE_PERMISSIONS)
 # The pipelines name their scenes as ../../share/scenes/...: installed at the same place relative
 # to them, so that the installed pipelines validate and run as they do in the source tree.
 install(DIRECTORY share/scenes share/rigs share/transport DESTINATION ${CMAKE_INSTALL_DATADIR}/visionpipe/share)
@@ -139,6 +139,14 @@ string(CONCAT CPACK_DEBIAN_PACKAGE_DESCRIPTION
   "Ships the plugins, the pipelines with their scenes and rigs, man pages, bash\n"
   "completion, and the plugin SDK (headers, CMake package, an example plugin).")
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# A shlibs file for the two libraries, and ldconfig run by dpkg's trigger (as lintian asks; CPack's
+# own postinst/postrm call it as well). Written here: CPack's GENERATE_SHLIBS warns for every
+# plugin, a module without a soname.
+string(CONCAT shlibs "libvisionpipe ${PROJECT_VERSION_MAJOR} visionpipe (>= ${PROJECT_VERSION})\n"
+                     "libvisionpipe_testing ${PROJECT_VERSION_MAJOR} visionpipe (>= ${PROJECT_VERSION})\n")
+file(CONFIGURE OUTPUT "${PROJECT_BINARY_DIR}/debian/shlibs" CONTENT "${shlibs}")
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA "${PROJECT_BINARY_DIR}/debian/shlibs"
+                                       "${PROJECT_SOURCE_DIR}/share/debian/triggers")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "bash-completion, opencv-doc, graphviz, gnuplot-nox")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS
     "cmake, g++, libopencv-dev, libboost-dev, libyaml-cpp-dev, nlohmann-json3-dev, libtbb-dev")

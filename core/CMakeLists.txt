@@ -19,7 +19,8 @@ target_compile_definitions(visionpipe_core PRIVATE
 file(GLOB VISIONPIPE_TESTING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/testing/*.cpp)
 add_library(visionpipe_testing SHARED ${VISIONPIPE_TESTING_SOURCES})
 add_library(visionpipe::testing ALIAS visionpipe_testing)
-set_target_properties(visionpipe_testing PROPERTIES EXPORT_NAME testing)
+set_target_properties(visionpipe_testing PROPERTIES EXPORT_NAME testing
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_link_libraries(visionpipe_testing PUBLIC visionpipe::core PRIVATE ${CMAKE_DL_LIBS})
 target_compile_options(visionpipe_testing PRIVATE ${VISIONPIPE_WARNINGS})
 # The harness searches the build tree's plugin folder first, so in-tree tests need no setup.

@@ -1,6 +1,7 @@
 # The Debian package (cpack -G DEB), extracted with dpkg-deb and used from there: the demo
 # pipeline, the example plugin built against it. One test, label `package`: cpack installs and
-# compresses the whole tree (about a minute on two busy cores), so `ctest -LE package` leaves it out.
+# compresses the whole tree (16-25 s; the test 40-60 s alone, 2-3 min in the suite on two cores);
+# `ctest -LE package` leaves it out.
 find_program(VISIONPIPE_DPKG_DEB dpkg-deb)
 find_program(VISIONPIPE_DPKG_SHLIBDEPS dpkg-shlibdeps)
 if(VISIONPIPE_SANITIZE OR VISIONPIPE_FUZZ)
