@@ -1,9 +1,9 @@
 // `visionpipe complete ...`: the words the bash completion (share/bash-completion/completions/
 // visionpipe) offers, one per line on stdout. Hidden from --help: a tool's interface, not a user's.
 //
-//   complete commands           the sub-commands
-//   complete options [COMMAND]  COMMAND's options and the global ones (without COMMAND: the global
-//                               ones only), one a line: NAME<TAB>ARG<TAB>CHOICES,
+//   complete commands [COMMAND...]  the sub-commands (of COMMAND: `complete commands data`)
+//   complete options [COMMAND...]   COMMAND's options and those of the commands above it (without
+//                               COMMAND: the global ones only), one a line: NAME<TAB>ARG<TAB>CHOICES,
 //                               ARG empty for a flag, else the value's type name (N, DIR, FILE,
 //                               NODE.KEY=VALUE, ...); CHOICES the values of an enumerated option
 //   complete stages             the installed stages' registry names
@@ -51,20 +51,35 @@ void print_options(const CLI::App& command, const CompleteCommand& cmd) {
   }
 }
 
+// The command at `path` below the top level, with the commands above it (top level first); empty
+// with the unknown name on stderr when there is none.
+std::vector<const CLI::App*> command_chain(const CLI::App& app, const std::vector<std::string>& path) {
+  std::vector<const CLI::App*> chain = {&app};
+  for (const auto& name : path) {
+    const CLI::App* next = nullptr;
+    for (const CLI::App* sub : visible_commands(*chain.back()))
+      if (sub->get_name() == name) next = sub;
+    if (!next) {
+      std::cerr << "visionpipe: error: complete: unknown command '" << name << "'\n";
+      return {};
+    }
+    chain.push_back(next);
+  }
+  return chain;
+}
+
+int complete_commands(const CompleteCommand& cmd) {
+  const std::vector<const CLI::App*> chain = command_chain(*cmd.app, cmd.command);
+  if (chain.empty()) return kExitFailure;
+  for (const CLI::App* sub : visible_commands(*chain.back())) std::cout << sub->get_name() << "\n";
+  return kExitOk;
+}
+
 int complete_options(const CompleteCommand& cmd) {
-  if (cmd.command.empty()) {
-    print_options(*cmd.app, cmd);
-    return kExitOk;
-  }
-  const CLI::App* command = nullptr;
-  for (const CLI::App* sub : visible_commands(*cmd.app))
-    if (sub->get_name() == cmd.command) command = sub;
-  if (!command) {
-    std::cerr << "visionpipe: error: complete options: unknown command '" << cmd.command << "'\n";
-    return kExitFailure;
-  }
-  print_options(*command, cmd);
-  print_options(*cmd.app, cmd);  // global options are accepted after the command name too
+  const std::vector<const CLI::App*> chain = command_chain(*cmd.app, cmd.command);
+  if (chain.empty()) return kExitFailure;
+  // The command's own first; the ones above are accepted after its name too (fallthrough).
+  for (auto it = chain.rbegin(); it != chain.rend(); ++it) print_options(**it, cmd);
   return kExitOk;
 }
 
@@ -90,8 +105,7 @@ int complete_nodes(const GlobalOptions& global, const CompleteCommand& cmd) {
 int cmd_complete(const GlobalOptions& global, const CompleteCommand& cmd) {
   switch (cmd.what) {
     case CompleteCommand::What::kCommands:
-      for (const CLI::App* sub : visible_commands(*cmd.app)) std::cout << sub->get_name() << "\n";
-      return kExitOk;
+      return complete_commands(cmd);
     case CompleteCommand::What::kOptions:
       return complete_options(cmd);
     case CompleteCommand::What::kStages: {

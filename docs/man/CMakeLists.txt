@@ -10,7 +10,7 @@ if(NOT VISIONPIPE_HELP2MAN OR NOT VISIONPIPE_GZIP)
 endif()
 
 # The sub-commands; a new one without a page fails the test man_pages_cover_every_command.
-set(VISIONPIPE_CLI_COMMANDS validate run compare sweep launch plugins describe graph schema)
+set(VISIONPIPE_CLI_COMMANDS validate run compare sweep launch plugins describe graph schema data)
 set(man_dir "${PROJECT_BINARY_DIR}/share/man/man1")
 set(pages "")
 foreach(command "" ${VISIONPIPE_CLI_COMMANDS})

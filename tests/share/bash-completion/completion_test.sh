@@ -85,7 +85,7 @@ expect_none() {
 }
 
 # Sub-commands, the hidden `complete` not among them.
-expect "" validate run compare sweep launch plugins describe graph schema
+expect "" validate run compare sweep launch plugins describe graph schema data
 expect_not "" complete
 expect_only "r" run
 expect_only "--plugin-path /tmp s" schema sweep
@@ -122,6 +122,11 @@ expect_none "run pipelines/demo/video-edges.yaml --set edges.low_threshold="
 # Node ids after subgraph expansion (pairs.yaml: one instance per stereo pair of the rig).
 complete_line "sweep pipelines/panoramic/pairs.yaml --over pair0/"
 [[ $reply == *pair0/* ]] || fail "'sweep pipelines/panoramic/pairs.yaml --over pair0/' offers no pair0/ node: $reply"
+# A command's own sub-commands (data list|verify), then the sub-command's options and values.
+expect_only "data " list verify
+expect_only "data v" verify
+expect "data verify --" --dataset --catalogue --format --plugin-path
+expect_only "data list --format " json text
 # A stage name position takes no file, and plugins takes no positional.
 expect_none "plugins x"
 
