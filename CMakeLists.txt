@@ -105,9 +105,52 @@ install(FILES "${PROJECT_BINARY_DIR}/visionpipeConfig.cmake"
               "${PROJECT_BINARY_DIR}/visionpipeConfigVersion.cmake"
               share/cmake/visionpipe-plugin.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/visionpipe)
-install(DIRECTORY pipelines DESTINATION ${CMAKE_INSTALL_DATADIR}/visionpipe)
+install(DIRECTORY pipelines DESTINATION ${CMAKE_INSTALL_DATADIR}/visionpipe USE_SOURCE_PERMISSIONS)
 # The pipelines name their scenes as ../../share/scenes/...: installed at the same place relative
 # to them, so that the installed pipelines validate and run as they do in the source tree.
 install(DIRECTORY share/scenes share/rigs share/transport share/datasets DESTINATION ${CMAKE_INSTALL_DATADIR}/visionpipe/share)
 # The data set catalogue (`visionpipe data`), beside its checksum lists.
 install(FILES share/datasets.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/visionpipe/share)
+# Where bash-completion looks for a command's completion (loaded on first TAB).
+install(FILES share/bash-completion/completions/visionpipe
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)
+install(DIRECTORY share/examples/hello-plugin DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
+
+# --- Debian package: `cpack -G DEB` in the build folder -> visionpipe_<version>_<arch>.deb -------
+# Everything `cmake --install` installs, under /usr. Depends comes from the libraries the binaries
+# really link (dpkg-shlibdeps); what only plugin authors need (the -dev packages find_package
+# (visionpipe) looks for) is suggested. tests/install/package_test.cmake builds and checks it.
+set(VISIONPIPE_PACKAGE_MAINTAINER "visionpipe maintainers <maintainers@users.noreply.visionpipe.example>"
+    CACHE STRING "Maintainer field of the Debian package")
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME visionpipe)
+set(CPACK_PACKAGE_VENDOR visionpipe)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${PROJECT_DESCRIPTION}")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_STRIP_FILES ON)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${VISIONPIPE_PACKAGE_MAINTAINER}")
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
+# The extended description; CPack puts the summary above it as the synopsis.
+string(CONCAT CPACK_DEBIAN_PACKAGE_DESCRIPTION
+  "A pipeline is a graph of stages written in YAML. Stages live in plugins, each\n"
+  "declaring typed ports and a parameter schema that the core checks before a run.\n"
+  "The visionpipe command validates, runs, compares, sweeps and draws pipelines.\n"
+  "Ships the plugins, the pipelines with their scenes and rigs, man pages, bash\n"
+  "completion, and the plugin SDK (headers, CMake package, an example plugin).")
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# A shlibs file for the two libraries, and ldconfig run by dpkg's trigger (as lintian asks; CPack's
+# own postinst/postrm call it as well). Written here: CPack's GENERATE_SHLIBS warns for every
+# plugin, a module without a soname.
+string(CONCAT shlibs "libvisionpipe ${PROJECT_VERSION_MAJOR} visionpipe (>= ${PROJECT_VERSION})\n"
+                     "libvisionpipe_testing ${PROJECT_VERSION_MAJOR} visionpipe (>= ${PROJECT_VERSION})\n")
+file(CONFIGURE OUTPUT "${PROJECT_BINARY_DIR}/debian/shlibs" CONTENT "${shlibs}")
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA "${PROJECT_BINARY_DIR}/debian/shlibs"
+                                       "${PROJECT_SOURCE_DIR}/share/debian/triggers")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "bash-completion, opencv-doc, graphviz, gnuplot-nox")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS
+    "cmake, g++, libopencv-dev, libboost-dev, libyaml-cpp-dev, nlohmann-json3-dev, libtbb-dev")
+set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
+include(CPack)
