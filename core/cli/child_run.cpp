@@ -204,9 +204,9 @@ std::optional<ChildRun> start_child_run(const GlobalOptions& global, const RunLi
   std::cerr.flush();
   std::fflush(nullptr);
   const pid_t parent = ::getpid();
-  // A Ctrl-C that came before the fork is in the child's copy of the flag already, and the handler
-  // that caught it has put the default action back, which the child inherits: passing the signal
-  // on would kill the child instead of stopping its run.
+  // A Ctrl-C that came before the fork is in the child's copy of the flag already: no need to pass
+  // it on. One that comes between this check and the fork is passed on too, and the child, whose
+  // handler rearm_in_child() puts back, stops its run (it is not killed by the default action).
   const bool stop_before_fork = stop_on_signal.requested();
   const pid_t pid = ::fork();
   if (pid < 0) {
@@ -215,6 +215,7 @@ std::optional<ChildRun> start_child_run(const GlobalOptions& global, const RunLi
     return std::nullopt;
   }
   if (pid == 0) {
+    stop_on_signal.rearm_in_child();
     ::setpgid(0, 0);
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(1);

@@ -173,6 +173,10 @@ class StopOnSignal {
   StopOnSignal& operator=(const StopOnSignal&) = delete;
   const std::atomic<bool>* flag() const;
   bool requested() const { return flag()->load(); }
+  // In a forked child, first thing: the handler again, the flag left as it is. A Ctrl-C that the
+  // parent caught just before the fork has put the default action back ("again to force"), which
+  // the child inherits; the parent's SIGINT passed on would then kill the run, not stop it.
+  void rearm_in_child() const;
 
  private:
   struct sigaction previous_int_ {};

@@ -51,6 +51,14 @@ StopOnSignal::~StopOnSignal() {
 
 const std::atomic<bool>* StopOnSignal::flag() const { return &g_stop_requested; }
 
+void StopOnSignal::rearm_in_child() const {
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
 std::vector<fs::path> default_search_path(const GlobalOptions& global) {
   return core::default_plugin_dirs(global.executable);
 }
