@@ -38,6 +38,9 @@ void Position::Params::declare(ParamBinder<Params>& b) {
   b.field("log_each_frame", &Params::log_each_frame, "log each frame's error and the running mean error");
   b.field("per_frame_limit", &Params::per_frame_limit, "frames that get their own final frame<k>_error_mm metric")
       .range(0, 100000);
+  b.field("success_limit_mm", &Params::success_limit_mm,
+          "an error within this is a success (within_limit_pct, success metrics); 0 = no such metrics")
+      .unit("mm").range(0, 1e9);
 }
 
 std::vector<Position::Match> Position::match_frame(const Points3D& estimate, const Points3D& truth,
@@ -149,8 +152,12 @@ Metrics Position::metrics() const {
     // Nothing was scored: each error statistic is present but has no value (NaN, null in
     // metrics.json), so a run that matched nothing never reads as a zero error.
     const double none = std::numeric_limits<double>::quiet_NaN();
-    for (const char* name : {"mean_error_mm", "rmse_mm", "max_error_mm", "min_error_mm", "std_error_mm"})
+    for (const char* name : {"mean_error_mm", "rmse_mm", "max_error_mm", "min_error_mm", "std_error_mm", "last_error_mm"})
       v[name] = none;
+    if (params_.success_limit_mm > 0) {
+      v["within_limit_pct"] = none;
+      v["success"] = 0;  // nothing scored is a failure, not an unknown
+    }
     for (const char* axis : {"x", "y", "z"})
       for (const char* stat : {"mean_error_", "mean_abs_error_", "max_abs_error_", "std_error_", "rmse_"})
         v[std::string(stat) + axis + "_mm"] = none;
@@ -189,6 +196,19 @@ Metrics Position::metrics() const {
     v["max_abs_error_" + a + "_mm"] = axis_max[k];
     v["std_error_" + a + "_mm"] = std::sqrt(std::max(0.0, axis_sq[k] / n - axis_mean * axis_mean));
     v["rmse_" + a + "_mm"] = std::sqrt(axis_sq[k] / n);
+  }
+
+  const std::uint64_t last_frame = matches_.back().frame;
+  double last_sum = 0, last_n = 0;
+  for (auto it = matches_.rbegin(); it != matches_.rend() && it->frame == last_frame; ++it, ++last_n)
+    last_sum += cv::norm(it->error_mm);
+  v["last_error_mm"] = last_sum / last_n;
+  if (params_.success_limit_mm > 0) {
+    const double within = static_cast<double>(std::count_if(matches_.begin(), matches_.end(), [&](const Match& m) {
+      return cv::norm(m.error_mm) <= params_.success_limit_mm;
+    }));
+    v["within_limit_pct"] = 100.0 * within / n;
+    v["success"] = (within == n && missed_ == 0) ? 1.0 : 0.0;
   }
 
   // Per-frame errors for the first frames (the paper's per-position table).

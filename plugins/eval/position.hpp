@@ -16,8 +16,10 @@
 //   frames_count, matched_count, missed_count, extra_count,
 //   mean_error_mm, rmse_mm, max_error_mm, min_error_mm, std_error_mm (of the Euclidean error),
 //   mean_error_{x,y,z}_mm (signed: the bias), mean_abs_error_{x,y,z}_mm, max_abs_error_{x,y,z}_mm,
-//   std_error_{x,y,z}_mm, rmse_{x,y,z}_mm; the error statistics are NaN (null in metrics.json)
-//   when nothing matched.
+//   std_error_{x,y,z}_mm, rmse_{x,y,z}_mm, last_error_mm (the last scored frame's); the error
+//   statistics are NaN (null in metrics.json) when nothing matched. With success_limit_mm > 0 also
+//   within_limit_pct and success (1 or 0: something scored, nothing missed, every error within the
+//   limit), whose mean over a sweep's repeats is a success rate (the service-robot paper's Table 2).
 // Time:    nothing here assumes that both inputs come from the same frame: a pipeline may match
 //          the truth to the estimate's timestamp with a non-exact policy, e.g.
 //          `truth: {from: mocap.points, policy: nearest, tolerance_ms: 5}` (points3d has no
@@ -55,6 +57,7 @@ class Position final : public Stage {
     std::vector<int> truth_ids;
     bool log_each_frame = true;
     int per_frame_limit = 100;
+    double success_limit_mm = 0;
     static void declare(ParamBinder<Params>& b);
   };
 
@@ -74,6 +77,11 @@ class Position final : public Stage {
         .metric("max_abs_error_{axis:text}_mm", "mm", MetricGoal::kLower, "largest absolute error along an axis (x, y, z)")
         .metric("std_error_{axis:text}_mm", "mm", MetricGoal::kLower, "standard deviation of the error along an axis (x, y, z)")
         .metric("rmse_{axis:text}_mm", "mm", MetricGoal::kLower, "root mean square error along an axis (x, y, z)")
+        .metric("last_error_mm", "mm", MetricGoal::kLower, "3-D error of the last frame scored (mean over its targets): where a run ends up")
+        .metric("within_limit_pct", "pct", MetricGoal::kHigher, "share of the errors within success_limit_mm (with success_limit_mm > 0)")
+        .metric("success", "", MetricGoal::kHigher,
+                "1 when some target was scored, none missed and every error within success_limit_mm, else 0 (with success_limit_mm > 0): "
+                "its mean over a sweep's repeats is the success rate")
         .metric("frame{frame}_error_mm", "mm", MetricGoal::kLower, "3-D error of the one target of a frame (first per_frame_limit frames)")
         .metric("frame{frame}_id{id}_error_mm", "mm", MetricGoal::kLower, "3-D error of target id of a frame with several (first per_frame_limit frames)");
   }

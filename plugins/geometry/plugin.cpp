@@ -1,4 +1,5 @@
 #include "ceiling_localize.hpp"
+#include "goal_distance.hpp"
 #include "head_transform.hpp"
 #include "odometry_fusion.hpp"
 #include "stereo_calibration.hpp"
@@ -8,7 +9,7 @@
 #include "triangulate_pixel_offset.hpp"
 
 VISIONPIPE_PLUGIN("geometry", "0.1.0",
-                  "triangulation: from disparity, pixel-offset least squares, general two-view; calibration as geometry; frame transforms; marks on a plane from a fixed camera; odometry fused with position fixes; a robot head's pan/tilt transform") {
+                  "triangulation: from disparity, pixel-offset least squares, general two-view; calibration as geometry; frame transforms; marks on a plane from a fixed camera; odometry fused with position fixes; a robot head's pan/tilt transform; the distance to a goal") {
   registrar.add<visionpipe::geometry::TriangulateDisparity>();
   registrar.add<visionpipe::geometry::TriangulatePixelOffset>();
   registrar.add<visionpipe::geometry::TriangulateGeneral>();
@@ -17,4 +18,5 @@ VISIONPIPE_PLUGIN("geometry", "0.1.0",
   registrar.add<visionpipe::geometry::CeilingLocalize>();
   registrar.add<visionpipe::geometry::OdometryFusion>();
   registrar.add<visionpipe::geometry::HeadTransform>();
+  registrar.add<visionpipe::geometry::GoalDistance>();
 }

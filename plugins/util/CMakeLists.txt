@@ -1,1 +1,1 @@
-visionpipe_add_plugin(util SOURCES passthrough.cpp plugin.cpp)
+visionpipe_add_plugin(util SOURCES gate.cpp passthrough.cpp plugin.cpp)

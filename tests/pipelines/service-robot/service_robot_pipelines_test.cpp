@@ -1,7 +1,8 @@
 // pipelines/service-robot/: every pipeline validates against the built stages, and the coarse
 // localization from the ceiling camera (coarse.yaml) meets the issue's +-2 cm on the synthetic
 // scenario wherever the head mark is seen whole, and so does its fusion with the odometry; the head
-// transform (head-transform.yaml) puts what the head camera sees where the robot has it.
+// transform (head-transform.yaml) puts what the head camera sees where the robot has it; the head
+// stereo (precise.yaml) meets +-5 mm at the table; hierarchical.yaml hands over from one to the other.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -34,13 +35,15 @@ TEST(ServiceRobotPipelines, EveryPipelineValidatesWithoutWarnings) {
   int checked = 0;
   for (const auto& entry : fs::directory_iterator(kDir)) {
     if (entry.path().extension() != ".yaml") continue;
+    // A subgraph file (head_precise.yaml) is validated through the pipelines that use it.
+    if (read_text(entry.path()).find("\nsubgraph:") != std::string::npos) continue;
     SCOPED_TRACE(entry.path().filename().string());
     const auto v = core::validate_pipeline(core::load_pipeline(entry.path()), registry(), {dir.path()});
     EXPECT_TRUE(v.ok()) << core::format_diagnostics(v.diagnostics);
     for (const auto& d : v.diagnostics) EXPECT_NE(d.severity, core::Severity::kWarning) << core::format_diagnostic(d);
     ++checked;
   }
-  EXPECT_GE(checked, 3);
+  EXPECT_GE(checked, 6);
 }
 
 TEST(ServiceRobotPipelines, CoarseLocalizationIsWithinTwoCentimetres) {
@@ -134,4 +137,69 @@ TEST(ServiceRobotPipelines, HeadTransformPutsThePlateWhereTheRobotHasIt) {
                                           "  - {id: head, params: {offset_m: [0.06, 0, 0]}}\n");
   ASSERT_FALSE(flipped.empty());
   EXPECT_NEAR(flipped.at("head_error").at("mean_error_mm"), 120.0, 0.01);
+}
+
+// precise.yaml: the head stereo chain (colour mark, NCC with the left-right check in its region,
+// trimmed mean disparity, head transform) on every frame of the approach. The mark is seen in 48 of
+// 50 frames (measured); near the table (the last 24 frames, plate 1.0-1.3 m from the cameras) the
+// error stays under the 5 mm (measured max 3.8 mm), farther out (2.4 m at the start, where
+// one pixel of disparity is 10 cm of depth) under 1 cm (measured max 7.4 mm).
+TEST(ServiceRobotPipelines, PreciseLocalizationIsWithinFiveMillimetresAtTheTable) {
+  ScratchDir dir;
+  const auto m = run_metrics(kDir / "precise.yaml", dir.path());
+  ASSERT_FALSE(m.empty());
+  const auto& error = m.at("precise_error");
+  std::cout << "[ figures  ] precise: " << error.at("matched_count") << " of 50 frames, mean " << error.at("mean_error_mm")
+            << " mm (x " << error.at("mean_abs_error_x_mm") << ", y " << error.at("mean_abs_error_y_mm") << ", z "
+            << error.at("mean_abs_error_z_mm") << "), max " << error.at("max_error_mm") << " mm\n";
+  EXPECT_GE(error.at("matched_count"), 46);
+  EXPECT_EQ(error.at("extra_count"), 0);
+  EXPECT_LT(error.at("mean_error_mm"), 5.0);
+  EXPECT_LT(error.at("max_error_mm"), 10.0);
+  double near_max = 0;
+  int near_frames = 0;
+  for (int frame = 26; frame < 50; ++frame) {
+    const auto it = error.find("frame" + std::to_string(frame) + "_error_mm");
+    if (it == error.end()) continue;
+    near_max = std::max(near_max, it->second);
+    ++near_frames;
+  }
+  std::cout << "[ figures  ] precise at the table (frames 26-49): " << near_frames << " frames, max " << near_max << " mm\n";
+  EXPECT_GE(near_frames, 22);
+  EXPECT_LT(near_max, 5.0);
+}
+
+// hierarchical.yaml: the hand-over by the runtime profiles. The robot is 1.56 m from the goal at
+// the start; the fused coarse position crosses 0.5 m once (measured at 2.72 s), the profile opens the
+// head gates, and the precise chain runs only from then on (22 of 50 images, measured), within 5 mm.
+TEST(ServiceRobotPipelines, HierarchicalHandsOverFromCoarseToPreciseOnce) {
+  ScratchDir dir;
+  const auto v = core::validate_pipeline(core::load_pipeline(kDir / "hierarchical.yaml"), registry(), {dir.path()});
+  ASSERT_TRUE(v.ok()) << core::format_diagnostics(v.diagnostics);
+  core::RunOptions options;
+  options.output_dir = dir.path();
+  options.threads = 2;
+  const auto result = core::run_pipeline(v.pipeline, registry(), options);
+  ASSERT_TRUE(result.ok) << (result.failure ? result.failure->str() : "");
+  const auto& m = result.metrics;
+  const auto& coarse = m.at("coarse_error");
+  const auto& precise = m.at("precise_error");
+  const auto& gate = m.at("gate_left");
+  std::cout << "[ figures  ] hierarchical: coarse " << coarse.at("matched_count") << " frames, max "
+            << coarse.at("max_error_mm") << " mm; precise " << precise.at("matched_count") << " frames, mean "
+            << precise.at("mean_error_mm") << " mm, max " << precise.at("max_error_mm") << " mm; gate passed "
+            << gate.at("passed_count") << ", held " << gate.at("held_count") << "\n";
+  ASSERT_EQ(result.profile_switches.size(), 1u);
+  EXPECT_EQ(result.profile_switches[0].from, "coarse");
+  EXPECT_EQ(result.profile_switches[0].to, "precise");
+  EXPECT_LT(result.profile_switches[0].reading, 0.5);
+  EXPECT_EQ(gate.at("opened_count"), 1);
+  EXPECT_EQ(gate.at("passed_count") + gate.at("held_count"), 50);
+  EXPECT_GE(gate.at("held_count"), 20) << "the head chain is skipped far from the table";
+  EXPECT_GE(gate.at("passed_count"), 15);
+  EXPECT_EQ(m.at("precise/match").at("frames_count"), gate.at("passed_count"));
+  EXPECT_EQ(precise.at("matched_count"), gate.at("passed_count"));
+  EXPECT_LT(precise.at("max_error_mm"), 5.0);
+  EXPECT_EQ(precise.at("success"), 1);
+  EXPECT_LT(coarse.at("max_error_mm"), 20.0);
 }

@@ -35,3 +35,6 @@ endif()
 # geometry.head_transform (the service-robot head's pan/tilt transform).
 visionpipe_add_test(plugin_geometry_head_test SOURCES head_transform_test.cpp LIBRARIES visionpipe_geometry_lib)
 add_dependencies(plugin_geometry_head_test visionpipe_plugin_geometry)
+# geometry.goal_distance (the service robot's coarse -> precise hand-over reading).
+visionpipe_add_test(plugin_geometry_goal_test SOURCES goal_distance_test.cpp)
+add_dependencies(plugin_geometry_goal_test visionpipe_plugin_geometry)

@@ -125,6 +125,45 @@ TEST(EvalPosition, NothingMatchedHasNoErrorValue) {
   }
 }
 
+// The errors 5, 12, 5 mm of HandMadeErrors against limits: 10 mm keeps 2 of 3 (no success), 12 mm
+// (12.5: the 12 mm is 12 + rounding) all of them (success); the last frame's error is 5; a target missed is a failure whatever the
+// errors; without success_limit_mm neither metric exists; a negative limit is refused.
+TEST(EvalPosition, SuccessLimitAndLastError) {
+  ScratchDir dir;
+  const auto run = [&](const std::string& params, bool miss_one) {
+    auto h = make_stage("stage: eval.position\nparams: " + params + "\n", dir.path());
+    const auto frame = [&](cv::Point3d estimate, cv::Point3d truth) {
+      h.push("estimate", Points3D{{estimate}, {0}, "left"});
+      h.push("truth", Points3D{{truth}, {0}, "left"});
+      h.run_frame();
+    };
+    frame({0.003, 0.004, 1.0}, {0, 0, 1});
+    frame({1, 1, 1.012}, {1, 1, 1});
+    frame({-0.003, 0, 1.996}, {0, 0, 2});
+    if (miss_one) {
+      h.push("estimate", Points3D{{}, {}, "left"});
+      h.push("truth", Points3D{{{0, 0, 1}}, {0}, "left"});
+      h.run_frame();
+    }
+    h.close();
+    return h.metrics().values;
+  };
+  const auto strict = run("{success_limit_mm: 10}", false);
+  EXPECT_NEAR(strict.at("within_limit_pct"), 200.0 / 3, 1e-9);
+  EXPECT_EQ(strict.at("success"), 0);
+  EXPECT_NEAR(strict.at("last_error_mm"), 5.0, 1e-9);
+  const auto loose = run("{success_limit_mm: 12.5}", false);
+  EXPECT_EQ(loose.at("within_limit_pct"), 100);
+  EXPECT_EQ(loose.at("success"), 1);
+  EXPECT_EQ(run("{success_limit_mm: 12.5}", true).at("success"), 0) << "a missed target is no success";
+  const auto off = run("{}", false);
+  EXPECT_EQ(off.count("success"), 0u);
+  EXPECT_EQ(off.count("within_limit_pct"), 0u);
+  EXPECT_NE(error_of([&] { make_stage("stage: eval.position\nparams: {success_limit_mm: -1}\n", dir.path()); })
+                .find("success_limit_mm"),
+            std::string::npos);
+}
+
 TEST(EvalPosition, BadInputsAreClearErrors) {
   ScratchDir dir;
   {
