@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "detmath.hpp"
+
 namespace visionpipe::sim {
 
 void SceneStage::Params::declare(ParamBinder<Params>& b) {
@@ -16,13 +18,19 @@ void SceneStage::Params::declare(ParamBinder<Params>& b) {
   b.field("offset_object", &Params::offset_object, "object of the scene moved by offset_m; empty = none");
   b.field("offset_m", &Params::offset_m, "added to offset_object's position, in its mount's frame (x, y, z)")
       .unit("m").range(-1000, 1000).check(checks::list_size(3));
+  b.field("start_jitter_m", &Params::start_jitter_m,
+          "the rig's first waypoint moved by a uniform offset within +-this (x, y, z, world), drawn from the seed")
+      .unit("m").range(0, 1000).check(checks::list_size(3));
+  b.field("start_yaw_jitter_deg", &Params::start_yaw_jitter_deg,
+          "the rig's first waypoint's yaw turned by a uniform angle within +-this, drawn from the seed")
+      .unit("deg").range(0, 180);
 }
 
 Contract SceneStage::contract() {
   Contract c;
   c.output(kImage).output(kDepth).output(kDisparity).output(kBoxes).output(kPositions);
   c.timed_source();
-  c.output(kPositionsWorld).output(kPositionsBody).output(kRigPose).output(kImu).output(kEnvironment).output(kTruth);
+  c.output(kPositionsWorld).output(kPositionsBody).output(kRigPose).output(kTargetPoseBody).output(kImu).output(kEnvironment).output(kTruth);
   c.metric("frames_count", "count", MetricGoal::kNone, "frames rendered")
       .metric("cameras_count", "count", MetricGoal::kNone, "cameras of the scene")
       .metric("imu_samples_count", "count", MetricGoal::kNone, "IMU samples at the scene's imu.rate_hz (0 without)")
@@ -48,16 +56,35 @@ void SceneStage::open(const OpenContext& ctx) {
     }
     object->trajectory.offset = object->trajectory.offset + Vec3{params_.offset_m[0], params_.offset_m[1], params_.offset_m[2]};
   }
+  jitter_start(scene);
   frames_ = params_.frames > 0 ? params_.frames : scene.frames;
   simulator_ = std::make_unique<Simulator>(std::move(scene), settings, params_.seed);
   const Scene& s = simulator_->scene();
   for (std::string_view port : {kImage.name, kDepth.name, kBoxes.name, kPositions.name})
     ctx.set_output_size(port, s.cameras.size());
   ctx.set_output_size(kDisparity.name, s.pairs.size());
+  ctx.set_output_size(kTargetPoseBody.name, s.objects.size());
   std::ostringstream os;
   os << "scene '" << (s.name.empty() ? params_.scene : s.name) << "': " << s.cameras.size() << " camera(s), "
      << s.pairs.size() << " stereo pair(s), " << s.objects.size() << " object(s), " << frames_ << " frame(s)";
   ctx.log(LogLevel::kInfo, os.str());
+}
+
+void SceneStage::jitter_start(Scene& scene) const {
+  const std::vector<double>& jitter = params_.start_jitter_m;
+  const bool jittered = jitter[0] > 0 || jitter[1] > 0 || jitter[2] > 0 || params_.start_yaw_jitter_deg > 0;
+  if (!jittered) return;
+  Trajectory& rig = scene.rig_trajectory;
+  if (rig.kind != Trajectory::Kind::kWaypoints || rig.waypoints.empty())
+    VP_THROW("start_jitter_m / start_yaw_jitter_deg move the first waypoint of the rig's trajectory, but the rig of scene '"
+             << params_.scene << "' has no `waypoints` trajectory (a fixed pose, circle, random or sequence): set both to 0");
+  // Drawn from the seed the renderer uses, so `sweep --repeat` (a new seed per run) gives new starts.
+  const std::uint64_t seed = params_.seed >= 0 ? static_cast<std::uint64_t>(params_.seed) : scene.seed;
+  constexpr std::uint64_t kStartSalt = 0x57a27ULL;
+  const auto symmetric = [&](std::uint64_t axis) { return 2.0 * det::uniform(det::hash(seed, kStartSalt, axis)) - 1.0; };
+  Trajectory::Waypoint& first = rig.waypoints.front();
+  first.position = first.position + Vec3{jitter[0] * symmetric(0), jitter[1] * symmetric(1), jitter[2] * symmetric(2)};
+  first.rpy.z += params_.start_yaw_jitter_deg * det::kPi / 180.0 * symmetric(3);
 }
 
 std::int64_t SceneStage::frame_timestamp_ns(int frame) const {
@@ -153,6 +180,10 @@ void SceneStage::emit_frame(ProcessContext& ctx, int frame) {
   ctx.put(kPositionsWorld, std::move(world));
   ctx.put(kPositionsBody, std::move(body));
   ctx.put(kRigPose, truth.body_to_world);
+  const RigidTransform world_to_body = truth.body_to_world.inverse();
+  for (const ObjectTruth& o : truth.objects) {
+    ctx.put_at(kTargetPoseBody, static_cast<size_t>(o.id), world_to_body.compose(o.pose));  // o.name -> body
+  }
   if (scene.imu.rate_hz == 0) ctx.put(kImu, truth.imu);  // else at its own rate (process)
   Metrics environment;
   environment.values = {{"pressure_pa", truth.pressure_pa},

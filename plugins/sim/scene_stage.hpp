@@ -21,6 +21,10 @@
 //   positions_world        points3d   target origins in the world frame
 //   positions_body         points3d   target origins in the rig's body frame
 //   rig_pose               transform  body -> world
+//   target_pose_body.k     transform  object k -> body (from_frame = the object's name, to_frame
+//                                     body): its orientation and origin on the robot, for scoring an
+//                                     angle; k is the object's index in the scene file (as a box's
+//                                     label and a position's id), emitted for targets only
 //   imu                    imu        the IMU's roll/pitch/yaw, rates and specific force (+ bias, noise):
 //                                     one per frame, or, with imu.rate_hz, at that rate on its own
 //                                     timestamps between the frames (a timed source, see below)
@@ -115,6 +119,13 @@
 // names an object whose trajectory is moved by `offset_m` (x, y, z in its mount's frame; objects
 // mounted on it move with it), e.g. a target's distance from the cameras.
 //
+// Random starts (for `visionpipe sweep --repeat N`, the service-robot paper's Table 2):
+// `start_jitter_m` [x, y, z] and `start_yaw_jitter_deg` move the FIRST waypoint of a `waypoints` rig
+// trajectory by a uniform offset in [-jitter, +jitter] per axis (world frame) and its yaw by one in
+// [-yaw jitter, +yaw jitter], drawn from the scene's seed (the `seed` parameter when set), so each
+// seed is one start; the later waypoints stay, so the path converges on the same goal. Any other
+// rig trajectory (a pose, a circle, random, a sequence) refuses a non-zero jitter at open.
+//
 // Limitations: no shadows, reflections or refraction; one directional light; depth is z-depth, not ray length.
 #pragma once
 
@@ -149,6 +160,9 @@ class SceneStage final : public Stage {
   static constexpr OutputPort<Points3D> kPositionsWorld{"positions_world", "target positions in the world frame"};
   static constexpr OutputPort<Points3D> kPositionsBody{"positions_body", "target positions in the body frame"};
   static constexpr OutputPort<RigidTransform> kRigPose{"rig_pose", "rig pose, body -> world"};
+  // One element per object of the scene file (k = object index); targets only are emitted.
+  static constexpr OutputPort<RigidTransform> kTargetPoseBody{"target_pose_body", "pose of target k in the body frame, object -> body",
+                                                              true};
   static constexpr OutputPort<ImuSample> kImu{"imu", "IMU sample of the body"};
   static constexpr OutputPort<Metrics> kEnvironment{"environment", "pressure_pa, water_depth_m, underwater"};
   static constexpr OutputPort<FrameTruth> kTruth{"truth", "all ground truth of the frame"};
@@ -161,6 +175,8 @@ class SceneStage final : public Stage {
     int samples = 2;
     std::string offset_object;
     std::vector<double> offset_m = {0, 0, 0};
+    std::vector<double> start_jitter_m = {0, 0, 0};
+    double start_yaw_jitter_deg = 0;
     static void declare(ParamBinder<Params>& b);
   };
 
@@ -176,6 +192,7 @@ class SceneStage final : public Stage {
   std::int64_t frame_timestamp_ns(int frame) const;
   std::int64_t imu_timestamp_ns(std::uint64_t sample) const;
   bool imu_sample_pending() const;
+  void jitter_start(Scene& scene) const;
 
   Params params_;
   std::unique_ptr<Simulator> simulator_;

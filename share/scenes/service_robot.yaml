@@ -1,6 +1,7 @@
 # Scenario 4 — service robot: a room (5 m x 4 m, 2.8 m high) with a ceiling camera looking straight
 # down; a robot (cylindrical base, spherical head with a red mark on top) drives to a table; on the
-# table a plate carries a green mark. A stereo pair on the robot's head looks down at the table.
+# table a rectangular plate (30 x 20 cm, turned 12 deg about the vertical) carries a green mark. A
+# stereo pair on the robot's head looks down at the table.
 # The rig body is the robot (x forward, z up, origin on the floor).
 name: service-robot
 description: ceiling camera over a room, robot with a head mark and a head stereo pair, table with a marked plate
@@ -62,11 +63,10 @@ objects:
   - {name: table_leg_2, type: box, size: [0.05, 0.05, 0.71], pose: {position: [3.75, 1.45, 0.355]}, target: false, material: {color: [60, 45, 30]}}
   - {name: table_leg_3, type: box, size: [0.05, 0.05, 0.71], pose: {position: [3.05, 2.55, 0.355]}, target: false, material: {color: [60, 45, 30]}}
   - {name: table_leg_4, type: box, size: [0.05, 0.05, 0.71], pose: {position: [3.75, 2.55, 0.355]}, target: false, material: {color: [60, 45, 30]}}
-  - name: plate
-    type: cylinder
-    radius: 0.12
-    height: 0.015
-    pose: {position: [3.2, 2.0, 0.7575]}
+  - name: plate                           # rectangular, turned 12 deg: it has an angle to measure
+    type: box
+    size: [0.30, 0.20, 0.015]
+    pose: {position: [3.2, 2.0, 0.7575], yaw_deg: 12}
     material: {color: [245, 245, 250]}
   - name: plate_mark
     type: cylinder

@@ -109,6 +109,94 @@ TEST(SceneStage, OffsetMovesOneObjectAndItsTruth) {
   EXPECT_NE(bad.find("offset_m"), std::string::npos) << bad;
 }
 
+// A scene whose rig drives (waypoints at t = 0 and 0.08 s = frame 2) past a box turned 20 deg, for
+// the target poses in the body frame and the random start.
+std::string driving_scene(const std::string& rig_trajectory) {
+  std::string rig = sim_test::stereo_rig(200, 96, 72, 0.1);
+  rig.insert(rig.find("  cameras:"), "  trajectory: " + rig_trajectory + "\n");
+  return rig + "fps: 25\nframes: 3\nseed: 7\n"
+               "objects:\n"
+               "  - {name: ball, type: sphere, radius: 0.1, pose: {position: [1.5, 0.3, 0]}}\n"
+               "  - {name: tray, type: box, size: [0.3, 0.2, 0.02], pose: {position: [1.6, -0.2, -0.1], yaw_deg: 20}}\n"
+               "  - {name: wall, type: plane, pose: {position: [3, 0, 0], pitch_deg: -90}, material: {texture: {type: checker, size: 0.1}}}\n";
+}
+const std::string kDriving =
+    "{type: waypoints, points: [{t: 0, position: [0, 0, 0], yaw_deg: 30}, {t: 0.08, position: [0.2, 0, 0], yaw_deg: 10}]}";
+
+visionpipe::testing::StageHarness driving_stage(const ScratchDir& dir, const std::string& params = "",
+                                                const std::string& trajectory = kDriving) {
+  vp_test::write_text(dir / "driving.yaml", driving_scene(trajectory));
+  return vp_test::make_stage("stage: sim.scene\nparams: {scene: driving.yaml" + params + "}\n", dir.path());
+}
+
+// target_pose_body.k: object k (its index in the file, as box labels and position ids) in the body
+// frame; the box's yaw seen from the robot is its own less the robot's.
+TEST(SceneStage, TargetPosesInTheBodyFrame) {
+  ScratchDir dir;
+  auto h = driving_stage(dir);
+  ASSERT_TRUE(h.run_frame());
+  const auto tray = h.outputs_as<RigidTransform>("target_pose_body.1");
+  ASSERT_EQ(tray.size(), 1u);
+  EXPECT_EQ(tray[0]->from_frame, "tray");
+  EXPECT_EQ(tray[0]->to_frame, "body");
+  const double yaw_deg = std::atan2(tray[0]->rotation(1, 0), tray[0]->rotation(0, 0)) * 180 / M_PI;
+  EXPECT_NEAR(yaw_deg, 20.0 - 30.0, 1e-9);
+  EXPECT_NEAR(tray[0]->rotation(2, 2), 1.0, 1e-12) << "both level";
+  // The origin agrees with positions_body (the same truth, two ports).
+  const auto body = h.outputs_as<Points3D>("positions_body")[0];
+  ASSERT_EQ(body->ids, (std::vector<int>{0, 1}));
+  EXPECT_NEAR(cv::norm(cv::Vec3d(body->points[1].x, body->points[1].y, body->points[1].z) - tray[0]->translation), 0, 1e-12);
+  EXPECT_EQ(h.outputs_as<RigidTransform>("target_pose_body.0")[0]->from_frame, "ball");
+  EXPECT_TRUE(h.outputs("target_pose_body.2").empty()) << "a plane is no target";
+  EXPECT_NE(vp_test::error_of([&] { h.outputs("target_pose_body.3"); }).find("has 3 elements"), std::string::npos);
+}
+
+// start_jitter_m / start_yaw_jitter_deg: the first waypoint moves within the jitter, by the seed:
+// another seed, another start; the same seed, the same frames bit for bit; the rest of the path
+// (frame 2 = the second waypoint) stays.
+TEST(SceneStage, RandomStartMovesTheFirstWaypointBySeed) {
+  ScratchDir dir;
+  const std::string jitter = ", start_jitter_m: [0.3, 0.2, 0], start_yaw_jitter_deg: 15";
+  const auto run = [&](const std::string& params) {
+    auto h = driving_stage(dir, params);
+    while (h.run_frame()) {}
+    return h;
+  };
+  auto plain = run("");
+  auto a = run(jitter + ", seed: 11");
+  auto a_again = run(jitter + ", seed: 11");
+  auto b = run(jitter + ", seed: 12");
+  const auto pose = [](visionpipe::testing::StageHarness& h, size_t frame) { return *h.outputs_as<RigidTransform>("rig_pose")[frame]; };
+  const auto yaw_deg = [](const RigidTransform& t) { return std::atan2(t.rotation(1, 0), t.rotation(0, 0)) * 180 / M_PI; };
+  for (auto* h : {&a, &b}) {
+    const RigidTransform start = pose(*h, 0);
+    EXPECT_LE(std::abs(start.translation[0]), 0.3);
+    EXPECT_LE(std::abs(start.translation[1]), 0.2);
+    EXPECT_EQ(start.translation[2], 0.0) << "no z jitter asked";
+    EXPECT_LE(std::abs(yaw_deg(start) - 30.0), 15.0 + 1e-9);
+    EXPECT_GT(cv::norm(start.translation - pose(plain, 0).translation), 1e-3) << "the start moved";
+    // The second waypoint (frame 2) is where it was.
+    EXPECT_NEAR(cv::norm(pose(*h, 2).translation - pose(plain, 2).translation), 0, 1e-12);
+    EXPECT_NEAR(yaw_deg(pose(*h, 2)), 10.0, 1e-9);
+  }
+  EXPECT_GT(cv::norm(pose(a, 0).translation - pose(b, 0).translation), 1e-3) << "another seed, another start";
+  EXPECT_GT(std::abs(yaw_deg(pose(a, 0)) - yaw_deg(pose(b, 0))), 1e-3);
+  for (size_t frame = 0; frame < 3; ++frame) {
+    const cv::Mat x = a.outputs_as<Image>("image.0")[frame]->mat, y = a_again.outputs_as<Image>("image.0")[frame]->mat;
+    EXPECT_EQ(cv::norm(x, y, cv::NORM_INF), 0.0) << "the same seed, the same frame " << frame;
+  }
+  EXPECT_GT(cv::norm(a.outputs_as<Image>("image.0")[0]->mat, b.outputs_as<Image>("image.0")[0]->mat, cv::NORM_INF), 0.0);
+
+  // Other trajectories refuse a jitter; a wrong size or a negative one is refused before open.
+  auto fixed = driving_stage(dir, jitter, "{type: circle, center: [0, 0, 0], radius: 0.5, turns: 0.1}");
+  const std::string message = vp_test::error_of([&] { fixed.run_frame(); });
+  EXPECT_NE(message.find("start_jitter_m"), std::string::npos) << message;
+  EXPECT_NE(message.find("no `waypoints` trajectory"), std::string::npos) << message;
+  EXPECT_NE(vp_test::error_of([&] { driving_stage(dir, ", start_jitter_m: [0.1, 0.1]"); }).find("start_jitter_m"), std::string::npos);
+  EXPECT_NE(vp_test::error_of([&] { driving_stage(dir, ", start_jitter_m: [-0.1, 0, 0]"); }).find("start_jitter_m"), std::string::npos);
+  EXPECT_NE(vp_test::error_of([&] { driving_stage(dir, ", start_yaw_jitter_deg: 200"); }).find("start_yaw_jitter_deg"), std::string::npos);
+}
+
 TEST(SceneStage, BadParamsAreRejectedBeforeOpen) {
   ScratchDir dir;
   const std::string message = vp_test::error_of([&] { scene_stage(dir, ", samples: 1"); });
