@@ -3,7 +3,7 @@
 # The renderer and scene code form a static library so that tests and the benchmark can use the
 # classes directly; the plugin is that library plus the stages.
 add_library(visionpipe_sim_lib STATIC
-  camera_model.cpp scene_loader.cpp trajectory.cpp renderer.cpp simulator.cpp dataset_format.cpp)
+  camera_model.cpp scene_loader.cpp trajectory.cpp start_jitter.cpp renderer.cpp simulator.cpp dataset_format.cpp)
 target_include_directories(visionpipe_sim_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(visionpipe_sim_lib PUBLIC visionpipe::sdk opencv_core yaml-cpp
                       PRIVATE opencv_imgcodecs nlohmann_json::nlohmann_json)

@@ -16,13 +16,15 @@ void OdometryStage::Params::declare(ParamBinder<Params>& b) {
           "standard deviation of each step's relative length error").range(0, 1);
   b.field("yaw_noise_deg_per_m", &Params::yaw_noise_deg_per_m,
           "standard deviation of the heading error per metre of a step").unit("deg").range(0, 90);
-  b.field("seed", &Params::seed, "seed of the noise: one seed, the same stream").range(0, 2147483647);
+  b.field("seed", &Params::seed, "seed of the noise and of the random start: one seed, the same stream").range(0, 2147483647);
+  declare_start_jitter(b);
   b.field("frame", &Params::frame, "the odometry frame the pose is given in").check(checks::non_empty());
   b.field("body_frame", &Params::body_frame, "the robot's frame").check(checks::non_empty());
 }
 
 void OdometryStage::open(const OpenContext&) {
   scene_ = load_scene(params_.scene);
+  jitter_rig_start(scene_, params_.start_jitter_m, params_.start_yaw_jitter_deg, params_.seed, params_.scene);
   const double duration_s = (scene_.frames - 1) / scene_.fps;
   last_sample_ = static_cast<std::uint64_t>(std::floor(duration_s * params_.rate_hz + 1e-9));
   samples_ = 0;

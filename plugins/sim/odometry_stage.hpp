@@ -13,10 +13,13 @@
 //          every machine. A timed source: sample j is stamped j / rate_hz seconds (at 50 Hz beside
 //          a 10 Hz scene, every fifth sample shares an image's timestamp), up to the scene's last
 //          frame.
+// Random start: start_jitter_m and start_yaw_jitter_deg move the rig's first waypoint as
+//          sim.scene's do (start_jitter.hpp), drawn from `seed`: give both stages the same seed (as
+//          `sweep --repeat` does, setting every `seed` alike) and they drive the same path.
 // Output:  pose  transform  body -> `frame` (from_frame body_frame, to_frame frame).
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe sim.odometry`.
-// Errors:  open: the scene file (as sim.scene reports it).
+// Errors:  open: the scene file (as sim.scene reports it); a start jitter on a rig without waypoints.
 //
 //   - id: odometry
 //     stage: sim.odometry
@@ -27,10 +30,12 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <visionpipe/visionpipe.hpp>
 
 #include "scene.hpp"
+#include "start_jitter.hpp"
 
 namespace visionpipe::sim {
 
@@ -50,6 +55,8 @@ class OdometryStage final : public Stage {
     int seed = 1;
     std::string frame = "odom";
     std::string body_frame = "body";
+    std::vector<double> start_jitter_m = {0, 0, 0};  // start_jitter.hpp
+    double start_yaw_jitter_deg = 0;
     static void declare(ParamBinder<Params>& b);
   };
 

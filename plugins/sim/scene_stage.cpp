@@ -4,7 +4,6 @@
 #include <cmath>
 #include <sstream>
 
-#include "detmath.hpp"
 
 namespace visionpipe::sim {
 
@@ -18,12 +17,7 @@ void SceneStage::Params::declare(ParamBinder<Params>& b) {
   b.field("offset_object", &Params::offset_object, "object of the scene moved by offset_m; empty = none");
   b.field("offset_m", &Params::offset_m, "added to offset_object's position, in its mount's frame (x, y, z)")
       .unit("m").range(-1000, 1000).check(checks::list_size(3));
-  b.field("start_jitter_m", &Params::start_jitter_m,
-          "the rig's first waypoint moved by a uniform offset within +-this (x, y, z, world), drawn from the seed")
-      .unit("m").range(0, 1000).check(checks::list_size(3));
-  b.field("start_yaw_jitter_deg", &Params::start_yaw_jitter_deg,
-          "the rig's first waypoint's yaw turned by a uniform angle within +-this, drawn from the seed")
-      .unit("deg").range(0, 180);
+  declare_start_jitter(b);
 }
 
 Contract SceneStage::contract() {
@@ -56,7 +50,7 @@ void SceneStage::open(const OpenContext& ctx) {
     }
     object->trajectory.offset = object->trajectory.offset + Vec3{params_.offset_m[0], params_.offset_m[1], params_.offset_m[2]};
   }
-  jitter_start(scene);
+  jitter_rig_start(scene, params_.start_jitter_m, params_.start_yaw_jitter_deg, params_.seed, params_.scene);
   frames_ = params_.frames > 0 ? params_.frames : scene.frames;
   simulator_ = std::make_unique<Simulator>(std::move(scene), settings, params_.seed);
   const Scene& s = simulator_->scene();
@@ -68,23 +62,6 @@ void SceneStage::open(const OpenContext& ctx) {
   os << "scene '" << (s.name.empty() ? params_.scene : s.name) << "': " << s.cameras.size() << " camera(s), "
      << s.pairs.size() << " stereo pair(s), " << s.objects.size() << " object(s), " << frames_ << " frame(s)";
   ctx.log(LogLevel::kInfo, os.str());
-}
-
-void SceneStage::jitter_start(Scene& scene) const {
-  const std::vector<double>& jitter = params_.start_jitter_m;
-  const bool jittered = jitter[0] > 0 || jitter[1] > 0 || jitter[2] > 0 || params_.start_yaw_jitter_deg > 0;
-  if (!jittered) return;
-  Trajectory& rig = scene.rig_trajectory;
-  if (rig.kind != Trajectory::Kind::kWaypoints || rig.waypoints.empty())
-    VP_THROW("start_jitter_m / start_yaw_jitter_deg move the first waypoint of the rig's trajectory, but the rig of scene '"
-             << params_.scene << "' has no `waypoints` trajectory (a fixed pose, circle, random or sequence): set both to 0");
-  // Drawn from the seed the renderer uses, so `sweep --repeat` (a new seed per run) gives new starts.
-  const std::uint64_t seed = params_.seed >= 0 ? static_cast<std::uint64_t>(params_.seed) : scene.seed;
-  constexpr std::uint64_t kStartSalt = 0x57a27ULL;
-  const auto symmetric = [&](std::uint64_t axis) { return 2.0 * det::uniform(det::hash(seed, kStartSalt, axis)) - 1.0; };
-  Trajectory::Waypoint& first = rig.waypoints.front();
-  first.position = first.position + Vec3{jitter[0] * symmetric(0), jitter[1] * symmetric(1), jitter[2] * symmetric(2)};
-  first.rpy.z += params_.start_yaw_jitter_deg * det::kPi / 180.0 * symmetric(3);
 }
 
 std::int64_t SceneStage::frame_timestamp_ns(int frame) const {

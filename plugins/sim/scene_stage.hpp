@@ -120,7 +120,8 @@
 // mounted on it move with it), e.g. a target's distance from the cameras.
 //
 // Random starts (for `visionpipe sweep --repeat N`, the service-robot paper's Table 2):
-// `start_jitter_m` [x, y, z] and `start_yaw_jitter_deg` move the FIRST waypoint of a `waypoints` rig
+// (start_jitter.hpp; sim.odometry takes the same parameters and, given the same seed, drives the
+// same path.) `start_jitter_m` [x, y, z] and `start_yaw_jitter_deg` move the FIRST waypoint of a `waypoints` rig
 // trajectory by a uniform offset in [-jitter, +jitter] per axis (world frame) and its yaw by one in
 // [-yaw jitter, +yaw jitter], drawn from the scene's seed (the `seed` parameter when set), so each
 // seed is one start; the later waypoints stay, so the path converges on the same goal. Any other
@@ -140,6 +141,7 @@
 
 #include "scene.hpp"
 #include "simulator.hpp"
+#include "start_jitter.hpp"
 #include "truth.hpp"
 
 namespace visionpipe::sim {
@@ -175,7 +177,7 @@ class SceneStage final : public Stage {
     int samples = 2;
     std::string offset_object;
     std::vector<double> offset_m = {0, 0, 0};
-    std::vector<double> start_jitter_m = {0, 0, 0};
+    std::vector<double> start_jitter_m = {0, 0, 0};  // start_jitter.hpp
     double start_yaw_jitter_deg = 0;
     static void declare(ParamBinder<Params>& b);
   };
@@ -192,7 +194,6 @@ class SceneStage final : public Stage {
   std::int64_t frame_timestamp_ns(int frame) const;
   std::int64_t imu_timestamp_ns(std::uint64_t sample) const;
   bool imu_sample_pending() const;
-  void jitter_start(Scene& scene) const;
 
   Params params_;
   std::unique_ptr<Simulator> simulator_;

@@ -74,6 +74,28 @@ TEST(SimOdometry, AScaleErrorStretchesTheDisplacementAndTheNoiseIsSeeded) {
   EXPECT_EQ(a.poses[210].translation, a.poses.back().translation);
 }
 
+// A random start (start_jitter_m, start_yaw_jitter_deg) is drawn from the seed as sim.scene draws
+// it: given the same seed, the noise-free odometry's displacement is the rendered robot's, from its
+// rig_pose at the first frame to the last; without the jitter it is not.
+TEST(SimOdometry, ARandomStartIsTheSceneStageOneForTheSameSeed) {
+  const std::string jitter = "start_jitter_m: [0.6, 0.8, 0], start_yaw_jitter_deg: 30";
+  ScratchDir dir;
+  auto scene = make_stage("stage: sim.scene\nparams: {scene: \"" + kScene + "\", seed: 7, " + jitter + "}\n", dir.path());
+  while (scene.run_frame()) {
+  }
+  const auto poses = scene.outputs_as<RigidTransform>("rig_pose");
+  ASSERT_EQ(poses.size(), 50u);
+  const RigidTransform moved = poses.front()->inverse().compose(*poses.back());  // last in the first's frame
+  const std::string exact = "scale_error: 0, distance_noise: 0, yaw_noise_deg_per_m: 0, seed: 7, ";
+  const RigidTransform odometry = run(exact + jitter).poses.back();
+  EXPECT_NEAR(odometry.translation[0], moved.translation[0], 1e-9);
+  EXPECT_NEAR(odometry.translation[1], moved.translation[1], 1e-9);
+  EXPECT_NEAR(std::atan2(odometry.rotation(1, 0), odometry.rotation(0, 0)),
+              std::atan2(moved.rotation(1, 0), moved.rotation(0, 0)), 1e-9);
+  const RigidTransform fixed_start = run(exact.substr(0, exact.size() - 2)).poses.back();
+  EXPECT_GT(cv::norm(fixed_start.translation - odometry.translation), 0.01) << "the jitter moved the start";
+}
+
 TEST(SimOdometry, BadParametersAndFilesAreRefused) {
   ScratchDir dir;
   for (const auto& [params, key] : std::vector<std::pair<std::string, std::string>>{
