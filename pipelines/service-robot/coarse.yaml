@@ -26,6 +26,7 @@
 #
 #   scene -> undistort (image.undistort) -> mark (detect.hsv) -> locate (geometry.ceiling_localize)
 #         -> fix_error (eval.position, truth scene.positions_world)
+#   fuse -> top_view (eval.top_view: coarse_top_view.png, the path from above)
 #   odometry (sim.odometry, 50 Hz) + locate -> fuse (geometry.odometry_fusion) -> coarse_error
 #
 #   build/bin/visionpipe run pipelines/service-robot/coarse.yaml --output out/service-robot/coarse
@@ -71,3 +72,9 @@ nodes:
     params: {truth_ids: [2], log_each_frame: false}
     # At the images' timestamps (every fifth odometry sample shares one): the fused position there.
     inputs: {estimate: {from: fuse.position, policy: nearest, tolerance_ms: 1}, truth: scene.positions_world}
+  # The path across the room from above: the fused positions (dots, 50 Hz) over the true head mark's
+  # path (line); `visionpipe compare` shows it beside the other runs'.
+  - id: top_view
+    stage: eval.top_view
+    params: {path: coarse_top_view.png, ids: [2]}
+    inputs: {estimate: fuse.position, truth: {from: scene.positions_world, policy: nearest, tolerance_ms: 1}}

@@ -1,5 +1,6 @@
-# The eval plugin's stage families, a folder each (as plugins/eval/ names them: detection*, disparity*, position*, trajectory*).
+# The eval plugin's stage families, a folder each (as plugins/eval/ names them: detection*, disparity*, position*, top_view*, trajectory*).
 add_subdirectory(detection)
 add_subdirectory(disparity)
 add_subdirectory(position)
+add_subdirectory(top_view)
 add_subdirectory(trajectory)
