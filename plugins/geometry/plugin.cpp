@@ -1,5 +1,6 @@
 #include "ceiling_localize.hpp"
 #include "head_transform.hpp"
+#include "object_angle.hpp"
 #include "odometry_fusion.hpp"
 #include "stereo_calibration.hpp"
 #include "transform.hpp"
@@ -8,7 +9,7 @@
 #include "triangulate_pixel_offset.hpp"
 
 VISIONPIPE_PLUGIN("geometry", "0.1.0",
-                  "triangulation: from disparity, pixel-offset least squares, general two-view; calibration as geometry; frame transforms; marks on a plane from a fixed camera; odometry fused with position fixes; a robot head's pan/tilt transform") {
+                  "triangulation: from disparity, pixel-offset least squares, general two-view; calibration as geometry; frame transforms; marks on a plane from a fixed camera; odometry fused with position fixes; a robot head's pan/tilt transform; an object's angle from its edge lines") {
   registrar.add<visionpipe::geometry::TriangulateDisparity>();
   registrar.add<visionpipe::geometry::TriangulatePixelOffset>();
   registrar.add<visionpipe::geometry::TriangulateGeneral>();
@@ -17,4 +18,5 @@ VISIONPIPE_PLUGIN("geometry", "0.1.0",
   registrar.add<visionpipe::geometry::CeilingLocalize>();
   registrar.add<visionpipe::geometry::OdometryFusion>();
   registrar.add<visionpipe::geometry::HeadTransform>();
+  registrar.add<visionpipe::geometry::ObjectAngle>();
 }

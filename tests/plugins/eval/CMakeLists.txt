@@ -1,4 +1,5 @@
-# The eval plugin's stage families, a folder each (as plugins/eval/ names them: detection*, disparity*, position*, trajectory*).
+# The eval plugin's stage families, a folder each (as plugins/eval/ names them: angle*, detection*, disparity*, position*, trajectory*).
+add_subdirectory(angle)
 add_subdirectory(detection)
 add_subdirectory(disparity)
 add_subdirectory(position)

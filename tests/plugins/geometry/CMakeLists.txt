@@ -35,3 +35,10 @@ endif()
 # geometry.head_transform (the service-robot head's pan/tilt transform).
 visionpipe_add_test(plugin_geometry_head_test SOURCES head_transform_test.cpp LIBRARIES visionpipe_geometry_lib)
 add_dependencies(plugin_geometry_head_test visionpipe_plugin_geometry)
+# geometry.object_angle (drawn rectangles, the service-robot scene's plate; its circular mean called directly).
+visionpipe_add_test(plugin_geometry_object_angle_test SOURCES object_angle_test.cpp
+                    LIBRARIES visionpipe_geometry_lib opencv_imgproc)
+add_dependencies(plugin_geometry_object_angle_test visionpipe_plugin_geometry)
+if(TARGET visionpipe_plugin_sim)  # the rendered plate
+  add_dependencies(plugin_geometry_object_angle_test visionpipe_plugin_sim)
+endif()
