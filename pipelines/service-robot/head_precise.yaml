@@ -6,7 +6,9 @@
 # left-right check (stereo.ncc: the paper's NCC depth image, only where the mark is), the mark's
 # position is the median disparity inside its box (geometry.triangulate_disparity, in head_left),
 # and the head's pan/tilt encoders (geometry.head_transform, the paper's Eqs. 7-8, its 6 cm offset)
-# move it into the robot's body frame through the frame tree (geometry.transform).
+# move it into the robot's body frame through the frame tree (geometry.transform). The plate (white,
+# detect.hsv) gives the object's angle about the body's vertical (geometry.object_angle: Canny
+# lines of its region back-projected onto the horizontal plane through the mark, mod 90 deg).
 # The pipeline using it declares the frames `head` (on `body`) and `head_left` (dynamic, on `head`).
 name: service-robot-head-precise
 description: head stereo of the service robot - rectify, colour mark, NCC in its region, triangulate, head transform to body
@@ -15,9 +17,10 @@ subgraph:
   params:
     calibration: ../../share/rigs/service_robot_head_pair.yaml
     mark_id: 9                 # the plate mark's object id (sim.scene's ids: share/scenes/service_robot.yaml)
+    plate_id: 8                # the plate's
     num_disparities: 96        # f B / Z = 500 px * 0.12 m / Z: 96 px reaches down to Z = 0.63 m
-  outputs: {points: triangulate.points, points_body: to_body.points, mark: mark.detections,
-            left: rectify.left, geometry: rectify.geometry, head: head.transform}
+  outputs: {points: triangulate.points, points_body: to_body.points, mark: mark.detections, plate: plate.detections,
+            angle: angle.angle, left: rectify.left, geometry: rectify.geometry, head: head.transform}
 nodes:
   - id: rectify
     stage: stereo.rectify
@@ -56,3 +59,20 @@ nodes:
     stage: geometry.transform
     params: {target_frame: body, source_frame: head_left}
     inputs: {points: triangulate.points, transforms: [head.transform]}
+
+  # The plate itself (white, the brightest surface the head sees: the walls face the light at a
+  # grazing angle) for its angle.
+  - id: plate
+    stage: detect.hsv
+    params: {hue: [0, 179], saturation: [0, 40], value: [215, 255], open_kernel_px: 5, close_kernel_px: 5,
+             min_area_px: 400, max_regions: 1, label: $plate_id, label_name: plate}
+    inputs: {image: rectify.left}
+
+  # The paper's object angle (Canny edges in the dilated plate region, long lines, their mean),
+  # measured on the body's horizontal plane through the mark's point (the plate's rim is 1 mm below
+  # the mark's centre), mod 90: the plate's edge direction in the robot frame.
+  - id: angle
+    stage: geometry.object_angle
+    params: {calibration: $calibration, camera: left, camera_frame: head_left, target_frame: body,
+             label: $plate_id, point_id: $mark_id, plane_offset_m: -0.001}
+    inputs: {image: rectify.left, detections: plate.detections, points: triangulate.points, transforms: [head.transform]}

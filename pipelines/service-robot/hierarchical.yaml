@@ -11,7 +11,11 @@
 # (profile_switch_count, profile_switches).
 # coarse_error scores the fused coarse position against the true head mark (world frame),
 # precise_error the plate mark in the robot frame against the truth (object 9, body frame), only on
-# the frames the precise chain ran; success_limit_mm 20 is the paper's grasp accuracy (+-2 cm).
+# the frames the precise chain ran; success_limit_mm 20 is the paper's grasp accuracy (+-2 cm);
+# angle_error the plate's angle about the robot's vertical (mod 90 deg) against its true pose,
+# which a third gate lets through in the precise mode only.
+# Measured (the scene's own start): one switch at 2.72 s (reading 0.497 m); the head chain on 22
+# of 50 images; coarse max 7.0 mm; precise mean 2.4 mm, max 3.8 mm; angle mean 0.18 deg, max 0.94 deg.
 #
 #   coarse.yaml: scene -> undistort -> mark -> locate -> fix_error; odometry + locate -> fuse -> coarse_error
 #   fuse -> to_goal (geometry.goal_distance) ══ profiles: select ══> gate_left, gate_right (util.gate)
@@ -53,6 +57,16 @@ nodes:
     stage: eval.position
     params: {truth_ids: [9], log_each_frame: false, success_limit_mm: 20}
     inputs: {estimate: precise.points_body, truth: {from: scene.positions_body, policy: nearest, tolerance_ms: 1}}
+  # The plate's true pose passes only in the precise mode too, so that angle_error scores the frames
+  # the head chain ran (a frame it ran and measured nothing is a miss).
+  - id: gate_plate_truth
+    stage: util.gate
+    params: {type: transform, open: false}
+    inputs: {packets: scene.target_pose_body.8}
+  - id: angle_error
+    stage: eval.angle
+    params: {period_deg: 90, frame: body}
+    inputs: {estimate: precise.angle, truth: gate_plate_truth.packets}
 profiles:
   default: coarse
   select: {from: to_goal.distance, threshold: 0.6, hysteresis: 0.1, above: coarse, below: precise}
@@ -60,3 +74,4 @@ profiles:
   precise:
     gate_left.open: true
     gate_right.open: true
+    gate_plate_truth.open: true

@@ -2,7 +2,11 @@
 # simulated scenario 4 (share/scenes/service_robot.yaml), every frame: the chain of
 # head_precise.yaml (rectify, the plate's green mark by colour, NCC with the left-right check around
 # it, the median disparity of the mark, the head's pan/tilt transform into the robot frame), scored
-# against the renderer's plate-mark position in the body frame (object 9).
+# against the renderer's plate-mark position in the body frame (object 9); the plate's angle about
+# the robot's vertical (mod 90 deg) against its true pose (object 8, angle_error).
+# Measured: the mark in 48 of 50 frames, mean 2.9 mm, max 7.4 mm (2.4 m away at the start, where one
+# pixel of disparity is 10 cm of depth); frames 26-49 (1.0-1.3 m) max 3.8 mm. Angle: 47 of 50
+# frames, mean 0.95 deg, max 6.7 deg (far frames; at the table see hierarchical.yaml).
 # The encoders are the ones of head-transform.yaml (sim.signal, 20 Hz: pan 0 deg, tilt 30 deg as the
 # scene mounts the head cameras, 0.05 deg reading noise each).
 #
@@ -34,3 +38,7 @@ nodes:
     stage: eval.position
     params: {truth_ids: [9], log_each_frame: false}
     inputs: {estimate: precise.points_body, truth: {from: scene.positions_body, policy: nearest, tolerance_ms: 1}}
+  - id: angle_error
+    stage: eval.angle
+    params: {period_deg: 90, frame: body}
+    inputs: {estimate: precise.angle, truth: scene.target_pose_body.8}

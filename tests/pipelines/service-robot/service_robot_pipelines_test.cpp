@@ -167,6 +167,13 @@ TEST(ServiceRobotPipelines, PreciseLocalizationIsWithinFiveMillimetresAtTheTable
   std::cout << "[ figures  ] precise at the table (frames 26-49): " << near_frames << " frames, max " << near_max << " mm\n";
   EXPECT_GE(near_frames, 22);
   EXPECT_LT(near_max, 5.0);
+  // The plate's angle on every frame it is found (47 of 50, measured): mean 0.95 deg, the worst
+  // frames far from the table (max 6.7 deg at 2.4 m, where the plate is 60 px wide).
+  const auto& angle = m.at("angle_error");
+  std::cout << "[ figures  ] precise angle: " << angle.at("matched_count") << " frames, mean " << angle.at("mean_error_deg")
+            << " deg, max " << angle.at("max_error_deg") << " deg\n";
+  EXPECT_GE(angle.at("matched_count"), 45);
+  EXPECT_LT(angle.at("mean_error_deg"), 2.0);
 }
 
 // hierarchical.yaml: the hand-over by the runtime profiles. The robot is 1.56 m from the goal at
@@ -202,4 +209,13 @@ TEST(ServiceRobotPipelines, HierarchicalHandsOverFromCoarseToPreciseOnce) {
   EXPECT_LT(precise.at("max_error_mm"), 5.0);
   EXPECT_EQ(precise.at("success"), 1);
   EXPECT_LT(coarse.at("max_error_mm"), 20.0);
+  // The plate's angle in the robot frame on the precise frames: measured mean 0.18 deg, max 0.94 deg
+  // (the issue: <= 1 deg); every precise frame measured one.
+  const auto& angle = m.at("angle_error");
+  std::cout << "[ figures  ] hierarchical angle: " << angle.at("matched_count") << " frames, mean "
+            << angle.at("mean_error_deg") << " deg, max " << angle.at("max_error_deg") << " deg\n";
+  EXPECT_EQ(angle.at("frames_count"), gate.at("passed_count"));
+  EXPECT_EQ(angle.at("missed_count"), 0);
+  EXPECT_LT(angle.at("mean_error_deg"), 0.5);
+  EXPECT_LT(angle.at("max_error_deg"), 1.0);
 }
