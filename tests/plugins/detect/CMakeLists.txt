@@ -3,6 +3,7 @@ visionpipe_add_test(plugin_detect_test SOURCES detect_stages_test.cpp
 # The stage tests load the built plugins through the harness.
 add_dependencies(plugin_detect_test visionpipe_plugin_detect)
 
-# detect.dnn and detect.hsv have their own folders (tiny networks, colour scenes).
+# detect.dnn, detect.hsv and the shape stages have their own folders (tiny networks, colour scenes, rendered frames).
 add_subdirectory(dnn)
 add_subdirectory(hsv)
+add_subdirectory(shape)
