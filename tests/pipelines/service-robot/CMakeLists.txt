@@ -1,4 +1,4 @@
-# pipelines/service-robot/*.yaml validate; the coarse (ceiling camera) localization meets its goal.
+# pipelines/service-robot/*.yaml validate; the coarse (ceiling camera) localization and the plate's angle meet their goals.
 if(TARGET visionpipe_plugin_sim)
   visionpipe_add_test(service_robot_pipelines_test SOURCES service_robot_pipelines_test.cpp)
   add_dependencies(service_robot_pipelines_test visionpipe_plugin_sim visionpipe_plugin_detect

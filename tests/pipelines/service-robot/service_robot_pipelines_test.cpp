@@ -1,10 +1,12 @@
 // pipelines/service-robot/: every pipeline validates against the built stages, and the coarse
 // localization from the ceiling camera (coarse.yaml) meets the issue's +-2 cm on the synthetic
 // scenario wherever the head mark is seen whole, and so does its fusion with the odometry; the head
-// transform (head-transform.yaml) puts what the head camera sees where the robot has it.
+// transform (head-transform.yaml) puts what the head camera sees where the robot has it; the plate's
+// angle (plate-detect.yaml) is within the 1 deg.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <map>
 
 #include "../../plugins/stage_test_support.hpp"
@@ -134,4 +136,28 @@ TEST(ServiceRobotPipelines, HeadTransformPutsThePlateWhereTheRobotHasIt) {
                                           "  - {id: head, params: {offset_m: [0.06, 0, 0]}}\n");
   ASSERT_FALSE(flipped.empty());
   EXPECT_NEAR(flipped.at("head_error").at("mean_error_mm"), 120.0, 0.01);
+}
+
+// plate-detect.yaml: colour and shape regions of the plate fused (Eq. 6), the plate's angle from
+// its edge lines in the robot frame. Measured (header of the pipeline): 14 fused regions, the angle
+// in those 14 frames mean 0.05 deg, max 0.29 deg; every parked frame (10) has its angle. Bounds:
+// the 1 deg on the largest error, a fifth of it on the mean.
+TEST(ServiceRobotPipelines, PlateDetectAngleWithinOneDegree) {
+  ScratchDir dir;
+  const auto m = run_metrics(kDir / "plate-detect.yaml", dir.path());
+  ASSERT_FALSE(m.empty());
+  const auto& error = m.at("angle_error");
+  const auto& fuse = m.at("plate");
+  std::cout << "[ figures  ] plate detect: colour regions in " << m.at("plate_colour").at("frames_with_region_count")
+            << " frames, shape matches in " << m.at("plate_shape").at("frames_with_match_count") << "; fused kept "
+            << fuse.at("kept_count") << ", dropped " << fuse.at("dropped_count") << "; angle in " << error.at("matched_count")
+            << " frames, mean " << error.at("mean_error_deg") << " deg, max " << error.at("max_error_deg") << " deg, rmse "
+            << error.at("rmse_deg") << " deg\n";
+  EXPECT_EQ(error.at("frames_count"), 50);
+  EXPECT_GE(error.at("matched_count"), 10) << "every frame at the table";
+  EXPECT_EQ(error.at("matched_count") + error.at("missed_count"), 50);
+  EXPECT_LE(error.at("max_error_deg"), 1.0);
+  EXPECT_LE(error.at("mean_error_deg"), 0.2);
+  EXPECT_GT(fuse.at("dropped_count"), 0) << "colour regions the shape does not confirm";
+  EXPECT_EQ(fuse.at("kept_count"), m.at("plate_angle").at("measured_count")) << "an angle for every fused region";
 }
