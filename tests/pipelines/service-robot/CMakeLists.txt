@@ -1,5 +1,5 @@
 # pipelines/service-robot/*.yaml validate; the coarse (ceiling camera), precise (head stereo) and
-# hierarchical (the hand-over) localizations meet their goals.
+# hierarchical (the hand-over) localizations and the plate's angle meet their goals.
 if(TARGET visionpipe_plugin_sim)
   visionpipe_add_test(service_robot_pipelines_test SOURCES service_robot_pipelines_test.cpp)
   add_dependencies(service_robot_pipelines_test visionpipe_plugin_sim visionpipe_plugin_detect
