@@ -40,9 +40,12 @@ nodes:
     params: {mode: detection, margin: 24}
     inputs: {image: rectify.left, detections: mark.detections}
 
+  # 17 x 17 windows: over 9 random starts (random-starts.yaml, seeds 21-29) the worst precise frame
+  # of a run was 7.7 mm with 9 x 9, 5.9 mm with 13 x 13 and 4.7 mm with 17 x 17 (means 2.35, 2.04,
+  # 2.00 mm): the larger window averages the sub-pixel bias of the parabola fit over more edge.
   - id: match
     stage: stereo.ncc
-    params: {num_disparities: $num_disparities, block_size: 9}
+    params: {num_disparities: $num_disparities, block_size: 17}
     inputs: {left: rectify.left, right: rectify.right, roi: region.roi}
 
   - id: triangulate

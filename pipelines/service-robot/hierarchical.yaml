@@ -15,7 +15,7 @@
 # angle_error the plate's angle about the robot's vertical (mod 90 deg) against its true pose,
 # which a third gate lets through in the precise mode only.
 # Measured (the scene's own start): one switch at 2.72 s (reading 0.497 m); the head chain on 22
-# of 50 images; coarse max 7.0 mm; precise mean 2.4 mm, max 3.8 mm; angle mean 0.18 deg, max 0.94 deg.
+# of 50 images; coarse max 7.0 mm; precise mean 2.2 mm, max 3.6 mm; angle mean 0.18 deg, max 0.94 deg.
 #
 #   coarse.yaml: scene -> undistort -> mark -> locate -> fix_error; odometry + locate -> fuse -> coarse_error
 #   fuse -> to_goal (geometry.goal_distance) ══ profiles: select ══> gate_left, gate_right (util.gate)

@@ -4,8 +4,8 @@
 # it, the median disparity of the mark, the head's pan/tilt transform into the robot frame), scored
 # against the renderer's plate-mark position in the body frame (object 9); the plate's angle about
 # the robot's vertical (mod 90 deg) against its true pose (object 8, angle_error).
-# Measured: the mark in 48 of 50 frames, mean 2.9 mm, max 7.4 mm (2.4 m away at the start, where one
-# pixel of disparity is 10 cm of depth); frames 26-49 (1.0-1.3 m) max 3.8 mm. Angle: 47 of 50
+# Measured: the mark in 48 of 50 frames, mean 3.1 mm, max 11.4 mm (2.4 m away at the start, where
+# one pixel of disparity is 10 cm of depth); frames 26-49 (1.0-1.3 m) max 3.6 mm. Angle: 47 of 50
 # frames, mean 0.95 deg, max 6.7 deg (far frames; at the table see hierarchical.yaml).
 # The encoders are the ones of head-transform.yaml (sim.signal, 20 Hz: pan 0 deg, tilt 30 deg as the
 # scene mounts the head cameras, 0.05 deg reading noise each).
