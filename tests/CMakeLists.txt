@@ -15,7 +15,9 @@ endif()
 # A GoogleTest executable registered with CTest; the tests run from the source tree's root so that
 # pipelines/ and share/ resolve, and see the build's plugin folder. TIMEOUT: each test's limit.
 function(visionpipe_add_test name)
-  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "TIMEOUT" "SOURCES;LIBRARIES")
+  # LABELS: ctest labels of every test the binary holds (sanitizer_skip: .ci/sanitize leaves them
+  # out; README, Testing names each such binary and why).
+  cmake_parse_arguments(PARSE_ARGV 1 ARG "" "TIMEOUT" "SOURCES;LIBRARIES;LABELS")
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE visionpipe::testing GTest::gtest_main GTest::gmock ${ARG_LIBRARIES})
   target_compile_options(${name} PRIVATE ${VISIONPIPE_WARNINGS})
@@ -24,9 +26,16 @@ function(visionpipe_add_test name)
     VISIONPIPE_BINARY_DIR="${PROJECT_BINARY_DIR}"
     VISIONPIPE_CLI="$<TARGET_FILE:visionpipe>"
     VISIONPIPE_PLUGIN_DIR="${VISIONPIPE_PLUGIN_OUTPUT_DIR}")
+  set(properties "")
   if(ARG_TIMEOUT)
-    gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
-                         PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+    list(APPEND properties TIMEOUT ${ARG_TIMEOUT})
+  endif()
+  if(ARG_LABELS)
+    list(JOIN ARG_LABELS ";" labels)
+    list(APPEND properties LABELS "${labels}")
+  endif()
+  if(properties)
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
   else()
     gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
   endif()
