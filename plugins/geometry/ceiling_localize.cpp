@@ -6,16 +6,12 @@
 
 #include <opencv2/calib3d.hpp>
 
+#include "camera_params.hpp"
+
 namespace visionpipe::geometry {
 
 void CeilingLocalize::Params::declare(ParamBinder<Params>& b) {
-  b.field("calibration", &Params::calibration,
-          "rig file, sim scene file (their rig.cameras) or stereo calibration file with the camera's intrinsics")
-      .path().required();
-  b.field("camera", &Params::camera, "the camera's name in the file (left or right for a stereo calibration)")
-      .required().check(checks::non_empty());
-  b.field("camera_frame", &Params::camera_frame, "the camera's optical frame (x right, y down, z forward) in the frame tree")
-      .required().check(checks::non_empty()).frame_name();
+  declare_camera_in_tree(b);
   b.field("target_frame", &Params::target_frame, "the room frame (z up) the points are given in")
       .required().check(checks::non_empty()).frame_name();
   b.field("mark_height_m", &Params::mark_height_m, "height of the mark's seen face above target_frame's z = 0")

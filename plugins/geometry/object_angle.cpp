@@ -5,6 +5,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "camera_params.hpp"
 #include "ceiling_localize.hpp"
 
 namespace visionpipe::geometry {
@@ -27,13 +28,7 @@ ValueCheck right_angle_or_straight() {
 }  // namespace
 
 void ObjectAngle::Params::declare(ParamBinder<Params>& b) {
-  b.field("calibration", &Params::calibration,
-          "rig file, sim scene file (their rig.cameras) or stereo calibration file with the camera's intrinsics")
-      .path().required();
-  b.field("camera", &Params::camera, "the camera's name in the file (left or right for a stereo calibration)")
-      .required().check(checks::non_empty());
-  b.field("camera_frame", &Params::camera_frame, "the camera's optical frame (x right, y down, z forward) in the frame tree")
-      .required().check(checks::non_empty()).frame_name();
+  declare_camera_in_tree(b);
   b.field("target_frame", &Params::target_frame, "frame (z up) whose horizontal plane the angle is measured in")
       .required().check(checks::non_empty()).frame_name();
   b.field("label", &Params::label, "only detections of this label; -1 = any (the highest score is the region)").range(-1, 1 << 20);
