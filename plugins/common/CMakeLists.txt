@@ -1,6 +1,6 @@
 # visionpipe::plugin_common: the code several plugins share (the stereo calibration file in the
 # formats people have, read with yaml-cpp; one camera of a rig or scene file; EuRoC's camera sensor.yaml files and the stereo.geometry packet, the PFM codec, the disparity colour map,
-# output file naming). Not a plugin
+# output file naming, the seeds of per-frame random streams). Not a plugin
 # and not a family: a static, position-independent library with hidden symbols, linked privately by
 # each plugin that needs it (each keeps its own hidden copy), so no plugin compiles or includes
 # another plugin's files. Headers: <visionpipe/common/...>, namespace visionpipe::common.

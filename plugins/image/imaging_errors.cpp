@@ -5,23 +5,11 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <visionpipe/common/seeding.hpp>
+
 namespace visionpipe::image {
 
 namespace {
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-// FNV-1a: the camera's name into the seed, so a pair's two cameras get different noise.
-std::uint64_t name_hash(const std::string& name) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : name) h = (h ^ c) * 1099511628211ULL;
-  return h;
-}
 
 // The largest value of the type's range (the "full scale" of the sensor model).
 double full_scale(int depth) {
@@ -66,8 +54,7 @@ void Noise::process(ProcessContext& ctx) {
   const double full = full_scale(depth);
   cv::Mat values;
   image.mat.convertTo(values, CV_64F);
-  cv::RNG rng(splitmix64(splitmix64(static_cast<std::uint64_t>(params_.seed)) ^ name_hash(image.camera)) ^
-              splitmix64(frame + 1));
+  cv::RNG rng(common::frame_seed(static_cast<std::uint64_t>(params_.seed), image.camera, frame));
   const double electrons_per_unit = params_.full_well_e > 0 ? params_.full_well_e / full : 0;
   const bool integer = depth != CV_32F;
   double clipped = 0, sum = 0, squares = 0;
