@@ -9,3 +9,13 @@ visionpipe_add_test(plugin_cooperative_test
   LIBRARIES opencv_imgcodecs nlohmann_json::nlohmann_json)
 add_dependencies(plugin_cooperative_test visionpipe visionpipe_plugin_io visionpipe_plugin_eval
                  visionpipe_plugin_hogcn visionpipe_plugin_sim)
+
+# Two-robot localisation with the depth stages (pipelines/cooperative/two-robots.yaml and
+# depth-correction-fit.yaml), through the CLI.
+if(TARGET visionpipe_plugin_depth AND TARGET visionpipe_plugin_geometry)
+  visionpipe_add_test(plugin_cooperative_two_robots_test
+    SOURCES two_robots_test.cpp ${PROJECT_SOURCE_DIR}/tests/core/cli/process.cpp
+    LIBRARIES nlohmann_json::nlohmann_json)
+  add_dependencies(plugin_cooperative_two_robots_test visionpipe visionpipe_plugin_sim visionpipe_plugin_eval
+                   visionpipe_plugin_depth visionpipe_plugin_geometry)
+endif()

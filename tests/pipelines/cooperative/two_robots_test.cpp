@@ -1,0 +1,93 @@
+// The two-robot localisation of pipelines/cooperative through the visionpipe CLI: the underwater
+// depth-correction fit (depth-correction-fit.yaml) recovers the paper's a and b from the synthetic
+// sensor; its model file then corrects the depth of two-robots.yaml, which locates robot 2 from
+// robot 1's RGB-D camera within the 2 cm. Deterministic (seeded renderer and sensor), so
+// the bounds sit just above the measured figures given with each.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "../../core/cli/process.hpp"
+#include "../../plugins/stage_test_support.hpp"
+
+namespace {
+
+using namespace vp_test;
+using visionpipe::cli_test::ProcessResult;
+using visionpipe::cli_test::run_process;
+
+const fs::path kPipelines = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "cooperative";
+
+ProcessResult run_pipeline(const std::string& name, const fs::path& output, std::vector<std::string> sets = {}) {
+  std::vector<std::string> args = {"run", (kPipelines / name).string(), "--output", output.string()};
+  for (auto& s : sets) {
+    args.push_back("--set");
+    args.push_back(std::move(s));
+  }
+  return run_process(VISIONPIPE_CLI, args, std::chrono::seconds(300));
+}
+
+nlohmann::json metrics_of(const fs::path& output) {
+  std::ifstream in(output / "metrics.json");
+  return nlohmann::json::parse(in);
+}
+
+double number(const nlohmann::json& node, const char* key) { return node.at(key).get<double>(); }
+
+// The fit over 30 frames of depth1 (stride 4: 571 383 pairs, measured 0.27-3.58 m) against the
+// sensor's a = 0.778, b = 72.89 mm. Measured: a = 0.777974, b = 72.956 mm, residual rms 5.61 mm
+// (the sensor's noise: 1.2 mm at 1 m growing as z^2, times a), max 36.6 mm (a far wall pixel).
+// Bounds: a within 0.001, b within 1 mm, rms under 7 mm, max under 50 mm.
+TEST(CooperativeTwoRobots, DepthFitRecoversTheUnderwaterCorrection) {
+  ScratchDir dir;
+  const ProcessResult r = run_pipeline("depth-correction-fit.yaml", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto fit = metrics_of(dir.path()).at("fit");
+  EXPECT_NEAR(number(fit, "a"), 0.778, 0.001);
+  EXPECT_NEAR(number(fit, "b_mm"), 72.89, 1.0);
+  EXPECT_LT(number(fit, "rms_residual_mm"), 7.0);
+  EXPECT_LT(number(fit, "max_residual_mm"), 50.0);
+  EXPECT_GT(number(fit, "pairs_count"), 500000);
+  EXPECT_NE(read_text(dir / "underwater-linear.yaml").find("depth_linear_model:"), std::string::npos);
+}
+
+// Robot 2 at 30 positions 0.65-1.15 m ahead of robot 1, located through the registered depth
+// camera with the model the fit pipeline just wrote. Measured (errors in robot 1's body frame):
+// mean 1.46 mm, max 2.26 mm; per axis mean |e| / max |e|: x (depth) 1.00 / 1.50, y (lateral)
+// 0.71 / 1.45, z (vertical) 0.71 / 1.17 mm. The goal is 20 mm; the bounds sit at 2.5 mm
+// mean and 4 mm max, 2.5 mm per axis. Without the correction (a = 1, b = 0) the same run is off by
+// 61.8 mm on average (132 mm at most): bound, more than 40 mm. The mean in place of the median:
+// 1.65 mm (the window holds no outliers here; the stage test shows the difference with them).
+// The central 20 % of the box matters: the whole box (window_fraction 1) gives 37.0 mm, the
+// sphere's curvature putting the median depth behind the nearest point.
+TEST(CooperativeTwoRobots, RobotTwoWithinTwoCentimetres) {
+  ScratchDir dir;
+  ASSERT_EQ(run_pipeline("depth-correction-fit.yaml", dir / "fit").exit_code, 0);
+  const std::string model = "correct.model=" + (dir / "fit" / "underwater-linear.yaml").string();
+  const ProcessResult r = run_pipeline("two-robots.yaml", dir / "median", {model});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto m = metrics_of(dir / "median");
+  const auto& e = m.at("evaluate");
+  EXPECT_EQ(number(e, "matched_count"), 30);
+  EXPECT_EQ(number(e, "missed_count"), 0);
+  EXPECT_EQ(number(m.at("locate"), "no_depth_count"), 0);
+  EXPECT_LT(number(e, "mean_error_mm"), 2.5);
+  EXPECT_LT(number(e, "max_error_mm"), 4.0);
+  for (const char* axis : {"x", "y", "z"}) {
+    EXPECT_LT(number(e, ("mean_abs_error_" + std::string(axis) + "_mm").c_str()), 2.5) << axis;
+    EXPECT_LT(number(e, ("max_abs_error_" + std::string(axis) + "_mm").c_str()), 4.0) << axis;
+  }
+
+  const ProcessResult mean = run_pipeline("two-robots.yaml", dir / "mean", {model, "locate.statistic=mean"});
+  ASSERT_EQ(mean.exit_code, 0) << mean.err;
+  EXPECT_LT(number(metrics_of(dir / "mean").at("evaluate"), "mean_error_mm"), 3.0);
+
+  const ProcessResult raw = run_pipeline("two-robots.yaml", dir / "uncorrected", {"correct.model=''"});
+  ASSERT_EQ(raw.exit_code, 0) << raw.err;
+  EXPECT_GT(number(metrics_of(dir / "uncorrected").at("evaluate"), "mean_error_mm"), 40.0);
+}
+
+}  // namespace
