@@ -31,7 +31,9 @@
 # two_robots_test.cpp.
 # Run: visionpipe run pipelines/cooperative/two-robots.yaml --output out/two-robots
 #      metrics.json: evaluate mean_error_mm, mean_abs_error_{x,y,z}_mm, max_abs_error_*, std_error_*
-# Variants: --set locate.statistic=mean; --set correct.model=<a depth-correction-fit.yaml output>.
+# Variants: two-robots-mean.yaml (mean depth), two-robots-uncorrected.yaml (no correction), side
+# by side: visionpipe compare pipelines/cooperative/two-robots*.yaml --report out/two-robots-compare
+# Another fit: --var depth_model=out/fit/underwater-linear.yaml (depth-correction-fit.yaml's output).
 name: cooperative-two-robots
 description: robot 1 locates robot 2 with its RGB-D camera (registration, underwater correction, camera -> body), per-axis errors
 vars:

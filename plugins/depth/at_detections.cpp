@@ -86,11 +86,13 @@ cv::Point2d AtDetections::normalised(const cv::Point2d& pixel) const {
   return out[0];
 }
 
-void AtDetections::align(const cv::Mat& depth, cv::Mat& aligned) const {
+void AtDetections::align(const cv::Mat& depth, cv::Mat& aligned) {
   aligned.create(color_size_, CV_32FC1);
   aligned.setTo(0);
-  std::vector<cv::Point3d> moved;
-  std::vector<cv::Point> targets;
+  std::vector<cv::Point3d>& moved = moved_;
+  std::vector<cv::Point2d>& projected = projected_;
+  moved.clear();
+  projected.clear();
   for (int y = 0; y < depth.rows; ++y) {
     const float* row = depth.ptr<float>(y);
     for (int x = 0; x < depth.cols; ++x) {
@@ -102,7 +104,6 @@ void AtDetections::align(const cv::Mat& depth, cv::Mat& aligned) const {
       moved.emplace_back(p[0], p[1], p[2]);
     }
   }
-  std::vector<cv::Point2d> projected;
   if (color_distorted_) {
     if (!moved.empty())
       cv::projectPoints(moved, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cv::Mat(K_color_), D_color_, projected);

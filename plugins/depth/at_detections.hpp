@@ -97,7 +97,7 @@ class AtDetections final : public Stage {
   Metrics metrics() const override;
 
  private:
-  void align(const cv::Mat& depth, cv::Mat& aligned) const;
+  void align(const cv::Mat& depth, cv::Mat& aligned);
   cv::Point2d normalised(const cv::Point2d& pixel) const;  // colour pixel -> undistorted (x/z, y/z)
 
   Params params_;
@@ -108,6 +108,8 @@ class AtDetections final : public Stage {
   cv::Size color_size_, depth_size_;
   std::vector<cv::Point2f> depth_rays_;  // undistorted normalised (x, y) of every depth pixel, row-major
   std::vector<float> window_;            // scratch: one window's depths
+  std::vector<cv::Point3d> moved_;       // scratch: a frame's depth points in the colour camera
+  std::vector<cv::Point2d> projected_;   // scratch: their colour pixels
   std::uint64_t frames_ = 0, detections_ = 0, located_ = 0, no_depth_ = 0;
   double valid_sum_ = 0, window_depths_ = 0, edge_excluded_ = 0, coverage_sum_ = 0;
 };

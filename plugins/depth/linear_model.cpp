@@ -124,13 +124,25 @@ void FitLinear::Params::declare(ParamBinder<Params>& b) {
 
 void FitLinear::open(const OpenContext& ctx) {
   refuse_run_report_path(params_.path, ctx.output_dir());
+  open_context_ = &ctx;
   measured_.clear();
   truth_.clear();
   frames_ = 0;
-  fitted_ = false;
+  fitted_ = failed_ = false;
 }
 
 void FitLinear::process(ProcessContext& ctx) {
+  // A failed or stopped run has incomplete pairs: close() then writes no model from them.
+  if (ctx.stop_requested()) failed_ = true;
+  try {
+    read_pairs(ctx);
+  } catch (...) {
+    failed_ = true;
+    throw;
+  }
+}
+
+void FitLinear::read_pairs(ProcessContext& ctx) {
   const Image& measured = ctx.require(kMeasured);
   const Image& truth = ctx.require(kTruth);
   const std::uint64_t frame = ctx.frame_index();
@@ -156,7 +168,7 @@ void FitLinear::process(ProcessContext& ctx) {
 }
 
 void FitLinear::close() {
-  if (frames_ == 0) return;  // the run failed before a frame: nothing to fit, nothing written
+  if (frames_ == 0 || failed_ || (open_context_ && open_context_->stop_requested())) return;  // no model from a failed run
   fit_ = fit_linear_depth(measured_, truth_);
   write_file_atomically(params_.path, linear_fit_yaml(fit_));
   fitted_ = true;

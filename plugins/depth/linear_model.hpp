@@ -27,7 +27,8 @@
 //          report. open: a model file that is missing, not YAML, or without depth_linear_model.a /
 //          .b_m (naming file, line and key), a non-positive or non-finite a. process: images not
 //          CV_32FC1 or of different sizes (names the frame), points with z <= 0. close: fewer than
-//          two pairs, or all measured depths equal (no slope to fit); nothing is written then.
+//          two pairs, or all measured depths equal (no slope to fit); nothing is written then, nor
+//          when the run failed or was stopped (the pairs would be incomplete).
 //
 //   - id: fit
 //     stage: depth.fit_linear
@@ -100,11 +101,14 @@ class FitLinear final : public Stage {
   Metrics metrics() const override;
 
  private:
+  void read_pairs(ProcessContext& ctx);
+
   Params params_;
+  const OpenContext* open_context_ = nullptr;  // valid until close() returns: asks whether the run is stopping
   std::uint64_t frames_ = 0;
   std::vector<float> measured_, truth_;
   LinearFit fit_;
-  bool fitted_ = false;
+  bool fitted_ = false, failed_ = false;
 };
 
 class CorrectLinear final : public Stage {

@@ -79,7 +79,7 @@ void SensorModel::process(ProcessContext& ctx) {
       const double u = rng.uniform(0.0, 1.0);
       const double noise = rng.gaussian(1.0) * sigma_of(z);
       if (!hole && dropout > 0 && u < dropout) hole = true;
-      double reading = params_.underwater ? (z - params_.underwater_b_m) / params_.underwater_a : z;
+      const double reading = params_.underwater ? (z - params_.underwater_b_m) / params_.underwater_a : z;
       if (!hole) {
         const double measured = reading + noise;
         if (measured > 0) {

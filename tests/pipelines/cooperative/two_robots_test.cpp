@@ -59,10 +59,11 @@ TEST(CooperativeTwoRobots, DepthFitRecoversTheUnderwaterCorrection) {
 // mean 1.46 mm, max 2.26 mm; per axis mean |e| / max |e|: x (depth) 1.00 / 1.50, y (lateral)
 // 0.71 / 1.45, z (vertical) 0.71 / 1.17 mm. The goal is 20 mm; the bounds sit at 2.5 mm
 // mean and 4 mm max, 2.5 mm per axis. Without the correction (a = 1, b = 0) the same run is off by
-// 61.8 mm on average (132 mm at most): bound, more than 40 mm. The mean in place of the median:
-// 1.65 mm (the window holds no outliers here; the stage test shows the difference with them).
-// The central 20 % of the box matters: the whole box (window_fraction 1) gives 37.0 mm, the
-// sphere's curvature putting the median depth behind the nearest point.
+// 61.8 mm on average (132 mm at most; two-robots-uncorrected.yaml): bound, more than 40 mm. The
+// mean in place of the median (two-robots-mean.yaml): 1.65 mm (no outliers in the window here;
+// the stage test shows the difference with them). The central 20 % of the box matters: the whole
+// box (window_fraction 1) gives 37.0 mm, the sphere's curvature putting the median depth behind
+// the nearest point.
 TEST(CooperativeTwoRobots, RobotTwoWithinTwoCentimetres) {
   ScratchDir dir;
   ASSERT_EQ(run_pipeline("depth-correction-fit.yaml", dir / "fit").exit_code, 0);
@@ -81,11 +82,11 @@ TEST(CooperativeTwoRobots, RobotTwoWithinTwoCentimetres) {
     EXPECT_LT(number(e, ("max_abs_error_" + std::string(axis) + "_mm").c_str()), 4.0) << axis;
   }
 
-  const ProcessResult mean = run_pipeline("two-robots.yaml", dir / "mean", {model, "locate.statistic=mean"});
+  const ProcessResult mean = run_pipeline("two-robots-mean.yaml", dir / "mean", {model});
   ASSERT_EQ(mean.exit_code, 0) << mean.err;
   EXPECT_LT(number(metrics_of(dir / "mean").at("evaluate"), "mean_error_mm"), 3.0);
 
-  const ProcessResult raw = run_pipeline("two-robots.yaml", dir / "uncorrected", {"correct.model=''"});
+  const ProcessResult raw = run_pipeline("two-robots-uncorrected.yaml", dir / "uncorrected");
   ASSERT_EQ(raw.exit_code, 0) << raw.err;
   EXPECT_GT(number(metrics_of(dir / "uncorrected").at("evaluate"), "mean_error_mm"), 40.0);
 }

@@ -187,10 +187,17 @@ TEST(DepthFitLinear, RefusesTooFewPairsAndBadInputs) {
     EXPECT_THAT(error_of([&] { h.close(); }), HasSubstr("no slope to fit"));
   }
   {
-    auto h = make_stage("stage: depth.fit_linear\nparams: {path: model.yaml}\n", dir.path());
+    // A good frame, then a bad one: the run fails, and close() writes no model from half the pairs.
+    auto h = make_stage("stage: depth.fit_linear\nparams: {path: model.yaml, stride: 1}\n", dir.path());
+    push_biased_pairs(h, 0.9, 0.01, 1);
     h.push("measured", depth_image(constant(1.0f, 8, 8)));
     h.push("truth", depth_image(constant(1.0f, 9, 8)));
     EXPECT_THAT(error_of([&] { h.run_frame(); }), HasSubstr("measured depth is 8x8 but the true depth 9x8"));
+    try {
+      h.close();
+    } catch (const visionpipe::Error&) {
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir / "model.yaml"));
   }
   EXPECT_THAT(error_of([&] { make_stage("stage: depth.fit_linear\nparams: {}\n", dir.path()); }),
               HasSubstr("required parameter 'path'"));
