@@ -6,9 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <algorithm>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "../../core/cli/process.hpp"
 #include "../../plugins/stage_test_support.hpp"
@@ -89,6 +92,64 @@ TEST(CooperativeTwoRobots, RobotTwoWithinTwoCentimetres) {
   const ProcessResult raw = run_pipeline("two-robots-uncorrected.yaml", dir / "uncorrected");
   ASSERT_EQ(raw.exit_code, 0) << raw.err;
   EXPECT_GT(number(metrics_of(dir / "uncorrected").at("evaluate"), "mean_error_mm"), 40.0);
+}
+
+
+// Registration: locate's aligned depth (depth1's corrected reading warped into rgb1 through the
+// frame tree's R, T) against the renderer's exact depth of rgb1, on the first 5 frames (a
+// pipeline extending two-robots.yaml with two image writers, 32-bit TIFF). Where both have a
+// depth, the differences are the sensor's noise and the fit's residual, except at occlusion
+// edges (the two cameras see round robot 2 differently). Measured: 80.6 % of rgb1's pixels have
+// both, |aligned - exact| median 0.54 mm, 99th percentile 16.5 mm, 0.12 % beyond 5 cm. With
+// depth1's 0.5 deg yaw and 0.3 deg pitch left out of the frame tree (R = I): median 6.1 mm, 99th
+// percentile 81 mm, 3.3 % beyond 5 cm, so the bounds (1 mm, 25 mm, 0.5 %) catch an R not applied.
+TEST(CooperativeTwoRobots, AlignedDepthMatchesTheColourCamerasExactDepth) {
+  ScratchDir dir;
+  write_text(dir / "registration.yaml", "extends: " + (kPipelines / "two-robots.yaml").string() + R"(
+name: two-robots-registration
+nodes:
+  - id: save_aligned
+    stage: io.image_writer
+    params: {directory: aligned, filename: "{index:03}.tif"}
+    inputs: {image: locate.aligned_depth}
+  - id: save_exact
+    stage: io.image_writer
+    params: {directory: exact, filename: "{index:03}.tif"}
+    inputs: {image: scene.depth.0}
+)");
+  const ProcessResult r = run_process(VISIONPIPE_CLI, {"run", (dir / "registration.yaml").string(), "--output",
+                                                       (dir / "out").string(), "--frames", "5"},
+                                      std::chrono::seconds(300));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<float> differences;
+  double both = 0, pixels = 0;
+  for (int k = 0; k < 5; ++k) {
+    char name[16];
+    std::snprintf(name, sizeof name, "%03d.tif", k);
+    const cv::Mat aligned = cv::imread((dir / "out" / "aligned" / name).string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat exact = cv::imread((dir / "out" / "exact" / name).string(), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(aligned.type(), CV_32FC1);
+    ASSERT_EQ(exact.type(), CV_32FC1);
+    for (int y = 0; y < exact.rows; ++y)
+      for (int x = 0; x < exact.cols; ++x) {
+        const float a = aligned.at<float>(y, x), e = exact.at<float>(y, x);
+        pixels += 1;
+        if (a > 0 && e > 0) {
+          both += 1;
+          differences.push_back(std::abs(a - e));
+        }
+      }
+  }
+  std::sort(differences.begin(), differences.end());
+  const double median_mm = 1000 * differences[differences.size() / 2];
+  const double p99_mm = 1000 * differences[differences.size() * 99 / 100];
+  const double beyond_5cm_pct =
+      100.0 * static_cast<double>(differences.end() - std::upper_bound(differences.begin(), differences.end(), 0.05f)) /
+      static_cast<double>(differences.size());
+  EXPECT_GT(100 * both / pixels, 75.0);
+  EXPECT_LT(median_mm, 1.0);
+  EXPECT_LT(p99_mm, 25.0);
+  EXPECT_LT(beyond_5cm_pct, 0.5);
 }
 
 }  // namespace
