@@ -18,7 +18,7 @@ description: least-squares fit of the underwater depth correction true = a * mea
 nodes:
   - id: scene
     stage: sim.scene
-    params: {scene: ../../share/scenes/cooperative_two_robots.yaml, antialias: off}
+    params: {scene: ../../share/scenes/cooperative_two_robots.yaml, antialias: "off"}   # the colour image is not used here
   - id: sensor
     stage: depth.sensor_model
     params: {noise_model: quadratic, noise_k: 0.0012, max_range_m: 3.5, edge_threshold_m: 0.05,
