@@ -11,7 +11,8 @@
 //      time-of-flight or structured-light sensor drops at object edges); dropout_pct of the
 //      remaining pixels at random -> 0.
 //   2. underwater: the reading the paper's linear model corrects, z_m = (z - b) / a, with a
-//      (unitless) and b (metres) the parameters underwater_a, underwater_b_m. Off: z_m = z.
+//      (unitless) and b (metres) the parameters underwater_a, underwater_b_m. Off: z_m = z. A
+//      reading that comes out <= 0 (true depth below b, or noise) is a hole, counted in holes_pct.
 //   3. noise: z_m + N(0, sigma(z)^2), with noise_model
 //        quadratic   sigma = noise_k * z^2   (noise_k in 1/m; 0.0012 is about a Kinect v1)
 //        kinect      sigma = 0.0012 + 0.0019 (z - 0.4)^2 (Nguyen, Izadi, Lovell 2012, Kinect v1
@@ -23,9 +24,8 @@
 // Ports:   depth (image, CV_32FC1 metres, 0 = none) in; depth (image, same) out.
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe depth.sensor_model`.
-// Errors:  validate: a range with min_range_m >= max_range_m; process: an empty image or one that is
-//          not CV_32FC1 (names the frame), a non-positive reading after the underwater bias
-//          (true depth below b: the pixel becomes a hole and is counted, not an error).
+// Errors:  validate: a range with min_range_m >= max_range_m, a value out of its range; process: an
+//          empty image or one that is not CV_32FC1 (names the frame).
 //
 //   - id: depth_sensor
 //     stage: depth.sensor_model
