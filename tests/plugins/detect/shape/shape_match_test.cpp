@@ -114,10 +114,11 @@ TEST(ShapeMatch, OverTheApproachFoundAtTheTable) {
 
 TEST(ShapeMatch, BadParametersAndTemplatesAreRefused) {
   ScratchDir dir;
-  for (const auto& [params, key] : {std::pair{", min_angle_deg: 20, max_angle_deg: 10", "min_angle_deg"},
+  for (const auto& [params_text, key] : {std::pair{", min_angle_deg: 20, max_angle_deg: 10", "min_angle_deg"},
                                     {", min_scale: 1.5, max_scale: 1.2", "min_scale"}, {", canny_low: 400", "canny_low"},
                                     {", search_scale: 2", "search_scale"}, {", max_matches: 0", "max_matches"}}) {
-    const std::string message = error_of([&] { make_stage(kShape + params + "}\n", dir.path()); });
+    const std::string yaml = kShape + params_text + "}\n";  // clang 14: a lambda may not capture a structured binding
+    const std::string message = error_of([&] { make_stage(yaml, dir.path()); });
     EXPECT_NE(message.find(key), std::string::npos) << message;
   }
   auto nowhere = make_stage("stage: detect.shape_match\nparams: {template: nowhere.png}\n", dir.path());
