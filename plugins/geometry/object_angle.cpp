@@ -67,12 +67,7 @@ void ObjectAngle::open(const OpenContext& ctx) {
 void ObjectAngle::process(ProcessContext& ctx) {
   const std::uint64_t frame = ctx.frame_index();
   ++frames_;
-  tree_.clear_dynamic();
-  const auto transforms = ctx.packets(kTransforms.name);
-  for (size_t k = 0; k < transforms.size(); ++k)
-    if (!transforms[k].empty())
-      tree_.set_dynamic(*transforms[k].as<RigidTransform>(), transforms[k].timestamp_ns(),
-                        "input 'transforms' connection " + std::to_string(k));
+  set_call_transforms(tree_, ctx);
 
   const Image& image = ctx.require(kImage);
   const Detections& detections = ctx.require(kDetections);

@@ -58,6 +58,8 @@
 #include <visionpipe/frames.hpp>
 #include <visionpipe/visionpipe.hpp>
 
+#include "dynamic_transforms.hpp"
+
 #include <visionpipe/common/camera_intrinsics.hpp>
 
 #include "edge_angles.hpp"
@@ -72,12 +74,7 @@ class ObjectAngle final : public Stage {
   static constexpr InputPort<Image> kImage{"image", "the camera's image (undistorted or rectified, camera matrix kept)"};
   static constexpr InputPort<Detections> kDetections{"detections", "the object's region(s) in that image"};
   static constexpr InputPort<Points3D> kPoints{"points", "the object's 3-D point (the plane's height), in the frame it names"};
-  static constexpr InputPort<RigidTransform> kTransforms{
-      .name = "transforms",
-      .doc = "dynamic transforms of the frame tree, matched to the call's timestamp",
-      .required = false,
-      .policy = InputPolicy::latest(),
-      .array = true};
+  static constexpr const InputPort<RigidTransform>& kTransforms = kDynamicTransforms;
   static constexpr OutputPort<Scalar> kAngle{"angle", "the object's angle about target_frame's z (deg, mod period_deg)"};
 
   struct Params {

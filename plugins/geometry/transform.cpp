@@ -31,13 +31,7 @@ RigidTransform TransformStage::lookup(const std::string& source, std::int64_t ti
 }
 
 void TransformStage::process(ProcessContext& ctx) {
-  tree_.clear_dynamic();
-  const auto transforms = ctx.packets(kTransforms.name);
-  for (size_t k = 0; k < transforms.size(); ++k) {
-    if (transforms[k].empty()) continue;
-    tree_.set_dynamic(*transforms[k].as<RigidTransform>(), transforms[k].timestamp_ns(),
-                      "input 'transforms' connection " + std::to_string(k));
-  }
+  set_call_transforms(tree_, ctx);
   const Points3D& in = ctx.require(kPoints);
   if (!params_.source_frame.empty() && in.frame != params_.source_frame)
     VP_THROW("the points are in frame '" << in.frame << "', but source_frame says they arrive in '"

@@ -45,6 +45,8 @@
 
 #include <visionpipe/visionpipe.hpp>
 
+#include "dynamic_transforms.hpp"
+
 namespace visionpipe::geometry {
 
 class TransformStage final : public Stage {
@@ -55,12 +57,7 @@ class TransformStage final : public Stage {
   static constexpr InputPort<Points3D> kPoints{"points", "points in the frame they name"};
   static constexpr InputPort<RigidTransform> kPose{"pose", "a pose (from_frame in to_frame) to express in target_frame",
                                                    false};
-  static constexpr InputPort<RigidTransform> kTransforms{
-      .name = "transforms",
-      .doc = "dynamic transforms of the frame tree, matched to the call's timestamp",
-      .required = false,
-      .policy = InputPolicy::latest(),
-      .array = true};
+  static constexpr const InputPort<RigidTransform>& kTransforms = kDynamicTransforms;
   static constexpr OutputPort<Points3D> kPointsOut{"points", "the points in target_frame"};
   static constexpr OutputPort<RigidTransform> kPoseOut{"pose", "the pose's frame in target_frame"};
 
