@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "targets.hpp"
+
 namespace visionpipe::geometry {
 
 void GoalDistance::Params::declare(ParamBinder<Params>& b) {
@@ -29,11 +31,7 @@ void GoalDistance::process(ProcessContext& ctx) {
   if (in.frame != params_.frame)
     VP_THROW("the points are in frame '" << in.frame << "', the goal in '" << params_.frame
                                          << "' (move them with geometry.transform first)");
-  const cv::Point3d* target = nullptr;
-  for (size_t k = 0; k < in.points.size() && !target; ++k) {
-    const bool wanted = params_.id < 0 || (k < in.ids.size() && in.ids[k] == params_.id);
-    if (wanted) target = &in.points[k];
-  }
+  const cv::Point3d* target = point_with_id(in, params_.id);
   if (!target) return;
   const double dx = target->x - params_.goal_m[0], dy = target->y - params_.goal_m[1];
   const double dz = params_.planar ? 0.0 : target->z - params_.goal_m[2];

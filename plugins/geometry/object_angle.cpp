@@ -7,6 +7,7 @@
 
 #include "camera_params.hpp"
 #include "ceiling_localize.hpp"
+#include "targets.hpp"
 
 namespace visionpipe::geometry {
 
@@ -84,9 +85,7 @@ void ObjectAngle::process(ProcessContext& ctx) {
   const Detection* region = nullptr;
   for (const Detection& d : detections.items)
     if ((params_.label < 0 || d.label == params_.label) && (!region || d.score > region->score)) region = &d;
-  const cv::Point3d* point = nullptr;
-  for (size_t i = 0; i < points.points.size() && !point; ++i)
-    if (params_.point_id < 0 || (i < points.ids.size() && points.ids[i] == params_.point_id)) point = &points.points[i];
+  const cv::Point3d* point = point_with_id(points, params_.point_id);
   if (!point && params_.point_id >= 0 && !points.points.empty())
     VP_THROW("frame " << frame << ": point_id " << params_.point_id << " is not among the " << points.points.size()
                       << " points (their ids name the object)");

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "targets.hpp"
+
 namespace visionpipe::geometry {
 
 void OdometryFusion::Params::declare(ParamBinder<Params>& b) {
@@ -84,9 +86,7 @@ void OdometryFusion::process(ProcessContext& ctx) {
     if (fixes.frame != params_.target_frame)
       VP_THROW("frame " << ctx.frame_index() << ": the fixes are in frame '" << fixes.frame << "' but target_frame is '"
                         << params_.target_frame << "' (move them with geometry.transform)");
-    std::optional<cv::Point3d> fix;
-    for (size_t k = 0; k < fixes.points.size() && !fix; ++k)
-      if (params_.fix_id < 0 || (k < fixes.ids.size() && fixes.ids[k] == params_.fix_id)) fix = fixes.points[k];
+    const cv::Point3d* fix = point_with_id(fixes, params_.fix_id);
     if (!fix) continue;
     const auto at = odometry_at(packet.timestamp_ns());
     if (!at) {

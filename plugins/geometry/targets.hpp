@@ -1,4 +1,4 @@
-// geometry: small helpers the triangulation stages share (target selection, geometry checks).
+// geometry: small helpers the geometry stages share (target selection, geometry checks).
 #pragma once
 
 #include <algorithm>
@@ -14,6 +14,14 @@ namespace visionpipe::geometry {
 
 // Centre of a box: pixel k covers [k - 0.5, k + 0.5], so a box's centre is x + w/2 exactly.
 inline cv::Point2d box_center(const cv::Rect2d& box) { return {box.x + box.width / 2.0, box.y + box.height / 2.0}; }
+
+// The point of a target: the one with id `id`, or the first point when id < 0; nullptr when the
+// packet has none of that id (or no point at all).
+inline const cv::Point3d* point_with_id(const Points3D& points, int id) {
+  for (size_t k = 0; k < points.points.size(); ++k)
+    if (id < 0 || (k < points.ids.size() && points.ids[k] == id)) return &points.points[k];
+  return nullptr;
+}
 
 // Indices of at most `limit` detections, highest score first (ties keep their order).
 inline std::vector<size_t> best_first(const Detections& detections, size_t limit) {
