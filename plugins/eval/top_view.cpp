@@ -57,7 +57,8 @@ void TopView::open(const OpenContext& ctx) {
   estimate_count_ = truth_count_ = written_ = 0;
 }
 
-void TopView::collect(const Points3D& points, std::map<int, std::vector<cv::Point2d>>& into, const char* which) {
+void TopView::collect(const Points3D& points, std::map<int, std::vector<cv::Point2d>>& into, std::uint64_t& count,
+                      const char* which) {
   if (params_.require_same_frame) {
     if (points.frame.empty())
       VP_THROW("the " << which << " names no coordinate frame (require_same_frame): a top view is of one frame's x-y plane");
@@ -73,13 +74,13 @@ void TopView::collect(const Points3D& points, std::map<int, std::vector<cv::Poin
     const int id = points.ids[k];
     if (!params_.ids.empty() && std::find(params_.ids.begin(), params_.ids.end(), id) == params_.ids.end()) continue;
     into[id].push_back({points.points[k].x, points.points[k].y});
-    ++(&into == &estimates_ ? estimate_count_ : truth_count_);
+    ++count;
   }
 }
 
 void TopView::process(ProcessContext& ctx) {
-  collect(ctx.require(kEstimate), estimates_, "estimate");
-  if (const auto truth = ctx.get(kTruth)) collect(*truth, truths_, "truth");
+  collect(ctx.require(kEstimate), estimates_, estimate_count_, "estimate");
+  if (const auto truth = ctx.get(kTruth)) collect(*truth, truths_, truth_count_, "truth");
 }
 
 cv::Mat TopView::render() const {

@@ -60,7 +60,8 @@ class TopView final : public Stage {
   cv::Mat render() const;
 
  private:
-  void collect(const Points3D& points, std::map<int, std::vector<cv::Point2d>>& into, const char* which);
+  void collect(const Points3D& points, std::map<int, std::vector<cv::Point2d>>& into, std::uint64_t& count,
+               const char* which);
 
   Params params_;
   const OpenContext* log_ = nullptr;
