@@ -29,18 +29,25 @@ SourceLoc loc_at(const std::string& file, const YAML::Node& node, const SourceLo
 // -view z, optical z = view x. Columns: the optical axes in the view frame.
 const cv::Matx33d kViewFromOptical(0, 0, 1, -1, 0, 0, 0, -1, 0);
 
-// `{rig: file, parent: body}`: one static entry per camera of a rig file (sim.scene's layout), the
-// camera's optical frame (named after the camera) on `parent` at its pose: translation =
+// `{rig: file, parent: body, prefix: ""}`: one static entry per camera of a rig file (sim.scene's
+// layout), the camera's optical frame (named prefix + the camera's name: one rig file serves every
+// robot that carries it, as sim.scene's frame_prefix does) on `parent` at its pose: translation =
 // pose.position, rotation = Rz(yaw) Ry(pitch) Rx(roll) (degrees) times the view-to-optical turn.
 // A camera mounted elsewhere than the body, on a trajectory or posed by look_at is refused (write
 // its frame by hand).
 void add_rig_cameras(const YAML::Node& item, const SourceLoc& at, const std::string& file,
                      const std::function<void(SourceLoc, std::string, std::string)>& add, std::vector<FrameEntry>& out) {
   for (const auto& field : item)
-    if (const std::string key = field.first.IsScalar() ? field.first.Scalar() : ""; key != "rig" && key != "parent")
+    if (const std::string key = field.first.IsScalar() ? field.first.Scalar() : "";
+        key != "rig" && key != "parent" && key != "prefix")
       add(loc_at(file, field.first, at), key,
-          with_suggestion("frames entry of a rig: unknown key '" + key + "' (expected rig, parent)",
-                          nearest_name(key, {"rig", "parent"})));
+          with_suggestion("frames entry of a rig: unknown key '" + key + "' (expected rig, parent, prefix)",
+                          nearest_name(key, {"rig", "parent", "prefix"})));
+  if (item["prefix"] && !item["prefix"].IsScalar()) {
+    add(loc_at(file, item["prefix"], at), "prefix", "frames entry: 'prefix' is text put before each camera's name");
+    return;
+  }
+  const std::string prefix = item["prefix"] ? item["prefix"].Scalar() : "";
   const YAML::Node rig_key = item["rig"];
   if (!rig_key.IsScalar() || rig_key.Scalar().empty()) {
     add(loc_at(file, rig_key, at), "rig", "frames entry: 'rig' names a rig file");
@@ -86,7 +93,7 @@ void add_rig_cameras(const YAML::Node& item, const SourceLoc& at, const std::str
     FrameEntry entry;
     entry.loc = camera_loc;
     entry.decl.origin = camera_loc.str();
-    entry.decl.transform.from_frame = name;
+    entry.decl.transform.from_frame = prefix + name;
     entry.decl.transform.to_frame = parent;
     double angles[3] = {0, 0, 0};
     try {

@@ -24,6 +24,8 @@ void AtDetections::Params::declare(ParamBinder<Params>& b) {
       .required()
       .check(checks::non_empty())
       .frame_name();
+  b.field("frame_prefix", &Params::frame_prefix,
+          "the cameras' frame names start with it and their names in `cameras` do not (a robot's namespace, e.g. r2/)");
   b.field("statistic", &Params::statistic, "depth of a detection: median or mean of its window's valid depths")
       .choices({"median", "mean"});
   b.field("window_fraction", &Params::window_fraction, "central part of the box used, per side (1 = the whole box)")
@@ -40,15 +42,23 @@ void AtDetections::Params::declare(ParamBinder<Params>& b) {
   b.field("pixel_sigma_px", &Params::pixel_sigma_px, "standard deviation of the ray's direction, colour pixels (covariance)")
       .range(0, 100)
       .unit("px");
+  b.field("border_margin_px", &Params::border_margin_px,
+          "a box this close to the image border is cut by it and gets no point; 0 = only boxes past the border")
+      .range(0, 1000)
+      .unit("px");
   b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
     if (!p.color_camera.empty() && p.color_camera == p.depth_camera)
       issues.push_back({"depth_camera", "must differ from color_camera ('" + p.color_camera + "')"});
+    for (const auto& [key, name] : {std::pair{"color_camera", &p.color_camera}, std::pair{"depth_camera", &p.depth_camera}})
+      if (!p.frame_prefix.empty() && !name->starts_with(p.frame_prefix))
+        issues.push_back({key, "'" + *name + "' does not start with frame_prefix '" + p.frame_prefix + "'"});
   });
 }
 
 void AtDetections::open(const OpenContext& ctx) {
-  const common::CameraIntrinsics color = common::load_camera_intrinsics(params_.cameras, params_.color_camera);
-  const common::CameraIntrinsics depth = common::load_camera_intrinsics(params_.cameras, params_.depth_camera);
+  const size_t prefix = params_.frame_prefix.size();  // the names in the file are without it
+  const common::CameraIntrinsics color = common::load_camera_intrinsics(params_.cameras, params_.color_camera.substr(prefix));
+  const common::CameraIntrinsics depth = common::load_camera_intrinsics(params_.cameras, params_.depth_camera.substr(prefix));
   for (const auto* c : {&color, &depth})
     if (c->image_size.area() <= 0)
       VP_THROW(params_.cameras << ": camera '" << c->camera << "' has no image size (width, height)");
@@ -74,7 +84,7 @@ void AtDetections::open(const OpenContext& ctx) {
   for (int y = 0; y < depth_size_.height; ++y)
     for (int x = 0; x < depth_size_.width; ++x) pixels.emplace_back(static_cast<float>(x), static_cast<float>(y));
   cv::undistortPoints(pixels, depth_rays_, depth.K, depth.D);
-  frames_ = detections_ = located_ = no_depth_ = 0;
+  frames_ = detections_ = located_ = no_depth_ = truncated_ = 0;
   valid_sum_ = window_depths_ = edge_excluded_ = coverage_sum_ = 0;
 }
 
@@ -148,6 +158,13 @@ void AtDetections::process(ProcessContext& ctx) {
   const double focal = 0.5 * (K_color_(0, 0) + K_color_(1, 1));
   for (const Detection& d : detections.items) {
     ++detections_;
+    // Pixel k spans [k - 0.5, k + 0.5]: the image covers [-0.5, size - 0.5].
+    const double margin = params_.border_margin_px - 0.5;
+    if (d.box.x < margin || d.box.y < margin || d.box.x + d.box.width > a.cols - 1 - margin ||
+        d.box.y + d.box.height > a.rows - 1 - margin) {
+      ++truncated_;
+      continue;
+    }
     // The central window, in whole pixels (pixel k spans [k - 0.5, k + 0.5]).
     const double cx = d.box.x + 0.5 * d.box.width - 0.5, cy = d.box.y + 0.5 * d.box.height - 0.5;
     const double hw = 0.5 * d.box.width * params_.window_fraction, hh = 0.5 * d.box.height * params_.window_fraction;
@@ -226,6 +243,7 @@ Metrics AtDetections::metrics() const {
   m.values["detections_count"] = static_cast<double>(detections_);
   m.values["located_count"] = static_cast<double>(located_);
   m.values["no_depth_count"] = static_cast<double>(no_depth_);
+  m.values["truncated_count"] = static_cast<double>(truncated_);
   if (located_ > 0) m.values["mean_valid_pixels"] = valid_sum_ / static_cast<double>(located_);
   if (window_depths_ > 0) m.values["edge_excluded_pct"] = 100.0 * edge_excluded_ / window_depths_;
   if (frames_ > 0) m.values["aligned_coverage_pct"] = coverage_sum_ / static_cast<double>(frames_);

@@ -21,6 +21,9 @@
 //          centre's projection). P = Z (x, y, 1) with (x, y) that ray's normalised coordinates;
 //          then surface_offset_m is added along the ray, from the visible surface to the object's
 //          reference point (a sphere's radius gives its centre: the paper's [D/2 0 0]).
+//          A box within border_margin_px of the image border is cut by it: its edges are not the
+//          object's, so neither is the ray; it gets no point (counted: truncated_count). A robot
+//          half out of view was 0.1-0.2 m off (three-robots.yaml, robots entering and leaving).
 // Covariance (colour camera frame): along the ray, the statistic's standard error (sample spread
 //          / sqrt(n), times sqrt(pi/2) for the median; the spread 1.4826 MAD for the median), in
 //          range; across it, pixel_sigma_px at the point's range over the colour focal length.
@@ -29,6 +32,10 @@
 //          color_camera, ids = detection labels; a detection with fewer than min_valid_pixels
 //          valid depths gives no point and is counted), aligned_depth (image, the colour camera's
 //          size and name).
+// Robots:  several robots carrying the same RGB-D rig keep their frames apart by a prefix
+//          (sim.scene's frame_prefix, the frames block's `prefix`): color_camera and depth_camera
+//          are then the frame names (r2/rgb1) and frame_prefix (r2/) is taken off them to find the
+//          cameras in the `cameras` file.
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe depth.at_detections`.
 // Errors:  validate: color_camera or depth_camera not a frame of the pipeline's frame tree, or no
@@ -72,12 +79,14 @@ class AtDetections final : public Stage {
     std::string cameras;
     std::string color_camera;
     std::string depth_camera;
+    std::string frame_prefix;
     std::string statistic = "median";
     double window_fraction = 0.5;
     double edge_threshold_m = 0.02;
     double surface_offset_m = 0.0;
     int min_valid_pixels = 10;
     double pixel_sigma_px = 0.5;
+    double border_margin_px = 1;
     static void declare(ParamBinder<Params>& b);
   };
 
@@ -87,6 +96,7 @@ class AtDetections final : public Stage {
         .metric("detections_count", "count", MetricGoal::kNone, "detections read")
         .metric("located_count", "count", MetricGoal::kNone, "detections given a point")
         .metric("no_depth_count", "count", MetricGoal::kLower, "detections with fewer than min_valid_pixels valid depths")
+        .metric("truncated_count", "count", MetricGoal::kNone, "detections cut by the image border, given no point")
         .metric("mean_valid_pixels", "count", MetricGoal::kNone, "valid depths per located detection, mean")
         .metric("edge_excluded_pct", "pct", MetricGoal::kNone, "window pixels with a depth left out as edges")
         .metric("aligned_coverage_pct", "pct", MetricGoal::kNone, "colour pixels given a depth, mean over frames");
@@ -110,7 +120,7 @@ class AtDetections final : public Stage {
   std::vector<float> window_;            // scratch: one window's depths
   std::vector<cv::Point3d> moved_;       // scratch: a frame's depth points in the colour camera
   std::vector<cv::Point2d> projected_;   // scratch: their colour pixels
-  std::uint64_t frames_ = 0, detections_ = 0, located_ = 0, no_depth_ = 0;
+  std::uint64_t frames_ = 0, detections_ = 0, located_ = 0, no_depth_ = 0, truncated_ = 0;
   double valid_sum_ = 0, window_depths_ = 0, edge_excluded_ = 0, coverage_sum_ = 0;
 };
 

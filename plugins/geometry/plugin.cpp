@@ -1,4 +1,5 @@
 #include "ceiling_localize.hpp"
+#include "chain_link.hpp"
 #include "goal_distance.hpp"
 #include "head_transform.hpp"
 #include "object_angle.hpp"
@@ -10,7 +11,7 @@
 #include "triangulate_pixel_offset.hpp"
 
 VISIONPIPE_PLUGIN("geometry", "0.1.0",
-                  "triangulation: from disparity, pixel-offset least squares, general two-view; calibration as geometry; frame transforms; marks on a plane from a fixed camera; odometry fused with position fixes; a robot head's pan/tilt transform; an object's angle from its edge lines; the distance to a goal") {
+                  "triangulation: from disparity, pixel-offset least squares, general two-view; calibration as geometry; frame transforms; marks on a plane from a fixed camera; odometry fused with position fixes; a robot head's pan/tilt transform; an object's angle from its edge lines; the distance to a goal; a link of a master -> slave localization chain") {
   registrar.add<visionpipe::geometry::TriangulateDisparity>();
   registrar.add<visionpipe::geometry::TriangulatePixelOffset>();
   registrar.add<visionpipe::geometry::TriangulateGeneral>();
@@ -21,4 +22,5 @@ VISIONPIPE_PLUGIN("geometry", "0.1.0",
   registrar.add<visionpipe::geometry::HeadTransform>();
   registrar.add<visionpipe::geometry::GoalDistance>();
   registrar.add<visionpipe::geometry::ObjectAngle>();
+  registrar.add<visionpipe::geometry::ChainLink>();
 }

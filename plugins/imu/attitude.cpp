@@ -46,6 +46,8 @@ void Attitude::Params::declare(ParamBinder<Params>& b) {
       .unit("rad/s")
       .check(checks::list_size(3));
   b.field("gravity", &Params::gravity, "magnitude of gravity").range(0.1, 100).unit("m/s^2");
+  b.field("planar", &Params::planar,
+          "the orientation output keeps the yaw only (roll = pitch = 0, a robot taken as level)");
 }
 
 void Attitude::initialise_with(const ImuSample& sample) {
@@ -113,7 +115,8 @@ void Attitude::process(ProcessContext& ctx) {
   attitude.linear_acceleration = last_force_;
   attitude.frame = frame_;
   ctx.put(kAttitude, std::move(attitude));
-  ctx.put(kOrientation, RigidTransform{*orientation_, {0, 0, 0}, frame_, params_.world_frame});
+  const cv::Matx33d rotation = params_.planar ? rotation_from_rpy(0, 0, rpy[2]) : *orientation_;
+  ctx.put(kOrientation, RigidTransform{rotation, {0, 0, 0}, frame_, params_.world_frame});
   ++attitudes_;
 }
 

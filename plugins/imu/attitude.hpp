@@ -22,7 +22,8 @@
 //          linear_acceleration = the last specific force, frame = the samples' frame.
 //          orientation (transform): rotation from the IMU frame (the samples' frame name, which
 //          must be set) to `world_frame`, translation 0: a dynamic edge of the frame tree
-//          (geometry.transform's transforms input).
+//          (geometry.transform's transforms input). With `planar`, its yaw only (Rz(yaw): roll =
+//          pitch = 0, the cooperative paper's Assumption I, which a tilting robot pays for).
 //          Calls before the filter is initialised emit nothing (counted: uninitialised_count).
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe imu.attitude`.
@@ -67,6 +68,7 @@ class Attitude final : public Stage {
     std::vector<double> gyro_bias = {0.0, 0.0, 0.0};
     double gravity = 9.80665;
     std::string world_frame = "world";
+    bool planar = false;
     static void declare(ParamBinder<Params>& b);
   };
 

@@ -173,6 +173,12 @@ struct Scene {
   ImuNoise imu_noise;
   ImuDesc imu;
   Trajectory rig_trajectory;  // body in world
+  // sim.scene's body_object: the object (world-mounted) the rig rides on; its trajectory is the
+  // body's, drawn with its own seed. -1: the rig's own trajectory.
+  int body_object = -1;
+  // sim.scene's frame_prefix: put before every frame name the scene gives (cameras, body, imu),
+  // so that several robots' scenes share one frame tree. Object names and "world" keep theirs.
+  std::string frame_prefix;
   std::filesystem::path rig_file;  // the rig file the scene names; empty when the rig is inline
   std::vector<CameraDesc> cameras;
   std::vector<StereoPair> pairs;

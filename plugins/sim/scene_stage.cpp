@@ -18,6 +18,14 @@ void SceneStage::Params::declare(ParamBinder<Params>& b) {
   b.field("offset_m", &Params::offset_m, "added to offset_object's position, in its mount's frame (x, y, z)")
       .unit("m").range(-1000, 1000).check(checks::list_size(3));
   declare_start_jitter(b);
+  b.field("wobble_object", &Params::wobble_object, "object of the scene that rocks by wobble_deg; empty = none");
+  b.field("wobble_deg", &Params::wobble_deg, "wobble_object's roll, pitch and yaw amplitudes (sinusoidal)")
+      .unit("deg").range(0, 90).check(checks::list_size(3));
+  b.field("wobble_period_s", &Params::wobble_period_s, "period of wobble_object's rocking").unit("s").range(0.01, 1e6);
+  b.field("body_object", &Params::body_object,
+          "object of the scene the rig rides on (a robot observing the others); empty = the rig's own pose");
+  b.field("frame_prefix", &Params::frame_prefix,
+          "put before the cameras', body's and IMU's frame names (a robot's namespace, e.g. r2/)");
 }
 
 Contract SceneStage::contract() {
@@ -32,6 +40,43 @@ Contract SceneStage::contract() {
   return c;
 }
 
+namespace {
+
+std::string object_names(const Scene& scene) {
+  std::string names;
+  for (const Object& o : scene.objects) names += (names.empty() ? "" : ", ") + o.name;
+  return names;
+}
+
+bool is_identity(const Pose& pose) {
+  const Mat3 identity;
+  for (int k = 0; k < 9; ++k)
+    if (pose.rotation.m[k] != identity.m[k]) return false;
+  return pose.translation.x == 0 && pose.translation.y == 0 && pose.translation.z == 0;
+}
+
+}  // namespace
+
+void SceneStage::ride_on_object(Scene& scene) const {
+  const int index = scene.find_object(params_.body_object);
+  if (index < 0)
+    VP_THROW("body_object '" << params_.body_object << "': scene '" << params_.scene << "' has no such object (objects: "
+                             << object_names(scene) << ")");
+  Object& object = scene.objects[static_cast<size_t>(index)];
+  if (object.mount.kind != Mount::Kind::kWorld)
+    VP_THROW("body_object '" << params_.body_object << "' of scene '" << params_.scene
+                             << "' is mounted on another frame than the world: the rig can only ride on a world-mounted object");
+  if (scene.rig_trajectory.kind != Trajectory::Kind::kStatic || !is_identity(scene.rig_trajectory.pose))
+    VP_THROW("body_object '" << params_.body_object << "': the rig of scene '" << params_.scene
+                             << "' has a pose or trajectory of its own, which the object's would replace: remove it");
+  for (const Object& o : scene.objects)
+    if (o.mount.kind == Mount::Kind::kBody)
+      VP_THROW("body_object '" << params_.body_object << "': object '" << o.name << "' of scene '" << params_.scene
+                               << "' is mounted on the body; mount it on '" << params_.body_object << "' instead");
+  scene.body_object = index;
+  object.target = false;
+}
+
 void SceneStage::open(const OpenContext& ctx) {
   RenderSettings settings;
   settings.samples = params_.samples;
@@ -42,14 +87,25 @@ void SceneStage::open(const OpenContext& ctx) {
   if (!params_.offset_object.empty()) {
     const auto object = std::find_if(scene.objects.begin(), scene.objects.end(),
                                      [this](const Object& o) { return o.name == params_.offset_object; });
-    if (object == scene.objects.end()) {
-      std::string names;
-      for (const Object& o : scene.objects) names += (names.empty() ? "" : ", ") + o.name;
+    if (object == scene.objects.end())
       VP_THROW("offset_object '" << params_.offset_object << "': scene '" << params_.scene
-                                 << "' has no such object (objects: " << names << ")");
-    }
+                                 << "' has no such object (objects: " << object_names(scene) << ")");
     object->trajectory.offset = object->trajectory.offset + Vec3{params_.offset_m[0], params_.offset_m[1], params_.offset_m[2]};
   }
+  if (!params_.wobble_object.empty()) {
+    const int index = scene.find_object(params_.wobble_object);
+    if (index < 0)
+      VP_THROW("wobble_object '" << params_.wobble_object << "': scene '" << params_.scene << "' has no such object (objects: "
+                                 << object_names(scene) << ")");
+    Trajectory& t = scene.objects[static_cast<size_t>(index)].trajectory;
+    constexpr double kRadiansPerDegree = 3.14159265358979323846 / 180.0;
+    t.wobble_amplitude = Vec3{params_.wobble_deg[0], params_.wobble_deg[1], params_.wobble_deg[2]} * kRadiansPerDegree;
+    t.wobble_period_s = params_.wobble_period_s;
+  }
+  if (!params_.body_object.empty()) ride_on_object(scene);
+  if (!params_.frame_prefix.empty())
+    for (CameraDesc& camera : scene.cameras) camera.name = params_.frame_prefix + camera.name;
+  scene.frame_prefix = params_.frame_prefix;
   jitter_rig_start(scene, params_.start_jitter_m, params_.start_yaw_jitter_deg, params_.seed, params_.scene);
   frames_ = params_.frames > 0 ? params_.frames : scene.frames;
   simulator_ = std::make_unique<Simulator>(std::move(scene), settings, params_.seed);
@@ -147,7 +203,7 @@ void SceneStage::emit_frame(ProcessContext& ctx, int frame) {
 
   Points3D world, body;
   world.frame = "world";
-  body.frame = "body";
+  body.frame = scene.frame_prefix + "body";
   for (const ObjectTruth& o : truth.objects) {
     world.points.push_back(o.position_world);
     world.ids.push_back(o.id);

@@ -117,7 +117,9 @@
 //
 // Parameters that change the scene without editing it (for `visionpipe sweep`): `offset_object`
 // names an object whose trajectory is moved by `offset_m` (x, y, z in its mount's frame; objects
-// mounted on it move with it), e.g. a target's distance from the cameras.
+// mounted on it move with it), e.g. a target's distance from the cameras. `wobble_object` names one
+// that rocks by `wobble_deg` (roll, pitch, yaw amplitudes) over `wobble_period_s`, replacing its
+// trajectory's wobble: a robot tilting in the waves (three-robots-tilted.yaml).
 //
 // Random starts (for `visionpipe sweep --repeat N`, the service-robot paper's Table 2):
 // (start_jitter.hpp; sim.odometry takes the same parameters and, given the same seed, drives the
@@ -126,6 +128,15 @@
 // [-yaw jitter, +yaw jitter], drawn from the scene's seed (the `seed` parameter when set), so each
 // seed is one start; the later waypoints stay, so the path converges on the same goal. Any other
 // rig trajectory (a pose, a circle, random, a sequence) refuses a non-zero jitter at open.
+//
+// Several robots in one scene (the cooperative paper's master and slaves): `body_object` puts the
+// rig on an object of the scene instead of on the rig's own pose: the body follows that object's
+// trajectory (the object must be mounted on the world, and the rig must have no pose of its own),
+// the object stops being a target (it is the observer), and the IMU, rig_pose, positions_body and
+// target_pose_body are that robot's. `frame_prefix` goes before every frame name the scene gives
+// (cameras, body, imu: "r2/" makes r2/rgb1, r2/body), so that one pipeline can hold a sim.scene
+// per robot on the same scene file, each robot's frames apart in one frame tree (the frames
+// block's `{rig: file, prefix: r2/, parent: r2/body}`).
 //
 // Limitations: no shadows, reflections or refraction; one directional light; depth is z-depth, not ray length.
 #pragma once
@@ -179,6 +190,11 @@ class SceneStage final : public Stage {
     std::vector<double> offset_m = {0, 0, 0};
     std::vector<double> start_jitter_m = {0, 0, 0};  // start_jitter.hpp
     double start_yaw_jitter_deg = 0;
+    std::string body_object;
+    std::string frame_prefix;
+    std::string wobble_object;
+    std::vector<double> wobble_deg = {0, 0, 0};
+    double wobble_period_s = 3;
     static void declare(ParamBinder<Params>& b);
   };
 
@@ -191,6 +207,7 @@ class SceneStage final : public Stage {
 
  private:
   void emit_frame(ProcessContext& ctx, int frame);
+  void ride_on_object(Scene& scene) const;
   std::int64_t frame_timestamp_ns(int frame) const;
   std::int64_t imu_timestamp_ns(std::uint64_t sample) const;
   bool imu_sample_pending() const;

@@ -49,7 +49,7 @@ const char* shape_name(Object::Shape s) {
 std::string mount_name(const Scene& scene, const Mount& m) {
   switch (m.kind) {
     case Mount::Kind::kWorld: return "world";
-    case Mount::Kind::kBody: return "body";
+    case Mount::Kind::kBody: return scene.frame_prefix + "body";
     case Mount::Kind::kObject: return scene.objects[m.object].name;
   }
   return "?";
@@ -86,7 +86,12 @@ FramePoses Simulator::poses(int frame) const {
 
 FramePoses Simulator::poses_at(double frame) const {
   FramePoses out;
-  out.body_to_world = evaluate(scene_.rig_trajectory, frame, scene_.fps, rig_seed(seed_));
+  if (scene_.body_object >= 0) {  // world-mounted (checked at open): its local pose is its world pose
+    const auto index = static_cast<size_t>(scene_.body_object);
+    out.body_to_world = evaluate(scene_.objects[index].trajectory, frame, scene_.fps, object_seed(seed_, index));
+  } else {
+    out.body_to_world = evaluate(scene_.rig_trajectory, frame, scene_.fps, rig_seed(seed_));
+  }
   const auto parent = [&](const Mount& m) -> Pose {
     switch (m.kind) {
       case Mount::Kind::kWorld: return {};
@@ -120,7 +125,7 @@ ImuSample Simulator::imu_at(double frame, std::uint64_t sample) const {
   const Pose at_centre = imu_pose(centre);
   const Pose now = imu_pose(frame);
   ImuSample s;
-  s.frame = imu.posed ? "imu" : "body";
+  s.frame = scene_.frame_prefix + (imu.posed ? "imu" : "body");
   const Vec3 rpy = rpy_from_rotation(now.rotation);
   s.roll = rpy.x;
   s.pitch = rpy.y;
@@ -137,7 +142,9 @@ ImuSample Simulator::imu_at(double frame, std::uint64_t sample) const {
   s.linear_acceleration += cv::Vec3d(imu.accel_bias.x, imu.accel_bias.y, imu.accel_bias.z);
   const ImuNoise& noise = scene_.imu_noise;
   if (noise.angle > 0 || noise.gyro > 0 || noise.accel > 0) {
-    const std::uint64_t key = det::hash(seed_, 0x1a0ULL, sample);
+    // Each robot's IMU its own noise: the same scene rendered for another body_object draws anew.
+    std::uint64_t key = det::hash(seed_, 0x1a0ULL, sample);
+    if (scene_.body_object >= 0) key = det::hash(key, static_cast<std::uint64_t>(scene_.body_object));
     const auto g = [&](std::uint64_t channel) { return det::gaussian(det::hash(key, channel)); };
     s.roll += noise.angle * g(0);
     s.pitch += noise.angle * g(1);
@@ -175,7 +182,7 @@ SimFrame Simulator::render(int frame) const {
   t.frame = static_cast<std::uint64_t>(frame);
   t.time_s = frame / scene_.fps;
   t.rig = calibration_;
-  t.body_to_world = to_transform(poses.body_to_world, "body", "world");
+  t.body_to_world = to_transform(poses.body_to_world, scene_.frame_prefix + "body", "world");
   for (size_t c = 0; c < scene_.cameras.size(); ++c)
     t.camera_to_world.push_back(to_transform(poses.optical_to_world[c], scene_.cameras[c].name, "world"));
   t.imu = imu_at(frame, static_cast<std::uint64_t>(frame));
