@@ -38,6 +38,9 @@ add_dependencies(plugin_geometry_head_test visionpipe_plugin_geometry)
 # geometry.goal_distance (the service robot's coarse -> precise hand-over reading).
 visionpipe_add_test(plugin_geometry_goal_test SOURCES goal_distance_test.cpp)
 add_dependencies(plugin_geometry_goal_test visionpipe_plugin_geometry)
+# geometry.chain_link (a link of the cooperative robots' master -> slave chain).
+visionpipe_add_test(plugin_geometry_chain_link_test SOURCES chain_link_test.cpp)
+add_dependencies(plugin_geometry_chain_link_test visionpipe_plugin_geometry)
 # geometry.object_angle (drawn rectangles, the service-robot scene's plate; its circular mean called directly).
 visionpipe_add_test(plugin_geometry_object_angle_test SOURCES object_angle_test.cpp
                     LIBRARIES visionpipe_geometry_lib opencv_imgproc)

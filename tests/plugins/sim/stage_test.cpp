@@ -197,6 +197,63 @@ TEST(SceneStage, RandomStartMovesTheFirstWaypointBySeed) {
   EXPECT_NE(vp_test::error_of([&] { driving_stage(dir, ", start_yaw_jitter_deg: 200"); }).find("start_yaw_jitter_deg"), std::string::npos);
 }
 
+// body_object: the rig rides on a robot of the scene (one scene, one sim.scene per observer): the
+// body follows the robot's trajectory, the robot is no target, the truth is from its place; the
+// frame_prefix names every frame the scene gives; wobble_object rocks an object; mistakes named.
+TEST(SceneStage, RigRidesOnAnObjectWithPrefixedFrames) {
+  ScratchDir dir;
+  std::string scene = sim_test::stereo_rig(200, 96, 72, 0.1) +
+                      "fps: 25\nframes: 2\n"
+                      "objects:\n"
+                      "  - {name: robot_a, type: sphere, radius: 0.05, trajectory: {type: waypoints, points: "
+                      "[{position: [0, 0, 0], yaw_deg: 90}, {position: [0, 0.1, 0], yaw_deg: 90}]}}\n"
+                      "  - {name: robot_b, type: sphere, radius: 0.1, pose: {position: [0, 1.5, 0]}}\n";
+  vp_test::write_text(dir / "robots.yaml", scene);
+  auto h = vp_test::make_stage(
+      "stage: sim.scene\nparams: {scene: robots.yaml, body_object: robot_a, frame_prefix: a/}\n", dir.path());
+  ASSERT_TRUE(h.run_frame());
+  ASSERT_TRUE(h.run_frame());
+  const auto pose = h.outputs_as<RigidTransform>("rig_pose");
+  ASSERT_EQ(pose.size(), 2u);
+  EXPECT_EQ(pose[1]->from_frame, "a/body");
+  EXPECT_NEAR(pose[1]->translation[1], 0.1, 1e-12) << "the body is robot_a, at its second waypoint";
+  const auto body = h.outputs_as<Points3D>("positions_body");
+  EXPECT_EQ(body[1]->frame, "a/body");
+  ASSERT_EQ(body[1]->ids, std::vector<int>{1}) << "robot_a observes; only robot_b is a target";
+  EXPECT_NEAR(body[1]->points[0].x, 1.4, 1e-12) << "robot_b 1.4 m ahead of robot_a, which faces +y";
+  EXPECT_NEAR(body[1]->points[0].y, 0.0, 1e-12);
+  const auto boxes = h.outputs_as<Detections>("boxes.0");
+  EXPECT_EQ(boxes[1]->camera, "a/left");
+  ASSERT_EQ(boxes[1]->items.size(), 1u);
+  EXPECT_EQ(boxes[1]->items[0].label, 1) << "robot_b in robot_a's view";
+  EXPECT_EQ(h.outputs_as<Points3D>("positions.0")[1]->frame, "a/left");
+  EXPECT_EQ(h.outputs_as<ImuSample>("imu")[1]->frame, "a/body");
+
+  // Rocking: robot_a rolls (and, a 2.1 rad phase later, pitches), so the body's z axis tilts.
+  auto rocking = vp_test::make_stage(
+      "stage: sim.scene\nparams: {scene: robots.yaml, body_object: robot_a, wobble_object: robot_a, "
+      "wobble_deg: [10, 0, 0], wobble_period_s: 0.16}\n", dir.path());
+  ASSERT_TRUE(rocking.run_frame());
+  ASSERT_TRUE(rocking.run_frame());  // t = 0.04 s: a quarter period, the roll's peak
+  const auto tilted = rocking.outputs_as<RigidTransform>("rig_pose")[1];
+  EXPECT_NEAR(std::acos(tilted->rotation(2, 2)) * 180 / M_PI, 10.0, 1e-6);
+
+  const auto refused = [&](const std::string& params) {
+    auto bad = vp_test::make_stage("stage: sim.scene\nparams: {scene: robots.yaml" + params + "}\n", dir.path());
+    return vp_test::error_of([&] { bad.run_frame(); });
+  };
+  const std::string unknown = refused(", body_object: robot_c");
+  EXPECT_NE(unknown.find("body_object 'robot_c'"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("objects: robot_a, robot_b"), std::string::npos) << unknown;
+  EXPECT_NE(refused(", wobble_object: robot_c").find("wobble_object 'robot_c'"), std::string::npos);
+  // A rig with a pose of its own would be silently replaced: refused.
+  std::string posed = scene;
+  posed.insert(posed.find("  cameras:"), "  pose: {position: [1, 0, 0]}\n");
+  vp_test::write_text(dir / "robots.yaml", posed);
+  const std::string own = refused(", body_object: robot_a");
+  EXPECT_NE(own.find("pose or trajectory of its own"), std::string::npos) << own;
+}
+
 TEST(SceneStage, BadParamsAreRejectedBeforeOpen) {
   ScratchDir dir;
   const std::string message = vp_test::error_of([&] { scene_stage(dir, ", samples: 1"); });
