@@ -81,7 +81,8 @@ void add_rig_cameras(const YAML::Node& item, const SourceLoc& at, const std::str
     const SourceLoc camera_loc = loc_at(display, camera, {display, 0, 0});
     const std::string name =
         camera.IsMap() && camera["name"] && camera["name"].IsScalar() ? camera["name"].Scalar() : "cam" + std::to_string(i);
-    const YAML::Node pose = camera.IsMap() ? camera["pose"] : YAML::Node();
+    // A missing key of a const node is an invalid node, whose IsMap() throws: test it first.
+    const YAML::Node pose = camera.IsMap() && camera["pose"] ? camera["pose"] : YAML::Node();
     const bool mounted_elsewhere = camera.IsMap() && camera["mount"] && camera["mount"].IsScalar() &&
                                    camera["mount"].Scalar() != "body";
     if (mounted_elsewhere || (camera.IsMap() && camera["trajectory"]) || (pose.IsMap() && pose["look_at"])) {
@@ -98,7 +99,7 @@ void add_rig_cameras(const YAML::Node& item, const SourceLoc& at, const std::str
     double angles[3] = {0, 0, 0};
     try {
       if (pose.IsMap()) {
-        if (const YAML::Node p = pose["position"]; p.IsSequence() && p.size() == 3)
+        if (const YAML::Node p = pose["position"]; p && p.IsSequence() && p.size() == 3)
           entry.decl.transform.translation = {p[0].as<double>(), p[1].as<double>(), p[2].as<double>()};
         const char* keys[3] = {"roll_deg", "pitch_deg", "yaw_deg"};
         for (int k = 0; k < 3; ++k)

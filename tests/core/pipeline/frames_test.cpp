@@ -78,6 +78,24 @@ TEST_F(FramesBlockTest, ARigFileGivesEachCamerasFrame) {
   EXPECT_THAT(core::format_diagnostics(missing.diagnostics), HasSubstr("inline.yaml:2:11: error: key 'rig': frames entry: cannot read rig file"));
 }
 
+// prefix: one rig file for several robots (r2/rgb on r2/body); a camera with no pose sits at the
+// parent's origin, a pose without a position at the origin too.
+TEST_F(FramesBlockTest, APrefixNamesEachRobotsCamerasAndPosesMayBeLeftOut) {
+  const auto result =
+      validate_text(std::string("frames:\n  - {rig: subgraph/rig_no_pose.yaml, prefix: r2/, parent: r2/body}\n"
+                                "  - {child: r2/body, parent: body}\n") + kNodes);
+  ASSERT_TRUE(result.ok()) << core::format_diagnostics(result.diagnostics);
+  const FrameTree tree(result.pipeline.frames);
+  EXPECT_TRUE(tree.has_frame("r2/rgb"));
+  EXPECT_FALSE(tree.has_frame("rgb"));
+  EXPECT_NEAR(tree.lookup("r2/body", "r2/rgb", 0).apply({0, 0, 2}).x, 2.0, 1e-12) << "looking along body x";
+  EXPECT_NEAR(tree.lookup("r2/body", "r2/tof", 0).apply({0, 0, 2}).y, 2.0, 1e-12) << "yaw 90: along body y";
+  const auto bad = validate_text(std::string("frames:\n  - {rig: subgraph/rig_no_pose.yaml, prefix: [r2]}\n") + kNodes);
+  EXPECT_THAT(core::format_diagnostics(bad.diagnostics), HasSubstr("'prefix' is text"));
+  const auto typo = validate_text(std::string("frames:\n  - {rig: subgraph/rig_no_pose.yaml, prefx: r2/}\n") + kNodes);
+  EXPECT_THAT(core::format_diagnostics(typo.diagnostics), HasSubstr("did you mean prefix?"));
+}
+
 TEST_F(FramesBlockTest, ADerivedFileReplacesTheBaseEntryOfTheSameChild) {
   const auto result = validate_file("frames/derived.yaml");
   ASSERT_TRUE(result.ok()) << core::format_diagnostics(result.diagnostics);

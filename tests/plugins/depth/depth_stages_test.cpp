@@ -378,6 +378,51 @@ TEST(DepthAtDetections, NoPointWithoutEnoughDepth) {
   EXPECT_EQ(h.metrics().values.at("located_count"), 0);
 }
 
+// A box touching the image border is cut by it: its edges are not the object's, so no point.
+TEST(DepthAtDetections, ABoxCutByTheBorderGetsNoPoint) {
+  ScratchDir dir;
+  vp_test::write_text(dir / "rig.yaml", kRig);
+  auto h = make_stage(at_detections_yaml(""), dir.path());
+  Detections three = box(150, 110, 20, 20, 1);
+  three.items.push_back(box(299.5, 100, 20, 20, 2).items[0]);  // ends at pixel 319, the last: cut
+  three.items.push_back(box(298.5, 100, 20, 20, 3).items[0]);  // ends at pixel 318: whole
+  h.push("depth", depth_image(constant(1.5f, 320, 240), "tof"));
+  h.push("detections", three);
+  ASSERT_TRUE(h.run_frame());
+  EXPECT_EQ(h.outputs_as<Points3D>("points")[0]->ids, (std::vector<int>{1, 3}));
+  h.close();
+  EXPECT_EQ(h.metrics().values.at("truncated_count"), 1);
+
+  auto keep = make_stage(at_detections_yaml("border_margin_px: 0"), dir.path());
+  keep.push("depth", depth_image(constant(1.5f, 320, 240), "tof"));
+  keep.push("detections", three);
+  ASSERT_TRUE(keep.run_frame());
+  EXPECT_EQ(keep.outputs_as<Points3D>("points")[0]->ids.size(), 3u) << "margin 0: only boxes past the border";
+}
+
+// Robots carrying the same rig: the frames are prefixed (r2/rgb), the rig file's names are not.
+TEST(DepthAtDetections, PrefixedFramesFindTheCamerasWithoutThePrefix) {
+  ScratchDir dir;
+  vp_test::write_text(dir / "rig.yaml", kRig);
+  const std::string frames = "frames:\n  - {rig: " + (dir / "rig.yaml").string() + ", prefix: r2/, parent: r2/body}\n";
+  auto h = make_stage("stage: depth.at_detections\nparams: {cameras: rig.yaml, color_camera: r2/rgb, "
+                      "depth_camera: r2/tof, frame_prefix: r2/}\n" + frames, dir.path());
+  Detections d = box(150, 110, 20, 20);
+  d.camera = "r2/rgb";
+  h.push("depth", depth_image(constant(1.5f, 320, 240), "r2/tof"));
+  h.push("detections", d);
+  ASSERT_TRUE(h.run_frame());
+  const auto points = h.outputs_as<Points3D>("points")[0];
+  EXPECT_EQ(points->frame, "r2/rgb");
+  ASSERT_EQ(points->points.size(), 1u);
+  EXPECT_NEAR(points->points[0].z, 1.5, 1e-6) << "both cameras at the body's origin in the rig file";
+  EXPECT_THAT(error_of([&] {
+                make_stage("stage: depth.at_detections\nparams: {cameras: rig.yaml, color_camera: r2/rgb, "
+                           "depth_camera: r3/tof, frame_prefix: r2/}\n" + frames, dir.path());
+              }),
+              HasSubstr("does not start with frame_prefix 'r2/'"));
+}
+
 TEST(DepthAtDetections, RefusesBadParametersCamerasAndImages) {
   ScratchDir dir;
   vp_test::write_text(dir / "rig.yaml", kRig);
