@@ -5,6 +5,8 @@
 #include <cmath>
 #include <functional>
 
+#include <visionpipe/frames.hpp>
+
 #include "../stage_test_support.hpp"
 
 using visionpipe::ImuSample;
@@ -82,6 +84,20 @@ TEST(ImuAttitude, StaticTiltGivesRollAndPitch) {
     EXPECT_DOUBLE_EQ(m.at("attitudes_count"), 20);
     EXPECT_DOUBLE_EQ(m.at("accel_rejected_count"), 0);
   }
+}
+
+// planar: the orientation output keeps the yaw of a tilted IMU and drops its roll and pitch (a
+// robot taken as level); the attitude output still reports the tilt.
+TEST(ImuAttitude, PlanarOrientationKeepsOnlyTheYaw) {
+  ScratchDir dir;
+  const cv::Vec3d f = force_at_rest(8 * kDeg, -5 * kDeg);
+  auto h = run("{initial_yaw_deg: 40, planar: true}", 0.5, [&](double) { return sample({0, 0, 0}, f); }, dir);
+  const auto orientation = h.outputs_as<visionpipe::RigidTransform>("orientation").back();
+  const cv::Matx33d expected = visionpipe::rotation_from_rpy(0, 0, 40 * kDeg);
+  for (int k = 0; k < 9; ++k) EXPECT_NEAR(orientation->rotation.val[k], expected.val[k], 1e-9) << k;
+  EXPECT_NEAR(last_attitude(h).roll / kDeg, 8.0, 0.01) << "the tilt is still measured and reported";
+  auto full = run("{initial_yaw_deg: 40}", 0.5, [&](double) { return sample({0, 0, 0}, f); }, dir);
+  EXPECT_LT(full.outputs_as<visionpipe::RigidTransform>("orientation").back()->rotation(2, 2), std::cos(7 * kDeg));
 }
 
 TEST(ImuAttitude, ConstantYawRateIntegrates) {
