@@ -19,9 +19,27 @@
 # Covariance: locate's (depth standard error, pixel spread), turned; link2 adds robot 2's position's
 # and a 0.5 deg attitude uncertainty (attitude_sigma_deg) over the 0.8 m lever.
 #
-# Tables 5-6 form (mean error per robot over the frames it is seen in; the paper's on real robots
-# in a pool, ours on the synthetic scene; the paper's X, Y are the world's horizontal axes):
-# filled in from a run below.
+# Tables 5-6 form (errors in the world = robot 1's frame, over the frames each robot is seen in;
+# the paper's on real robots in a pool, ours on the synthetic scene; X, Y horizontal, Z up):
+#                     Table 5: mean |e| X / Y (mm)      Table 6: mean error (mm)   ours: max   frames
+#   robot   seen by      paper        ours               paper      ours (3-D)      (mm)
+#   1       robot 2    30 / 28     0.13 / 0.19             41         2.75          3.38       23
+#   2       robot 1    40 / 29     1.28 / 2.87             49         3.55          5.43       60
+#   3       robot 2    47 / 36     3.09 / 5.57             59         6.47          7.70       22
+# The error grows along the chain as in the paper (3.55 -> 6.47 mm): robot 3's is robot 2's
+# position error (robot 1's depth bias, ~1 mm, and its yaw drifting on the gyro bias: 0.001 rad/s
+# over 6 s at 0.8 m, up to 4.8 mm along y by the end) plus robot 2's own yaw drift over the 0.8 m
+# to robot 3 (x: 3.1 mm) plus robot 3's own measurement (~1 mm). Robot 1's 2.7 mm are vertical:
+# robot 2's pitch, initialised from one accelerometer sample (init_samples 1, so that frame 0
+# has an attitude) and settling with the filter's 2 s time constant (7 mm at frame 0, 3 mm by
+# frame 20). Boxes cut by the image border are dropped (depth.at_detections border_margin_px):
+# with them, robots leaving and entering robot 2's view were 0.1-0.2 m off.
+# Robot 2 tilting (three-robots-tilted.yaml: roll 7.8, pitch 5.1 deg, the paper's largest): full
+# attitude, robot 1 2.81 / robot 3 5.93 mm mean; planar (three-robots-tilted-planar.yaml,
+# Assumption I): 40.8 / 49.7 mm mean, 68.6 / 72.0 mm max, almost all vertical.
+# As three processes over DDS (three-robots-processes.yaml): the same figures, every metric equal.
+# Bounds: tests/pipelines/cooperative/three_robots_test.cpp.
+# Run: visionpipe run pipelines/cooperative/three-robots.yaml --output out/three-robots
 name: cooperative-three-robots
 description: master -> slave chain of three robots (RGB-D depth, IMU attitude, frame tree), one evaluation per robot
 vars:
