@@ -9,4 +9,4 @@ nodes:
   - id: send
     stage: transport.publish
     params: {topic: cooperative/robot1/located, type: points3d, wait_for_subscribers: 1}
-    inputs: {packets: to_world1.points}
+    inputs: {packets: link1.points}

@@ -1,11 +1,11 @@
 # Robot 2's half of three-robots.yaml as its own process (three-robots-processes.yaml): robot 1's
 # measurement of robot 2 arrives over DDS (cooperative/robot1/located) in place of the in-process
-# to_world1; robot 2's camera and IMU do the rest of the chain, score robot 1 and robot 3, and
+# link1; robot 2's camera and IMU do the rest of the chain, score robot 1 and robot 3, and
 # publish the chain's positions for robot 3 (cooperative/robot2/located).
 name: cooperative-three-robots-robot2
 description: robot 2's process - placed by robot 1's measurement (DDS), locates robots 1 and 3, publishes them
 extends: three-robots.yaml
-remove: [scene1, sensor1, correct1, locate1, attitude1, to_world1, robot2]
+remove: [scene1, sensor1, correct1, locate1, attitude1, link1, robot2]
 nodes:
   - id: from_robot1
     stage: transport.subscribe

@@ -1,12 +1,13 @@
 # Three-robot chained localisation (the RGB-D + IMU cooperative localisation paper, section 5.2,
 # Tables 5-6): robot 1 (the master, the world frame) locates robot 2 with its RGB-D camera; robot 2,
 # placed by that measurement and turned by its own IMU's attitude, locates robot 1 and robot 3 in
-# its camera frame; geometry.chain_link puts them in the world through the frame tree. Synthetic
+# its camera frame; geometry.chain_link puts them in the world through the frame tree (link1: robot
+# 1 at its known place, the world's origin; link2: robot 2 where link1 put it). Synthetic
 # scene share/scenes/cooperative_three_robots.yaml, exact ground truth.
 #
-#   scene1 (robot 1's view) ─ sensor1 ─ correct1 ─ locate1 ─ to_world1 (+ attitude1: r1/body -> world) ─ robot 2 (id 1)
+#   scene1 (robot 1's view) ─ sensor1 ─ correct1 ─ locate1 ─ link1 (robot 1 at the origin, turned by attitude1) ─ robot 2 (id 1)
 #   scene1.imu ─ attitude1                                        │
-#   scene2 (robot 2's view) ─ sensor2 ─ correct2 ─ locate2 ─ link2 (robot 2 at to_world1's id 1, turned by attitude2)
+#   scene2 (robot 2's view) ─ sensor2 ─ correct2 ─ locate2 ─ link2 (robot 2 at link1's id 1, turned by attitude2)
 #   scene2.imu ─ attitude2 ─────────────────────────────────────────┘  ─ robot 1 (id 0), robot 3 (id 2) in the world
 #
 # Each robot's frames are its own: sim.scene's frame_prefix r1/, r2/ and the frames block's rig
@@ -16,8 +17,9 @@
 # Attitude: imu.attitude (complementary filter) on each robot's 100 Hz IMU, started at rest at the
 # deployment's known headings (robot 1: 0 deg, robot 2: 180 deg; gravity gives no yaw); robot 2's
 # yaw then rests on its gyro (a 0.001 rad/s bias the filter does not know: 0.34 deg over the run).
-# Covariance: locate's (depth standard error, pixel spread), turned; link2 adds robot 2's position's
-# and a 0.5 deg attitude uncertainty (attitude_sigma_deg) over the 0.8 m lever.
+# Covariance: locate's (the depth's standard error, at least 1 mm, and half a pixel across),
+# turned; each link adds a 0.5 deg attitude uncertainty (attitude_sigma_deg) over its lever, link2
+# also robot 2's position's; eval.position scores it against the errors (mean_nees: 3 when right).
 #
 # Tables 5-6 form (errors in the world = robot 1's frame, over the frames each robot is seen in;
 # the paper's on real robots in a pool, ours on the synthetic scene; X, Y horizontal, Z up):
@@ -37,6 +39,9 @@
 # Robot 2 tilting (three-robots-tilted.yaml: roll 7.8, pitch 5.1 deg, the paper's largest): full
 # attitude, robot 1 2.81 / robot 3 5.93 mm mean; planar (three-robots-tilted-planar.yaml,
 # Assumption I): 40.8 / 49.7 mm mean, 68.6 / 72.0 mm max, almost all vertical.
+# Covariance against the errors (eval.position's mean NEES, 3 when exact): robots 1 / 2 / 3 0.18 /
+# 1.92 / 0.84, every frame within the 95 % bound (cautious: the 0.5 deg attitude sigma is above
+# the filters' drift here); planar under tilt 21.7 / 29.9 (the tilt it drops is in no covariance).
 # As three processes over DDS (three-robots-processes.yaml): the same figures, every metric equal.
 # Bounds: tests/pipelines/cooperative/three_robots_test.cpp.
 # Run: visionpipe run pipelines/cooperative/three-robots.yaml --output out/three-robots
@@ -77,10 +82,10 @@ nodes:
     stage: imu.attitude
     params: {time_constant_s: 2, init_samples: 1, initial_yaw_deg: 0}
     inputs: {imu: {from: scene1.imu, policy: between}, at: scene1.image.0}
-  - id: to_world1
-    stage: geometry.transform
-    params: {target_frame: world, source_frame: r1/rgb1}
-    inputs: {points: locate1.points, transforms: [attitude1.orientation]}
+  - id: link1
+    stage: geometry.chain_link
+    params: {target_frame: world, body_frame: r1/body, observer_id: 0, known_position_m: [0, 0, 0], attitude_sigma_deg: 0.5}
+    inputs: {orientation: attitude1.orientation, points: locate1.points}
 
   - id: sensor2
     stage: depth.sensor_model
@@ -103,7 +108,7 @@ nodes:
   - id: link2
     stage: geometry.chain_link
     params: {target_frame: world, body_frame: r2/body, observer_id: 1, attitude_sigma_deg: 0.5}
-    inputs: {observer: to_world1.points, orientation: attitude2.orientation, points: locate2.points}
+    inputs: {observer: link1.points, orientation: attitude2.orientation, points: locate2.points}
 
   - id: robot1
     stage: eval.position
@@ -112,7 +117,7 @@ nodes:
   - id: robot2
     stage: eval.position
     params: {log_each_frame: false, truth_ids: [1]}
-    inputs: {estimate: to_world1.points, truth: scene1.positions_world}
+    inputs: {estimate: link1.points, truth: scene1.positions_world}
   - id: robot3
     stage: eval.position
     params: {log_each_frame: false, truth_ids: [2]}

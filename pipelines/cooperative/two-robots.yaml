@@ -27,7 +27,9 @@
 # mm. The whole box in place of its central 20 % (window_fraction 1): 37.0 mm, the sphere's
 # curvature putting the box's median depth behind its nearest point. The remaining errors are
 # biases of about +1 mm per axis (the window's curvature, the box's whole-pixel edges), the depth
-# noise (1.2 mm at 1 m) averaged over about 3400 pixels. Bounds: tests/pipelines/cooperative/
+# noise (1.2 mm at 1 m) averaged over about 3400 pixels. The point's covariance (at least 1 mm
+# along the ray, half a pixel across) against these errors: mean NEES 3.44 (3 when exact).
+# Bounds: tests/pipelines/cooperative/
 # two_robots_test.cpp.
 # Run: visionpipe run pipelines/cooperative/two-robots.yaml --output out/two-robots
 #      metrics.json: evaluate mean_error_mm, mean_abs_error_{x,y,z}_mm, max_abs_error_*, std_error_*

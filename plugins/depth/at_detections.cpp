@@ -42,6 +42,10 @@ void AtDetections::Params::declare(ParamBinder<Params>& b) {
   b.field("pixel_sigma_px", &Params::pixel_sigma_px, "standard deviation of the ray's direction, colour pixels (covariance)")
       .range(0, 100)
       .unit("px");
+  b.field("range_sigma_min_m", &Params::range_sigma_min_m,
+          "smallest standard deviation along the ray (covariance): the biases no average of pixels removes")
+      .range(0, 100)
+      .unit("m");
   b.field("border_margin_px", &Params::border_margin_px,
           "a box this close to the image border is cut by it and gets no point; 0 = only boxes past the border")
       .range(0, 1000)
@@ -225,7 +229,8 @@ void AtDetections::process(ProcessContext& ctx) {
     out.points.emplace_back(p[0], p[1], p[2]);
     out.ids.push_back(d.label);
     const double range = cv::norm(p);
-    const double sigma_range = spread / std::sqrt(static_cast<double>(n)) * cv::norm(ray);
+    const double sigma_range =
+        std::max(spread / std::sqrt(static_cast<double>(n)) * cv::norm(ray), params_.range_sigma_min_m);
     const double sigma_lateral = params_.pixel_sigma_px * range / focal;
     const cv::Matx33d along = unit * unit.t();
     out.covariance.push_back(sigma_range * sigma_range * along +

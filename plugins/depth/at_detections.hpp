@@ -26,7 +26,11 @@
 //          half out of view was 0.1-0.2 m off (three-robots.yaml, robots entering and leaving).
 // Covariance (colour camera frame): along the ray, the statistic's standard error (sample spread
 //          / sqrt(n), times sqrt(pi/2) for the median; the spread 1.4826 MAD for the median), in
-//          range; across it, pixel_sigma_px at the point's range over the colour focal length.
+//          range, but at least range_sigma_min_m: over thousands of pixels the standard error
+//          falls to hundredths of a millimetre while the biases it cannot see (the box's whole-pixel
+//          edges, the surface's curvature in the window, the depth correction's residual) stay near
+//          1 mm (two-robots.yaml: mean per-axis errors 0.7-1.0 mm), so the default is 1 mm; across
+//          it, pixel_sigma_px at the point's range over the colour focal length.
 // Ports:   detections (detections, exact): boxes in the colour image; depth (image, exact): the
 //          depth camera's image, CV_32FC1 metres, 0 = hole. Outputs: points (points3d, frame =
 //          color_camera, ids = detection labels; a detection with fewer than min_valid_pixels
@@ -87,6 +91,7 @@ class AtDetections final : public Stage {
     int min_valid_pixels = 10;
     double pixel_sigma_px = 0.5;
     double border_margin_px = 1;
+    double range_sigma_min_m = 0.001;
     static void declare(ParamBinder<Params>& b);
   };
 

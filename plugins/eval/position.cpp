@@ -14,14 +14,19 @@ namespace {
 
 constexpr double kMillimetresPerMetre = 1000.0;
 
+struct IndexedPoint {
+  cv::Point3d point;
+  size_t index = 0;  // in the packet
+};
+
 // id -> point of one packet; ids must be one per point and unique.
-std::map<int, cv::Point3d> by_id(const Points3D& points, const char* which, std::uint64_t frame) {
+std::map<int, IndexedPoint> by_id(const Points3D& points, const char* which, std::uint64_t frame) {
   if (points.ids.size() != points.points.size())
     VP_THROW("frame " << frame << ": the " << which << " has " << points.points.size() << " points but "
                       << points.ids.size() << " ids; match: id needs one id per point (or use match: index)");
-  std::map<int, cv::Point3d> out;
+  std::map<int, IndexedPoint> out;
   for (size_t i = 0; i < points.points.size(); ++i) {
-    if (!out.emplace(points.ids[i], points.points[i]).second)
+    if (!out.emplace(points.ids[i], IndexedPoint{points.points[i], i}).second)
       VP_THROW("frame " << frame << ": the " << which << " has id " << points.ids[i] << " twice");
   }
   return out;
@@ -47,13 +52,21 @@ std::vector<Position::Match> Position::match_frame(const Points3D& estimate, con
                                                    std::uint64_t frame, size_t* missed, size_t* extra) const {
   std::vector<Match> out;
   size_t missed_count = 0, extra_count = 0;
-  const auto add = [&](int id, const cv::Point3d& e, const cv::Point3d& t) {
+  // The estimate's covariance (when it carries one) gives the error's NEES, e^T S^-1 e.
+  const bool with_covariance = !estimate.covariance.empty() && estimate.covariance.size() == estimate.points.size();
+  const auto add = [&](int id, const cv::Point3d& e, const cv::Point3d& t, size_t estimate_index) {
     const cv::Point3d d = (e - t) * kMillimetresPerMetre;
-    out.push_back({frame, id, cv::Vec3d(d.x, d.y, d.z)});
+    Match match{frame, id, cv::Vec3d(d.x, d.y, d.z)};
+    if (with_covariance) {
+      const cv::Vec3d metres = match.error_mm * (1.0 / kMillimetresPerMetre);
+      const cv::Matx33d& covariance = estimate.covariance[estimate_index];
+      if (cv::determinant(covariance) > 0) match.nees = (metres.t() * covariance.inv() * metres)(0);
+    }
+    out.push_back(match);
   };
   if (params_.match == "index") {
     const size_t n = std::min(estimate.points.size(), truth.points.size());
-    for (size_t i = 0; i < n; ++i) add(static_cast<int>(i), estimate.points[i], truth.points[i]);
+    for (size_t i = 0; i < n; ++i) add(static_cast<int>(i), estimate.points[i], truth.points[i], i);
     missed_count = truth.points.size() - n;
     extra_count = estimate.points.size() - n;
   } else {
@@ -62,7 +75,7 @@ std::vector<Position::Match> Position::match_frame(const Points3D& estimate, con
     for (const auto& [id, t] : tru) {
       auto it = est.find(id);
       if (it == est.end()) ++missed_count;
-      else add(id, it->second, t);
+      else add(id, it->second.point, t.point, it->second.index);
     }
     for (const auto& [id, e] : est)
       if (!tru.count(id)) ++extra_count;
@@ -152,8 +165,10 @@ Metrics Position::metrics() const {
     // Nothing was scored: each error statistic is present but has no value (NaN, null in
     // metrics.json), so a run that matched nothing never reads as a zero error.
     const double none = std::numeric_limits<double>::quiet_NaN();
-    for (const char* name : {"mean_error_mm", "rmse_mm", "max_error_mm", "min_error_mm", "std_error_mm", "last_error_mm"})
+    for (const char* name : {"mean_error_mm", "rmse_mm", "max_error_mm", "min_error_mm", "std_error_mm", "last_error_mm",
+                             "mean_nees", "nees_within_95_pct"})
       v[name] = none;
+    v["nees_count"] = 0;
     if (params_.success_limit_mm > 0) {
       v["within_limit_pct"] = none;
       v["success"] = 0;  // nothing scored is a failure, not an unknown
@@ -197,6 +212,20 @@ Metrics Position::metrics() const {
     v["std_error_" + a + "_mm"] = std::sqrt(std::max(0.0, axis_sq[k] / n - axis_mean * axis_mean));
     v["rmse_" + a + "_mm"] = std::sqrt(axis_sq[k] / n);
   }
+
+  // Consistency of the estimates' covariance: a 3-D Gaussian error has a mean NEES of 3, and 95 %
+  // of its NEES values below 7.815 (chi-square, 3 degrees of freedom).
+  constexpr double kChiSquare3Dof95 = 7.815;
+  double nees_sum = 0, nees_n = 0, nees_within = 0;
+  for (const Match& match : matches_)
+    if (!std::isnan(match.nees)) {
+      nees_sum += match.nees;
+      ++nees_n;
+      if (match.nees <= kChiSquare3Dof95) ++nees_within;
+    }
+  v["nees_count"] = nees_n;
+  v["mean_nees"] = nees_n > 0 ? nees_sum / nees_n : std::numeric_limits<double>::quiet_NaN();
+  v["nees_within_95_pct"] = nees_n > 0 ? 100.0 * nees_within / nees_n : std::numeric_limits<double>::quiet_NaN();
 
   const std::uint64_t last_frame = matches_.back().frame;
   double last_sum = 0, last_n = 0;

@@ -20,6 +20,9 @@
 //   statistics are NaN (null in metrics.json) when nothing matched. With success_limit_mm > 0 also
 //   within_limit_pct and success (1 or 0: something scored, nothing missed, every error within the
 //   limit), whose mean over a sweep's repeats is a success rate (the service-robot paper's Table 2).
+//   Covariance: when the estimate carries one per point (Points3D::covariance), each error's NEES
+//   e^T S^-1 e (normalised estimation error squared): nees_count, mean_nees (3 for a consistent
+//   3-D estimate), nees_within_95_pct (95 when consistent); null without covariance.
 // Time:    nothing here assumes that both inputs come from the same frame: a pipeline may match
 //          the truth to the estimate's timestamp with a non-exact policy, e.g.
 //          `truth: {from: mocap.points, policy: nearest, tolerance_ms: 5}` (points3d has no
@@ -33,6 +36,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -82,6 +86,11 @@ class Position final : public Stage {
         .metric("success", "", MetricGoal::kHigher,
                 "1 when some target was scored, none missed and every error within success_limit_mm, else 0 (with success_limit_mm > 0): "
                 "its mean over a sweep's repeats is the success rate")
+        .metric("nees_count", "count", MetricGoal::kNone, "matched estimates that carried a covariance")
+        .metric("mean_nees", "", MetricGoal::kNone,
+                "mean e^T S^-1 e over those: 3 when the covariance S is right, more when it is too small")
+        .metric("nees_within_95_pct", "pct", MetricGoal::kNone,
+                "share of those whose NEES is within the chi-square 95 % bound (7.815): 95 when consistent")
         .metric("frame{frame}_error_mm", "mm", MetricGoal::kLower, "3-D error of the one target of a frame (first per_frame_limit frames)")
         .metric("frame{frame}_id{id}_error_mm", "mm", MetricGoal::kLower, "3-D error of target id of a frame with several (first per_frame_limit frames)");
   }
@@ -93,6 +102,7 @@ class Position final : public Stage {
     std::uint64_t frame = 0;
     int id = 0;                 // truth id (index with match: index)
     cv::Vec3d error_mm;         // estimate - truth
+    double nees = std::numeric_limits<double>::quiet_NaN();  // e^T S^-1 e, when the estimate has a covariance S
   };
   // One frame's matches (exposed for tests); counts through the pointers.
   std::vector<Match> match_frame(const Points3D& estimate, const Points3D& truth, std::uint64_t frame,

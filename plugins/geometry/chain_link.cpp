@@ -26,7 +26,13 @@ void ChainLink::Params::declare(ParamBinder<Params>& b) {
           "standard deviation of each attitude angle, for the output's covariance; 0 = the attitude is taken as exact")
       .range(0, 180)
       .unit("deg");
+  b.field("known_position_m", &Params::known_position_m,
+          "the robot's known place in target_frame (x, y, z: the master), in place of `observer`; empty = measured")
+      .unit("m")
+      .range(-1e6, 1e6);
   b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
+    if (!p.known_position_m.empty() && p.known_position_m.size() != 3)
+      issues.push_back({"known_position_m", "must be empty or hold 3 elements (x, y, z)"});
     if (!p.body_frame.empty() && p.body_frame == p.target_frame)
       issues.push_back({"body_frame", "must differ from target_frame ('" + p.target_frame + "')"});
   });
@@ -53,7 +59,20 @@ void ChainLink::open(const OpenContext& ctx) {
 
 void ChainLink::process(ProcessContext& ctx) {
   ++calls_;
-  const Points3D& observer = ctx.require(kObserver);
+  const auto observer_packet = ctx.get(kObserver);
+  const bool known = !params_.known_position_m.empty();
+  if (known && observer_packet)
+    VP_THROW("both known_position_m and an observer packet place this robot: connect `observer` or set known_position_m");
+  if (!known && !observer_packet)
+    VP_THROW("no observer packet for this call and no known_position_m: the robot's place is unknown");
+  Points3D observer;
+  if (known) {
+    observer.frame = params_.target_frame;
+    observer.points = {{params_.known_position_m[0], params_.known_position_m[1], params_.known_position_m[2]}};
+    observer.ids = {params_.observer_id};
+  } else {
+    observer = *observer_packet;
+  }
   const RigidTransform& orientation = ctx.require(kOrientation);
   const Points3D& measured = ctx.require(kPoints);
   if (observer.frame != params_.target_frame)

@@ -18,9 +18,12 @@
 //          position's covariance, when given) + [d]x (s^2 I) [d]x^T, d = the point minus the observer
 //          (target_frame), s = attitude_sigma_deg: a small turn dtheta of the observer moves the
 //          point by dtheta x d. So the chain's covariance grows along it, as its error does.
-// Ports:   observer (points3d, exact): the previous link's measurements in target_frame; the point
-//          with id observer_id is this robot. A call without it gives no output (counted:
-//          no_observer_count). orientation (transform, latest): the robot's IMU orientation,
+// The master: the chain's first robot is at a known place (known_position_m, the world's origin
+//          when robot 1's frame is the world) instead of measured; its link then carries only its
+//          IMU's attitude and its own measurements' covariance, and `observer` stays unconnected.
+// Ports:   observer (points3d, exact, optional): the previous link's measurements in target_frame;
+//          the point with id observer_id is this robot. A call whose packet lacks that point gives no
+//          output (counted: no_observer_count). orientation (transform, latest): the robot's IMU orientation,
 //          IMU frame -> target_frame. points (points3d, exact): what the robot measured, in a
 //          frame under body_frame. Outputs: points (target_frame, ids and covariance), pose
 //          (transform body_frame -> target_frame).
@@ -44,6 +47,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <visionpipe/visionpipe.hpp>
 
@@ -54,7 +58,8 @@ class ChainLink final : public Stage {
   static constexpr std::string_view kName = "geometry.chain_link";
   static constexpr std::string_view kSummary =
       "a robot localized by another, turned by its own IMU, expresses what it measures in the reference frame (master -> slave chain)";
-  static constexpr InputPort<Points3D> kObserver{"observer", "the previous link's measurements in target_frame (this robot: observer_id)"};
+  static constexpr InputPort<Points3D> kObserver{
+      .name = "observer", .doc = "the previous link's measurements in target_frame (this robot: observer_id)", .required = false};
   static constexpr InputPort<RigidTransform> kOrientation{
       .name = "orientation", .doc = "this robot's IMU orientation, IMU frame -> target_frame", .policy = InputPolicy::latest()};
   static constexpr InputPort<Points3D> kPoints{"points", "what this robot measured, in a frame under body_frame"};
@@ -66,6 +71,7 @@ class ChainLink final : public Stage {
     std::string body_frame;
     int observer_id = 0;
     double attitude_sigma_deg = 0;
+    std::vector<double> known_position_m;
     static void declare(ParamBinder<Params>& b);
   };
 

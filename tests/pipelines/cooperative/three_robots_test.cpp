@@ -59,6 +59,15 @@ TEST(CooperativeThreeRobots, EveryRobotWithinTwoCentimetresAndTheChainAddsError)
   EXPECT_LT(number(m, "robot3", "max_error_mm"), 11.0);
   EXPECT_GT(number(m, "robot3", "mean_error_mm"), number(m, "robot2", "mean_error_mm"));
   EXPECT_EQ(number(m, "link2", "no_observer_count"), 0);
+  // The composed covariance against the errors: mean NEES measured 0.18 / 1.92 / 0.84 (robots
+  // 1 / 2 / 3), every frame within the 95 % bound: consistent, on the cautious side (the 0.5 deg
+  // attitude sigma is above the filters' drift here). Bounds: mean NEES at most 4 (3 = exact),
+  // 90 % of the frames within the bound.
+  for (const char* robot : {"robot1", "robot2", "robot3"}) {
+    EXPECT_EQ(number(m, robot, "nees_count"), number(m, robot, "matched_count")) << robot;
+    EXPECT_LT(number(m, robot, "mean_nees"), 4.0) << robot;
+    EXPECT_GE(number(m, robot, "nees_within_95_pct"), 90.0) << robot;
+  }
   EXPECT_GT(number(m, "locate2", "truncated_count"), 0) << "robots leaving and entering robot 2's view are cut boxes";
 }
 
@@ -81,6 +90,10 @@ TEST(CooperativeThreeRobots, TiltShowsWhatThePlanarAssumptionCosts) {
     EXPECT_GT(number(planar, robot, "mean_error_mm"), 25.0);
     EXPECT_GT(number(planar, robot, "mean_error_mm"), 4 * number(full, robot, "mean_error_mm"));
     EXPECT_GT(number(planar, robot, "mean_abs_error_z_mm"), 0.8 * number(planar, robot, "mean_error_mm"));
+    // The covariance knows nothing of the tilt the planar attitude drops: mean NEES 21.7 / 29.9
+    // (bound: over 10), against 0.27 / 0.71 with the full attitude (bound: under 4).
+    EXPECT_GT(number(planar, robot, "mean_nees"), 10.0);
+    EXPECT_LT(number(full, robot, "mean_nees"), 4.0);
   }
   EXPECT_DOUBLE_EQ(number(planar, "robot2", "mean_error_mm"), number(full, "robot2", "mean_error_mm"));
 }

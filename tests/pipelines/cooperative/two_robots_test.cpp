@@ -77,6 +77,10 @@ TEST(CooperativeTwoRobots, RobotTwoWithinTwoCentimetres) {
   const auto& e = m.at("evaluate");
   EXPECT_EQ(number(e, "matched_count"), 30);
   EXPECT_EQ(number(e, "missed_count"), 0);
+  // The covariance (depth.at_detections: 1 mm floor along the ray, half a pixel across) against
+  // the errors: mean NEES measured 3.44 (3 when exact). Bounds: 1.5-6.
+  EXPECT_GT(number(e, "mean_nees"), 1.5);
+  EXPECT_LT(number(e, "mean_nees"), 6.0);
   EXPECT_EQ(number(m.at("locate"), "no_depth_count"), 0);
   EXPECT_LT(number(e, "mean_error_mm"), 2.5);
   EXPECT_LT(number(e, "max_error_mm"), 4.0);

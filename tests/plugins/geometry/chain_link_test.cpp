@@ -112,6 +112,31 @@ TEST(ChainLink, ComposesTheCovarianceOfMeasurementObserverAndAttitude) {
   EXPECT_NEAR(c(0, 1), 0.0, 1e-12);
 }
 
+// The master: at a known place, no observer; both at once is refused.
+TEST(ChainLink, TheMasterSitsAtAKnownPlace) {
+  ScratchDir dir;
+  auto h = make_stage(kStage + "{body_frame: r2/body, known_position_m: [1, 2, 0]}\n", dir.path());
+  h.push("orientation", Packet::make(yaw_of("r2/body", 0)));
+  h.push("points", Packet::make(points_in("r2/cam", {{1, 0, 0}}, {1})));
+  h.run_frame();
+  const auto out = h.outputs_as<Points3D>("points");
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_NEAR(out[0]->points[0].x, 2.2, 1e-12);
+  EXPECT_NEAR(out[0]->points[0].y, 2.0, 1e-12);
+  h.push("observer", Packet::make(points_in("world", {{0, 0, 0}}, {0})));
+  h.push("orientation", Packet::make(yaw_of("r2/body", 0)));
+  h.push("points", Packet::make(points_in("r2/cam", {{1, 0, 0}}, {1})));
+  EXPECT_NE(error_of([&] { h.run_frame(); }).find("both known_position_m and an observer"), std::string::npos);
+
+  auto unplaced = make_stage(kStage + "{body_frame: r2/body}\n", dir.path());
+  unplaced.push("orientation", Packet::make(yaw_of("r2/body", 0)));
+  unplaced.push("points", Packet::make(points_in("r2/cam", {{1, 0, 0}}, {1})));
+  EXPECT_NE(error_of([&] { unplaced.run_frame(); }).find("place is unknown"), std::string::npos);
+  EXPECT_NE(error_of([&] { make_stage(kStage + "{body_frame: r2/body, known_position_m: [1, 2]}\n", dir.path()); })
+                .find("3 elements"),
+            std::string::npos);
+}
+
 TEST(ChainLink, RefusesMismatchedFramesAndBadParameters) {
   ScratchDir dir;
   auto h = make_stage(kStage + "{body_frame: r2/body, observer_id: 1}\n", dir.path());

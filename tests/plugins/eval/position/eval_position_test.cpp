@@ -128,6 +128,38 @@ TEST(EvalPosition, NothingMatchedHasNoErrorValue) {
 // The errors 5, 12, 5 mm of HandMadeErrors against limits: 10 mm keeps 2 of 3 (no success), 12 mm
 // (12.5: the 12 mm is 12 + rounding) all of them (success); the last frame's error is 5; a target missed is a failure whatever the
 // errors; without success_limit_mm neither metric exists; a negative limit is refused.
+// NEES e^T S^-1 e where the estimate carries a covariance: errors of 2 mm with sigma 1 mm (along
+// x), 3 mm against a diagonal (1, 3, 3) mm sigma (along y: NEES 1), none without a covariance.
+TEST(EvalPosition, NeesScoresTheEstimatesCovariance) {
+  ScratchDir dir;
+  auto h = make_stage("stage: eval.position\n", dir.path());
+  const auto frame = [&](cv::Point3d error, std::vector<cv::Matx33d> covariance) {
+    Points3D estimate{{cv::Point3d(1, 1, 1) + error}, {0}, "left"};
+    estimate.covariance = std::move(covariance);
+    h.push("estimate", estimate);
+    h.push("truth", Points3D{{{1, 1, 1}}, {0}, "left"});
+    h.run_frame();
+  };
+  frame({0.002, 0, 0}, {cv::Matx33d::eye() * 1e-6});                    // (2 / 1)^2 = 4
+  frame({0, 0.003, 0}, {cv::Matx33d(1e-6, 0, 0, 0, 9e-6, 0, 0, 0, 9e-6)});  // (3 / 3)^2 = 1
+  frame({0.010, 0, 0}, {});                                             // no covariance: not counted
+  frame({0.004, 0, 0}, {cv::Matx33d::eye() * 1e-6});                    // 16: beyond the 95 % bound
+  h.close();
+  const auto m = h.metrics().values;
+  EXPECT_EQ(m.at("nees_count"), 3);
+  EXPECT_NEAR(m.at("mean_nees"), (4.0 + 1.0 + 16.0) / 3.0, 1e-9);
+  EXPECT_NEAR(m.at("nees_within_95_pct"), 200.0 / 3.0, 1e-9);
+  EXPECT_NEAR(m.at("mean_error_mm"), (2.0 + 3.0 + 10.0 + 4.0) / 4.0, 1e-9) << "every match scores its error";
+
+  auto none = make_stage("stage: eval.position\n", dir.path());
+  none.push("estimate", Points3D{{{1, 1, 1}}, {0}, "left"});
+  none.push("truth", Points3D{{{1, 1, 1}}, {0}, "left"});
+  none.run_frame();
+  none.close();
+  EXPECT_EQ(none.metrics().values.at("nees_count"), 0);
+  EXPECT_TRUE(std::isnan(none.metrics().values.at("mean_nees"))) << "no covariance: no value, not 0";
+}
+
 TEST(EvalPosition, SuccessLimitAndLastError) {
   ScratchDir dir;
   const auto run = [&](const std::string& params, bool miss_one) {
