@@ -12,11 +12,12 @@
 #include "positions_writer.hpp"
 #include "stamped_images.hpp"
 #include "tum_rgbd.hpp"
+#include "tum_rgbd_writer.hpp"
 #include "video.hpp"
 
 VISIONPIPE_PLUGIN("io", "0.1.0", "image, stereo-pair, video and labelled-set sources; recorded-data sources (EuRoC, "
                   "TUM RGB-D, IMU and pose logs, timestamped image sequences) at their own timestamps; image, "
-                  "metrics, labelled-set, disparity (PFM, PNG), point-cloud (PLY) and position sinks") {
+                  "metrics, labelled-set, disparity (PFM, PNG), point-cloud (PLY), position and TUM RGB-D sinks") {
   registrar.add<visionpipe::io::ImageSequence>();
   registrar.add<visionpipe::io::ImagePairs>();
   registrar.add<visionpipe::io::Video>();
@@ -29,6 +30,7 @@ VISIONPIPE_PLUGIN("io", "0.1.0", "image, stereo-pair, video and labelled-set sou
   registrar.add<visionpipe::io::PositionsWriter>();
   registrar.add<visionpipe::io::Euroc>();
   registrar.add<visionpipe::io::TumRgbd>();
+  registrar.add<visionpipe::io::TumRgbdWriter>();
   registrar.add<visionpipe::io::ImuCsv>();
   registrar.add<visionpipe::io::PoseCsv>();
   registrar.add<visionpipe::io::StampedImages>();

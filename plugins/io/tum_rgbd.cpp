@@ -16,7 +16,12 @@ namespace fs = std::filesystem;
 }  // namespace
 
 void TumRgbd::Params::declare(ParamBinder<Params>& b) {
-  b.field("folder", &Params::folder, "the recording: the folder holding rgb.txt and depth.txt").path().required();
+  // May be written by an earlier run (io.tum_rgbd_writer) after this pipeline is validated; open()
+  // names a missing list.
+  b.field("folder", &Params::folder, "the recording: the folder holding rgb.txt and depth.txt (may not exist at validate time)")
+      .path()
+      .may_not_exist()
+      .required();
   b.field("color", &Params::color, "how to decode the rgb images: 8-bit BGR, 8-bit gray, or as stored")
       .choices({"color", "gray", "unchanged"});
   b.field("tolerance_ms", &Params::tolerance_ms,

@@ -99,6 +99,27 @@ TEST(CooperativeTwoRobots, RobotTwoWithinTwoCentimetres) {
 }
 
 
+// The same localization from a TUM RGB-D recording: two-robots-tum-export.yaml writes the
+// scene's colour and registered, biased depth in the TUM layout; two-robots-tum.yaml reads it with
+// io.tum_rgbd. Measured: 30 of 30 frames, mean 1.48 mm, max 2.16 mm (in memory: 1.46 / 2.26 mm;
+// the 16-bit depth's 0.2 mm steps and the registration before writing make the difference).
+// Bounds: all 30 matched, mean within 0.2 mm of the in-memory run's measured 1.46 mm, max 3 mm.
+TEST(CooperativeTwoRobots, ATumRecordingOfTheSceneGivesTheSameLocalization) {
+  ScratchDir dir;
+  const ProcessResult exported = run_pipeline("two-robots-tum-export.yaml", dir / "export");
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  EXPECT_EQ(number(metrics_of(dir / "export").at("record"), "frames_written_count"), 30);
+  std::vector<std::string> args = {"run", (kPipelines / "two-robots-tum.yaml").string(), "--output", (dir / "read").string(),
+                                   "--var", "recording=" + (dir / "export" / "recording").string()};
+  const ProcessResult r = run_process(VISIONPIPE_CLI, args, std::chrono::seconds(300));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto e = metrics_of(dir / "read").at("evaluate");
+  EXPECT_EQ(number(e, "matched_count"), 30);
+  EXPECT_NEAR(number(e, "mean_error_mm"), 1.46, 0.2);
+  EXPECT_LT(number(e, "max_error_mm"), 3.0);
+  EXPECT_EQ(number(metrics_of(dir / "read").at("tum"), "frames_count"), 30);
+}
+
 // Registration: locate's aligned depth (depth1's corrected reading warped into rgb1 through the
 // frame tree's R, T) against the renderer's exact depth of rgb1, on the first 5 frames (a
 // pipeline extending two-robots.yaml with two image writers, 32-bit TIFF). Where both have a

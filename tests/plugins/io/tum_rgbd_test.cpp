@@ -171,3 +171,66 @@ TEST(TumRgbd, BadParametersAreRefusedNamingTheKey) {
 }
 
 }  // namespace
+
+// io.tum_rgbd_writer: what it writes io.tum_rgbd reads back, stamps and depth to the 16-bit step
+// (1 / depth_scale m), holes and depths past the 16 bits as 0 (the latter counted); the lists come
+// at close, so an unfinished recording is refused by the reader; its input mistakes.
+TEST(TumRgbdWriter, WritesARecordingTheReaderReadsBack) {
+  ScratchDir dir;
+  auto w = make_stage("stage: io.tum_rgbd_writer\nparams: {folder: " + (dir / "rec").string() + "}\n", dir.path());
+  cv::Mat depth(3, 4, CV_32FC1, cv::Scalar(1.23456f));
+  depth.at<float>(0, 1) = 0.0f;    // no measurement
+  depth.at<float>(0, 2) = 20.0f;   // past 65535 / 5000 = 13.107 m
+  for (int k = 0; k < 3; ++k) {
+    const std::int64_t t = 1'305'031'102'175'304'000LL + k * 33'333'000LL;
+    w.push("rgb", visionpipe::Packet::make(Image{cv::Mat(3, 4, CV_8UC3, cv::Scalar::all(10.0 * k)), "rgb"}, k, t));
+    w.push("depth", visionpipe::Packet::make(Image{depth, "depth"}, k, t));
+    ASSERT_TRUE(w.run_frame());
+  }
+  EXPECT_TRUE(fs::exists(dir / "rec/rgb/1305031102.175304.png"));
+  EXPECT_FALSE(fs::exists(dir / "rec/rgb.txt")) << "the lists are written at close";
+  w.close();
+  EXPECT_EQ(w.metrics().values.at("frames_written_count"), 3);
+  EXPECT_EQ(w.metrics().values.at("depth_out_of_range_count"), 3);
+
+  auto r = make_stage(tum_yaml("{folder: " + (dir / "rec").string() + "}"), dir.path());
+  const Replayed replayed = replay(r);
+  ASSERT_EQ(replayed.timestamps.size(), 3u);
+  EXPECT_EQ(replayed.timestamps[1], 1'305'031'102'208'637'000LL) << "the time to the microsecond";
+  EXPECT_EQ(replayed.rgb_rows, (std::vector<int>{0, 10, 20}));
+  const auto back = r.outputs_as<Image>("depth")[0]->mat;
+  EXPECT_NEAR(back.at<float>(1, 1), 1.23456, 0.5 / 5000) << "within half a 16-bit step";
+  EXPECT_EQ(back.at<float>(0, 1), 0.0f);
+  EXPECT_EQ(back.at<float>(0, 2), 0.0f) << "beyond the 16 bits: no measurement";
+}
+
+TEST(TumRgbdWriter, RefusesDepthThatIsNotRegisteredOrNotMetres) {
+  ScratchDir dir;
+  const std::string yaml = "stage: io.tum_rgbd_writer\nparams: {folder: " + (dir / "rec").string() + "}\n";
+  const auto frame_error = [&](const cv::Mat& rgb, const cv::Mat& depth) {
+    auto w = make_stage(yaml, dir.path());
+    w.push("rgb", visionpipe::Packet::make(Image{rgb, "rgb"}, 0, 0));
+    w.push("depth", visionpipe::Packet::make(Image{depth, "depth"}, 0, 0));
+    return error_of([&] { w.run_frame(); });
+  };
+  const cv::Mat rgb(3, 4, CV_8UC3, cv::Scalar::all(0));
+  EXPECT_NE(frame_error(rgb, cv::Mat(6, 8, CV_32FC1, cv::Scalar(1))).find("registered to the colour image"),
+            std::string::npos);
+  EXPECT_NE(frame_error(rgb, cv::Mat(3, 4, CV_16UC1, cv::Scalar(1))).find("CV_32FC1 metres"), std::string::npos);
+  EXPECT_NE(frame_error(cv::Mat(3, 4, CV_32FC3, cv::Scalar::all(0)), cv::Mat(3, 4, CV_32FC1, cv::Scalar(1)))
+                .find("8-bit with 1 or 3 channels"),
+            std::string::npos);
+  auto twice = make_stage(yaml, dir.path());
+  const auto push = [&](int k) {
+    twice.push("rgb", visionpipe::Packet::make(Image{rgb, "rgb"}, k, 1000 + k));  // 1 ns apart
+    twice.push("depth", visionpipe::Packet::make(Image{cv::Mat(3, 4, CV_32FC1, cv::Scalar(1)), "depth"}, k, 1000 + k));
+  };
+  push(0);
+  ASSERT_TRUE(twice.run_frame());
+  push(1);
+  const std::string collision = error_of([&] { twice.run_frame(); });
+  EXPECT_NE(collision.find("would have one name"), std::string::npos) << collision;
+  EXPECT_NE(error_of([&] { make_stage("stage: io.tum_rgbd_writer\nparams: {depth_scale: 0}\n", dir.path()); })
+                .find("depth_scale"),
+            std::string::npos);
+}
