@@ -57,6 +57,7 @@ std::vector<Position::Match> Position::match_frame(const Points3D& estimate, con
   const auto add = [&](int id, const cv::Point3d& e, const cv::Point3d& t, size_t estimate_index) {
     const cv::Point3d d = (e - t) * kMillimetresPerMetre;
     Match match{frame, id, cv::Vec3d(d.x, d.y, d.z)};
+    match.distance_error_mm = (cv::norm(cv::Vec3d(e.x, e.y, e.z)) - cv::norm(cv::Vec3d(t.x, t.y, t.z))) * kMillimetresPerMetre;
     if (with_covariance) {
       const cv::Vec3d metres = match.error_mm * (1.0 / kMillimetresPerMetre);
       const cv::Matx33d& covariance = estimate.covariance[estimate_index];
@@ -166,7 +167,7 @@ Metrics Position::metrics() const {
     // metrics.json), so a run that matched nothing never reads as a zero error.
     const double none = std::numeric_limits<double>::quiet_NaN();
     for (const char* name : {"mean_error_mm", "rmse_mm", "max_error_mm", "min_error_mm", "std_error_mm", "last_error_mm",
-                             "mean_nees", "nees_within_95_pct"})
+                             "mean_nees", "nees_within_95_pct", "rmse_distance_m", "mean_distance_error_mm"})
       v[name] = none;
     v["nees_count"] = 0;
     if (params_.success_limit_mm > 0) {
@@ -212,6 +213,14 @@ Metrics Position::metrics() const {
     v["std_error_" + a + "_mm"] = std::sqrt(std::max(0.0, axis_sq[k] / n - axis_mean * axis_mean));
     v["rmse_" + a + "_mm"] = std::sqrt(axis_sq[k] / n);
   }
+
+  double distance_sum = 0, distance_sq = 0;
+  for (const Match& match : matches_) {
+    distance_sum += match.distance_error_mm;
+    distance_sq += match.distance_error_mm * match.distance_error_mm;
+  }
+  v["rmse_distance_m"] = std::sqrt(distance_sq / n) / kMillimetresPerMetre;
+  v["mean_distance_error_mm"] = distance_sum / n;
 
   // Consistency of the estimates' covariance: a 3-D Gaussian error has a mean NEES of 3, and 95 %
   // of its NEES values below 7.815 (chi-square, 3 degrees of freedom).

@@ -20,6 +20,9 @@
 //   statistics are NaN (null in metrics.json) when nothing matched. With success_limit_mm > 0 also
 //   within_limit_pct and success (1 or 0: something scored, nothing missed, every error within the
 //   limit), whose mean over a sweep's repeats is a success rate (the service-robot paper's Table 2).
+//   Range: rmse_distance_m (the panoramic paper's Eq. 9: the RMSE of |estimate| - |truth|, the
+//   distances from the frame's origin, e.g. the robot's centre in its body frame) and
+//   mean_distance_error_mm (its mean, signed).
 //   Covariance: when the estimate carries one per point (Points3D::covariance), each error's NEES
 //   e^T S^-1 e (normalised estimation error squared): nees_count, mean_nees (3 for a consistent
 //   3-D estimate), nees_within_95_pct (95 when consistent); null without covariance.
@@ -86,6 +89,9 @@ class Position final : public Stage {
         .metric("success", "", MetricGoal::kHigher,
                 "1 when some target was scored, none missed and every error within success_limit_mm, else 0 (with success_limit_mm > 0): "
                 "its mean over a sweep's repeats is the success rate")
+        .metric("rmse_distance_m", "m", MetricGoal::kLower,
+                "RMSE of the distance from the frame's origin, |estimate| - |truth| (the panoramic paper's Eq. 9)")
+        .metric("mean_distance_error_mm", "mm", MetricGoal::kNone, "mean signed |estimate| - |truth|: a range bias")
         .metric("nees_count", "count", MetricGoal::kNone, "matched estimates that carried a covariance")
         .metric("mean_nees", "", MetricGoal::kNone,
                 "mean e^T S^-1 e over those: 3 when the covariance S is right, more when it is too small")
@@ -102,6 +108,7 @@ class Position final : public Stage {
     std::uint64_t frame = 0;
     int id = 0;                 // truth id (index with match: index)
     cv::Vec3d error_mm;         // estimate - truth
+    double distance_error_mm = 0;  // |estimate| - |truth|: distances from the frame's origin
     double nees = std::numeric_limits<double>::quiet_NaN();  // e^T S^-1 e, when the estimate has a covariance S
   };
   // One frame's matches (exposed for tests); counts through the pointers.

@@ -128,6 +128,26 @@ TEST(EvalPosition, NothingMatchedHasNoErrorValue) {
 // The errors 5, 12, 5 mm of HandMadeErrors against limits: 10 mm keeps 2 of 3 (no success), 12 mm
 // (12.5: the 12 mm is 12 + rounding) all of them (success); the last frame's error is 5; a target missed is a failure whatever the
 // errors; without success_limit_mm neither metric exists; a negative limit is refused.
+// rmse_distance_m (the panoramic paper's Eq. 9): distances from the origin, not the 3-D error. A
+// point 0.1 m off sideways at 1 m is 4.99 mm further (sqrt(1.01) - 1); one 20 mm short along its
+// ray is 20 mm nearer.
+TEST(EvalPosition, DistanceRmseIsTheRangeError) {
+  ScratchDir dir;
+  auto h = make_stage("stage: eval.position\n", dir.path());
+  h.push("estimate", Points3D{{{1.0, 0.1, 0}}, {0}, "body"});
+  h.push("truth", Points3D{{{1.0, 0, 0}}, {0}, "body"});
+  h.run_frame();
+  h.push("estimate", Points3D{{{0, 1.98, 0}}, {0}, "body"});
+  h.push("truth", Points3D{{{0, 2.0, 0}}, {0}, "body"});
+  h.run_frame();
+  h.close();
+  const auto m = h.metrics().values;
+  const double sideways = (std::sqrt(1.01) - 1.0) * 1000.0, short_mm = -20.0;
+  EXPECT_NEAR(m.at("mean_distance_error_mm"), (sideways + short_mm) / 2, 1e-9);
+  EXPECT_NEAR(m.at("rmse_distance_m"), std::sqrt((sideways * sideways + short_mm * short_mm) / 2) / 1000.0, 1e-12);
+  EXPECT_NEAR(m.at("mean_error_mm"), (100.0 + 20.0) / 2, 1e-9) << "the 3-D error is another figure";
+}
+
 // NEES e^T S^-1 e where the estimate carries a covariance: errors of 2 mm with sigma 1 mm (along
 // x), 3 mm against a diagonal (1, 3, 3) mm sigma (along y: NEES 1), none without a covariance.
 TEST(EvalPosition, NeesScoresTheEstimatesCovariance) {
