@@ -7,15 +7,16 @@
 # distance from the robot's centre) and the per-axis errors.
 #
 #   pair   paper's RMSE (m)   ours: rmse_distance_m   mean / max 3-D error   mean |e| along / across / up
-#   I          0.145                0.0100                9.7 / 16.7 mm            8.5 / 2.1 / 2.0 mm
-#   II         0.194                0.0102                9.6 / 16.8 mm            8.8 / 1.8 / 2.0 mm
-#   III        0.170                0.0112               10.3 / 23.7 mm            9.3 / 2.7 / 1.9 mm
-#   IV         0.174                0.0130               11.5 / 28.8 mm           10.6 / 2.3 / 2.0 mm
+#   I          0.145                0.0107                9.3 / 17.9 mm            8.8 / 1.4 / 1.7 mm
+#   II         0.194                0.0101                9.4 / 16.2 mm            9.2 / 1.2 / 1.2 mm
+#   III        0.170                0.0111                9.8 / 22.8 mm            9.3 / 1.9 / 1.2 mm
+#   IV         0.174                0.0127               10.7 / 27.3 mm           10.4 / 1.3 / 1.1 mm
 # (20 positions each; "along" is the pair's viewing axis: body x for I and III, y for II and IV.)
 # The issue's goal, 0.05 m, holds with room: the errors are SGBM's sub-pixel disparity at 1.25-1.75 m
 # (f = 200 px, B = 0.1 m: 0.1 px is 8-15 mm along the axis). The paper's Gazebo figures are 11-19x
 # ours; its pairs use YOLOv3's boxes, ours the renderer's (a perfect detector).
-# Bounds: tests/pipelines/panoramic/panoramic_positions_test.cpp.
+# Mean NEES 0.27-0.30: the triangulator's covariance (disparity_sigma_px) is cautious here by a
+# factor of about 3 in sigma. Bounds: tests/pipelines/panoramic/panoramic_positions_test.cpp.
 #
 # Boxes: sim.scene's (a perfect detector): this measures each pair's geometry, not a detector.
 # Run: visionpipe run pipelines/panoramic/positions.yaml --output out/panoramic-positions

@@ -5,6 +5,7 @@
 
 #include <opencv2/calib3d.hpp>
 
+#include <visionpipe/common/box_border.hpp>
 #include <visionpipe/common/camera_intrinsics.hpp>
 
 namespace visionpipe::depth {
@@ -162,10 +163,7 @@ void AtDetections::process(ProcessContext& ctx) {
   const double focal = 0.5 * (K_color_(0, 0) + K_color_(1, 1));
   for (const Detection& d : detections.items) {
     ++detections_;
-    // Pixel k spans [k - 0.5, k + 0.5]: the image covers [-0.5, size - 0.5].
-    const double margin = params_.border_margin_px - 0.5;
-    if (d.box.x < margin || d.box.y < margin || d.box.x + d.box.width > a.cols - 1 - margin ||
-        d.box.y + d.box.height > a.rows - 1 - margin) {
+    if (common::box_cut_by_border(d.box, a.size(), params_.border_margin_px)) {
       ++truncated_;
       continue;
     }

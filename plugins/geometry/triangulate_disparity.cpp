@@ -1,5 +1,7 @@
 #include "triangulate_disparity.hpp"
 
+#include <visionpipe/common/box_border.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -24,6 +26,10 @@ void TriangulateDisparity::Params::declare(ParamBinder<Params>& b) {
   b.field("max_targets", &Params::max_targets, "number of detections triangulated, best score first")
       .range(1, 1000);
   b.field("first_id", &Params::first_id, "id of the best target; the k-th best gets first_id + k").range(0, 1e6);
+  b.field("border_margin_px", &Params::border_margin_px,
+          "a box this close to the image border is cut by it and gets no point; -1 = use every box")
+      .range(-1, 1000)
+      .unit("px");
   b.field("sphere_radius_m", &Params::sphere_radius_m,
           "radius of a spherical target: move the point from its visible surface to its centre; 0 = off")
       .range(0.0, 10.0).unit("m");
@@ -45,6 +51,20 @@ void TriangulateDisparity::Params::declare(ParamBinder<Params>& b) {
       issues.push_back({"sphere_radius_m", "needs statistic median or mean, got trimmed_mean"});
   });
 }
+
+namespace {
+
+// The pixel of the ray bisecting the angles of the box's left/right and top/bottom edges (pixel
+// coordinates as the box's; the rectified camera is a pinhole with focal_px and principal_left).
+cv::Point2d sphere_center_pixel(const cv::Rect2d& box, const RectifiedPair& pair) {
+  const double f = pair.focal_px, cx = pair.principal_left.x, cy = pair.principal_left.y;
+  const auto bisect = [f](double a, double b, double c) {
+    return std::tan(0.5 * (std::atan((a - c) / f) + std::atan((b - c) / f))) * f + c;
+  };
+  return {bisect(box.x, box.x + box.width, cx), bisect(box.y, box.y + box.height, cy)};
+}
+
+}  // namespace
 
 TriangulateDisparity::TriangulateDisparity(const Params& params)
     : params_(params), statistic_(parse_statistic(params.statistic)) {
@@ -116,6 +136,11 @@ void TriangulateDisparity::process(ProcessContext& ctx) {
   const std::vector<size_t> order = best_first(detections, static_cast<size_t>(params_.max_targets));
   size_t triangulated = 0;
   for (size_t k = 0; k < order.size(); ++k) {
+    if (params_.border_margin_px >= 0 &&
+        common::box_cut_by_border(detections.items[order[k]].box, disparity.values.size(), params_.border_margin_px)) {
+      ++truncated_total_;
+      continue;
+    }
     const RegionResult r = measure_region(disparity.values, detections.items[order[k]].box);
     if (k == 0) {
       frame_metrics.values["valid_fraction"] = r.valid_fraction;
@@ -125,14 +150,19 @@ void TriangulateDisparity::process(ProcessContext& ctx) {
     // A statistic at or below the principal-point offset is no point in front of the cameras:
     // the target is not triangulated this frame rather than the run stopping.
     if (!(r.disparity - (pair.principal_left.x - pair.principal_right_x) > 0)) continue;
-    cv::Point3d p = params_.method == "q" ? triangulate_with_q(geometry.Q, r.center, r.disparity)
-                                          : triangulate_rectified(pair, r.center, r.disparity);
+    // A sphere: the ray through its centre bisects the angles of the box's opposite edges (the box
+    // centre does not: off the axis a sphere images as an ellipse centred away from its centre's
+    // projection, 0.1 m at 54 deg on the panoramic rig's 130 deg cameras).
+    const cv::Point2d through = surface_to_center_m_ > 0 ? sphere_center_pixel(detections.items[order[k]].box, pair) : r.center;
+    cv::Point3d p = params_.method == "q" ? triangulate_with_q(geometry.Q, through, r.disparity)
+                                          : triangulate_rectified(pair, through, r.disparity);
     cv::Matx33d covariance =
-        rectified_point_covariance(pair, r.center, r.disparity, params_.center_sigma_px, params_.disparity_sigma_px);
-    // Along the ray through the region centre (which passes through the sphere's centre); the
-    // covariance scales with the point.
+        rectified_point_covariance(pair, through, r.disparity, params_.center_sigma_px, params_.disparity_sigma_px);
+    // From the visible surface to the centre along that ray (surface_to_center_m_ along the ray, not
+    // along z: the two differ by the ray's 1 / cos of its angle off the axis); the covariance scales
+    // with the point.
     if (surface_to_center_m_ > 0) {
-      const double scale = (p.z + surface_to_center_m_) / p.z;
+      const double scale = (cv::norm(p) + surface_to_center_m_) / cv::norm(p);
       p *= scale;
       covariance = covariance * (scale * scale);
     }
@@ -150,7 +180,8 @@ void TriangulateDisparity::process(ProcessContext& ctx) {
 }
 
 Metrics TriangulateDisparity::metrics() const {
-  return {{{"targets_count", static_cast<double>(targets_total_)},
+  return {{{"truncated_count", static_cast<double>(truncated_total_)},
+           {"targets_count", static_cast<double>(targets_total_)},
            {"triangulated_count", static_cast<double>(triangulated_total_)}}};
 }
 

@@ -8,7 +8,11 @@
 //          metres. Note that a disparity map sees the target's SURFACE: for a ball of radius r and
 //          a region of relative size s, the median visible surface lies r·sqrt(1 - s²/2) in front
 //          of the centre (0.82·r for s = 0.8), which the paper's method does not correct; with
-//          sphere_radius_m this stage does (below).
+//          sphere_radius_m this stage does (below). A box within border_margin_px of the image
+//          border is cut by it (its centre and edges are not the target's): no point, counted
+//          (truncated_count; 0.12-0.13 m off on the panoramic rig's image edges). The point is then on the ray that bisects the
+//          angles of the box's opposite edges (through a sphere's centre at any angle off the
+//          axis, where the box centre's ray is not), moved from the surface to the centre along it.
 // Output:  ids first_id + k for the k-th detection by decreasing score; each point's covariance
 //          from disparity_sigma_px and center_sigma_px through the triangulation's Jacobian (its
 //          depth part grows with Z^2: s_Z = Z^2 s_d / (f B)); per-frame metrics packet:
@@ -58,6 +62,7 @@ class TriangulateDisparity final : public Stage {
     int max_targets = 1;
     int first_id = 0;
     double sphere_radius_m = 0.0;
+    double border_margin_px = 1;
     double disparity_sigma_px = 0.25;
     double center_sigma_px = 1.0;
     static void declare(ParamBinder<Params>& b);
@@ -66,7 +71,8 @@ class TriangulateDisparity final : public Stage {
   static Contract contract() {
     return Contract{}.input(kDisparity).input(kDetections).input(kGeometry).output(kPoints).output(kMetrics)
         .metric("targets_count", "count", MetricGoal::kNone, "detections seen")
-        .metric("triangulated_count", "count", MetricGoal::kNone, "detections given a 3-D position");
+        .metric("triangulated_count", "count", MetricGoal::kNone, "detections given a 3-D position")
+        .metric("truncated_count", "count", MetricGoal::kNone, "detections cut by the image border, given no point");
   }
   explicit TriangulateDisparity(const Params& params);
   void process(ProcessContext& ctx) override;
@@ -86,7 +92,7 @@ class TriangulateDisparity final : public Stage {
   Statistic statistic_;
   double surface_to_center_m_ = 0;  // sphere_radius_m: depth from the surface statistic to the centre
   std::vector<float> scratch_;  // the region's valid disparities, reused across frames
-  std::uint64_t targets_total_ = 0, triangulated_total_ = 0;
+  std::uint64_t targets_total_ = 0, triangulated_total_ = 0, truncated_total_ = 0;
 };
 
 }  // namespace visionpipe::geometry

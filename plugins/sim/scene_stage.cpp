@@ -9,7 +9,8 @@ namespace visionpipe::sim {
 
 void SceneStage::Params::declare(ParamBinder<Params>& b) {
   b.field("scene", &Params::scene, "scene file (YAML); format in the sim.scene header").path().required();
-  b.field("frames", &Params::frames, "number of frames; 0 = the scene's `frames`").min(0);
+  b.field("frames", &Params::frames, "number of frames; 0 = the scene's `frames` (from first_frame on)").min(0);
+  b.field("first_frame", &Params::first_frame, "the scene's frame the run starts at (its time, first_frame / fps)").min(0);
   b.field("seed", &Params::seed, "replaces the scene's seed (noise, random trajectories); -1 = keep").min(-1);
   b.field("antialias", &Params::antialias, "supersample edge pixels, every pixel, or none")
       .choices({"edges", "all", "off"});
@@ -107,7 +108,15 @@ void SceneStage::open(const OpenContext& ctx) {
     for (CameraDesc& camera : scene.cameras) camera.name = params_.frame_prefix + camera.name;
   scene.frame_prefix = params_.frame_prefix;
   jitter_rig_start(scene, params_.start_jitter_m, params_.start_yaw_jitter_deg, params_.seed, params_.scene);
-  frames_ = params_.frames > 0 ? params_.frames : scene.frames;
+  if (params_.first_frame > 0 && params_.first_frame >= scene.frames)
+    VP_THROW("first_frame " << params_.first_frame << ": scene '" << params_.scene << "' has " << scene.frames
+                            << " frame(s), 0 to " << scene.frames - 1);
+  next_frame_ = params_.first_frame;
+  frames_ = params_.first_frame + (params_.frames > 0 ? params_.frames : scene.frames - params_.first_frame);
+  // The IMU starts with the first frame: its first sample is the first at or after that time.
+  next_imu_sample_ = scene.imu.rate_hz > 0
+                         ? static_cast<std::uint64_t>(std::ceil(params_.first_frame / scene.fps * scene.imu.rate_hz - 1e-9))
+                         : 0;
   simulator_ = std::make_unique<Simulator>(std::move(scene), settings, params_.seed);
   const Scene& s = simulator_->scene();
   for (std::string_view port : {kImage.name, kDepth.name, kBoxes.name, kPositions.name})
@@ -116,7 +125,8 @@ void SceneStage::open(const OpenContext& ctx) {
   ctx.set_output_size(kTargetPoseBody.name, s.objects.size());
   std::ostringstream os;
   os << "scene '" << (s.name.empty() ? params_.scene : s.name) << "': " << s.cameras.size() << " camera(s), "
-     << s.pairs.size() << " stereo pair(s), " << s.objects.size() << " object(s), " << frames_ << " frame(s)";
+     << s.pairs.size() << " stereo pair(s), " << s.objects.size() << " object(s), " << frames_ - params_.first_frame << " frame(s)"
+     << (params_.first_frame > 0 ? " from frame " + std::to_string(params_.first_frame) : std::string());
   ctx.log(LogLevel::kInfo, os.str());
 }
 
@@ -229,10 +239,11 @@ void SceneStage::emit_frame(ProcessContext& ctx, int frame) {
 
 Metrics SceneStage::metrics() const {
   Metrics m;
-  m.values["frames_count"] = next_frame_;
+  const double rendered = next_frame_ - params_.first_frame;
+  m.values["frames_count"] = rendered;
   m.values["imu_samples_count"] = static_cast<double>(next_imu_sample_);
   m.values["cameras_count"] = simulator_ ? static_cast<double>(simulator_->scene().cameras.size()) : 0.0;
-  m.values["antialiased_pixels_pct"] = next_frame_ > 0 ? 100.0 * antialiased_fraction_sum_ / next_frame_ : 0.0;
+  m.values["antialiased_pixels_pct"] = rendered > 0 ? 100.0 * antialiased_fraction_sum_ / rendered : 0.0;
   return m;
 }
 

@@ -115,6 +115,9 @@
 // j / rate_hz (up to the last frame's time) and next_timestamp_ns is the earlier of the next frame
 // and the next sample: a call emits the frame's ports, the imu port, or both when they coincide.
 //
+// `first_frame` starts the run at a later frame of the scene (stamped at its own time, first_frame
+// / fps; the IMU from the first sample at or after it): one part of a scenario, e.g. the circling
+// of share/scenes/panoramic_robot.yaml (frames 80-159; pipelines/panoramic/trajectory.yaml).
 // Parameters that change the scene without editing it (for `visionpipe sweep`): `offset_object`
 // names an object whose trajectory is moved by `offset_m` (x, y, z in its mount's frame; objects
 // mounted on it move with it), e.g. a target's distance from the cameras. `wobble_object` names one
@@ -183,6 +186,7 @@ class SceneStage final : public Stage {
   struct Params {
     std::string scene;
     int frames = 0;
+    int first_frame = 0;
     int seed = -1;
     std::string antialias = "edges";
     int samples = 2;

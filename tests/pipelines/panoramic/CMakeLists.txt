@@ -5,8 +5,9 @@ if(TARGET visionpipe_plugin_sim AND TARGET visionpipe_plugin_stereo AND TARGET v
     LIBRARIES nlohmann_json::nlohmann_json)
   add_dependencies(panoramic_pipeline_test visionpipe visionpipe_plugin_sim visionpipe_plugin_stereo
                    visionpipe_plugin_geometry visionpipe_plugin_eval)
-  # positions.yaml: 80 frames of eight 858 x 400 cameras, four SGBM matches each (about 1 min in
-  # Release on a busy machine). sanitizer_skip: the stages it chains have their own tests.
+  # positions.yaml and trajectory.yaml: 80 frames each of eight 858 x 400 cameras, four SGBM matches
+  # per frame (about 1 min each in Release on a busy machine). sanitizer_skip: the stages they
+  # chain have their own tests.
   visionpipe_add_test(panoramic_positions_test
     SOURCES panoramic_positions_test.cpp ${PROJECT_SOURCE_DIR}/tests/core/cli/process.cpp
     LIBRARIES nlohmann_json::nlohmann_json
@@ -14,6 +15,9 @@ if(TARGET visionpipe_plugin_sim AND TARGET visionpipe_plugin_stereo AND TARGET v
     LABELS sanitizer_skip)
   add_dependencies(panoramic_positions_test visionpipe visionpipe_plugin_sim visionpipe_plugin_stereo
                    visionpipe_plugin_geometry visionpipe_plugin_eval)
+  if(TARGET visionpipe_plugin_fusion)
+    add_dependencies(panoramic_positions_test visionpipe_plugin_fusion)
+  endif()
 else()
   message(STATUS "tests/pipelines/panoramic: a plugin it needs is switched off; pipeline test not built")
 endif()

@@ -106,6 +106,45 @@ TEST(TriangulateDisparity, AGeometryNamingNoFrameIsRefused) {
             std::string::npos);
 }
 
+// A sphere off the axis: the point lies on the ray bisecting the box edges' angles (through the
+// sphere's centre), not on the box centre's; a box cut by the image border gives no point.
+TEST(TriangulateDisparity, SphereOffTheAxisAndBoxesCutByTheBorder) {
+  ScratchDir dir;
+  StereoGeometry g = rectified_geometry();
+  g.focal_px = 500;  // a wide view (the direct method reads focal, baseline and principal points)
+  const double f = g.focal_px, cx = g.principal_left.x, cy = g.principal_left.y;
+  // A sphere of radius 0.2 m, centre at 50 deg to the right at 2 m: its image's horizontal edges
+  // are the tangent rays at 50 deg +- asin(0.2 / 2).
+  const double theta = 50 * M_PI / 180, half = std::asin(0.1), distance = 2.0, radius = 0.2;
+  const double left = cx + f * std::tan(theta - half), right = cx + f * std::tan(theta + half);
+  const double top = cy - f * std::tan(half), bottom = cy + f * std::tan(half);
+  const auto run = [&](const cv::Rect2d& box, double surface_depth) {
+    auto h = make_stage("stage: geometry.triangulate_disparity\nparams: {sphere_radius_m: 0.2, region_scale: 0.1}\n",
+                        dir.path());
+    Disparity disparity;
+    const double d = f * g.baseline_m / surface_depth + (g.principal_left.x - g.principal_right.x);
+    disparity.values = cv::Mat(g.image_size, CV_32F, cv::Scalar(d));
+    h.push("disparity", disparity);
+    Detections det;
+    det.items.push_back({box, 1.0, 0, ""});
+    h.push("detections", det);
+    h.push("geometry", g);
+    h.run_frame();
+    h.close();
+    return std::pair{h.outputs_as<Points3D>("points")[0], h.metrics().values.at("truncated_count")};
+  };
+  // The nearest surface point on the centre ray, at distance - radius: its z-depth.
+  const double surface_z = (distance - radius) * std::cos(theta);
+  const auto [points, cut] = run({left, top, right - left, bottom - top}, surface_z);
+  ASSERT_EQ(points->points.size(), 1u);
+  EXPECT_NEAR(points->points[0].x, distance * std::sin(theta), 0.004) << "a small central region: about the nearest point";
+  EXPECT_NEAR(points->points[0].z, distance * std::cos(theta), 0.004);
+  EXPECT_EQ(cut, 0);
+  const auto [none, cut_once] = run({left, top, g.image_size.width - 0.5 - left, bottom - top}, surface_z);
+  EXPECT_TRUE(none->points.empty()) << "the box reaches the last column: cut";
+  EXPECT_EQ(cut_once, 1);
+}
+
 TEST(TriangulateDisparity, MeanIsPulledByOutliersTrimmedMeanLess) {
   ScratchDir dir;
   const auto run = [&](const std::string& params) {
@@ -123,9 +162,12 @@ TEST(TriangulateDisparity, MeanIsPulledByOutliersTrimmedMeanLess) {
     h.run_frame();
     return h.outputs_as<Metrics>("metrics")[0]->values.at("disparity_px");
   };
-  EXPECT_NEAR(run("{statistic: mean, region: box, region_scale: 1.0}"), 105.0, 1e-9);
-  EXPECT_NEAR(run("{statistic: trimmed_mean, trim_fraction: 0.15, region: box, region_scale: 1.0}"), 100.0, 1e-9);
-  EXPECT_NEAR(run("{statistic: median, region: box, region_scale: 1.0}"), 100.0, 1e-9);
+  // The box is the whole image: border_margin_px -1 takes it (by default a box cut by the border
+  // gets no point, tested below).
+  EXPECT_NEAR(run("{statistic: mean, region: box, region_scale: 1.0, border_margin_px: -1}"), 105.0, 1e-9);
+  EXPECT_NEAR(run("{statistic: trimmed_mean, trim_fraction: 0.15, region: box, region_scale: 1.0, border_margin_px: -1}"),
+              100.0, 1e-9);
+  EXPECT_NEAR(run("{statistic: median, region: box, region_scale: 1.0, border_margin_px: -1}"), 100.0, 1e-9);
 }
 
 TEST(TriangulateDisparity, QMethodAgreesWithDirectWhenPrincipalPointsDiffer) {
