@@ -207,18 +207,23 @@ cv::Mat DisparityEval::load_mask(const std::string& file, cv::Size expected_size
   return mask;
 }
 
-void DisparityEval::open(const OpenContext&) {
-  file_gt_ = params_.ground_truth.empty() ? cv::Mat() : load_ground_truth(params_.ground_truth, params_.scale);
-  names_ = {""};
-  masks_ = {cv::Mat()};
-  error_mask_index_ = 0;
+DisparityEval::DisparityEval(const Params& params) : params_(params), names_{""} {
+  // The metric names come from the parameters alone, so that a run that scored no frame (stopped
+  // before its first, or before open) still reports every figure, without a value.
   for (size_t i = 0; i < params_.masks.size(); ++i) {
-    masks_.push_back(load_mask(params_.masks[i], file_gt_.size(), params_.ground_truth));
     const std::string name =
         params_.mask_names.empty() ? std::filesystem::path(params_.masks[i]).stem().string() : params_.mask_names[i];
     if (!params_.error_mask.empty() && name == params_.error_mask) error_mask_index_ = static_cast<int>(i + 1);
     names_.push_back(name + "_");
   }
+  totals_.assign(names_.size(), DisparityCounts{});
+}
+
+void DisparityEval::open(const OpenContext&) {
+  file_gt_ = params_.ground_truth.empty() ? cv::Mat() : load_ground_truth(params_.ground_truth, params_.scale);
+  masks_ = {cv::Mat()};
+  for (const std::string& mask : params_.masks)
+    masks_.push_back(load_mask(mask, file_gt_.size(), params_.ground_truth));
   if (params_.images != "none") {
     std::error_code ec;
     std::filesystem::create_directories(params_.directory, ec);

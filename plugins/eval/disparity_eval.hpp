@@ -5,7 +5,10 @@
 //          v2, and the shared data's README): a pixel is bad when |d - gt| > threshold; a pixel
 //          without a disparity (Disparity::kInvalid) counts as bad; unknown ground truth is
 //          excluded (PGM/PNG: 0; PFM: non-finite values, common/pfm.hpp). The mean absolute error
-//          is over the pixels that have a disparity (density says how many those are).
+//          is over the pixels that have a disparity (density says how many those are). In the
+//          scored map only Disparity::kInvalid (any non-finite value, Disparity::is_valid) means
+//          "no disparity": 0 is a valid disparity of a float map (a point at infinity, or the near
+//          end of a range that starts at 0) and is scored like any other value.
 //          Ground truth, one of:
 //            - the file `ground_truth`: an integer image (PGM/PNG, 8 or 16 bit, one channel)
 //              holding disparity * scale (Middlebury 2001: scale 16 for tsukuba, 8 for venus,
@@ -31,7 +34,11 @@
 //          <error_filename>.png: black = within error_threshold, red = off by more, yellow = no
 //          disparity where the ground truth is known (bad too), grey = not evaluated (unknown
 //          ground truth, or outside the mask named by error_mask).
-//          Final metrics() pool the pixels of all frames.
+//          Final metrics() pool the pixels of all frames. No value without pixels: when nothing
+//          was scored (no frame, e.g. a run stopped before its first; or no pixel with known
+//          ground truth) the percentages and the mean error are NaN: null in metrics.json and in
+//          the JSON of `compare` and `sweep`, "nan" in compare's table and CSV, "-" and an empty
+//          cell in sweep's; never 0 % bad. Every figure is still reported, for each mask too.
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe eval.disparity`.
 // Metrics (per frame and final): bad_0_5px_pct bad_1px_pct bad_2px_pct bad_4px_pct
@@ -132,7 +139,7 @@ class DisparityEval final : public Stage {
         .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
         .metric("images_written_count", "count", MetricGoal::kNone, "error images written");
   }
-  explicit DisparityEval(const Params& params) : params_(params) {}
+  explicit DisparityEval(const Params& params);
 
   void open(const OpenContext& ctx) override;
   void process(ProcessContext& ctx) override;

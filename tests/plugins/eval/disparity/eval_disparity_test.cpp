@@ -2,14 +2,20 @@
 // framework, hand-counted cases for every convention, and the user errors.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <optional>
+#include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <visionpipe/io.hpp>
+
+#include "visionpipe/core/executor.hpp"
+#include "visionpipe/core/validate.hpp"
 
 #include "../../stage_test_support.hpp"
 #include "../../stereo/stereo_test_data.hpp"
@@ -225,6 +231,136 @@ TEST(EvalDisparity, AllUnknownGroundTruthHasNoScore) {
   }
 }
 
+
+// No frame scored (a run stopped before its first frame, or a pipeline with none): every figure
+// over the evaluated pixels has no value, NaN (null in metrics.json), for the unmasked set and each
+// mask; never 0 % bad, never left out. One frame: numbers.
+TEST(EvalDisparity, NoFrameScoredHasNoScoreOneFrameHasOne) {
+  HandCase c;
+  const std::string yaml = "stage: eval.disparity\nparams: {ground_truth: gt.png, scale: 2, masks: [nonocc.png]}\n";
+  const std::vector<std::string> figures = {"bad_0_5px_pct", "bad_1px_pct", "bad_2px_pct", "bad_4px_pct",
+                                            "density_pct", "mean_abs_error_px"};
+  auto none = make_stage(yaml, c.dir.path());
+  none.close();
+  const Figures empty = none.metrics().values;
+  EXPECT_EQ(empty.at("frames_count"), 0);
+  for (const std::string prefix : {"", "nonocc_"}) {
+    EXPECT_EQ(empty.at(prefix + "evaluated_count"), 0) << prefix;
+    for (const std::string& name : figures) {
+      ASSERT_TRUE(empty.count(prefix + name)) << prefix + name << " is left out";
+      EXPECT_TRUE(std::isnan(empty.at(prefix + name))) << prefix + name << " = " << empty.at(prefix + name);
+    }
+  }
+  auto one = make_stage(yaml, c.dir.path());
+  one.push("disparity", c.d);
+  one.run_frame();
+  one.close();
+  const Figures scored = one.metrics().values;
+  EXPECT_EQ(scored.at("frames_count"), 1);
+  for (const std::string prefix : {"", "nonocc_"})
+    for (const std::string& name : figures) EXPECT_TRUE(std::isfinite(scored.at(prefix + name))) << prefix + name;
+  EXPECT_NEAR(scored.at("bad_1px_pct"), 100.0 * 4 / 6, 1e-9) << "as ConventionsCountedByHand";
+  EXPECT_NEAR(scored.at("nonocc_bad_1px_pct"), 50.0, 1e-9);
+}
+
+// 0 is a disparity of a float map, not "none" (only Disparity::kInvalid is): a map of zeros
+// against a PFM ground truth of zeros (points at infinity) is right everywhere.
+TEST(EvalDisparity, ZeroIsAValidDisparity) {
+  HandCase c;
+  visionpipe::common::write_pfm(c.dir / "far.pfm", cv::Mat(2, 4, CV_32FC1, cv::Scalar(0.0f)));
+  Disparity zeros = c.d;
+  zeros.values = cv::Mat(2, 4, CV_32FC1, cv::Scalar(0.0f));
+  zeros.values.at<float>(1, 3) = Disparity::kInvalid;
+  const Figures f = score("stage: eval.disparity\nparams: {ground_truth: far.pfm}\n", zeros, c.dir.path());
+  EXPECT_EQ(f.at("evaluated_count"), 8);
+  EXPECT_NEAR(f.at("density_pct"), 100.0 * 7 / 8, 1e-9);
+  EXPECT_NEAR(f.at("bad_0_5px_pct"), 100.0 * 1 / 8, 1e-9) << "only the invalid pixel is bad";
+  EXPECT_EQ(f.at("mean_abs_error_px"), 0.0);
+}
+
+// A run's pipeline in `dir`: a 64x32 textured pair (left = right) matched by stereo.bm and scored
+// against `ground_truth` (a file in `dir`) with the hand case's nonocc mask when `with_mask`.
+fs::path write_small_pipeline(const fs::path& dir, const std::string& ground_truth, bool with_mask) {
+  cv::Mat texture(32, 64, CV_8UC1);
+  cv::randu(texture, 0, 255);
+  cv::imwrite((dir / "left.png").string(), texture);
+  cv::imwrite((dir / "right.png").string(), texture);
+  const std::string scale = ground_truth.ends_with(".pfm") ? "1" : "2";
+  write_text(dir / "small.yaml",
+             "name: small\nnodes:\n"
+             "  - {id: left, stage: io.image_sequence, params: {files: [left.png], color: gray, camera: left}}\n"
+             "  - {id: right, stage: io.image_sequence, params: {files: [right.png], color: gray, camera: right}}\n"
+             "  - {id: match, stage: stereo.bm, params: {num_disparities: 16, block_size: 5},"
+             " inputs: {left: left.image, right: right.image}}\n"
+             "  - {id: score, stage: eval.disparity, params: {ground_truth: " + ground_truth + ", scale: " + scale +
+                 (with_mask ? ", masks: [nonocc.png]" : "") + "}, inputs: {disparity: match.disparity}}\n");
+  return dir / "small.yaml";
+}
+
+// The same through a run: a pipeline stopped before its first frame (Ctrl-C while it starts)
+// opens the evaluator, scores nothing and writes null for its figures in metrics.json.
+TEST(EvalDisparity, RunStoppedBeforeItsFirstFrameWritesNullInMetricsJson) {
+  HandCase c;
+  const fs::path file = write_small_pipeline(c.dir.path(), "gt.png", true);
+  visionpipe::core::Registry registry;
+  registry.load_directory(VISIONPIPE_PLUGIN_DIR);
+  const auto v = visionpipe::core::validate_pipeline(visionpipe::core::load_pipeline(file), registry, {c.dir.path()});
+  ASSERT_TRUE(v.ok()) << visionpipe::core::format_diagnostics(v.diagnostics);
+  const std::atomic<bool> stop{true};
+  visionpipe::core::RunOptions options;
+  options.output_dir = c.dir.path();
+  options.stop = &stop;
+  const auto result = visionpipe::core::run_pipeline(v.pipeline, registry, options);
+  EXPECT_TRUE(result.interrupted);
+  EXPECT_EQ(result.frames, 0u);
+  visionpipe::core::write_run_reports(result, c.dir.path());
+  const std::string json = read_text(c.dir / "metrics.json");
+  for (const char* key : {"\"bad_1px_pct\": null", "\"nonocc_bad_1px_pct\": null", "\"density_pct\": null",
+                          "\"mean_abs_error_px\": null", "\"frames_count\": 0"})
+    EXPECT_NE(json.find(key), std::string::npos) << key << " in\n" << json;
+}
+
+// `compare` and `sweep` over a run that scored nothing (its ground truth has no known pixel):
+// null in their JSON, and no number in compare's table or sweep's CSV cell.
+TEST(EvalDisparity, CompareAndSweepShowAFigureWithoutValueAsNone) {
+  HandCase c;
+  visionpipe::common::write_pfm(c.dir / "unknown.pfm",
+                                cv::Mat(32, 64, CV_32FC1, cv::Scalar(std::numeric_limits<float>::infinity())));
+  const fs::path file = write_small_pipeline(c.dir.path(), "unknown.pfm", false);
+  const std::string cli = VISIONPIPE_CLI;
+  const fs::path compare_dir = c.dir / "compare", sweep_dir = c.dir / "sweep";
+  ASSERT_EQ(std::system((cli + " compare " + file.string() + " --threads 1 --report " + compare_dir.string() + " > " +
+                         (c.dir / "compare.txt").string() + " 2>&1").c_str()), 0)
+      << read_text(c.dir / "compare.txt");
+  EXPECT_NE(read_text(compare_dir / "summary.json").find("\"bad_1px_pct\": null"), std::string::npos);
+  const std::string table = read_text(c.dir / "compare.txt");
+  const size_t row = table.find("\nscore.bad_1px_pct ");
+  ASSERT_NE(row, std::string::npos) << table;
+  const size_t cells = row + std::string("\nscore.bad_1px_pct").size();
+  const std::string line = table.substr(cells, table.find('\n', cells) - cells);
+  EXPECT_EQ(line.find_first_of("0123456789"), std::string::npos) << "a number in the row:" << line;
+  ASSERT_EQ(std::system((cli + " sweep " + file.string() + " --over match.block_size=5,7 --threads 1 --report " +
+                         sweep_dir.string() + " > " + (c.dir / "sweep.txt").string() + " 2>&1").c_str()), 0)
+      << read_text(c.dir / "sweep.txt");
+  const std::string sweep_json = read_text(sweep_dir / "sweep.json");
+  EXPECT_NE(sweep_json.find("\"score.bad_1px_pct\": null"), std::string::npos) << sweep_json;
+  EXPECT_EQ(sweep_json.find("\"score.bad_1px_pct\": 0"), std::string::npos) << sweep_json;
+  // sweep.csv: the column's cells are empty.
+  const std::string csv = read_text(sweep_dir / "sweep.csv");
+  std::istringstream lines(csv);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream fields(line);
+    std::vector<std::string> cells;
+    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();  // the last cell, empty
+    rows.push_back(std::move(cells));
+  }
+  ASSERT_EQ(rows.size(), 3u) << csv;
+  const auto column = std::find(rows[0].begin(), rows[0].end(), "score.bad_1px_pct") - rows[0].begin();
+  ASSERT_LT(static_cast<size_t>(column), rows[0].size()) << csv;
+  for (size_t r = 1; r < rows.size(); ++r) EXPECT_EQ(rows[r].at(static_cast<size_t>(column)), "") << csv;
+}
 
 // A header claiming far more pixels than the file holds is refused before allocating, naming the file.
 TEST(EvalDisparity, PfmHeaderLargerThanTheFileIsRefused) {
