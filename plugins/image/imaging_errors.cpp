@@ -215,8 +215,12 @@ void Photometric::Params::declare(ParamBinder<Params>& b) {
   b.field("gain", &Params::gain, "exposure x gain: the light multiplied before the response").range(0.01, 100);
   b.field("offset_dn", &Params::offset_dn, "black level added after the response").range(-255, 255).unit("DN");
   b.field("gamma", &Params::gamma, "response exponent: out = 255 (in / 255)^gamma").range(0.1, 10);
-  b.field("vignetting", &Params::vignetting, "share of the light lost at the image corners (quadratic in radius)")
+  b.field("vignetting", &Params::vignetting,
+          "share of the light lost at the image corner farthest from the centre (quadratic in radius)")
       .range(0, 1);
+  b.field("vignetting_centre", &Params::vignetting_centre,
+          "[x, y] of the vignetting's centre as shares of the image width and height ([0.5, 0.5] = the middle)")
+      .check(checks::list_size(2)).range(0, 1);
 }
 
 Photometric::Photometric(const Params& params) : params_(params) {
@@ -236,6 +240,7 @@ void Photometric::process(ProcessContext& ctx) {
   const double samples = static_cast<double>(image.mat.total() * image.mat.channels());
   samples_ += samples;
   if (params_.gain == 1 && params_.offset_dn == 0 && params_.gamma == 1 && params_.vignetting == 0) {
+    // Neutral: the same packet on (the centre moves nothing without vignetting).
     ctx.emit(kOut.name, *in);
     return;
   }
@@ -243,9 +248,13 @@ void Photometric::process(ProcessContext& ctx) {
   if (size != vignette_size_) {
     // (gain · in · v)^gamma = (gain · in)^gamma · v^gamma: a 256-entry table for the first factor and
     // this per-pixel map for the second, so a sample costs two multiplications, not a pow().
+    // r_corner: the distance from the centre to the farthest corner, so that the light lost is
+    // `vignetting` there and less everywhere else, wherever the centre is.
     vignette_.create(size, CV_32F);
-    const double cx = (size.width - 1) / 2.0, cy = (size.height - 1) / 2.0;
-    const double corner2 = cx * cx + cy * cy;
+    const double cx = params_.vignetting_centre[0] * (size.width - 1);
+    const double cy = params_.vignetting_centre[1] * (size.height - 1);
+    const double far_x = std::max(cx, size.width - 1 - cx), far_y = std::max(cy, size.height - 1 - cy);
+    const double corner2 = far_x * far_x + far_y * far_y;
     for (int y = 0; y < size.height; ++y)
       for (int x = 0; x < size.width; ++x) {
         const double r2 = corner2 > 0 ? ((x - cx) * (x - cx) + (y - cy) * (y - cy)) / corner2 : 0;

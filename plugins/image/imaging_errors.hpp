@@ -16,10 +16,16 @@
 //          area), or motion (a straight streak of length size_px at angle_deg, 0 = along +x).
 //          Kernels sum to 1 (brightness kept); borders reflect (BORDER_REFLECT_101).
 // image.photometric — exposure and response differences between cameras: out = offset_dn +
-//          255·(gain·in·v(r)/255)^gamma, with v(r) = 1 - vignetting·(r/r_corner)² the light lost
-//          towards the corners (r from the image centre). 8-bit images, clipped; the share of
-//          clipped samples is a metric. Applied to one camera of a pair, it gives the exposure,
-//          gamma and vignetting differences that break matchers that compare raw intensities.
+//          255·(gain·in·v(r)/255)^gamma, rounded and clipped to 0..255, with v(r) = 1 -
+//          vignetting·(r/r_corner)² the light kept towards the corners: r is the distance from
+//          the vignetting centre (vignetting_centre, shares of width and height: [0.5, 0.5] = the
+//          middle, pixel ((W-1)/2, (H-1)/2)), r_corner that of the corner farthest from it, so
+//          the farthest corner keeps 1 - vignetting of its light (before gamma) and every other
+//          pixel more. gain 1, gamma 1, offset 0, vignetting 0 pass the same packet on. 8-bit
+//          images; the share of clipped samples is a metric. Applied to one view of a stereo
+//          pair (pipelines/measurement/radiometric*.yaml) it gives the exposure, gamma and
+//          vignetting differences that break matchers that compare raw intensities; sim.scene
+//          renders such differences itself with a camera's `gain` and `bias`.
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe image.noise` (.blur, .photometric).
 // Errors:  process: an empty image, or a type the stage does not take (names the frame).
@@ -28,11 +34,17 @@
 //     stage: image.noise
 //     params: {sigma_dn: 2.0, full_well_e: 10000}
 //     inputs: {image: scene.image.0}
+//
+//   - id: altered_right
+//     stage: image.photometric
+//     params: {gain: 1.3, gamma: 0.8, vignetting: 0.3, vignetting_centre: [0.6, 0.5]}
+//     inputs: {image: right.image}
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -110,6 +122,7 @@ class Photometric final : public Stage {
     double offset_dn = 0.0;
     double gamma = 1.0;
     double vignetting = 0.0;
+    std::vector<double> vignetting_centre = {0.5, 0.5};
     static void declare(ParamBinder<Params>& b);
   };
 

@@ -192,6 +192,66 @@ TEST(Photometric, GainGammaOffsetAndVignettingAsTheFormulaSays) {
   EXPECT_NEAR(clip.close_metrics().values.at("clipped_pct"), 100.0, 1e-9);
 }
 
+// Neutral settings change nothing: the same packet goes on (the centre alone moves no light).
+TEST(Photometric, NeutralSettingsAreTheIdentity) {
+  cv::Mat texture(40, 60, CV_8UC3);
+  cv::randu(texture, 0, 256);
+  ScratchDir dir;
+  auto h = make_stage(stage_yaml("image.photometric", "{gain: 1, gamma: 1, offset_dn: 0, vignetting: 0, "
+                                                      "vignetting_centre: [0.2, 0.9]}"),
+                      dir.path());
+  const Packet in = Packet::make(Image{texture, "right"});
+  h.push("image", in);
+  h.run_frame();
+  EXPECT_EQ(h.outputs("image").at(0).payload_address(), in.payload_address());
+  EXPECT_EQ(cv::norm(h.outputs_as<Image>("image").at(0)->mat, texture, cv::NORM_INF), 0.0);
+  h.close();
+  EXPECT_EQ(h.metrics().values.at("clipped_pct"), 0.0);
+}
+
+// gain before the response, then gamma: 255 (gain in / 255)^gamma, every channel alike.
+TEST(Photometric, GainThenGammaGiveTheFormulasValues) {
+  const cv::Mat levels = (cv::Mat_<cv::Vec3b>(1, 3) << cv::Vec3b(0, 32, 64), cv::Vec3b(100, 127, 128),
+                          cv::Vec3b(200, 250, 255));
+  Frames f("image.photometric", "{gain: 2, gamma: 0.5}", {Image{levels, "right"}});
+  const cv::Mat& out = f.out(0)->mat;
+  ASSERT_EQ(out.type(), CV_8UC3);
+  for (int x = 0; x < 3; ++x)
+    for (int c = 0; c < 3; ++c) {
+      const int in = levels.at<cv::Vec3b>(0, x)[c];
+      const double expected = std::min(255.0, std::round(255 * std::sqrt(2.0 * in / 255.0)));
+      EXPECT_EQ(out.at<cv::Vec3b>(0, x)[c], expected) << "input " << in;
+    }
+  // By hand: 32 -> 255 sqrt(64 / 255) = 127.75 -> 128; 128 -> 255.4995 -> 255, still in range.
+  EXPECT_EQ(out.at<cv::Vec3b>(0, 0)[1], 128);
+  EXPECT_EQ(out.at<cv::Vec3b>(0, 1)[2], 255);
+  // Clipped: the samples that round above 255, 200, 250 and 255: 3 of 9.
+  EXPECT_NEAR(f.close_metrics().values.at("clipped_pct"), 100.0 * 3 / 9, 1e-9);
+}
+
+// The centre moved to the top-left corner: that corner keeps its light, the opposite (farthest)
+// corner loses exactly `vignetting` of it, the other two corners (r² = 1/2 of the farthest) half
+// as much; with gamma the loss is raised to it as well: (1 - vignetting)^gamma.
+TEST(Photometric, VignettingDarkensTheFarthestCornerByTheStatedFactor) {
+  const cv::Mat flat(101, 201, CV_8UC1, cv::Scalar(200));
+  Frames corner("image.photometric", "{vignetting: 0.4, vignetting_centre: [0, 0]}", {Image{flat, "c"}});
+  const cv::Mat& out = corner.out(0)->mat;
+  EXPECT_EQ(out.at<uchar>(0, 0), 200);
+  EXPECT_EQ(out.at<uchar>(100, 200), 120);  // 200 x (1 - 0.4)
+  // (200, 0): r² = 200² / (200² + 100²) = 0.8 -> 200 (1 - 0.32) = 136; (0, 100): 0.2 -> 184.
+  EXPECT_EQ(out.at<uchar>(0, 200), 136);
+  EXPECT_EQ(out.at<uchar>(100, 0), 184);
+  double darkest = 255;
+  cv::minMaxLoc(out, &darkest);
+  EXPECT_EQ(darkest, 120) << "no pixel darker than the farthest corner";
+  Frames middle("image.photometric", "{vignetting: 0.4, gamma: 2}", {Image{flat, "c"}});
+  // Centred: every corner is the farthest. 255 (200 / 255 x 0.6)^2 = 56.47 -> 56; the middle
+  // pixel (100, 50) keeps 255 (200 / 255)^2 = 156.86 -> 157.
+  EXPECT_EQ(middle.out(0)->mat.at<uchar>(0, 0), 56);
+  EXPECT_EQ(middle.out(0)->mat.at<uchar>(100, 200), 56);
+  EXPECT_EQ(middle.out(0)->mat.at<uchar>(50, 100), 157);
+}
+
 TEST(Photometric, OnlyEightBitImages) {
   ScratchDir dir;
   auto h = make_stage(stage_yaml("image.photometric", "{gain: 2}"), dir.path());
@@ -210,6 +270,11 @@ TEST(ImagingErrors, BadParamsAreRefusedWithTheKeyAndReason) {
       {{"image.photometric|{gain: 0}", "gain"}},
       {{"image.photometric|{gamma: 0.01}", "gamma"}},
       {{"image.photometric|{vignetting: 1.5}", "vignetting"}},
+      {{"image.photometric|{gain: 200}", "gain"}},
+      {{"image.photometric|{offset_dn: -300}", "offset_dn"}},
+      {{"image.photometric|{vignetting_centre: [0.5]}", "vignetting_centre"}},
+      {{"image.photometric|{vignetting_centre: [0.5, 1.5]}", "vignetting_centre"}},
+      {{"image.photometric|{vignetting_centre: 0.5}", "vignetting_centre"}},
   };
   ScratchDir dir;
   for (const auto& c : cases) {
