@@ -25,6 +25,8 @@
 #   gc.yaml    graph cuts (stereo.gc)
 #   ncc.yaml   zero-mean NCC with a left-right check (stereo.ncc)
 #   sgbm-wls.yaml  SGBM + WLS post-filter
+#   radiometric.yaml (BM), radiometric-sgbm.yaml, radiometric-gc.yaml: the right view's exposure,
+#                  gamma and vignetting changed by image.photometric before matching
 # Native resolution (the figures of the shared data's README, 384x288): native.yaml (BM) and
 # native-sgbm.yaml drop the two resize nodes.
 # Synthetic pair with exact ground truth from sim.scene: synthetic-base.yaml and its variants.

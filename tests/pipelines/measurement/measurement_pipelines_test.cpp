@@ -162,6 +162,35 @@ TEST(MeasurementPipelines, TsukubaAt320x240SgbmBeatsBm) {
   EXPECT_LT(gc_bad, bm_bad);
 }
 
+// The right view altered radiometrically (radiometric.yaml: gain 1.3, gamma 0.8, vignetting 0.3,
+// +4 DN) on tsukuba at 320x240. Measured: SGBM 5.67 -> 17.02 %, BM 15.24 -> 18.58 % bad > 1 px
+// nonocc (BM's x-Sobel prefilter drops most of an exposure difference);
+// 3.34 % of the altered samples clip at 255. Graph cuts (radiometric-gc.yaml, 3.11 -> 94.3 %) is
+// left out here: its data term is the matcher work of issue 20.
+TEST(MeasurementPipelines, RadiometricRightViewOnTsukubaMeetsTheMeasuredBounds) {
+  VP_REQUIRE_SHARED_DATA();
+  ScratchDir dir;
+  std::map<std::string, std::map<std::string, Metrics>> runs;
+  for (const char* name : {"sgbm.yaml", "radiometric-sgbm.yaml", "radiometric.yaml"}) {
+    fs::create_directories(dir / name);
+    runs[name] = run(name, dir / name);
+    ASSERT_TRUE(runs[name].count("score")) << name;
+  }
+  const auto bad = [&](const char* name) { return runs.at(name).at("score").at("nonocc_bad_1px_pct"); };
+  std::cout << "[ figures  ] tsukuba 320x240, right view altered, nonocc bad>1px: BM " << bad("radiometric.yaml")
+            << " %, SGBM " << bad("radiometric-sgbm.yaml") << " % (unaltered SGBM " << bad("sgbm.yaml") << " %)\n";
+  // The alteration reaches the matcher (the stage sits on the right input) and is the one the
+  // header describes: the same clipped share in both runs.
+  EXPECT_GT(bad("radiometric-sgbm.yaml"), bad("sgbm.yaml") + 8.0);
+  const double clipped = runs.at("radiometric-sgbm.yaml").at("altered_right").at("clipped_pct");
+  EXPECT_NEAR(clipped, 3.34, 0.01);
+  EXPECT_EQ(runs.at("radiometric.yaml").at("altered_right").at("clipped_pct"), clipped);
+  // Measured bounds, a point or two of margin.
+  EXPECT_LT(bad("radiometric-sgbm.yaml"), 19.0);
+  EXPECT_LT(bad("radiometric.yaml"), 20.5);
+  expect_images(dir / "radiometric.yaml", cv::Size(320, 240));
+}
+
 TEST(MeasurementPipelines, NativeResolutionReproducesTheReadmeFigures) {
   VP_REQUIRE_SHARED_DATA();
   ScratchDir bm_dir, sgbm_dir;

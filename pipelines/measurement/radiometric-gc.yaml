@@ -1,0 +1,12 @@
+# Graph cuts (stereo.gc at its defaults, as gc.yaml) on tsukuba at 320x240 with the right view
+# altered radiometrically (see radiometric.yaml); the matcher node is the only change.
+# Measured on tsukuba: 94.30 % bad > 1 px nonocc (unaltered, gc.yaml: 3.11 %): the raw-intensity
+# data term collapses; the other pairs: the table in radiometric.yaml.
+# Run: build/bin/visionpipe run pipelines/measurement/radiometric-gc.yaml --output out/radiometric-gc
+extends: radiometric.yaml
+name: measurement-radiometric-gc
+description: Graph cuts (stereo.gc, alpha-expansion, 16 disparities, default energy) on Middlebury tsukuba at 320x240 with the right view's exposure, response and vignetting changed.
+nodes:
+  - id: match
+    stage: stereo.gc
+    params: {num_disparities: 16}

@@ -1,0 +1,46 @@
+# The measurement pipeline (base.yaml: Middlebury tsukuba, grey, 320x240, scored against its
+# resampled ground truth) with the RIGHT view altered radiometrically before matching, as by a
+# second camera with another exposure, response and lens: image.photometric with gain 1.3
+# (+0.38 EV), gamma 0.8, vignetting 0.3 (the corners keep 70 % of their light before gamma) about a
+# centre shifted right of the middle, and a black level of +4 DN. The left view and the ground
+# truth are untouched, so the score says what the alteration costs each matcher. sim.scene renders
+# the same kind of difference itself (a camera's `gain` and `bias`); this one needs no renderer.
+#
+#   small_right -> altered_right (image.photometric) -> match.right
+#
+# Variants (each extends this file and swaps only the matcher node, as bm/sgbm/gc.yaml do base.yaml):
+#   radiometric.yaml       StereoBM (block 11)   the base's matcher
+#   radiometric-sgbm.yaml  StereoSGBM            radiometric-gc.yaml  graph cuts (stereo.gc)
+# Other shared pairs: the --set lines of base.yaml (left.files, right.files, score.*,
+# match.num_disparities).
+# Measured (2026-12-21, OpenCV 4.6, each pair read grey and scaled to 320x240 as base.yaml does;
+# % of nonocc pixels off by more than 1 px, invalid counted as bad; sawtooth and map score their
+# nonocc-lr.png mask; 16 disparities, 48 for map, cones and teddy), unaltered -> right view altered:
+#   | pair     | BM (bm.yaml)  | SGBM (sgbm.yaml) | GC (gc.yaml, defaults) | clipped |
+#   | tsukuba  | 15.24 -> 18.58 | 5.67 -> 17.02 | 3.11 -> 94.30 | 3.34 % |
+#   | venus    |  9.15 -> 10.42 | 3.86 ->  5.50 | 3.04 -> 97.92 | 0 %    |
+#   | sawtooth | 13.01 -> 13.02 | 4.39 ->  8.17 | 0.86 -> 98.31 | 0.01 % |
+#   | map      | 22.69 -> 23.04 | 15.47 -> 27.03 | 0.58 -> 95.18 | 4.86 % |
+#   | cones    | 24.20 -> 24.37 | 14.46 -> 44.49 | 9.39 -> 98.46 | 0.87 % |
+#   | teddy    | 28.32 -> 29.59 | 18.44 -> 49.72 | 17.44 -> 98.82 | 2.43 % |
+# BM's x-Sobel prefilter (a clipped derivative) removes most of an exposure change; SGBM loses
+# 2-35 points; stereo.gc compares raw intensities (Birchfield-Tomasi capped at data_truncation
+# 20), so a gain of 1.3 puts most costs at the cap, the smoothness term decides and it collapses
+# (issue 20: robust data terms).
+# Clipped: altered_right.clipped_pct, the share of samples pushed past 255 by the gain.
+# tests/pipelines/measurement asserts the tsukuba BM and SGBM figures.
+# Run: build/bin/visionpipe run pipelines/measurement/radiometric.yaml --output out/radiometric-bm
+extends: base.yaml
+name: measurement-radiometric-bm
+description: >
+  StereoBM (block 11, 16 disparities) on Middlebury tsukuba at 320x240 with the right view's exposure
+  (gain 1.3), response (gamma 0.8), vignetting (0.3) and black level (+4 DN) changed, scored against
+  the unchanged ground truth.
+nodes:
+  - id: altered_right
+    stage: image.photometric
+    params: {gain: 1.3, gamma: 0.8, vignetting: 0.3, vignetting_centre: [0.6, 0.5], offset_dn: 4}
+    inputs: {image: small_right.image}
+
+  - id: match
+    inputs: {right: altered_right.image}
