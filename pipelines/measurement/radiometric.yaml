@@ -1,8 +1,8 @@
 # The measurement pipeline (base.yaml: Middlebury tsukuba, grey, 320x240, scored against its
 # resampled ground truth) with the RIGHT view altered radiometrically before matching, as by a
 # second camera with another exposure, response and lens: image.photometric with gain 1.3
-# (+0.38 EV), gamma 0.8, vignetting 0.3 (the corners keep 70 % of their light before gamma) about a
-# centre shifted right of the middle, and a black level of +4 DN. The left view and the ground
+# (+0.38 EV), gamma 0.8, vignetting 0.3 about a centre at 60 % of the width (the left corners,
+# farthest from it, keep 70 % of their light before gamma), and a black level of +4 DN. The left view and the ground
 # truth are untouched, so the score says what the alteration costs each matcher. sim.scene renders
 # the same kind of difference itself (a camera's `gain` and `bias`); this one needs no renderer.
 #
