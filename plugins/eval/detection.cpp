@@ -119,7 +119,11 @@ void DetectionEval::process(ProcessContext& ctx) {
         }
       }
       const bool hit = best < truth.items.size() && best_iou >= params_.iou;
-      if (hit) matched[best] = true;
+      if (hit) {
+        matched[best] = true;
+        matched_iou_sum_ += best_iou;
+        matched_iou_min_ = std::min(matched_iou_min_, best_iou);
+      }
       ++(hit ? tp : fp);
       ranked_.push_back({d.score, hit});
     }
@@ -162,6 +166,8 @@ Metrics DetectionEval::metrics() const {
   } else {
     v["ground_truth_objects"] = static_cast<double>(truth_objects_);
     v["detections"] = static_cast<double>(detections_);
+    v["mean_iou"] = true_positives_ > 0 ? matched_iou_sum_ / static_cast<double>(true_positives_) : none;
+    v["min_iou"] = true_positives_ > 0 ? matched_iou_min_ : none;
   }
   return m;
 }

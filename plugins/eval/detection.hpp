@@ -23,7 +23,8 @@
 //           true_negative_rate_pct, average_precision_pct, true_positives, false_positives,
 //           true_negatives, false_negatives, positives, negatives, samples
 //   frames: precision_pct, recall_pct, average_precision_pct, true_positives, false_positives,
-//           false_negatives, ground_truth_objects, detections, samples (frames)
+//           false_negatives, ground_truth_objects, detections, samples (frames), mean_iou and
+//           min_iou (over the true positives: how well the matched boxes fit)
 // Errors:  process: detections and truth of one frame for different image sizes (both set);
 //          a box with a negative or non-finite size.
 //
@@ -73,7 +74,9 @@ class DetectionEval final : public Stage {
         .metric("recognition_rate_pct", "pct", MetricGoal::kHigher, "crops classified correctly (crops mode)")
         .metric("true_negative_rate_pct", "pct", MetricGoal::kHigher, "negative crops refused / negative crops (crops mode)")
         .metric("ground_truth_objects", "count", MetricGoal::kNone, "true objects over all frames (frames mode)")
-        .metric("detections", "count", MetricGoal::kNone, "detections over all frames (frames mode)");
+        .metric("detections", "count", MetricGoal::kNone, "detections over all frames (frames mode)")
+        .metric("mean_iou", "", MetricGoal::kHigher, "mean IoU of the true positives with their truth boxes (frames mode)")
+        .metric("min_iou", "", MetricGoal::kHigher, "smallest IoU of a true positive with its truth box (frames mode)");
   }
   explicit DetectionEval(const Params& params) : params_(params) {}
   void process(ProcessContext& ctx) override;
@@ -95,6 +98,7 @@ class DetectionEval final : public Stage {
   std::vector<Ranked> ranked_;
   std::uint64_t samples_ = 0, true_positives_ = 0, false_positives_ = 0, true_negatives_ = 0, false_negatives_ = 0;
   std::uint64_t positives_ = 0, negatives_ = 0, truth_objects_ = 0, detections_ = 0;
+  double matched_iou_sum_ = 0.0, matched_iou_min_ = 1.0;  // over the true positives (frames)
 };
 
 }  // namespace visionpipe::eval

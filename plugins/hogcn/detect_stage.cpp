@@ -25,6 +25,9 @@ void DetectStage::Params::declare(ParamBinder<Params>& b) {
   b.field("nms_threshold", &Params::nms_threshold, "IoU above which the weaker of two windows is dropped")
       .range(0.0, 1.0).deprecated_alias("nms_overlap");
   b.field("max_detections", &Params::max_detections, "strongest detections kept per image").range(1, 10000);
+  // A one-class model knows no index; the pipeline says which truth label (e.g. a scene's object
+  // index, which depth.at_detections makes the point's id) its detections are.
+  b.field("label", &Params::label, "class index given to every detection (Detection::label)").min(0);
   b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
     if (p.max_object_px > 0 && p.max_object_px < p.min_object_px)
       issues.push_back({"max_object_px", "must be 0 (no limit) or at least min_object_px (" +
@@ -64,10 +67,10 @@ void DetectStage::process(ProcessContext& ctx) {
         VP_THROW("a " << m.cols << "x" << m.rows << " image is smaller than one " << params_.cell_px << " px cell");
       const double score = detector_->score_whole_image(m);
       if (score >= params_.score_threshold)
-        out.items.push_back({cv::Rect2d(0, 0, m.cols, m.rows), score, 0, model_.label_name});
+        out.items.push_back({cv::Rect2d(0, 0, m.cols, m.rows), score, params_.label, model_.label_name});
     } else {
       for (const ScoredWindow& w : detector_->detect(m, scan_))
-        out.items.push_back({w.box, w.score, 0, model_.label_name});
+        out.items.push_back({w.box, w.score, params_.label, model_.label_name});
     }
   } catch (const Error& e) {
     VP_THROW("frame " << ctx.frame_index() << " (camera '" << image.camera << "'): " << e.what());

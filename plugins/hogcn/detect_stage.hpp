@@ -8,7 +8,8 @@
 //          open() loads the model and refuses one whose format version, features, window_px,
 //          cell_px or Colour Names table differ from this stage's parameters.
 // Output:  one box per object, strongest first; score = the SVM decision value (> 0 = the object
-//          side of the margin); label 0, label_name from the model. Grey and BGRA input is
+//          side of the margin); label = the `label` parameter (the class index, or object index of
+//          a scene, these detections stand for; 0 by default), label_name from the model. Grey and BGRA input is
 //          converted to BGR.
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe hogcn.detect_svm`.
@@ -60,6 +61,7 @@ class DetectStage final : public Stage {
     double score_threshold = 0.0;
     double nms_threshold = 0.3;
     int max_detections = 20;
+    int label = 0;
     static void declare(ParamBinder<Params>& b);
   };
 

@@ -344,6 +344,7 @@ TEST(Detection, FindsTheTargetInAFrameAndNmsRemovesDuplicates) {
   ASSERT_FALSE(with_nms.items.empty());
   EXPECT_GT(intersection_over_union(with_nms.items[0].box, truth), 0.5) << with_nms.items[0].box;
   EXPECT_EQ(with_nms.items[0].label_name, "robot");
+  EXPECT_EQ(with_nms.items[0].label, 0);  // the default class index
   EXPECT_EQ(with_nms.camera, "cam");
   EXPECT_EQ(with_nms.image_size, frame.size());
   // Detections that would each count as a true positive (IoU > 0.5, VOC): more than one is a
@@ -359,6 +360,14 @@ TEST(Detection, FindsTheTargetInAFrameAndNmsRemovesDuplicates) {
   for (size_t i = 0; i < with_nms.items.size(); ++i)
     for (size_t j = i + 1; j < with_nms.items.size(); ++j)
       EXPECT_LE(intersection_over_union(with_nms.items[i].box, with_nms.items[j].box), 0.3);
+  // `label` gives every detection the class index the pipeline says they are (a scene's object
+  // index, say), boxes unchanged.
+  const Detections labelled = run("nms_threshold: 0.3, label: 7");
+  ASSERT_EQ(labelled.items.size(), with_nms.items.size());
+  for (size_t i = 0; i < labelled.items.size(); ++i) {
+    EXPECT_EQ(labelled.items[i].label, 7);
+    EXPECT_EQ(labelled.items[i].box, with_nms.items[i].box);
+  }
 }
 
 TEST(Training, RandomBackgroundWindowsComeFromFramesNotFromWindowSizedCrops) {
@@ -595,6 +604,8 @@ TEST(BadInput, ParametersAreCheckedBeforeAnythingRuns) {
   EXPECT_NE(e.find("max_object_px"), std::string::npos) << e;
   e = error_of([&] { make_stage(detect_yaml("model: m.json, features: hog-cn"), dir.path()); });
   EXPECT_NE(e.find("did you mean hog+cn"), std::string::npos) << e;
+  e = error_of([&] { make_stage(detect_yaml("model: m.json, label: -1"), dir.path()); });
+  EXPECT_NE(e.find("label"), std::string::npos) << e;
   e = error_of([&] { make_stage(train_yaml("C: 1"), dir.path()); });
   EXPECT_NE(e.find("model"), std::string::npos) << e;
   e = error_of([&] {

@@ -158,6 +158,18 @@ TEST(EvalDetection, IouThreshold) {
   EXPECT_DOUBLE_EQ(evaluate("{iou: 0.34}", frame).m.at("true_positives"), 0);
 }
 
+// mean_iou / min_iou over the true positives only. Frame 0: (0, 0, 10, 10) on itself, IoU 1.
+// Frame 1: (2, 0, 10, 10) on (0, 0, 10, 10): intersection 80, union 120, IoU 2/3; the false
+// positive (50, 50, 10, 10) and the missed (80, 0, 10, 10) add nothing. Mean (1 + 2/3) / 2 = 5/6.
+TEST(EvalDetection, IouOfTheTruePositives) {
+  const Scores r = evaluate("{}", {{boxes({box(0, 0, 10, 10)}), boxes({box(0, 0, 10, 10)})},
+                                {boxes({box(2, 0, 10, 10, 0.9), box(50, 50, 10, 10, 0.8)}),
+                                 boxes({box(0, 0, 10, 10), box(80, 0, 10, 10)})}});
+  EXPECT_DOUBLE_EQ(r.m.at("true_positives"), 2);
+  EXPECT_NEAR(r.m.at("mean_iou"), 5.0 / 6, 1e-12);
+  EXPECT_NEAR(r.m.at("min_iou"), 2.0 / 3, 1e-12);
+}
+
 TEST(EvalDetection, MatchLabels) {
   const std::vector<std::pair<Detections, Detections>> frame = {
       {boxes({box(0, 0, 10, 10, 1, 1)}), boxes({box(0, 0, 10, 10, 1, 0)})}};
@@ -175,6 +187,8 @@ TEST(EvalDetection, UndefinedRatiosHaveNoValue) {
   EXPECT_TRUE(no_value(nothing, "precision_pct"));
   EXPECT_TRUE(no_value(nothing, "recall_pct"));
   EXPECT_TRUE(no_value(nothing, "average_precision_pct"));
+  EXPECT_TRUE(no_value(nothing, "mean_iou"));
+  EXPECT_TRUE(no_value(nothing, "min_iou"));
   const Scores missed = evaluate("{}", {{kNone, boxes({box(0, 0, 4, 4)})}});
   EXPECT_TRUE(no_value(missed, "precision_pct"));
   EXPECT_DOUBLE_EQ(missed.m.at("recall_pct"), 0.0);
