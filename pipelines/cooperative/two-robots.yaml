@@ -6,8 +6,9 @@
 #   scene.boxes.0 (robot 2's box in rgb1) ───────────────────────────────────── locate ─ to_body ─ evaluate
 #                                                                  scene.positions_body ┘
 #
-# Detection: the renderer's boxes (scene.boxes.0), not the HOG + CN SVM: the detector has not been
-# trained on this scene's renders yet. locate (depth.at_detections) registers the depth camera to
+# Detection: the renderer's boxes (scene.boxes.0), exact, so the figures below are the depth side's
+# alone; two-robots-{hog,hogcn}.yaml take the box from the paper's HOG (+ CN) SVM detector (mean
+# 12.9 / 12.4 mm, the box's offset). locate (depth.at_detections) registers the depth camera to
 # the colour camera through the frame tree (R, T of share/rigs/cooperative_rgbd.yaml), takes the
 # median depth of the central 20 % of the box (holes and edges out), puts the point on the box's
 # viewing ray and adds the robot's radius (0.175 m) along it: the sphere's centre (the paper's
@@ -31,8 +32,9 @@
 # two_robots_test.cpp.
 # Run: visionpipe run pipelines/cooperative/two-robots.yaml --output out/two-robots
 #      metrics.json: evaluate mean_error_mm, mean_abs_error_{x,y,z}_mm, max_abs_error_*, std_error_*
-# Variants: two-robots-mean.yaml (mean depth), two-robots-uncorrected.yaml (no correction), side
-# by side: visionpipe compare pipelines/cooperative/two-robots*.yaml --report out/two-robots-compare
+# Variants: two-robots-mean.yaml (mean depth), two-robots-uncorrected.yaml (no correction),
+# two-robots-hog.yaml / -hogcn.yaml (detector boxes), side by side:
+#   visionpipe compare pipelines/cooperative/two-robots*.yaml --report out/two-robots-compare
 # Another fit: --var depth_model=out/fit/underwater-linear.yaml (depth-correction-fit.yaml's output).
 name: cooperative-two-robots
 description: robot 1 locates robot 2 with its RGB-D camera (registration, underwater correction, camera -> body), per-axis errors

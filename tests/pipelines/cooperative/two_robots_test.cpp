@@ -152,4 +152,61 @@ nodes:
   EXPECT_LT(beyond_5cm_pct, 0.5);
 }
 
+// two-robots-{hog,hogcn}.yaml: robot 2's box from the paper's detector (the shipped models of
+// share/models, trained on the scene's training variant, which never renders a test position) in
+// place of the renderer's. Measured on the 30 frames (HOG / HOG + CN): 30 / 30 robots found at IoU
+// 0.5, no false positive; IoU with the renderer's box mean 0.877 / 0.881, min 0.776 / 0.792; 3-D
+// error mean 12.85 / 12.37 mm, max 26.48 / 26.48 mm; depth axis (body x) mean |e| 1.33 / 1.27 mm,
+// lateral (y) 6.30 / 6.15, vertical (z) 9.35 / 8.85 mm. The window grid (one 8 px cell of the
+// 64 px window, about 1/8 of the box side, at size steps of 5 %) puts the box's centre off by up
+// to a few % of its side: lateral and vertical errors; the depth, the median of the box's central
+// 20 %, still lies on the sphere. Bounds, with room for a window that shifts on another compiler:
+// at least 29 robots found and located, mean IoU over 0.83, min over 0.7, mean error under 16 mm
+// (the 20 mm goal holds), max under 35 mm, depth axis mean under 2.5 mm. A detector that
+// misses robot 2, or boxes that are not robot 2 (label not 1), fails the counts.
+void expect_detector_localisation(const fs::path& output, const std::string& what) {
+  const auto m = metrics_of(output);
+  const auto& boxes = m.at("evaluate_boxes");
+  const auto& e = m.at("evaluate");
+  EXPECT_GE(number(boxes, "true_positives"), 29) << what;
+  EXPECT_LE(number(boxes, "false_positives"), 1) << what;
+  EXPECT_GT(number(boxes, "mean_iou"), 0.83) << what;
+  EXPECT_GT(number(boxes, "min_iou"), 0.7) << what;
+  EXPECT_GE(number(e, "matched_count"), 29) << what;
+  EXPECT_EQ(number(e, "extra_count"), 0) << what;
+  EXPECT_LT(number(e, "mean_error_mm"), 16.0) << what;
+  EXPECT_LT(number(e, "max_error_mm"), 35.0) << what;
+  EXPECT_LT(number(e, "mean_abs_error_x_mm"), 2.5) << what;
+}
+
+TEST(CooperativeTwoRobots, DetectorBoxesLocateRobotTwo) {
+  ScratchDir dir;
+  for (const char* features : {"hog", "hogcn"}) {
+    const std::string name = std::string("two-robots-") + features + ".yaml";
+    const ProcessResult r = run_pipeline(name, dir / features);
+    ASSERT_EQ(r.exit_code, 0) << name << ": " << r.err;
+    expect_detector_localisation(dir / features, name);
+  }
+}
+
+// The shipped HOG + CN model's record (share/models/README.md) holds: train-two-robots-hogcn.yaml
+// trains on 60 frames, 120 positives (each box and its mirror image), in well under the 2 minutes
+// allowed (measured 25 s), and the model it writes locates robot 2 within the same bounds.
+TEST(CooperativeTwoRobots, TrainingPipelineReproducesTheShippedDetector) {
+  ScratchDir dir;
+  const ProcessResult train = run_pipeline("train-two-robots-hogcn.yaml", dir / "train");
+  ASSERT_EQ(train.exit_code, 0) << train.err;
+  const auto t = metrics_of(dir / "train").at("train");
+  EXPECT_EQ(number(t, "frames_count"), 60);
+  EXPECT_EQ(number(t, "positives_count"), 120);
+  EXPECT_GT(number(t, "training_accuracy_pct"), 99.0);
+  const fs::path model = dir / "train" / "hogcn-two-robots.json";
+  ASSERT_TRUE(fs::exists(model));
+  const std::vector<std::string> args = {"run", (kPipelines / "two-robots-hogcn.yaml").string(), "--output",
+                                         (dir / "run").string(), "--var", "detector_model=" + model.string()};
+  const ProcessResult r = run_process(VISIONPIPE_CLI, args, std::chrono::seconds(300));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_detector_localisation(dir / "run", "two-robots-hogcn.yaml with the model just trained");
+}
+
 }  // namespace
