@@ -20,7 +20,7 @@
 //
 //   - id: detect
 //     stage: hogcn.detect_svm
-//     params: {model: ../../share/models/hogcn_robot.json, min_object_px: 48, score_threshold: 0.2}
+//     params: {model: ../../share/models/hogcn-two-robots.json, min_object_px: 120, score_threshold: 0, label: 1}
 //     inputs: {image: camera.image}
 #pragma once
 
