@@ -53,5 +53,9 @@ nodes:
     stage: eval.detection
     params: {mode: frames, iou: 0.5}
     inputs: {detections: detect.detections, truth: scene.boxes.0}
+  # The detector's window has a margin around the robot and reaches past the image at the nearest
+  # positions (robot 2 fills up to 430 of the 480 rows there): such a box is not cut by the border,
+  # so every box is used (border_margin_px -1; the default would drop 4 of the 30).
   - id: locate
+    params: {border_margin_px: -1}
     inputs: {detections: detect.detections}

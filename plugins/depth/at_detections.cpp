@@ -48,8 +48,8 @@ void AtDetections::Params::declare(ParamBinder<Params>& b) {
       .range(0, 100)
       .unit("m");
   b.field("border_margin_px", &Params::border_margin_px,
-          "a box this close to the image border is cut by it and gets no point; 0 = only boxes past the border")
-      .range(0, 1000)
+          "a box this close to the image border is cut by it and gets no point; 0 = only boxes past the border; -1 = every box")
+      .range(-1, 1000)
       .unit("px");
   b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
     if (!p.color_camera.empty() && p.color_camera == p.depth_camera)
@@ -163,7 +163,7 @@ void AtDetections::process(ProcessContext& ctx) {
   const double focal = 0.5 * (K_color_(0, 0) + K_color_(1, 1));
   for (const Detection& d : detections.items) {
     ++detections_;
-    if (common::box_cut_by_border(d.box, a.size(), params_.border_margin_px)) {
+    if (params_.border_margin_px >= 0 && common::box_cut_by_border(d.box, a.size(), params_.border_margin_px)) {
       ++truncated_;
       continue;
     }

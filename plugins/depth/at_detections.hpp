@@ -24,6 +24,8 @@
 //          A box within border_margin_px of the image border is cut by it: its edges are not the
 //          object's, so neither is the ray; it gets no point (counted: truncated_count). A robot
 //          half out of view was 0.1-0.2 m off (three-robots.yaml, robots entering and leaving).
+//          A detector whose window has a margin around the object may reach past the image without
+//          cutting it: -1 uses every box (two-robots-hog.yaml).
 // Covariance (colour camera frame): along the ray, the statistic's standard error (sample spread
 //          / sqrt(n), times sqrt(pi/2) for the median; the spread 1.4826 MAD for the median), in
 //          range, but at least range_sigma_min_m: over thousands of pixels the standard error
