@@ -9,7 +9,8 @@
 #   scene.depth.1 ─────────────────────────────────────────────────────────── fit.truth
 #
 # Run: visionpipe run pipelines/cooperative/depth-correction-fit.yaml --output out/fit
-#      -> out/fit/underwater-linear.yaml; metrics.json: fit a, b_mm, rms_residual_mm, max_residual_mm
+#      -> out/fit/underwater-linear.yaml; metrics.json: fit a, b_mm, rms_residual_mm, max_residual_mm;
+#         out/fit/underwater-linear-fit.png: the pairs, the line and the residuals (in `compare`'s report)
 # Measured (30 frames, stride 4: 519 936 pairs, measured depths 0.15-3.5 m): see the bounds in
 # tests/pipelines/cooperative/two_robots_test.cpp. share/depth/underwater-linear.yaml is this
 # run's file, shipped so that two-robots.yaml runs on its own.
@@ -26,5 +27,5 @@ nodes:
     inputs: {depth: scene.depth.1}
   - id: fit
     stage: depth.fit_linear
-    params: {path: underwater-linear.yaml, stride: 4}
+    params: {path: underwater-linear.yaml, plot: underwater-linear-fit.png, stride: 4}
     inputs: {measured: sensor.depth, truth: scene.depth.1}

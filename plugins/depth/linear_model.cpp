@@ -4,6 +4,10 @@
 #include <cmath>
 #include <sstream>
 
+#include <iomanip>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <yaml-cpp/yaml.h>
 
 namespace visionpipe::depth {
@@ -113,10 +117,61 @@ LinearDepthModel load_linear_depth_model(const fs::path& file) {
 
 // --- depth.fit_linear ----------------------------------------------------------------------------
 
+std::string linear_fit_plot_png(const std::vector<float>& measured, const std::vector<float>& truth, const LinearFit& fit) {
+  constexpr int kWidth = 720, kTop = 420, kBottom = 180, kBorder = 50;
+  cv::Mat image(kTop + kBottom, kWidth, CV_8UC3, cv::Scalar(255, 255, 255));
+  const double hi = std::max(fit.measured_max_m, fit.model.apply(fit.measured_max_m)) * 1.05;
+  const double residual_span = std::max(3.0 * fit.rms_residual_m, 1e-4);
+  const double plot_w = kWidth - 2 * kBorder;
+  const auto to_top = [&](double m, double t) {
+    return cv::Point(static_cast<int>(std::lround(kBorder + m / hi * plot_w)),
+                     static_cast<int>(std::lround(kTop - kBorder + (0 - t / hi) * (kTop - 2 * kBorder))));
+  };
+  const auto to_bottom = [&](double m, double r) {
+    const double clamped = std::clamp(r, -residual_span, residual_span);
+    return cv::Point(static_cast<int>(std::lround(kBorder + m / hi * plot_w)),
+                     static_cast<int>(std::lround(kTop + kBottom / 2 - clamped / residual_span * (kBottom / 2 - 20))));
+  };
+  const cv::Scalar grid(225, 225, 225), text(60, 60, 60), dots(150, 150, 150), line(40, 40, 220), identity(160, 160, 160);
+  const auto label = [](double v, int precision) {
+    std::ostringstream os;
+    os << std::fixed << std::setprecision(precision) << v;
+    return os.str();
+  };
+  const double step = hi > 4 ? 1.0 : hi > 2 ? 0.5 : hi > 0.8 ? 0.2 : 0.1;
+  for (double v = 0; v <= hi; v += step) {
+    cv::line(image, to_top(v, 0), to_top(v, hi), grid, 1);
+    cv::line(image, to_top(0, v), to_top(hi, v), grid, 1);
+    cv::putText(image, label(v, 1), to_top(v, 0) + cv::Point(-8, 16), cv::FONT_HERSHEY_SIMPLEX, 0.4, text);
+    cv::putText(image, label(v, 1), to_top(0, v) + cv::Point(-34, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, text);
+  }
+  cv::line(image, to_bottom(0, 0), to_bottom(hi, 0), grid, 1);
+  const size_t every = std::max<size_t>(1, measured.size() / 4000);
+  for (size_t k = 0; k < measured.size(); k += every) {
+    cv::circle(image, to_top(measured[k], truth[k]), 1, dots, cv::FILLED);
+    cv::circle(image, to_bottom(measured[k], truth[k] - fit.model.apply(measured[k])), 1, dots, cv::FILLED);
+  }
+  cv::line(image, to_top(0, 0), to_top(hi, hi), identity, 1, cv::LINE_AA);
+  cv::line(image, to_top(0, fit.model.apply(0)), to_top(hi, fit.model.apply(hi)), line, 2, cv::LINE_AA);
+  cv::putText(image, "true = a * measured + b: a = " + label(fit.model.a, 6) + ", b = " + label(1000 * fit.model.b_m, 3) +
+                         " mm; " + std::to_string(fit.pairs) + " pairs",
+              {kBorder, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(30, 30, 30));
+  cv::putText(image, "x: measured depth (m), y: true depth (m); red: the fit, grey line: no correction", {kBorder, 38},
+              cv::FONT_HERSHEY_SIMPLEX, 0.4, text);
+  cv::putText(image, "residual true - fit, +-" + label(1000 * residual_span, 1) + " mm (3 x rms " +
+                         label(1000 * fit.rms_residual_m, 2) + " mm; beyond: at the edge)",
+              {kBorder, kTop + 14}, cv::FONT_HERSHEY_SIMPLEX, 0.4, text);
+  std::vector<std::uint8_t> bytes;
+  if (!cv::imencode(".png", image, bytes)) VP_THROW("cannot encode the fit's plot as PNG");
+  return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
+}
+
 void FitLinear::Params::declare(ParamBinder<Params>& b) {
   b.field("path", &Params::path, "model file written at the end (YAML: depth_linear_model a, b_m, residuals)")
       .output_path()
       .required();
+  b.field("plot", &Params::plot, "PNG of the pairs, the fitted line and the residuals, written at the end; empty = none")
+      .output_path();
   b.field("stride", &Params::stride, "every stride-th pixel of each row and column is a pair").range(1, 64).unit("px");
   b.field("max_depth_m", &Params::max_depth_m, "pairs with a true or measured depth beyond are skipped")
       .range(0.001, 1000).unit("m");
@@ -171,6 +226,7 @@ void FitLinear::close() {
   if (frames_ == 0 || failed_ || (open_context_ && open_context_->stop_requested())) return;  // no model from a failed run
   fit_ = fit_linear_depth(measured_, truth_);
   write_file_atomically(params_.path, linear_fit_yaml(fit_));
+  if (!params_.plot.empty()) write_file_atomically(params_.plot, linear_fit_plot_png(measured_, truth_, fit_));
   fitted_ = true;
 }
 

@@ -12,7 +12,10 @@
 //          1 mm noise over depths 0.3-3 m), and writes `path` atomically (io.hpp): a YAML file
 //            depth_linear_model: {a: .., b_m: .., pairs: .., rms_residual_m: .., max_residual_m: ..,
 //                                 measured_min_m: .., measured_max_m: ..}
-//          which depth.correct_linear reads (`model`). Residual = true - (a measured + b).
+//          which depth.correct_linear reads (`model`). Residual = true - (a measured + b). With
+//          `plot`, also a PNG (atomically, at close): the pairs (up to 4000, evenly taken) as true
+//          against measured depth with the fitted line and the identity (no correction), and below
+//          them the residuals against measured depth; `visionpipe compare` shows it in its report.
 // depth.correct_linear — applies true = a * measured + b to a depth image (every non-zero pixel;
 //          0 stays a hole) and/or to 3-D points in a camera's optical frame (each point moved along
 //          its ray so that its z becomes a z + b; covariance scaled by (z'/z)^2). a and b come from
@@ -66,6 +69,8 @@ struct LinearFit {
 
 // Fits true = a measured + b to the pairs; throws with fewer than two pairs or no spread.
 LinearFit fit_linear_depth(const std::vector<float>& measured, const std::vector<float>& truth);
+// The fit's picture: the pairs, the line, the residuals (depth.fit_linear's `plot`); PNG bytes.
+std::string linear_fit_plot_png(const std::vector<float>& measured, const std::vector<float>& truth, const LinearFit& fit);
 // The file depth.fit_linear writes, and its reader (errors name file, line and key).
 std::string linear_fit_yaml(const LinearFit& fit);
 LinearDepthModel load_linear_depth_model(const std::filesystem::path& file);
@@ -80,6 +85,7 @@ class FitLinear final : public Stage {
 
   struct Params {
     std::string path;
+    std::string plot;
     int stride = 4;
     double max_depth_m = 100.0;
     static void declare(ParamBinder<Params>& b);

@@ -5,6 +5,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include <cmath>
 
 #include "../stage_test_support.hpp"
@@ -167,6 +170,25 @@ TEST(DepthFitLinear, RecoversTheSlopeAndOffsetAndWritesTheModel) {
   EXPECT_EQ(corrected.at<float>(1, 1), 0);  // a hole stays one
   c.close();
   EXPECT_NEAR(c.metrics().values.at("a"), 0.778, 1e-5);
+}
+
+// plot: the fit's picture, a PNG written at close beside the model (what compare's report shows);
+// none from a run that saw no frame.
+TEST(DepthFitLinear, PlotsThePairsTheLineAndTheResiduals) {
+  ScratchDir dir;
+  auto h = make_stage("stage: depth.fit_linear\nparams: {path: model.yaml, plot: fit.png, stride: 1}\n", dir.path());
+  push_biased_pairs(h, 0.778, 0.07289, 2);
+  h.close();
+  const cv::Mat plot = cv::imread((dir / "fit.png").string());
+  ASSERT_FALSE(plot.empty()) << "a PNG";
+  EXPECT_EQ(plot.size(), cv::Size(720, 600));
+  // The fitted line is drawn in red somewhere in the upper panel.
+  cv::Mat red;
+  cv::inRange(plot(cv::Rect(0, 0, 720, 420)), cv::Scalar(0, 0, 180), cv::Scalar(90, 90, 255), red);
+  EXPECT_GT(cv::countNonZero(red), 300);
+  auto empty = make_stage("stage: depth.fit_linear\nparams: {path: none.yaml, plot: none.png}\n", dir.path());
+  empty.close();
+  EXPECT_FALSE(std::filesystem::exists(dir / "none.png"));
 }
 
 TEST(DepthFitLinear, RefusesTooFewPairsAndBadInputs) {
