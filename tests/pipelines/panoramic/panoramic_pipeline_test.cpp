@@ -53,6 +53,24 @@ TEST(PanoramicPairsPipeline, EveryPairInstanceFindsItsTargetWithinItsDisparityBo
   EXPECT_NE(r.out.find("pair3/match"), std::string::npos) << r.out;
 }
 
+// pairs-side-by-side.yaml: each pair's views joined into one frame and split again (the paper's
+// preprocessing) give every pair the same figures as pairs.yaml, to the last digit.
+TEST(PanoramicPairsPipeline, SideBySideFramesSplitGiveTheSameFigures) {
+  ScratchDir dir;
+  for (const char* name : {"four_targets_pairs.yaml", "four_targets_side_by_side.yaml"}) {
+    const ProcessResult r = run_process(VISIONPIPE_CLI, {"run", (kHere / name).string(), "--output", (dir / name).string()},
+                                        std::chrono::seconds(300));
+    ASSERT_EQ(r.exit_code, 0) << name << r.err;
+  }
+  const auto direct = nlohmann::json::parse(read_text(dir / "four_targets_pairs.yaml" / "metrics.json"));
+  const auto split = nlohmann::json::parse(read_text(dir / "four_targets_side_by_side.yaml" / "metrics.json"));
+  for (int pair = 0; pair < 4; ++pair) {
+    const std::string id = "pair" + std::to_string(pair) + "/evaluate";
+    EXPECT_EQ(split.at(id), direct.at(id)) << id;
+    EXPECT_EQ(split.at(id).at("matched_count"), 2) << id;
+  }
+}
+
 TEST(PanoramicPairsPipeline, TheShippedPipelineValidates) {
   const ProcessResult r = run_process(
       VISIONPIPE_CLI,

@@ -287,3 +287,50 @@ TEST(ImagingErrors, BadParamsAreRefusedWithTheKeyAndReason) {
 }
 
 }  // namespace
+
+// image.join and image.split: two views side by side and back, pixel for pixel; a scaled split;
+// the grid's mistakes.
+TEST(ImageTiles, JoinThenSplitGivesTheViewsBack) {
+  vp_test::ScratchDir dir;
+  cv::Mat left(4, 6, CV_8UC3, cv::Scalar(10, 20, 30)), right(4, 6, CV_8UC3, cv::Scalar(200, 100, 50));
+  right.at<cv::Vec3b>(3, 5) = {1, 2, 3};
+  auto join = vp_test::make_stage("stage: image.join\nparams: {columns: 2, camera: pair0}\n", dir.path());
+  join.push("images", visionpipe::Packet::make(visionpipe::Image{left, "l"}));
+  join.push("images", visionpipe::Packet::make(visionpipe::Image{right, "r"}));
+  ASSERT_TRUE(join.run_frame());
+  const auto frame = join.outputs_as<visionpipe::Image>("image")[0];
+  EXPECT_EQ(frame->mat.size(), cv::Size(12, 4));
+  EXPECT_EQ(frame->camera, "pair0");
+  EXPECT_EQ(frame->mat.at<cv::Vec3b>(3, 11), (cv::Vec3b{1, 2, 3}));
+
+  auto split = vp_test::make_stage("stage: image.split\nparams: {columns: 2, names: [pair0_left, pair0_right]}\n", dir.path());
+  split.push("image", visionpipe::Packet::make(*frame));
+  ASSERT_TRUE(split.run_frame());
+  const auto l = split.outputs_as<visionpipe::Image>("tiles.0")[0], r = split.outputs_as<visionpipe::Image>("tiles.1")[0];
+  EXPECT_EQ(l->camera, "pair0_left");
+  EXPECT_EQ(r->camera, "pair0_right");
+  EXPECT_EQ(cv::norm(l->mat, left, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(r->mat, right, cv::NORM_INF), 0);
+
+  auto half = vp_test::make_stage("stage: image.split\nparams: {columns: 2, scale: 0.5}\n", dir.path());
+  half.push("image", visionpipe::Packet::make(*frame));
+  ASSERT_TRUE(half.run_frame());
+  const auto small = half.outputs_as<visionpipe::Image>("tiles.0")[0];
+  EXPECT_EQ(small->mat.size(), cv::Size(3, 2));
+  EXPECT_EQ(small->camera, "pair0/0");
+  EXPECT_EQ(small->mat.at<cv::Vec3b>(1, 1), (cv::Vec3b{10, 20, 30})) << "a flat view stays flat";
+}
+
+TEST(ImageTiles, RefusesGridsThatDoNotFit) {
+  vp_test::ScratchDir dir;
+  auto split = vp_test::make_stage("stage: image.split\nparams: {columns: 5}\n", dir.path());
+  split.push("image", visionpipe::Packet::make(visionpipe::Image{cv::Mat(4, 12, CV_8UC1, cv::Scalar(0)), "c"}));
+  EXPECT_NE(vp_test::error_of([&] { split.run_frame(); }).find("does not cut into 5 x 1 equal tiles"), std::string::npos);
+  EXPECT_NE(vp_test::error_of([&] { vp_test::make_stage("stage: image.split\nparams: {columns: 2, names: [a]}\n", dir.path()); })
+                .find("1 names for 2 tiles"),
+            std::string::npos);
+  auto join = vp_test::make_stage("stage: image.join\nparams: {columns: 2}\n", dir.path());
+  join.push("images", visionpipe::Packet::make(visionpipe::Image{cv::Mat(4, 6, CV_8UC1, cv::Scalar(0)), "l"}));
+  join.push("images", visionpipe::Packet::make(visionpipe::Image{cv::Mat(4, 7, CV_8UC1, cv::Scalar(0)), "r"}));
+  EXPECT_NE(vp_test::error_of([&] { join.run_frame(); }).find("connection 1's image is 7x4"), std::string::npos);
+}
