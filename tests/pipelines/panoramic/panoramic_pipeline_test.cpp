@@ -3,7 +3,7 @@
 // body frame through the frame tree (pairs.yaml's `frames:` block, geometry.transform) and
 // evaluated against sim.scene's body-frame truth. On four_targets.yaml (the rig's geometry, one
 // 300 mm sphere in front of each pair at 1.4, 1.5, 1.6, 1.7 m from its left camera, two frames),
-// measured: 16.6, 11.9, 2.8, 22.9 mm mean error, every target found: the same as in each pair's
+// measured: 17.5, 12.7, 2.8, 23.4 mm mean error, every target found: the same as in each pair's
 // camera frame before the frame tree, as it must be (a rigid transform keeps distances), while one
 // wrong yaw in the block would put a target metres off.
 // The bound per pair is 0.35 px of disparity at the target's depth (dZ = Z^2 / (f B) dd, f = 200 px,
@@ -92,7 +92,7 @@ TEST(PanoramicPairsPipeline, TheShippedPipelineValidates) {
 // land or underwater profile. On four_targets.yaml (two frames) the pressure is set to cross at
 // frame 0 (a step to 1.2 bar), so frame 1 is triangulated with the underwater calibration (f = 266.6 px instead of
 // 200 px: every depth 1.333 times too far, about 0.45 m at 1.4 m); kept at 1.0 bar, no switch and
-// pair0's error is its land error. Measured: 16.6 mm on land; 16.6 mm (frame 0) and 403 mm
+// pair0's error is its land error. Measured: 17.5 mm on land; 17.6 mm (frame 0) and 403 mm
 // (frame 1) with the switch.
 TEST(PanoramicLandUnderwaterPipeline, ThePressureSwitchesTheCalibrationTheTriangulationUses) {
   ScratchDir dir;
