@@ -6,8 +6,8 @@
 
 #include <iomanip>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <visionpipe/common/png_file.hpp>
 #include <yaml-cpp/yaml.h>
 
 namespace visionpipe::depth {
@@ -117,7 +117,7 @@ LinearDepthModel load_linear_depth_model(const fs::path& file) {
 
 // --- depth.fit_linear ----------------------------------------------------------------------------
 
-std::string linear_fit_plot_png(const std::vector<float>& measured, const std::vector<float>& truth, const LinearFit& fit) {
+cv::Mat linear_fit_plot(const std::vector<float>& measured, const std::vector<float>& truth, const LinearFit& fit) {
   constexpr int kWidth = 720, kTop = 420, kBottom = 180, kBorder = 50;
   cv::Mat image(kTop + kBottom, kWidth, CV_8UC3, cv::Scalar(255, 255, 255));
   const double hi = std::max(fit.measured_max_m, fit.model.apply(fit.measured_max_m)) * 1.05;
@@ -161,9 +161,7 @@ std::string linear_fit_plot_png(const std::vector<float>& measured, const std::v
   cv::putText(image, "residual true - fit, +-" + label(1000 * residual_span, 1) + " mm (3 x rms " +
                          label(1000 * fit.rms_residual_m, 2) + " mm; beyond: at the edge)",
               {kBorder, kTop + 14}, cv::FONT_HERSHEY_SIMPLEX, 0.4, text);
-  std::vector<std::uint8_t> bytes;
-  if (!cv::imencode(".png", image, bytes)) VP_THROW("cannot encode the fit's plot as PNG");
-  return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
+  return image;
 }
 
 void FitLinear::Params::declare(ParamBinder<Params>& b) {
@@ -226,7 +224,7 @@ void FitLinear::close() {
   if (frames_ == 0 || failed_ || (open_context_ && open_context_->stop_requested())) return;  // no model from a failed run
   fit_ = fit_linear_depth(measured_, truth_);
   write_file_atomically(params_.path, linear_fit_yaml(fit_));
-  if (!params_.plot.empty()) write_file_atomically(params_.plot, linear_fit_plot_png(measured_, truth_, fit_));
+  if (!params_.plot.empty()) common::write_png_atomically(params_.plot, linear_fit_plot(measured_, truth_, fit_));
   fitted_ = true;
 }
 

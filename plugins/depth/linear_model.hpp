@@ -69,8 +69,8 @@ struct LinearFit {
 
 // Fits true = a measured + b to the pairs; throws with fewer than two pairs or no spread.
 LinearFit fit_linear_depth(const std::vector<float>& measured, const std::vector<float>& truth);
-// The fit's picture: the pairs, the line, the residuals (depth.fit_linear's `plot`); PNG bytes.
-std::string linear_fit_plot_png(const std::vector<float>& measured, const std::vector<float>& truth, const LinearFit& fit);
+// The fit's picture: the pairs, the line, the residuals (depth.fit_linear's `plot`).
+cv::Mat linear_fit_plot(const std::vector<float>& measured, const std::vector<float>& truth, const LinearFit& fit);
 // The file depth.fit_linear writes, and its reader (errors name file, line and key).
 std::string linear_fit_yaml(const LinearFit& fit);
 LinearDepthModel load_linear_depth_model(const std::filesystem::path& file);

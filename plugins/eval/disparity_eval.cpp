@@ -9,6 +9,7 @@
 
 #include <visionpipe/common/disparity_colormap.hpp>
 #include <visionpipe/common/file_naming.hpp>
+#include <visionpipe/common/png_file.hpp>
 #include <visionpipe/common/pfm.hpp>
 
 namespace visionpipe::eval {
@@ -257,10 +258,8 @@ void DisparityEval::write_images(const Disparity& disparity, const Truth& truth,
   auto write_png = [&](const std::string& pattern, const cv::Mat& bgr) {
     const std::filesystem::path file =
         std::filesystem::path(params_.directory) / (common::expand_stem(pattern, frame) + ".png");
-    std::vector<unsigned char> bytes;
-    if (!cv::imencode(".png", bgr, bytes)) VP_THROW("frame " << frame << ": PNG encoding of '" << file.string() << "' failed");
     try {
-      write_file_atomically(file, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+      common::write_png_atomically(file, bgr);
     } catch (const Error& e) {
       VP_THROW("frame " << frame << ": " << e.what());
     }

@@ -6,10 +6,9 @@
 #include <limits>
 #include <sstream>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include <visionpipe/io.hpp>
+#include <visionpipe/common/png_file.hpp>
 
 namespace visionpipe::eval {
 
@@ -146,9 +145,7 @@ void TopView::close() {
     if (log_) log_->log(LogLevel::kWarning, "no position came: no top view written to '" + params_.path + "'");
     return;
   }
-  std::vector<unsigned char> bytes;
-  if (!cv::imencode(".png", image, bytes)) VP_THROW("PNG encoding of '" << params_.path << "' failed");
-  write_file_atomically(params_.path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  common::write_png_atomically(params_.path, image);
   ++written_;
 }
 

@@ -3,10 +3,9 @@
 #include <filesystem>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include <visionpipe/common/disparity_colormap.hpp>
 #include <visionpipe/common/file_naming.hpp>
+#include <visionpipe/common/png_file.hpp>
 #include <visionpipe/common/pfm.hpp>
 
 namespace visionpipe::io {
@@ -47,11 +46,8 @@ void DisparityWriter::process(ProcessContext& ctx) {
   }
   if (params_.format != "pfm") {
     const std::filesystem::path file = stem.string() + ".png";
-    std::vector<unsigned char> bytes;
-    if (!cv::imencode(".png", common::colorize_disparity(disparity, params_.max_disparity, params_.colormap), bytes))
-      VP_THROW("frame " << frame << ": PNG encoding of '" << file.string() << "' failed");
     try {
-      write_file_atomically(file, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+      common::write_png_atomically(file, common::colorize_disparity(disparity, params_.max_disparity, params_.colormap));
     } catch (const Error& e) {
       VP_THROW("frame " << frame << ": " << e.what());
     }

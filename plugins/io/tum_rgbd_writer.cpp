@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include <opencv2/imgcodecs.hpp>
+#include <visionpipe/common/png_file.hpp>
 
 namespace visionpipe::io {
 
@@ -15,13 +15,6 @@ std::string seconds_text(std::int64_t timestamp_ns) {
   char text[64];
   std::snprintf(text, sizeof text, "%.6f", static_cast<double>(timestamp_ns) * 1e-9);
   return text;
-}
-
-std::string png_bytes(const cv::Mat& image, const std::filesystem::path& file, std::uint64_t frame) {
-  std::vector<std::uint8_t> bytes;
-  if (!cv::imencode(".png", image, bytes))
-    VP_THROW("frame " << frame << ": cannot encode '" << file.string() << "' as PNG");
-  return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
 }
 
 }  // namespace
@@ -81,8 +74,8 @@ void TumRgbdWriter::process(ProcessContext& ctx) {
   const std::string name = seconds_text(t) + ".png";
   const std::filesystem::path folder(params_.folder);
   try {
-    write_file_atomically(folder / "rgb" / name, png_bytes(rgb.mat, folder / "rgb" / name, frame));
-    write_file_atomically(folder / "depth" / name, png_bytes(values, folder / "depth" / name, frame));
+    common::write_png_atomically(folder / "rgb" / name, rgb.mat);
+    common::write_png_atomically(folder / "depth" / name, values);
   } catch (const Error& e) {
     VP_THROW("frame " << frame << ": " << e.what());
   }
