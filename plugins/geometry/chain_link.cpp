@@ -1,6 +1,9 @@
 #include "chain_link.hpp"
 
 #include <cmath>
+#include <optional>
+
+#include "targets.hpp"
 
 namespace visionpipe::geometry {
 
@@ -65,31 +68,30 @@ void ChainLink::process(ProcessContext& ctx) {
     VP_THROW("both known_position_m and an observer packet place this robot: connect `observer` or set known_position_m");
   if (!known && !observer_packet)
     VP_THROW("no observer packet for this call and no known_position_m: the robot's place is unknown");
-  Points3D observer;
-  if (known) {
-    observer.frame = params_.target_frame;
-    observer.points = {{params_.known_position_m[0], params_.known_position_m[1], params_.known_position_m[2]}};
-    observer.ids = {params_.observer_id};
-  } else {
-    observer = *observer_packet;
-  }
   const RigidTransform& orientation = ctx.require(kOrientation);
   const Points3D& measured = ctx.require(kPoints);
-  if (observer.frame != params_.target_frame)
-    VP_THROW("the observer's points are in frame '" << observer.frame << "', not target_frame '" << params_.target_frame
-                                                    << "' (move them with geometry.transform first)");
+  if (observer_packet && observer_packet->frame != params_.target_frame)
+    VP_THROW("the observer's points are in frame '" << observer_packet->frame << "', not target_frame '"
+                                                    << params_.target_frame << "' (move them with geometry.transform first)");
   if (orientation.to_frame != params_.target_frame)
     VP_THROW("the orientation is into frame '" << orientation.to_frame << "', not target_frame '" << params_.target_frame << "'");
   if (measured.frame.empty()) VP_THROW("the points name no frame (the stage that made them must set it)");
 
-  size_t self = observer.points.size();
-  for (size_t k = 0; k < observer.points.size() && k < observer.ids.size(); ++k)
-    if (observer.ids[k] == params_.observer_id) self = k;
-  if (self == observer.points.size()) {
-    ++no_observer_;
-    return;
+  // This robot's place, and its covariance when the observer gave one (a known place has none).
+  cv::Vec3d position;
+  const cv::Matx33d* position_covariance = nullptr;
+  if (known) {
+    position = {params_.known_position_m[0], params_.known_position_m[1], params_.known_position_m[2]};
+  } else {
+    const std::optional<size_t> self = index_with_id(*observer_packet, params_.observer_id);
+    if (!self) {
+      ++no_observer_;
+      return;
+    }
+    const cv::Point3d& p = observer_packet->points[*self];
+    position = {p.x, p.y, p.z};
+    if (*self < observer_packet->covariance.size()) position_covariance = &observer_packet->covariance[*self];
   }
-  const cv::Vec3d position(observer.points[self].x, observer.points[self].y, observer.points[self].z);
 
   // The body's rotation: the IMU's, carried over the static edge IMU <-> body (none when the IMU
   // is the body frame). Only static edges may join them: this stage sets the body's dynamic one.
@@ -110,7 +112,7 @@ void ChainLink::process(ProcessContext& ctx) {
   const RigidTransform to_target = tree_.lookup(params_.target_frame, measured.frame, ctx.timestamp_ns());
 
   const double sigma = params_.attitude_sigma_deg * kRadiansPerDegree;
-  const bool with_covariance = !measured.covariance.empty() || sigma > 0 || self < observer.covariance.size();
+  const bool with_covariance = !measured.covariance.empty() || sigma > 0 || position_covariance;
   Points3D out;
   out.frame = params_.target_frame;
   out.ids = measured.ids;
@@ -120,7 +122,7 @@ void ChainLink::process(ProcessContext& ctx) {
     if (!with_covariance) continue;
     cv::Matx33d c = cv::Matx33d::zeros();
     if (k < measured.covariance.size()) c += to_target.rotation * measured.covariance[k] * to_target.rotation.t();
-    if (self < observer.covariance.size()) c += observer.covariance[self];
+    if (position_covariance) c += *position_covariance;
     const cv::Matx33d d = cross_matrix(cv::Vec3d(p.x, p.y, p.z) - position);
     c += (sigma * sigma) * (d * d.t());
     out.covariance.push_back(c);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <numeric>
+#include <optional>
 #include <vector>
 
 #include <visionpipe/geometry_types.hpp>
@@ -15,12 +16,18 @@ namespace visionpipe::geometry {
 // Centre of a box: pixel k covers [k - 0.5, k + 0.5], so a box's centre is x + w/2 exactly.
 inline cv::Point2d box_center(const cv::Rect2d& box) { return {box.x + box.width / 2.0, box.y + box.height / 2.0}; }
 
-// The point of a target: the one with id `id`, or the first point when id < 0; nullptr when the
-// packet has none of that id (or no point at all).
-inline const cv::Point3d* point_with_id(const Points3D& points, int id) {
+// The index of a target's point: the one with id `id`, or the first point when id < 0; none when
+// the packet has none of that id (or no point at all).
+inline std::optional<size_t> index_with_id(const Points3D& points, int id) {
   for (size_t k = 0; k < points.points.size(); ++k)
-    if (id < 0 || (k < points.ids.size() && points.ids[k] == id)) return &points.points[k];
-  return nullptr;
+    if (id < 0 || (k < points.ids.size() && points.ids[k] == id)) return k;
+  return std::nullopt;
+}
+
+// The point itself, or nullptr.
+inline const cv::Point3d* point_with_id(const Points3D& points, int id) {
+  const std::optional<size_t> k = index_with_id(points, id);
+  return k ? &points.points[*k] : nullptr;
 }
 
 // Indices of at most `limit` detections, highest score first (ties keep their order).
