@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "detmath.hpp"
+
 
 namespace visionpipe::sim {
 
@@ -43,10 +45,16 @@ Contract SceneStage::contract() {
 
 namespace {
 
-std::string object_names(const Scene& scene) {
-  std::string names;
-  for (const Object& o : scene.objects) names += (names.empty() ? "" : ", ") + o.name;
-  return names;
+// The index of the object a parameter (offset_object, wobble_object, body_object) names; an
+// unknown name is an error listing the scene's objects.
+size_t object_named(const Scene& scene, const std::string& name, const char* param, const std::string& scene_file) {
+  const int index = scene.find_object(name);
+  if (index < 0) {
+    std::string names;
+    for (const Object& o : scene.objects) names += (names.empty() ? "" : ", ") + o.name;
+    VP_THROW(param << " '" << name << "': scene '" << scene_file << "' has no such object (objects: " << names << ")");
+  }
+  return static_cast<size_t>(index);
 }
 
 bool is_identity(const Pose& pose) {
@@ -59,11 +67,8 @@ bool is_identity(const Pose& pose) {
 }  // namespace
 
 void SceneStage::ride_on_object(Scene& scene) const {
-  const int index = scene.find_object(params_.body_object);
-  if (index < 0)
-    VP_THROW("body_object '" << params_.body_object << "': scene '" << params_.scene << "' has no such object (objects: "
-                             << object_names(scene) << ")");
-  Object& object = scene.objects[static_cast<size_t>(index)];
+  const size_t index = object_named(scene, params_.body_object, "body_object", params_.scene);
+  Object& object = scene.objects[index];
   if (object.mount.kind != Mount::Kind::kWorld)
     VP_THROW("body_object '" << params_.body_object << "' of scene '" << params_.scene
                              << "' is mounted on another frame than the world: the rig can only ride on a world-mounted object");
@@ -74,7 +79,7 @@ void SceneStage::ride_on_object(Scene& scene) const {
     if (o.mount.kind == Mount::Kind::kBody)
       VP_THROW("body_object '" << params_.body_object << "': object '" << o.name << "' of scene '" << params_.scene
                                << "' is mounted on the body; mount it on '" << params_.body_object << "' instead");
-  scene.body_object = index;
+  scene.body_object = static_cast<int>(index);
   object.target = false;
 }
 
@@ -86,21 +91,12 @@ void SceneStage::open(const OpenContext& ctx) {
                                                     : RenderSettings::Antialias::kEdges;
   Scene scene = load_scene(params_.scene);
   if (!params_.offset_object.empty()) {
-    const auto object = std::find_if(scene.objects.begin(), scene.objects.end(),
-                                     [this](const Object& o) { return o.name == params_.offset_object; });
-    if (object == scene.objects.end())
-      VP_THROW("offset_object '" << params_.offset_object << "': scene '" << params_.scene
-                                 << "' has no such object (objects: " << object_names(scene) << ")");
-    object->trajectory.offset = object->trajectory.offset + Vec3{params_.offset_m[0], params_.offset_m[1], params_.offset_m[2]};
+    Trajectory& t = scene.objects[object_named(scene, params_.offset_object, "offset_object", params_.scene)].trajectory;
+    t.offset = t.offset + Vec3{params_.offset_m[0], params_.offset_m[1], params_.offset_m[2]};
   }
   if (!params_.wobble_object.empty()) {
-    const int index = scene.find_object(params_.wobble_object);
-    if (index < 0)
-      VP_THROW("wobble_object '" << params_.wobble_object << "': scene '" << params_.scene << "' has no such object (objects: "
-                                 << object_names(scene) << ")");
-    Trajectory& t = scene.objects[static_cast<size_t>(index)].trajectory;
-    constexpr double kRadiansPerDegree = 3.14159265358979323846 / 180.0;
-    t.wobble_amplitude = Vec3{params_.wobble_deg[0], params_.wobble_deg[1], params_.wobble_deg[2]} * kRadiansPerDegree;
+    Trajectory& t = scene.objects[object_named(scene, params_.wobble_object, "wobble_object", params_.scene)].trajectory;
+    t.wobble_amplitude = Vec3{params_.wobble_deg[0], params_.wobble_deg[1], params_.wobble_deg[2]} * (det::kPi / 180.0);
     t.wobble_period_s = params_.wobble_period_s;
   }
   if (!params_.body_object.empty()) ride_on_object(scene);
