@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include <visionpipe/common/mahalanobis.hpp>
+
 namespace visionpipe::eval {
 
 namespace {
@@ -61,7 +63,7 @@ std::vector<Position::Match> Position::match_frame(const Points3D& estimate, con
     if (with_covariance) {
       const cv::Vec3d metres = match.error_mm * (1.0 / kMillimetresPerMetre);
       const cv::Matx33d& covariance = estimate.covariance[estimate_index];
-      if (cv::determinant(covariance) > 0) match.nees = (metres.t() * covariance.inv() * metres)(0);
+      match.nees = common::mahalanobis_squared(metres, covariance);  // NaN for a singular covariance: not scored
     }
     out.push_back(match);
   };

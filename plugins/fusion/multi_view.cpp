@@ -2,24 +2,24 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
+
+#include <visionpipe/common/mahalanobis.hpp>
 
 namespace visionpipe::fusion {
 
 namespace {
 
-// d^2 = r^T S^-1 r; infinity when S is singular (no distance can be trusted).
-double mahalanobis_squared(const cv::Vec3d& r, const cv::Matx33d& s) {
-  if (!(cv::determinant(s) > 0)) return std::numeric_limits<double>::infinity();
-  return (r.t() * s.inv() * r)(0);
+using common::mahalanobis_squared;
+
+// The measurement matrix H: a track's state is position then velocity; a measurement its position.
+cv::Matx<double, 3, 6> position_rows() {
+  cv::Matx<double, 3, 6> h = cv::Matx<double, 3, 6>::zeros();
+  for (int k = 0; k < 3; ++k) h(k, k) = 1;
+  return h;
 }
 
-cv::Matx33d top_left(const cv::Matx66d& m) {
-  cv::Matx33d out;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) out(r, c) = m(r, c);
-  return out;
-}
+cv::Vec3d position_of(const MultiView::Track& t) { return {t.state[0], t.state[1], t.state[2]}; }
+cv::Matx33d position_covariance(const MultiView::Track& t) { return t.covariance.get_minor<3, 3>(0, 0); }
 
 }  // namespace
 
@@ -155,8 +155,8 @@ void MultiView::process(ProcessContext& ctx) {
   std::vector<Pair> pairs;
   for (size_t t = 0; t < tracks_.size(); ++t)
     for (size_t m = 0; m < fused.size(); ++m) {
-      const cv::Vec3d predicted(tracks_[t].state[0], tracks_[t].state[1], tracks_[t].state[2]);
-      const double d2 = mahalanobis_squared(fused[m].position - predicted, top_left(tracks_[t].covariance) + fused[m].covariance);
+      const double d2 = mahalanobis_squared(fused[m].position - position_of(tracks_[t]),
+                                            position_covariance(tracks_[t]) + fused[m].covariance);
       if (d2 <= params_.gate_chi2) pairs.push_back({d2, t, m});
     }
   std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.d2 < b.d2; });
@@ -167,21 +167,11 @@ void MultiView::process(ProcessContext& ctx) {
     track_used[p.track] = true;
     track_of[p.measurement] = static_cast<int>(p.track);
     Track& t = tracks_[p.track];
-    const cv::Matx33d s = top_left(t.covariance) + fused[p.measurement].covariance;
-    cv::Matx<double, 6, 3> gain;
-    const cv::Matx33d s_inv = s.inv();
-    for (int r = 0; r < 6; ++r)
-      for (int c = 0; c < 3; ++c) {
-        double sum = 0;
-        for (int k = 0; k < 3; ++k) sum += t.covariance(r, k) * s_inv(k, c);
-        gain(r, c) = sum;
-      }
-    const cv::Vec3d innovation = fused[p.measurement].position - cv::Vec3d(t.state[0], t.state[1], t.state[2]);
-    t.state += gain * innovation;
-    cv::Matx66d kh = cv::Matx66d::zeros();
-    for (int r = 0; r < 6; ++r)
-      for (int c = 0; c < 3; ++c) kh(r, c) = gain(r, c);
-    t.covariance = (cv::Matx66d::eye() - kh) * t.covariance;
+    // K = P H^T S^-1 (P H^T: P's first three columns), x += K (z - H x), P = (I - K H) P.
+    const cv::Matx33d s = position_covariance(t) + fused[p.measurement].covariance;
+    const cv::Matx<double, 6, 3> gain = t.covariance.get_minor<6, 3>(0, 0) * s.inv();
+    t.state += gain * (fused[p.measurement].position - position_of(t));
+    t.covariance = (cv::Matx66d::eye() - gain * position_rows()) * t.covariance;
     t.updated_ns = now;
     ++t.hits;
   }
@@ -194,11 +184,10 @@ void MultiView::process(ProcessContext& ctx) {
     Track t;
     t.id = next_id_++;
     t.state = {fused[m].position[0], fused[m].position[1], fused[m].position[2], 0, 0, 0};
-    t.covariance = cv::Matx66d::zeros();
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) t.covariance(r, c) = fused[m].covariance(r, c);
+    // The measurement's covariance for the position, initial_speed_sigma_mps^2 for the velocity.
     const double v2 = params_.initial_speed_sigma_mps * params_.initial_speed_sigma_mps;
-    for (int k = 3; k < 6; ++k) t.covariance(k, k) = v2;
+    t.covariance = position_rows().t() * fused[m].covariance * position_rows() +
+                   cv::Matx66d::diag(cv::Vec6d(0, 0, 0, v2, v2, v2));
     t.updated_ns = now;
     t.hits = 1;
     fused_ids[m] = t.id;
@@ -224,7 +213,7 @@ void MultiView::process(ProcessContext& ctx) {
   for (const Track& t : tracks_) {
     if (t.hits < params_.confirm_hits) continue;
     tracks_out.points.emplace_back(t.state[0], t.state[1], t.state[2]);
-    tracks_out.covariance.push_back(top_left(t.covariance));
+    tracks_out.covariance.push_back(position_covariance(t));
     tracks_out.ids.push_back(t.id);
   }
   ctx.put(kFused, std::move(fused_out));
