@@ -50,9 +50,9 @@ void TumRgbdWriter::process(ProcessContext& ctx) {
                       << rgb.mat.cols << "x" << rgb.mat.rows
                       << ": a TUM recording's depth is registered to the colour image, pixel for pixel (register it first, "
                          "e.g. depth.at_detections' aligned_depth)");
-  const std::int64_t t = ctx.timestamp_ns();
-  if (frames_ > 0 && seconds_text(t) == seconds_text(last_timestamp_ns_))
-    VP_THROW("frame " << frame << ": timestamp " << seconds_text(t)
+  const std::string stamp = seconds_text(ctx.timestamp_ns());
+  if (frames_ > 0 && stamp == last_stamp_)
+    VP_THROW("frame " << frame << ": timestamp " << stamp
                       << " s is the previous frame's to the microsecond: the two frames' files would have one name");
 
   cv::Mat values(depth.mat.size(), CV_16UC1);
@@ -71,7 +71,7 @@ void TumRgbdWriter::process(ProcessContext& ctx) {
       }
     }
   }
-  const std::string name = seconds_text(t) + ".png";
+  const std::string name = stamp + ".png";
   const std::filesystem::path folder(params_.folder);
   try {
     common::write_png_atomically(folder / "rgb" / name, rgb.mat);
@@ -79,9 +79,9 @@ void TumRgbdWriter::process(ProcessContext& ctx) {
   } catch (const Error& e) {
     VP_THROW("frame " << frame << ": " << e.what());
   }
-  rgb_rows_.push_back(seconds_text(t) + " rgb/" + name);
-  depth_rows_.push_back(seconds_text(t) + " depth/" + name);
-  last_timestamp_ns_ = t;
+  rgb_rows_.push_back(stamp + " rgb/" + name);
+  depth_rows_.push_back(stamp + " depth/" + name);
+  last_stamp_ = stamp;
   ++frames_;
 }
 

@@ -65,7 +65,7 @@ class TumRgbdWriter final : public Stage {
  private:
   Params params_;
   std::vector<std::string> rgb_rows_, depth_rows_;
-  std::int64_t last_timestamp_ns_ = 0;
+  std::string last_stamp_;  // the previous frame's time as written (its files' name)
   std::uint64_t frames_ = 0, out_of_range_ = 0;
 };
 
