@@ -163,7 +163,7 @@ void AtDetections::process(ProcessContext& ctx) {
   const double focal = 0.5 * (K_color_(0, 0) + K_color_(1, 1));
   for (const Detection& d : detections.items) {
     ++detections_;
-    if (params_.border_margin_px >= 0 && common::box_cut_by_border(d.box, a.size(), params_.border_margin_px)) {
+    if (common::box_cut_by_border(d.box, a.size(), params_.border_margin_px)) {
       ++truncated_;
       continue;
     }

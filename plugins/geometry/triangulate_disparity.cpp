@@ -136,8 +136,7 @@ void TriangulateDisparity::process(ProcessContext& ctx) {
   const std::vector<size_t> order = best_first(detections, static_cast<size_t>(params_.max_targets));
   size_t triangulated = 0;
   for (size_t k = 0; k < order.size(); ++k) {
-    if (params_.border_margin_px >= 0 &&
-        common::box_cut_by_border(detections.items[order[k]].box, disparity.values.size(), params_.border_margin_px)) {
+    if (common::box_cut_by_border(detections.items[order[k]].box, disparity.values.size(), params_.border_margin_px)) {
       ++truncated_total_;
       continue;
     }
