@@ -268,7 +268,7 @@ struct Shaded {
 
 // Radiance reaching the camera along ray r hitting object o at depth t (face from hit()).
 inline Shaded shade(const Prepared& o, const Ray& r, double t, int face, const Vec3& light,
-                    const Scene& scene) {
+                    const Scene& scene, bool underwater) {
   const Material& m = *o.material;
   const Vec3 d = to_local(o, r);
   const Vec3 p = o.origin + d * t;  // hit point, object frame
@@ -331,7 +331,7 @@ inline Shaded shade(const Prepared& o, const Ray& r, double t, int face, const V
   }
   out.color = {albedo.r * intensity, albedo.g * intensity, albedo.b * intensity};
   const Photometric& ph = scene.photometric;
-  if (ph.underwater) {
+  if (underwater) {
     const double distance = t * std::sqrt(r.x * r.x + r.y * r.y + 1.0);
     const float er = static_cast<float>(det::exp(-ph.attenuation.r * distance));
     const float eg = static_cast<float>(det::exp(-ph.attenuation.g * distance));
@@ -369,6 +369,7 @@ struct Frame {
   std::vector<int> all;  // 0..n-1
   Vec3 light;            // towards the light, optical frame
   Rgb background;
+  bool underwater = false;  // the underwater attenuation applies to this camera's view
 };
 
 inline Shaded radiance(const Frame& f, const int* candidates, int count, const Ray& r, float& depth,
@@ -380,7 +381,18 @@ inline Shaded radiance(const Frame& f, const int* candidates, int count, const R
     return {f.background, 0};
   }
   depth = static_cast<float>(tr.t);
-  return shade(f.objects[tr.object], r, tr.t, tr.face, f.light, *f.scene);
+  return shade(f.objects[tr.object], r, tr.t, tr.face, f.light, *f.scene, f.underwater);
+}
+
+// The air ray (x, y, 1) behind a thin flat port at the camera centre, continued into water of
+// index n: angle a to the axis, tan a = |(x, y)|; in the water sin w = sin a / n, azimuth kept, so
+// (x, y) scales by tan w / tan a.
+inline void bend_into_water(Ray& r, double n) {
+  const double r2 = r.x * r.x + r.y * r.y;
+  const double sin_w2 = r2 / (1.0 + r2) / (n * n);
+  const double scale = r2 > 0 ? std::sqrt(sin_w2 / (1.0 - sin_w2) / r2) : 1.0 / n;
+  r.x *= scale;
+  r.y *= scale;
 }
 
 inline std::int32_t make_key(int object, int region) {
@@ -425,6 +437,26 @@ Renderer::Renderer(const Scene& scene, RenderSettings settings) : scene_(scene),
   scratch_.resize(scene.cameras.size());
   for (size_t c = 0; c < scene.cameras.size(); ++c) {
     const CameraModel& m = scene.cameras[c].model;
+    if (scene.water.present && scene.water.flat_port_refraction) {
+      const double n = scene.water.refractive_index;
+      auto& water = rays_[c].water;
+      water.assign(static_cast<size_t>(m.width) * m.height * 2, 0.0);
+      cv::parallel_for_(cv::Range(0, m.height), [&](const cv::Range& rows) {
+        for (int v = rows.start; v < rows.end; ++v) {
+          for (int u = 0; u < m.width; ++u) {
+            Ray r;
+            const size_t i = (static_cast<size_t>(v) * m.width + u) * 2;
+            if (!m.pixel_to_ray(u, v, r.x, r.y)) {
+              water[i] = water[i + 1] = std::numeric_limits<double>::quiet_NaN();
+              continue;
+            }
+            bend_into_water(r, n);
+            water[i] = r.x;
+            water[i + 1] = r.y;
+          }
+        }
+      });
+    }
     if (!m.distortion.any()) continue;
     // Newton per pixel once, not per frame.
     auto& table = rays_[c].table;
@@ -451,7 +483,10 @@ RenderedView Renderer::render(int camera, const std::vector<Pose>& object_to_wor
   const CameraDesc& cam = scene_.cameras[camera];
   const CameraModel& model = cam.model;
   const int width = model.width, height = model.height;
-  const std::vector<double>& table = rays_[camera].table;
+  const Water& water = scene_.water;
+  const bool submerged = water.present && optical_to_world.translation.z < water.surface_z;
+  const bool refracting = submerged && water.flat_port_refraction;
+  const std::vector<double>& table = refracting ? rays_[camera].water : rays_[camera].table;
   const bool distorted = !table.empty();
   const Photometric& ph = scene_.photometric;
 
@@ -463,7 +498,8 @@ RenderedView Renderer::render(int camera, const std::vector<Pose>& object_to_wor
     f.all.push_back(static_cast<int>(i));
   }
   f.light = world_to_optical.rotation * scene_.light.direction;
-  f.background = ph.underwater ? ph.water_color : scene_.background;
+  f.underwater = ph.underwater && (submerged || !water.look_below_surface_only);
+  f.background = f.underwater ? ph.water_color : scene_.background;
 
   const auto ray_at = [&](int u, int v, Ray& r) -> bool {
     if (!distorted) {
@@ -627,11 +663,12 @@ RenderedView Renderer::render(int camera, const std::vector<Pose>& object_to_wor
               }
               const double su = u + (i + 0.5) / n - 0.5, sv = v + (j + 0.5) / n - 0.5;
               Ray r{(su - model.cx) / model.fx, (sv - model.cy) / model.fy};
-              if (distorted) {
+              if (model.distortion.any()) {
                 double x = 0, y = 0;
                 if (!model.pixel_to_ray(su, sv, x, y)) continue;  // no ray: black
                 r = {x, y};
               }
+              if (refracting) bend_into_water(r, water.refractive_index);
               float depth = 0;
               int object = -1;
               const Shaded s = radiance(f, candidates, count, r, depth, object);

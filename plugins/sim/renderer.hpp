@@ -14,6 +14,14 @@
 // underwater attenuation and veiling light per sample, the glass port, camera gain and bias, Gaussian
 // blur, Gaussian noise, rounding to 8 bits.
 //
+// Water (scene `water`): a camera is submerged when its centre is below the surface. With
+// underwater_look: below_surface only submerged cameras get the underwater attenuation; with
+// flat_port_refraction a submerged camera's rays bend at a thin flat port at its centre (Snell:
+// sin(water angle) = sin(air angle) / n, the ray's azimuth kept), so the port adds no parallax
+// and the camera stays central: a radial distortion that narrows the field (130 deg in air is
+// 85 deg in water at n = 1.333). The surface itself is not drawn and bends no ray: every ray of a
+// camera travels in that camera's medium.
+//
 // Threading: rows of 16-pixel tiles are rendered with cv::parallel_for_. Every output pixel depends
 // only on its own rays and hash-seeded noise, so results are bit-identical for any thread count.
 #pragma once
@@ -57,6 +65,7 @@ class Renderer {
  private:
   struct CameraRays {
     std::vector<double> table;  // distorted cameras: (x, y) per pixel; NaN = no ray
+    std::vector<double> water;  // water.flat_port_refraction: the same rays bent into the water
   };
   struct Scratch {  // per camera, reused across frames
     cv::Mat radiance, post, horizontal;

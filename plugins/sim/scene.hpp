@@ -142,6 +142,15 @@ struct Water {
   double surface_z = 0;          // world z of the water surface (m)
   double density = 1000;         // kg/m^3
   double air_pressure = 101325;  // Pa
+  // Where photometric.underwater applies: every camera (false, the former behaviour) or only the
+  // cameras whose centre is below the surface (true: a robot that dives and comes back).
+  bool look_below_surface_only = false;
+  // A submerged camera looks through a thin flat port at its centre: its rays bend, sin(water
+  // angle) = sin(air angle) / refractive_index (Snell), so the image is no pinhole image.
+  bool flat_port_refraction = false;
+  double refractive_index = 1.333;
+  double pressure_rate_hz = 0;   // > 0: the `pressure` port, readings of the body's pressure at this rate
+  double pressure_noise_pa = 0;  // Gaussian noise of those readings
 };
 
 struct ImuNoise {

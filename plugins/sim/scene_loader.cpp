@@ -322,12 +322,24 @@ class SceneParser {
   }
 
   void parse_water(const YAML::Node& n) {
-    r_.check_keys(n, "water", {"surface_z", "density", "air_pressure"});
+    r_.check_keys(n, "water", {"surface_z", "density", "air_pressure", "underwater_look", "flat_port_refraction",
+                               "refractive_index", "pressure"});
     Water& w = scene_.water;
     w.present = true;
     w.surface_z = r_.number(n, "surface_z", 0, -1e6, 1e6, "water");
     w.density = r_.positive(n, "density", w.density, "water");
     w.air_pressure = r_.positive(n, "air_pressure", w.air_pressure, "water");
+    const std::string look = r_.string(n, "underwater_look", "everywhere", "water");
+    if (look != "everywhere" && look != "below_surface")
+      r_.fail(n["underwater_look"], "water.underwater_look must be everywhere or below_surface, not '" + look + "'");
+    w.look_below_surface_only = look == "below_surface";
+    w.flat_port_refraction = r_.boolean(n, "flat_port_refraction", false, "water");
+    w.refractive_index = r_.number(n, "refractive_index", w.refractive_index, 1.0, 3.0, "water");
+    if (const YAML::Node pressure = n["pressure"]) {
+      r_.check_keys(pressure, "water.pressure", {"rate_hz", "noise_pa"});
+      w.pressure_rate_hz = r_.required_positive(pressure, "rate_hz", "water.pressure");
+      w.pressure_noise_pa = r_.number(pressure, "noise_pa", 0, 0, 1e7, "water.pressure");
+    }
   }
 
   void parse_imu(const YAML::Node& n) {

@@ -35,10 +35,13 @@ Contract SceneStage::contract() {
   Contract c;
   c.output(kImage).output(kDepth).output(kDisparity).output(kBoxes).output(kPositions);
   c.timed_source();
-  c.output(kPositionsWorld).output(kPositionsBody).output(kRigPose).output(kTargetPoseBody).output(kImu).output(kEnvironment).output(kTruth);
+  c.output(kPositionsWorld).output(kPositionsBody).output(kRigPose).output(kTargetPoseBody).output(kImu).output(kEnvironment)
+      .output(kPressure).output(kTruth);
   c.metric("frames_count", "count", MetricGoal::kNone, "frames rendered")
       .metric("cameras_count", "count", MetricGoal::kNone, "cameras of the scene")
       .metric("imu_samples_count", "count", MetricGoal::kNone, "IMU samples at the scene's imu.rate_hz (0 without)")
+      .metric("pressure_samples_count", "count", MetricGoal::kNone,
+              "pressure readings at the scene's water.pressure.rate_hz (0 without)")
       .metric("antialiased_pixels_pct", "pct", MetricGoal::kNone, "mean share of pixels that needed antialiasing");
   return c;
 }
@@ -109,10 +112,14 @@ void SceneStage::open(const OpenContext& ctx) {
                             << " frame(s), 0 to " << scene.frames - 1);
   next_frame_ = params_.first_frame;
   frames_ = params_.first_frame + (params_.frames > 0 ? params_.frames : scene.frames - params_.first_frame);
-  // The IMU starts with the first frame: its first sample is the first at or after that time.
-  next_imu_sample_ = scene.imu.rate_hz > 0
-                         ? static_cast<std::uint64_t>(std::ceil(params_.first_frame / scene.fps * scene.imu.rate_hz - 1e-9))
-                         : 0;
+  // The IMU and the pressure sensor start with the first frame: their first samples are the first
+  // at or after that time.
+  const auto starting = [&](double rate_hz) {
+    return RateStream{rate_hz, rate_hz > 0 ? static_cast<std::uint64_t>(std::ceil(params_.first_frame / scene.fps * rate_hz - 1e-9))
+                                           : 0};
+  };
+  imu_stream_ = starting(scene.imu.rate_hz);
+  pressure_stream_ = starting(scene.water.present ? scene.water.pressure_rate_hz : 0.0);
   simulator_ = std::make_unique<Simulator>(std::move(scene), settings, params_.seed);
   const Scene& s = simulator_->scene();
   for (std::string_view port : {kImage.name, kDepth.name, kBoxes.name, kPositions.name})
@@ -130,21 +137,25 @@ std::int64_t SceneStage::frame_timestamp_ns(int frame) const {
   return static_cast<std::int64_t>(std::llround(frame / simulator_->scene().fps * 1e9));
 }
 
-std::int64_t SceneStage::imu_timestamp_ns(std::uint64_t sample) const {
-  return static_cast<std::int64_t>(std::llround(static_cast<double>(sample) / simulator_->scene().imu.rate_hz * 1e9));
+std::int64_t SceneStage::RateStream::timestamp_ns(std::uint64_t sample) const {
+  return static_cast<std::int64_t>(std::llround(static_cast<double>(sample) / rate_hz * 1e9));
 }
 
-bool SceneStage::imu_sample_pending() const {
-  return simulator_->scene().imu.rate_hz > 0 && frames_ > 0 &&
-         imu_timestamp_ns(next_imu_sample_) <= frame_timestamp_ns(frames_ - 1);
+bool SceneStage::RateStream::pending(std::int64_t last_frame_ns) const {
+  return rate_hz > 0 && timestamp_ns(next) <= last_frame_ns;
+}
+
+bool SceneStage::pending(const RateStream& stream) const {
+  return frames_ > 0 && stream.pending(frame_timestamp_ns(frames_ - 1));
 }
 
 std::optional<std::int64_t> SceneStage::next_timestamp_ns() {
   std::optional<std::int64_t> next;
   if (next_frame_ < frames_) next = frame_timestamp_ns(next_frame_);
-  if (imu_sample_pending()) {
-    const std::int64_t imu = imu_timestamp_ns(next_imu_sample_);
-    if (!next || imu < *next) next = imu;
+  for (const RateStream* stream : {&imu_stream_, &pressure_stream_}) {
+    if (!pending(*stream)) continue;
+    const std::int64_t t = stream->timestamp_ns(stream->next);
+    if (!next || t < *next) next = t;
   }
   return next;
 }
@@ -157,11 +168,16 @@ void SceneStage::process(ProcessContext& ctx) {
   }
   ctx.set_timestamp_ns(*now);
   if (next_frame_ < frames_ && frame_timestamp_ns(next_frame_) == *now) emit_frame(ctx, next_frame_++);
-  if (imu_sample_pending() && imu_timestamp_ns(next_imu_sample_) == *now) {
-    const Scene& scene = simulator_->scene();
-    const double frame_position = static_cast<double>(next_imu_sample_) / scene.imu.rate_hz * scene.fps;
-    ctx.put(kImu, simulator_->imu_at(frame_position, next_imu_sample_));
-    ++next_imu_sample_;
+  const Scene& scene = simulator_->scene();
+  if (pending(imu_stream_) && imu_stream_.timestamp_ns(imu_stream_.next) == *now) {
+    const double frame_position = static_cast<double>(imu_stream_.next) / imu_stream_.rate_hz * scene.fps;
+    ctx.put(kImu, simulator_->imu_at(frame_position, imu_stream_.next));
+    ++imu_stream_.next;
+  }
+  if (pending(pressure_stream_) && pressure_stream_.timestamp_ns(pressure_stream_.next) == *now) {
+    const double frame_position = static_cast<double>(pressure_stream_.next) / pressure_stream_.rate_hz * scene.fps;
+    ctx.put(kPressure, Scalar{simulator_->pressure_reading_pa(frame_position, pressure_stream_.next) / 1e5, "bar"});
+    ++pressure_stream_.next;
   }
 }
 
@@ -237,7 +253,8 @@ Metrics SceneStage::metrics() const {
   Metrics m;
   const double rendered = next_frame_ - params_.first_frame;
   m.values["frames_count"] = rendered;
-  m.values["imu_samples_count"] = static_cast<double>(next_imu_sample_);
+  m.values["imu_samples_count"] = static_cast<double>(imu_stream_.next);
+  m.values["pressure_samples_count"] = static_cast<double>(pressure_stream_.next);
   m.values["cameras_count"] = simulator_ ? static_cast<double>(simulator_->scene().cameras.size()) : 0.0;
   m.values["antialiased_pixels_pct"] = rendered > 0 ? 100.0 * antialiased_fraction_sum_ / rendered : 0.0;
   return m;

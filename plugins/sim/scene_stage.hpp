@@ -14,7 +14,8 @@
 //   depth.k               image      CV_32FC1 z-depth (optical-axis distance) in metres, 0 = no surface
 //   disparity.k           disparity  per `rig.stereo_pairs` entry: exact f*B/Z of the left view,
 //                                     Disparity::kInvalid where no surface; min_disparity 0,
-//                                     num_disparities = ceil(largest disparity) + 1
+//                                     num_disparities = ceil(largest disparity) + 1 (a pinhole
+//                                     pair's; not the images' disparity for refracted views)
 //   boxes.k               detections visible-pixel bounding box of each target (label = object
 //                                     index, label_name = object name, score 1)
 //   positions.k           points3d   target origins in camera k's optical frame (ids = object index)
@@ -29,6 +30,8 @@
 //                                     one per frame, or, with imu.rate_hz, at that rate on its own
 //                                     timestamps between the frames (a timed source, see below)
 //   environment            metrics    pressure_pa, water_depth_m, underwater (0/1)
+//   pressure               scalar     with water.pressure: the body's pressure in bar (+ noise), at
+//                                     water.pressure.rate_hz on its own timestamps, as the IMU
 //   truth                  sim.truth  all of the above in one packet (truth.hpp)
 // Targets are all objects except planes, unless `target:` says otherwise. Depth and disparity come
 // from the pixel centre's ray (never averaged across an edge); a box covers whole pixels whose
@@ -58,7 +61,12 @@
 //                                         I = J exp(-a d) + W (1 - exp(-a d)), d = ray length
 //     through_glass: false | {transmittance: 0.92, tint: [r, g, b], reflection: 0.03,
 //                             reflection_color: [r, g, b]}   a flat port; rays are not bent
-//   water: {surface_z: 0, density: 1000, air_pressure: 101325}   for the pressure output
+//   water: {surface_z: 0, density: 1000, air_pressure: 101325}   for the pressure outputs
+//     underwater_look: everywhere | below_surface   where photometric.underwater applies: every
+//                                         camera, or only cameras whose centre is below surface_z
+//     flat_port_refraction: false         a submerged camera's rays bend at a thin flat port at its
+//     refractive_index: 1.333              centre (Snell; renderer.hpp): no pinhole image under water
+//     pressure: {rate_hz, noise_pa: 0}    the `pressure` port at its own rate
 //   imu: {angle_noise_deg: 0, gyro_noise: 0 (rad/s), accel_noise: 0 (m/s^2),
 //         rate_hz: 0 (0 = one sample per frame; else sample j at j / rate_hz, up to the last frame),
 //         pose: {position, roll_deg, pitch_deg, yaw_deg} (IMU in the body frame; samples then name
@@ -181,6 +189,7 @@ class SceneStage final : public Stage {
                                                               true};
   static constexpr OutputPort<ImuSample> kImu{"imu", "IMU sample of the body"};
   static constexpr OutputPort<Metrics> kEnvironment{"environment", "pressure_pa, water_depth_m, underwater"};
+  static constexpr OutputPort<Scalar> kPressure{"pressure", "the body's pressure reading (bar), at water.pressure.rate_hz"};
   static constexpr OutputPort<FrameTruth> kTruth{"truth", "all ground truth of the frame"};
 
   struct Params {
@@ -213,14 +222,21 @@ class SceneStage final : public Stage {
   void emit_frame(ProcessContext& ctx, int frame);
   void ride_on_object(Scene& scene) const;
   std::int64_t frame_timestamp_ns(int frame) const;
-  std::int64_t imu_timestamp_ns(std::uint64_t sample) const;
-  bool imu_sample_pending() const;
+  // A stream sampled at its own rate beside the frames (the IMU, the pressure sensor): sample j
+  // is stamped j / rate_hz, from the first at or after the run's first frame up to its last frame.
+  struct RateStream {
+    double rate_hz = 0;  // 0: no stream of its own
+    std::uint64_t next = 0;
+    std::int64_t timestamp_ns(std::uint64_t sample) const;
+    bool pending(std::int64_t last_frame_ns) const;
+  };
+  bool pending(const RateStream& stream) const;
 
   Params params_;
   std::unique_ptr<Simulator> simulator_;
   int frames_ = 0;
   int next_frame_ = 0;
-  std::uint64_t next_imu_sample_ = 0;
+  RateStream imu_stream_, pressure_stream_;
   double antialiased_fraction_sum_ = 0;
 };
 

@@ -157,6 +157,29 @@ ImuSample Simulator::imu_at(double frame, std::uint64_t sample) const {
   return s;
 }
 
+namespace {
+
+struct WaterAt {
+  double depth_m = 0;  // below the surface; 0 above it or without water
+  double pressure_pa = 101325.0;
+};
+
+WaterAt water_at(const Water& water, double body_z) {
+  WaterAt at;
+  if (!water.present) return at;
+  at.depth_m = std::max(0.0, water.surface_z - body_z);
+  at.pressure_pa = water.air_pressure + water.density * kGravity * at.depth_m;
+  return at;
+}
+
+}  // namespace
+
+double Simulator::pressure_reading_pa(double frame, std::uint64_t sample) const {
+  const double truth = water_at(scene_.water, poses_at(frame).body_to_world.translation.z).pressure_pa;
+  const double sigma = scene_.water.pressure_noise_pa;
+  return sigma > 0 ? truth + sigma * det::gaussian(det::hash(seed_, 0x9e55ULL, sample)) : truth;
+}
+
 SimFrame Simulator::render(int frame) const {
   SimFrame out;
   const FramePoses poses = this->poses(frame);
@@ -186,14 +209,10 @@ SimFrame Simulator::render(int frame) const {
   for (size_t c = 0; c < scene_.cameras.size(); ++c)
     t.camera_to_world.push_back(to_transform(poses.optical_to_world[c], scene_.cameras[c].name, "world"));
   t.imu = imu_at(frame, static_cast<std::uint64_t>(frame));
-  const Water& water = scene_.water;
-  t.pressure_pa = water.present ? water.air_pressure : 101325.0;
-  if (water.present) {
-    const double depth_m = water.surface_z - poses.body_to_world.translation.z;
-    t.underwater = depth_m > 0;
-    t.water_depth_m = std::max(0.0, depth_m);
-    t.pressure_pa += water.density * kGravity * t.water_depth_m;
-  }
+  const WaterAt at = water_at(scene_.water, poses.body_to_world.translation.z);
+  t.pressure_pa = at.pressure_pa;
+  t.underwater = at.depth_m > 0;
+  t.water_depth_m = at.depth_m;
 
   // Visible-pixel boxes from the centre-sample surface keys.
   const size_t n_objects = scene_.objects.size();

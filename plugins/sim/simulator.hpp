@@ -43,6 +43,10 @@ class Simulator {
   // and specific force of its own pose (body pose, then the scene's imu.pose), plus the scene's
   // biases and noise; `sample` keys the noise draws (the frame for per-frame samples).
   ImuSample imu_at(double frame, std::uint64_t sample) const;
+  // What a pressure sensor on the body reads at frame position `frame`: the air pressure, plus
+  // density g depth below the water surface, plus the scene's water.pressure.noise_pa (Gaussian,
+  // keyed by `sample`). The noiseless value is FrameTruth's pressure_pa.
+  double pressure_reading_pa(double frame, std::uint64_t sample) const;
   const std::shared_ptr<const RigCalibration>& calibration() const { return calibration_; }
 
  private:

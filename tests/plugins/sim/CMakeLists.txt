@@ -4,7 +4,7 @@ if(TARGET visionpipe_sim_lib)
   find_package(OpenCV 4 REQUIRED COMPONENTS calib3d)
   visionpipe_add_test(plugin_sim_test
     SOURCES camera_model_test.cpp scene_loader_test.cpp render_test.cpp scenario_test.cpp stage_test.cpp imu_test.cpp
-            pipeline_test.cpp
+            pipeline_test.cpp water_test.cpp
     LIBRARIES visionpipe_sim_lib visionpipe::plugin_common opencv_calib3d opencv_imgcodecs nlohmann_json::nlohmann_json)
   add_dependencies(plugin_sim_test visionpipe_plugin_sim visionpipe)
 endif()
