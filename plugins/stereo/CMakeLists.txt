@@ -18,6 +18,6 @@ set_target_properties(visionpipe_stereo_matcher_lib PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)
 
 visionpipe_add_plugin(stereo
-  SOURCES rectify.cpp bm.cpp sgbm.cpp wls_filter.cpp gc.cpp ncc.cpp plugin.cpp
+  SOURCES rectify.cpp rectify_detections.cpp bm.cpp sgbm.cpp wls_filter.cpp gc.cpp ncc.cpp plugin.cpp
   LIBRARIES visionpipe_stereo_gc_lib visionpipe_stereo_matcher_lib visionpipe::plugin_common
             opencv_calib3d opencv_imgproc opencv_ximgproc)

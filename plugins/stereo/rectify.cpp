@@ -13,6 +13,9 @@ void Rectify::Params::declare(ParamBinder<Params>& b) {
   b.field("alpha", &Params::alpha,
           "free scaling: 0 = only valid pixels, 1 = every source pixel kept, -1 = OpenCV's default")
       .range(-1, 1);
+  b.field("rectified_focal_px", &Params::rectified_focal_px,
+          "focal length of the rectified views, principal point at their centre; 0 = what alpha gives")
+      .unit("px").range(0, 1e6).reconfigurable();
   b.field("output_width", &Params::output_width, "rectified image width; 0 = the input width")
       .unit("px").range(0, 32768);
   b.field("output_height", &Params::output_height, "rectified image height; 0 = the input height")
@@ -22,6 +25,9 @@ void Rectify::Params::declare(ParamBinder<Params>& b) {
   b.field("interpolation", &Params::interpolation, "remap interpolation")
       .choices({"nearest", "linear", "cubic", "lanczos4"});
   b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
+    if (p.rectified_focal_px > 0 && !p.zero_disparity)
+      issues.push_back({"rectified_focal_px", "a given rectified focal length puts both principal points at the "
+                                              "centre: it needs zero_disparity true"});
     if ((p.output_width == 0) != (p.output_height == 0))
       issues.push_back({p.output_width == 0 ? "output_width" : "output_height",
                         "set both output_width and output_height, or neither (0 = the input size)"});
@@ -70,7 +76,8 @@ void Rectify::build(cv::Size image_size) {
   // A packet's T is in metres already; a file's is in its own unit.
   const cv::Mat T = calibration_packet_ ? calibration_.T : calibration_.T * params_.translation_scale;
   const common::BouguetRectification rectification =
-      common::bouguet_rectify(calibration_, T, image_size, out_size, params_.zero_disparity, params_.alpha);
+      common::bouguet_rectify(calibration_, T, image_size, out_size, params_.zero_disparity, params_.alpha,
+                              params_.rectified_focal_px);
   const cv::Mat& P1 = rectification.P1;
   const cv::Mat& P2 = rectification.P2;
   try {

@@ -10,7 +10,12 @@
 //          size (OpenCV's files), the first frame's size is taken and later frames must match.
 //          The rectification stored in the file, if any, is not used: it was made for the
 //          calibrating run's alpha; this stage's alpha and size decide.
-//          Reconfigurable (runtime profiles): calibration, extrinsics, translation_scale. The new
+//          `rectified_focal_px` sets the rectified views' focal length instead (principal point at
+//          their centre): for a lens model that only holds inside the image, such as a flat port's
+//          fitted rational model, where alpha's search of the border runs off (alpha 1 gives a
+//          43 px focal length on share/rigs/panoramic_pair_underwater.yaml, alpha 0 crops to 686 px).
+//          Reconfigurable (runtime profiles): calibration, extrinsics, translation_scale,
+//          rectified_focal_px. The new
 //          file is read and the maps rebuilt before the next frame (for its size when the file
 //          gives none); the geometry packet changes from that frame on.
 //          The calibration may come as a packet instead (the optional `calibration` input, a
@@ -62,6 +67,7 @@ class Rectify final : public Stage {
     std::string calibration;
     std::string extrinsics;
     double alpha = 0.0;
+    double rectified_focal_px = 0.0;
     int output_width = 0;
     int output_height = 0;
     bool zero_disparity = true;

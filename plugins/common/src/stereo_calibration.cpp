@@ -15,7 +15,7 @@ std::vector<double> to_vector(const cv::Mat& m) {
 }  // namespace
 
 BouguetRectification bouguet_rectify(const StereoCalibration& calibration, const cv::Mat& T_m, cv::Size image_size,
-                                     cv::Size rectified_size, bool zero_disparity, double alpha) {
+                                     cv::Size rectified_size, bool zero_disparity, double alpha, double focal_px) {
   BouguetRectification r;
   try {
     cv::stereoRectify(calibration.K1, calibration.D1, calibration.K2, calibration.D2, image_size, calibration.R, T_m,
@@ -23,6 +23,23 @@ BouguetRectification bouguet_rectify(const StereoCalibration& calibration, const
                       rectified_size, &r.valid_roi_left, &r.valid_roi_right);
   } catch (const cv::Exception& e) {
     VP_THROW("cannot rectify with calibration '" << calibration.source << "': " << e.err);
+  }
+  if (focal_px > 0) {
+    if (!zero_disparity) VP_THROW("a given rectified focal length needs zero_disparity (one principal point)");
+    const cv::Size size = rectified_size.empty() ? image_size : rectified_size;
+    const double cx = (size.width - 1) / 2.0, cy = (size.height - 1) / 2.0;
+    // Bouguet puts the whole baseline on x: P2(0,3) = f Tx, with Tx the rectified translation.
+    const double tx = r.P2.at<double>(0, 3) / r.P2.at<double>(0, 0);
+    for (cv::Mat* P : {&r.P1, &r.P2}) {
+      *P = cv::Mat::zeros(3, 4, CV_64F);
+      P->at<double>(0, 0) = P->at<double>(1, 1) = focal_px;
+      P->at<double>(0, 2) = cx;
+      P->at<double>(1, 2) = cy;
+      P->at<double>(2, 2) = 1.0;
+    }
+    r.P2.at<double>(0, 3) = focal_px * tx;
+    r.Q = (cv::Mat_<double>(4, 4) << 1, 0, 0, -cx, 0, 1, 0, -cy, 0, 0, 0, focal_px, 0, 0, -1.0 / tx, 0);
+    r.valid_roi_left = r.valid_roi_right = cv::Rect();
   }
   return r;
 }

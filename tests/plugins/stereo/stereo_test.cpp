@@ -715,7 +715,7 @@ TEST(Rectify, ReconfigureRefusesFixedOrUnknownParametersAndReportsAMissingFile) 
   auto h = make_stage("stage: stereo.rectify\nparams: {calibration: c.yaml}\n", dir.path());
   std::string message = error_of([&] { h.reconfigure("{alpha: 0.5}"); });
   EXPECT_NE(message.find("parameter 'alpha' of stage stereo.rectify is not reconfigurable (reconfigurable: "
-                         "calibration, extrinsics, translation_scale)"),
+                         "calibration, extrinsics, translation_scale, rectified_focal_px)"),
             std::string::npos)
       << message;
   message = error_of([&] { h.reconfigure("{calibraton: c.yaml}"); });

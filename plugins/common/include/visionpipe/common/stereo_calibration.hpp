@@ -52,8 +52,14 @@ struct BouguetRectification {
 // cv::stereoRectify of `calibration` with T = T_m, for images of `image_size` rectified to
 // `rectified_size`. Throws naming the calibration file when OpenCV refuses it (both calibrated-pair
 // stages call it, so they rectify alike).
+// focal_px > 0 replaces the projections stereoRectify chose for `alpha` (R1, R2 stay): both views
+// get that focal length and the rectified image's centre as principal point, P2's baseline term
+// and Q follow, and the valid ROIs are left empty (not computed). For a lens whose distortion
+// model only holds inside the image (a flat port's fitted rational model), where alpha's search
+// of the border can run off; zero_disparity must then be true.
 BouguetRectification bouguet_rectify(const StereoCalibration& calibration, const cv::Mat& T_m, cv::Size image_size,
-                                     cv::Size rectified_size, bool zero_disparity, double alpha);
+                                     cv::Size rectified_size, bool zero_disparity, double alpha,
+                                     double focal_px = 0.0);
 
 // The packet for `calibration` rectified as `rectification`.
 //   T_m               the calibration's T in metres (the file's T times the stage's translation_scale)
