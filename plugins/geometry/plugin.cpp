@@ -4,6 +4,7 @@
 #include "head_transform.hpp"
 #include "object_angle.hpp"
 #include "odometry_fusion.hpp"
+#include "relative_position.hpp"
 #include "stereo_calibration.hpp"
 #include "transform.hpp"
 #include "triangulate_disparity.hpp"
@@ -11,7 +12,7 @@
 #include "triangulate_pixel_offset.hpp"
 
 VISIONPIPE_PLUGIN("geometry", "0.1.0",
-                  "triangulation: from disparity, pixel-offset least squares, general two-view; calibration as geometry; frame transforms; marks on a plane from a fixed camera; odometry fused with position fixes; a robot head's pan/tilt transform; an object's angle from its edge lines; the distance to a goal; a link of a master -> slave localization chain") {
+                  "triangulation: from disparity, pixel-offset least squares, general two-view; calibration as geometry; frame transforms; marks on a plane from a fixed camera; odometry fused with position fixes; a robot head's pan/tilt transform; an object's angle from its edge lines; the distance to a goal; a link of a master -> slave localization chain; the displacement between two localized targets") {
   registrar.add<visionpipe::geometry::TriangulateDisparity>();
   registrar.add<visionpipe::geometry::TriangulatePixelOffset>();
   registrar.add<visionpipe::geometry::TriangulateGeneral>();
@@ -23,4 +24,5 @@ VISIONPIPE_PLUGIN("geometry", "0.1.0",
   registrar.add<visionpipe::geometry::GoalDistance>();
   registrar.add<visionpipe::geometry::ObjectAngle>();
   registrar.add<visionpipe::geometry::ChainLink>();
+  registrar.add<visionpipe::geometry::RelativePosition>();
 }

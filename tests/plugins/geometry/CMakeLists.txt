@@ -48,3 +48,7 @@ add_dependencies(plugin_geometry_object_angle_test visionpipe_plugin_geometry)
 if(TARGET visionpipe_plugin_sim)  # the rendered plate
   add_dependencies(plugin_geometry_object_angle_test visionpipe_plugin_sim)
 endif()
+
+# geometry.relative_position (the panoramic robot's formation use: one target from another).
+visionpipe_add_test(plugin_geometry_relative_position_test SOURCES relative_position_test.cpp)
+add_dependencies(plugin_geometry_relative_position_test visionpipe_plugin_geometry)
