@@ -1,36 +1,49 @@
-# The panoramic robot's four pairs (pairs.yaml) on land and under water: a pressure reading
-# selects the runtime profile (README "Runtime profiles"). Above 1.02 bar the robot is under water
-# and every pair triangulates with its underwater calibration (share/rigs/panoramic_pair_underwater.yaml:
-# the focal length behind a flat port, 1.333 times that in air) and a stricter SGBM uniqueness
-# (turbid water makes more false matches); back under 1.00 bar it is on land again. The 0.02 bar
-# hysteresis is four times the sensor's noise, so the profile does not flap while the pressure
-# sits at the threshold.
+# The panoramic robot's four pairs (pairs.yaml) on land and under water, land -> water -> land: the
+# body's pressure reading selects the runtime profile (README "Runtime profiles"), and with it the
+# calibration every pair rectifies with. share/scenes/panoramic_amphibious.yaml: the robot floats
+# with its cameras above the surface, dives to 0.9 m at 3-5 s, stays down until 11 s and surfaces
+# at 11-13 s; four target robots swim with it, one in front of each pair. Under water each camera
+# sees through a flat port (the rays bend: a radial distortion, 130 deg in air become 87 deg) and
+# the water's attenuation; share/rigs/panoramic_pair_underwater.yaml is that camera model (the
+# rational distortion model fitted to Snell's law, 0.0005 px).
 #
-# The pressure here is sim.signal at the scene's 10 Hz (reading k is stamped like image k):
-# 1.013 bar (the surface) until frame 60, then a 40-frame ramp to 1.25 bar (2.4 m deep), noise
-# 0.005 bar; the profile is `underwater` from the image after the reading that crosses 1.02 bar.
-# sim.scene renders in air: on these images the underwater calibration is wrong by design (the
-# errors of pair<k>/evaluate grow once it applies), which is what shows that the switch reached
-# the triangulation.
+# The pressure is the scene's own stream (scene.pressure, bar): 25 readings a second, 1 mbar of
+# noise, beside the 10 images a second. Above 1.02 bar (7 cm deep: 6.7 sigma of the noise above
+# the surface's 1.013) the profile is `underwater`; back under 1.015 bar it is `land` again. The
+# reading of time t applies to the images stamped after t.
+#
+# Expected, and measured (tests/pipelines/panoramic/panoramic_pipeline_test.cpp): two switches,
+# land -> underwater while diving and back while surfacing. The sensor knows the depth a little
+# late (7 cm of water at 0.6 m/s, plus one reading): one image while diving (3.6 s, the cameras
+# 6 cm under) is still rectified with the land calibration; its error is large and counted. The
+# figures per pair, in the air, under water and at the crossings, are in the README's pipelines table.
+#
+# Run: visionpipe run pipelines/panoramic/land_underwater.yaml --output out/panoramic-amphibious
 name: panoramic-land-underwater
-description: four stereo pairs, land and underwater calibrations chosen by a pressure reading
+description: four stereo pairs, land -> water -> land, the calibration chosen by the body's pressure reading
 extends: pairs.yaml
 nodes:
-  - id: pressure
-    stage: sim.signal
-    params: {start: 1.013, end: 1.25, change_frame: 60, ramp_frames: 40, noise_sigma: 0.005, seed: 7,
-             unit: bar, count: 160, rate_hz: 10}
+  - id: scene
+    params: {scene: ../../share/scenes/panoramic_amphibious.yaml}
+  - id: pair   # target k is pair k's
+    for_each:
+      rig: ../../share/rigs/panoramic.yaml
+      each:
+        params: {calibration: $calibration, frame: $left_name, target: $pair}
+        inputs: {left: scene.image.$left, right: scene.image.$right, boxes: scene.boxes.$left}
 
 profiles:
   default: land
-  select: {from: pressure.value, threshold: 1.02, hysteresis: 0.02, above: underwater, below: land}
-  land: {}   # the pairs' own calibration (share/rigs/panoramic_pair.yaml, from the rig) and SGBM settings
+  select: {from: scene.pressure, threshold: 1.02, hysteresis: 0.005, above: underwater, below: land}
+  land: {}   # the pairs' own calibration (share/rigs/panoramic_pair.yaml, from the rig)
+  # The flat port's camera model, rectified at its paraxial focal length (1.333 x 200 px): the
+  # rectified view then holds the port's whole 87 deg field (alpha would crop it to 686 px).
   underwater:
-    pair0/calibration.calibration: ../../share/rigs/panoramic_pair_underwater.yaml
-    pair1/calibration.calibration: ../../share/rigs/panoramic_pair_underwater.yaml
-    pair2/calibration.calibration: ../../share/rigs/panoramic_pair_underwater.yaml
-    pair3/calibration.calibration: ../../share/rigs/panoramic_pair_underwater.yaml
-    pair0/match.uniqueness_ratio: 20
-    pair1/match.uniqueness_ratio: 20
-    pair2/match.uniqueness_ratio: 20
-    pair3/match.uniqueness_ratio: 20
+    pair0/rectify.calibration: ../../share/rigs/panoramic_pair_underwater.yaml
+    pair1/rectify.calibration: ../../share/rigs/panoramic_pair_underwater.yaml
+    pair2/rectify.calibration: ../../share/rigs/panoramic_pair_underwater.yaml
+    pair3/rectify.calibration: ../../share/rigs/panoramic_pair_underwater.yaml
+    pair0/rectify.rectified_focal_px: 266.6
+    pair1/rectify.rectified_focal_px: 266.6
+    pair2/rectify.rectified_focal_px: 266.6
+    pair3/rectify.rectified_focal_px: 266.6

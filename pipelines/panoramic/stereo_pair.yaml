@@ -1,13 +1,17 @@
-# One stereo pair's work, as a subgraph (see README "Subgraphs"): the pair's calibration, SGBM
-# disparity, the target's 3-D position from the disparities inside its box (in the pair's left
-# rectified frame, `frame`: the left camera's, pair0_left, ...), that position moved into the robot's body
-# frame through the frame tree (geometry.transform; the pipeline's `frames:` block says where each
-# pair sits on the body), and its error against the scene's truth in the body frame. pairs.yaml
-# makes one instance per pair.
+# One stereo pair's work, as a subgraph (see README "Subgraphs"): the pair undistorted and
+# rectified with its calibration (stereo.rectify; in air the rig's cameras are distortion-free
+# pinholes and the pair is parallel, so this is a resampling at the same pixels; under water the
+# calibration is the flat port's, share/rigs/panoramic_pair_underwater.yaml), SGBM disparity, the
+# target's box moved into the rectified left image (stereo.rectify_detections), the target's 3-D
+# position from the disparities inside its box (in the pair's left rectified frame, `frame`: the
+# left camera's, pair0_left, ...), that position moved into the robot's body frame through the
+# frame tree (geometry.transform; the pipeline's `frames:` block says where each pair sits on the
+# body), and its error against the scene's truth in the body frame. pairs.yaml makes one instance
+# per pair.
 # The boxes come from sim.scene's ground truth (a perfect detector): this measures the geometry of
 # each pair, not a detector.
 name: panoramic-stereo-pair
-description: calibration, SGBM, triangulation of the target and its error, for one pair
+description: rectification, SGBM, triangulation of the target and its error, for one pair
 subgraph:
   inputs: [left, right, boxes, truth]
   params:
@@ -18,21 +22,28 @@ subgraph:
                                # parallel, R = I, so the left rectified frame is the left camera's)
   outputs: {points: triangulate.points, points_body: to_body.points}
 nodes:
-  - id: calibration
-    stage: geometry.stereo_calibration
+  - id: rectify
+    stage: stereo.rectify
     params: {calibration: $calibration, frame: $frame}
     inputs: {left: input.left, right: input.right}
 
   - id: match
     stage: stereo.sgbm
     params: {num_disparities: $num_disparities, block_size: 5}
-    inputs: {left: input.left, right: input.right}
+    inputs: {left: rectify.left, right: rectify.right}
+
+  # The boxes are the left camera's; the disparity is the rectified left view's. The targets are
+  # spheres: their outline is the ellipse inscribed in the box.
+  - id: boxes
+    stage: stereo.rectify_detections
+    params: {outline: ellipse}
+    inputs: {detections: input.boxes, geometry: rectify.geometry}
 
   # The target is a 300 mm sphere: the median disparity of its visible surface, moved to its centre.
   - id: triangulate
     stage: geometry.triangulate_disparity
     params: {sphere_radius_m: 0.15, first_id: $target}
-    inputs: {disparity: match.disparity, detections: input.boxes, geometry: calibration.geometry}
+    inputs: {disparity: match.disparity, detections: boxes.detections, geometry: rectify.geometry}
 
   - id: to_body
     stage: geometry.transform

@@ -77,81 +77,72 @@ TEST(PanoramicPairsPipeline, TheShippedPipelineValidates) {
       {"validate", (fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "panoramic" / "pairs.yaml").string()},
       std::chrono::seconds(60));
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("ok, 21 nodes"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ok, 25 nodes"), std::string::npos) << r.out;  // the scene and 4 x 6
   // `graph` draws each instance as a cluster of its nodes.
   const ProcessResult graph = run_process(
       VISIONPIPE_CLI, {"graph", (fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "panoramic" / "pairs.yaml").string()},
       std::chrono::seconds(60));
   ASSERT_EQ(graph.exit_code, 0) << graph.err;
-  EXPECT_NE(graph.out.find("subgraph \"cluster_pair2\" {\n    label=\"pair2\"; style=dashed;\n    \"pair2/calibration\""),
+  EXPECT_NE(graph.out.find("subgraph \"cluster_pair2\" {\n    label=\"pair2\"; style=dashed;\n    \"pair2/rectify\""),
             std::string::npos)
       << graph.out;
 }
 
-// pipelines/panoramic/land_underwater.yaml: pairs.yaml with a pressure reading that selects the
-// land or underwater profile. On four_targets.yaml (two frames) the pressure is set to cross at
-// frame 0 (a step to 1.2 bar), so frame 1 is triangulated with the underwater calibration (f = 266.6 px instead of
-// 200 px: every depth 1.333 times too far, about 0.45 m at 1.4 m); kept at 1.0 bar, no switch and
-// pair0's error is its land error. Measured: 17.5 mm on land; 17.6 mm (frame 0) and 403 mm
-// (frame 1) with the switch.
-TEST(PanoramicLandUnderwaterPipeline, ThePressureSwitchesTheCalibrationTheTriangulationUses) {
+// pipelines/panoramic/land_underwater.yaml at the dive (share/scenes/panoramic_amphibious.yaml's
+// frames 33-38: the cameras go under the surface at 3.5 s, between frames 35 and 36). The scene's
+// pressure stream (25 Hz) first exceeds 1.02 bar with the reading stamped 3.60 s, so frames 33-36
+// are rectified with the land calibration and 37-38 with the flat port's. Frame 36 is under water
+// with the land calibration: the one wrong frame, every pair's error there 284-396 mm (measured);
+// the others are right: 0.8-15.6 mm. Bounds: right frames under 30 mm (0.35 px of disparity at
+// 1.9 m, the farthest target: 0.35 * 1.9^2 / (200 * 0.1) = 63 mm is the pairs' tolerance in air,
+// half of it holds here), the wrong one over 150 mm; the same switch and errors on one thread.
+TEST(PanoramicLandUnderwaterPipeline, ThePressureStreamSwitchesTheCalibrationAtTheDive) {
   ScratchDir dir;
   const fs::path pipeline = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "panoramic" / "land_underwater.yaml";
-  const auto run = [&](const std::string& name, const std::string& start_bar, const std::string& end_bar,
-                       const std::string& threads = "2") {
-    const ProcessResult r = run_process(
-        VISIONPIPE_CLI,
-        {"run", pipeline.string(), "--threads", threads, "--output", (dir / name).string(), "--set",
-         "scene.scene=" + (kHere / "four_targets.yaml").string(), "--set", "pressure.count=2", "--set",
-         "pressure.change_frame=0", "--set", "pressure.ramp_frames=0", "--set", "pressure.start=" + start_bar,
-         "--set", "pressure.end=" + end_bar},
-        std::chrono::seconds(300));
+  const auto run = [&](const std::string& name, const std::string& threads) {
+    const ProcessResult r =
+        run_process(VISIONPIPE_CLI,
+                    {"run", pipeline.string(), "--threads", threads, "--output", (dir / name).string(), "--set",
+                     "scene.first_frame=33", "--set", "scene.frames=6"},
+                    std::chrono::seconds(600));
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return r;
   };
-  const ProcessResult land = run("land", "1.0", "1.0");  // 4 sigma of noise under the threshold
-  const ProcessResult dive = run("dive", "1.0", "1.2");
-  run("dive1", "1.0", "1.2", "1");  // a timed pipeline: the same switch and errors on one thread
-  const auto land_timing = nlohmann::json::parse(read_text(dir / "land" / "timing.json"));
-  const auto dive_timing = nlohmann::json::parse(read_text(dir / "dive" / "timing.json"));
-  EXPECT_EQ(land_timing.at("profile_switch_count"), 0);
-  ASSERT_EQ(dive_timing.at("profile_switch_count"), 1);
-  const auto& change = dive_timing.at("profile_switches").at(0);
-  EXPECT_EQ(change.at("frame"), 0);
+  const ProcessResult dive = run("dive", "2");
+  run("dive1", "1");
+  const auto timing = nlohmann::json::parse(read_text(dir / "dive" / "timing.json"));
+  ASSERT_EQ(timing.at("profile_switch_count"), 1);
+  const auto& change = timing.at("profile_switches").at(0);
   EXPECT_EQ(change.at("from"), "land");
   EXPECT_EQ(change.at("to"), "underwater");
+  EXPECT_EQ(change.at("timestamp_ns"), 3'600'000'000) << "the reading at 3.60 s";
   EXPECT_GT(change.at("reading").get<double>(), 1.02);
-  EXPECT_NE(dive.out.find("profiles: started in 'land'; 1 switch: frame 0 land -> underwater"), std::string::npos)
-      << dive.out;
   EXPECT_NE(dive.err.find("profile 'land' -> 'underwater'"), std::string::npos) << dive.err;
-  const auto error_mm = [&](const std::string& name) {
-    const auto metrics = nlohmann::json::parse(read_text(dir / name / "metrics.json"));
-    EXPECT_EQ(metrics.at("pair0/evaluate").at("matched_count"), 2) << name;
-    return metrics.at("pair0/evaluate").at("mean_error_mm").get<double>();
-  };
-  const double land_mm = error_mm("land"), dive_mm = error_mm("dive");
-  const double bound_mm = 0.35 * 1.4 * 1.4 / (200 * 0.1) * 1000;  // 0.35 px of disparity at 1.4 m
-  EXPECT_LT(land_mm, bound_mm) << "the land calibration is the scene's";
-  const auto dive_metrics = nlohmann::json::parse(read_text(dir / "dive" / "metrics.json")).at("pair0/evaluate");
-  const double frame0_mm = dive_metrics.at("frame0_error_mm"), frame1_mm = dive_metrics.at("frame1_error_mm");
-  EXPECT_LT(frame0_mm, bound_mm) << "frame 0 is before the switch: land";
-  // Frame 1 is about 1.4 m * 0.333 too far.
-  EXPECT_GT(frame1_mm, 350) << "frame 1 used the underwater calibration";
-  EXPECT_LT(frame1_mm, 600);
-  EXPECT_GT(dive_mm, land_mm);
-  const auto one_thread = nlohmann::json::parse(read_text(dir / "dive1" / "metrics.json")).at("pair0/evaluate");
-  EXPECT_EQ(one_thread.at("frame1_error_mm"), dive_metrics.at("frame1_error_mm"));
+  const auto metrics = nlohmann::json::parse(read_text(dir / "dive" / "metrics.json"));
+  const auto one_thread = nlohmann::json::parse(read_text(dir / "dive1" / "metrics.json"));
+  for (int pair = 0; pair < 4; ++pair) {
+    SCOPED_TRACE(pair);
+    const std::string node = "pair" + std::to_string(pair) + "/evaluate";
+    const auto& e = metrics.at(node);
+    EXPECT_EQ(e.at("matched_count"), 6);
+    for (int frame = 0; frame < 6; ++frame) {
+      const double error_mm = e.at("frame" + std::to_string(frame) + "_error_mm").get<double>();
+      if (frame == 3)
+        EXPECT_GT(error_mm, 150) << "scene frame 36: under water, rectified for air";
+      else
+        EXPECT_LT(error_mm, 30) << "scene frame " << 33 + frame;
+    }
+    EXPECT_EQ(one_thread.at(node), e);
+  }
   EXPECT_EQ(nlohmann::json::parse(read_text(dir / "dive1" / "timing.json")).at("profile_switches"),
-            dive_timing.at("profile_switches"));
-  std::cout << "[ figures  ] land_underwater on four_targets: pair0 mean error " << land_mm << " mm on land; "
-            << "with the switch after frame 0: frame 0 " << frame0_mm << " mm, frame 1 " << frame1_mm << " mm\n";
+            timing.at("profile_switches"));
 }
 
 TEST(PanoramicLandUnderwaterPipeline, TheShippedPipelineValidatesEveryProfile) {
   const fs::path pipeline = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "panoramic" / "land_underwater.yaml";
   const ProcessResult r = run_process(VISIONPIPE_CLI, {"validate", pipeline.string()}, std::chrono::seconds(60));
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("ok, 22 nodes"), std::string::npos) << r.out;  // pairs.yaml's 21 and the pressure
+  EXPECT_NE(r.out.find("ok, 25 nodes"), std::string::npos) << r.out;  // pairs.yaml's: the scene and 4 x 6
   // A derived file adds a non-reconfigurable setting to the underwater profile (profiles merge).
   ScratchDir dir;
   write_text(dir / "bad.yaml", "extends: " + pipeline.string() +

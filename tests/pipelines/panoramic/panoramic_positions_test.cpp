@@ -2,8 +2,13 @@
 // experiment, 20 random positions 1.5 m in front of each pair. Measured rmse_distance_m (Eq. 9):
 // 0.0107, 0.0101, 0.0111, 0.0127 m for pairs I-IV (the paper: 0.145-0.194 m; the goal:
 // 0.05 m). Bounds: every pair scores its 20 positions and no other, RMSE under 0.02 m, the signed
-// range bias within 10 mm (measured -5.5 to +1.9 mm).
+// range bias within 10 mm (measured -5.5 to +1.9 mm). Also the circling (trajectory.yaml), the
+// land -> water -> land run (land_underwater.yaml) and the formation (formation.yaml).
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -72,4 +77,82 @@ TEST(PanoramicTrajectory, FusedAndTrackedBeatEveryPair) {
     EXPECT_LT(m.at(node).at("mean_nees").get<double>(), 6.0) << node;
   }
   EXPECT_TRUE(fs::exists(dir / "out" / "top_view.png"));
+}
+
+// pipelines/panoramic/land_underwater.yaml, the whole run: land -> water -> land
+// (share/scenes/panoramic_amphibious.yaml, 160 frames, the cameras under water from frame 36 to
+// 124). Measured per pair: in air RMSE 9.6-11.4 mm (max 19.7), under water 7.5-9.0 mm (max 17.4:
+// the port's 266.6 px focal length resolves disparity 1.33 times finer), and one wrong frame,
+// 36 (under water, still rectified for air: 284-396 mm), which alone lifts the whole run's
+// rmse_distance_m to 0.024-0.032 m. Bounds: two switches (down at the 3.60 s reading, up before
+// frame 126); the right frames' RMSE under 20 mm in each medium; frame 36 over 150 mm and the
+// only frame over 50 mm.
+TEST(PanoramicLandUnderwater, LandWaterLandSwitchesTwiceAndHoldsInBothMedia) {
+  ScratchDir dir;
+  std::vector<std::string> args = {
+      "run", (fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "panoramic" / "land_underwater.yaml").string(),
+      "--output", (dir / "out").string()};
+  for (int pair = 0; pair < 4; ++pair)
+    args.insert(args.end(), {"--set", "pair" + std::to_string(pair) + "/evaluate.per_frame_limit=160"});
+  const ProcessResult r = run_process(VISIONPIPE_CLI, args, std::chrono::seconds(900));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto timing = nlohmann::json::parse(read_text(dir / "out" / "timing.json"));
+  ASSERT_EQ(timing.at("profile_switch_count"), 2);
+  const auto& down = timing.at("profile_switches").at(0);
+  const auto& up = timing.at("profile_switches").at(1);
+  EXPECT_EQ(down.at("to"), "underwater");
+  EXPECT_EQ(down.at("timestamp_ns"), 3'600'000'000);
+  EXPECT_EQ(up.at("to"), "land");
+  EXPECT_LT(up.at("timestamp_ns").get<std::int64_t>(), 12'600'000'000) << "before frame 126, the first in air";
+  EXPECT_GT(up.at("timestamp_ns").get<std::int64_t>(), 11'000'000'000) << "not before surfacing";
+  const auto metrics = nlohmann::json::parse(read_text(dir / "out" / "metrics.json"));
+  for (int pair = 0; pair < 4; ++pair) {
+    SCOPED_TRACE(pair);
+    const auto& e = metrics.at("pair" + std::to_string(pair) + "/evaluate");
+    ASSERT_EQ(e.at("matched_count"), 160);
+    double land = 0, water = 0;
+    int land_n = 0, water_n = 0;
+    for (int frame = 0; frame < 160; ++frame) {
+      const double error_mm = e.at("frame" + std::to_string(frame) + "_error_mm").get<double>();
+      if (frame == 36) {
+        EXPECT_GT(error_mm, 150) << "under water, rectified for air";
+        continue;
+      }
+      EXPECT_LT(error_mm, 50) << "frame " << frame;
+      if (frame > 36 && frame < 125)
+        water += error_mm * error_mm, ++water_n;
+      else if (frame < 36 || frame > 125)
+        land += error_mm * error_mm, ++land_n;
+    }
+    EXPECT_LT(std::sqrt(land / land_n), 20.0);
+    EXPECT_LT(std::sqrt(water / water_n), 20.0);
+    std::cout << "[ figures  ] land_underwater pair" << pair << ": RMSE in air " << std::sqrt(land / land_n)
+              << " mm, under water " << std::sqrt(water / water_n) << " mm, frame 36 "
+              << e.at("frame36_error_mm").get<double>() << " mm\n";
+  }
+}
+
+// pipelines/panoramic/formation.yaml: robot 1 (seen by pair II) from robot 0 (seen by pair I), 40
+// frames. Measured: the displacement's RMSE 14.2 mm (each pair's position 9.7 / 10.6 mm: the two
+// errors add, both mostly along each pair's own axis), the distance's 8.5 mm, mean NEES 0.35 (every
+// frame within the 95 % bound: the summed covariance is as cautious as each pair's). Bounds: 40
+// frames, displacement RMSE under 25 mm, distance RMSE under 15 mm, NEES 0.1-3.
+TEST(PanoramicFormation, DisplacementBetweenRobotsInTwoPairs) {
+  ScratchDir dir;
+  const ProcessResult r = run_process(
+      VISIONPIPE_CLI,
+      {"run", (fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "panoramic" / "formation.yaml").string(), "--output",
+       (dir / "out").string()},
+      std::chrono::seconds(600));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto m = nlohmann::json::parse(read_text(dir / "out" / "metrics.json"));
+  const auto& e = m.at("relative_error");
+  EXPECT_EQ(e.at("matched_count").get<double>(), 40);
+  EXPECT_EQ(m.at("formation").at("missing_count").get<double>(), 0);
+  EXPECT_LT(e.at("rmse_mm").get<double>(), 25.0);
+  EXPECT_LT(e.at("rmse_distance_m").get<double>(), 0.015);
+  EXPECT_GT(e.at("mean_nees").get<double>(), 0.1);
+  EXPECT_LT(e.at("mean_nees").get<double>(), 3.0);
+  // The truth moves: 1.87 m apart at the start, 2.53 m at the end.
+  EXPECT_NEAR(m.at("truth_formation").at("last_distance_m").get<double>(), 2.53, 0.01);
 }
