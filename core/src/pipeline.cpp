@@ -386,6 +386,9 @@ class Loader {
                                                             const fs::path& base_dir, const std::string& node_id,
                                                             std::string& rig_display, fs::path& rig_dir);
   std::optional<internal::SubgraphDef> load_subgraph(const NodeDecl& node);
+  bool read_subgraph_file(const fs::path& absolute, const std::string& display, const SourceLoc& named_at,
+                          const std::string& node_id, std::vector<fs::path>& extends_chain,
+                          internal::SubgraphDef& def, PipelineDoc& inner);
   void apply_removals(const YAML::Node& remove, const std::string& file, PipelineDoc& doc);
   void parse_profiles(const YAML::Node& key, const YAML::Node& block, const std::string& file,
                       const fs::path& base_dir, ProfilesDecl& out);
@@ -1174,6 +1177,126 @@ void Loader::expand_subgraphs(PipelineDoc& doc) {
               " (a subgraph instance's nodes are named '<instance>/<node>')");
 }
 
+// A subgraph file (and, first, the subgraph file it extends) into its declaration and its nodes,
+// merged as a pipeline file's are: an inherited id overrides (its params merged key by key, or
+// replaced with the stage), `remove` drops inherited nodes, a new id is appended; the `subgraph`
+// block may be left out (the base's), and given, its inputs replace the base's while params and
+// outputs are merged by name. Nested subgraphs are expanded by the caller.
+bool Loader::read_subgraph_file(const fs::path& absolute, const std::string& display, const SourceLoc& named_at,
+                                const std::string& node_id, std::vector<fs::path>& extends_chain,
+                                internal::SubgraphDef& def, PipelineDoc& inner) {
+  std::string text, error;
+  if (!read_text(absolute, text, error)) {
+    add(kind::kSubgraph, named_at, node_id, extends_chain.empty() ? "subgraph" : "extends",
+        "cannot read subgraph '" + display + "': " + error + " (relative to the folder of '" + named_at.file + "')");
+    return false;
+  }
+  const DocumentScan scan = scan_document(text);
+  for (const auto& problem : scan.problems) add(problem.kind, loc_of(display, problem.mark), "", "", problem.message);
+  if (!scan.problems.empty()) return false;
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    add(kind::kYamlSyntax, loc_of(display, e.mark), "", "", "invalid YAML: " + e.msg);
+    return false;
+  }
+  const bool extends = root.IsMap() && root["extends"];
+  if (!root.IsMap() || (!extends && (!root["subgraph"] || !root["nodes"]))) {
+    add(kind::kSubgraph, named_at, node_id, extends_chain.empty() ? "subgraph" : "extends",
+        "'" + display + "' is not a subgraph file: it needs a 'subgraph' block (inputs, params, outputs) and 'nodes', "
+        "or 'extends' naming one");
+    return false;
+  }
+  // `$${` stays for the subgraph's own `$$` expansion to make it `${`.
+  fill_in_variables(root, display, absolute.parent_path(), /*keep_escapes=*/true);
+  const fs::path base_dir = absolute.parent_path();
+  if (extends) {
+    const YAML::Node value = root["extends"];
+    const SourceLoc at = loc_of(display, value.Mark());
+    std::string written;
+    if (!scalar_string(value, display, "", "extends", written)) return false;
+    const fs::path base_absolute = (base_dir / written).lexically_normal();
+    const std::string base_display = fs::path(written).is_absolute()
+                                         ? written
+                                         : (fs::path(display).parent_path() / written).lexically_normal().string();
+    extends_chain.push_back(identity_of(absolute));
+    if (std::find(extends_chain.begin(), extends_chain.end(), identity_of(base_absolute)) != extends_chain.end()) {
+      add(kind::kExtends, at, "", "extends", "extends loop: '" + display + "' extends '" + base_display +
+                                                 "', which extends it again");
+      return false;
+    }
+    if (!read_subgraph_file(base_absolute, base_display, at, "", extends_chain, def, inner)) return false;
+  }
+  inner.file = absolute;
+  static const std::vector<std::string> kTop = {"name", "description", "vars", "extends", "remove", "subgraph", "nodes"};
+  for (const auto& entry : root) {
+    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
+    if (key == "frames")
+      add(kind::kFrames, loc_of(display, entry.first.Mark()), node_id, key,
+          "a subgraph declares no frames: declare them in the top-level pipeline's 'frames' block, which every "
+          "instance sees");
+    else if (std::find(kTop.begin(), kTop.end(), key) == kTop.end())
+      add(kind::kUnknownKey, loc_of(display, entry.first.Mark()), "", key,
+          with_suggestion("unknown top-level key '" + key +
+                              "' of a subgraph (expected name, description, extends, remove, subgraph, nodes)",
+                          nearest_name(key, kTop)));
+  }
+  if (const YAML::Node block = root["subgraph"]) {
+    if (!block.IsMap()) {
+      add(kind::kBadStructure, loc_of(display, block.Mark()), "", "subgraph",
+          "'subgraph' must be a mapping with inputs, params, outputs; got " + node_kind(block));
+      return false;
+    }
+    for (const auto& entry : block) {
+      const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
+      const YAML::Node& value = entry.second;
+      const SourceLoc at = loc_of(display, value.Mark());
+      if (key == "inputs") {
+        if (!value.IsSequence()) {
+          add(kind::kBadStructure, at, "", "inputs", "subgraph 'inputs' must be a list of names, got " + node_kind(value));
+          continue;
+        }
+        def.inputs.clear();
+        for (const auto& name : value) {
+          std::string text;
+          if (scalar_string(name, display, "", "inputs", text)) def.inputs.emplace_back(text, loc_of(display, name.Mark()));
+        }
+      } else if (key == "params") {
+        NodeDecl holder;
+        parse_params(value, display, base_dir, holder);
+        def.params_loc = at;
+        for (auto& [name, setting] : holder.params) {
+          if (setting.value.IsNull()) def.params[name] = std::nullopt;
+          else def.params[name] = std::move(setting);
+        }
+      } else if (key == "outputs") {
+        NodeDecl holder;
+        holder.id = "outputs";
+        parse_inputs(value, display, holder);  // the same `name: node.port` form
+        for (auto& [name, binding] : holder.inputs) {
+          if (binding.sources.size() != 1) {
+            add(kind::kBadStructure, binding.key_loc, "", name, "subgraph output '" + name + "' names one inner port");
+            continue;
+          }
+          def.outputs[name] = binding.sources.front();
+        }
+      } else {
+        add(kind::kUnknownKey, loc_of(display, entry.first.Mark()), "", key,
+            with_suggestion("unknown subgraph field '" + key + "' (expected inputs, params, outputs)",
+                            nearest_name(key, {"inputs", "params", "outputs"})));
+      }
+    }
+  }
+  if (const YAML::Node remove = root["remove"]) apply_removals(remove, display, inner);
+  if (const YAML::Node nodes = root["nodes"]) {
+    std::unordered_map<std::string, size_t> position;
+    for (size_t i = 0; i < inner.nodes.size(); ++i) position.emplace(inner.nodes[i].id, i);
+    for (auto& w : parse_nodes(nodes, display, base_dir, scan)) merge_node(std::move(w), inner, position);
+  }
+  return true;
+}
+
 std::optional<internal::SubgraphDef> Loader::load_subgraph(const NodeDecl& node) {
   const fs::path written = node.subgraph;
   const fs::path absolute = (node.subgraph_base_dir / written).lexically_normal();
@@ -1187,94 +1310,13 @@ std::optional<internal::SubgraphDef> Loader::load_subgraph(const NodeDecl& node)
     add(kind::kSubgraph, node.subgraph_loc, node.id, "subgraph", "subgraph loop: " + loop + display);
     return std::nullopt;
   }
-  std::string text, error;
-  if (!read_text(absolute, text, error)) {
-    add(kind::kSubgraph, node.subgraph_loc, node.id, "subgraph",
-        "cannot read subgraph '" + display + "': " + error + " (relative to the folder of '" + node.subgraph_loc.file + "')");
-    return std::nullopt;
-  }
-  const DocumentScan scan = scan_document(text);
-  for (const auto& problem : scan.problems) add(problem.kind, loc_of(display, problem.mark), "", "", problem.message);
-  if (!scan.problems.empty()) return std::nullopt;
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    add(kind::kYamlSyntax, loc_of(display, e.mark), "", "", "invalid YAML: " + e.msg);
-    return std::nullopt;
-  }
-  if (!root.IsMap() || !root["subgraph"] || !root["nodes"]) {
-    add(kind::kSubgraph, node.subgraph_loc, node.id, "subgraph",
-        "'" + display + "' is not a subgraph file: it needs a 'subgraph' block (inputs, params, outputs) and 'nodes'");
-    return std::nullopt;
-  }
-  // `$${` stays for the subgraph's own `$$` expansion to make it `${`.
-  fill_in_variables(root, display, absolute.parent_path(), /*keep_escapes=*/true);
   internal::SubgraphDef def;
+  PipelineDoc inner;
+  std::vector<fs::path> extends_chain;
+  if (!read_subgraph_file(absolute, display, node.subgraph_loc, node.id, extends_chain, def, inner)) return std::nullopt;
   def.file = display;
-  static const std::vector<std::string> kTop = {"name", "description", "vars", "subgraph", "nodes"};
-  for (const auto& entry : root) {
-    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
-    if (key == "frames")
-      add(kind::kFrames, loc_of(display, entry.first.Mark()), node.id, key,
-          "a subgraph declares no frames: declare them in the top-level pipeline's 'frames' block, which every "
-          "instance sees");
-    else if (std::find(kTop.begin(), kTop.end(), key) == kTop.end())
-      add(kind::kUnknownKey, loc_of(display, entry.first.Mark()), "", key,
-          with_suggestion("unknown top-level key '" + key + "' of a subgraph (expected name, description, subgraph, nodes)",
-                          nearest_name(key, kTop)));
-  }
-  const YAML::Node block = root["subgraph"];
-  const fs::path base_dir = absolute.parent_path();
-  if (!block.IsMap()) {
-    add(kind::kBadStructure, loc_of(display, block.Mark()), "", "subgraph",
-        "'subgraph' must be a mapping with inputs, params, outputs; got " + node_kind(block));
-    return std::nullopt;
-  }
-  for (const auto& entry : block) {
-    const std::string key = entry.first.IsScalar() ? entry.first.Scalar() : std::string();
-    const YAML::Node& value = entry.second;
-    const SourceLoc at = loc_of(display, value.Mark());
-    if (key == "inputs") {
-      if (!value.IsSequence()) {
-        add(kind::kBadStructure, at, "", "inputs", "subgraph 'inputs' must be a list of names, got " + node_kind(value));
-        continue;
-      }
-      for (const auto& name : value) {
-        std::string text;
-        if (scalar_string(name, display, "", "inputs", text)) def.inputs.emplace_back(text, loc_of(display, name.Mark()));
-      }
-    } else if (key == "params") {
-      NodeDecl holder;
-      parse_params(value, display, base_dir, holder);
-      def.params_loc = at;
-      for (auto& [name, setting] : holder.params) {
-        if (setting.value.IsNull()) def.params.emplace(name, std::nullopt);
-        else def.params.emplace(name, std::move(setting));
-      }
-    } else if (key == "outputs") {
-      NodeDecl holder;
-      holder.id = "outputs";
-      parse_inputs(value, display, holder);  // the same `name: node.port` form
-      for (auto& [name, binding] : holder.inputs) {
-        if (binding.sources.size() != 1) {
-          add(kind::kBadStructure, binding.key_loc, "", name, "subgraph output '" + name + "' names one inner port");
-          continue;
-        }
-        def.outputs.emplace(name, binding.sources.front());
-      }
-    } else {
-      add(kind::kUnknownKey, loc_of(display, entry.first.Mark()), "", key,
-          with_suggestion("unknown subgraph field '" + key + "' (expected inputs, params, outputs)",
-                          nearest_name(key, {"inputs", "params", "outputs"})));
-    }
-  }
   chain_.push_back(identity);
   chain_display_.push_back(display);
-  PipelineDoc inner;
-  inner.file = absolute;
-  std::unordered_map<std::string, size_t> position;
-  for (auto& w : parse_nodes(root["nodes"], display, base_dir, scan)) merge_node(std::move(w), inner, position);
   // The outputs ride along as the inputs of a node no file can name (ids have no dots), so that
   // an output naming a nested instance's output is resolved like any reference.
   NodeDecl outputs_node;

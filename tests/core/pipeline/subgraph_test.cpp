@@ -132,6 +132,33 @@ TEST_F(SubgraphTest, ASubgraphNodeNeedsAFileAndNoStage) {
                              "subgraph: node 'b' needs 'subgraph: file.yaml' instead of its stage"));
 }
 
+// A subgraph file that extends another: its parameters added to the base's, a node appended and
+// an inherited one's inputs merged. x = 1, 2, 3, y = 100: 3 * (2x) + y.
+TEST_F(SubgraphTest, ASubgraphFileExtendsAnother) {
+  const auto parsed = core::load_pipeline(data_dir() / "subgraph/uses_affine_twice.yaml");
+  ASSERT_TRUE(parsed.diagnostics.empty()) << messages(parsed.diagnostics);
+  EXPECT_EQ(ids_of(parsed.doc),
+            (std::vector<std::string>{"x", "y", "twice/scale", "twice/add", "twice/scale2", "record"}));
+  EXPECT_EQ(parsed.doc.nodes[3].inputs.at("a").from_node, "twice/scale2");
+  EXPECT_EQ(parsed.doc.nodes[3].inputs.at("b").from_node, "y") << "the base's other input stays";
+  const core::ValidationResult v = core::validate_pipeline(parsed, registry_, without_file_checks());
+  ASSERT_TRUE(v.ok()) << messages(v.diagnostics);
+  const core::RunResult r = core::run_pipeline(v.pipeline, registry_, {});
+  ASSERT_TRUE(r.ok) << r.failure->str();
+  EXPECT_EQ(r.metrics.at("record").at("value_sum"), 6 * (1 + 2 + 3) + 3 * 100);
+}
+
+TEST_F(SubgraphTest, SubgraphExtendsMistakesAreNamed) {
+  const auto parsed = core::load_pipeline(data_dir() / "subgraph/uses_extends_mistakes.yaml");
+  const std::string all = messages(parsed.diagnostics);
+  EXPECT_THAT(all, HasSubstr("extends loop: "));
+  EXPECT_THAT(all, HasSubstr("removes_scale.yaml:2:17: error: node 'nothing', key 'remove': 'remove' names node "
+                             "'nothing', which is not inherited from a base file"));
+  // The removal itself took effect: the removed node is not expanded.
+  EXPECT_THAT(ids_of(parsed.doc), Not(::testing::Contains("removed/scale")));
+  EXPECT_THAT(ids_of(parsed.doc), ::testing::Contains("removed/add"));
+}
+
 // for_each over a rig file's stereo pairs: one instance per pair, the pair's values in `each`.
 TEST_F(SubgraphTest, ForEachOverARigsStereoPairs) {
   const auto parsed = core::load_pipeline(data_dir() / "subgraph/over_rig.yaml");

@@ -79,11 +79,12 @@ TEST(PanoramicTrajectory, FusedAndTrackedBeatEveryPair) {
   EXPECT_TRUE(fs::exists(dir / "out" / "top_view.png"));
 }
 
-// pipelines/panoramic/land_underwater.yaml, the whole run: land -> water -> land
-// (share/scenes/panoramic_amphibious.yaml, 160 frames, the cameras under water from frame 36 to
-// 124). Measured per pair: in air RMSE 9.6-11.4 mm (max 19.7), under water 7.5-9.0 mm (max 17.4:
-// the port's 266.6 px focal length resolves disparity 1.33 times finer), and one wrong frame,
-// 36 (under water, still rectified for air: 284-396 mm), which alone lifts the whole run's
+// pipelines/panoramic/land_underwater.yaml, land -> water -> land (share/scenes/
+// panoramic_amphibious.yaml; the cameras are under water from frame 36 to 124). Run on frames
+// 30-129, both crossings, to keep the suite short (the whole 160 frames: the README). Measured per
+// pair on the whole run: in air RMSE 9.6-11.4 mm (max 19.7), under water 7.5-9.0 mm (max 17.4: the
+// port's 266.6 px focal length resolves disparity 1.33 times finer), and one wrong frame, 36
+// (under water, still rectified for air: 284-396 mm), which alone lifts the whole run's
 // rmse_distance_m to 0.024-0.032 m. Bounds: two switches (down at the 3.60 s reading, up before
 // frame 126); the right frames' RMSE under 20 mm in each medium; frame 36 over 150 mm and the
 // only frame over 50 mm.
@@ -91,9 +92,10 @@ TEST(PanoramicLandUnderwater, LandWaterLandSwitchesTwiceAndHoldsInBothMedia) {
   ScratchDir dir;
   std::vector<std::string> args = {
       "run", (fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "panoramic" / "land_underwater.yaml").string(),
-      "--output", (dir / "out").string()};
+      "--output", (dir / "out").string(), "--set", "scene.first_frame=30", "--set", "scene.frames=100"};
+  constexpr int kFirst = 30, kFrames = 100;
   for (int pair = 0; pair < 4; ++pair)
-    args.insert(args.end(), {"--set", "pair" + std::to_string(pair) + "/evaluate.per_frame_limit=160"});
+    args.insert(args.end(), {"--set", "pair" + std::to_string(pair) + "/evaluate.per_frame_limit=100"});
   const ProcessResult r = run_process(VISIONPIPE_CLI, args, std::chrono::seconds(900));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto timing = nlohmann::json::parse(read_text(dir / "out" / "timing.json"));
@@ -109,11 +111,11 @@ TEST(PanoramicLandUnderwater, LandWaterLandSwitchesTwiceAndHoldsInBothMedia) {
   for (int pair = 0; pair < 4; ++pair) {
     SCOPED_TRACE(pair);
     const auto& e = metrics.at("pair" + std::to_string(pair) + "/evaluate");
-    ASSERT_EQ(e.at("matched_count"), 160);
+    ASSERT_EQ(e.at("matched_count"), kFrames);
     double land = 0, water = 0;
     int land_n = 0, water_n = 0;
-    for (int frame = 0; frame < 160; ++frame) {
-      const double error_mm = e.at("frame" + std::to_string(frame) + "_error_mm").get<double>();
+    for (int frame = kFirst; frame < kFirst + kFrames; ++frame) {
+      const double error_mm = e.at("frame" + std::to_string(frame - kFirst) + "_error_mm").get<double>();
       if (frame == 36) {
         EXPECT_GT(error_mm, 150) << "under water, rectified for air";
         continue;
@@ -128,7 +130,7 @@ TEST(PanoramicLandUnderwater, LandWaterLandSwitchesTwiceAndHoldsInBothMedia) {
     EXPECT_LT(std::sqrt(water / water_n), 20.0);
     std::cout << "[ figures  ] land_underwater pair" << pair << ": RMSE in air " << std::sqrt(land / land_n)
               << " mm, under water " << std::sqrt(water / water_n) << " mm, frame 36 "
-              << e.at("frame36_error_mm").get<double>() << " mm\n";
+              << e.at("frame" + std::to_string(36 - kFirst) + "_error_mm").get<double>() << " mm\n";
   }
 }
 

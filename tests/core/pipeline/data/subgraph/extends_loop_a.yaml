@@ -1,0 +1,2 @@
+extends: extends_loop_b.yaml
+nodes: []
