@@ -4,6 +4,7 @@
 name: panoramic-stereo-pair-bm
 description: stereo_pair.yaml with block matching
 extends: stereo_pair.yaml
+subgraph: {}   # a subgraph file: the base's inputs, params and outputs
 nodes:
   - id: match
     stage: stereo.bm

@@ -5,6 +5,7 @@
 name: panoramic-stereo-pair-gc
 description: stereo_pair.yaml with graph-cut matching in the target's region
 extends: stereo_pair.yaml
+subgraph: {}   # a subgraph file: the base's inputs, params and outputs
 nodes:
   - id: roi
     stage: detect.roi

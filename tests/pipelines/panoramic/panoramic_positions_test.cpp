@@ -158,3 +158,32 @@ TEST(PanoramicFormation, DisplacementBetweenRobotsInTwoPairs) {
   // The truth moves: 1.87 m apart at the start, 2.53 m at the end.
   EXPECT_NEAR(m.at("truth_formation").at("last_distance_m").get<double>(), 2.53, 0.01);
 }
+
+// The matcher variants side by side: `visionpipe compare` of positions.yaml (SGBM),
+// positions-bm.yaml and positions-gc.yaml on pair I's 20 positions (--frames 20). Measured
+// rmse_distance_m: SGBM 0.0107, BM 0.0080, GC 0.0725 m (graph cuts' whole-pixel labels: 1 px is
+// 112 mm at 1.5 m). Bounds: every variant scores the 20 positions; SGBM and BM within 0.015 m,
+// GC within 0.1 m (the 0.05 m goal does not hold for GC; the README says so).
+TEST(PanoramicMatchers, CompareRunsTheThreeMatchersOnTheSameFrames) {
+  ScratchDir dir;
+  const fs::path here = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "panoramic";
+  const ProcessResult r = run_process(VISIONPIPE_CLI,
+                                      {"compare", (here / "positions.yaml").string(), (here / "positions-bm.yaml").string(),
+                                       (here / "positions-gc.yaml").string(), "--frames", "20", "--report",
+                                       (dir / "report").string()},
+                                      std::chrono::seconds(900));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(read_text(dir / "report" / "summary.json"));
+  const std::string text = summary.dump();
+  const auto rmse = [&](const std::string& run) {
+    const auto metrics = nlohmann::json::parse(read_text(dir / "report" / "runs" / run / "metrics.json"));
+    EXPECT_EQ(metrics.at("pair0/evaluate").at("matched_count").get<double>(), 20) << run;
+    return metrics.at("pair0/evaluate").at("rmse_distance_m").get<double>();
+  };
+  const double sgbm = rmse("panoramic-positions"), bm = rmse("panoramic-positions-bm"), gc = rmse("panoramic-positions-gc");
+  std::cout << "[ figures  ] pair I rmse_distance_m: SGBM " << sgbm << ", BM " << bm << ", GC " << gc << "\n";
+  EXPECT_LT(sgbm, 0.015);
+  EXPECT_LT(bm, 0.015);
+  EXPECT_LT(gc, 0.1);
+  EXPECT_NE(text.find("panoramic-positions-gc"), std::string::npos);
+}
