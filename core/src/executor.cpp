@@ -892,6 +892,7 @@ class PipelineRun {
 
   void select_profiles_of(const std::vector<Packet>& readings) {
     for (const Packet& p : readings) {
+      ++selector_readings_;
       const auto reading = p.as<Scalar>();
       const double value = reading->value;
       size_t chosen = selector_profile_;
@@ -1325,6 +1326,14 @@ class PipelineRun {
       r.timing.push_back(std::move(t));
     }
     r.metrics = std::move(metrics_);
+    // A selector that never spoke is not a run that stayed on land: say so.
+    if (profiles_ && profiles_->selector_node && selector_readings_ == 0 && r.frames > 0) {
+      std::string port = profiles_->selector_port;
+      if (profiles_->selector_element) port += "." + std::to_string(*profiles_->selector_element);
+      stream_warnings_.push_back("profiles: the selector '" + nodes_[*profiles_->selector_node].decl->id + "." + port +
+                                 "' gave no reading this run: profile '" + profiles_->names[profiles_->default_profile] +
+                                 "' stayed in effect by default, not by a reading");
+    }
     r.stream_warnings = std::move(stream_warnings_);
     if (profiles_) {
       r.initial_profile = profiles_->names[profiles_->default_profile];
@@ -1359,6 +1368,7 @@ class PipelineRun {
   bool timed_ = false;
   std::map<std::string, std::function<Packet(const Packet&, const Packet&, double)>> interpolators_;
   std::vector<std::string> stream_warnings_;
+  std::uint64_t selector_readings_ = 0;  // readings the profiles' selector took (its node's thread)
 
   std::uint64_t next_index_ = 0;  // ticker only
   bool flushed_ = false;          // ticker only: the sources' end went out

@@ -211,5 +211,20 @@ TEST_F(ProfilesRunTest, SetProfilesDefaultStartsInAnotherProfileAndNoSelectorMea
   EXPECT_EQ(result.metrics.at("record").at("value_sum"), kUnderwaterFactor * kFrames * (kFrames + 1) / 2);
 }
 
+// A selector whose source gives no reading at all (a sensor that is not there): the run goes on in
+// the default profile and says so, rather than looking like a run that stayed on land. The
+// warning is not given when readings came.
+TEST_F(ProfilesRunTest, ASelectorThatNeverReadsIsAWarning) {
+  const Outcome silent = run({}, 0.0, 2);
+  ASSERT_TRUE(silent.result.ok) << (silent.result.failure ? silent.result.failure->str() : "");
+  EXPECT_TRUE(silent.result.profile_switches.empty());
+  ASSERT_EQ(silent.result.stream_warnings.size(), 1u);
+  EXPECT_EQ(silent.result.stream_warnings[0],
+            "profiles: the selector 'pressure.value' gave no reading this run: profile 'land' stayed in effect by "
+            "default, not by a reading");
+  const Outcome heard = run(std::vector<double>(kFrames, 1.0), 0.0, 2);
+  EXPECT_TRUE(heard.result.stream_warnings.empty());
+}
+
 }  // namespace
 }  // namespace visionpipe::test
