@@ -12,8 +12,17 @@ void GraphCutMatcher::Params::declare(ParamBinder<Params>& b) {
           "number of disparities searched (labels); time and memory grow linearly with it")
       .unit("px").range(2, 1024);
   b.field("min_disparity", &Params::min_disparity, "smallest disparity searched").unit("px").range(-1024, 1024);
+  b.field("data_term", &Params::data_term,
+          "bt: Birchfield-Tomasi on raw intensities; census: Hamming distance of census strings (robust to "
+          "exposure and response differences between the views)")
+      .choices({"bt", "census"});
+  b.field("census_window", &Params::census_window, "census only: side of the census window")
+      .unit("px").range(kMinCensusWindow, kMaxCensusWindow).check(checks::odd());
+  b.field("census_weight", &Params::census_weight,
+          "census only: data cost of one differing census bit (grey levels, the unit of lambda)")
+      .range(1, 255);
   b.field("data_truncation", &Params::data_truncation,
-          "the Birchfield-Tomasi data cost is capped here (robust to occlusion and specularities)")
+          "the data cost is capped here, in grey levels (robust to occlusion and specularities)")
       .range(1, 255);
   b.field("lambda", &Params::lambda,
           "smoothness weight: cost of a disparity change between neighbours across an intensity edge "
@@ -62,6 +71,9 @@ gc::GcOptions GraphCutMatcher::options_of(const Params& p) {
   gc::GcOptions o;
   o.min_disparity = p.min_disparity;
   o.num_disparities = p.num_disparities;
+  o.data_term = data_term_from_name(p.data_term);
+  o.census_window = p.census_window;
+  o.census_weight = p.census_weight;
   o.data_truncation = p.data_truncation;
   o.lambda = p.lambda;
   o.edge_threshold = p.edge_threshold;
@@ -96,20 +108,13 @@ void labels_to_disparity(const cv::Mat& labels, int min_disparity, int num_dispa
 
 gc::GcResult GraphCutMatcher::match_one(const cv::Mat& left, const cv::Mat& right, bool right_view,
                                         ProcessContext& ctx, cv::Mat& values) {
-  const auto stopping = [&ctx] { return ctx.stop_requested(); };
-  if (!right_view) {
-    gc::GcResult r = matcher_.match(left, right, options_, stopping);
-    labels_to_disparity(r.labels, params_.min_disparity, params_.num_disparities, values);
-    return r;
-  }
-  // The right view's map is the left view's map of the mirrored, swapped pair:
-  // x_l = x_r + d becomes x'_r = x'_l - d with x' = width - 1 - x.
-  cv::flip(right, flipped_left_, 1);
-  cv::flip(left, flipped_right_, 1);
-  gc::GcResult r = matcher_.match(flipped_left_, flipped_right_, options_, stopping);
-  labels_to_disparity(r.labels, params_.min_disparity, params_.num_disparities, mirrored_);
-  cv::flip(mirrored_, values, 1);
-  return r;
+  const auto match_left = [&](const cv::Mat& l, const cv::Mat& r, cv::Mat& out) {
+    gc::GcResult result = matcher_.match(l, r, options_, [&ctx] { return ctx.stop_requested(); });
+    labels_to_disparity(result.labels, params_.min_disparity, params_.num_disparities, out);
+    return result;
+  };
+  if (!right_view) return match_left(left, right, values);
+  return match_right_view_mirrored(left, right, mirror_, values, match_left);
 }
 
 gc::GcResult GraphCutMatcher::match_checked(const cv::Mat& left, const cv::Mat& right, bool right_view,

@@ -57,6 +57,9 @@ class GraphCutMatcher final : public Stage {
   struct Params {
     int num_disparities = 16;
     int min_disparity = 0;
+    std::string data_term = "bt";
+    int census_window = 5;
+    int census_weight = 3;
     int data_truncation = 20;
     int lambda = 10;
     int edge_threshold = 8;
@@ -102,7 +105,8 @@ class GraphCutMatcher final : public Stage {
   Params params_;
   gc::GcOptions options_;
   gc::GcMatcher matcher_;
-  cv::Mat unused_left_, unused_right_, flipped_left_, flipped_right_, mirrored_, other_values_;
+  cv::Mat unused_left_, unused_right_, other_values_;
+  MirrorScratch mirror_;
   std::uint64_t frames_ = 0, roi_frames_ = 0, cancelled_frames_ = 0, moves_ = 0, skipped_moves_ = 0,
                 checked_out_ = 0;
   int last_cycles_ = 0;

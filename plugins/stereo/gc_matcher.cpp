@@ -18,49 +18,21 @@ int GcMatcher::pair_cost(int a, int b) const {
 }
 
 void GcMatcher::compute_data_costs(const cv::Mat& left, const cv::Mat& right) {
-  const int w = width_, h = height_, labels = options_.num_disparities, channels = left.channels();
+  const int w = width_, h = height_, labels = options_.num_disparities;
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   data_.resize(n * static_cast<std::size_t>(labels));
-  const int truncation = 2 * options_.data_truncation;
-  // Per channel of one row: 2 * I and the min / max of the intensities interpolated half a pixel
-  // either way (Birchfield & Tomasi), all in half grey levels.
-  std::vector<int> l2(static_cast<std::size_t>(w) * channels), l_min(l2.size()), l_max(l2.size());
-  std::vector<int> r2(l2.size()), r_min(l2.size()), r_max(l2.size());
-  auto prepare = [&](const unsigned char* row, std::vector<int>& v2, std::vector<int>& vmin, std::vector<int>& vmax) {
-    for (int x = 0; x < w; ++x)
-      for (int c = 0; c < channels; ++c) {
-        const int i = row[x * channels + c];
-        const int before = x > 0 ? row[(x - 1) * channels + c] : i;
-        const int after = x + 1 < w ? row[(x + 1) * channels + c] : i;
-        const std::size_t k = static_cast<std::size_t>(x) * channels + c;
-        v2[k] = 2 * i;
-        vmin[k] = std::min({2 * i, i + before, i + after});
-        vmax[k] = std::max({2 * i, i + before, i + after});
-      }
-  };
-  for (int y = 0; y < h; ++y) {
-    prepare(left.ptr<unsigned char>(y), l2, l_min, l_max);
-    prepare(right.ptr<unsigned char>(y), r2, r_min, r_max);
-    for (int label = 0; label < labels; ++label) {
-      const int d = options_.min_disparity + label;
+  cost_.prepare(left, right, options_.data_term, options_.census_window);
+  const int truncation = 2 * options_.data_truncation;  // half grey levels
+  // Birchfield–Tomasi is in half grey levels already; a differing census bit costs census_weight
+  // grey levels. Either is capped at data_truncation, which is also the cost of a right pixel
+  // outside the image.
+  const int per_unit = options_.data_term == DataTerm::kCensus ? 2 * options_.census_weight : 1;
+  for (int label = 0; label < labels; ++label) {
+    const int d = options_.min_disparity + label;
+    for (int y = 0; y < h; ++y) {
       std::int16_t* out = &data_[static_cast<std::size_t>(label) * n + static_cast<std::size_t>(y) * w];
-      for (int x = 0; x < w; ++x) {
-        const int xr = x - d;
-        if (xr < 0 || xr >= w) {
-          out[x] = static_cast<std::int16_t>(truncation);
-          continue;
-        }
-        int sum = 0;
-        for (int c = 0; c < channels; ++c) {
-          const std::size_t kl = static_cast<std::size_t>(x) * channels + c;
-          const std::size_t kr = static_cast<std::size_t>(xr) * channels + c;
-          const int left_to_right = std::max({0, l2[kl] - r_max[kr], r_min[kr] - l2[kl]});
-          const int right_to_left = std::max({0, r2[kr] - l_max[kl], l_min[kl] - r2[kr]});
-          sum += std::min(left_to_right, right_to_left);
-        }
-        const int mean = (sum + channels / 2) / channels;
-        out[x] = static_cast<std::int16_t>(std::min(mean, truncation));
-      }
+      cost_.row_costs(y, d, truncation, out, 1);
+      for (int x = 0; x < w; ++x) out[x] = static_cast<std::int16_t>(std::min(out[x] * per_unit, truncation));
     }
   }
 }
@@ -113,7 +85,7 @@ double GcMatcher::energy(const cv::Mat& labels) const {
 }
 
 std::size_t GcMatcher::memory_bytes() const {
-  std::size_t bytes = data_.capacity() * sizeof(std::int16_t) +
+  std::size_t bytes = data_.capacity() * sizeof(std::int16_t) + cost_.memory_bytes() +
                       (weight_right_.capacity() + weight_down_.capacity() + keep_cost_.capacity()) * 4 +
                       labels_.capacity() * 2 + sink_side_.capacity() +
                       (problem_.source.capacity() * 6) * sizeof(Capacity);
@@ -131,7 +103,7 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
            "gc: num_disparities must be in [1, 32767], got " << options.num_disparities);
   VP_CHECK(options.data_truncation >= 1 && options.data_truncation <= 255 && options.lambda >= 0 &&
                options.edge_factor >= 1 && options.smoothness_truncation >= 1 && options.max_cycles >= 1 &&
-               options.edge_threshold >= 0,
+               options.edge_threshold >= 0 && options.census_weight >= 1 && options.census_weight <= 255,
            "gc: an option is out of range (see GcOptions)");
   // w_pq * V must stay far from int32 overflow in the cut capacities: 2 * lambda * factor * V * 4.
   VP_CHECK(static_cast<std::int64_t>(options.lambda) * options.edge_factor *

@@ -3,9 +3,11 @@
 //
 // Energy of a labelling f (f_p = disparity of left pixel p minus min_disparity):
 //   E(f) = sum_p D_p(f_p) + sum_{p,q 4-neighbours} w_pq * V(f_p, f_q)
-//   D_p(d)  Birchfield–Tomasi dissimilarity of left pixel (x, y) and right pixel (x - d, y) (both
-//           linearly interpolated half a pixel either way; mean over colour channels), truncated
-//           at data_truncation; a right pixel outside the image costs data_truncation.
+//   D_p(d)  the data term (data_terms.hpp) of left pixel (x, y) against right pixel (x - d, y):
+//           Birchfield–Tomasi (bt; grey levels, mean over colour channels), or census_weight grey
+//           levels per differing bit of the census_window x census_window census strings
+//           (census); either truncated at data_truncation; a right pixel outside the image costs
+//           data_truncation.
 //   V(a, b) Potts: [a != b]; truncated linear: min(|a - b|, smoothness_truncation).
 //   w_pq    lambda * (|I_p - I_q| < edge_threshold ? edge_factor : 1), I the left image (largest
 //           channel difference): smoothing is stronger inside uniform regions than across edges.
@@ -34,6 +36,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "data_terms.hpp"
 #include "gc_maxflow.hpp"
 
 namespace visionpipe::stereo::gc {
@@ -45,6 +48,9 @@ enum class Solver { kOwn, kBoost };
 struct GcOptions {
   int min_disparity = 0;
   int num_disparities = 16;
+  DataTerm data_term = DataTerm::kBirchfieldTomasi;
+  int census_window = 5;      // odd, 3..7 (census only)
+  int census_weight = 3;      // grey levels per differing census bit, 1..255 (census only)
   int data_truncation = 20;   // grey levels
   int lambda = 10;            // grey levels per unit of V
   int edge_threshold = 8;     // grey levels
@@ -94,6 +100,7 @@ class GcMatcher {
 
   GcOptions options_;
   int width_ = 0, height_ = 0;
+  MatchingCost cost_;
   std::vector<std::int16_t> data_;             // [label][pixel], half grey levels
   std::vector<std::int32_t> weight_right_, weight_down_;  // w_pq, half grey levels
   std::vector<std::int16_t> labels_;

@@ -159,6 +159,22 @@ void declare_working_range(ParamBinder<P>& b, int P::*num_disparities, int P::*m
   });
 }
 
+// The right view's map of a pair as the left view's map of the mirrored, swapped pair (stereo.gc,
+// stereo.sgm): x_l = x_r + d becomes x'_r = x'_l - d with x' = width - 1 - x. `match_left(left,
+// right, values)` matches a pair for its left view into `values`; its result is returned.
+struct MirrorScratch {
+  cv::Mat left, right, values;
+};
+template <class MatchLeft>
+auto match_right_view_mirrored(const cv::Mat& left, const cv::Mat& right, MirrorScratch& scratch, cv::Mat& values,
+                               MatchLeft&& match_left) {
+  cv::flip(right, scratch.left, 1);
+  cv::flip(left, scratch.right, 1);
+  auto result = match_left(scratch.left, scratch.right, scratch.values);
+  cv::flip(scratch.values, values, 1);
+  return result;
+}
+
 // The `roi` input port the matchers share.
 inline constexpr InputPort<Roi> kRoiPort{
     "roi", "optional region of the left image to match (stereo.roi); absent = whole image, empty = nothing",

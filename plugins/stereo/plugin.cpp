@@ -1,15 +1,20 @@
 #include "bm.hpp"
+#include "disparity_filters.hpp"
 #include "gc.hpp"
 #include "ncc.hpp"
 #include "rectify.hpp"
 #include "sgbm.hpp"
+#include "sgm.hpp"
 #include "wls_filter.hpp"
 
-VISIONPIPE_PLUGIN("stereo", "0.1.0", "stereo rectification, BM / SGBM (OpenCV) and graph-cut and ZNCC matching, WLS filtering") {
+VISIONPIPE_PLUGIN("stereo", "0.1.0", "stereo rectification, BM / SGBM (OpenCV), semi-global (census), graph-cut and ZNCC matching, WLS filtering, left-right check, speckle removal") {
   registrar.add<visionpipe::stereo::Rectify>();
   registrar.add<visionpipe::stereo::BlockMatcher>();
   registrar.add<visionpipe::stereo::SemiGlobalMatcher>();
+  registrar.add<visionpipe::stereo::OwnSemiGlobalMatcher>();
   registrar.add<visionpipe::stereo::GraphCutMatcher>();
   registrar.add<visionpipe::stereo::NccMatcher>();
   registrar.add<visionpipe::stereo::WlsFilter>();
+  registrar.add<visionpipe::stereo::LeftRightCheck>();
+  registrar.add<visionpipe::stereo::SmallSegmentRemoval>();
 }

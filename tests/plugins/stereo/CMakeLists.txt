@@ -13,3 +13,16 @@ add_dependencies(plugin_stereo_ncc_test visionpipe_plugin_stereo)
 
 # stereo.gc and its matcher library.
 add_subdirectory(gc)
+
+# stereo.sgm (synthetic planes, radiometric robustness, threads, Middlebury bounds) and the
+# census transform of the shared data terms.
+visionpipe_add_test(plugin_stereo_sgm_test
+  SOURCES sgm_test.cpp
+  LIBRARIES visionpipe_stereo_data_terms_lib opencv_core opencv_imgcodecs opencv_imgproc)
+add_dependencies(plugin_stereo_sgm_test visionpipe_plugin_stereo)
+
+# stereo.lr_check and stereo.remove_small_segments (against cv::filterSpeckles).
+visionpipe_add_test(plugin_stereo_disparity_filters_test
+  SOURCES disparity_filters_test.cpp
+  LIBRARIES opencv_core opencv_calib3d opencv_imgproc)
+add_dependencies(plugin_stereo_disparity_filters_test visionpipe_plugin_stereo)

@@ -16,6 +16,7 @@
 #include <visionpipe/geometry_types.hpp>
 
 #include "../stage_test_support.hpp"
+#include "middlebury_score.hpp"
 #include "stereo_test_data.hpp"
 
 namespace {
@@ -109,33 +110,6 @@ bool bit_identical(const cv::Mat& a, const cv::Mat& b) {
   for (int y = 0; y < a.rows; ++y)
     if (std::memcmp(a.ptr(y), b.ptr(y), a.cols * a.elemSize()) != 0) return false;
   return true;
-}
-
-// Middlebury v2 score over the mask pixels (or the known-GT pixels without a mask): the % whose
-// disparity is missing or off by more than 1 px, and the % off by more than 1 px among those
-// with a disparity (what the left-right check is for), and the density.
-struct Score {
-  double bad_pct = 0, bad_of_valid_pct = 0, density_pct = 0;
-};
-Score score(const MiddleburyScene& s, const cv::Mat& disparity, const std::string& mask_file) {
-  const cv::Mat gt = cv::imread(s.path(s.gt).string(), cv::IMREAD_GRAYSCALE);
-  const cv::Mat mask = mask_file.empty() ? cv::Mat() : cv::imread(s.path(mask_file).string(), cv::IMREAD_GRAYSCALE);
-  int scored = 0, valid = 0, wrong = 0;
-  for (int y = 0; y < gt.rows; ++y)
-    for (int x = 0; x < gt.cols; ++x) {
-      if (gt.at<std::uint8_t>(y, x) == 0 || (!mask.empty() && mask.at<std::uint8_t>(y, x) != 255)) continue;
-      ++scored;
-      const float d = disparity.at<float>(y, x);
-      if (!Disparity::is_valid(d)) continue;
-      ++valid;
-      wrong += std::abs(d - gt.at<std::uint8_t>(y, x) / s.gt_scale) > 1.0;
-    }
-  EXPECT_GT(scored, 1000) << s.name;
-  Score out;
-  out.bad_pct = 100.0 * (scored - valid + wrong) / std::max(scored, 1);
-  out.bad_of_valid_pct = 100.0 * wrong / std::max(valid, 1);
-  out.density_pct = 100.0 * valid / std::max(scored, 1);
-  return out;
 }
 
 }  // namespace

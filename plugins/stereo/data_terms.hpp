@@ -1,0 +1,73 @@
+// The pixel-wise matching costs (data terms) the stereo matchers share: stereo.gc and stereo.sgm
+// compute their cost volumes here, so both compare a left pixel (x, y) with the right pixel
+// (x - d, y) in the same way.
+//
+//   bt      Birchfield–Tomasi: the smaller of the two one-sided distances between a pixel and the
+//           other image's intensities interpolated half a pixel either way; mean over colour
+//           channels. Unit: half grey levels (0..510). Compares raw intensities, so an exposure or
+//           gain change between the views shows up as cost everywhere.
+//   census  Census transform (Zabih & Woodfill 1994) of the grey image: one bit per pixel of a
+//           square window (centre excluded), set when that pixel is darker than the centre; the
+//           cost is the Hamming distance of the two bit strings. Unit: differing bits (0 ..
+//           window^2 - 1). Depends only on the order of intensities inside the window, so any
+//           monotonic change of the response (gain, gamma, black level, slow vignetting) leaves it
+//           unchanged except where values clip. BGR input is converted to grey (cv::COLOR_BGR2GRAY)
+//           first; outside the image the window reads the replicated border.
+//
+// The costs are raw: each matcher scales and truncates them into its own energy (gc_matcher.hpp,
+// sgm_matcher.hpp say how).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace visionpipe::stereo {
+
+enum class DataTerm { kBirchfieldTomasi, kCensus };
+
+// "bt" | "census" (the stage parameter's spelling); anything else is a visionpipe::Error.
+DataTerm data_term_from_name(const std::string& name);
+
+inline constexpr int kMinCensusWindow = 3;
+inline constexpr int kMaxCensusWindow = 7;  // 48 bits: one std::uint64_t per pixel
+
+// Bits per census string: window^2 - 1 (the centre is not compared).
+constexpr int census_bits(int window) { return window * window - 1; }
+
+// Census transform of an 8-bit grey image into `out` (row-major, one word per pixel). `window`
+// odd in [kMinCensusWindow, kMaxCensusWindow] (VP_CHECK).
+void census_transform(const cv::Mat& gray, int window, std::vector<std::uint64_t>& out);
+
+// One pair's data term, prepared once (census strings or Birchfield–Tomasi's interpolated
+// extremes of both images), then read a row and a disparity at a time.
+class MatchingCost {
+ public:
+  // `left` and `right`: 8-bit gray or BGR, one size and type (VP_CHECK). `census_window` is read
+  // for kCensus only.
+  void prepare(const cv::Mat& left, const cv::Mat& right, DataTerm term, int census_window);
+
+  // The largest cost the term can give (510 for bt, census_bits for census).
+  int max_cost() const { return max_cost_; }
+  int width() const { return width_; }
+  // Bytes held between calls (the prepared strings or extremes, the grey conversions).
+  std::size_t memory_bytes() const;
+  int height() const { return height_; }
+
+  // Costs of row y at disparity d for every x: out[x * stride] = cost of (x, y) against
+  // (x - d, y); `outside` where x - d lies outside the right image.
+  void row_costs(int y, int d, int outside, std::int16_t* out, std::ptrdiff_t stride) const;
+
+ private:
+  DataTerm term_ = DataTerm::kCensus;
+  int width_ = 0, height_ = 0, channels_ = 1, max_cost_ = 0;
+  cv::Mat gray_left_, gray_right_;
+  std::vector<std::uint64_t> census_left_, census_right_;
+  // Birchfield–Tomasi, per pixel and channel, in half grey levels: 2 I, and the min / max of I
+  // interpolated half a pixel either way.
+  std::vector<std::int16_t> left2_, left_min_, left_max_, right2_, right_min_, right_max_;
+};
+
+}  // namespace visionpipe::stereo

@@ -1,0 +1,83 @@
+#include "sgm.hpp"
+
+namespace visionpipe::stereo {
+
+void OwnSemiGlobalMatcher::Params::declare(ParamBinder<Params>& b) {
+  b.field("num_disparities", &Params::num_disparities,
+          "number of disparities searched; time and memory grow linearly with it").unit("px").range(2, 1024);
+  b.field("min_disparity", &Params::min_disparity, "smallest disparity searched").unit("px").range(-1024, 1024);
+  b.field("data_term", &Params::data_term,
+          "census: Hamming distance of census strings (robust to exposure and response changes); bt: "
+          "Birchfield-Tomasi on raw intensities")
+      .choices({"census", "bt"});
+  b.field("census_window", &Params::census_window, "census only: side of the census window")
+      .unit("px").range(kMinCensusWindow, kMaxCensusWindow).check(checks::odd());
+  b.field("data_truncation", &Params::data_truncation, "bt only: the data cost is capped here (grey levels)")
+      .range(1, 255);
+  b.field("p1", &Params::p1, "penalty of a disparity change of 1 px between path neighbours (data-term units)")
+      .range(0, sgm::kMaxSgmPenalty);
+  b.field("p2", &Params::p2,
+          "penalty of a larger disparity jump (data-term units), lowered across intensity edges; >= p1")
+      .range(0, sgm::kMaxSgmPenalty);
+  b.field("p2_intensity_scale", &Params::p2_intensity_scale,
+          "P2 = max(p1, p2 * T / (T + |dI|)) with T this many grey levels; 0 = p2 everywhere").range(0, 255);
+  b.field("uniqueness_ratio", &Params::uniqueness_ratio,
+          "the best aggregated cost must beat every other (more than 1 px away) by this percentage, else "
+          "invalid; 0 = off")
+      .unit("%").range(0, 99);
+  b.field("subpixel", &Params::subpixel, "refine by the parabola through the neighbouring costs");
+  b.field("view", &Params::view, "left: the left view's map; right: the right view's (the pair matched mirrored)")
+      .choices({"left", "right"});
+  declare_working_range(b, &Params::num_disparities, &Params::min_disparity);
+  b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
+    if (p.p2 < p.p1)
+      issues.push_back({"p2", "must be at least p1 = " + std::to_string(p.p1) + ", got " + std::to_string(p.p2)});
+  });
+}
+
+sgm::SgmOptions OwnSemiGlobalMatcher::options_of(const Params& p) {
+  sgm::SgmOptions o;
+  o.min_disparity = p.min_disparity;
+  o.num_disparities = p.num_disparities;
+  o.data_term = data_term_from_name(p.data_term);
+  o.census_window = p.census_window;
+  o.data_truncation = p.data_truncation;
+  o.p1 = p.p1;
+  o.p2 = p.p2;
+  o.p2_intensity_scale = p.p2_intensity_scale;
+  o.uniqueness_ratio = p.uniqueness_ratio;
+  o.subpixel = p.subpixel;
+  return o;
+}
+
+OwnSemiGlobalMatcher::OwnSemiGlobalMatcher(const Params& params) : params_(params), options_(options_of(params)) {}
+
+void OwnSemiGlobalMatcher::process(ProcessContext& ctx) {
+  const Image& left = ctx.require(kLeft);
+  const Image& right = ctx.require(kRight);
+  const MatcherInputs in =
+      prepare_inputs(left, right, /*need_gray=*/false, ctx.frame_index(), unused_left_, unused_right_);
+  Disparity out;
+  out.min_disparity = params_.min_disparity;
+  out.num_disparities = params_.num_disparities;
+  const bool right_view = params_.view == "right";
+  out.camera = right_view ? right.camera : left.camera;
+  const auto match_left = [&](const cv::Mat& l, const cv::Mat& r, cv::Mat& values) {
+    return matcher_.match(l, r, options_, values);
+  };
+  const std::int64_t rejected = right_view ? match_right_view_mirrored(in.left, in.right, mirror_, out.values, match_left)
+                                           : match_left(in.left, in.right, out.values);
+  rejected_ += static_cast<std::uint64_t>(rejected);
+  ++frames_;
+  ctx.put(kDisparity, std::move(out));
+}
+
+Metrics OwnSemiGlobalMatcher::metrics() const {
+  Metrics m;
+  m.values["frames_count"] = static_cast<double>(frames_);
+  m.values["uniqueness_invalidated_count"] = static_cast<double>(rejected_);
+  m.values["sgm_memory_bytes"] = static_cast<double>(matcher_.memory_bytes());
+  return m;
+}
+
+}  // namespace visionpipe::stereo

@@ -1,0 +1,88 @@
+// stereo.sgm — semi-global matching of our own (Hirschmüller 2008): census data term, 8 paths.
+//
+// Purpose: the fast accurate matcher, robust to exposure and response differences between the two
+//          cameras. Cost: the Hamming distance of census strings (census_window x census_window,
+//          data_terms.hpp), or Birchfield–Tomasi on raw intensities (data_term: bt, capped at
+//          data_truncation grey levels). Aggregated along 8 paths with the penalties p1 (a change
+//          of 1 px) and p2 (larger jumps), p2 lowered across intensity edges of the left image:
+//          P2 = max(p1, p2 * T / (T + |dI|)), T = p2_intensity_scale. Winner-take-all, a
+//          uniqueness test (uniqueness_ratio, as cv::StereoSGBM's) and a parabola for sub-pixel
+//          values. The exact definitions, the arithmetic and the memory: sgm_matcher.hpp.
+//          p1, p2 are in the data term's unit (differing census bits, or grey levels for bt); the
+//          defaults are for census 5x5 (24 bits) and were chosen on the six shared Middlebury
+//          pairs at 320 px width (pipelines/measurement/sgm.yaml has the table).
+//          Threads: the run's (cv::parallel_for_); the map is bit-identical at any thread count.
+//          No left-right check inside: stereo.lr_check takes this stage's left and right views
+//          (view: right matches the mirrored, swapped pair).
+// Output:  float pixels, x_right = x_left - d; Disparity::kInvalid where no candidate lies in
+//          the right image or the uniqueness test failed. The working-range parameters are
+//          validate-only, as in stereo.bm (matcher_common.hpp).
+// Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
+//           docs/stages.md, or `visionpipe describe stereo.sgm`.
+// Errors:  configure: p2 < p1 (names the key). process: images not 8-bit, left/right sizes or
+//          channel counts differ (names the frame).
+//
+//   - id: match
+//     stage: stereo.sgm
+//     params: {num_disparities: 64}
+//     inputs: {left: rectify.left, right: rectify.right}
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <visionpipe/visionpipe.hpp>
+
+#include "matcher_common.hpp"
+#include "sgm_matcher.hpp"
+
+namespace visionpipe::stereo {
+
+class OwnSemiGlobalMatcher final : public Stage {
+ public:
+  static constexpr std::string_view kName = "stereo.sgm";
+  static constexpr std::string_view kSummary =
+      "semi-global matching (census or Birchfield-Tomasi, 8 paths, adaptive P2), float disparity";
+  static constexpr InputPort<Image> kLeft{"left", "rectified left image (8-bit gray or BGR)"};
+  static constexpr InputPort<Image> kRight{"right", "rectified right image, same size and channels"};
+  static constexpr OutputPort<Disparity> kDisparity{"disparity", "disparity of the left (or right) view, float px"};
+
+  struct Params {
+    int num_disparities = 64;
+    int min_disparity = 0;
+    std::string data_term = "census";
+    int census_window = 5;
+    int data_truncation = 20;
+    int p1 = 20;
+    int p2 = 64;
+    int p2_intensity_scale = 16;
+    int uniqueness_ratio = 0;
+    bool subpixel = true;
+    std::string view = "left";
+    static void declare(ParamBinder<Params>& b);
+  };
+
+  static Contract contract() {
+    return Contract{}.input(kLeft).input(kRight).output(kDisparity)
+        .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
+        .metric("uniqueness_invalidated_count", "count", MetricGoal::kNone,
+                "pixels the uniqueness test invalidated, over all frames")
+        .metric("sgm_memory_bytes", "bytes", MetricGoal::kNone, "memory of the matcher's buffers");
+  }
+  explicit OwnSemiGlobalMatcher(const Params& params);
+
+  void process(ProcessContext& ctx) override;
+  Metrics metrics() const override;
+
+  static sgm::SgmOptions options_of(const Params& params);
+
+ private:
+  Params params_;
+  sgm::SgmOptions options_;
+  sgm::SgmMatcher matcher_;
+  cv::Mat unused_left_, unused_right_;
+  MirrorScratch mirror_;
+  std::uint64_t frames_ = 0, rejected_ = 0;
+};
+
+}  // namespace visionpipe::stereo

@@ -1,0 +1,80 @@
+// The semi-global matcher stereo.sgm runs (Hirschmüller, PAMI 2008): a library of its own so that
+// tests and the benchmark call it directly.
+//
+// Cost volume C(p, d): the data term of data_terms.hpp of left pixel p = (x, y) against right
+// pixel (x - d, y): census (Hamming distance, in bits) or Birchfield–Tomasi (bt, in grey levels,
+// rounded up, capped at data_truncation). A right pixel outside the image costs the term's
+// largest value.
+// Aggregation along 8 paths r (horizontal, vertical and both diagonals, each both ways):
+//   L_r(p, d) = C(p, d) + min(L_r(p-r, d), L_r(p-r, d±1) + P1, min_k L_r(p-r, k) + P2_r(p))
+//               - min_k L_r(p-r, k)
+//   P2_r(p) = max(P1, P2 * T / (T + |I(p) - I(p-r)|)), T = p2_intensity_scale grey levels of the
+//   left grey image (0: P2 everywhere): a disparity jump is cheaper across an intensity edge.
+//   S(p, d) = sum_r L_r(p, d).
+// Winner-take-all on S, then: invalid when another disparity more than 1 px away has
+// S * (100 - uniqueness_ratio) / 100 below the best (as cv::StereoSGBM's uniquenessRatio);
+// sub-pixel by the parabola through S at best - 1, best, best + 1. Pixels none of whose
+// candidates x - d lies inside the right image are invalid.
+//
+// Arithmetic: path costs are uint16 (L <= C_max + P2, the sum of 8 paths <= 8 (C_max + P2) <=
+// 65535, which the P2 limit guarantees), disparities padded to a multiple of 8 so the inner loop
+// over d runs 8 lanes at a time with OpenCV's universal intrinsics (saturating adds; a scalar
+// loop where there is no SIMD). Threads (cv::parallel_for_, i.e. the run's thread count): the
+// cost volume and the winner-take-all by rows; the aggregation as two passes run side by side,
+// the 4 paths coming from above and the left, the 4 from below and the right, each into its
+// own sum. Every sum is an exact integer sum, so the map is bit-identical at any thread count.
+// Memory: 6 bytes per pixel per (padded) disparity (the cost volume and the two sums), plus row
+// buffers; kept between frames of one size.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "data_terms.hpp"
+
+namespace visionpipe::stereo::sgm {
+
+// The defaults are stereo.sgm's (see sgm.hpp for how they were chosen).
+struct SgmOptions {
+  int min_disparity = 0;
+  int num_disparities = 64;
+  DataTerm data_term = DataTerm::kCensus;
+  int census_window = 5;        // odd, 3..7 (census only)
+  int data_truncation = 20;     // grey levels (bt only)
+  int p1 = 20;                  // cost units of the data term
+  int p2 = 64;
+  int p2_intensity_scale = 16;  // grey levels; 0 = constant P2
+  int uniqueness_ratio = 0;     // %, 0 = off
+  bool subpixel = true;
+};
+
+inline constexpr int kMaxSgmPenalty = 7000;  // P1, P2: C_max + P2 <= 8191 keeps 8 path sums in uint16
+
+class SgmMatcher {
+ public:
+  // Matches a rectified 8-bit pair (gray or BGR, one size and type; VP_CHECK, as the options) into
+  // `disparity` (CV_32FC1, Disparity::kInvalid where invalid). Returns the pixels the uniqueness
+  // test invalidated.
+  std::int64_t match(const cv::Mat& left, const cv::Mat& right, const SgmOptions& options, cv::Mat& disparity);
+  std::size_t memory_bytes() const;
+
+ private:
+  struct PassScratch {
+    std::vector<std::uint16_t> rows[2][3];   // previous / current row: diagonal from x - dir, vertical, diagonal from x + dir
+    std::vector<std::uint16_t> row_min[2][3];
+    std::vector<std::uint16_t> horizontal[2];
+  };
+  void aggregate_pass(int dir, std::vector<std::uint16_t>& sum, PassScratch& scratch) const;
+
+  SgmOptions options_;
+  int width_ = 0, height_ = 0, padded_ = 0;  // padded_: disparities rounded up to a multiple of 8
+  MatchingCost cost_;
+  cv::Mat gray_;
+  std::vector<std::uint16_t> volume_, forward_sum_, backward_sum_;
+  std::vector<std::uint16_t> p2_of_gradient_;  // P2_r by |I(p) - I(p-r)|, 0..255
+  PassScratch passes_[2];
+};
+
+}  // namespace visionpipe::stereo::sgm

@@ -1,0 +1,127 @@
+// The dense matchers side by side in one run, on the Middlebury cones pair of the shared data
+// (450x375 grey, and resized to 320x240 with INTER_AREA), one full match per iteration:
+//
+//   BM_Matcher/<matcher>/<size>/<disparities>/<threads>
+//     matcher 0 stereo.gc, data_term bt (gc::GcMatcher, the stage's defaults)
+//             1 stereo.gc, data_term census
+//             2 stereo.sgm (sgm::SgmMatcher, the stage's defaults: census 5x5, 8 paths)
+//             3 OpenCV cv::StereoSGBM (stereo.sgbm's defaults: block 5, P1 200, P2 800, MODE_SGBM)
+//     size 0 = 320x240, 1 = 450x375; threads: cv::setNumThreads (the run's --threads caps it the
+//     same way). stereo.gc uses one thread whatever the setting.
+//   Counter bad_nonocc_percent: error > 1 px on the nonocc mask (invalid counted as bad) at
+//   450x375; the GT is 1/4 px, scaled to the size.
+// The ratio of a matcher's time to OpenCV SGBM's at the same size and threads is the comparison.
+//
+// Run: build/bin/visionpipe_matchers_bench [--benchmark_filter=...]
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+#include <iostream>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "gc_matcher.hpp"
+#include "sgm_matcher.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace gc = visionpipe::stereo::gc;
+namespace sgm = visionpipe::stereo::sgm;
+
+fs::path cones_dir() {
+  if (const char* env = std::getenv("VISIONPIPE_DATA"); env && *env) return fs::path(env) / "middlebury2003/cones";
+  return fs::path(VISIONPIPE_SOURCE_DIR) / ".." / "shared" / "data" / "middlebury2003" / "cones";
+}
+
+struct Pair {
+  cv::Mat left, right, gt, nonocc;  // grey; gt and nonocc at 450x375 only
+  bool ok = false;
+};
+
+const Pair& pair_of(int size) {
+  static Pair pairs[2];
+  static bool loaded = false;
+  if (!loaded) {
+    loaded = true;
+    Pair full;
+    full.left = cv::imread((cones_dir() / "im2.ppm").string(), cv::IMREAD_GRAYSCALE);
+    full.right = cv::imread((cones_dir() / "im6.ppm").string(), cv::IMREAD_GRAYSCALE);
+    full.gt = cv::imread((cones_dir() / "disp2.pgm").string(), cv::IMREAD_GRAYSCALE);
+    full.nonocc = cv::imread((cones_dir() / "nonocc.png").string(), cv::IMREAD_GRAYSCALE);
+    full.ok = !full.left.empty() && !full.right.empty() && !full.gt.empty() && !full.nonocc.empty();
+    if (full.ok) {
+      Pair small;
+      cv::resize(full.left, small.left, cv::Size(320, 240), 0, 0, cv::INTER_AREA);
+      cv::resize(full.right, small.right, cv::Size(320, 240), 0, 0, cv::INTER_AREA);
+      small.ok = true;
+      pairs[0] = small;
+    } else {
+      std::cerr << "matchers_bench: cones not found in " << cones_dir() << " (set VISIONPIPE_DATA)\n";
+    }
+    pairs[1] = full;
+  }
+  return pairs[size];
+}
+
+double bad_nonocc_percent(const cv::Mat& disparity, const Pair& p) {
+  int counted = 0, bad = 0;
+  for (int y = 0; y < p.gt.rows; ++y)
+    for (int x = 0; x < p.gt.cols; ++x) {
+      if (p.nonocc.at<unsigned char>(y, x) != 255 || p.gt.at<unsigned char>(y, x) == 0) continue;
+      ++counted;
+      const float d = disparity.at<float>(y, x);
+      bad += !std::isfinite(d) || std::abs(d - p.gt.at<unsigned char>(y, x) / 4.0) > 1.0;
+    }
+  return 100.0 * bad / std::max(counted, 1);
+}
+
+void BM_Matcher(benchmark::State& state) {
+  const int matcher = static_cast<int>(state.range(0)), size = static_cast<int>(state.range(1));
+  const int disparities = static_cast<int>(state.range(2)), threads = static_cast<int>(state.range(3));
+  const Pair& p = pair_of(size);
+  if (!p.ok) return state.SkipWithError("cones not found (set VISIONPIPE_DATA)");
+  const int previous_threads = cv::getNumThreads();
+  cv::setNumThreads(threads);
+  cv::Mat disparity;
+  gc::GcMatcher graph_cut;
+  sgm::SgmMatcher semi_global;
+  auto sgbm = cv::StereoSGBM::create(0, disparities, 5, 200, 800, 1, 15, 10, 0, 0, cv::StereoSGBM::MODE_SGBM);
+  gc::GcOptions gc_options;
+  gc_options.num_disparities = disparities;
+  gc_options.data_term = matcher == 1 ? visionpipe::stereo::DataTerm::kCensus : visionpipe::stereo::DataTerm::kBirchfieldTomasi;
+  sgm::SgmOptions sgm_options;
+  sgm_options.num_disparities = disparities;
+  for (auto _ : state) {
+    if (matcher <= 1) {
+      const gc::GcResult r = graph_cut.match(p.left, p.right, gc_options);
+      r.labels.convertTo(disparity, CV_32F);
+    } else if (matcher == 2) {
+      semi_global.match(p.left, p.right, sgm_options, disparity);
+    } else {
+      cv::Mat fixed;
+      sgbm->compute(p.left, p.right, fixed);
+      fixed.convertTo(disparity, CV_32F, 1.0 / 16);
+      disparity.setTo(-std::numeric_limits<float>::infinity(), fixed < 0);
+    }
+    benchmark::DoNotOptimize(disparity.data);
+  }
+  if (size == 1) state.counters["bad_nonocc_percent"] = bad_nonocc_percent(disparity, p);
+  cv::setNumThreads(previous_threads);
+}
+BENCHMARK(BM_Matcher)
+    ->ArgNames({"gc_bt0_gc_census1_sgm2_opencv_sgbm3", "qvga0_450x375_1", "disparities", "threads"})
+    ->ArgsProduct({{0, 1, 2, 3}, {0}, {16}, {1, 2}})
+    ->ArgsProduct({{2, 3}, {0, 1}, {64}, {1, 2}})
+    ->ArgsProduct({{0, 1}, {1}, {64}, {1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,250 @@
+// stereo.sgm through the one-stage harness (synthetic planes with exact truth, both views, a
+// radiometric change of the right view, thread independence, bad parameters and inputs, accuracy
+// bounds on the shared Middlebury pairs and on a radiometrically altered one) and its census
+// transform directly.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <iostream>
+#include <optional>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "../stage_test_support.hpp"
+#include "data_terms.hpp"
+#include "middlebury_score.hpp"
+#include "stereo_test_data.hpp"
+#include "synthetic_planes.hpp"
+
+namespace {
+
+using namespace vp_test;
+using namespace vp_stereo_test;
+using visionpipe::Disparity;
+using visionpipe::Image;
+
+struct Matched {
+  Disparity disparity;
+  visionpipe::Metrics metrics;
+};
+
+std::optional<Matched> match(const std::string& params, const cv::Mat& left, const cv::Mat& right) {
+  ScratchDir dir;
+  auto h = make_stage("stage: stereo.sgm\nparams: {" + params + "}\n", dir.path());
+  h.push("left", Image{left, "left"});
+  h.push("right", Image{right, "right"});
+  h.run_frame();
+  auto out = h.outputs_as<Disparity>("disparity");
+  EXPECT_EQ(out.size(), 1u);
+  if (out.empty()) return std::nullopt;
+  Matched m{*out[0], {}};
+  m.disparity.values = out[0]->values.clone();
+  h.close();
+  m.metrics = h.metrics();
+  return m;
+}
+
+// The right camera of another exposure and response: gain, gamma, black level (as
+// image.photometric does, without vignetting), clipped to 8 bits.
+cv::Mat radiometrically_altered(const cv::Mat& image, double gain, double gamma, double offset) {
+  cv::Mat lut(1, 256, CV_8UC1);
+  for (int i = 0; i < 256; ++i)
+    lut.at<unsigned char>(i) = cv::saturate_cast<unsigned char>(255.0 * std::pow(gain * i / 255.0, gamma) + offset);
+  cv::Mat out;
+  cv::LUT(image, lut, out);
+  return out;
+}
+
+const cv::Size kSize(128, 96);
+const cv::Rect kFront(40, 24, 48, 40);
+
+TEST(StereoSgm, SyntheticPlanesAreRecovered) {
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 1, /*noise_sigma=*/2.0);
+  const auto m = match("num_disparities: 16", p.left, p.right);
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->disparity.min_disparity, 0);
+  EXPECT_EQ(m->disparity.num_disparities, 16);
+  EXPECT_EQ(m->disparity.camera, "left");
+  const double bad = bad_percent(m->disparity.values, p.left_truth, p.right_truth, -1);
+  std::cout << "[ figures  ] stereo.sgm synthetic planes: " << bad << " % bad > 1 px\n";
+  // Two textured planes, noise of sigma 2: only the occlusion edges and the 2-px census border may
+  // be off (measured 0.06 %); 2 % leaves room for a band along the depth edges.
+  EXPECT_LT(bad, 2.0);
+  EXPECT_EQ(m->metrics.values.at("frames_count"), 1);
+  EXPECT_GT(m->metrics.values.at("sgm_memory_bytes"), 6.0 * 16 * kSize.area());
+}
+
+TEST(StereoSgm, RightViewMatchesTheRightTruth) {
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 3);
+  const auto m = match("num_disparities: 16, view: right", p.left, p.right);
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->disparity.camera, "right");
+  EXPECT_LT(bad_percent(m->disparity.values, p.right_truth, p.left_truth, +1), 2.0);
+}
+
+TEST(StereoSgm, SubpixelOffGivesWholeDisparitiesAndBordersAreInvalid) {
+  const SyntheticPair p = render_planes(kSize, kFront, 6, 11, 4);
+  const auto m = match("num_disparities: 8, min_disparity: 5, subpixel: false", p.left, p.right);
+  ASSERT_TRUE(m);
+  EXPECT_LT(bad_percent(m->disparity.values, p.left_truth, p.right_truth, -1), 2.0);
+  // Columns 0..4 have no candidate inside the right image (x - 5 < 0).
+  EXPECT_EQ(cv::countNonZero(m->disparity.values.colRange(0, 5) != Disparity::kInvalid), 0);
+  for (int y = 0; y < kSize.height; ++y)
+    for (int x = 5; x < kSize.width; ++x) {
+      const float v = m->disparity.values.at<float>(y, x);
+      if (Disparity::is_valid(v)) {
+        EXPECT_EQ(v, std::round(v)) << x << "," << y;
+      }
+    }
+}
+
+// Census compares the order of intensities, so a gain, gamma and black-level change of the right
+// view leaves it (but for clipping) unchanged; Birchfield–Tomasi compares raw intensities.
+TEST(StereoSgm, CensusIsRobustToARadiometricChangeOfTheRightView) {
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 5, /*noise_sigma=*/2.0);
+  const cv::Mat altered = radiometrically_altered(p.right, 1.3, 0.8, 4);
+  const auto census = match("num_disparities: 16", p.left, altered);
+  const auto bt = match("num_disparities: 16, data_term: bt, p1: 2, p2: 24", p.left, altered);
+  ASSERT_TRUE(census && bt);
+  const double census_bad = bad_percent(census->disparity.values, p.left_truth, p.right_truth, -1);
+  const double bt_bad = bad_percent(bt->disparity.values, p.left_truth, p.right_truth, -1);
+  std::cout << "[ figures  ] right view gain 1.3, gamma 0.8, +4: census " << census_bad << " %, bt " << bt_bad
+            << " % bad > 1 px\n";
+  // Measured: census 0.09 %, bt 95 %.
+  EXPECT_LT(census_bad, 1.0);
+  EXPECT_GT(bt_bad, 50.0);
+}
+
+TEST(StereoSgm, CensusTransformIsInvariantToMonotonicChanges) {
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 6);
+  cv::Mat capped;
+  cv::min(p.left, 200, capped);
+  // Strictly increasing, no clipping (<= 240; a gamma curve, then + 40 grey levels): the order of
+  // any two pixels is kept, so is every census string.
+  cv::Mat curve(1, 256, CV_8UC1);
+  for (int i = 0; i < 256; ++i) curve.at<unsigned char>(i) = static_cast<unsigned char>(std::min(i + 40, 255));
+  cv::Mat raised;
+  cv::LUT(capped, curve, raised);
+  std::vector<std::uint64_t> a, b;
+  visionpipe::stereo::census_transform(capped, 5, a);
+  visionpipe::stereo::census_transform(raised, 5, b);
+  EXPECT_EQ(a, b);
+  // Bit layout: a pixel brighter than its 24 neighbours has every bit set, a darker one none.
+  cv::Mat dot(9, 9, CV_8UC1, cv::Scalar(100));
+  dot.at<unsigned char>(4, 4) = 200;
+  visionpipe::stereo::census_transform(dot, 5, a);
+  EXPECT_EQ(a[4 * 9 + 4], (std::uint64_t{1} << 24) - 1);
+  dot.at<unsigned char>(4, 4) = 10;
+  visionpipe::stereo::census_transform(dot, 5, a);
+  EXPECT_EQ(a[4 * 9 + 4], 0u);
+  EXPECT_EQ(visionpipe::stereo::census_bits(7), 48);
+  EXPECT_THROW(visionpipe::stereo::census_transform(dot, 9, a), visionpipe::Error);
+}
+
+TEST(StereoSgm, TheMapDoesNotDependOnTheNumberOfThreads) {
+  const SyntheticPair p = render_planes(cv::Size(200, 150), cv::Rect(60, 40, 70, 60), 4, 13, 7, 4.0);
+  const int threads = cv::getNumThreads();
+  std::optional<Matched> reference;
+  for (const int n : {4, 2, 1}) {  // 1 last: TBB keeps the smallest limit asked for
+    cv::setNumThreads(n);
+    const auto m = match("num_disparities: 24", p.left, p.right);
+    ASSERT_TRUE(m);
+    if (!reference) reference = m;
+    EXPECT_EQ(std::memcmp(m->disparity.values.data, reference->disparity.values.data,
+                          m->disparity.values.total() * sizeof(float)),
+              0)
+        << n << " threads";
+  }
+  cv::setNumThreads(threads);
+}
+
+TEST(StereoSgm, BadParametersAreRefusedNamingTheKey) {
+  ScratchDir dir;
+  struct Case {
+    std::string params, key, words;
+  } cases[] = {
+      {"num_disparities: 1", "num_disparities", ""},
+      {"p1: -1", "p1", ""},
+      {"p2: 8000", "p2", ""},
+      {"p1: 10, p2: 5", "p2", "at least p1"},
+      {"census_window: 4", "census_window", "odd"},
+      {"census_window: 9", "census_window", ""},
+      {"data_term: sad", "data_term", ""},
+      {"uniqueness_ratio: 100", "uniqueness_ratio", ""},
+      {"p2_intensity_scale: -1", "p2_intensity_scale", ""},
+      {"view: middle", "view", ""},
+      {"p_1: 3", "p1", "did you mean"},
+  };
+  for (const auto& c : cases) {
+    const std::string message =
+        error_of([&] { make_stage("stage: stereo.sgm\nparams: {" + c.params + "}\n", dir.path()); });
+    EXPECT_NE(message.find(c.key), std::string::npos) << c.params << "\n" << message;
+    EXPECT_NE(message.find(c.words), std::string::npos) << c.params << "\n" << message;
+  }
+}
+
+TEST(StereoSgm, InputErrorsNameTheFrame) {
+  const cv::Mat a(40, 60, CV_8UC1, cv::Scalar(1)), b(40, 62, CV_8UC1, cv::Scalar(1));
+  std::string message = error_of([&] { match("num_disparities: 16", a, b); });
+  EXPECT_NE(message.find("frame 0"), std::string::npos) << message;
+  EXPECT_NE(message.find("62x40"), std::string::npos) << message;
+  const cv::Mat deep(40, 60, CV_16UC1, cv::Scalar(1));
+  message = error_of([&] { match("num_disparities: 16", deep, deep); });
+  EXPECT_NE(message.find("8-bit"), std::string::npos) << message;
+}
+
+// --- real data ---------------------------------------------------------------------------------
+
+// stereo.sgm at its defaults on the six shared pairs at native size, grey (invalid counted as bad;
+// nonocc, or nonocc-lr for sawtooth and map). The matcher is deterministic, so each bound is the
+// measured figure plus about 1 point: room for a change of rounding, not for a real loss.
+TEST(StereoSgm, MiddleburyAccuracyBounds) {
+  VP_REQUIRE_SHARED_DATA();
+  struct Bound {
+    std::string scene, mask;
+    double max_bad_pct;
+  };
+  // Measured with the defaults (census 5x5, P1 20, P2 64 adapted with T = 16, no uniqueness
+  // test): 5.62, 0.99, 1.05, 0.29, 3.52, 6.42 %. ELAS (the anchor): 5.28, 4.60, 3.12, 4.32,
+  // 7.07, 11.27 %: stereo.sgm beats it on every pair but tsukuba.
+  const Bound bounds[] = {
+      {"tsukuba", "nonocc.png", 6.5},  {"venus", "nonocc.png", 2.0}, {"sawtooth", "nonocc-lr.png", 2.0},
+      {"map", "nonocc-lr.png", 1.0},   {"cones", "nonocc.png", 4.5}, {"teddy", "nonocc.png", 7.5},
+  };
+  for (const auto& b : bounds) {
+    const MiddleburyScene& scene = middlebury_scene(b.scene);
+    const cv::Mat left = cv::imread(scene.path(scene.left).string(), cv::IMREAD_GRAYSCALE);
+    const cv::Mat right = cv::imread(scene.path(scene.right).string(), cv::IMREAD_GRAYSCALE);
+    ASSERT_FALSE(left.empty() || right.empty()) << scene.path("");
+    const auto m = match("num_disparities: " + std::to_string(scene.num_disparities), left, right);
+    ASSERT_TRUE(m);
+    const Score s = score(scene, m->disparity.values, b.mask);
+    std::cout << "[ figures  ] stereo.sgm " << b.scene << " " << b.mask << ": bad>1px " << s.bad_pct << " % ("
+              << s.bad_of_valid_pct << " % of the " << s.density_pct << " % with a disparity)\n";
+    EXPECT_LT(s.bad_pct, b.max_bad_pct) << b.scene;
+  }
+}
+
+// Tsukuba with the right view's gain, gamma and black level changed (as radiometric.yaml, without
+// the vignetting): census keeps stereo.sgm within a few points of the unaltered figure.
+TEST(StereoSgm, TsukubaWithAnAlteredRightViewStaysAccurate) {
+  VP_REQUIRE_SHARED_DATA();
+  const MiddleburyScene& scene = middlebury_scene("tsukuba");
+  const cv::Mat left = cv::imread(scene.path(scene.left).string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat right = cv::imread(scene.path(scene.right).string(), cv::IMREAD_GRAYSCALE);
+  const auto plain = match("num_disparities: 16", left, right);
+  const auto altered = match("num_disparities: 16", left, radiometrically_altered(right, 1.3, 0.8, 4));
+  ASSERT_TRUE(plain && altered);
+  const double plain_bad = score(scene, plain->disparity.values, "nonocc.png").bad_pct;
+  const double altered_bad = score(scene, altered->disparity.values, "nonocc.png").bad_pct;
+  std::cout << "[ figures  ] stereo.sgm tsukuba right view altered: " << plain_bad << " -> " << altered_bad
+            << " % bad > 1 px\n";
+  // Measured 5.62 -> 6.01 %: census changes only where the gain clips or rounding merges grey
+  // levels. 1.5 points of room; Birchfield-Tomasi loses almost everything here (stereo.gc with bt:
+  // above 90 %, radiometric-gc.yaml).
+  EXPECT_LT(altered_bad, plain_bad + 1.5);
+  EXPECT_LT(altered_bad, 7.0);
+}
+
+}  // namespace
