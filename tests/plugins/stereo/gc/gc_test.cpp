@@ -92,6 +92,26 @@ TEST(GraphCut, NoisySyntheticPairStaysAccurateAndBgrWorks) {
   EXPECT_EQ(cv::countNonZero(bgr->values != gray->values), 0);
 }
 
+// The census data term compares the order of intensities in a window, so another gain, gamma and
+// black level of the right view barely changes it; Birchfield–Tomasi compares raw intensities.
+TEST(GraphCut, CensusDataTermIsRobustToARadiometricChangeOfTheRightView) {
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 11, /*noise_sigma=*/2.0);
+  cv::Mat lut(1, 256, CV_8UC1), altered;
+  for (int i = 0; i < 256; ++i)
+    lut.at<unsigned char>(i) = cv::saturate_cast<unsigned char>(255.0 * std::pow(1.3 * i / 255.0, 0.8) + 4);
+  cv::LUT(p.right, lut, altered);
+  const auto census = match("num_disparities: 16, data_term: census", p.left, altered);
+  const auto bt = match("num_disparities: 16", p.left, altered);
+  ASSERT_TRUE(census && bt);
+  const double census_bad = bad_percent(census->values, p.left_truth, p.right_truth, -1);
+  const double bt_bad = bad_percent(bt->values, p.left_truth, p.right_truth, -1);
+  std::cout << "[ figures  ] stereo.gc, right view gain 1.3, gamma 0.8, +4: census " << census_bad << " %, bt "
+            << bt_bad << " % bad > 1 px\n";
+  // Measured: census 0.13 %, bt 97.5 % (most costs hit data_truncation, the smoothness decides).
+  EXPECT_LT(census_bad, 1.0);
+  EXPECT_GT(bt_bad, 30.0);
+}
+
 TEST(GraphCut, RightViewMatchesTheRightTruth) {
   const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 3);
   const auto d = match("num_disparities: 16, view: right", p.left, p.right);
@@ -205,6 +225,10 @@ TEST(GraphCut, BadParametersAreRefusedNamingTheKey) {
       {"lambda: 65535, edge_factor: 64, smoothness: truncated_linear, smoothness_truncation: 1000", "lambda",
        "16777216"},
       {"lamda: 10", "lambda", "did you mean"},
+      {"data_term: sad", "data_term", ""},
+      {"census_window: 4", "census_window", "odd"},
+      {"census_window: 9", "census_window", ""},
+      {"census_weight: 0", "census_weight", ""},
   };
   for (const auto& c : cases) {
     const std::string message =
@@ -440,6 +464,22 @@ TEST(GraphCut, TsukubaNonOccludedErrorIsAtMostTwoAndAHalfPercent) {
   // Issue 5's goal: <= 2.5 % (Kolmogorov-Zabih's program: 2.5 %; BVZ's paper about 2 %); measured
   // 1.91 % with the defaults. OpenCV SGBM gives 5.2 % on the same mask.
   EXPECT_LE(percent, 2.5);
+  // The census data term (data_term: census, window 5, 3 grey levels per bit) on the same pair:
+  // measured 3.26 % (grey 3.40 %). Tsukuba is the one shared pair where census loses to
+  // Birchfield–Tomasi (the other five gain, pipelines/measurement/gc-census.yaml), which is why bt
+  // stays the default; ELAS, the issue's anchor, gives 5.28 %.
+  const auto census = match("num_disparities: 16, data_term: census", left, right);
+  ASSERT_TRUE(census);
+  int census_bad = 0;
+  for (int y = 0; y < gt.rows; ++y)
+    for (int x = 0; x < gt.cols; ++x) {
+      if (nonocc.at<unsigned char>(y, x) != 255 || gt.at<unsigned char>(y, x) == 0) continue;
+      const float v = census->values.at<float>(y, x);
+      census_bad += !Disparity::is_valid(v) || std::abs(v - gt.at<unsigned char>(y, x) / s.gt_scale) > 1.0;
+    }
+  const double census_percent = 100.0 * census_bad / counted;
+  std::cout << "[ figures  ] Tsukuba stereo.gc census, colour: " << census_percent << " % bad > 1 px (nonocc)\n";
+  EXPECT_LE(census_percent, 3.75);
 }
 
 }  // namespace
