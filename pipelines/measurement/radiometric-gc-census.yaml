@@ -1,6 +1,7 @@
 # Graph cuts with the census data term (as gc-census.yaml) on tsukuba at 320x240 with the right
 # view altered radiometrically (see radiometric.yaml); the matcher node is the only change.
-# FIGURES_RADIOMETRIC_GC_CENSUS
+# Measured on tsukuba: 4.88 % bad > 1 px nonocc (unaltered, gc-census.yaml: 4.71 %; stereo.gc with
+# its default bt term: 94.30 %); the other pairs: the table in radiometric.yaml.
 # Run: build/bin/visionpipe run pipelines/measurement/radiometric-gc-census.yaml --output out/radiometric-gc-census
 extends: radiometric.yaml
 name: measurement-radiometric-gc-census

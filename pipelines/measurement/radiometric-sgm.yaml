@@ -1,6 +1,7 @@
 # stereo.sgm at its defaults (as sgm.yaml) on tsukuba at 320x240 with the right view altered
 # radiometrically (see radiometric.yaml); the matcher node is the only change.
-# FIGURES_RADIOMETRIC_SGM
+# Measured on tsukuba: 5.35 % bad > 1 px nonocc (unaltered, sgm.yaml: 5.00 %; OpenCV SGBM 5.67 ->
+# 17.02 %); the other pairs: the table in radiometric.yaml.
 # Run: build/bin/visionpipe run pipelines/measurement/radiometric-sgm.yaml --output out/radiometric-sgm
 extends: radiometric.yaml
 name: measurement-radiometric-sgm

@@ -4,7 +4,8 @@
 #
 #   small_left/right -> match (view: left) --------\
 #                    -> match_right (view: right) --> check (stereo.lr_check) -> despeckle -> score, save
-# FIGURES_SGM_LR
+# Measured: 7.21 % bad > 1 px nonocc with the holes counted as bad, at 95.4 % density (sgm.yaml
+# without the filters: 5.00 % at 100 %): the check removes 4782 pixels, the speckle filter 1516.
 # Run: build/bin/visionpipe run pipelines/measurement/sgm-lr.yaml --output out/sgm-lr
 extends: base.yaml
 name: measurement-sgm-lr
