@@ -16,6 +16,7 @@
 #include <visionpipe/geometry_types.hpp>
 
 #include "../stage_test_support.hpp"
+#include "matcher_test_support.hpp"
 #include "middlebury_score.hpp"
 #include "stereo_test_data.hpp"
 
@@ -315,10 +316,7 @@ TEST(StereoNcc, MiddleburyAccuracyBounds) {
 }
 
 TEST(StereoNcc, BadParametersAreRefusedAtValidationNamingTheKey) {
-  ScratchDir dir;
-  struct Case {
-    std::string params, key, words;
-  } cases[] = {
+  expect_refused("stereo.ncc", {
       {"block_size: 4", "block_size", "odd"},
       {"block_size: 1", "block_size", ""},
       {"block_size: 53", "block_size", ""},
@@ -329,22 +327,13 @@ TEST(StereoNcc, BadParametersAreRefusedAtValidationNamingTheKey) {
       {"view: middle", "view", ""},
       {"subpixel: 3", "subpixel", ""},
       {"block_sise: 9", "block_size", "did you mean"},
-  };
-  for (const auto& c : cases) {
-    const std::string message = error_of([&] { make_stage("stage: stereo.ncc\nparams: {" + c.params + "}\n", dir.path()); });
-    EXPECT_NE(message.find(c.key), std::string::npos) << c.params << "\n" << message;
-    EXPECT_NE(message.find(c.words), std::string::npos) << c.params << "\n" << message;
-  }
+  });
 }
 
 TEST(StereoNcc, InputErrorsNameTheFrame) {
-  const cv::Mat a(40, 60, CV_8UC1, cv::Scalar(1)), b(40, 62, CV_8UC1, cv::Scalar(1));
-  std::string message = error_of([&] { match("num_disparities: 16", a, b); });
-  EXPECT_NE(message.find("frame 0"), std::string::npos) << message;
-  EXPECT_NE(message.find("62x40"), std::string::npos) << message;
-  const cv::Mat deep(40, 60, CV_16UC1, cv::Scalar(1));
-  message = error_of([&] { match("num_disparities: 16", deep, deep); });
-  EXPECT_NE(message.find("8-bit"), std::string::npos) << message;
+  expect_pair_errors_name_the_frame([](const std::string& params, const cv::Mat& l, const cv::Mat& r) { match(params, l, r); });
+  std::string message;
+  const cv::Mat a(40, 60, CV_8UC1, cv::Scalar(1));
   const cv::Mat tiny(6, 60, CV_8UC1, cv::Scalar(1));
   message = error_of([&] { match("num_disparities: 16, block_size: 9", tiny, tiny); });
   EXPECT_NE(message.find("block_size = 9"), std::string::npos) << message;

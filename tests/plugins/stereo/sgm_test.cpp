@@ -13,6 +13,7 @@
 
 #include "../stage_test_support.hpp"
 #include "data_terms.hpp"
+#include "matcher_test_support.hpp"
 #include "middlebury_score.hpp"
 #include "stereo_test_data.hpp"
 #include "synthetic_planes.hpp"
@@ -160,10 +161,7 @@ TEST(StereoSgm, TheMapDoesNotDependOnTheNumberOfThreads) {
 }
 
 TEST(StereoSgm, BadParametersAreRefusedNamingTheKey) {
-  ScratchDir dir;
-  struct Case {
-    std::string params, key, words;
-  } cases[] = {
+  expect_refused("stereo.sgm", {
       {"num_disparities: 1", "num_disparities", ""},
       {"p1: -1", "p1", ""},
       {"p2: 8000", "p2", ""},
@@ -175,23 +173,11 @@ TEST(StereoSgm, BadParametersAreRefusedNamingTheKey) {
       {"p2_intensity_scale: -1", "p2_intensity_scale", ""},
       {"view: middle", "view", ""},
       {"p_1: 3", "p1", "did you mean"},
-  };
-  for (const auto& c : cases) {
-    const std::string message =
-        error_of([&] { make_stage("stage: stereo.sgm\nparams: {" + c.params + "}\n", dir.path()); });
-    EXPECT_NE(message.find(c.key), std::string::npos) << c.params << "\n" << message;
-    EXPECT_NE(message.find(c.words), std::string::npos) << c.params << "\n" << message;
-  }
+  });
 }
 
 TEST(StereoSgm, InputErrorsNameTheFrame) {
-  const cv::Mat a(40, 60, CV_8UC1, cv::Scalar(1)), b(40, 62, CV_8UC1, cv::Scalar(1));
-  std::string message = error_of([&] { match("num_disparities: 16", a, b); });
-  EXPECT_NE(message.find("frame 0"), std::string::npos) << message;
-  EXPECT_NE(message.find("62x40"), std::string::npos) << message;
-  const cv::Mat deep(40, 60, CV_16UC1, cv::Scalar(1));
-  message = error_of([&] { match("num_disparities: 16", deep, deep); });
-  EXPECT_NE(message.find("8-bit"), std::string::npos) << message;
+  expect_pair_errors_name_the_frame([](const std::string& params, const cv::Mat& l, const cv::Mat& r) { match(params, l, r); });
 }
 
 // --- real data ---------------------------------------------------------------------------------

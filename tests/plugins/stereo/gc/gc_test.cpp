@@ -16,6 +16,7 @@
 
 #include "../../stage_test_support.hpp"
 #include "../../stereo/stereo_test_data.hpp"
+#include "../../stereo/matcher_test_support.hpp"
 #include "../../stereo/synthetic_planes.hpp"
 #include "gc_matcher.hpp"
 #include "gc_maxflow.hpp"
@@ -206,10 +207,7 @@ TEST(GraphCut, TwoRunsAreBitIdentical) {
 }
 
 TEST(GraphCut, BadParametersAreRefusedNamingTheKey) {
-  ScratchDir dir;
-  struct Case {
-    std::string params, key, words;
-  } cases[] = {
+  expect_refused("stereo.gc", {
       {"num_disparities: 0", "num_disparities", ""},
       {"num_disparities: 1", "num_disparities", ""},
       {"num_disparities: 2000", "num_disparities", ""},
@@ -229,14 +227,9 @@ TEST(GraphCut, BadParametersAreRefusedNamingTheKey) {
       {"census_window: 4", "census_window", "odd"},
       {"census_window: 9", "census_window", ""},
       {"census_weight: 0", "census_weight", ""},
-  };
-  for (const auto& c : cases) {
-    const std::string message =
-        error_of([&] { make_stage("stage: stereo.gc\nparams: {" + c.params + "}\n", dir.path()); });
-    EXPECT_NE(message.find(c.key), std::string::npos) << c.params << "\n" << message;
-    EXPECT_NE(message.find(c.words), std::string::npos) << c.params << "\n" << message;
-  }
+  });
   // The same huge lambda is fine with Potts (no truncation factor).
+  ScratchDir dir;
   EXPECT_NO_THROW(make_stage("stage: stereo.gc\nparams: {lambda: 65535, edge_factor: 64}\n", dir.path()));
 }
 

@@ -1,0 +1,44 @@
+// Checks the stereo matcher tests share (stereo.gc, stereo.ncc, stereo.sgm): bad parameters refused
+// naming the key, and the pair errors every matcher reports naming the frame.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "../stage_test_support.hpp"
+
+namespace vp_stereo_test {
+
+struct RefusedParams {
+  std::string params, key, words;  // words: a part of the message ("" = any)
+};
+
+// Every case's params make `stage` fail at configuration with a message naming the key.
+inline void expect_refused(const std::string& stage, const std::vector<RefusedParams>& cases) {
+  vp_test::ScratchDir dir;
+  for (const auto& c : cases) {
+    const std::string message = vp_test::error_of(
+        [&] { vp_test::make_stage("stage: " + stage + "\nparams: {" + c.params + "}\n", dir.path()); });
+    EXPECT_NE(message.find(c.key), std::string::npos) << c.params << "\n" << message;
+    EXPECT_NE(message.find(c.words), std::string::npos) << c.params << "\n" << message;
+  }
+}
+
+// `match(params, left, right)` runs one frame: a pair of two sizes and a 16-bit pair are errors
+// naming the frame, the sizes and the 8-bit requirement.
+template <class Match>
+void expect_pair_errors_name_the_frame(Match&& match) {
+  const cv::Mat a(40, 60, CV_8UC1, cv::Scalar(1)), b(40, 62, CV_8UC1, cv::Scalar(1));
+  std::string message = vp_test::error_of([&] { match("num_disparities: 16", a, b); });
+  EXPECT_NE(message.find("frame 0"), std::string::npos) << message;
+  EXPECT_NE(message.find("62x40"), std::string::npos) << message;
+  const cv::Mat deep(40, 60, CV_16UC1, cv::Scalar(1));
+  message = vp_test::error_of([&] { match("num_disparities: 16", deep, deep); });
+  EXPECT_NE(message.find("8-bit"), std::string::npos) << message;
+}
+
+}  // namespace vp_stereo_test
