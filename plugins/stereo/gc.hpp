@@ -24,7 +24,7 @@
 //          ROI and view: right work as in stereo.bm (the ROI's crop is matched on its own, so
 //          results near the crop border differ from a full-image match).
 //          Memory: 2 bytes per pixel per disparity plus 75 bytes per pixel (max_flow: own;
-//          about 430 with boost) and the data term's 12 bytes per pixel and channel (bt) or 17
+//          about 430 with boost) and the data term's 12 bytes per pixel and channel (bt) or 16
 //          per pixel (census), kept between frames.
 //          Cancellable: a stopping run (ctx.stop_requested()) ends the frame between two moves;
 //          nothing is emitted for it.

@@ -24,7 +24,7 @@
 // Memory: 2 bytes per pixel per label (the data cost volume, int16) plus 75 bytes per pixel
 // independent of the labels: labels 2, weights 8, move unary 4, the cut problem 24, the cut 1, the
 // own max-flow's arrays 36; the data term's prepared images: 12 bytes per pixel and channel (bt)
-// or 17 per pixel (census). Boost's solver instead of the own one: about 430 bytes per pixel (its
+// or 16 per pixel (census; 18 for BGR input). Boost's solver instead of the own one: about 430 bytes per pixel (its
 // CSR graph with 8 arcs per pixel, residuals, reverse-edge map). All of it is reused between moves
 // and between frames of one size (measured: gc_memory_bytes, the benchmark's memory_bytes).
 #pragma once
