@@ -8,6 +8,9 @@
 # 15.47, 14.46, 18.44 %). At native size (tests/plugins/stereo/sgm_test.cpp): 5.62, 0.99, 1.05,
 # 0.29, 3.52, 6.42 % (ELAS: 5.28, 4.60, 3.12, 4.32, 7.07, 11.27 %).
 # Run: build/bin/visionpipe run pipelines/measurement/sgm.yaml --output out/sgm
+# One report beside BM/SGBM/GC, plain and altered (the altered runs read another right input):
+#   build/bin/visionpipe compare pipelines/measurement/{bm,sgbm,gc,gc-census,sgm}.yaml \
+#     pipelines/measurement/radiometric-{sgbm,gc,gc-census,sgm}.yaml --allow-different-inputs --report out/census
 extends: base.yaml
 name: measurement-sgm
 description: Semi-global matching (stereo.sgm, census 5x5, 8 paths, 16 disparities) on Middlebury tsukuba at 320x240, scored against its resampled ground truth.
