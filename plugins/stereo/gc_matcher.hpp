@@ -3,9 +3,11 @@
 //
 // Energy of a labelling f (f_p = disparity of left pixel p minus min_disparity):
 //   E(f) = sum_p D_p(f_p) + sum_{p,q 4-neighbours} w_pq * V(f_p, f_q)
-//   D_p(d)  Birchfield–Tomasi dissimilarity of left pixel (x, y) and right pixel (x - d, y) (both
-//           linearly interpolated half a pixel either way; mean over colour channels), truncated
-//           at data_truncation; a right pixel outside the image costs data_truncation.
+//   D_p(d)  the data term (data_terms.hpp) of left pixel (x, y) against right pixel (x - d, y):
+//           Birchfield–Tomasi (bt; grey levels, mean over colour channels), or census_weight grey
+//           levels per differing bit of the census_window x census_window census strings
+//           (census); either truncated at data_truncation; a right pixel outside the image costs
+//           data_truncation.
 //   V(a, b) Potts: [a != b]; truncated linear: min(|a - b|, smoothness_truncation).
 //   w_pq    lambda * (|I_p - I_q| < edge_threshold ? edge_factor : 1), I the left image (largest
 //           channel difference): smoothing is stronger inside uniform regions than across edges.
@@ -21,7 +23,8 @@
 //
 // Memory: 2 bytes per pixel per label (the data cost volume, int16) plus 75 bytes per pixel
 // independent of the labels: labels 2, weights 8, move unary 4, the cut problem 24, the cut 1, the
-// own max-flow's arrays 36. Boost's solver instead of the own one: about 430 bytes per pixel (its
+// own max-flow's arrays 36; the data term's prepared images: 12 bytes per pixel and channel (bt)
+// or 16 per pixel (census; 18 for BGR input). Boost's solver instead of the own one: about 430 bytes per pixel (its
 // CSR graph with 8 arcs per pixel, residuals, reverse-edge map). All of it is reused between moves
 // and between frames of one size (measured: gc_memory_bytes, the benchmark's memory_bytes).
 #pragma once
@@ -34,6 +37,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "data_terms.hpp"
 #include "gc_maxflow.hpp"
 
 namespace visionpipe::stereo::gc {
@@ -45,6 +49,9 @@ enum class Solver { kOwn, kBoost };
 struct GcOptions {
   int min_disparity = 0;
   int num_disparities = 16;
+  DataTerm data_term = DataTerm::kBirchfieldTomasi;
+  int census_window = 5;      // odd, 3..7 (census only)
+  int census_weight = 3;      // grey levels per differing census bit, 1..255 (census only)
   int data_truncation = 20;   // grey levels
   int lambda = 10;            // grey levels per unit of V
   int edge_threshold = 8;     // grey levels
@@ -94,6 +101,7 @@ class GcMatcher {
 
   GcOptions options_;
   int width_ = 0, height_ = 0;
+  MatchingCost cost_;
   std::vector<std::int16_t> data_;             // [label][pixel], half grey levels
   std::vector<std::int32_t> weight_right_, weight_down_;  // w_pq, half grey levels
   std::vector<std::int16_t> labels_;

@@ -16,6 +16,8 @@
 #include <visionpipe/geometry_types.hpp>
 
 #include "../stage_test_support.hpp"
+#include "matcher_test_support.hpp"
+#include "middlebury_score.hpp"
 #include "stereo_test_data.hpp"
 
 namespace {
@@ -109,33 +111,6 @@ bool bit_identical(const cv::Mat& a, const cv::Mat& b) {
   for (int y = 0; y < a.rows; ++y)
     if (std::memcmp(a.ptr(y), b.ptr(y), a.cols * a.elemSize()) != 0) return false;
   return true;
-}
-
-// Middlebury v2 score over the mask pixels (or the known-GT pixels without a mask): the % whose
-// disparity is missing or off by more than 1 px, and the % off by more than 1 px among those
-// with a disparity (what the left-right check is for), and the density.
-struct Score {
-  double bad_pct = 0, bad_of_valid_pct = 0, density_pct = 0;
-};
-Score score(const MiddleburyScene& s, const cv::Mat& disparity, const std::string& mask_file) {
-  const cv::Mat gt = cv::imread(s.path(s.gt).string(), cv::IMREAD_GRAYSCALE);
-  const cv::Mat mask = mask_file.empty() ? cv::Mat() : cv::imread(s.path(mask_file).string(), cv::IMREAD_GRAYSCALE);
-  int scored = 0, valid = 0, wrong = 0;
-  for (int y = 0; y < gt.rows; ++y)
-    for (int x = 0; x < gt.cols; ++x) {
-      if (gt.at<std::uint8_t>(y, x) == 0 || (!mask.empty() && mask.at<std::uint8_t>(y, x) != 255)) continue;
-      ++scored;
-      const float d = disparity.at<float>(y, x);
-      if (!Disparity::is_valid(d)) continue;
-      ++valid;
-      wrong += std::abs(d - gt.at<std::uint8_t>(y, x) / s.gt_scale) > 1.0;
-    }
-  EXPECT_GT(scored, 1000) << s.name;
-  Score out;
-  out.bad_pct = 100.0 * (scored - valid + wrong) / std::max(scored, 1);
-  out.bad_of_valid_pct = 100.0 * wrong / std::max(valid, 1);
-  out.density_pct = 100.0 * valid / std::max(scored, 1);
-  return out;
 }
 
 }  // namespace
@@ -341,10 +316,7 @@ TEST(StereoNcc, MiddleburyAccuracyBounds) {
 }
 
 TEST(StereoNcc, BadParametersAreRefusedAtValidationNamingTheKey) {
-  ScratchDir dir;
-  struct Case {
-    std::string params, key, words;
-  } cases[] = {
+  expect_refused("stereo.ncc", {
       {"block_size: 4", "block_size", "odd"},
       {"block_size: 1", "block_size", ""},
       {"block_size: 53", "block_size", ""},
@@ -355,22 +327,13 @@ TEST(StereoNcc, BadParametersAreRefusedAtValidationNamingTheKey) {
       {"view: middle", "view", ""},
       {"subpixel: 3", "subpixel", ""},
       {"block_sise: 9", "block_size", "did you mean"},
-  };
-  for (const auto& c : cases) {
-    const std::string message = error_of([&] { make_stage("stage: stereo.ncc\nparams: {" + c.params + "}\n", dir.path()); });
-    EXPECT_NE(message.find(c.key), std::string::npos) << c.params << "\n" << message;
-    EXPECT_NE(message.find(c.words), std::string::npos) << c.params << "\n" << message;
-  }
+  });
 }
 
 TEST(StereoNcc, InputErrorsNameTheFrame) {
-  const cv::Mat a(40, 60, CV_8UC1, cv::Scalar(1)), b(40, 62, CV_8UC1, cv::Scalar(1));
-  std::string message = error_of([&] { match("num_disparities: 16", a, b); });
-  EXPECT_NE(message.find("frame 0"), std::string::npos) << message;
-  EXPECT_NE(message.find("62x40"), std::string::npos) << message;
-  const cv::Mat deep(40, 60, CV_16UC1, cv::Scalar(1));
-  message = error_of([&] { match("num_disparities: 16", deep, deep); });
-  EXPECT_NE(message.find("8-bit"), std::string::npos) << message;
+  expect_pair_errors_name_the_frame([](const std::string& params, const cv::Mat& l, const cv::Mat& r) { match(params, l, r); });
+  std::string message;
+  const cv::Mat a(40, 60, CV_8UC1, cv::Scalar(1));
   const cv::Mat tiny(6, 60, CV_8UC1, cv::Scalar(1));
   message = error_of([&] { match("num_disparities: 16, block_size: 9", tiny, tiny); });
   EXPECT_NE(message.find("block_size = 9"), std::string::npos) << message;

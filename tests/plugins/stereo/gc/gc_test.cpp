@@ -16,6 +16,8 @@
 
 #include "../../stage_test_support.hpp"
 #include "../../stereo/stereo_test_data.hpp"
+#include "../../stereo/matcher_test_support.hpp"
+#include "../../stereo/synthetic_planes.hpp"
 #include "gc_matcher.hpp"
 #include "gc_maxflow.hpp"
 
@@ -26,74 +28,6 @@ using namespace vp_stereo_test;
 using visionpipe::Disparity;
 using visionpipe::Image;
 namespace gc = visionpipe::stereo::gc;
-
-// A rectified pair of two fronto-parallel textured planes: a background at disparity `back` and a
-// rectangle in front at `front`, each plane with its own random texture (blurred a little so that
-// neighbouring pixels correlate, as in a real image). x_right = x_left - d, as in Middlebury.
-struct SyntheticPair {
-  cv::Mat left, right;              // 8-bit gray
-  cv::Mat left_truth, right_truth;  // CV_32F disparity of every pixel of each view
-};
-
-SyntheticPair render_planes(cv::Size size, cv::Rect front_rect, int back, int front, unsigned seed,
-                            double noise_sigma = 0) {
-  std::mt19937 rng(seed);
-  std::uniform_int_distribution<int> grey(0, 255);
-  auto texture = [&] {
-    cv::Mat t(size.height, size.width + 64, CV_8UC1);
-    for (int y = 0; y < t.rows; ++y)
-      for (int x = 0; x < t.cols; ++x) t.at<unsigned char>(y, x) = static_cast<unsigned char>(grey(rng));
-    cv::GaussianBlur(t, t, cv::Size(3, 3), 0.8);
-    return t;
-  };
-  const cv::Mat back_texture = texture(), front_texture = texture();
-  SyntheticPair p;
-  p.left.create(size, CV_8UC1);
-  p.right.create(size, CV_8UC1);
-  p.left_truth.create(size, CV_32FC1);
-  p.right_truth.create(size, CV_32FC1);
-  // Texture coordinates are those of the left view (+32 so the right view never reads outside).
-  for (int y = 0; y < size.height; ++y)
-    for (int x = 0; x < size.width; ++x) {
-      const bool left_front = front_rect.contains({x, y});
-      p.left.at<unsigned char>(y, x) = (left_front ? front_texture : back_texture).at<unsigned char>(y, x + 32);
-      p.left_truth.at<float>(y, x) = static_cast<float>(left_front ? front : back);
-      const bool right_front = front_rect.contains({x + front, y});
-      p.right.at<unsigned char>(y, x) = right_front ? front_texture.at<unsigned char>(y, x + front + 32)
-                                                    : back_texture.at<unsigned char>(y, x + back + 32);
-      p.right_truth.at<float>(y, x) = static_cast<float>(right_front ? front : back);
-    }
-  if (noise_sigma > 0) {
-    for (cv::Mat* img : {&p.left, &p.right}) {
-      cv::Mat noise(size, CV_16SC1);
-      cv::RNG noise_rng(seed + (img == &p.left ? 0 : 1000));  // not cv::theRNG(): independent of test order
-      noise_rng.fill(noise, cv::RNG::NORMAL, 0, noise_sigma);
-      cv::Mat sum;
-      img->convertTo(sum, CV_16SC1);
-      sum += noise;
-      sum.convertTo(*img, CV_8UC1);
-    }
-  }
-  return p;
-}
-
-// Percentage of pixels with an error above 1 px (invalid = bad), counted where the truth is
-// visible in the other view (the other view's truth at the matching pixel agrees) and the match
-// lies inside the image; `other_sign` = -1 for the left view (x_r = x_l - d), +1 for the right.
-double bad_percent(const cv::Mat& disparity, const cv::Mat& truth, const cv::Mat& other_truth, int other_sign) {
-  int counted = 0, bad = 0;
-  for (int y = 0; y < truth.rows; ++y)
-    for (int x = 0; x < truth.cols; ++x) {
-      const float d = truth.at<float>(y, x);
-      const int xo = x + other_sign * static_cast<int>(d);
-      if (xo < 0 || xo >= truth.cols || other_truth.at<float>(y, xo) != d) continue;
-      ++counted;
-      const float v = disparity.at<float>(y, x);
-      bad += !Disparity::is_valid(v) || std::abs(v - d) > 1.0f;
-    }
-  EXPECT_GT(counted, truth.total() / 2);
-  return 100.0 * bad / std::max(counted, 1);
-}
 
 // One frame through stereo.gc; a copy of its disparity (the packet belongs to the plugin).
 std::optional<Disparity> match(const std::string& params, const cv::Mat& left, const cv::Mat& right,
@@ -157,6 +91,26 @@ TEST(GraphCut, NoisySyntheticPairStaysAccurateAndBgrWorks) {
   ASSERT_TRUE(bgr);
   // Three equal channels: the mean over channels equals the gray cost, so the map is the same.
   EXPECT_EQ(cv::countNonZero(bgr->values != gray->values), 0);
+}
+
+// The census data term compares the order of intensities in a window, so another gain, gamma and
+// black level of the right view barely changes it; Birchfield–Tomasi compares raw intensities.
+TEST(GraphCut, CensusDataTermIsRobustToARadiometricChangeOfTheRightView) {
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 11, /*noise_sigma=*/2.0);
+  cv::Mat lut(1, 256, CV_8UC1), altered;
+  for (int i = 0; i < 256; ++i)
+    lut.at<unsigned char>(i) = cv::saturate_cast<unsigned char>(255.0 * std::pow(1.3 * i / 255.0, 0.8) + 4);
+  cv::LUT(p.right, lut, altered);
+  const auto census = match("num_disparities: 16, data_term: census", p.left, altered);
+  const auto bt = match("num_disparities: 16", p.left, altered);
+  ASSERT_TRUE(census && bt);
+  const double census_bad = bad_percent(census->values, p.left_truth, p.right_truth, -1);
+  const double bt_bad = bad_percent(bt->values, p.left_truth, p.right_truth, -1);
+  std::cout << "[ figures  ] stereo.gc, right view gain 1.3, gamma 0.8, +4: census " << census_bad << " %, bt "
+            << bt_bad << " % bad > 1 px\n";
+  // Measured: census 0.13 %, bt 97.5 % (most costs hit data_truncation, the smoothness decides).
+  EXPECT_LT(census_bad, 1.0);
+  EXPECT_GT(bt_bad, 30.0);
 }
 
 TEST(GraphCut, RightViewMatchesTheRightTruth) {
@@ -253,10 +207,7 @@ TEST(GraphCut, TwoRunsAreBitIdentical) {
 }
 
 TEST(GraphCut, BadParametersAreRefusedNamingTheKey) {
-  ScratchDir dir;
-  struct Case {
-    std::string params, key, words;
-  } cases[] = {
+  expect_refused("stereo.gc", {
       {"num_disparities: 0", "num_disparities", ""},
       {"num_disparities: 1", "num_disparities", ""},
       {"num_disparities: 2000", "num_disparities", ""},
@@ -272,14 +223,13 @@ TEST(GraphCut, BadParametersAreRefusedNamingTheKey) {
       {"lambda: 65535, edge_factor: 64, smoothness: truncated_linear, smoothness_truncation: 1000", "lambda",
        "16777216"},
       {"lamda: 10", "lambda", "did you mean"},
-  };
-  for (const auto& c : cases) {
-    const std::string message =
-        error_of([&] { make_stage("stage: stereo.gc\nparams: {" + c.params + "}\n", dir.path()); });
-    EXPECT_NE(message.find(c.key), std::string::npos) << c.params << "\n" << message;
-    EXPECT_NE(message.find(c.words), std::string::npos) << c.params << "\n" << message;
-  }
+      {"data_term: sad", "data_term", ""},
+      {"census_window: 4", "census_window", "odd"},
+      {"census_window: 9", "census_window", ""},
+      {"census_weight: 0", "census_weight", ""},
+  });
   // The same huge lambda is fine with Potts (no truncation factor).
+  ScratchDir dir;
   EXPECT_NO_THROW(make_stage("stage: stereo.gc\nparams: {lambda: 65535, edge_factor: 64}\n", dir.path()));
 }
 
@@ -507,6 +457,22 @@ TEST(GraphCut, TsukubaNonOccludedErrorIsAtMostTwoAndAHalfPercent) {
   // Issue 5's goal: <= 2.5 % (Kolmogorov-Zabih's program: 2.5 %; BVZ's paper about 2 %); measured
   // 1.91 % with the defaults. OpenCV SGBM gives 5.2 % on the same mask.
   EXPECT_LE(percent, 2.5);
+  // The census data term (data_term: census, window 5, 3 grey levels per bit) on the same pair:
+  // measured 3.26 % (grey 3.40 %). Tsukuba is the one shared pair where census loses to
+  // Birchfield–Tomasi (the other five gain, pipelines/measurement/gc-census.yaml), which is why bt
+  // stays the default; ELAS, the issue's anchor, gives 5.28 %.
+  const auto census = match("num_disparities: 16, data_term: census", left, right);
+  ASSERT_TRUE(census);
+  int census_bad = 0;
+  for (int y = 0; y < gt.rows; ++y)
+    for (int x = 0; x < gt.cols; ++x) {
+      if (nonocc.at<unsigned char>(y, x) != 255 || gt.at<unsigned char>(y, x) == 0) continue;
+      const float v = census->values.at<float>(y, x);
+      census_bad += !Disparity::is_valid(v) || std::abs(v - gt.at<unsigned char>(y, x) / s.gt_scale) > 1.0;
+    }
+  const double census_percent = 100.0 * census_bad / counted;
+  std::cout << "[ figures  ] Tsukuba stereo.gc census, colour: " << census_percent << " % bad > 1 px (nonocc)\n";
+  EXPECT_LE(census_percent, 3.75);
 }
 
 }  // namespace
