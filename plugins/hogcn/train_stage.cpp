@@ -89,8 +89,12 @@ void TrainStage::Params::declare(ParamBinder<Params>& b) {
           "random background windows (off the truth boxes) taken as negatives from every frame")
       .range(0, 1000);
   b.field("seed", &Params::seed, "seed of the random background windows").range(0, 2147483647);
-  b.field("min_positive_px", &Params::min_positive_px, "smallest truth box side accepted; smaller is an error")
+  b.field("min_positive_px", &Params::min_positive_px, "smallest truth box side (inside the image) made a positive")
       .range(1, 10000).unit("px");
+  b.field("small_positives", &Params::small_positives,
+          "a truth box under min_positive_px: error, or skip (no positive; kept off the negatives, e.g. a box the "
+          "image border cuts to a sliver)")
+      .choices({"error", "skip"});
   b.field("label_name", &Params::label_name, "class name stored in the model; empty = the truth boxes' label_name");
   b.field("mining_rounds", &Params::mining_rounds,
           "hard-negative mining rounds: rescan the stored frames, add false positives, retrain")
@@ -127,14 +131,21 @@ void TrainStage::process(ProcessContext& ctx) {
                         << m.rows << " " << cv::typeToString(m.type()));
     ++frames_;
     const cv::Rect2d whole(0, 0, m.cols, m.rows);
-    std::vector<cv::Rect2d> boxes;
+    std::vector<cv::Rect2d> boxes;      // every truth box: negatives and mining keep off them
+    std::vector<cv::Rect2d> positives;  // those large enough to train on
     for (const Detection& d : truth.items) {
       const cv::Rect2d box = d.box & whole;
-      if (box.width < params_.min_positive_px || box.height < params_.min_positive_px)
+      const bool small = box.width < params_.min_positive_px || box.height < params_.min_positive_px;
+      if (small && params_.small_positives == "error")
         VP_THROW("frame " << ctx.frame_index() << " (camera '" << image.camera << "'): truth box " << d.box
                           << " is, inside the " << m.cols << "x" << m.rows << " image, smaller than min_positive_px "
-                          << params_.min_positive_px);
-      boxes.push_back(box);
+                          << params_.min_positive_px << " (small_positives: skip leaves such boxes out)");
+      if (box.area() > 0) boxes.push_back(box);
+      if (small) {
+        ++small_skipped_;
+        continue;
+      }
+      positives.push_back(box);
       if (truth_label_.empty()) truth_label_ = d.label_name;
     }
     if (boxes.empty()) {
@@ -142,8 +153,8 @@ void TrainStage::process(ProcessContext& ctx) {
       ++negatives_;
     }
     cv::Mat mirrored;
-    if (params_.flip_positives && !boxes.empty()) cv::flip(m, mirrored, 1);
-    for (const cv::Rect2d& box : boxes) {
+    if (params_.flip_positives && !positives.empty()) cv::flip(m, mirrored, 1);
+    for (const cv::Rect2d& box : positives) {
       // A box that is the whole image is a crop: the same descriptor as whole_image detection.
       const bool is_crop = box.area() >= whole.area() * (1 - 1e-9);
       set_.add(is_crop ? extractor_->crop_descriptor(m) : extractor_->box_descriptor(m, box), 1);
@@ -246,6 +257,7 @@ void TrainStage::close() {
 Metrics TrainStage::metrics() const {
   return {{{"frames_count", static_cast<double>(frames_)},
            {"positives_count", static_cast<double>(positives_)},
+           {"small_positives_skipped_count", static_cast<double>(small_skipped_)},
            {"negatives_count", static_cast<double>(negatives_)},
            {"hard_negatives_count", static_cast<double>(hard_negatives_)},
            {"mining_rounds_count", static_cast<double>(rounds_done_)},

@@ -19,7 +19,9 @@
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe hogcn.train_svm`.
 // Errors:  open: an unreadable table, the model path is the run's metrics.json/timing.json;
-//          process: an empty or non-8-bit image, a truth box smaller than min_positive_px or outside
+//          process: an empty or non-8-bit image, a truth box smaller than min_positive_px (with
+//          small_positives: error; with skip it is no positive, but random negatives and mining
+//          still keep off it, and its frame is no negative image) or outside
 //          the image; close: no positive or no negative sample (e.g. an empty training folder), an
 //          SVM failure. After any error of this stage, or when a frame arrives while the run is
 //          stopping, no model file is written. Limit: close() is not told whether the run failed, so
@@ -84,6 +86,7 @@ class TrainStage final : public Stage {
     int random_negatives_per_frame = 2;
     int seed = 1;
     int min_positive_px = 8;
+    std::string small_positives = "error";
     std::string label_name;
     int mining_rounds = 0;
     double mining_threshold = 0.0;
@@ -98,6 +101,8 @@ class TrainStage final : public Stage {
     return Contract{}.input(kImage).input(kTruth)
         .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
         .metric("positives_count", "count", MetricGoal::kNone, "positive windows trained on")
+        .metric("small_positives_skipped_count", "count", MetricGoal::kNone,
+                "truth boxes under min_positive_px left out (small_positives: skip)")
         .metric("negatives_count", "count", MetricGoal::kNone, "negative windows trained on")
         .metric("hard_negatives_count", "count", MetricGoal::kNone, "negatives added by hard-negative mining")
         .metric("mining_rounds_count", "count", MetricGoal::kNone, "hard-negative mining rounds done")
@@ -128,7 +133,7 @@ class TrainStage final : public Stage {
   std::vector<StoredFrame> stored_;
   std::string truth_label_;
   bool failed_ = false;
-  std::uint64_t frames_ = 0, positives_ = 0, negatives_ = 0, hard_negatives_ = 0, rounds_done_ = 0;
+  std::uint64_t frames_ = 0, positives_ = 0, small_skipped_ = 0, negatives_ = 0, hard_negatives_ = 0, rounds_done_ = 0;
   double accuracy_pct_ = 0.0;
 };
 

@@ -558,6 +558,40 @@ TEST(BadInput, TruthBoxSmallerThanAllowedStopsTrainingWithoutAModel) {
   EXPECT_TRUE(vp_test::entries(dir.path()).empty());
 }
 
+// small_positives: skip leaves a sliver out of the positives (a robot the border cuts to 10 px),
+// but its frame is no whole-image negative (it shows part of a robot) and the frame's random
+// negatives still keep off it; the whole target of the other frame is trained on.
+TEST(Training, SmallPositivesSkipLeavesSliversOutButNotAsNegatives) {
+  ScratchDir dir;
+  auto h = make_stage(train_yaml("model: m.json, min_positive_px: 16, small_positives: skip, "
+                                 "random_negatives_per_frame: 0, flip_positives: false"),
+                      dir.path());
+  const cv::Mat sliver_frame = textured_background({200, 100}, 2);
+  h.push("image", Image{sliver_frame, "cam"});
+  h.push("truth", frame_truth(sliver_frame.size(), {190, 10, 20, 20}));  // 10 px wide inside the image
+  h.run_frame();
+  const cv::Mat frame = frame_with_target({320, 240}, {100, 100}, 34, 5);
+  h.push("image", Image{frame, "cam"});
+  h.push("truth", frame_truth(frame.size(), {66, 66, 68, 68}));
+  h.run_frame();
+  const cv::Mat crop = textured_background({64, 64}, 6);
+  h.push("image", Image{crop, "crop"});
+  h.push("truth", crop_truth(crop, false));
+  h.run_frame();
+  h.close();
+  const auto m = h.metrics().values;
+  EXPECT_EQ(m.at("small_positives_skipped_count"), 1);
+  EXPECT_EQ(m.at("positives_count"), 1);
+  EXPECT_EQ(m.at("negatives_count"), 1);  // the crop; not the sliver's frame
+  EXPECT_TRUE(fs::exists(dir / "m.json"));
+}
+
+TEST(BadInput, SmallPositivesTakesOnlyErrorOrSkip) {
+  ScratchDir dir;
+  const auto e = error_of([&] { make_stage(train_yaml("model: m.json, small_positives: drop"), dir.path()); });
+  EXPECT_NE(e.find("small_positives"), std::string::npos) << e;
+}
+
 TEST(BadInput, ImageSmallerThanTheWindowIsAnError) {
   ScratchDir dir;
   write_model(dir / "m.json", FeatureSet::kHogCn, [](auto&) {});

@@ -1,0 +1,52 @@
+# Panoramic paper: the target robot detected by the detector network visionpipe trains itself
+# (share/training/train_detector.py: a small single-class YOLO-style CNN, 448x208 letterboxed,
+# exported to ONNX with its decoding inside, run by OpenCV DNN through detect.dnn) in camera 0
+# (pair 0, left) of the simulated eight-camera rig, scored against the renderer's box of the robot
+# (eval.detection, frames mode, AP at IoU 0.5).
+# The frames are held back: share/scenes/panoramic_robot.yaml (robot positions drawn with seeds 1-4,
+# 1.5 m in front of each pair, then circling the rig at 1.5 m; frames 0-19 and parts of the circling
+# show it to camera 0, the other frames are empty ones where any box is a false positive), never a
+# training position (detector-training-data.yaml: seeds 11-14, 21-24). Under water:
+#   --var scene=../../share/scenes/panoramic_robot_underwater.yaml
+# The model, its names file and its training record ship in share/models/ (panoramic-robot-net.*,
+# share/models/README.md); another one: --var detector_model=PATH.onnx.
+# Variants on the same frames, for `visionpipe compare`: detector-hogcn.yaml (the HOG + Colour Names
+# SVM, trained on the same training frames) and detector-hsv.yaml (colour thresholds):
+#   build/bin/visionpipe compare pipelines/panoramic/detector-net.yaml \
+#       pipelines/panoramic/detector-hogcn.yaml pipelines/panoramic/detector-hsv.yaml --report out/panoramic/detectors
+#
+#   scene (sim.scene) -> detector (detect.dnn on image.0) -> evaluate (eval.detection vs boxes.0)
+#
+#   build/bin/visionpipe run pipelines/panoramic/detector-net.yaml --output out/panoramic/net
+name: panoramic-detector-net
+description: >
+  The trained detector network (ONNX, OpenCV DNN) finding the target robot in camera 0 of the
+  simulated panoramic rig; precision / recall / AP at IoU 0.5 against the rendered robot box.
+vars:
+  scene: ../../share/scenes/panoramic_robot.yaml
+  detector_model: ../../share/models/panoramic-robot-net.onnx
+nodes:
+  - id: scene
+    stage: sim.scene
+    params: {scene: "${scene}"}
+  - id: detector
+    stage: detect.dnn
+    params:
+      model: "${detector_model}"
+      names: ../../share/models/panoramic-robot-net.names
+      input_width: 448
+      input_height: 208
+      scale: 0.00392156862745098
+      swap_rb: true
+      resize: letterbox
+      pad_value: 127
+      decoding: yolo_raw
+      score_threshold: 0.05
+      nms_threshold: 0.4
+      nms_per_class: false
+      max_detections: 20
+    inputs: {image: scene.image.0}
+  - id: evaluate
+    stage: eval.detection
+    params: {mode: frames, iou: 0.5}
+    inputs: {detections: detector.detections, truth: scene.boxes.0}

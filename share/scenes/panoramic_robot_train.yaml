@@ -1,0 +1,67 @@
+# Training variant of panoramic_robot.yaml (the detector network's and the panoramic HOG + CN SVM's
+# training frames, pipelines/panoramic/detector-training-data.yaml): the same rig, robot, floor and
+# walls, but the robot at 80 random positions and yaws, 20 in front of each pair in a box 0.8-2.6 m
+# out and +-1.2 m across (wider and nearer/farther than the test scene's 0.5 m square at 1.5 m),
+# drawn with seeds 11-14 (the test scene's are 1-4). On land; the underwater look is
+# panoramic_robot_train_underwater.yaml.
+name: panoramic-robot-train
+description: panoramic rig; the target robot at 80 random training positions around it, on land
+fps: 10
+frames: 80
+seed: 12
+background: [180, 190, 205]
+light: {direction: [0.3, -0.2, 0.93], ambient: 0.4, diffuse: 0.6}
+rig:
+  file: ../rigs/panoramic.yaml     # cameras and stereo pairs
+  pose: {position: [0, 0, 0.30]}  # the body in the world
+objects:
+  - name: target_robot
+    type: sphere
+    radius: 0.15
+    trajectory:
+      type: sequence
+      segments:
+        - frames: 20                      # in front of pair 0: 0.8-2.6 m out, +-1.2 m across
+          trajectory: {type: random, seed: 11, min: [0.8, -1.2, 0.15], max: [2.6, 1.2, 0.15], yaw_deg: [-180, 180]}
+        - frames: 20                      # in front of pair 1: 0.8-2.6 m out, +-1.2 m across
+          trajectory: {type: random, seed: 12, min: [-1.2, 0.8, 0.15], max: [1.2, 2.6, 0.15], yaw_deg: [-180, 180]}
+        - frames: 20                      # in front of pair 2: 0.8-2.6 m out, +-1.2 m across
+          trajectory: {type: random, seed: 13, min: [-2.6, -1.2, 0.15], max: [-0.8, 1.2, 0.15], yaw_deg: [-180, 180]}
+        - frames: 20                      # in front of pair 3: 0.8-2.6 m out, +-1.2 m across
+          trajectory: {type: random, seed: 14, min: [-1.2, -2.6, 0.15], max: [1.2, -0.8, 0.15], yaw_deg: [-180, 180]}
+    material:
+      color: [235, 235, 240]
+      texture: {type: noise, color2: [170, 170, 185], scale: 0.03, octaves: 3}
+      marks:
+        - {direction: [1, 0, 0], angle_deg: 25, color: [220, 30, 30]}
+        - {direction: [-1, 0, 0], angle_deg: 25, color: [30, 60, 220]}
+        - {direction: [0, 0, 1], angle_deg: 20, color: [30, 180, 60]}
+  - name: floor
+    type: plane
+    material:
+      color: [160, 150, 135]
+      texture: {type: checker_noise, size: 0.25, color2: [110, 105, 95], scale: 0.03, amount: 0.4}
+  - name: wall_front
+    type: plane
+    pose: {position: [4, 0, 0], pitch_deg: -90}
+    material:
+      color: [200, 195, 185]
+      texture: {type: noise, color2: [70, 75, 95], scale: 0.08, octaves: 4}
+  - name: wall_back
+    type: plane
+    pose: {position: [-4, 0, 0], pitch_deg: 90}
+    material:
+      color: [200, 195, 185]
+      texture: {type: noise, color2: [70, 75, 95], scale: 0.08, octaves: 4}
+  - name: wall_left
+    type: plane
+    pose: {position: [0, 4, 0], roll_deg: 90}
+    material:
+      color: [200, 195, 185]
+      texture: {type: noise, color2: [70, 75, 95], scale: 0.08, octaves: 4}
+  - name: wall_right
+    type: plane
+    pose: {position: [0, -4, 0], roll_deg: -90}
+    material:
+      color: [200, 195, 185]
+      texture: {type: noise, color2: [70, 75, 95], scale: 0.08, octaves: 4}
