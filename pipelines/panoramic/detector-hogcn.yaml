@@ -1,10 +1,10 @@
 # detector-net.yaml with the HOG + Colour Names sliding-window SVM (hogcn.detect_svm) in place of
 # the network: model share/models/hogcn-panoramic.json, trained by train-hogcn.yaml on the
 # network's own training frames. The same held-back frames (camera 0 of
-# share/scenes/panoramic_robot.yaml; under water with
-# --var scene=../../share/scenes/panoramic_robot_underwater.yaml), for `visionpipe compare`
-# (detector-net.yaml's header has the command and the figures). Windows from 16 px (the robot's
-# box is 17-60 px on these frames), pyramid step 1.1, one cell (4 px of the 32 px window) apart.
+# share/scenes/panoramic_robot.yaml, panoramic_robot_cam0.yaml; under water with
+# --var scene=../../share/scenes/panoramic_robot_underwater_cam0.yaml), for `visionpipe compare`
+# (detector-net.yaml's header has the command and the figures). Windows of 24-96 px (the robot's
+# box is about 40 px at 1.5 m on these frames), pyramid step 1.1, one cell (4 px of the 32 px window) apart.
 extends: detector-net.yaml
 name: panoramic-detector-hogcn
 description: >
@@ -16,5 +16,5 @@ nodes:
   - id: detector
     stage: hogcn.detect_svm
     params: {model: "${hogcn_model}", features: hog+cn, window_px: 32, cell_px: 4, mode: sliding,
-             min_object_px: 16, scale_step: 1.1, stride_cells: 1, score_threshold: -0.5, nms_threshold: 0.3,
+             min_object_px: 24, max_object_px: 96, scale_step: 1.1, stride_cells: 1, score_threshold: -0.5, nms_threshold: 0.3,
              max_detections: 20, label: 0}

@@ -7,7 +7,7 @@
 # 1.5 m in front of each pair, then circling the rig at 1.5 m; frames 0-19 and parts of the circling
 # show it to camera 0, the other frames are empty ones where any box is a false positive), never a
 # training position (detector-training-data.yaml: seeds 11-14, 21-24). Under water:
-#   --var scene=../../share/scenes/panoramic_robot_underwater.yaml
+#   --var scene=../../share/scenes/panoramic_robot_underwater_cam0.yaml
 # The model, its names file and its training record ship in share/models/ (panoramic-robot-net.*,
 # share/models/README.md); another one: --var detector_model=PATH.onnx.
 # Variants on the same frames, for `visionpipe compare`: detector-hogcn.yaml (the HOG + Colour Names
@@ -23,7 +23,7 @@ description: >
   The trained detector network (ONNX, OpenCV DNN) finding the target robot in camera 0 of the
   simulated panoramic rig; precision / recall / AP at IoU 0.5 against the rendered robot box.
 vars:
-  scene: ../../share/scenes/panoramic_robot.yaml
+  scene: ../../share/scenes/panoramic_robot_cam0.yaml
   detector_model: ../../share/models/panoramic-robot-net.onnx
 nodes:
   - id: scene

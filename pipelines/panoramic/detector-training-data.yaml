@@ -1,10 +1,10 @@
 # Training frames of the detector network (share/training/train_detector.py), rendered by
 # visionpipe: the panoramic rig's training scenes, on land (share/scenes/panoramic_robot_train.yaml,
 # robot positions drawn with seeds 11-14) and under water (panoramic_robot_train_underwater.yaml,
-# seeds 21-24), 80 frames each, the robot 0.8-2.6 m out in front of each pair in turn. The left
-# camera of every pair (0, 2, 4, 6: the right one sees nearly the same picture 10 cm aside) is
-# written with the renderer's box of the robot as a YOLO label set (io.labelled_image_writer:
-# <output>/train/<look>/cam<k>/000000.ppm + .txt, list.txt, obj.names): 640 frames, the robot in
+# seeds 21-24), 80 frames each, the robot 0.8-2.6 m out in front of each pair in turn. The scenes
+# have the left camera of every pair (the right one sees nearly the same picture 10 cm aside),
+# each written with the renderer's box of the robot as a YOLO label set (io.labelled_image_writer:
+# <output>/train/<look>/pair<k>/000000.ppm + .txt, list.txt, obj.names): 640 frames, the robot in
 # about half of them (the pair it is in front of, and the neighbours' wide views), partly cut by the
 # image border in some. PPM, because the training script reads images with numpy alone.
 # The held-back frames are detector-test-data.yaml's (other positions: seeds 1-4 and the circling).
@@ -26,35 +26,35 @@ nodes:
   - id: water
     stage: sim.scene
     params: {scene: ../../share/scenes/panoramic_robot_train_underwater.yaml}
-  - id: land_cam0
+  - id: land_pair0
     stage: io.labelled_image_writer
-    params: {directory: ${set}/land/cam0, filename: "{index:06}.ppm", names: [robot]}
+    params: {directory: "${set}/land/pair0", filename: "{index:06}.ppm", names: [robot]}
     inputs: {image: land.image.0, truth: land.boxes.0}
-  - id: land_cam2
+  - id: land_pair1
     stage: io.labelled_image_writer
-    params: {directory: ${set}/land/cam2, filename: "{index:06}.ppm", names: [robot]}
+    params: {directory: "${set}/land/pair1", filename: "{index:06}.ppm", names: [robot]}
+    inputs: {image: land.image.1, truth: land.boxes.1}
+  - id: land_pair2
+    stage: io.labelled_image_writer
+    params: {directory: "${set}/land/pair2", filename: "{index:06}.ppm", names: [robot]}
     inputs: {image: land.image.2, truth: land.boxes.2}
-  - id: land_cam4
+  - id: land_pair3
     stage: io.labelled_image_writer
-    params: {directory: ${set}/land/cam4, filename: "{index:06}.ppm", names: [robot]}
-    inputs: {image: land.image.4, truth: land.boxes.4}
-  - id: land_cam6
+    params: {directory: "${set}/land/pair3", filename: "{index:06}.ppm", names: [robot]}
+    inputs: {image: land.image.3, truth: land.boxes.3}
+  - id: underwater_pair0
     stage: io.labelled_image_writer
-    params: {directory: ${set}/land/cam6, filename: "{index:06}.ppm", names: [robot]}
-    inputs: {image: land.image.6, truth: land.boxes.6}
-  - id: underwater_cam0
-    stage: io.labelled_image_writer
-    params: {directory: ${set}/underwater/cam0, filename: "{index:06}.ppm", names: [robot]}
+    params: {directory: "${set}/underwater/pair0", filename: "{index:06}.ppm", names: [robot]}
     inputs: {image: water.image.0, truth: water.boxes.0}
-  - id: underwater_cam2
+  - id: underwater_pair1
     stage: io.labelled_image_writer
-    params: {directory: ${set}/underwater/cam2, filename: "{index:06}.ppm", names: [robot]}
+    params: {directory: "${set}/underwater/pair1", filename: "{index:06}.ppm", names: [robot]}
+    inputs: {image: water.image.1, truth: water.boxes.1}
+  - id: underwater_pair2
+    stage: io.labelled_image_writer
+    params: {directory: "${set}/underwater/pair2", filename: "{index:06}.ppm", names: [robot]}
     inputs: {image: water.image.2, truth: water.boxes.2}
-  - id: underwater_cam4
+  - id: underwater_pair3
     stage: io.labelled_image_writer
-    params: {directory: ${set}/underwater/cam4, filename: "{index:06}.ppm", names: [robot]}
-    inputs: {image: water.image.4, truth: water.boxes.4}
-  - id: underwater_cam6
-    stage: io.labelled_image_writer
-    params: {directory: ${set}/underwater/cam6, filename: "{index:06}.ppm", names: [robot]}
-    inputs: {image: water.image.6, truth: water.boxes.6}
+    params: {directory: "${set}/underwater/pair3", filename: "{index:06}.ppm", names: [robot]}
+    inputs: {image: water.image.3, truth: water.boxes.3}

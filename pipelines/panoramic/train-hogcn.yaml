@@ -24,5 +24,5 @@ nodes:
     stage: hogcn.train_svm
     params: {model: hogcn-panoramic.json, features: hog+cn, window_px: 32, cell_px: 4, C: 1,
              min_positive_px: 12, small_positives: skip, random_negatives_per_frame: 10, mining_rounds: 1,
-             mining_min_object_px: 16, mining_max_per_frame: 10, max_stored_frames: 640}
+             mining_min_object_px: 24, mining_max_per_frame: 10, max_stored_frames: 320}
     inputs: {image: frames.image, truth: frames.truth}

@@ -1,4 +1,5 @@
-# Training variant of panoramic_robot.yaml (the detector network's and the panoramic HOG + CN SVM's
+# Training variant of panoramic_robot.yaml, the left camera of each pair only (the right one sees
+# nearly the same picture 10 cm aside; rendering eight cameras would double the time) (the detector network's and the panoramic HOG + CN SVM's
 # training frames, pipelines/panoramic/detector-training-data.yaml): the same rig, robot, floor and
 # walls, but the robot at 80 random positions and yaws, 20 in front of each pair in a box 0.8-2.6 m
 # out and +-1.2 m across (wider and nearer/farther than the test scene's 0.5 m square at 1.5 m),
@@ -11,9 +12,21 @@ frames: 80
 seed: 12
 background: [180, 190, 205]
 light: {direction: [0.3, -0.2, 0.93], ambient: 0.4, diffuse: 0.6}
-rig:
-  file: ../rigs/panoramic.yaml     # cameras and stereo pairs
+rig:                               # the left camera of each pair of ../rigs/panoramic.yaml
   pose: {position: [0, 0, 0.30]}  # the body in the world
+  cameras:
+    - name: pair0_left
+      intrinsics: &panoramic {fx: 200, fy: 200, cx: 428.5, cy: 199.5, width: 858, height: 400}
+      pose: {position: [0.100000, 0.050000, 0], yaw_deg: 0}
+    - name: pair1_left
+      intrinsics: *panoramic
+      pose: {position: [-0.050000, 0.100000, 0], yaw_deg: 90}
+    - name: pair2_left
+      intrinsics: *panoramic
+      pose: {position: [-0.100000, -0.050000, 0], yaw_deg: 180}
+    - name: pair3_left
+      intrinsics: *panoramic
+      pose: {position: [0.050000, -0.100000, 0], yaw_deg: 270}
 objects:
   - name: target_robot
     type: sphere

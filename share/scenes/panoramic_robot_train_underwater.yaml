@@ -1,4 +1,4 @@
-# panoramic_robot_train.yaml under water: the same rig and objects, the cooperative scenes' water
+# panoramic_robot_train.yaml under water: the same four cameras and objects, the cooperative scenes' water
 # (attenuation [0.45, 0.12, 0.08] /m, water colour [15, 80, 100]) and noise sigma 2 grey levels; the
 # robot at 80 other random positions and yaws (seeds 21-24), 20 in front of each pair.
 name: panoramic-robot-train-underwater
@@ -11,9 +11,21 @@ photometric:
   underwater: {attenuation: [0.45, 0.12, 0.08], water_color: [15, 80, 100]}
   noise_sigma: 2
 light: {direction: [0.3, -0.2, 0.93], ambient: 0.4, diffuse: 0.6}
-rig:
-  file: ../rigs/panoramic.yaml     # cameras and stereo pairs
+rig:                               # the left camera of each pair of ../rigs/panoramic.yaml
   pose: {position: [0, 0, 0.30]}  # the body in the world
+  cameras:
+    - name: pair0_left
+      intrinsics: &panoramic {fx: 200, fy: 200, cx: 428.5, cy: 199.5, width: 858, height: 400}
+      pose: {position: [0.100000, 0.050000, 0], yaw_deg: 0}
+    - name: pair1_left
+      intrinsics: *panoramic
+      pose: {position: [-0.050000, 0.100000, 0], yaw_deg: 90}
+    - name: pair2_left
+      intrinsics: *panoramic
+      pose: {position: [-0.100000, -0.050000, 0], yaw_deg: 180}
+    - name: pair3_left
+      intrinsics: *panoramic
+      pose: {position: [0.050000, -0.100000, 0], yaw_deg: 270}
 objects:
   - name: target_robot
     type: sphere

@@ -125,7 +125,7 @@ class Letterbox:
         self.input_width, self.input_height = input_width, input_height
 
     def image(self, rgb):
-        x = torch.from_numpy(np.ascontiguousarray(rgb)).permute(2, 0, 1)[None].float()
+        x = torch.from_numpy(rgb.copy()).permute(2, 0, 1)[None].float()
         x = F.interpolate(x, size=(self.fitted_h, self.fitted_w), mode="bilinear", align_corners=False)
         out = torch.full((3, self.input_height, self.input_width), float(PAD_VALUE))
         out[:, self.top:self.top + self.fitted_h, self.left:self.left + self.fitted_w] = x[0]
@@ -165,11 +165,11 @@ def conv(cin, cout, stride):
 class Detector(nn.Module):
     def __init__(self):
         super().__init__()
-        self.body = nn.Sequential(*conv(3, 16, 2), *conv(16, 32, 2), *conv(32, 64, 2), *conv(64, 64, 1),
-                                  *conv(64, 96, 2), *conv(96, 96, 1), *conv(96, 96, 1))
-        self.centre = nn.Conv2d(96, 2, 1)
-        self.size = nn.Conv2d(96, 2, 1)
-        self.confidence = nn.Conv2d(96, 2, 1)  # objectness, class
+        self.body = nn.Sequential(*conv(3, 8, 2), *conv(8, 16, 2), *conv(16, 32, 2), *conv(32, 32, 1),
+                                  *conv(32, 64, 2), *conv(64, 64, 1), *conv(64, 64, 1))
+        self.centre = nn.Conv2d(64, 2, 1)
+        self.size = nn.Conv2d(64, 2, 1)
+        self.confidence = nn.Conv2d(64, 2, 1)  # objectness, class
         nn.init.constant_(self.confidence.bias, -4.0)  # start near "nothing here": most cells are empty
 
     def forward(self, x):
@@ -193,7 +193,7 @@ class Decoded(nn.Module):
         xy = torch.sigmoid(centre) * STRIDE + self.grid
         wh = torch.exp(size) * self.anchor
         rows = torch.cat([xy, wh, torch.sigmoid(confidence)], 1)
-        return rows.reshape(x.shape[0], 6, self.cells).permute(0, 2, 1)
+        return rows.reshape(-1, 6, self.cells).permute(0, 2, 1)  # a constant shape: no Shape ops in the graph
 
 
 def loss_of(detector, images, boxes, anchor):
@@ -212,9 +212,10 @@ def loss_of(detector, images, boxes, anchor):
         gy = (cy / STRIDE).floor().clamp(0, grid_h - 1).long()
         objectness[i, gy, gx] = 1.0
         offset = torch.stack([cx / STRIDE - gx, cy / STRIDE - gy], 1).clamp(0, 1)
-        box_loss = box_loss + F.binary_cross_entropy_with_logits(centre[i, :, gy, gx].t(), offset, reduction="sum")
+        # centre[i] first: centre[i, :, gy, gx] would put the indexed dimension in front.
+        box_loss = box_loss + F.binary_cross_entropy_with_logits(centre[i][:, gy, gx].t(), offset, reduction="sum")
         log_size = torch.stack([torch.log(w / anchor), torch.log(h / anchor)], 1)
-        box_loss = box_loss + ((size[i, :, gy, gx].t() - log_size) ** 2).sum()
+        box_loss = box_loss + ((size[i][:, gy, gx].t() - log_size) ** 2).sum()
         class_loss = class_loss + F.binary_cross_entropy_with_logits(confidence[i, 1, gy, gx],
                                                                      torch.ones(len(b)), reduction="sum")
         positives += len(b)
@@ -304,8 +305,24 @@ def average_precision(decoded, images, boxes, score_threshold=0.01, nms_threshol
     return float(np.sum((recall[1:] - recall[:-1]) * precision[1:]))
 
 
-def check_onnx_ops(path):
+def inline_constant_identities(path):
+    """PyTorch's exporter shares equal weight tensors through Identity nodes on initializers; OpenCV's
+    importer wants layer inputs there, so each such Identity becomes an initializer of its own."""
     import onnx  # python3-onnx (.ci/setup)
+    model = onnx.load(path)
+    initializers = {i.name: i for i in model.graph.initializer}
+    for node in list(model.graph.node):
+        if node.op_type == "Identity" and node.input[0] in initializers:
+            copy = onnx.TensorProto()
+            copy.CopyFrom(initializers[node.input[0]])
+            copy.name = node.output[0]
+            model.graph.initializer.append(copy)
+            model.graph.node.remove(node)
+    onnx.save(model, path)
+
+
+def check_onnx_ops(path):
+    import onnx
     model = onnx.load(path)
     onnx.checker.check_model(model)
     supported = {"Conv", "LeakyRelu", "Sigmoid", "Exp", "Mul", "Add", "Concat", "Reshape", "Transpose", "Constant",
@@ -329,8 +346,10 @@ def main():
     parser.add_argument("--input-width", type=int, default=448)
     parser.add_argument("--input-height", type=int, default=208)
     parser.add_argument("--anchor", type=float, default=24.0, help="anchor side, network-input pixels")
-    parser.add_argument("--epochs", type=int, default=24)
+    parser.add_argument("--epochs", type=int, default=12)
     parser.add_argument("--batch", type=int, default=16)
+    parser.add_argument("--empty-fraction", type=float, default=0.5,
+                        help="share of the training frames without a box kept (a seeded draw): most frames are empty")
     parser.add_argument("--learning-rate", type=float, default=2e-3)
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--threads", type=int, default=2)
@@ -347,6 +366,12 @@ def main():
 
     train_images, train_boxes, train_info = load_set(args.train, args.input_width, args.input_height, args.class_id)
     tests = [(folder,) + load_set(folder, args.input_width, args.input_height, args.class_id) for folder in args.test]
+    empty = [i for i, b in enumerate(train_boxes) if len(b) == 0]
+    dropped = set(random.Random(args.seed).sample(empty, len(empty) - round(args.empty_fraction * len(empty))))
+    kept = [i for i in range(len(train_boxes)) if i not in dropped]
+    train_images, train_boxes = train_images[kept], [train_boxes[i] for i in kept]
+    train_info["frames_trained_on"] = len(kept)
+    train_info["empty_fraction_kept"] = args.empty_fraction
     print(f"train: {train_info}", flush=True)
     for folder, _, _, info in tests:
         print(f"held back: {info}", flush=True)
@@ -388,6 +413,7 @@ def main():
     dummy = torch.zeros(1, 3, args.input_height, args.input_width)
     torch.onnx.export(decoded, dummy, onnx_path, opset_version=11, input_names=["images"],
                       output_names=["detections"], do_constant_folding=True)
+    inline_constant_identities(onnx_path)
     ops = check_onnx_ops(onnx_path)
     with open(os.path.join(args.output, args.name + ".names"), "w") as f:
         f.write(args.class_name + "\n")
@@ -402,7 +428,7 @@ def main():
         "network": {"weights": int(sum(p.numel() for p in detector.parameters())), "stride": STRIDE,
                     "anchor_px": args.anchor, "onnx_opset": 11, "onnx_ops": ops,
                     "onnx_bytes": os.path.getsize(onnx_path)},
-        "training": {"epochs": args.epochs, "batch": args.batch, "learning_rate": args.learning_rate,
+        "training": {"epochs": args.epochs, "batch": args.batch, "empty_fraction": args.empty_fraction, "learning_rate": args.learning_rate,
                      "schedule": "one-cycle", "seed": args.seed, "threads": args.threads,
                      "loss_per_epoch": [round(v, 5) for v in epoch_losses], "final_loss": round(epoch_losses[-1], 5),
                      "seconds": round(time.time() - started, 1),

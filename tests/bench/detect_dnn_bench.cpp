@@ -7,11 +7,19 @@
 //   BM_DnnStage    the stage on a 640x480 BGR image: stretch to 416x416, forward, decode, NMS
 //   BM_DnnDirect   cv::dnn::blobFromImage + setInput + forward, the OpenCV sample's row loop
 //                  (best class score, threshold) and cv::dnn::NMSBoxes
+//   BM_PanoramicNetStage   the stage with the shipped network (share/models/panoramic-robot-net.onnx,
+//                  share/training/train_detector.py) on an 858x400 frame of the panoramic rig's
+//                  size: letterbox to 448x208, forward, decode its 364 rows, NMS
+//   BM_PanoramicNetDirect  the same with OpenCV called directly: cv::resize + cv::copyMakeBorder,
+//                  blobFromImage, forward, the row loop (objectness x class, threshold), NMSBoxes
+// The frame is noise: the cost does not depend on what it shows beyond the few boxes kept.
 // OpenCV DNN runs on all cores, so the times are wall times (UseRealTime).
 // Run: build/bin/visionpipe_detect_dnn_bench [--benchmark_repetitions=3]
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -112,8 +120,74 @@ void BM_DnnDirect(benchmark::State& state) {
   state.counters["boxes"] = static_cast<double>(boxes);
 }
 
+const std::string& panoramic_model() {
+  static const std::string path = VISIONPIPE_SOURCE_DIR "/share/models/panoramic-robot-net.onnx";
+  return path;
+}
+
+cv::Mat panoramic_frame() {
+  static const cv::Mat im = [] {
+    cv::Mat m(400, 858, CV_8UC3);
+    cv::randu(m, cv::Scalar::all(0), cv::Scalar::all(256));
+    return m;
+  }();
+  return im;
+}
+
+void BM_PanoramicNetStage(benchmark::State& state) {
+  visionpipe::detect::DnnDetector::Params p;
+  p.model = panoramic_model();
+  p.input_width = 448;
+  p.input_height = 208;
+  p.resize = "letterbox";
+  p.pad_value = 127;
+  p.score_threshold = 0.05;
+  visionpipe::detect::DnnDetector stage(p);
+  stage.open(NullOpenContext{});
+  size_t boxes = 0;
+  for (auto _ : state) boxes = stage.detect(panoramic_frame()).items.size();
+  state.counters["boxes"] = static_cast<double>(boxes);
+}
+
+void BM_PanoramicNetDirect(benchmark::State& state) {
+  cv::dnn::Net net = cv::dnn::readNetFromONNX(panoramic_model());
+  net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
+  net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  cv::Mat resized, padded, blob, out;
+  size_t boxes = 0;
+  for (auto _ : state) {
+    const cv::Mat& im = panoramic_frame();
+    const double factor = std::min(448.0 / im.cols, 208.0 / im.rows);
+    const int w = static_cast<int>(std::lround(im.cols * factor)), h = static_cast<int>(std::lround(im.rows * factor));
+    cv::resize(im, resized, cv::Size(w, h));
+    const int left = (448 - w) / 2, top = (208 - h) / 2;
+    cv::copyMakeBorder(resized, padded, top, 208 - h - top, left, 448 - w - left, cv::BORDER_CONSTANT,
+                       cv::Scalar::all(127));
+    cv::dnn::blobFromImage(padded, blob, 1 / 255.0, cv::Size(), cv::Scalar(), true, false, CV_32F);
+    net.setInput(blob);
+    out = net.forward();
+    const cv::Mat rows(out.size[1], out.size[2], CV_32F, out.ptr<float>());
+    std::vector<cv::Rect2d> rects;
+    std::vector<float> scores;
+    for (int r = 0; r < rows.rows; ++r) {
+      const float* row = rows.ptr<float>(r);
+      const float score = row[4] * row[5];
+      if (score < 0.05f) continue;
+      rects.emplace_back((row[0] - row[2] / 2 - left) / factor, (row[1] - row[3] / 2 - top) / factor, row[2] / factor,
+                         row[3] / factor);
+      scores.push_back(score);
+    }
+    std::vector<int> kept;
+    cv::dnn::NMSBoxes(rects, scores, 0.05f, 0.4f, kept);
+    boxes = kept.size();
+  }
+  state.counters["boxes"] = static_cast<double>(boxes);
+}
+
 }  // namespace
 
+BENCHMARK(BM_PanoramicNetStage)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(BM_PanoramicNetDirect)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 BENCHMARK(BM_DnnStage)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 BENCHMARK(BM_DnnDirect)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 BENCHMARK_MAIN();

@@ -1,6 +1,9 @@
 // The shipped pipelines of detect.dnn and detect.hsv through the visionpipe CLI:
 //  - pipelines/panoramic/detector-yolo.yaml without its (unshipped) network stops at validation naming
 //    the missing file, and runs end to end when pointed at the tiny Darknet network (tiny_networks.hpp);
+//  - pipelines/panoramic/detector-net.yaml: the shipped network (share/models/panoramic-robot-net.onnx,
+//    trained by share/training/train_detector.py) on held-back rendered frames, land and underwater;
+//    AP at IoU 0.5 bounds below the measured values (see the test);
 //  - pipelines/detect/ball-hsv.yaml on the real RoboCup ball frames (skipped, visibly, without the
 //    shared data): precision, recall and AP at IoU 0.5 on the 114 held-back frames. The run is
 //    deterministic (fixed split, no randomness in detect.hsv); the bounds sit below the measured
@@ -31,9 +34,15 @@ fs::path shared_data() {
 }
 
 // The pipelines reach the shared data through ${data}.
-ProcessResult run_pipeline(const std::string& name, const fs::path& output, const std::vector<std::string>& sets) {
-  std::vector<std::string> args = {"--var", "data=" + shared_data().string(), "run", (kPipelines / name).string(),
-                                   "--output", output.string()};
+ProcessResult run_pipeline(const std::string& name, const fs::path& output, const std::vector<std::string>& sets,
+                           const std::vector<std::string>& vars = {}) {
+  std::vector<std::string> args = {"--var", "data=" + shared_data().string()};
+  for (const auto& v : vars) {
+    args.push_back("--var");
+    args.push_back(v);
+  }
+  for (const std::string& a : {std::string("run"), (kPipelines / name).string(), std::string("--output"), output.string()})
+    args.push_back(a);
   for (const auto& s : sets) {
     args.push_back("--set");
     args.push_back(s);
@@ -72,6 +81,41 @@ TEST(DetectorYoloPipeline, RunsEndToEndOnTheTinyNetwork) {
   EXPECT_EQ(m.at("evaluate").at("samples").get<double>(), 2);
   // Frames 0 and 1 show the robot to camera 0 (the first 20 frames are in front of pair 0).
   EXPECT_EQ(m.at("evaluate").at("ground_truth_objects").get<double>(), 2);
+}
+
+// The shipped network on held-back frames it never saw in training: camera 0 of the panoramic
+// scene (robot positions drawn with seeds 1-4; training used 11-14 and 21-24), frames 0-39: the
+// robot 1.25-1.75 m in front of pair 0 in frames 0-19, then in front of pair 1 (out of camera 0's
+// view: any box there is a false positive). Everything is deterministic (seeded renderer, fixed
+// weights, OpenCV DNN on the CPU), so the figures repeat; the bounds sit below the measured ones
+// (given with each) by a margin that absorbs another CPU's float summation order but not a
+// network that stopped finding the robot, or a decoding that put its boxes off by a cell.
+TEST(DetectorNetPipeline, ShippedNetworkFindsTheRobotOnHeldBackLandAndUnderwaterFrames) {
+  struct Look {
+    const char* scene;
+    double min_ap, min_recall, min_precision, min_mean_iou;
+  };
+  const Look looks[] = {
+      {"panoramic_robot_cam0.yaml", LAND_AP, LAND_RECALL, LAND_PRECISION, LAND_IOU},
+      {"panoramic_robot_underwater_cam0.yaml", WATER_AP, WATER_RECALL, WATER_PRECISION, WATER_IOU},
+  };
+  for (const Look& look : looks) {
+    SCOPED_TRACE(look.scene);
+    ScratchDir dir;
+    const fs::path scene = fs::path(VISIONPIPE_SOURCE_DIR) / "share" / "scenes" / look.scene;
+    const ProcessResult r =
+        run_pipeline("panoramic/detector-net.yaml", dir / "out", {"scene.frames=40"}, {"scene=" + scene.string()});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto m = metrics_of(dir / "out");
+    const auto e = m.at("evaluate");
+    EXPECT_EQ(e.at("samples").get<double>(), 40);
+    EXPECT_EQ(e.at("ground_truth_objects").get<double>(), 20);  // frames 0-19
+    EXPECT_GE(e.at("average_precision_pct").get<double>(), look.min_ap);
+    EXPECT_GE(e.at("recall_pct").get<double>(), look.min_recall);
+    EXPECT_GE(e.at("precision_pct").get<double>(), look.min_precision);
+    EXPECT_GE(e.at("mean_iou").get<double>(), look.min_mean_iou);
+    EXPECT_EQ(m.at("detector").at("frames_count").get<double>(), 40);
+  }
 }
 
 TEST(BallHsvPipeline, PrecisionRecallAndApOnTheHeldBackRealFrames) {

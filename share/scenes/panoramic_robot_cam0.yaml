@@ -1,20 +1,20 @@
-# panoramic_robot.yaml under water (the held-back underwater frames of the detector comparison,
-# pipelines/panoramic/detector-net.yaml): the same rig, objects and trajectory (seeds 1-4, then
-# circling twice), the water of panoramic_robot_train_underwater.yaml (attenuation
-# [0.45, 0.12, 0.08] /m, water colour [15, 80, 100], noise sigma 2 grey levels).
-name: panoramic-robot-underwater
-description: eight-camera panoramic rig under water; a 300 mm target robot at random positions per pair, then circling twice
+# panoramic_robot.yaml seen by camera 0 (pair 0, left) alone: the same objects and trajectory
+# (robot positions drawn with seeds 1-4, then circling twice), so image.0 and boxes.0 are those of
+# panoramic_robot.yaml (the renderer draws each camera on its own), rendered eight times faster.
+# The held-back land frames of the detector comparison (pipelines/panoramic/detector-net.yaml).
+name: panoramic-robot-cam0
+description: camera 0 of the panoramic rig; a 300 mm target robot at random positions per pair, then circling twice
 fps: 10
 frames: 160
 seed: 2
 background: [180, 190, 205]
-photometric:
-  underwater: {attenuation: [0.45, 0.12, 0.08], water_color: [15, 80, 100]}
-  noise_sigma: 2
 light: {direction: [0.3, -0.2, 0.93], ambient: 0.4, diffuse: 0.6}
-rig:
-  file: ../rigs/panoramic.yaml     # cameras and stereo pairs
+rig:                               # camera 0 (pair0_left) of ../rigs/panoramic.yaml alone
   pose: {position: [0, 0, 0.30]}  # the body in the world
+  cameras:
+    - name: pair0_left
+      intrinsics: {fx: 200, fy: 200, cx: 428.5, cy: 199.5, width: 858, height: 400}
+      pose: {position: [0.100000, 0.050000, 0], yaw_deg: 0}
 objects:
   - name: target_robot
     type: sphere
