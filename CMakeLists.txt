@@ -108,7 +108,7 @@ install(FILES "${PROJECT_BINARY_DIR}/visionpipeConfig.cmake"
 install(DIRECTORY pipelines DESTINATION ${CMAKE_INSTALL_DATADIR}/visionpipe USE_SOURCE_PERMISSIONS)
 # The pipelines name their scenes (and templates) as ../../share/scenes/...: installed at the same place relative
 # to them, so that the installed pipelines validate and run as they do in the source tree.
-install(DIRECTORY share/scenes share/rigs share/templates share/depth share/models share/transport share/datasets DESTINATION ${CMAKE_INSTALL_DATADIR}/visionpipe/share)
+install(DIRECTORY share/scenes share/rigs share/templates share/depth share/models share/transport share/datasets share/training DESTINATION ${CMAKE_INSTALL_DATADIR}/visionpipe/share)
 # The data set catalogue (`visionpipe data`), beside its checksum lists.
 install(FILES share/datasets.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/visionpipe/share)
 # Where bash-completion looks for a command's completion (loaded on first TAB).
