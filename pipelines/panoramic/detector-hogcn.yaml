@@ -1,7 +1,7 @@
 # detector-net.yaml with the HOG + Colour Names sliding-window SVM (hogcn.detect_svm) in place of
 # the network: model share/models/hogcn-panoramic.json, trained by train-hogcn.yaml on the
 # network's own training frames. The same held-back frames (camera 0 of
-# share/scenes/panoramic_robot.yaml, panoramic_robot_cam0.yaml; under water with
+# share/scenes/panoramic_robot_cam0.yaml; under water with
 # --var scene=../../share/scenes/panoramic_robot_underwater_cam0.yaml), for `visionpipe compare`
 # (detector-net.yaml's header has the command and the figures). Windows of 24-96 px (the robot's
 # box is about 40 px at 1.5 m on these frames), pyramid step 1.1, one cell (4 px of the 32 px window) apart.

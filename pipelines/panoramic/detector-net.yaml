@@ -3,7 +3,8 @@
 # exported to ONNX with its decoding inside, run by OpenCV DNN through detect.dnn) in camera 0
 # (pair 0, left) of the simulated eight-camera rig, scored against the renderer's box of the robot
 # (eval.detection, frames mode, AP at IoU 0.5).
-# The frames are held back: share/scenes/panoramic_robot.yaml (robot positions drawn with seeds 1-4,
+# The frames are held back: share/scenes/panoramic_robot_cam0.yaml (panoramic_robot.yaml's camera 0
+# alone, the same pixels, eight times faster to render; robot positions drawn with seeds 1-4,
 # 1.5 m in front of each pair, then circling the rig at 1.5 m; frames 0-19 and parts of the circling
 # show it to camera 0, the other frames are empty ones where any box is a false positive), never a
 # training position (detector-training-data.yaml: seeds 11-14, 21-24). Under water:
@@ -14,6 +15,19 @@
 # SVM, trained on the same training frames) and detector-hsv.yaml (colour thresholds):
 #   build/bin/visionpipe compare pipelines/panoramic/detector-net.yaml \
 #       pipelines/panoramic/detector-hogcn.yaml pipelines/panoramic/detector-hsv.yaml --report out/panoramic/detectors
+# (add --var scene=../../share/scenes/panoramic_robot_underwater_cam0.yaml for the underwater look).
+#
+# Measured on the 160 held-back frames of each look (50 robot boxes; AP at IoU 0.5, eval.detection;
+# time: the detector stage's mean per 858x400 frame, one thread, on the loaded 2-core machine):
+#                          land AP   underwater AP   mean IoU (land)   time per frame
+#   network (this file)    100.00 %     99.96 %          0.828            8.4 ms
+#   HOG + CN SVM            99.38 %     97.50 %          0.758          888 ms
+#   HSV thresholds          92.00 %      0.00 %          0.769           19 ms
+# At score 0.05 the network has 2 false positives per look (precision 96.2 %, recall 100 %); the
+# SVM at score -0.5 keeps thousands of windows (AP ranks them; precision 2.5 %); HSV misses 4 of the 50 robots
+# on land and every one under water (its thresholds were read off land frames). The
+# training script's own AP on the same frames is the same (100.00 / 99.96 %): OpenCV runs the
+# exported graph as PyTorch did. Bounds: tests/pipelines/detect/detect_pipelines_test.cpp.
 #
 #   scene (sim.scene) -> detector (detect.dnn on image.0) -> evaluate (eval.detection vs boxes.0)
 #

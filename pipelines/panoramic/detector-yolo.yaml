@@ -4,8 +4,11 @@
 # passing in front of pair 0 again while circling), scored in frames mode against the renderer's
 # box of the robot (any class counts: match_labels false).
 #
-# The network is NOT shipped and cannot be downloaded by the build. The paper's detector was trained
-# on its own robots and is not published; put a trained Darknet YOLOv3 (or tiny) network at
+# This is the bring-your-own-YOLOv3 variant. The network visionpipe trains itself for this robot
+# ships and runs in detector-net.yaml (share/models/panoramic-robot-net.onnx, trained by
+# share/training/train_detector.py). The paper's YOLOv3 is NOT shipped and cannot be downloaded by
+# the build: it was trained on the paper's own robots and is not published; put a trained Darknet
+# YOLOv3 (or tiny) network at
 #   share/models/yolov3.cfg, share/models/yolov3.weights, share/models/yolov3.names
 # or point the pipeline at yours:
 #   --set detector.model=PATH.cfg --set detector.weights=PATH.weights --set detector.names=PATH.names

@@ -7,8 +7,9 @@ pipelines/panoramic/detector-training-data.yaml (training) and detector-test-dat
 back). Images must be binary PPM (filename: "{index:06}.ppm"): Debian's python3-torch has no image
 decoder beside it (no OpenCV, no Pillow), and a PPM is read with numpy alone.
 
-The network (about 0.3 M weights, 1.1 MB of ONNX): six 3x3 convolutions with batch norm and leaky
-ReLU (strides 2, 2, 2, 1, 2, 1, 1: one cell every 16 input pixels), then three 1x1 heads per cell:
+The network (108 302 weights, 440 kB of ONNX): seven 3x3 convolutions of 8, 16, 32, 32, 64, 64, 64
+channels with batch norm and leaky ReLU (strides 2, 2, 2, 1, 2, 1, 1: one cell every 16 input
+pixels, 28 x 13 cells at the default 448 x 208 input), then three 1x1 heads per cell:
 box centre (2), box size (2), objectness and class (2). One anchor (a square of `--anchor` px):
 the targets are spheres and balls, whose boxes are square. The ONNX graph decodes itself, as
 detect.dnn's `yolo_raw` decoding wants: output [1, N, 6] = cx, cy, w, h in network-input pixels,
@@ -24,8 +25,11 @@ RGB (swap_rb true), scaled by 1/255.
 Training: every cell whose centre a truth box's centre falls in is a positive (objectness 1,
 class 1, box regressed: centre offset by binary cross-entropy, log size by squared error);
 every other cell is a negative for the objectness (binary cross-entropy summed over cells).
-Adam, fixed seeds (torch, numpy, Python), one thread count: a rerun gives the same model up to
-floating-point summation order. Augmentation: horizontal flip, gain and offset jitter.
+Adam with a one-cycle schedule, 12 epochs of batches of 16; half of the frames without a robot
+are kept (--empty-fraction, a seeded draw: most frames are empty). Fixed seeds (torch, numpy,
+Python) and thread count: a rerun gives the same model up to floating-point summation order.
+Augmentation: horizontal flip, gain and offset jitter. About 15 min on this loaded 2-core machine
+(about 40 s an epoch when it is not shared).
 
 Held-back AP: the exported decoding run on the held-back sets (PyTorch, the same maths as the
 ONNX graph), boxes scoring >= 0.01 kept, NMS at IoU 0.4, then VOC all-point AP at IoU 0.5 over

@@ -88,7 +88,7 @@ TEST(DetectorYoloPipeline, RunsEndToEndOnTheTinyNetwork) {
 // robot 1.25-1.75 m in front of pair 0 in frames 0-19, then in front of pair 1 (out of camera 0's
 // view: any box there is a false positive). Everything is deterministic (seeded renderer, fixed
 // weights, OpenCV DNN on the CPU), so the figures repeat; the bounds sit below the measured ones
-// (given with each) by a margin that absorbs another CPU's float summation order but not a
+// (given with them) by a margin that absorbs another CPU's float summation order but not a
 // network that stopped finding the robot, or a decoding that put its boxes off by a cell.
 TEST(DetectorNetPipeline, ShippedNetworkFindsTheRobotOnHeldBackLandAndUnderwaterFrames) {
   struct Look {
@@ -96,8 +96,13 @@ TEST(DetectorNetPipeline, ShippedNetworkFindsTheRobotOnHeldBackLandAndUnderwater
     double min_ap, min_recall, min_precision, min_mean_iou;
   };
   const Look looks[] = {
-      {"panoramic_robot_cam0.yaml", LAND_AP, LAND_RECALL, LAND_PRECISION, LAND_IOU},
-      {"panoramic_robot_underwater_cam0.yaml", WATER_AP, WATER_RECALL, WATER_PRECISION, WATER_IOU},
+      // Measured on both looks: AP 100 %, recall 100 %, precision 100 % (20 of 20, no false
+      // positive at score 0.05), mean IoU 0.830 land / 0.844 under water. The bounds allow two
+      // of the 20 robots missed or ranked below a false positive (AP, recall 90 %), three false
+      // positives (precision 85 %), and boxes a little looser (IoU 0.75); a decoding off by a
+      // cell (16 input px = 31 image px on a 40 px robot) drops the IoU under 0.3 and the AP to 0.
+      {"panoramic_robot_cam0.yaml", 90.0, 90.0, 85.0, 0.75},
+      {"panoramic_robot_underwater_cam0.yaml", 90.0, 90.0, 85.0, 0.75},
   };
   for (const Look& look : looks) {
     SCOPED_TRACE(look.scene);
