@@ -55,12 +55,14 @@ const fs::path& model_dir() {
   return folder.path;
 }
 
+cv::Mat noise_image(int rows, int cols) {
+  cv::Mat m(rows, cols, CV_8UC3);
+  cv::randu(m, cv::Scalar::all(0), cv::Scalar::all(256));
+  return m;
+}
+
 cv::Mat image() {
-  static const cv::Mat im = [] {
-    cv::Mat m(480, 640, CV_8UC3);
-    cv::randu(m, cv::Scalar::all(0), cv::Scalar::all(256));
-    return m;
-  }();
+  static const cv::Mat im = noise_image(480, 640);
   return im;
 }
 
@@ -76,15 +78,20 @@ class NullOpenContext final : public visionpipe::OpenContext {
   fs::path dir_ = ".";
 };
 
+// The stage opened with `p`, timed on `frame`.
+void time_stage(benchmark::State& state, const visionpipe::detect::DnnDetector::Params& p, const cv::Mat& frame) {
+  visionpipe::detect::DnnDetector stage(p);
+  stage.open(NullOpenContext{});
+  size_t boxes = 0;
+  for (auto _ : state) boxes = stage.detect(frame).items.size();
+  state.counters["boxes"] = static_cast<double>(boxes);
+}
+
 void BM_DnnStage(benchmark::State& state) {
   visionpipe::detect::DnnDetector::Params p;
   p.model = (model_dir() / "yolov3-tiny.cfg").string();
   p.weights = (model_dir() / "yolov3-tiny.weights").string();
-  visionpipe::detect::DnnDetector stage(p);
-  stage.open(NullOpenContext{});
-  size_t boxes = 0;
-  for (auto _ : state) boxes = stage.detect(image()).items.size();
-  state.counters["boxes"] = static_cast<double>(boxes);
+  time_stage(state, p, image());
 }
 
 void BM_DnnDirect(benchmark::State& state) {
@@ -126,11 +133,7 @@ const std::string& panoramic_model() {
 }
 
 cv::Mat panoramic_frame() {
-  static const cv::Mat im = [] {
-    cv::Mat m(400, 858, CV_8UC3);
-    cv::randu(m, cv::Scalar::all(0), cv::Scalar::all(256));
-    return m;
-  }();
+  static const cv::Mat im = noise_image(400, 858);
   return im;
 }
 
@@ -142,11 +145,7 @@ void BM_PanoramicNetStage(benchmark::State& state) {
   p.resize = "letterbox";
   p.pad_value = 127;
   p.score_threshold = 0.05;
-  visionpipe::detect::DnnDetector stage(p);
-  stage.open(NullOpenContext{});
-  size_t boxes = 0;
-  for (auto _ : state) boxes = stage.detect(panoramic_frame()).items.size();
-  state.counters["boxes"] = static_cast<double>(boxes);
+  time_stage(state, p, panoramic_frame());
 }
 
 void BM_PanoramicNetDirect(benchmark::State& state) {
