@@ -28,6 +28,9 @@
 # on land and every one under water (its thresholds were read off land frames). The
 # training script's own AP on the same frames is the same (100.00 / 99.96 %): OpenCV runs the
 # exported graph as PyTorch did. Bounds: tests/pipelines/detect/detect_pipelines_test.cpp.
+# Times depend on the machine's load: in the `compare` above, run beside a compile, the stages'
+# median per frame was 22.8 ms (network), 1104 ms (HOG + CN), 23.2 ms (HSV); the benchmark
+# (tests/bench/detect_dnn_bench.cpp, BM_PanoramicNet*) times the network against OpenCV called directly.
 #
 #   scene (sim.scene) -> detector (detect.dnn on image.0) -> evaluate (eval.detection vs boxes.0)
 #
