@@ -29,8 +29,9 @@
 # training script's own AP on the same frames is the same (100.00 / 99.96 %): OpenCV runs the
 # exported graph as PyTorch did. Bounds: tests/pipelines/detect/detect_pipelines_test.cpp.
 # Times depend on the machine's load: in the `compare` above, run beside a compile, the stages'
-# median per frame was 22.8 ms (network), 1104 ms (HOG + CN), 23.2 ms (HSV); the benchmark
-# (tests/bench/detect_dnn_bench.cpp, BM_PanoramicNet*) times the network against OpenCV called directly.
+# median per frame was 22.8 ms (network), 1104 ms (HOG + CN), 23.2 ms (HSV). The benchmark
+# (tests/bench/detect_dnn_bench.cpp) times the network against OpenCV called directly on an
+# 858x400 frame: BM_PanoramicNetStage 8.53 ms, BM_PanoramicNetDirect 8.37 ms (ratio 1.02).
 #
 #   scene (sim.scene) -> detector (detect.dnn on image.0) -> evaluate (eval.detection vs boxes.0)
 #
