@@ -3,7 +3,7 @@
 # calibration every pair rectifies with. share/scenes/panoramic_amphibious.yaml: the robot floats
 # with its cameras above the surface, dives to 0.9 m at 3-5 s, stays down until 11 s and surfaces
 # at 11-13 s; four target robots swim with it, one in front of each pair. Under water each camera
-# sees through a flat port (the rays bend: a radial distortion, 130 deg in air become 87 deg) and
+# sees through a flat port (the rays bend: a radial distortion, 130 deg across in air become 86 deg) and
 # the water's attenuation; share/rigs/panoramic_pair_underwater.yaml is that camera model (the
 # rational distortion model fitted to Snell's law, 0.0005 px).
 #
@@ -12,7 +12,8 @@
 # the surface's 1.013) the profile is `underwater`; back under 1.015 bar it is `land` again. The
 # reading of time t applies to the images stamped after t.
 #
-# Expected, and measured (tests/pipelines/panoramic/panoramic_pipeline_test.cpp): two switches,
+# Expected, and measured (tests/pipelines/panoramic/panoramic_positions_test.cpp; the dive alone in
+# panoramic_pipeline_test.cpp): two switches,
 # land -> underwater while diving and back while surfacing. The sensor knows the depth a little
 # late (7 cm of water at 0.6 m/s, plus one reading): one image while diving (3.6 s, the cameras
 # 6 cm under) is still rectified with the land calibration; its error is large and counted. The
@@ -37,7 +38,7 @@ profiles:
   select: {from: scene.pressure, threshold: 1.02, hysteresis: 0.005, above: underwater, below: land}
   land: {}   # the pairs' own calibration (share/rigs/panoramic_pair.yaml, from the rig)
   # The flat port's camera model, rectified at its paraxial focal length (1.333 x 200 px): the
-  # rectified view then holds the port's whole 87 deg field (alpha would crop it to 686 px).
+  # rectified view then holds the port's whole 86 deg field (alpha would crop it to 686 px).
   underwater:
     pair0/rectify.calibration: ../../share/rigs/panoramic_pair_underwater.yaml
     pair1/rectify.calibration: ../../share/rigs/panoramic_pair_underwater.yaml

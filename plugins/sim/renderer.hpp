@@ -19,7 +19,7 @@
 // flat_port_refraction a submerged camera's rays bend at a thin flat port at its centre (Snell:
 // sin(water angle) = sin(air angle) / n, the ray's azimuth kept), so the port adds no parallax
 // and the camera stays central: a radial distortion that narrows the field (130 deg in air is
-// 85 deg in water at n = 1.333). The surface itself is not drawn and bends no ray: every ray of a
+// 86 deg in water at n = 1.333). The surface itself is not drawn and bends no ray: every ray of a
 // camera travels in that camera's medium.
 //
 // Threading: rows of 16-pixel tiles are rendered with cv::parallel_for_. Every output pixel depends
