@@ -187,3 +187,28 @@ TEST(PanoramicMatchers, CompareRunsTheThreeMatchersOnTheSameFrames) {
   EXPECT_LT(gc, 0.1);
   EXPECT_NE(text.find("panoramic-positions-gc"), std::string::npos);
 }
+
+// pipelines/panoramic/positions-net.yaml: the paper's experiment with the shipped detector
+// network's boxes (detect.dnn, share/models/panoramic-robot-net.onnx) instead of the renderer's,
+// on pairs I and II (frames 0-39, for the suite's time). Measured over all 80 frames:
+// rmse_distance_m 0.0094 / 0.0099 / 0.0106 / 0.0134 m, 19 / 20 / 17 / 20 of the 20 positions found,
+// no false box. Bounds: at least 17 of 20 found in each pair, none extra, RMSE under 0.02 m (the
+// issue's goal is 0.05 m).
+TEST(PanoramicPositionsNet, TheNetworksBoxesKeepEveryPairWithinTwoCentimetres) {
+  ScratchDir dir;
+  const ProcessResult r = run_process(
+      VISIONPIPE_CLI,
+      {"run", (fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "panoramic" / "positions-net.yaml").string(), "--output",
+       (dir / "out").string(), "--set", "scene.frames=40"},
+      std::chrono::seconds(900));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto metrics = nlohmann::json::parse(read_text(dir / "out" / "metrics.json"));
+  for (int pair = 0; pair < 2; ++pair) {
+    SCOPED_TRACE(pair);
+    const auto& m = metrics.at("pair" + std::to_string(pair) + "/evaluate");
+    EXPECT_GE(m.at("matched_count").get<double>(), 17);
+    EXPECT_EQ(m.at("extra_count").get<double>(), 0);
+    ASSERT_TRUE(m.at("rmse_distance_m").is_number());
+    EXPECT_LT(m.at("rmse_distance_m").get<double>(), 0.02);
+  }
+}
