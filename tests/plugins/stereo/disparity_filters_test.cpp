@@ -188,8 +188,9 @@ TEST(DisparityFilters, BadParametersAreRefusedNamingTheKey) {
         std::tuple{"stereo.lr_check", "max_diference: 1", "max_difference"},
         std::tuple{"stereo.remove_small_segments", "max_size: -3", "max_size"},
         std::tuple{"stereo.remove_small_segments", "max_difference: -0.5", "max_difference"}}) {
-    const std::string message = error_of(
-        [&] { make_stage(std::string("stage: ") + stage + "\nparams: {" + params + "}\n", dir.path()); });
+    // A lambda may not capture a structured binding (clang 14): the YAML is built outside it.
+    const std::string yaml = std::string("stage: ") + stage + "\nparams: {" + params + "}\n";
+    const std::string message = error_of([&] { make_stage(yaml, dir.path()); });
     EXPECT_NE(message.find(key), std::string::npos) << params << "\n" << message;
   }
 }
