@@ -1,7 +1,7 @@
 # One stereo pair's work, as a subgraph (see README "Subgraphs"): the pair undistorted and
 # rectified with its calibration (stereo.rectify; in air the rig's cameras are distortion-free
 # pinholes and the pair is parallel, so this is a resampling at the same pixels; under water the
-# calibration is the flat port's, share/rigs/panoramic_pair_underwater.yaml), SGBM disparity, the
+# calibration is the flat port's, share/rigs/panoramic_pair_underwater.yaml), SGBM disparity in the target's region (the box grown by 25 %), the
 # target's box moved into the rectified left image (stereo.rectify_detections), the target's 3-D
 # position from the disparities inside its box (in the pair's left rectified frame, `frame`: the
 # left camera's, pair0_left, ...), that position moved into the robot's body frame through the
@@ -27,17 +27,25 @@ nodes:
     params: {calibration: $calibration, frame: $frame}
     inputs: {left: input.left, right: input.right}
 
-  - id: match
-    stage: stereo.sgbm
-    params: {num_disparities: $num_disparities, block_size: 5}
-    inputs: {left: rectify.left, right: rectify.right}
-
   # The boxes are the left camera's; the disparity is the rectified left view's. The targets are
   # spheres: their outline is the ellipse inscribed in the box.
   - id: boxes
     stage: stereo.rectify_detections
     params: {outline: ellipse}
     inputs: {detections: input.boxes, geometry: rectify.geometry}
+
+  # Only the target's region is matched (the paper's "target region in the right view"): the box
+  # grown by a quarter each side; stereo.sgbm adds the disparity range and roi_context around it.
+  # No box this frame: nothing is matched and the pair gives no point.
+  - id: roi
+    stage: detect.roi
+    params: {mode: detection, margin: 25, margin_unit: pct}
+    inputs: {image: rectify.left, detections: boxes.detections}
+
+  - id: match
+    stage: stereo.sgbm
+    params: {num_disparities: $num_disparities, block_size: 5}
+    inputs: {left: rectify.left, right: rectify.right, roi: roi.roi}
 
   # The target is a 300 mm sphere: the median disparity of its visible surface, moved to its centre.
   - id: triangulate

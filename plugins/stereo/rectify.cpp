@@ -8,6 +8,23 @@
 
 namespace visionpipe::stereo {
 
+namespace {
+
+// True when the fixed-point map (CV_16SC2 integer part, CV_16UC1 fraction-table index) sends
+// every pixel of an image of `size` onto itself with no fraction: remap would copy it exactly.
+bool is_identity_map(const cv::Mat& integer, const cv::Mat& fraction, cv::Size size) {
+  if (integer.size() != size || integer.type() != CV_16SC2 || fraction.type() != CV_16UC1) return false;
+  for (int y = 0; y < size.height; ++y) {
+    const cv::Vec2s* xy = integer.ptr<cv::Vec2s>(y);
+    const std::uint16_t* part = fraction.ptr<std::uint16_t>(y);
+    for (int x = 0; x < size.width; ++x)
+      if (xy[x][0] != x || xy[x][1] != y || part[x] != 0) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 void Rectify::Params::declare(ParamBinder<Params>& b) {
   common::declare_calibration_file_params(b, false);
   b.field("alpha", &Params::alpha,
@@ -88,6 +105,8 @@ void Rectify::build(cv::Size image_size) {
   } catch (const cv::Exception& e) {
     VP_THROW("cannot rectify with calibration '" << calibration_.source << "': " << e.err);
   }
+  left_identity_ = is_identity_map(map_left_x_, map_left_y_, image_size);
+  right_identity_ = is_identity_map(map_right_x_, map_right_y_, image_size);
   const double focal_px = P1.at<double>(0, 0);
   // P2(0,3) = -f * baseline along the rectified x axis (Bouguet puts the whole baseline there).
   const double baseline_m = focal_px > 0 ? std::abs(P2.at<double>(0, 3)) / focal_px : cv::norm(T);
@@ -111,11 +130,17 @@ void Rectify::process(ProcessContext& ctx) {
                       << calibration_.source << "' is for " << image_size_.width << "x" << image_size_.height
                       << (calibration_.image_size.empty() ? " (the size of the first frame; the file gives none)" : ""));
   const int interpolation = common::interpolation_flag(params_.interpolation);
-  Image left_out{cv::Mat(), left.camera}, right_out{cv::Mat(), right.camera};
-  cv::remap(left.mat, left_out.mat, map_left_x_, map_left_y_, interpolation, cv::BORDER_CONSTANT);
-  cv::remap(right.mat, right_out.mat, map_right_x_, map_right_y_, interpolation, cv::BORDER_CONSTANT);
-  ctx.put(kLeftOut, std::move(left_out));
-  ctx.put(kRightOut, std::move(right_out));
+  auto rectify_view = [&](const InputPort<Image>& in, const OutputPort<Image>& out, const Image& image,
+                          bool identity, const cv::Mat& map_x, const cv::Mat& map_y) {
+    if (identity) return ctx.emit(out.name, *ctx.input(in.name));
+    Image rectified{cv::Mat(), image.camera};
+    cv::remap(image.mat, rectified.mat, map_x, map_y, interpolation, cv::BORDER_CONSTANT);
+    ctx.put(out, std::move(rectified));
+  };
+  rectify_view(kLeftIn, kLeftOut, left, left_identity_, map_left_x_, map_left_y_);
+  rectify_view(kRightIn, kRightOut, right, right_identity_, map_right_x_, map_right_y_);
+  if (left_identity_) ++passed_through_;
+  if (right_identity_) ++passed_through_;
   ctx.put_shared(kGeometry, geometry_);
   ++frames_;
 }
@@ -123,6 +148,7 @@ void Rectify::process(ProcessContext& ctx) {
 Metrics Rectify::metrics() const {
   Metrics m;
   m.values["frames_count"] = static_cast<double>(frames_);
+  m.values["passed_through_count"] = static_cast<double>(passed_through_);
   if (geometry_) {
     m.values["baseline_m"] = geometry_->baseline_m;
     m.values["focal_px"] = geometry_->focal_px;

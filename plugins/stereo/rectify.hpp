@@ -6,7 +6,10 @@
 //          its cam0/cam1 sensor.yaml files; see visionpipe/common/calibration_file.hpp), the
 //          rectification is computed with cv::stereoRectify for `alpha` and the output size, and
 //          the undistort-rectify maps are built once (cv::initUndistortRectifyMap, fixed-point
-//          CV_16SC2 maps) and reused for every frame (cv::remap). When the file gives no image
+//          CV_16SC2 maps) and reused for every frame (cv::remap). A view whose map is the identity
+//          (every pixel maps onto itself, no fraction: a distortion-free camera already rectified,
+//          such as the panoramic rig's parallel pinhole pairs in air) is passed through unchanged,
+//          the same packet, without resampling: remap would copy it exactly. When the file gives no image
 //          size (OpenCV's files), the first frame's size is taken and later frames must match.
 //          The rectification stored in the file, if any, is not used: it was made for the
 //          calibrating run's alpha; this stage's alpha and size decide.
@@ -80,6 +83,8 @@ class Rectify final : public Stage {
   static Contract contract() {
     return Contract{}.input(kLeftIn).input(kRightIn).input(kCalibrationIn).output(kLeftOut).output(kRightOut).output(kGeometry)
         .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
+        .metric("passed_through_count", "count", MetricGoal::kNone,
+                "views passed through unchanged because their map is the identity (left and right counted)")
         .metric("baseline_m", "m", MetricGoal::kNone, "baseline of the rectified pair (when calibrated)")
         .metric("focal_px", "px", MetricGoal::kNone, "focal length of the rectified views (when calibrated)");
   }
@@ -99,10 +104,11 @@ class Rectify final : public Stage {
   common::StereoCalibration calibration_;
   cv::Size image_size_;  // input size the maps are for; empty until built
   cv::Mat map_left_x_, map_left_y_, map_right_x_, map_right_y_;
+  bool left_identity_ = false, right_identity_ = false;  // the map sends every pixel onto itself
   std::shared_ptr<const StereoGeometry> geometry_;
   const void* calibration_packet_ = nullptr;  // the `calibration` input the maps are for, if any
   bool have_calibration_ = false;
-  std::uint64_t frames_ = 0;
+  std::uint64_t frames_ = 0, passed_through_ = 0;
 };
 
 }  // namespace visionpipe::stereo

@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include <visionpipe/common/box_border.hpp>
 #include <visionpipe/common/undistort_points.hpp>
 
 namespace visionpipe::stereo {
@@ -18,6 +19,10 @@ void RectifyDetections::Params::declare(ParamBinder<Params>& b) {
   b.field("edge_samples", &Params::edge_samples,
           "points sampled along each edge of a box, corners included (an ellipse: 4 times as many around it)")
       .range(2, 1000);
+  b.field("border_margin_px", &Params::border_margin_px,
+          "a box this close to the original image's border was cut by it and is dropped; -1 = keep every box")
+      .range(-1, 1000)
+      .unit("px");
 }
 
 Contract RectifyDetections::contract() {
@@ -27,7 +32,9 @@ Contract RectifyDetections::contract() {
       .output(kRectified)
       .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
       .metric("boxes_count", "count", MetricGoal::kNone, "boxes moved into the rectified image")
-      .metric("dropped_count", "count", MetricGoal::kNone, "boxes falling outside the rectified image, dropped");
+      .metric("dropped_count", "count", MetricGoal::kNone, "boxes falling outside the rectified image, dropped")
+      .metric("cut_count", "count", MetricGoal::kNone,
+              "boxes within border_margin_px of the original image's border (cut by it), dropped");
 }
 
 void RectifyDetections::process(ProcessContext& ctx) {
@@ -55,7 +62,12 @@ void RectifyDetections::process(ProcessContext& ctx) {
   const bool ellipse = params_.outline == "ellipse";
   std::vector<cv::Point2d> outline, moved;
   const cv::Rect2d image(-0.5, -0.5, g.image_size.width, g.image_size.height);
+  const cv::Size original = in.image_size.empty() ? g.calibration_image_size : in.image_size;
   for (const Detection& d : in.items) {
+    if (!original.empty() && common::box_cut_by_border(d.box, original, params_.border_margin_px)) {
+      ++cut_;
+      continue;
+    }
     outline.clear();
     const cv::Rect2d& b = d.box;
     if (ellipse) {
@@ -102,6 +114,7 @@ Metrics RectifyDetections::metrics() const {
   m.values["frames_count"] = static_cast<double>(frames_);
   m.values["boxes_count"] = static_cast<double>(boxes_);
   m.values["dropped_count"] = static_cast<double>(dropped_);
+  m.values["cut_count"] = static_cast<double>(cut_);
   return m;
 }
 

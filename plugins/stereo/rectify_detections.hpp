@@ -20,7 +20,11 @@
 // Output:  detections with the same scores and labels, in the rectified image's pixels (the SDK's
 //          convention, origin at the centre of the top-left pixel), camera and size of the
 //          rectified view. A box that falls outside the rectified image altogether, or reaches
-//          where the lens model has no inverse, is dropped (counted in dropped_count).
+//          where the lens model has no inverse, is dropped (counted in dropped_count). A box within
+//          border_margin_px of the ORIGINAL image's border was cut by it and is dropped too
+//          (cut_count): rectification moves it inwards (a flat port's pincushion does), where a
+//          consumer's own border check (geometry.triangulate_disparity's border_margin_px, the
+//          same default) no longer sees that the object was cut.
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe stereo.rectify_detections`.
 // Errors:  process (names the frame): a geometry without the original calibration (no K of the
@@ -54,6 +58,7 @@ class RectifyDetections final : public Stage {
     std::string view = "left";
     std::string outline = "box";
     int edge_samples = 16;
+    double border_margin_px = 1;  // as geometry.triangulate_disparity's
     static void declare(ParamBinder<Params>& b);
   };
 
@@ -64,7 +69,7 @@ class RectifyDetections final : public Stage {
 
  private:
   Params params_;
-  std::uint64_t frames_ = 0, boxes_ = 0, dropped_ = 0;
+  std::uint64_t frames_ = 0, boxes_ = 0, dropped_ = 0, cut_ = 0;
 };
 
 }  // namespace visionpipe::stereo

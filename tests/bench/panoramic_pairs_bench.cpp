@@ -1,7 +1,9 @@
 // The panoramic paper's four stereo pairs as one pipeline (pipelines/panoramic/pairs.yaml, one
-// subgraph instance per pair of the rig: SGBM, triangulation of the target, its error), at
-// 640 x 480 per camera (tests/bench/panoramic_pairs/: the panoramic rig at that size), timed with
-// --threads 1 and 2 (Google Benchmark, target visionpipe_panoramic_pairs_bench).
+// subgraph instance per pair of the rig: rectification, SGBM in the target's region, triangulation
+// of the target, its error), at 640 x 480 per camera (tests/bench/panoramic_pairs/: the panoramic
+// rig at that size), timed with --threads 1 and 2, each with the rig's distortion-free views passed
+// through stereo.rectify and with them resampled as behind a real lens (Google Benchmark, target
+// visionpipe_panoramic_pairs_bench).
 //
 // The pipeline runs as written (parsed, validated, run by the executor) except its `scene` node:
 // the scene's two frames are rendered ONCE and a host stage replays them (image, boxes, positions
@@ -153,7 +155,15 @@ void BM_PanoramicPairs(benchmark::State& state) {
   const std::optional<core::ValidatedPipeline> replayed = visionpipe::bench::pipeline_with_replayed_scene(
       state, file, out, registry(), "bench.replay", [](const core::ResolvedNode& node) { render_once(std::get<std::string>(node.params.at("scene"))); });
   if (!replayed) return;
-  const core::ValidatedPipeline& pipeline = *replayed;
+  core::ValidatedPipeline pipeline = *replayed;
+  // resample = 1: every pair's rectified focal length one pixel longer (321 px), so that
+  // stereo.rectify resamples both views as it must behind a real lens, instead of passing the
+  // rig's already rectified pinhole views through.
+  const bool resample = state.range(1) == 1;
+  if (resample)
+    for (auto& node : pipeline.nodes)
+      if (node.id.size() > 8 && node.id.compare(node.id.size() - 8, 8, "/rectify") == 0)
+        node.params.set("rectified_focal_px", 321.0);
   core::RunOptions options;
   options.output_dir = out;
   options.threads = threads;
@@ -178,10 +188,18 @@ void BM_PanoramicPairs(benchmark::State& state) {
   state.counters["frame_ms"] = 1e3 * wall_s / frames;
   state.counters["cpu_ms"] = 1e3 * cpu_s / frames;
   state.counters["mean_error_mm"] = error_mm;
-  g_frames_per_s[threads] = frames / wall_s;
+  g_frames_per_s[threads + 10 * state.range(1)] = frames / wall_s;
 }
 
-BENCHMARK(BM_PanoramicPairs)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+// Args: threads, resample (0: the rig's pinhole views pass through stereo.rectify; 1: resampled).
+BENCHMARK(BM_PanoramicPairs)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 
@@ -190,8 +208,11 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  if (g_frames_per_s.count(1) && g_frames_per_s.count(2))
-    std::printf("\nfour pairs at 640x480, SGBM: %.2f frames/s with 1 thread, %.2f with 2: speed-up %.2fx (goal >= 1.8x)\n",
-                g_frames_per_s[1], g_frames_per_s[2], g_frames_per_s[2] / g_frames_per_s[1]);
+  for (const int resample : {0, 1})
+    if (g_frames_per_s.count(1 + 10 * resample) && g_frames_per_s.count(2 + 10 * resample))
+      std::printf("\nfour pairs at 640x480, SGBM in the target's region, views %s: %.2f frames/s with 1 thread, "
+                  "%.2f with 2: speed-up %.2fx (goal >= 1.8x)\n",
+                  resample ? "resampled" : "passed through", g_frames_per_s[1 + 10 * resample],
+                  g_frames_per_s[2 + 10 * resample], g_frames_per_s[2 + 10 * resample] / g_frames_per_s[1 + 10 * resample]);
   return 0;
 }

@@ -77,7 +77,7 @@ TEST(PanoramicPairsPipeline, TheShippedPipelineValidates) {
       {"validate", (fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "panoramic" / "pairs.yaml").string()},
       std::chrono::seconds(60));
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("ok, 25 nodes"), std::string::npos) << r.out;  // the scene and 4 x 6
+  EXPECT_NE(r.out.find("ok, 29 nodes"), std::string::npos) << r.out;  // the scene and 4 x 7
   // `graph` draws each instance as a cluster of its nodes.
   const ProcessResult graph = run_process(
       VISIONPIPE_CLI, {"graph", (fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "panoramic" / "pairs.yaml").string()},
@@ -142,7 +142,7 @@ TEST(PanoramicLandUnderwaterPipeline, TheShippedPipelineValidatesEveryProfile) {
   const fs::path pipeline = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "panoramic" / "land_underwater.yaml";
   const ProcessResult r = run_process(VISIONPIPE_CLI, {"validate", pipeline.string()}, std::chrono::seconds(60));
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("ok, 25 nodes"), std::string::npos) << r.out;  // pairs.yaml's: the scene and 4 x 6
+  EXPECT_NE(r.out.find("ok, 29 nodes"), std::string::npos) << r.out;  // pairs.yaml's: the scene and 4 x 7
   // A derived file adds a non-reconfigurable setting to the underwater profile (profiles merge).
   ScratchDir dir;
   write_text(dir / "bad.yaml", "extends: " + pipeline.string() +

@@ -3,7 +3,7 @@
 // makes: each moved box holds exactly the rectified images of its outline (checked by distorting
 // them back: the original outline within 1e-6 px), a sphere's box in the original image becomes
 // nearly the box of its rectified silhouette (the bound below), boxes outside the rectified image
-// are dropped, the air calibration (no distortion, R = I) leaves boxes where they are, and the
+// are dropped, so are boxes cut by the original border, the air calibration (no distortion, R = I) leaves boxes where they are, and the
 // geometry and parameter mistakes.
 #include <gtest/gtest.h>
 
@@ -169,7 +169,8 @@ TEST(RectifyDetections, AirCalibrationKeepsBoxesAndDropsNone) {
   ScratchDir dir;
   const StereoGeometry g = geometry_of(kRigs / "panoramic_pair.yaml", dir.path());
   const Detections in = boxes({{10.5, 20.25, 100, 60}, {700, 300, 150, 99}});
-  auto h = make_stage("stage: stereo.rectify_detections\n", dir.path());
+  // The second box reaches the bottom border: kept here (-1) to check the clipping.
+  auto h = make_stage("stage: stereo.rectify_detections\nparams: {border_margin_px: -1}\n", dir.path());
   h.push("detections", Packet::make(in));
   h.push("geometry", Packet::make(g));
   h.run_frame();
@@ -205,6 +206,29 @@ TEST(RectifyDetections, DropsBoxesOutsideTheRectifiedImage) {
   EXPECT_EQ(h.metrics().values.at("dropped_count"), 1);
 }
 
+// A box at the original image's border holds a cut object. Under water the port's pincushion
+// moves it inwards, away from the rectified border, where the triangulator's own border check
+// cannot see the cut any more; so the stage drops it (cut_count) unless border_margin_px is -1.
+TEST(RectifyDetections, DropsBoxesCutByTheOriginalBorderThatRectificationMovesInwards) {
+  ScratchDir dir;
+  const StereoGeometry g = geometry_of(kRigs / "panoramic_pair_underwater.yaml", dir.path(), kWaterFocalPx);
+  const Detections in = boxes({{0, 150, 40, 60}, {400, 150, 40, 60}});  // the first touches x = 0
+  const Detections kept = moved(g, in, dir.path(), "{border_margin_px: -1}");
+  ASSERT_EQ(kept.items.size(), 2u);
+  EXPECT_GT(kept.items[0].box.x, 5.0) << "the cut box moved inwards: a border check after rectification misses it";
+  auto h = make_stage("stage: stereo.rectify_detections\n", dir.path());
+  h.push("detections", Packet::make(in));
+  h.push("geometry", Packet::make(g));
+  h.run_frame();
+  const auto out = h.outputs_as<Detections>("detections");
+  ASSERT_EQ(out.size(), 1u);
+  ASSERT_EQ(out[0]->items.size(), 1u);
+  EXPECT_EQ(out[0]->items[0].box, kept.items[1].box) << "the uncut box is moved as before";
+  h.close();
+  EXPECT_EQ(h.metrics().values.at("cut_count"), 1);
+  EXPECT_EQ(h.metrics().values.at("boxes_count"), 1);
+}
+
 TEST(RectifyDetections, RefusesIncompleteGeometryOtherSizesAndBadParameters) {
   ScratchDir dir;
   auto h = make_stage("stage: stereo.rectify_detections\n", dir.path());
@@ -229,5 +253,8 @@ TEST(RectifyDetections, RefusesIncompleteGeometryOtherSizesAndBadParameters) {
             std::string::npos);
   EXPECT_NE(error_of([&] { make_stage("stage: stereo.rectify_detections\nparams: {edge_samples: 1}\n", dir.path()); })
                 .find("edge_samples"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { make_stage("stage: stereo.rectify_detections\nparams: {border_margin_px: -2}\n", dir.path()); })
+                .find("border_margin_px"),
             std::string::npos);
 }

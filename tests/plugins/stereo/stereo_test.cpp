@@ -496,6 +496,50 @@ TEST(Rectify, EqualsOpenCvsStereoRectifyAndRemap) {
   EXPECT_NEAR(g.reproject(g.principal_left.x, g.principal_left.y, d).z, 2.0, 1e-9);
 }
 
+// A parallel pair of distortion-free pinholes with one K is rectified already: both maps are the
+// identity, so the views pass through as the same packets (no resampling). Moving one principal
+// point by a pixel moves the common rectified one (CALIB_ZERO_DISPARITY): the views are resampled.
+TEST(Rectify, IdentityMapsPassTheViewsThroughUnchanged) {
+  ScratchDir dir;
+  visionpipe::common::StereoCalibration c;
+  c.K1 = (cv::Mat_<double>(3, 3) << 400, 0, 159.5, 0, 400, 119.5, 0, 0, 1);
+  c.K2 = c.K1.clone();
+  c.D1 = cv::Mat::zeros(1, 5, CV_64F);
+  c.D2 = cv::Mat::zeros(1, 5, CV_64F);
+  c.R = cv::Mat::eye(3, 3, CV_64F);
+  c.T = (cv::Mat_<double>(3, 1) << -0.1, 0, 0);
+  c.image_size = {320, 240};
+  visionpipe::write_file_atomically(dir / "parallel.yaml", visionpipe::common::calibration_to_yaml(c));
+  auto shifted = c;
+  shifted.K2.at<double>(0, 2) += 1;  // the right principal point a pixel over
+  visionpipe::write_file_atomically(dir / "shifted.yaml", visionpipe::common::calibration_to_yaml(shifted));
+  cv::Mat left(240, 320, CV_8UC1), right(240, 320, CV_8UC1);
+  cv::randu(left, cv::Scalar::all(0), cv::Scalar::all(255));
+  cv::randu(right, cv::Scalar::all(0), cv::Scalar::all(255));
+  for (const std::string file : {"parallel.yaml", "shifted.yaml"}) {
+    SCOPED_TRACE(file);
+    auto h = make_stage("stage: stereo.rectify\nparams: {calibration: " + file + ", alpha: 0}\n", dir.path());
+    h.push("left", Image{left, "l"});
+    h.push("right", Image{right, "r"});
+    h.run_frame();
+    const auto out_left = h.outputs_as<Image>("left");
+    const auto out_right = h.outputs_as<Image>("right");
+    ASSERT_EQ(out_left.size(), 1u);
+    ASSERT_EQ(out_right.size(), 1u);
+    h.close();
+    const auto metrics = h.metrics().values;
+    if (file == "parallel.yaml") {
+      EXPECT_EQ(out_left[0]->mat.data, left.data) << "an identity map resampled the left view";
+      EXPECT_EQ(out_right[0]->mat.data, right.data);
+      EXPECT_EQ(metrics.at("passed_through_count"), 2);
+    } else {
+      EXPECT_NE(out_right[0]->mat.data, right.data);
+      EXPECT_GT(cv::norm(out_right[0]->mat, right, cv::NORM_L1), 0) << "the shifted view was not resampled";
+      EXPECT_LT(metrics.at("passed_through_count"), 2);
+    }
+  }
+}
+
 // The calibration as a stereo.geometry packet (what calib.perturb and geometry.stereo_calibration
 // emit): its K, D, R, T rectify exactly as the same calibration read from a file; a different
 // packet rebuilds the maps; with neither a file nor a packet the frame fails, named.

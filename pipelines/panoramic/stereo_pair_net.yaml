@@ -1,0 +1,30 @@
+# stereo_pair.yaml with the target's box found by the shipped detector network in the pair's left
+# camera (detect.dnn on share/models/panoramic-robot-net.onnx, at its training settings, see
+# detector-net.yaml) instead of taken from the renderer: the paper's whole per-pair chain, detector
+# included. One robot per pair: the best box with score >= 0.5. Everything else is the base's; the
+# subgraph has no `boxes` input.
+name: panoramic-stereo-pair-net
+description: stereo_pair.yaml with the detector network's boxes in the left camera
+extends: stereo_pair.yaml
+subgraph:
+  inputs: [left, right, truth]
+nodes:
+  - id: detect
+    stage: detect.dnn
+    params:
+      model: ../../share/models/panoramic-robot-net.onnx
+      names: ../../share/models/panoramic-robot-net.names
+      input_width: 448
+      input_height: 208
+      scale: 0.00392156862745098
+      swap_rb: true
+      resize: letterbox
+      pad_value: 127
+      decoding: yolo_raw
+      score_threshold: 0.5
+      nms_threshold: 0.4
+      nms_per_class: false
+      max_detections: 1
+    inputs: {image: input.left}
+  - id: boxes
+    inputs: {detections: detect.detections}
