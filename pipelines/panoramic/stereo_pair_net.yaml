@@ -26,5 +26,12 @@ nodes:
       nms_per_class: false
       max_detections: 1
     inputs: {image: input.left}
+  # A robot cut by the image border: the network's box edge lands a few pixels inside it, not on
+  # it as the renderer's does; 4 px counts those boxes as cut.
   - id: boxes
+    params: {border_margin_px: 4}
     inputs: {detections: detect.detections}
+  # The network's box centres scatter by a few pixels about the robot's (mean IoU 0.83 on ~40 px
+  # boxes): with the renderer's 1 px the circling's mean NEES was 23-33 per pair.
+  - id: triangulate
+    params: {center_sigma_px: 3}

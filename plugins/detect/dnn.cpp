@@ -110,10 +110,10 @@ void DnnDetector::Params::declare(ParamBinder<Params>& b) {
           "auto: by the model's extension")
       .choices({"auto", "yolo", "yolo_raw"});
   b.field("score_threshold", &Params::score_threshold, "smallest score kept (objectness x class)")
-      .range(0.0, 1.0).deprecated_alias("confidence_threshold");
+      .range(0.0, 1.0).deprecated_alias("confidence_threshold").reconfigurable();
   b.field("classes", &Params::classes, "class filter: indices (\"0\") or names from the names file; [] = all");
   b.field("nms_threshold", &Params::nms_threshold, "IoU above which the weaker of two boxes is dropped; 1 = keep all")
-      .range(0.0, 1.0);
+      .range(0.0, 1.0).reconfigurable();
   b.field("nms_per_class", &Params::nms_per_class, "true: suppress only among boxes of the same class");
   b.field("max_detections", &Params::max_detections, "highest-scoring boxes kept per image").range(1, 100000);
   b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
@@ -135,6 +135,11 @@ void DnnDetector::Params::declare(ParamBinder<Params>& b) {
 DnnDetector::DnnDetector(const Params& params) : params_(params) {
   decoding_ = params_.decoding;
   if (decoding_ == "auto") decoding_ = lower_extension(params_.model) == ".cfg" ? "yolo" : "yolo_raw";
+}
+
+void DnnDetector::reconfigure(const OpenContext& /*ctx*/, const Params& params) {
+  params_.score_threshold = params.score_threshold;
+  params_.nms_threshold = params.nms_threshold;
 }
 
 void DnnDetector::open(const OpenContext& /*ctx*/) {

@@ -6,7 +6,8 @@
 //          kept and padded with pad_value), runs it on OpenCV's own backend on the CPU, decodes every
 //          output row into a box, keeps boxes whose score reaches score_threshold and whose
 //          class passes the `classes` filter, applies non-maximum suppression (per class, or over all
-//          classes), and maps the boxes back to the original image.
+//          classes), and maps the boxes back to the original image. score_threshold and
+//          nms_threshold are reconfigurable (a runtime profile: a detector threshold per medium).
 // Decoding: yolo      rows [cx, cy, w, h, objectness, score_0 .. score_C-1], box normalised to the
 //                     network input, class scores already multiplied by the objectness: what
 //                     OpenCV's Darknet importer produces (its Region layer applies the sigmoids, the
@@ -86,6 +87,9 @@ class DnnDetector final : public Stage {
   }
   explicit DnnDetector(const Params& params);
   void open(const OpenContext& ctx) override;
+  // A runtime profile's thresholds (score_threshold, nms_threshold: the reconfigurable ones), from
+  // the next frame on; the network stays loaded.
+  void reconfigure(const OpenContext& ctx, const Params& params);
   void process(ProcessContext& ctx) override;
   Metrics metrics() const override;
 

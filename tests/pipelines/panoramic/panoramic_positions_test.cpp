@@ -6,6 +6,7 @@
 // land -> water -> land run (land_underwater.yaml) and the formation (formation.yaml).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -43,40 +44,65 @@ TEST(PanoramicPositions, EveryPairWithinTwoCentimetresOfRange) {
   }
 }
 
-// pipelines/panoramic/trajectory.yaml: the target circling twice at 1.5 m. Measured RMSE: each pair
-// 23.6-24.1 mm (26 frames each), fused 20.3 mm (80 frames), tracked 14.6 mm (79 frames, one track),
-// mean NEES 2.2-3.3. Bounds: each pair under 30 mm, fused under each pair's best, tracked under
-// fused; one track for one target; NEES 1-6 (the covariance neither far too small nor too large).
-TEST(PanoramicTrajectory, FusedAndTrackedBeatEveryPair) {
+// The circling's figures, checked alike for the renderer's boxes (trajectory.yaml) and the network's
+// (trajectory-net.yaml). Run on frames 0-39, the first of the two identical circles (the figures
+// of each circle are the same to the last digit), for the suite's time.
+namespace {
+
+struct TrajectoryBounds {
+  double pair_rmse_mm;  // each pair's RMSE under this
+};
+
+void expect_circling_figures(const fs::path& pipeline, const TrajectoryBounds& bounds) {
   ScratchDir dir;
   const ProcessResult r = run_process(
-      VISIONPIPE_CLI,
-      {"run", (fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "panoramic" / "trajectory.yaml").string(), "--output",
-       (dir / "out").string()},
+      VISIONPIPE_CLI, {"run", pipeline.string(), "--output", (dir / "out").string(), "--frames", "40"},
       std::chrono::seconds(600));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto m = nlohmann::json::parse(read_text(dir / "out" / "metrics.json"));
   double best_pair = 1e9;
   for (int pair = 0; pair < 4; ++pair) {
     const auto& e = m.at("pair" + std::to_string(pair) + "/evaluate");
-    EXPECT_GE(e.at("matched_count").get<double>(), 20) << pair;
-    EXPECT_LT(e.at("rmse_mm").get<double>(), 30.0) << pair;
+    EXPECT_GE(e.at("matched_count").get<double>(), 10) << pair;
+    EXPECT_EQ(e.at("extra_count").get<double>(), 0) << pair;
+    EXPECT_LT(e.at("rmse_mm").get<double>(), bounds.pair_rmse_mm) << pair;
     best_pair = std::min(best_pair, e.at("rmse_mm").get<double>());
   }
   const auto& fused = m.at("fused_error");
   const auto& tracked = m.at("track_error");
-  EXPECT_EQ(fused.at("matched_count").get<double>(), 80);
-  EXPECT_GE(tracked.at("matched_count").get<double>(), 79);
+  EXPECT_EQ(fused.at("matched_count").get<double>(), 40);
+  EXPECT_EQ(fused.at("extra_count").get<double>(), 0);
+  EXPECT_GE(tracked.at("matched_count").get<double>(), 39);
   EXPECT_EQ(tracked.at("extra_count").get<double>(), 0) << "one track";
   EXPECT_LT(fused.at("rmse_mm").get<double>(), best_pair);
   EXPECT_LT(tracked.at("rmse_mm").get<double>(), fused.at("rmse_mm").get<double>());
   EXPECT_EQ(m.at("fuse").at("tracks_started_count").get<double>(), 1);
-  EXPECT_GT(m.at("fuse").at("merged_count").get<double>(), 10) << "overlapping pairs fused";
+  EXPECT_GT(m.at("fuse").at("merged_count").get<double>(), 5) << "overlapping pairs fused";
   for (const char* node : {"fused_error", "track_error"}) {
     EXPECT_GT(m.at(node).at("mean_nees").get<double>(), 1.0) << node;
     EXPECT_LT(m.at(node).at("mean_nees").get<double>(), 6.0) << node;
   }
   EXPECT_TRUE(fs::exists(dir / "out" / "top_view.png"));
+}
+
+}  // namespace
+
+// pipelines/panoramic/trajectory.yaml: the target circling twice at 1.5 m. Measured RMSE over the
+// 80 frames: each pair 23.6-24.1 mm (26 frames each), fused 20.3 mm (80 frames), tracked 14.6 mm
+// (79 frames, one track), mean NEES 2.2-3.3. Bounds: each pair under 30 mm, fused under each pair's
+// best, tracked under fused; one track for one target; NEES 1-6 (the covariance neither far too
+// small nor too large).
+TEST(PanoramicTrajectory, FusedAndTrackedBeatEveryPair) {
+  expect_circling_figures(fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "panoramic" / "trajectory.yaml", {30.0});
+}
+
+// pipelines/panoramic/trajectory-net.yaml: the same circling with the shipped network's boxes.
+// Measured over the 80 frames: each pair 29.0-29.9 mm (26 frames each, no false box), fused 21.3 mm,
+// tracked 19.0 mm (one track), mean NEES 2.8-3.0 fused and tracked (3.3-4.1 per pair, with the
+// network's 3 px box-centre sigma; at the renderer's 1 px it was 23-33 and the tracker split).
+// Bounds: each pair under 35 mm, and the same order and NEES range as with the renderer's boxes.
+TEST(PanoramicTrajectoryNet, TheNetworksBoxesKeepTheFusedAndTrackedOrder) {
+  expect_circling_figures(fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "panoramic" / "trajectory-net.yaml", {35.0});
 }
 
 // pipelines/panoramic/land_underwater.yaml, land -> water -> land (share/scenes/

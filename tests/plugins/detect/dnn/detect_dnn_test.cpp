@@ -115,6 +115,31 @@ TEST(DnnDarknet, NmsAboveTheAnchorsIouKeepsBothSortedByScore) {
   EXPECT_NEAR(strict[0].score, kScoreAnchor0, 1e-4);
 }
 
+// A runtime profile changes the thresholds between frames (a detector threshold per medium): the
+// same stage, the network loaded once, gives both anchors' boxes, then only the stronger one, then
+// both again; the other parameters are fixed and refused.
+TEST(DnnDarknet, ReconfiguredThresholdsApplyFromTheNextFrame) {
+  ScratchDir dir;
+  write_tiny_darknet(dir);
+  const cv::Mat image = grid_image({{{1, 1}, kYellow}});
+  auto h = make_stage("stage: detect.dnn\nparams: " + kDarknet + ", nms_threshold: 1, score_threshold: 0.5}\n", dir.path());
+  std::vector<size_t> counts;
+  for (const std::string& profile : {"", "{score_threshold: 0.97}", "{score_threshold: 0.5}", "{nms_threshold: 0.4}"}) {
+    if (!profile.empty()) h.reconfigure(profile);
+    h.push("image", Image{image, "cam0"});
+    h.run_frame();
+  }
+  const auto out = h.outputs_as<Detections>("detections");
+  ASSERT_EQ(out.size(), 4u);
+  EXPECT_EQ(out[0]->items.size(), 2u);
+  ASSERT_EQ(out[1]->items.size(), 1u);
+  EXPECT_NEAR(out[1]->items[0].score, kScoreAnchor0, 1e-4);
+  EXPECT_EQ(out[2]->items.size(), 2u);
+  EXPECT_EQ(out[3]->items.size(), 1u) << "nms 0.4 suppresses the overlapping anchor";
+  const std::string message = error_of([&] { h.reconfigure("{input_width: 32}"); });
+  EXPECT_NE(message.find("input_width"), std::string::npos) << message;
+}
+
 TEST(DnnDarknet, NmsOverAllClassesLetsBoxesOfOneClassSuppressAnother) {
   ScratchDir dir;
   write_tiny_darknet(dir);
