@@ -1,7 +1,9 @@
 # stereo_pair.yaml with the target's box found by the shipped detector network in the pair's left
 # camera (detect.dnn on share/models/panoramic-robot-net.onnx, at its training settings, see
 # detector-net.yaml) instead of taken from the renderer: the paper's whole per-pair chain, detector
-# included. One robot per pair: the best box with score >= 0.5. Everything else is the base's; the
+# included. One robot per pair: the best box with score >= 0.3 (on the held-back frames of
+# detector-net.yaml, land look: recall 96 % with no false box from 0.1 to 0.3, 92 % at 0.4, 90 % at
+# 0.5; under water 96 % up to 0.4). Everything else is the base's; the
 # subgraph has no `boxes` input.
 name: panoramic-stereo-pair-net
 description: stereo_pair.yaml with the detector network's boxes in the left camera
@@ -21,7 +23,7 @@ nodes:
       resize: letterbox
       pad_value: 127
       decoding: yolo_raw
-      score_threshold: 0.5
+      score_threshold: 0.3
       nms_threshold: 0.4
       nms_per_class: false
       max_detections: 1

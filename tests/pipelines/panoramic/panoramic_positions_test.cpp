@@ -215,11 +215,11 @@ TEST(PanoramicMatchers, CompareRunsTheThreeMatchersOnTheSameFrames) {
 }
 
 // pipelines/panoramic/positions-net.yaml: the paper's experiment with the shipped detector
-// network's boxes (detect.dnn, share/models/panoramic-robot-net.onnx) instead of the renderer's,
-// on pairs I and II (frames 0-39, for the suite's time). Measured over all 80 frames:
-// rmse_distance_m 0.0094 / 0.0099 / 0.0106 / 0.0134 m, 19 / 20 / 17 / 20 of the 20 positions found,
-// no false box. Bounds: at least 17 of 20 found in each pair, none extra, RMSE under 0.02 m (the
-// issue's goal is 0.05 m).
+// network's boxes (stereo_pair_net.yaml: detect.dnn, share/models/panoramic-robot-net.onnx, score
+// >= 0.3) instead of the renderer's, on pairs I and II (frames 0-39, for the suite's time). Measured
+// over all 80 frames: rmse_distance_m 0.0094 / 0.0099 / 0.0112 / 0.0134 m, 20 of the 20 positions
+// found in every pair, no false box. Bounds: at least 19 of 20 found in each pair, none extra, RMSE
+// under 0.02 m (the goal is 0.05 m).
 TEST(PanoramicPositionsNet, TheNetworksBoxesKeepEveryPairWithinTwoCentimetres) {
   ScratchDir dir;
   const ProcessResult r = run_process(
@@ -232,7 +232,7 @@ TEST(PanoramicPositionsNet, TheNetworksBoxesKeepEveryPairWithinTwoCentimetres) {
   for (int pair = 0; pair < 2; ++pair) {
     SCOPED_TRACE(pair);
     const auto& m = metrics.at("pair" + std::to_string(pair) + "/evaluate");
-    EXPECT_GE(m.at("matched_count").get<double>(), 17);
+    EXPECT_GE(m.at("matched_count").get<double>(), 19);
     EXPECT_EQ(m.at("extra_count").get<double>(), 0);
     ASSERT_TRUE(m.at("rmse_distance_m").is_number());
     EXPECT_LT(m.at("rmse_distance_m").get<double>(), 0.02);
