@@ -12,10 +12,14 @@ add_dependencies(plugin_cooperative_test visionpipe visionpipe_plugin_io visionp
 
 # Two-robot localisation with the depth stages (pipelines/cooperative/two-robots.yaml and
 # depth-correction-fit.yaml), through the CLI.
+# sanitizer_skip: whole rendered runs and a detector training pipeline (7.8 min of test time under
+# ASan + UBSan, about 4 min of CI's wall time); the stages they chain have their own tests, which
+# run under the sanitizers.
 if(TARGET visionpipe_plugin_depth AND TARGET visionpipe_plugin_geometry)  # io, eval, sim: checked above
   visionpipe_add_test(plugin_cooperative_two_robots_test
     SOURCES two_robots_test.cpp ${PROJECT_SOURCE_DIR}/tests/core/cli/process.cpp
-    LIBRARIES opencv_imgcodecs nlohmann_json::nlohmann_json)
+    LIBRARIES opencv_imgcodecs nlohmann_json::nlohmann_json
+    LABELS sanitizer_skip)
   add_dependencies(plugin_cooperative_two_robots_test visionpipe visionpipe_plugin_sim visionpipe_plugin_eval
                    visionpipe_plugin_depth visionpipe_plugin_geometry visionpipe_plugin_io)
 endif()
