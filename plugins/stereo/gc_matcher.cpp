@@ -27,7 +27,8 @@ void GcMatcher::compute_data_costs(const cv::Mat& left, const cv::Mat& right) {
   // grey levels. Either is capped at data_truncation, which is also the cost of a right pixel
   // outside the image.
   const int per_unit = options_.data_term == DataTerm::kCensus ? 2 * options_.census_weight : 1;
-  for (int label = 0; label < labels; ++label) {
+  cv::parallel_for_(cv::Range(0, labels), [&](const cv::Range& range) {
+  for (int label = range.start; label < range.end; ++label) {
     const int d = options_.min_disparity + label;
     for (int y = 0; y < h; ++y) {
       std::int16_t* out = &data_[static_cast<std::size_t>(label) * n + static_cast<std::size_t>(y) * w];
@@ -35,6 +36,7 @@ void GcMatcher::compute_data_costs(const cv::Mat& left, const cv::Mat& right) {
       for (int x = 0; x < w; ++x) out[x] = static_cast<std::int16_t>(std::min(out[x] * per_unit, truncation));
     }
   }
+  });
 }
 
 void GcMatcher::compute_weights(const cv::Mat& left) {
@@ -48,17 +50,19 @@ void GcMatcher::compute_weights(const cv::Mat& left) {
     for (int c = 0; c < channels; ++c) largest = std::max(largest, std::abs(int(a[c]) - int(b[c])));
     return largest;
   };
-  for (int y = 0; y < h; ++y) {
-    const unsigned char* row = left.ptr<unsigned char>(y);
-    const unsigned char* below = y + 1 < h ? left.ptr<unsigned char>(y + 1) : nullptr;
-    for (int x = 0; x < w; ++x) {
-      const std::size_t p = static_cast<std::size_t>(y) * w + x;
-      const unsigned char* here = row + x * channels;
-      if (x + 1 < w)
-        weight_right_[p] = difference(here, here + channels) < options_.edge_threshold ? strong : base;
-      if (below) weight_down_[p] = difference(here, below + x * channels) < options_.edge_threshold ? strong : base;
+  cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const unsigned char* row = left.ptr<unsigned char>(y);
+      const unsigned char* below = y + 1 < h ? left.ptr<unsigned char>(y + 1) : nullptr;
+      for (int x = 0; x < w; ++x) {
+        const std::size_t p = static_cast<std::size_t>(y) * w + x;
+        const unsigned char* here = row + x * channels;
+        if (x + 1 < w)
+          weight_right_[p] = difference(here, here + channels) < options_.edge_threshold ? strong : base;
+        if (below) weight_down_[p] = difference(here, below + x * channels) < options_.edge_threshold ? strong : base;
+      }
     }
-  }
+  });
 }
 
 std::int64_t GcMatcher::energy_internal(const std::vector<std::int16_t>& labels) const {
@@ -86,7 +90,8 @@ double GcMatcher::energy(const cv::Mat& labels) const {
 
 std::size_t GcMatcher::memory_bytes() const {
   std::size_t bytes = data_.capacity() * sizeof(std::int16_t) + cost_.memory_bytes() +
-                      (weight_right_.capacity() + weight_down_.capacity() + keep_cost_.capacity()) * 4 +
+                      (weight_right_.capacity() + weight_down_.capacity()) * 4 +
+                      row_energy_.capacity() * sizeof(std::int64_t) + row_changed_.capacity() +
                       labels_.capacity() * 2 + sink_side_.capacity() +
                       (problem_.source.capacity() * 6) * sizeof(Capacity);
   if (own_) bytes += own_->memory_bytes();
@@ -120,11 +125,14 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
 
   // Winner-take-all start (first minimum: deterministic).
   labels_.assign(n, 0);
-  for (int label = 1; label < labels; ++label) {
-    const std::int16_t* cost = &data_[static_cast<std::size_t>(label) * n];
-    for (std::size_t p = 0; p < n; ++p)
-      if (cost[p] < data_[static_cast<std::size_t>(labels_[p]) * n + p]) labels_[p] = static_cast<std::int16_t>(label);
-  }
+  cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+    const std::size_t first = static_cast<std::size_t>(rows.start) * w, end = static_cast<std::size_t>(rows.end) * w;
+    for (int label = 1; label < labels; ++label) {
+      const std::int16_t* cost = &data_[static_cast<std::size_t>(label) * n];
+      for (std::size_t p = first; p < end; ++p)
+        if (cost[p] < data_[static_cast<std::size_t>(labels_[p]) * n + p]) labels_[p] = static_cast<std::int16_t>(label);
+    }
+  });
 
   MaxFlowSolver* solver = nullptr;
   if (options_.solver == Solver::kOwn) {
@@ -135,7 +143,8 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
     solver = boost_.get();
   }
   problem_.resize(w, h);
-  keep_cost_.resize(n);
+  row_energy_.resize(static_cast<std::size_t>(h));
+  row_changed_.resize(static_cast<std::size_t>(h));
 
   GcResult result;
   std::int64_t energy = energy_internal(labels_);
@@ -163,50 +172,64 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
       // with one label get w each way and no unary terms, instead of a source -> p -> q -> sink
       // path of capacity w that the max-flow would have to saturate (about 10 % less time on
       // tsukuba than the asymmetric form, same labels).
-      std::fill(keep_cost_.begin(), keep_cost_.end(), 0);
-      auto pair_terms = [&](std::size_t p, std::size_t q, int weight, Capacity& forward, Capacity& backward) {
-        const int fp = labels_[p], fq = labels_[q];
-        const int a = weight * pair_cost(fp, fq), b = weight * pair_cost(fp, alpha),
-                  c = weight * pair_cost(alpha, fq);
-        keep_cost_[p] += a;
-        int b_minus_a = b - a, c_rest = c;
-        if (b_minus_a < 0) {
-          keep_cost_[p] += b_minus_a;
-          keep_cost_[q] -= b_minus_a;
-          c_rest += b_minus_a;
-          b_minus_a = 0;
-        }
-        forward = b_minus_a;
-        backward = c_rest;
-      };
-      for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-          const std::size_t p = static_cast<std::size_t>(y) * w + x;
-          if (x + 1 < w)
-            pair_terms(p, p + 1, weight_right_[p], problem_.right_forward[p], problem_.right_backward[p]);
-          if (y + 1 < h)
-            pair_terms(p, p + w, weight_down_[p], problem_.down_forward[p], problem_.down_backward[p]);
-        }
+      // Rows side by side: a row gathers the unary share of its own edges (right, down) and of
+      // the edge from the row above, which it recomputes instead of waiting for it.
       const std::int16_t* alpha_cost = &data_[static_cast<std::size_t>(alpha) * n];
-      for (std::size_t p = 0; p < n; ++p) {
-        const int keep = data_[static_cast<std::size_t>(labels_[p]) * n + p] + keep_cost_[p];
-        const int take = alpha_cost[p];
-        problem_.source[p] = std::max(take - keep, 0);  // paid when p takes alpha
-        problem_.sink[p] = std::max(keep - take, 0);    // paid when p keeps its label
-      }
-      solver->solve(problem_, sink_side_);
-      bool changed = false;
-      for (std::size_t p = 0; p < n; ++p)
-        if (sink_side_[p] && labels_[p] != alpha) {
-          labels_[p] = static_cast<std::int16_t>(alpha);
-          changed = true;
+      cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+        for (int y = rows.start; y < rows.end; ++y) {
+          std::int64_t unary_floor = 0;
+          int from_left = 0;  // the left neighbour's edge's share of this pixel's "keeps"
+          for (int x = 0; x < w; ++x) {
+            const std::size_t p = static_cast<std::size_t>(y) * w + x;
+            const int fp = labels_[p];
+            int keep = data_[static_cast<std::size_t>(fp) * n + p] + from_left;
+            from_left = 0;
+            // p's edge to q: A on p's keep, B - A and C the capacities, a negative B - A moved
+            // onto both pixels' keeps; returns q's share.
+            auto edge = [&](std::size_t q, int weight, Capacity& forward, Capacity& backward) {
+              const int fq = labels_[q];
+              const int a = weight * pair_cost(fp, fq), b_minus_a = weight * pair_cost(fp, alpha) - a,
+                        c = weight * pair_cost(alpha, fq);
+              keep += a + std::min(b_minus_a, 0);
+              forward = std::max(b_minus_a, 0);
+              backward = c + std::min(b_minus_a, 0);
+              return -std::min(b_minus_a, 0);
+            };
+            if (x + 1 < w) from_left = edge(p + 1, weight_right_[p], problem_.right_forward[p], problem_.right_backward[p]);
+            if (y + 1 < h) edge(p + w, weight_down_[p], problem_.down_forward[p], problem_.down_backward[p]);
+            if (y > 0) {  // the edge from the pixel above, o: its negative B - A lands on p's keep
+              const std::size_t o = p - w;
+              const int weight = weight_down_[o], fo = labels_[o];
+              keep -= std::min(weight * pair_cost(fo, alpha) - weight * pair_cost(fo, fp), 0);
+            }
+            const int take = alpha_cost[p];
+            problem_.source[p] = std::max(take - keep, 0);  // paid when p takes alpha
+            problem_.sink[p] = std::max(keep - take, 0);    // paid when p keeps its label
+            unary_floor += std::min(take, keep);
+          }
+          row_energy_[static_cast<std::size_t>(y)] = unary_floor;
         }
+      });
+      // E(after) = sum_p min(keep_p, take_p) + the minimum cut: exact, no recount of the energy.
+      std::int64_t after = solver->solve(problem_, sink_side_);
+      for (int y = 0; y < h; ++y) after += row_energy_[static_cast<std::size_t>(y)];
+      cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+        for (int y = rows.start; y < rows.end; ++y) {
+          std::uint8_t row_changed = 0;
+          for (std::size_t p = static_cast<std::size_t>(y) * w, end = p + w; p < end; ++p)
+            if (sink_side_[p] && labels_[p] != alpha) {
+              labels_[p] = static_cast<std::int16_t>(alpha);
+              row_changed = 1;
+            }
+          row_changed_[static_cast<std::size_t>(y)] = row_changed;
+        }
+      });
+      const bool changed = std::find(row_changed_.begin(), row_changed_.end(), 1) != row_changed_.end();
       if (changed)
         last_change = move_index;
       else
         no_change_at_[alpha] = move_index;
       ++move_index;
-      const std::int64_t after = energy_internal(labels_);
       if (after < energy) {
         lowered = true;
         ++result.moves_changing;

@@ -105,7 +105,8 @@ class GcMatcher {
   std::vector<std::int16_t> data_;             // [label][pixel], half grey levels
   std::vector<std::int32_t> weight_right_, weight_down_;  // w_pq, half grey levels
   std::vector<std::int16_t> labels_;
-  std::vector<std::int32_t> keep_cost_;        // per move: pair terms moved onto "p keeps f_p"
+  std::vector<std::int64_t> row_energy_;       // per move and row: sum_p min(keep_p, take_p)
+  std::vector<std::uint8_t> row_changed_;      // per move and row: a pixel took alpha
   GridCutProblem problem_;
   std::vector<std::uint8_t> sink_side_;
   std::vector<int> no_change_at_;              // per label: move index of its last no-change move

@@ -1,6 +1,7 @@
 #include "gc_maxflow.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -9,6 +10,8 @@
 #include <boost/graph/compressed_sparse_row_graph.hpp>
 #include <boost/property_map/property_map.hpp>
 #include <boost/range/iterator_range.hpp>
+
+#include <opencv2/core.hpp>
 
 namespace visionpipe::stereo::gc {
 
@@ -149,101 +152,82 @@ class BoostGridMaxFlow final : public MaxFlowSolver {
 // --- own Boykov–Kolmogorov on the implicit grid ---------------------------------------------------------
 
 // Direction k of a node's neighbour: 0 right, 1 left, 2 down, 3 up; k ^ 1 is the opposite one.
+//
+// In parallel: the grid is cut into horizontal strips (strip_count: from the height only), each
+// strip's graph without the edges to the next strip is solved on its own (a region), then
+// neighbouring regions are merged pairwise, level by level: the edges between them are put back,
+// the nodes along the seam that belong to a search tree become active again, and the search goes
+// on from both regions' residual graphs and trees (Liu & Sun, "Parallel graph-cuts by adaptive
+// bottom-up merging", CVPR 2010, on a fixed grid of strips). Regions of one level touch disjoint
+// nodes, so they run side by side. The result is the maximum flow of the whole graph, and the
+// sink side returned is what reaches the sink in its residual graph, which is the same for every
+// maximum flow: the cut does not depend on the strips nor on the threads.
 class GridMaxFlow final : public MaxFlowSolver {
  public:
+  explicit GridMaxFlow(int min_strip_rows) : min_strip_rows_(std::max(min_strip_rows, 1)) {}
+
   std::int64_t solve(const GridCutProblem& problem, std::vector<std::uint8_t>& sink_side) override {
     if (problem.width != width_ || problem.height != height_) build(problem.width, problem.height);
-    const int n = static_cast<int>(problem.nodes());
-    std::int64_t flow = 0;
-    time_ = 0;
-    queue_head_ = queue_size_ = 0;
-    orphans_.clear();
-    for (int p = 0; p < n; ++p) {
-      Capacity* r = &residual_[4 * static_cast<std::size_t>(p)];
-      const std::uint8_t d = dirs_[p];
-      r[0] = d & 1 ? problem.right_forward[p] : 0;
-      r[1] = d & 2 ? problem.right_backward[p - 1] : 0;
-      r[2] = d & 4 ? problem.down_forward[p] : 0;
-      r[3] = d & 8 ? problem.down_backward[p - width_] : 0;
-      const Capacity s = problem.source[p], t = problem.sink[p];
-      flow += std::min(s, t);  // s -> p -> t directly
-      terminal_[p] = s - t;
-      in_queue_[p] = 0;
-      ts_[p] = 0;
-      dist_[p] = 1;
-      if (terminal_[p] != 0) {
-        parent_[p] = kTerminal;
-        sink_tree_[p] = terminal_[p] < 0;
-        push_active(p);
-      } else {
-        parent_[p] = kFree;
-        sink_tree_[p] = 0;
-      }
+    const int strips = static_cast<int>(regions_.size());
+    for (int s = 0; s < strips; ++s) {
+      Region& r = regions_[static_cast<std::size_t>(s)];
+      r.first_row = s * height_ / strips;
+      r.end_row = (s + 1) * height_ / strips;
+      if (s > 0) set_seam(problem, r.first_row, false);
     }
-    int current = -1;
-    while (true) {
-      int i = current;
-      if (i >= 0 && parent_[i] == kFree) i = -1;
-      if (i < 0 && (i = pop_active()) < 0) break;
-      // Grow i's tree by one layer; stop at the first edge into the other tree.
-      int from = -1, dir = -1;
-      if (!sink_tree_[i]) {
-        for (int k = 0; k < 4; ++k) {
-          if (residual_[4 * static_cast<std::size_t>(i) + k] <= 0) continue;
-          const int j = i + offset_[k];
-          if (parent_[j] == kFree) {
-            sink_tree_[j] = 0;
-            adopt(j, i, k ^ 1);
-            push_active(j);
-          } else if (sink_tree_[j]) {
-            from = i;
-            dir = k;
-            break;
-          } else if (ts_[j] <= ts_[i] && dist_[j] > dist_[i]) {
-            adopt(j, i, k ^ 1);
-          }
-        }
-      } else {
-        for (int k = 0; k < 4; ++k) {
-          if (!(dirs_[i] & (1 << k))) continue;
-          const int j = i + offset_[k];
-          if (residual_[4 * static_cast<std::size_t>(j) + (k ^ 1)] <= 0) continue;
-          if (parent_[j] == kFree) {
-            sink_tree_[j] = 1;
-            adopt(j, i, k ^ 1);
-            push_active(j);
-          } else if (!sink_tree_[j]) {
-            from = j;
-            dir = k ^ 1;
-            break;
-          } else if (ts_[j] <= ts_[i] && dist_[j] > dist_[i]) {
-            adopt(j, i, k ^ 1);
-          }
+    for (std::atomic<int>& done : halves_done_) done.store(0, std::memory_order_relaxed);
+    cv::parallel_for_(cv::Range(0, strips), [&](const cv::Range& range) {
+      for (int s = range.start; s < range.end; ++s) {
+        start(problem, regions_[static_cast<std::size_t>(s)]);
+        grow_and_augment(regions_[static_cast<std::size_t>(s)]);
+        // Up the merge tree: whoever finishes the second half of a pair merges it (the state
+        // a merge starts from is both halves' final one, whichever thread came first).
+        int upper = s;
+        for (int span = 1; span < strips; span *= 2) {
+          upper -= upper % (2 * span);
+          const std::size_t pair = static_cast<std::size_t>(strips - strips / span + upper / (2 * span));
+          if (halves_done_[pair].fetch_add(1, std::memory_order_acq_rel) == 0) break;
+          merge(problem, regions_[static_cast<std::size_t>(upper)],
+                regions_[static_cast<std::size_t>(upper + span)]);
         }
       }
-      ++time_;
-      if (from < 0) {
-        current = -1;
-        continue;
-      }
-      current = i;  // i may have more edges into the other tree
-      flow += augment(from, dir);
-      adopt_orphans();
-    }
-    sink_side.resize(static_cast<std::size_t>(n));
+    });
+    const std::size_t n = problem.nodes();
+    sink_side.resize(n);
     // The sink's tree is everything that reaches the sink; free nodes stay on the source side.
-    for (int p = 0; p < n; ++p) sink_side[p] = parent_[p] != kFree && sink_tree_[p];
-    return flow;
+    for (std::size_t p = 0; p < n; ++p) sink_side[p] = parent_[p] != kFree && sink_tree_[p];
+    return regions_[0].flow;
   }
 
   std::size_t memory_bytes() const override {
+    std::size_t orphans = 0;
+    for (const Region& r : regions_) orphans += r.orphans.capacity();
     return dirs_.size() * (4 * sizeof(Capacity) + sizeof(Capacity) + 4 /*parent, tree, dirs, queue flag*/ +
                            2 * sizeof(int) + sizeof(int) /*queue*/) +
-           orphans_.capacity() * sizeof(int);
+           orphans * sizeof(int) + regions_.capacity() * sizeof(Region);
   }
 
  private:
   static constexpr std::int8_t kFree = -1, kTerminal = 4, kOrphan = 5;
+
+  // Rows [first_row, end_row) with the search state of their own: the active nodes (a FIFO ring
+  // over queue_'s slots of these rows: a node is in it at most once), the orphans, the clock of
+  // the distance stamps, the flow found so far.
+  struct Region {
+    int first_row = 0, end_row = 0;
+    std::size_t head = 0, size = 0;
+    std::vector<int> orphans;
+    int time = 0;
+    std::int64_t flow = 0;
+  };
+
+  // Strips of at least min_strip_rows_ rows, a power of two of them (the merges pair them up
+  // evenly), at most 16.
+  int strip_count(int h) const {
+    int strips = 1;
+    while (strips < 16 && 2 * strips * min_strip_rows_ <= h) strips *= 2;
+    return strips;
+  }
 
   void build(int w, int h) {
     width_ = w;
@@ -266,6 +250,127 @@ class GridMaxFlow final : public MaxFlowSolver {
     ts_.assign(n, 0);
     dist_.assign(n, 0);
     queue_.assign(n, 0);
+    regions_.assign(static_cast<std::size_t>(strip_count(h)), Region{});
+    halves_done_ = std::vector<std::atomic<int>>(regions_.size());
+  }
+
+  // The vertical edges between rows `row` - 1 and `row`: absent (the strips are solved apart) or
+  // present with this problem's capacities (the regions above and below are being merged).
+  void set_seam(const GridCutProblem& problem, int row, bool present) {
+    const std::size_t above = static_cast<std::size_t>(row - 1) * width_;
+    for (int x = 0; x < width_; ++x) {
+      const std::size_t p = above + x, q = p + width_;
+      if (present) {
+        dirs_[p] |= 4;
+        dirs_[q] |= 8;
+      } else {
+        dirs_[p] &= ~4;
+        dirs_[q] &= ~8;
+      }
+      residual_[4 * p + 2] = present ? problem.down_forward[p] : 0;
+      residual_[4 * q + 3] = present ? problem.down_backward[p] : 0;
+    }
+  }
+
+  // A strip's nodes: residual capacities from the problem, every node with a terminal residual
+  // a root of its terminal's tree and active.
+  void start(const GridCutProblem& problem, Region& r) {
+    r.head = r.size = 0;
+    r.orphans.clear();
+    r.time = 0;
+    r.flow = 0;
+    const int first = r.first_row * width_, end = r.end_row * width_;
+    for (int p = first; p < end; ++p) {
+      Capacity* res = &residual_[4 * static_cast<std::size_t>(p)];
+      const std::uint8_t d = dirs_[p];
+      res[0] = d & 1 ? problem.right_forward[p] : 0;
+      res[1] = d & 2 ? problem.right_backward[p - 1] : 0;
+      res[2] = d & 4 ? problem.down_forward[p] : 0;
+      res[3] = d & 8 ? problem.down_backward[p - width_] : 0;
+      const Capacity s = problem.source[p], t = problem.sink[p];
+      r.flow += std::min(s, t);  // s -> p -> t directly
+      terminal_[p] = s - t;
+      in_queue_[p] = 0;
+      ts_[p] = 0;
+      dist_[p] = 1;
+      if (terminal_[p] != 0) {
+        parent_[p] = kTerminal;
+        sink_tree_[p] = terminal_[p] < 0;
+        push_active(r, p);
+      } else {
+        parent_[p] = kFree;
+        sink_tree_[p] = 0;
+      }
+    }
+  }
+
+  // `upper` takes in `lower` (the rows right below it, both searched to the end): the seam's
+  // edges come back, the tree nodes on either side of it are active again, the search goes on.
+  void merge(const GridCutProblem& problem, Region& upper, Region& lower) {
+    const int seam = lower.first_row;
+    set_seam(problem, seam, true);
+    upper.end_row = lower.end_row;
+    upper.head = upper.size = 0;  // both rings are empty
+    upper.time = std::max(upper.time, lower.time);  // older than every stamp to come
+    upper.flow += lower.flow;
+    const int first = (seam - 1) * width_, end = (seam + 1) * width_;
+    for (int p = first; p < end; ++p)
+      if (parent_[p] != kFree) push_active(upper, p);
+    grow_and_augment(upper);
+  }
+
+  // Boykov–Kolmogorov's loop on a region until no active node is left.
+  void grow_and_augment(Region& r) {
+    int current = -1;
+    while (true) {
+      int i = current;
+      if (i >= 0 && parent_[i] == kFree) i = -1;
+      if (i < 0 && (i = pop_active(r)) < 0) break;
+      // Grow i's tree by one layer; stop at the first edge into the other tree.
+      int from = -1, dir = -1;
+      if (!sink_tree_[i]) {
+        for (int k = 0; k < 4; ++k) {
+          if (residual_[4 * static_cast<std::size_t>(i) + k] <= 0) continue;
+          const int j = i + offset_[k];
+          if (parent_[j] == kFree) {
+            sink_tree_[j] = 0;
+            adopt(j, i, k ^ 1);
+            push_active(r, j);
+          } else if (sink_tree_[j]) {
+            from = i;
+            dir = k;
+            break;
+          } else if (ts_[j] <= ts_[i] && dist_[j] > dist_[i]) {
+            adopt(j, i, k ^ 1);
+          }
+        }
+      } else {
+        for (int k = 0; k < 4; ++k) {
+          if (!(dirs_[i] & (1 << k))) continue;
+          const int j = i + offset_[k];
+          if (residual_[4 * static_cast<std::size_t>(j) + (k ^ 1)] <= 0) continue;
+          if (parent_[j] == kFree) {
+            sink_tree_[j] = 1;
+            adopt(j, i, k ^ 1);
+            push_active(r, j);
+          } else if (!sink_tree_[j]) {
+            from = j;
+            dir = k ^ 1;
+            break;
+          } else if (ts_[j] <= ts_[i] && dist_[j] > dist_[i]) {
+            adopt(j, i, k ^ 1);
+          }
+        }
+      }
+      ++r.time;
+      if (from < 0) {
+        current = -1;
+        continue;
+      }
+      current = i;  // i may have more edges into the other tree
+      r.flow += augment(r, from, dir);
+      adopt_orphans(r);
+    }
   }
 
   // j joins the tree through neighbour i (j's direction to i: dir_to_parent).
@@ -275,33 +380,36 @@ class GridMaxFlow final : public MaxFlowSolver {
     dist_[j] = dist_[i] + 1;
   }
 
-  // The active nodes: a FIFO ring; a node is in it at most once.
-  void push_active(int p) {
+  void push_active(Region& r, int p) {
     if (in_queue_[p]) return;
     in_queue_[p] = 1;
-    std::size_t slot = queue_head_ + queue_size_;
-    if (slot >= queue_.size()) slot -= queue_.size();
-    queue_[slot] = p;
-    ++queue_size_;
+    const std::size_t first = static_cast<std::size_t>(r.first_row) * width_;
+    const std::size_t capacity = static_cast<std::size_t>(r.end_row - r.first_row) * width_;
+    std::size_t slot = r.head + r.size;
+    if (slot >= capacity) slot -= capacity;
+    queue_[first + slot] = p;
+    ++r.size;
   }
-  int pop_active() {
-    while (queue_size_ > 0) {
-      const int p = queue_[queue_head_];
-      if (++queue_head_ == queue_.size()) queue_head_ = 0;
-      --queue_size_;
+  int pop_active(Region& r) {
+    const std::size_t first = static_cast<std::size_t>(r.first_row) * width_;
+    const std::size_t capacity = static_cast<std::size_t>(r.end_row - r.first_row) * width_;
+    while (r.size > 0) {
+      const int p = queue_[first + r.head];
+      if (++r.head == capacity) r.head = 0;
+      --r.size;
       in_queue_[p] = 0;
       if (parent_[p] != kFree) return p;
     }
     return -1;
   }
 
-  void make_orphan(int p) {
+  void make_orphan(Region& r, int p) {
     parent_[p] = kOrphan;
-    orphans_.push_back(p);
+    r.orphans.push_back(p);
   }
 
   // Pushes the bottleneck along source -> ... -> from -> (from + offset[dir]) -> ... -> sink.
-  Capacity augment(int from, int dir) {
+  Capacity augment(Region& r, int from, int dir) {
     const int to = from + offset_[dir];
     Capacity bottleneck = residual_[4 * static_cast<std::size_t>(from) + dir];
     int u = from;
@@ -327,22 +435,22 @@ class GridMaxFlow final : public MaxFlowSolver {
       Capacity& forward = residual_[4 * static_cast<std::size_t>(v) + (k ^ 1)];
       forward -= bottleneck;
       residual_[4 * static_cast<std::size_t>(u) + k] += bottleneck;
-      if (forward == 0) make_orphan(u);
+      if (forward == 0) make_orphan(r, u);
       u = v;
     }
     terminal_[u] -= bottleneck;
-    if (terminal_[u] == 0) make_orphan(u);
+    if (terminal_[u] == 0) make_orphan(r, u);
     u = to;
     while (parent_[u] != kTerminal) {
       const int k = parent_[u], v = u + offset_[k];
       Capacity& forward = residual_[4 * static_cast<std::size_t>(u) + k];
       forward -= bottleneck;
       residual_[4 * static_cast<std::size_t>(v) + (k ^ 1)] += bottleneck;
-      if (forward == 0) make_orphan(u);
+      if (forward == 0) make_orphan(r, u);
       u = v;
     }
     terminal_[u] += bottleneck;
-    if (terminal_[u] == 0) make_orphan(u);
+    if (terminal_[u] == 0) make_orphan(r, u);
     return bottleneck;
   }
 
@@ -354,10 +462,11 @@ class GridMaxFlow final : public MaxFlowSolver {
                 : residual_[4 * static_cast<std::size_t>(parent) + (k ^ 1)];
   }
 
-  void adopt_orphans() {
+  void adopt_orphans(Region& r) {
     constexpr int kInfinite = std::numeric_limits<int>::max();
-    for (std::size_t o = 0; o < orphans_.size(); ++o) {
-      const int u = orphans_[o];
+    const int time = r.time;
+    for (std::size_t o = 0; o < r.orphans.size(); ++o) {
+      const int u = r.orphans[o];
       const bool sink = sink_tree_[u];
       int best_k = -1, best_d = kInfinite;
       for (int k = 0; k < 4; ++k) {
@@ -367,14 +476,14 @@ class GridMaxFlow final : public MaxFlowSolver {
         // Does v still reach its terminal? Walk up, using the distances stamped in this round.
         int d = 0, w = v;
         while (true) {
-          if (ts_[w] == time_) {
+          if (ts_[w] == time) {
             d += dist_[w];
             break;
           }
           const int pw = parent_[w];
           ++d;
           if (pw == kTerminal) {
-            ts_[w] = time_;
+            ts_[w] = time;
             dist_[w] = 1;
             break;
           }
@@ -389,14 +498,14 @@ class GridMaxFlow final : public MaxFlowSolver {
           best_d = d;
           best_k = k;
         }
-        for (w = v; ts_[w] != time_; w += offset_[parent_[w]]) {
-          ts_[w] = time_;
+        for (w = v; ts_[w] != time; w += offset_[parent_[w]]) {
+          ts_[w] = time;
           dist_[w] = d--;
         }
       }
       if (best_k >= 0) {
         parent_[u] = static_cast<std::int8_t>(best_k);
-        ts_[u] = time_;
+        ts_[u] = time;
         dist_[u] = best_d + 1;
         continue;
       }
@@ -406,33 +515,35 @@ class GridMaxFlow final : public MaxFlowSolver {
         if (!(dirs_[u] & (1 << k))) continue;
         const int v = u + offset_[k];
         if (parent_[v] == kFree || sink_tree_[v] != sink) continue;
-        if (tree_residual(u, k, sink) > 0) push_active(v);
+        if (tree_residual(u, k, sink) > 0) push_active(r, v);
         const int pv = parent_[v];
-        if (pv != kTerminal && pv != kOrphan && v + offset_[pv] == u) make_orphan(v);
+        if (pv != kTerminal && pv != kOrphan && v + offset_[pv] == u) make_orphan(r, v);
       }
       parent_[u] = kFree;
     }
-    orphans_.clear();
+    r.orphans.clear();
   }
 
+  int min_strip_rows_;
   int width_ = -1, height_ = -1;
   int offset_[4] = {0, 0, 0, 0};
-  std::vector<std::uint8_t> dirs_;        // bit k set: neighbour k exists
+  std::vector<std::uint8_t> dirs_;        // bit k set: neighbour k exists (and is not across a seam)
   std::vector<Capacity> residual_;        // 4 per node: residual of p -> neighbour k
   std::vector<Capacity> terminal_;        // > 0: residual source -> p; < 0: residual p -> sink
   std::vector<std::int8_t> parent_;       // direction to the parent, kTerminal, kFree or kOrphan
   std::vector<std::uint8_t> sink_tree_;   // 1: in the sink's tree
   std::vector<std::uint8_t> in_queue_;
   std::vector<int> ts_, dist_;            // when the distance to the terminal was last checked
-  std::vector<int> queue_;
-  std::size_t queue_head_ = 0, queue_size_ = 0;
-  std::vector<int> orphans_;
-  int time_ = 0;
+  std::vector<int> queue_;                // the regions' rings, each over its own rows' slots
+  std::vector<Region> regions_;           // one per strip; after merging, regions_[0] is the grid
+  std::vector<std::atomic<int>> halves_done_;  // per merge (a heap: level by level), halves ready
 };
 
 }  // namespace
 
 std::unique_ptr<MaxFlowSolver> make_boost_solver() { return std::make_unique<BoostGridMaxFlow>(); }
-std::unique_ptr<MaxFlowSolver> make_grid_solver() { return std::make_unique<GridMaxFlow>(); }
+std::unique_ptr<MaxFlowSolver> make_grid_solver(int min_strip_rows) {
+  return std::make_unique<GridMaxFlow>(min_strip_rows);
+}
 
 }  // namespace visionpipe::stereo::gc

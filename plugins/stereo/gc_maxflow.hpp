@@ -9,7 +9,8 @@
 //                     once per size (capacities copied in per move);
 //   GridMaxFlow       an own Boykov–Kolmogorov implementation (search trees grown from both
 //                     terminals, orphan adoption, no tree reuse between moves) over the grid's
-//                     implicit neighbour structure: no adjacency lists at all.
+//                     implicit neighbour structure: no adjacency lists at all; parallel: strips
+//                     of rows solved apart, then merged with their search trees kept.
 // Both return the minimum cut value and, per node, whether it ends on the sink side. Minimum cuts
 // are not unique; both solvers put a node on the sink side exactly when it reaches the sink in the
 // final residual graph (the minimum cut with the smallest sink side), so they return the same cut.
@@ -47,7 +48,11 @@ class MaxFlowSolver {
   virtual std::size_t memory_bytes() const = 0;
 };
 
+// The own solver cuts the grid into a power of two of horizontal strips (at most 16) of at least
+// min_strip_rows rows, solves them side by side on cv::parallel_for_ and merges them (see
+// GridMaxFlow in the .cpp); the cut is the same whatever the strips and the threads.
+inline constexpr int kDefaultMinStripRows = 32;
 std::unique_ptr<MaxFlowSolver> make_boost_solver();
-std::unique_ptr<MaxFlowSolver> make_grid_solver();
+std::unique_ptr<MaxFlowSolver> make_grid_solver(int min_strip_rows = kDefaultMinStripRows);
 
 }  // namespace visionpipe::stereo::gc

@@ -80,6 +80,13 @@ const Images& images(int size) {
   return sets[size];
 }
 
+// cv::setNumThreads for one benchmark (the run's --threads sets it the same way), then back.
+struct OpenCvThreads {
+  int previous = cv::getNumThreads();
+  explicit OpenCvThreads(int n) { cv::setNumThreads(n); }
+  ~OpenCvThreads() { cv::setNumThreads(previous); }
+};
+
 double bad_nonocc_percent(const cv::Mat& labels, const Images& im) {
   int counted = 0, bad = 0;
   for (int y = 0; y < im.gt.rows; ++y)
@@ -99,6 +106,7 @@ void BM_GraphCut(benchmark::State& state) {
   o.lambda = 10;
   o.max_cycles = 3;
   o.solver = state.range(1) == 0 ? gc::Solver::kOwn : gc::Solver::kBoost;
+  const OpenCvThreads threads(static_cast<int>(state.range(3)));
   gc::GcMatcher matcher;
   gc::GcResult result;
   double total_ms = 0;
@@ -117,18 +125,22 @@ void BM_GraphCut(benchmark::State& state) {
   if (state.range(0) == 0 && o.num_disparities == 16) state.counters["bad_nonocc_percent"] = bad_nonocc_percent(result.labels, im);
 }
 BENCHMARK(BM_GraphCut)
-    ->ArgNames({"full0_qvga1", "boost", "disparities"})
-    ->Args({1, 0, 16})
-    ->Args({1, 0, 32})
-    ->Args({0, 0, 16})
-    ->Args({1, 1, 16})
-    ->Args({0, 1, 16})
+    ->ArgNames({"full0_qvga1", "boost", "disparities", "threads"})
+    ->Args({1, 0, 16, 1})
+    ->Args({1, 0, 16, 2})
+    ->Args({1, 0, 32, 1})
+    ->Args({1, 0, 32, 2})
+    ->Args({0, 0, 16, 1})
+    ->Args({0, 0, 16, 2})
+    ->Args({1, 1, 16, 1})
+    ->Args({0, 1, 16, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 void BM_OpenCvSgbm(benchmark::State& state) {
   const Images& im = images(static_cast<int>(state.range(0)));
   if (!im.ok) return state.SkipWithError("tsukuba not found (set VISIONPIPE_DATA)");
+  const OpenCvThreads threads(static_cast<int>(state.range(1)));
   auto sgbm = cv::StereoSGBM::create(0, 16, 5, 200, 800, 1, 15, 10, 0, 0, cv::StereoSGBM::MODE_SGBM);
   cv::Mat disparity;
   for (auto _ : state) {
@@ -136,7 +148,11 @@ void BM_OpenCvSgbm(benchmark::State& state) {
     benchmark::DoNotOptimize(disparity.data);
   }
 }
-BENCHMARK(BM_OpenCvSgbm)->ArgName("full0_qvga1")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_OpenCvSgbm)
+    ->ArgNames({"full0_qvga1", "threads"})
+    ->ArgsProduct({{1, 0}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_OpenCvBm(benchmark::State& state) {
   const Images& im = images(static_cast<int>(state.range(0)));

@@ -50,6 +50,13 @@ std::optional<Disparity> match(const std::string& params, const cv::Mat& left, c
 }
 
 const cv::Size kSize(128, 96);
+
+// The tests below set cv::setNumThreads (as the executor does from --threads); this puts the
+// previous count back.
+struct OpenCvThreadsRestored {
+  int previous = cv::getNumThreads();
+  ~OpenCvThreadsRestored() { cv::setNumThreads(previous); }
+};
 const cv::Rect kFront(40, 24, 48, 40);
 
 TEST(GraphCut, SyntheticPlanesAreRecoveredAlmostExactly) {
@@ -348,6 +355,40 @@ TEST(GraphCutEnergy, BoostAndOwnMaxFlowGiveTheSameLabels) {
   EXPECT_EQ(a.energy_per_move, b.energy_per_move);
 }
 
+// The own max-flow solves strips of rows side by side (cv::parallel_for_) and merges them; the
+// cut is unique (what reaches the sink), so the map and every move's energy must be the same at
+// any thread count, and the same as with one strip. 96 x 160: four strips of 40 rows.
+TEST(GraphCutEnergy, IdenticalLabelsAndEnergiesAtOneAndTwoThreads) {
+  const SyntheticPair p = render_planes(cv::Size(96, 160), cv::Rect(30, 40, 40, 70), 2, 8, 12, /*noise_sigma=*/6.0);
+  const OpenCvThreadsRestored restore;
+  for (const gc::Smoothness smoothness : {gc::Smoothness::kPotts, gc::Smoothness::kTruncatedLinear}) {
+    gc::GcOptions o;
+    o.num_disparities = 12;
+    o.smoothness = smoothness;
+    gc::GcMatcher one_thread_matcher, two_threads_matcher;
+    cv::setNumThreads(1);
+    const gc::GcResult one = one_thread_matcher.match(p.left, p.right, o);
+    cv::setNumThreads(2);
+    const gc::GcResult two = two_threads_matcher.match(p.left, p.right, o);
+    // A second frame on the same matcher (scratch reused) changes nothing either.
+    const gc::GcResult again = two_threads_matcher.match(p.left, p.right, o);
+    ASSERT_GT(one.moves_changing, 0);
+    EXPECT_EQ(cv::countNonZero(one.labels != two.labels), 0);
+    EXPECT_EQ(cv::countNonZero(one.labels != again.labels), 0);
+    EXPECT_EQ(one.initial_energy, two.initial_energy);
+    EXPECT_EQ(one.energy_per_move, two.energy_per_move);
+    EXPECT_EQ(one.energy_per_move, again.energy_per_move);
+    EXPECT_EQ(one.moves_skipped, two.moves_skipped);
+    // The energies are kept from the cuts, not recounted: they must be the labels' energy.
+    EXPECT_DOUBLE_EQ(two_threads_matcher.energy(two.labels), two.final_energy());
+    double previous = two.initial_energy;
+    for (std::size_t i = 0; i < two.energy_per_move.size(); ++i) {
+      EXPECT_LE(two.energy_per_move[i], previous) << "move " << i << " raised the energy";
+      previous = two.energy_per_move[i];
+    }
+  }
+}
+
 // Minimum cut of a tiny grid by enumerating every labelling, against both solvers.
 std::int64_t brute_force_cut(const gc::GridCutProblem& g) {
   const int n = static_cast<int>(g.nodes());
@@ -392,6 +433,7 @@ TEST(GraphCutMaxFlow, BothSolversFindTheMinimumCut) {
   std::uniform_int_distribution<int> terminal(-30, 30), edge(0, 20);
   auto own = gc::make_grid_solver();
   auto boost = gc::make_boost_solver();
+  auto one_row_strips = gc::make_grid_solver(/*min_strip_rows=*/1);  // every row a strip, merged
   for (int trial = 0; trial < 60; ++trial) {
     gc::GridCutProblem g;
     const int w = 2 + trial % 3, h = 2 + (trial / 3) % 3;  // up to 4 x 4 = 16 nodes
@@ -411,6 +453,9 @@ TEST(GraphCutMaxFlow, BothSolversFindTheMinimumCut) {
     EXPECT_EQ(boost->solve(g, sink_boost), expected) << "trial " << trial;
     EXPECT_EQ(cut_value(g, sink_own), expected) << "trial " << trial;
     EXPECT_EQ(sink_own, sink_boost) << "trial " << trial << ": the sink side is what reaches the sink";
+    std::vector<std::uint8_t> sink_strips;
+    EXPECT_EQ(one_row_strips->solve(g, sink_strips), expected) << "trial " << trial;
+    EXPECT_EQ(sink_strips, sink_own) << "trial " << trial;
   }
   // A larger random grid (no brute force): the two solvers agree on value and cut.
   gc::GridCutProblem g;
@@ -429,6 +474,17 @@ TEST(GraphCutMaxFlow, BothSolversFindTheMinimumCut) {
   EXPECT_EQ(boost->solve(g, sink_boost), flow);
   EXPECT_EQ(cut_value(g, sink_own), flow);
   EXPECT_EQ(sink_own, sink_boost);
+  // Strips: 1 (one region), 2 (the default's at 61 rows), 16 of 3-4 rows; at 1 and 2 threads.
+  const OpenCvThreadsRestored restore;
+  for (const int min_strip_rows : {1000, 32, 3})
+    for (const int threads : {1, 2}) {
+      cv::setNumThreads(threads);
+      auto striped = gc::make_grid_solver(min_strip_rows);
+      std::vector<std::uint8_t> sink_striped;
+      EXPECT_EQ(striped->solve(g, sink_striped), flow) << min_strip_rows << " rows, " << threads << " threads";
+      EXPECT_EQ(sink_striped, sink_own) << min_strip_rows << " rows, " << threads << " threads";
+      EXPECT_EQ(striped->solve(g, sink_striped), flow) << "solved again";
+    }
 }
 
 // --- real data ---------------------------------------------------------------------------------
