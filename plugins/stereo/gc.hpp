@@ -23,7 +23,12 @@
 //          The defaults were tuned once on tsukuba and kept for the other Middlebury pairs.
 //          ROI and view: right work as in stereo.bm (the ROI's crop is matched on its own, so
 //          results near the crop border differ from a full-image match).
-//          Memory: 2 bytes per pixel per disparity plus 75 bytes per pixel (max_flow: own;
+//          Threads: the run's --threads (cv::setNumThreads): the own max-flow solves strips of
+//          rows side by side and merges them, the moves' setup and the data costs run by rows
+//          or labels; the cut is unique, so the map is identical at any thread count
+//          (gc_matcher.hpp says why this and not moves on independent strips). max_flow: boost
+//          runs its cuts on one thread.
+//          Memory: 2 bytes per pixel per disparity plus 71 bytes per pixel (max_flow: own;
 //          about 430 with boost) and the data term's 12 bytes per pixel and channel (bt) or 16
 //          per pixel (census), kept between frames.
 //          Cancellable: a stopping run (ctx.stop_requested()) ends the frame between two moves;

@@ -130,7 +130,8 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
     for (int label = 1; label < labels; ++label) {
       const std::int16_t* cost = &data_[static_cast<std::size_t>(label) * n];
       for (std::size_t p = first; p < end; ++p)
-        if (cost[p] < data_[static_cast<std::size_t>(labels_[p]) * n + p]) labels_[p] = static_cast<std::int16_t>(label);
+        if (cost[p] < data_[static_cast<std::size_t>(labels_[p]) * n + p])
+          labels_[p] = static_cast<std::int16_t>(label);
     }
   });
 
@@ -175,41 +176,52 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
       // Rows side by side: a row gathers the unary share of its own edges (right, down) and of
       // the edge from the row above, which it recomputes instead of waiting for it.
       const std::int16_t* alpha_cost = &data_[static_cast<std::size_t>(alpha) * n];
-      cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
-        for (int y = rows.start; y < rows.end; ++y) {
-          std::int64_t unary_floor = 0;
-          int from_left = 0;  // the left neighbour's edge's share of this pixel's "keeps"
-          for (int x = 0; x < w; ++x) {
-            const std::size_t p = static_cast<std::size_t>(y) * w + x;
-            const int fp = labels_[p];
-            int keep = data_[static_cast<std::size_t>(fp) * n + p] + from_left;
-            from_left = 0;
-            // p's edge to q: A on p's keep, B - A and C the capacities, a negative B - A moved
-            // onto both pixels' keeps; returns q's share.
-            auto edge = [&](std::size_t q, int weight, Capacity& forward, Capacity& backward) {
-              const int fq = labels_[q];
-              const int a = weight * pair_cost(fp, fq), b_minus_a = weight * pair_cost(fp, alpha) - a,
-                        c = weight * pair_cost(alpha, fq);
-              keep += a + std::min(b_minus_a, 0);
-              forward = std::max(b_minus_a, 0);
-              backward = c + std::min(b_minus_a, 0);
-              return -std::min(b_minus_a, 0);
-            };
-            if (x + 1 < w) from_left = edge(p + 1, weight_right_[p], problem_.right_forward[p], problem_.right_backward[p]);
-            if (y + 1 < h) edge(p + w, weight_down_[p], problem_.down_forward[p], problem_.down_backward[p]);
-            if (y > 0) {  // the edge from the pixel above, o: its negative B - A lands on p's keep
-              const std::size_t o = p - w;
-              const int weight = weight_down_[o], fo = labels_[o];
-              keep -= std::min(weight * pair_cost(fo, alpha) - weight * pair_cost(fo, fp), 0);
+      // V inlined: one copy of the loop per kind of smoothness.
+      const auto build_move = [&](auto smoothness_cost) {
+        cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+          for (int y = rows.start; y < rows.end; ++y) {
+            std::int64_t unary_floor = 0;
+            int from_left = 0;  // the left neighbour's edge's share of this pixel's "keeps"
+            for (int x = 0; x < w; ++x) {
+              const std::size_t p = static_cast<std::size_t>(y) * w + x;
+              const int fp = labels_[p];
+              int keep = data_[static_cast<std::size_t>(fp) * n + p] + from_left;
+              from_left = 0;
+              // p's edge to q: A on p's keep, B - A and C the capacities, a negative B - A moved
+              // onto both pixels' keeps; returns q's share.
+              auto edge = [&](std::size_t q, int weight, Capacity& forward, Capacity& backward) {
+                const int fq = labels_[q];
+                const int a = weight * smoothness_cost(fp, fq);
+                const int b_minus_a = weight * smoothness_cost(fp, alpha) - a;
+                const int c = weight * smoothness_cost(alpha, fq);
+                keep += a + std::min(b_minus_a, 0);
+                forward = std::max(b_minus_a, 0);
+                backward = c + std::min(b_minus_a, 0);
+                return -std::min(b_minus_a, 0);
+              };
+              if (x + 1 < w)
+                from_left = edge(p + 1, weight_right_[p], problem_.right_forward[p], problem_.right_backward[p]);
+              if (y + 1 < h) edge(p + w, weight_down_[p], problem_.down_forward[p], problem_.down_backward[p]);
+              if (y > 0) {  // the edge from the pixel above, o: its negative B - A lands on p's keep
+                const std::size_t o = p - w;
+                const int weight = weight_down_[o], fo = labels_[o];
+                keep -= std::min(weight * smoothness_cost(fo, alpha) - weight * smoothness_cost(fo, fp), 0);
+              }
+              const int take = alpha_cost[p];
+              problem_.source[p] = std::max(take - keep, 0);  // paid when p takes alpha
+              problem_.sink[p] = std::max(keep - take, 0);    // paid when p keeps its label
+              unary_floor += std::min(take, keep);
             }
-            const int take = alpha_cost[p];
-            problem_.source[p] = std::max(take - keep, 0);  // paid when p takes alpha
-            problem_.sink[p] = std::max(keep - take, 0);    // paid when p keeps its label
-            unary_floor += std::min(take, keep);
+            row_energy_[static_cast<std::size_t>(y)] = unary_floor;
           }
-          row_energy_[static_cast<std::size_t>(y)] = unary_floor;
-        }
-      });
+        });
+      };
+      if (options_.smoothness == Smoothness::kPotts)
+        build_move([](int a, int b) { return static_cast<int>(a != b); });
+      else
+        build_move([truncation = options_.smoothness_truncation](int a, int b) {
+          return std::min(std::abs(a - b), truncation);
+        });
       // E(after) = sum_p min(keep_p, take_p) + the minimum cut: exact, no recount of the energy.
       std::int64_t after = solver->solve(problem_, sink_side_);
       for (int y = 0; y < h; ++y) after += row_energy_[static_cast<std::size_t>(y)];

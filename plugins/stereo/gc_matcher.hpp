@@ -20,13 +20,27 @@
 // when `cancelled` returns true (checked before every move; the labelling is then the best so far).
 // A move is skipped when the labelling has not changed since the same α's previous move changed
 // nothing (it would change nothing again), which makes the converging last cycle cheap.
+// The energy after a move is the move's constant (sum_p min(keep_p, take_p)) plus the cut's value,
+// exact, so no O(n) recount follows a move (the test checks it against energy()).
 //
-// Memory: 2 bytes per pixel per label (the data cost volume, int16) plus 75 bytes per pixel
-// independent of the labels: labels 2, weights 8, move unary 4, the cut problem 24, the cut 1, the
-// own max-flow's arrays 36; the data term's prepared images: 12 bytes per pixel and channel (bt)
-// or 16 per pixel (census; 18 for BGR input). Boost's solver instead of the own one: about 430 bytes per pixel (its
-// CSR graph with 8 arcs per pixel, residuals, reverse-edge map). All of it is reused between moves
-// and between frames of one size (measured: gc_memory_bytes, the benchmark's memory_bytes).
+// Threads (cv::parallel_for_, so cv::setNumThreads and the run's --threads cap them): the data
+// cost volume by labels; the weights, the start, each move's cut problem and the labels' update by
+// rows; the own max-flow by strips of rows merged pairwise (gc_maxflow.hpp). Why not expansion
+// moves on independent strips (each strip's sub-move an exact cut with the rest held fixed, even
+// strips then odd ones): that is a different, weaker move whose labels depend on the strips,
+// while a parallel exact max-flow gives the same cut as the serial one, since the cut returned
+// (what reaches the sink) is the same for every maximum flow. So labels and energies are identical
+// at any thread count and to the single-threaded solver's: the shared pairs' figures are unchanged
+// (gc.hpp). Integer sums throughout, no order-dependent rounding.
+//
+// Memory: 2 bytes per pixel per label (the data cost volume, int16) plus 71 bytes per pixel
+// independent of the labels: labels 2, weights 8, the cut problem 24, the cut 1, the own
+// max-flow's arrays 36 (its strips share them; each strip keeps only its orphan list), plus 9
+// bytes per row; the data term's prepared images: 12 bytes per pixel and channel (bt) or 16 per
+// pixel (census; 18 for BGR input). Boost's solver instead of the own one: about 430 bytes per
+// pixel (its CSR graph with 8 arcs per pixel, residuals, reverse-edge map; one thread). All of it is
+// reused between moves and between frames of one size (measured: gc_memory_bytes, the benchmark's
+// memory_bytes).
 #pragma once
 
 #include <cstdint>

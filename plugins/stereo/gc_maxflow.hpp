@@ -51,7 +51,7 @@ class MaxFlowSolver {
 // The own solver cuts the grid into a power of two of horizontal strips (at most 16) of at least
 // min_strip_rows rows, solves them side by side on cv::parallel_for_ and merges them (see
 // GridMaxFlow in the .cpp); the cut is the same whatever the strips and the threads.
-inline constexpr int kDefaultMinStripRows = 32;
+inline constexpr int kDefaultMinStripRows = 24;
 std::unique_ptr<MaxFlowSolver> make_boost_solver();
 std::unique_ptr<MaxFlowSolver> make_grid_solver(int min_strip_rows = kDefaultMinStripRows);
 

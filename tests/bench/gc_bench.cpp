@@ -2,20 +2,23 @@
 // shared data folder, against OpenCV's SGBM and BM called directly on the same images, and with
 // both max-flow solvers (the measurement that decided for the own one).
 //
-//   BM_GraphCut/<size>/<solver>   one full match per iteration (data costs, winner-take-all start,
+//   BM_GraphCut/<size>/<solver>/<disparities>/<threads>
+//                                 one full match per iteration (data costs, winner-take-all start,
 //                                 expansion cycles with the stage's defaults: lambda 10, 3 cycles),
 //                                 16 disparities (also 32 at 320x240); size 320x240 = tsukuba resized with INTER_AREA
-//                                 (issue 5's speed goal: <= 1 s there), full = 384x288.
+//                                 (issue 5's speed goal: <= 1 s there; issue 20's: <= 0.25 s on two
+//                                 cores), full = 384x288; threads: cv::setNumThreads, as the run's
+//                                 --threads (the boost solver runs its cuts on one thread).
 //                                 Counters: moves, ms_per_move (wall), bad_nonocc_percent (full size
 //                                 only: error > 1 px on the nonocc mask), memory_bytes (held by
 //                                 the matcher), energy (final, grey levels).
-//   BM_OpenCvSgbm/<size>          cv::StereoSGBM (block 5, P1 = 200, P2 = 800, 16 disparities),
+//   BM_OpenCvSgbm/<size>/<threads> cv::StereoSGBM (block 5, P1 = 200, P2 = 800, 16 disparities),
 //   BM_OpenCvBm/<size>            cv::StereoBM (block 11): the ratio GC / OpenCV is the ratio of
 //                                 the reported times.
 //   BM_MiddleburyAccuracy/<pair>  the accuracy table on all six Middlebury pairs of the shared data
 //                                 (see below): counters gc_colour_bad_percent,
 //                                 gc_grey_bad_percent, sgbm_bad_percent; ~1 min in all.
-// All single-threaded work: the GC code uses one thread; OpenCV's matchers may use more.
+// BM_OpenCvBm and BM_MiddleburyAccuracy run on OpenCV's default thread count (all cores).
 //
 // Run: build/bin/visionpipe_gc_bench [--benchmark_repetitions=3]
 #include <benchmark/benchmark.h>

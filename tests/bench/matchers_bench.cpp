@@ -7,7 +7,8 @@
 //             2 stereo.sgm (sgm::SgmMatcher, the stage's defaults: census 5x5, 8 paths)
 //             3 OpenCV cv::StereoSGBM (stereo.sgbm's defaults: block 5, P1 200, P2 800, MODE_SGBM)
 //     size 0 = 320x240, 1 = 450x375; threads: cv::setNumThreads (the run's --threads caps it the
-//     same way). stereo.gc uses one thread whatever the setting.
+//     same way). stereo.gc runs its max-flow strips, move setup and data costs on those threads
+//     (the same map at any count).
 //   Counter bad_nonocc_percent: error > 1 px on the nonocc mask (invalid counted as bad) at
 //   450x375; the GT is 1/4 px, scaled to the size.
 // The ratio of a matcher's time to OpenCV SGBM's at the same size and threads is the comparison.
@@ -118,7 +119,7 @@ BENCHMARK(BM_Matcher)
     ->ArgNames({"gc_bt0_gc_census1_sgm2_opencv_sgbm3", "qvga0_450x375_1", "disparities", "threads"})
     ->ArgsProduct({{0, 1, 2, 3}, {0}, {16}, {1, 2}})
     ->ArgsProduct({{2, 3}, {0, 1}, {64}, {1, 2}})
-    ->ArgsProduct({{0, 1}, {1}, {64}, {1}})
+    ->ArgsProduct({{0, 1}, {1}, {64}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -476,7 +476,7 @@ TEST(GraphCutMaxFlow, BothSolversFindTheMinimumCut) {
   EXPECT_EQ(sink_own, sink_boost);
   // Strips: 1 (one region), 2 (the default's at 61 rows), 16 of 3-4 rows; at 1 and 2 threads.
   const OpenCvThreadsRestored restore;
-  for (const int min_strip_rows : {1000, 32, 3})
+  for (const int min_strip_rows : {1000, gc::kDefaultMinStripRows, 3})
     for (const int threads : {1, 2}) {
       cv::setNumThreads(threads);
       auto striped = gc::make_grid_solver(min_strip_rows);
