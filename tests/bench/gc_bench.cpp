@@ -2,20 +2,23 @@
 // shared data folder, against OpenCV's SGBM and BM called directly on the same images, and with
 // both max-flow solvers (the measurement that decided for the own one).
 //
-//   BM_GraphCut/<size>/<solver>   one full match per iteration (data costs, winner-take-all start,
+//   BM_GraphCut/<size>/<solver>/<disparities>/<threads>
+//                                 one full match per iteration (data costs, winner-take-all start,
 //                                 expansion cycles with the stage's defaults: lambda 10, 3 cycles),
 //                                 16 disparities (also 32 at 320x240); size 320x240 = tsukuba resized with INTER_AREA
-//                                 (issue 5's speed goal: <= 1 s there), full = 384x288.
+//                                 (issue 5's speed goal: <= 1 s there; issue 20's: <= 0.25 s on two
+//                                 cores), full = 384x288; threads: cv::setNumThreads, as the run's
+//                                 --threads (the boost solver runs its cuts on one thread).
 //                                 Counters: moves, ms_per_move (wall), bad_nonocc_percent (full size
 //                                 only: error > 1 px on the nonocc mask), memory_bytes (held by
 //                                 the matcher), energy (final, grey levels).
-//   BM_OpenCvSgbm/<size>          cv::StereoSGBM (block 5, P1 = 200, P2 = 800, 16 disparities),
+//   BM_OpenCvSgbm/<size>/<threads> cv::StereoSGBM (block 5, P1 = 200, P2 = 800, 16 disparities),
 //   BM_OpenCvBm/<size>            cv::StereoBM (block 11): the ratio GC / OpenCV is the ratio of
 //                                 the reported times.
 //   BM_MiddleburyAccuracy/<pair>  the accuracy table on all six Middlebury pairs of the shared data
 //                                 (see below): counters gc_colour_bad_percent,
 //                                 gc_grey_bad_percent, sgbm_bad_percent; ~1 min in all.
-// All single-threaded work: the GC code uses one thread; OpenCV's matchers may use more.
+// BM_OpenCvBm and BM_MiddleburyAccuracy run on OpenCV's default thread count (all cores).
 //
 // Run: build/bin/visionpipe_gc_bench [--benchmark_repetitions=3]
 #include <benchmark/benchmark.h>
@@ -80,6 +83,13 @@ const Images& images(int size) {
   return sets[size];
 }
 
+// cv::setNumThreads for one benchmark (the run's --threads sets it the same way), then back.
+struct OpenCvThreads {
+  int previous = cv::getNumThreads();
+  explicit OpenCvThreads(int n) { cv::setNumThreads(n); }
+  ~OpenCvThreads() { cv::setNumThreads(previous); }
+};
+
 double bad_nonocc_percent(const cv::Mat& labels, const Images& im) {
   int counted = 0, bad = 0;
   for (int y = 0; y < im.gt.rows; ++y)
@@ -99,6 +109,7 @@ void BM_GraphCut(benchmark::State& state) {
   o.lambda = 10;
   o.max_cycles = 3;
   o.solver = state.range(1) == 0 ? gc::Solver::kOwn : gc::Solver::kBoost;
+  const OpenCvThreads threads(static_cast<int>(state.range(3)));
   gc::GcMatcher matcher;
   gc::GcResult result;
   double total_ms = 0;
@@ -117,18 +128,22 @@ void BM_GraphCut(benchmark::State& state) {
   if (state.range(0) == 0 && o.num_disparities == 16) state.counters["bad_nonocc_percent"] = bad_nonocc_percent(result.labels, im);
 }
 BENCHMARK(BM_GraphCut)
-    ->ArgNames({"full0_qvga1", "boost", "disparities"})
-    ->Args({1, 0, 16})
-    ->Args({1, 0, 32})
-    ->Args({0, 0, 16})
-    ->Args({1, 1, 16})
-    ->Args({0, 1, 16})
+    ->ArgNames({"full0_qvga1", "boost", "disparities", "threads"})
+    ->Args({1, 0, 16, 1})
+    ->Args({1, 0, 16, 2})
+    ->Args({1, 0, 32, 1})
+    ->Args({1, 0, 32, 2})
+    ->Args({0, 0, 16, 1})
+    ->Args({0, 0, 16, 2})
+    ->Args({1, 1, 16, 1})
+    ->Args({0, 1, 16, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 void BM_OpenCvSgbm(benchmark::State& state) {
   const Images& im = images(static_cast<int>(state.range(0)));
   if (!im.ok) return state.SkipWithError("tsukuba not found (set VISIONPIPE_DATA)");
+  const OpenCvThreads threads(static_cast<int>(state.range(1)));
   auto sgbm = cv::StereoSGBM::create(0, 16, 5, 200, 800, 1, 15, 10, 0, 0, cv::StereoSGBM::MODE_SGBM);
   cv::Mat disparity;
   for (auto _ : state) {
@@ -136,7 +151,11 @@ void BM_OpenCvSgbm(benchmark::State& state) {
     benchmark::DoNotOptimize(disparity.data);
   }
 }
-BENCHMARK(BM_OpenCvSgbm)->ArgName("full0_qvga1")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_OpenCvSgbm)
+    ->ArgNames({"full0_qvga1", "threads"})
+    ->ArgsProduct({{1, 0}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_OpenCvBm(benchmark::State& state) {
   const Images& im = images(static_cast<int>(state.range(0)));
