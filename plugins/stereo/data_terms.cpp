@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 
 #include <opencv2/imgproc.hpp>
 
@@ -12,14 +13,23 @@ namespace visionpipe::stereo {
 DataTerm data_term_from_name(const std::string& name) {
   if (name == "bt") return DataTerm::kBirchfieldTomasi;
   if (name == "census") return DataTerm::kCensus;
-  VP_THROW("unknown data term '" << name << "' (bt or census)");
+  if (name == "rank") return DataTerm::kRank;
+  if (name == "zncc") return DataTerm::kZncc;
+  VP_THROW("unknown data term '" << name << "' (bt, census, rank or zncc)");
 }
+
+namespace {
+
+void check_window(const char* term, int window, int smallest, int largest) {
+  VP_CHECK(window % 2 == 1 && window >= smallest && window <= largest,
+           term << ": the window must be odd in [" << smallest << ", " << largest << "], got " << window);
+}
+
+}  // namespace
 
 void census_transform(const cv::Mat& gray, int window, std::vector<std::uint64_t>& out) {
   VP_CHECK(gray.type() == CV_8UC1 && !gray.empty(), "census: the image must be non-empty 8-bit grey");
-  VP_CHECK(window % 2 == 1 && window >= kMinCensusWindow && window <= kMaxCensusWindow,
-           "census: the window must be odd in [" << kMinCensusWindow << ", " << kMaxCensusWindow << "], got "
-                                                 << window);
+  check_window("census", window, kMinCensusWindow, kMaxCensusWindow);
   const int half = window / 2, w = gray.cols, h = gray.rows;
   cv::Mat padded;
   cv::copyMakeBorder(gray, padded, half, half, half, half, cv::BORDER_REPLICATE);
@@ -41,7 +51,53 @@ void census_transform(const cv::Mat& gray, int window, std::vector<std::uint64_t
   }
 }
 
+void rank_transform(const cv::Mat& gray, int window, std::vector<std::uint8_t>& out) {
+  VP_CHECK(gray.type() == CV_8UC1 && !gray.empty(), "rank: the image must be non-empty 8-bit grey");
+  check_window("rank", window, kMinRankWindow, kMaxRankWindow);
+  const int half = window / 2, w = gray.cols, h = gray.rows;
+  cv::Mat padded;
+  cv::copyMakeBorder(gray, padded, half, half, half, half, cv::BORDER_REPLICATE);
+  out.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const unsigned char centre = padded.at<unsigned char>(y + half, x + half);
+      int darker = 0;  // the centre itself is not darker than itself
+      for (int dy = 0; dy < window; ++dy) {
+        const unsigned char* p = padded.ptr<unsigned char>(y + dy) + x;
+        for (int dx = 0; dx < window; ++dx) darker += p[dx] < centre;
+      }
+      out[static_cast<std::size_t>(y) * w + x] = static_cast<std::uint8_t>(darker);
+    }
+}
+
 namespace {
+
+// The replicated-border image, and per pixel its window's sum and sqrt(n sum I^2 - (sum I)^2)
+// (n = window^2): the parts of ZNCC that do not depend on the other view.
+void window_statistics(const cv::Mat& gray, int window, cv::Mat& padded, std::vector<std::int32_t>& sums,
+                       std::vector<float>& norms) {
+  const int half = window / 2, w = gray.cols, h = gray.rows, n = window * window;
+  cv::copyMakeBorder(gray, padded, half, half, half, half, cv::BORDER_REPLICATE);
+  const std::size_t pixels = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  sums.resize(pixels);
+  norms.resize(pixels);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      std::int64_t sum = 0, squares = 0;
+      for (int dy = 0; dy < window; ++dy) {
+        const unsigned char* p = padded.ptr<unsigned char>(y + dy) + x;
+        for (int dx = 0; dx < window; ++dx) {
+          sum += p[dx];
+          squares += p[dx] * p[dx];
+        }
+      }
+      const std::size_t k = static_cast<std::size_t>(y) * w + x;
+      sums[k] = static_cast<std::int32_t>(sum);
+      const std::int64_t variance_n2 = n * squares - sum * sum;  // n^2 times the variance
+      // Less than a quarter grey level of standard deviation: flat, no correlation to measure.
+      norms[k] = 16 * variance_n2 < std::int64_t{n} * n ? 0.0f : static_cast<float>(std::sqrt(double(variance_n2)));
+    }
+}
 
 const cv::Mat& gray_of(const cv::Mat& image, cv::Mat& scratch) {
   if (image.channels() == 1) return image;
@@ -74,7 +130,7 @@ void interpolated_extremes(const cv::Mat& image, std::vector<std::int16_t>& twic
 
 }  // namespace
 
-void MatchingCost::prepare(const cv::Mat& left, const cv::Mat& right, DataTerm term, int census_window) {
+void MatchingCost::prepare(const cv::Mat& left, const cv::Mat& right, DataTerm term, const DataTermWindows& windows) {
   VP_CHECK(!left.empty() && left.size() == right.size() && left.type() == right.type() &&
                (left.type() == CV_8UC1 || left.type() == CV_8UC3),
            "matching cost: the pair must be two non-empty 8-bit gray or BGR images of one size and type");
@@ -83,9 +139,19 @@ void MatchingCost::prepare(const cv::Mat& left, const cv::Mat& right, DataTerm t
   height_ = left.rows;
   channels_ = left.channels();
   if (term == DataTerm::kCensus) {
-    census_transform(gray_of(left, gray_left_), census_window, census_left_);
-    census_transform(gray_of(right, gray_right_), census_window, census_right_);
-    max_cost_ = census_bits(census_window);
+    census_transform(gray_of(left, gray_left_), windows.census, census_left_);
+    census_transform(gray_of(right, gray_right_), windows.census, census_right_);
+    max_cost_ = census_bits(windows.census);
+  } else if (term == DataTerm::kRank) {
+    rank_transform(gray_of(left, gray_left_), windows.rank, rank_left_);
+    rank_transform(gray_of(right, gray_right_), windows.rank, rank_right_);
+    max_cost_ = windows.rank * windows.rank - 1;
+  } else if (term == DataTerm::kZncc) {
+    check_window("zncc", windows.zncc, kMinZnccWindow, kMaxZnccWindow);
+    zncc_window_ = windows.zncc;
+    window_statistics(gray_of(left, gray_left_), windows.zncc, padded_left_, sum_left_, norm_left_);
+    window_statistics(gray_of(right, gray_right_), windows.zncc, padded_right_, sum_right_, norm_right_);
+    max_cost_ = 2 * kZnccUnits;
   } else {
     interpolated_extremes(left, left2_, left_min_, left_max_);
     interpolated_extremes(right, right2_, right_min_, right_max_);
@@ -94,7 +160,10 @@ void MatchingCost::prepare(const cv::Mat& left, const cv::Mat& right, DataTerm t
 }
 
 std::size_t MatchingCost::memory_bytes() const {
-  return (census_left_.capacity() + census_right_.capacity()) * sizeof(std::uint64_t) +
+  return (census_left_.capacity() + census_right_.capacity()) * sizeof(std::uint64_t) + rank_left_.capacity() +
+         rank_right_.capacity() + (sum_left_.capacity() + sum_right_.capacity()) * sizeof(std::int32_t) +
+         (norm_left_.capacity() + norm_right_.capacity()) * sizeof(float) + padded_left_.total() +
+         padded_right_.total() +
          (left2_.capacity() + left_min_.capacity() + left_max_.capacity() + right2_.capacity() +
           right_min_.capacity() + right_max_.capacity()) * sizeof(std::int16_t) +
          gray_left_.total() + gray_right_.total();
@@ -114,6 +183,16 @@ void MatchingCost::row_costs(int y, int d, int outside, std::int16_t* out, std::
     for (int x = first; x < last; ++x) out_of(x) = static_cast<std::int16_t>(std::popcount(l[x] ^ r[x - d]));
     return;
   }
+  if (term_ == DataTerm::kRank) {
+    const std::uint8_t* l = &rank_left_[row];
+    const std::uint8_t* r = &rank_right_[row];
+    for (int x = first; x < last; ++x) out_of(x) = static_cast<std::int16_t>(std::abs(l[x] - r[x - d]));
+    return;
+  }
+  if (term_ == DataTerm::kZncc) {
+    zncc_row(y, d, first, last, out, stride);
+    return;
+  }
   const int channels = channels_;
   for (int x = first; x < last; ++x) {
     int sum = 0;
@@ -125,6 +204,36 @@ void MatchingCost::row_costs(int y, int d, int outside, std::int16_t* out, std::
       sum += std::min(left_to_right, right_to_left);
     }
     out_of(x) = static_cast<std::int16_t>((sum + channels / 2) / channels);
+  }
+}
+
+void MatchingCost::zncc_row(int y, int d, int first, int last, std::int16_t* out, std::ptrdiff_t stride) const {
+  if (first >= last) return;
+  const int window = zncc_window_, half = window / 2, n = window * window, w = width_;
+  // Column sums of L(x + i, y + j) R(x - d + i, y + j) over j for the padded columns the row's
+  // windows cover, then a running sum along the row: window multiplications per pixel, not n.
+  const int columns = last - first + 2 * half;
+  std::vector<std::int32_t> column(static_cast<std::size_t>(columns), 0);
+  for (int j = 0; j < window; ++j) {
+    const unsigned char* l = padded_left_.ptr<unsigned char>(y + j) + first;       // padded x = x - half + half
+    const unsigned char* r = padded_right_.ptr<unsigned char>(y + j) + first - d;
+    for (int c = 0; c < columns; ++c) column[c] += l[c] * r[c];
+  }
+  const std::size_t row = static_cast<std::size_t>(y) * w;
+  std::int64_t cross = 0;
+  for (int c = 0; c < window - 1; ++c) cross += column[c];
+  for (int x = first; x < last; ++x) {
+    cross += column[x - first + window - 1];
+    const std::size_t kl = row + x, kr = row + x - d;
+    const float norms = norm_left_[kl] * norm_right_[kr];
+    int cost = kZnccUnits;  // a flat window: nothing to correlate
+    if (norms > 0) {
+      const double covariance_n2 = double(n) * double(cross) - double(sum_left_[kl]) * double(sum_right_[kr]);
+      const double zncc = std::clamp(covariance_n2 / norms, -1.0, 1.0);
+      cost = static_cast<int>(std::lround(kZnccUnits * (1.0 - zncc)));
+    }
+    out[static_cast<std::ptrdiff_t>(x) * stride] = static_cast<std::int16_t>(cost);
+    cross -= column[x - first];
   }
 }
 

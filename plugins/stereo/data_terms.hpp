@@ -13,6 +13,16 @@
 //           monotonic change of the response (gain, gamma, black level, slow vignetting) leaves it
 //           unchanged except where values clip. BGR input is converted to grey (cv::COLOR_BGR2GRAY)
 //           first; outside the image the window reads the replicated border.
+//   rank    Rank transform (Zabih & Woodfill 1994) of the grey image: per pixel, how many pixels of
+//           a square window (centre excluded) are darker than the centre; the cost is the absolute
+//           difference of the two ranks. Unit: rank levels (0 .. window^2 - 1). Invariant to the
+//           same monotonic changes as census (it is census's bit count), with less detail: two
+//           different patterns of one count look alike.
+//   zncc    Zero-mean normalised cross-correlation of the two grey windows (window x window):
+//           cost = round(32 * (1 - ZNCC)). Unit: 1/32 of (1 - ZNCC) (0 .. 64: 0 identical up to
+//           gain and offset, 32 uncorrelated, 64 inverted). Invariant to an affine change of the
+//           response inside the window; a window of (nearly) constant intensity in either view has
+//           no correlation and costs 32. Replicated border, as census.
 //
 // The costs are raw: each matcher scales and truncates them into its own energy (gc_matcher.hpp,
 // sgm_matcher.hpp say how).
@@ -26,13 +36,25 @@
 
 namespace visionpipe::stereo {
 
-enum class DataTerm { kBirchfieldTomasi, kCensus };
+enum class DataTerm { kBirchfieldTomasi, kCensus, kRank, kZncc };
 
-// "bt" | "census" (the stage parameter's spelling); anything else is a visionpipe::Error.
+// "bt" | "census" | "rank" | "zncc" (the stage parameter's spelling); anything else is a
+// visionpipe::Error naming the choices.
 DataTerm data_term_from_name(const std::string& name);
 
 inline constexpr int kMinCensusWindow = 3;
 inline constexpr int kMaxCensusWindow = 7;  // 48 bits: one std::uint64_t per pixel
+
+inline constexpr int kMinRankWindow = 3;
+inline constexpr int kMaxRankWindow = 15;  // ranks 0..224: one byte per pixel
+inline constexpr int kMinZnccWindow = 3;
+inline constexpr int kMaxZnccWindow = 15;
+inline constexpr int kZnccUnits = 32;      // cost units per unit of (1 - ZNCC)
+
+// The term's window: census_window, rank_window or zncc_window; unused ones are ignored.
+struct DataTermWindows {
+  int census = 5, rank = 7, zncc = 5;
+};
 
 // Bits per census string: window^2 - 1 (the centre is not compared).
 constexpr int census_bits(int window) { return window * window - 1; }
@@ -41,15 +63,21 @@ constexpr int census_bits(int window) { return window * window - 1; }
 // odd in [kMinCensusWindow, kMaxCensusWindow] (VP_CHECK).
 void census_transform(const cv::Mat& gray, int window, std::vector<std::uint64_t>& out);
 
-// One pair's data term, prepared once (census strings or Birchfield–Tomasi's interpolated
-// extremes of both images), then read a row and a disparity at a time.
+// Rank transform of an 8-bit grey image (row-major, one byte per pixel). `window` odd in
+// [kMinRankWindow, kMaxRankWindow] (VP_CHECK).
+void rank_transform(const cv::Mat& gray, int window, std::vector<std::uint8_t>& out);
+
+// One pair's data term, prepared once (census strings, ranks, window means and norms, or
+// Birchfield–Tomasi's interpolated extremes of both images), then read a row and a disparity at a
+// time (row_costs is const and may be called from several threads at once).
 class MatchingCost {
  public:
-  // `left` and `right`: 8-bit gray or BGR, one size and type (VP_CHECK). `census_window` is read
-  // for kCensus only.
-  void prepare(const cv::Mat& left, const cv::Mat& right, DataTerm term, int census_window);
+  // `left` and `right`: 8-bit gray or BGR, one size and type (VP_CHECK). Only the term's own
+  // window is read (VP_CHECK on its range).
+  void prepare(const cv::Mat& left, const cv::Mat& right, DataTerm term, const DataTermWindows& windows);
 
-  // The largest cost the term can give (510 for bt, census_bits for census).
+  // The largest cost the term can give (510 for bt, census_bits for census, window^2 - 1 for rank,
+  // 2 * kZnccUnits for zncc).
   int max_cost() const { return max_cost_; }
   int width() const { return width_; }
   // Bytes held between calls (the prepared strings or extremes, the grey conversions).
@@ -61,10 +89,19 @@ class MatchingCost {
   void row_costs(int y, int d, int outside, std::int16_t* out, std::ptrdiff_t stride) const;
 
  private:
+  void zncc_row(int y, int d, int first, int last, std::int16_t* out, std::ptrdiff_t stride) const;
+
   DataTerm term_ = DataTerm::kCensus;
   int width_ = 0, height_ = 0, channels_ = 1, max_cost_ = 0;
   cv::Mat gray_left_, gray_right_;
   std::vector<std::uint64_t> census_left_, census_right_;
+  std::vector<std::uint8_t> rank_left_, rank_right_;
+  // ZNCC: the replicated-border grey images, and per pixel the window's sum and
+  // sqrt(n sum I^2 - (sum I)^2) (0 where the window is flat).
+  int zncc_window_ = 0;
+  cv::Mat padded_left_, padded_right_;
+  std::vector<std::int32_t> sum_left_, sum_right_;
+  std::vector<float> norm_left_, norm_right_;
   // Birchfield–Tomasi, per pixel and channel, in half grey levels: 2 I, and the min / max of I
   // interpolated half a pixel either way.
   std::vector<std::int16_t> left2_, left_min_, left_max_, right2_, right_min_, right_max_;

@@ -12,14 +12,15 @@ void GraphCutMatcher::Params::declare(ParamBinder<Params>& b) {
           "number of disparities searched (labels); time and memory grow linearly with it")
       .unit("px").range(2, 1024);
   b.field("min_disparity", &Params::min_disparity, "smallest disparity searched").unit("px").range(-1024, 1024);
-  b.field("data_term", &Params::data_term,
-          "bt: Birchfield-Tomasi on raw intensities; census: Hamming distance of census strings (robust to "
-          "exposure and response differences between the views)")
-      .choices({"bt", "census"});
-  b.field("census_window", &Params::census_window, "census only: side of the census window")
-      .unit("px").range(kMinCensusWindow, kMaxCensusWindow).check(checks::odd());
+  declare_data_term_params(b, {"bt", "census", "rank", "zncc"});
   b.field("census_weight", &Params::census_weight,
           "census only: data cost of one differing census bit (grey levels, the unit of lambda)")
+      .range(1, 255);
+  b.field("rank_weight", &Params::rank_weight,
+          "rank only: data cost of one rank level of difference (grey levels, the unit of lambda)")
+      .range(1, 255);
+  b.field("zncc_weight", &Params::zncc_weight,
+          "zncc only: data cost of 1/32 of (1 - ZNCC) (grey levels, the unit of lambda)")
       .range(1, 255);
   b.field("data_truncation", &Params::data_truncation,
           "the data cost is capped here, in grey levels (robust to occlusion and specularities)")
@@ -69,12 +70,10 @@ void GraphCutMatcher::Params::declare(ParamBinder<Params>& b) {
 
 gc::GcOptions GraphCutMatcher::options_of(const Params& p) {
   gc::GcOptions o;
-  o.min_disparity = p.min_disparity;
-  o.num_disparities = p.num_disparities;
-  o.data_term = data_term_from_name(p.data_term);
-  o.census_window = p.census_window;
+  copy_common_matcher_options(p, o);
   o.census_weight = p.census_weight;
-  o.data_truncation = p.data_truncation;
+  o.rank_weight = p.rank_weight;
+  o.zncc_weight = p.zncc_weight;
   o.lambda = p.lambda;
   o.edge_threshold = p.edge_threshold;
   o.edge_factor = p.edge_factor;

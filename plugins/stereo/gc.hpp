@@ -66,6 +66,10 @@ class GraphCutMatcher final : public Stage {
     std::string data_term = "bt";
     int census_window = 5;
     int census_weight = 3;
+    int rank_window = 7;
+    int rank_weight = 2;
+    int zncc_window = 5;
+    int zncc_weight = 1;
     int data_truncation = 20;
     int lambda = 10;
     int edge_threshold = 8;

@@ -21,12 +21,16 @@ void GcMatcher::compute_data_costs(const cv::Mat& left, const cv::Mat& right) {
   const int w = width_, h = height_, labels = options_.num_disparities;
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   data_.resize(n * static_cast<std::size_t>(labels));
-  cost_.prepare(left, right, options_.data_term, options_.census_window);
+  cost_.prepare(left, right, options_.data_term,
+                {options_.census_window, options_.rank_window, options_.zncc_window});
   const int truncation = 2 * options_.data_truncation;  // half grey levels
-  // Birchfield–Tomasi is in half grey levels already; a differing census bit costs census_weight
-  // grey levels. Either is capped at data_truncation, which is also the cost of a right pixel
-  // outside the image.
-  const int per_unit = options_.data_term == DataTerm::kCensus ? 2 * options_.census_weight : 1;
+  // Birchfield–Tomasi is in half grey levels already; a differing census bit, a rank level or a
+  // 1/32 of (1 - ZNCC) costs the term's weight in grey levels. Each is capped at data_truncation,
+  // which is also the cost of a right pixel outside the image.
+  const int per_unit = options_.data_term == DataTerm::kCensus ? 2 * options_.census_weight
+                       : options_.data_term == DataTerm::kRank ? 2 * options_.rank_weight
+                       : options_.data_term == DataTerm::kZncc ? 2 * options_.zncc_weight
+                                                               : 1;
   for (int label = 0; label < labels; ++label) {
     const int d = options_.min_disparity + label;
     for (int y = 0; y < h; ++y) {
@@ -103,7 +107,9 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
            "gc: num_disparities must be in [1, 32767], got " << options.num_disparities);
   VP_CHECK(options.data_truncation >= 1 && options.data_truncation <= 255 && options.lambda >= 0 &&
                options.edge_factor >= 1 && options.smoothness_truncation >= 1 && options.max_cycles >= 1 &&
-               options.edge_threshold >= 0 && options.census_weight >= 1 && options.census_weight <= 255,
+               options.edge_threshold >= 0 && options.census_weight >= 1 && options.census_weight <= 255 &&
+               options.rank_weight >= 1 && options.rank_weight <= 255 && options.zncc_weight >= 1 &&
+               options.zncc_weight <= 255,
            "gc: an option is out of range (see GcOptions)");
   // w_pq * V must stay far from int32 overflow in the cut capacities: 2 * lambda * factor * V * 4.
   VP_CHECK(static_cast<std::int64_t>(options.lambda) * options.edge_factor *

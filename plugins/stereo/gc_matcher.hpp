@@ -52,6 +52,10 @@ struct GcOptions {
   DataTerm data_term = DataTerm::kBirchfieldTomasi;
   int census_window = 5;      // odd, 3..7 (census only)
   int census_weight = 3;      // grey levels per differing census bit, 1..255 (census only)
+  int rank_window = 7;        // odd, 3..15 (rank only)
+  int rank_weight = 2;        // grey levels per rank level, 1..255 (rank only)
+  int zncc_window = 5;        // odd, 3..15 (zncc only)
+  int zncc_weight = 1;        // grey levels per 1/32 of (1 - ZNCC), 1..255 (zncc only)
   int data_truncation = 20;   // grey levels
   int lambda = 10;            // grey levels per unit of V
   int edge_threshold = 8;     // grey levels

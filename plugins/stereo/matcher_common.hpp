@@ -15,6 +15,7 @@
 #include <visionpipe/geometry_types.hpp>
 #include <visionpipe/visionpipe.hpp>
 
+#include "data_terms.hpp"
 
 namespace visionpipe::stereo {
 
@@ -157,6 +158,37 @@ void declare_working_range(ParamBinder<P>& b, int P::*num_disparities, int P::*m
     const std::string problem = search_range_problem(range, p.*min_disparity, p.*num_disparities);
     if (!problem.empty()) issues.push_back({"num_disparities", problem});
   });
+}
+
+// The data-term parameters stereo.gc and stereo.sgm share (data_terms.hpp): data_term, whose
+// `choices` list the stage's default first, and each term's window (census_window, rank_window,
+// zncc_window). P needs those four fields.
+template <class P>
+void declare_data_term_params(ParamBinder<P>& b, std::vector<std::string> choices) {
+  b.field("data_term", &P::data_term,
+          "bt: Birchfield-Tomasi on raw intensities; census: Hamming distance of census strings; rank: absolute "
+          "difference of rank transforms; zncc: 1 - zero-mean NCC of windows (census, rank, zncc: robust to "
+          "exposure and response differences between the views)")
+      .choices(std::move(choices));
+  b.field("census_window", &P::census_window, "census only: side of the census window")
+      .unit("px").range(kMinCensusWindow, kMaxCensusWindow).check(checks::odd());
+  b.field("rank_window", &P::rank_window, "rank only: side of the rank transform's window")
+      .unit("px").range(kMinRankWindow, kMaxRankWindow).check(checks::odd());
+  b.field("zncc_window", &P::zncc_window, "zncc only: side of the correlation window")
+      .unit("px").range(kMinZnccWindow, kMaxZnccWindow).check(checks::odd());
+}
+
+// The options stereo.gc and stereo.sgm fill alike from their parameters: the search range, the
+// data term and its windows, the truncation.
+template <class P, class Options>
+void copy_common_matcher_options(const P& p, Options& o) {
+  o.min_disparity = p.min_disparity;
+  o.num_disparities = p.num_disparities;
+  o.data_term = data_term_from_name(p.data_term);
+  o.census_window = p.census_window;
+  o.rank_window = p.rank_window;
+  o.zncc_window = p.zncc_window;
+  o.data_truncation = p.data_truncation;
 }
 
 // The right view's map of a pair as the left view's map of the mirrored, swapped pair (stereo.gc,

@@ -6,12 +6,7 @@ void OwnSemiGlobalMatcher::Params::declare(ParamBinder<Params>& b) {
   b.field("num_disparities", &Params::num_disparities,
           "number of disparities searched; time and memory grow linearly with it").unit("px").range(2, 1024);
   b.field("min_disparity", &Params::min_disparity, "smallest disparity searched").unit("px").range(-1024, 1024);
-  b.field("data_term", &Params::data_term,
-          "census: Hamming distance of census strings (robust to exposure and response changes); bt: "
-          "Birchfield-Tomasi on raw intensities")
-      .choices({"census", "bt"});
-  b.field("census_window", &Params::census_window, "census only: side of the census window")
-      .unit("px").range(kMinCensusWindow, kMaxCensusWindow).check(checks::odd());
+  declare_data_term_params(b, {"census", "bt", "rank", "zncc"});
   b.field("data_truncation", &Params::data_truncation, "bt only: the data cost is capped here (grey levels)")
       .range(1, 255);
   b.field("p1", &Params::p1, "penalty of a disparity change of 1 px between path neighbours (data-term units)")
@@ -26,6 +21,8 @@ void OwnSemiGlobalMatcher::Params::declare(ParamBinder<Params>& b) {
           "invalid; 0 = off")
       .unit("%").range(0, 99);
   b.field("subpixel", &Params::subpixel, "refine by the parabola through the neighbouring costs");
+  b.field("median_filter", &Params::median_filter,
+          "3x3 median of the valid disparities after the winner-take-all (Hirschmueller 2008)");
   b.field("view", &Params::view, "left: the left view's map; right: the right view's (the pair matched mirrored)")
       .choices({"left", "right"});
   declare_working_range(b, &Params::num_disparities, &Params::min_disparity);
@@ -37,16 +34,13 @@ void OwnSemiGlobalMatcher::Params::declare(ParamBinder<Params>& b) {
 
 sgm::SgmOptions OwnSemiGlobalMatcher::options_of(const Params& p) {
   sgm::SgmOptions o;
-  o.min_disparity = p.min_disparity;
-  o.num_disparities = p.num_disparities;
-  o.data_term = data_term_from_name(p.data_term);
-  o.census_window = p.census_window;
-  o.data_truncation = p.data_truncation;
+  copy_common_matcher_options(p, o);
   o.p1 = p.p1;
   o.p2 = p.p2;
   o.p2_intensity_scale = p.p2_intensity_scale;
   o.uniqueness_ratio = p.uniqueness_ratio;
   o.subpixel = p.subpixel;
+  o.median_filter = p.median_filter;
   return o;
 }
 

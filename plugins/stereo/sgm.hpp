@@ -52,12 +52,15 @@ class OwnSemiGlobalMatcher final : public Stage {
     int min_disparity = 0;
     std::string data_term = "census";
     int census_window = 5;
+    int rank_window = 7;
+    int zncc_window = 5;
     int data_truncation = 20;
     int p1 = 20;
     int p2 = 64;
     int p2_intensity_scale = 16;
     int uniqueness_ratio = 0;
     bool subpixel = true;
+    bool median_filter = false;
     std::string view = "left";
     static void declare(ParamBinder<Params>& b);
   };

@@ -65,6 +65,34 @@ inline void add_four(const std::uint16_t* a, const std::uint16_t* b, const std::
 #endif
 }
 
+// 3x3 median of the valid values around every valid pixel of `in` (an invalid pixel stays
+// invalid, and invalid neighbours take no part), into `out`.
+void median_of_valid_3x3(const cv::Mat& in, cv::Mat& out) {
+  out.create(in.size(), CV_32FC1);
+  const int w = in.cols, h = in.rows;
+  cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      float* dst = out.ptr<float>(y);
+      const float* src = in.ptr<float>(y);
+      for (int x = 0; x < w; ++x) {
+        if (!Disparity::is_valid(src[x])) {
+          dst[x] = src[x];
+          continue;
+        }
+        float values[9];
+        int count = 0;
+        for (int yy = std::max(y - 1, 0); yy <= std::min(y + 1, h - 1); ++yy) {
+          const float* r = in.ptr<float>(yy);
+          for (int xx = std::max(x - 1, 0); xx <= std::min(x + 1, w - 1); ++xx)
+            if (Disparity::is_valid(r[xx])) values[count++] = r[xx];
+        }
+        std::nth_element(values, values + count / 2, values + count);
+        dst[x] = values[count / 2];
+      }
+    }
+  });
+}
+
 }  // namespace
 
 void SgmMatcher::aggregate_pass(int dir, std::vector<std::uint16_t>& sum, PassScratch& s) const {
@@ -121,7 +149,8 @@ std::int64_t SgmMatcher::match(const cv::Mat& left, const cv::Mat& right, const 
                options.data_truncation >= 1 && options.data_truncation <= 255,
            "sgm: an option is out of range (see SgmOptions): need 0 <= p1 <= p2 <= " << kMaxSgmPenalty);
   options_ = options;
-  cost_.prepare(left, right, options.data_term, options.census_window);  // checks the pair
+  cost_.prepare(left, right, options.data_term,
+                {options.census_window, options.rank_window, options.zncc_window});  // checks the pair
   width_ = left.cols;
   height_ = left.rows;
   const int w = width_, h = height_, labels = options.num_disparities;
@@ -141,19 +170,20 @@ std::int64_t SgmMatcher::match(const cv::Mat& left, const cv::Mat& right, const 
   }
 
   // The cost volume, [pixel][padded disparity]; padded disparities are saturated (never chosen).
-  const bool census = options.data_term == DataTerm::kCensus;
-  const int largest = census ? cost_.max_cost() : options.data_truncation;
+  // bt alone is in half grey levels and capped; census, rank and zncc are used as they are.
+  const bool bt = options.data_term == DataTerm::kBirchfieldTomasi;
+  const int largest = bt ? options.data_truncation : cost_.max_cost();
   volume_.resize(n * static_cast<std::size_t>(padded));
   cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       std::uint16_t* row = &volume_[static_cast<std::size_t>(y) * w * padded];
       for (int label = 0; label < labels; ++label)
         // The costs are >= 0, so int16 and uint16 hold them alike (the signed/unsigned alias is allowed).
-        cost_.row_costs(y, options.min_disparity + label, census ? largest : 2 * largest,
+        cost_.row_costs(y, options.min_disparity + label, bt ? 2 * largest : largest,
                         reinterpret_cast<std::int16_t*>(row + label), padded);
       for (int x = 0; x < w; ++x) {
         std::uint16_t* c = row + static_cast<std::size_t>(x) * padded;
-        if (!census)  // half grey levels -> grey levels, rounded up, capped
+        if (bt)  // half grey levels -> grey levels, rounded up, capped
           for (int label = 0; label < labels; ++label)
             c[label] = static_cast<std::uint16_t>(std::min((c[label] + 1) / 2, largest));
         std::fill(c + labels, c + padded, kSaturated);
@@ -206,6 +236,10 @@ std::int64_t SgmMatcher::match(const cv::Mat& left, const cv::Mat& right, const 
       }
     }
   });
+  if (options.median_filter) {
+    median_of_valid_3x3(disparity, filtered_);
+    filtered_.copyTo(disparity);  // a copy: `disparity` may be shared downstream, filtered_ stays ours
+  }
   std::int64_t rejected = 0;
   for (const std::int64_t r : rejected_per_row) rejected += r;
   return rejected;
@@ -213,7 +247,8 @@ std::int64_t SgmMatcher::match(const cv::Mat& left, const cv::Mat& right, const 
 
 std::size_t SgmMatcher::memory_bytes() const {
   std::size_t bytes = (volume_.capacity() + forward_sum_.capacity() + backward_sum_.capacity()) * 2 +
-                      cost_.memory_bytes() + gray_.total();
+                      cost_.memory_bytes() + gray_.total() +
+                      filtered_.total() * sizeof(float);
   for (const PassScratch& s : passes_) {
     for (const auto& pair : s.rows)
       for (const auto& row : pair) bytes += row.capacity() * 2;

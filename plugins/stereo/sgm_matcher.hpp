@@ -42,12 +42,15 @@ struct SgmOptions {
   int num_disparities = 64;
   DataTerm data_term = DataTerm::kCensus;
   int census_window = 5;        // odd, 3..7 (census only)
+  int rank_window = 7;          // odd, 3..15 (rank only)
+  int zncc_window = 5;          // odd, 3..15 (zncc only)
   int data_truncation = 20;     // grey levels (bt only)
   int p1 = 20;                  // cost units of the data term
   int p2 = 64;
   int p2_intensity_scale = 16;  // grey levels; 0 = constant P2
   int uniqueness_ratio = 0;     // %, 0 = off
   bool subpixel = true;
+  bool median_filter = false;   // 3x3 median of the valid disparities (Hirschmüller 2008, sec. 3.4)
 };
 
 inline constexpr int kMaxSgmPenalty = 7000;  // P1, P2: C_max + P2 <= 8191 keeps 8 path sums in uint16
@@ -71,7 +74,7 @@ class SgmMatcher {
   SgmOptions options_;
   int width_ = 0, height_ = 0, padded_ = 0;  // padded_: disparities rounded up to a multiple of 8
   MatchingCost cost_;
-  cv::Mat gray_;
+  cv::Mat gray_, filtered_;
   std::vector<std::uint16_t> volume_, forward_sum_, backward_sum_;
   std::vector<std::uint16_t> p2_of_gradient_;  // P2_r by |I(p) - I(p-r)|, 0..255
   PassScratch passes_[2];
