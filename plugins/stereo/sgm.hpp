@@ -60,7 +60,7 @@ class OwnSemiGlobalMatcher final : public Stage {
     int p2_intensity_scale = 16;
     int uniqueness_ratio = 0;
     bool subpixel = true;
-    bool median_filter = false;
+    bool median_filter = true;
     std::string view = "left";
     static void declare(ParamBinder<Params>& b);
   };

@@ -50,7 +50,7 @@ struct SgmOptions {
   int p2_intensity_scale = 16;  // grey levels; 0 = constant P2
   int uniqueness_ratio = 0;     // %, 0 = off
   bool subpixel = true;
-  bool median_filter = false;   // 3x3 median of the valid disparities (Hirschmüller 2008, sec. 3.4)
+  bool median_filter = true;    // 3x3 median of the valid disparities (Hirschmüller 2008, sec. 3.4)
 };
 
 inline constexpr int kMaxSgmPenalty = 7000;  // P1, P2: C_max + P2 <= 8191 keeps 8 path sums in uint16

@@ -4,8 +4,11 @@
 //   BM_Matcher/<matcher>/<size>/<disparities>/<threads>
 //     matcher 0 stereo.gc, data_term bt (gc::GcMatcher, the stage's defaults)
 //             1 stereo.gc, data_term census
-//             2 stereo.sgm (sgm::SgmMatcher, the stage's defaults: census 5x5, 8 paths)
+//             2 stereo.sgm (sgm::SgmMatcher, the stage's defaults: census 5x5, 8 paths, median)
 //             3 OpenCV cv::StereoSGBM (stereo.sgbm's defaults: block 5, P1 200, P2 800, MODE_SGBM)
+//             4 stereo.gc, data_term rank      5 stereo.gc, data_term zncc
+//             6 stereo.sgm, data_term rank     7 stereo.sgm, data_term zncc
+//     (the other options at the stage's defaults: the data terms' cost of preparing and reading)
 //     size 0 = 320x240, 1 = 450x375; threads: cv::setNumThreads (the run's --threads caps it the
 //     same way). stereo.gc uses one thread whatever the setting.
 //   Counter bad_nonocc_percent: error > 1 px on the nonocc mask (invalid counted as bad) at
@@ -33,6 +36,18 @@ namespace {
 namespace fs = std::filesystem;
 namespace gc = visionpipe::stereo::gc;
 namespace sgm = visionpipe::stereo::sgm;
+using visionpipe::stereo::DataTerm;
+
+bool is_graph_cut(int matcher) { return matcher <= 1 || matcher == 4 || matcher == 5; }
+
+DataTerm term_of(int matcher) {
+  switch (matcher) {
+    case 0: return DataTerm::kBirchfieldTomasi;
+    case 4: case 6: return DataTerm::kRank;
+    case 5: case 7: return DataTerm::kZncc;
+    default: return DataTerm::kCensus;
+  }
+}
 
 fs::path cones_dir() {
   if (const char* env = std::getenv("VISIONPIPE_DATA"); env && *env) return fs::path(env) / "middlebury2003/cones";
@@ -94,14 +109,15 @@ void BM_Matcher(benchmark::State& state) {
   auto sgbm = cv::StereoSGBM::create(0, disparities, 5, 200, 800, 1, 15, 10, 0, 0, cv::StereoSGBM::MODE_SGBM);
   gc::GcOptions gc_options;
   gc_options.num_disparities = disparities;
-  gc_options.data_term = matcher == 1 ? visionpipe::stereo::DataTerm::kCensus : visionpipe::stereo::DataTerm::kBirchfieldTomasi;
+  gc_options.data_term = term_of(matcher);
   sgm::SgmOptions sgm_options;
   sgm_options.num_disparities = disparities;
+  sgm_options.data_term = term_of(matcher);
   for (auto _ : state) {
-    if (matcher <= 1) {
+    if (is_graph_cut(matcher)) {
       const gc::GcResult r = graph_cut.match(p.left, p.right, gc_options);
       r.labels.convertTo(disparity, CV_32F);
-    } else if (matcher == 2) {
+    } else if (matcher != 3) {
       semi_global.match(p.left, p.right, sgm_options, disparity);
     } else {
       cv::Mat fixed;
@@ -115,10 +131,11 @@ void BM_Matcher(benchmark::State& state) {
   cv::setNumThreads(previous_threads);
 }
 BENCHMARK(BM_Matcher)
-    ->ArgNames({"gc_bt0_gc_census1_sgm2_opencv_sgbm3", "qvga0_450x375_1", "disparities", "threads"})
-    ->ArgsProduct({{0, 1, 2, 3}, {0}, {16}, {1, 2}})
-    ->ArgsProduct({{2, 3}, {0, 1}, {64}, {1, 2}})
-    ->ArgsProduct({{0, 1}, {1}, {64}, {1}})
+    ->ArgNames({"gc_bt0_census1_rank4_zncc5_sgm2_rank6_zncc7_opencv_sgbm3", "qvga0_450x375_1", "disparities",
+                "threads"})
+    ->ArgsProduct({{0, 1, 4, 5, 2, 6, 7, 3}, {0}, {16}, {1, 2}})
+    ->ArgsProduct({{2, 6, 7, 3}, {0, 1}, {64}, {1, 2}})
+    ->ArgsProduct({{0, 1, 4, 5}, {1}, {64}, {1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

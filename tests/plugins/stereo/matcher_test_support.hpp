@@ -4,14 +4,42 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
+#include <visionpipe/geometry_types.hpp>
+#include <visionpipe/types.hpp>
+
 #include "../stage_test_support.hpp"
 
 namespace vp_stereo_test {
+
+// One frame of a matcher stage through the harness: a copy of its disparity (the packet belongs to
+// the plugin) and the stage's metrics after close.
+struct Matched {
+  visionpipe::Disparity disparity;
+  visionpipe::Metrics metrics;
+};
+inline std::optional<Matched> run_matcher(const std::string& stage, const std::string& params, const cv::Mat& left,
+                                          const cv::Mat& right, const visionpipe::Roi* roi = nullptr) {
+  vp_test::ScratchDir dir;
+  auto h = vp_test::make_stage("stage: " + stage + "\nparams: {" + params + "}\n", dir.path());
+  h.push("left", visionpipe::Image{left, "left"});
+  h.push("right", visionpipe::Image{right, "right"});
+  if (roi) h.push("roi", *roi);
+  h.run_frame();
+  auto out = h.outputs_as<visionpipe::Disparity>("disparity");
+  EXPECT_EQ(out.size(), 1u);
+  if (out.empty()) return std::nullopt;
+  Matched m{*out[0], {}};
+  m.disparity.values = out[0]->values.clone();
+  h.close();
+  m.metrics = h.metrics();
+  return m;
+}
 
 struct RefusedParams {
   std::string params, key, words;  // words: a part of the message ("" = any)

@@ -44,6 +44,16 @@ inline Score score(const MiddleburyScene& s, const cv::Mat& disparity, const std
 }
 
 
+// The scene's two views, read with `flags` (grey by default); a test failure when one is missing.
+struct ScenePair {
+  cv::Mat left, right;
+};
+inline ScenePair read_pair(const MiddleburyScene& s, int flags = cv::IMREAD_GRAYSCALE) {
+  ScenePair p{cv::imread(s.path(s.left).string(), flags), cv::imread(s.path(s.right).string(), flags)};
+  EXPECT_FALSE(p.left.empty() || p.right.empty()) << s.path("");
+  return p;
+}
+
 // The scene of that name (a test failure when there is none).
 inline const MiddleburyScene& middlebury_scene(const std::string& name) {
   for (const auto& s : middlebury_scenes())

@@ -27,26 +27,9 @@ using namespace vp_stereo_test;
 using visionpipe::Disparity;
 using visionpipe::Image;
 
-struct Matched {
-  Disparity disparity;
-  visionpipe::Metrics metrics;
-};
-
 std::optional<Matched> match(const std::string& params, const cv::Mat& left, const cv::Mat& right,
                              const visionpipe::Roi* roi = nullptr) {
-  ScratchDir dir;
-  auto h = make_stage("stage: stereo.ncc\nparams: {" + params + "}\n", dir.path());
-  h.push("left", Image{left, "left"});
-  h.push("right", Image{right, "right"});
-  if (roi) h.push("roi", *roi);
-  h.run_frame();
-  auto out = h.outputs_as<Disparity>("disparity");
-  EXPECT_EQ(out.size(), 1u);
-  if (out.empty()) return std::nullopt;
-  Matched m{*out[0], {}};
-  h.close();
-  m.metrics = h.metrics();
-  return m;
+  return run_matcher("stereo.ncc", params, left, right, roi);
 }
 
 // A smoothed random texture (so that windows of neighbouring disparities differ smoothly).
@@ -214,9 +197,7 @@ TEST(StereoNcc, LeftRightCheckRemovesTheOccludedStrip) {
 
 TEST(StereoNcc, TheMapDoesNotDependOnTheNumberOfThreads) {
   VP_REQUIRE_SHARED_DATA();
-  const auto& s = middlebury_scenes()[0];
-  const cv::Mat left = cv::imread(s.path(s.left).string(), cv::IMREAD_GRAYSCALE);
-  const cv::Mat right = cv::imread(s.path(s.right).string(), cv::IMREAD_GRAYSCALE);
+  const auto [left, right] = read_pair(middlebury_scenes()[0]);
   const int threads = cv::getNumThreads();
   std::optional<Matched> reference;
   for (const int n : {8, 3, 2, 1}) {  // 1 last: TBB keeps the smallest limit asked for
@@ -292,12 +273,8 @@ TEST(StereoNcc, MiddleburyAccuracyBounds) {
       {"map", "nonocc-lr.png", 4.5, 2.5},    {"cones", "nonocc.png", 13.5, 8.0}, {"teddy", "nonocc.png", 19.5, 12.0},
   };
   for (const auto& b : bounds) {
-    const MiddleburyScene* scene = nullptr;
-    for (const auto& s : middlebury_scenes())
-      if (s.name == b.scene) scene = &s;
-    ASSERT_NE(scene, nullptr);
-    const cv::Mat left = cv::imread(scene->path(scene->left).string(), cv::IMREAD_GRAYSCALE);
-    const cv::Mat right = cv::imread(scene->path(scene->right).string(), cv::IMREAD_GRAYSCALE);
+    const MiddleburyScene* scene = &middlebury_scene(b.scene);
+    const auto [left, right] = read_pair(*scene);
     const std::string range = "num_disparities: " + std::to_string(scene->num_disparities);
     const auto checked = match(range + ", block_size: 9", left, right);
     const auto unchecked = match(range + ", block_size: 9, disp12_max_diff: -1", left, right);

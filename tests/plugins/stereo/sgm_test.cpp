@@ -4,6 +4,8 @@
 // transform directly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <iostream>
 #include <optional>
@@ -25,25 +27,8 @@ using namespace vp_stereo_test;
 using visionpipe::Disparity;
 using visionpipe::Image;
 
-struct Matched {
-  Disparity disparity;
-  visionpipe::Metrics metrics;
-};
-
 std::optional<Matched> match(const std::string& params, const cv::Mat& left, const cv::Mat& right) {
-  ScratchDir dir;
-  auto h = make_stage("stage: stereo.sgm\nparams: {" + params + "}\n", dir.path());
-  h.push("left", Image{left, "left"});
-  h.push("right", Image{right, "right"});
-  h.run_frame();
-  auto out = h.outputs_as<Disparity>("disparity");
-  EXPECT_EQ(out.size(), 1u);
-  if (out.empty()) return std::nullopt;
-  Matched m{*out[0], {}};
-  m.disparity.values = out[0]->values.clone();
-  h.close();
-  m.metrics = h.metrics();
-  return m;
+  return run_matcher("stereo.sgm", params, left, right);
 }
 
 // The right camera of another exposure and response: gain, gamma, black level (as
@@ -169,6 +154,13 @@ TEST(StereoSgm, BadParametersAreRefusedNamingTheKey) {
       {"census_window: 4", "census_window", "odd"},
       {"census_window: 9", "census_window", ""},
       {"data_term: sad", "data_term", ""},
+      {"data_term: ssd", "data_term", "census"},
+      {"rank_window: 4", "rank_window", "odd"},
+      {"rank_window: 17", "rank_window", ""},
+      {"zncc_window: 1", "zncc_window", ""},
+      {"zncc_window: 6", "zncc_window", "odd"},
+      {"zncc_window: 17", "zncc_window", ""},
+      {"median_filter: 3", "median_filter", ""},
       {"uniqueness_ratio: 100", "uniqueness_ratio", ""},
       {"p2_intensity_scale: -1", "p2_intensity_scale", ""},
       {"view: middle", "view", ""},
@@ -192,17 +184,16 @@ TEST(StereoSgm, MiddleburyAccuracyBounds) {
     double max_bad_pct;
   };
   // Measured with the defaults (census 5x5, P1 20, P2 64 adapted with T = 16, no uniqueness
-  // test): 5.62, 0.99, 1.05, 0.29, 3.52, 6.42 %. ELAS (the anchor): 5.28, 4.60, 3.12, 4.32,
-  // 7.07, 11.27 %: stereo.sgm beats it on every pair but tsukuba.
+  // test, 3x3 median): 4.33, 0.85, 0.91, 0.20, 3.31, 5.95 % (without the median: 5.62, 0.99, 1.05,
+  // 0.29, 3.52, 6.42 %). ELAS (the anchor): 5.28, 4.60, 3.12, 4.32, 7.07, 11.27 %: the
+  // bounds below it on every pair say stereo.sgm beats it on all six.
   const Bound bounds[] = {
-      {"tsukuba", "nonocc.png", 6.5},  {"venus", "nonocc.png", 2.0}, {"sawtooth", "nonocc-lr.png", 2.0},
-      {"map", "nonocc-lr.png", 1.0},   {"cones", "nonocc.png", 4.5}, {"teddy", "nonocc.png", 7.5},
+      {"tsukuba", "nonocc.png", 5.25}, {"venus", "nonocc.png", 1.75}, {"sawtooth", "nonocc-lr.png", 1.75},
+      {"map", "nonocc-lr.png", 0.75},  {"cones", "nonocc.png", 4.25}, {"teddy", "nonocc.png", 7.0},
   };
   for (const auto& b : bounds) {
     const MiddleburyScene& scene = middlebury_scene(b.scene);
-    const cv::Mat left = cv::imread(scene.path(scene.left).string(), cv::IMREAD_GRAYSCALE);
-    const cv::Mat right = cv::imread(scene.path(scene.right).string(), cv::IMREAD_GRAYSCALE);
-    ASSERT_FALSE(left.empty() || right.empty()) << scene.path("");
+    const auto [left, right] = read_pair(scene);
     const auto m = match("num_disparities: " + std::to_string(scene.num_disparities), left, right);
     ASSERT_TRUE(m);
     const Score s = score(scene, m->disparity.values, b.mask);
@@ -217,8 +208,7 @@ TEST(StereoSgm, MiddleburyAccuracyBounds) {
 TEST(StereoSgm, TsukubaWithAnAlteredRightViewStaysAccurate) {
   VP_REQUIRE_SHARED_DATA();
   const MiddleburyScene& scene = middlebury_scene("tsukuba");
-  const cv::Mat left = cv::imread(scene.path(scene.left).string(), cv::IMREAD_GRAYSCALE);
-  const cv::Mat right = cv::imread(scene.path(scene.right).string(), cv::IMREAD_GRAYSCALE);
+  const auto [left, right] = read_pair(scene);
   const auto plain = match("num_disparities: 16", left, right);
   const auto altered = match("num_disparities: 16", left, radiometrically_altered(right, 1.3, 0.8, 4));
   ASSERT_TRUE(plain && altered);
@@ -226,11 +216,109 @@ TEST(StereoSgm, TsukubaWithAnAlteredRightViewStaysAccurate) {
   const double altered_bad = score(scene, altered->disparity.values, "nonocc.png").bad_pct;
   std::cout << "[ figures  ] stereo.sgm tsukuba right view altered: " << plain_bad << " -> " << altered_bad
             << " % bad > 1 px\n";
-  // Measured 5.62 -> 6.01 %: census changes only where the gain clips or rounding merges grey
-  // levels. 1.5 points of room; Birchfield-Tomasi loses almost everything here (stereo.gc with bt:
-  // above 90 %, radiometric-gc.yaml).
+  // Measured 4.33 -> 4.63 % (5.62 -> 6.01 % before the median filter): census changes only where
+  // the gain clips or rounding merges grey levels. 1.5 points of room; Birchfield-Tomasi loses
+  // almost everything here (stereo.gc with bt: above 90 %, radiometric-gc.yaml).
   EXPECT_LT(altered_bad, plain_bad + 1.5);
-  EXPECT_LT(altered_bad, 7.0);
+  EXPECT_LT(altered_bad, 6.0);
+}
+
+// The rank and ZNCC terms of stereo.sgm (p1, p2 at their census defaults) on the six pairs, plain
+// and with the right view altered as above: census wins everywhere, which is why it stays the
+// default (census, MiddleburyAccuracyBounds: 4.33, 0.85, 0.91, 0.20, 3.31, 5.95 %). Measured,
+// plain / altered (gain, gamma and black level; no vignetting): rank 5x5 5.47/9.69, 1.02/1.05,
+// 1.18/1.20, 0.26/2.26, 3.76/4.66, 6.30/11.86 %; zncc 5x5 6.01/7.91, 1.65/1.64, 1.91/1.92,
+// 0.80/1.52, 5.34/5.47, 8.74/11.88 %. Each bound is the larger figure plus about 1 point; all
+// are far below what bt gives on the altered pair (above 50 %), so a term that lost its
+// invariance fails.
+TEST(StereoSgm, RankAndZnccTermsOnTheSixPairs) {
+  VP_REQUIRE_SHARED_DATA();
+  struct Bound {
+    std::string scene, mask;
+    double rank_max_pct, zncc_max_pct;
+  };
+  const Bound bounds[] = {
+      {"tsukuba", "nonocc.png", 10.75, 9.0}, {"venus", "nonocc.png", 2.0, 2.75},
+      {"sawtooth", "nonocc-lr.png", 2.25, 3.0}, {"map", "nonocc-lr.png", 3.25, 2.5},
+      {"cones", "nonocc.png", 5.75, 6.5},     {"teddy", "nonocc.png", 12.75, 13.0},
+  };
+  for (const auto& b : bounds) {
+    const MiddleburyScene& scene = middlebury_scene(b.scene);
+    const ScenePair pair = read_pair(scene);
+    const cv::Mat altered = radiometrically_altered(pair.right, 1.3, 0.8, 4);
+    const std::string range = "num_disparities: " + std::to_string(scene.num_disparities);
+    for (const char* term : {"rank", "zncc"}) {
+      const double bound = std::string(term) == "rank" ? b.rank_max_pct : b.zncc_max_pct;
+      for (const cv::Mat* right : {&pair.right, &altered}) {
+        const auto m = match(range + ", data_term: " + term + ", " + term + "_window: 5", pair.left, *right);
+        ASSERT_TRUE(m);
+        const double bad = score(scene, m->disparity.values, b.mask).bad_pct;
+        std::cout << "[ figures  ] stereo.sgm " << term << " " << b.scene << (right == &altered ? " altered" : "")
+                  << ": bad>1px " << bad << " %\n";
+        EXPECT_LT(bad, bound) << term << " " << b.scene << (right == &altered ? " altered" : "");
+      }
+    }
+  }
+}
+
+// The rank transform counts the darker pixels of the window; the ZNCC term is 0 for a window
+// against an affine copy of itself, 32 against a flat one and the same as its definition elsewhere.
+TEST(DataTerms, RankAndZnccFollowTheirDefinitions) {
+  using visionpipe::stereo::DataTerm;
+  using visionpipe::stereo::MatchingCost;
+  cv::Mat dot(9, 9, CV_8UC1, cv::Scalar(100));
+  dot.at<unsigned char>(4, 4) = 200;
+  dot.at<unsigned char>(3, 3) = 250;
+  std::vector<std::uint8_t> ranks;
+  visionpipe::stereo::rank_transform(dot, 3, ranks);
+  EXPECT_EQ(ranks[4 * 9 + 4], 7);   // 7 of its 8 neighbours are darker (100), one brighter (250)
+  EXPECT_EQ(ranks[3 * 9 + 3], 8);
+  EXPECT_EQ(ranks[0], 0);           // flat: nothing darker
+  visionpipe::stereo::rank_transform(dot, 5, ranks);
+  EXPECT_EQ(ranks[4 * 9 + 4], 23);
+  EXPECT_THROW(visionpipe::stereo::rank_transform(dot, 4, ranks), visionpipe::Error);
+  EXPECT_THROW(visionpipe::stereo::rank_transform(dot, 17, ranks), visionpipe::Error);
+
+  const SyntheticPair p = render_planes(cv::Size(64, 48), cv::Rect(20, 12, 24, 20), 3, 9, 8, 2.0);
+  cv::Mat affine;
+  p.left.convertTo(affine, CV_8U, 0.5, 20);  // 0.5 I + 20: no clipping, rounding only
+  MatchingCost cost;
+  visionpipe::stereo::DataTermWindows windows;
+  windows.zncc = 5;
+  cost.prepare(p.left, p.left, DataTerm::kZncc, windows);
+  EXPECT_EQ(cost.max_cost(), 64);
+  std::vector<std::int16_t> row(64), expected(64);
+  cost.row_costs(24, 0, 99, row.data(), 1);
+  for (int x = 0; x < 64; ++x) EXPECT_EQ(row[x], 0) << x;
+  cost.prepare(p.left, affine, DataTerm::kZncc, windows);
+  cost.row_costs(24, 0, 99, row.data(), 1);
+  for (int x = 0; x < 64; ++x) EXPECT_LE(row[x], 1) << x;  // rounding of 0.5 I: ZNCC >= 0.985
+  // At disparity 3: the definition, computed here on the replicated-border windows.
+  cost.prepare(p.left, p.right, DataTerm::kZncc, windows);
+  cost.row_costs(24, 3, 99, row.data(), 1);
+  const auto at = [](const cv::Mat& m, int x, int y) {
+    return double(m.at<unsigned char>(std::clamp(y, 0, m.rows - 1), std::clamp(x, 0, m.cols - 1)));
+  };
+  for (int x = 0; x < 64; ++x) {
+    if (x < 3) {
+      EXPECT_EQ(row[x], 99) << x;  // x - 3 outside the right image
+      continue;
+    }
+    double sl = 0, sr = 0, sll = 0, srr = 0, slr = 0;
+    for (int dy = -2; dy <= 2; ++dy)
+      for (int dx = -2; dx <= 2; ++dx) {
+        const double l = at(p.left, x + dx, 24 + dy), r = at(p.right, x - 3 + dx, 24 + dy);
+        sl += l; sr += r; sll += l * l; srr += r * r; slr += l * r;
+      }
+    const double n = 25, zncc = (n * slr - sl * sr) / std::sqrt((n * sll - sl * sl) * (n * srr - sr * sr));
+    EXPECT_NEAR(row[x], 32 * (1 - zncc), 0.55) << x;
+  }
+  cost.prepare(p.left, cv::Mat(48, 64, CV_8UC1, cv::Scalar(128)), DataTerm::kZncc, windows);
+  cost.row_costs(24, 0, 99, row.data(), 1);
+  for (int x = 0; x < 64; ++x) EXPECT_EQ(row[x], 32) << x;  // a flat right view: no correlation
+  windows.zncc = 17;
+  EXPECT_THROW(cost.prepare(p.left, p.right, DataTerm::kZncc, windows), visionpipe::Error);
+  EXPECT_THROW(visionpipe::stereo::data_term_from_name("sad"), visionpipe::Error);
 }
 
 }  // namespace

@@ -227,6 +227,12 @@ TEST(GraphCut, BadParametersAreRefusedNamingTheKey) {
       {"census_window: 4", "census_window", "odd"},
       {"census_window: 9", "census_window", ""},
       {"census_weight: 0", "census_weight", ""},
+      {"data_term: ncc", "data_term", "zncc"},
+      {"rank_window: 2", "rank_window", ""},
+      {"rank_window: 8", "rank_window", "odd"},
+      {"zncc_window: 16", "zncc_window", ""},
+      {"rank_weight: 0", "rank_weight", ""},
+      {"zncc_weight: 256", "zncc_weight", ""},
   });
   // The same huge lambda is fine with Potts (no truncation factor).
   ScratchDir dir;
