@@ -27,47 +27,45 @@ void check_window(const char* term, int window, int smallest, int largest) {
 
 }  // namespace
 
-void census_transform(const cv::Mat& gray, int window, std::vector<std::uint64_t>& out) {
-  VP_CHECK(gray.type() == CV_8UC1 && !gray.empty(), "census: the image must be non-empty 8-bit grey");
-  check_window("census", window, kMinCensusWindow, kMaxCensusWindow);
+namespace {
+
+// Calls visit(k, centre, neighbour) for every pixel k (row-major) of `gray` and every other pixel
+// of its window x window neighbourhood (replicated border), row by row: census's bit order.
+template <class Visit>
+void visit_windows(const cv::Mat& gray, int window, Visit&& visit) {
   const int half = window / 2, w = gray.cols, h = gray.rows;
   cv::Mat padded;
   cv::copyMakeBorder(gray, padded, half, half, half, half, cv::BORDER_REPLICATE);
-  out.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
-  for (int y = 0; y < h; ++y) {
-    std::uint64_t* row = &out[static_cast<std::size_t>(y) * w];
+  for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
+      const std::size_t k = static_cast<std::size_t>(y) * w + x;
       const unsigned char centre = padded.at<unsigned char>(y + half, x + half);
-      std::uint64_t bits = 0;
       for (int dy = 0; dy < window; ++dy) {
         const unsigned char* p = padded.ptr<unsigned char>(y + dy) + x;
-        for (int dx = 0; dx < window; ++dx) {
-          if (dy == half && dx == half) continue;
-          bits = (bits << 1) | static_cast<std::uint64_t>(p[dx] < centre);
-        }
+        for (int dx = 0; dx < window; ++dx)
+          if (dy != half || dx != half) visit(k, centre, p[dx]);
       }
-      row[x] = bits;
     }
-  }
+}
+
+}  // namespace
+
+void census_transform(const cv::Mat& gray, int window, std::vector<std::uint64_t>& out) {
+  VP_CHECK(gray.type() == CV_8UC1 && !gray.empty(), "census: the image must be non-empty 8-bit grey");
+  check_window("census", window, kMinCensusWindow, kMaxCensusWindow);
+  out.assign(gray.total(), 0);
+  visit_windows(gray, window, [&out](std::size_t k, unsigned char centre, unsigned char neighbour) {
+    out[k] = (out[k] << 1) | static_cast<std::uint64_t>(neighbour < centre);
+  });
 }
 
 void rank_transform(const cv::Mat& gray, int window, std::vector<std::uint8_t>& out) {
   VP_CHECK(gray.type() == CV_8UC1 && !gray.empty(), "rank: the image must be non-empty 8-bit grey");
   check_window("rank", window, kMinRankWindow, kMaxRankWindow);
-  const int half = window / 2, w = gray.cols, h = gray.rows;
-  cv::Mat padded;
-  cv::copyMakeBorder(gray, padded, half, half, half, half, cv::BORDER_REPLICATE);
-  out.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const unsigned char centre = padded.at<unsigned char>(y + half, x + half);
-      int darker = 0;  // the centre itself is not darker than itself
-      for (int dy = 0; dy < window; ++dy) {
-        const unsigned char* p = padded.ptr<unsigned char>(y + dy) + x;
-        for (int dx = 0; dx < window; ++dx) darker += p[dx] < centre;
-      }
-      out[static_cast<std::size_t>(y) * w + x] = static_cast<std::uint8_t>(darker);
-    }
+  out.assign(gray.total(), 0);
+  visit_windows(gray, window, [&out](std::size_t k, unsigned char centre, unsigned char neighbour) {
+    out[k] = static_cast<std::uint8_t>(out[k] + (neighbour < centre));
+  });
 }
 
 namespace {

@@ -13,15 +13,17 @@ void GraphCutMatcher::Params::declare(ParamBinder<Params>& b) {
       .unit("px").range(2, 1024);
   b.field("min_disparity", &Params::min_disparity, "smallest disparity searched").unit("px").range(-1024, 1024);
   declare_data_term_params(b, {"bt", "census", "rank", "zncc"});
-  b.field("census_weight", &Params::census_weight,
-          "census only: data cost of one differing census bit (grey levels, the unit of lambda)")
-      .range(1, 255);
-  b.field("rank_weight", &Params::rank_weight,
-          "rank only: data cost of one rank level of difference (grey levels, the unit of lambda)")
-      .range(1, 255);
-  b.field("zncc_weight", &Params::zncc_weight,
-          "zncc only: data cost of 1/32 of (1 - ZNCC) (grey levels, the unit of lambda)")
-      .range(1, 255);
+  const struct {
+    const char* name;
+    int Params::*field;
+    const char* doc;
+  } weights[] = {
+      {"census_weight", &Params::census_weight, "census only: data cost of one differing census bit"},
+      {"rank_weight", &Params::rank_weight, "rank only: data cost of one rank level of difference"},
+      {"zncc_weight", &Params::zncc_weight, "zncc only: data cost of 1/32 of (1 - ZNCC)"},
+  };
+  for (const auto& weight : weights)
+    b.field(weight.name, weight.field, std::string(weight.doc) + " (grey levels, the unit of lambda)").range(1, 255);
   b.field("data_truncation", &Params::data_truncation,
           "the data cost is capped here, in grey levels (robust to occlusion and specularities)")
       .range(1, 255);

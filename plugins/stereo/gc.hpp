@@ -4,10 +4,12 @@
 // Purpose: the accurate, slow matcher. Minimises E = sum_p D_p(d_p) + sum_pq w_pq V(d_p, d_q) over
 //          4-connected pixels (see gc_matcher.hpp for the exact terms): D the data term
 //          (data_terms.hpp, shared with stereo.sgm): Birchfield–Tomasi on raw intensities
-//          (data_term: bt, the default) or census_weight grey levels per differing bit of
-//          census_window x census_window census strings (data_term: census: robust to exposure,
-//          gain and response differences between the cameras; pipelines/measurement/gc-census.yaml
-//          has the comparison, and why bt stays the default), truncated at data_truncation;
+//          (data_term: bt, the default); or, robust to exposure, gain and response differences
+//          between the cameras, census_weight grey levels per differing bit of census strings
+//          (census, census_window), rank_weight per rank level of difference (rank, rank_window)
+//          or zncc_weight per 1/32 of 1 - ZNCC (zncc, zncc_window); truncated at data_truncation.
+//          bt stays the default because it wins tsukuba (issue 5's goal) where the others lose it
+//          (pipelines/measurement/gc-{census,rank,zncc}.yaml have the comparison);
 //          V Potts or truncated linear, w_pq = lambda,
 //          times edge_factor where the left image's neighbours differ by less than edge_threshold
 //          (smooth inside uniform regions, cheap discontinuities at intensity edges). Expansion moves
@@ -24,8 +26,8 @@
 //          ROI and view: right work as in stereo.bm (the ROI's crop is matched on its own, so
 //          results near the crop border differ from a full-image match).
 //          Memory: 2 bytes per pixel per disparity plus 75 bytes per pixel (max_flow: own;
-//          about 430 with boost) and the data term's 12 bytes per pixel and channel (bt) or 16
-//          per pixel (census), kept between frames.
+//          about 430 with boost) and the data term's 12 bytes per pixel and channel (bt), 16 per
+//          pixel (census), 2 (rank) or 18 (zncc), kept between frames.
 //          Cancellable: a stopping run (ctx.stop_requested()) ends the frame between two moves;
 //          nothing is emitted for it.
 // Output:  float pixels, x_right = x_left - d. The working-range parameters are validate-only, as
@@ -55,7 +57,7 @@ class GraphCutMatcher final : public Stage {
  public:
   static constexpr std::string_view kName = "stereo.gc";
   static constexpr std::string_view kSummary =
-      "graph-cut stereo (alpha-expansion, Birchfield-Tomasi or census data, adaptive Potts), dense float disparity";
+      "graph-cut stereo (alpha-expansion, Birchfield-Tomasi, census, rank or ZNCC data, adaptive Potts), dense float disparity";
   static constexpr InputPort<Image> kLeft{"left", "rectified left image (8-bit gray or BGR)"};
   static constexpr InputPort<Image> kRight{"right", "rectified right image, same size and channels"};
   static constexpr OutputPort<Disparity> kDisparity{"disparity", "disparity of the left (or right) view, float px"};

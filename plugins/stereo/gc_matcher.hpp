@@ -6,7 +6,8 @@
 //   D_p(d)  the data term (data_terms.hpp) of left pixel (x, y) against right pixel (x - d, y):
 //           Birchfield–Tomasi (bt; grey levels, mean over colour channels), or census_weight grey
 //           levels per differing bit of the census_window x census_window census strings
-//           (census); either truncated at data_truncation; a right pixel outside the image costs
+//           (census), rank_weight per rank level (rank), zncc_weight per 1/32 of 1 - ZNCC (zncc);
+//           each truncated at data_truncation; a right pixel outside the image costs
 //           data_truncation.
 //   V(a, b) Potts: [a != b]; truncated linear: min(|a - b|, smoothness_truncation).
 //   w_pq    lambda * (|I_p - I_q| < edge_threshold ? edge_factor : 1), I the left image (largest
@@ -23,8 +24,9 @@
 //
 // Memory: 2 bytes per pixel per label (the data cost volume, int16) plus 75 bytes per pixel
 // independent of the labels: labels 2, weights 8, move unary 4, the cut problem 24, the cut 1, the
-// own max-flow's arrays 36; the data term's prepared images: 12 bytes per pixel and channel (bt)
-// or 16 per pixel (census; 18 for BGR input). Boost's solver instead of the own one: about 430 bytes per pixel (its
+// own max-flow's arrays 36; the data term's prepared images: 12 bytes per pixel and channel (bt),
+// 16 per pixel (census), 2 (rank) or 18 (zncc; 2 more for BGR input, the grey conversion).
+// Boost's solver instead of the own one: about 430 bytes per pixel (its
 // CSR graph with 8 arcs per pixel, residuals, reverse-edge map). All of it is reused between moves
 // and between frames of one size (measured: gc_memory_bytes, the benchmark's memory_bytes).
 #pragma once

@@ -1,16 +1,23 @@
 // stereo.sgm — semi-global matching of our own (Hirschmüller 2008): census data term, 8 paths.
 //
 // Purpose: the fast accurate matcher, robust to exposure and response differences between the two
-//          cameras. Cost: the Hamming distance of census strings (census_window x census_window,
-//          data_terms.hpp), or Birchfield–Tomasi on raw intensities (data_term: bt, capped at
-//          data_truncation grey levels). Aggregated along 8 paths with the penalties p1 (a change
-//          of 1 px) and p2 (larger jumps), p2 lowered across intensity edges of the left image:
+//          cameras. Cost (data_terms.hpp, shared with stereo.gc): the Hamming distance of census
+//          strings (census_window x census_window, the default), the absolute difference of rank
+//          transforms (rank, rank_window), 32 (1 - ZNCC) of zncc_window windows (zncc), or
+//          Birchfield–Tomasi on raw intensities (bt, capped at data_truncation grey levels).
+//          Aggregated along 8 paths with the penalties p1 (a change of 1 px) and p2 (larger
+//          jumps), p2 lowered across intensity edges of the left image:
 //          P2 = max(p1, p2 * T / (T + |dI|)), T = p2_intensity_scale. Winner-take-all, a
-//          uniqueness test (uniqueness_ratio, as cv::StereoSGBM's) and a parabola for sub-pixel
-//          values. The exact definitions, the arithmetic and the memory: sgm_matcher.hpp.
-//          p1, p2 are in the data term's unit (differing census bits, or grey levels for bt); the
-//          defaults are for census 5x5 (24 bits) and were chosen on the six shared Middlebury
-//          pairs at 320 px width (pipelines/measurement/sgm.yaml has the table).
+//          uniqueness test (uniqueness_ratio, as cv::StereoSGBM's), a parabola for sub-pixel
+//          values and a 3x3 median of the valid disparities (median_filter, Hirschmüller's
+//          post-filter). The exact definitions, the arithmetic and the memory: sgm_matcher.hpp.
+//          p1, p2 are in the data term's unit (differing census bits, rank levels, 1/32 of
+//          1 - ZNCC, or grey levels for bt); the defaults are for census 5x5 (24 bits) and were
+//          chosen on the six shared Middlebury pairs at 320 px width (pipelines/measurement/sgm.yaml
+//          has the table); census beats or ties rank and zncc there on every pair, plain and with the
+//          right view altered (sgm-rank.yaml, sgm-zncc.yaml), so it is the default. The median
+//          lowers the error on all six pairs, plain and altered (tsukuba 5.62 -> 4.33 % at native
+//          size), so it is on by default.
 //          Threads: the run's (cv::parallel_for_); the map is bit-identical at any thread count.
 //          No left-right check inside: stereo.lr_check takes this stage's left and right views
 //          (view: right matches the mirrored, swapped pair).
@@ -42,7 +49,7 @@ class OwnSemiGlobalMatcher final : public Stage {
  public:
   static constexpr std::string_view kName = "stereo.sgm";
   static constexpr std::string_view kSummary =
-      "semi-global matching (census or Birchfield-Tomasi, 8 paths, adaptive P2), float disparity";
+      "semi-global matching (census, rank, ZNCC or Birchfield-Tomasi, 8 paths, adaptive P2, median), float disparity";
   static constexpr InputPort<Image> kLeft{"left", "rectified left image (8-bit gray or BGR)"};
   static constexpr InputPort<Image> kRight{"right", "rectified right image, same size and channels"};
   static constexpr OutputPort<Disparity> kDisparity{"disparity", "disparity of the left (or right) view, float px"};
@@ -52,7 +59,7 @@ class OwnSemiGlobalMatcher final : public Stage {
     int min_disparity = 0;
     std::string data_term = "census";
     int census_window = 5;
-    int rank_window = 7;
+    int rank_window = 5;
     int zncc_window = 5;
     int data_truncation = 20;
     int p1 = 20;

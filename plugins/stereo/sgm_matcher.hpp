@@ -2,9 +2,9 @@
 // tests and the benchmark call it directly.
 //
 // Cost volume C(p, d): the data term of data_terms.hpp of left pixel p = (x, y) against right
-// pixel (x - d, y): census (Hamming distance, in bits) or Birchfield–Tomasi (bt, in grey levels,
-// rounded up, capped at data_truncation). A right pixel outside the image costs the term's
-// largest value.
+// pixel (x - d, y): census (Hamming distance, in bits), rank (difference of ranks), zncc (1/32 of
+// 1 - ZNCC) or Birchfield–Tomasi (bt, in grey levels, rounded up, capped at data_truncation). A
+// right pixel outside the image costs the term's largest value.
 // Aggregation along 8 paths r (horizontal, vertical and both diagonals, each both ways):
 //   L_r(p, d) = C(p, d) + min(L_r(p-r, d), L_r(p-r, d±1) + P1, min_k L_r(p-r, k) + P2_r(p))
 //               - min_k L_r(p-r, k)
@@ -13,8 +13,10 @@
 //   S(p, d) = sum_r L_r(p, d).
 // Winner-take-all on S, then: invalid when another disparity more than 1 px away has
 // S * (100 - uniqueness_ratio) / 100 below the best (as cv::StereoSGBM's uniquenessRatio);
-// sub-pixel by the parabola through S at best - 1, best, best + 1. Pixels none of whose
-// candidates x - d lies inside the right image are invalid.
+// sub-pixel by the parabola through S at best - 1, best, best + 1; with median_filter, every valid
+// pixel becomes the median of the valid values of its 3x3 neighbourhood (Hirschmüller 2008: it
+// removes isolated outliers; invalid pixels stay invalid and are not counted). Pixels none of
+// whose candidates x - d lies inside the right image are invalid.
 //
 // Arithmetic: path costs are uint16 (L <= C_max + P2, the sum of 8 paths <= 8 (C_max + P2) <=
 // 65535, which the P2 limit guarantees), disparities padded to a multiple of 8 so the inner loop
@@ -24,7 +26,8 @@
 // the 4 paths coming from above and the left, the 4 from below and the right, each into its
 // own sum. Every sum is an exact integer sum, so the map is bit-identical at any thread count.
 // Memory: 6 bytes per pixel per (padded) disparity (the cost volume and the two sums), plus row
-// buffers; kept between frames of one size.
+// buffers, the data term's prepared images and, with median_filter, 4 bytes per pixel; kept
+// between frames of one size.
 #pragma once
 
 #include <cstdint>
@@ -42,7 +45,7 @@ struct SgmOptions {
   int num_disparities = 64;
   DataTerm data_term = DataTerm::kCensus;
   int census_window = 5;        // odd, 3..7 (census only)
-  int rank_window = 7;          // odd, 3..15 (rank only)
+  int rank_window = 5;          // odd, 3..15 (rank only)
   int zncc_window = 5;          // odd, 3..15 (zncc only)
   int data_truncation = 20;     // grey levels (bt only)
   int p1 = 20;                  // cost units of the data term

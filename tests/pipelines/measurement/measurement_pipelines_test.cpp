@@ -193,9 +193,10 @@ TEST(MeasurementPipelines, RadiometricRightViewOnTsukubaMeetsTheMeasuredBounds) 
 
 // The census matchers of issue 20 on tsukuba at 320x240, plain and with the right view altered as
 // in radiometric.yaml. Measured (nonocc bad > 1 px): stereo.gc census 4.71 -> 4.88 %, stereo.sgm
-// 5.00 -> 5.35 %, against stereo.gc with Birchfield-Tomasi 94.3 % on the altered pair; stereo.sgm
-// with lr_check and remove_small_segments (sgm-lr.yaml) 7.21 % with its holes counted as bad, at
-// 95.4 % density. Deterministic matchers: the bounds are the figures plus about a point.
+// 4.31 -> 4.45 % (with its 3x3 median; 5.00 -> 5.35 % without), against stereo.gc with
+// Birchfield-Tomasi 94.3 % on the altered pair; stereo.sgm with lr_check and
+// remove_small_segments (sgm-lr.yaml) 7.21 % with its holes counted as bad, at 95.4 % density
+// (before the median). Deterministic matchers: the bounds are the figures plus about a point.
 TEST(MeasurementPipelines, CensusMatchersHoldUpUnderTheRadiometricChange) {
   VP_REQUIRE_SHARED_DATA();
   ScratchDir dir;
@@ -213,8 +214,8 @@ TEST(MeasurementPipelines, CensusMatchersHoldUpUnderTheRadiometricChange) {
             << " %; SGM + lr_check + small segments " << bad("sgm-lr.yaml") << " %\n";
   EXPECT_LT(bad("gc-census.yaml"), 5.5);
   EXPECT_LT(bad("radiometric-gc-census.yaml"), 5.75);
-  EXPECT_LT(bad("sgm.yaml"), 6.0);
-  EXPECT_LT(bad("radiometric-sgm.yaml"), 6.25);
+  EXPECT_LT(bad("sgm.yaml"), 5.25);
+  EXPECT_LT(bad("radiometric-sgm.yaml"), 5.5);
   // Birchfield-Tomasi collapses on the same altered pair: the comparison the census term is for.
   EXPECT_GT(bad("radiometric-gc.yaml"), 80.0);
   // The post-processing stages ran and removed pixels, and what is left is still mostly right.
@@ -222,6 +223,28 @@ TEST(MeasurementPipelines, CensusMatchersHoldUpUnderTheRadiometricChange) {
   EXPECT_GT(runs.at("sgm-lr.yaml").at("despeckle").at("invalidated_count"), 0);
   EXPECT_LT(bad("sgm-lr.yaml"), 8.5);
   expect_images(dir / "sgm-lr.yaml", cv::Size(320, 240));
+}
+
+// The rank and ZNCC data terms of both matchers (issue 20) on tsukuba at 320x240, plain and with
+// the right view altered. Measured (nonocc bad > 1 px), plain -> altered: stereo.gc rank 3.56 ->
+// 6.91 %, zncc 4.65 -> 5.40 %; stereo.sgm rank 5.17 -> 8.60 %, zncc 6.29 -> 7.96 %. Bounds: the
+// figures plus about a point; each far below bt's collapse on the altered pair (above 80 %).
+TEST(MeasurementPipelines, RankAndZnccTermsHoldUpUnderTheRadiometricChange) {
+  VP_REQUIRE_SHARED_DATA();
+  ScratchDir dir;
+  const std::pair<const char*, double> bounds[] = {
+      {"gc-rank.yaml", 4.5},  {"radiometric-gc-rank.yaml", 8.0},  {"gc-zncc.yaml", 5.75},
+      {"radiometric-gc-zncc.yaml", 6.5}, {"sgm-rank.yaml", 6.25}, {"radiometric-sgm-rank.yaml", 9.75},
+      {"sgm-zncc.yaml", 7.25}, {"radiometric-sgm-zncc.yaml", 9.0},
+  };
+  for (const auto& [name, bound] : bounds) {
+    fs::create_directories(dir / name);
+    const auto metrics = run(name, dir / name);
+    ASSERT_TRUE(metrics.count("score")) << name;
+    const double bad = metrics.at("score").at("nonocc_bad_1px_pct");
+    std::cout << "[ figures  ] tsukuba 320x240 " << name << ": " << bad << " % bad > 1 px nonocc\n";
+    EXPECT_LT(bad, bound) << name;
+  }
 }
 
 TEST(MeasurementPipelines, NativeResolutionReproducesTheReadmeFigures) {

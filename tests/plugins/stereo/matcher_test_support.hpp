@@ -4,11 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <visionpipe/geometry_types.hpp>
 #include <visionpipe/types.hpp>
@@ -39,6 +41,17 @@ inline std::optional<Matched> run_matcher(const std::string& stage, const std::s
   h.close();
   m.metrics = h.metrics();
   return m;
+}
+
+// The right camera of another exposure and response: gain, gamma, black level (as
+// image.photometric does, without vignetting), clipped to 8 bits.
+inline cv::Mat radiometrically_altered(const cv::Mat& image, double gain, double gamma, double offset) {
+  cv::Mat lut(1, 256, CV_8UC1);
+  for (int i = 0; i < 256; ++i)
+    lut.at<unsigned char>(i) = cv::saturate_cast<unsigned char>(255.0 * std::pow(gain * i / 255.0, gamma) + offset);
+  cv::Mat out;
+  cv::LUT(image, lut, out);
+  return out;
 }
 
 struct RefusedParams {

@@ -31,17 +31,6 @@ std::optional<Matched> match(const std::string& params, const cv::Mat& left, con
   return run_matcher("stereo.sgm", params, left, right);
 }
 
-// The right camera of another exposure and response: gain, gamma, black level (as
-// image.photometric does, without vignetting), clipped to 8 bits.
-cv::Mat radiometrically_altered(const cv::Mat& image, double gain, double gamma, double offset) {
-  cv::Mat lut(1, 256, CV_8UC1);
-  for (int i = 0; i < 256; ++i)
-    lut.at<unsigned char>(i) = cv::saturate_cast<unsigned char>(255.0 * std::pow(gain * i / 255.0, gamma) + offset);
-  cv::Mat out;
-  cv::LUT(image, lut, out);
-  return out;
-}
-
 const cv::Size kSize(128, 96);
 const cv::Rect kFront(40, 24, 48, 40);
 
@@ -93,6 +82,15 @@ TEST(StereoSgm, CensusIsRobustToARadiometricChangeOfTheRightView) {
   const auto census = match("num_disparities: 16", p.left, altered);
   const auto bt = match("num_disparities: 16, data_term: bt, p1: 2, p2: 24", p.left, altered);
   ASSERT_TRUE(census && bt);
+  for (const char* term : {"rank", "zncc"}) {
+    const auto m = match(std::string("num_disparities: 16, data_term: ") + term, p.left, altered);
+    ASSERT_TRUE(m);
+    const double bad = bad_percent(m->disparity.values, p.left_truth, p.right_truth, -1);
+    std::cout << "[ figures  ] right view altered, " << term << ": " << bad << " % bad > 1 px\n";
+    // Measured: rank 0.10 %, zncc 0.98 % (gamma is not affine: ZNCC is invariant only to a line's
+    // worth of it inside a window); both far below bt's collapse.
+    EXPECT_LT(bad, std::string(term) == "rank" ? 1.0 : 2.0) << term;
+  }
   const double census_bad = bad_percent(census->disparity.values, p.left_truth, p.right_truth, -1);
   const double bt_bad = bad_percent(bt->disparity.values, p.left_truth, p.right_truth, -1);
   std::cout << "[ figures  ] right view gain 1.3, gamma 0.8, +4: census " << census_bad << " %, bt " << bt_bad

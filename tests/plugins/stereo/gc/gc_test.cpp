@@ -17,6 +17,7 @@
 #include "../../stage_test_support.hpp"
 #include "../../stereo/stereo_test_data.hpp"
 #include "../../stereo/matcher_test_support.hpp"
+#include "../../stereo/middlebury_score.hpp"
 #include "../../stereo/synthetic_planes.hpp"
 #include "gc_matcher.hpp"
 #include "gc_maxflow.hpp"
@@ -93,14 +94,12 @@ TEST(GraphCut, NoisySyntheticPairStaysAccurateAndBgrWorks) {
   EXPECT_EQ(cv::countNonZero(bgr->values != gray->values), 0);
 }
 
-// The census data term compares the order of intensities in a window, so another gain, gamma and
-// black level of the right view barely changes it; Birchfield–Tomasi compares raw intensities.
-TEST(GraphCut, CensusDataTermIsRobustToARadiometricChangeOfTheRightView) {
+// The census (and rank) data term compares the order of intensities in a window, ZNCC their
+// deviations from the window's mean, so another gain, gamma and black level of the right view
+// barely changes them; Birchfield–Tomasi compares raw intensities.
+TEST(GraphCut, CensusRankAndZnccAreRobustToARadiometricChangeOfTheRightView) {
   const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 11, /*noise_sigma=*/2.0);
-  cv::Mat lut(1, 256, CV_8UC1), altered;
-  for (int i = 0; i < 256; ++i)
-    lut.at<unsigned char>(i) = cv::saturate_cast<unsigned char>(255.0 * std::pow(1.3 * i / 255.0, 0.8) + 4);
-  cv::LUT(p.right, lut, altered);
+  const cv::Mat altered = radiometrically_altered(p.right, 1.3, 0.8, 4);
   const auto census = match("num_disparities: 16, data_term: census", p.left, altered);
   const auto bt = match("num_disparities: 16", p.left, altered);
   ASSERT_TRUE(census && bt);
@@ -111,6 +110,14 @@ TEST(GraphCut, CensusDataTermIsRobustToARadiometricChangeOfTheRightView) {
   // Measured: census 0.13 %, bt 97.5 % (most costs hit data_truncation, the smoothness decides).
   EXPECT_LT(census_bad, 1.0);
   EXPECT_GT(bt_bad, 30.0);
+  // Rank and ZNCC are invariant to the same change (monotonic; affine within a window).
+  for (const char* term : {"rank", "zncc"}) {
+    const auto m = match(std::string("num_disparities: 16, data_term: ") + term, p.left, altered);
+    ASSERT_TRUE(m);
+    const double bad = bad_percent(m->values, p.left_truth, p.right_truth, -1);
+    std::cout << "[ figures  ] stereo.gc, right view altered, " << term << ": " << bad << " % bad > 1 px\n";
+    EXPECT_LT(bad, 1.5) << term;  // measured: rank 0.25 %, zncc 0.57 %
+  }
 }
 
 TEST(GraphCut, RightViewMatchesTheRightTruth) {
@@ -441,24 +448,12 @@ TEST(GraphCutMaxFlow, BothSolversFindTheMinimumCut) {
 
 TEST(GraphCut, TsukubaNonOccludedErrorIsAtMostTwoAndAHalfPercent) {
   VP_REQUIRE_SHARED_DATA();
-  const MiddleburyScene& s = middlebury_scenes()[0];
-  const cv::Mat left = cv::imread(s.path(s.left).string(), cv::IMREAD_COLOR);
-  const cv::Mat right = cv::imread(s.path(s.right).string(), cv::IMREAD_COLOR);
-  const cv::Mat gt = cv::imread(s.path(s.gt).string(), cv::IMREAD_GRAYSCALE);
-  const cv::Mat nonocc = cv::imread(s.path("nonocc.png").string(), cv::IMREAD_GRAYSCALE);
-  ASSERT_FALSE(left.empty() || right.empty() || gt.empty() || nonocc.empty()) << s.path("");
+  const MiddleburyScene& s = middlebury_scene("tsukuba");
+  const auto [left, right] = read_pair(s, cv::IMREAD_COLOR);
   // Default parameters except the range: one run only (about 1.5 s on this machine).
   const auto d = match("num_disparities: 16", left, right);
   ASSERT_TRUE(d);
-  int counted = 0, bad = 0;
-  for (int y = 0; y < gt.rows; ++y)
-    for (int x = 0; x < gt.cols; ++x) {
-      if (nonocc.at<unsigned char>(y, x) != 255 || gt.at<unsigned char>(y, x) == 0) continue;
-      ++counted;
-      const float v = d->values.at<float>(y, x);
-      bad += !Disparity::is_valid(v) || std::abs(v - gt.at<unsigned char>(y, x) / s.gt_scale) > 1.0;
-    }
-  const double percent = 100.0 * bad / counted;
+  const double percent = score(s, d->values, "nonocc.png").bad_pct;
   std::cout << "[ figures  ] Tsukuba stereo.gc defaults, colour: " << percent << " % bad > 1 px (nonocc)\n";
   // Issue 5's goal: <= 2.5 % (Kolmogorov-Zabih's program: 2.5 %; BVZ's paper about 2 %); measured
   // 1.91 % with the defaults. OpenCV SGBM gives 5.2 % on the same mask.
@@ -469,16 +464,35 @@ TEST(GraphCut, TsukubaNonOccludedErrorIsAtMostTwoAndAHalfPercent) {
   // stays the default; ELAS, the issue's anchor, gives 5.28 %.
   const auto census = match("num_disparities: 16, data_term: census", left, right);
   ASSERT_TRUE(census);
-  int census_bad = 0;
-  for (int y = 0; y < gt.rows; ++y)
-    for (int x = 0; x < gt.cols; ++x) {
-      if (nonocc.at<unsigned char>(y, x) != 255 || gt.at<unsigned char>(y, x) == 0) continue;
-      const float v = census->values.at<float>(y, x);
-      census_bad += !Disparity::is_valid(v) || std::abs(v - gt.at<unsigned char>(y, x) / s.gt_scale) > 1.0;
-    }
-  const double census_percent = 100.0 * census_bad / counted;
+  const double census_percent = score(s, census->values, "nonocc.png").bad_pct;
   std::cout << "[ figures  ] Tsukuba stereo.gc census, colour: " << census_percent << " % bad > 1 px (nonocc)\n";
   EXPECT_LE(census_percent, 3.75);
+}
+
+// Rank and ZNCC (their defaults: rank 7x7, 2 grey levels per rank level; ZNCC 5x5, 1 grey level per
+// 1/32 of 1 - ZNCC) on tsukuba, grey, plain and with the right view's gain, gamma and black level
+// changed. Measured: rank 4.04 -> 8.35 %, zncc 5.18 -> 5.11 %: both lose to bt (1.91 % in
+// colour, 2.36 % grey; issue 5's 2.5 % goal) and to census (3.40 -> 3.70 % grey), which is why
+// neither is the default; both survive the change, where bt collapses to above 90 %. Bounds: the
+// larger figure plus about 1 point.
+TEST(GraphCut, TsukubaWithTheRankAndZnccTerms) {
+  VP_REQUIRE_SHARED_DATA();
+  const MiddleburyScene& s = middlebury_scene("tsukuba");
+  const ScenePair pair = read_pair(s);
+  const cv::Mat altered = radiometrically_altered(pair.right, 1.3, 0.8, 4);
+  const struct {
+    const char* term;
+    double max_pct;
+  } bounds[] = {{"rank", 9.25}, {"zncc", 6.25}};
+  for (const auto& b : bounds)
+    for (const cv::Mat* right : {&pair.right, &altered}) {
+      const auto d = match(std::string("num_disparities: 16, data_term: ") + b.term, pair.left, *right);
+      ASSERT_TRUE(d);
+      const double percent = score(s, d->values, "nonocc.png").bad_pct;
+      std::cout << "[ figures  ] Tsukuba stereo.gc " << b.term << (right == &altered ? ", altered" : "") << ": "
+                << percent << " % bad > 1 px (nonocc)\n";
+      EXPECT_LE(percent, b.max_pct) << b.term;
+    }
 }
 
 }  // namespace

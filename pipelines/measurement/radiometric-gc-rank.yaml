@@ -1,0 +1,10 @@
+# gc-rank.yaml's matcher on tsukuba at 320x240 with the right view altered radiometrically (see
+# radiometric.yaml, whose table has the figures of every pair); the matcher node is the only change.
+# Run: build/bin/visionpipe run pipelines/measurement/radiometric-gc-rank.yaml --output out/radiometric-gc-rank
+extends: radiometric.yaml
+name: measurement-radiometric-gc-rank
+description: stereo.gc with the rank data term (16 disparities) on Middlebury tsukuba at 320x240 with the right view's exposure, response and vignetting changed.
+nodes:
+  - id: match
+    stage: stereo.gc
+    params: {num_disparities: 16, data_term: rank}

@@ -1,0 +1,10 @@
+# sgm-rank.yaml's matcher on tsukuba at 320x240 with the right view altered radiometrically (see
+# radiometric.yaml, whose table has the figures of every pair); the matcher node is the only change.
+# Run: build/bin/visionpipe run pipelines/measurement/radiometric-sgm-rank.yaml --output out/radiometric-sgm-rank
+extends: radiometric.yaml
+name: measurement-radiometric-sgm-rank
+description: stereo.sgm with the rank data term (16 disparities) on Middlebury tsukuba at 320x240 with the right view's exposure, response and vignetting changed.
+nodes:
+  - id: match
+    stage: stereo.sgm
+    params: {num_disparities: 16, data_term: rank}
