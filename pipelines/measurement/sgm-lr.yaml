@@ -4,8 +4,9 @@
 #
 #   small_left/right -> match (view: left) --------\
 #                    -> match_right (view: right) --> check (stereo.lr_check) -> despeckle -> score, save
-# Measured: 7.21 % bad > 1 px nonocc with the holes counted as bad, at 95.4 % density (sgm.yaml
-# without the filters: 5.00 % at 100 %): the check removes 4782 pixels, the speckle filter 1516.
+# Measured: 5.98 % bad > 1 px nonocc with the holes counted as bad, at 96.8 % density (sgm.yaml
+# without the filters: 4.31 % at 100 %; both with stereo.sgm's 3x3 median; before it 7.21 % at
+# 95.4 % and 5.00 %): the check removes 4397 pixels, the speckle filter 760.
 # Run: build/bin/visionpipe run pipelines/measurement/sgm-lr.yaml --output out/sgm-lr
 extends: base.yaml
 name: measurement-sgm-lr

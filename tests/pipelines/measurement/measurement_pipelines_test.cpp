@@ -195,8 +195,9 @@ TEST(MeasurementPipelines, RadiometricRightViewOnTsukubaMeetsTheMeasuredBounds) 
 // in radiometric.yaml. Measured (nonocc bad > 1 px): stereo.gc census 4.71 -> 4.88 %, stereo.sgm
 // 4.31 -> 4.45 % (with its 3x3 median; 5.00 -> 5.35 % without), against stereo.gc with
 // Birchfield-Tomasi 94.3 % on the altered pair; stereo.sgm with lr_check and
-// remove_small_segments (sgm-lr.yaml) 7.21 % with its holes counted as bad, at 95.4 % density
-// (before the median). Deterministic matchers: the bounds are the figures plus about a point.
+// remove_small_segments (sgm-lr.yaml) 5.98 % with its holes counted as bad, at 96.8 % density
+// (7.21 % at 95.4 % before the median). Deterministic matchers: the bounds are the figures plus
+// about a point.
 TEST(MeasurementPipelines, CensusMatchersHoldUpUnderTheRadiometricChange) {
   VP_REQUIRE_SHARED_DATA();
   ScratchDir dir;
@@ -221,7 +222,7 @@ TEST(MeasurementPipelines, CensusMatchersHoldUpUnderTheRadiometricChange) {
   // The post-processing stages ran and removed pixels, and what is left is still mostly right.
   EXPECT_GT(runs.at("sgm-lr.yaml").at("check").at("invalidated_count"), 0);
   EXPECT_GT(runs.at("sgm-lr.yaml").at("despeckle").at("invalidated_count"), 0);
-  EXPECT_LT(bad("sgm-lr.yaml"), 8.5);
+  EXPECT_LT(bad("sgm-lr.yaml"), 7.0);
   expect_images(dir / "sgm-lr.yaml", cv::Size(320, 240));
 }
 
