@@ -31,6 +31,15 @@ Python) and thread count: a rerun gives the same model up to floating-point summ
 Augmentation: horizontal flip, gain and offset jitter. About 15 min on this loaded 2-core machine
 (about 40 s an epoch when it is not shared).
 
+Real frames (--train-crop): the RoboCup ball frames (pipelines/detect/ball-net-data.yaml writes
+their training and held-back parts, split as the HOG + CN ball pipelines split them, as PPM sets)
+are 608 x 800 and their balls small, so the input is the whole frame at factor 1, and training
+runs on one random 256 px crop per frame and epoch (the network is fully convolutional: the
+exported graph takes the whole input), half of them placed around a ball, cut at up to 1.25x
+either way and resized (--scale-jitter) for sizes the 334 training balls do not cover; every frame
+is kept (--empty-fraction 1: the 14 without a ball are hard negatives). The exact command is in
+share/models/robocup-ball-net.json ("command").
+
 Held-back AP: the exported decoding run on the held-back sets (PyTorch, the same maths as the
 ONNX graph), boxes scoring >= 0.01 kept, NMS at IoU 0.4, then VOC all-point AP at IoU 0.5 over
 all frames (eval.detection's definition). The authoritative figures are eval.detection's, from
@@ -41,6 +50,7 @@ folders, frame and box counts, seeds, epochs, loss per epoch, held-back AP per s
 
   /usr/bin/python3 share/training/train_detector.py --train out/net-data/train --test out/net-data/test \
       --output out/net-model --name panoramic-robot-net --class-name robot
+  (the real ball frames: pipelines/detect/ball-net-data.yaml's header)
 """
 
 import argparse
@@ -242,6 +252,44 @@ def augment(images, boxes, generator, input_width):
     return images, out_boxes
 
 
+def random_crops(images, boxes, generator, side, positive_fraction, scale_jitter):
+    """One square crop of `side` network-input pixels per image, for training a fully convolutional
+    network on parts of large frames (--train-crop): a share of positive_fraction is placed so that
+    a randomly chosen truth box's centre falls inside it (small objects are rare in a frame; a
+    uniformly placed crop would hold one only now and then), the rest uniformly. With scale_jitter s
+    the crop is cut at side * f (f log-uniform in [1 / (1 + s), 1 + s]) and resized to side
+    (bilinear), so the network sees every object at sizes a factor (1 + s) either way. Boxes keep
+    their full extent (the network sees the whole object in a frame); only those whose centre falls
+    inside the crop are kept."""
+    n, _, height, width = images.shape
+    out_images = torch.empty(n, 3, side, side)
+    out_boxes = []
+    uniform = torch.rand(n, 4, generator=generator)
+    for i in range(n):
+        b = boxes[i]
+        factor = math.exp((2 * float(uniform[i, 0]) - 1) * math.log1p(scale_jitter)) if scale_jitter > 0 else 1.0
+        cut = min(max(int(round(side * factor)), STRIDE), width, height)
+        if len(b) and float(uniform[i, 1]) < positive_fraction:
+            k = int(torch.randint(len(b), (1,), generator=generator))
+            cx, cy = float(b[k, 0] + b[k, 2]) / 2, float(b[k, 1] + b[k, 3]) / 2
+            x0 = cx - cut * (0.1 + 0.8 * float(uniform[i, 2]))  # the centre at 10-90 % of the crop
+            y0 = cy - cut * (0.1 + 0.8 * float(uniform[i, 3]))
+        else:
+            x0, y0 = (width - cut) * float(uniform[i, 2]), (height - cut) * float(uniform[i, 3])
+        x0 = int(min(max(round(x0), 0), width - cut))
+        y0 = int(min(max(round(y0), 0), height - cut))
+        crop = images[i:i + 1, :, y0:y0 + cut, x0:x0 + cut].float()
+        if cut != side:
+            crop = F.interpolate(crop, size=(side, side), mode="bilinear", align_corners=False)
+        out_images[i] = crop[0]
+        if len(b):
+            shifted = (b - torch.tensor([x0, y0, x0, y0], dtype=torch.float32)) * (side / cut)
+            centre_x, centre_y = (shifted[:, 0] + shifted[:, 2]) / 2, (shifted[:, 1] + shifted[:, 3]) / 2
+            b = shifted[(centre_x >= 0) & (centre_x < side) & (centre_y >= 0) & (centre_y < side)]
+        out_boxes.append(b)
+    return out_images, out_boxes
+
+
 def nms(boxes, scores, threshold):
     order = np.argsort(-scores, kind="stable")
     keep = []
@@ -357,10 +405,21 @@ def main():
     parser.add_argument("--learning-rate", type=float, default=2e-3)
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--train-crop", type=int, default=0,
+                        help="train on one random square crop of this side (network-input px, a multiple of 16) per "
+                             "frame and epoch instead of the whole input: large frames (0: whole input)")
+    parser.add_argument("--crop-positive-fraction", type=float, default=0.5,
+                        help="with --train-crop: share of crops placed around a truth box")
+    parser.add_argument("--scale-jitter", type=float, default=0.0,
+                        help="with --train-crop: crops cut at a size up to a factor (1 + this) either way, resized")
     parser.add_argument("--data-note", default="", help="how the sets were rendered (pipelines, seeds): into the record")
     args = parser.parse_args()
     if args.input_width % STRIDE or args.input_height % STRIDE:
         sys.exit(f"--input-width and --input-height must be multiples of {STRIDE}")
+    if args.train_crop and (args.train_crop % STRIDE or args.train_crop > min(args.input_width, args.input_height)):
+        sys.exit(f"--train-crop must be a multiple of {STRIDE} no larger than the input")
+    if args.scale_jitter and not args.train_crop:
+        sys.exit("--scale-jitter needs --train-crop")
 
     started = time.time()
     random.seed(args.seed)
@@ -394,7 +453,11 @@ def main():
         total = 0.0
         for start in range(0, len(order), args.batch):
             batch = order[start:start + args.batch]
-            images, boxes = augment(train_images[batch], [train_boxes[i] for i in batch], generator, args.input_width)
+            images, boxes = train_images[batch], [train_boxes[i] for i in batch]
+            if args.train_crop:
+                images, boxes = random_crops(images, boxes, generator, args.train_crop, args.crop_positive_fraction,
+                                             args.scale_jitter)
+            images, boxes = augment(images, boxes, generator, images.shape[-1])
             loss = loss_of(detector, images / 255.0, boxes, args.anchor)
             optimiser.zero_grad()
             loss.backward()
@@ -424,6 +487,7 @@ def main():
     record = {
         "model": args.name + ".onnx",
         "script": "share/training/train_detector.py",
+        "command": " ".join(["/usr/bin/python3", "share/training/train_detector.py"] + sys.argv[1:]),
         "data_note": args.data_note,
         "train": train_info,
         "held_back": list(held_back.values()),
@@ -434,6 +498,9 @@ def main():
                     "onnx_bytes": os.path.getsize(onnx_path)},
         "training": {"epochs": args.epochs, "batch": args.batch, "empty_fraction": args.empty_fraction, "learning_rate": args.learning_rate,
                      "schedule": "one-cycle", "seed": args.seed, "threads": args.threads,
+                     "train_crop_px": args.train_crop or None,
+                     "crop_positive_fraction": args.crop_positive_fraction if args.train_crop else None,
+                     "scale_jitter": args.scale_jitter if args.train_crop else None,
                      "loss_per_epoch": [round(v, 5) for v in epoch_losses], "final_loss": round(epoch_losses[-1], 5),
                      "seconds": round(time.time() - started, 1),
                      "torch": torch.__version__},
