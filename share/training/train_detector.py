@@ -58,6 +58,7 @@ import json
 import math
 import os
 import random
+import shlex
 import sys
 import time
 
@@ -487,7 +488,7 @@ def main():
     record = {
         "model": args.name + ".onnx",
         "script": "share/training/train_detector.py",
-        "command": " ".join(["/usr/bin/python3", "share/training/train_detector.py"] + sys.argv[1:]),
+        "command": shlex.join(["/usr/bin/python3", "share/training/train_detector.py"] + sys.argv[1:]),
         "data_note": args.data_note,
         "train": train_info,
         "held_back": list(held_back.values()),

@@ -8,7 +8,9 @@
 //    shared data): precision, recall and AP at IoU 0.5 on the 114 held-back frames. The run is
 //    deterministic (fixed split, no randomness in detect.hsv); the bounds sit below the measured
 //    values (given with each) by about a sixth, so a real regression fails while a small change of
-//    the thresholds does not.
+//    the thresholds does not;
+//  - pipelines/detect/ball-net.yaml: the network trained on the real ball frames, on the same 114
+//    held-back frames (skipped in the same way).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -135,4 +137,29 @@ TEST(BallHsvPipeline, PrecisionRecallAndApOnTheHeldBackRealFrames) {
   EXPECT_GE(e.at("recall_pct").get<double>(), 32.0);                // measured 38.5
   EXPECT_GE(e.at("precision_pct").get<double>(), 5.5);              // measured 6.6
   EXPECT_GE(e.at("average_precision_pct").get<double>(), 13.0);     // measured 16.0
+}
+
+// pipelines/detect/ball-net.yaml: the network train_detector.py trained on the 341 real training
+// frames (share/models/robocup-ball-net.onnx), on the 114 held-back real frames (109 balls) the
+// HOG + CN and HSV ball detectors are scored on (AP 59.97 % and 16.0 % there). Deterministic
+// (fixed split, fixed weights, OpenCV DNN on the CPU, score 0.05, up to 10 boxes a frame); the
+// bounds sit below the measured values (given with each) by a margin for another CPU's float
+// summation order and a few balls ranked differently (AP 78 %: about 8 of the 109 balls lost), and
+// still above HOG + CN's AP, so a network that fell back to HOG + CN's level, or a decoding off by
+// a cell (16 px on a 22 px ball: IoU under 0.5, AP ~0), fails.
+TEST(BallNetPipeline, PrecisionRecallAndApOnTheHeldBackRealFrames) {
+  const fs::path set = shared_data() / "detect" / "robocup_msl_ball";
+  if (!fs::is_directory(set / "images")) GTEST_SKIP() << "no ball set at " << set << " (set VISIONPIPE_DATA)";
+  ScratchDir dir;
+  const ProcessResult r = run_pipeline("detect/ball-net.yaml", dir / "out", {});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto m = metrics_of(dir / "out");
+  const auto e = m.at("evaluate");
+  EXPECT_EQ(e.at("samples").get<double>(), 114);
+  EXPECT_EQ(e.at("ground_truth_objects").get<double>(), 109);
+  EXPECT_GE(e.at("average_precision_pct").get<double>(), 78.0);  // measured 85.54
+  EXPECT_GE(e.at("recall_pct").get<double>(), 85.0);             // measured 90.83 (99 of 109)
+  EXPECT_GE(e.at("precision_pct").get<double>(), 38.0);          // measured 45.83 (99 of 216)
+  EXPECT_GE(e.at("mean_iou").get<double>(), 0.65);               // measured 0.730
+  EXPECT_EQ(m.at("detector").at("frames_count").get<double>(), 114);
 }
