@@ -13,6 +13,7 @@
 #include <visionpipe/geometry_types.hpp>
 #include <visionpipe/io.hpp>
 
+#include "../parallel_pair_calibration.hpp"
 #include "../stage_test_support.hpp"
 #include "../stereo/stereo_test_data.hpp"
 
@@ -391,15 +392,7 @@ TEST(CalibrationFile, MissingOrMisshapenMatrixNamesFileAndKey) {
 }
 
 visionpipe::common::StereoCalibration plausible_calibration() {
-  visionpipe::common::StereoCalibration c;
-  c.K1 = (cv::Mat_<double>(3, 3) << 500, 0, 320, 0, 501, 240, 0, 0, 1);
-  c.K2 = c.K1.clone();
-  c.D1 = cv::Mat::zeros(1, 5, CV_64F);
-  c.D2 = cv::Mat::zeros(1, 5, CV_64F);
-  c.R = cv::Mat::eye(3, 3, CV_64F);
-  c.T = (cv::Mat_<double>(3, 1) << -0.12, 0.0, 0.0);
-  c.image_size = {640, 480};
-  return c;
+  return parallel_pinhole_pair(500, 501, {320, 240}, 0.12, {640, 480});
 }
 
 // Values that would rectify into nothing or triangulate to nowhere are refused with file and key,

@@ -8,6 +8,7 @@
 #include <visionpipe/geometry_types.hpp>
 #include <visionpipe/io.hpp>
 
+#include "../parallel_pair_calibration.hpp"
 #include "../stage_test_support.hpp"
 
 namespace {
@@ -17,15 +18,7 @@ using visionpipe::Image;
 using visionpipe::StereoGeometry;
 
 visionpipe::common::StereoCalibration calibration(double focal_px) {
-  visionpipe::common::StereoCalibration c;
-  c.K1 = (cv::Mat_<double>(3, 3) << focal_px, 0, 160, 0, focal_px, 120, 0, 0, 1);
-  c.K2 = c.K1.clone();
-  c.D1 = cv::Mat::zeros(1, 5, CV_64F);
-  c.D2 = cv::Mat::zeros(1, 5, CV_64F);
-  c.R = cv::Mat::eye(3, 3, CV_64F);
-  c.T = (cv::Mat_<double>(3, 1) << -0.1, 0, 0);
-  c.image_size = {320, 240};
-  return c;
+  return parallel_pinhole_pair(focal_px, focal_px, {160, 120}, 0.1, {320, 240});
 }
 
 class StereoCalibrationStage : public ::testing::Test {

@@ -18,6 +18,7 @@
 #include <visionpipe/geometry_types.hpp>
 #include <visionpipe/io.hpp>
 
+#include "../parallel_pair_calibration.hpp"
 #include "../stage_test_support.hpp"
 #include "stereo_test_data.hpp"
 
@@ -501,14 +502,7 @@ TEST(Rectify, EqualsOpenCvsStereoRectifyAndRemap) {
 // point by a pixel moves the common rectified one (CALIB_ZERO_DISPARITY): the views are resampled.
 TEST(Rectify, IdentityMapsPassTheViewsThroughUnchanged) {
   ScratchDir dir;
-  visionpipe::common::StereoCalibration c;
-  c.K1 = (cv::Mat_<double>(3, 3) << 400, 0, 159.5, 0, 400, 119.5, 0, 0, 1);
-  c.K2 = c.K1.clone();
-  c.D1 = cv::Mat::zeros(1, 5, CV_64F);
-  c.D2 = cv::Mat::zeros(1, 5, CV_64F);
-  c.R = cv::Mat::eye(3, 3, CV_64F);
-  c.T = (cv::Mat_<double>(3, 1) << -0.1, 0, 0);
-  c.image_size = {320, 240};
+  const auto c = parallel_pinhole_pair(400, 400, {159.5, 119.5}, 0.1, {320, 240});
   visionpipe::write_file_atomically(dir / "parallel.yaml", visionpipe::common::calibration_to_yaml(c));
   auto shifted = c;
   shifted.K2.at<double>(0, 2) += 1;  // the right principal point a pixel over
