@@ -25,10 +25,6 @@ void check_window(const char* term, int window, int smallest, int largest) {
            term << ": the window must be odd in [" << smallest << ", " << largest << "], got " << window);
 }
 
-}  // namespace
-
-namespace {
-
 // Calls visit(k, centre, neighbour) for every pixel k (row-major) of `gray` and every other pixel
 // of its window x window neighbourhood (replicated border), row by row: census's bit order.
 template <class Visit>
