@@ -22,13 +22,13 @@
 # Variants (each extends this file and swaps only the matcher node):
 #   bm.yaml    StereoBM         build/bin/visionpipe run pipelines/measurement/bm.yaml   --output out/bm
 #   sgbm.yaml  StereoSGBM       build/bin/visionpipe run pipelines/measurement/sgbm.yaml --output out/sgbm
-#   gc.yaml    graph cuts (stereo.gc)
-#   gc-census.yaml  graph cuts with the census data term
+#   gc.yaml    graph cuts (stereo.gc, census by default)
+#   gc-bt.yaml  graph cuts with Birchfield-Tomasi and issue 5's energy
 #   sgm.yaml   our own semi-global matcher (stereo.sgm: census, 8 paths)
 #   sgm-lr.yaml  stereo.sgm's two views + stereo.lr_check + stereo.remove_small_segments
 #   ncc.yaml   zero-mean NCC with a left-right check (stereo.ncc)
 #   sgbm-wls.yaml  SGBM + WLS post-filter
-#   radiometric.yaml (BM), radiometric-sgbm.yaml, radiometric-gc.yaml, radiometric-gc-census.yaml,
+#   radiometric.yaml (BM), radiometric-sgbm.yaml, radiometric-gc.yaml, radiometric-gc-bt.yaml,
 #                  radiometric-sgm.yaml: the right view's exposure,
 #                  gamma and vignetting changed by image.photometric before matching
 # Native resolution (the figures of the shared data's README, 384x288): native.yaml (BM) and

@@ -10,8 +10,8 @@
 #
 # Variants (each extends this file and swaps only the matcher node, as bm/sgbm/gc.yaml do base.yaml):
 #   radiometric.yaml       StereoBM (block 11)   the base's matcher
-#   radiometric-sgbm.yaml  StereoSGBM            radiometric-gc.yaml  graph cuts (stereo.gc)
-#   radiometric-gc-census.yaml  graph cuts with the census data term
+#   radiometric-sgbm.yaml  StereoSGBM            radiometric-gc.yaml  graph cuts (stereo.gc, census)
+#   radiometric-gc-bt.yaml  graph cuts with Birchfield-Tomasi and issue 5's energy
 #   radiometric-sgm.yaml   stereo.sgm (census, 8 paths)
 #   radiometric-{gc,sgm}-{rank,zncc}.yaml  the rank and ZNCC data terms (figures in gc-rank.yaml,
 #                          gc-zncc.yaml, sgm-rank.yaml, sgm-zncc.yaml)
@@ -20,24 +20,26 @@
 # Measured (2026-12-21, OpenCV 4.6, each pair read grey and scaled to 320x240 as base.yaml does;
 # % of nonocc pixels off by more than 1 px, invalid counted as bad; sawtooth and map score their
 # nonocc-lr.png mask; 16 disparities, 48 for map, cones and teddy), unaltered -> right view altered:
-#   | pair     | BM (bm.yaml)  | SGBM (sgbm.yaml) | GC (gc.yaml, defaults) | GC census (gc-census.yaml) | SGM (sgm.yaml) | clipped |
-#   | tsukuba  | 15.24 -> 18.58 | 5.67 -> 17.02 | 3.11 -> 94.30 | 4.71 -> 4.88 | 4.31 -> 4.45 | 3.34 % |
-#   | venus    |  9.15 -> 10.42 | 3.86 ->  5.50 | 3.04 -> 97.92 | 0.85 -> 0.88 | 0.94 -> 0.96 | 0 %    |
-#   | sawtooth | 13.01 -> 13.02 | 4.39 ->  8.17 | 0.86 -> 98.31 | 0.83 -> 0.82 | 0.89 -> 0.89 | 0.01 % |
-#   | map      | 22.69 -> 23.04 | 15.47 -> 27.03 | 0.58 -> 95.18 | 0.32 -> 0.29 | 0.30 -> 0.52 | 4.86 % |
-#   | cones    | 24.20 -> 24.37 | 14.46 -> 44.49 | 9.39 -> 98.46 | 4.71 -> 4.84 | 4.33 -> 4.30 | 0.87 % |
-#   | teddy    | 28.32 -> 29.59 | 18.44 -> 49.72 | 17.44 -> 98.82 | 7.73 -> 8.36 | 5.84 -> 6.79 | 2.43 % |
-# (GC census and SGM: radiometric-gc-census.yaml, radiometric-sgm.yaml; SGM with its 3x3 median,
+#   | pair     | BM (bm.yaml)  | SGBM (sgbm.yaml) | GC bt (gc-bt.yaml) | GC (gc.yaml, defaults: census) | SGM (sgm.yaml) | clipped |
+#   | tsukuba  | 15.24 -> 18.58 | 5.67 -> 17.02 | 3.11 -> 94.30 | 4.60 -> 4.59 | 4.31 -> 4.45 | 3.34 % |
+#   | venus    |  9.15 -> 10.42 | 3.86 ->  5.50 | 3.04 -> 97.92 | 0.35 -> 0.41 | 0.94 -> 0.96 | 0 %    |
+#   | sawtooth | 13.01 -> 13.02 | 4.39 ->  8.17 | 0.86 -> 98.31 | 0.67 -> 0.65 | 0.89 -> 0.89 | 0.01 % |
+#   | map      | 22.69 -> 23.04 | 15.47 -> 27.03 | 0.58 -> 95.18 | 0.30 -> 0.27 | 0.30 -> 0.52 | 4.86 % |
+#   | cones    | 24.20 -> 24.37 | 14.46 -> 44.49 | 9.39 -> 98.46 | 5.18 -> 4.95 | 4.33 -> 4.30 | 0.87 % |
+#   | teddy    | 28.32 -> 29.59 | 18.44 -> 49.72 | 17.44 -> 98.82 | 7.74 -> 8.02 | 5.84 -> 6.79 | 2.43 % |
+# (GC and SGM: radiometric-gc.yaml, radiometric-sgm.yaml; GC at its census defaults since
+# issue 20's smoothness round, 2026-12-21 (with issue 5's smoothness census gave 4.71 -> 4.88,
+# 0.85 -> 0.88, 0.83 -> 0.82, 0.32 -> 0.29, 4.71 -> 4.84, 7.73 -> 8.36 %); SGM with its 3x3 median,
 # the default since issue 20's data-term round: before it 5.00 -> 5.35, 1.07 -> 1.09, 0.96 ->
 # 0.96, 0.39 -> 0.70, 4.67 -> 4.69, 6.24 -> 7.24 %; 2026-12-21.)
 # BM's x-Sobel prefilter (a clipped derivative) removes most of an exposure change; SGBM loses
 # 2-35 points; stereo.gc compares raw intensities (Birchfield-Tomasi capped at data_truncation
 # 20), so a gain of 1.3 puts most costs at the cap, the smoothness term decides and it collapses.
-# The census data term (stereo.gc data_term: census, stereo.sgm's default) compares the order of
+# The census data term (the default of stereo.gc and stereo.sgm) compares the order of
 # intensities in a 5x5 window, which the alteration keeps except where it clips: both census
 # matchers lose less than a point.
 # Clipped: altered_right.clipped_pct, the share of samples pushed past 255 by the gain.
-# tests/pipelines/measurement asserts the tsukuba figures of BM, SGBM, GC (bt, census) and SGM.
+# tests/pipelines/measurement asserts the tsukuba figures of BM, SGBM, GC (census, bt) and SGM.
 # Run: build/bin/visionpipe run pipelines/measurement/radiometric.yaml --output out/radiometric-bm
 extends: base.yaml
 name: measurement-radiometric-bm

@@ -11,8 +11,8 @@
 # 5.62, 0.99, 1.05, 0.29, 3.52, 6.42 %; ELAS: 5.28, 4.60, 3.12, 4.32, 7.07, 11.27 %).
 # Run: build/bin/visionpipe run pipelines/measurement/sgm.yaml --output out/sgm
 # One report beside BM/SGBM/GC, plain and altered (the altered runs read another right input):
-#   build/bin/visionpipe compare pipelines/measurement/{bm,sgbm,gc,gc-census,gc-rank,gc-zncc,sgm,sgm-rank,sgm-zncc}.yaml \
-#     pipelines/measurement/radiometric-{sgbm,gc,gc-census,gc-rank,gc-zncc,sgm,sgm-rank,sgm-zncc}.yaml \
+#   build/bin/visionpipe compare pipelines/measurement/{bm,sgbm,gc,gc-bt,gc-rank,gc-zncc,sgm,sgm-rank,sgm-zncc}.yaml \
+#     pipelines/measurement/radiometric-{sgbm,gc,gc-bt,gc-rank,gc-zncc,sgm,sgm-rank,sgm-zncc}.yaml \
 #     --allow-different-inputs --report out/census
 extends: base.yaml
 name: measurement-sgm

@@ -31,9 +31,19 @@ void GraphCutMatcher::Params::declare(ParamBinder<Params>& b) {
           "smoothness weight: cost of a disparity change between neighbours across an intensity edge "
           "(grey levels; Potts); 0 = winner-take-all")
       .range(0, 65535);
+  b.field("lambda_width", &Params::lambda_width,
+          "the image width at which lambda applies as given: lambda grows in proportion to the pair's "
+          "width (a region's smoothness cost grows with its perimeter, its data cost with its area), "
+          "so one setting holds at any resolution; 0 = lambda as given at any size")
+      .unit("px").range(0, 100000);
   b.field("edge_threshold", &Params::edge_threshold,
-          "neighbours whose left-image intensities differ by less than this are in a uniform region")
-      .range(0, 256);
+          "neighbours whose left-image intensities differ by less than this are in a uniform region; "
+          "-1 = read from the image: edge_scale x the median neighbour difference")
+      .unit("grey levels").range(-1, 256);
+  b.field("edge_scale", &Params::edge_scale,
+          "edge_threshold -1 only: the threshold in multiples of the left image's median 4-neighbour "
+          "difference (follows the image's contrast and scale)")
+      .range(0.25, 32.0);
   b.field("edge_factor", &Params::edge_factor,
           "lambda is multiplied by this inside uniform regions (disparity edges follow intensity edges)")
       .range(1, 64);
@@ -76,14 +86,20 @@ gc::GcOptions GraphCutMatcher::options_of(const Params& p) {
   o.census_weight = p.census_weight;
   o.rank_weight = p.rank_weight;
   o.zncc_weight = p.zncc_weight;
-  o.lambda = p.lambda;
+  o.lambda = p.lambda;  // scaled to the pair's width per frame (scaled_lambda)
   o.edge_threshold = p.edge_threshold;
+  o.edge_scale = p.edge_scale;
   o.edge_factor = p.edge_factor;
   o.smoothness = p.smoothness == "truncated_linear" ? gc::Smoothness::kTruncatedLinear : gc::Smoothness::kPotts;
   o.smoothness_truncation = p.smoothness_truncation;
   o.max_cycles = p.max_cycles;
   o.solver = p.max_flow == "boost" ? gc::Solver::kBoost : gc::Solver::kOwn;
   return o;
+}
+
+int GraphCutMatcher::scaled_lambda(const Params& p, int width) {
+  if (p.lambda_width == 0) return p.lambda;
+  return static_cast<int>(std::lround(static_cast<double>(p.lambda) * width / p.lambda_width));
 }
 
 GraphCutMatcher::GraphCutMatcher(const Params& params) : params_(params), options_(options_of(params)) {}
@@ -160,6 +176,8 @@ void GraphCutMatcher::process(ProcessContext& ctx) {
   out.num_disparities = params_.num_disparities;
   out.camera = params_.view == "right" ? right.camera : left.camera;
   const bool right_view = params_.view == "right";
+  // The full pair's width, also when a ROI's crop is matched: the resolution, not the region.
+  options_.lambda = scaled_lambda(params_, in.left.cols);
   // A pair GcMatcher refuses is a visionpipe::Error; the executor names the frame.
   gc::GcResult result;
   if (!roi) {
@@ -189,6 +207,8 @@ void GraphCutMatcher::process(ProcessContext& ctx) {
   last_cycles_ = result.cycles;
   last_initial_energy_ = result.initial_energy;
   last_final_energy_ = result.final_energy();
+  last_edge_threshold_ = result.edge_threshold;
+  last_lambda_ = options_.lambda;
   ctx.put(kDisparity, std::move(out));
 }
 
@@ -203,6 +223,8 @@ Metrics GraphCutMatcher::metrics() const {
   m.values["gc_moves_skipped_count"] = static_cast<double>(skipped_moves_);
   m.values["gc_energy_initial"] = last_initial_energy_;
   m.values["gc_energy_final"] = last_final_energy_;
+  m.values["gc_edge_threshold"] = last_edge_threshold_;
+  m.values["gc_lambda"] = last_lambda_;
   m.values["gc_memory_bytes"] = static_cast<double>(matcher_.memory_bytes());
   return m;
 }

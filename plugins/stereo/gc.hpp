@@ -3,16 +3,30 @@
 //
 // Purpose: the accurate, slow matcher. Minimises E = sum_p D_p(d_p) + sum_pq w_pq V(d_p, d_q) over
 //          4-connected pixels (see gc_matcher.hpp for the exact terms): D the data term
-//          (data_terms.hpp, shared with stereo.sgm): Birchfield–Tomasi on raw intensities
-//          (data_term: bt, the default); or, robust to exposure, gain and response differences
-//          between the cameras, census_weight grey levels per differing bit of census strings
-//          (census, census_window), rank_weight per rank level of difference (rank, rank_window)
-//          or zncc_weight per 1/32 of 1 - ZNCC (zncc, zncc_window); truncated at data_truncation.
-//          bt stays the default because it wins tsukuba (issue 5's goal) where the others lose it
-//          (pipelines/measurement/gc-{census,rank,zncc}.yaml have the comparison);
-//          V Potts or truncated linear, w_pq = lambda,
-//          times edge_factor where the left image's neighbours differ by less than edge_threshold
-//          (smooth inside uniform regions, cheap discontinuities at intensity edges). Expansion moves
+//          (data_terms.hpp, shared with stereo.sgm): census_weight grey levels per differing bit
+//          of census strings (census, census_window: the default, robust to exposure, gain and
+//          response differences between the cameras); Birchfield–Tomasi on raw intensities (bt);
+//          rank_weight per rank level of difference (rank, rank_window) or zncc_weight per 1/32 of
+//          1 - ZNCC (zncc, zncc_window); truncated at data_truncation.
+//          V Potts or truncated linear, w_pq = lambda, times edge_factor where the left image's
+//          neighbours differ by less than edge_threshold (smooth inside uniform regions, cheap
+//          discontinuities at intensity edges).
+//          Scale-free smoothness: lambda is given for a pair lambda_width (450) pixels wide and
+//          grows in proportion to the pair's width (the full image's, also when a ROI is matched),
+//          because a region's smoothness cost grows with its perimeter and its data cost with its
+//          area: without it the same lambda smooths half as much at twice the resolution (tsukuba
+//          upsampled 2x: 3.95 % with lambda 14 as given, 2.85 % scaled, native 2.77 %).
+//          edge_threshold -1 reads the threshold from the image instead (edge_scale times the
+//          median difference between 4-neighbours, so it follows the image's contrast): it wins
+//          tsukuba and sawtooth at native size (2.53, 0.88 %) but follows resampling the wrong way
+//          (3.64 % at 2x), so the default is the fixed 8 grey levels.
+//          Defaults (census, lambda 14 at 450 px, edge_threshold 8, edge_factor 3), chosen on the
+//          six shared pairs at native size, plain and with the right view altered (radiometric.yaml),
+//          and on tsukuba and map upsampled 2x (README, "Data term"): graph cuts keep the lead on
+//          the 2001 pairs and every pair beats ELAS. They replace bt, lambda 10 at any size,
+//          edge factor 2 (issue 5's, tuned on tsukuba alone; pipelines/measurement/gc-bt.yaml),
+//          which wins tsukuba by 0.4 point, loses the other five pairs, collapses above 90 % when
+//          the views' exposure differs and loses ground at twice the resolution. Expansion moves
 //          over every disparity in increasing order, each an exact minimum cut (own Boykov–Kolmogorov
 //          max-flow on the pixel grid by default; Boost.Graph's boykov_kolmogorov_max_flow with
 //          max_flow: boost, same result, slower: tests/bench/gc_bench.cpp), until a cycle lowers
@@ -21,8 +35,8 @@
 //          every candidate lies outside the right image are Disparity::kInvalid, and with
 //          disp12_max_diff >= 0 also those failing a left-right check (the other view is matched
 //          too, twice the time).
-//          Gray and BGR 8-bit images are matched as they are (D is the mean over channels).
-//          The defaults were tuned once on tsukuba and kept for the other Middlebury pairs.
+//          Gray and BGR 8-bit images are matched as they are (D is the mean over channels; census,
+//          rank and zncc convert to grey).
 //          ROI and view: right work as in stereo.bm (the ROI's crop is matched on its own, so
 //          results near the crop border differ from a full-image match).
 //          Threads: the run's --threads (cv::setNumThreads): the own max-flow solves strips of
@@ -62,7 +76,7 @@ class GraphCutMatcher final : public Stage {
  public:
   static constexpr std::string_view kName = "stereo.gc";
   static constexpr std::string_view kSummary =
-      "graph-cut stereo (alpha-expansion, Birchfield-Tomasi, census, rank or ZNCC data, adaptive Potts), dense float disparity";
+      "graph-cut stereo (alpha-expansion, census, Birchfield-Tomasi, rank or ZNCC data, image-adaptive Potts), dense float disparity";
   static constexpr InputPort<Image> kLeft{"left", "rectified left image (8-bit gray or BGR)"};
   static constexpr InputPort<Image> kRight{"right", "rectified right image, same size and channels"};
   static constexpr OutputPort<Disparity> kDisparity{"disparity", "disparity of the left (or right) view, float px"};
@@ -70,7 +84,7 @@ class GraphCutMatcher final : public Stage {
   struct Params {
     int num_disparities = 16;
     int min_disparity = 0;
-    std::string data_term = "bt";
+    std::string data_term = "census";
     int census_window = 5;
     int census_weight = 3;
     int rank_window = 7;
@@ -78,9 +92,11 @@ class GraphCutMatcher final : public Stage {
     int zncc_window = 5;
     int zncc_weight = 1;
     int data_truncation = 20;
-    int lambda = 10;
+    int lambda = 14;
+    int lambda_width = 450;
     int edge_threshold = 8;
-    int edge_factor = 2;
+    double edge_scale = 1.5;
+    int edge_factor = 3;
     std::string smoothness = "potts";
     int smoothness_truncation = 2;
     int max_cycles = 3;
@@ -102,6 +118,8 @@ class GraphCutMatcher final : public Stage {
         .metric("gc_moves_skipped_count", "count", MetricGoal::kNone, "moves skipped because they could not lower the energy")
         .metric("gc_energy_initial", "", MetricGoal::kNone, "energy of the last frame before the first move")
         .metric("gc_energy_final", "", MetricGoal::kNone, "energy of the last frame after the last move")
+        .metric("gc_lambda", "grey levels", MetricGoal::kNone, "lambda of the last frame, scaled to the pair's width")
+        .metric("gc_edge_threshold", "grey levels", MetricGoal::kNone, "edge threshold of the last frame (edge_threshold, or read from the image)")
         .metric("gc_memory_bytes", "bytes", MetricGoal::kNone, "memory of the graph-cut matcher's buffers");
   }
   explicit GraphCutMatcher(const Params& params);
@@ -110,6 +128,8 @@ class GraphCutMatcher final : public Stage {
   Metrics metrics() const override;
 
   static gc::GcOptions options_of(const Params& params);
+  // lambda for a pair `width` pixels wide: lambda * width / lambda_width (lambda_width 0: lambda).
+  static int scaled_lambda(const Params& params, int width);
 
  private:
   // One view's map of the pair (left, right) into `values` (float, kInvalid where unmatchable).
@@ -127,7 +147,7 @@ class GraphCutMatcher final : public Stage {
   std::uint64_t frames_ = 0, roi_frames_ = 0, cancelled_frames_ = 0, moves_ = 0, skipped_moves_ = 0,
                 checked_out_ = 0;
   int last_cycles_ = 0;
-  double last_initial_energy_ = 0, last_final_energy_ = 0;
+  double last_initial_energy_ = 0, last_final_energy_ = 0, last_edge_threshold_ = 0, last_lambda_ = 0;
 };
 
 }  // namespace visionpipe::stereo

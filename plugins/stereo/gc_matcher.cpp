@@ -3,6 +3,7 @@
 #include <visionpipe/error.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
@@ -43,6 +44,44 @@ void GcMatcher::compute_data_costs(const cv::Mat& left, const cv::Mat& right) {
   });
 }
 
+double image_edge_threshold(const cv::Mat& image, double scale) {
+  VP_CHECK(!image.empty() && image.depth() == CV_8U, "gc: the edge threshold reads an 8-bit image");
+  const int w = image.cols, h = image.rows, channels = image.channels();
+  // Histogram of the 4-neighbour differences (largest channel), both directions: its median is a
+  // robust measure of the image's local contrast, untouched by the few large steps at edges.
+  std::array<std::int64_t, 256> histogram{};
+  for (int y = 0; y < h; ++y) {
+    const unsigned char* row = image.ptr<unsigned char>(y);
+    const unsigned char* below = y + 1 < h ? image.ptr<unsigned char>(y + 1) : nullptr;
+    for (int x = 0; x < w; ++x) {
+      const unsigned char* here = row + x * channels;
+      int right = -1, down = -1;
+      for (int c = 0; c < channels; ++c) {
+        if (x + 1 < w) right = std::max(right, std::abs(int(here[c]) - int(here[channels + c])));
+        if (below) down = std::max(down, std::abs(int(here[c]) - int(below[x * channels + c])));
+      }
+      if (right >= 0) ++histogram[static_cast<std::size_t>(right)];
+      if (down >= 0) ++histogram[static_cast<std::size_t>(down)];
+    }
+  }
+  std::int64_t total = 0;
+  for (const std::int64_t count : histogram) total += count;
+  if (total == 0) return 1.0;
+  // The median, interpolated inside its bin (differences are integers: a plain median would jump
+  // by whole grey levels on low-contrast images).
+  std::int64_t below_bin = 0;
+  double median = 0;
+  for (int v = 0; v < 256; ++v) {
+    const std::int64_t count = histogram[static_cast<std::size_t>(v)];
+    if (2 * (below_bin + count) >= total) {
+      median = v - 0.5 + (0.5 * static_cast<double>(total) - static_cast<double>(below_bin)) / std::max<std::int64_t>(count, 1);
+      break;
+    }
+    below_bin += count;
+  }
+  return std::max(1.0, scale * std::max(median, 0.0));
+}
+
 void GcMatcher::compute_weights(const cv::Mat& left) {
   const int w = width_, h = height_, channels = left.channels();
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
@@ -54,6 +93,9 @@ void GcMatcher::compute_weights(const cv::Mat& left) {
     for (int c = 0; c < channels; ++c) largest = std::max(largest, std::abs(int(a[c]) - int(b[c])));
     return largest;
   };
+  edge_threshold_ = options_.edge_threshold >= 0 ? options_.edge_threshold
+                                                 : image_edge_threshold(left, options_.edge_scale);
+  const double threshold = edge_threshold_;
   cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
       const unsigned char* row = left.ptr<unsigned char>(y);
@@ -62,8 +104,8 @@ void GcMatcher::compute_weights(const cv::Mat& left) {
         const std::size_t p = static_cast<std::size_t>(y) * w + x;
         const unsigned char* here = row + x * channels;
         if (x + 1 < w)
-          weight_right_[p] = difference(here, here + channels) < options_.edge_threshold ? strong : base;
-        if (below) weight_down_[p] = difference(here, below + x * channels) < options_.edge_threshold ? strong : base;
+          weight_right_[p] = difference(here, here + channels) < threshold ? strong : base;
+        if (below) weight_down_[p] = difference(here, below + x * channels) < threshold ? strong : base;
       }
     }
   });
@@ -112,7 +154,7 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
            "gc: num_disparities must be in [1, 32767], got " << options.num_disparities);
   VP_CHECK(options.data_truncation >= 1 && options.data_truncation <= 255 && options.lambda >= 0 &&
                options.edge_factor >= 1 && options.smoothness_truncation >= 1 && options.max_cycles >= 1 &&
-               options.edge_threshold >= 0 && options.census_weight >= 1 && options.census_weight <= 255 &&
+               options.edge_threshold >= -1 && options.edge_scale > 0 && options.census_weight >= 1 && options.census_weight <= 255 &&
                options.rank_weight >= 1 && options.rank_weight <= 255 && options.zncc_weight >= 1 &&
                options.zncc_weight <= 255,
            "gc: an option is out of range (see GcOptions)");
@@ -154,6 +196,7 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
   row_changed_.resize(static_cast<std::size_t>(h));
 
   GcResult result;
+  result.edge_threshold = edge_threshold_;
   std::int64_t energy = energy_internal(labels_);
   result.initial_energy = static_cast<double>(energy) / 2.0;
   // A move that changed nothing changes nothing again while the labelling stays the same: it is

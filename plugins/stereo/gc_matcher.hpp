@@ -10,8 +10,9 @@
 //           each truncated at data_truncation; a right pixel outside the image costs
 //           data_truncation.
 //   V(a, b) Potts: [a != b]; truncated linear: min(|a - b|, smoothness_truncation).
-//   w_pq    lambda * (|I_p - I_q| < edge_threshold ? edge_factor : 1), I the left image (largest
-//           channel difference): smoothing is stronger inside uniform regions than across edges.
+//   w_pq    lambda * (|I_p - I_q| < T ? edge_factor : 1), I the left image (largest channel
+//           difference): smoothing is stronger inside uniform regions than across edges. T is
+//           edge_threshold, or with edge_threshold -1 image_edge_threshold(I, edge_scale).
 // Costs are kept as integers in half grey levels (Birchfield–Tomasi's interpolation halves); the
 // energies reported are in grey levels.
 //
@@ -64,7 +65,7 @@ enum class Solver { kOwn, kBoost };
 struct GcOptions {
   int min_disparity = 0;
   int num_disparities = 16;
-  DataTerm data_term = DataTerm::kBirchfieldTomasi;
+  DataTerm data_term = DataTerm::kCensus;
   int census_window = 5;      // odd, 3..7 (census only)
   int census_weight = 3;      // grey levels per differing census bit, 1..255 (census only)
   int rank_window = 7;        // odd, 3..15 (rank only)
@@ -72,9 +73,10 @@ struct GcOptions {
   int zncc_window = 5;        // odd, 3..15 (zncc only)
   int zncc_weight = 1;        // grey levels per 1/32 of (1 - ZNCC), 1..255 (zncc only)
   int data_truncation = 20;   // grey levels
-  int lambda = 10;            // grey levels per unit of V
-  int edge_threshold = 8;     // grey levels
-  int edge_factor = 2;        // multiplies lambda inside uniform regions
+  int lambda = 14;            // grey levels per unit of V
+  int edge_threshold = 8;     // grey levels; -1: from the image (image_edge_threshold)
+  double edge_scale = 1.5;    // edge_threshold -1 only: multiples of the median neighbour difference
+  int edge_factor = 3;        // multiplies lambda inside uniform regions
   Smoothness smoothness = Smoothness::kPotts;
   int smoothness_truncation = 2;  // labels (truncated linear only)
   int max_cycles = 3;
@@ -92,8 +94,14 @@ struct GcResult {
   int moves_skipped = 0;                // moves not run: the labelling had not changed since the
                                         // same alpha's last move, which changed nothing
   bool cancelled = false;
+  double edge_threshold = 0;            // the threshold w_pq used (grey levels)
   double final_energy() const { return energy_per_move.empty() ? initial_energy : energy_per_move.back(); }
 };
+
+// The edge threshold read from the image: `scale` times the median absolute difference between
+// 4-neighbours of `image` (largest channel; interpolated inside its grey level), at least 1.
+// Scaling the image's contrast scales it alike, and so does resampling it, in first order.
+double image_edge_threshold(const cv::Mat& image, double scale);
 
 // Matches a rectified 8-bit pair (gray or BGR, same size and type; checked with VP_CHECK, so a
 // bad pair is a visionpipe::Error). Scratch memory is kept between calls.
@@ -120,6 +128,7 @@ class GcMatcher {
 
   GcOptions options_;
   int width_ = 0, height_ = 0;
+  double edge_threshold_ = 0;                  // the one compute_weights used
   MatchingCost cost_;
   std::vector<std::int16_t> data_;             // [label][pixel], half grey levels
   std::vector<std::int32_t> weight_right_, weight_down_;  // w_pq, half grey levels

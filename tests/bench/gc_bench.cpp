@@ -4,7 +4,8 @@
 //
 //   BM_GraphCut/<size>/<solver>/<disparities>/<threads>
 //                                 one full match per iteration (data costs, winner-take-all start,
-//                                 expansion cycles with the stage's defaults: lambda 10, 3 cycles),
+//                                 expansion cycles with the stage's defaults at 320 px wide: census,
+//                                 lambda 14 x 320 / 450 = 10, edge factor 3, 3 cycles),
 //                                 16 disparities (also 32 at 320x240); size 320x240 = tsukuba resized with INTER_AREA
 //                                 (issue 5's speed goal: <= 1 s there; issue 20's: <= 0.25 s on two
 //                                 cores), full = 384x288; threads: cv::setNumThreads, as the run's

@@ -165,8 +165,8 @@ TEST(MeasurementPipelines, TsukubaAt320x240SgbmBeatsBm) {
 // The right view altered radiometrically (radiometric.yaml: gain 1.3, gamma 0.8, vignetting 0.3,
 // +4 DN) on tsukuba at 320x240. Measured: SGBM 5.67 -> 17.02 %, BM 15.24 -> 18.58 % bad > 1 px
 // nonocc (BM's x-Sobel prefilter drops most of an exposure difference);
-// 3.34 % of the altered samples clip at 255. Graph cuts with its default Birchfield-Tomasi term
-// (radiometric-gc.yaml, 3.11 -> 94.3 %) and the census matchers: the next test.
+// 3.34 % of the altered samples clip at 255. Graph cuts with Birchfield-Tomasi (radiometric-gc-bt.yaml,
+// 3.11 -> 94.3 %) and the census matchers: the next test.
 TEST(MeasurementPipelines, RadiometricRightViewOnTsukubaMeetsTheMeasuredBounds) {
   VP_REQUIRE_SHARED_DATA();
   ScratchDir dir;
@@ -192,9 +192,9 @@ TEST(MeasurementPipelines, RadiometricRightViewOnTsukubaMeetsTheMeasuredBounds) 
 }
 
 // The census matchers of issue 20 on tsukuba at 320x240, plain and with the right view altered as
-// in radiometric.yaml. Measured (nonocc bad > 1 px): stereo.gc census 4.71 -> 4.88 %, stereo.sgm
-// 4.31 -> 4.45 % (with its 3x3 median; 5.00 -> 5.35 % without), against stereo.gc with
-// Birchfield-Tomasi 94.3 % on the altered pair; stereo.sgm with lr_check and
+// in radiometric.yaml. Measured (nonocc bad > 1 px): stereo.gc at its defaults (census) 4.60 ->
+// 4.59 %, stereo.sgm 4.31 -> 4.45 % (with its 3x3 median; 5.00 -> 5.35 % without), against
+// stereo.gc with Birchfield-Tomasi (gc-bt.yaml's energy) 94.3 % on the altered pair; stereo.sgm with lr_check and
 // remove_small_segments (sgm-lr.yaml) 5.98 % with its holes counted as bad, at 96.8 % density
 // (7.21 % at 95.4 % before the median). Deterministic matchers: the bounds are the figures plus
 // about a point.
@@ -202,23 +202,23 @@ TEST(MeasurementPipelines, CensusMatchersHoldUpUnderTheRadiometricChange) {
   VP_REQUIRE_SHARED_DATA();
   ScratchDir dir;
   std::map<std::string, std::map<std::string, Metrics>> runs;
-  for (const char* name : {"gc-census.yaml", "radiometric-gc-census.yaml", "sgm.yaml", "radiometric-sgm.yaml",
-                           "radiometric-gc.yaml", "sgm-lr.yaml"}) {
+  for (const char* name : {"gc.yaml", "radiometric-gc.yaml", "sgm.yaml", "radiometric-sgm.yaml",
+                           "radiometric-gc-bt.yaml", "sgm-lr.yaml"}) {
     fs::create_directories(dir / name);
     runs[name] = run(name, dir / name);
     ASSERT_TRUE(runs[name].count("score")) << name;
   }
   const auto bad = [&](const char* name) { return runs.at(name).at("score").at("nonocc_bad_1px_pct"); };
   std::cout << "[ figures  ] tsukuba 320x240 nonocc bad>1px, plain -> right view altered: GC census "
-            << bad("gc-census.yaml") << " -> " << bad("radiometric-gc-census.yaml") << " %, SGM " << bad("sgm.yaml")
-            << " -> " << bad("radiometric-sgm.yaml") << " %, GC bt -> " << bad("radiometric-gc.yaml")
+            << bad("gc.yaml") << " -> " << bad("radiometric-gc.yaml") << " %, SGM " << bad("sgm.yaml")
+            << " -> " << bad("radiometric-sgm.yaml") << " %, GC bt -> " << bad("radiometric-gc-bt.yaml")
             << " %; SGM + lr_check + small segments " << bad("sgm-lr.yaml") << " %\n";
-  EXPECT_LT(bad("gc-census.yaml"), 5.5);
-  EXPECT_LT(bad("radiometric-gc-census.yaml"), 5.75);
+  EXPECT_LT(bad("gc.yaml"), 5.5);
+  EXPECT_LT(bad("radiometric-gc.yaml"), 5.75);
   EXPECT_LT(bad("sgm.yaml"), 5.25);
   EXPECT_LT(bad("radiometric-sgm.yaml"), 5.5);
   // Birchfield-Tomasi collapses on the same altered pair: the comparison the census term is for.
-  EXPECT_GT(bad("radiometric-gc.yaml"), 80.0);
+  EXPECT_GT(bad("radiometric-gc-bt.yaml"), 80.0);
   // The post-processing stages ran and removed pixels, and what is left is still mostly right.
   EXPECT_GT(runs.at("sgm-lr.yaml").at("check").at("invalidated_count"), 0);
   EXPECT_GT(runs.at("sgm-lr.yaml").at("despeckle").at("invalidated_count"), 0);
@@ -286,7 +286,8 @@ TEST(MeasurementPipelines, SyntheticGraphCutsBeatsBmWhenInstalled) {
   const auto gc = run("synthetic-gc.yaml", gc_dir.path());
   ASSERT_TRUE(bm.count("score") && gc.count("score"));
   std::cout << "[ figures  ] synthetic 320x240 bad>1px: GC " << gc.at("score").at("bad_1px_pct") << " %\n";
-  // Measured: GC 11.3 %, BM 30.7 % (BM leaves the occlusions and the 47 left columns empty).
+  // Measured: GC 4.96 % (11.3 % with Birchfield-Tomasi), BM 30.7 % (BM leaves the occlusions and
+  // the 47 left columns empty).
   EXPECT_LT(gc.at("score").at("bad_1px_pct"), bm.at("score").at("bad_1px_pct"));
 }
 

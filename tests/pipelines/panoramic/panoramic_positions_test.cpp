@@ -187,9 +187,9 @@ TEST(PanoramicFormation, DisplacementBetweenRobotsInTwoPairs) {
 
 // The matcher variants side by side: `visionpipe compare` of positions.yaml (SGBM),
 // positions-bm.yaml and positions-gc.yaml on pair I's 20 positions (--frames 20). Measured
-// rmse_distance_m: SGBM 0.0107, BM 0.0080, GC 0.0725 m (graph cuts' whole-pixel labels: 1 px is
-// 112 mm at 1.5 m). Bounds: every variant scores the 20 positions; SGBM and BM within 0.015 m,
-// GC within 0.1 m (the issue's 0.05 m goal does not hold for GC; the README says so).
+// rmse_distance_m: SGBM 0.0107, BM 0.0080, GC 0.0320 m (graph cuts' whole-pixel labels: 1 px is
+// 112 mm at 1.5 m; 0.0725 m with Birchfield-Tomasi, GC's default before issue 20). Bounds: every
+// variant scores the 20 positions; SGBM and BM within 0.015 m, GC within the issue's 0.05 m.
 TEST(PanoramicMatchers, CompareRunsTheThreeMatchersOnTheSameFrames) {
   ScratchDir dir;
   const fs::path here = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "panoramic";
@@ -210,7 +210,7 @@ TEST(PanoramicMatchers, CompareRunsTheThreeMatchersOnTheSameFrames) {
   std::cout << "[ figures  ] pair I rmse_distance_m: SGBM " << sgbm << ", BM " << bm << ", GC " << gc << "\n";
   EXPECT_LT(sgbm, 0.015);
   EXPECT_LT(bm, 0.015);
-  EXPECT_LT(gc, 0.1);
+  EXPECT_LT(gc, 0.05);
   EXPECT_NE(text.find("panoramic-positions-gc"), std::string::npos);
 }
 

@@ -108,13 +108,13 @@ TEST(GraphCut, CensusRankAndZnccAreRobustToARadiometricChangeOfTheRightView) {
   const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 11, /*noise_sigma=*/2.0);
   const cv::Mat altered = radiometrically_altered(p.right, 1.3, 0.8, 4);
   const auto census = match("num_disparities: 16, data_term: census", p.left, altered);
-  const auto bt = match("num_disparities: 16", p.left, altered);
+  const auto bt = match("num_disparities: 16, data_term: bt", p.left, altered);
   ASSERT_TRUE(census && bt);
   const double census_bad = bad_percent(census->values, p.left_truth, p.right_truth, -1);
   const double bt_bad = bad_percent(bt->values, p.left_truth, p.right_truth, -1);
   std::cout << "[ figures  ] stereo.gc, right view gain 1.3, gamma 0.8, +4: census " << census_bad << " %, bt "
             << bt_bad << " % bad > 1 px\n";
-  // Measured: census 0.13 %, bt 97.5 % (most costs hit data_truncation, the smoothness decides).
+  // Measured: census 0.29 %, bt 87.6 % (most costs hit data_truncation, the smoothness decides).
   EXPECT_LT(census_bad, 1.0);
   EXPECT_GT(bt_bad, 30.0);
   // Rank and ZNCC are invariant to the same change (monotonic; affine within a window).
@@ -247,6 +247,9 @@ TEST(GraphCut, BadParametersAreRefusedNamingTheKey) {
       {"zncc_window: 16", "zncc_window", ""},
       {"rank_weight: 0", "rank_weight", ""},
       {"zncc_weight: 256", "zncc_weight", ""},
+      {"edge_threshold: -2", "edge_threshold", ""},
+      {"edge_scale: 0", "edge_scale", ""},
+      {"lambda_width: -1", "lambda_width", ""},
   });
   // The same huge lambda is fine with Potts (no truncation factor).
   ScratchDir dir;
@@ -500,36 +503,78 @@ TEST(GraphCutMaxFlow, BothSolversFindTheMinimumCut) {
     }
 }
 
+// lambda is given for a pair lambda_width pixels wide and scales with the pair's width (the
+// metric reports the one used); lambda_width 0 keeps it as given.
+TEST(GraphCut, LambdaScalesWithThePairsWidth) {
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 11, /*noise_sigma=*/2.0);
+  visionpipe::Metrics metrics;
+  ASSERT_TRUE(match("num_disparities: 16, lambda: 14, lambda_width: 64", p.left, p.right, nullptr, &metrics));
+  EXPECT_EQ(metrics.values.at("gc_lambda"), 28);  // 14 * 128 / 64
+  ASSERT_TRUE(match("num_disparities: 16, lambda: 14, lambda_width: 0", p.left, p.right, nullptr, &metrics));
+  EXPECT_EQ(metrics.values.at("gc_lambda"), 14);
+  // A ROI's crop is matched with the full pair's lambda: the resolution, not the region, sets it.
+  const visionpipe::Roi roi{cv::Rect(40, 20, 40, 40), "left"};
+  ASSERT_TRUE(match("num_disparities: 16, lambda: 14, lambda_width: 64", p.left, p.right, &roi, &metrics));
+  EXPECT_EQ(metrics.values.at("gc_lambda"), 28);
+  // And the map follows: a doubled lambda is a different energy.
+  const auto given = match("num_disparities: 16, lambda: 3, lambda_width: 0", p.left, p.right);
+  const auto doubled = match("num_disparities: 16, lambda: 3, lambda_width: 64", p.left, p.right);
+  const auto explicit_six = match("num_disparities: 16, lambda: 6, lambda_width: 0", p.left, p.right);
+  ASSERT_TRUE(given && doubled && explicit_six);
+  EXPECT_EQ(cv::countNonZero(doubled->values != explicit_six->values), 0);
+}
+
+// edge_threshold -1: edge_scale times the median 4-neighbour difference of the left image.
+TEST(GraphCut, EdgeThresholdFromTheImageFollowsItsContrast) {
+  // A checkerboard of 100 and 104: every 4-neighbour difference is 4, so the median (the middle of
+  // its grey level's bin, interpolated) is 4 and the threshold 2 x 4.
+  cv::Mat checkers(32, 32, CV_8UC1);
+  for (int y = 0; y < checkers.rows; ++y)
+    for (int x = 0; x < checkers.cols; ++x) checkers.at<std::uint8_t>(y, x) = (x + y) % 2 ? 104 : 100;
+  EXPECT_NEAR(gc::image_edge_threshold(checkers, 2.0), 8.0, 1e-9);
+  // Twice the contrast (differences of 8): twice the threshold.
+  cv::Mat doubled;
+  checkers.convertTo(doubled, -1, 2.0, -100);
+  EXPECT_NEAR(gc::image_edge_threshold(doubled, 2.0), 16.0, 1e-9);
+  // A flat image has no contrast: the threshold's floor of 1 grey level.
+  EXPECT_EQ(gc::image_edge_threshold(cv::Mat(16, 16, CV_8UC1, cv::Scalar(50)), 2.0), 1.0);
+  // Through the stage: the metric reports it; fixed thresholds are reported as given.
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 11, /*noise_sigma=*/2.0);
+  visionpipe::Metrics metrics;
+  ASSERT_TRUE(match("num_disparities: 16, edge_threshold: -1, edge_scale: 1.5", p.left, p.right, nullptr, &metrics));
+  EXPECT_NEAR(metrics.values.at("gc_edge_threshold"), gc::image_edge_threshold(p.left, 1.5), 1e-9);
+  ASSERT_TRUE(match("num_disparities: 16, edge_threshold: 8", p.left, p.right, nullptr, &metrics));
+  EXPECT_EQ(metrics.values.at("gc_edge_threshold"), 8);
+}
+
 // --- real data ---------------------------------------------------------------------------------
 
 TEST(GraphCut, TsukubaNonOccludedErrorIsAtMostTwoAndAHalfPercent) {
   VP_REQUIRE_SHARED_DATA();
   const MiddleburyScene& s = middlebury_scene("tsukuba");
   const auto [left, right] = read_pair(s, cv::IMREAD_COLOR);
-  // Default parameters except the range: one run only (about 1.5 s on this machine).
+  // Default parameters except the range (census, lambda 14 at 450 px: 12 at tsukuba's 384).
   const auto d = match("num_disparities: 16", left, right);
   ASSERT_TRUE(d);
   const double percent = score(s, d->values, "nonocc.png").bad_pct;
   std::cout << "[ figures  ] Tsukuba stereo.gc defaults, colour: " << percent << " % bad > 1 px (nonocc)\n";
   // Issue 5's goal: <= 2.5 % (Kolmogorov-Zabih's program: 2.5 %; BVZ's paper about 2 %); measured
-  // 1.91 % with the defaults. OpenCV SGBM gives 5.2 % on the same mask.
+  // 2.39 % with the defaults (grey 2.77 %). OpenCV SGBM gives 5.2 % on the same mask, ELAS 5.28 %.
   EXPECT_LE(percent, 2.5);
-  // The census data term (data_term: census, window 5, 3 grey levels per bit) on the same pair:
-  // measured 3.26 % (grey 3.40 %). Tsukuba is the one shared pair where census loses to
-  // Birchfield–Tomasi (the other five gain, pipelines/measurement/gc-census.yaml), which is why bt
-  // stays the default; ELAS, the issue's anchor, gives 5.28 %.
-  const auto census = match("num_disparities: 16, data_term: census", left, right);
-  ASSERT_TRUE(census);
-  const double census_percent = score(s, census->values, "nonocc.png").bad_pct;
-  std::cout << "[ figures  ] Tsukuba stereo.gc census, colour: " << census_percent << " % bad > 1 px (nonocc)\n";
-  EXPECT_LE(census_percent, 3.75);
+  // Birchfield–Tomasi with issue 5's energy (gc-bt.yaml, the defaults until issue 20): measured
+  // 1.91 % (grey 2.36 %). Tsukuba is the one shared pair where it beats the census defaults (the
+  // other five lose, README "Data term"), and it collapses when the views' exposure differs.
+  const auto bt = match("num_disparities: 16, data_term: bt, lambda: 10, lambda_width: 0, edge_factor: 2", left, right);
+  ASSERT_TRUE(bt);
+  const double bt_percent = score(s, bt->values, "nonocc.png").bad_pct;
+  std::cout << "[ figures  ] Tsukuba stereo.gc bt (issue 5's energy), colour: " << bt_percent << " % bad > 1 px (nonocc)\n";
+  EXPECT_LE(bt_percent, 2.25);
 }
 
 // Rank and ZNCC (their defaults: rank 7x7, 2 grey levels per rank level; ZNCC 5x5, 1 grey level per
-// 1/32 of 1 - ZNCC) on tsukuba, grey, plain and with the right view's gain, gamma and black level
-// changed. Measured: rank 4.04 -> 8.35 %, zncc 5.18 -> 5.11 %: both lose to bt (1.91 % in
-// colour, 2.36 % grey; issue 5's 2.5 % goal) and to census (3.40 -> 3.70 % grey), which is why
-// neither is the default; both survive the change, where bt collapses to above 90 %. Bounds: the
+// 1/32 of 1 - ZNCC) with the default smoothness on tsukuba, grey, plain and with the right view's
+// gain, gamma and black level changed. Measured: rank 2.83 -> 2.80 %, zncc 3.28 -> 3.35 % (census,
+// the default: 2.77 % grey): both survive the change, where bt collapses to above 90 %. Bounds: the
 // larger figure plus about 1 point.
 TEST(GraphCut, TsukubaWithTheRankAndZnccTerms) {
   VP_REQUIRE_SHARED_DATA();
@@ -539,7 +584,7 @@ TEST(GraphCut, TsukubaWithTheRankAndZnccTerms) {
   const struct {
     const char* term;
     double max_pct;
-  } bounds[] = {{"rank", 9.25}, {"zncc", 6.25}};
+  } bounds[] = {{"rank", 3.75}, {"zncc", 4.25}};
   for (const auto& b : bounds)
     for (const cv::Mat* right : {&pair.right, &altered}) {
       const auto d = match(std::string("num_disparities: 16, data_term: ") + b.term, pair.left, *right);
