@@ -3,11 +3,11 @@
 # which sets the pair, its size and the scoring). The matcher node is the only change from
 # base.yaml: a different `stage` replaces the node's stage and params; the parameters not given
 # are stereo.gc's defaults (census 5x5, 3 grey levels per bit, data_truncation 20, lambda 14 at
-# 450 px wide, so 10 at 320, edge_threshold 8, edge_factor 3, 3 expansion cycles).
-# Measured with base.yaml's 320x240 grey pair: 4.60 % bad > 1 px on nonocc (sgbm.yaml: 5.7 %,
+# 450 px wide, so 10 at 320, edge_threshold 8, edge_factor 3, 2 expansion cycles).
+# Measured with base.yaml's 320x240 grey pair: 4.58 % bad > 1 px on nonocc (sgbm.yaml: 5.7 %,
 # bm.yaml: 15.2 %, sgm.yaml 4.31 %, Birchfield-Tomasi with issue 5's energy, gc-bt.yaml: 3.11 %);
 # the other pairs: radiometric.yaml's table. At tsukuba's native 384x288 stereo.gc gives 2.77 %
-# grey, 2.39 % colour (OpenCV SGBM 5.2 %, ELAS 5.28 %).
+# grey, 2.40 % colour (OpenCV SGBM 5.2 %, ELAS 5.28 %).
 #      ... --set match.disp12_max_diff=1   adds a left-right check
 # Run: build/bin/visionpipe run pipelines/measurement/gc.yaml --output out/gc
 #      ... --set match.smoothness=truncated_linear   for the truncated-linear smoothness term

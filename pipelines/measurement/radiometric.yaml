@@ -21,12 +21,12 @@
 # % of nonocc pixels off by more than 1 px, invalid counted as bad; sawtooth and map score their
 # nonocc-lr.png mask; 16 disparities, 48 for map, cones and teddy), unaltered -> right view altered:
 #   | pair     | BM (bm.yaml)  | SGBM (sgbm.yaml) | GC bt (gc-bt.yaml) | GC (gc.yaml, defaults: census) | SGM (sgm.yaml) | clipped |
-#   | tsukuba  | 15.24 -> 18.58 | 5.67 -> 17.02 | 3.11 -> 94.30 | 4.60 -> 4.59 | 4.31 -> 4.45 | 3.34 % |
+#   | tsukuba  | 15.24 -> 18.58 | 5.67 -> 17.02 | 3.11 -> 94.30 | 4.58 -> 4.57 | 4.31 -> 4.45 | 3.34 % |
 #   | venus    |  9.15 -> 10.42 | 3.86 ->  5.50 | 3.04 -> 97.92 | 0.35 -> 0.41 | 0.94 -> 0.96 | 0 %    |
 #   | sawtooth | 13.01 -> 13.02 | 4.39 ->  8.17 | 0.86 -> 98.31 | 0.67 -> 0.65 | 0.89 -> 0.89 | 0.01 % |
 #   | map      | 22.69 -> 23.04 | 15.47 -> 27.03 | 0.58 -> 95.18 | 0.30 -> 0.27 | 0.30 -> 0.52 | 4.86 % |
-#   | cones    | 24.20 -> 24.37 | 14.46 -> 44.49 | 9.39 -> 98.46 | 5.18 -> 4.95 | 4.33 -> 4.30 | 0.87 % |
-#   | teddy    | 28.32 -> 29.59 | 18.44 -> 49.72 | 17.44 -> 98.82 | 7.74 -> 8.02 | 5.84 -> 6.79 | 2.43 % |
+#   | cones    | 24.20 -> 24.37 | 14.46 -> 44.49 | 9.39 -> 98.46 | 5.18 -> 4.96 | 4.33 -> 4.30 | 0.87 % |
+#   | teddy    | 28.32 -> 29.59 | 18.44 -> 49.72 | 17.44 -> 98.82 | 7.76 -> 8.02 | 5.84 -> 6.79 | 2.43 % |
 # (GC and SGM: radiometric-gc.yaml, radiometric-sgm.yaml; GC at its census defaults since
 # issue 20's smoothness round, 2026-12-21 (with issue 5's smoothness census gave 4.71 -> 4.88,
 # 0.85 -> 0.88, 0.83 -> 0.82, 0.32 -> 0.29, 4.71 -> 4.84, 7.73 -> 8.36 %); SGM with its 3x3 median,

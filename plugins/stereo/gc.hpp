@@ -20,7 +20,8 @@
 //          median difference between 4-neighbours, so it follows the image's contrast): it wins
 //          tsukuba and sawtooth at native size (2.53, 0.88 %) but follows resampling the wrong way
 //          (3.64 % at 2x), so the default is the fixed 8 grey levels.
-//          Defaults (census, lambda 14 at 450 px, edge_threshold 8, edge_factor 3), chosen on the
+//          Defaults (census, lambda 14 at 450 px, edge_threshold 8, edge_factor 3, max_cycles 2: a
+//          third cycle moves no pair's figure by more than 0.02 points), chosen on the
 //          six shared pairs at native size, plain and with the right view altered (radiometric.yaml),
 //          and on tsukuba and map upsampled 2x (README, "Data term"): graph cuts keep the lead on
 //          the 2001 pairs and every pair beats ELAS. They replace bt, lambda 10 at any size,
@@ -99,7 +100,7 @@ class GraphCutMatcher final : public Stage {
     int edge_factor = 3;
     std::string smoothness = "potts";
     int smoothness_truncation = 2;
-    int max_cycles = 3;
+    int max_cycles = 2;
     std::string max_flow = "own";
     int disp12_max_diff = -1;
     int roi_context = 16;

@@ -79,7 +79,7 @@ struct GcOptions {
   int edge_factor = 3;        // multiplies lambda inside uniform regions
   Smoothness smoothness = Smoothness::kPotts;
   int smoothness_truncation = 2;  // labels (truncated linear only)
-  int max_cycles = 3;
+  int max_cycles = 2;
   Solver solver = Solver::kOwn;
 };
 

@@ -192,8 +192,8 @@ TEST(MeasurementPipelines, RadiometricRightViewOnTsukubaMeetsTheMeasuredBounds) 
 }
 
 // The census matchers of issue 20 on tsukuba at 320x240, plain and with the right view altered as
-// in radiometric.yaml. Measured (nonocc bad > 1 px): stereo.gc at its defaults (census) 4.60 ->
-// 4.59 %, stereo.sgm 4.31 -> 4.45 % (with its 3x3 median; 5.00 -> 5.35 % without), against
+// in radiometric.yaml. Measured (nonocc bad > 1 px): stereo.gc at its defaults (census) 4.58 ->
+// 4.57 %, stereo.sgm 4.31 -> 4.45 % (with its 3x3 median; 5.00 -> 5.35 % without), against
 // stereo.gc with Birchfield-Tomasi (gc-bt.yaml's energy) 94.3 % on the altered pair; stereo.sgm with lr_check and
 // remove_small_segments (sgm-lr.yaml) 5.98 % with its holes counted as bad, at 96.8 % density
 // (7.21 % at 95.4 % before the median). Deterministic matchers: the bounds are the figures plus

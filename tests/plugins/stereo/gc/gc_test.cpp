@@ -559,12 +559,12 @@ TEST(GraphCut, TsukubaNonOccludedErrorIsAtMostTwoAndAHalfPercent) {
   const double percent = score(s, d->values, "nonocc.png").bad_pct;
   std::cout << "[ figures  ] Tsukuba stereo.gc defaults, colour: " << percent << " % bad > 1 px (nonocc)\n";
   // Issue 5's goal: <= 2.5 % (Kolmogorov-Zabih's program: 2.5 %; BVZ's paper about 2 %); measured
-  // 2.39 % with the defaults (grey 2.77 %). OpenCV SGBM gives 5.2 % on the same mask, ELAS 5.28 %.
+  // 2.40 % with the defaults (grey 2.77 %). OpenCV SGBM gives 5.2 % on the same mask, ELAS 5.28 %.
   EXPECT_LE(percent, 2.5);
   // Birchfield–Tomasi with issue 5's energy (gc-bt.yaml, the defaults until issue 20): measured
   // 1.91 % (grey 2.36 %). Tsukuba is the one shared pair where it beats the census defaults (the
   // other five lose, README "Data term"), and it collapses when the views' exposure differs.
-  const auto bt = match("num_disparities: 16, data_term: bt, lambda: 10, lambda_width: 0, edge_factor: 2", left, right);
+  const auto bt = match("num_disparities: 16, data_term: bt, lambda: 10, lambda_width: 0, edge_factor: 2, max_cycles: 3", left, right);
   ASSERT_TRUE(bt);
   const double bt_percent = score(s, bt->values, "nonocc.png").bad_pct;
   std::cout << "[ figures  ] Tsukuba stereo.gc bt (issue 5's energy), colour: " << bt_percent << " % bad > 1 px (nonocc)\n";
@@ -573,7 +573,7 @@ TEST(GraphCut, TsukubaNonOccludedErrorIsAtMostTwoAndAHalfPercent) {
 
 // Rank and ZNCC (their defaults: rank 7x7, 2 grey levels per rank level; ZNCC 5x5, 1 grey level per
 // 1/32 of 1 - ZNCC) with the default smoothness on tsukuba, grey, plain and with the right view's
-// gain, gamma and black level changed. Measured: rank 2.83 -> 2.80 %, zncc 3.28 -> 3.35 % (census,
+// gain, gamma and black level changed. Measured: rank 2.83 -> 2.80 %, zncc 3.27 -> 3.34 % (census,
 // the default: 2.77 % grey): both survive the change, where bt collapses to above 90 %. Bounds: the
 // larger figure plus about 1 point.
 TEST(GraphCut, TsukubaWithTheRankAndZnccTerms) {
