@@ -1,6 +1,6 @@
 # Graph cuts (stereo.gc) with the Birchfield-Tomasi data term and the energy that was stereo.gc's
 # default until issue 20 (issue 5's, tuned on tsukuba alone): lambda 10 at any image size
-# (lambda_width 0), a fixed edge threshold of 8 grey levels, edge factor 2; on tsukuba at 320x240
+# (smoothness_width 0), a fixed edge threshold of 8 grey levels, edge factor 2; on tsukuba at 320x240
 # grey (base.yaml sets the pair, its size and the scoring); the matcher node is the only change.
 # Measured at 320x240 grey (nonocc bad > 1 px, invalid counted as bad; the pairs as in
 # radiometric.yaml's table), bt vs the defaults (census, gc.yaml):
@@ -15,4 +15,4 @@ description: Graph cuts (stereo.gc, Birchfield-Tomasi data term, issue 5's energ
 nodes:
   - id: match
     stage: stereo.gc
-    params: {num_disparities: 16, data_term: bt, lambda: 10, lambda_width: 0, edge_threshold: 8, edge_factor: 2, max_cycles: 3}
+    params: {num_disparities: 16, data_term: bt, lambda: 10, smoothness_width: 0, edge_threshold: 8, edge_factor: 2, max_cycles: 3}

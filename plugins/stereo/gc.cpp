@@ -31,7 +31,7 @@ void GraphCutMatcher::Params::declare(ParamBinder<Params>& b) {
           "smoothness weight: cost of a disparity change between neighbours across an intensity edge "
           "(grey levels; Potts); 0 = winner-take-all")
       .range(0, 65535);
-  b.field("lambda_width", &Params::lambda_width,
+  b.field("smoothness_width", &Params::smoothness_width,
           "the image width at which lambda applies as given: lambda grows in proportion to the pair's "
           "width (a region's smoothness cost grows with its perimeter, its data cost with its area), "
           "so one setting holds at any resolution; 0 = lambda as given at any size")
@@ -98,8 +98,8 @@ gc::GcOptions GraphCutMatcher::options_of(const Params& p) {
 }
 
 int GraphCutMatcher::scaled_lambda(const Params& p, int width) {
-  if (p.lambda_width == 0) return p.lambda;
-  return static_cast<int>(std::lround(static_cast<double>(p.lambda) * width / p.lambda_width));
+  if (p.smoothness_width == 0) return p.lambda;
+  return static_cast<int>(std::lround(static_cast<double>(p.lambda) * width / p.smoothness_width));
 }
 
 GraphCutMatcher::GraphCutMatcher(const Params& params) : params_(params), options_(options_of(params)) {}

@@ -11,7 +11,7 @@
 //          V Potts or truncated linear, w_pq = lambda, times edge_factor where the left image's
 //          neighbours differ by less than edge_threshold (smooth inside uniform regions, cheap
 //          discontinuities at intensity edges).
-//          Scale-free smoothness: lambda is given for a pair lambda_width (450) pixels wide and
+//          Scale-free smoothness: lambda is given for a pair smoothness_width (450) pixels wide and
 //          grows in proportion to the pair's width (the full image's, also when a ROI is matched),
 //          because a region's smoothness cost grows with its perimeter and its data cost with its
 //          area: without it the same lambda smooths half as much at twice the resolution (tsukuba
@@ -94,7 +94,7 @@ class GraphCutMatcher final : public Stage {
     int zncc_weight = 1;
     int data_truncation = 20;
     int lambda = 14;
-    int lambda_width = 450;
+    int smoothness_width = 450;
     int edge_threshold = 8;
     double edge_scale = 1.5;
     int edge_factor = 3;
@@ -129,7 +129,7 @@ class GraphCutMatcher final : public Stage {
   Metrics metrics() const override;
 
   static gc::GcOptions options_of(const Params& params);
-  // lambda for a pair `width` pixels wide: lambda * width / lambda_width (lambda_width 0: lambda).
+  // lambda for a pair `width` pixels wide: lambda * width / smoothness_width (smoothness_width 0: lambda).
   static int scaled_lambda(const Params& params, int width);
 
  private:

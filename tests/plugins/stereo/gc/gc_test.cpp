@@ -249,7 +249,7 @@ TEST(GraphCut, BadParametersAreRefusedNamingTheKey) {
       {"zncc_weight: 256", "zncc_weight", ""},
       {"edge_threshold: -2", "edge_threshold", ""},
       {"edge_scale: 0", "edge_scale", ""},
-      {"lambda_width: -1", "lambda_width", ""},
+      {"smoothness_width: -1", "smoothness_width", ""},
   });
   // The same huge lambda is fine with Potts (no truncation factor).
   ScratchDir dir;
@@ -503,23 +503,23 @@ TEST(GraphCutMaxFlow, BothSolversFindTheMinimumCut) {
     }
 }
 
-// lambda is given for a pair lambda_width pixels wide and scales with the pair's width (the
-// metric reports the one used); lambda_width 0 keeps it as given.
+// lambda is given for a pair smoothness_width pixels wide and scales with the pair's width (the
+// metric reports the one used); smoothness_width 0 keeps it as given.
 TEST(GraphCut, LambdaScalesWithThePairsWidth) {
   const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 11, /*noise_sigma=*/2.0);
   visionpipe::Metrics metrics;
-  ASSERT_TRUE(match("num_disparities: 16, lambda: 14, lambda_width: 64", p.left, p.right, nullptr, &metrics));
+  ASSERT_TRUE(match("num_disparities: 16, lambda: 14, smoothness_width: 64", p.left, p.right, nullptr, &metrics));
   EXPECT_EQ(metrics.values.at("gc_lambda"), 28);  // 14 * 128 / 64
-  ASSERT_TRUE(match("num_disparities: 16, lambda: 14, lambda_width: 0", p.left, p.right, nullptr, &metrics));
+  ASSERT_TRUE(match("num_disparities: 16, lambda: 14, smoothness_width: 0", p.left, p.right, nullptr, &metrics));
   EXPECT_EQ(metrics.values.at("gc_lambda"), 14);
   // A ROI's crop is matched with the full pair's lambda: the resolution, not the region, sets it.
   const visionpipe::Roi roi{cv::Rect(40, 20, 40, 40), "left"};
-  ASSERT_TRUE(match("num_disparities: 16, lambda: 14, lambda_width: 64", p.left, p.right, &roi, &metrics));
+  ASSERT_TRUE(match("num_disparities: 16, lambda: 14, smoothness_width: 64", p.left, p.right, &roi, &metrics));
   EXPECT_EQ(metrics.values.at("gc_lambda"), 28);
   // And the map follows: a doubled lambda is a different energy.
-  const auto given = match("num_disparities: 16, lambda: 3, lambda_width: 0", p.left, p.right);
-  const auto doubled = match("num_disparities: 16, lambda: 3, lambda_width: 64", p.left, p.right);
-  const auto explicit_six = match("num_disparities: 16, lambda: 6, lambda_width: 0", p.left, p.right);
+  const auto given = match("num_disparities: 16, lambda: 3, smoothness_width: 0", p.left, p.right);
+  const auto doubled = match("num_disparities: 16, lambda: 3, smoothness_width: 64", p.left, p.right);
+  const auto explicit_six = match("num_disparities: 16, lambda: 6, smoothness_width: 0", p.left, p.right);
   ASSERT_TRUE(given && doubled && explicit_six);
   EXPECT_EQ(cv::countNonZero(doubled->values != explicit_six->values), 0);
 }
@@ -564,7 +564,7 @@ TEST(GraphCut, TsukubaNonOccludedErrorIsAtMostTwoAndAHalfPercent) {
   // Birchfield–Tomasi with issue 5's energy (gc-bt.yaml, the defaults until issue 20): measured
   // 1.91 % (grey 2.36 %). Tsukuba is the one shared pair where it beats the census defaults (the
   // other five lose, README "Data term"), and it collapses when the views' exposure differs.
-  const auto bt = match("num_disparities: 16, data_term: bt, lambda: 10, lambda_width: 0, edge_factor: 2, max_cycles: 3", left, right);
+  const auto bt = match("num_disparities: 16, data_term: bt, lambda: 10, smoothness_width: 0, edge_factor: 2, max_cycles: 3", left, right);
   ASSERT_TRUE(bt);
   const double bt_percent = score(s, bt->values, "nonocc.png").bad_pct;
   std::cout << "[ figures  ] Tsukuba stereo.gc bt (issue 5's energy), colour: " << bt_percent << " % bad > 1 px (nonocc)\n";
