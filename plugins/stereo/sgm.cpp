@@ -23,6 +23,12 @@ void OwnSemiGlobalMatcher::Params::declare(ParamBinder<Params>& b) {
   b.field("subpixel", &Params::subpixel, "refine by the parabola through the neighbouring costs");
   b.field("median_filter", &Params::median_filter,
           "3x3 median of the valid disparities after the winner-take-all (Hirschmueller 2008)");
+  b.field("prior_radius", &Params::prior_radius,
+          "with a prior input: disparities within this of the prior cost nothing extra").unit("px").range(0, 1024);
+  b.field("prior_penalty", &Params::prior_penalty,
+          "with a prior input: cost added to every disparity further than prior_radius from it (data-term units); "
+          "0 = the prior is ignored")
+      .range(0, sgm::kMaxPriorPenalty);
   b.field("view", &Params::view, "left: the left view's map; right: the right view's (the pair matched mirrored)")
       .choices({"left", "right"});
   declare_working_range(b, &Params::num_disparities, &Params::min_disparity);
@@ -41,6 +47,8 @@ sgm::SgmOptions OwnSemiGlobalMatcher::options_of(const Params& p) {
   o.uniqueness_ratio = p.uniqueness_ratio;
   o.subpixel = p.subpixel;
   o.median_filter = p.median_filter;
+  o.prior_radius = p.prior_radius;
+  o.prior_penalty = p.prior_penalty;
   return o;
 }
 
@@ -56,8 +64,21 @@ void OwnSemiGlobalMatcher::process(ProcessContext& ctx) {
   out.num_disparities = params_.num_disparities;
   const bool right_view = params_.view == "right";
   out.camera = right_view ? right.camera : left.camera;
+  const auto prior = ctx.get(kPrior);
+  const cv::Mat* prior_values = nullptr;
+  if (prior) {
+    if (prior->values.size() != in.left.size() || prior->values.type() != CV_32FC1)
+      VP_THROW("frame " << ctx.frame_index() << ": the prior is " << prior->values.cols << "x" << prior->values.rows
+                        << " but the images are " << in.left.cols << "x" << in.left.rows);
+    if (!prior->camera.empty() && !out.camera.empty() && prior->camera != out.camera)
+      VP_THROW("frame " << ctx.frame_index() << ": the prior is of camera '" << prior->camera
+                        << "' but this map is of camera '" << out.camera << "' (view: " << params_.view << ")");
+    if (right_view)
+      cv::flip(prior->values, mirrored_prior_, 1);  // the right view is matched mirrored
+    prior_values = right_view ? &mirrored_prior_ : &prior->values;
+  }
   const auto match_left = [&](const cv::Mat& l, const cv::Mat& r, cv::Mat& values) {
-    return matcher_.match(l, r, options_, values);
+    return matcher_.match(l, r, options_, values, prior_values);
   };
   const std::int64_t rejected = right_view ? match_right_view_mirrored(in.left, in.right, mirror_, out.values, match_left)
                                            : match_left(in.left, in.right, out.values);

@@ -21,13 +21,19 @@
 //          Threads: the run's (cv::parallel_for_); the map is bit-identical at any thread count.
 //          No left-right check inside: stereo.lr_check takes this stage's left and right views
 //          (view: right matches the mirrored, swapped pair).
+//          Prior (optional input, stereo.support_points' map of the same view): where it is
+//          valid, every disparity further than prior_radius from it costs prior_penalty more
+//          before the aggregation (a soft narrowing of the search, sgm_matcher.hpp); where it is
+//          invalid the full range is searched. Without the input the matcher is unchanged (the
+//          figures above). prior_radius and prior_penalty: pipelines/measurement/sgm-prior.yaml.
 // Output:  float pixels, x_right = x_left - d; Disparity::kInvalid where no candidate lies in
 //          the right image or the uniqueness test failed. The working-range parameters are
 //          validate-only, as in stereo.bm (matcher_common.hpp).
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe stereo.sgm`.
 // Errors:  configure: p2 < p1 (names the key). process: images not 8-bit, left/right sizes or
-//          channel counts differ (names the frame).
+//          channel counts differ, the prior's size differs from the images' or it names another
+//          camera than the matched view (names the frame).
 //
 //   - id: match
 //     stage: stereo.sgm
@@ -52,6 +58,11 @@ class OwnSemiGlobalMatcher final : public Stage {
       "semi-global matching (census, rank, ZNCC or Birchfield-Tomasi, 8 paths, adaptive P2, median), float disparity";
   static constexpr InputPort<Image> kLeft{"left", "rectified left image (8-bit gray or BGR)"};
   static constexpr InputPort<Image> kRight{"right", "rectified right image, same size and channels"};
+  static constexpr InputPort<Disparity> kPrior{
+      "prior",
+      "optional disparity prior of the matched view (stereo.support_points): costs outside prior +- prior_radius "
+      "are raised by prior_penalty; invalid pixels keep the full range",
+      false};
   static constexpr OutputPort<Disparity> kDisparity{"disparity", "disparity of the left (or right) view, float px"};
 
   struct Params {
@@ -68,12 +79,14 @@ class OwnSemiGlobalMatcher final : public Stage {
     int uniqueness_ratio = 0;
     bool subpixel = true;
     bool median_filter = true;
+    int prior_radius = 3;
+    int prior_penalty = 24;
     std::string view = "left";
     static void declare(ParamBinder<Params>& b);
   };
 
   static Contract contract() {
-    return Contract{}.input(kLeft).input(kRight).output(kDisparity)
+    return Contract{}.input(kLeft).input(kRight).input(kPrior).output(kDisparity)
         .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
         .metric("uniqueness_invalidated_count", "count", MetricGoal::kNone,
                 "pixels the uniqueness test invalidated, over all frames")
@@ -92,6 +105,7 @@ class OwnSemiGlobalMatcher final : public Stage {
   sgm::SgmMatcher matcher_;
   cv::Mat unused_left_, unused_right_;
   MirrorScratch mirror_;
+  cv::Mat mirrored_prior_;
   std::uint64_t frames_ = 0, rejected_ = 0;
 };
 

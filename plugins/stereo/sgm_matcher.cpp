@@ -141,13 +141,20 @@ void SgmMatcher::aggregate_pass(int dir, std::vector<std::uint16_t>& sum, PassSc
 }
 
 std::int64_t SgmMatcher::match(const cv::Mat& left, const cv::Mat& right, const SgmOptions& options,
-                               cv::Mat& disparity) {
+                               cv::Mat& disparity, const cv::Mat* prior, const cv::Mat* spread) {
   VP_CHECK(options.num_disparities >= 1 && options.num_disparities <= 4096,
            "sgm: num_disparities must be in [1, 4096], got " << options.num_disparities);
   VP_CHECK(options.p1 >= 0 && options.p2 >= options.p1 && options.p2 <= kMaxSgmPenalty &&
                options.p2_intensity_scale >= 0 && options.uniqueness_ratio >= 0 && options.uniqueness_ratio < 100 &&
                options.data_truncation >= 1 && options.data_truncation <= 255,
            "sgm: an option is out of range (see SgmOptions): need 0 <= p1 <= p2 <= " << kMaxSgmPenalty);
+  VP_CHECK(options.prior_radius >= 0 && options.prior_penalty >= 0 && options.prior_penalty <= kMaxPriorPenalty,
+           "sgm: prior_radius must be >= 0 and prior_penalty in [0, " << kMaxPriorPenalty << "]");
+  const bool with_prior = prior && !prior->empty() && options.prior_penalty > 0;
+  if (with_prior)
+    VP_CHECK(prior->type() == CV_32FC1 && prior->size() == left.size(),
+             "sgm: the prior must be float of the images' size " << left.cols << "x" << left.rows << ", got "
+                                                                  << prior->cols << "x" << prior->rows);
   options_ = options;
   cost_.prepare(left, right, options.data_term,
                 {options.census_window, options.rank_window, options.zncc_window});  // checks the pair
@@ -187,6 +194,18 @@ std::int64_t SgmMatcher::match(const cv::Mat& left, const cv::Mat& right, const 
           for (int label = 0; label < labels; ++label)
             c[label] = static_cast<std::uint16_t>(std::min((c[label] + 1) / 2, largest));
         std::fill(c + labels, c + padded, kSaturated);
+      }
+      if (with_prior) {
+        const float* mu = prior->ptr<float>(y);
+        const float* extra = spread ? spread->ptr<float>(y) : nullptr;
+        const auto penalty = static_cast<std::uint16_t>(options.prior_penalty);
+        const float radius = static_cast<float>(options.prior_radius);
+        for (int x = 0; x < w; ++x) {
+          if (!Disparity::is_valid(mu[x])) continue;
+          std::uint16_t* c = row + static_cast<std::size_t>(x) * padded;
+          for (int label = 0; label < labels; ++label)
+            if (std::abs(static_cast<float>(options.min_disparity + label) - mu[x]) > radius + (extra ? extra[x] : 0.f)) c[label] += penalty;
+        }
       }
     }
   });

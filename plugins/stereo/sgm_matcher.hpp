@@ -11,6 +11,11 @@
 //   P2_r(p) = max(P1, P2 * T / (T + |I(p) - I(p-r)|)), T = p2_intensity_scale grey levels of the
 //   left grey image (0: P2 everywhere): a disparity jump is cheaper across an intensity edge.
 //   S(p, d) = sum_r L_r(p, d).
+// Prior (optional, stereo.support_points): where a pixel has a valid prior disparity mu, every
+// C(p, d) with |d - mu| > prior_radius is raised by prior_penalty before the aggregation, so the
+// search is narrowed to mu ± prior_radius unless the data and the paths outweigh the penalty
+// (a soft band: a wrong prior costs a penalty, not a wrong disparity for sure). Pixels without a
+// prior keep the full range; without a prior at all the matcher is the one above, unchanged.
 // Winner-take-all on S, then: invalid when another disparity more than 1 px away has
 // S * (100 - uniqueness_ratio) / 100 below the best (as cv::StereoSGBM's uniquenessRatio);
 // sub-pixel by the parabola through S at best - 1, best, best + 1; with median_filter, every valid
@@ -18,7 +23,7 @@
 // removes isolated outliers; invalid pixels stay invalid and are not counted). Pixels none of
 // whose candidates x - d lies inside the right image are invalid.
 //
-// Arithmetic: path costs are uint16 (L <= C_max + P2, the sum of 8 paths <= 8 (C_max + P2) <=
+// Arithmetic: path costs are uint16 (L <= C_max + P2, C_max including the prior's penalty; the sum of 8 paths <= 8 (C_max + P2) <=
 // 65535, which the P2 limit guarantees), disparities padded to a multiple of 8 so the inner loop
 // over d runs 8 lanes at a time with OpenCV's universal intrinsics (saturating adds; a scalar
 // loop where there is no SIMD). Threads (cv::parallel_for_, i.e. the run's thread count): the
@@ -54,16 +59,23 @@ struct SgmOptions {
   int uniqueness_ratio = 0;     // %, 0 = off
   bool subpixel = true;
   bool median_filter = true;    // 3x3 median of the valid disparities (Hirschmüller 2008, sec. 3.4)
+  int prior_radius = 3;         // px: with a prior, disparities within this of it cost nothing extra
+  int prior_penalty = 24;       // cost units added to every other disparity of a pixel with a prior
 };
 
 inline constexpr int kMaxSgmPenalty = 7000;  // P1, P2: C_max + P2 <= 8191 keeps 8 path sums in uint16
+// The prior's penalty: C_max (<= 255) + prior_penalty + P2 (<= kMaxSgmPenalty) <= 8191 still.
+inline constexpr int kMaxPriorPenalty = 900;
 
 class SgmMatcher {
  public:
   // Matches a rectified 8-bit pair (gray or BGR, one size and type; VP_CHECK, as the options) into
   // `disparity` (CV_32FC1, Disparity::kInvalid where invalid). Returns the pixels the uniqueness
-  // test invalidated.
-  std::int64_t match(const cv::Mat& left, const cv::Mat& right, const SgmOptions& options, cv::Mat& disparity);
+  // test invalidated. `prior` (optional, CV_32FC1 of the images' size, VP_CHECK): a pixel with a
+  // valid prior value mu has prior_penalty added to C(p, d) for every |d - mu| > prior_radius;
+  // pixels whose prior is invalid keep their costs (the full range).
+  std::int64_t match(const cv::Mat& left, const cv::Mat& right, const SgmOptions& options, cv::Mat& disparity,
+                     const cv::Mat* prior = nullptr, const cv::Mat* spread = nullptr);
   std::size_t memory_bytes() const;
 
  private:

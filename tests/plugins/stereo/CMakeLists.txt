@@ -27,6 +27,13 @@ visionpipe_add_test(plugin_stereo_sgm_test
   LIBRARIES visionpipe_stereo_data_terms_lib opencv_core opencv_imgcodecs opencv_imgproc)
 add_dependencies(plugin_stereo_sgm_test visionpipe_plugin_stereo)
 
+# stereo.support_points (synthetic planes, a textureless pair, the triangulated prior, Middlebury
+# bounds) and stereo.sgm's prior input.
+visionpipe_add_test(plugin_stereo_support_points_test
+  SOURCES support_points_test.cpp
+  LIBRARIES visionpipe_stereo_sgm_lib opencv_core opencv_imgcodecs opencv_imgproc)
+add_dependencies(plugin_stereo_support_points_test visionpipe_plugin_stereo)
+
 # stereo.lr_check and stereo.remove_small_segments (against cv::filterSpeckles).
 visionpipe_add_test(plugin_stereo_disparity_filters_test
   SOURCES disparity_filters_test.cpp

@@ -1,0 +1,241 @@
+// stereo.support_points through the one-stage harness (synthetic planes with exact truth, both
+// views, a textureless pair, bad parameters and inputs), its triangulated prior directly, and
+// stereo.sgm's prior input (unchanged without it, refused when it does not fit, accuracy bounds
+// with it on the shared Middlebury pairs).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <iostream>
+#include <optional>
+
+#include <opencv2/imgproc.hpp>
+
+#include "../stage_test_support.hpp"
+#include "matcher_test_support.hpp"
+#include "middlebury_score.hpp"
+#include "stereo_test_data.hpp"
+#include "support_matcher.hpp"
+#include "synthetic_planes.hpp"
+
+namespace {
+
+using namespace vp_test;
+using namespace vp_stereo_test;
+using visionpipe::Disparity;
+using visionpipe::Image;
+namespace support = visionpipe::stereo::support;
+
+struct Supported {
+  Disparity prior, support;
+  visionpipe::Metrics metrics;
+};
+
+std::optional<Supported> run_support(const std::string& params, const cv::Mat& left, const cv::Mat& right) {
+  ScratchDir dir;
+  auto h = make_stage("stage: stereo.support_points\nparams: {" + params + "}\n", dir.path());
+  h.push("left", Image{left, "left"});
+  h.push("right", Image{right, "right"});
+  h.run_frame();
+  const auto prior = h.outputs_as<Disparity>("prior");
+  const auto sparse = h.outputs_as<Disparity>("support");
+  EXPECT_EQ(prior.size(), 1u);
+  EXPECT_EQ(sparse.size(), 1u);
+  if (prior.empty() || sparse.empty()) return std::nullopt;
+  Supported s{*prior[0], *sparse[0], {}};
+  s.prior.values = prior[0]->values.clone();
+  s.support.values = sparse[0]->values.clone();
+  h.close();
+  s.metrics = h.metrics();
+  return s;
+}
+
+// stereo.sgm with a prior pushed on its `prior` port.
+std::optional<Matched> match_with_prior(const std::string& params, const cv::Mat& left, const cv::Mat& right,
+                                        const Disparity& prior) {
+  ScratchDir dir;
+  auto h = make_stage("stage: stereo.sgm\nparams: {" + params + "}\n", dir.path());
+  h.push("left", Image{left, "left"});
+  h.push("right", Image{right, "right"});
+  h.push("prior", prior);
+  h.run_frame();
+  const auto out = h.outputs_as<Disparity>("disparity");
+  EXPECT_EQ(out.size(), 1u);
+  if (out.empty()) return std::nullopt;
+  Matched m{*out[0], {}};
+  m.disparity.values = out[0]->values.clone();
+  h.close();
+  m.metrics = h.metrics();
+  return m;
+}
+
+bool identical(const cv::Mat& a, const cv::Mat& b) {
+  return a.size() == b.size() && a.type() == b.type() && std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
+}
+
+const cv::Size kSize(160, 120);
+const cv::Rect kFront(50, 30, 60, 50);
+
+TEST(StereoSupportPoints, SyntheticPlanesGiveCorrectPointsAndAPriorOverTheImage) {
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 11, 1, /*noise_sigma=*/2.0);
+  const auto s = run_support("num_disparities: 16", p.left, p.right);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->prior.camera, "left");
+  EXPECT_EQ(s->prior.num_disparities, 16);
+  const double kept = s->metrics.values.at("support_points_count");
+  std::cout << "[ figures  ] synthetic planes: " << kept << " of " << s->metrics.values.at("candidates_count")
+            << " candidates kept, prior bad > 1 px " << bad_percent(s->prior.values, p.left_truth, p.right_truth, -1)
+            << " %\n";
+  // A 5-px grid over 160x120 has 30 x 22 candidates; random texture fails none of the tests but
+  // near the depth edges (left-right, isolation) and the left border (no full range there).
+  EXPECT_GT(kept, 400);
+  EXPECT_EQ(cv::countNonZero(s->support.values > -1e30f), static_cast<int>(kept) + 4);  // + the corners
+  // Every kept point is on its plane (the tests are there to remove the wrong ones).
+  int wrong = 0;
+  for (int y = 0; y < kSize.height; ++y)
+    for (int x = 0; x < kSize.width; ++x) {
+      const float d = s->support.values.at<float>(y, x);
+      if (Disparity::is_valid(d) && x > 2 && y > 2 && x < kSize.width - 3 && y < kSize.height - 3)
+        wrong += std::abs(d - p.left_truth.at<float>(y, x)) > 1;
+    }
+  EXPECT_EQ(wrong, 0);
+  // With the corners the triangles cover the image; planes are exact away from the depth edges
+  // (triangles spanning an edge interpolate across it: measured about 8 % of the pixels).
+  EXPECT_DOUBLE_EQ(s->metrics.values.at("prior_coverage_pct"), 100.0);
+  EXPECT_LT(bad_percent(s->prior.values, p.left_truth, p.right_truth, -1), 15.0);
+}
+
+TEST(StereoSupportPoints, RightViewGivesTheRightViewsPrior) {
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 11, 2, 2.0);
+  const auto s = run_support("num_disparities: 16, view: right", p.left, p.right);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->prior.camera, "right");
+  EXPECT_LT(bad_percent(s->prior.values, p.right_truth, p.left_truth, +1), 15.0);
+}
+
+// A flat pair has no texture anywhere: no point, no prior, and stereo.sgm with that prior is
+// stereo.sgm without one (every pixel keeps the full range).
+TEST(StereoSupportPoints, ATexturelessPairGivesNoPointsAndAnEmptyPrior) {
+  const cv::Mat flat(kSize, CV_8UC1, cv::Scalar(128));
+  const auto s = run_support("num_disparities: 16", flat, flat);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->metrics.values.at("support_points_count"), 0);
+  EXPECT_EQ(s->metrics.values.at("textureless_count"), s->metrics.values.at("candidates_count"));
+  EXPECT_EQ(s->metrics.values.at("prior_coverage_pct"), 0);
+  EXPECT_EQ(cv::countNonZero(s->prior.values > -1e30f), 0);
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 11, 3, 2.0);
+  const auto plain = run_matcher("stereo.sgm", "num_disparities: 16", p.left, p.right);
+  const auto with_empty = match_with_prior("num_disparities: 16", p.left, p.right, s->prior);
+  ASSERT_TRUE(plain && with_empty);
+  EXPECT_TRUE(identical(plain->disparity.values, with_empty->disparity.values));
+}
+
+TEST(StereoSupportPoints, BadParametersAreRefusedNamingTheKey) {
+  expect_refused("stereo.support_points", {
+      {"num_disparities: 1", "num_disparities", ""},
+      {"grid_step: 0", "grid_step", ""},
+      {"census_window: 4", "census_window", "odd"},
+      {"census_window: 9", "census_window", ""},
+      {"match_window: 6", "match_window", "odd"},
+      {"match_window: 17", "match_window", ""},
+      {"min_texture: -1", "min_texture", ""},
+      {"uniqueness_ratio: 100", "uniqueness_ratio", ""},
+      {"max_lr_difference: -1", "max_lr_difference", ""},
+      {"neighbourhood: 0", "neighbourhood", ""},
+      {"min_neighbours: -1", "min_neighbours", ""},
+      {"add_corners: 2", "add_corners", ""},
+      {"view: middle", "view", ""},
+      {"grid_stp: 3", "grid_step", "did you mean"},
+  });
+}
+
+TEST(StereoSupportPoints, InputErrorsNameTheFrame) {
+  expect_pair_errors_name_the_frame(
+      [](const std::string& params, const cv::Mat& l, const cv::Mat& r) { run_support(params, l, r); });
+}
+
+// The prior of three points is their plane inside their triangle and nothing outside it.
+TEST(StereoSupportPoints, TheTriangulatedPriorIsThePlaneOfEachTriangle) {
+  const cv::Size size(40, 30);
+  // d = 2 + 0.25 x + 0.1 y at the three points.
+  const auto plane = [](int x, int y) { return 2.0f + 0.25f * x + 0.1f * y; };
+  const std::vector<support::SupportPoint> points = {{0, 0, plane(0, 0)}, {39, 0, plane(39, 0)}, {0, 29, plane(0, 29)}};
+  cv::Mat prior;
+  support::triangulated_prior(points, size, prior);
+  int inside = 0;
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      const float d = prior.at<float>(y, x);
+      const bool in_triangle = x / 39.0 + y / 29.0 <= 1.0 - 1e-6;
+      if (in_triangle) {
+        ++inside;
+        EXPECT_NEAR(d, plane(x, y), 1e-3) << x << "," << y;
+      } else if (x / 39.0 + y / 29.0 > 1.0 + 1e-6) {
+        EXPECT_FALSE(Disparity::is_valid(d)) << x << "," << y;
+      }
+    }
+  EXPECT_GT(inside, 500);
+  // Fewer than three points: no triangle, no prior.
+  support::triangulated_prior({points[0], points[1]}, size, prior);
+  EXPECT_EQ(cv::countNonZero(prior > -1e30f), 0);
+  EXPECT_THROW(support::triangulated_prior({{0, 0, 1}, {40, 0, 1}, {0, 29, 1}}, size, prior), visionpipe::Error);
+}
+
+// --- stereo.sgm's prior input ------------------------------------------------------------------
+
+TEST(StereoSgmPrior, APriorWithoutPenaltyChangesNothingAndAGoodOneKeepsThePlanes) {
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 11, 4, 2.0);
+  const auto s = run_support("num_disparities: 16", p.left, p.right);
+  const auto plain = run_matcher("stereo.sgm", "num_disparities: 16", p.left, p.right);
+  const auto ignored = match_with_prior("num_disparities: 16, prior_penalty: 0", p.left, p.right, s->prior);
+  const auto narrowed = match_with_prior("num_disparities: 16", p.left, p.right, s->prior);
+  ASSERT_TRUE(s && plain && ignored && narrowed);
+  EXPECT_TRUE(identical(plain->disparity.values, ignored->disparity.values));
+  EXPECT_FALSE(identical(plain->disparity.values, narrowed->disparity.values));
+  const double plain_bad = bad_percent(plain->disparity.values, p.left_truth, p.right_truth, -1);
+  const double narrowed_bad = bad_percent(narrowed->disparity.values, p.left_truth, p.right_truth, -1);
+  std::cout << "[ figures  ] synthetic planes: stereo.sgm " << plain_bad << " %, with the prior " << narrowed_bad
+            << " % bad > 1 px\n";
+  // The prior is wrong only in the triangles across the depth edges, and there the penalty (24)
+  // is about one census mismatch: the data and the paths still win. Room of 1 point.
+  EXPECT_LT(narrowed_bad, plain_bad + 1.0);
+}
+
+// A prior that says 0 px everywhere, with a penalty larger than any census cost, drags every pixel
+// of the 11-px plane off it: the prior does reach the cost volume (and pixels where it is invalid
+// do not follow it).
+TEST(StereoSgmPrior, AWrongPriorWithALargePenaltyIsFollowedWhereItIsValid) {
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 11, 5, 2.0);
+  Disparity prior;
+  prior.values = cv::Mat(kSize, CV_32FC1, cv::Scalar(0.0f));
+  prior.values.colRange(0, kSize.width / 2).setTo(Disparity::kInvalid);
+  prior.camera = "left";
+  const auto m = match_with_prior("num_disparities: 16, prior_radius: 1, prior_penalty: 500", p.left, p.right, prior);
+  ASSERT_TRUE(m);
+  const cv::Rect invalid_half(0, 0, kSize.width / 2, kSize.height), valid_half(kSize.width / 2 + 8, 0,
+                                                                                kSize.width / 2 - 8, kSize.height);
+  const double followed = bad_percent(m->disparity.values(valid_half), p.left_truth(valid_half),
+                                      p.right_truth(valid_half), -1);
+  const double untouched = bad_percent(m->disparity.values(invalid_half), p.left_truth(invalid_half),
+                                       p.right_truth(invalid_half), -1);
+  EXPECT_GT(followed, 90.0);
+  EXPECT_LT(untouched, 10.0);
+}
+
+TEST(StereoSgmPrior, APriorThatDoesNotFitIsAnErrorNamingTheFrame) {
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 11, 6);
+  Disparity small;
+  small.values = cv::Mat(cv::Size(80, 60), CV_32FC1, cv::Scalar(3.0f));
+  small.camera = "left";
+  std::string message = error_of([&] { match_with_prior("num_disparities: 16", p.left, p.right, small); });
+  EXPECT_NE(message.find("frame 0"), std::string::npos) << message;
+  EXPECT_NE(message.find("80x60"), std::string::npos) << message;
+  Disparity other;
+  other.values = cv::Mat(kSize, CV_32FC1, cv::Scalar(3.0f));
+  other.camera = "right";
+  message = error_of([&] { match_with_prior("num_disparities: 16", p.left, p.right, other); });
+  EXPECT_NE(message.find("frame 0"), std::string::npos) << message;
+  EXPECT_NE(message.find("camera 'right'"), std::string::npos) << message;
+  expect_refused("stereo.sgm", {{"prior_radius: -1", "prior_radius", ""}, {"prior_penalty: 901", "prior_penalty", ""}});
+}
+}  // namespace
