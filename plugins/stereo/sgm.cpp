@@ -24,7 +24,7 @@ void OwnSemiGlobalMatcher::Params::declare(ParamBinder<Params>& b) {
   b.field("median_filter", &Params::median_filter,
           "3x3 median of the valid disparities after the winner-take-all (Hirschmueller 2008)");
   b.field("prior_radius", &Params::prior_radius,
-          "with a prior input: disparities within this of the prior cost nothing extra").unit("px").range(0, 1024);
+          "with a prior input: disparities within this (+ prior_spread) of the prior cost nothing extra").unit("px").range(0, 1024);
   b.field("prior_penalty", &Params::prior_penalty,
           "with a prior input: cost added to every disparity further than prior_radius from it (data-term units); "
           "0 = the prior is ignored")
@@ -65,20 +65,31 @@ void OwnSemiGlobalMatcher::process(ProcessContext& ctx) {
   const bool right_view = params_.view == "right";
   out.camera = right_view ? right.camera : left.camera;
   const auto prior = ctx.get(kPrior);
+  const auto spread = ctx.get(kPriorSpread);
+  if (spread && !prior) VP_THROW("frame " << ctx.frame_index() << ": a prior_spread came without a prior");
   const cv::Mat* prior_values = nullptr;
-  if (prior) {
-    if (prior->values.size() != in.left.size() || prior->values.type() != CV_32FC1)
-      VP_THROW("frame " << ctx.frame_index() << ": the prior is " << prior->values.cols << "x" << prior->values.rows
-                        << " but the images are " << in.left.cols << "x" << in.left.rows);
-    if (!prior->camera.empty() && !out.camera.empty() && prior->camera != out.camera)
-      VP_THROW("frame " << ctx.frame_index() << ": the prior is of camera '" << prior->camera
+  const cv::Mat* spread_values = nullptr;
+  for (const Disparity* map : {prior.get(), spread.get()}) {
+    if (!map) continue;
+    const char* what = map == prior.get() ? "prior" : "prior_spread";
+    if (map->values.size() != in.left.size() || map->values.type() != CV_32FC1)
+      VP_THROW("frame " << ctx.frame_index() << ": the " << what << " is " << map->values.cols << "x"
+                        << map->values.rows << " but the images are " << in.left.cols << "x" << in.left.rows);
+    if (!map->camera.empty() && !out.camera.empty() && map->camera != out.camera)
+      VP_THROW("frame " << ctx.frame_index() << ": the " << what << " is of camera '" << map->camera
                         << "' but this map is of camera '" << out.camera << "' (view: " << params_.view << ")");
-    if (right_view)
-      cv::flip(prior->values, mirrored_prior_, 1);  // the right view is matched mirrored
+  }
+  if (prior) {
+    // The right view is matched mirrored: so are its prior and spread.
+    if (right_view) cv::flip(prior->values, mirrored_prior_, 1);
     prior_values = right_view ? &mirrored_prior_ : &prior->values;
   }
+  if (spread) {
+    if (right_view) cv::flip(spread->values, mirrored_spread_, 1);
+    spread_values = right_view ? &mirrored_spread_ : &spread->values;
+  }
   const auto match_left = [&](const cv::Mat& l, const cv::Mat& r, cv::Mat& values) {
-    return matcher_.match(l, r, options_, values, prior_values);
+    return matcher_.match(l, r, options_, values, prior_values, spread_values);
   };
   const std::int64_t rejected = right_view ? match_right_view_mirrored(in.left, in.right, mirror_, out.values, match_left)
                                            : match_left(in.left, in.right, out.values);

@@ -22,7 +22,8 @@
 //          No left-right check inside: stereo.lr_check takes this stage's left and right views
 //          (view: right matches the mirrored, swapped pair).
 //          Prior (optional input, stereo.support_points' map of the same view): where it is
-//          valid, every disparity further than prior_radius from it costs prior_penalty more
+//          valid, every disparity further than prior_radius (+ prior_spread, the optional
+//          second input: the reach of the prior's triangle) from it costs prior_penalty more
 //          before the aggregation (a soft narrowing of the search, sgm_matcher.hpp); where it is
 //          invalid the full range is searched. Without the input the matcher is unchanged (the
 //          figures above). prior_radius and prior_penalty: pipelines/measurement/sgm-prior.yaml.
@@ -32,8 +33,8 @@
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe stereo.sgm`.
 // Errors:  configure: p2 < p1 (names the key). process: images not 8-bit, left/right sizes or
-//          channel counts differ, the prior's size differs from the images' or it names another
-//          camera than the matched view (names the frame).
+//          channel counts differ, the prior's (or its spread's) size differs from the images' or
+//          it names another camera than the matched view, a spread without a prior (names the frame).
 //
 //   - id: match
 //     stage: stereo.sgm
@@ -63,6 +64,9 @@ class OwnSemiGlobalMatcher final : public Stage {
       "optional disparity prior of the matched view (stereo.support_points): costs outside prior +- prior_radius "
       "are raised by prior_penalty; invalid pixels keep the full range",
       false};
+  static constexpr InputPort<Disparity> kPriorSpread{
+      "prior_spread", "optional: widens the prior's band per pixel by this many px (stereo.support_points' spread)",
+      false};
   static constexpr OutputPort<Disparity> kDisparity{"disparity", "disparity of the left (or right) view, float px"};
 
   struct Params {
@@ -79,14 +83,14 @@ class OwnSemiGlobalMatcher final : public Stage {
     int uniqueness_ratio = 0;
     bool subpixel = true;
     bool median_filter = true;
-    int prior_radius = 3;
-    int prior_penalty = 24;
+    int prior_radius = 6;
+    int prior_penalty = 8;
     std::string view = "left";
     static void declare(ParamBinder<Params>& b);
   };
 
   static Contract contract() {
-    return Contract{}.input(kLeft).input(kRight).input(kPrior).output(kDisparity)
+    return Contract{}.input(kLeft).input(kRight).input(kPrior).input(kPriorSpread).output(kDisparity)
         .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
         .metric("uniqueness_invalidated_count", "count", MetricGoal::kNone,
                 "pixels the uniqueness test invalidated, over all frames")
@@ -105,7 +109,7 @@ class OwnSemiGlobalMatcher final : public Stage {
   sgm::SgmMatcher matcher_;
   cv::Mat unused_left_, unused_right_;
   MirrorScratch mirror_;
-  cv::Mat mirrored_prior_;
+  cv::Mat mirrored_prior_, mirrored_spread_;
   std::uint64_t frames_ = 0, rejected_ = 0;
 };
 

@@ -155,6 +155,9 @@ std::int64_t SgmMatcher::match(const cv::Mat& left, const cv::Mat& right, const 
     VP_CHECK(prior->type() == CV_32FC1 && prior->size() == left.size(),
              "sgm: the prior must be float of the images' size " << left.cols << "x" << left.rows << ", got "
                                                                   << prior->cols << "x" << prior->rows);
+  if (with_prior && spread)
+    VP_CHECK(spread->type() == CV_32FC1 && spread->size() == left.size(),
+             "sgm: the prior's spread must be float of the images' size " << left.cols << "x" << left.rows);
   options_ = options;
   cost_.prepare(left, right, options.data_term,
                 {options.census_window, options.rank_window, options.zncc_window});  // checks the pair
@@ -197,14 +200,15 @@ std::int64_t SgmMatcher::match(const cv::Mat& left, const cv::Mat& right, const 
       }
       if (with_prior) {
         const float* mu = prior->ptr<float>(y);
-        const float* extra = spread ? spread->ptr<float>(y) : nullptr;
+        const float* reach = spread ? spread->ptr<float>(y) : nullptr;
         const auto penalty = static_cast<std::uint16_t>(options.prior_penalty);
         const float radius = static_cast<float>(options.prior_radius);
         for (int x = 0; x < w; ++x) {
           if (!Disparity::is_valid(mu[x])) continue;
           std::uint16_t* c = row + static_cast<std::size_t>(x) * padded;
+          const float band = radius + (reach ? std::max(reach[x], 0.0f) : 0.0f);
           for (int label = 0; label < labels; ++label)
-            if (std::abs(static_cast<float>(options.min_disparity + label) - mu[x]) > radius + (extra ? extra[x] : 0.f)) c[label] += penalty;
+            if (std::abs(static_cast<float>(options.min_disparity + label) - mu[x]) > band) c[label] += penalty;
         }
       }
     }

@@ -11,9 +11,10 @@
 //   P2_r(p) = max(P1, P2 * T / (T + |I(p) - I(p-r)|)), T = p2_intensity_scale grey levels of the
 //   left grey image (0: P2 everywhere): a disparity jump is cheaper across an intensity edge.
 //   S(p, d) = sum_r L_r(p, d).
-// Prior (optional, stereo.support_points): where a pixel has a valid prior disparity mu, every
-// C(p, d) with |d - mu| > prior_radius is raised by prior_penalty before the aggregation, so the
-// search is narrowed to mu ± prior_radius unless the data and the paths outweigh the penalty
+// Prior (optional, stereo.support_points): where a pixel has a valid prior disparity mu (and a
+// spread s, the reach of its triangle's points, 0 without one), every C(p, d) with |d - mu| >
+// prior_radius + s is raised by prior_penalty before the aggregation, so the search is narrowed
+// to mu ± (prior_radius + s) unless the data and the paths outweigh the penalty
 // (a soft band: a wrong prior costs a penalty, not a wrong disparity for sure). Pixels without a
 // prior keep the full range; without a prior at all the matcher is the one above, unchanged.
 // Winner-take-all on S, then: invalid when another disparity more than 1 px away has
@@ -59,8 +60,8 @@ struct SgmOptions {
   int uniqueness_ratio = 0;     // %, 0 = off
   bool subpixel = true;
   bool median_filter = true;    // 3x3 median of the valid disparities (Hirschmüller 2008, sec. 3.4)
-  int prior_radius = 3;         // px: with a prior, disparities within this of it cost nothing extra
-  int prior_penalty = 24;       // cost units added to every other disparity of a pixel with a prior
+  int prior_radius = 6;         // px: with a prior, disparities within this (+ spread) of it cost nothing extra
+  int prior_penalty = 8;        // cost units added to every other disparity of a pixel with a prior
 };
 
 inline constexpr int kMaxSgmPenalty = 7000;  // P1, P2: C_max + P2 <= 8191 keeps 8 path sums in uint16
@@ -72,8 +73,9 @@ class SgmMatcher {
   // Matches a rectified 8-bit pair (gray or BGR, one size and type; VP_CHECK, as the options) into
   // `disparity` (CV_32FC1, Disparity::kInvalid where invalid). Returns the pixels the uniqueness
   // test invalidated. `prior` (optional, CV_32FC1 of the images' size, VP_CHECK): a pixel with a
-  // valid prior value mu has prior_penalty added to C(p, d) for every |d - mu| > prior_radius;
-  // pixels whose prior is invalid keep their costs (the full range).
+  // valid prior value mu has prior_penalty added to C(p, d) for every |d - mu| > prior_radius +
+  // spread (`spread`: optional, CV_32FC1 of that size, px; 0 without it); pixels whose prior is
+  // invalid keep their costs (the full range).
   std::int64_t match(const cv::Mat& left, const cv::Mat& right, const SgmOptions& options, cv::Mat& disparity,
                      const cv::Mat* prior = nullptr, const cv::Mat* spread = nullptr);
   std::size_t memory_bytes() const;

@@ -153,20 +153,24 @@ SupportCounts SupportMatcher::match(const cv::Mat& left, const cv::Mat& right, c
     }
   counts.kept = static_cast<std::int64_t>(points.size());
 
-  if (o.add_corners && !points.empty()) {
-    const cv::Point corners[] = {{0, 0}, {w - 1, 0}, {0, h - 1}, {w - 1, h - 1}};
+  if (o.border != BorderPoints::kNone && !points.empty()) {
+    std::vector<cv::Point> border = {{0, 0}, {w - 1, 0}, {0, h - 1}, {w - 1, h - 1}};
+    if (o.border == BorderPoints::kEdges) {
+      for (int x = o.grid_step; x < w - 1; x += o.grid_step) border.insert(border.end(), {{x, 0}, {x, h - 1}});
+      for (int y = o.grid_step; y < h - 1; y += o.grid_step) border.insert(border.end(), {{0, y}, {w - 1, y}});
+    }
     std::vector<SupportPoint> added;
-    for (const cv::Point& corner : corners) {
+    for (const cv::Point& b : border) {
       const SupportPoint* nearest = &points.front();
       long best_distance = LONG_MAX;
       for (const SupportPoint& p : points) {
-        const long dx = p.x - corner.x, dy = p.y - corner.y, distance = dx * dx + dy * dy;
+        const long dx = p.x - b.x, dy = p.y - b.y, distance = dx * dx + dy * dy;
         if (distance < best_distance) {
           best_distance = distance;
           nearest = &p;
         }
       }
-      added.push_back({corner.x, corner.y, nearest->disparity});
+      added.push_back({b.x, b.y, nearest->disparity});
     }
     points.insert(points.end(), added.begin(), added.end());
   }

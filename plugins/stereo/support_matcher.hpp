@@ -17,13 +17,19 @@
 //   - not isolated: at least min_neighbours other kept points within neighbourhood grid cells
 //     (each way) have disparities within neighbour_difference of its own (ELAS's
 //     removeInconsistentSupportPoints: incon_window_size, incon_min_support, incon_threshold).
-// With add_corners, the four image corners become support points with the disparity of the
-// nearest kept point (as ELAS's add_corners), so that the triangulation covers the image.
+// Border points (border): the four image corners (corners, as ELAS's add_corners), or points every
+// grid_step px along the four edges as well (edges), get the disparity of the nearest kept point,
+// so that the triangulation reaches the image border. With the corners alone cv::Subdiv2D drops
+// the slivers between them and the outermost points (a few % of the pixels along the edges keep
+// no prior); edges covers every pixel but extrapolates more guesses (teddy: 5.95 -> 6.13 % with
+// corners, 7.35 % with edges, stereo.sgm's defaults).
 // Integer disparities (no sub-pixel refinement, as ELAS's support points).
 //
 // Prior: the Delaunay triangulation of the support points (cv::Subdiv2D); every pixel inside a
 // triangle gets the plane through its three vertices (x, y, d) evaluated there; pixels in no
 // triangle (outside the points' convex hull, or fewer than three points) are Disparity::kInvalid.
+// Spread (optional): per pixel of a triangle, max(prior - lowest, highest - prior) of its three
+// points' disparities (0 elsewhere): how far a search band must reach to hold all three.
 //
 // Threads: the grid rows are matched side by side (cv::parallel_for_); the points and the prior
 // do not depend on the thread count.
@@ -39,6 +45,8 @@
 namespace visionpipe::stereo::support {
 
 // The defaults are stereo.support_points' (see support_points.hpp for how they were chosen).
+enum class BorderPoints { kNone, kCorners, kEdges };
+
 struct SupportOptions {
   int min_disparity = 0;
   int num_disparities = 64;
@@ -51,7 +59,7 @@ struct SupportOptions {
   int neighbourhood = 5;          // grid cells each way
   int neighbour_difference = 5;   // px
   int min_neighbours = 5;         // 0 = no isolated-point removal
-  bool add_corners = true;
+  BorderPoints border = BorderPoints::kCorners;
 };
 
 struct SupportPoint {
@@ -67,8 +75,8 @@ struct SupportCounts {
 class SupportMatcher {
  public:
   // Matches the support points of the left view of a rectified 8-bit pair (gray or BGR, one size
-  // and type; VP_CHECK, as the options). `points` holds the kept points (and the corners with
-  // add_corners, not counted in counts.kept), ordered by row, then column.
+  // and type; VP_CHECK, as the options). `points` holds the kept points (and the border points, not
+  // counted in counts.kept): the kept ones by row, then column, then the border's.
   SupportCounts match(const cv::Mat& left, const cv::Mat& right, const SupportOptions& options,
                       std::vector<SupportPoint>& points);
 
@@ -78,7 +86,7 @@ class SupportMatcher {
 };
 
 // The prior of `points` over an image of `size` (CV_32FC1, kInvalid outside every triangle) into
-// `prior`. Points must lie inside the image (VP_CHECK).
+// `prior`, and its spread into `spread` when given. Points must lie inside the image (VP_CHECK).
 void triangulated_prior(const std::vector<SupportPoint>& points, cv::Size size, cv::Mat& prior,
                         cv::Mat* spread = nullptr);
 

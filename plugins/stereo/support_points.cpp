@@ -28,8 +28,10 @@ void SupportPoints::Params::declare(ParamBinder<Params>& b) {
           "a neighbour supports a point when their disparities differ by at most this").unit("px").range(0, 1024);
   b.field("min_neighbours", &Params::min_neighbours,
           "a point with fewer supporting neighbours is removed as isolated; 0 = keep all").range(0, 10000);
-  b.field("add_corners", &Params::add_corners,
-          "add the four image corners with the disparity of the nearest point, so the triangles cover the image");
+  b.field("border_points", &Params::border_points,
+          "corners: the 4 image corners get the disparity of the nearest point (ELAS); edges: also a point every "
+          "grid_step px along the edges (the prior covers every pixel); none")
+      .choices({"corners", "edges", "none"});
   b.field("view", &Params::view, "left: the left view's prior; right: the right view's (the pair matched mirrored)")
       .choices({"left", "right"});
 }
@@ -47,7 +49,9 @@ support::SupportOptions SupportPoints::options_of(const Params& p) {
   o.neighbourhood = p.neighbourhood;
   o.neighbour_difference = p.neighbour_difference;
   o.min_neighbours = p.min_neighbours;
-  o.add_corners = p.add_corners;
+  o.border = p.border_points == "edges"   ? support::BorderPoints::kEdges
+             : p.border_points == "corners" ? support::BorderPoints::kCorners
+                                            : support::BorderPoints::kNone;
   return o;
 }
 
@@ -59,25 +63,28 @@ void SupportPoints::process(ProcessContext& ctx) {
   const MatcherInputs in =
       prepare_inputs(left, right, /*need_gray=*/false, ctx.frame_index(), unused_left_, unused_right_);
   const bool right_view = params_.view == "right";
-  Disparity prior, sparse;
-  for (Disparity* d : {&prior, &sparse}) {
+  Disparity prior, spread, sparse;
+  for (Disparity* d : {&prior, &spread, &sparse}) {
     d->min_disparity = params_.min_disparity;
     d->num_disparities = params_.num_disparities;
     d->camera = right_view ? right.camera : left.camera;
   }
   const auto match_left = [&](const cv::Mat& l, const cv::Mat& r, cv::Mat& values) {
     const support::SupportCounts counts = matcher_.match(l, r, options_, points_);
-    support::triangulated_prior(points_, l.size(), values);
+    support::triangulated_prior(points_, l.size(), values, &spread_scratch_);
     support::support_map(points_, l.size(), support_scratch_);
     return counts;
   };
   const support::SupportCounts counts = right_view
                                             ? match_right_view_mirrored(in.left, in.right, mirror_, prior.values, match_left)
                                             : match_left(in.left, in.right, prior.values);
-  if (right_view)
+  if (right_view) {
     cv::flip(support_scratch_, sparse.values, 1);
-  else
+    cv::flip(spread_scratch_, spread.values, 1);
+  } else {
     sparse.values = support_scratch_.clone();
+    spread.values = spread_scratch_.clone();
+  }
   counts_.candidates += counts.candidates;
   counts_.textureless += counts.textureless;
   counts_.ambiguous += counts.ambiguous;
@@ -88,6 +95,7 @@ void SupportPoints::process(ProcessContext& ctx) {
   pixels_ += static_cast<double>(prior.values.total());
   ++frames_;
   ctx.put(kPrior, std::move(prior));
+  ctx.put(kSpread, std::move(spread));
   ctx.put(kSupport, std::move(sparse));
 }
 

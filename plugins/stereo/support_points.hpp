@@ -25,7 +25,11 @@
 //          no triangle covers the pixel (outside the points' convex hull; everywhere when fewer
 //          than 3 points were kept, e.g. a textureless pair: a matcher then searches the full
 //          range there). support: the kept points as a sparse map (kInvalid elsewhere), for
-//          inspection. view: right matches the mirrored, swapped pair (as stereo.sgm).
+//          inspection. spread: per pixel of a triangle, how far its three points' disparities
+//          reach from the prior (0 inside a planar patch, the depth step across an occlusion
+//          edge; 0 where there is no prior): stereo.sgm widens its band by it, so a triangle that
+//          spans a depth edge keeps both depths in the search. view: right matches the mirrored,
+//          swapped pair (as stereo.sgm).
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe stereo.support_points`.
 // Errors:  process: images not 8-bit, left/right sizes or channel counts differ (names the frame).
@@ -37,7 +41,7 @@
 //   - id: match
 //     stage: stereo.sgm
 //     params: {num_disparities: 64}
-//     inputs: {left: rectify.left, right: rectify.right, prior: prior.prior}
+//     inputs: {left: rectify.left, right: rectify.right, prior: prior.prior, prior_spread: prior.spread}
 #pragma once
 
 #include <cstdint>
@@ -61,6 +65,8 @@ class SupportPoints final : public Stage {
   static constexpr InputPort<Image> kRight{"right", "rectified right image, same size and channels"};
   static constexpr OutputPort<Disparity> kPrior{
       "prior", "the plane of the triangle of support points over each pixel, float px; invalid outside every triangle"};
+  static constexpr OutputPort<Disparity> kSpread{
+      "spread", "how far the triangle's three points reach from the prior, max(prior - lowest, highest - prior), px"};
   static constexpr OutputPort<Disparity> kSupport{"support", "the support points as a sparse map, invalid elsewhere"};
 
   struct Params {
@@ -75,17 +81,17 @@ class SupportPoints final : public Stage {
     int neighbourhood = 5;
     int neighbour_difference = 5;
     int min_neighbours = 5;
-    bool add_corners = true;
+    std::string border_points = "corners";
     std::string view = "left";
     static void declare(ParamBinder<Params>& b);
   };
 
   static Contract contract() {
-    return Contract{}.input(kLeft).input(kRight).output(kPrior).output(kSupport)
+    return Contract{}.input(kLeft).input(kRight).output(kPrior).output(kSpread).output(kSupport)
         .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
         .metric("candidates_count", "count", MetricGoal::kNone, "grid candidates tried, over all frames")
         .metric("support_points_count", "count", MetricGoal::kNone,
-                "candidates kept (corners not counted), over all frames")
+                "candidates kept (border points not counted), over all frames")
         .metric("textureless_count", "count", MetricGoal::kNone, "candidates below min_texture, over all frames")
         .metric("ambiguous_count", "count", MetricGoal::kNone, "candidates failing the uniqueness test")
         .metric("inconsistent_count", "count", MetricGoal::kNone, "candidates failing the left-right test")
@@ -104,7 +110,7 @@ class SupportPoints final : public Stage {
   support::SupportOptions options_;
   support::SupportMatcher matcher_;
   std::vector<support::SupportPoint> points_;
-  cv::Mat unused_left_, unused_right_, support_scratch_;
+  cv::Mat unused_left_, unused_right_, support_scratch_, spread_scratch_;
   MirrorScratch mirror_;
   support::SupportCounts counts_;
   std::uint64_t frames_ = 0;

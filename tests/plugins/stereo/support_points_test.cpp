@@ -27,7 +27,7 @@ using visionpipe::Image;
 namespace support = visionpipe::stereo::support;
 
 struct Supported {
-  Disparity prior, support;
+  Disparity prior, spread, support;
   visionpipe::Metrics metrics;
 };
 
@@ -38,26 +38,30 @@ std::optional<Supported> run_support(const std::string& params, const cv::Mat& l
   h.push("right", Image{right, "right"});
   h.run_frame();
   const auto prior = h.outputs_as<Disparity>("prior");
+  const auto spread = h.outputs_as<Disparity>("spread");
   const auto sparse = h.outputs_as<Disparity>("support");
   EXPECT_EQ(prior.size(), 1u);
+  EXPECT_EQ(spread.size(), 1u);
   EXPECT_EQ(sparse.size(), 1u);
-  if (prior.empty() || sparse.empty()) return std::nullopt;
-  Supported s{*prior[0], *sparse[0], {}};
+  if (prior.empty() || spread.empty() || sparse.empty()) return std::nullopt;
+  Supported s{*prior[0], *spread[0], *sparse[0], {}};
   s.prior.values = prior[0]->values.clone();
+  s.spread.values = spread[0]->values.clone();
   s.support.values = sparse[0]->values.clone();
   h.close();
   s.metrics = h.metrics();
   return s;
 }
 
-// stereo.sgm with a prior pushed on its `prior` port.
+// stereo.sgm with a prior pushed on its `prior` port (and a spread on `prior_spread`, when given).
 std::optional<Matched> match_with_prior(const std::string& params, const cv::Mat& left, const cv::Mat& right,
-                                        const Disparity& prior) {
+                                        const Disparity& prior, const Disparity* spread = nullptr) {
   ScratchDir dir;
   auto h = make_stage("stage: stereo.sgm\nparams: {" + params + "}\n", dir.path());
   h.push("left", Image{left, "left"});
   h.push("right", Image{right, "right"});
   h.push("prior", prior);
+  if (spread) h.push("prior_spread", *spread);
   h.run_frame();
   const auto out = h.outputs_as<Disparity>("disparity");
   EXPECT_EQ(out.size(), 1u);
@@ -78,8 +82,9 @@ const cv::Rect kFront(50, 30, 60, 50);
 
 TEST(StereoSupportPoints, SyntheticPlanesGiveCorrectPointsAndAPriorOverTheImage) {
   const SyntheticPair p = render_planes(kSize, kFront, 3, 11, 1, /*noise_sigma=*/2.0);
-  const auto s = run_support("num_disparities: 16", p.left, p.right);
-  ASSERT_TRUE(s);
+  const auto s = run_support("num_disparities: 16, border_points: edges", p.left, p.right);
+  const auto corners = run_support("num_disparities: 16", p.left, p.right);
+  ASSERT_TRUE(s && corners);
   EXPECT_EQ(s->prior.camera, "left");
   EXPECT_EQ(s->prior.num_disparities, 16);
   const double kept = s->metrics.values.at("support_points_count");
@@ -89,7 +94,8 @@ TEST(StereoSupportPoints, SyntheticPlanesGiveCorrectPointsAndAPriorOverTheImage)
   // A 5-px grid over 160x120 has 30 x 22 candidates; random texture fails none of the tests but
   // near the depth edges (left-right, isolation) and the left border (no full range there).
   EXPECT_GT(kept, 400);
-  EXPECT_EQ(cv::countNonZero(s->support.values > -1e30f), static_cast<int>(kept) + 4);  // + the corners
+  // + the border points, every 5 px along the four edges.
+  EXPECT_GT(cv::countNonZero(s->support.values > -1e30f), static_cast<int>(kept) + 2 * (160 + 120) / 5 - 8);
   // Every kept point is on its plane (the tests are there to remove the wrong ones).
   int wrong = 0;
   for (int y = 0; y < kSize.height; ++y)
@@ -99,9 +105,12 @@ TEST(StereoSupportPoints, SyntheticPlanesGiveCorrectPointsAndAPriorOverTheImage)
         wrong += std::abs(d - p.left_truth.at<float>(y, x)) > 1;
     }
   EXPECT_EQ(wrong, 0);
-  // With the corners the triangles cover the image; planes are exact away from the depth edges
+  // With the edges' points the triangles cover the image (with the corners only, cv::Subdiv2D
+  // drops slivers along the edges: measured 96 %); planes are exact away from the depth edges
   // (triangles spanning an edge interpolate across it: measured about 8 % of the pixels).
   EXPECT_DOUBLE_EQ(s->metrics.values.at("prior_coverage_pct"), 100.0);
+  EXPECT_GT(corners->metrics.values.at("prior_coverage_pct"), 90.0);
+  EXPECT_EQ(cv::countNonZero(corners->support.values > -1e30f), static_cast<int>(kept) + 4);
   EXPECT_LT(bad_percent(s->prior.values, p.left_truth, p.right_truth, -1), 15.0);
 }
 
@@ -143,7 +152,7 @@ TEST(StereoSupportPoints, BadParametersAreRefusedNamingTheKey) {
       {"max_lr_difference: -1", "max_lr_difference", ""},
       {"neighbourhood: 0", "neighbourhood", ""},
       {"min_neighbours: -1", "min_neighbours", ""},
-      {"add_corners: 2", "add_corners", ""},
+      {"border_points: all", "border_points", "corners"},
       {"view: middle", "view", ""},
       {"grid_stp: 3", "grid_step", "did you mean"},
   });
@@ -188,7 +197,7 @@ TEST(StereoSgmPrior, APriorWithoutPenaltyChangesNothingAndAGoodOneKeepsThePlanes
   const auto s = run_support("num_disparities: 16", p.left, p.right);
   const auto plain = run_matcher("stereo.sgm", "num_disparities: 16", p.left, p.right);
   const auto ignored = match_with_prior("num_disparities: 16, prior_penalty: 0", p.left, p.right, s->prior);
-  const auto narrowed = match_with_prior("num_disparities: 16", p.left, p.right, s->prior);
+  const auto narrowed = match_with_prior("num_disparities: 16, prior_penalty: 24", p.left, p.right, s->prior, &s->spread);
   ASSERT_TRUE(s && plain && ignored && narrowed);
   EXPECT_TRUE(identical(plain->disparity.values, ignored->disparity.values));
   EXPECT_FALSE(identical(plain->disparity.values, narrowed->disparity.values));
@@ -196,8 +205,8 @@ TEST(StereoSgmPrior, APriorWithoutPenaltyChangesNothingAndAGoodOneKeepsThePlanes
   const double narrowed_bad = bad_percent(narrowed->disparity.values, p.left_truth, p.right_truth, -1);
   std::cout << "[ figures  ] synthetic planes: stereo.sgm " << plain_bad << " %, with the prior " << narrowed_bad
             << " % bad > 1 px\n";
-  // The prior is wrong only in the triangles across the depth edges, and there the penalty (24)
-  // is about one census mismatch: the data and the paths still win. Room of 1 point.
+  // The prior is wrong only in the triangles across the depth edges, and there the spread keeps
+  // both depths inside the band. Room of 1 point.
   EXPECT_LT(narrowed_bad, plain_bad + 1.0);
 }
 
