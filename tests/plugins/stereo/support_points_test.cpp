@@ -247,4 +247,65 @@ TEST(StereoSgmPrior, APriorThatDoesNotFitIsAnErrorNamingTheFrame) {
   EXPECT_NE(message.find("camera 'right'"), std::string::npos) << message;
   expect_refused("stereo.sgm", {{"prior_radius: -1", "prior_radius", ""}, {"prior_penalty: 901", "prior_penalty", ""}});
 }
+
+// --- real data ---------------------------------------------------------------------------------
+
+// On the six shared pairs at native size, grey: the support points are right (what the
+// uniqueness, left-right and isolation tests are for), and stereo.sgm with their prior at its
+// defaults (prior_radius 6, prior_penalty 8, the spread) stays within its measured figures.
+// Measured: 2088, 3042, 4073, 2133, 4390, 3122 support points, of which 97.4, 98.8, 97.2, 99.4,
+// 97.9, 95.1 % are within 1 px of the ground truth (those on a scored pixel; bounds about a point
+// lower); stereo.sgm without -> with the prior 4.33 -> 4.02, 0.85 ->
+// 0.84, 0.91 -> 1.06, 0.20 -> 0.20, 3.31 -> 3.28, 5.95 -> 6.13 % (pipelines/measurement/sgm-prior.yaml
+// has the table). Bounds: the figure plus about 1 point (deterministic stages: room for a change of
+// rounding, not for a real loss), each below ELAS's (5.28, 4.60, 3.12, 4.32, 7.07, 11.27 %).
+TEST(StereoSgmPrior, MiddleburyAccuracyBounds) {
+  VP_REQUIRE_SHARED_DATA();
+  struct Bound {
+    std::string scene, mask;
+    double max_bad_pct, min_right_points_pct;
+  };
+  const Bound bounds[] = {
+      {"tsukuba", "nonocc.png", 5.0, 96.25}, {"venus", "nonocc.png", 1.75, 97.75},
+      {"sawtooth", "nonocc-lr.png", 2.0, 96.25}, {"map", "nonocc-lr.png", 0.75, 98.5},
+      {"cones", "nonocc.png", 4.25, 97.0},     {"teddy", "nonocc.png", 7.0, 94.0},
+  };
+  for (const auto& b : bounds) {
+    const MiddleburyScene& scene = middlebury_scene(b.scene);
+    const auto [left, right] = read_pair(scene);
+    const std::string range = "num_disparities: " + std::to_string(scene.num_disparities);
+    const auto s = run_support(range, left, right);
+    ASSERT_TRUE(s);
+    const auto m = match_with_prior(range, left, right, s->prior, &s->spread);
+    ASSERT_TRUE(m);
+    const Score with_prior = score(scene, m->disparity.values, b.mask);
+    // The support points: the share of those on a scored pixel that are within 1 px (the sparse
+    // map scored, its invalid pixels aside).
+    const Score points = score(scene, s->support.values, b.mask);
+    const double right_points = 100.0 - points.bad_of_valid_pct;
+    std::cout << "[ figures  ] stereo.sgm + prior " << b.scene << " " << b.mask << ": bad>1px " << with_prior.bad_pct
+              << " %; " << s->metrics.values.at("support_points_count") << " support points, " << right_points
+              << " % within 1 px\n";
+    EXPECT_LT(with_prior.bad_pct, b.max_bad_pct) << b.scene;
+    EXPECT_GT(right_points, b.min_right_points_pct) << b.scene;
+  }
+}
+
+// Tsukuba with the right view's gain, gamma and black level changed (as sgm_test's altered pair):
+// the census support points keep the prior, and the matcher, where they were. Measured 4.28 %
+// (4.63 % without the prior); 1 point of room.
+TEST(StereoSgmPrior, TsukubaWithAnAlteredRightViewStaysAccurate) {
+  VP_REQUIRE_SHARED_DATA();
+  const MiddleburyScene& scene = middlebury_scene("tsukuba");
+  const auto [left, right] = read_pair(scene);
+  const cv::Mat altered = radiometrically_altered(right, 1.3, 0.8, 4);
+  const auto s = run_support("num_disparities: 16", left, altered);
+  ASSERT_TRUE(s);
+  const auto m = match_with_prior("num_disparities: 16", left, altered, s->prior, &s->spread);
+  ASSERT_TRUE(m);
+  const double bad = score(scene, m->disparity.values, "nonocc.png").bad_pct;
+  std::cout << "[ figures  ] stereo.sgm + prior, tsukuba right view altered: " << bad << " % bad > 1 px\n";
+  EXPECT_LT(bad, 5.25);
+}
+
 }  // namespace
