@@ -1,4 +1,5 @@
-# Time per pair of stereo.gc (bt / census), stereo.sgm and OpenCV's StereoSGBM in one run, at
+# Time per pair of stereo.gc (bt / census), stereo.sgm (alone and with stereo.support_points' prior)
+# and OpenCV's StereoSGBM in one run, at
 # 320x240 and 450x375, 1 and 2 threads (matchers_bench.cpp).
 add_executable(visionpipe_matchers_bench ${CMAKE_CURRENT_LIST_DIR}/matchers_bench.cpp)
 target_link_libraries(visionpipe_matchers_bench PRIVATE visionpipe_stereo_gc_lib visionpipe_stereo_sgm_lib

@@ -8,6 +8,8 @@
 //             3 OpenCV cv::StereoSGBM (stereo.sgbm's defaults: block 5, P1 200, P2 800, MODE_SGBM)
 //             4 stereo.gc, data_term rank      5 stereo.gc, data_term zncc
 //             6 stereo.sgm, data_term rank     7 stereo.sgm, data_term zncc
+//             8 stereo.support_points + stereo.sgm with its prior and spread (both stages' defaults:
+//               support::SupportMatcher, the triangulation, then sgm::SgmMatcher; the time of all three)
 //     (the other options at the stage's defaults: the data terms' cost of preparing and reading)
 //     size 0 = 320x240, 1 = 450x375; threads: cv::setNumThreads (the run's --threads caps it the
 //     same way). stereo.gc runs its max-flow strips, move setup and data costs on those threads
@@ -31,12 +33,14 @@
 
 #include "gc_matcher.hpp"
 #include "sgm_matcher.hpp"
+#include "support_matcher.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 namespace gc = visionpipe::stereo::gc;
 namespace sgm = visionpipe::stereo::sgm;
+namespace support = visionpipe::stereo::support;
 using visionpipe::stereo::DataTerm;
 
 bool is_graph_cut(int matcher) { return matcher <= 1 || matcher == 4 || matcher == 5; }
@@ -114,10 +118,19 @@ void BM_Matcher(benchmark::State& state) {
   sgm::SgmOptions sgm_options;
   sgm_options.num_disparities = disparities;
   sgm_options.data_term = term_of(matcher);
+  support::SupportMatcher support_matcher;
+  support::SupportOptions support_options;
+  support_options.num_disparities = disparities;
+  std::vector<support::SupportPoint> points;
+  cv::Mat prior, spread;
   for (auto _ : state) {
     if (is_graph_cut(matcher)) {
       const gc::GcResult r = graph_cut.match(p.left, p.right, gc_options);
       r.labels.convertTo(disparity, CV_32F);
+    } else if (matcher == 8) {
+      support_matcher.match(p.left, p.right, support_options, points);
+      support::triangulated_prior(points, p.left.size(), prior, &spread);
+      semi_global.match(p.left, p.right, sgm_options, disparity, &prior, &spread);
     } else if (matcher != 3) {
       semi_global.match(p.left, p.right, sgm_options, disparity);
     } else {
@@ -132,10 +145,10 @@ void BM_Matcher(benchmark::State& state) {
   cv::setNumThreads(previous_threads);
 }
 BENCHMARK(BM_Matcher)
-    ->ArgNames({"gc_bt0_census1_rank4_zncc5_sgm2_rank6_zncc7_opencv_sgbm3", "qvga0_450x375_1", "disparities",
+    ->ArgNames({"gc_bt0_census1_rank4_zncc5_sgm2_rank6_zncc7_prior8_opencv_sgbm3", "qvga0_450x375_1", "disparities",
                 "threads"})
     ->ArgsProduct({{0, 1, 4, 5, 2, 6, 7, 3}, {0}, {16}, {1, 2}})
-    ->ArgsProduct({{2, 6, 7, 3}, {0, 1}, {64}, {1, 2}})
+    ->ArgsProduct({{2, 6, 7, 8, 3}, {0, 1}, {64}, {1, 2}})
     ->ArgsProduct({{0, 1, 4, 5}, {1}, {64}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

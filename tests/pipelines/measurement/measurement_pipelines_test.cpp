@@ -52,9 +52,10 @@ core::ValidationResult validate(const std::string& name, const fs::path& output_
   return core::validate_pipeline(core::load_pipeline(kDir / name, overrides, data_variable()), registry(), {output_dir});
 }
 
-// Runs one pipeline into `dir`; its metrics by node.
-std::map<std::string, Metrics> run(const std::string& name, const fs::path& dir) {
-  const auto v = validate(name, dir);
+// Runs one pipeline into `dir` (with --set style `overrides`); its metrics by node.
+std::map<std::string, Metrics> run(const std::string& name, const fs::path& dir,
+                                   std::vector<std::string> overrides = {}) {
+  const auto v = validate(name, dir, std::move(overrides));
   EXPECT_TRUE(v.ok()) << name << ":\n" << core::format_diagnostics(v.diagnostics);
   if (!v.ok()) return {};
   core::RunOptions options;
@@ -246,6 +247,59 @@ TEST(MeasurementPipelines, RankAndZnccTermsHoldUpUnderTheRadiometricChange) {
     std::cout << "[ figures  ] tsukuba 320x240 " << name << ": " << bad << " % bad > 1 px nonocc\n";
     EXPECT_LT(bad, bound) << name;
   }
+}
+
+// stereo.support_points' prior narrowing stereo.sgm (sgm-prior.yaml) on the six shared pairs at
+// 320x240 (base.yaml's --set lines), and on tsukuba with the right view altered
+// (radiometric-sgm-prior.yaml). Measured (nonocc bad > 1 px; nonocc-lr for sawtooth and map),
+// sgm.yaml -> sgm-prior.yaml: tsukuba 4.31 -> 4.41, venus 0.94 -> 0.94, sawtooth 0.89 -> 0.95, map
+// 0.30 -> 0.28, cones 4.33 -> 4.29, teddy 5.84 -> 5.90 %; altered tsukuba 4.45 -> 4.44 %. The prior
+// is no win at this size (the README says so); the bounds (figure plus about a point) say it
+// costs no real accuracy either, and the prior stage ran and kept points.
+TEST(MeasurementPipelines, SupportPointPriorOnTheSixPairsMeetsTheMeasuredBounds) {
+  VP_REQUIRE_SHARED_DATA();
+  if (!has_stage("stereo.support_points")) GTEST_SKIP() << "stage stereo.support_points is not installed";
+  const fs::path data = shared_data_dir();
+  struct Pair {
+    std::string name, folder, left, right, gt, mask;
+    int scale, disparities;
+    double max_bad_pct;
+  };
+  const Pair pairs[] = {
+      {"tsukuba", "middlebury2001/tsukuba", "scene1.row3.col3.ppm", "scene1.row3.col4.ppm", "truedisp.row3.col3.pgm",
+       "nonocc", 16, 16, 5.5},
+      {"venus", "middlebury2001/venus", "im2.ppm", "im6.ppm", "disp2.pgm", "nonocc", 8, 16, 2.0},
+      {"sawtooth", "middlebury2001/sawtooth", "im2.ppm", "im6.ppm", "disp2.pgm", "nonocc-lr", 8, 16, 2.0},
+      {"map", "middlebury2001/map", "im0.pgm", "im1.pgm", "disp0.pgm", "nonocc-lr", 8, 48, 1.25},
+      {"cones", "middlebury2003/cones", "im2.ppm", "im6.ppm", "disp2.pgm", "nonocc", 4, 48, 5.25},
+      {"teddy", "middlebury2003/teddy", "im2.ppm", "im6.ppm", "disp2.pgm", "nonocc", 4, 48, 7.0},
+  };
+  ScratchDir dir;
+  for (const Pair& p : pairs) {
+    const fs::path folder = data / p.folder;
+    const std::string range = std::to_string(p.disparities);
+    fs::create_directories(dir / p.name);
+    const auto metrics = run("sgm-prior.yaml", dir / p.name,
+                             {"left.files=[" + (folder / p.left).string() + "]",
+                              "right.files=[" + (folder / p.right).string() + "]",
+                              "score.ground_truth=" + (folder / p.gt).string(), "score.scale=" + std::to_string(p.scale),
+                              "score.masks=[" + (folder / (p.mask + ".png")).string() + "]",
+                              "score.error_mask=" + p.mask, "match.num_disparities=" + range,
+                              "prior.num_disparities=" + range});
+    ASSERT_TRUE(metrics.count("score") && metrics.count("prior")) << p.name;
+    const double bad = metrics.at("score").at(p.mask + "_bad_1px_pct");
+    std::cout << "[ figures  ] " << p.name << " 320x240 sgm-prior.yaml: " << bad << " % bad > 1 px " << p.mask << ", "
+              << metrics.at("prior").at("support_points_count") << " support points\n";
+    EXPECT_LT(bad, p.max_bad_pct) << p.name;
+    EXPECT_GT(metrics.at("prior").at("support_points_count"), 500) << p.name;
+  }
+  fs::create_directories(dir / "radiometric");
+  const auto altered = run("radiometric-sgm-prior.yaml", dir / "radiometric");
+  ASSERT_TRUE(altered.count("score"));
+  const double altered_bad = altered.at("score").at("nonocc_bad_1px_pct");
+  std::cout << "[ figures  ] tsukuba 320x240 radiometric-sgm-prior.yaml: " << altered_bad << " % bad > 1 px\n";
+  EXPECT_LT(altered_bad, 5.5);
+  expect_images(dir / "radiometric", cv::Size(320, 240));
 }
 
 TEST(MeasurementPipelines, NativeResolutionReproducesTheReadmeFigures) {
