@@ -1,6 +1,7 @@
 #include "sgm_matcher.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 #include <opencv2/core/hal/intrin.hpp>
@@ -206,9 +207,17 @@ std::int64_t SgmMatcher::match(const cv::Mat& left, const cv::Mat& right, const 
         for (int x = 0; x < w; ++x) {
           if (!Disparity::is_valid(mu[x])) continue;
           std::uint16_t* c = row + static_cast<std::size_t>(x) * padded;
-          const float band = radius + (reach ? std::max(reach[x], 0.0f) : 0.0f);
-          for (int label = 0; label < labels; ++label)
-            if (std::abs(static_cast<float>(options.min_disparity + label) - mu[x]) > band) c[label] += penalty;
+          // Free: the labels of disparities in [mu - band, mu + band]; every other pays the penalty.
+          // kSlack: a band edge that float rounding puts a hair inside an integer disparity (mu +
+          // spread is a vertex's disparity exactly, in exact arithmetic) keeps that disparity free.
+          constexpr float kSlack = 1e-3f;
+          const float band = radius + (reach ? std::max(reach[x], 0.0f) : 0.0f) + kSlack;
+          const float from = std::ceil(mu[x] - band) - static_cast<float>(options.min_disparity);
+          const float to = std::floor(mu[x] + band) - static_cast<float>(options.min_disparity);
+          const int first = static_cast<int>(std::clamp(from, 0.0f, static_cast<float>(labels)));
+          const int last = static_cast<int>(std::clamp(to + 1.0f, static_cast<float>(first), static_cast<float>(labels)));
+          for (int label = 0; label < first; ++label) c[label] += penalty;
+          for (int label = last; label < labels; ++label) c[label] += penalty;
         }
       }
     }

@@ -1,6 +1,7 @@
 #include "support_matcher.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <climits>
 #include <cmath>
 #include <cstdlib>
@@ -14,6 +15,31 @@
 namespace visionpipe::stereo::support {
 
 namespace {
+
+// sums[x] += Hamming distance of l[x] and r[x - d], x in [first, last). The build targets the
+// baseline x86-64 (no POPCNT instruction, std::popcount becomes a bit-twiddling routine about 4x
+// slower), so on x86 a copy compiled for POPCNT runs where the CPU has it (checked once).
+inline void add_hamming_portable(const std::uint64_t* l, const std::uint64_t* r, int d, int first, int last,
+                                 int* sums) {
+  for (int x = first; x < last; ++x) sums[x] += std::popcount(l[x] ^ r[x - d]);
+}
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+__attribute__((target("popcnt"))) void add_hamming_popcnt(const std::uint64_t* l, const std::uint64_t* r, int d,
+                                                          int first, int last, int* sums) {
+  for (int x = first; x < last; ++x) sums[x] += __builtin_popcountll(l[x] ^ r[x - d]);
+}
+void add_hamming(const std::uint64_t* l, const std::uint64_t* r, int d, int first, int last, int* sums) {
+  static const bool has_popcnt = __builtin_cpu_supports("popcnt");
+  if (has_popcnt)
+    add_hamming_popcnt(l, r, d, first, last, sums);
+  else
+    add_hamming_portable(l, r, d, first, last, sums);
+}
+#else
+void add_hamming(const std::uint64_t* l, const std::uint64_t* r, int d, int first, int last, int* sums) {
+  add_hamming_portable(l, r, d, first, last, sums);
+}
+#endif
 
 // The label with the smallest cost among the valid ones when it is unique (every valid label more
 // than 1 away costs more than best * 100 / (100 - ratio)); -1 otherwise.
@@ -43,14 +69,19 @@ SupportCounts SupportMatcher::match(const cv::Mat& left, const cv::Mat& right, c
                o.uniqueness_ratio < 100 && o.max_lr_difference >= 0 && o.neighbourhood >= 1 &&
                o.neighbour_difference >= 0 && o.min_neighbours >= 0 && o.min_texture >= 0,
            "support points: an option is out of range (see SupportOptions)");
-  DataTermWindows windows;
-  windows.census = o.census_window;
-  cost_.prepare(left, right, DataTerm::kCensus, windows);  // checks the pair and the census window
+  VP_CHECK(!left.empty() && left.size() == right.size() && left.type() == right.type() &&
+               left.depth() == CV_8U && (left.channels() == 1 || left.channels() == 3),
+           "support points: the pair must be 8-bit gray or BGR of one size and type");
   const int w = left.cols, h = left.rows, labels = o.num_disparities, half = o.match_window / 2;
-  if (left.channels() == 3)
+  if (left.channels() == 3) {
     cv::cvtColor(left, gray_, cv::COLOR_BGR2GRAY);
-  else
+    cv::cvtColor(right, gray_right_, cv::COLOR_BGR2GRAY);
+  } else {
     left.copyTo(gray_);
+    right.copyTo(gray_right_);
+  }
+  census_transform(gray_, o.census_window, census_left_);  // checks the census window
+  census_transform(gray_right_, o.census_window, census_right_);
   cv::Mat grey_float;
   gray_.convertTo(grey_float, CV_32F);
   const cv::Size box(o.match_window, o.match_window);
@@ -72,16 +103,20 @@ SupportCounts SupportMatcher::match(const cv::Mat& left, const cv::Mat& right, c
   cv::parallel_for_(cv::Range(0, grid_rows), [&](const cv::Range& range) {
     // column[label][x]: census costs summed over the box's rows; boxed[label][x]: and over its columns.
     std::vector<int> column(static_cast<std::size_t>(labels) * w), boxed(static_cast<std::size_t>(labels) * w);
-    std::vector<std::int16_t> costs(static_cast<std::size_t>(w));
     for (int gy = range.start; gy < range.end; ++gy) {
       const int y = rows[gy];
       SupportCounts& counts = row_counts[gy];
       std::fill(column.begin(), column.end(), 0);
       for (int label = 0; label < labels; ++label) {
         int* sums = &column[static_cast<std::size_t>(label) * w];
+        const int d = o.min_disparity + label;
+        // Hamming distances of (x, yy) against (x - d, yy) where both lie inside (the others are
+        // never read: only boxes inside both images are tried).
+        const int first = std::max(0, d), last = std::min(w, w + d);
         for (int yy = y - half; yy <= y + half; ++yy) {
-          cost_.row_costs(yy, o.min_disparity + label, 0, costs.data(), 1);
-          for (int x = 0; x < w; ++x) sums[x] += costs[x];
+          const std::uint64_t* l = &census_left_[static_cast<std::size_t>(yy) * w];
+          const std::uint64_t* r = &census_right_[static_cast<std::size_t>(yy) * w];
+          add_hamming(l, r, d, first, last, sums);
         }
         int* out = &boxed[static_cast<std::size_t>(label) * w];
         int running = 0;

@@ -81,8 +81,8 @@ class SupportMatcher {
                       std::vector<SupportPoint>& points);
 
  private:
-  MatchingCost cost_;
-  cv::Mat gray_, mean_, mean_of_squares_;
+  cv::Mat gray_, gray_right_, mean_, mean_of_squares_;
+  std::vector<std::uint64_t> census_left_, census_right_;
 };
 
 // The prior of `points` over an image of `size` (CV_32FC1, kInvalid outside every triangle) into
