@@ -26,7 +26,8 @@ void OwnSemiGlobalMatcher::Params::declare(ParamBinder<Params>& b) {
   b.field("prior_radius", &Params::prior_radius,
           "with a prior input: disparities within this (+ prior_spread) of the prior cost nothing extra").unit("px").range(0, 1024);
   b.field("prior_penalty", &Params::prior_penalty,
-          "with a prior input: cost added to every disparity further than prior_radius from it (data-term units); "
+          "with a prior input: cost added to every disparity further than prior_radius (+ prior_spread) from it "
+          "(data-term units); "
           "0 = the prior is ignored")
       .range(0, sgm::kMaxPriorPenalty);
   b.field("view", &Params::view, "left: the left view's map; right: the right view's (the pair matched mirrored)")

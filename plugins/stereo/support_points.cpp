@@ -16,7 +16,7 @@ void SupportPoints::Params::declare(ParamBinder<Params>& b) {
       .unit("px").range(3, 15).check(checks::odd());
   b.field("min_texture", &Params::min_texture,
           "a candidate's left box needs this grey-level standard deviation, else it is not matched")
-      .range(0, 255);
+      .unit("DN").range(0, 255);
   b.field("uniqueness_ratio", &Params::uniqueness_ratio,
           "the best cost must beat every other (more than 1 px away) by this percentage, both ways")
       .unit("%").range(0, 99);

@@ -253,7 +253,7 @@ TEST(MeasurementPipelines, RankAndZnccTermsHoldUpUnderTheRadiometricChange) {
 // 320x240 (base.yaml's --set lines), and on tsukuba with the right view altered
 // (radiometric-sgm-prior.yaml). Measured (nonocc bad > 1 px; nonocc-lr for sawtooth and map),
 // sgm.yaml -> sgm-prior.yaml: tsukuba 4.31 -> 4.41, venus 0.94 -> 0.94, sawtooth 0.89 -> 0.95, map
-// 0.30 -> 0.28, cones 4.33 -> 4.29, teddy 5.84 -> 5.90 %; altered tsukuba 4.45 -> 4.44 %. The prior
+// 0.30 -> 0.28, cones 4.33 -> 4.28, teddy 5.84 -> 5.87 %; altered tsukuba 4.45 -> 4.44 %. The prior
 // is no win at this size (the README says so); the bounds (figure plus about a point) say it
 // costs no real accuracy either, and the prior stage ran and kept points.
 TEST(MeasurementPipelines, SupportPointPriorOnTheSixPairsMeetsTheMeasuredBounds) {

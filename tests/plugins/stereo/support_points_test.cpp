@@ -256,7 +256,7 @@ TEST(StereoSgmPrior, APriorThatDoesNotFitIsAnErrorNamingTheFrame) {
 // Measured: 2088, 3042, 4073, 2133, 4390, 3122 support points, of which 97.4, 98.8, 97.2, 99.4,
 // 97.9, 95.1 % are within 1 px of the ground truth (those on a scored pixel; bounds about a point
 // lower); stereo.sgm without -> with the prior 4.33 -> 4.02, 0.85 ->
-// 0.84, 0.91 -> 1.06, 0.20 -> 0.20, 3.31 -> 3.28, 5.95 -> 6.13 % (pipelines/measurement/sgm-prior.yaml
+// 0.84, 0.91 -> 1.05, 0.20 -> 0.20, 3.31 -> 3.29, 5.95 -> 6.04 % (pipelines/measurement/sgm-prior.yaml
 // has the table). Bounds: the figure plus about 1 point (deterministic stages: room for a change of
 // rounding, not for a real loss), each below ELAS's (5.28, 4.60, 3.12, 4.32, 7.07, 11.27 %).
 TEST(StereoSgmPrior, MiddleburyAccuracyBounds) {
