@@ -1,4 +1,4 @@
-// Checks the stereo matcher tests share (stereo.gc, stereo.ncc, stereo.sgm): bad parameters refused
+// Checks the stereo matcher tests share (stereo.gc, stereo.ncc, stereo.sgm, its prior): bad parameters refused
 // naming the key, and the pair errors every matcher reports naming the frame.
 #pragma once
 
@@ -25,13 +25,18 @@ struct Matched {
   visionpipe::Disparity disparity;
   visionpipe::Metrics metrics;
 };
+// `prior`, `spread`: pushed on stereo.sgm's prior and prior_spread ports when given.
 inline std::optional<Matched> run_matcher(const std::string& stage, const std::string& params, const cv::Mat& left,
-                                          const cv::Mat& right, const visionpipe::Roi* roi = nullptr) {
+                                          const cv::Mat& right, const visionpipe::Roi* roi = nullptr,
+                                          const visionpipe::Disparity* prior = nullptr,
+                                          const visionpipe::Disparity* spread = nullptr) {
   vp_test::ScratchDir dir;
   auto h = vp_test::make_stage("stage: " + stage + "\nparams: {" + params + "}\n", dir.path());
   h.push("left", visionpipe::Image{left, "left"});
   h.push("right", visionpipe::Image{right, "right"});
   if (roi) h.push("roi", *roi);
+  if (prior) h.push("prior", *prior);
+  if (spread) h.push("prior_spread", *spread);
   h.run_frame();
   auto out = h.outputs_as<visionpipe::Disparity>("disparity");
   EXPECT_EQ(out.size(), 1u);

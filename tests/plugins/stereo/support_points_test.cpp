@@ -56,21 +56,7 @@ std::optional<Supported> run_support(const std::string& params, const cv::Mat& l
 // stereo.sgm with a prior pushed on its `prior` port (and a spread on `prior_spread`, when given).
 std::optional<Matched> match_with_prior(const std::string& params, const cv::Mat& left, const cv::Mat& right,
                                         const Disparity& prior, const Disparity* spread = nullptr) {
-  ScratchDir dir;
-  auto h = make_stage("stage: stereo.sgm\nparams: {" + params + "}\n", dir.path());
-  h.push("left", Image{left, "left"});
-  h.push("right", Image{right, "right"});
-  h.push("prior", prior);
-  if (spread) h.push("prior_spread", *spread);
-  h.run_frame();
-  const auto out = h.outputs_as<Disparity>("disparity");
-  EXPECT_EQ(out.size(), 1u);
-  if (out.empty()) return std::nullopt;
-  Matched m{*out[0], {}};
-  m.disparity.values = out[0]->values.clone();
-  h.close();
-  m.metrics = h.metrics();
-  return m;
+  return run_matcher("stereo.sgm", params, left, right, nullptr, &prior, spread);
 }
 
 bool identical(const cv::Mat& a, const cv::Mat& b) {
