@@ -18,7 +18,9 @@
 #   | cones    | 4.33 -> 4.28 | 4.30 -> 4.29 | 3.31 -> 3.29 | 3.43 -> 3.36 |  4.78 ->  4.71 | 3.41 -> 3.33 |
 #   | teddy    | 5.84 -> 5.87 | 6.79 -> 6.80 | 5.95 -> 6.04 | 7.99 -> 7.89 | 10.04 -> 10.45 | 6.27 -> 6.68 |
 #   | mean     | 2.77 -> 2.79 | 2.98 -> 2.97 | 2.59 -> 2.57 | 3.01 -> 2.94 |  9.12 ->  9.27 | 3.24 -> 3.29 |
-# (320x240: base.yaml's --set lines, 16 disparities, 48 for map, cones, teddy. Native: the
+# (320x240: base.yaml's --set lines, 16 disparities, 48 for map, cones, teddy. The native and 2x
+# columns were measured with P2 as given, before stereo.sgm scaled it to the width (smoothness_width;
+# with it, native without -> with the prior: README "The semi-global matcher"). Native: the
 # shared pairs as read, tests/plugins/stereo/support_points_test.cpp; * gain 1.3, gamma 0.8, +4 DN,
 # no vignetting. 2x: both views upsampled 2x (INTER_CUBIC), the ground truth and masks 2x
 # (nearest) with doubled disparities, the range doubled: an imitation of the later generations'

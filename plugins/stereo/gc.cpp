@@ -1,6 +1,5 @@
 #include "gc.hpp"
 
-#include <cmath>
 #include <stdexcept>
 
 #include <opencv2/core.hpp>
@@ -31,11 +30,7 @@ void GraphCutMatcher::Params::declare(ParamBinder<Params>& b) {
           "smoothness weight: cost of a disparity change between neighbours across an intensity edge "
           "(grey levels; Potts); 0 = winner-take-all")
       .range(0, 65535);
-  b.field("smoothness_width", &Params::smoothness_width,
-          "the image width at which lambda applies as given: lambda grows in proportion to the pair's "
-          "width (a region's smoothness cost grows with its perimeter, its data cost with its area), "
-          "so one setting holds at any resolution; 0 = lambda as given at any size")
-      .unit("px").range(0, 100000);
+  declare_smoothness_width(b, "lambda", 450);
   b.field("edge_threshold", &Params::edge_threshold,
           "neighbours whose left-image intensities differ by less than this are in a uniform region; "
           "-1 = read from the image: edge_scale x the median neighbour difference")
@@ -86,7 +81,7 @@ gc::GcOptions GraphCutMatcher::options_of(const Params& p) {
   o.census_weight = p.census_weight;
   o.rank_weight = p.rank_weight;
   o.zncc_weight = p.zncc_weight;
-  o.lambda = p.lambda;  // scaled to the pair's width per frame (scaled_lambda)
+  o.lambda = p.lambda;  // scaled to the pair's width per frame (scaled_to_width)
   o.edge_threshold = p.edge_threshold;
   o.edge_scale = p.edge_scale;
   o.edge_factor = p.edge_factor;
@@ -95,11 +90,6 @@ gc::GcOptions GraphCutMatcher::options_of(const Params& p) {
   o.max_cycles = p.max_cycles;
   o.solver = p.max_flow == "boost" ? gc::Solver::kBoost : gc::Solver::kOwn;
   return o;
-}
-
-int GraphCutMatcher::scaled_lambda(const Params& p, int width) {
-  if (p.smoothness_width == 0) return p.lambda;
-  return static_cast<int>(std::lround(static_cast<double>(p.lambda) * width / p.smoothness_width));
 }
 
 GraphCutMatcher::GraphCutMatcher(const Params& params) : params_(params), options_(options_of(params)) {}
@@ -177,7 +167,7 @@ void GraphCutMatcher::process(ProcessContext& ctx) {
   out.camera = params_.view == "right" ? right.camera : left.camera;
   const bool right_view = params_.view == "right";
   // The full pair's width, also when a ROI's crop is matched: the resolution, not the region.
-  options_.lambda = scaled_lambda(params_, in.left.cols);
+  options_.lambda = scaled_to_width(params_.lambda, in.left.cols, params_.smoothness_width);
   // A pair GcMatcher refuses is a visionpipe::Error; the executor names the frame.
   gc::GcResult result;
   if (!roi) {

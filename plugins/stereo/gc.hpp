@@ -129,8 +129,6 @@ class GraphCutMatcher final : public Stage {
   Metrics metrics() const override;
 
   static gc::GcOptions options_of(const Params& params);
-  // lambda for a pair `width` pixels wide: lambda * width / smoothness_width (smoothness_width 0: lambda).
-  static int scaled_lambda(const Params& params, int width);
 
  private:
   // One view's map of the pair (left, right) into `values` (float, kInvalid where unmatchable).

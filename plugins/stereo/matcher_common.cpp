@@ -208,6 +208,11 @@ double expected_disparity_px(double baseline_m, double distance_m, double horizo
   return focal_length_px(image_width_px, horizontal_fov_deg) * baseline_m / distance_m;
 }
 
+int scaled_to_width(int penalty, int width, int smoothness_width) {
+  if (smoothness_width <= 0) return penalty;
+  return static_cast<int>(std::lround(static_cast<double>(penalty) * width / smoothness_width));
+}
+
 int num_disparities_to_reach(double disparity_px, int min_disparity) {
   // Searched: min .. min + num - 1; reach ceil(d).
   const double needed = std::ceil(disparity_px) - min_disparity + 1;

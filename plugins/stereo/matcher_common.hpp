@@ -178,6 +178,22 @@ void declare_data_term_params(ParamBinder<P>& b, std::vector<std::string> choice
       .unit("px").range(kMinZnccWindow, kMaxZnccWindow).check(checks::odd());
 }
 
+// Scale-free smoothness (stereo.gc's lambda, stereo.sgm's p2): the penalty is given for a pair
+// `smoothness_width` pixels wide and grows in proportion to the matched pair's width, because a
+// region's smoothness cost grows with its perimeter and its data cost with its area; 0 keeps the
+// penalty as given at any size. P needs an int smoothness_width; `penalty` names the parameter.
+template <class P>
+void declare_smoothness_width(ParamBinder<P>& b, const std::string& penalty, int tuned_width) {
+  b.field("smoothness_width", &P::smoothness_width,
+          "the image width at which " + penalty + " applies as given (" + std::to_string(tuned_width) +
+              ": the width it was tuned at); it grows in proportion to the pair's width, so one setting "
+              "holds at any resolution; 0 = " + penalty + " as given at any size")
+      .unit("px").range(0, 100000);
+}
+
+// `penalty` for a pair `width` pixels wide, given at `smoothness_width` (0: unchanged), rounded.
+int scaled_to_width(int penalty, int width, int smoothness_width);
+
 // The options stereo.gc and stereo.sgm fill alike from their parameters: the search range, the
 // data term and its windows, the truncation.
 template <class P, class Options>

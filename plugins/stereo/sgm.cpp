@@ -1,5 +1,7 @@
 #include "sgm.hpp"
 
+#include <algorithm>
+
 namespace visionpipe::stereo {
 
 void OwnSemiGlobalMatcher::Params::declare(ParamBinder<Params>& b) {
@@ -14,6 +16,7 @@ void OwnSemiGlobalMatcher::Params::declare(ParamBinder<Params>& b) {
   b.field("p2", &Params::p2,
           "penalty of a larger disparity jump (data-term units), lowered across intensity edges; >= p1")
       .range(0, sgm::kMaxSgmPenalty);
+  declare_smoothness_width(b, "p2", 320);
   b.field("p2_intensity_scale", &Params::p2_intensity_scale,
           "P2 = max(p1, p2 * T / (T + |dI|)) with T this many grey levels; 0 = p2 everywhere").range(0, 255);
   b.field("uniqueness_ratio", &Params::uniqueness_ratio,
@@ -89,12 +92,15 @@ void OwnSemiGlobalMatcher::process(ProcessContext& ctx) {
     if (right_view) cv::flip(spread->values, mirrored_spread_, 1);
     spread_values = right_view ? &mirrored_spread_ : &spread->values;
   }
+  // The full pair's width: the resolution sets the jump penalty (matcher_common.hpp).
+  options_.p2 = std::max(params_.p1, scaled_to_width(params_.p2, in.left.cols, params_.smoothness_width));
   const auto match_left = [&](const cv::Mat& l, const cv::Mat& r, cv::Mat& values) {
     return matcher_.match(l, r, options_, values, prior_values, spread_values);
   };
   const std::int64_t rejected = right_view ? match_right_view_mirrored(in.left, in.right, mirror_, out.values, match_left)
                                            : match_left(in.left, in.right, out.values);
   rejected_ += static_cast<std::uint64_t>(rejected);
+  last_p2_ = options_.p2;
   ++frames_;
   ctx.put(kDisparity, std::move(out));
 }
@@ -103,6 +109,7 @@ Metrics OwnSemiGlobalMatcher::metrics() const {
   Metrics m;
   m.values["frames_count"] = static_cast<double>(frames_);
   m.values["uniqueness_invalidated_count"] = static_cast<double>(rejected_);
+  m.values["sgm_p2"] = static_cast<double>(last_p2_);
   m.values["sgm_memory_bytes"] = static_cast<double>(matcher_.memory_bytes());
   return m;
 }

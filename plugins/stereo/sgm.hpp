@@ -7,7 +7,11 @@
 //          Birchfield–Tomasi on raw intensities (bt, capped at data_truncation grey levels).
 //          Aggregated along 8 paths with the penalties p1 (a change of 1 px) and p2 (larger
 //          jumps), p2 lowered across intensity edges of the left image:
-//          P2 = max(p1, p2 * T / (T + |dI|)), T = p2_intensity_scale. Winner-take-all, a
+//          P2 = max(p1, p2 * T / (T + |dI|)), T = p2_intensity_scale; p2 is given for a pair
+//          smoothness_width (320, the width it was chosen at) pixels wide and grows with the pair's width (a jump is paid once
+//          per crossing, the data along the whole path: at twice the resolution the same p2 lets
+//          twice as many spurious jumps through; matcher_common.hpp), p1 is not scaled (a slant's
+//          1-px steps per pixel do not change with the resolution). Winner-take-all, a
 //          uniqueness test (uniqueness_ratio, as cv::StereoSGBM's), a parabola for sub-pixel
 //          values and a 3x3 median of the valid disparities (median_filter, Hirschmüller's
 //          post-filter). The exact definitions, the arithmetic and the memory: sgm_matcher.hpp.
@@ -79,6 +83,7 @@ class OwnSemiGlobalMatcher final : public Stage {
     int data_truncation = 20;
     int p1 = 20;
     int p2 = 64;
+    int smoothness_width = 320;
     int p2_intensity_scale = 16;
     int uniqueness_ratio = 0;
     bool subpixel = true;
@@ -94,6 +99,7 @@ class OwnSemiGlobalMatcher final : public Stage {
         .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
         .metric("uniqueness_invalidated_count", "count", MetricGoal::kNone,
                 "pixels the uniqueness test invalidated, over all frames")
+        .metric("sgm_p2", "", MetricGoal::kNone, "p2 of the last frame, scaled to the pair's width (data-term units)")
         .metric("sgm_memory_bytes", "bytes", MetricGoal::kNone, "memory of the matcher's buffers");
   }
   explicit OwnSemiGlobalMatcher(const Params& params);
@@ -111,6 +117,7 @@ class OwnSemiGlobalMatcher final : public Stage {
   MirrorScratch mirror_;
   cv::Mat mirrored_prior_, mirrored_spread_;
   std::uint64_t frames_ = 0, rejected_ = 0;
+  int last_p2_ = 0;
 };
 
 }  // namespace visionpipe::stereo

@@ -163,7 +163,22 @@ TEST(StereoSgm, BadParametersAreRefusedNamingTheKey) {
       {"p2_intensity_scale: -1", "p2_intensity_scale", ""},
       {"view: middle", "view", ""},
       {"p_1: 3", "p1", "did you mean"},
+      {"smoothness_width: -1", "smoothness_width", ""},
   });
+}
+
+// p2 is given for a pair smoothness_width pixels wide and grows with the pair's width; it never
+// falls below p1; smoothness_width 0 keeps it as given. The map follows the p2 used.
+TEST(StereoSgm, P2ScalesWithThePairsWidth) {
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 1, /*noise_sigma=*/2.0);
+  const auto scaled = match("num_disparities: 16, p2: 64, smoothness_width: 64", p.left, p.right);
+  const auto explicit_p2 = match("num_disparities: 16, p2: 128, smoothness_width: 0", p.left, p.right);
+  const auto narrow = match("num_disparities: 16, p1: 20, p2: 64, smoothness_width: 1024", p.left, p.right);
+  ASSERT_TRUE(scaled && explicit_p2 && narrow);
+  EXPECT_EQ(scaled->metrics.values.at("sgm_p2"), 128);  // 64 * 128 / 64
+  EXPECT_EQ(explicit_p2->metrics.values.at("sgm_p2"), 128);
+  EXPECT_EQ(cv::countNonZero(scaled->disparity.values != explicit_p2->disparity.values), 0);
+  EXPECT_EQ(narrow->metrics.values.at("sgm_p2"), 20);  // 64 * 128 / 1024 = 8, held at p1
 }
 
 TEST(StereoSgm, InputErrorsNameTheFrame) {
@@ -181,9 +196,10 @@ TEST(StereoSgm, MiddleburyAccuracyBounds) {
     std::string scene, mask;
     double max_bad_pct;
   };
-  // Measured with the defaults (census 5x5, P1 20, P2 64 adapted with T = 16, no uniqueness
-  // test, 3x3 median): 4.33, 0.85, 0.91, 0.20, 3.31, 5.95 % (without the median: 5.62, 0.99, 1.05,
-  // 0.29, 3.52, 6.42 %). ELAS (the anchor): 5.28, 4.60, 3.12, 4.32, 7.07, 11.27 %: the
+  // Measured with the defaults (census 5x5, P1 20, P2 64 at 320 px scaled to the width, adapted
+  // with T = 16, no uniqueness test, 3x3 median): 4.38, 0.80, 0.82, 0.23, 3.26, 5.81 % (P2 as
+  // given: 4.33, 0.85, 0.91, 0.20, 3.31, 5.95 %; without the median: 5.62, 0.99, 1.05, 0.29, 3.52,
+  // 6.42 %). ELAS (the anchor): 5.28, 4.60, 3.12, 4.32, 7.07, 11.27 %: the
   // bounds below it on every pair say stereo.sgm beats it on all six.
   const Bound bounds[] = {
       {"tsukuba", "nonocc.png", 5.25}, {"venus", "nonocc.png", 1.75}, {"sawtooth", "nonocc-lr.png", 1.75},
@@ -214,7 +230,7 @@ TEST(StereoSgm, TsukubaWithAnAlteredRightViewStaysAccurate) {
   const double altered_bad = score(scene, altered->disparity.values, "nonocc.png").bad_pct;
   std::cout << "[ figures  ] stereo.sgm tsukuba right view altered: " << plain_bad << " -> " << altered_bad
             << " % bad > 1 px\n";
-  // Measured 4.33 -> 4.63 % (5.62 -> 6.01 % before the median filter): census changes only where
+  // Measured 4.38 -> 4.56 % (P2 as given 4.33 -> 4.63 %; 5.62 -> 6.01 % before the median filter): census changes only where
   // the gain clips or rounding merges grey levels. 1.5 points of room; Birchfield-Tomasi loses
   // almost everything here (stereo.gc with bt: above 90 %, radiometric-gc.yaml).
   EXPECT_LT(altered_bad, plain_bad + 1.5);
@@ -223,10 +239,11 @@ TEST(StereoSgm, TsukubaWithAnAlteredRightViewStaysAccurate) {
 
 // The rank and ZNCC terms of stereo.sgm (p1, p2 at their census defaults) on the six pairs, plain
 // and with the right view altered as above: census wins everywhere, which is why it stays the
-// default (census, MiddleburyAccuracyBounds: 4.33, 0.85, 0.91, 0.20, 3.31, 5.95 %). Measured,
-// plain / altered (gain, gamma and black level; no vignetting): rank 5x5 5.47/9.69, 1.02/1.05,
-// 1.18/1.20, 0.26/2.26, 3.76/4.66, 6.30/11.86 %; zncc 5x5 6.01/7.91, 1.65/1.64, 1.91/1.92,
-// 0.80/1.52, 5.34/5.47, 8.74/11.88 %. Each bound is the larger figure plus about 1 point; all
+// default (census, MiddleburyAccuracyBounds: 4.38, 0.80, 0.82, 0.23, 3.26, 5.81 %). Measured,
+// plain / altered (gain, gamma and black level; no vignetting): rank 5x5 5.87/9.97, 1.07/1.11,
+// 1.23/1.23, 0.29/2.52, 3.99/4.88, 6.20/11.66 %; zncc 5x5 5.96/7.48, 1.59/1.58, 1.89/1.89,
+// 0.81/1.62, 5.19/5.30, 8.67/11.20 % (P2 scaled to the width; as given, rank 5.47/9.69 ... and
+// zncc 6.01/7.91 ... on tsukuba). Each bound is the larger figure plus about 1 point; all
 // are far below what bt gives on the altered pair (above 50 %), so a term that lost its
 // invariance fails.
 TEST(StereoSgm, RankAndZnccTermsOnTheSixPairs) {
