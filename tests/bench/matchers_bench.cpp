@@ -2,15 +2,16 @@
 // (450x375 grey, and resized to 320x240 with INTER_AREA), one full match per iteration:
 //
 //   BM_Matcher/<matcher>/<size>/<disparities>/<threads>
-//     matcher 0 stereo.gc, data_term bt (gc::GcMatcher, the stage's defaults)
-//             1 stereo.gc, data_term census
+//     matcher 0 stereo.gc, data_term bt (gc::GcMatcher, the stage's other defaults)
+//             1 stereo.gc, data_term census (the stage's default)
 //             2 stereo.sgm (sgm::SgmMatcher, the stage's defaults: census 5x5, 8 paths, median)
 //             3 OpenCV cv::StereoSGBM (stereo.sgbm's defaults: block 5, P1 200, P2 800, MODE_SGBM)
 //             4 stereo.gc, data_term rank      5 stereo.gc, data_term zncc
 //             6 stereo.sgm, data_term rank     7 stereo.sgm, data_term zncc
 //             8 stereo.support_points + stereo.sgm with its prior and spread (both stages' defaults:
 //               support::SupportMatcher, the triangulation, then sgm::SgmMatcher; the time of all three)
-//     (the other options at the stage's defaults: the data terms' cost of preparing and reading)
+//     (the other options at the stage's defaults: the data terms' cost of preparing and reading;
+//     stereo.gc's lambda and stereo.sgm's p2 scaled to the width as the stages do)
 //     size 0 = 320x240, 1 = 450x375; threads: cv::setNumThreads (the run's --threads caps it the
 //     same way). stereo.gc runs its max-flow strips, move setup and data costs on those threads
 //     (the same map at any count).
@@ -32,6 +33,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "gc_matcher.hpp"
+#include "matcher_common.hpp"
 #include "sgm_matcher.hpp"
 #include "support_matcher.hpp"
 
@@ -115,9 +117,12 @@ void BM_Matcher(benchmark::State& state) {
   gc::GcOptions gc_options;
   gc_options.num_disparities = disparities;
   gc_options.data_term = term_of(matcher);
+  // As the stages scale them (matcher_common.hpp): stereo.gc's lambda given at 450 px, stereo.sgm's p2 at 320.
+  gc_options.lambda = visionpipe::stereo::scaled_to_width(gc_options.lambda, p.left.cols, 450);
   sgm::SgmOptions sgm_options;
   sgm_options.num_disparities = disparities;
   sgm_options.data_term = term_of(matcher);
+  sgm_options.p2 = std::max(sgm_options.p1, visionpipe::stereo::scaled_to_width(sgm_options.p2, p.left.cols, 320));
   support::SupportMatcher support_matcher;
   support::SupportOptions support_options;
   support_options.num_disparities = disparities;
