@@ -27,3 +27,26 @@ nodes:
     stage: io.labelled_image_writer
     params: {directory: "${set}/underwater", filename: "{index:06}.ppm", names: [robot]}
     inputs: {image: water.image.0, truth: water.boxes.0}
+  # The amphibious run's and the formation's targets, held back the same way: camera 0 of
+  # panoramic_amphibious.yaml (share/scenes/panoramic_amphibious_cam0.yaml: land -> water -> land,
+  # 160 frames, target 0 in every one) and the left cameras of pairs I and II of
+  # panoramic_formation.yaml (panoramic_formation_cam0.yaml: robot 0 in camera 0, robot 1 in
+  # camera 1, 40 frames each); none is a training position (seeds 31-34, 41-44, 51-54).
+  - id: amphibious
+    stage: sim.scene
+    params: {scene: ../../share/scenes/panoramic_amphibious_cam0.yaml}
+  - id: formation
+    stage: sim.scene
+    params: {scene: ../../share/scenes/panoramic_formation_cam0.yaml}
+  - id: write_amphibious
+    stage: io.labelled_image_writer
+    params: {directory: "${set}/amphibious", filename: "{index:06}.ppm", names: [target0, target1, target2, target3]}
+    inputs: {image: amphibious.image.0, truth: amphibious.boxes.0}
+  - id: write_formation_robot0
+    stage: io.labelled_image_writer
+    params: {directory: "${set}/formation/robot0", filename: "{index:06}.ppm", names: [robot0, robot1]}
+    inputs: {image: formation.image.0, truth: formation.boxes.0}
+  - id: write_formation_robot1
+    stage: io.labelled_image_writer
+    params: {directory: "${set}/formation/robot1", filename: "{index:06}.ppm", names: [robot0, robot1]}
+    inputs: {image: formation.image.1, truth: formation.boxes.1}

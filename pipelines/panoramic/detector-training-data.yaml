@@ -58,3 +58,65 @@ nodes:
     stage: io.labelled_image_writer
     params: {directory: "${set}/underwater/pair3", filename: "{index:06}.ppm", names: [robot]}
     inputs: {image: water.image.3, truth: water.boxes.3}
+  # The amphibious run's and the formation's targets (grey spheres without marks): in the air
+  # (panoramic_amphibious_train.yaml: seeds 31-34), under water through the flat ports
+  # (panoramic_amphibious_train_underwater.yaml: seeds 41-44) and the formation's two looks over
+  # the robot scenes' floor (panoramic_formation_train.yaml: seeds 51-54), 40 frames each, a target
+  # in front of every pair in every frame (the label is the target's index: every box is a robot).
+  - id: amphibious
+    stage: sim.scene
+    params: {scene: ../../share/scenes/panoramic_amphibious_train.yaml}
+  - id: amphibious_water
+    stage: sim.scene
+    params: {scene: ../../share/scenes/panoramic_amphibious_train_underwater.yaml}
+  - id: formation
+    stage: sim.scene
+    params: {scene: ../../share/scenes/panoramic_formation_train.yaml}
+  - id: amphibious_pair0
+    stage: io.labelled_image_writer
+    params: {directory: "${set}/amphibious/pair0", filename: "{index:06}.ppm", names: [target0, target1, target2, target3]}
+    inputs: {image: amphibious.image.0, truth: amphibious.boxes.0}
+  - id: amphibious_pair1
+    stage: io.labelled_image_writer
+    params: {directory: "${set}/amphibious/pair1", filename: "{index:06}.ppm", names: [target0, target1, target2, target3]}
+    inputs: {image: amphibious.image.1, truth: amphibious.boxes.1}
+  - id: amphibious_pair2
+    stage: io.labelled_image_writer
+    params: {directory: "${set}/amphibious/pair2", filename: "{index:06}.ppm", names: [target0, target1, target2, target3]}
+    inputs: {image: amphibious.image.2, truth: amphibious.boxes.2}
+  - id: amphibious_pair3
+    stage: io.labelled_image_writer
+    params: {directory: "${set}/amphibious/pair3", filename: "{index:06}.ppm", names: [target0, target1, target2, target3]}
+    inputs: {image: amphibious.image.3, truth: amphibious.boxes.3}
+  - id: amphibious_underwater_pair0
+    stage: io.labelled_image_writer
+    params: {directory: "${set}/amphibious_underwater/pair0", filename: "{index:06}.ppm", names: [target0, target1, target2, target3]}
+    inputs: {image: amphibious_water.image.0, truth: amphibious_water.boxes.0}
+  - id: amphibious_underwater_pair1
+    stage: io.labelled_image_writer
+    params: {directory: "${set}/amphibious_underwater/pair1", filename: "{index:06}.ppm", names: [target0, target1, target2, target3]}
+    inputs: {image: amphibious_water.image.1, truth: amphibious_water.boxes.1}
+  - id: amphibious_underwater_pair2
+    stage: io.labelled_image_writer
+    params: {directory: "${set}/amphibious_underwater/pair2", filename: "{index:06}.ppm", names: [target0, target1, target2, target3]}
+    inputs: {image: amphibious_water.image.2, truth: amphibious_water.boxes.2}
+  - id: amphibious_underwater_pair3
+    stage: io.labelled_image_writer
+    params: {directory: "${set}/amphibious_underwater/pair3", filename: "{index:06}.ppm", names: [target0, target1, target2, target3]}
+    inputs: {image: amphibious_water.image.3, truth: amphibious_water.boxes.3}
+  - id: formation_pair0
+    stage: io.labelled_image_writer
+    params: {directory: "${set}/formation/pair0", filename: "{index:06}.ppm", names: [target0, target1, target2, target3]}
+    inputs: {image: formation.image.0, truth: formation.boxes.0}
+  - id: formation_pair1
+    stage: io.labelled_image_writer
+    params: {directory: "${set}/formation/pair1", filename: "{index:06}.ppm", names: [target0, target1, target2, target3]}
+    inputs: {image: formation.image.1, truth: formation.boxes.1}
+  - id: formation_pair2
+    stage: io.labelled_image_writer
+    params: {directory: "${set}/formation/pair2", filename: "{index:06}.ppm", names: [target0, target1, target2, target3]}
+    inputs: {image: formation.image.2, truth: formation.boxes.2}
+  - id: formation_pair3
+    stage: io.labelled_image_writer
+    params: {directory: "${set}/formation/pair3", filename: "{index:06}.ppm", names: [target0, target1, target2, target3]}
+    inputs: {image: formation.image.3, truth: formation.boxes.3}
