@@ -1,8 +1,8 @@
 # panoramic_amphibious.yaml's camera 0 alone (the held-back frames of the amphibious targets for the
 # detector comparison, pipelines/panoramic/detector-net.yaml and detector-test-data.yaml): the same
 # pixels as the run's pair0_left, land -> water -> land (the camera under water in frames 36-124),
-# eight times faster to render; target 0 in front of the camera in every frame, the
-# neighbours' targets 1 and 3 at the edges of its 130 deg view in some. The training positions
+# eight times faster to render; target 0 in front of the camera in every frame (160 boxes: the
+# neighbours' targets stay out of its view). The training positions
 # (panoramic_amphibious_train*.yaml) are drawn with other seeds.
 name: panoramic-amphibious-cam0
 description: camera 0 of the panoramic rig floating, diving to 0.9 m and surfacing, four target robots around it
