@@ -4,19 +4,22 @@
 # seeds 21-24), 80 frames each, the robot 0.8-2.6 m out in front of each pair in turn. The scenes
 # have the left camera of every pair (the right one sees nearly the same picture 10 cm aside),
 # each written with the renderer's box of the robot as a YOLO label set (io.labelled_image_writer:
-# <output>/train/<look>/pair<k>/000000.ppm + .txt, list.txt, obj.names): 640 frames, the robot in
-# about half of them (the pair it is in front of, and the neighbours' wide views), partly cut by the
-# image border in some. PPM, because the training script reads images with numpy alone.
-# The held-back frames are detector-test-data.yaml's (other positions: seeds 1-4 and the circling).
+# <output>/train/robot/<look>/pair<k>/000000.ppm + .txt, list.txt, obj.names): 640 frames, the robot
+# in about half of them (the pair it is in front of, and the neighbours' wide views), partly cut by
+# the image border in some. PPM, because the training script reads images with numpy alone. Then
+# the amphibious run's and the formation's targets (below): 480 frames more, 1120 in all, 817 boxes.
+# The held-back frames are detector-test-data.yaml's (other positions: seeds 1-4 and the circling,
+# and the amphibious and formation runs' own).
 #
 #   build/bin/visionpipe run pipelines/panoramic/detector-training-data.yaml --output out/panoramic/net-data
 #   build/bin/visionpipe run pipelines/panoramic/detector-test-data.yaml --output out/panoramic/net-data
 #   /usr/bin/python3 share/training/train_detector.py --train out/panoramic/net-data/train \
 #       --test out/panoramic/net-data/test/land --test out/panoramic/net-data/test/underwater \
-#       --output out/panoramic/net-model
+#       --test out/panoramic/net-data/test/amphibious --test out/panoramic/net-data/test/formation \
+#       --output out/panoramic/net-model --epochs 6   (the exact command: share/models/panoramic-robot-net.json)
 name: panoramic-detector-training-data
 description: >
-  Renders the detector network's training frames (land and underwater looks, four cameras) with the robot's boxes as YOLO label sets.
+  Renders the detector network's training frames (the robot, the amphibious and the formation targets; land and underwater looks, four cameras) as YOLO label sets.
 vars:
   set: train
 nodes:
@@ -28,35 +31,35 @@ nodes:
     params: {scene: ../../share/scenes/panoramic_robot_train_underwater.yaml}
   - id: land_pair0
     stage: io.labelled_image_writer
-    params: {directory: "${set}/land/pair0", filename: "{index:06}.ppm", names: [robot]}
+    params: {directory: "${set}/robot/land/pair0", filename: "{index:06}.ppm", names: [robot]}
     inputs: {image: land.image.0, truth: land.boxes.0}
   - id: land_pair1
     stage: io.labelled_image_writer
-    params: {directory: "${set}/land/pair1", filename: "{index:06}.ppm", names: [robot]}
+    params: {directory: "${set}/robot/land/pair1", filename: "{index:06}.ppm", names: [robot]}
     inputs: {image: land.image.1, truth: land.boxes.1}
   - id: land_pair2
     stage: io.labelled_image_writer
-    params: {directory: "${set}/land/pair2", filename: "{index:06}.ppm", names: [robot]}
+    params: {directory: "${set}/robot/land/pair2", filename: "{index:06}.ppm", names: [robot]}
     inputs: {image: land.image.2, truth: land.boxes.2}
   - id: land_pair3
     stage: io.labelled_image_writer
-    params: {directory: "${set}/land/pair3", filename: "{index:06}.ppm", names: [robot]}
+    params: {directory: "${set}/robot/land/pair3", filename: "{index:06}.ppm", names: [robot]}
     inputs: {image: land.image.3, truth: land.boxes.3}
   - id: underwater_pair0
     stage: io.labelled_image_writer
-    params: {directory: "${set}/underwater/pair0", filename: "{index:06}.ppm", names: [robot]}
+    params: {directory: "${set}/robot/underwater/pair0", filename: "{index:06}.ppm", names: [robot]}
     inputs: {image: water.image.0, truth: water.boxes.0}
   - id: underwater_pair1
     stage: io.labelled_image_writer
-    params: {directory: "${set}/underwater/pair1", filename: "{index:06}.ppm", names: [robot]}
+    params: {directory: "${set}/robot/underwater/pair1", filename: "{index:06}.ppm", names: [robot]}
     inputs: {image: water.image.1, truth: water.boxes.1}
   - id: underwater_pair2
     stage: io.labelled_image_writer
-    params: {directory: "${set}/underwater/pair2", filename: "{index:06}.ppm", names: [robot]}
+    params: {directory: "${set}/robot/underwater/pair2", filename: "{index:06}.ppm", names: [robot]}
     inputs: {image: water.image.2, truth: water.boxes.2}
   - id: underwater_pair3
     stage: io.labelled_image_writer
-    params: {directory: "${set}/underwater/pair3", filename: "{index:06}.ppm", names: [robot]}
+    params: {directory: "${set}/robot/underwater/pair3", filename: "{index:06}.ppm", names: [robot]}
     inputs: {image: water.image.3, truth: water.boxes.3}
   # The amphibious run's and the formation's targets (grey spheres without marks): in the air
   # (panoramic_amphibious_train.yaml: seeds 31-34), under water through the flat ports
