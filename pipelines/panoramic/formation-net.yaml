@@ -4,7 +4,7 @@
 # best box) instead of taken from the renderer.
 #
 # Measured (40 frames; formation.yaml's renderer boxes beside): robot 1 from robot 0, RMSE 23.7 mm
-# (14.2), distance RMSE 14.7 mm (8.5), mean NEES 0.61 (0.35), every frame within the 95 % bound;
+# (14.2), distance RMSE 14.7 mm (8.5), mean NEES 0.42 (0.35), every frame within the 95 % bound;
 # pair I 18.6 mm (9.7), pair II 16.5 mm (10.6), rmse_distance_m 0.0101 / 0.0109 m; no frame
 # missed. Bounds: tests/pipelines/panoramic/panoramic_positions_test.cpp.
 # Run: visionpipe run pipelines/panoramic/formation-net.yaml --output out/panoramic-formation-net

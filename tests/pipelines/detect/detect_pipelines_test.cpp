@@ -2,7 +2,8 @@
 //  - pipelines/panoramic/detector-yolo.yaml without its (unshipped) network stops at validation naming
 //    the missing file, and runs end to end when pointed at the tiny Darknet network (tiny_networks.hpp);
 //  - pipelines/panoramic/detector-net.yaml: the shipped network (share/models/panoramic-robot-net.onnx,
-//    trained by share/training/train_detector.py) on held-back rendered frames, land and underwater;
+//    trained by share/training/train_detector.py) on held-back rendered frames, land and underwater,
+//    of the robot, the amphibious run's target and the formation's robot 0;
 //    AP at IoU 0.5 bounds below the measured values (see the test);
 //  - pipelines/detect/ball-hsv.yaml on the real RoboCup ball frames (skipped, visibly, without the
 //    shared data): precision, recall and AP at IoU 0.5 on the 114 held-back frames. The run is
@@ -15,6 +16,9 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -88,40 +92,55 @@ TEST(DetectorYoloPipeline, RunsEndToEndOnTheTinyNetwork) {
 // The shipped network on held-back frames it never saw in training: camera 0 of the panoramic
 // scene (robot positions drawn with seeds 1-4; training used 11-14 and 21-24), frames 0-39: the
 // robot 1.25-1.75 m in front of pair 0 in frames 0-19, then in front of pair 1 (out of camera 0's
-// view: any box there is a false positive). Everything is deterministic (seeded renderer, fixed
+// view: any box there is a false positive); and the amphibious run's and the formation's targets
+// (their own runs' camera 0; training used seeds 31-34, 41-44, 51-54). Everything is deterministic (seeded renderer, fixed
 // weights, OpenCV DNN on the CPU), so the figures repeat; the bounds sit below the measured ones
 // (given with them) by a margin that absorbs another CPU's float summation order but not a
 // network that stopped finding the robot, or a decoding that put its boxes off by a cell.
 TEST(DetectorNetPipeline, ShippedNetworkFindsTheRobotOnHeldBackLandAndUnderwaterFrames) {
   struct Look {
     const char* scene;
+    int first_frame, truth_objects;  // 40 frames from first_frame, with this many robot boxes
     double min_ap, min_recall, min_precision, min_mean_iou;
   };
   const Look looks[] = {
-      // Measured on both looks: AP 100 %, recall 100 %, precision 100 % (20 of 20, no false
-      // positive at score 0.05), mean IoU 0.830 land / 0.844 under water. The bounds allow two
-      // of the 20 robots missed or ranked below a false positive (AP, recall 90 %), three false
-      // positives (precision 85 %), and boxes a little looser (IoU 0.75); a decoding off by a
-      // cell (16 input px = 31 image px on a 40 px robot) drops the IoU under 0.3 and the AP to 0.
-      {"panoramic_robot_cam0.yaml", 90.0, 90.0, 85.0, 0.75},
-      {"panoramic_robot_underwater_cam0.yaml", 90.0, 90.0, 85.0, 0.75},
+      // The robot (frames 0-39: in front of pair 0 in 0-19). Measured with the first network on both
+      // looks: AP, recall and precision 100 % (no false positive at score 0.05), mean IoU 0.830
+      // land / 0.844 under water; the retrained one's 160-frame figures are in detector-net.yaml
+      // (AP 100 %, IoU 0.853 / 0.859). Every look's bounds allow four of 40 frames' targets (two
+      // of the robot's 20) missed or ranked below a false positive (AP, recall 90 %), false
+      // positives down to precision 85 %, and boxes a little looser (IoU 0.75); a decoding off by
+      // a cell (16 input px = 31 image px on a 40 px target) drops the IoU under 0.3 and the AP to 0.
+      {"panoramic_robot_cam0.yaml", 0, 20, 90.0, 90.0, 85.0, 0.75},
+      {"panoramic_robot_underwater_cam0.yaml", 0, 20, 90.0, 90.0, 85.0, 0.75},
+      // The amphibious run's target 0 (camera 0 of panoramic_amphibious.yaml, frames 30-69: in the
+      // air to frame 35, diving, under water from 36; the target in every frame). Measured: AP,
+      // recall and precision 97.5 % (one target missed, one false box), mean IoU 0.798.
+      {"panoramic_amphibious_cam0.yaml", 30, 40, 90.0, 90.0, 85.0, 0.75},
+      // The formation's robot 0 (camera 0 of panoramic_formation_cam0.yaml, all 40 frames).
+      // Measured: AP and recall 100 %, precision 90.9 % (4 false boxes at score 0.05), mean IoU 0.868.
+      {"panoramic_formation_cam0.yaml", 0, 40, 90.0, 90.0, 85.0, 0.75},
   };
   for (const Look& look : looks) {
     SCOPED_TRACE(look.scene);
     ScratchDir dir;
     const fs::path scene = fs::path(VISIONPIPE_SOURCE_DIR) / "share" / "scenes" / look.scene;
     const ProcessResult r =
-        run_pipeline("panoramic/detector-net.yaml", dir / "out", {"scene.frames=40"}, {"scene=" + scene.string()});
+        run_pipeline("panoramic/detector-net.yaml", dir / "out",
+                     {"scene.first_frame=" + std::to_string(look.first_frame), "scene.frames=40"}, {"scene=" + scene.string()});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto m = metrics_of(dir / "out");
     const auto e = m.at("evaluate");
     EXPECT_EQ(e.at("samples").get<double>(), 40);
-    EXPECT_EQ(e.at("ground_truth_objects").get<double>(), 20);  // frames 0-19
+    EXPECT_EQ(e.at("ground_truth_objects").get<double>(), look.truth_objects);
     EXPECT_GE(e.at("average_precision_pct").get<double>(), look.min_ap);
     EXPECT_GE(e.at("recall_pct").get<double>(), look.min_recall);
     EXPECT_GE(e.at("precision_pct").get<double>(), look.min_precision);
     EXPECT_GE(e.at("mean_iou").get<double>(), look.min_mean_iou);
     EXPECT_EQ(m.at("detector").at("frames_count").get<double>(), 40);
+    std::cout << "[ figures  ] " << look.scene << ": AP " << e.at("average_precision_pct").get<double>() << " %, recall "
+              << e.at("recall_pct").get<double>() << " %, precision " << e.at("precision_pct").get<double>()
+              << " %, mean IoU " << e.at("mean_iou").get<double>() << "\n";
   }
 }
 

@@ -6,9 +6,9 @@ if(TARGET visionpipe_plugin_sim AND TARGET visionpipe_plugin_stereo AND TARGET v
   add_dependencies(panoramic_pipeline_test visionpipe visionpipe_plugin_sim visionpipe_plugin_stereo
                    visionpipe_plugin_geometry visionpipe_plugin_eval)
   # positions.yaml and trajectory.yaml: 80 frames each of eight 858 x 400 cameras, four SGBM matches
-  # per frame (about 1 min each in Release on a busy machine); land_underwater.yaml's whole run
-  # (160 frames, about 2-3 min) and formation.yaml (40 frames). sanitizer_skip: the stages they
-  # chain have their own tests.
+  # per frame (about 1 min each in Release on a busy machine); land_underwater.yaml and
+  # land_underwater-net.yaml on frames 30-129 (about 2-3 min each), formation.yaml and
+  # formation-net.yaml (40 frames each). sanitizer_skip: the stages they chain have their own tests.
   visionpipe_add_test(panoramic_positions_test
     SOURCES panoramic_positions_test.cpp ${PROJECT_SOURCE_DIR}/tests/core/cli/process.cpp
     LIBRARIES nlohmann_json::nlohmann_json
