@@ -217,7 +217,8 @@ TEST(PanoramicLandUnderwater, LandWaterLandSwitchesTwiceAndHoldsInBothMedia) {
 // the calibration). Measured per pair on the whole run: every one of the 160 frames found, none
 // extra; in air RMSE 18.4-25.7 mm (max 37.4), under water 16.6-19.2 mm (max 34.3): about twice the
 // renderer's boxes' (the network's box centre scatters by a few pixels); frame 36 as with the
-// renderer's boxes (284-392 mm). Bounds: every frame of the window found in every pair, frame 36
+// renderer's boxes (284-392 mm); on the window, frames 30-129, in air 12.9-22.4 mm (10 frames),
+// under water 16.6-19.2 mm. Bounds: every frame of the window found in every pair, frame 36
 // over 150 mm and the only one over 50 mm, RMSE under 35 mm in air and 30 mm under water (the
 // first network, trained on the robot only: 1.6-2.3 m in air, its box on these grey spheres twice
 // the target's).
