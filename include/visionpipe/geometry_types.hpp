@@ -15,6 +15,18 @@
 
 namespace visionpipe {
 
+// The lens model of a calibrated camera, as OpenCV names the two families:
+//   kPinhole  Brown-Conrady: r_d = r (1 + k1 r^2 + k2 r^4 + k3 r^6 ...) + tangential terms, with
+//             r = tan(angle off axis); distortion k1 k2 p1 p2 [k3 [k4 k5 k6 [s1..s4 [tx ty]]]]
+//             (cv::undistortPoints, cv::stereoRectify);
+//   kFisheye  equidistant (Kannala-Brandt): r_d = theta (1 + k1 theta^2 + ... + k4 theta^8) with
+//             theta the angle off axis; distortion exactly k1 k2 k3 k4 (cv::fisheye::*).
+// A wide-angle lens (130 deg and more) is a fisheye: tan(theta) diverges at 90 deg, so a polynomial
+// in r cannot follow its image radius towards the rim.
+enum class LensModel : std::uint8_t { kPinhole = 0, kFisheye = 1 };
+
+inline const char* lens_model_name(LensModel lens) { return lens == LensModel::kFisheye ? "fisheye" : "pinhole"; }
+
 // What a stereo pair's calibration says after rectification (stereo.rectify and
 // geometry.stereo_calibration emit it; the matchers' users and the triangulators read it): the
 // rectified projection matrices P1 P2, the disparity-to-depth matrix Q, baseline, focal length,
@@ -39,6 +51,8 @@ struct StereoGeometry {
   // --- original calibration (unrectified cameras) ---------------------------------------------
   cv::Matx33d K1 = cv::Matx33d::eye(), K2 = cv::Matx33d::eye();  // intrinsics, pixels
   std::vector<double> D1, D2;             // distortion k1 k2 p1 p2 k3 [k4 k5 k6 ...] as OpenCV orders them
+                                          // (pinhole), or k1 k2 k3 k4 (fisheye)
+  LensModel lens = LensModel::kPinhole;   // both cameras' lens model
   cv::Matx33d R = cv::Matx33d::eye();     // p_right = R * p_left + T (OpenCV stereoCalibrate convention)
   cv::Vec3d T{0, 0, 0};                   // metres
   cv::Size calibration_image_size;        // image size the calibration was made for
@@ -81,7 +95,7 @@ VISIONPIPE_PACKET_TYPE(visionpipe::Roi, "stereo.roi",
 
 template <>
 struct visionpipe::Codec<visionpipe::StereoGeometry> {
-  static constexpr std::uint32_t kLayoutVersion = 1;
+  static constexpr std::uint32_t kLayoutVersion = 2;  // 2: the lens model after the distortion
   static void encode(const StereoGeometry& v, ByteWriter& out) {
     out.matrix(v.P1);
     out.matrix(v.P2);
@@ -100,6 +114,7 @@ struct visionpipe::Codec<visionpipe::StereoGeometry> {
       out.count(d->size());
       out.numbers(d->data(), d->size());
     }
+    out.number(static_cast<std::uint8_t>(v.lens));
     out.matrix(v.R);
     out.matrix(cv::Matx31d(v.T));
     out.size(v.calibration_image_size);
@@ -129,6 +144,9 @@ struct visionpipe::Codec<visionpipe::StereoGeometry> {
       d->resize(in.count("distortion", sizeof(double)));
       for (double& x : *d) x = in.number<double>("distortion");
     }
+    const auto lens = in.number<std::uint8_t>("lens");
+    if (lens > 1) in.fail("lens", "is " + std::to_string(lens) + ", neither pinhole (0) nor fisheye (1)");
+    v.lens = static_cast<LensModel>(lens);
     v.R = in.matrix<3, 3>("R");
     const cv::Matx31d T = in.matrix<3, 1>("T");
     v.T = {T(0), T(1), T(2)};

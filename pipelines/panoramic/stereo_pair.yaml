@@ -1,7 +1,9 @@
 # One stereo pair's work, as a subgraph (see README "Subgraphs"): the pair undistorted and
 # rectified with its calibration (stereo.rectify; in air the rig's cameras are distortion-free
 # pinholes and the pair is parallel, so this is a resampling at the same pixels; under water the
-# calibration is the flat port's, share/rigs/panoramic_pair_underwater.yaml), SGBM disparity in the target's region (the box grown by 25 %), the
+# calibration is the flat port's, share/rigs/panoramic_pair_underwater.yaml; with fisheye lenses
+# the calibration's camera_model is fisheye and the views are rectified through cv::fisheye to
+# rectified_focal_px, positions-fisheye.yaml), SGBM disparity in the target's region (the box grown by 25 %), the
 # target's box moved into the rectified left image (stereo.rectify_detections), the target's 3-D
 # position from the disparities inside its box (in the pair's left rectified frame, `frame`: the
 # left camera's, pair0_left, ...), that position moved into the robot's body frame through the
@@ -20,11 +22,13 @@ subgraph:
     num_disparities: 32        # 1.25 m at f = 200 px, B = 0.1 m is 16 px; 32 leaves room to 0.63 m
     frame: null                # the frame the pair's points are in: its left camera's (the pair is
                                # parallel, R = I, so the left rectified frame is the left camera's)
+    rectified_focal_px: 0      # stereo.rectify's: 0 = what its alpha gives (the pinholes' own 200 px);
+                               # a fisheye pair sets it, 200 px keeps its 130 deg across 858 px
   outputs: {points: triangulate.points, points_body: to_body.points}
 nodes:
   - id: rectify
     stage: stereo.rectify
-    params: {calibration: $calibration, frame: $frame}
+    params: {calibration: $calibration, frame: $frame, rectified_focal_px: $rectified_focal_px}
     inputs: {left: input.left, right: input.right}
 
   # The boxes are the left camera's; the disparity is the rectified left view's. The targets are

@@ -7,6 +7,7 @@
 
 #include <visionpipe/common/box_border.hpp>
 #include <visionpipe/common/camera_intrinsics.hpp>
+#include <visionpipe/common/undistort_points.hpp>
 
 namespace visionpipe::depth {
 
@@ -69,7 +70,8 @@ void AtDetections::open(const OpenContext& ctx) {
       VP_THROW(params_.cameras << ": camera '" << c->camera << "' has no image size (width, height)");
   K_color_ = cv::Matx33d(color.K);
   D_color_ = color.D.clone();
-  color_distorted_ = cv::countNonZero(D_color_ != 0) > 0;
+  color_lens_ = color.lens;
+  color_distorted_ = color.lens == LensModel::kFisheye || cv::countNonZero(D_color_ != 0) > 0;
   color_size_ = color.image_size;
   depth_size_ = depth.image_size;
   // Eq. 6 from the tree: the transform taking depth-camera points to the colour camera.
@@ -84,11 +86,13 @@ void AtDetections::open(const OpenContext& ctx) {
   R_ = t.rotation;
   T_ = t.translation;
   // Every depth pixel's ray, once: undistortPoints handles the depth camera's lens model.
-  std::vector<cv::Point2f> pixels;
+  std::vector<cv::Point2d> pixels;
   pixels.reserve(static_cast<size_t>(depth_size_.area()));
   for (int y = 0; y < depth_size_.height; ++y)
-    for (int x = 0; x < depth_size_.width; ++x) pixels.emplace_back(static_cast<float>(x), static_cast<float>(y));
-  cv::undistortPoints(pixels, depth_rays_, depth.K, depth.D);
+    for (int x = 0; x < depth_size_.width; ++x) pixels.emplace_back(x, y);
+  const std::vector<cv::Point2d> rays = common::undistort_pixels(pixels, depth.K, depth.D, depth.lens, cv::Mat(),
+                                                                 "depth camera '" + params_.depth_camera + "'");
+  depth_rays_.assign(rays.begin(), rays.end());
   frames_ = detections_ = located_ = no_depth_ = truncated_ = 0;
   valid_sum_ = window_depths_ = edge_excluded_ = coverage_sum_ = 0;
 }
@@ -96,9 +100,8 @@ void AtDetections::open(const OpenContext& ctx) {
 cv::Point2d AtDetections::normalised(const cv::Point2d& pixel) const {
   if (!color_distorted_)
     return {(pixel.x - K_color_(0, 2)) / K_color_(0, 0), (pixel.y - K_color_(1, 2)) / K_color_(1, 1)};
-  std::vector<cv::Point2d> in{pixel}, out;
-  cv::undistortPoints(in, out, cv::Mat(K_color_), D_color_);
-  return out[0];
+  return common::undistort_pixels({pixel}, cv::Mat(K_color_), D_color_, color_lens_, cv::Mat(),
+                                  "colour camera '" + params_.color_camera + "'")[0];
 }
 
 void AtDetections::align(const cv::Mat& depth, cv::Mat& aligned) {
@@ -120,8 +123,8 @@ void AtDetections::align(const cv::Mat& depth, cv::Mat& aligned) {
     }
   }
   if (color_distorted_) {
-    if (!moved.empty())
-      cv::projectPoints(moved, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cv::Mat(K_color_), D_color_, projected);
+    projected = common::project_to_pixels(moved, cv::Mat(K_color_), D_color_, color_lens_,
+                                          "colour camera '" + params_.color_camera + "'");
   } else {
     projected.reserve(moved.size());
     for (const cv::Point3d& p : moved)

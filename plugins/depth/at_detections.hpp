@@ -68,6 +68,7 @@
 #include <opencv2/core.hpp>
 
 #include <visionpipe/visionpipe.hpp>
+#include <visionpipe/geometry_types.hpp>
 
 namespace visionpipe::depth {
 
@@ -122,6 +123,7 @@ class AtDetections final : public Stage {
   cv::Vec3d T_;
   cv::Mat D_color_;
   bool color_distorted_ = false;
+  LensModel color_lens_ = LensModel::kPinhole;
   cv::Size color_size_, depth_size_;
   std::vector<cv::Point2f> depth_rays_;  // undistorted normalised (x, y) of every depth pixel, row-major
   std::vector<float> window_;            // scratch: one window's depths

@@ -6,6 +6,8 @@
 
 #include <opencv2/calib3d.hpp>
 
+#include <visionpipe/common/undistort_points.hpp>
+
 #include "camera_params.hpp"
 
 namespace visionpipe::geometry {
@@ -82,7 +84,8 @@ void CeilingLocalize::process(ProcessContext& ctx) {
     std::vector<cv::Point2d> centres, pixels;
     for (const Detection* d : kept) centres.emplace_back(d->box.x + d->box.width / 2, d->box.y + d->box.height / 2);
     if (params_.pixels == "distorted")
-      cv::undistortPoints(centres, pixels, camera_.K, camera_.D, cv::noArray(), camera_.K);
+      pixels = common::undistort_pixels(centres, camera_.K, camera_.D, camera_.lens, camera_.K,
+                                        "camera '" + camera_.camera + "' of '" + camera_.source + "'");
     else
       pixels = centres;
     const cv::Matx33d K(camera_.K);

@@ -37,8 +37,9 @@ void TriangulateGeneral::process(ProcessContext& ctx) {
     static const std::vector<double> kNoDistortion;
     const auto& d1 = params_.undistort ? g.D1 : kNoDistortion;
     const auto& d2 = params_.undistort ? g.D2 : kNoDistortion;
-    const cv::Point2d a = normalise_pixel(g.K1, d1, box_center(left.items[best_left[0]].box));
-    const cv::Point2d b = normalise_pixel(g.K2, d2, box_center(right.items[best_right[0]].box));
+    const LensModel lens = params_.undistort ? g.lens : LensModel::kPinhole;
+    const cv::Point2d a = normalise_pixel(g.K1, d1, box_center(left.items[best_left[0]].box), lens);
+    const cv::Point2d b = normalise_pixel(g.K2, d2, box_center(right.items[best_right[0]].box), lens);
     try {
       points.points.push_back(triangulate_general(g.K1(0, 0), a, g.K2(0, 0), b, g.R, g.T, equation_));
     } catch (const Error& e) {

@@ -5,6 +5,8 @@
 
 #include <opencv2/calib3d.hpp>
 
+#include <visionpipe/common/undistort_points.hpp>
+
 #include "targets.hpp"
 
 namespace visionpipe::geometry {
@@ -90,11 +92,9 @@ void TriangulatePixelOffset::process(ProcessContext& ctx) {
   bool ok = u1 && u2;
   if (ok && !rectified) {
     // The projection matrices describe ideal pinhole cameras: remove the lens distortion first.
-    const auto undistort = [](cv::Point2d p, const cv::Matx33d& K, const std::vector<double>& D) {
-      if (D.empty()) return p;
-      std::vector<cv::Point2d> in{p}, out;
-      cv::undistortPoints(in, out, cv::Mat(K), cv::Mat(D), cv::noArray(), cv::Mat(K));
-      return out[0];
+    const auto undistort = [&](cv::Point2d p, const cv::Matx33d& K, const std::vector<double>& D) {
+      if (D.empty() && geometry.lens == LensModel::kPinhole) return p;
+      return common::undistort_pixels({p}, cv::Mat(K), cv::Mat(D), geometry.lens, cv::Mat(K), "the pair's camera")[0];
     };
     *u1 = undistort(*u1, geometry.K1, geometry.D1);
     *u2 = undistort(*u2, geometry.K2, geometry.D2);

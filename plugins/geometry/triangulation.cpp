@@ -158,10 +158,16 @@ cv::Point3d triangulate_general(double fa, cv::Point2d left, double fb, cv::Poin
   return {Z * left.x / fa, Z * left.y / fa, Z};
 }
 
-cv::Point2d normalise_pixel(const cv::Matx33d& K, const std::vector<double>& D, cv::Point2d pixel) {
+cv::Point2d normalise_pixel(const cv::Matx33d& K, const std::vector<double>& D, cv::Point2d pixel,
+                            LensModel lens) {
   cv::Point2d normalised;
   const bool distorted = std::any_of(D.begin(), D.end(), [](double k) { return k != 0.0; });
-  if (distorted) {
+  if (lens == LensModel::kFisheye) {
+    if (D.size() != 4) VP_THROW("a fisheye (equidistant) distortion has 4 coefficients k1..k4, not " << D.size());
+    std::vector<cv::Point2d> in{pixel}, out;
+    cv::fisheye::undistortPoints(in, out, cv::Mat(K), cv::Mat(D));
+    normalised = out[0];
+  } else if (distorted) {
     std::vector<cv::Point2d> in{pixel}, out;
     cv::undistortPoints(in, out, cv::Mat(K), cv::Mat(D));
     normalised = out[0];

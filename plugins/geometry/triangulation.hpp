@@ -15,6 +15,8 @@
 
 #include <opencv2/core.hpp>
 
+#include <visionpipe/geometry_types.hpp>
+
 namespace visionpipe::geometry {
 
 // ---- 1. rectified disparity -------------------------------------------------------------------
@@ -106,7 +108,10 @@ cv::Point3d triangulate_general(double fa, cv::Point2d left, double fb, cv::Poin
 
 // Pixel (u, v) of a camera with intrinsics K and distortion D (OpenCV order; empty = none) to the
 // paper's coordinates: K(0,0)·(x_n, y_n), (x_n, y_n) the undistorted normalised coordinates.
-cv::Point2d normalise_pixel(const cv::Matx33d& K, const std::vector<double>& D, cv::Point2d pixel);
+// A fisheye (equidistant, D = k1..k4) is undistorted by cv::fisheye::undistortPoints, even with
+// D all zero (an equidistant lens with no distortion is still not a pinhole).
+cv::Point2d normalise_pixel(const cv::Matx33d& K, const std::vector<double>& D, cv::Point2d pixel,
+                            LensModel lens = LensModel::kPinhole);
 
 // ---- robust statistics of disparities ---------------------------------------------------------
 

@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <visionpipe/common/interpolation.hpp>
+#include <visionpipe/common/undistort_points.hpp>
 
 namespace visionpipe::image {
 
@@ -32,13 +33,20 @@ void Undistort::open(const OpenContext&) {
 }
 
 void Undistort::build(cv::Size image_size) {
+  const std::string what = "camera '" + camera_.camera + "' of '" + camera_.source + "'";
   try {
-    new_K_ = params_.alpha < 0 ? camera_.K.clone()
-                               : cv::getOptimalNewCameraMatrix(camera_.K, camera_.D, image_size, params_.alpha);
-    cv::initUndistortRectifyMap(camera_.K, camera_.D, cv::Mat(), new_K_, image_size, CV_16SC2, map_x_, map_y_);
+    if (params_.alpha < 0)
+      new_K_ = camera_.K.clone();
+    else if (camera_.lens == LensModel::kFisheye)
+      cv::fisheye::estimateNewCameraMatrixForUndistortRectify(camera_.K, camera_.D, image_size, cv::Matx33d::eye(),
+                                                              new_K_, params_.alpha);
+    else
+      new_K_ = cv::getOptimalNewCameraMatrix(camera_.K, camera_.D, image_size, params_.alpha);
   } catch (const cv::Exception& e) {
-    VP_THROW("cannot undistort camera '" << camera_.camera << "' of '" << camera_.source << "': " << e.err);
+    VP_THROW("cannot undistort " << what << ": " << e.err);
   }
+  common::undistort_rectify_map(camera_.K, camera_.D, camera_.lens, cv::Mat(), new_K_, image_size, CV_16SC2, map_x_,
+                                map_y_, what);
   image_size_ = image_size;
 }
 

@@ -4,7 +4,53 @@
 
 namespace visionpipe::sim {
 
+namespace {
+
+// theta_d(theta) / theta and its derivative d theta_d / d theta (cv::fisheye's polynomial).
+double fisheye_scale(const FisheyeDistortion& k, double t2) {
+  return 1.0 + t2 * (k.k1 + t2 * (k.k2 + t2 * (k.k3 + t2 * k.k4)));
+}
+double fisheye_slope(const FisheyeDistortion& k, double t2) {
+  return 1.0 + t2 * (3.0 * k.k1 + t2 * (5.0 * k.k2 + t2 * (7.0 * k.k3 + t2 * 9.0 * k.k4)));
+}
+
+}  // namespace
+
+bool CameraModel::fisheye_angle(double theta_d, double& theta) const {
+  if (!(theta_d >= 0.0) || !std::isfinite(theta_d)) return false;
+  theta = theta_d;  // the equidistant guess: exact for k = 0
+  bool converged = false;
+  for (int it = 0; it < 30; ++it) {
+    const double t2 = theta * theta;
+    const double slope = fisheye_slope(fisheye, t2);
+    if (!(slope > 0.0)) return false;  // theta_d stopped increasing: no unique inverse
+    const double step = (theta * fisheye_scale(fisheye, t2) - theta_d) / slope;
+    theta -= step;
+    if (!std::isfinite(theta) || theta < 0.0) return false;
+    if (std::abs(step) <= 1e-15 * (1.0 + theta)) {
+      converged = true;
+      break;
+    }
+  }
+  const double t2 = theta * theta;
+  const double residual = std::abs(theta * fisheye_scale(fisheye, t2) - theta_d);
+  if (!converged && residual > 1e-13 * (1.0 + theta_d)) return false;
+  return theta < kFisheyeMaxAngle && fisheye_slope(fisheye, t2) > 0.0;
+}
+
 void CameraModel::distort(double x, double y, double& xd, double& yd) const {
+  if (lens == Lens::kFisheye) {
+    const double r = std::hypot(x, y);
+    if (r == 0.0) {
+      xd = yd = 0.0;
+      return;
+    }
+    const double theta = std::atan(r);
+    const double scale = theta * fisheye_scale(fisheye, theta * theta) / r;
+    xd = x * scale;
+    yd = y * scale;
+    return;
+  }
   const Distortion& d = distortion;
   const double r2 = x * x + y * y;
   const double radial = 1.0 + r2 * (d.k1 + r2 * (d.k2 + r2 * d.k3));
@@ -13,6 +59,19 @@ void CameraModel::distort(double x, double y, double& xd, double& yd) const {
 }
 
 bool CameraModel::undistort(double xd, double yd, double& x, double& y) const {
+  if (lens == Lens::kFisheye) {
+    const double theta_d = std::hypot(xd, yd);
+    double theta = 0;
+    if (!fisheye_angle(theta_d, theta)) return false;
+    if (theta_d == 0.0) {
+      x = y = 0.0;
+      return true;
+    }
+    const double scale = std::tan(theta) / theta_d;
+    x = xd * scale;
+    y = yd * scale;
+    return true;
+  }
   const Distortion& d = distortion;
   if (!d.any()) {
     x = xd;

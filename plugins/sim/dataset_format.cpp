@@ -23,8 +23,10 @@ std::string calibration_json(const RigCalibration& rig, std::uint64_t frames) {
   for (const auto& c : rig.cameras) {
     cameras.push_back({{"name", c.name}, {"index", c.index}, {"width", c.width}, {"height", c.height},
                        {"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy},
-                       {"distortion", json::array({c.distortion[0], c.distortion[1], c.distortion[2],
-                                                   c.distortion[3], c.distortion[4]})},
+                       {"model", c.fisheye ? "fisheye" : "pinhole"},
+                       {"distortion", c.fisheye ? json::array({c.fisheye_k[0], c.fisheye_k[1], c.fisheye_k[2], c.fisheye_k[3]})
+                                                : json::array({c.distortion[0], c.distortion[1], c.distortion[2],
+                                                               c.distortion[3], c.distortion[4]})},
                        {"mount", c.mount}, {"mono", c.mono}});
   }
   json pairs = json::array();

@@ -4,7 +4,8 @@
 //   {"format": "visionpipe-sim-dataset", "version": 1, "scene": {"name", "file", "fps"},
 //    "frames": N, "conventions": {...strings...},
 //    "cameras": [{"name", "index", "width", "height", "fx", "fy", "cx", "cy",
-//                 "distortion": [k1, k2, p1, p2, k3], "mount", "mono"}],
+//                 "model": "pinhole" | "fisheye", "distortion": [k1, k2, p1, p2, k3] (pinhole,
+//                 OpenCV's order) | [k1, k2, k3, k4] (fisheye, cv::fisheye's), "mount", "mono"}],
 //    "pairs": [{"index", "left", "right", "baseline_m", "focal_px"}]}
 // per-frame truth (truth/<frame>.json):
 //   {"frame", "time_s", "body_to_world": T, "cameras": [{"name", "optical_to_world": T}],

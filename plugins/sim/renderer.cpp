@@ -457,7 +457,7 @@ Renderer::Renderer(const Scene& scene, RenderSettings settings) : scene_(scene),
         }
       });
     }
-    if (!m.distortion.any()) continue;
+    if (!m.distorted()) continue;
     // Newton per pixel once, not per frame.
     auto& table = rays_[c].table;
     table.assign(static_cast<size_t>(m.width) * m.height * 2, 0.0);
@@ -663,7 +663,7 @@ RenderedView Renderer::render(int camera, const std::vector<Pose>& object_to_wor
               }
               const double su = u + (i + 0.5) / n - 0.5, sv = v + (j + 0.5) / n - 0.5;
               Ray r{(su - model.cx) / model.fx, (sv - model.cy) / model.fy};
-              if (model.distortion.any()) {
+              if (model.distorted()) {
                 double x = 0, y = 0;
                 if (!model.pixel_to_ray(su, sv, x, y)) continue;  // no ray: black
                 r = {x, y};

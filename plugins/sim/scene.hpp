@@ -116,6 +116,7 @@ struct CameraDesc {
 struct StereoPair {
   int left = -1, right = -1;
   double baseline = 0;  // m, right camera centre at (+baseline, 0, 0) in the left optical frame
+  bool fisheye = false;  // both cameras equidistant fisheyes: no disparity truth (it needs rectifying first)
 };
 
 struct Photometric {

@@ -676,7 +676,7 @@ class SceneParser {
     c.line = n.Mark().line + 1;
     c.name = r_.string(n, "name", "cam" + std::to_string(index), "camera");
     const std::string context = "camera '" + c.name + "'";
-    r_.check_keys(n, context, {"name", "intrinsics", "distortion", "mount", "pose", "trajectory", "mono", "gain", "bias"});
+    r_.check_keys(n, context, {"name", "intrinsics", "model", "distortion", "fisheye", "mount", "pose", "trajectory", "mono", "gain", "bias"});
     if (scene_.find_camera(c.name) >= 0) r_.fail(n["name"], "duplicate camera name '" + c.name + "'");
     const auto k = n["intrinsics"];
     if (!k) r_.fail(n, context + " has no intrinsics (needs intrinsics: {fx, fy, cx, cy, width, height})");
@@ -691,6 +691,22 @@ class SceneParser {
     m.height = r_.integer(k, "height", 1, 1, 16384, kc);
     m.cx = r_.number(k, "cx", 0, -1e6, 1e6, kc);
     m.cy = r_.number(k, "cy", 0, -1e6, 1e6, kc);
+    const std::string model = r_.string(n, "model", "pinhole", context);
+    if (model != "pinhole" && model != "fisheye")
+      r_.fail(n["model"], context + ".model is '" + model + "'; expected pinhole (Brown-Conrady `distortion`) or "
+                                    "fisheye (equidistant, `fisheye: {k1, k2, k3, k4}`)");
+    m.lens = model == "fisheye" ? Lens::kFisheye : Lens::kPinhole;
+    if (m.lens == Lens::kFisheye && n["distortion"])
+      r_.fail(n["distortion"], context + " is a fisheye: its lens is `fisheye: {k1, k2, k3, k4}`, not `distortion` "
+                                         "(Brown-Conrady, for model: pinhole)");
+    if (m.lens == Lens::kPinhole && n["fisheye"])
+      r_.fail(n["fisheye"], context + ".fisheye needs model: fisheye (the camera is a pinhole)");
+    if (const auto d = n["fisheye"]) {
+      const std::string fc = context + ".fisheye";
+      r_.check_keys(d, fc, {"k1", "k2", "k3", "k4"});
+      m.fisheye = {r_.number(d, "k1", 0, -1, 1, fc), r_.number(d, "k2", 0, -1, 1, fc),
+                   r_.number(d, "k3", 0, -1, 1, fc), r_.number(d, "k4", 0, -1, 1, fc)};
+    }
     if (const auto d = n["distortion"]) {
       const std::string dc = context + ".distortion";
       r_.check_keys(d, dc, {"k1", "k2", "p1", "p2", "k3"});
@@ -726,7 +742,10 @@ class SceneParser {
     const CameraModel &a = l.model, &b = r.model;
     if (a.fx != b.fx || a.fy != b.fy || a.cx != b.cx || a.cy != b.cy || a.width != b.width || a.height != b.height)
       fail("intrinsics differ");
+    if (a.lens != b.lens) fail("one camera is a fisheye, the other a pinhole");
     if (a.distortion.any() || b.distortion.any()) fail("a rectified pair has no distortion");
+    if (!(a.fisheye == b.fisheye)) fail("the fisheyes' k1..k4 differ");
+    p.fisheye = a.lens == Lens::kFisheye;
     if (l.mount.kind != r.mount.kind || l.mount.object != r.mount.object) fail("the cameras have different mounts");
     if (l.trajectory.kind != Trajectory::Kind::kStatic || r.trajectory.kind != Trajectory::Kind::kStatic)
       fail("the cameras must have static poses on their mount");

@@ -209,6 +209,7 @@ void SceneStage::emit_frame(ProcessContext& ctx, int frame) {
     ctx.put_at(kPositions, c, std::move(positions));
   }
   for (size_t p = 0; p < f.disparities.size(); ++p) {
+    if (f.disparities[p].empty()) continue;  // a fisheye pair: no disparity truth
     Disparity d;
     d.values = f.disparities[p];
     d.camera = scene.cameras[scene.pairs[p].left].name;

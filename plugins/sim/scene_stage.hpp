@@ -15,7 +15,9 @@
 //   disparity.k           disparity  per `rig.stereo_pairs` entry: exact f*B/Z of the left view,
 //                                     Disparity::kInvalid where no surface; min_disparity 0,
 //                                     num_disparities = ceil(largest disparity) + 1 (a pinhole
-//                                     pair's; not the images' disparity for refracted views)
+//                                     pair's; not the images' disparity for refracted views);
+//                                     no packet for a pair of fisheye cameras (their views are
+//                                     not row-aligned until rectified)
 //   boxes.k               detections visible-pixel bounding box of each target (label = object
 //                                     index, label_name = object name, score 1)
 //   positions.k           points3d   target origins in camera k's optical frame (ids = object index)
@@ -77,12 +79,19 @@
 //       - name: left
 //         intrinsics: {fx, fy, cx, cy, width, height}        required, pixels
 //         distortion: {k1, k2, p1, p2, k3}                   optional, OpenCV's model
+//         model: pinhole | fisheye                           default pinhole (Brown-Conrady
+//                                         `distortion`); fisheye = equidistant, cv::fisheye's
+//                                         model (camera_model.hpp), with
+//         fisheye: {k1, k2, k3, k4}                          its coefficients (default 0),
+//                                         each in [-1, 1]; only with model: fisheye
 //         mount: body | world | <object>                     default body
 //         pose: {position: [x, y, z], roll_deg, pitch_deg, yaw_deg}
 //               or {position, look_at: [x, y, z], up: [0, 0, 1]}    in the mount's frame
 //         mono: false, gain: 1, bias: 0 (grey levels)        per-camera brightness
 //     stereo_pairs: [{left: name, right: name}]              must be rectified: equal intrinsics,
-//                                         no distortion, parallel, right camera at +x of the left
+//                                         no distortion, parallel, right camera at +x of the left;
+//                                         or two fisheyes with equal intrinsics and k1..k4,
+//                                         parallel, right at +x (no disparity truth)
 //   or rig: {file: rig.yaml, pose | trajectory}   the cameras and stereo_pairs from a rig file
 //                                         (relative to the scene; `rig:` with cameras and
 //                                         stereo_pairs as above, e.g. share/rigs/panoramic.yaml),

@@ -69,7 +69,9 @@ Simulator::Simulator(Scene scene, RenderSettings settings, std::int64_t seed_ove
     const CameraDesc& c = scene_.cameras[i];
     const CameraModel& m = c.model;
     rig->cameras.push_back({c.name, static_cast<int>(i), m.width, m.height, m.fx, m.fy, m.cx, m.cy,
+                            m.lens == Lens::kFisheye,
                             {m.distortion.k1, m.distortion.k2, m.distortion.p1, m.distortion.p2, m.distortion.k3},
+                            {m.fisheye.k1, m.fisheye.k2, m.fisheye.k3, m.fisheye.k4},
                             mount_name(scene_, c.mount), c.mono});
   }
   for (size_t i = 0; i < scene_.pairs.size(); ++i) {
@@ -188,6 +190,10 @@ SimFrame Simulator::render(int frame) const {
                                          frame, seed_));
 
   for (const StereoPair& pair : scene_.pairs) {
+    if (pair.fisheye) {  // a fisheye pair's images have no row-aligned disparity before rectifying
+      out.disparities.emplace_back();
+      continue;
+    }
     const cv::Mat& depth = out.views[pair.left].depth;
     const double fb = scene_.cameras[pair.left].model.fx * pair.baseline;
     cv::Mat disparity(depth.size(), CV_32FC1);

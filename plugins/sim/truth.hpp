@@ -25,7 +25,9 @@ struct CameraCalibration {
   int index = 0;       // port suffix: image<index>, depth<index>, ...
   int width = 0, height = 0;
   double fx = 0, fy = 0, cx = 0, cy = 0;
-  std::array<double, 5> distortion{0, 0, 0, 0, 0};  // k1 k2 p1 p2 k3 (OpenCV order)
+  bool fisheye = false;  // the lens: false = pinhole with `distortion`, true = equidistant with `fisheye`
+  std::array<double, 5> distortion{0, 0, 0, 0, 0};  // k1 k2 p1 p2 k3 (OpenCV order), pinhole
+  std::array<double, 4> fisheye_k{0, 0, 0, 0};      // k1 k2 k3 k4 (cv::fisheye), fisheye
   std::string mount;   // "world", "body" or an object name
   bool mono = false;
 };

@@ -5,6 +5,7 @@
 
 #include <visionpipe/common/interpolation.hpp>
 #include <visionpipe/common/stereo_calibration.hpp>
+#include <visionpipe/common/undistort_points.hpp>
 
 namespace visionpipe::stereo {
 
@@ -28,11 +29,17 @@ bool is_identity_map(const cv::Mat& integer, const cv::Mat& fraction, cv::Size s
 void Rectify::Params::declare(ParamBinder<Params>& b) {
   common::declare_calibration_file_params(b, false);
   b.field("alpha", &Params::alpha,
-          "free scaling: 0 = only valid pixels, 1 = every source pixel kept, -1 = OpenCV's default")
+          "free scaling: 0 = only valid pixels, 1 = every source pixel kept, -1 = OpenCV's default; for a "
+          "fisheye calibration cv::fisheye's balance (same ends; -1 = 0)")
       .range(-1, 1);
   b.field("rectified_focal_px", &Params::rectified_focal_px,
-          "focal length of the rectified views, principal point at their centre; 0 = what alpha gives")
+          "focal length of the rectified views, principal point at their centre; 0 = what alpha (and fov_scale) "
+          "give. Sets the rectified field: 2 atan(width / 2 / f) across (130 deg at 858 px for f = 200 px)")
       .unit("px").range(0, 1e6).reconfigurable();
+  b.field("fov_scale", &Params::fov_scale,
+          "fisheye calibrations only: cv::fisheye's fov_scale, the focal length alpha (balance) chose divided by "
+          "this (> 1 = a wider rectified field, coarser pixels); ignored when rectified_focal_px is set")
+      .range(0.1, 10);
   b.field("output_width", &Params::output_width, "rectified image width; 0 = the input width")
       .unit("px").range(0, 32768);
   b.field("output_height", &Params::output_height, "rectified image height; 0 = the input height")
@@ -42,6 +49,9 @@ void Rectify::Params::declare(ParamBinder<Params>& b) {
   b.field("interpolation", &Params::interpolation, "remap interpolation")
       .choices({"nearest", "linear", "cubic", "lanczos4"});
   b.cross_check([](const Params& p, std::vector<ParamIssue>& issues) {
+    if (p.fov_scale != 1.0 && p.rectified_focal_px > 0)
+      issues.push_back({"fov_scale", "rectified_focal_px sets the rectified focal length; fov_scale would be "
+                                     "ignored (leave it at 1)"});
     if (p.rectified_focal_px > 0 && !p.zero_disparity)
       issues.push_back({"rectified_focal_px", "a given rectified focal length puts both principal points at the "
                                               "centre: it needs zero_disparity true"});
@@ -94,17 +104,14 @@ void Rectify::build(cv::Size image_size) {
   const cv::Mat T = calibration_packet_ ? calibration_.T : calibration_.T * params_.translation_scale;
   const common::BouguetRectification rectification =
       common::bouguet_rectify(calibration_, T, image_size, out_size, params_.zero_disparity, params_.alpha,
-                              params_.rectified_focal_px);
+                              params_.rectified_focal_px, params_.fov_scale);
   const cv::Mat& P1 = rectification.P1;
   const cv::Mat& P2 = rectification.P2;
-  try {
-    cv::initUndistortRectifyMap(calibration_.K1, calibration_.D1, rectification.R1, P1, out_size, CV_16SC2,
-                                map_left_x_, map_left_y_);
-    cv::initUndistortRectifyMap(calibration_.K2, calibration_.D2, rectification.R2, P2, out_size, CV_16SC2,
-                                map_right_x_, map_right_y_);
-  } catch (const cv::Exception& e) {
-    VP_THROW("cannot rectify with calibration '" << calibration_.source << "': " << e.err);
-  }
+  const std::string what = "calibration '" + calibration_.source + "'";
+  common::undistort_rectify_map(calibration_.K1, calibration_.D1, calibration_.lens, rectification.R1, P1, out_size,
+                                CV_16SC2, map_left_x_, map_left_y_, "the left camera of " + what);
+  common::undistort_rectify_map(calibration_.K2, calibration_.D2, calibration_.lens, rectification.R2, P2, out_size,
+                                CV_16SC2, map_right_x_, map_right_y_, "the right camera of " + what);
   left_identity_ = is_identity_map(map_left_x_, map_left_y_, image_size);
   right_identity_ = is_identity_map(map_right_x_, map_right_y_, image_size);
   const double focal_px = P1.at<double>(0, 0);

@@ -17,6 +17,12 @@
 //          their centre): for a lens model that only holds inside the image, such as a flat port's
 //          fitted rational model, where alpha's search of the border runs off (alpha 1 gives a
 //          43 px focal length on share/rigs/panoramic_pair_underwater.yaml, alpha 0 crops to 686 px).
+//          A fisheye calibration (camera_model: fisheye, the equidistant model, D = k1..k4) is
+//          rectified with cv::fisheye::stereoRectify and its maps built by
+//          cv::fisheye::initUndistortRectifyMap: `alpha` is then its balance and `fov_scale`
+//          widens the field it chose; a rectified (pinhole) view cannot hold 180 deg, and holds a
+//          130 deg lens's field only with a focal length of half-width / tan 65 deg
+//          (rectified_focal_px: 200 at 858 px, as share/rigs/panoramic_fisheye_pair.yaml's pipelines do).
 //          Reconfigurable (runtime profiles): calibration, extrinsics, translation_scale,
 //          rectified_focal_px. The new
 //          file is read and the maps rebuilt before the next frame (for its size when the file
@@ -71,6 +77,7 @@ class Rectify final : public Stage {
     std::string extrinsics;
     double alpha = 0.0;
     double rectified_focal_px = 0.0;
+    double fov_scale = 1.0;
     int output_width = 0;
     int output_height = 0;
     bool zero_disparity = true;

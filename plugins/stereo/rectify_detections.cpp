@@ -88,7 +88,7 @@ void RectifyDetections::process(ProcessContext& ctx) {
     }
     moved.clear();
     for (const cv::Point2d& p : outline)
-      if (const std::optional<cv::Point2d> q = common::undistort_point(p, K, D, R, P)) moved.push_back(*q);
+      if (const std::optional<cv::Point2d> q = common::undistort_point(p, K, D, R, P, g.lens)) moved.push_back(*q);
     if (moved.size() < outline.size()) {  // part of the box lies where the lens model does not reach
       ++dropped_;
       continue;

@@ -9,7 +9,8 @@
 //          near the border. Each box's outline is sampled (`edge_samples` points per edge, corners
 //          included), every point undistorted and rectified with the geometry's original K, D and
 //          its R, P of the chosen view (by Newton steps, visionpipe/common/undistort_points.hpp:
-//          cv::undistortPoints' fixed-point iteration runs off on a flat port's model), and the new
+//          cv::undistortPoints' fixed-point iteration runs off on a flat port's model; a fisheye
+//          geometry's points by cv::fisheye::undistortPoints), and the new
 //          box is the smallest box holding the moved outline, clipped to the rectified image.
 //          `outline: box` moves the box itself: the new box holds whatever the old one held, but
 //          its corners bulge outwards under a pincushion; `outline: ellipse` moves the ellipse

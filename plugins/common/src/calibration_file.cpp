@@ -74,11 +74,27 @@ void read_optional_rectification(const YamlFile& file, StereoCalibration& c) {
   c.Q = read_matrix(file, {"Q"}, 4, 4, 4, false, "disparity-to-depth matrix");
 }
 
+constexpr const char* kCameraModel = "camera_model";
+
 void read_intrinsics(const YamlFile& file, StereoCalibration& c) {
+  if (has(file, kCameraModel)) {
+    const YAML::Node node = file.root()[kCameraModel];
+    const std::string name = file.text(node, kCameraModel);
+    const std::optional<LensModel> lens = lens_model_from_name(name);
+    if (!lens)
+      file.fail(node, "key 'camera_model' is '" + name + "'; expected pinhole (Brown-Conrady, D 1x4..1x14) or "
+                      "fisheye (equidistant, D 1x4: k1 k2 k3 k4)");
+    c.lens = *lens;
+  }
+  const bool fisheye = c.lens == LensModel::kFisheye;
+  // A fisheye has exactly k1..k4: a 1x5 D there is a pinhole's vector under the wrong model.
+  const int d_min = 4, d_max = fisheye ? 4 : 14;
+  const char* left_what = fisheye ? "left fisheye distortion k1 k2 k3 k4" : "left distortion";
+  const char* right_what = fisheye ? "right fisheye distortion k1 k2 k3 k4" : "right distortion";
   c.K1 = read_matrix(file, {"K1", "M1"}, 3, 3, 3, true, "left camera matrix");
-  c.D1 = read_matrix(file, {"D1"}, 1, 4, 14, true, "left distortion");
+  c.D1 = read_matrix(file, {"D1"}, 1, d_min, d_max, true, left_what);
   c.K2 = read_matrix(file, {"K2", "M2"}, 3, 3, 3, true, "right camera matrix");
-  c.D2 = read_matrix(file, {"D2"}, 1, 4, 14, true, "right distortion");
+  c.D2 = read_matrix(file, {"D2"}, 1, d_min, d_max, true, right_what);
 }
 
 cv::Size read_image_size(const YamlFile& file, const char* width_key, const char* height_key) {
@@ -108,6 +124,7 @@ void refuse_zero_baseline(const StereoCalibration& c, const std::string& named) 
 // --- ROS camera_info ------------------------------------------------------------------------
 
 struct CameraInfo {
+  LensModel lens = LensModel::kPinhole;
   cv::Size size;
   cv::Mat K, D, R, P;
   std::string name;
@@ -120,10 +137,13 @@ CameraInfo read_camera_info(const YamlFile& file) {
   if (has(file, "camera_name")) info.name = file.text(file.root()["camera_name"], "camera_name");
   info.K = read_matrix(file, {"camera_matrix"}, 3, 3, 3, true, "camera matrix");
   const std::string model = has(file, "distortion_model") ? file.text(file.root()["distortion_model"], "distortion_model") : "plumb_bob";
-  if (model != "plumb_bob" && model != "rational_polynomial")
+  if (model != "plumb_bob" && model != "rational_polynomial" && model != "equidistant")
     file.fail(file.root()["distortion_model"], "'distortion_model' is '" + model +
-                                                   "'; read are plumb_bob (k1 k2 p1 p2 k3) and rational_polynomial (8 values)");
-  info.D = read_matrix(file, {"distortion_coefficients"}, 1, 4, 14, true, "distortion");
+                                                   "'; read are plumb_bob (k1 k2 p1 p2 k3), rational_polynomial (8 values) "
+                                                   "and equidistant (fisheye, k1 k2 k3 k4)");
+  if (model == "equidistant") info.lens = LensModel::kFisheye;
+  const int d_max = info.lens == LensModel::kFisheye ? 4 : 14;
+  info.D = read_matrix(file, {"distortion_coefficients"}, 1, 4, d_max, true, "distortion");
   info.R = read_matrix(file, {"rectification_matrix"}, 3, 3, 3, true, "rectification rotation");
   info.P = read_matrix(file, {"projection_matrix"}, 3, 4, 4, true, "rectified projection");
   if (!(info.P.at<double>(0, 0) > 0) || !(info.P.at<double>(1, 1) > 0))
@@ -151,7 +171,11 @@ StereoCalibration stereo_from_camera_infos(const YamlFile& left_file, const Yaml
   if (left.size != right.size)
     VP_THROW(left_file.named() << " and " << right_file.named() << " give different image sizes: " << left.size.width
                                << "x" << left.size.height << " and " << right.size.width << "x" << right.size.height);
+  if (left.lens != right.lens)
+    VP_THROW(left_file.named() << " and " << right_file.named() << " give different distortion models ("
+                               << lens_model_name(left.lens) << ", " << lens_model_name(right.lens) << ")");
   StereoCalibration c;
+  c.lens = left.lens;
   c.K1 = left.K;
   c.D1 = left.D;
   c.K2 = right.K;
@@ -181,6 +205,7 @@ StereoCalibration stereo_from_camera_infos(const YamlFile& left_file, const Yaml
 // distortion_model radtan, distortion_coeffs [k1 k2 r1 r2], resolution [w h]; cam1.T_cn_cnm1 is the
 // 4x4 transform cam0 -> cam1, OpenCV's p_right = R p_left + T.
 struct KalibrCamera {
+  LensModel lens = LensModel::kPinhole;
   cv::Mat K, D;
   cv::Size size;
 };
@@ -191,10 +216,11 @@ KalibrCamera read_kalibr_camera(const YamlFile& file, const YAML::Node& cam, con
   if (model != "pinhole")
     file.fail(cam["camera_model"], "'" + name + ".camera_model' is '" + model + "'; only pinhole cameras are read");
   const std::string distortion = file.text(cam["distortion_model"], name + ".distortion_model");
-  if (distortion != "radtan" && distortion != "radial-tangential")
+  if (distortion != "radtan" && distortion != "radial-tangential" && distortion != "equidistant")
     file.fail(cam["distortion_model"], "'" + name + ".distortion_model' is '" + distortion +
-                                           "'; only radtan (k1 k2 p1 p2) is read");
+                                           "'; read are radtan (k1 k2 p1 p2) and equidistant (fisheye, k1 k2 k3 k4)");
   KalibrCamera out;
+  if (distortion == "equidistant") out.lens = LensModel::kFisheye;
   const std::vector<double> k = file.numbers(cam["intrinsics"], name + ".intrinsics", 4);
   if (!(k[0] > 0) || !(k[1] > 0)) file.fail(cam["intrinsics"], "'" + name + ".intrinsics' [fu, fv, pu, pv] needs positive focal lengths");
   out.K = (cv::Mat_<double>(3, 3) << k[0], 0, k[2], 0, k[1], k[3], 0, 0, 1);
@@ -212,6 +238,7 @@ StereoCalibration stereo_from_kalibr(const YamlFile& file) {
   const KalibrCamera left = read_kalibr_camera(file, file.root()["cam0"], "cam0");
   const KalibrCamera right = read_kalibr_camera(file, file.root()["cam1"], "cam1");
   if (left.size != right.size) file.fail("cam0 and cam1 give different resolutions");
+  if (left.lens != right.lens) file.fail("cam0 and cam1 give different distortion models");
   const YAML::Node transform = file.root()["cam1"]["T_cn_cnm1"];
   if (!transform.IsDefined()) file.fail(file.root()["cam1"], "'cam1' has no 'T_cn_cnm1' (the transform cam0 -> cam1)");
   const cv::Mat m = file.matrix(transform, "cam1.T_cn_cnm1", "transform cam0 -> cam1", 16);
@@ -222,6 +249,7 @@ StereoCalibration stereo_from_kalibr(const YamlFile& file) {
       orthonormality > 1e-4 || cv::determinant(R) < 0)
     file.fail(transform, "'cam1.T_cn_cnm1' is not a rigid transform (|R^T R - I| = " + std::to_string(orthonormality) + ")");
   StereoCalibration c;
+  c.lens = left.lens;
   c.K1 = left.K;
   c.D1 = left.D;
   c.K2 = right.K;
@@ -309,6 +337,7 @@ std::string calibration_to_yaml(const StereoCalibration& c) {
   cv::FileStorage fs(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_YAML);
   fs << "image_width" << c.image_size.width << "image_height" << c.image_size.height;
   fs << "length_unit" << "m";
+  fs << kCameraModel << lens_model_name(c.lens);
   write_matrix(fs, "K1", c.K1);
   write_matrix(fs, "D1", c.D1);
   write_matrix(fs, "K2", c.K2);
@@ -348,9 +377,10 @@ std::string camera_info_to_yaml(const StereoCalibration& c, CameraSide side, con
   if (c.image_size.empty() || K.empty() || D.empty() || R.empty() || P.empty())
     VP_THROW("a ROS camera_info file needs the image size, the camera matrix, the distortion and the rectification "
              "(R1/R2, P1/P2); the calibration '" << c.source << "' lacks some");
-  if (D.total() != 5 && D.total() != 8)
-    VP_THROW("ROS camera_info has plumb_bob (5 distortion values) and rational_polynomial (8); the calibration has "
-             << D.total());
+  const bool fisheye = c.lens == LensModel::kFisheye;
+  if (fisheye ? D.total() != 4 : (D.total() != 5 && D.total() != 8))
+    VP_THROW("ROS camera_info has plumb_bob (5 distortion values), rational_polynomial (8) and equidistant (a "
+             "fisheye's 4); the " << lens_model_name(c.lens) << " calibration has " << D.total());
   YAML::Emitter out;
   auto matrix = [&](const char* key, const cv::Mat& m) {
     out << YAML::Key << key << YAML::Value << YAML::BeginMap << YAML::Key << "rows" << YAML::Value << m.rows
@@ -366,7 +396,7 @@ std::string camera_info_to_yaml(const StereoCalibration& c, CameraSide side, con
   out << YAML::Key << "image_height" << YAML::Value << c.image_size.height;
   out << YAML::Key << "camera_name" << YAML::Value << camera_name;
   matrix("camera_matrix", K);
-  out << YAML::Key << "distortion_model" << YAML::Value << (D.total() == 5 ? "plumb_bob" : "rational_polynomial");
+  out << YAML::Key << "distortion_model" << YAML::Value << (fisheye ? "equidistant" : D.total() == 5 ? "plumb_bob" : "rational_polynomial");
   matrix("distortion_coefficients", D.reshape(1, 1));
   matrix("rectification_matrix", R);
   matrix("projection_matrix", P);
@@ -402,6 +432,12 @@ StereoCalibration load_calibration(const fs::path& path, const fs::path& second_
 }  // namespace
 
 StereoCalibration load_intrinsics(const fs::path& path) { return load_calibration(path, {}, true); }
+
+std::optional<LensModel> lens_model_from_name(const std::string& name) {
+  if (name == "pinhole") return LensModel::kPinhole;
+  if (name == "fisheye") return LensModel::kFisheye;
+  return std::nullopt;
+}
 
 StereoCalibration load_stereo_calibration(const fs::path& path, const fs::path& extrinsics) {
   return load_calibration(path, extrinsics, false);

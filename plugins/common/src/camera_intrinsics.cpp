@@ -31,6 +31,28 @@ CameraIntrinsics from_rig(const YamlFile& file, const YAML::Node& cameras, const
     out.source = file.path().string();
     out.K = (cv::Mat_<double>(3, 3) << fx, 0, file.number(k["cx"], "cx"), 0, fy, file.number(k["cy"], "cy"), 0, 0, 1);
     out.image_size = {file.whole_number(k["width"], "width", 1, 65536), file.whole_number(k["height"], "height", 1, 65536)};
+    const std::string model = c["model"].IsDefined() ? file.text(c["model"], "model") : "pinhole";
+    const std::optional<LensModel> lens = lens_model_from_name(model);
+    if (!lens) file.fail(c["model"], "camera '" + camera + "': model '" + model + "' is neither pinhole nor fisheye");
+    out.lens = *lens;
+    if (out.lens == LensModel::kFisheye) {
+      if (c["distortion"].IsDefined())
+        file.fail(c["distortion"], "camera '" + camera + "' is a fisheye: its lens is 'fisheye: {k1, k2, k3, k4}'");
+      out.D = cv::Mat::zeros(1, 4, CV_64F);
+      if (const YAML::Node d = c["fisheye"]; d.IsDefined()) {
+        if (!is_map(d)) file.fail(d, "'fisheye' of camera '" + camera + "' must be a map {k1, k2, k3, k4}");
+        const char* keys[] = {"k1", "k2", "k3", "k4"};
+        for (const auto& entry : d) {
+          const std::string key = entry.first.Scalar();
+          if (key != "k1" && key != "k2" && key != "k3" && key != "k4")
+            file.fail(entry.first, "unknown fisheye key '" + key + "' (k1, k2, k3, k4)");
+        }
+        for (int i = 0; i < 4; ++i)
+          if (d[keys[i]].IsDefined()) out.D.at<double>(0, i) = file.number(d[keys[i]], keys[i]);
+      }
+      return out;
+    }
+    if (c["fisheye"].IsDefined()) file.fail(c["fisheye"], "camera '" + camera + "': 'fisheye' needs model: fisheye");
     out.D = cv::Mat::zeros(1, 5, CV_64F);
     if (const YAML::Node d = c["distortion"]; d.IsDefined()) {
       if (!is_map(d)) file.fail(d, "'distortion' of camera '" + camera + "' must be a map {k1, k2, p1, p2, k3}");
@@ -77,6 +99,7 @@ CameraIntrinsics load_camera_intrinsics(const fs::path& file, const std::string&
   out.source = c.source;
   out.K = camera == "left" ? c.K1 : c.K2;
   out.D = camera == "left" ? c.D1 : c.D2;
+  out.lens = c.lens;
   out.image_size = c.image_size;
   return out;
 }

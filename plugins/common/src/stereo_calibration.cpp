@@ -15,12 +15,21 @@ std::vector<double> to_vector(const cv::Mat& m) {
 }  // namespace
 
 BouguetRectification bouguet_rectify(const StereoCalibration& calibration, const cv::Mat& T_m, cv::Size image_size,
-                                     cv::Size rectified_size, bool zero_disparity, double alpha, double focal_px) {
+                                     cv::Size rectified_size, bool zero_disparity, double alpha, double focal_px,
+                                     double fov_scale) {
   BouguetRectification r;
+  const int flags = zero_disparity ? cv::CALIB_ZERO_DISPARITY : 0;
   try {
-    cv::stereoRectify(calibration.K1, calibration.D1, calibration.K2, calibration.D2, image_size, calibration.R, T_m,
-                      r.R1, r.R2, r.P1, r.P2, r.Q, zero_disparity ? cv::CALIB_ZERO_DISPARITY : 0, alpha,
-                      rectified_size, &r.valid_roi_left, &r.valid_roi_right);
+    if (calibration.lens == LensModel::kFisheye) {
+      // cv::fisheye computes no valid-pixel rectangles: the ROIs stay empty.
+      cv::fisheye::stereoRectify(calibration.K1, calibration.D1, calibration.K2, calibration.D2, image_size,
+                                 calibration.R, T_m, r.R1, r.R2, r.P1, r.P2, r.Q, flags, rectified_size,
+                                 alpha < 0 ? 0.0 : alpha, fov_scale);
+    } else {
+      cv::stereoRectify(calibration.K1, calibration.D1, calibration.K2, calibration.D2, image_size, calibration.R, T_m,
+                        r.R1, r.R2, r.P1, r.P2, r.Q, flags, alpha, rectified_size, &r.valid_roi_left,
+                        &r.valid_roi_right);
+    }
   } catch (const cv::Exception& e) {
     VP_THROW("cannot rectify with calibration '" << calibration.source << "': " << e.err);
   }
@@ -66,6 +75,7 @@ std::shared_ptr<StereoGeometry> geometry_from_calibration(const StereoCalibratio
   g->K2 = cv::Matx33d(calibration.K2);
   g->D1 = to_vector(calibration.D1);
   g->D2 = to_vector(calibration.D2);
+  g->lens = calibration.lens;
   g->R = cv::Matx33d(calibration.R);
   g->T = cv::Vec3d(T_m.at<double>(0), T_m.at<double>(1), T_m.at<double>(2));
   g->calibration_image_size = calibration_size;
@@ -75,6 +85,7 @@ std::shared_ptr<StereoGeometry> geometry_from_calibration(const StereoCalibratio
 
 StereoCalibration calibration_from_geometry(const StereoGeometry& g, const std::string& source) {
   StereoCalibration c;
+  c.lens = g.lens;
   c.K1 = cv::Mat(g.K1).clone();
   c.K2 = cv::Mat(g.K2).clone();
   // No distortion values: an empty matrix, which OpenCV reads as none (a 1x0 one it refuses).

@@ -3,6 +3,8 @@
 #include <array>
 #include <cmath>
 
+#include <opencv2/calib3d.hpp>
+
 #include <visionpipe/visionpipe.hpp>
 
 namespace visionpipe::common {
@@ -28,9 +30,37 @@ cv::Point2d distort_normalized(const cv::Point2d& u, const std::vector<double>& 
           y * radial + k[2] * (r2 + 2 * y * y) + 2 * k[3] * x * y + k[10] * r2 + k[11] * r4};
 }
 
+namespace {
+
+// A fisheye pixel to its normalised ray (x, y) = (X/Z, Y/Z); nullopt when OpenCV's Newton steps do
+// not converge (it returns -1e6 then) or the angle is 90 deg or more.
+std::optional<cv::Point2d> undistort_fisheye(const cv::Point2d& point, const cv::Matx33d& K,
+                                             const std::vector<double>& distortion) {
+  if (distortion.size() != 4)
+    VP_THROW("a fisheye (equidistant) distortion vector has 4 coefficients k1 k2 k3 k4, not " << distortion.size());
+  std::vector<cv::Point2d> in{point}, out;
+  cv::fisheye::undistortPoints(in, out, cv::Mat(K), cv::Mat(distortion, true),  cv::noArray(), cv::noArray(),
+                               cv::TermCriteria(cv::TermCriteria::MAX_ITER + cv::TermCriteria::EPS, 50, 1e-14));
+  const cv::Point2d u = out[0];
+  if (!std::isfinite(u.x) || !std::isfinite(u.y) || u.x <= -1e5 || u.y <= -1e5) return std::nullopt;
+  return u;
+}
+
+}  // namespace
+
 std::optional<cv::Point2d> undistort_point(const cv::Point2d& point, const cv::Matx33d& K,
                                            const std::vector<double>& distortion, const cv::Matx33d& R,
-                                           const cv::Matx34d& P) {
+                                           const cv::Matx34d& P, LensModel lens) {
+  const auto to_view = [&](const cv::Point2d& u) -> std::optional<cv::Point2d> {
+    const cv::Vec3d ray = R * cv::Vec3d(u.x, u.y, 1.0);
+    if (!(ray[2] > 0)) return std::nullopt;
+    const cv::Vec3d p = P.get_minor<3, 3>(0, 0) * ray;
+    return cv::Point2d(p[0] / p[2], p[1] / p[2]);
+  };
+  if (lens == LensModel::kFisheye) {
+    const std::optional<cv::Point2d> u = undistort_fisheye(point, K, distortion);
+    return u ? to_view(*u) : std::nullopt;
+  }
   coefficients(distortion);  // refuses what it cannot model, even for a point needing no step
   const cv::Point2d target((point.x - K(0, 2) - K(0, 1) * (point.y - K(1, 2)) / K(1, 1)) / K(0, 0),
                            (point.y - K(1, 2)) / K(1, 1));
@@ -65,10 +95,51 @@ std::optional<cv::Point2d> undistort_point(const cv::Point2d& point, const cv::M
     }
     if (!(std::hypot(r.x, r.y) <= 1e-9)) return std::nullopt;
   }
-  const cv::Vec3d ray = R * cv::Vec3d(u.x, u.y, 1.0);
-  if (!(ray[2] > 0)) return std::nullopt;
-  const cv::Vec3d p = P.get_minor<3, 3>(0, 0) * ray;
-  return cv::Point2d(p[0] / p[2], p[1] / p[2]);
+  return to_view(u);
+}
+
+std::vector<cv::Point2d> undistort_pixels(const std::vector<cv::Point2d>& pixels, const cv::Mat& K, const cv::Mat& D,
+                                          LensModel lens, const cv::Mat& new_K, const std::string& what) {
+  std::vector<cv::Point2d> out;
+  if (pixels.empty()) return out;
+  try {
+    if (lens == LensModel::kFisheye)
+      cv::fisheye::undistortPoints(pixels, out, K, D, cv::noArray(), new_K);
+    else
+      cv::undistortPoints(pixels, out, K, D, cv::noArray(), new_K);
+  } catch (const cv::Exception& e) {
+    VP_THROW("cannot undistort points of " << what << " (" << lens_model_name(lens) << "): " << e.err);
+  }
+  return out;
+}
+
+std::vector<cv::Point2d> project_to_pixels(const std::vector<cv::Point3d>& points, const cv::Mat& K, const cv::Mat& D,
+                                           LensModel lens, const std::string& what) {
+  std::vector<cv::Point2d> out;
+  if (points.empty()) return out;
+  try {
+    if (lens == LensModel::kFisheye)
+      cv::fisheye::projectPoints(points, out, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D);
+    else
+      cv::projectPoints(points, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, out);
+  } catch (const cv::Exception& e) {
+    VP_THROW("cannot project points into " << what << " (" << lens_model_name(lens) << "): " << e.err);
+  }
+  return out;
+}
+
+void undistort_rectify_map(const cv::Mat& K, const cv::Mat& D, LensModel lens, const cv::Mat& R, const cv::Mat& P,
+                           cv::Size size, int map_type, cv::Mat& map1, cv::Mat& map2, const std::string& what) {
+  try {
+    if (lens == LensModel::kFisheye) {
+      const cv::Mat rotation = R.empty() ? cv::Mat::eye(3, 3, CV_64F) : R;
+      cv::fisheye::initUndistortRectifyMap(K, D, rotation, P, size, map_type, map1, map2);
+    } else {
+      cv::initUndistortRectifyMap(K, D, R, P, size, map_type, map1, map2);
+    }
+  } catch (const cv::Exception& e) {
+    VP_THROW("cannot build the undistortion maps of " << what << " (" << lens_model_name(lens) << "): " << e.err);
+  }
 }
 
 }  // namespace visionpipe::common

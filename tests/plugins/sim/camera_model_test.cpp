@@ -1,5 +1,6 @@
 // The lens model against OpenCV's: projection equals cv::projectPoints, the Newton inverse equals
-// cv::undistortPoints and round-trips to round-off; folded regions are refused.
+// cv::undistortPoints and round-trips to round-off; folded regions are refused. The fisheye
+// (equidistant) model against cv::fisheye's the same way, out to 65 deg off axis.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -94,6 +95,111 @@ TEST(CameraModel, FoldedLensRegionHasNoRay) {
   double x = 0, y = 0;
   EXPECT_TRUE(m.pixel_to_ray(m.cx + 0.2 * m.fx, m.cy, x, y));
   EXPECT_FALSE(m.pixel_to_ray(m.cx + 0.6 * m.fx, m.cy, x, y)) << "beyond the fold's maximum 0.497";
+}
+
+// The panoramic fisheye rig's camera (share/rigs/panoramic_fisheye.yaml): 130 deg across 858 px,
+// the TUM VI lens's k1..k4.
+CameraModel fisheye_lens() {
+  CameraModel m;
+  m.fx = m.fy = 377.46;
+  m.cx = 428.5;
+  m.cy = 199.5;
+  m.width = 858;
+  m.height = 400;
+  m.lens = visionpipe::sim::Lens::kFisheye;
+  m.fisheye = {0.0034823894022493434, 0.0007150348452162257, -0.0020532361418706202, 0.00020293673591811182};
+  return m;
+}
+
+cv::Mat fisheye_coeffs(const CameraModel& m) {
+  return (cv::Mat_<double>(1, 4) << m.fisheye.k1, m.fisheye.k2, m.fisheye.k3, m.fisheye.k4);
+}
+
+// Rays every 5 deg off axis up to 65 deg (the rig's half field), at eight azimuths.
+std::vector<cv::Point3d> rays_to_65_deg() {
+  std::vector<cv::Point3d> rays;
+  for (int deg = 0; deg <= 65; deg += 5) {
+    const double theta = deg * CV_PI / 180;
+    for (int k = 0; k < 8; ++k) {
+      const double phi = k * CV_PI / 4 + 0.1;
+      rays.emplace_back(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+    }
+  }
+  return rays;
+}
+
+TEST(CameraModel, FisheyeProjectionMatchesOpenCVTo65Degrees) {
+  const CameraModel m = fisheye_lens();
+  const std::vector<cv::Point3d> rays = rays_to_65_deg();
+  std::vector<cv::Point2d> expected;
+  cv::fisheye::projectPoints(rays, expected, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), camera_matrix(m), fisheye_coeffs(m));
+  for (size_t i = 0; i < rays.size(); ++i) {
+    double u = 0, v = 0;
+    ASSERT_TRUE(m.project(rays[i].x, rays[i].y, rays[i].z, u, v));
+    // Both evaluate the same polynomial in double: agreement to round-off of a few hundred pixels.
+    EXPECT_NEAR(u, expected[i].x, 1e-9) << i;
+    EXPECT_NEAR(v, expected[i].y, 1e-9) << i;
+  }
+  // 65 deg lands on the border: theta_d(65 deg) f = 429 px from the centre (the rig's choice of f).
+  double u = 0, v = 0;
+  ASSERT_TRUE(m.project(std::sin(65 * CV_PI / 180), 0, std::cos(65 * CV_PI / 180), u, v));
+  EXPECT_NEAR(u - m.cx, 429.0, 0.01);
+}
+
+TEST(CameraModel, FisheyeRoundTripsTo65Degrees) {
+  const CameraModel m = fisheye_lens();
+  double worst_pixel = 0, worst_ray = 0;
+  for (const cv::Point3d& ray : rays_to_65_deg()) {
+    double u = 0, v = 0;
+    ASSERT_TRUE(m.project(ray.x, ray.y, ray.z, u, v));
+    double x = 0, y = 0;
+    ASSERT_TRUE(m.pixel_to_ray(u, v, x, y)) << u << ", " << v;
+    worst_ray = std::max({worst_ray, std::abs(x - ray.x / ray.z), std::abs(y - ray.y / ray.z)});
+    double u2 = 0, v2 = 0;
+    ASSERT_TRUE(m.project(x, y, 1.0, u2, v2));
+    worst_pixel = std::max({worst_pixel, std::abs(u2 - u), std::abs(v2 - v)});
+  }
+  // Newton on theta_d(theta) converges to round-off: at 65 deg, tan theta = 2.14 and a 1e-15
+  // error in theta is 5e-15 in x; 1e-12 leaves three orders of room and catches a wrong branch.
+  EXPECT_LT(worst_ray, 1e-12);
+  EXPECT_LT(worst_pixel, 1e-9) << "ray -> pixel -> ray -> pixel must return to the pixel";
+  // Every pixel of the sensor has a ray (the corner is 71.8 deg off axis) and matches OpenCV's
+  // inverse, cv::fisheye::undistortPoints with enough iterations.
+  std::vector<cv::Point2d> pixels;
+  for (int v = 0; v < m.height; v += 25)
+    for (int u = 0; u < m.width; u += 33) pixels.emplace_back(u, v);
+  pixels.emplace_back(m.width - 1, m.height - 1);
+  std::vector<cv::Point2d> reference;
+  cv::fisheye::undistortPoints(pixels, reference, camera_matrix(m), fisheye_coeffs(m), cv::noArray(), cv::noArray(),
+                               cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-15));
+  for (size_t i = 0; i < pixels.size(); ++i) {
+    double x = 0, y = 0;
+    ASSERT_TRUE(m.pixel_to_ray(pixels[i].x, pixels[i].y, x, y)) << pixels[i];
+    EXPECT_NEAR(x, reference[i].x, 1e-9) << pixels[i];
+    EXPECT_NEAR(y, reference[i].y, 1e-9) << pixels[i];
+  }
+}
+
+TEST(CameraModel, FisheyeIsNotAPinholeEvenWithoutDistortion) {
+  CameraModel m = fisheye_lens();
+  m.fisheye = {};
+  EXPECT_TRUE(m.distorted()) << "an ideal equidistant lens still needs the ray table";
+  // 45 deg off axis: equidistant radius f pi/4, a pinhole's would be f tan 45 = f.
+  double u = 0, v = 0;
+  ASSERT_TRUE(m.project(1, 0, 1, u, v));
+  EXPECT_NEAR(u - m.cx, m.fx * CV_PI / 4, 1e-9);
+}
+
+TEST(CameraModel, FisheyeBeyondItsReachHasNoRay) {
+  CameraModel m = fisheye_lens();
+  double x = 0, y = 0;
+  // 89 deg (kFisheyeMaxAngle) is 586 px off centre at f = 377 px: rays are (x, y, 1), so no ray.
+  EXPECT_FALSE(m.pixel_to_ray(m.cx + 600, m.cy, x, y));
+  // A strongly negative k1 makes theta_d(theta) turn over (slope 1 + 3 k1 theta^2 = 0 at 0.82 rad
+  // for k1 = -0.5): pixels beyond its maximum (0.544 f) have no unique angle.
+  m.fisheye = {-0.5, 0, 0, 0};
+  EXPECT_TRUE(m.pixel_to_ray(m.cx + 0.4 * m.fx, m.cy, x, y));
+  EXPECT_FALSE(m.pixel_to_ray(m.cx + 0.6 * m.fx, m.cy, x, y));
 }
 
 TEST(DetMath, AgreesWithStdWithinAFewUlp) {

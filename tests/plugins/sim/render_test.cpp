@@ -97,6 +97,59 @@ TEST(Render, KnownPointLandsOnTheRightPixel) {
   }
 }
 
+TEST(Render, FisheyeDrawsAPointWhereTheModelProjectsIt) {
+  // A small white ball 35 deg off a fisheye's axis, 92 px from the centre (a pinhole of the same
+  // focal length would put it at 105 px, off the 200 px-wide image): the rendered centroid sits where cv::fisheye::projectPoints puts the
+  // ball's centre, the box holds it, and the depth is the ray-sphere distance.
+  RenderSettings exact;
+  exact.antialias = RenderSettings::Antialias::kAll;
+  exact.samples = 8;
+  const double off_axis = 35 * CV_PI / 180, distance = 2.0;
+  const cv::Vec3d c(distance * std::sin(off_axis), 0.1, distance * std::cos(off_axis));  // optical frame
+  auto sim = simulator(
+      "background: black\n"
+      "rig:\n"
+      "  cameras:\n"
+      "    - name: cam\n"
+      "      intrinsics: {fx: 150, fy: 150, cx: 99.5, cy: 59.5, width: 200, height: 120}\n"
+      "      model: fisheye\n"
+      "      fisheye: {k1: 0.0034823894, k2: 0.0007150348, k3: -0.0020532361, k4: 0.0002029367}\n"
+      "      mono: true\n"
+      "objects:\n"
+      "  - {name: dot, type: sphere, radius: 0.02, pose: {position: [" + std::to_string(c[2]) + ", " +
+          std::to_string(-c[0]) + ", " + std::to_string(-c[1]) + "]},\n"
+      "     material: {color: white, lit: false}}\n",
+      exact);
+  const SimFrame f = sim->render(0);
+  const auto& truth = f.truth.objects.at(0);
+  const CameraModel& m = sim->scene().cameras[0].model;
+  const cv::Mat k = (cv::Mat_<double>(3, 3) << m.fx, 0, m.cx, 0, m.fy, m.cy, 0, 0, 1);
+  const cv::Mat d = (cv::Mat_<double>(1, 4) << m.fisheye.k1, m.fisheye.k2, m.fisheye.k3, m.fisheye.k4);
+  std::vector<cv::Point2d> centre_px;
+  cv::fisheye::projectPoints(std::vector<cv::Point3d>{truth.position_camera[0]}, centre_px, cv::Vec3d(), cv::Vec3d(), k, d);
+  ASSERT_TRUE(truth.center_px[0]);
+  EXPECT_NEAR(truth.center_px[0]->x, centre_px[0].x, 1e-9);
+  EXPECT_NEAR(truth.center_px[0]->y, centre_px[0].y, 1e-9);
+  EXPECT_GT(centre_px[0].x - m.cx, 90.0) << "the ball is well off axis";
+  const cv::Point2d seen = centroid(f.views[0].image);
+  // The ball subtends 0.57 deg: its image is symmetric about the centre's projection to first
+  // order; the second-order shift (the fisheye's scale changing across the ball) and the 8x8
+  // supersampling's quantisation remain: measured 0.022 px radially, 0.0007 px across. 0.05 px
+  // leaves room for both and still catches a lens model off by a tenth of a pixel.
+  EXPECT_NEAR(seen.x, centre_px[0].x, 0.05) << "rendered ball centroid vs projection";
+  EXPECT_NEAR(seen.y, centre_px[0].y, 0.05);
+  ASSERT_TRUE(truth.box[0]);
+  EXPECT_TRUE(truth.box[0]->contains(seen));
+  // Depth at the centre pixel: z of the ray's first hit on the sphere (analytic, float storage).
+  const int u = static_cast<int>(std::lround(seen.x)), v = static_cast<int>(std::lround(seen.y));
+  double x = 0, y = 0;
+  ASSERT_TRUE(m.pixel_to_ray(u, v, x, y));
+  const cv::Vec3d dir = cv::normalize(cv::Vec3d(x, y, 1));
+  const double b = dir.dot(c), disc = b * b - (c.dot(c) - 0.02 * 0.02);
+  ASSERT_GT(disc, 0);
+  EXPECT_NEAR(f.views[0].depth.at<float>(v, u), (b - std::sqrt(disc)) * dir[2], 1e-5);
+}
+
 TEST(Render, DepthAtObjectPixelsIsTheAnalyticRaySphereDistance) {
   auto sim = simulator(
       "rig:\n"

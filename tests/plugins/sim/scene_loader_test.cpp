@@ -91,6 +91,38 @@ INSTANTIATE_TEST_SUITE_P(
                  "    - {name: r, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}, pose: {position: [0, -0.1, 0]}}\n"
                  "  stereo_pairs: [{left: r, right: l}]\n",
                  "bad.yaml:5:18:", "the right camera is not to the right of the left one"},
+        BadScene{"unknown lens model",
+                 "rig:\n  cameras:\n"
+                 "    - {name: l, model: fishey, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}}\n",
+                 "bad.yaml:3:24:", "camera 'l'.model is 'fishey'; expected pinhole (Brown-Conrady `distortion`) or fisheye"},
+        BadScene{"fisheye coefficients on a pinhole",
+                 "rig:\n  cameras:\n"
+                 "    - {name: l, fisheye: {k1: 0.01}, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}}\n",
+                 "bad.yaml:3:26:", "camera 'l'.fisheye needs model: fisheye"},
+        BadScene{"Brown-Conrady terms on a fisheye",
+                 "rig:\n  cameras:\n"
+                 "    - {name: l, model: fisheye, distortion: {k1: 0.01}, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}}\n",
+                 "bad.yaml:3:45:", "camera 'l' is a fisheye: its lens is `fisheye: {k1, k2, k3, k4}`, not `distortion`"},
+        BadScene{"unknown fisheye key",
+                 "rig:\n  cameras:\n"
+                 "    - {name: l, model: fisheye, fisheye: {k1: 0.01, p1: 0.001}, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}}\n",
+                 "bad.yaml:3:53:", "unknown key 'p1' in camera 'l'.fisheye"},
+        BadScene{"fisheye coefficient out of range",
+                 "rig:\n  cameras:\n"
+                 "    - {name: l, model: fisheye, fisheye: {k2: 3}, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}}\n",
+                 "bad.yaml:3:", "k2"},
+        BadScene{"fisheye paired with a pinhole",
+                 "rig:\n  cameras:\n"
+                 "    - {name: l, model: fisheye, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}}\n"
+                 "    - {name: r, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}, pose: {position: [0, -0.1, 0]}}\n"
+                 "  stereo_pairs: [{left: l, right: r}]\n",
+                 "bad.yaml:5:18:", "is not a rectified pair: one camera is a fisheye, the other a pinhole"},
+        BadScene{"fisheyes with different lenses",
+                 "rig:\n  cameras:\n"
+                 "    - {name: l, model: fisheye, fisheye: {k1: 0.01}, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}}\n"
+                 "    - {name: r, model: fisheye, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}, pose: {position: [0, -0.1, 0]}}\n"
+                 "  stereo_pairs: [{left: l, right: r}]\n",
+                 "bad.yaml:5:18:", "the fisheyes' k1..k4 differ"},
         // No camera limit any more (sim.scene's ports are arrays): a ninth camera is checked like any.
         BadScene{"ninth camera without intrinsics",
                  "rig:\n  cameras: [{name: a}, {name: b}, {name: c}, {name: d}, {name: e}, {name: f}, {name: g}, {name: h}, {name: i}]\n",
@@ -135,6 +167,26 @@ TEST(SceneFile, ParsesPosesTrajectoriesAndDefaults) {
   EXPECT_NEAR(p7.translation.y, 4.0, 1e-12) << "back at the start after `frames` frames";
   const auto p1 = visionpipe::sim::evaluate(s.objects[1].trajectory, 1.75, s.fps, s.seed);
   EXPECT_NEAR(p1.translation.x, -1.0, 1e-12) << "a quarter turn later: at 180 deg";
+}
+
+TEST(SceneFile, FisheyeCamerasAndTheirPair) {
+  const Scene s = parse_scene(
+      "rig:\n  cameras:\n"
+      "    - {name: l, model: fisheye, fisheye: {k1: 0.01, k2: -0.002, k3: 0.0003, k4: -0.00004}, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}}\n"
+      "    - {name: r, model: fisheye, fisheye: {k1: 0.01, k2: -0.002, k3: 0.0003, k4: -0.00004}, intrinsics: {fx: 100, fy: 100, cx: 31.5, cy: 23.5, width: 64, height: 48}, pose: {position: [0, -0.1, 0]}}\n"
+      "  stereo_pairs: [{left: l, right: r}]\n",
+      "ok.yaml");
+  ASSERT_EQ(s.cameras.size(), 2u);
+  EXPECT_EQ(s.cameras[0].model.lens, visionpipe::sim::Lens::kFisheye);
+  EXPECT_EQ(s.cameras[0].model.fisheye, (visionpipe::sim::FisheyeDistortion{0.01, -0.002, 0.0003, -0.00004}));
+  ASSERT_EQ(s.pairs.size(), 1u);
+  EXPECT_TRUE(s.pairs[0].fisheye) << "a fisheye pair gives no disparity truth";
+  EXPECT_NEAR(s.pairs[0].baseline, 0.1, 1e-15);
+  // The shipped rig parses, every camera a fisheye.
+  const Scene rig = visionpipe::sim::load_scene(std::string(VISIONPIPE_SOURCE_DIR) + "/share/scenes/panoramic_robot_fisheye.yaml");
+  ASSERT_EQ(rig.cameras.size(), 8u);
+  for (const auto& c : rig.cameras) EXPECT_EQ(c.model.lens, visionpipe::sim::Lens::kFisheye) << c.name;
+  EXPECT_EQ(rig.pairs.size(), 4u);
 }
 
 TEST(SceneFile, WaypointsRandomSequenceAndWobble) {

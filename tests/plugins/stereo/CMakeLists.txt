@@ -14,6 +14,12 @@ add_dependencies(plugin_stereo_ncc_test visionpipe_plugin_stereo)
 # stereo.gc and its matcher library.
 add_subdirectory(gc)
 
+# stereo.rectify and stereo.rectify_detections on a fisheye (equidistant) pair.
+visionpipe_add_test(plugin_stereo_fisheye_rectify_test
+  SOURCES fisheye_rectify_test.cpp
+  LIBRARIES visionpipe::plugin_common opencv_core opencv_calib3d opencv_imgproc)
+add_dependencies(plugin_stereo_fisheye_rectify_test visionpipe_plugin_stereo)
+
 # stereo.rectify_detections (boxes into the rectified image; the panoramic pair's flat-port calibration).
 visionpipe_add_test(plugin_stereo_rectify_detections_test
   SOURCES rectify_detections_test.cpp

@@ -57,9 +57,13 @@ struct BouguetRectification {
 // and Q follow, and the valid ROIs are left empty (not computed). For a lens whose distortion
 // model only holds inside the image (a flat port's fitted rational model), where alpha's search
 // of the border can run off; zero_disparity must then be true.
+// A fisheye calibration (calibration.lens) is rectified with cv::fisheye::stereoRectify: alpha is
+// then its `balance` (0 = the focal length that keeps only valid pixels, 1 = the one that keeps
+// every source pixel; -1 reads as 0) and fov_scale divides the focal length it chose (> 1 widens
+// the rectified field). focal_px > 0 overrides both, as above.
 BouguetRectification bouguet_rectify(const StereoCalibration& calibration, const cv::Mat& T_m, cv::Size image_size,
                                      cv::Size rectified_size, bool zero_disparity, double alpha,
-                                     double focal_px = 0.0);
+                                     double focal_px = 0.0, double fov_scale = 1.0);
 
 // The packet for `calibration` rectified as `rectification`.
 //   T_m               the calibration's T in metres (the file's T times the stage's translation_scale)
