@@ -12,10 +12,22 @@
 # nearly proportional to theta; Brown-Conrady is a polynomial in r = tan theta, which is 2.14 at
 # 65 deg and infinite at 90 deg, so it cannot follow the rim without large, unstable terms.
 #
-#   pair   paper's RMSE (m)   pinhole (positions.yaml)   fisheye: rmse_distance_m   mean / max 3-D error
-#   I          0.145                0.0107                      FIGURES
-# (20 positions each.)
-# Bounds: tests/pipelines/panoramic/panoramic_positions_test.cpp.
+#   pair   paper's RMSE (m)   pinhole: rmse_distance_m   fisheye: rmse_distance_m   mean / max 3-D error   mean |e| along / across / up
+#   I          0.145                0.0107                     0.0123                9.9 / 31.1 mm          9.7 / 1.0 / 1.0 mm
+#   II         0.194                0.0101                     0.0103                9.0 / 20.6 mm          8.8 / 1.0 / 0.9 mm
+#   III        0.170                0.0111                     0.0091                8.0 / 17.1 mm          7.9 / 0.9 / 0.9 mm
+#   IV         0.174                0.0127                     0.0138               11.5 / 31.1 mm         11.3 / 1.1 / 1.3 mm
+# (20 positions each; pinhole: positions.yaml; "along" is the pair's viewing axis.) The issue's
+# goal, 0.05 m, holds for every pair. At 200 px the rectified views have the pinhole rig's focal
+# length, so the figures are the pinhole's (SGBM's sub-pixel disparity, 8-15 mm along the axis at
+# 1.25-1.75 m); the lens's finer centre (377 px per radian) is resampled away. A narrower rectified
+# field keeps it: rectified_focal_px 377.46 (97 deg across) with num_disparities 64 (the nearest
+# surface, 1.1 m, is then 34 px) gives 0.0068 / 0.0056 / 0.0051 / 0.0054 m, at the price of the
+# outer 16.5 deg on each side (--set pair<k>/rectify.rectified_focal_px=377.46 --set
+# pair<k>/match.num_disparities=64). Mean NEES 0.16-0.29 (the covariance is cautious, as with pinholes).
+# Cost: the pinhole pairs pass through stereo.rectify unchanged; a fisheye pair is remapped, 2 x
+# 858 x 400 colour views (tests/bench/rectify_bench.cpp).
+# Bounds: tests/pipelines/panoramic/panoramic_fisheye_test.cpp.
 #
 # Run: visionpipe run pipelines/panoramic/positions-fisheye.yaml --output out/panoramic-positions-fisheye
 name: panoramic-positions-fisheye

@@ -19,6 +19,14 @@ if(TARGET visionpipe_plugin_sim AND TARGET visionpipe_plugin_stereo AND TARGET v
   if(TARGET visionpipe_plugin_fusion)
     add_dependencies(panoramic_positions_test visionpipe_plugin_fusion)
   endif()
+  # positions-fisheye.yaml on pair I's 20 frames (130 deg fisheye lenses through cv::fisheye).
+  visionpipe_add_test(panoramic_fisheye_test
+    SOURCES panoramic_fisheye_test.cpp ${PROJECT_SOURCE_DIR}/tests/core/cli/process.cpp
+    LIBRARIES nlohmann_json::nlohmann_json
+    TIMEOUT 600
+    LABELS sanitizer_skip)
+  add_dependencies(panoramic_fisheye_test visionpipe visionpipe_plugin_sim visionpipe_plugin_stereo
+                   visionpipe_plugin_geometry visionpipe_plugin_eval)
 else()
   message(STATUS "tests/pipelines/panoramic: a plugin it needs is switched off; pipeline test not built")
 endif()
