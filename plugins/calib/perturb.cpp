@@ -25,7 +25,7 @@ cv::Vec3d unit_axis(const std::string& axis, std::uint64_t stream) {
   }
 }
 
-void perturb_camera(cv::Mat& K, cv::Mat& D, const Perturb::Params& p) {
+void perturb_camera(cv::Mat& K, cv::Mat& D, LensModel lens, const Perturb::Params& p) {
   const double scale = 1.0 + p.focal_error_pct / 100.0;
   K.at<double>(0, 0) *= scale;
   K.at<double>(1, 1) *= scale;
@@ -33,7 +33,7 @@ void perturb_camera(cv::Mat& K, cv::Mat& D, const Perturb::Params& p) {
   K.at<double>(0, 2) += p.principal_error_px * std::cos(direction);
   K.at<double>(1, 2) += p.principal_error_px * std::sin(direction);
   if (p.distortion_k1_error != 0) {
-    if (D.empty()) D = cv::Mat::zeros(1, 5, CV_64F);
+    if (D.empty()) D = cv::Mat::zeros(1, lens == LensModel::kFisheye ? 4 : 5, CV_64F);
     D.at<double>(0) += p.distortion_k1_error;
   }
 }
@@ -48,7 +48,7 @@ void Perturb::Params::declare(ParamBinder<Params>& b) {
       .range(0, 1000).unit("px");
   b.field("principal_direction_deg", &Params::principal_direction_deg, "direction of that move, 0 = +x, 90 = +y")
       .range(-360, 360).unit("deg");
-  b.field("distortion_k1_error", &Params::distortion_k1_error, "added to the radial distortion k1").range(-10, 10);
+  b.field("distortion_k1_error", &Params::distortion_k1_error, "added to the radial distortion k1 (a fisheye's k1 for a fisheye calibration)").range(-10, 10);
   b.field("cameras", &Params::cameras, "whose intrinsics the three errors above change")
       .choices({"left", "right", "both"});
   b.field("rotation_error_deg", &Params::rotation_error_deg, "angle of the rotation applied to R (R' = dR R)")
@@ -65,8 +65,8 @@ void Perturb::Params::declare(ParamBinder<Params>& b) {
 
 std::shared_ptr<StereoGeometry> Perturb::perturb(const StereoGeometry& truth) const {
   common::StereoCalibration c = common::calibration_from_geometry(truth, "calib.perturb's input calibration");
-  if (params_.cameras != "right") perturb_camera(c.K1, c.D1, params_);
-  if (params_.cameras != "left") perturb_camera(c.K2, c.D2, params_);
+  if (params_.cameras != "right") perturb_camera(c.K1, c.D1, c.lens, params_);
+  if (params_.cameras != "left") perturb_camera(c.K2, c.D2, c.lens, params_);
   const auto seed = static_cast<std::uint64_t>(params_.seed);
   const cv::Vec3d rotation_axis = unit_axis(params_.rotation_axis, seed * 2 + 1);
   const cv::Vec3d translation_axis = unit_axis(params_.translation_axis, seed * 2 + 2);

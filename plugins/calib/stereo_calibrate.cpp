@@ -129,7 +129,13 @@ void StereoCalibrate::open(const OpenContext& ctx) {
   node_id_ = ctx.node_id();
   log_ = &ctx;
   fixed_ = {};
-  if (params_.intrinsics == "file") fixed_ = common::load_intrinsics(params_.intrinsics_file);
+  if (params_.intrinsics == "file") {
+    fixed_ = common::load_intrinsics(params_.intrinsics_file);
+    // cv::stereoCalibrate fits Brown-Conrady: fixing a fisheye's k1..k4 there would be silently wrong.
+    if (fixed_.lens == LensModel::kFisheye)
+      VP_THROW("intrinsics_file '" << params_.intrinsics_file << "' holds fisheye (equidistant) cameras; "
+               << kName << " calibrates pinhole (Brown-Conrady) cameras only");
+  }
   image_size_ = {};
   left_points_.clear();
   right_points_.clear();

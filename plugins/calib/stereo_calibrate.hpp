@@ -24,7 +24,8 @@
 // Errors:  process: a left view without a right one or the reverse (the inputs have different
 //          numbers of views), left/right of different sizes or a size different from the first
 //          view or from intrinsics_file's (names the frame), images that are not 8-bit. open: a
-//          bad intrinsics_file (names file and key). close: fewer usable views than min_views
+//          bad intrinsics_file (names file and key), or one of fisheye cameras (this stage fits
+//          Brown-Conrady only; its output file says camera_model: pinhole). close: fewer usable views than min_views
 //          (says how many were seen and skipped), the file cannot be written.
 //
 //   - id: calibrate

@@ -7,7 +7,8 @@
 //          the camera may be tilted: the mark's image point (the centre of its detection box) is
 //          turned into a ray with the camera's intrinsics (read from `calibration`, as
 //          image.undistort reads them: a rig, scene or stereo calibration file; with
-//          pixels: distorted the lens distortion is removed with cv::undistortPoints, with
+//          pixels: distorted the lens distortion is removed with cv::undistortPoints, or
+//          cv::fisheye::undistortPoints for a fisheye camera, with
 //          undistorted, the default, the image went through image.undistort with its camera
 //          matrix kept), the ray is moved into target_frame through the pipeline's frame tree
 //          (camera_frame -> target_frame at the frame's timestamp: the camera's pose is data, in

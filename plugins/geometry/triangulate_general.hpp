@@ -8,7 +8,8 @@
 //            X = Z·xa / fa,  Y = Z·ya / fa,
 //          with (xa, ya), (xb, yb) the image coordinates relative to each principal point, in pixels
 //          of the focal lengths fa = K1(0,0), fb = K2(0,0). Pixels are first normalised through K
-//          (so fx != fy and skew are handled) and, with `undistort`, freed of lens distortion D1/D2.
+//          (so fx != fy and skew are handled) and, with `undistort`, freed of lens distortion D1/D2
+//          (cv::fisheye::undistortPoints when the geometry's lens is a fisheye).
 //          The point is in the LEFT camera's frame (geometry.left_camera), metres. The best-scoring
 //          detection of each image is the target, its box centre the target centre.
 //          Detections are in full-image pixels of the unrectified images; no point when either

@@ -1,16 +1,19 @@
-// image.undistort — removes the lens distortion of one camera's images (radial-tangential model).
+// image.undistort — removes the lens distortion of one camera's images (radial-tangential or fisheye model).
 //
 // Purpose: mono undistortion for any camera of a rig, a sim scene or a stereo calibration (the
 //          stereo pair has stereo.rectify, which undistorts and rectifies together). The camera
 //          is read at open() from `calibration` (visionpipe/common/camera_intrinsics.hpp): a rig or
 //          scene file and a camera name of its `rig.cameras`, or a stereo calibration file and
 //          `camera: left` or `right`. The undistortion maps are built once
-//          (cv::initUndistortRectifyMap, fixed-point CV_16SC2) and reused for every frame
+//          (cv::initUndistortRectifyMap, fixed-point CV_16SC2; cv::fisheye::initUndistortRectifyMap
+//          for a fisheye camera, `model: fisheye` or camera_model: fisheye) and reused for every frame
 //          (cv::remap, BORDER_CONSTANT black outside the source image).
 //          The output's camera matrix: the input's K (alpha -1, the default: pixel coordinates
 //          stay those of a pinhole camera with the calibrated K, so pinhole geometry downstream
 //          reads the same file), or cv::getOptimalNewCameraMatrix's for alpha in [0, 1] (0 = only
-//          valid pixels, 1 = every source pixel kept); its focal length and principal point are
+//          valid pixels, 1 = every source pixel kept; for a fisheye
+//          cv::fisheye::estimateNewCameraMatrixForUndistortRectify's with alpha as its balance);
+//          its focal length and principal point are
 //          the metrics.
 // Output:  the undistorted image, of the input's type and size, with the input's camera name.
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:

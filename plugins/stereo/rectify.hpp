@@ -36,7 +36,8 @@
 //          Q baseline focal ..., visionpipe/geometry_types.hpp), the same shared value every frame.
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe stereo.rectify`.
-// Errors:  open: file missing / unparsable / without a matrix (names the file and the key).
+// Errors:  open: file missing / unparsable / without a matrix, an unknown camera_model, a fisheye
+//          D that is not 1x4 (names the file, line and key).
 //          process: left and right of different sizes, or a size other than the calibration's
 //          (names the frame, both sizes and the file).
 //

@@ -122,6 +122,51 @@ TEST(CalibrationFormats, KalibrCamchainOfTheEurocRig) {
 }
 
 // What goes wrong in a file is said with the file, the line and the key.
+// Fisheye (equidistant) pairs: ours with camera_model: fisheye round-trips; ROS camera_info
+// writes and reads `equidistant`; Kalibr's camchain with distortion_model: equidistant (TUM VI's
+// lens and intrinsics, as its camchain gives them) reads as a fisheye with k1..k4.
+TEST(CalibrationFormats, FisheyePairsInOursRosAndKalibr) {
+  ScratchDir dir;
+  StereoCalibration c = rotated_pair();
+  c.lens = visionpipe::LensModel::kFisheye;
+  c.D1 = (cv::Mat_<double>(1, 4) << 0.0034823894, 0.0007150348, -0.0020532361, 0.0002029367);
+  c.D2 = (cv::Mat_<double>(1, 4) << 0.0034003171, 0.0017662782, -0.0026631257, 0.0003299517);
+  write_text(dir / "ours.yaml", visionpipe::common::calibration_to_yaml(c));
+  const StereoCalibration ours = load_stereo_calibration(dir / "ours.yaml");
+  EXPECT_EQ(ours.lens, visionpipe::LensModel::kFisheye);
+  EXPECT_LT(cv::norm(ours.D2, c.D2, cv::NORM_INF), 1e-15);
+  // The pinhole's file says so too (and reads back as a pinhole).
+  write_text(dir / "pinhole.yaml", visionpipe::common::calibration_to_yaml(rotated_pair()));
+  EXPECT_NE(read_text(dir / "pinhole.yaml").find("camera_model: pinhole"), std::string::npos);
+  EXPECT_EQ(load_stereo_calibration(dir / "pinhole.yaml").lens, visionpipe::LensModel::kPinhole);
+
+  write_text(dir / "left.yaml", camera_info_to_yaml(c, CameraSide::kLeft, "fisheye/left"));
+  write_text(dir / "right.yaml", camera_info_to_yaml(c, CameraSide::kRight, "fisheye/right"));
+  EXPECT_NE(read_text(dir / "left.yaml").find("distortion_model: equidistant"), std::string::npos);
+  const StereoCalibration ros = load_stereo_calibration(dir / "left.yaml");
+  EXPECT_EQ(ros.lens, visionpipe::LensModel::kFisheye);
+  EXPECT_LT(cv::norm(ros.D1, c.D1, cv::NORM_INF), 1e-15);
+  EXPECT_LT(cv::norm(ros.T, c.T, cv::NORM_INF), 1e-12);
+
+  const std::string camera =
+      "  camera_model: pinhole\n  distortion_coeffs: [0.0034823894022493434, 0.0007150348452162257, "
+      "-0.0020532361418706202, 0.00020293673591811182]\n  distortion_model: equidistant\n"
+      "  intrinsics: [190.97847715128717, 190.9733070521226, 254.93170605935475, 256.8974428996504]\n"
+      "  resolution: [512, 512]\n";
+  write_text(dir / "camchain.yaml", "cam0:\n" + camera + "cam1:\n" + camera +
+                                        "  T_cn_cnm1:\n  - [1, 0, 0, -0.101]\n  - [0, 1, 0, 0]\n  - [0, 0, 1, 0]\n"
+                                        "  - [0, 0, 0, 1]\n");
+  const StereoCalibration kalibr = load_stereo_calibration(dir / "camchain.yaml");
+  EXPECT_EQ(kalibr.lens, visionpipe::LensModel::kFisheye);
+  ASSERT_EQ(kalibr.D1.total(), 4u);
+  EXPECT_EQ(kalibr.D1.at<double>(2), -0.0020532361418706202);
+
+  // A fisheye in ROS has four coefficients: the writer refuses five.
+  c.D1 = cv::Mat::zeros(1, 5, CV_64F);
+  EXPECT_NE(error_of([&] { camera_info_to_yaml(c, CameraSide::kLeft, "x"); }).find("equidistant (a fisheye's 4)"),
+            std::string::npos);
+}
+
 TEST(CalibrationFormats, ErrorsNameFileLineAndKey) {
   const std::string ours_head =
       "%YAML:1.0\n---\nK1: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 500., 0., 320., 0., 500., 240., 0., 0., 1. ]\n";
@@ -153,6 +198,9 @@ TEST(CalibrationFormats, ErrorsNameFileLineAndKey) {
       {kalibr + "  T_cn_cnm1:\n  - [2, 0, 0, -0.1]\n  - [0, 1, 0, 0]\n  - [0, 0, 1, 0]\n  - [0, 0, 0, 1]\n",
        "line 14: 'cam1.T_cn_cnm1' is not a rigid transform"},
       {"cam0: {camera_model: omni}\ncam1: {camera_model: pinhole}\n", "line 1: 'cam0.camera_model' is 'omni'; only pinhole"},
+      {ours_head + "camera_model: kannala\n", "line 8: key 'camera_model' is 'kannala'; expected pinhole"},
+      {"camera_model: fisheye\n" + ours_head.substr(14) + "D1: [0.01, 0, 0, 0, 0]\n",
+       "key 'D1' (left fisheye distortion k1 k2 k3 k4) is 1x5, expected 1x4"},
       {"image_width: 640\nimage_height: 480\ncamera_matrix: {rows: 3, cols: 3, data: [1, 0, 0, 0, 1, 0, 0, 0, 1]}\n",
        "is a ROS camera_info file of one camera; name the right camera's file"},
   };

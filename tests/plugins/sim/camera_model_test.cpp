@@ -35,6 +35,18 @@ cv::Mat dist_coeffs(const CameraModel& m) {
   return (cv::Mat_<double>(1, 5) << d.k1, d.k2, d.p1, d.p2, d.k3);
 }
 
+// Our projection of each point equals OpenCV's: both evaluate the same polynomial in double, so
+// they agree to the round-off of a few hundred pixels.
+void expect_projects_as(const CameraModel& m, const std::vector<cv::Point3d>& points,
+                        const std::vector<cv::Point2d>& expected) {
+  for (size_t i = 0; i < points.size(); ++i) {
+    double u = 0, v = 0;
+    ASSERT_TRUE(m.project(points[i].x, points[i].y, points[i].z, u, v)) << i;
+    EXPECT_NEAR(u, expected[i].x, 1e-9) << i;
+    EXPECT_NEAR(v, expected[i].y, 1e-9) << i;
+  }
+}
+
 TEST(CameraModel, ProjectionMatchesOpenCV) {
   const CameraModel m = lens();
   std::vector<cv::Point3d> points;
@@ -42,12 +54,7 @@ TEST(CameraModel, ProjectionMatchesOpenCV) {
     for (double y = -0.6; y <= 0.6; y += 0.2) points.emplace_back(x * 2.5, y * 2.5, 2.5);
   std::vector<cv::Point2d> expected;
   cv::projectPoints(points, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), camera_matrix(m), dist_coeffs(m), expected);
-  for (size_t i = 0; i < points.size(); ++i) {
-    double u = 0, v = 0;
-    ASSERT_TRUE(m.project(points[i].x, points[i].y, points[i].z, u, v));
-    EXPECT_NEAR(u, expected[i].x, 1e-9) << i;
-    EXPECT_NEAR(v, expected[i].y, 1e-9) << i;
-  }
+  expect_projects_as(m, points, expected);
   double u = 0, v = 0;
   EXPECT_FALSE(m.project(0.1, 0.1, -1.0, u, v)) << "points behind the camera do not project";
 }
@@ -133,13 +140,7 @@ TEST(CameraModel, FisheyeProjectionMatchesOpenCVTo65Degrees) {
   const std::vector<cv::Point3d> rays = rays_to_65_deg();
   std::vector<cv::Point2d> expected;
   cv::fisheye::projectPoints(rays, expected, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), camera_matrix(m), fisheye_coeffs(m));
-  for (size_t i = 0; i < rays.size(); ++i) {
-    double u = 0, v = 0;
-    ASSERT_TRUE(m.project(rays[i].x, rays[i].y, rays[i].z, u, v));
-    // Both evaluate the same polynomial in double: agreement to round-off of a few hundred pixels.
-    EXPECT_NEAR(u, expected[i].x, 1e-9) << i;
-    EXPECT_NEAR(v, expected[i].y, 1e-9) << i;
-  }
+  expect_projects_as(m, rays, expected);
   // 65 deg lands on the border: theta_d(65 deg) f = 429 px from the centre (the rig's choice of f).
   double u = 0, v = 0;
   ASSERT_TRUE(m.project(std::sin(65 * CV_PI / 180), 0, std::cos(65 * CV_PI / 180), u, v));
