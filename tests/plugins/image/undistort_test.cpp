@@ -121,6 +121,34 @@ TEST(Undistort, EqualsOpenCvsMapsAndRemap) {
   }
 }
 
+// A fisheye camera of a rig file (share/rigs/panoramic_fisheye.yaml: model: fisheye, k1..k4) is
+// undistorted with cv::fisheye's maps: equal to them for alpha -1 (K kept) and for alpha as
+// cv::fisheye's balance; and not what the pinhole model would give.
+TEST(Undistort, AFisheyeCameraGoesThroughCvFisheye) {
+  ScratchDir dir;
+  const fs::path rig = fs::path(VISIONPIPE_SOURCE_DIR) / "share" / "rigs" / "panoramic_fisheye.yaml";
+  const cv::Matx33d K(377.46, 0, 428.5, 0, 377.46, 199.5, 0, 0, 1);
+  const cv::Vec4d D(0.0034823894022493434, 0.0007150348452162257, -0.0020532361418706202, 0.00020293673591811182);
+  cv::Mat color(400, 858, CV_8UC3);
+  cv::randu(color, cv::Scalar::all(0), cv::Scalar::all(255));
+  for (const double alpha : {-1.0, 0.5}) {
+    SCOPED_TRACE(alpha);
+    const auto out = undistort(dir, "{calibration: " + rig.string() + ", camera: pair1_left, alpha: " +
+                                        std::to_string(alpha) + "}", Image{color, "pair1_left"});
+    cv::Mat new_K = cv::Mat(K);
+    if (alpha >= 0)
+      cv::fisheye::estimateNewCameraMatrixForUndistortRectify(K, D, {858, 400}, cv::Matx33d::eye(), new_K, alpha);
+    cv::Mat mx, my, expected, pinhole_x, pinhole_y, pinhole;
+    cv::fisheye::initUndistortRectifyMap(K, D, cv::Matx33d::eye(), new_K, {858, 400}, CV_16SC2, mx, my);
+    cv::remap(color, expected, mx, my, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    EXPECT_EQ(cv::norm(out.image, expected, cv::NORM_INF), 0.0);
+    EXPECT_DOUBLE_EQ(out.metrics.values.at("fx_px"), new_K.at<double>(0, 0));
+    cv::initUndistortRectifyMap(K, cv::Vec4d(D), cv::Mat(), new_K, {858, 400}, CV_16SC2, pinhole_x, pinhole_y);
+    cv::remap(color, pinhole, pinhole_x, pinhole_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    EXPECT_GT(cv::norm(out.image, pinhole, cv::NORM_L1), 0.0) << "the fisheye was undistorted as a pinhole";
+  }
+}
+
 TEST(Undistort, EveryKindOfFileNamesItsCameras) {
   ScratchDir dir;
   // A stereo calibration: camera right is K2, D2.

@@ -150,6 +150,23 @@ TEST(Render, FisheyeDrawsAPointWhereTheModelProjectsIt) {
   EXPECT_NEAR(f.views[0].depth.at<float>(v, u), (b - std::sqrt(disc)) * dir[2], 1e-5);
 }
 
+TEST(Render, AFisheyePairHasNoDisparityTruth) {
+  // A fisheye pair's views are not row-aligned until rectified: f B / Z over the left view would be
+  // a disparity no matcher sees, so the simulator gives none (sim.scene sends no packet).
+  auto sim = simulator(
+      "rig:\n"
+      "  cameras:\n"
+      "    - {name: l, model: fisheye, intrinsics: {fx: 60, fy: 60, cx: 31.5, cy: 23.5, width: 64, height: 48}}\n"
+      "    - {name: r, model: fisheye, intrinsics: {fx: 60, fy: 60, cx: 31.5, cy: 23.5, width: 64, height: 48}, pose: {position: [0, -0.1, 0]}}\n"
+      "  stereo_pairs: [{left: l, right: r}]\n"
+      "objects:\n"
+      "  - {name: ball, type: sphere, radius: 0.3, pose: {position: [2, 0, 0]}}\n");
+  const SimFrame f = sim->render(0);
+  ASSERT_EQ(f.disparities.size(), 1u);
+  EXPECT_TRUE(f.disparities[0].empty());
+  EXPECT_GT(cv::countNonZero(f.views[0].depth > 0), 0) << "the views themselves are rendered";
+}
+
 TEST(Render, DepthAtObjectPixelsIsTheAnalyticRaySphereDistance) {
   auto sim = simulator(
       "rig:\n"
