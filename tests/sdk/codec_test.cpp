@@ -115,6 +115,10 @@ TEST(PacketCodecs, GeometricTypesRoundTripExactly) {
   EXPECT_EQ(h.T, g.T);
   EXPECT_EQ(h.left_camera, "pair0_left");
   EXPECT_EQ(h.frame, "pair0");
+  EXPECT_EQ(h.lens, visionpipe::LensModel::kPinhole);
+  g.lens = visionpipe::LensModel::kFisheye;
+  g.D1 = {0.0035, 0.0007, -0.002, 0.0002};
+  EXPECT_EQ(round_trip(g).lens, visionpipe::LensModel::kFisheye);
 
   const Roi roi = round_trip(Roi{{5, 6, 70, 80}, "left"});
   EXPECT_EQ(roi.rect, cv::Rect(5, 6, 70, 80));
@@ -190,7 +194,8 @@ TEST(PacketCodecs, EverySdkTypeHasOneThroughTheRegistry) {
   for (const PacketTypeInfo& type : registry.packet_types()) {
     if (type.name == kAnyPacketType) continue;
     EXPECT_TRUE(type.encode && type.decode) << type.name << " has no codec";
-    EXPECT_EQ(type.layout_version, 1u) << type.name;
+    // stereo.geometry is at 2 since it carries the lens model (pinhole or fisheye).
+    EXPECT_EQ(type.layout_version, type.name == "stereo.geometry" ? 2u : 1u) << type.name;
     ++with_codec;
   }
   EXPECT_EQ(with_codec, 10u);
