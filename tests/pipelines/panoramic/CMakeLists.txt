@@ -19,6 +19,12 @@ if(TARGET visionpipe_plugin_sim AND TARGET visionpipe_plugin_stereo AND TARGET v
   if(TARGET visionpipe_plugin_fusion)
     add_dependencies(panoramic_positions_test visionpipe_plugin_fusion)
   endif()
+  # The detector variants (positions-{net,hogcn,hsv}.yaml).
+  foreach(plugin visionpipe_plugin_detect visionpipe_plugin_hogcn)
+    if(TARGET ${plugin})
+      add_dependencies(panoramic_positions_test ${plugin})
+    endif()
+  endforeach()
   # positions-fisheye.yaml on pair I's 20 frames (130 deg fisheye lenses through cv::fisheye).
   visionpipe_add_test(panoramic_fisheye_test
     SOURCES panoramic_fisheye_test.cpp ${PROJECT_SOURCE_DIR}/tests/core/cli/process.cpp

@@ -305,6 +305,36 @@ TEST(PanoramicMatchers, CompareRunsTheThreeMatchersOnTheSameFrames) {
   EXPECT_NE(text.find("panoramic-positions-gc"), std::string::npos);
 }
 
+// The detector variants side by side: `visionpipe compare` of positions-net.yaml (the network),
+// positions-hogcn.yaml (the HOG + Colour Names SVM) and positions-hsv.yaml (colour thresholds) on
+// pair I's first 10 positions (--frames 10: the SVM takes about 0.9 s a camera and frame).
+// Measured over all 80 frames, pair I: network 0.0092 m (20 of 20), HOG + CN 0.0102 m (20 of 20), HSV 0.0118 m
+// (20 of 20; pairs II and III lose 5 and 12 of their 20 to the thresholds). Bounds: each
+// detector boxes at least 9 of the 10 and no extra robot, and each stays within the issue's
+// 0.05 m; the report names the three runs.
+TEST(PanoramicDetectors, CompareRunsTheThreeDetectorsOnTheSameFrames) {
+  ScratchDir dir;
+  const fs::path here = fs::path(VISIONPIPE_SOURCE_DIR) / "pipelines" / "panoramic";
+  const ProcessResult r = run_process(VISIONPIPE_CLI,
+                                      {"compare", (here / "positions-net.yaml").string(),
+                                       (here / "positions-hogcn.yaml").string(), (here / "positions-hsv.yaml").string(),
+                                       "--frames", "10", "--report", (dir / "report").string()},
+                                      std::chrono::seconds(900));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string text = nlohmann::json::parse(read_text(dir / "report" / "summary.json")).dump();
+  for (const std::string run : {"panoramic-positions-net", "panoramic-positions-hogcn", "panoramic-positions-hsv"}) {
+    const auto metrics = nlohmann::json::parse(read_text(dir / "report" / "runs" / run / "metrics.json"));
+    const auto& pair0 = metrics.at("pair0/evaluate");
+    std::cout << "[ figures  ] " << run << " pair I, 10 positions: rmse_distance_m "
+              << pair0.at("rmse_distance_m").get<double>() << ", matched " << pair0.at("matched_count").get<double>()
+              << ", extra " << pair0.at("extra_count").get<double>() << "\n";
+    EXPECT_GE(pair0.at("matched_count").get<double>(), 9) << run;
+    EXPECT_EQ(pair0.at("extra_count").get<double>(), 0) << run;
+    EXPECT_LT(pair0.at("rmse_distance_m").get<double>(), 0.05) << run;
+    EXPECT_NE(text.find(run), std::string::npos) << run;
+  }
+}
+
 // pipelines/panoramic/positions-net.yaml: the paper's experiment with the shipped detector
 // network's boxes (stereo_pair_net.yaml: detect.dnn, share/models/panoramic-robot-net.onnx, score
 // >= 0.3) instead of the renderer's, on pairs I and II (frames 0-39, for the suite's time). Measured
