@@ -33,6 +33,7 @@ nodes:
         inputs: {left: scene.image.$left, right: scene.image.$right}
 
 profiles:
+  default: land   # the base's (its select is inherited); the schema reads each file alone
   land:
     pair0/detect.score_threshold: 0.3
     pair1/detect.score_threshold: 0.3
