@@ -276,7 +276,8 @@ TEST(FisheyeRectify, BadLensModelsAndParametersAreRefusedNamingTheKey) {
            {"{calibration: c.yaml, fov_scale: 0.05}", "fov_scale"},
            {"{calibration: c.yaml, fov_scale: 20}", "fov_scale"},
            {"{calibration: c.yaml, fov_scale: 1.5, rectified_focal_px: 200}", "fov_scale would be ignored"}}) {
-    const std::string message = error_of([&] { make_stage("stage: stereo.rectify\nparams: " + yaml + "\n", dir.path()); });
+    const std::string stage_yaml = "stage: stereo.rectify\nparams: " + yaml + "\n";  // lambdas may not capture bindings (C++17)
+    const std::string message = error_of([&] { make_stage(stage_yaml, dir.path()); });
     EXPECT_NE(message.find(words), std::string::npos) << yaml << "\n" << message;
   }
 }
