@@ -10,6 +10,44 @@
 
 namespace visionpipe::stereo {
 
+namespace {
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define VISIONPIPE_POPCNT_DISPATCH 1
+bool cpu_has_popcnt() {
+  static const bool has = __builtin_cpu_supports("popcnt");
+  return has;
+}
+__attribute__((target("popcnt"))) void census_hamming_row_popcnt(const std::uint64_t* l, const std::uint64_t* r,
+                                                                 int d, int first, int last, std::int16_t* out,
+                                                                 std::ptrdiff_t stride) {
+  for (int x = first; x < last; ++x)
+    out[static_cast<std::ptrdiff_t>(x) * stride] = static_cast<std::int16_t>(__builtin_popcountll(l[x] ^ r[x - d]));
+}
+__attribute__((target("popcnt"))) void add_census_hamming_row_popcnt(const std::uint64_t* l, const std::uint64_t* r,
+                                                                     int d, int first, int last, int* sums) {
+  for (int x = first; x < last; ++x) sums[x] += __builtin_popcountll(l[x] ^ r[x - d]);
+}
+#endif
+
+}  // namespace
+
+void census_hamming_row(const std::uint64_t* l, const std::uint64_t* r, int d, int first, int last,
+                        std::int16_t* out, std::ptrdiff_t stride) {
+#ifdef VISIONPIPE_POPCNT_DISPATCH
+  if (cpu_has_popcnt()) return census_hamming_row_popcnt(l, r, d, first, last, out, stride);
+#endif
+  for (int x = first; x < last; ++x)
+    out[static_cast<std::ptrdiff_t>(x) * stride] = static_cast<std::int16_t>(std::popcount(l[x] ^ r[x - d]));
+}
+
+void add_census_hamming_row(const std::uint64_t* l, const std::uint64_t* r, int d, int first, int last, int* sums) {
+#ifdef VISIONPIPE_POPCNT_DISPATCH
+  if (cpu_has_popcnt()) return add_census_hamming_row_popcnt(l, r, d, first, last, sums);
+#endif
+  for (int x = first; x < last; ++x) sums[x] += std::popcount(l[x] ^ r[x - d]);
+}
+
 DataTerm data_term_from_name(const std::string& name) {
   if (name == "bt") return DataTerm::kBirchfieldTomasi;
   if (name == "census") return DataTerm::kCensus;
@@ -172,9 +210,7 @@ void MatchingCost::row_costs(int y, int d, int outside, std::int16_t* out, std::
   for (int x = last; x < w; ++x) out_of(x) = static_cast<std::int16_t>(outside);
   const std::size_t row = static_cast<std::size_t>(y) * w;
   if (term_ == DataTerm::kCensus) {
-    const std::uint64_t* l = &census_left_[row];
-    const std::uint64_t* r = &census_right_[row];
-    for (int x = first; x < last; ++x) out_of(x) = static_cast<std::int16_t>(std::popcount(l[x] ^ r[x - d]));
+    census_hamming_row(&census_left_[row], &census_right_[row], d, first, last, out, stride);
     return;
   }
   if (term_ == DataTerm::kRank) {

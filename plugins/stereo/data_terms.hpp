@@ -63,6 +63,16 @@ constexpr int census_bits(int window) { return window * window - 1; }
 // odd in [kMinCensusWindow, kMaxCensusWindow] (VP_CHECK).
 void census_transform(const cv::Mat& gray, int window, std::vector<std::uint64_t>& out);
 
+// Hamming distances of two rows of census strings, x in [first, last) against x - d:
+// census_hamming_row writes out[x * stride] = popcount(left[x] ^ right[x - d]);
+// add_census_hamming_row adds it to sums[x]. The build targets baseline x86-64, where
+// std::popcount is a bit-twiddling routine about 4x slower than the POPCNT instruction, so on x86
+// a copy compiled for POPCNT runs where the CPU has it (checked once); the counts are the same.
+void census_hamming_row(const std::uint64_t* left, const std::uint64_t* right, int d, int first, int last,
+                        std::int16_t* out, std::ptrdiff_t stride);
+void add_census_hamming_row(const std::uint64_t* left, const std::uint64_t* right, int d, int first, int last,
+                            int* sums);
+
 // Rank transform of an 8-bit grey image (row-major, one byte per pixel). `window` odd in
 // [kMinRankWindow, kMaxRankWindow] (VP_CHECK).
 void rank_transform(const cv::Mat& gray, int window, std::vector<std::uint8_t>& out);

@@ -1,7 +1,6 @@
 #include "support_matcher.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <climits>
 #include <cmath>
 #include <cstdlib>
@@ -15,31 +14,6 @@
 namespace visionpipe::stereo::support {
 
 namespace {
-
-// sums[x] += Hamming distance of l[x] and r[x - d], x in [first, last). The build targets the
-// baseline x86-64 (no POPCNT instruction, std::popcount becomes a bit-twiddling routine about 4x
-// slower), so on x86 a copy compiled for POPCNT runs where the CPU has it (checked once).
-inline void add_hamming_portable(const std::uint64_t* l, const std::uint64_t* r, int d, int first, int last,
-                                 int* sums) {
-  for (int x = first; x < last; ++x) sums[x] += std::popcount(l[x] ^ r[x - d]);
-}
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-__attribute__((target("popcnt"))) void add_hamming_popcnt(const std::uint64_t* l, const std::uint64_t* r, int d,
-                                                          int first, int last, int* sums) {
-  for (int x = first; x < last; ++x) sums[x] += __builtin_popcountll(l[x] ^ r[x - d]);
-}
-void add_hamming(const std::uint64_t* l, const std::uint64_t* r, int d, int first, int last, int* sums) {
-  static const bool has_popcnt = __builtin_cpu_supports("popcnt");
-  if (has_popcnt)
-    add_hamming_popcnt(l, r, d, first, last, sums);
-  else
-    add_hamming_portable(l, r, d, first, last, sums);
-}
-#else
-void add_hamming(const std::uint64_t* l, const std::uint64_t* r, int d, int first, int last, int* sums) {
-  add_hamming_portable(l, r, d, first, last, sums);
-}
-#endif
 
 // The label with the smallest cost among the valid ones when it is unique (every valid label more
 // than 1 away costs more than best * 100 / (100 - ratio)); -1 otherwise.
@@ -116,7 +90,7 @@ SupportCounts SupportMatcher::match(const cv::Mat& left, const cv::Mat& right, c
         for (int yy = y - half; yy <= y + half; ++yy) {
           const std::uint64_t* l = &census_left_[static_cast<std::size_t>(yy) * w];
           const std::uint64_t* r = &census_right_[static_cast<std::size_t>(yy) * w];
-          add_hamming(l, r, d, first, last, sums);
+          add_census_hamming_row(l, r, d, first, last, sums);
         }
         int* out = &boxed[static_cast<std::size_t>(label) * w];
         int running = 0;
