@@ -133,12 +133,7 @@ SupportCounts SupportMatcher::match(const cv::Mat& left, const cv::Mat& right, c
     }
   });
   SupportCounts counts;
-  for (const SupportCounts& c : row_counts) {
-    counts.candidates += c.candidates;
-    counts.textureless += c.textureless;
-    counts.ambiguous += c.ambiguous;
-    counts.inconsistent += c.inconsistent;
-  }
+  for (const SupportCounts& c : row_counts) counts += c;
 
   // Isolated points: too few neighbours of a similar disparity.
   points.clear();

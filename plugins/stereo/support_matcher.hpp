@@ -70,6 +70,15 @@ struct SupportPoint {
 // How many candidates each test removed (a candidate counts once, at the first test it fails).
 struct SupportCounts {
   std::int64_t candidates = 0, textureless = 0, ambiguous = 0, inconsistent = 0, isolated = 0, kept = 0;
+  SupportCounts& operator+=(const SupportCounts& o) {
+    candidates += o.candidates;
+    textureless += o.textureless;
+    ambiguous += o.ambiguous;
+    inconsistent += o.inconsistent;
+    isolated += o.isolated;
+    kept += o.kept;
+    return *this;
+  }
 };
 
 class SupportMatcher {

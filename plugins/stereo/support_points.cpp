@@ -85,12 +85,7 @@ void SupportPoints::process(ProcessContext& ctx) {
     sparse.values = support_scratch_.clone();
     spread.values = spread_scratch_.clone();
   }
-  counts_.candidates += counts.candidates;
-  counts_.textureless += counts.textureless;
-  counts_.ambiguous += counts.ambiguous;
-  counts_.inconsistent += counts.inconsistent;
-  counts_.isolated += counts.isolated;
-  counts_.kept += counts.kept;
+  counts_ += counts;
   covered_pixels_ += cv::countNonZero(prior.values > -std::numeric_limits<float>::max());
   pixels_ += static_cast<double>(prior.values.total());
   ++frames_;
