@@ -51,6 +51,15 @@ void GraphCutMatcher::Params::declare(ParamBinder<Params>& b) {
   b.field("max_cycles", &Params::max_cycles,
           "expansion cycles (one move per disparity) at most; stops earlier when a cycle lowers nothing")
       .range(1, 100);
+  b.field("search", &Params::search,
+          "full: every pixel searches the whole range; support_points: ELAS's support points are matched "
+          "first (stereo.support_points' defaults) and each pixel searches only their triangulated prior "
+          "+- (prior_radius + the triangle's spread), pixels outside every triangle the whole range")
+      .choices({"full", "support_points"});
+  b.field("prior_radius", &Params::prior_radius,
+          "with a prior (search: support_points or the prior input): disparities within this (+ spread) of "
+          "the prior are searched")
+      .unit("px").range(0, 1024);
   b.field("max_flow", &Params::max_flow,
           "minimum-cut solver: own (Boykov-Kolmogorov on the pixel grid) or boost "
           "(boost::boykov_kolmogorov_max_flow; the same cut, slower)")
@@ -89,10 +98,16 @@ gc::GcOptions GraphCutMatcher::options_of(const Params& p) {
   o.smoothness_truncation = p.smoothness_truncation;
   o.max_cycles = p.max_cycles;
   o.solver = p.max_flow == "boost" ? gc::Solver::kBoost : gc::Solver::kOwn;
+  o.prior_radius = p.prior_radius;
   return o;
 }
 
-GraphCutMatcher::GraphCutMatcher(const Params& params) : params_(params), options_(options_of(params)) {}
+GraphCutMatcher::GraphCutMatcher(const Params& params) : params_(params), options_(options_of(params)) {
+  // stereo.support_points' defaults, over this matcher's range and census window.
+  support_options_.min_disparity = params.min_disparity;
+  support_options_.num_disparities = params.num_disparities;
+  support_options_.census_window = params.census_window;
+}
 
 namespace {
 
@@ -114,9 +129,28 @@ void labels_to_disparity(const cv::Mat& labels, int min_disparity, int num_dispa
 }  // namespace
 
 gc::GcResult GraphCutMatcher::match_one(const cv::Mat& left, const cv::Mat& right, bool right_view,
-                                        ProcessContext& ctx, cv::Mat& values) {
+                                        ProcessContext& ctx, cv::Mat& values, const Prior* prior) {
   const auto match_left = [&](const cv::Mat& l, const cv::Mat& r, cv::Mat& out) {
-    gc::GcResult result = matcher_.match(l, r, options_, [&ctx] { return ctx.stop_requested(); });
+    const cv::Mat* prior_values = nullptr;
+    const cv::Mat* spread_values = nullptr;
+    if (prior) {  // the right view is matched mirrored: so is its prior
+      if (right_view) {
+        cv::flip(prior->values, prior_scratch_, 1);
+        if (!prior->spread.empty()) cv::flip(prior->spread, spread_scratch_, 1);
+      } else {
+        prior_scratch_ = prior->values;
+        spread_scratch_ = prior->spread;
+      }
+      prior_values = &prior_scratch_;
+      spread_values = spread_scratch_.empty() ? nullptr : &spread_scratch_;
+    } else if (params_.search == "support_points") {
+      support_.match(l, r, support_options_, points_);
+      support::triangulated_prior(points_, l.size(), prior_scratch_, &spread_scratch_);
+      prior_values = &prior_scratch_;
+      spread_values = &spread_scratch_;
+    }
+    gc::GcResult result =
+        matcher_.match(l, r, options_, [&ctx] { return ctx.stop_requested(); }, prior_values, spread_values);
     labels_to_disparity(result.labels, params_.min_disparity, params_.num_disparities, out);
     return result;
   };
@@ -125,12 +159,12 @@ gc::GcResult GraphCutMatcher::match_one(const cv::Mat& left, const cv::Mat& righ
 }
 
 gc::GcResult GraphCutMatcher::match_checked(const cv::Mat& left, const cv::Mat& right, bool right_view,
-                                            ProcessContext& ctx, cv::Mat& values) {
-  gc::GcResult r = match_one(left, right, right_view, ctx, values);
+                                            ProcessContext& ctx, cv::Mat& values, const Prior* prior) {
+  gc::GcResult r = match_one(left, right, right_view, ctx, values, prior);
   if (params_.disp12_max_diff < 0 || r.cancelled) return r;
   // Left-right check: the other view's map, then keep a pixel only where the pixel it matches
   // carries the same disparity (within disp12_max_diff). Occluded pixels fail it.
-  const gc::GcResult other = match_one(left, right, !right_view, ctx, other_values_);
+  const gc::GcResult other = match_one(left, right, !right_view, ctx, other_values_, nullptr);
   if (other.cancelled) {
     r.cancelled = true;
     return r;
@@ -160,6 +194,15 @@ void GraphCutMatcher::process(ProcessContext& ctx) {
   const std::uint64_t frame = ctx.frame_index();
   const MatcherInputs in = prepare_inputs(left, right, /*need_gray=*/false, frame, unused_left_, unused_right_);
   check_roi_request(roi.get(), params_.view, left, frame);
+  const auto prior_map = ctx.get(kPrior);
+  const auto spread_map = ctx.get(kPriorSpread);
+  check_prior_inputs(prior_map.get(), spread_map.get(), in.left.size(), params_.view == "right" ? right.camera : left.camera,
+                     params_.view, frame);
+  Prior prior;
+  if (prior_map) {
+    prior.values = prior_map->values;
+    if (spread_map) prior.spread = spread_map->values;
+  }
 
   Disparity out;
   out.min_disparity = params_.min_disparity;
@@ -171,7 +214,7 @@ void GraphCutMatcher::process(ProcessContext& ctx) {
   // A pair GcMatcher refuses is a visionpipe::Error; the executor names the frame.
   gc::GcResult result;
   if (!roi) {
-    result = match_checked(in.left, in.right, right_view, ctx, out.values);
+    result = match_checked(in.left, in.right, right_view, ctx, out.values, prior_map ? &prior : nullptr);
   } else {
     out.values.create(in.left.size(), CV_32FC1);
     out.values.setTo(Disparity::kInvalid);
@@ -184,7 +227,13 @@ void GraphCutMatcher::process(ProcessContext& ctx) {
       return;
     }
     cv::Mat crop_values;
-    result = match_checked(in.left(plan.crop), in.right(plan.crop), false, ctx, crop_values);
+    Prior cropped;
+    if (prior_map) {
+      cropped.values = prior.values(plan.crop);
+      if (!prior.spread.empty()) cropped.spread = prior.spread(plan.crop);
+    }
+    result = match_checked(in.left(plan.crop), in.right(plan.crop), false, ctx, crop_values,
+                           prior_map ? &cropped : nullptr);
     crop_values(cv::Rect(plan.roi.tl() - plan.crop.tl(), plan.roi.size())).copyTo(out.values(plan.roi));
   }
   if (result.cancelled) {
@@ -199,6 +248,7 @@ void GraphCutMatcher::process(ProcessContext& ctx) {
   last_final_energy_ = result.final_energy();
   last_edge_threshold_ = result.edge_threshold;
   last_lambda_ = options_.lambda;
+  last_searched_labels_ = result.searched_labels;
   ctx.put(kDisparity, std::move(out));
 }
 
@@ -215,6 +265,7 @@ Metrics GraphCutMatcher::metrics() const {
   m.values["gc_energy_final"] = last_final_energy_;
   m.values["gc_edge_threshold"] = last_edge_threshold_;
   m.values["gc_lambda"] = last_lambda_;
+  m.values["gc_searched_labels"] = last_searched_labels_;
   m.values["gc_memory_bytes"] = static_cast<double>(matcher_.memory_bytes());
   return m;
 }

@@ -38,6 +38,21 @@
 //          too, twice the time).
 //          Gray and BGR 8-bit images are matched as they are (D is the mean over channels; census,
 //          rank and zncc convert to grey).
+//          Search band (issue 20, ELAS's prior; default search: support_points): the stage first
+//          matches ELAS's support points (stereo.support_points' library and defaults over this
+//          range: a 5-px grid, census 5x5 summed over 5x5, textured, unique, left-right consistent,
+//          not isolated) and triangulates them; each pixel inside a triangle may take only the
+//          disparities within prior_radius (6) + the triangle's spread of its plane, a pixel
+//          outside every triangle the whole range. The moves cut only the pixels whose band holds
+//          alpha, so the time follows the band's width (gc_searched_labels), not the range: cones
+//          450x375 with 64 disparities searches 18.3 labels a pixel. A prior input (and
+//          prior_spread) from a stereo.support_points node replaces the stage's own points for
+//          the view it is of (the left-right check's other view follows search). The band is a
+//          hard constraint (a wrong prior is a wrong disparity), unlike stereo.sgm's penalty.
+//          Chosen on the six shared pairs at native size, plain and altered, and tsukuba and map
+//          at 2x (README "Search band"): it wins tsukuba (2.77 -> 2.11 %), venus, map and the 2x
+//          pairs, loses sawtooth (0.91 -> 1.06), cones (3.97 -> 4.10) and teddy (8.68 -> 9.45),
+//          and takes a quarter of the time at 64 disparities; search: full is the former matcher.
 //          ROI and view: right work as in stereo.bm (the ROI's crop is matched on its own, so
 //          results near the crop border differ from a full-image match).
 //          Threads: the run's --threads (cv::setNumThreads): the own max-flow solves strips of
@@ -45,9 +60,10 @@
 //          or labels; the cut is unique, so the map is identical at any thread count
 //          (gc_matcher.hpp says why this and not moves on independent strips). max_flow: boost
 //          runs its cuts on one thread.
-//          Memory: 2 bytes per pixel per disparity plus 71 bytes per pixel (max_flow: own;
+//          Memory: 2 bytes per pixel per disparity plus 73 bytes per pixel (max_flow: own;
 //          about 430 with boost) and the data term's 12 bytes per pixel and channel (bt), 16 per
-//          pixel (census), 2 (rank) or 18 (zncc), kept between frames.
+//          pixel (census), 2 (rank) or 18 (zncc), kept between frames; with a band 4 more per
+//          pixel and 4 per pixel and label searched, and the support points' images.
 //          Cancellable: a stopping run (ctx.stop_requested()) ends the frame between two moves;
 //          nothing is emitted for it.
 // Output:  float pixels, x_right = x_left - d. The working-range parameters are validate-only, as
@@ -55,7 +71,8 @@
 // Contract: ports, parameters (defaults, ranges, units) and metrics are printed from the code:
 //           docs/stages.md, or `visionpipe describe stereo.gc`.
 // Errors:  process: images not 8-bit, left/right sizes or channel counts differ (names the
-//          frame), a ROI with view: right.
+//          frame), a ROI with view: right, a prior or prior_spread of another size or camera, a
+//          prior_spread without a prior.
 //
 //   - id: match
 //     stage: stereo.gc
@@ -65,11 +82,13 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <visionpipe/visionpipe.hpp>
 
 #include "gc_matcher.hpp"
 #include "matcher_common.hpp"
+#include "support_matcher.hpp"
 
 namespace visionpipe::stereo {
 
@@ -80,6 +99,12 @@ class GraphCutMatcher final : public Stage {
       "graph-cut stereo (alpha-expansion, census, Birchfield-Tomasi, rank or ZNCC data, image-adaptive Potts), dense float disparity";
   static constexpr InputPort<Image> kLeft{"left", "rectified left image (8-bit gray or BGR)"};
   static constexpr InputPort<Image> kRight{"right", "rectified right image, same size and channels"};
+  static constexpr InputPort<Disparity> kPrior{
+      "prior",
+      "optional disparity prior of the matched view (stereo.support_points): each pixel searches only prior +- "
+      "(prior_radius + prior_spread); invalid pixels search the full range. Replaces search: support_points",
+      false};
+  static constexpr InputPort<Disparity> kPriorSpread = kPriorSpreadPort;
   static constexpr OutputPort<Disparity> kDisparity{"disparity", "disparity of the left (or right) view, float px"};
 
   struct Params {
@@ -101,6 +126,8 @@ class GraphCutMatcher final : public Stage {
     std::string smoothness = "potts";
     int smoothness_truncation = 2;
     int max_cycles = 2;
+    std::string search = "support_points";
+    int prior_radius = 6;
     std::string max_flow = "own";
     int disp12_max_diff = -1;
     int roi_context = 16;
@@ -109,7 +136,7 @@ class GraphCutMatcher final : public Stage {
   };
 
   static Contract contract() {
-    return Contract{}.input(kLeft).input(kRight).input(kRoiPort).output(kDisparity)
+    return Contract{}.input(kLeft).input(kRight).input(kRoiPort).input(kPrior).input(kPriorSpread).output(kDisparity)
         .metric("frames_count", "count", MetricGoal::kNone, "frames processed")
         .metric("roi_frames_count", "count", MetricGoal::kNone, "frames matched inside a region of interest")
         .metric("cancelled_frames_count", "count", MetricGoal::kNone, "frames whose matching stopped on a stop request")
@@ -121,6 +148,7 @@ class GraphCutMatcher final : public Stage {
         .metric("gc_energy_final", "", MetricGoal::kNone, "energy of the last frame after the last move")
         .metric("gc_lambda", "grey levels", MetricGoal::kNone, "lambda of the last frame, scaled to the pair's width")
         .metric("gc_edge_threshold", "grey levels", MetricGoal::kNone, "edge threshold of the last frame (edge_threshold, or read from the image)")
+        .metric("gc_searched_labels", "count", MetricGoal::kNone, "disparities a pixel could take in the last frame, on average (the band's width with a prior)")
         .metric("gc_memory_bytes", "bytes", MetricGoal::kNone, "memory of the graph-cut matcher's buffers");
   }
   explicit GraphCutMatcher(const Params& params);
@@ -131,22 +159,32 @@ class GraphCutMatcher final : public Stage {
   static gc::GcOptions options_of(const Params& params);
 
  private:
-  // One view's map of the pair (left, right) into `values` (float, kInvalid where unmatchable).
+  // A prior of the view matched, in the coordinates of the images given to match_one (unmirrored).
+  struct Prior {
+    cv::Mat values, spread;  // spread may be empty
+  };
+  // One view's map of the pair (left, right) into `values` (float, kInvalid where unmatchable);
+  // `prior` (optional) narrows its search, else search: support_points matches one first.
   gc::GcResult match_one(const cv::Mat& left, const cv::Mat& right, bool right_view, ProcessContext& ctx,
-                         cv::Mat& values);
-  // match_one, then the left-right check when disp12_max_diff >= 0 (the result is the first match's).
+                         cv::Mat& values, const Prior* prior);
+  // match_one, then the left-right check when disp12_max_diff >= 0 (the result is the first match's;
+  // the other view is searched as search says: an input prior is of one view only).
   gc::GcResult match_checked(const cv::Mat& left, const cv::Mat& right, bool right_view, ProcessContext& ctx,
-                             cv::Mat& values);
+                             cv::Mat& values, const Prior* prior);
 
   Params params_;
   gc::GcOptions options_;
   gc::GcMatcher matcher_;
-  cv::Mat unused_left_, unused_right_, other_values_;
+  support::SupportMatcher support_;
+  support::SupportOptions support_options_;
+  std::vector<support::SupportPoint> points_;
+  cv::Mat unused_left_, unused_right_, other_values_, prior_scratch_, spread_scratch_;
   MirrorScratch mirror_;
   std::uint64_t frames_ = 0, roi_frames_ = 0, cancelled_frames_ = 0, moves_ = 0, skipped_moves_ = 0,
                 checked_out_ = 0;
   int last_cycles_ = 0;
-  double last_initial_energy_ = 0, last_final_energy_ = 0, last_edge_threshold_ = 0, last_lambda_ = 0;
+  double last_initial_energy_ = 0, last_final_energy_ = 0, last_edge_threshold_ = 0, last_lambda_ = 0,
+         last_searched_labels_ = 0;
 };
 
 }  // namespace visionpipe::stereo

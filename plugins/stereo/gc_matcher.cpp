@@ -1,12 +1,16 @@
 #include "gc_matcher.hpp"
 
 #include <visionpipe/error.hpp>
+#include <visionpipe/types.hpp>
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <tuple>
+#include <utility>
 
 namespace visionpipe::stereo::gc {
 
@@ -138,15 +142,48 @@ std::size_t GcMatcher::memory_bytes() const {
   std::size_t bytes = data_.capacity() * sizeof(std::int16_t) + cost_.memory_bytes() +
                       (weight_right_.capacity() + weight_down_.capacity()) * 4 +
                       row_energy_.capacity() * sizeof(std::int64_t) + row_changed_.capacity() +
-                      labels_.capacity() * 2 + sink_side_.capacity() +
+                      (labels_.capacity() + current_cost_.capacity() + band_low_.capacity() + band_high_.capacity()) * 2 +
+                      sink_side_.capacity() + free_start_.capacity() * sizeof(std::size_t) +
+                      free_pixels_.capacity() * sizeof(std::uint32_t) +
                       (problem_.source.capacity() * 6) * sizeof(Capacity);
   if (own_) bytes += own_->memory_bytes();
   if (boost_) bytes += boost_->memory_bytes();
   return bytes;
 }
 
+void GcMatcher::compute_band(const cv::Mat* prior, const cv::Mat* spread) {
+  band_low_.clear();
+  band_high_.clear();
+  if (!prior) return;
+  const int w = width_, h = height_, last = options_.num_disparities - 1;
+  const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+  band_low_.resize(n);
+  band_high_.resize(n);
+  cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+    for (int y = rows.start; y < rows.end; ++y) {
+      const float* mu = prior->ptr<float>(y);
+      const float* reach = spread ? spread->ptr<float>(y) : nullptr;
+      for (int x = 0; x < w; ++x) {
+        const std::size_t p = static_cast<std::size_t>(y) * w + x;
+        if (!Disparity::is_valid(mu[x])) {
+          band_low_[p] = 0;
+          band_high_[p] = static_cast<std::int16_t>(last);
+          continue;
+        }
+        const double half = options_.prior_radius + (reach && std::isfinite(reach[x]) ? std::max(0.0f, reach[x]) : 0.0f);
+        const double centre = static_cast<double>(mu[x]) - options_.min_disparity;
+        const int low = static_cast<int>(std::ceil(centre - half)), high = static_cast<int>(std::floor(centre + half));
+        // A band wholly outside the range keeps the nearest label.
+        band_low_[p] = static_cast<std::int16_t>(std::clamp(std::min(low, last), 0, last));
+        band_high_[p] = static_cast<std::int16_t>(std::clamp(std::max(high, 0), 0, last));
+      }
+    }
+  });
+}
+
 GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOptions& options,
-                          const std::function<bool()>& cancelled) {
+                          const std::function<bool()>& cancelled, const cv::Mat* prior,
+                          const cv::Mat* spread) {
   VP_CHECK(!left.empty() && left.size() == right.size() && left.type() == right.type() &&
                (left.type() == CV_8UC1 || left.type() == CV_8UC3),
            "gc: the pair must be two non-empty 8-bit gray or BGR images of one size and type");
@@ -163,6 +200,11 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
                    (options.smoothness == Smoothness::kPotts ? 1 : options.smoothness_truncation) <=
                (1 << 24),
            "gc: lambda * edge_factor * smoothness_truncation must be <= 2^24");
+  VP_CHECK(options.prior_radius >= 0, "gc: prior_radius must be >= 0, got " << options.prior_radius);
+  for (const cv::Mat* map : {prior, spread})
+    VP_CHECK(!map || (map->type() == CV_32FC1 && map->size() == left.size()),
+             "gc: a prior and its spread must be CV_32FC1 of the pair's size");
+  VP_CHECK(!spread || prior, "gc: a spread needs a prior");
   options_ = options;
   width_ = left.cols;
   height_ = left.rows;
@@ -170,19 +212,48 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   compute_data_costs(left, right);
   compute_weights(left);
+  compute_band(prior, spread);
+  const bool banded = !band_low_.empty();
+  // May p take alpha? Every pixel may without a prior.
+  const auto may_take = [&](std::size_t p, int alpha) {
+    return !banded || (band_low_[p] <= alpha && alpha <= band_high_[p]);
+  };
 
-  // Winner-take-all start (first minimum: deterministic).
+  // Winner-take-all start within each pixel's band (first minimum: deterministic).
   labels_.assign(n, 0);
+  if (banded)
+    for (std::size_t p = 0; p < n; ++p) labels_[p] = band_low_[p];
   cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
     const std::size_t first = static_cast<std::size_t>(rows.start) * w, end = static_cast<std::size_t>(rows.end) * w;
     for (int label = 1; label < labels; ++label) {
       const std::int16_t* cost = &data_[static_cast<std::size_t>(label) * n];
       for (std::size_t p = first; p < end; ++p)
-        if (cost[p] < data_[static_cast<std::size_t>(labels_[p]) * n + p])
+        if (cost[p] < data_[static_cast<std::size_t>(labels_[p]) * n + p] && may_take(p, label))
           labels_[p] = static_cast<std::int16_t>(label);
     }
   });
-
+  // D_p(f_p), kept beside the labels: the moves read it for every pixel, and reading it from the
+  // volume jumps between label planes (a cache miss per pixel).
+  current_cost_.resize(n);
+  for (std::size_t p = 0; p < n; ++p) current_cost_[p] = data_[static_cast<std::size_t>(labels_[p]) * n + p];
+  // How many pixels may take each label (a label none may take is never moved to) and, with a
+  // prior, which: free_pixels_[free_start_[l] .. free_start_[l + 1]) in increasing order.
+  std::vector<std::int64_t> takers(static_cast<std::size_t>(labels), static_cast<std::int64_t>(n));
+  if (banded) {
+    free_start_.assign(static_cast<std::size_t>(labels) + 1, 0);
+    for (std::size_t p = 0; p < n; ++p)
+      for (int label = band_low_[p]; label <= band_high_[p]; ++label) ++free_start_[static_cast<std::size_t>(label) + 1];
+    for (int label = 0; label < labels; ++label) {
+      takers[static_cast<std::size_t>(label)] = static_cast<std::int64_t>(free_start_[static_cast<std::size_t>(label) + 1]);
+      free_start_[static_cast<std::size_t>(label) + 1] += free_start_[static_cast<std::size_t>(label)];
+    }
+    free_pixels_.resize(free_start_.back());
+    std::vector<std::size_t> next(free_start_.begin(), free_start_.end() - 1);
+    for (std::size_t p = 0; p < n; ++p)
+      for (int label = band_low_[p]; label <= band_high_[p]; ++label)
+        free_pixels_[next[static_cast<std::size_t>(label)]++] = static_cast<std::uint32_t>(p);
+    chunk_sink_.resize(64);
+  }
   MaxFlowSolver* solver = nullptr;
   if (options_.solver == Solver::kOwn) {
     if (!own_) own_ = make_grid_solver();
@@ -192,11 +263,19 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
     solver = boost_.get();
   }
   problem_.resize(w, h);
+  if (banded) {  // held pixels' capacities are 0 throughout; each move restores what it set
+    for (std::vector<Capacity>* c : {&problem_.source, &problem_.sink, &problem_.right_forward, &problem_.right_backward,
+                                     &problem_.down_forward, &problem_.down_backward})
+      std::fill(c->begin(), c->end(), 0);
+  }
   row_energy_.resize(static_cast<std::size_t>(h));
   row_changed_.resize(static_cast<std::size_t>(h));
 
   GcResult result;
   result.edge_threshold = edge_threshold_;
+  std::int64_t searched = 0;
+  for (const std::int64_t count : takers) searched += count;
+  result.searched_labels = static_cast<double>(searched) / static_cast<double>(n);
   std::int64_t energy = energy_internal(labels_);
   result.initial_energy = static_cast<double>(energy) / 2.0;
   // A move that changed nothing changes nothing again while the labelling stays the same: it is
@@ -210,7 +289,7 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
         result.cancelled = true;
         break;
       }
-      if (no_change_at_[alpha] > last_change) {
+      if (no_change_at_[alpha] > last_change || takers[static_cast<std::size_t>(alpha)] == 0) {
         ++result.moves_skipped;
         continue;
       }
@@ -234,7 +313,7 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
             for (int x = 0; x < w; ++x) {
               const std::size_t p = static_cast<std::size_t>(y) * w + x;
               const int fp = labels_[p];
-              int keep = data_[static_cast<std::size_t>(fp) * n + p] + from_left;
+              int keep = current_cost_[p] + from_left;
               from_left = 0;
               // p's edge to q: A on p's keep, B - A and C the capacities, a negative B - A moved
               // onto both pixels' keeps; returns q's share.
@@ -265,26 +344,114 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
           }
         });
       };
-      if (options_.smoothness == Smoothness::kPotts)
-        build_move([](int a, int b) { return static_cast<int>(a != b); });
-      else
-        build_move([truncation = options_.smoothness_truncation](int a, int b) {
-          return std::min(std::abs(a - b), truncation);
-        });
-      // E(after) = sum_p min(keep_p, take_p) + the minimum cut: exact, no recount of the energy.
-      std::int64_t after = solver->solve(problem_, sink_side_);
-      for (int y = 0; y < h; ++y) after += row_energy_[static_cast<std::size_t>(y)];
-      cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
-        for (int y = rows.start; y < rows.end; ++y) {
-          std::uint8_t row_changed = 0;
-          for (std::size_t p = static_cast<std::size_t>(y) * w, end = p + w; p < end; ++p)
-            if (sink_side_[p] && labels_[p] != alpha) {
-              labels_[p] = static_cast<std::int16_t>(alpha);
-              row_changed = 1;
+      // With a prior, only the pixels that may take alpha (free_pixels_ of alpha) are in the
+      // cut: a held pixel keeps x_p = 0, its capacities stay 0 (the solver never reaches it),
+      // and its edge to a free neighbour q is a unary term of q (V(f_p, f_q) if q keeps,
+      // V(f_p, alpha) if it takes). Each free pixel gathers the shares of its four edges itself;
+      // the energy after the move is E(before) - sum_free sink_p + the cut, since the all-keep
+      // labelling (the one before) costs sum_free keep_p + the held constants. Returns sum sink_p.
+      const auto build_banded_move = [&](auto smoothness_cost) {
+        const std::size_t first = free_start_[static_cast<std::size_t>(alpha)],
+                          count = free_start_[static_cast<std::size_t>(alpha) + 1] - first;
+        const int chunks = static_cast<int>(std::min<std::size_t>(chunk_sink_.size(), (count + 1023) / 1024));
+        cv::parallel_for_(cv::Range(0, chunks), [&](const cv::Range& range) {
+          for (int chunk = range.start; chunk < range.end; ++chunk) {
+            std::int64_t sinks = 0;
+            for (std::size_t i = first + count * chunk / chunks, end = first + count * (chunk + 1) / chunks; i < end; ++i) {
+              const std::size_t p = free_pixels_[i];
+              const int x = static_cast<int>(p % static_cast<std::size_t>(w)), y = static_cast<int>(p / static_cast<std::size_t>(w));
+              const int fp = labels_[p];
+              int keep = current_cost_[p], take = alpha_cost[p];
+              // p's own edges (to the right and below): capacities when both ends are free.
+              auto own_edge = [&](std::size_t q, int weight, Capacity& forward, Capacity& backward) {
+                const int fq = labels_[q];
+                const int a = weight * smoothness_cost(fp, fq);
+                if (may_take(q, alpha)) {
+                  const int b_minus_a = weight * smoothness_cost(fp, alpha) - a;
+                  keep += a + std::min(b_minus_a, 0);
+                  forward = std::max(b_minus_a, 0);
+                  backward = weight * smoothness_cost(alpha, fq) + std::min(b_minus_a, 0);
+                } else {
+                  keep += a;
+                  take += weight * smoothness_cost(alpha, fq);
+                }
+              };
+              // The edges from the left and above, o -> p: a free o leaves p the negative part
+              // of its B - A, a held o is a unary term of p.
+              auto incoming_edge = [&](std::size_t o, int weight) {
+                const int fo = labels_[o];
+                if (may_take(o, alpha)) {
+                  keep -= std::min(weight * smoothness_cost(fo, alpha) - weight * smoothness_cost(fo, fp), 0);
+                } else {
+                  keep += weight * smoothness_cost(fo, fp);
+                  take += weight * smoothness_cost(fo, alpha);
+                }
+              };
+              if (x + 1 < w) own_edge(p + 1, weight_right_[p], problem_.right_forward[p], problem_.right_backward[p]);
+              if (y + 1 < h) own_edge(p + w, weight_down_[p], problem_.down_forward[p], problem_.down_backward[p]);
+              if (x > 0) incoming_edge(p - 1, weight_right_[p - 1]);
+              if (y > 0) incoming_edge(p - w, weight_down_[p - w]);
+              problem_.source[p] = std::max(take - keep, 0);
+              problem_.sink[p] = std::max(keep - take, 0);
+              sinks += problem_.sink[p];
             }
-          row_changed_[static_cast<std::size_t>(y)] = row_changed;
+            chunk_sink_[static_cast<std::size_t>(chunk)] = sinks;
+          }
+        });
+        std::int64_t sinks = 0;
+        for (int chunk = 0; chunk < chunks; ++chunk) sinks += chunk_sink_[static_cast<std::size_t>(chunk)];
+        return sinks;
+      };
+      std::int64_t after = 0;
+      if (banded) {
+        std::int64_t sinks = 0;
+        if (options_.smoothness == Smoothness::kPotts)
+          sinks = build_banded_move([](int a, int b) { return static_cast<int>(a != b); });
+        else
+          sinks = build_banded_move([truncation = options_.smoothness_truncation](int a, int b) {
+            return std::min(std::abs(a - b), truncation);
+          });
+        after = energy - sinks + solver->solve(problem_, sink_side_);
+        // The free pixels take their side of the cut, and their capacities go back to 0.
+        const std::size_t first = free_start_[static_cast<std::size_t>(alpha)],
+                          end = free_start_[static_cast<std::size_t>(alpha) + 1];
+        std::uint8_t any = 0;
+        for (std::size_t i = first; i < end; ++i) {
+          const std::size_t p = free_pixels_[i];
+          if (sink_side_[p] && labels_[p] != alpha) {
+            labels_[p] = static_cast<std::int16_t>(alpha);
+            current_cost_[p] = alpha_cost[p];
+            any = 1;
+          }
+          problem_.source[p] = problem_.sink[p] = 0;
+          problem_.right_forward[p] = problem_.right_backward[p] = 0;
+          problem_.down_forward[p] = problem_.down_backward[p] = 0;
         }
-      });
+        std::fill(row_changed_.begin(), row_changed_.end(), 0);
+        row_changed_[0] = any;
+      } else {
+        if (options_.smoothness == Smoothness::kPotts)
+          build_move([](int a, int b) { return static_cast<int>(a != b); });
+        else
+          build_move([truncation = options_.smoothness_truncation](int a, int b) {
+            return std::min(std::abs(a - b), truncation);
+          });
+        // E(after) = sum_p min(keep_p, take_p) + the minimum cut: exact, no recount of the energy.
+        after = solver->solve(problem_, sink_side_);
+        for (int y = 0; y < h; ++y) after += row_energy_[static_cast<std::size_t>(y)];
+        cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+          for (int y = rows.start; y < rows.end; ++y) {
+            std::uint8_t row_changed = 0;
+            for (std::size_t p = static_cast<std::size_t>(y) * w, end = p + w; p < end; ++p)
+              if (sink_side_[p] && labels_[p] != alpha) {
+                labels_[p] = static_cast<std::int16_t>(alpha);
+                current_cost_[p] = alpha_cost[p];
+                row_changed = 1;
+              }
+            row_changed_[static_cast<std::size_t>(y)] = row_changed;
+          }
+        });
+      }
       const bool changed = std::find(row_changed_.begin(), row_changed_.end(), 1) != row_changed_.end();
       if (changed)
         last_change = move_index;

@@ -35,13 +35,20 @@
 // at any thread count and to the single-threaded solver's: the shared pairs' figures are unchanged
 // (gc.hpp). Integer sums throughout, no order-dependent rounding.
 //
-// Memory: 2 bytes per pixel per label (the data cost volume, int16) plus 71 bytes per pixel
-// independent of the labels: labels 2, weights 8, the cut problem 24, the cut 1, the own
+// Band (optional prior, see match()): each pixel may take only the labels of its band; a move
+// builds and cuts only the pixels that may take alpha (the others hold their labels, their edges
+// become unary terms of their free neighbours), so a move costs in proportion to them. The
+// start is the winner-take-all inside each band. Labels and energies are exact and the same at
+// any thread count as without a band; a band holding every label gives the unbanded result (tested).
+//
+// Memory: 2 bytes per pixel per label (the data cost volume, int16) plus 73 bytes per pixel
+// independent of the labels: labels 2, its data cost 2, weights 8, the cut problem 24, the cut 1, the own
 // max-flow's arrays 36 (its strips share them; each strip keeps only its orphan list), plus 9
 // bytes per row; the data term's prepared images: 12 bytes per pixel and channel (bt), 16 per
 // pixel (census), 2 (rank) or 18 (zncc; 2 more for BGR input, the grey conversion). Boost's solver instead of the own one: about 430 bytes per
 // pixel (its CSR graph with 8 arcs per pixel, residuals, reverse-edge map; one thread). All of it is
-// reused between moves and between frames of one size (measured: gc_memory_bytes, the benchmark's
+// reused between moves and between frames of one size; with a band 4 bytes more per pixel and 4
+// per pixel and label it may take (measured: gc_memory_bytes, the benchmark's
 // memory_bytes).
 #pragma once
 
@@ -81,6 +88,7 @@ struct GcOptions {
   int smoothness_truncation = 2;  // labels (truncated linear only)
   int max_cycles = 2;
   Solver solver = Solver::kOwn;
+  int prior_radius = 6;           // px: with a prior, labels within this (+ spread) of it are searched
 };
 
 struct GcResult {
@@ -95,6 +103,8 @@ struct GcResult {
                                         // same alpha's last move, which changed nothing
   bool cancelled = false;
   double edge_threshold = 0;            // the threshold w_pq used (grey levels)
+  double searched_labels = 0;           // labels a pixel may take, on average (num_disparities
+                                        // without a prior)
   double final_energy() const { return energy_per_move.empty() ? initial_energy : energy_per_move.back(); }
 };
 
@@ -112,8 +122,15 @@ class GcMatcher {
   GcMatcher(const GcMatcher&) = delete;
   GcMatcher& operator=(const GcMatcher&) = delete;
 
+  // `prior` (optional, CV_32FC1 of the pair's size, VP_CHECK): a pixel with a valid prior value
+  // mu may take only the labels of disparities within prior_radius + s of mu (`spread`: optional,
+  // CV_32FC1 of that size, s in px, 0 without it), clamped to the range; pixels without a valid
+  // prior may take every label. The band is a hard constraint: each move's cut leaves out the
+  // pixels whose band does not hold alpha (their edges become unary terms of their neighbours), so
+  // the moves cost in proportion to the pixels that may take alpha.
   GcResult match(const cv::Mat& left, const cv::Mat& right, const GcOptions& options,
-                 const std::function<bool()>& cancelled = {});
+                 const std::function<bool()>& cancelled = {}, const cv::Mat* prior = nullptr,
+                 const cv::Mat* spread = nullptr);
 
   // E(labels) for the pair last matched (in grey levels): the same energy the moves minimise.
   double energy(const cv::Mat& labels) const;
@@ -123,6 +140,7 @@ class GcMatcher {
  private:
   void compute_data_costs(const cv::Mat& left, const cv::Mat& right);
   void compute_weights(const cv::Mat& left);
+  void compute_band(const cv::Mat* prior, const cv::Mat* spread);
   std::int64_t energy_internal(const std::vector<std::int16_t>& labels) const;
   int pair_cost(int a, int b) const;
 
@@ -133,6 +151,11 @@ class GcMatcher {
   std::vector<std::int16_t> data_;             // [label][pixel], half grey levels
   std::vector<std::int32_t> weight_right_, weight_down_;  // w_pq, half grey levels
   std::vector<std::int16_t> labels_;
+  std::vector<std::int16_t> current_cost_;     // D_p(labels_[p])
+  std::vector<std::int16_t> band_low_, band_high_;  // per pixel: the labels it may take (empty: all)
+  std::vector<std::size_t> free_start_;        // with a prior: label l's pixels in free_pixels_
+  std::vector<std::uint32_t> free_pixels_;
+  std::vector<std::int64_t> chunk_sink_;       // per move: the sink capacities' sum of each chunk
   std::vector<std::int64_t> row_energy_;       // per move and row: sum_p min(keep_p, take_p)
   std::vector<std::uint8_t> row_changed_;      // per move and row: a pixel took alpha
   GridCutProblem problem_;

@@ -258,4 +258,19 @@ std::string search_range_problem(const WorkingRange& r, int min_disparity, int n
   return os.str();
 }
 
+void check_prior_inputs(const Disparity* prior, const Disparity* spread, cv::Size images, const std::string& camera,
+                        const std::string& view, std::uint64_t frame) {
+  if (spread && !prior) VP_THROW("frame " << frame << ": a prior_spread came without a prior");
+  for (const Disparity* map : {prior, spread}) {
+    if (!map) continue;
+    const char* what = map == prior ? "prior" : "prior_spread";
+    if (map->values.size() != images || map->values.type() != CV_32FC1)
+      VP_THROW("frame " << frame << ": the " << what << " is " << map->values.cols << "x" << map->values.rows
+                        << " but the images are " << images.width << "x" << images.height);
+    if (!map->camera.empty() && !camera.empty() && map->camera != camera)
+      VP_THROW("frame " << frame << ": the " << what << " is of camera '" << map->camera << "' but this map is of camera '"
+                        << camera << "' (view: " << view << ")");
+  }
+}
+
 }  // namespace visionpipe::stereo

@@ -223,6 +223,15 @@ auto match_right_view_mirrored(const cv::Mat& left, const cv::Mat& right, Mirror
   return result;
 }
 
+// The `prior_spread` input port of the matchers that take a support-point prior (stereo.sgm,
+// stereo.gc), and the checks of a prior and its spread against the images (size, type, camera):
+// VP_THROW naming the frame; a spread without a prior is refused too.
+inline constexpr InputPort<Disparity> kPriorSpreadPort{
+    "prior_spread", "optional: widens the prior's band per pixel by this many px (stereo.support_points' spread)",
+    false};
+void check_prior_inputs(const Disparity* prior, const Disparity* spread, cv::Size images, const std::string& camera,
+                        const std::string& view, std::uint64_t frame);
+
 // The `roi` input port the matchers share.
 inline constexpr InputPort<Roi> kRoiPort{
     "roi", "optional region of the left image to match (stereo.roi); absent = whole image, empty = nothing",

@@ -70,19 +70,9 @@ void OwnSemiGlobalMatcher::process(ProcessContext& ctx) {
   out.camera = right_view ? right.camera : left.camera;
   const auto prior = ctx.get(kPrior);
   const auto spread = ctx.get(kPriorSpread);
-  if (spread && !prior) VP_THROW("frame " << ctx.frame_index() << ": a prior_spread came without a prior");
+  check_prior_inputs(prior.get(), spread.get(), in.left.size(), out.camera, params_.view, ctx.frame_index());
   const cv::Mat* prior_values = nullptr;
   const cv::Mat* spread_values = nullptr;
-  for (const Disparity* map : {prior.get(), spread.get()}) {
-    if (!map) continue;
-    const char* what = map == prior.get() ? "prior" : "prior_spread";
-    if (map->values.size() != in.left.size() || map->values.type() != CV_32FC1)
-      VP_THROW("frame " << ctx.frame_index() << ": the " << what << " is " << map->values.cols << "x"
-                        << map->values.rows << " but the images are " << in.left.cols << "x" << in.left.rows);
-    if (!map->camera.empty() && !out.camera.empty() && map->camera != out.camera)
-      VP_THROW("frame " << ctx.frame_index() << ": the " << what << " is of camera '" << map->camera
-                        << "' but this map is of camera '" << out.camera << "' (view: " << params_.view << ")");
-  }
   if (prior) {
     // The right view is matched mirrored: so are its prior and spread.
     if (right_view) cv::flip(prior->values, mirrored_prior_, 1);

@@ -68,9 +68,7 @@ class OwnSemiGlobalMatcher final : public Stage {
       "optional disparity prior of the matched view (stereo.support_points): costs outside prior +- prior_radius "
       "are raised by prior_penalty; invalid pixels keep the full range",
       false};
-  static constexpr InputPort<Disparity> kPriorSpread{
-      "prior_spread", "optional: widens the prior's band per pixel by this many px (stereo.support_points' spread)",
-      false};
+  static constexpr InputPort<Disparity> kPriorSpread = kPriorSpreadPort;
   static constexpr OutputPort<Disparity> kDisparity{"disparity", "disparity of the left (or right) view, float px"};
 
   struct Params {

@@ -2,14 +2,17 @@
 // shared data folder, against OpenCV's SGBM and BM called directly on the same images, and with
 // both max-flow solvers (the measurement that decided for the own one).
 //
-//   BM_GraphCut/<size>/<solver>/<disparities>/<threads>
+//   BM_GraphCut/<size>/<solver>/<disparities>/<threads>/<band>
 //                                 one full match per iteration (data costs, winner-take-all start,
 //                                 expansion cycles with the stage's defaults at 320 px wide: census,
 //                                 lambda 14 x 320 / 450 = 10, edge factor 3, 2 cycles),
 //                                 16 disparities (also 32 at 320x240); size 320x240 = tsukuba resized with INTER_AREA
 //                                 (issue 5's speed goal: <= 1 s there; issue 20's: <= 0.25 s on two
 //                                 cores), full = 384x288; threads: cv::setNumThreads, as the run's
-//                                 --threads (the boost solver runs its cuts on one thread).
+//                                 --threads (the boost solver runs its cuts on one thread);
+//                                 band 1: the stage's default search: support_points (support
+//                                 points matched and triangulated, each pixel's band searched; the
+//                                 time of all of it), band 0: search: full.
 //                                 Counters: moves, ms_per_move (wall), bad_nonocc_percent (full size
 //                                 only: error > 1 px on the nonocc mask), memory_bytes (held by
 //                                 the matcher), energy (final, grey levels).
@@ -37,6 +40,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "gc_matcher.hpp"
+#include "support_matcher.hpp"
 
 namespace {
 
@@ -111,13 +115,23 @@ void BM_GraphCut(benchmark::State& state) {
   o.max_cycles = 2;
   o.solver = state.range(1) == 0 ? gc::Solver::kOwn : gc::Solver::kBoost;
   const OpenCvThreads threads(static_cast<int>(state.range(3)));
+  const bool banded = state.range(4) == 1;
   gc::GcMatcher matcher;
   gc::GcResult result;
+  visionpipe::stereo::support::SupportMatcher support_matcher;
+  visionpipe::stereo::support::SupportOptions support_options;  // stereo.gc's: its range, census 5x5
+  support_options.num_disparities = o.num_disparities;
+  std::vector<visionpipe::stereo::support::SupportPoint> points;
+  cv::Mat prior, spread;
   double total_ms = 0;
   std::int64_t moves = 0;
   for (auto _ : state) {
     const auto start = std::chrono::steady_clock::now();
-    result = matcher.match(im.left, im.right, o);
+    if (banded) {
+      support_matcher.match(im.left, im.right, support_options, points);
+      visionpipe::stereo::support::triangulated_prior(points, im.left.size(), prior, &spread);
+    }
+    result = matcher.match(im.left, im.right, o, {}, banded ? &prior : nullptr, banded ? &spread : nullptr);
     benchmark::DoNotOptimize(result.labels.data);
     total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     moves += result.moves;
@@ -126,18 +140,25 @@ void BM_GraphCut(benchmark::State& state) {
   state.counters["ms_per_move"] = moves > 0 ? total_ms / static_cast<double>(moves) : 0.0;
   state.counters["memory_bytes"] = static_cast<double>(matcher.memory_bytes());
   state.counters["energy"] = result.final_energy();
+  state.counters["searched_labels"] = result.searched_labels;
   if (state.range(0) == 0 && o.num_disparities == 16) state.counters["bad_nonocc_percent"] = bad_nonocc_percent(result.labels, im);
 }
 BENCHMARK(BM_GraphCut)
-    ->ArgNames({"full0_qvga1", "boost", "disparities", "threads"})
-    ->Args({1, 0, 16, 1})
-    ->Args({1, 0, 16, 2})
-    ->Args({1, 0, 32, 1})
-    ->Args({1, 0, 32, 2})
-    ->Args({0, 0, 16, 1})
-    ->Args({0, 0, 16, 2})
-    ->Args({1, 1, 16, 1})
-    ->Args({0, 1, 16, 1})
+    ->ArgNames({"full0_qvga1", "boost", "disparities", "threads", "band"})
+    ->Args({1, 0, 16, 1, 1})
+    ->Args({1, 0, 16, 2, 1})
+    ->Args({1, 0, 16, 1, 0})
+    ->Args({1, 0, 16, 2, 0})
+    ->Args({1, 0, 32, 1, 1})
+    ->Args({1, 0, 32, 2, 1})
+    ->Args({1, 0, 32, 1, 0})
+    ->Args({1, 0, 32, 2, 0})
+    ->Args({0, 0, 16, 1, 1})
+    ->Args({0, 0, 16, 2, 1})
+    ->Args({0, 0, 16, 1, 0})
+    ->Args({0, 0, 16, 2, 0})
+    ->Args({1, 1, 16, 1, 0})
+    ->Args({0, 1, 16, 1, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -10,6 +10,8 @@
 //             6 stereo.sgm, data_term rank     7 stereo.sgm, data_term zncc
 //             8 stereo.support_points + stereo.sgm with its prior and spread (both stages' defaults:
 //               support::SupportMatcher, the triangulation, then sgm::SgmMatcher; the time of all three)
+//             9 stereo.gc with search: support_points (census; the support points, the triangulation
+//               and the banded graph cuts, the time of all three)
 //     (the other options at the stage's defaults: the data terms' cost of preparing and reading;
 //     stereo.gc's lambda and stereo.sgm's p2 scaled to the width as the stages do)
 //     size 0 = 320x240, 1 = 450x375; threads: cv::setNumThreads (the run's --threads caps it the
@@ -45,7 +47,7 @@ namespace sgm = visionpipe::stereo::sgm;
 namespace support = visionpipe::stereo::support;
 using visionpipe::stereo::DataTerm;
 
-bool is_graph_cut(int matcher) { return matcher <= 1 || matcher == 4 || matcher == 5; }
+bool is_graph_cut(int matcher) { return matcher <= 1 || matcher == 4 || matcher == 5 || matcher == 9; }
 
 DataTerm term_of(int matcher) {
   switch (matcher) {
@@ -130,7 +132,13 @@ void BM_Matcher(benchmark::State& state) {
   cv::Mat prior, spread;
   for (auto _ : state) {
     if (is_graph_cut(matcher)) {
-      const gc::GcResult r = graph_cut.match(p.left, p.right, gc_options);
+      const bool banded = matcher == 9;
+      if (banded) {
+        support_matcher.match(p.left, p.right, support_options, points);
+        support::triangulated_prior(points, p.left.size(), prior, &spread);
+      }
+      const gc::GcResult r =
+          graph_cut.match(p.left, p.right, gc_options, {}, banded ? &prior : nullptr, banded ? &spread : nullptr);
       r.labels.convertTo(disparity, CV_32F);
     } else if (matcher == 8) {
       support_matcher.match(p.left, p.right, support_options, points);
@@ -150,11 +158,11 @@ void BM_Matcher(benchmark::State& state) {
   cv::setNumThreads(previous_threads);
 }
 BENCHMARK(BM_Matcher)
-    ->ArgNames({"gc_bt0_census1_rank4_zncc5_sgm2_rank6_zncc7_prior8_opencv_sgbm3", "qvga0_450x375_1", "disparities",
+    ->ArgNames({"gc_bt0_census1_rank4_zncc5_sgm2_rank6_zncc7_prior8_gc_prior9_opencv_sgbm3", "qvga0_450x375_1", "disparities",
                 "threads"})
-    ->ArgsProduct({{0, 1, 4, 5, 2, 6, 7, 3}, {0}, {16}, {1, 2}})
+    ->ArgsProduct({{0, 1, 9, 4, 5, 2, 6, 7, 3}, {0}, {16}, {1, 2}})
     ->ArgsProduct({{2, 6, 7, 8, 3}, {0, 1}, {64}, {1, 2}})
-    ->ArgsProduct({{0, 1, 4, 5}, {1}, {64}, {1, 2}})
+    ->ArgsProduct({{0, 1, 9, 4, 5}, {1}, {64}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -193,8 +193,8 @@ TEST(MeasurementPipelines, RadiometricRightViewOnTsukubaMeetsTheMeasuredBounds) 
 }
 
 // The census matchers of issue 20 on tsukuba at 320x240, plain and with the right view altered as
-// in radiometric.yaml. Measured (nonocc bad > 1 px): stereo.gc at its defaults (census) 4.58 ->
-// 4.57 %, stereo.sgm 4.31 -> 4.45 % (with its 3x3 median; 5.00 -> 5.35 % without), against
+// in radiometric.yaml. Measured (nonocc bad > 1 px): stereo.gc at its defaults (census, the
+// support points' search band) 4.42 -> 4.41 % (4.58 -> 4.57 % searching every disparity), stereo.sgm 4.31 -> 4.45 % (with its 3x3 median; 5.00 -> 5.35 % without), against
 // stereo.gc with Birchfield-Tomasi (gc-bt.yaml's energy) 94.3 % on the altered pair; stereo.sgm with lr_check and
 // remove_small_segments (sgm-lr.yaml) 5.98 % with its holes counted as bad, at 96.8 % density
 // (7.21 % at 95.4 % before the median). Deterministic matchers: the bounds are the figures plus
@@ -225,6 +225,34 @@ TEST(MeasurementPipelines, CensusMatchersHoldUpUnderTheRadiometricChange) {
   EXPECT_GT(runs.at("sgm-lr.yaml").at("despeckle").at("invalidated_count"), 0);
   EXPECT_LT(bad("sgm-lr.yaml"), 7.0);
   expect_images(dir / "sgm-lr.yaml", cv::Size(320, 240));
+}
+
+// stereo.gc's search band (issue 20): its own support points (gc.yaml, the default), a
+// stereo.support_points node's prior (gc-prior.yaml, the same library and defaults: the same map)
+// and no band (gc-full.yaml), tsukuba at 320x240. Measured (nonocc bad > 1 px): 4.42, 4.42,
+// 4.58 %, the band 12.6 of 16 labels a pixel. Bounds: the figures plus about a point.
+TEST(MeasurementPipelines, GraphCutSearchBandFromItsOwnPointsOrAPriorNode) {
+  VP_REQUIRE_SHARED_DATA();
+  if (!has_stage("stereo.gc") || !has_stage("stereo.support_points"))
+    GTEST_SKIP() << "stage stereo.gc or stereo.support_points is not installed";
+  ScratchDir dir;
+  std::map<std::string, std::map<std::string, Metrics>> runs;
+  for (const char* name : {"gc.yaml", "gc-prior.yaml", "gc-full.yaml"}) {
+    fs::create_directories(dir / name);
+    runs[name] = run(name, dir / name);
+    ASSERT_TRUE(runs[name].count("score") && runs[name].count("match")) << name;
+  }
+  const auto bad = [&](const char* name) { return runs.at(name).at("score").at("nonocc_bad_1px_pct"); };
+  const auto searched = [&](const char* name) { return runs.at(name).at("match").at("gc_searched_labels"); };
+  std::cout << "[ figures  ] tsukuba 320x240 nonocc bad>1px: GC band " << bad("gc.yaml") << " % (" << searched("gc.yaml")
+            << " labels), prior node " << bad("gc-prior.yaml") << " %, full " << bad("gc-full.yaml") << " %\n";
+  EXPECT_EQ(bad("gc.yaml"), bad("gc-prior.yaml"));
+  EXPECT_EQ(searched("gc.yaml"), searched("gc-prior.yaml"));
+  EXPECT_LT(searched("gc.yaml"), 14.0);
+  EXPECT_EQ(searched("gc-full.yaml"), 16.0);
+  EXPECT_LT(bad("gc.yaml"), 5.5);
+  EXPECT_LT(bad("gc-full.yaml"), 5.5);
+  expect_images(dir / "gc-prior.yaml", cv::Size(320, 240));
 }
 
 // The rank and ZNCC data terms of both matchers (issue 20) on tsukuba at 320x240, plain and with

@@ -4,6 +4,8 @@
 // brute-force minimum cut).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <functional>
 #include <optional>
@@ -220,6 +222,72 @@ TEST(GraphCut, TwoRunsAreBitIdentical) {
   EXPECT_EQ(cv::countNonZero(out[1]->values != a->values), 0);
 }
 
+// The stage's band: search: support_points (the default) matches ELAS's support points first and
+// searches each pixel's band; search: full searches every disparity; a prior input (here the
+// truth, as stereo.support_points would give it) replaces the stage's own points. On the planes
+// every way is near exact, the band searches far fewer labels, and a bad prior input names the frame.
+TEST(GraphCut, TheSearchBandFromSupportPointsOrAPriorInput) {
+  const SyntheticPair p = render_planes(kSize, kFront, 3, 9, 1);
+  visionpipe::Metrics banded_metrics, full_metrics;
+  const auto banded = match("num_disparities: 16", p.left, p.right, nullptr, &banded_metrics);
+  const auto full = match("num_disparities: 16, search: full", p.left, p.right, nullptr, &full_metrics);
+  ASSERT_TRUE(banded && full);
+  EXPECT_LT(bad_percent(banded->values, p.left_truth, p.right_truth, -1), 0.5);
+  EXPECT_LT(bad_percent(full->values, p.left_truth, p.right_truth, -1), 0.5);
+  EXPECT_EQ(full_metrics.values.at("gc_searched_labels"), 16);
+  // Two planes, 6 px apart: the band (radius 6 + the triangles' spread) holds fewer than 16 labels.
+  EXPECT_LT(banded_metrics.values.at("gc_searched_labels"), 14.0);
+  EXPECT_GE(banded_metrics.values.at("gc_searched_labels"), 1.0);
+
+  ScratchDir dir;
+  const auto run = [&](const std::string& params, const cv::Mat* prior, const cv::Mat* spread, const std::string& camera,
+                       visionpipe::Metrics* metrics) {
+    auto h = make_stage("stage: stereo.gc\nparams: {num_disparities: 16, " + params + "}\n", dir.path());
+    h.push("left", Image{p.left, "left"});
+    h.push("right", Image{p.right, "right"});
+    const auto as_disparity = [&](const cv::Mat& values) {
+      Disparity d;
+      d.values = values;
+      d.num_disparities = 16;
+      d.camera = camera;
+      return d;
+    };
+    if (prior) h.push("prior", as_disparity(*prior));
+    if (spread) h.push("prior_spread", as_disparity(*spread));
+    h.run_frame();
+    auto out = h.outputs_as<Disparity>("disparity");
+    EXPECT_EQ(out.size(), 1u);
+    cv::Mat values = out.empty() ? cv::Mat() : out[0]->values.clone();
+    h.close();
+    if (metrics) *metrics = h.metrics();
+    return values;
+  };
+  visionpipe::Metrics metrics;
+  const cv::Mat truth_prior = p.left_truth.clone();
+  const cv::Mat from_truth = run("prior_radius: 1", &truth_prior, nullptr, "left", &metrics);
+  EXPECT_LT(bad_percent(from_truth, p.left_truth, p.right_truth, -1), 0.5);
+  EXPECT_EQ(metrics.values.at("gc_searched_labels"), 3);  // truth +- 1 px, nowhere clamped (3..9 in 0..15)
+  const cv::Mat one_px(p.left.size(), CV_32FC1, cv::Scalar(1));
+  run("prior_radius: 1", &truth_prior, &one_px, "left", &metrics);
+  EXPECT_EQ(metrics.values.at("gc_searched_labels"), 5);
+  // A prior that says every pixel is at 12 +- 1 px: the map can only say 11..13, whatever the data.
+  const cv::Mat wrong(p.left.size(), CV_32FC1, cv::Scalar(12));
+  const cv::Mat forced = run("prior_radius: 1", &wrong, nullptr, "left", nullptr);
+  double lowest = 0, highest = 0;
+  cv::minMaxLoc(forced, &lowest, &highest);
+  EXPECT_GE(lowest, 11);
+  EXPECT_LE(highest, 13);
+  // Errors name the frame and what is wrong.
+  const cv::Mat small(10, 10, CV_32FC1, cv::Scalar(3));
+  std::string message = error_of([&] { run("", &small, nullptr, "left", nullptr); });
+  EXPECT_NE(message.find("frame 0"), std::string::npos) << message;
+  EXPECT_NE(message.find("10x10"), std::string::npos) << message;
+  message = error_of([&] { run("", nullptr, &one_px, "left", nullptr); });
+  EXPECT_NE(message.find("prior_spread came without a prior"), std::string::npos) << message;
+  message = error_of([&] { run("", &truth_prior, nullptr, "right", nullptr); });
+  EXPECT_NE(message.find("camera 'right'"), std::string::npos) << message;
+}
+
 TEST(GraphCut, BadParametersAreRefusedNamingTheKey) {
   expect_refused("stereo.gc", {
       {"num_disparities: 0", "num_disparities", ""},
@@ -250,6 +318,8 @@ TEST(GraphCut, BadParametersAreRefusedNamingTheKey) {
       {"edge_threshold: -2", "edge_threshold", ""},
       {"edge_scale: 0", "edge_scale", ""},
       {"smoothness_width: -1", "smoothness_width", ""},
+      {"search: coarse_to_fine", "search", "support_points"},
+      {"prior_radius: -1", "prior_radius", ""},
   });
   // The same huge lambda is fine with Potts (no truncation factor).
   ScratchDir dir;
@@ -403,6 +473,103 @@ TEST(GraphCutEnergy, IdenticalLabelsAndEnergiesAtOneAndTwoThreads) {
       previous = two.energy_per_move[i];
     }
   }
+}
+
+// A prior (stereo.support_points', or search: support_points inside the stage) narrows each
+// pixel's labels to a band; the moves then cut only the pixels whose band holds alpha. A prior
+// with a wide band everywhere must give the unbanded labels and energies exactly (the banded
+// moves' setup is a code path of its own), and a narrow band must hold: every label inside its
+// pixel's band, the energy non-increasing and equal to its definition, the same at 1 and 2 threads.
+cv::Mat noisy_prior(const cv::Mat& truth, unsigned seed, double invalid_fraction) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> noise(0.f, 1.f);
+  std::uniform_real_distribution<double> uniform(0, 1);
+  cv::Mat prior(truth.size(), CV_32FC1);
+  for (int y = 0; y < truth.rows; ++y)
+    for (int x = 0; x < truth.cols; ++x)
+      prior.at<float>(y, x) = uniform(rng) < invalid_fraction ? Disparity::kInvalid : truth.at<float>(y, x) + noise(rng);
+  return prior;
+}
+
+TEST(GraphCutEnergy, AWideBandEverywhereGivesTheUnbandedLabelsAndEnergies) {
+  const SyntheticPair p = render_planes(cv::Size(96, 80), cv::Rect(30, 20, 40, 40), 2, 8, 21, /*noise_sigma=*/6.0);
+  for (const gc::Smoothness smoothness : {gc::Smoothness::kPotts, gc::Smoothness::kTruncatedLinear}) {
+    gc::GcOptions o;
+    o.num_disparities = 12;
+    o.smoothness = smoothness;
+    o.prior_radius = 24;  // every band holds the whole range (the prior is 0..8 + noise)
+    const cv::Mat prior = noisy_prior(p.left_truth, 3, 0.2);
+    gc::GcMatcher full, banded;
+    const gc::GcResult a = full.match(p.left, p.right, o);
+    const gc::GcResult b = banded.match(p.left, p.right, o, {}, &prior);
+    ASSERT_GT(a.moves_changing, 0);
+    EXPECT_EQ(cv::countNonZero(a.labels != b.labels), 0);
+    EXPECT_EQ(a.initial_energy, b.initial_energy);
+    EXPECT_EQ(a.energy_per_move, b.energy_per_move);
+    EXPECT_EQ(b.searched_labels, 12.0);
+  }
+}
+
+TEST(GraphCutEnergy, ANarrowBandHoldsAndItsEnergiesAreExactAtOneAndTwoThreads) {
+  const SyntheticPair p = render_planes(cv::Size(96, 160), cv::Rect(30, 40, 40, 70), 2, 8, 12, /*noise_sigma=*/6.0);
+  const OpenCvThreadsRestored restore;
+  const cv::Mat prior = noisy_prior(p.left_truth, 5, 0.1);
+  cv::Mat spread(prior.size(), CV_32FC1, cv::Scalar(0));
+  spread(cv::Rect(0, 0, 48, 160)).setTo(1.5);  // the left half's band one (and a half) px wider
+  for (const gc::Smoothness smoothness : {gc::Smoothness::kPotts, gc::Smoothness::kTruncatedLinear}) {
+    gc::GcOptions o;
+    o.num_disparities = 12;
+    o.smoothness = smoothness;
+    o.prior_radius = 2;
+    o.max_cycles = 4;
+    gc::GcMatcher one_thread_matcher, two_threads_matcher;
+    cv::setNumThreads(1);
+    const gc::GcResult one = one_thread_matcher.match(p.left, p.right, o, {}, &prior, &spread);
+    cv::setNumThreads(2);
+    const gc::GcResult two = two_threads_matcher.match(p.left, p.right, o, {}, &prior, &spread);
+    ASSERT_GT(one.moves_changing, 0);
+    EXPECT_EQ(cv::countNonZero(one.labels != two.labels), 0);
+    EXPECT_EQ(one.energy_per_move, two.energy_per_move);
+    EXPECT_DOUBLE_EQ(two_threads_matcher.energy(two.labels), two.final_energy());
+    double previous = two.initial_energy;
+    for (std::size_t i = 0; i < two.energy_per_move.size(); ++i) {
+      EXPECT_LE(two.energy_per_move[i], previous) << "move " << i << " raised the energy";
+      previous = two.energy_per_move[i];
+    }
+    double searched = 0;
+    for (int y = 0; y < prior.rows; ++y)
+      for (int x = 0; x < prior.cols; ++x) {
+        const short label = two.labels.at<short>(y, x);
+        const float mu = prior.at<float>(y, x);
+        if (!Disparity::is_valid(mu)) {
+          searched += 12;
+          continue;
+        }
+        const float half = 2 + spread.at<float>(y, x);
+        const int low = std::clamp(static_cast<int>(std::ceil(mu - half)), 0, 11);
+        const int high = std::clamp(static_cast<int>(std::floor(mu + half)), 0, 11);
+        searched += high - low + 1;
+        EXPECT_GE(label, low) << "pixel " << x << "," << y;
+        EXPECT_LE(label, high) << "pixel " << x << "," << y;
+      }
+    EXPECT_NEAR(two.searched_labels, searched / prior.total(), 1e-9);
+    // Against the truth: the band (truth + noise of sigma 1 px, +- 2 px, 3.5 on the left half)
+    // excludes the truth at about 5 % of the right half's pixels, but a label within 1 px of it
+    // stays inside the band almost everywhere: measured 0.59 % (Potts) and 0.18 % off by > 1 px.
+    int off = 0;
+    for (int y = 0; y < prior.rows; ++y)
+      for (int x = 0; x < prior.cols; ++x) off += std::abs(two.labels.at<short>(y, x) - p.left_truth.at<float>(y, x)) > 1;
+    const double off_pct = 100.0 * off / static_cast<double>(prior.total());
+    std::cout << "[ figures  ] narrow band: " << off_pct << " % of the labels off the truth by > 1 px\n";
+    EXPECT_LT(off_pct, 2.0);
+  }
+  // A prior of the wrong size or type, or a spread without a prior, is refused.
+  gc::GcMatcher m;
+  gc::GcOptions o;
+  o.num_disparities = 12;
+  const cv::Mat small(10, 10, CV_32FC1, cv::Scalar(3));
+  EXPECT_THROW(m.match(p.left, p.right, o, {}, &small), visionpipe::Error);
+  EXPECT_THROW(m.match(p.left, p.right, o, {}, nullptr, &spread), visionpipe::Error);
 }
 
 // Minimum cut of a tiny grid by enumerating every labelling, against both solvers.
