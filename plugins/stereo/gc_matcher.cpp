@@ -143,8 +143,7 @@ std::size_t GcMatcher::memory_bytes() const {
                       (weight_right_.capacity() + weight_down_.capacity()) * 4 +
                       row_energy_.capacity() * sizeof(std::int64_t) + row_changed_.capacity() +
                       (labels_.capacity() + current_cost_.capacity() + band_low_.capacity() + band_high_.capacity()) * 2 +
-                      sink_side_.capacity() + free_start_.capacity() * sizeof(std::size_t) +
-                      free_pixels_.capacity() * sizeof(std::uint32_t) +
+                      sink_side_.capacity() +
                       (problem_.source.capacity() * 6) * sizeof(Capacity);
   if (own_) bytes += own_->memory_bytes();
   if (boost_) bytes += boost_->memory_bytes();
@@ -236,24 +235,19 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
   // volume jumps between label planes (a cache miss per pixel).
   current_cost_.resize(n);
   for (std::size_t p = 0; p < n; ++p) current_cost_[p] = data_[static_cast<std::size_t>(labels_[p]) * n + p];
-  // How many pixels may take each label (a label none may take is never moved to) and, with a
-  // prior, which: free_pixels_[free_start_[l] .. free_start_[l + 1]) in increasing order.
+  // How many pixels may take each label: a label none may take is never moved to.
   std::vector<std::int64_t> takers(static_cast<std::size_t>(labels), static_cast<std::int64_t>(n));
   if (banded) {
-    free_start_.assign(static_cast<std::size_t>(labels) + 1, 0);
-    for (std::size_t p = 0; p < n; ++p)
-      for (int label = band_low_[p]; label <= band_high_[p]; ++label) ++free_start_[static_cast<std::size_t>(label) + 1];
-    for (int label = 0; label < labels; ++label) {
-      takers[static_cast<std::size_t>(label)] = static_cast<std::int64_t>(free_start_[static_cast<std::size_t>(label) + 1]);
-      free_start_[static_cast<std::size_t>(label) + 1] += free_start_[static_cast<std::size_t>(label)];
+    std::vector<std::int64_t> starts(static_cast<std::size_t>(labels) + 1, 0);
+    for (std::size_t p = 0; p < n; ++p) {
+      ++starts[static_cast<std::size_t>(band_low_[p])];
+      --starts[static_cast<std::size_t>(band_high_[p]) + 1];
     }
-    free_pixels_.resize(free_start_.back());
-    std::vector<std::size_t> next(free_start_.begin(), free_start_.end() - 1);
-    for (std::size_t p = 0; p < n; ++p)
-      for (int label = band_low_[p]; label <= band_high_[p]; ++label)
-        free_pixels_[next[static_cast<std::size_t>(label)]++] = static_cast<std::uint32_t>(p);
-    chunk_sink_.resize(64);
+    std::int64_t running = 0;
+    for (int label = 0; label < labels; ++label)
+      takers[static_cast<std::size_t>(label)] = running += starts[static_cast<std::size_t>(label)];
   }
+
   MaxFlowSolver* solver = nullptr;
   if (options_.solver == Solver::kOwn) {
     if (!own_) own_ = make_grid_solver();
@@ -344,22 +338,20 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
           }
         });
       };
-      // With a prior, only the pixels that may take alpha (free_pixels_ of alpha) are in the
-      // cut: a held pixel keeps x_p = 0, its capacities stay 0 (the solver never reaches it),
-      // and its edge to a free neighbour q is a unary term of q (V(f_p, f_q) if q keeps,
-      // V(f_p, alpha) if it takes). Each free pixel gathers the shares of its four edges itself;
-      // the energy after the move is E(before) - sum_free sink_p + the cut, since the all-keep
-      // labelling (the one before) costs sum_free keep_p + the held constants. Returns sum sink_p.
+      // With a prior, only the pixels that may take alpha are in the cut: a held pixel keeps
+      // x_p = 0, its capacities stay 0 (the solver never reaches it), and its edge to a free
+      // neighbour q is a unary term of q (V(f_p, f_q) if q keeps, V(f_p, alpha) if it takes). Each
+      // free pixel gathers the shares of its four edges itself, and a held one costs a look at
+      // its band; the energy after the move is E(before) - sum_free sink_p + the cut, since the
+      // all-keep labelling (the one before) costs sum_free keep_p + the held constants. Rows side
+      // by side; row_energy_ holds each row's sum of sink_p. Returns the sum.
       const auto build_banded_move = [&](auto smoothness_cost) {
-        const std::size_t first = free_start_[static_cast<std::size_t>(alpha)],
-                          count = free_start_[static_cast<std::size_t>(alpha) + 1] - first;
-        const int chunks = static_cast<int>(std::min<std::size_t>(chunk_sink_.size(), (count + 1023) / 1024));
-        cv::parallel_for_(cv::Range(0, chunks), [&](const cv::Range& range) {
-          for (int chunk = range.start; chunk < range.end; ++chunk) {
+        cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+          for (int y = rows.start; y < rows.end; ++y) {
             std::int64_t sinks = 0;
-            for (std::size_t i = first + count * chunk / chunks, end = first + count * (chunk + 1) / chunks; i < end; ++i) {
-              const std::size_t p = free_pixels_[i];
-              const int x = static_cast<int>(p % static_cast<std::size_t>(w)), y = static_cast<int>(p / static_cast<std::size_t>(w));
+            for (int x = 0; x < w; ++x) {
+              const std::size_t p = static_cast<std::size_t>(y) * w + x;
+              if (!may_take(p, alpha)) continue;
               const int fp = labels_[p];
               int keep = current_cost_[p], take = alpha_cost[p];
               // p's own edges (to the right and below): capacities when both ends are free.
@@ -395,11 +387,11 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
               problem_.sink[p] = std::max(keep - take, 0);
               sinks += problem_.sink[p];
             }
-            chunk_sink_[static_cast<std::size_t>(chunk)] = sinks;
+            row_energy_[static_cast<std::size_t>(y)] = sinks;
           }
         });
         std::int64_t sinks = 0;
-        for (int chunk = 0; chunk < chunks; ++chunk) sinks += chunk_sink_[static_cast<std::size_t>(chunk)];
+        for (int y = 0; y < h; ++y) sinks += row_energy_[static_cast<std::size_t>(y)];
         return sinks;
       };
       std::int64_t after = 0;
@@ -413,22 +405,23 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
           });
         after = energy - sinks + solver->solve(problem_, sink_side_);
         // The free pixels take their side of the cut, and their capacities go back to 0.
-        const std::size_t first = free_start_[static_cast<std::size_t>(alpha)],
-                          end = free_start_[static_cast<std::size_t>(alpha) + 1];
-        std::uint8_t any = 0;
-        for (std::size_t i = first; i < end; ++i) {
-          const std::size_t p = free_pixels_[i];
-          if (sink_side_[p] && labels_[p] != alpha) {
-            labels_[p] = static_cast<std::int16_t>(alpha);
-            current_cost_[p] = alpha_cost[p];
-            any = 1;
+        cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+          for (int y = rows.start; y < rows.end; ++y) {
+            std::uint8_t row_changed = 0;
+            for (std::size_t p = static_cast<std::size_t>(y) * w, end = p + w; p < end; ++p) {
+              if (!may_take(p, alpha)) continue;
+              if (sink_side_[p] && labels_[p] != alpha) {
+                labels_[p] = static_cast<std::int16_t>(alpha);
+                current_cost_[p] = alpha_cost[p];
+                row_changed = 1;
+              }
+              problem_.source[p] = problem_.sink[p] = 0;
+              problem_.right_forward[p] = problem_.right_backward[p] = 0;
+              problem_.down_forward[p] = problem_.down_backward[p] = 0;
+            }
+            row_changed_[static_cast<std::size_t>(y)] = row_changed;
           }
-          problem_.source[p] = problem_.sink[p] = 0;
-          problem_.right_forward[p] = problem_.right_backward[p] = 0;
-          problem_.down_forward[p] = problem_.down_backward[p] = 0;
-        }
-        std::fill(row_changed_.begin(), row_changed_.end(), 0);
-        row_changed_[0] = any;
+        });
       } else {
         if (options_.smoothness == Smoothness::kPotts)
           build_move([](int a, int b) { return static_cast<int>(a != b); });

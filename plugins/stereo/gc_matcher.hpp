@@ -47,8 +47,8 @@
 // bytes per row; the data term's prepared images: 12 bytes per pixel and channel (bt), 16 per
 // pixel (census), 2 (rank) or 18 (zncc; 2 more for BGR input, the grey conversion). Boost's solver instead of the own one: about 430 bytes per
 // pixel (its CSR graph with 8 arcs per pixel, residuals, reverse-edge map; one thread). All of it is
-// reused between moves and between frames of one size; with a band 4 bytes more per pixel and 4
-// per pixel and label it may take (measured: gc_memory_bytes, the benchmark's
+// reused between moves and between frames of one size; with a band 4 bytes more per pixel
+// (measured: gc_memory_bytes, the benchmark's
 // memory_bytes).
 #pragma once
 
@@ -153,10 +153,8 @@ class GcMatcher {
   std::vector<std::int16_t> labels_;
   std::vector<std::int16_t> current_cost_;     // D_p(labels_[p])
   std::vector<std::int16_t> band_low_, band_high_;  // per pixel: the labels it may take (empty: all)
-  std::vector<std::size_t> free_start_;        // with a prior: label l's pixels in free_pixels_
-  std::vector<std::uint32_t> free_pixels_;
-  std::vector<std::int64_t> chunk_sink_;       // per move: the sink capacities' sum of each chunk
-  std::vector<std::int64_t> row_energy_;       // per move and row: sum_p min(keep_p, take_p)
+  std::vector<std::int64_t> row_energy_;       // per move and row: sum_p min(keep_p, take_p) (with
+                                               // a band: sum_free sink_p)
   std::vector<std::uint8_t> row_changed_;      // per move and row: a pixel took alpha
   GridCutProblem problem_;
   std::vector<std::uint8_t> sink_side_;
