@@ -63,7 +63,7 @@
 //          Memory: 2 bytes per pixel per disparity plus 73 bytes per pixel (max_flow: own;
 //          about 430 with boost) and the data term's 12 bytes per pixel and channel (bt), 16 per
 //          pixel (census), 2 (rank) or 18 (zncc), kept between frames; with a band 4 more per
-//          pixel and 4 per pixel and label searched, and the support points' images.
+//          pixel, and the support points' images.
 //          Cancellable: a stopping run (ctx.stop_requested()) ends the frame between two moves;
 //          nothing is emitted for it.
 // Output:  float pixels, x_right = x_left - d. The working-range parameters are validate-only, as
