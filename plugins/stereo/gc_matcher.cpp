@@ -171,7 +171,9 @@ void GcMatcher::compute_band(const cv::Mat* prior, const cv::Mat* spread) {
         }
         const double half = options_.prior_radius + (reach && std::isfinite(reach[x]) ? std::max(0.0f, reach[x]) : 0.0f);
         const double centre = static_cast<double>(mu[x]) - options_.min_disparity;
-        const int low = static_cast<int>(std::ceil(centre - half)), high = static_cast<int>(std::floor(centre + half));
+        // Clamped before the conversion, so that any finite prior and spread are safe.
+        const int low = static_cast<int>(std::ceil(std::clamp(centre - half, -1.0, last + 1.0)));
+        const int high = static_cast<int>(std::floor(std::clamp(centre + half, -1.0, last + 1.0)));
         // A band wholly outside the range keeps the nearest label.
         band_low_[p] = static_cast<std::int16_t>(std::clamp(std::min(low, last), 0, last));
         band_high_[p] = static_cast<std::int16_t>(std::clamp(std::max(high, 0), 0, last));

@@ -567,6 +567,10 @@ TEST(GraphCutEnergy, ANarrowBandHoldsAndItsEnergiesAreExactAtOneAndTwoThreads) {
   gc::GcMatcher m;
   gc::GcOptions o;
   o.num_disparities = 12;
+  // A prior far outside the range (any finite value) keeps the nearest label: no overflow.
+  const cv::Mat far_above(p.left.size(), CV_32FC1, cv::Scalar(1e30)), far_below(p.left.size(), CV_32FC1, cv::Scalar(-1e30));
+  EXPECT_EQ(cv::countNonZero(m.match(p.left, p.right, o, {}, &far_above).labels != 11), 0);
+  EXPECT_EQ(cv::countNonZero(m.match(p.left, p.right, o, {}, &far_below, &far_above).labels == 11), 0);
   const cv::Mat small(10, 10, CV_32FC1, cv::Scalar(3));
   EXPECT_THROW(m.match(p.left, p.right, o, {}, &small), visionpipe::Error);
   EXPECT_THROW(m.match(p.left, p.right, o, {}, nullptr, &spread), visionpipe::Error);
