@@ -263,6 +263,9 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
     for (std::vector<Capacity>* c : {&problem_.source, &problem_.sink, &problem_.right_forward, &problem_.right_backward,
                                      &problem_.down_forward, &problem_.down_backward})
       std::fill(c->begin(), c->end(), 0);
+    problem_.rows_in_use.assign(static_cast<std::size_t>(h), 1);
+  } else {
+    problem_.rows_in_use.clear();  // every row
   }
   row_energy_.resize(static_cast<std::size_t>(h));
   row_changed_.resize(static_cast<std::size_t>(h));
@@ -351,9 +354,11 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
         cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
           for (int y = rows.start; y < rows.end; ++y) {
             std::int64_t sinks = 0;
+            std::uint8_t in_use = 0;
             for (int x = 0; x < w; ++x) {
               const std::size_t p = static_cast<std::size_t>(y) * w + x;
               if (!may_take(p, alpha)) continue;
+              in_use = 1;
               const int fp = labels_[p];
               int keep = current_cost_[p], take = alpha_cost[p];
               // p's own edges (to the right and below): capacities when both ends are free.
@@ -390,6 +395,7 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
               sinks += problem_.sink[p];
             }
             row_energy_[static_cast<std::size_t>(y)] = sinks;
+            problem_.rows_in_use[static_cast<std::size_t>(y)] = in_use;  // the solver skips the others
           }
         });
         std::int64_t sinks = 0;

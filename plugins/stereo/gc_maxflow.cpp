@@ -266,6 +266,7 @@ class GridMaxFlow final : public MaxFlowSolver {
     ts_.assign(n, 0);
     dist_.assign(n, 0);
     queue_.assign(n, 0);
+    row_clean_.assign(static_cast<std::size_t>(h), 0);  // set up by the first start
     regions_.assign(static_cast<std::size_t>(strip_count(h)), Region{});
     halves_done_ = std::vector<std::atomic<int>>(regions_.size());
     order_.resize(regions_.size());
@@ -291,13 +292,25 @@ class GridMaxFlow final : public MaxFlowSolver {
   }
 
   // A strip's nodes: residual capacities from the problem, every node with a terminal residual
-  // a root of its terminal's tree and active.
+  // a root of its terminal's tree and active. A row the problem does not use (no capacity of its
+  // nodes above 0) is skipped when it is clean: reset by an earlier start while unused, and
+  // untouched since, since no flow reaches a node without residual capacities.
   void start(const GridCutProblem& problem, Region& r) {
     r.head = r.size = 0;
     r.orphans.clear();
     r.time = 0;
     r.flow = 0;
-    const int first = r.first_row * width_, end = r.end_row * width_;
+    const bool hinted = !problem.rows_in_use.empty();
+    for (int y = r.first_row; y < r.end_row; ++y) {
+      const bool used = !hinted || problem.rows_in_use[static_cast<std::size_t>(y)];
+      if (!used && row_clean_[static_cast<std::size_t>(y)]) continue;
+      row_clean_[static_cast<std::size_t>(y)] = !used;
+      start_row(problem, r, y);
+    }
+  }
+
+  void start_row(const GridCutProblem& problem, Region& r, int y) {
+    const int first = y * width_, end = first + width_;
     for (int p = first; p < end; ++p) {
       Capacity* res = &residual_[4 * static_cast<std::size_t>(p)];
       const std::uint8_t d = dirs_[p];
@@ -553,6 +566,7 @@ class GridMaxFlow final : public MaxFlowSolver {
   std::vector<std::uint8_t> in_queue_;
   std::vector<int> ts_, dist_;            // when the distance to the terminal was last checked
   std::vector<int> queue_;                // the regions' rings, each over its own rows' slots
+  std::vector<std::uint8_t> row_clean_;   // per row: no capacity, no flow, no tree (skippable)
   std::vector<Region> regions_;           // one per strip; after merging, regions_[0] is the grid
   std::vector<std::atomic<int>> halves_done_;  // per merge (a heap: level by level), halves ready
   std::vector<int> order_;                     // the strips, longest search of the last cut first

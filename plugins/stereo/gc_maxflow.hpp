@@ -29,11 +29,14 @@ using Capacity = std::int32_t;
 // Capacities of one cut problem. Index p = y * width + x. right_* / down_* are the edges from p to
 // its right (p + 1) / lower (p + width) neighbour (forward) and back (backward); entries of the
 // last column (right_*) / last row (down_*) are ignored. All capacities must be >= 0.
+// rows_in_use (optional hint, empty = every row): 0 for a row none of whose nodes has a capacity
+// (terminal, to a neighbour or from one) above 0; the own solver skips such rows when it sets up.
 struct GridCutProblem {
   int width = 0, height = 0;
   std::vector<Capacity> source, sink;                 // source -> p, p -> sink
   std::vector<Capacity> right_forward, right_backward;
   std::vector<Capacity> down_forward, down_backward;
+  std::vector<std::uint8_t> rows_in_use;
   void resize(int w, int h);                          // sets sizes; contents unspecified
   std::size_t nodes() const { return static_cast<std::size_t>(width) * static_cast<std::size_t>(height); }
 };

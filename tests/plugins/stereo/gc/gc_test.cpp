@@ -576,6 +576,51 @@ TEST(GraphCutEnergy, ANarrowBandHoldsAndItsEnergiesAreExactAtOneAndTwoThreads) {
   EXPECT_THROW(m.match(p.left, p.right, o, {}, nullptr, &spread), visionpipe::Error);
 }
 
+// The rows_in_use hint: rows without any capacity are skipped by the own solver's setup once they
+// are clean. A sequence of cuts on one solver (the same grid, the unused rows changing from cut
+// to cut, some used right before) must give the same value and sink side as a fresh solver
+// without the hint, with one strip per row and with the default strips.
+TEST(GraphCutMaxFlow, TheRowsInUseHintChangesNoCut) {
+  std::mt19937 rng(17);
+  std::uniform_int_distribution<int> terminal(-30, 30), edge(0, 20), coin(0, 2);
+  for (const int min_strip_rows : {1, gc::kDefaultMinStripRows}) {
+    auto hinted = gc::make_grid_solver(min_strip_rows);
+    for (int trial = 0; trial < 12; ++trial) {
+      gc::GridCutProblem g;
+      g.resize(37, 53);
+      g.rows_in_use.assign(53, 1);
+      for (int y = 0; y < 53; ++y) {
+        const bool used = coin(rng) != 0;
+        g.rows_in_use[static_cast<std::size_t>(y)] = used;
+        for (int x = 0; x < 37; ++x) {
+          const std::size_t p = static_cast<std::size_t>(y) * 37 + x;
+          const int t = terminal(rng);
+          g.source[p] = used ? std::max(t, 0) : 0;
+          g.sink[p] = used ? std::max(-t, 0) : 0;
+          g.right_forward[p] = used ? edge(rng) : 0;
+          g.right_backward[p] = used ? edge(rng) : 0;
+          g.down_forward[p] = g.down_backward[p] = 0;
+        }
+      }
+      // Vertical edges only between two used rows (an unused row has no capacity either way).
+      for (int y = 0; y + 1 < 53; ++y)
+        if (g.rows_in_use[static_cast<std::size_t>(y)] && g.rows_in_use[static_cast<std::size_t>(y) + 1])
+          for (int x = 0; x < 37; ++x) {
+            const std::size_t p = static_cast<std::size_t>(y) * 37 + x;
+            g.down_forward[p] = edge(rng);
+            g.down_backward[p] = edge(rng);
+          }
+      gc::GridCutProblem plain = g;
+      plain.rows_in_use.clear();
+      auto fresh = gc::make_grid_solver(min_strip_rows);
+      std::vector<std::uint8_t> sink_hinted, sink_fresh;
+      const std::int64_t flow = fresh->solve(plain, sink_fresh);
+      EXPECT_EQ(hinted->solve(g, sink_hinted), flow) << "trial " << trial;
+      EXPECT_EQ(sink_hinted, sink_fresh) << "trial " << trial;
+    }
+  }
+}
+
 // Minimum cut of a tiny grid by enumerating every labelling, against both solvers.
 std::int64_t brute_force_cut(const gc::GridCutProblem& g) {
   const int n = static_cast<int>(g.nodes());
