@@ -9,8 +9,6 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
-#include <tuple>
-#include <utility>
 
 namespace visionpipe::stereo::gc {
 
