@@ -133,21 +133,18 @@ gc::GcResult GraphCutMatcher::match_one(const cv::Mat& left, const cv::Mat& righ
   const auto match_left = [&](const cv::Mat& l, const cv::Mat& r, cv::Mat& out) {
     const cv::Mat* prior_values = nullptr;
     const cv::Mat* spread_values = nullptr;
-    if (prior) {  // the right view is matched mirrored: so is its prior
+    if (prior) {  // the right view is matched mirrored: so is its prior (the input is not written)
       if (right_view) {
-        cv::flip(prior->values, prior_scratch_, 1);
-        if (!prior->spread.empty()) cv::flip(prior->spread, spread_scratch_, 1);
-      } else {
-        prior_scratch_ = prior->values;
-        spread_scratch_ = prior->spread;
+        cv::flip(prior->values, mirrored_prior_, 1);
+        if (!prior->spread.empty()) cv::flip(prior->spread, mirrored_spread_, 1);
       }
-      prior_values = &prior_scratch_;
-      spread_values = spread_scratch_.empty() ? nullptr : &spread_scratch_;
+      prior_values = right_view ? &mirrored_prior_ : &prior->values;
+      spread_values = prior->spread.empty() ? nullptr : right_view ? &mirrored_spread_ : &prior->spread;
     } else if (params_.search == "support_points") {
       support_.match(l, r, support_options_, points_);
-      support::triangulated_prior(points_, l.size(), prior_scratch_, &spread_scratch_);
-      prior_values = &prior_scratch_;
-      spread_values = &spread_scratch_;
+      support::triangulated_prior(points_, l.size(), own_prior_, &own_spread_);
+      prior_values = &own_prior_;
+      spread_values = &own_spread_;
     }
     gc::GcResult result =
         matcher_.match(l, r, options_, [&ctx] { return ctx.stop_requested(); }, prior_values, spread_values);

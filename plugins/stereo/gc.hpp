@@ -178,7 +178,9 @@ class GraphCutMatcher final : public Stage {
   support::SupportMatcher support_;
   support::SupportOptions support_options_;
   std::vector<support::SupportPoint> points_;
-  cv::Mat unused_left_, unused_right_, other_values_, prior_scratch_, spread_scratch_;
+  cv::Mat unused_left_, unused_right_, other_values_;
+  cv::Mat own_prior_, own_spread_;            // search: support_points, this stage's own
+  cv::Mat mirrored_prior_, mirrored_spread_;  // an input prior flipped for view: right
   MirrorScratch mirror_;
   std::uint64_t frames_ = 0, roi_frames_ = 0, cancelled_frames_ = 0, moves_ = 0, skipped_moves_ = 0,
                 checked_out_ = 0;

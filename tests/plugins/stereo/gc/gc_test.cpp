@@ -270,6 +270,11 @@ TEST(GraphCut, TheSearchBandFromSupportPointsOrAPriorInput) {
   const cv::Mat one_px(p.left.size(), CV_32FC1, cv::Scalar(1));
   run("prior_radius: 1", &truth_prior, &one_px, "left", &metrics);
   EXPECT_EQ(metrics.values.at("gc_searched_labels"), 5);
+  // The right view's map with the right view's truth as its prior (flipped inside, as the pair).
+  const cv::Mat right_prior = p.right_truth.clone();
+  const cv::Mat right_map = run("view: right, prior_radius: 1", &right_prior, nullptr, "right", &metrics);
+  EXPECT_LT(bad_percent(right_map, p.right_truth, p.left_truth, +1), 0.5);
+  EXPECT_EQ(metrics.values.at("gc_searched_labels"), 3);
   // A prior that says every pixel is at 12 +- 1 px: the map can only say 11..13, whatever the data.
   const cv::Mat wrong(p.left.size(), CV_32FC1, cv::Scalar(12));
   const cv::Mat forced = run("prior_radius: 1", &wrong, nullptr, "left", nullptr);
