@@ -18,4 +18,4 @@ description: Graph cuts (stereo.gc, rank data term, 16 disparities) on Middlebur
 nodes:
   - id: match
     stage: stereo.gc
-    params: {num_disparities: 16, data_term: rank, lambda: 10, smoothness_width: 0, edge_threshold: 8, edge_factor: 2, max_cycles: 3, search: full}
+    params: {num_disparities: 16, data_term: rank, lambda: 10, smoothness_width: 0, edge_threshold: 8, edge_factor: 2, max_cycles: 3, smoothness: potts, search: full}

@@ -10,4 +10,4 @@ description: Graph cuts (stereo.gc, Birchfield-Tomasi data term, issue 5's energ
 nodes:
   - id: match
     stage: stereo.gc
-    params: {num_disparities: 16, data_term: bt, lambda: 10, smoothness_width: 0, edge_threshold: 8, edge_factor: 2, max_cycles: 3, search: full}
+    params: {num_disparities: 16, data_term: bt, lambda: 10, smoothness_width: 0, edge_threshold: 8, edge_factor: 2, max_cycles: 3, smoothness: potts, search: full}

@@ -21,14 +21,16 @@
 # % of nonocc pixels off by more than 1 px, invalid counted as bad; sawtooth and map score their
 # nonocc-lr.png mask; 16 disparities, 48 for map, cones and teddy), unaltered -> right view altered:
 #   | pair     | BM (bm.yaml)  | SGBM (sgbm.yaml) | GC bt (gc-bt.yaml) | GC (gc.yaml, defaults: census) | SGM (sgm.yaml) | clipped |
-#   | tsukuba  | 15.24 -> 18.58 | 5.67 -> 17.02 | 3.11 -> 94.30 | 4.42 -> 4.41 | 4.31 -> 4.45 | 3.34 % |
-#   | venus    |  9.15 -> 10.42 | 3.86 ->  5.50 | 3.04 -> 97.92 | 0.35 -> 0.41 | 0.94 -> 0.96 | 0 %    |
-#   | sawtooth | 13.01 -> 13.02 | 4.39 ->  8.17 | 0.86 -> 98.31 | 0.79 -> 0.79 | 0.89 -> 0.89 | 0.01 % |
-#   | map      | 22.69 -> 23.04 | 15.47 -> 27.03 | 0.58 -> 95.18 | 0.27 -> 0.24 | 0.30 -> 0.52 | 4.86 % |
-#   | cones    | 24.20 -> 24.37 | 14.46 -> 44.49 | 9.39 -> 98.46 | 5.15 -> 5.26 | 4.33 -> 4.30 | 0.87 % |
-#   | teddy    | 28.32 -> 29.59 | 18.44 -> 49.72 | 17.44 -> 98.82 | 7.90 -> 8.77 | 5.84 -> 6.79 | 2.43 % |
+#   | tsukuba  | 15.24 -> 18.58 | 5.67 -> 17.02 | 3.11 -> 94.30 | 2.86 -> 2.87 | 4.31 -> 4.45 | 3.34 % |
+#   | venus    |  9.15 -> 10.42 | 3.86 ->  5.50 | 3.04 -> 97.92 | 0.46 -> 0.38 | 0.94 -> 0.96 | 0 %    |
+#   | sawtooth | 13.01 -> 13.02 | 4.39 ->  8.17 | 0.86 -> 98.31 | 0.81 -> 0.81 | 0.89 -> 0.89 | 0.01 % |
+#   | map      | 22.69 -> 23.04 | 15.47 -> 27.03 | 0.58 -> 95.18 | 0.42 -> 0.37 | 0.30 -> 0.52 | 4.86 % |
+#   | cones    | 24.20 -> 24.37 | 14.46 -> 44.49 | 9.39 -> 98.46 | 4.37 -> 4.19 | 4.33 -> 4.30 | 0.87 % |
+#   | teddy    | 28.32 -> 29.59 | 18.44 -> 49.72 | 17.44 -> 98.82 | 7.34 -> 7.97 | 5.84 -> 6.79 | 2.43 % |
 # (GC and SGM: radiometric-gc.yaml, radiometric-sgm.yaml; GC at its defaults since issue 20's
-# search band, 2026-12-22: census, the support points' band; searching every disparity
+# search band, 2026-12-22: census, truncated linear lambda 7, the support points' band; Potts with
+# lambda 14 and the band 4.42 -> 4.41, 0.35 -> 0.41, 0.79 -> 0.79, 0.27 -> 0.24, 5.15 -> 5.26,
+# 7.90 -> 8.77 %; Potts searching every disparity
 # (gc-full.yaml, the defaults of the smoothness round, 2026-12-21) 4.58 -> 4.57, 0.35 -> 0.41,
 # 0.67 -> 0.65, 0.30 -> 0.27, 5.18 -> 4.96, 7.76 -> 8.02 %; with issue 5's smoothness census gave 4.71 -> 4.88,
 # 0.85 -> 0.88, 0.83 -> 0.82, 0.32 -> 0.29, 4.71 -> 4.84, 7.73 -> 8.36 %); SGM with its 3x3 median,

@@ -12,7 +12,7 @@
 # Nothing here reads the shared data folder: this runs anywhere.
 # Measured, bad > 1 px over all 76800 pixels (the 47 left columns no disparity reaches and the
 # occlusions beside the post count as bad): BM 30.7 %, SGBM (synthetic-sgbm.yaml) 22.6 %, graph
-# cuts (synthetic-gc.yaml) 4.96 % at its census defaults (11.3 % with issue 5's Birchfield-Tomasi
+# cuts (synthetic-gc.yaml) 4.35 % at its defaults (4.96 % with Potts; 11.3 % with issue 5's Birchfield-Tomasi
 # energy); mean absolute error 0.38 / 0.47 px (BM / SGBM) over the pixels each gives a disparity
 # (GC gives one everywhere, the left columns included).
 # Variants: synthetic-sgbm.yaml (StereoSGBM). Graph cuts: a file `extends: synthetic-base.yaml`

@@ -27,8 +27,9 @@ void GraphCutMatcher::Params::declare(ParamBinder<Params>& b) {
           "the data cost is capped here, in grey levels (robust to occlusion and specularities)")
       .range(1, 255);
   b.field("lambda", &Params::lambda,
-          "smoothness weight: cost of a disparity change between neighbours across an intensity edge "
-          "(grey levels; Potts); 0 = winner-take-all")
+          "smoothness weight in grey levels per unit of V across an intensity edge: a 1-px step costs "
+          "lambda, a larger jump lambda x smoothness_truncation (truncated_linear) or any change lambda "
+          "(potts); 0 = winner-take-all")
       .range(0, 65535);
   declare_smoothness_width(b, "lambda", 450);
   b.field("edge_threshold", &Params::edge_threshold,

@@ -8,7 +8,8 @@
 //          response differences between the cameras); Birchfield–Tomasi on raw intensities (bt);
 //          rank_weight per rank level of difference (rank, rank_window) or zncc_weight per 1/32 of
 //          1 - ZNCC (zncc, zncc_window); truncated at data_truncation.
-//          V Potts or truncated linear, w_pq = lambda, times edge_factor where the left image's
+//          V truncated linear (default: min(|d_p - d_q|, smoothness_truncation 2)) or Potts,
+//          w_pq = lambda, times edge_factor where the left image's
 //          neighbours differ by less than edge_threshold (smooth inside uniform regions, cheap
 //          discontinuities at intensity edges).
 //          Scale-free smoothness: lambda is given for a pair smoothness_width (450) pixels wide and
@@ -20,7 +21,17 @@
 //          median difference between 4-neighbours, so it follows the image's contrast): it wins
 //          tsukuba and sawtooth at native size (2.53, 0.88 %) but follows resampling the wrong way
 //          (3.64 % at 2x), so the default is the fixed 8 grey levels.
-//          Defaults (census, lambda 14 at 450 px, edge_threshold 8, edge_factor 3, max_cycles 2: a
+//          Defaults: census, truncated linear with lambda 7 at 450 px (a jump costs 14, a 1-px
+//          step 7), edge_threshold 8, edge_factor 3, max_cycles 2, search: support_points. The
+//          truncated-linear smoothness replaced Potts with lambda 14 after the search band: Potts
+//          pays a whole jump for each 1-px step of a slanted surface and flattens slants into
+//          fronto-parallel pieces, the more so at higher resolution (the width-scaled lambda):
+//          on the rendered stand-in for the later Middlebury generations (synthetic-hard-*.yaml)
+//          it left 13 % of the textured pixels off by > 1 px; on the six shared pairs (native,
+//          the band) truncated linear gives 2.21 / 0.26 / 1.24 / 0.34 / 3.49 / 8.07 % against
+//          Potts' 2.11 / 0.48 / 1.06 / 0.18 / 4.10 / 9.45 % (README "The defaults now").
+//          Before it, the smoothness round's defaults (census, Potts, lambda 14 at 450 px,
+//          edge_threshold 8, edge_factor 3, max_cycles 2: a
 //          third cycle moves no pair's figure by more than 0.02 points), chosen on the
 //          six shared pairs at native size, plain and with the right view altered (radiometric.yaml),
 //          and on tsukuba and map upsampled 2x (README, "Data term"): graph cuts keep the lead on
@@ -118,12 +129,12 @@ class GraphCutMatcher final : public Stage {
     int zncc_window = 5;
     int zncc_weight = 1;
     int data_truncation = 20;
-    int lambda = 14;
+    int lambda = 7;
     int smoothness_width = 450;
     int edge_threshold = 8;
     double edge_scale = 1.5;
     int edge_factor = 3;
-    std::string smoothness = "potts";
+    std::string smoothness = "truncated_linear";
     int smoothness_truncation = 2;
     int max_cycles = 2;
     std::string search = "support_points";

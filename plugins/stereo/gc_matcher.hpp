@@ -80,11 +80,11 @@ struct GcOptions {
   int zncc_window = 5;        // odd, 3..15 (zncc only)
   int zncc_weight = 1;        // grey levels per 1/32 of (1 - ZNCC), 1..255 (zncc only)
   int data_truncation = 20;   // grey levels
-  int lambda = 14;            // grey levels per unit of V
+  int lambda = 7;             // grey levels per unit of V
   int edge_threshold = 8;     // grey levels; -1: from the image (image_edge_threshold)
   double edge_scale = 1.5;    // edge_threshold -1 only: multiples of the median neighbour difference
   int edge_factor = 3;        // multiplies lambda inside uniform regions
-  Smoothness smoothness = Smoothness::kPotts;
+  Smoothness smoothness = Smoothness::kTruncatedLinear;
   int smoothness_truncation = 2;  // labels (truncated linear only)
   int max_cycles = 2;
   Solver solver = Solver::kOwn;

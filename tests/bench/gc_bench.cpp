@@ -5,7 +5,7 @@
 //   BM_GraphCut/<size>/<solver>/<disparities>/<threads>/<band>
 //                                 one full match per iteration (data costs, winner-take-all start,
 //                                 expansion cycles with the stage's defaults at 320 px wide: census,
-//                                 lambda 14 x 320 / 450 = 10, edge factor 3, 2 cycles),
+//                                 truncated linear, lambda 7 x 320 / 450 = 5, edge factor 3, 2 cycles),
 //                                 16 disparities (also 32 at 320x240); size 320x240 = tsukuba resized with INTER_AREA
 //                                 (issue 5's speed goal: <= 1 s there; issue 20's: <= 0.25 s on two
 //                                 cores), full = 384x288; threads: cv::setNumThreads, as the run's
@@ -111,7 +111,7 @@ void BM_GraphCut(benchmark::State& state) {
   if (!im.ok) return state.SkipWithError("tsukuba not found (set VISIONPIPE_DATA)");
   gc::GcOptions o;  // the stage's defaults
   o.num_disparities = static_cast<int>(state.range(2));
-  o.lambda = 10;
+  o.lambda = 5;  // 7 given at 450 px, scaled to 320 as the stage does
   o.max_cycles = 2;
   o.solver = state.range(1) == 0 ? gc::Solver::kOwn : gc::Solver::kBoost;
   const OpenCvThreads threads(static_cast<int>(state.range(3)));

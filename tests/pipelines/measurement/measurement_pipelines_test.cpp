@@ -193,8 +193,8 @@ TEST(MeasurementPipelines, RadiometricRightViewOnTsukubaMeetsTheMeasuredBounds) 
 }
 
 // The census matchers of issue 20 on tsukuba at 320x240, plain and with the right view altered as
-// in radiometric.yaml. Measured (nonocc bad > 1 px): stereo.gc at its defaults (census, the
-// support points' search band) 4.42 -> 4.41 % (4.58 -> 4.57 % searching every disparity), stereo.sgm 4.31 -> 4.45 % (with its 3x3 median; 5.00 -> 5.35 % without), against
+// in radiometric.yaml. Measured (nonocc bad > 1 px): stereo.gc at its defaults (census, truncated
+// linear, the support points' search band) 2.86 -> 2.87 % (Potts with the band 4.42 -> 4.41 %), stereo.sgm 4.31 -> 4.45 % (with its 3x3 median; 5.00 -> 5.35 % without), against
 // stereo.gc with Birchfield-Tomasi (gc-bt.yaml's energy) 94.3 % on the altered pair; stereo.sgm with lr_check and
 // remove_small_segments (sgm-lr.yaml) 5.98 % with its holes counted as bad, at 96.8 % density
 // (7.21 % at 95.4 % before the median). Deterministic matchers: the bounds are the figures plus
@@ -214,8 +214,8 @@ TEST(MeasurementPipelines, CensusMatchersHoldUpUnderTheRadiometricChange) {
             << bad("gc.yaml") << " -> " << bad("radiometric-gc.yaml") << " %, SGM " << bad("sgm.yaml")
             << " -> " << bad("radiometric-sgm.yaml") << " %, GC bt -> " << bad("radiometric-gc-bt.yaml")
             << " %; SGM + lr_check + small segments " << bad("sgm-lr.yaml") << " %\n";
-  EXPECT_LT(bad("gc.yaml"), 5.5);
-  EXPECT_LT(bad("radiometric-gc.yaml"), 5.75);
+  EXPECT_LT(bad("gc.yaml"), 4.0);
+  EXPECT_LT(bad("radiometric-gc.yaml"), 4.0);
   EXPECT_LT(bad("sgm.yaml"), 5.25);
   EXPECT_LT(bad("radiometric-sgm.yaml"), 5.5);
   // Birchfield-Tomasi collapses on the same altered pair: the comparison the census term is for.
@@ -229,8 +229,8 @@ TEST(MeasurementPipelines, CensusMatchersHoldUpUnderTheRadiometricChange) {
 
 // stereo.gc's search band (issue 20): its own support points (gc.yaml, the default), a
 // stereo.support_points node's prior (gc-prior.yaml, the same library and defaults: the same map)
-// and no band (gc-full.yaml), tsukuba at 320x240. Measured (nonocc bad > 1 px): 4.42, 4.42,
-// 4.58 %, the band 12.6 of 16 labels a pixel. Bounds: the figures plus about a point.
+// and no band (gc-full.yaml), tsukuba at 320x240. Measured (nonocc bad > 1 px): 2.86, 2.86,
+// 3.01 %, the band 12.6 of 16 labels a pixel. Bounds: the figures plus about a point.
 TEST(MeasurementPipelines, GraphCutSearchBandFromItsOwnPointsOrAPriorNode) {
   VP_REQUIRE_SHARED_DATA();
   if (!has_stage("stereo.gc") || !has_stage("stereo.support_points"))
@@ -250,8 +250,8 @@ TEST(MeasurementPipelines, GraphCutSearchBandFromItsOwnPointsOrAPriorNode) {
   EXPECT_EQ(searched("gc.yaml"), searched("gc-prior.yaml"));
   EXPECT_LT(searched("gc.yaml"), 14.0);
   EXPECT_EQ(searched("gc-full.yaml"), 16.0);
-  EXPECT_LT(bad("gc.yaml"), 5.5);
-  EXPECT_LT(bad("gc-full.yaml"), 5.5);
+  EXPECT_LT(bad("gc.yaml"), 4.0);
+  EXPECT_LT(bad("gc-full.yaml"), 4.0);
   expect_images(dir / "gc-prior.yaml", cv::Size(320, 240));
 }
 
@@ -368,7 +368,7 @@ TEST(MeasurementPipelines, SyntheticGraphCutsBeatsBmWhenInstalled) {
   const auto gc = run("synthetic-gc.yaml", gc_dir.path());
   ASSERT_TRUE(bm.count("score") && gc.count("score"));
   std::cout << "[ figures  ] synthetic 320x240 bad>1px: GC " << gc.at("score").at("bad_1px_pct") << " %\n";
-  // Measured: GC 4.96 % (11.3 % with Birchfield-Tomasi), BM 30.7 % (BM leaves the occlusions and
+  // Measured: GC 4.35 % (4.96 % with Potts, 11.3 % with Birchfield-Tomasi), BM 30.7 % (BM leaves the occlusions and
   // the 47 left columns empty).
   EXPECT_LT(gc.at("score").at("bad_1px_pct"), bm.at("score").at("bad_1px_pct"));
 }

@@ -278,7 +278,7 @@ TEST(PanoramicFormationNet, TheNetworksBoxesKeepTheDisplacement) {
 
 // The matcher variants side by side: `visionpipe compare` of positions.yaml (SGBM),
 // positions-bm.yaml and positions-gc.yaml on pair I's 20 positions (--frames 20). Measured
-// rmse_distance_m: SGBM 0.0107, BM 0.0080, GC 0.0288 m (graph cuts' whole-pixel labels: 1 px is
+// rmse_distance_m: SGBM 0.0107, BM 0.0080, GC 0.0220 m (graph cuts' whole-pixel labels: 1 px is
 // 112 mm at 1.5 m; 0.0725 m with Birchfield-Tomasi, GC's default before issue 20). Bounds: every
 // variant scores the 20 positions; SGBM and BM within 0.015 m, GC within the issue's 0.05 m.
 TEST(PanoramicMatchers, CompareRunsTheThreeMatchersOnTheSameFrames) {

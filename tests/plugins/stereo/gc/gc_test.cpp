@@ -381,6 +381,7 @@ TEST(GraphCutEnergy, DecreasesMonotonicallyOverTheMovesAndMatchesItsDefinition) 
     gc::GcOptions o;
     o.num_disparities = 12;
     o.smoothness = smoothness;
+    o.lambda = 14;  // the figures below were measured at 14 for both kinds
     o.max_cycles = 5;
     gc::GcMatcher m;
     const gc::GcResult r = m.match(p.left, p.right, o);
@@ -560,7 +561,7 @@ TEST(GraphCutEnergy, ANarrowBandHoldsAndItsEnergiesAreExactAtOneAndTwoThreads) {
     EXPECT_NEAR(two.searched_labels, searched / prior.total(), 1e-9);
     // Against the truth: the band (truth + noise of sigma 1 px, +- 2 px, 3.5 on the left half)
     // excludes the truth at about 5 % of the right half's pixels, but a label within 1 px of it
-    // stays inside the band almost everywhere: measured 0.59 % (Potts) and 0.18 % off by > 1 px.
+    // stays inside the band almost everywhere: measured 0.66 % (Potts) and 0.18 % off by > 1 px.
     int off = 0;
     for (int y = 0; y < prior.rows; ++y)
       for (int x = 0; x < prior.cols; ++x) off += std::abs(two.labels.at<short>(y, x) - p.left_truth.at<float>(y, x)) > 1;
@@ -774,18 +775,21 @@ TEST(GraphCut, TsukubaNonOccludedErrorIsAtMostTwoAndAHalfPercent) {
   VP_REQUIRE_SHARED_DATA();
   const MiddleburyScene& s = middlebury_scene("tsukuba");
   const auto [left, right] = read_pair(s, cv::IMREAD_COLOR);
-  // Default parameters except the range (census, lambda 14 at 450 px: 12 at tsukuba's 384).
+  // Default parameters except the range (census, truncated linear, lambda 7 at 450 px: 6 at
+  // tsukuba's 384, the support points' band).
   const auto d = match("num_disparities: 16", left, right);
   ASSERT_TRUE(d);
   const double percent = score(s, d->values, "nonocc.png").bad_pct;
   std::cout << "[ figures  ] Tsukuba stereo.gc defaults, colour: " << percent << " % bad > 1 px (nonocc)\n";
   // Issue 5's goal: <= 2.5 % (Kolmogorov-Zabih's program: 2.5 %; BVZ's paper about 2 %); measured
-  // 2.40 % with the defaults (grey 2.77 %). OpenCV SGBM gives 5.2 % on the same mask, ELAS 5.28 %.
+  // 2.32 % with the defaults (grey 2.21 %; 2.40 % with the Potts defaults before them). OpenCV SGBM
+  // gives 5.2 % on the same mask, ELAS 5.28 %.
   EXPECT_LE(percent, 2.5);
   // Birchfield–Tomasi with issue 5's energy (gc-bt.yaml, the defaults until issue 20): measured
   // 1.91 % (grey 2.36 %). Tsukuba is the one shared pair where it beats the census defaults (the
   // other five lose, README "Data term"), and it collapses when the views' exposure differs.
-  const auto bt = match("num_disparities: 16, data_term: bt, lambda: 10, smoothness_width: 0, edge_factor: 2, max_cycles: 3", left, right);
+  const auto bt = match("num_disparities: 16, data_term: bt, lambda: 10, smoothness_width: 0, edge_factor: 2, max_cycles: 3, "
+                        "smoothness: potts, search: full", left, right);
   ASSERT_TRUE(bt);
   const double bt_percent = score(s, bt->values, "nonocc.png").bad_pct;
   std::cout << "[ figures  ] Tsukuba stereo.gc bt (issue 5's energy), colour: " << bt_percent << " % bad > 1 px (nonocc)\n";
@@ -794,8 +798,8 @@ TEST(GraphCut, TsukubaNonOccludedErrorIsAtMostTwoAndAHalfPercent) {
 
 // Rank and ZNCC (their defaults: rank 7x7, 2 grey levels per rank level; ZNCC 5x5, 1 grey level per
 // 1/32 of 1 - ZNCC) with the default smoothness on tsukuba, grey, plain and with the right view's
-// gain, gamma and black level changed. Measured: rank 2.83 -> 2.80 %, zncc 3.27 -> 3.34 % (census,
-// the default: 2.77 % grey): both survive the change, where bt collapses to above 90 %. Bounds: the
+// gain, gamma and black level changed. Measured: rank 2.78 -> 2.76 %, zncc 3.42 -> 3.35 % (census,
+// the default: 2.21 % grey): both survive the change, where bt collapses to above 90 %. Bounds: the
 // larger figure plus about 1 point.
 TEST(GraphCut, TsukubaWithTheRankAndZnccTerms) {
   VP_REQUIRE_SHARED_DATA();
