@@ -20,24 +20,24 @@
 # Measured (560x380, 112 disparities, two threads): bad > 1 px and > 2 px over all 212800 pixels,
 # then bad > 1 px over the pixels the right view sees (tests/pipelines/measurement's
 # score_hard_pair_regions): the textured surfaces, the plain wall, the plain cabinet face; the
-# match node's time in the run (under a load average of 6-8 on two shared cores: slow figures).
+# match node's time in the run (load average 3.5 on the two shared cores: not quiet figures).
 #   right view exposed 1.2x - 8       all >1  all >2  textured  wall   cabinet  time
-#   SGBM (this file)                  66.27   65.65   26.08     93.77   98.65   0.18 s
-#   stereo.sgm (synthetic-hard-sgm)   55.59   54.10    2.01     94.47   98.26   0.42 s
-#   stereo.gc band (default, -gc)     57.12   51.85   13.04     83.47  100.00  25.3 s
-#   stereo.gc search: full (-gc-full) 53.96   49.07   13.77     63.46  100.00  44.5 s
+#   SGBM (this file)                  66.27   65.65   26.08     93.77   98.65   0.08 s
+#   stereo.sgm (synthetic-hard-sgm)   55.59   54.10    2.01     94.47   98.26   0.23 s
+#   stereo.gc band (default, -gc)     57.12   51.85   13.04     83.47  100.00   9.9 s
+#   stereo.gc search: full (-gc-full) 53.96   49.07   13.77     63.46  100.00  20.2 s
 #   exposed alike (the --set below)
-#   SGBM                              65.30   64.33   25.30     92.77   95.06   0.19 s
-#   stereo.sgm                        55.56   54.08    2.07     94.28   98.21   0.58 s
-#   stereo.gc band                    60.36   54.83   15.19     90.18  100.00  21.3 s
-#   stereo.gc search: full            52.57   47.25   12.74     63.37  100.00  36.2 s
+#   SGBM                              65.30   64.33   25.30     92.77   95.06   0.08 s
+#   stereo.sgm                        55.56   54.08    2.07     94.28   98.21   0.23 s
+#   stereo.gc band                    60.36   54.83   15.19     90.18  100.00   8.4 s
+#   stereo.gc search: full            52.57   47.25   12.74     63.37  100.00  19.8 s
 # No matcher recovers the plain surfaces (nothing but noise to match there: what fills them is the
 # smoothness or the band's interpolation); on the textured ones stereo.sgm wins by far, stereo.gc
 # loses 13 % to the fronto-parallel steps of its Potts term on the ball, floor and slanted board,
 # SGBM leaves its 111 left columns without disparity. The exposure difference costs the census
 # matchers nothing beyond the plain surfaces' fill and SGBM about a point. On the plain wall
 # stereo.gc's full search does better than the band (63 against 83-90 %), which carries the ball's
-# and board's disparities across it; the band is 1.7x faster.
+# and board's disparities across it; the band is 2.0-2.4x faster.
 # Run: build/bin/visionpipe run pipelines/measurement/synthetic-hard-base.yaml --output out/hard-sgbm
 # The working-distance check: the post at 0.72 m is the nearest surface (f B / Z = 106.7 px);
 # 112 disparities cover it.

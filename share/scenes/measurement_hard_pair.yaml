@@ -5,7 +5,7 @@
 # made one stereo.gc run take over 20 s here, too slow for a test).
 # Rig: rectified, baseline 160 mm, f = 480 px (horizontal field of view 2 atan(280 / 480) =
 # 60.51 deg), so d = f B / Z = 76.8 px m / Z. Exact disparities per surface:
-#   wall (plain, solid grey: shading only)       3.2 m   24.0 px; about 40 % of the image
+#   wall (plain, solid grey: shading only)       3.2 m   24.0 px; 31 % of the image
 #   poster on the wall (textured)                3.18 m  24.2 px
 #   floor (textured, slanted by the view)        3.2 .. 2.02 m   24 px (far) .. 38 px (bottom row)
 #   cabinet (plain box, yawed 12 deg)            front face 1.81 .. 1.60 m, 42.4 .. 48.0 px (solid:
