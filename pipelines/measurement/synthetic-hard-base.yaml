@@ -33,7 +33,7 @@
 #   stereo.gc search: full            52.57   47.25   12.74     63.37  100.00  19.8 s
 # No matcher recovers the plain surfaces (nothing but noise to match there: what fills them is the
 # smoothness or the band's interpolation); on the textured ones stereo.sgm wins by far, stereo.gc
-# loses 13 % to the fronto-parallel steps of its Potts term on the ball, floor and slanted board,
+# loses 13 % in steps of its piecewise-constant labels across the ball, floor and slanted board,
 # SGBM leaves its 111 left columns without disparity. The exposure difference costs the census
 # matchers nothing beyond the plain surfaces' fill and SGBM about a point. On the plain wall
 # stereo.gc's full search does better than the band (63 against 83-90 %), which carries the ball's
