@@ -11,7 +11,7 @@
 #   cabinet (plain box, yawed 12 deg)            front face 1.81 .. 1.60 m, 42.4 .. 48.0 px (solid:
 #                                                a 260 x 170 px textureless face), left face
 #                                                (mostly behind the ball) 36.7 .. 48.0 px
-#   board (textured plane, slanted 50 deg)       1.91 m (40.2 px) .. about 1.35 m (57 px) where the
+#   board (textured plane, slanted 50 deg)       1.91 m (40.2 px) .. 1.32 m (58 px) where the
 #                                                image's left edge cuts it
 #   ball (textured) on a pedestal (textured)     1.02 .. 1.15 m, 75 px at its front
 #   post (textured, nearest)                     0.72 m  106.7 px
