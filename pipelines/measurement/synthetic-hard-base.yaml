@@ -24,16 +24,21 @@
 #   right view exposed 1.2x - 8       all >1  all >2  textured  wall   cabinet  time
 #   SGBM (this file)                  66.27   65.65   26.08     93.77   98.65   0.08 s
 #   stereo.sgm (synthetic-hard-sgm)   55.59   54.10    2.01     94.47   98.26   0.23 s
-#   stereo.gc band (default, -gc)     57.12   51.85   13.04     83.47  100.00   9.9 s
-#   stereo.gc search: full (-gc-full) 53.96   49.07   13.77     63.46  100.00  20.2 s
+#   stereo.gc band (default, -gc)     53.85   50.81    5.55     83.47  100.00   8.2 s (quiet)
+#   stereo.gc search: full (-gc-full) 49.93   46.87    6.59     63.46  100.00  17.5 s (quiet)
+#   the two with Potts lambda 14      57.12   51.85   13.04     83.47  100.00   9.9 s
+#     (the defaults before)           53.96   49.07   13.77     63.46  100.00  20.2 s
 #   exposed alike (the --set below)
 #   SGBM                              65.30   64.33   25.30     92.77   95.06   0.08 s
 #   stereo.sgm                        55.56   54.08    2.07     94.28   98.21   0.23 s
-#   stereo.gc band                    60.36   54.83   15.19     90.18  100.00   8.4 s
-#   stereo.gc search: full            52.57   47.25   12.74     63.37  100.00  19.8 s
+#   stereo.gc band                    49.66   46.24    6.38     63.39  100.00
+#   stereo.gc search: full            50.33   46.91
+#   the two with Potts lambda 14      60.36   54.83   15.19     90.18  100.00   8.4 s
+#                                     52.57   47.25   12.74     63.37  100.00  19.8 s
 # No matcher recovers the plain surfaces (nothing but noise to match there: what fills them is the
 # smoothness or the band's interpolation); on the textured ones stereo.sgm wins by far, stereo.gc
-# loses 13 % in steps of its piecewise-constant labels across the ball, floor and slanted board,
+# with Potts lost 13 % in steps of its piecewise-constant labels across the ball, floor and slanted
+# board (truncated linear, the default since, 5.55 %),
 # SGBM leaves its 111 left columns without disparity. The exposure difference costs the census
 # matchers nothing beyond the plain surfaces' fill and SGBM about a point. On the plain wall
 # stereo.gc's full search does better than the band (63 against 83-90 %), which carries the ball's

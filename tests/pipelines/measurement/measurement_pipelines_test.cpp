@@ -463,8 +463,9 @@ HardPairRun run_hard_pair(const std::string& variant, const std::string& scene, 
 // SGBM, stereo.sgm and stereo.gc (band and full search) at their defaults on the harder synthetic
 // pair (share/scenes/measurement_hard_pair.yaml, 560x380, 24..107 px, the right view exposed 1.2x
 // - 8; synthetic-hard-base.yaml's table). Measured bad > 1 px, all pixels: SGBM 66.27, SGM 55.59,
-// GC 57.12, GC full 53.96 %; the textured surfaces the right view sees 26.08, 2.01, 13.04, 13.77 %;
-// the plain wall 93.77, 94.47, 83.47, 63.46 %; the plain cabinet face 98.65, 98.26, 100, 100 %. The
+// GC 53.85, GC full 49.93 %; the textured surfaces the right view sees 26.08, 2.01, 5.55, 6.59 %;
+// the plain wall 93.77, 94.47, 83.47, 63.46 %; the plain cabinet face 98.65, 98.26, 100, 100 %
+// (GC with the Potts defaults before: all 57.12 / 53.96 %, textured 13.04 / 13.77 %). The
 // plain surfaces fail for every matcher (nothing there but noise to match); the textured ones are
 // where the matchers differ. Deterministic matchers and renderer: the bounds are the figures plus
 // about a point.
@@ -486,14 +487,14 @@ TEST(MeasurementPipelines, SyntheticHardPairMeetsTheMeasuredBounds) {
   const auto bad2 = [&](const char* v) { return runs.at(v).score.at("bad_2px_pct"); };
   EXPECT_LT(bad1("base"), 67.5);
   EXPECT_LT(bad1("sgm"), 56.75);
-  EXPECT_LT(bad1("gc"), 58.25);
-  EXPECT_LT(bad1("gc-full"), 55.0);
+  EXPECT_LT(bad1("gc"), 55.0);
+  EXPECT_LT(bad1("gc-full"), 51.0);
   EXPECT_LT(bad2("gc"), bad1("gc"));
   const auto textured = [&](const char* v) { return runs.at(v).regions.textured; };
   EXPECT_LT(textured("base"), 27.0);
   EXPECT_LT(textured("sgm"), 3.0);
-  EXPECT_LT(textured("gc"), 14.0);
-  EXPECT_LT(textured("gc-full"), 14.75);
+  EXPECT_LT(textured("gc"), 6.5);
+  EXPECT_LT(textured("gc-full"), 7.5);
   // The finding the README states: on the plain wall the full search beats the band.
   EXPECT_LT(runs.at("gc-full").regions.wall, 64.5);
   EXPECT_LT(runs.at("gc-full").regions.wall, runs.at("gc").regions.wall - 10.0);
@@ -507,8 +508,8 @@ TEST(MeasurementPipelines, SyntheticHardPairMeetsTheMeasuredBounds) {
 
 // The same pair with both views exposed alike (measurement_hard_pair_same_exposure.yaml): what the
 // exposure difference costs each matcher. Measured bad > 1 px, all pixels (exposure differing ->
-// alike): SGBM 66.27 -> 65.30, SGM 55.59 -> 55.56, GC 57.12 -> 60.36 %; on the textured surfaces
-// 26.08 -> 25.30, 2.01 -> 2.07, 13.04 -> 15.19 %. Bounds: the figures plus about a point.
+// alike): SGBM 66.27 -> 65.30, SGM 55.59 -> 55.56, GC 53.85 -> 49.66 %; on the textured surfaces
+// 26.08 -> 25.30, 2.01 -> 2.07, 5.55 -> 6.38 %. Bounds: the figures plus about a point.
 TEST(MeasurementPipelines, SyntheticHardPairExposedAlikeMeetsTheMeasuredBounds) {
   if (!has_stage("stereo.gc") || !has_stage("stereo.sgm")) GTEST_SKIP() << "stage stereo.gc or stereo.sgm is not installed";
   ScratchDir dir;
@@ -519,10 +520,10 @@ TEST(MeasurementPipelines, SyntheticHardPairExposedAlikeMeetsTheMeasuredBounds) 
   const auto bad1 = [&](const char* v) { return runs.at(v).score.at("bad_1px_pct"); };
   EXPECT_LT(bad1("base"), 66.5);
   EXPECT_LT(bad1("sgm"), 56.75);
-  EXPECT_LT(bad1("gc"), 61.5);
+  EXPECT_LT(bad1("gc"), 51.0);
   EXPECT_LT(runs.at("base").regions.textured, 26.25);
   EXPECT_LT(runs.at("sgm").regions.textured, 3.0);
-  EXPECT_LT(runs.at("gc").regions.textured, 16.25);
+  EXPECT_LT(runs.at("gc").regions.textured, 7.5);
 }
 
 TEST(MeasurementPipelines, GeneralTriangulationOnAToedInPairMeetsOneMillimetre) {
