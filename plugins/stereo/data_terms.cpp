@@ -160,9 +160,22 @@ void interpolated_extremes(const cv::Mat& image, std::vector<std::int16_t>& twic
   }
 }
 
+// I(x + 1, y) - I(x - 1, y) of an 8-bit grey image (twice the central difference), the replicated
+// border at both ends of a row.
+void row_derivatives(const cv::Mat& gray, std::vector<std::int16_t>& out) {
+  const int w = gray.cols, h = gray.rows;
+  out.resize(gray.total());
+  for (int y = 0; y < h; ++y) {
+    const unsigned char* row = gray.ptr<unsigned char>(y);
+    std::int16_t* d = &out[static_cast<std::size_t>(y) * w];
+    for (int x = 0; x < w; ++x) d[x] = static_cast<std::int16_t>(row[std::min(x + 1, w - 1)] - row[std::max(x - 1, 0)]);
+  }
+}
+
 }  // namespace
 
-void MatchingCost::prepare(const cv::Mat& left, const cv::Mat& right, DataTerm term, const DataTermWindows& windows) {
+void MatchingCost::prepare(const cv::Mat& left, const cv::Mat& right, DataTerm term, const DataTermWindows& windows,
+                           const GradientTerm& gradient) {
   VP_CHECK(!left.empty() && left.size() == right.size() && left.type() == right.type() &&
                (left.type() == CV_8UC1 || left.type() == CV_8UC3),
            "matching cost: the pair must be two non-empty 8-bit gray or BGR images of one size and type");
@@ -189,6 +202,26 @@ void MatchingCost::prepare(const cv::Mat& left, const cv::Mat& right, DataTerm t
     interpolated_extremes(right, right2_, right_min_, right_max_);
     max_cost_ = 510;
   }
+  VP_CHECK(gradient.weight >= 0 && gradient.weight <= kMaxGradientWeight && gradient.truncation >= 1 &&
+               gradient.truncation <= kMaxGradientTruncation &&
+               gradient.weight * gradient.truncation <= kMaxGradientCost,
+           "matching cost: the gradient term needs weight in [0, " << kMaxGradientWeight << "], truncation in [1, "
+               << kMaxGradientTruncation << "] and weight * truncation <= " << kMaxGradientCost);
+  derivative_left_.clear();
+  derivative_right_.clear();
+  gradient_cost_.clear();
+  if (gradient.weight > 0) {
+    row_derivatives(gray_of(left, gray_left_), derivative_left_);
+    row_derivatives(gray_of(right, gray_right_), derivative_right_);
+    // Indexed by g = |2 dL - 2 dR|: weight * min(g / 2, truncation) in the term's unit; bt counts
+    // half grey levels, twice that.
+    const double per_index = term == DataTerm::kBirchfieldTomasi ? gradient.weight : gradient.weight / 2;
+    const int cap = 2 * gradient.truncation;
+    gradient_cost_.resize(511);
+    for (int g = 0; g <= 510; ++g)
+      gradient_cost_[static_cast<std::size_t>(g)] = static_cast<std::int16_t>(std::lround(per_index * std::min(g, cap)));
+    max_cost_ += gradient_cost_.back();
+  }
 }
 
 std::size_t MatchingCost::memory_bytes() const {
@@ -197,7 +230,8 @@ std::size_t MatchingCost::memory_bytes() const {
          (norm_left_.capacity() + norm_right_.capacity()) * sizeof(float) + padded_left_.total() +
          padded_right_.total() +
          (left2_.capacity() + left_min_.capacity() + left_max_.capacity() + right2_.capacity() +
-          right_min_.capacity() + right_max_.capacity()) * sizeof(std::int16_t) +
+          right_min_.capacity() + right_max_.capacity() + derivative_left_.capacity() + derivative_right_.capacity() +
+          gradient_cost_.capacity()) * sizeof(std::int16_t) +
          gray_left_.total() + gray_right_.total();
 }
 
@@ -208,7 +242,18 @@ void MatchingCost::row_costs(int y, int d, int outside, std::int16_t* out, std::
   const auto out_of = [&](int x) -> std::int16_t& { return out[static_cast<std::ptrdiff_t>(x) * stride]; };
   for (int x = 0; x < first; ++x) out_of(x) = static_cast<std::int16_t>(outside);
   for (int x = last; x < w; ++x) out_of(x) = static_cast<std::int16_t>(outside);
+  term_row(y, d, first, last, out, stride);
+  if (gradient_cost_.empty()) return;
   const std::size_t row = static_cast<std::size_t>(y) * w;
+  const std::int16_t* l = &derivative_left_[row];
+  const std::int16_t* r = &derivative_right_[row];
+  for (int x = first; x < last; ++x)
+    out_of(x) = static_cast<std::int16_t>(out_of(x) + gradient_cost_[static_cast<std::size_t>(std::abs(l[x] - r[x - d]))]);
+}
+
+void MatchingCost::term_row(int y, int d, int first, int last, std::int16_t* out, std::ptrdiff_t stride) const {
+  const auto out_of = [&](int x) -> std::int16_t& { return out[static_cast<std::ptrdiff_t>(x) * stride]; };
+  const std::size_t row = static_cast<std::size_t>(y) * width_;
   if (term_ == DataTerm::kCensus) {
     census_hamming_row(&census_left_[row], &census_right_[row], d, first, last, out, stride);
     return;

@@ -24,6 +24,17 @@
 //           response inside the window; a window of (nearly) constant intensity in either view has
 //           no correlation and costs 32. Replicated border, as census.
 //
+// Gradient term (optional, any of the four; off at weight 0, the costs then exactly the term's):
+//   cost += round(gradient_weight * min(|dL(x, y) - dR(x - d, y)|, gradient_truncation))
+// with dI(x, y) = (I(x + 1, y) - I(x - 1, y)) / 2 the central difference of the grey image along
+// the row (grey levels per px; the replicated border at the image's ends). Central, not Sobel: it
+// sits on the pixel itself, as the pixel-wise terms compare, and adds no vertical smoothing that
+// would mix rows of different disparity. The weight is in the term's unit per grey level of
+// derivative (a differing census bit, a rank level, 1/32 of 1 - ZNCC, or a grey level for bt);
+// gradient_weight * gradient_truncation <= kMaxGradientCost. It adds what a sign-and-slope
+// comparison sees that census and rank do not: the strength of an edge (both are blind to it),
+// and it is invariant to an offset between the views (not to a gain).
+//
 // The costs are raw: each matcher scales and truncates them into its own energy (gc_matcher.hpp,
 // sgm_matcher.hpp say how).
 #pragma once
@@ -56,6 +67,15 @@ struct DataTermWindows {
   int census = 5, rank = 7, zncc = 5;
 };
 
+// The gradient term (see above); weight 0 = off.
+struct GradientTerm {
+  double weight = 0;    // term units per grey level of derivative difference, [0, kMaxGradientWeight]
+  int truncation = 16;  // grey levels per px, [1, kMaxGradientTruncation]
+};
+inline constexpr double kMaxGradientWeight = 16;
+inline constexpr int kMaxGradientTruncation = 255;
+inline constexpr int kMaxGradientCost = 255;  // weight * truncation at most: the term adds <= 255 units
+
 // Bits per census string: window^2 - 1 (the centre is not compared).
 constexpr int census_bits(int window) { return window * window - 1; }
 
@@ -83,11 +103,13 @@ void rank_transform(const cv::Mat& gray, int window, std::vector<std::uint8_t>& 
 class MatchingCost {
  public:
   // `left` and `right`: 8-bit gray or BGR, one size and type (VP_CHECK). Only the term's own
-  // window is read (VP_CHECK on its range).
-  void prepare(const cv::Mat& left, const cv::Mat& right, DataTerm term, const DataTermWindows& windows);
+  // window is read (VP_CHECK on its range); `gradient` (VP_CHECK on its ranges) is added to
+  // every cost when its weight is > 0.
+  void prepare(const cv::Mat& left, const cv::Mat& right, DataTerm term, const DataTermWindows& windows,
+               const GradientTerm& gradient = {});
 
   // The largest cost the term can give (510 for bt, census_bits for census, window^2 - 1 for rank,
-  // 2 * kZnccUnits for zncc).
+  // 2 * kZnccUnits for zncc), plus the gradient term's largest when it is on.
   int max_cost() const { return max_cost_; }
   int width() const { return width_; }
   // Bytes held between calls (the prepared strings or extremes, the grey conversions).
@@ -99,6 +121,7 @@ class MatchingCost {
   void row_costs(int y, int d, int outside, std::int16_t* out, std::ptrdiff_t stride) const;
 
  private:
+  void term_row(int y, int d, int first, int last, std::int16_t* out, std::ptrdiff_t stride) const;
   void zncc_row(int y, int d, int first, int last, std::int16_t* out, std::ptrdiff_t stride) const;
 
   DataTerm term_ = DataTerm::kCensus;
@@ -115,6 +138,10 @@ class MatchingCost {
   // Birchfield–Tomasi, per pixel and channel, in half grey levels: 2 I, and the min / max of I
   // interpolated half a pixel either way.
   std::vector<std::int16_t> left2_, left_min_, left_max_, right2_, right_min_, right_max_;
+  // The gradient term: 2 dI per pixel (I(x + 1) - I(x - 1), -255..255) of both grey images, and
+  // the cost added by |2 dL - 2 dR| (0..510), in the term's raw unit (half grey levels for bt).
+  // Empty when the term is off.
+  std::vector<std::int16_t> derivative_left_, derivative_right_, gradient_cost_;
 };
 
 }  // namespace visionpipe::stereo

@@ -116,6 +116,8 @@ class GraphCutMatcher final : public Stage {
     int rank_window = 7;
     int rank_weight = 2;
     int zncc_window = 5;
+    double gradient_weight = 0;
+    int gradient_truncation = 16;
     int zncc_weight = 1;
     int data_truncation = 20;
     int lambda = 14;

@@ -27,7 +27,7 @@ void GcMatcher::compute_data_costs(const cv::Mat& left, const cv::Mat& right) {
   const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
   data_.resize(n * static_cast<std::size_t>(labels));
   cost_.prepare(left, right, options_.data_term,
-                {options_.census_window, options_.rank_window, options_.zncc_window});
+                {options_.census_window, options_.rank_window, options_.zncc_window}, options_.gradient);
   const int truncation = 2 * options_.data_truncation;  // half grey levels
   // Birchfield–Tomasi is in half grey levels already; a differing census bit, a rank level or a
   // 1/32 of (1 - ZNCC) costs the term's weight in grey levels. Each is capped at data_truncation,

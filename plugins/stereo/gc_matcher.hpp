@@ -7,8 +7,9 @@
 //           Birchfield–Tomasi (bt; grey levels, mean over colour channels), or census_weight grey
 //           levels per differing bit of the census_window x census_window census strings
 //           (census), rank_weight per rank level (rank), zncc_weight per 1/32 of 1 - ZNCC (zncc);
-//           each truncated at data_truncation; a right pixel outside the image costs
-//           data_truncation.
+//           plus, with gradient_weight > 0, the gradient term of data_terms.hpp in the term's unit
+//           (before the term's weight); each truncated at data_truncation; a right pixel outside
+//           the image costs data_truncation.
 //   V(a, b) Potts: [a != b]; truncated linear: min(|a - b|, smoothness_truncation).
 //   w_pq    lambda * (|I_p - I_q| < T ? edge_factor : 1), I the left image (largest channel
 //           difference): smoothing is stronger inside uniform regions than across edges. T is
@@ -79,6 +80,7 @@ struct GcOptions {
   int rank_weight = 2;        // grey levels per rank level, 1..255 (rank only)
   int zncc_window = 5;        // odd, 3..15 (zncc only)
   int zncc_weight = 1;        // grey levels per 1/32 of (1 - ZNCC), 1..255 (zncc only)
+  GradientTerm gradient;      // added to the term before its weight and the truncation; weight 0 = off
   int data_truncation = 20;   // grey levels
   int lambda = 14;            // grey levels per unit of V
   int edge_threshold = 8;     // grey levels; -1: from the image (image_edge_threshold)

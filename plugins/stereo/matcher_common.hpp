@@ -162,7 +162,8 @@ void declare_working_range(ParamBinder<P>& b, int P::*num_disparities, int P::*m
 
 // The data-term parameters stereo.gc and stereo.sgm share (data_terms.hpp): data_term, whose
 // `choices` list the stage's default first, and each term's window (census_window, rank_window,
-// zncc_window). P needs those four fields.
+// zncc_window), and the gradient term added to any of them (gradient_weight, gradient_truncation,
+// with the cross check weight * truncation <= kMaxGradientCost). P needs those six fields.
 template <class P>
 void declare_data_term_params(ParamBinder<P>& b, std::vector<std::string> choices) {
   b.field("data_term", &P::data_term,
@@ -176,6 +177,18 @@ void declare_data_term_params(ParamBinder<P>& b, std::vector<std::string> choice
       .unit("px").range(kMinRankWindow, kMaxRankWindow).check(checks::odd());
   b.field("zncc_window", &P::zncc_window, "zncc only: side of the correlation window")
       .unit("px").range(kMinZnccWindow, kMaxZnccWindow).check(checks::odd());
+  b.field("gradient_weight", &P::gradient_weight,
+          "adds weight * min(|dL - dR|, gradient_truncation) to the data term, d the horizontal central "
+          "difference of the grey images (data-term units per grey level/px); 0 = off")
+      .range(0, kMaxGradientWeight);
+  b.field("gradient_truncation", &P::gradient_truncation,
+          "the gradient term's derivative difference is capped here (gradient_weight > 0 only)")
+      .unit("grey levels/px").range(1, kMaxGradientTruncation);
+  b.cross_check([](const P& p, std::vector<ParamIssue>& issues) {
+    if (p.gradient_weight * p.gradient_truncation > kMaxGradientCost)
+      issues.push_back({"gradient_weight", "gradient_weight * gradient_truncation must be at most " +
+                                               std::to_string(kMaxGradientCost) + " (data-term units)"});
+  });
 }
 
 // Scale-free smoothness (stereo.gc's lambda, stereo.sgm's p2): the penalty is given for a pair
@@ -204,6 +217,7 @@ void copy_common_matcher_options(const P& p, Options& o) {
   o.census_window = p.census_window;
   o.rank_window = p.rank_window;
   o.zncc_window = p.zncc_window;
+  o.gradient = {p.gradient_weight, p.gradient_truncation};
   o.data_truncation = p.data_truncation;
 }
 

@@ -78,6 +78,8 @@ class OwnSemiGlobalMatcher final : public Stage {
     int census_window = 5;
     int rank_window = 5;
     int zncc_window = 5;
+    double gradient_weight = 0;
+    int gradient_truncation = 16;
     int data_truncation = 20;
     int p1 = 20;
     int p2 = 64;

@@ -161,7 +161,8 @@ std::int64_t SgmMatcher::match(const cv::Mat& left, const cv::Mat& right, const 
              "sgm: the prior's spread must be float of the images' size " << left.cols << "x" << left.rows);
   options_ = options;
   cost_.prepare(left, right, options.data_term,
-                {options.census_window, options.rank_window, options.zncc_window});  // checks the pair
+                {options.census_window, options.rank_window, options.zncc_window},
+                options.gradient);  // checks the pair and the gradient term
   width_ = left.cols;
   height_ = left.rows;
   const int w = width_, h = height_, labels = options.num_disparities;
@@ -181,9 +182,11 @@ std::int64_t SgmMatcher::match(const cv::Mat& left, const cv::Mat& right, const 
   }
 
   // The cost volume, [pixel][padded disparity]; padded disparities are saturated (never chosen).
-  // bt alone is in half grey levels and capped; census, rank and zncc are used as they are.
+  // bt alone is in half grey levels and capped; census, rank and zncc are used as they are, but
+  // for a gradient term that could lift them above kMaxSgmDataCost (the path sums' limit).
   const bool bt = options.data_term == DataTerm::kBirchfieldTomasi;
-  const int largest = bt ? options.data_truncation : cost_.max_cost();
+  const int largest = bt ? options.data_truncation : std::min(cost_.max_cost(), kMaxSgmDataCost);
+  const bool capped = !bt && cost_.max_cost() > kMaxSgmDataCost;
   volume_.resize(n * static_cast<std::size_t>(padded));
   cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
     for (int y = rows.start; y < rows.end; ++y) {
@@ -197,6 +200,9 @@ std::int64_t SgmMatcher::match(const cv::Mat& left, const cv::Mat& right, const 
         if (bt)  // half grey levels -> grey levels, rounded up, capped
           for (int label = 0; label < labels; ++label)
             c[label] = static_cast<std::uint16_t>(std::min((c[label] + 1) / 2, largest));
+        else if (capped)
+          for (int label = 0; label < labels; ++label)
+            c[label] = static_cast<std::uint16_t>(std::min<int>(c[label], largest));
         std::fill(c + labels, c + padded, kSaturated);
       }
       if (with_prior) {

@@ -3,8 +3,9 @@
 //
 // Cost volume C(p, d): the data term of data_terms.hpp of left pixel p = (x, y) against right
 // pixel (x - d, y): census (Hamming distance, in bits), rank (difference of ranks), zncc (1/32 of
-// 1 - ZNCC) or Birchfield–Tomasi (bt, in grey levels, rounded up, capped at data_truncation). A
-// right pixel outside the image costs the term's largest value.
+// 1 - ZNCC) or Birchfield–Tomasi (bt, in grey levels, rounded up, capped at data_truncation), plus
+// the optional gradient term (gradient_weight > 0, data_terms.hpp; for bt inside the cap, for the
+// others capped at kMaxSgmDataCost). A right pixel outside the image costs the largest value.
 // Aggregation along 8 paths r (horizontal, vertical and both diagonals, each both ways):
 //   L_r(p, d) = C(p, d) + min(L_r(p-r, d), L_r(p-r, d±1) + P1, min_k L_r(p-r, k) + P2_r(p))
 //               - min_k L_r(p-r, k)
@@ -53,6 +54,7 @@ struct SgmOptions {
   int census_window = 5;        // odd, 3..7 (census only)
   int rank_window = 5;          // odd, 3..15 (rank only)
   int zncc_window = 5;          // odd, 3..15 (zncc only)
+  GradientTerm gradient;        // added to the term (data_terms.hpp); weight 0 = off
   int data_truncation = 20;     // grey levels (bt only)
   int p1 = 20;                  // cost units of the data term
   int p2 = 64;
@@ -65,6 +67,9 @@ struct SgmOptions {
 };
 
 inline constexpr int kMaxSgmPenalty = 7000;  // P1, P2: C_max + P2 <= 8191 keeps 8 path sums in uint16
+// C_max: every term alone stays below it (rank 15x15: 224); a term plus its gradient term is
+// capped here.
+inline constexpr int kMaxSgmDataCost = 255;
 // The prior's penalty: C_max (<= 255) + prior_penalty + P2 (<= kMaxSgmPenalty) <= 8191 still.
 inline constexpr int kMaxPriorPenalty = 900;
 
