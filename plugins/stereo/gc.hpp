@@ -7,7 +7,11 @@
 //          of census strings (census, census_window: the default, robust to exposure, gain and
 //          response differences between the cameras); Birchfield–Tomasi on raw intensities (bt);
 //          rank_weight per rank level of difference (rank, rank_window) or zncc_weight per 1/32 of
-//          1 - ZNCC (zncc, zncc_window); truncated at data_truncation.
+//          1 - ZNCC (zncc, zncc_window); optionally plus the gradient term (gradient_weight,
+//          gradient_truncation, data_terms.hpp, in the term's unit before its weight; off by
+//          default: its best setting wins venus, map and teddy and loses tsukuba and cones,
+//          pipelines/measurement/gc-gradient.yaml);
+//          truncated at data_truncation.
 //          V Potts or truncated linear, w_pq = lambda, times edge_factor where the left image's
 //          neighbours differ by less than edge_threshold (smooth inside uniform regions, cheap
 //          discontinuities at intensity edges).
@@ -116,9 +120,9 @@ class GraphCutMatcher final : public Stage {
     int rank_window = 7;
     int rank_weight = 2;
     int zncc_window = 5;
+    int zncc_weight = 1;
     double gradient_weight = 0;
     int gradient_truncation = 16;
-    int zncc_weight = 1;
     int data_truncation = 20;
     int lambda = 14;
     int smoothness_width = 450;

@@ -4,7 +4,10 @@
 //          cameras. Cost (data_terms.hpp, shared with stereo.gc): the Hamming distance of census
 //          strings (census_window x census_window, the default), the absolute difference of rank
 //          transforms (rank, rank_window), 32 (1 - ZNCC) of zncc_window windows (zncc), or
-//          Birchfield–Tomasi on raw intensities (bt, capped at data_truncation grey levels).
+//          Birchfield–Tomasi on raw intensities (bt, capped at data_truncation grey levels);
+//          optionally plus the gradient term gradient_weight * min(|dL - dR|, gradient_truncation)
+//          (data_terms.hpp; off by default: it wins tsukuba, cones and teddy and loses venus and
+//          sawtooth at every setting tried, pipelines/measurement/sgm-gradient.yaml).
 //          Aggregated along 8 paths with the penalties p1 (a change of 1 px) and p2 (larger
 //          jumps), p2 lowered across intensity edges of the left image:
 //          P2 = max(p1, p2 * T / (T + |dI|)), T = p2_intensity_scale; p2 is given for a pair

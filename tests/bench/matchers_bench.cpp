@@ -12,6 +12,8 @@
 //               support::SupportMatcher, the triangulation, then sgm::SgmMatcher; the time of all three)
 //             9 stereo.gc with search: support_points (census; the support points, the triangulation
 //               and the banded graph cuts, the time of all three)
+//            10 stereo.sgm with the gradient term (census + gradient_weight 1, gradient_truncation
+//               4, as pipelines/measurement/sgm-gradient.yaml)
 //     (the other options at the stage's defaults: the data terms' cost of preparing and reading;
 //     stereo.gc's lambda and stereo.sgm's p2 scaled to the width as the stages do)
 //     size 0 = 320x240, 1 = 450x375; threads: cv::setNumThreads (the run's --threads caps it the
@@ -125,6 +127,7 @@ void BM_Matcher(benchmark::State& state) {
   sgm_options.num_disparities = disparities;
   sgm_options.data_term = term_of(matcher);
   sgm_options.p2 = std::max(sgm_options.p1, visionpipe::stereo::scaled_to_width(sgm_options.p2, p.left.cols, 320));
+  if (matcher == 10) sgm_options.gradient = {1.0, 4};
   support::SupportMatcher support_matcher;
   support::SupportOptions support_options;
   support_options.num_disparities = disparities;
@@ -158,10 +161,10 @@ void BM_Matcher(benchmark::State& state) {
   cv::setNumThreads(previous_threads);
 }
 BENCHMARK(BM_Matcher)
-    ->ArgNames({"gc_bt0_census1_rank4_zncc5_sgm2_rank6_zncc7_prior8_gc_prior9_opencv_sgbm3", "qvga0_450x375_1", "disparities",
+    ->ArgNames({"gc_bt0_census1_rank4_zncc5_sgm2_rank6_zncc7_prior8_gc_prior9_sgm_gradient10_opencv_sgbm3", "qvga0_450x375_1", "disparities",
                 "threads"})
     ->ArgsProduct({{0, 1, 9, 4, 5, 2, 6, 7, 3}, {0}, {16}, {1, 2}})
-    ->ArgsProduct({{2, 6, 7, 8, 3}, {0, 1}, {64}, {1, 2}})
+    ->ArgsProduct({{2, 6, 7, 8, 10, 3}, {0, 1}, {64}, {1, 2}})
     ->ArgsProduct({{0, 1, 9, 4, 5}, {1}, {64}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

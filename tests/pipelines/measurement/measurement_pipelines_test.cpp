@@ -277,6 +277,24 @@ TEST(MeasurementPipelines, RankAndZnccTermsHoldUpUnderTheRadiometricChange) {
   }
 }
 
+// The gradient term (issue 20) on tsukuba at 320x240: sgm-gradient.yaml (weight 1, truncation 4)
+// measured 4.08 % against sgm.yaml's 4.31 %; gc-gradient.yaml (weight 0.125, truncation 8) 4.48 %
+// against gc.yaml's 4.42 %. Bounds: stereo.sgm's between its figure and the default's (the term
+// helps on tsukuba), stereo.gc's the figure plus about half a point.
+TEST(MeasurementPipelines, GradientTermPipelinesMeetTheMeasuredBounds) {
+  VP_REQUIRE_SHARED_DATA();
+  ScratchDir dir;
+  const std::pair<const char*, double> bounds[] = {{"sgm-gradient.yaml", 4.25}, {"gc-gradient.yaml", 5.0}};
+  for (const auto& [name, bound] : bounds) {
+    fs::create_directories(dir / name);
+    const auto metrics = run(name, dir / name);
+    ASSERT_TRUE(metrics.count("score")) << name;
+    const double bad = metrics.at("score").at("nonocc_bad_1px_pct");
+    std::cout << "[ figures  ] tsukuba 320x240 " << name << ": " << bad << " % bad > 1 px nonocc\n";
+    EXPECT_LT(bad, bound) << name;
+  }
+}
+
 // stereo.support_points' prior narrowing stereo.sgm (sgm-prior.yaml) on the six shared pairs at
 // 320x240 (base.yaml's --set lines), and on tsukuba with the right view altered
 // (radiometric-sgm-prior.yaml). Measured (nonocc bad > 1 px; nonocc-lr for sawtooth and map),

@@ -45,3 +45,10 @@ visionpipe_add_test(plugin_stereo_disparity_filters_test
   SOURCES disparity_filters_test.cpp
   LIBRARIES opencv_core opencv_calib3d opencv_imgproc)
 add_dependencies(plugin_stereo_disparity_filters_test visionpipe_plugin_stereo)
+
+# The gradient term of the shared data terms in stereo.sgm and stereo.gc (the formula, weight 0,
+# threads, bad parameters, Middlebury bounds).
+visionpipe_add_test(plugin_stereo_gradient_term_test
+  SOURCES gradient_term_test.cpp
+  LIBRARIES visionpipe_stereo_data_terms_lib opencv_core opencv_imgcodecs opencv_imgproc)
+add_dependencies(plugin_stereo_gradient_term_test visionpipe_plugin_stereo)
