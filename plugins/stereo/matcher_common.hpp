@@ -179,8 +179,8 @@ void declare_data_term_params(ParamBinder<P>& b, std::vector<std::string> choice
       .unit("px").range(kMinZnccWindow, kMaxZnccWindow).check(checks::odd());
   b.field("gradient_weight", &P::gradient_weight,
           "adds weight * min(|dL - dR|, gradient_truncation) to the data term, d the horizontal central "
-          "difference of the grey images (data-term units per grey level/px); 0 = off")
-      .range(0, kMaxGradientWeight);
+          "difference of the grey images; 0 = off")
+      .unit("data-term units per grey level/px").range(0, kMaxGradientWeight);
   b.field("gradient_truncation", &P::gradient_truncation,
           "the gradient term's derivative difference is capped here (gradient_weight > 0 only)")
       .unit("grey levels/px").range(1, kMaxGradientTruncation);

@@ -255,18 +255,9 @@ TEST(MeasurementPipelines, GraphCutSearchBandFromItsOwnPointsOrAPriorNode) {
   expect_images(dir / "gc-prior.yaml", cv::Size(320, 240));
 }
 
-// The rank and ZNCC data terms of both matchers (issue 20) on tsukuba at 320x240, plain and with
-// the right view altered. Measured (nonocc bad > 1 px), plain -> altered: stereo.gc rank 3.56 ->
-// 6.91 %, zncc 4.65 -> 5.40 %; stereo.sgm rank 5.17 -> 8.60 %, zncc 6.29 -> 7.96 %. Bounds: the
-// figures plus about a point; each far below bt's collapse on the altered pair (above 80 %).
-TEST(MeasurementPipelines, RankAndZnccTermsHoldUpUnderTheRadiometricChange) {
-  VP_REQUIRE_SHARED_DATA();
+// Runs each pipeline (tsukuba at 320x240) and checks its nonocc bad > 1 px against its bound.
+static void expect_tsukuba_bounds(const std::vector<std::pair<const char*, double>>& bounds) {
   ScratchDir dir;
-  const std::pair<const char*, double> bounds[] = {
-      {"gc-rank.yaml", 4.5},  {"radiometric-gc-rank.yaml", 8.0},  {"gc-zncc.yaml", 5.75},
-      {"radiometric-gc-zncc.yaml", 6.5}, {"sgm-rank.yaml", 6.25}, {"radiometric-sgm-rank.yaml", 9.75},
-      {"sgm-zncc.yaml", 7.25}, {"radiometric-sgm-zncc.yaml", 9.0},
-  };
   for (const auto& [name, bound] : bounds) {
     fs::create_directories(dir / name);
     const auto metrics = run(name, dir / name);
@@ -277,22 +268,26 @@ TEST(MeasurementPipelines, RankAndZnccTermsHoldUpUnderTheRadiometricChange) {
   }
 }
 
+// The rank and ZNCC data terms of both matchers (issue 20) on tsukuba at 320x240, plain and with
+// the right view altered. Measured (nonocc bad > 1 px), plain -> altered: stereo.gc rank 3.56 ->
+// 6.91 %, zncc 4.65 -> 5.40 %; stereo.sgm rank 5.17 -> 8.60 %, zncc 6.29 -> 7.96 %. Bounds: the
+// figures plus about a point; each far below bt's collapse on the altered pair (above 80 %).
+TEST(MeasurementPipelines, RankAndZnccTermsHoldUpUnderTheRadiometricChange) {
+  VP_REQUIRE_SHARED_DATA();
+  expect_tsukuba_bounds({
+      {"gc-rank.yaml", 4.5},  {"radiometric-gc-rank.yaml", 8.0},  {"gc-zncc.yaml", 5.75},
+      {"radiometric-gc-zncc.yaml", 6.5}, {"sgm-rank.yaml", 6.25}, {"radiometric-sgm-rank.yaml", 9.75},
+      {"sgm-zncc.yaml", 7.25}, {"radiometric-sgm-zncc.yaml", 9.0},
+  });
+}
+
 // The gradient term (issue 20) on tsukuba at 320x240: sgm-gradient.yaml (weight 1, truncation 4)
 // measured 4.08 % against sgm.yaml's 4.31 %; gc-gradient.yaml (weight 0.125, truncation 8) 4.48 %
 // against gc.yaml's 4.42 %. Bounds: stereo.sgm's between its figure and the default's (the term
 // helps on tsukuba), stereo.gc's the figure plus about half a point.
 TEST(MeasurementPipelines, GradientTermPipelinesMeetTheMeasuredBounds) {
   VP_REQUIRE_SHARED_DATA();
-  ScratchDir dir;
-  const std::pair<const char*, double> bounds[] = {{"sgm-gradient.yaml", 4.25}, {"gc-gradient.yaml", 5.0}};
-  for (const auto& [name, bound] : bounds) {
-    fs::create_directories(dir / name);
-    const auto metrics = run(name, dir / name);
-    ASSERT_TRUE(metrics.count("score")) << name;
-    const double bad = metrics.at("score").at("nonocc_bad_1px_pct");
-    std::cout << "[ figures  ] tsukuba 320x240 " << name << ": " << bad << " % bad > 1 px nonocc\n";
-    EXPECT_LT(bad, bound) << name;
-  }
+  expect_tsukuba_bounds({{"sgm-gradient.yaml", 4.25}, {"gc-gradient.yaml", 5.0}});
 }
 
 // stereo.support_points' prior narrowing stereo.sgm (sgm-prior.yaml) on the six shared pairs at

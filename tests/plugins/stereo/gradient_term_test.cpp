@@ -9,6 +9,8 @@
 #include <cstring>
 #include <iostream>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -150,6 +152,30 @@ TEST(GradientTerm, BadParametersAreRefusedNamingTheKey) {
 
 // --- real data ---------------------------------------------------------------------------------
 
+struct PairBounds {
+  const char* scene;
+  double plain_max_pct, altered_max_pct;
+};
+
+// `stage` with `gradient` on each pair, plain and with the right view altered: nonocc bad > 1 px
+// below the pair's bound.
+void expect_bounds(const char* stage, const std::string& gradient, const std::vector<PairBounds>& bounds) {
+  for (const auto& b : bounds) {
+    const MiddleburyScene& scene = middlebury_scene(b.scene);
+    const ScenePair pair = read_pair(scene);
+    const cv::Mat altered = radiometrically_altered(pair.right, 1.3, 0.8, 4);
+    const std::string params = "num_disparities: " + std::to_string(scene.num_disparities) + ", " + gradient;
+    for (const cv::Mat* right : {&pair.right, &altered}) {
+      const auto m = match(stage, params, pair.left, *right);
+      ASSERT_TRUE(m);
+      const double bad = score(scene, m->disparity.values, "nonocc.png").bad_pct;
+      std::cout << "[ figures  ] " << stage << " " << gradient << " " << b.scene << (right == &altered ? " altered" : "")
+                << ": bad>1px " << bad << " %\n";
+      EXPECT_LT(bad, right == &altered ? b.altered_max_pct : b.plain_max_pct) << stage << " " << b.scene;
+    }
+  }
+}
+
 // The gradient term on the six shared pairs at native size, grey, nonocc bad > 1 px (nonocc-lr for
 // sawtooth and map), invalid counted as bad, plain / right view altered (gain 1.3, gamma 0.8,
 // black level 4). stereo.sgm at its defaults: 4.38/4.56, 0.80/0.81, 0.82/0.83, 0.23/0.31,
@@ -161,25 +187,7 @@ TEST(GradientTerm, BadParametersAreRefusedNamingTheKey) {
 // change of rounding moves a figure by hundredths): a term that stopped helping fails them.
 TEST(GradientTerm, SgmOnTsukubaAndTeddy) {
   VP_REQUIRE_SHARED_DATA();
-  const struct {
-    const char* scene;
-    double plain_max_pct, altered_max_pct;
-  } bounds[] = {{"tsukuba", 4.25, 4.35}, {"teddy", 5.75, 7.65}};
-  for (const auto& b : bounds) {
-    const MiddleburyScene& scene = middlebury_scene(b.scene);
-    const ScenePair pair = read_pair(scene);
-    const cv::Mat altered = radiometrically_altered(pair.right, 1.3, 0.8, 4);
-    const std::string params =
-        "num_disparities: " + std::to_string(scene.num_disparities) + ", gradient_weight: 1, gradient_truncation: 4";
-    for (const cv::Mat* right : {&pair.right, &altered}) {
-      const auto m = match("stereo.sgm", params, pair.left, *right);
-      ASSERT_TRUE(m);
-      const double bad = score(scene, m->disparity.values, "nonocc.png").bad_pct;
-      std::cout << "[ figures  ] stereo.sgm gradient 1/4 " << b.scene << (right == &altered ? " altered" : "")
-                << ": bad>1px " << bad << " %\n";
-      EXPECT_LT(bad, right == &altered ? b.altered_max_pct : b.plain_max_pct) << b.scene;
-    }
-  }
+  expect_bounds("stereo.sgm", "gradient_weight: 1, gradient_truncation: 4", {{"tsukuba", 4.25, 4.35}, {"teddy", 5.75, 7.65}});
 }
 
 // stereo.gc (defaults: 2.11/2.11, 0.48/0.48, 1.06/1.06, 0.18/0.23, 4.10/4.06, 9.45/11.05 %) with
@@ -190,25 +198,7 @@ TEST(GradientTerm, SgmOnTsukubaAndTeddy) {
 // default's (a term that stopped helping there fails).
 TEST(GradientTerm, GcOnTsukubaAndTeddy) {
   VP_REQUIRE_SHARED_DATA();
-  const struct {
-    const char* scene;
-    double plain_max_pct, altered_max_pct;
-  } bounds[] = {{"tsukuba", 2.5, 2.5}, {"teddy", 9.4, 10.9}};
-  for (const auto& b : bounds) {
-    const MiddleburyScene& scene = middlebury_scene(b.scene);
-    const ScenePair pair = read_pair(scene);
-    const cv::Mat altered = radiometrically_altered(pair.right, 1.3, 0.8, 4);
-    const std::string params = "num_disparities: " + std::to_string(scene.num_disparities) +
-                               ", gradient_weight: 0.125, gradient_truncation: 8";
-    for (const cv::Mat* right : {&pair.right, &altered}) {
-      const auto m = match("stereo.gc", params, pair.left, *right);
-      ASSERT_TRUE(m);
-      const double bad = score(scene, m->disparity.values, "nonocc.png").bad_pct;
-      std::cout << "[ figures  ] stereo.gc gradient 0.125/8 " << b.scene << (right == &altered ? " altered" : "")
-                << ": bad>1px " << bad << " %\n";
-      EXPECT_LT(bad, right == &altered ? b.altered_max_pct : b.plain_max_pct) << b.scene;
-    }
-  }
+  expect_bounds("stereo.gc", "gradient_weight: 0.125, gradient_truncation: 8", {{"tsukuba", 2.5, 2.5}, {"teddy", 9.4, 10.9}});
 }
 
 }  // namespace
