@@ -8,4 +8,11 @@ if(TARGET visionpipe_plugin_sim AND TARGET visionpipe_plugin_stereo AND TARGET v
   add_dependencies(plugin_measurement_test visionpipe visionpipe_plugin_sim visionpipe_plugin_stereo
                    visionpipe_plugin_eval visionpipe_plugin_image
                    visionpipe_plugin_io)
+  # The harder rendered pair (issue 20): minutes under the sanitizers, so left out there.
+  visionpipe_add_test(plugin_measurement_hard_pair_test
+    SOURCES measurement_hard_pair_test.cpp
+    LIBRARIES visionpipe_stereo_matcher_lib opencv_imgproc opencv_imgcodecs
+    LABELS sanitizer_skip)
+  add_dependencies(plugin_measurement_hard_pair_test visionpipe visionpipe_plugin_sim visionpipe_plugin_stereo
+                   visionpipe_plugin_eval visionpipe_plugin_io)
 endif()
