@@ -2,6 +2,7 @@
 #include "child_run.hpp"
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -205,10 +206,19 @@ std::optional<ChildRun> start_child_run(const GlobalOptions& global, const RunLi
   std::fflush(nullptr);
   const pid_t parent = ::getpid();
   // A Ctrl-C that came before the fork is in the child's copy of the flag already: no need to pass
-  // it on. One that comes between this check and the fork is passed on too, and the child, whose
-  // handler rearm_in_child() puts back, stops its run (it is not killed by the default action).
+  // it on. SIGINT and SIGTERM are blocked from this check until each side is ready: one that comes
+  // meanwhile waits, pending in the parent, whose handler then runs after the fork and passes it on;
+  // the child unblocks only after rearm_in_child() has put its handler back, so a signal passed on
+  // stops its run instead of killing it (the default action the parent's handler leaves behind,
+  // which a child that had not rearmed yet would meet: seen under ASan, whose fork is slow).
+  sigset_t stop_signals, previous_mask;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  ::pthread_sigmask(SIG_BLOCK, &stop_signals, &previous_mask);
   const bool stop_before_fork = stop_on_signal.requested();
   const pid_t pid = ::fork();
+  if (pid != 0) ::pthread_sigmask(SIG_SETMASK, &previous_mask, nullptr);  // the parent, forked or not
   if (pid < 0) {
     run.status = RunStatus::kFailed;
     run.error = std::string("cannot start a process for the run: ") + std::strerror(errno);
@@ -216,6 +226,7 @@ std::optional<ChildRun> start_child_run(const GlobalOptions& global, const RunLi
   }
   if (pid == 0) {
     stop_on_signal.rearm_in_child();
+    ::pthread_sigmask(SIG_SETMASK, &previous_mask, nullptr);
     ::setpgid(0, 0);
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(1);

@@ -272,8 +272,12 @@ TEST_F(SweepTest, SigintKeepsWhatFinished) {
   EXPECT_EQ(r.killed_by, 0) << show(r);
   EXPECT_EQ(r.exit_code, 130) << show(r);
   std::vector<std::string> statuses;
-  for (const json& run : sweep_runs()) statuses.push_back(run.at("status").get<std::string>());
-  EXPECT_EQ(statuses, (std::vector<std::string>{"ok", "ok", "interrupted", "not_run"}));
+  std::string errors;
+  for (const json& run : sweep_runs()) {
+    statuses.push_back(run.at("status").get<std::string>());
+    if (run.contains("error")) errors += run.at("error").dump() + "\n";
+  }
+  EXPECT_EQ(statuses, (std::vector<std::string>{"ok", "ok", "interrupted", "not_run"})) << errors << show(r);
   EXPECT_TRUE(fs::is_regular_file(report() / "index.html"));
 }
 
