@@ -410,24 +410,6 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
             return std::min(std::abs(a - b), truncation);
           });
         after = energy - sinks + solver->solve(problem_, sink_side_);
-        // The free pixels take their side of the cut, and their capacities go back to 0.
-        cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
-          for (int y = rows.start; y < rows.end; ++y) {
-            std::uint8_t row_changed = 0;
-            for (std::size_t p = static_cast<std::size_t>(y) * w, end = p + w; p < end; ++p) {
-              if (!may_take(p, alpha)) continue;
-              if (sink_side_[p] && labels_[p] != alpha) {
-                labels_[p] = static_cast<std::int16_t>(alpha);
-                current_cost_[p] = alpha_cost[p];
-                row_changed = 1;
-              }
-              problem_.source[p] = problem_.sink[p] = 0;
-              problem_.right_forward[p] = problem_.right_backward[p] = 0;
-              problem_.down_forward[p] = problem_.down_backward[p] = 0;
-            }
-            row_changed_[static_cast<std::size_t>(y)] = row_changed;
-          }
-        });
       } else {
         if (options_.smoothness == Smoothness::kPotts)
           build_move([](int a, int b) { return static_cast<int>(a != b); });
@@ -438,19 +420,28 @@ GcResult GcMatcher::match(const cv::Mat& left, const cv::Mat& right, const GcOpt
         // E(after) = sum_p min(keep_p, take_p) + the minimum cut: exact, no recount of the energy.
         after = solver->solve(problem_, sink_side_);
         for (int y = 0; y < h; ++y) after += row_energy_[static_cast<std::size_t>(y)];
-        cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
-          for (int y = rows.start; y < rows.end; ++y) {
-            std::uint8_t row_changed = 0;
-            for (std::size_t p = static_cast<std::size_t>(y) * w, end = p + w; p < end; ++p)
-              if (sink_side_[p] && labels_[p] != alpha) {
-                labels_[p] = static_cast<std::int16_t>(alpha);
-                current_cost_[p] = alpha_cost[p];
-                row_changed = 1;
-              }
-            row_changed_[static_cast<std::size_t>(y)] = row_changed;
-          }
-        });
       }
+      // The pixels that may take alpha take their side of the cut; with a band, their capacities
+      // go back to 0 (held pixels' stay 0 throughout).
+      cv::parallel_for_(cv::Range(0, h), [&](const cv::Range& rows) {
+        for (int y = rows.start; y < rows.end; ++y) {
+          std::uint8_t row_changed = 0;
+          for (std::size_t p = static_cast<std::size_t>(y) * w, end = p + w; p < end; ++p) {
+            if (!may_take(p, alpha)) continue;
+            if (sink_side_[p] && labels_[p] != alpha) {
+              labels_[p] = static_cast<std::int16_t>(alpha);
+              current_cost_[p] = alpha_cost[p];
+              row_changed = 1;
+            }
+            if (banded) {
+              problem_.source[p] = problem_.sink[p] = 0;
+              problem_.right_forward[p] = problem_.right_backward[p] = 0;
+              problem_.down_forward[p] = problem_.down_backward[p] = 0;
+            }
+          }
+          row_changed_[static_cast<std::size_t>(y)] = row_changed;
+        }
+      });
       const bool changed = std::find(row_changed_.begin(), row_changed_.end(), 1) != row_changed_.end();
       if (changed)
         last_change = move_index;
